@@ -1,0 +1,174 @@
+"""Reading a million-face binary PLY: spmorph.read beside trimesh, meshio and plyfile.
+
+Run from the repository root (spmorph need not be installed)::
+
+    python benchmarks/bench_io.py [--faces-major 1000] [--repeat 5] [--keep FILE]
+
+It writes one binary little-endian PLY (a grid torus with
+``2 * n_major * n_minor`` triangles: 1,000,000 by default; float64
+coordinates and int32 indices, as :func:`spmorph.io.write` writes them),
+then times each reader on that same file, best of ``--repeat`` runs, in one
+process.  Every reader is timed to the point where vertex positions and
+triangle indices are in memory as numpy arrays:
+
+* ``spmorph.read``: a validated :class:`~spmorph.geometry.TriMesh`;
+* ``trimesh.load(process=False)``;
+* ``meshio.read`` (its PLY reader);
+* ``plyfile`` with ``known_list_len`` (its memory-mapped fast path) and the
+  arrays copied out of the memory map, so that the data are really read;
+* ``plyfile`` plain (its general, face-by-face reader), fewer runs, since
+  it is slow; skip it with ``--no-plain-plyfile``.
+
+The requirement is ``spmorph.read`` within 1.5x the fastest of the others.
+The table goes to stdout; the script exits 1 if the requirement fails.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import os
+import platform
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from importlib.metadata import PackageNotFoundError, version
+from pathlib import Path
+
+import numpy as np
+
+try:
+    import spmorph
+except ImportError:  # a source checkout without installation
+    sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "src"))
+    import spmorph
+
+RATIO_LIMIT = 1.5
+
+
+def _best(fn: Callable[[], object], repeat: int) -> tuple[float, object]:
+    best = float("inf")
+    result = None
+    for _ in range(repeat):
+        result = None
+        gc.collect()
+        t = time.perf_counter()
+        result = fn()
+        best = min(best, time.perf_counter() - t)
+    return best, result
+
+
+def _pkg(name: str) -> str:
+    try:
+        return version(name)
+    except PackageNotFoundError:
+        return f"{spmorph.__version__} (source tree)" if name == "spmorph" else "not installed"
+
+
+def _cpu_name() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown CPU"
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--faces-major", type=int, default=1000, help="torus cells around (faces = 2 * this * minor)")
+    ap.add_argument("--faces-minor", type=int, default=500, help="torus cells across")
+    ap.add_argument("--repeat", type=int, default=5, help="runs per reader; the best counts (default 5)")
+    ap.add_argument("--plain-repeat", type=int, default=1, help="runs of plain plyfile (default 1)")
+    ap.add_argument("--no-plain-plyfile", action="store_true", help="skip plyfile's slow general reader")
+    ap.add_argument("--keep", type=Path, help="write the PLY here and keep it (default: a temporary file)")
+    args = ap.parse_args(argv)
+
+    import meshio
+    import plyfile
+    import trimesh
+
+    mesh = spmorph.shapes.torus(n_major=args.faces_major, n_minor=args.faces_minor)
+    tmpdir = None
+    if args.keep:
+        path = args.keep
+    else:
+        tmpdir = tempfile.TemporaryDirectory()
+        path = Path(tmpdir.name) / "bench_torus.ply"
+    spmorph.io.write(path, mesh, overwrite=True)
+    size_mb = path.stat().st_size / 1e6
+
+    def read_spmorph():
+        m = spmorph.io.read(path)
+        return m.vertices, m.faces
+
+    def read_trimesh():
+        m = trimesh.load(path, process=False)
+        return np.asarray(m.vertices), np.asarray(m.faces)
+
+    def read_meshio():
+        m = meshio.read(path)
+        return m.points, m.cells_dict["triangle"]
+
+    def read_plyfile_fast():
+        p = plyfile.PlyData.read(str(path), known_list_len={"face": {"vertex_indices": 3}})
+        v = p["vertex"].data
+        V = np.column_stack([v["x"], v["y"], v["z"]])
+        F = np.array(p["face"].data["vertex_indices"])
+        return V, F
+
+    def read_plyfile_plain():
+        p = plyfile.PlyData.read(str(path))
+        v = p["vertex"].data
+        V = np.column_stack([v["x"], v["y"], v["z"]])
+        F = np.vstack(p["face"].data["vertex_indices"])
+        return V, F
+
+    readers: list[tuple[str, Callable[[], object], int]] = [
+        ("spmorph.read", read_spmorph, args.repeat),
+        ("trimesh.load(process=False)", read_trimesh, args.repeat),
+        ("meshio.read", read_meshio, args.repeat),
+        ("plyfile (known_list_len, copied)", read_plyfile_fast, args.repeat),
+    ]
+    if not args.no_plain_plyfile:
+        readers.append(("plyfile (plain)", read_plyfile_plain, args.plain_repeat))
+
+    times: dict[str, float] = {}
+    for name, fn, repeat in readers:
+        t, (V, F) = _best(fn, repeat)  # type: ignore[misc]
+        if V.shape != mesh.vertices.shape or F.shape != mesh.faces.shape or not np.array_equal(F, mesh.faces):
+            raise SystemExit(f"{name} read something else: V {V.shape}, F {F.shape}")
+        times[name] = t
+
+    others = {k: v for k, v in times.items() if k != "spmorph.read"}
+    fastest_other = min(others.values())
+    fastest = min(times.values())
+
+    print("spmorph I/O benchmark: read one binary little-endian PLY")
+    print(f"  file: {mesh.n_vertices:,} vertices, {mesh.n_faces:,} triangles, {size_mb:.1f} MB "
+          "(float64 x y z, uchar count + int32 indices)")
+    print(f"  machine: {platform.platform()}, {_cpu_name()}, {os.cpu_count()} CPUs; Python {platform.python_version()}")
+    print("  versions: " + ", ".join(f"{p} {_pkg(p)}" for p in ("spmorph", "numpy", "plyfile", "trimesh", "meshio")))
+    print(f"  best of {args.repeat} runs each (plain plyfile: {args.plain_repeat}); ratio to the fastest\n")
+    width = max(map(len, times))
+    print(f"  {'reader':<{width}}  {'seconds':>8}  {'ratio':>6}")
+    for name, t in sorted(times.items(), key=lambda kv: kv[1]):
+        print(f"  {name:<{width}}  {t:8.4f}  {t / fastest:6.2f}")
+    # where spmorph.read spends its time: the PLY reader (plyfile's memory map, views) and TriMesh validation
+    from spmorph.io._ply import read_ply
+
+    t_reader, data = _best(lambda: read_ply(path), args.repeat)
+    t_mesh, _ = _best(lambda: spmorph.TriMesh(data.vertices, data.faces), args.repeat)  # type: ignore[union-attr]
+    print(f"\n  of which: PLY reader {t_reader:.4f} s, TriMesh construction (copy + checks) {t_mesh:.4f} s")
+    ratio = times["spmorph.read"] / fastest_other
+    ok = ratio <= RATIO_LIMIT
+    print(f"  spmorph.read / fastest other reader = {ratio:.2f} (limit {RATIO_LIMIT}): {'PASS' if ok else 'FAIL'}")
+    if tmpdir is not None:
+        tmpdir.cleanup()
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,33 @@
+"""spmorph: discrete Laplace–Beltrami operators on meshes and point clouds, and their spectra."""
+
+from importlib.metadata import PackageNotFoundError, version
+
+from . import descriptors, errors, geometry
+from .errors import SpmorphError
+from .geometry import PointCloud, TriMesh, shapes
+from .io import datasets, read, write
+from .operators import LaplaceOperator, laplacian
+from .spectral import Spectrum, eigs
+
+try:
+    __version__ = version("spmorph")
+except PackageNotFoundError:  # running from a source tree without installation
+    __version__ = "0+unknown"
+
+__all__ = [
+    "__version__",
+    "SpmorphError",
+    "TriMesh",
+    "PointCloud",
+    "errors",
+    "descriptors",
+    "geometry",
+    "shapes",
+    "datasets",
+    "read",
+    "write",
+    "LaplaceOperator",
+    "laplacian",
+    "Spectrum",
+    "eigs",
+]

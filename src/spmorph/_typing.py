@@ -1,0 +1,19 @@
+"""Type aliases shared across spmorph."""
+
+from __future__ import annotations
+
+from typing import Literal, TypeAlias
+
+import numpy as np
+import numpy.typing as npt
+
+__all__ = ["Vertices", "Faces", "FloatArray", "IntArray", "RngLike", "DegeneratePolicy"]
+
+Vertices: TypeAlias = npt.NDArray[np.float64]
+"""(n, 3) float64 vertex positions."""
+Faces: TypeAlias = npt.NDArray[np.int64]
+"""(m, 3) int64 vertex indices, counter-clockwise seen from outside."""
+FloatArray: TypeAlias = npt.NDArray[np.float64]
+IntArray: TypeAlias = npt.NDArray[np.int64]
+RngLike: TypeAlias = "int | np.random.Generator | None"
+DegeneratePolicy: TypeAlias = Literal["raise", "clamp", "mollify"]

@@ -1,0 +1,75 @@
+"""Helpers shared by the commands: output safety, tables, operator options, progress."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import io
+import json
+import sys
+import time
+from collections.abc import Iterable, Sequence
+from pathlib import Path
+
+from .._files import atomic_output
+from ..errors import OutputExistsError
+from ..operators import MASS_KINDS, METHODS
+
+__all__ = ["check_outputs", "Progress", "help_formatter", "write_csv", "write_json", "add_operator_options"]
+
+help_formatter = argparse.RawDescriptionHelpFormatter
+
+
+def check_outputs(outputs: Iterable[Path], *, inputs: Iterable[Path] = (), force: bool = False) -> None:
+    """Refuse to write over an input (ever) or over an existing output (unless ``force``)."""
+    ins = [Path(p).resolve() for p in inputs]
+    for out in outputs:
+        target = Path(out).resolve()
+        if target in ins:
+            raise OutputExistsError(f"{out}: refusing to overwrite an input file; choose another output")
+        if target.exists() and not force:
+            raise OutputExistsError(f"{out} exists; pass --force to overwrite it")
+
+
+def write_csv(path: Path, header: Sequence[str], rows: Iterable[Sequence[object]]) -> Path:
+    """Write a CSV table atomically (floats with full precision)."""
+    buf = io.StringIO()
+    writer = csv.writer(buf, lineterminator="\n")
+    writer.writerow(header)
+    writer.writerows([repr(float(v)) if isinstance(v, float) else v for v in row] for row in rows)
+    with atomic_output(Path(path), overwrite=True) as tmp:
+        tmp.write_text(buf.getvalue())
+    return Path(path)
+
+
+def write_json(path: Path, data: object) -> Path:
+    with atomic_output(Path(path), overwrite=True) as tmp:
+        tmp.write_text(json.dumps(data, indent=2, default=str) + "\n")
+    return Path(path)
+
+
+def add_operator_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--operator", default="cotan", choices=METHODS, help="discretization (default: cotan)")
+    p.add_argument("--mass", default="mixed", choices=MASS_KINDS, help="mass matrix for cotan (default: mixed)")
+    p.add_argument("--boundary", default="neumann", choices=("neumann", "dirichlet"), help="boundary condition")
+
+
+def operator_kwargs(args: argparse.Namespace) -> dict[str, object]:
+    kwargs: dict[str, object] = {"boundary": args.boundary}
+    if args.operator == "cotan":
+        kwargs["mass"] = args.mass
+    return kwargs
+
+
+class Progress:
+    """One line per step on stderr, with elapsed seconds."""
+
+    def __init__(self, total: int, *, quiet: bool = False) -> None:
+        self.total, self.step, self.quiet = total, 0, quiet
+        self.start = time.perf_counter()
+
+    def __call__(self, message: str) -> None:
+        self.step += 1
+        if not self.quiet:
+            elapsed = time.perf_counter() - self.start
+            print(f"[{self.step}/{self.total} {elapsed:6.1f}s] {message}", file=sys.stderr, flush=True)

@@ -1,0 +1,133 @@
+"""Spectral shape descriptors: Shape-DNA, heat and wave kernel signatures."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from .._typing import FloatArray
+from ..errors import OptionError, check_choice
+from ..spectral import Spectrum
+
+__all__ = [
+    "shape_dna",
+    "shape_dna_distance",
+    "distance_matrix",
+    "heat_kernel_signature",
+    "wave_kernel_signature",
+    "DISTANCES",
+]
+
+DISTANCES: tuple[str, ...] = ("euclidean", "relative")
+
+
+def shape_dna(spectrum: Spectrum, k: int | None = None, *, normalization: str = "area") -> FloatArray:
+    """The Shape-DNA: the first ``k`` non-zero eigenvalues, normalized.
+
+    Zero eigenvalues (one per connected component, within ``1e-8 · λ_max``)
+    are dropped.  ``normalization="area"`` multiplies by ``1ᵀM1`` (the
+    surface area), which makes the sequence invariant to scale.
+
+    References
+    ----------
+    M. Reuter, F.-E. Wolter and N. Peinecke, "Laplace–Beltrami spectra as
+    'Shape-DNA' of surfaces and solids", Computer-Aided Design 38(4), 2006.
+
+    Examples
+    --------
+    >>> import spmorph
+    >>> spec = spmorph.eigs(spmorph.laplacian(spmorph.shapes.icosphere(3)), k=5)
+    >>> np.round(shape_dna(spec) / (4 * np.pi), 1)   # ≈ l(l+1) on the unit sphere (coarse mesh)
+    array([2. , 2. , 2. , 5.9])
+    """
+    lam = spectrum.normalized("area" if normalization == "area" else normalization)
+    raw = spectrum.eigenvalues
+    nonzero = lam[raw > 1e-8 * max(float(np.max(np.abs(raw))), 1e-300)]
+    if k is not None:
+        if not 1 <= k <= nonzero.size:
+            raise OptionError(f"k must lie in 1..{nonzero.size} (non-zero eigenvalues available); got {k}")
+        nonzero = nonzero[:k]
+    return nonzero
+
+
+def shape_dna_distance(a: FloatArray, b: FloatArray, *, metric: str = "euclidean") -> float:
+    """Distance between two Shape-DNA sequences (truncated to the shorter one).
+
+    ``"euclidean"``: ``‖a − b‖₂``; ``"relative"``: ``‖(a − b) / (a + b)‖₂``,
+    which weighs every eigenvalue alike instead of letting the largest dominate.
+    """
+    check_choice("metric", metric, DISTANCES)
+    a, b = np.asarray(a, dtype=np.float64), np.asarray(b, dtype=np.float64)
+    k = min(a.size, b.size)
+    d = a[:k] - b[:k]
+    if metric == "relative":
+        d = d / (a[:k] + b[:k])
+    return float(np.linalg.norm(d))
+
+
+def distance_matrix(dnas: Sequence[FloatArray], *, metric: str = "euclidean") -> FloatArray:
+    """Symmetric matrix of pairwise Shape-DNA distances."""
+    n = len(dnas)
+    D = np.zeros((n, n))
+    for i in range(n):
+        for j in range(i + 1, n):
+            D[i, j] = D[j, i] = shape_dna_distance(dnas[i], dnas[j], metric=metric)
+    return D
+
+
+def _nonzero(spectrum: Spectrum) -> tuple[FloatArray, FloatArray]:
+    lam = spectrum.eigenvalues
+    keep = lam > 1e-8 * max(float(lam[-1]), 1e-300)
+    if keep.sum() < 2:
+        raise OptionError("kernel signatures need at least two non-zero eigenvalues")
+    return lam[keep], spectrum.eigenvectors[:, keep]
+
+
+def heat_kernel_signature(spectrum: Spectrum, times: FloatArray | None = None, *, n_times: int = 100) -> FloatArray:
+    """Heat kernel signature ``HKS(x, t) = Σ_i exp(−λ_i t) φ_i(x)²``, ``(n, T)``.
+
+    The constant mode is included (it adds ``1/area`` at every point).
+    Default times: ``n_times`` values log-spaced from ``4 ln 10 / λ_max`` to
+    ``4 ln 10 / λ_1`` (Sun et al.).
+
+    References
+    ----------
+    J. Sun, M. Ovsjanikov and L. Guibas, "A concise and provably informative
+    multi-scale signature based on heat diffusion", SGP 2009.
+    """
+    lam_nz, _ = _nonzero(spectrum)
+    if times is None:
+        times = np.geomspace(4 * np.log(10) / lam_nz[-1], 4 * np.log(10) / lam_nz[0], n_times)
+    t = np.asarray(times, dtype=np.float64)
+    lam = np.maximum(spectrum.eigenvalues, 0.0)
+    return (spectrum.eigenvectors**2) @ np.exp(-np.outer(lam, t))
+
+
+def wave_kernel_signature(
+    spectrum: Spectrum, energies: FloatArray | None = None, *, n_energies: int = 100, sigma: float | None = None
+) -> FloatArray:
+    """Wave kernel signature, ``(n, E)``: ``Σ_i φ_i(x)² f_e(λ_i)² / Σ_i f_e(λ_i)²``.
+
+    ``f_e(λ) = exp(−(e − log λ)² / (2σ²))`` over log-energies ``e``; by
+    default ``n_energies`` values evenly spaced in ``[log λ_1, log λ_max]``
+    (shrunk by 2σ at both ends) and ``σ = 7 × spacing``, as Aubry et al.
+    Zero eigenvalues are left out.
+
+    References
+    ----------
+    M. Aubry, U. Schlickewei and D. Cremers, "The wave kernel signature: a
+    quantum mechanical approach to shape analysis", ICCV Workshops 2011.
+    """
+    lam, phi = _nonzero(spectrum)
+    log_lam = np.log(lam)
+    if energies is None:
+        lo, hi = log_lam[0], log_lam[-1]
+        step = (hi - lo) / n_energies
+        sig = 7 * step if sigma is None else float(sigma)
+        e = np.linspace(lo + 2 * sig, hi - 2 * sig, n_energies)
+    else:
+        e = np.asarray(energies, dtype=np.float64)
+        sig = 7 * (log_lam[-1] - log_lam[0]) / max(e.size, 1) if sigma is None else float(sigma)
+    weights = np.exp(-((e[None, :] - log_lam[:, None]) ** 2) / (2 * sig**2))  # (k, E)
+    return (phi**2) @ weights / weights.sum(axis=0)

@@ -1,0 +1,176 @@
+"""The spmorph exception hierarchy.
+
+Every error the library raises on purpose derives from :class:`SpmorphError`,
+so ``except spmorph.SpmorphError`` catches them all.  The leaf classes also
+derive from the builtin exception a Python user would expect (``ValueError``
+for bad input, ``RuntimeError`` for a solver that did not converge,
+``ImportError`` for a missing extra), so generic handlers keep working.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+
+import numpy as np
+
+__all__ = [
+    "SpmorphError",
+    "MeshError",
+    "ArrayShapeError",
+    "NonFiniteVertexError",
+    "FaceIndexError",
+    "RepeatedVertexFaceError",
+    "DegenerateFaceError",
+    "DuplicateFaceError",
+    "NonManifoldEdgeError",
+    "NonManifoldVertexError",
+    "OrientationError",
+    "UnreferencedVertexError",
+    "FormatError",
+    "OptionError",
+    "OutputExistsError",
+    "ConvergenceError",
+    "MissingDependencyError",
+    "describe_indices",
+    "check_choice",
+]
+
+
+def describe_indices(indices: Iterable[int] | np.ndarray, *, first: int = 5) -> str:
+    """Format indices as ``"3 (0, 4, 9)"``: the count, then the first few."""
+    idx = np.asarray(list(indices) if not isinstance(indices, np.ndarray) else indices).ravel()
+    shown = ", ".join(str(int(i)) for i in idx[:first])
+    more = ", ..." if idx.size > first else ""
+    return f"{idx.size} ({shown}{more})"
+
+
+class SpmorphError(Exception):
+    """Root of every error spmorph raises on purpose."""
+
+
+class MeshError(SpmorphError, ValueError):
+    """A mesh (or point cloud) is not what the operation needs.
+
+    Attributes
+    ----------
+    faces : (k,) ndarray of int64
+        Indices of the offending faces (empty when the problem is not about faces).
+    vertices : (j,) ndarray of int64
+        Indices of the offending vertices.
+    path : str or None
+        The file the mesh came from, when known.
+    """
+
+    def __init__(
+        self,
+        message: str,
+        *,
+        faces: Sequence[int] | np.ndarray = (),
+        vertices: Sequence[int] | np.ndarray = (),
+        path: str | None = None,
+    ) -> None:
+        self.detail = message
+        self.faces = np.asarray(faces, dtype=np.int64).ravel()
+        self.vertices = np.asarray(vertices, dtype=np.int64).ravel()
+        self.path = path
+        super().__init__(f"{path}: {message}" if path else message)
+
+    def with_path(self, path: str) -> MeshError:
+        """The same error, its message prefixed with the file it came from."""
+        err = type(self)(self.detail, faces=self.faces, vertices=self.vertices, path=str(path))
+        err.__cause__ = self.__cause__
+        return err
+
+
+class ArrayShapeError(MeshError):
+    """An array has the wrong shape or dtype (never silently transposed)."""
+
+
+class NonFiniteVertexError(MeshError):
+    """Vertex coordinates contain NaN or infinity."""
+
+
+class FaceIndexError(MeshError):
+    """A face refers to a vertex index that is negative or past the last vertex."""
+
+
+class RepeatedVertexFaceError(MeshError):
+    """A face uses the same vertex more than once."""
+
+
+class DegenerateFaceError(MeshError):
+    """A face has (numerically) zero area."""
+
+
+class DuplicateFaceError(MeshError):
+    """Two or more faces use the same three vertices."""
+
+
+class NonManifoldEdgeError(MeshError):
+    """An edge is shared by more than two faces."""
+
+
+class NonManifoldVertexError(MeshError):
+    """The faces around a vertex form more than one fan (a "bow-tie")."""
+
+
+class OrientationError(MeshError):
+    """Two faces sharing an edge traverse it in the same direction."""
+
+
+class UnreferencedVertexError(MeshError):
+    """A vertex is used by no face."""
+
+
+class FormatError(SpmorphError, ValueError):
+    """A file is malformed, truncated, or not in the format its name says.
+
+    Attributes
+    ----------
+    path : str
+        The file.
+    line : int or None
+        The 1-based line number for text formats, when known.
+    """
+
+    def __init__(self, path: str, message: str, *, line: int | None = None) -> None:
+        self.path = str(path)
+        self.line = line
+        self.detail = message
+        where = f"{self.path}, line {line}" if line is not None else self.path
+        super().__init__(f"{where}: {message}")
+
+
+class OptionError(SpmorphError, ValueError):
+    """An option has a value outside its closed vocabulary or valid range."""
+
+
+class OutputExistsError(SpmorphError, FileExistsError):
+    """An output file exists already (or is an input) and ``force`` was not given."""
+
+
+class ConvergenceError(SpmorphError, RuntimeError):
+    """An iterative solver stopped before it converged.
+
+    Attributes
+    ----------
+    converged : int
+        How many of the requested quantities (e.g. eigenpairs) did converge.
+    """
+
+    def __init__(self, message: str, *, converged: int = 0) -> None:
+        self.converged = converged
+        super().__init__(message)
+
+
+class MissingDependencyError(SpmorphError, ImportError):
+    """An optional dependency is not installed; the message names the extra."""
+
+
+def check_choice(option: str, value: object, valid: Iterable[str]) -> str:
+    """Return ``value`` if it is one of ``valid``, else raise :class:`OptionError` listing them."""
+    valid = tuple(valid)
+    if value not in valid:
+        listed = ", ".join(repr(v) for v in valid)
+        raise OptionError(f"unknown {option} {value!r}; valid values are {listed}")
+    return value  # type: ignore[return-value]

@@ -1,0 +1,151 @@
+"""Per-face measures: edge lengths, areas, corner angles and cotangents.
+
+Corner convention (used throughout spmorph): corner ``i`` of face ``f`` sits at
+vertex ``faces[f, i]``; the edge *opposite* that corner joins
+``faces[f, (i + 1) % 3]`` and ``faces[f, (i + 2) % 3]``, and
+``lengths[f, i]`` is its length.  Every quantity is an ``(m, 3)`` array in this
+corner order, so operators can be written once on edge lengths (intrinsic
+geometry) and used from positions through a thin wrapper, as gpytoolbox does.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._typing import Faces, FloatArray, Vertices
+
+__all__ = [
+    "edge_vectors",
+    "edge_lengths",
+    "face_normals_unnormalized",
+    "face_areas",
+    "face_areas_from_lengths",
+    "corner_angles",
+    "corner_angles_from_lengths",
+    "cotangents",
+    "cotangents_from_lengths",
+]
+
+
+def _corners(vertices: Vertices, faces: Faces) -> tuple[FloatArray, FloatArray, FloatArray]:
+    V = np.asarray(vertices)
+    return V[faces[:, 0]], V[faces[:, 1]], V[faces[:, 2]]
+
+
+def _dot(a: FloatArray, b: FloatArray) -> FloatArray:
+    return np.einsum("ij,ij->i", a, b)
+
+
+def edge_vectors(vertices: Vertices, faces: Faces) -> FloatArray:
+    """Vectors of the edges opposite each corner, ``(m, 3, 3)``.
+
+    ``edge_vectors[f, i]`` points from ``faces[f, i+1]`` to ``faces[f, i+2]``.
+    """
+    p0, p1, p2 = _corners(vertices, faces)
+    return np.stack([p2 - p1, p0 - p2, p1 - p0], axis=1)
+
+
+def edge_lengths(vertices: Vertices, faces: Faces) -> FloatArray:
+    """Length of the edge opposite each corner, ``(m, 3)``."""
+    p0, p1, p2 = _corners(vertices, faces)
+    out = np.empty((faces.shape[0], 3))
+    for c, e in enumerate((p2 - p1, p0 - p2, p1 - p0)):
+        out[:, c] = np.sqrt(_dot(e, e))
+    return out
+
+
+def face_normals_unnormalized(vertices: Vertices, faces: Faces) -> FloatArray:
+    """Cross products ``(p1 - p0) × (p2 - p0)``, ``(m, 3)``; their norm is twice the area."""
+    p0, p1, p2 = _corners(vertices, faces)
+    return np.cross(p1 - p0, p2 - p0)
+
+
+def face_areas(vertices: Vertices, faces: Faces) -> FloatArray:
+    """Triangle areas from positions, ``(m,)``."""
+    N = face_normals_unnormalized(vertices, faces)
+    return 0.5 * np.sqrt(_dot(N, N))
+
+
+def _sorted_columns(lengths: FloatArray) -> tuple[FloatArray, FloatArray, FloatArray]:
+    """Per row, the largest, middle and smallest value, selected exactly (no arithmetic)."""
+    L = np.asarray(lengths, dtype=np.float64)
+    x, y, z = L[:, 0], L[:, 1], L[:, 2]
+    a = np.maximum(np.maximum(x, y), z)
+    c = np.minimum(np.minimum(x, y), z)
+    x_mid = ((x <= y) & (x >= z)) | ((x >= y) & (x <= z))
+    y_mid = ((y <= x) & (y >= z)) | ((y >= x) & (y <= z))
+    b = np.where(x_mid, x, np.where(y_mid, y, z))
+    return a, b, c
+
+
+def face_areas_from_lengths(lengths: FloatArray) -> FloatArray:
+    """Triangle areas from edge lengths by Kahan's stable form of Heron's formula.
+
+    Lengths that violate the triangle inequality give area 0 (not NaN).
+
+    Notes
+    -----
+    With ``a >= b >= c``,
+    ``A = ¼ √((a + (b + c)) (c − (a − b)) (c + (a − b)) (a + (b − c)))``
+    (W. Kahan, "Miscalculating area and angles of a needle-like triangle", 2014).
+
+    Examples
+    --------
+    >>> float(face_areas_from_lengths(np.array([[3.0, 4.0, 5.0]]))[0])
+    6.0
+    """
+    a, b, c = _sorted_columns(lengths)
+    q = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c))
+    return 0.25 * np.sqrt(np.maximum(q, 0.0))
+
+
+def corner_angles(vertices: Vertices, faces: Faces) -> FloatArray:
+    """Interior angle at each corner in radians, ``(m, 3)``, from positions.
+
+    Uses ``atan2(|u × v|, u · v)`` (accurate for needles and near-flat
+    angles); ``|u × v|`` is twice the face area at every corner.
+    """
+    p0, p1, p2 = _corners(vertices, faces)
+    e = (p2 - p1, p0 - p2, p1 - p0)
+    N = np.cross(e[2], -e[1])
+    twice_area = np.sqrt(_dot(N, N))
+    out = np.empty((faces.shape[0], 3))
+    for c in range(3):
+        out[:, c] = np.arctan2(twice_area, -_dot(e[(c + 1) % 3], e[(c + 2) % 3]))
+    return out
+
+
+def corner_angles_from_lengths(lengths: FloatArray) -> FloatArray:
+    """Interior angles from edge lengths by the law of cosines, ``(m, 3)``."""
+    L = np.asarray(lengths, dtype=np.float64)
+    sq = L * L
+    four_area = 4.0 * face_areas_from_lengths(L)
+    # atan2(4A, b² + c² − a²) is the angle opposite a, stable unlike arccos.
+    return np.arctan2(four_area[:, None], sq.sum(axis=1, keepdims=True) - 2.0 * sq)
+
+
+def cotangents(vertices: Vertices, faces: Faces) -> FloatArray:
+    """Cotangent of the angle at each corner, ``(m, 3)``, from positions.
+
+    ``cot = (u · v) / |u × v|``; a degenerate corner gives ``±inf`` (or NaN
+    for a zero-length edge): operators apply their ``degenerate`` policy first.
+    """
+    p0, p1, p2 = _corners(vertices, faces)
+    e = (p2 - p1, p0 - p2, p1 - p0)
+    N = np.cross(e[2], -e[1])
+    twice_area = np.sqrt(_dot(N, N))
+    out = np.empty((faces.shape[0], 3))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        for c in range(3):
+            out[:, c] = -_dot(e[(c + 1) % 3], e[(c + 2) % 3]) / twice_area
+    return out
+
+
+def cotangents_from_lengths(lengths: FloatArray) -> FloatArray:
+    """Cotangents from edge lengths: ``cot αᵢ = (lⱼ² + lₖ² − lᵢ²) / (4A)``, ``(m, 3)``."""
+    L = np.asarray(lengths, dtype=np.float64)
+    sq = L * L
+    area = face_areas_from_lengths(L)
+    num = sq.sum(axis=1, keepdims=True) - 2.0 * sq
+    with np.errstate(divide="ignore", invalid="ignore"):
+        return num / (4.0 * area[:, None])

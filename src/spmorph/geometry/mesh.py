@@ -1,0 +1,398 @@
+"""Immutable geometry: :class:`TriMesh` and :class:`PointCloud`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cached_property
+
+import numpy as np
+import scipy.sparse as sp
+
+from .._typing import Faces, FloatArray, IntArray, Vertices
+from ..errors import ArrayShapeError, FaceIndexError, NonFiniteVertexError, describe_indices
+from . import measures, topology
+
+__all__ = ["TriMesh", "PointCloud", "MeshQuality"]
+
+
+def _readonly(a: np.ndarray) -> np.ndarray:
+    a = np.ascontiguousarray(a)
+    a.flags.writeable = False
+    return a
+
+
+def _as_points(name: str, values: object, columns: int) -> FloatArray:
+    """Coerce to a read-only C-contiguous ``(n, columns)`` float64 array, or raise."""
+    a = np.asarray(values)
+    if a.ndim != 2 or a.shape[1] != columns:
+        raise ArrayShapeError(
+            f"{name} must have shape (n, {columns}); got {a.shape}"
+            + (" (transposed?)" if a.ndim == 2 and a.shape[0] == columns else "")
+        )
+    if not (np.issubdtype(a.dtype, np.floating) or np.issubdtype(a.dtype, np.integer)):
+        raise ArrayShapeError(f"{name} must be numeric; got dtype {a.dtype}")
+    a = np.array(a, dtype=np.float64, order="C", copy=True)
+    if np.isfinite(a).all():  # the common case, without a per-row pass
+        return _readonly(a)
+    bad = np.flatnonzero(~np.isfinite(a).all(axis=1))
+    if bad.size:
+        raise NonFiniteVertexError(
+            f"{name}: {describe_indices(bad)} rows have NaN or infinite coordinates",
+            vertices=bad,
+        )
+    return _readonly(a)
+
+
+def _as_faces(values: object, n_vertices: int) -> Faces:
+    a = np.asarray(values)
+    if a.size == 0 and a.ndim <= 2:
+        a = a.reshape(0, 3)
+    if a.ndim != 2 or a.shape[1] != 3:
+        raise ArrayShapeError(
+            f"faces must have shape (m, 3) (triangles); got {a.shape}"
+            + (" (transposed?)" if a.ndim == 2 and a.shape[0] == 3 else "")
+        )
+    if not np.issubdtype(a.dtype, np.integer):
+        if np.issubdtype(a.dtype, np.floating) and np.all(np.isfinite(a)) and np.all(a == np.round(a)):
+            a = a.astype(np.int64)
+        else:
+            raise ArrayShapeError(f"faces must hold integer vertex indices; got dtype {a.dtype}")
+    a = np.array(a, dtype=np.int64, order="C", copy=True)
+    if a.size == 0 or (a.min() >= 0 and a.max() < n_vertices):
+        return _readonly(a)
+    bad = np.flatnonzero(((a < 0) | (a >= n_vertices)).any(axis=1))
+    if bad.size:
+        raise FaceIndexError(
+            f"{describe_indices(bad)} faces refer to vertex indices outside 0..{n_vertices - 1}"
+            f" (first: face {bad[0]} = {a[bad[0]].tolist()})",
+            faces=bad,
+        )
+    return _readonly(a)
+
+
+def _as_colors(values: object, n: int) -> FloatArray:
+    a = np.asarray(values)
+    if a.ndim != 2 or a.shape[0] != n or a.shape[1] not in (3, 4):
+        raise ArrayShapeError(f"colors must have shape ({n}, 3) or ({n}, 4); got {a.shape}")
+    if np.issubdtype(a.dtype, np.integer):
+        if a.min(initial=0) < 0 or a.max(initial=0) > 255:
+            raise ArrayShapeError("integer colors must lie in 0..255")
+        a = a.astype(np.float64) / 255.0
+    a = np.array(a, dtype=np.float64, order="C", copy=True)
+    bad = np.flatnonzero(~(np.isfinite(a) & (a >= 0.0) & (a <= 1.0)).all(axis=1))
+    if bad.size:
+        raise ArrayShapeError(
+            f"float colors must be finite and lie in [0, 1]; {describe_indices(bad)} vertices do not",
+            vertices=bad,
+        )
+    return _readonly(a)
+
+
+@dataclass(frozen=True)
+class MeshQuality:
+    """Triangle quality statistics of a mesh (angles in degrees).
+
+    ``aspect_ratio`` of a triangle is ``l_max (a + b + c) / (4 √3 A)``: 1 for
+    an equilateral triangle, growing without bound for needles and caps.
+    """
+
+    min_angle: float
+    max_angle: float
+    min_aspect_ratio: float
+    mean_aspect_ratio: float
+    max_aspect_ratio: float
+    min_edge_length: float
+    mean_edge_length: float
+    max_edge_length: float
+    n_obtuse: int
+    n_degenerate: int
+
+
+@dataclass(frozen=True, eq=False)
+class TriMesh:
+    """A triangle mesh: immutable arrays and cached derived quantities.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array_like of float
+        Vertex positions; stored as read-only C-contiguous float64.
+    faces : (m, 3) array_like of int
+        Vertex indices of each triangle (counter-clockwise seen from outside
+        for an outward normal); stored as read-only int64.
+    colors : (n, 3) or (n, 4) array_like, optional
+        Per-vertex RGB(A): floats in [0, 1], or integers in 0..255 (divided
+        by 255).  Stored as float64 in [0, 1].
+    uvs : (n, 2) array_like of float, optional
+        Per-vertex texture coordinates.
+
+    Notes
+    -----
+    The constructor checks only what is cheap: shapes, dtypes, finite
+    coordinates and face indices in range.  Manifoldness, orientation,
+    duplicates and degenerate faces are checked by
+    :func:`spmorph.geometry.validate` and reported by
+    :func:`spmorph.geometry.inspect`.
+
+    Examples
+    --------
+    >>> mesh = TriMesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
+    >>> mesh.n_vertices, mesh.n_faces, float(mesh.area)
+    (3, 1, 0.5)
+    """
+
+    vertices: Vertices
+    faces: Faces
+    colors: FloatArray | None = None
+    uvs: FloatArray | None = None
+
+    def __post_init__(self) -> None:
+        V = _as_points("vertices", self.vertices, 3)
+        object.__setattr__(self, "vertices", V)
+        object.__setattr__(self, "faces", _as_faces(self.faces, V.shape[0]))
+        if self.colors is not None:
+            object.__setattr__(self, "colors", _as_colors(self.colors, V.shape[0]))
+        if self.uvs is not None:
+            uv = _as_points("uvs", self.uvs, 2)
+            if uv.shape[0] != V.shape[0]:
+                raise ArrayShapeError(f"uvs must have shape ({V.shape[0]}, 2); got {uv.shape}")
+            object.__setattr__(self, "uvs", uv)
+
+    def __repr__(self) -> str:
+        extra = (", colors" if self.colors is not None else "") + (", uvs" if self.uvs is not None else "")
+        return f"TriMesh(n_vertices={self.n_vertices}, n_faces={self.n_faces}{extra})"
+
+    # -- construction -------------------------------------------------------
+    def replace(self, **changes: object) -> TriMesh:
+        """A new mesh with some fields replaced (checked like a new mesh).
+
+        Vertex attributes that no longer fit (``colors``/``uvs`` when the
+        vertex count changes) must be replaced too.
+        """
+        fields = {"vertices": self.vertices, "faces": self.faces, "colors": self.colors, "uvs": self.uvs}
+        fields.update(changes)
+        return TriMesh(**fields)  # type: ignore[arg-type]
+
+    def transformed(self, matrix: np.ndarray | None = None, *, translate: object = 0.0, scale: float = 1.0) -> TriMesh:
+        """A new mesh with vertices ``scale * vertices @ matrix.T + translate``."""
+        V = np.asarray(self.vertices)
+        if matrix is not None:
+            V = V @ np.asarray(matrix, dtype=np.float64).T
+        return self.replace(vertices=scale * V + np.asarray(translate, dtype=np.float64))
+
+    # -- counts ---------------------------------------------------------------
+    @property
+    def n_vertices(self) -> int:
+        return int(self.vertices.shape[0])
+
+    @property
+    def n_faces(self) -> int:
+        return int(self.faces.shape[0])
+
+    @property
+    def n_edges(self) -> int:
+        return int(self.edges.shape[0])
+
+    # -- measures -------------------------------------------------------------
+    @cached_property
+    def edge_lengths(self) -> FloatArray:
+        """(m, 3) length of the edge opposite each corner."""
+        return _readonly(measures.edge_lengths(self.vertices, self.faces))
+
+    @cached_property
+    def face_normals(self) -> FloatArray:
+        """(m, 3) unit normals (zero for degenerate faces)."""
+        N = measures.face_normals_unnormalized(self.vertices, self.faces)
+        norm = np.linalg.norm(N, axis=1, keepdims=True)
+        return _readonly(np.divide(N, norm, out=np.zeros_like(N), where=norm > 0))
+
+    @cached_property
+    def face_areas(self) -> FloatArray:
+        """(m,) triangle areas."""
+        return _readonly(measures.face_areas(self.vertices, self.faces))
+
+    @cached_property
+    def area(self) -> float:
+        """Total surface area."""
+        return float(self.face_areas.sum())
+
+    @cached_property
+    def corner_angles(self) -> FloatArray:
+        """(m, 3) interior angle at each corner, radians."""
+        return _readonly(measures.corner_angles(self.vertices, self.faces))
+
+    @cached_property
+    def cotangents(self) -> FloatArray:
+        """(m, 3) cotangent of each corner angle (±inf at degenerate corners)."""
+        return _readonly(measures.cotangents(self.vertices, self.faces))
+
+    @cached_property
+    def bounding_box(self) -> FloatArray:
+        """(2, 3) minimum and maximum corner of the axis-aligned bounding box."""
+        if self.n_vertices == 0:
+            return _readonly(np.zeros((2, 3)))
+        return _readonly(np.stack([self.vertices.min(axis=0), self.vertices.max(axis=0)]))
+
+    # -- topology -------------------------------------------------------------
+    @cached_property
+    def edge_topology(self) -> topology.EdgeTopology:
+        """Unique edges, the edge opposite each corner and the face count of each edge."""
+        topo = topology.edge_topology(self.faces, self.n_vertices)
+        for a in (topo.edges, topo.face_edges, topo.edge_face_counts):
+            a.flags.writeable = False
+        return topo
+
+    @property
+    def edges(self) -> IntArray:
+        """(e, 2) unique undirected edges ``(i, j)``, ``i < j``."""
+        return self.edge_topology.edges
+
+    @property
+    def face_edges(self) -> IntArray:
+        """(m, 3) index into :attr:`edges` of the edge opposite each corner."""
+        return self.edge_topology.face_edges
+
+    @property
+    def edge_face_counts(self) -> IntArray:
+        """(e,) number of faces on each edge (1: boundary, 2: manifold interior)."""
+        return self.edge_topology.edge_face_counts
+
+    @cached_property
+    def vertex_faces(self) -> sp.csr_array:
+        """(n, m) sparse incidence of vertices and faces; row ``v`` lists the faces at ``v``."""
+        return topology.vertex_face_adjacency(self.faces, self.n_vertices)
+
+    @cached_property
+    def boundary_edges(self) -> IntArray:
+        """(b, 2) edges used by exactly one face."""
+        return _readonly(self.edges[self.edge_face_counts == 1])
+
+    @cached_property
+    def boundary_loops(self) -> list[IntArray]:
+        """Boundary loops, each the vertex sequence in face orientation."""
+        return topology.boundary_loops(self.faces, self.edge_topology)
+
+    @cached_property
+    def n_boundary_loops(self) -> int:
+        """Number of boundary loops (components of the boundary edge graph)."""
+        b = self.boundary_edges
+        if b.size == 0:
+            return 0
+        used, relabel = np.unique(b, return_inverse=True)
+        count, _ = topology.connected_component_labels(relabel.reshape(b.shape), used.size)
+        return count
+
+    @cached_property
+    def _components(self) -> tuple[int, IntArray]:
+        return topology.connected_component_labels(self.edges, self.n_vertices)
+
+    @property
+    def n_components(self) -> int:
+        """Connected components of the edge graph (an unused vertex counts as one)."""
+        return self._components[0]
+
+    @property
+    def component_labels(self) -> IntArray:
+        """(n,) component index of each vertex."""
+        return _readonly(self._components[1])
+
+    @cached_property
+    def euler_characteristic(self) -> int:
+        """χ = V − E + F."""
+        return self.n_vertices - self.n_edges + self.n_faces
+
+    @cached_property
+    def genus(self) -> int:
+        """Total genus, from ``χ = Σ_c (2 − 2 g_c − b_c)``, for a manifold mesh.
+
+        Equals ``(2 C − χ − B) / 2`` with C components and B boundary loops.
+        """
+        return (2 * self.n_components - self.euler_characteristic - self.n_boundary_loops) // 2
+
+    @cached_property
+    def is_closed(self) -> bool:
+        """True when every edge has exactly two faces."""
+        return bool(self.n_faces > 0 and np.all(self.edge_face_counts == 2))
+
+    @cached_property
+    def quality(self) -> MeshQuality:
+        """Angle, aspect-ratio and edge-length statistics, counts of obtuse and degenerate faces."""
+        from .validation import degenerate_faces
+
+        L = self.edge_lengths
+        if self.n_faces == 0:
+            nan = float("nan")
+            return MeshQuality(nan, nan, nan, nan, nan, nan, nan, nan, 0, 0)
+        ang = np.degrees(self.corner_angles)
+        A = self.face_areas
+        with np.errstate(divide="ignore", invalid="ignore"):
+            aspect = L.max(axis=1) * L.sum(axis=1) / (4.0 * np.sqrt(3.0) * A)
+        aspect = np.where(A > 0, aspect, np.inf)
+        edge_len = np.linalg.norm(
+            self.vertices[self.edges[:, 1]] - self.vertices[self.edges[:, 0]], axis=1
+        )
+        return MeshQuality(
+            min_angle=float(ang.min()),
+            max_angle=float(ang.max()),
+            min_aspect_ratio=float(aspect.min()),
+            mean_aspect_ratio=float(np.mean(aspect[np.isfinite(aspect)])) if np.isfinite(aspect).any() else float("inf"),
+            max_aspect_ratio=float(aspect.max()),
+            min_edge_length=float(edge_len.min()),
+            mean_edge_length=float(edge_len.mean()),
+            max_edge_length=float(edge_len.max()),
+            n_obtuse=int(np.count_nonzero(ang.max(axis=1) > 90.0)),
+            n_degenerate=int(degenerate_faces(self).size),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class PointCloud:
+    """A set of points in R³ (optionally with per-point normals and colours).
+
+    Parameters
+    ----------
+    points : (n, 3) array_like of float
+        Positions; stored as read-only C-contiguous float64.
+    normals : (n, 3) array_like of float, optional
+    colors : (n, 3) or (n, 4) array_like, optional
+        As for :class:`TriMesh`.
+
+    Examples
+    --------
+    >>> cloud = PointCloud(np.eye(3))
+    >>> cloud.n_points
+    3
+    """
+
+    points: Vertices
+    normals: FloatArray | None = None
+    colors: FloatArray | None = None
+
+    def __post_init__(self) -> None:
+        P = _as_points("points", self.points, 3)
+        object.__setattr__(self, "points", P)
+        if self.normals is not None:
+            N = _as_points("normals", self.normals, 3)
+            if N.shape[0] != P.shape[0]:
+                raise ArrayShapeError(f"normals must have shape ({P.shape[0]}, 3); got {N.shape}")
+            object.__setattr__(self, "normals", N)
+        if self.colors is not None:
+            object.__setattr__(self, "colors", _as_colors(self.colors, P.shape[0]))
+
+    def __repr__(self) -> str:
+        return f"PointCloud(n_points={self.n_points})"
+
+    @property
+    def n_points(self) -> int:
+        return int(self.points.shape[0])
+
+    @cached_property
+    def kdtree(self):  # noqa: ANN201 - scipy type
+        """A :class:`scipy.spatial.cKDTree` over the points, built once."""
+        from scipy.spatial import cKDTree
+
+        return cKDTree(self.points)
+
+    @classmethod
+    def from_mesh(cls, mesh: TriMesh) -> PointCloud:
+        """The vertices of a mesh as a point cloud (colours kept)."""
+        return cls(mesh.vertices, colors=mesh.colors)

@@ -1,0 +1,179 @@
+"""Combinatorics of triangle meshes: edges, adjacency, boundaries, components.
+
+All functions are vectorized over faces (no Python loop that scales with the
+mesh), except :func:`boundary_loops`, whose walk is linear in the number of
+boundary edges only.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.csgraph import connected_components
+
+from .._typing import Faces, IntArray
+
+__all__ = [
+    "EdgeTopology",
+    "edge_topology",
+    "half_edges",
+    "vertex_face_adjacency",
+    "vertex_adjacency",
+    "connected_component_labels",
+    "boundary_loops",
+    "vertex_fan_counts",
+]
+
+
+def half_edges(faces: Faces) -> tuple[IntArray, IntArray]:
+    """Tails and heads of the half-edge opposite each corner, each ``(m, 3)``.
+
+    The half-edge opposite corner ``i`` runs from ``faces[:, i+1]`` to ``faces[:, i+2]``.
+    """
+    return faces[:, [1, 2, 0]], faces[:, [2, 0, 1]]
+
+
+@dataclass(frozen=True)
+class EdgeTopology:
+    """Unique undirected edges and how faces use them.
+
+    Attributes
+    ----------
+    edges : (e, 2) ndarray of int64
+        Unique edges, each as ``(i, j)`` with ``i < j``, sorted lexicographically.
+    face_edges : (m, 3) ndarray of int64
+        ``face_edges[f, c]`` is the edge opposite corner ``c`` of face ``f``.
+    edge_face_counts : (e,) ndarray of int64
+        Number of faces using each edge: 1 on the boundary, 2 inside a
+        manifold, more at a non-manifold edge.
+    """
+
+    edges: IntArray
+    face_edges: IntArray
+    edge_face_counts: IntArray
+
+
+def edge_topology(faces: Faces, n_vertices: int) -> EdgeTopology:
+    """Unique edges of a triangle list, the per-corner edge index and the face counts."""
+    tails, heads = half_edges(faces)
+    n = np.int64(max(n_vertices, 1))
+    keys = (np.minimum(tails, heads) * n + np.maximum(tails, heads)).ravel()
+    # one stable argsort gives unique, inverse and counts (np.unique(return_inverse) sorts twice)
+    order = np.argsort(keys, kind="stable")
+    sorted_keys = keys[order]
+    first = np.empty(sorted_keys.size, dtype=bool)
+    first[:1] = True
+    np.not_equal(sorted_keys[1:], sorted_keys[:-1], out=first[1:])
+    unique = sorted_keys[first]
+    inverse = np.empty(keys.size, dtype=np.int64)
+    inverse[order] = np.cumsum(first) - 1
+    starts = np.flatnonzero(first)
+    counts = np.diff(np.append(starts, sorted_keys.size))
+    edges = np.stack([unique // n, unique % n], axis=1)
+    return EdgeTopology(edges, inverse.reshape(faces.shape), counts.astype(np.int64))
+
+
+def vertex_face_adjacency(faces: Faces, n_vertices: int) -> sp.csr_array:
+    """Sparse ``(n, m)`` incidence: entry ``(v, f)`` is 1 when face ``f`` uses vertex ``v``."""
+    m = faces.shape[0]
+    rows = faces.ravel()
+    cols = np.repeat(np.arange(m, dtype=np.int64), 3)
+    data = np.ones(rows.size, dtype=np.int8)
+    A = sp.csr_array((data, (rows, cols)), shape=(n_vertices, m))
+    A.sum_duplicates()
+    return A
+
+
+def vertex_adjacency(edges: IntArray, n_vertices: int) -> sp.csr_array:
+    """Symmetric ``(n, n)`` 0/1 adjacency of the edge graph."""
+    i, j = edges[:, 0], edges[:, 1]
+    data = np.ones(2 * i.size, dtype=np.int8)
+    return sp.csr_array(
+        (data, (np.concatenate([i, j]), np.concatenate([j, i]))), shape=(n_vertices, n_vertices)
+    )
+
+
+def connected_component_labels(edges: IntArray, n_vertices: int) -> tuple[int, IntArray]:
+    """Number of connected components of the edge graph and a label per vertex.
+
+    A vertex used by no face is a component of its own.
+    """
+    count, labels = connected_components(vertex_adjacency(edges, n_vertices), directed=False)
+    return int(count), labels.astype(np.int64)
+
+
+def boundary_loops(faces: Faces, topo: EdgeTopology) -> list[IntArray]:
+    """Boundary loops as vertex sequences that follow the face orientation.
+
+    Where a boundary is not a simple cycle (a boundary vertex with several
+    outgoing boundary half-edges, or a mesh with inconsistent orientation) the
+    walk still visits every boundary edge once; such loops are split where the
+    walk cannot continue.
+    """
+    tails, heads = half_edges(faces)
+    on_boundary = topo.edge_face_counts[topo.face_edges] == 1
+    t = tails[on_boundary]
+    h = heads[on_boundary]
+    if t.size == 0:
+        return []
+    order = np.argsort(t, kind="stable")
+    t, h = t[order], h[order]
+    used = np.zeros(t.size, dtype=bool)
+    loops: list[IntArray] = []
+    first_unused = 0
+    while True:
+        while first_unused < t.size and used[first_unused]:
+            first_unused += 1
+        if first_unused == t.size:
+            return loops
+        k = first_unused
+        loop = []
+        while True:
+            used[k] = True
+            loop.append(t[k])
+            nxt = h[k]
+            lo = np.searchsorted(t, nxt)
+            hi = np.searchsorted(t, nxt, side="right")
+            candidates = [c for c in range(lo, hi) if not used[c]]
+            if not candidates:
+                break
+            k = candidates[0]
+        loops.append(np.asarray(loop, dtype=np.int64))
+
+
+def vertex_fan_counts(faces: Faces, topo: EdgeTopology, n_vertices: int) -> IntArray:
+    """Number of face fans around each vertex (1 for a manifold vertex, 0 if unused).
+
+    Two corners at the same vertex are in one fan when their faces share a
+    manifold edge (used by exactly two faces) through that vertex; the fans
+    are the connected components of that relation.
+    """
+    m = faces.shape[0]
+    if m == 0:
+        return np.zeros(n_vertices, dtype=np.int64)
+    corner_vertex = faces.ravel()  # corner id = 3 f + c
+    # Each face's half-edge opposite corner c joins corners (c+1) and (c+2).
+    fe = topo.face_edges.ravel()
+    manifold = topo.edge_face_counts[fe] == 2
+    corner_ids = np.arange(3 * m, dtype=np.int64).reshape(m, 3)
+    a_corner = corner_ids[:, [1, 2, 0]].ravel()[manifold]
+    b_corner = corner_ids[:, [2, 0, 1]].ravel()[manifold]
+    edge_of = fe[manifold]
+    # Pair the two face-uses of each manifold edge.
+    order = np.argsort(edge_of, kind="stable")
+    a_corner, b_corner = a_corner[order], b_corner[order]
+    a1, a2 = a_corner[0::2], a_corner[1::2]
+    b1, b2 = b_corner[0::2], b_corner[1::2]
+    # Join corners at the same vertex: (a1 with whichever of a2/b2 shares its vertex).
+    same = corner_vertex[a1] == corner_vertex[a2]
+    src = np.concatenate([a1, b1])
+    dst = np.concatenate([np.where(same, a2, b2), np.where(same, b2, a2)])
+    G = sp.coo_array(
+        (np.ones(src.size, dtype=np.int8), (src, dst)), shape=(3 * m, 3 * m)
+    ).tocsr()
+    _, labels = connected_components(G, directed=False)
+    # Count distinct fan labels per vertex.
+    pairs = np.unique(corner_vertex * np.int64(3 * m) + labels)
+    return np.bincount(pairs // np.int64(3 * m), minlength=n_vertices).astype(np.int64)

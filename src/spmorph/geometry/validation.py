@@ -1,0 +1,375 @@
+"""Mesh validation and cleaning.
+
+:func:`inspect` runs every check and returns the findings;
+:func:`validate` raises the first failing check as its :class:`MeshError`
+subclass; :func:`clean` repairs what can be repaired under explicit policies
+and reports what it changed.  Every check is vectorized over faces.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+from typing import Literal
+
+import numpy as np
+from scipy.sparse.csgraph import connected_components
+from scipy.spatial import cKDTree
+
+from .._typing import IntArray
+from ..errors import (
+    DegenerateFaceError,
+    DuplicateFaceError,
+    MeshError,
+    NonManifoldEdgeError,
+    NonManifoldVertexError,
+    OrientationError,
+    RepeatedVertexFaceError,
+    UnreferencedVertexError,
+    check_choice,
+    describe_indices,
+)
+from . import topology
+from .mesh import TriMesh
+
+__all__ = [
+    "Check",
+    "CHECKS",
+    "Finding",
+    "CleanReport",
+    "inspect",
+    "validate",
+    "clean",
+    "repeated_vertex_faces",
+    "degenerate_faces",
+    "duplicate_faces",
+    "non_manifold_edges",
+    "non_manifold_vertices",
+    "inconsistent_orientation_faces",
+    "unreferenced_vertices",
+]
+
+Check = Literal[
+    "repeated_vertex",
+    "degenerate",
+    "duplicate_faces",
+    "non_manifold_edges",
+    "non_manifold_vertices",
+    "orientation",
+    "unreferenced",
+]
+CHECKS: tuple[Check, ...] = (
+    "repeated_vertex",
+    "degenerate",
+    "duplicate_faces",
+    "non_manifold_edges",
+    "non_manifold_vertices",
+    "orientation",
+    "unreferenced",
+)
+
+#: Relative area below which a triangle counts as degenerate: ``A <= rtol * l_max²``.
+DEGENERATE_RTOL = 1e-12
+
+
+def repeated_vertex_faces(mesh: TriMesh) -> IntArray:
+    """Faces that use one vertex twice or three times."""
+    F = mesh.faces
+    return np.flatnonzero((F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 2] == F[:, 0]))
+
+
+def degenerate_faces(mesh: TriMesh, *, rtol: float = DEGENERATE_RTOL) -> IntArray:
+    """Faces of (numerically) zero area: ``A <= rtol * l_max²`` (faces repeating a vertex included)."""
+    lmax = mesh.edge_lengths.max(axis=1) if mesh.n_faces else np.zeros(0)
+    return np.flatnonzero(mesh.face_areas <= rtol * lmax * lmax)
+
+
+def duplicate_faces(mesh: TriMesh) -> IntArray:
+    """Faces whose vertex set equals that of an earlier face (the first copy is not listed)."""
+    if mesh.n_faces == 0:
+        return np.zeros(0, dtype=np.int64)
+    key = np.sort(mesh.faces, axis=1)
+    _, first = np.unique(key, axis=0, return_index=True)
+    dup = np.ones(mesh.n_faces, dtype=bool)
+    dup[first] = False
+    return np.flatnonzero(dup)
+
+
+def non_manifold_edges(mesh: TriMesh) -> IntArray:
+    """Indices into ``mesh.edges`` of edges with more than two faces."""
+    return np.flatnonzero(mesh.edge_face_counts > 2)
+
+
+def non_manifold_vertices(mesh: TriMesh) -> IntArray:
+    """Vertices whose incident faces form more than one fan (bow-ties).
+
+    Vertices on non-manifold edges are reported by :func:`non_manifold_edges`
+    and are excluded here.
+    """
+    fans = topology.vertex_fan_counts(mesh.faces, mesh.edge_topology, mesh.n_vertices)
+    bad = fans > 1
+    nm = non_manifold_edges(mesh)
+    if nm.size:
+        bad[mesh.edges[nm].ravel()] = False
+    return np.flatnonzero(bad)
+
+
+def inconsistent_orientation_faces(mesh: TriMesh) -> IntArray:
+    """Faces on an interior edge that both faces traverse in the same direction.
+
+    Both faces of each such edge are reported.  A non-orientable surface
+    (a Möbius strip) always has at least one such edge.
+    """
+    tails, heads = topology.half_edges(mesh.faces)
+    fe = mesh.face_edges.ravel()
+    manifold = mesh.edge_face_counts[fe] == 2
+    forward = (tails < heads).ravel()  # direction relative to the sorted edge
+    faces = np.repeat(np.arange(mesh.n_faces, dtype=np.int64), 3)
+    e, fwd, f = fe[manifold], forward[manifold], faces[manifold]
+    # per manifold edge: number of uses that run forward must be exactly 1
+    n_forward = np.bincount(e, weights=fwd, minlength=mesh.n_edges)
+    bad_edge = n_forward[e] != 1
+    return np.unique(f[bad_edge])
+
+
+def unreferenced_vertices(mesh: TriMesh) -> IntArray:
+    """Vertices used by no face."""
+    used = np.zeros(mesh.n_vertices, dtype=bool)
+    used[mesh.faces.ravel()] = True
+    return np.flatnonzero(~used)
+
+
+@dataclass(frozen=True)
+class Finding:
+    """One failed check: what, which elements, and the error it raises."""
+
+    check: Check
+    error: type[MeshError]
+    message: str
+    faces: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    vertices: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+
+    def exception(self) -> MeshError:
+        return self.error(self.message, faces=self.faces, vertices=self.vertices)
+
+
+def _run_check(mesh: TriMesh, check: Check) -> Finding | None:
+    if check == "repeated_vertex":
+        f = repeated_vertex_faces(mesh)
+        if f.size:
+            return Finding(check, RepeatedVertexFaceError,
+                           f"{describe_indices(f)} faces repeat a vertex (first: face {f[0]} = "
+                           f"{mesh.faces[f[0]].tolist()}); drop them with clean(mesh, degenerate='drop')",
+                           faces=f, vertices=np.unique(mesh.faces[f]))
+    elif check == "degenerate":
+        f = degenerate_faces(mesh)
+        if f.size:
+            return Finding(check, DegenerateFaceError,
+                           f"{describe_indices(f)} faces have zero area; "
+                           "drop them with clean(mesh, degenerate='drop')",
+                           faces=f, vertices=np.unique(mesh.faces[f]))
+    elif check == "duplicate_faces":
+        f = duplicate_faces(mesh)
+        if f.size:
+            return Finding(check, DuplicateFaceError,
+                           f"{describe_indices(f)} faces repeat the vertices of an earlier face; "
+                           "drop them with clean(mesh, duplicate_faces='drop')",
+                           faces=f, vertices=np.unique(mesh.faces[f]))
+    elif check == "non_manifold_edges":
+        e = non_manifold_edges(mesh)
+        if e.size:
+            verts = mesh.edges[e]
+            on_bad = np.isin(mesh.face_edges, e).any(axis=1)
+            f = np.flatnonzero(on_bad)
+            return Finding(check, NonManifoldEdgeError,
+                           f"{describe_indices(e)} edges have more than two faces (first: edge "
+                           f"{verts[0].tolist()} with {int(mesh.edge_face_counts[e[0]])} faces; "
+                           f"faces involved: {describe_indices(f)})",
+                           faces=f, vertices=np.unique(verts))
+    elif check == "non_manifold_vertices":
+        v = non_manifold_vertices(mesh)
+        if v.size:
+            return Finding(check, NonManifoldVertexError,
+                           f"{describe_indices(v)} vertices join separate fans of faces (bow-ties)",
+                           vertices=v)
+    elif check == "orientation":
+        f = inconsistent_orientation_faces(mesh)
+        if f.size:
+            return Finding(check, OrientationError,
+                           f"{describe_indices(f)} faces disagree in orientation with a neighbour "
+                           "across a shared edge",
+                           faces=f)
+    elif check == "unreferenced":
+        v = unreferenced_vertices(mesh)
+        if v.size:
+            return Finding(check, UnreferencedVertexError,
+                           f"{describe_indices(v)} vertices are used by no face; "
+                           "drop them with clean(mesh, unreferenced='drop')",
+                           vertices=v)
+    return None
+
+
+def _checks(checks: Iterable[str] | None) -> tuple[Check, ...]:
+    if checks is None:
+        return CHECKS
+    return tuple(check_choice("check", c, CHECKS) for c in checks)  # type: ignore[misc]
+
+
+def inspect(mesh: TriMesh, *, checks: Iterable[str] | None = None) -> list[Finding]:
+    """Run the checks (all by default) and return the failing ones, in :data:`CHECKS` order.
+
+    Examples
+    --------
+    >>> from spmorph.geometry import TriMesh
+    >>> mesh = TriMesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [5, 5, 5]], [[0, 1, 2]])
+    >>> [f.check for f in inspect(mesh)]
+    ['unreferenced']
+    """
+    found = (_run_check(mesh, c) for c in _checks(checks))
+    return [f for f in found if f is not None]
+
+
+def validate(mesh: TriMesh, *, checks: Iterable[str] | None = None) -> TriMesh:
+    """Return ``mesh`` unchanged if it passes the checks, else raise the first failure.
+
+    Raises
+    ------
+    MeshError
+        The subclass for the failed check (e.g. :class:`~spmorph.errors.NonManifoldEdgeError`),
+        with ``faces`` and ``vertices`` naming the offending elements.
+    """
+    for c in _checks(checks):
+        finding = _run_check(mesh, c)
+        if finding is not None:
+            raise finding.exception()
+    return mesh
+
+
+@dataclass(frozen=True)
+class CleanReport:
+    """What :func:`clean` changed.
+
+    Attributes
+    ----------
+    vertex_map : (n_old,) ndarray of int64
+        New index of each old vertex, ``-1`` where the vertex was dropped.
+    kept_faces : (m_new,) ndarray of int64
+        Old index of each kept face.
+    merged_vertices, dropped_vertices, dropped_degenerate, dropped_duplicates : int
+        Counts of each change.
+    """
+
+    vertex_map: IntArray
+    kept_faces: IntArray
+    merged_vertices: int
+    dropped_vertices: int
+    dropped_degenerate: int
+    dropped_duplicates: int
+
+    @property
+    def changed(self) -> bool:
+        return bool(self.merged_vertices or self.dropped_vertices or self.dropped_degenerate
+                    or self.dropped_duplicates)
+
+    def summary(self) -> str:
+        return (f"merged {self.merged_vertices} vertices, dropped {self.dropped_vertices} "
+                f"unreferenced vertices, {self.dropped_degenerate} degenerate and "
+                f"{self.dropped_duplicates} duplicate faces")
+
+
+def clean(
+    mesh: TriMesh,
+    *,
+    merge_tolerance: float | None = None,
+    degenerate: Literal["keep", "drop"] = "keep",
+    duplicate_faces: Literal["keep", "drop"] = "keep",
+    unreferenced: Literal["keep", "drop"] = "drop",
+) -> tuple[TriMesh, CleanReport]:
+    """Repair a mesh under explicit policies; return the new mesh and what changed.
+
+    Steps, in order: merge vertices closer than ``merge_tolerance`` (each
+    cluster takes the position, colour and UV of its lowest-index vertex);
+    drop degenerate faces (those repeating a vertex, which merging can
+    create, and those of zero area); drop duplicate faces (keeping the first);
+    drop unreferenced vertices.  Vertex and face order is otherwise kept.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    merge_tolerance : float, optional
+        Merge vertices within this Euclidean distance (``0`` merges exact
+        duplicates only; ``None`` merges nothing).
+    degenerate, duplicate_faces, unreferenced : {"keep", "drop"}
+
+    Examples
+    --------
+    >>> from spmorph.geometry import TriMesh
+    >>> mesh = TriMesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [9, 9, 9]], [[0, 1, 2]])
+    >>> fixed, report = clean(mesh)
+    >>> fixed.n_vertices, report.dropped_vertices
+    (3, 1)
+    """
+    check_choice("degenerate policy", degenerate, ("keep", "drop"))
+    check_choice("duplicate_faces policy", duplicate_faces, ("keep", "drop"))
+    check_choice("unreferenced policy", unreferenced, ("keep", "drop"))
+    n = mesh.n_vertices
+    V, F = np.asarray(mesh.vertices), np.asarray(mesh.faces)
+    # 1. merge: representative = smallest index in each cluster of close points
+    rep = np.arange(n, dtype=np.int64)
+    if merge_tolerance is not None:
+        if not merge_tolerance >= 0:
+            from ..errors import OptionError
+
+            raise OptionError(f"merge_tolerance must be >= 0; got {merge_tolerance}")
+        pairs = cKDTree(V).query_pairs(r=merge_tolerance, output_type="ndarray")
+        if pairs.size:
+            import scipy.sparse as sp
+
+            G = sp.coo_array((np.ones(len(pairs)), (pairs[:, 0], pairs[:, 1])), shape=(n, n))
+            _, labels = connected_components(G, directed=False)
+            first = np.full(labels.max() + 1, n, dtype=np.int64)
+            np.minimum.at(first, labels, np.arange(n))
+            rep = first[labels]
+    merged = int(np.count_nonzero(rep != np.arange(n)))
+    F = rep[F]
+    keep = np.ones(F.shape[0], dtype=bool)
+    dropped_degenerate = dropped_duplicates = 0
+    if degenerate == "drop":
+        probe = TriMesh(V, F)
+        keep[degenerate_faces(probe)] = False
+        keep[repeated_vertex_faces(probe)] = False
+        dropped_degenerate = int(np.count_nonzero(~keep))
+    if duplicate_faces == "drop":
+        idx = np.flatnonzero(keep)
+        key = np.sort(F[idx], axis=1)
+        _, first = np.unique(key, axis=0, return_index=True)
+        dup = np.ones(idx.size, dtype=bool)
+        dup[first] = False
+        keep[idx[dup]] = False
+        dropped_duplicates = int(np.count_nonzero(dup))
+    kept_faces = np.flatnonzero(keep)
+    F = F[kept_faces]
+    # 2. which vertices survive: representatives (always) that are used (if dropping)
+    alive = rep == np.arange(n)
+    if unreferenced == "drop":
+        used = np.zeros(n, dtype=bool)
+        used[F.ravel()] = True
+        alive &= used
+    vertex_map = np.full(n, -1, dtype=np.int64)
+    vertex_map[alive] = np.arange(np.count_nonzero(alive))
+    vertex_map = np.where(vertex_map[rep] >= 0, vertex_map[rep], -1)
+    new = TriMesh(
+        V[alive],
+        vertex_map[F] if F.size else np.zeros((0, 3), dtype=np.int64),
+        colors=None if mesh.colors is None else mesh.colors[alive],
+        uvs=None if mesh.uvs is None else mesh.uvs[alive],
+    )
+    report = CleanReport(
+        vertex_map=vertex_map,
+        kept_faces=kept_faces,
+        merged_vertices=merged,
+        dropped_vertices=int(n - merged - np.count_nonzero(alive)),
+        dropped_degenerate=dropped_degenerate,
+        dropped_duplicates=dropped_duplicates,
+    )
+    return new, report

@@ -1,0 +1,213 @@
+"""PLY through plyfile: ASCII and binary (either byte order), vertex colours and texture coordinates."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+import plyfile
+from numpy.lib.recfunctions import structured_to_unstructured
+
+from ..errors import FormatError
+from ._common import MeshData, fan_triangulate, logger
+
+__all__ = ["read_ply", "write_ply"]
+
+_FACE_LISTS = ("vertex_indices", "vertex_index")
+_COLOR_NAMES = (("red", "green", "blue", "alpha"), ("r", "g", "b", "a"),
+                ("diffuse_red", "diffuse_green", "diffuse_blue", "diffuse_alpha"))
+_UV_NAMES = (("s", "t"), ("u", "v"), ("texture_u", "texture_v"), ("texture_s", "texture_t"))
+_ELEMENT_RE = re.compile(rb"^element\s+(\S+)\s+(\S+)\s*$", re.MULTILINE)
+_HEADER_END_RE = re.compile(rb"end_header\r?\n")
+
+
+def _check_counts(path: Path) -> None:
+    """Cheap guard before plyfile allocates arrays: every declared element count must fit in the file.
+
+    A corrupt header can declare billions of rows; each row takes at least
+    one byte, so a count above the file size is an error found without
+    reading (or allocating) anything.
+    """
+    try:
+        size = path.stat().st_size
+        with path.open("rb") as fh:
+            head = fh.read(min(size, 1 << 16))
+    except OSError:
+        return  # reported properly by the reader
+    end = _HEADER_END_RE.search(head)
+    header = head[: end.end()] if end else head
+    for name, count in _ELEMENT_RE.findall(header):
+        try:
+            n = int(count)
+        except ValueError:
+            continue  # plyfile reports it
+        if n > size:
+            raise FormatError(
+                path, f"header declares {n} {name.decode('ascii', 'replace')!r} elements, "
+                f"more than the file's {size} bytes can hold (truncated or corrupt)"
+            )
+
+
+def _plyfile_read(path: Path, known: dict) -> plyfile.PlyData:
+    return plyfile.PlyData.read(str(path), mmap="c", known_list_len=known)
+
+
+def _load(path: Path) -> plyfile.PlyData:
+    """Read with plyfile, trying its memory-mapped fixed-length-list fast path for triangles first."""
+    _check_counts(path)
+    known = {"face": {name: 3 for name in _FACE_LISTS} | {"texcoord": 6}}
+    try:
+        try:
+            return _plyfile_read(path, known)
+        except plyfile.PlyElementParseError as exc:
+            if "unexpected list length" not in str(exc):
+                raise
+            logger.debug("%s: faces are not all triangles; reading them one by one", path)
+            return _plyfile_read(path, {})
+    except FormatError:
+        raise
+    except plyfile.PlyParseError as exc:
+        hint = ""
+        if "early end-of-file" in str(exc):
+            hint = " (the file is truncated"
+            hint += ", or some faces have fewer than 3 vertices)" if "'face'" in str(exc) else ")"
+        raise FormatError(path, f"malformed PLY: {exc}{hint}") from None
+    except OSError as exc:
+        raise FormatError(path, f"cannot read the file ({exc.strerror or exc})") from None
+    except Exception as exc:  # noqa: BLE001 - anything plyfile/numpy raise on corrupt input
+        logger.debug("%s: plyfile failed", path, exc_info=True)
+        raise FormatError(path, f"malformed PLY ({type(exc).__name__}: {exc})") from None
+
+
+def _columns(data: np.ndarray, names: tuple[str, ...]) -> np.ndarray:
+    """``(n, k)`` array of the named fields: a view into plyfile's (memory-mapped) records when they share
+    one type, so that the TriMesh constructor's copy is the only one."""
+    fields = data[list(names)]
+    kinds = {fields.dtype.fields[n][0] for n in names}
+    if len(kinds) == 1:
+        return structured_to_unstructured(fields)
+    return np.column_stack([np.asarray(data[n]) for n in names])
+
+
+def _vertex_attributes(path: Path, vertex: plyfile.PlyElement) -> MeshData:
+    data = vertex.data
+    names = set(data.dtype.names or ())
+    if not {"x", "y", "z"} <= names:
+        raise FormatError(path, f"the 'vertex' element has no x, y, z properties (it has {sorted(names)})")
+    out = MeshData(vertices=_columns(data, ("x", "y", "z")))
+    for r, g, b, a in _COLOR_NAMES:
+        if {r, g, b} <= names:
+            cols = (r, g, b, a) if a in names else (r, g, b)
+            c = _columns(data, cols)
+            if np.issubdtype(c.dtype, np.integer) and c.dtype.itemsize == 2:
+                c = c / 65535.0  # ushort colours
+            out.colors = c
+            break
+    for u, v in _UV_NAMES:
+        if {u, v} <= names:
+            out.uvs = _columns(data, (u, v))
+            break
+    if {"nx", "ny", "nz"} <= names:
+        out.normals = _columns(data, ("nx", "ny", "nz"))
+    return out
+
+
+def _faces(path: Path, face: plyfile.PlyElement) -> np.ndarray:
+    data = face.data
+    name = next((n for n in _FACE_LISTS if n in (data.dtype.names or ())), None)
+    if name is None:
+        lists = [p.name for p in face.properties if isinstance(p, plyfile.PlyListProperty)]
+        if not lists:
+            raise FormatError(path, "the 'face' element has no list property of vertex indices")
+        name = lists[0]
+    col = data[name]
+    if col.dtype != object:  # fast path: a fixed-length (m, 3) block
+        idx = np.asarray(col)  # (m, 3), a view; TriMesh converts to int64 as it copies
+        if not np.issubdtype(idx.dtype, np.integer):
+            raise FormatError(path, f"face indices have type {idx.dtype}, not an integer type")
+        return idx.reshape(-1, 3)
+    sizes = np.fromiter(map(len, col), dtype=np.int64, count=len(col))
+    if sizes.size and sizes.min() < 3:
+        bad = int(np.flatnonzero(sizes < 3)[0])
+        raise FormatError(path, f"face {bad} has {sizes[bad]} vertices; a face needs at least 3")
+    if sizes.size == 0:
+        return np.zeros((0, 3), dtype=np.int64)
+    corners = np.concatenate(list(col))
+    if not np.issubdtype(corners.dtype, np.integer):
+        raise FormatError(path, f"face indices have type {corners.dtype}, not an integer type")
+    triangles, _ = fan_triangulate(corners.astype(np.int64), sizes)
+    if np.any(sizes > 3):
+        logger.info("%s: %d polygons with more than 3 corners fan-triangulated", path, int(np.sum(sizes > 3)))
+    return triangles
+
+
+def read_ply(path: Path, *, faces: bool = True) -> MeshData:
+    """Read a PLY file's ``vertex`` element and (``faces=True``) its ``face`` element."""
+    ply = _load(path)
+    elements = {e.name: e for e in ply.elements}
+    if "vertex" not in elements:
+        raise FormatError(path, f"no 'vertex' element (elements: {sorted(elements)})")
+    try:
+        out = _vertex_attributes(path, elements["vertex"])
+        if faces and "face" in elements:
+            out.faces = _faces(path, elements["face"])
+    except FormatError:
+        raise
+    except (ValueError, TypeError) as exc:
+        raise FormatError(path, f"malformed PLY data ({exc})") from None
+    return out
+
+
+def _header(mesh_vertex: np.ndarray, face: np.ndarray, *, text: bool, comments: list[str]) -> bytes:
+    elements = [plyfile.PlyElement.describe(mesh_vertex, "vertex")]
+    elements.append(plyfile.PlyElement.describe(face, "face", len_types={"vertex_indices": "u1"}))
+    data = plyfile.PlyData(elements, text=text, byte_order="<", comments=comments)
+    return (data.header + "\n").encode("ascii")
+
+
+def write_ply(path: Path, vertices: np.ndarray, faces: np.ndarray, colors: np.ndarray | None,
+              uvs: np.ndarray | None, *, binary: bool, comment: str) -> None:
+    """Binary little-endian (or ASCII) PLY: double x, y, z; uchar colours; double s, t; int faces.
+
+    The header comes from plyfile; the body is written with numpy in one go
+    (plyfile serializes list properties one face at a time, 1.4 s per
+    million faces).
+    """
+    n = vertices.shape[0]
+    fields = [("x", "<f8"), ("y", "<f8"), ("z", "<f8")]
+    channels = ()
+    if colors is not None:
+        channels = ("red", "green", "blue", "alpha")[: colors.shape[1]]
+        fields += [(c, "u1") for c in channels]
+    if uvs is not None:
+        fields += [("s", "<f8"), ("t", "<f8")]
+    vertex = np.empty(n, dtype=fields)
+    for k, c in enumerate("xyz"):
+        vertex[c] = vertices[:, k]
+    if colors is not None:
+        q = np.rint(colors * 255.0).astype(np.uint8)
+        for k, c in enumerate(channels):
+            vertex[c] = q[:, k]
+    if uvs is not None:
+        vertex["s"], vertex["t"] = uvs[:, 0], uvs[:, 1]
+    index_type = "<i4" if n <= np.iinfo(np.int32).max else "<u4"
+    face = np.empty(faces.shape[0], dtype=[("vertex_indices", index_type, (3,))])  # for the header only
+    header = _header(vertex, face, text=not binary, comments=[comment])
+    with path.open("wb") as fh:
+        fh.write(header)
+        if binary:
+            fh.write(vertex.tobytes())
+            body = np.empty(faces.shape[0], dtype=[("n", "u1"), ("i", index_type, (3,))])
+            body["n"] = 3
+            body["i"] = faces
+            fh.write(body.tobytes())
+        else:
+            parts = [f"{x!r} {y!r} {z!r}" for x, y, z in vertices.tolist()]
+            if colors is not None:
+                q = np.column_stack([vertex[c] for c in channels]).tolist()
+                parts = [f"{p} {' '.join(map(str, c))}" for p, c in zip(parts, q, strict=True)]
+            if uvs is not None:
+                parts = [f"{p} {s!r} {t!r}" for p, (s, t) in zip(parts, uvs.tolist(), strict=True)]
+            fh.write("".join(f"{p}\n" for p in parts).encode("ascii"))
+            fh.write("".join(f"3 {a} {b} {c}\n" for a, b, c in faces.tolist()).encode("ascii"))

@@ -1,0 +1,248 @@
+"""Cotangent stiffness and the mass matrices that go with it.
+
+Every function here is written on edge lengths (intrinsic geometry), with a
+thin wrapper from positions, so that intrinsic operators (intrinsic Delaunay,
+mollified meshes) reuse them.  Corner convention as in
+:mod:`spmorph.geometry.measures`: ``lengths[f, c]`` is the edge opposite corner ``c``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import scipy.sparse as sp
+
+from .._typing import DegeneratePolicy, Faces, FloatArray
+from ..errors import DegenerateFaceError, MeshError, check_choice, describe_indices
+from ..geometry.measures import edge_lengths, face_areas_from_lengths
+from ..geometry.topology import EdgeTopology, edge_topology
+from ._assembly import diagonal, edge_sums, symmetric_from_edges
+
+__all__ = [
+    "MassKind",
+    "MASS_KINDS",
+    "FaceTerms",
+    "face_terms",
+    "prepare_lengths",
+    "cotan_stiffness",
+    "cotan_stiffness_from_lengths",
+    "mass_matrix",
+    "mass_matrix_from_lengths",
+]
+
+MassKind = Literal["identity", "barycentric", "voronoi", "mixed", "fem", "lumped"]
+MASS_KINDS: tuple[str, ...] = ("identity", "barycentric", "voronoi", "mixed", "fem", "lumped")
+
+#: A face is degenerate when ``A <= DEGENERATE_RTOL * l_max²`` (as in spmorph.geometry.validate).
+DEGENERATE_RTOL = 1e-12
+
+
+def prepare_lengths(
+    faces: Faces, lengths: FloatArray, degenerate: DegeneratePolicy = "raise", *, delta: float = 1e-4
+) -> FloatArray:
+    """Apply a degenerate-face policy to edge lengths.
+
+    ``"raise"`` raises :class:`~spmorph.errors.DegenerateFaceError` naming
+    zero-area faces; ``"clamp"`` keeps the lengths and bounds each face's
+    area below by ``DEGENERATE_RTOL · l_max²`` (finite, huge cotangents);
+    ``"mollify"`` adds the smallest constant ``ε`` to every length such that
+    each triangle inequality holds with margin ``δ = delta · mean length``
+    (intrinsic mollification, Sharp & Crane 2020).
+
+    References
+    ----------
+    N. Sharp and K. Crane, "A Laplacian for nonmanifold triangle meshes",
+    Computer Graphics Forum 39(5), 2020 (§4.5, intrinsic mollification).
+    """
+    check_choice("degenerate policy", degenerate, ("raise", "clamp", "mollify"))
+    L = np.asarray(lengths, dtype=np.float64)
+    if L.shape[0] == 0 or degenerate == "clamp":
+        return L
+    if degenerate == "mollify":
+        d = delta * float(L.mean())
+        slack = L.sum(axis=1, keepdims=True) - 2.0 * L  # l_j + l_k - l_i
+        return L + max(0.0, float(np.max(d - slack)))
+    lmax = L.max(axis=1)
+    bad = np.flatnonzero(face_areas_from_lengths(L) <= DEGENERATE_RTOL * lmax * lmax)
+    if bad.size:
+        raise DegenerateFaceError(
+            f"{describe_indices(bad)} faces have zero area, so their cotangents are infinite; "
+            "pass degenerate='mollify' (or 'clamp'), or drop them with "
+            "spmorph.geometry.clean(mesh, degenerate='drop')",
+            faces=bad,
+            vertices=np.unique(faces[bad]),
+        )
+    return L
+
+
+@dataclass(frozen=True)
+class FaceTerms:
+    """Per-face quantities every cotangent-type operator needs, computed once from lengths."""
+
+    lengths: FloatArray
+    """(m, 3) length of the edge opposite each corner."""
+    squared: FloatArray
+    """(m, 3) squared lengths."""
+    areas: FloatArray
+    """(m,) areas (Kahan's Heron), bounded below by ``DEGENERATE_RTOL · l_max²``."""
+    cot: FloatArray
+    """(m, 3) cotangent of each corner angle."""
+
+
+def face_terms(lengths: FloatArray) -> FaceTerms:
+    """Areas and cotangents from edge lengths: ``cot αᵢ = (lⱼ² + lₖ² − lᵢ²) / (4A)``."""
+    L = np.asarray(lengths, dtype=np.float64)
+    sq = L * L
+    area = np.maximum(face_areas_from_lengths(L), DEGENERATE_RTOL * L.max(axis=1, initial=0.0) ** 2)
+    cot = (sq.sum(axis=1, keepdims=True) - 2.0 * sq) / (4.0 * area[:, None])
+    return FaceTerms(L, sq, area, cot)
+
+
+def cotan_stiffness_from_lengths(
+    faces: Faces, lengths: FloatArray, n: int, *, topology: EdgeTopology | None = None
+) -> sp.csr_array:
+    """Cotangent stiffness from edge lengths: ``L_ij = −(cot α_ij + cot β_ij) / 2``.
+
+    Parameters
+    ----------
+    faces : (m, 3) ndarray of int64
+    lengths : (m, 3) ndarray of float64
+        Length of the edge opposite each corner, with positive areas (see
+        :func:`prepare_lengths`).
+    n : int
+        Number of vertices.
+    topology : EdgeTopology, optional
+        The mesh's edges (``TriMesh.edge_topology``), computed if not given.
+
+    Returns
+    -------
+    (n, n) csr_array
+        Symmetric, rows summing to zero, diagonal ``Σ_j (cot α_ij + cot β_ij) / 2``;
+        positive semi-definite (positive definite off constants) whenever
+        the cotangent weights are non-negative, e.g. on a Delaunay mesh.
+        libigl's ``cotmatrix`` is ``−L``.
+
+    References
+    ----------
+    U. Pinkall and K. Polthier, "Computing discrete minimal surfaces and
+    their conjugates", Experimental Mathematics 2(1), 1993.
+    """
+    topo = topology if topology is not None else edge_topology(faces, n)
+    return _stiffness(faces, face_terms(lengths), n, topo)
+
+
+def _stiffness(faces: Faces, terms: FaceTerms, n: int, topo: EdgeTopology) -> sp.csr_array:
+    w = edge_sums(topo.face_edges, 0.5 * terms.cot, topo.edges.shape[0])
+    diag = np.bincount(topo.edges.ravel(), weights=np.repeat(w, 2), minlength=n)
+    return symmetric_from_edges(topo.edges, -w, diag, n)
+
+
+def cotan_stiffness(
+    vertices: FloatArray, faces: Faces, *, degenerate: DegeneratePolicy = "raise"
+) -> sp.csr_array:
+    """Cotangent stiffness from positions (see :func:`cotan_stiffness_from_lengths`).
+
+    Examples
+    --------
+    >>> V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> cotan_stiffness(V, np.array([[0, 1, 2]])).toarray().round(12) + 0.0
+    array([[ 1. , -0.5, -0.5],
+           [-0.5,  0.5,  0. ],
+           [-0.5,  0. ,  0.5]])
+    """
+    lengths = prepare_lengths(faces, edge_lengths(vertices, faces), degenerate)
+    return cotan_stiffness_from_lengths(faces, lengths, vertices.shape[0])
+
+
+def _corner_areas(terms: FaceTerms, kind: str) -> FloatArray:
+    """Each corner's share of its face's area, ``(m, 3)``, for the lumped masses."""
+    area = terms.areas
+    if kind in ("barycentric", "lumped"):
+        return np.repeat(area[:, None] / 3.0, 3, axis=1)
+    # circumcentric share of corner c: (l_{c+1}² cot_{c+1} + l_{c+2}² cot_{c+2}) / 8
+    t = terms.squared * terms.cot
+    corner = np.empty_like(t)
+    corner[:, 0] = t[:, 1] + t[:, 2]
+    corner[:, 1] = t[:, 2] + t[:, 0]
+    corner[:, 2] = t[:, 0] + t[:, 1]
+    corner *= 0.125
+    if kind == "mixed":
+        # corner c is obtuse when l_c² > l_{c+1}² + l_{c+2}² (i.e. its cotangent is negative)
+        obtuse_corner = terms.cot < 0.0
+        obtuse = np.flatnonzero(obtuse_corner.any(axis=1))
+        corner[obtuse] = np.where(obtuse_corner[obtuse], 0.5, 0.25) * area[obtuse, None]
+    return corner
+
+
+def _mass(faces: Faces, terms: FaceTerms, n: int, kind: str, topo: EdgeTopology | None) -> sp.csr_array:
+    check_choice("mass", kind, MASS_KINDS)
+    if kind == "identity":
+        return diagonal(np.ones(n))
+    if kind == "fem":
+        topo = topo if topo is not None else edge_topology(faces, n)
+        off = edge_sums(topo.face_edges, np.repeat(terms.areas[:, None] / 12.0, 3, axis=1), topo.edges.shape[0])
+        diag = np.bincount(faces.ravel(), weights=np.repeat(terms.areas / 6.0, 3), minlength=n)
+        return symmetric_from_edges(topo.edges, off, diag, n)
+    vertex_area = np.bincount(faces.ravel(), weights=_corner_areas(terms, kind).ravel(), minlength=n)
+    bad = np.flatnonzero(vertex_area <= 0)
+    if bad.size:
+        hint = " (use mass='mixed', which stays positive on obtuse triangles)" if kind == "voronoi" else ""
+        raise MeshError(
+            f"{describe_indices(bad)} vertices get no positive {kind} area, so the mass matrix is "
+            f"singular{hint}; unreferenced vertices can be dropped with spmorph.geometry.clean(mesh)",
+            vertices=bad,
+        )
+    return diagonal(vertex_area)
+
+
+def mass_matrix_from_lengths(
+    faces: Faces, lengths: FloatArray, n: int, kind: MassKind = "mixed", *, topology: EdgeTopology | None = None
+) -> sp.csr_array:
+    """A mass matrix from edge lengths.
+
+    Parameters
+    ----------
+    kind : {"identity", "barycentric", "voronoi", "mixed", "fem", "lumped"}
+        ``identity``: ``M = I`` (the "sym-cot" operator of Dyer et al.).
+        ``barycentric``: a third of each incident triangle's area ("bary-cot").
+        ``voronoi``: circumcentric cells, ``(1/8) Σ (cot α + cot β) |e|²``;
+        obtuse triangles give negative shares and can make a cell negative
+        (an error is raised then).
+        ``mixed``: Meyer et al. (2002): Voronoi for non-obtuse triangles; for
+        an obtuse one, half its area to the obtuse vertex and a quarter to
+        each other one; always positive.
+        ``fem``: the consistent linear-FEM mass, ``A/6`` on the diagonal and
+        ``A/12`` off it per triangle (not diagonal).
+        ``lumped``: the row sums of ``fem``, which equal ``barycentric``.
+
+    References
+    ----------
+    M. Meyer, M. Desbrun, P. Schröder and A. H. Barr, "Discrete
+    differential-geometry operators for triangulated 2-manifolds",
+    Visualization and Mathematics III, 2003 (2002 preprint).
+    R. Dyer, H. Zhang and T. Möller, "An investigation of the spectral
+    robustness of mesh Laplacians", Computers & Graphics, 2007.
+    """
+    return _mass(faces, face_terms(lengths), n, kind, topology)
+
+
+def mass_matrix(vertices: FloatArray, faces: Faces, kind: MassKind = "mixed") -> sp.csr_array:
+    """A mass matrix from positions (see :func:`mass_matrix_from_lengths`).
+
+    Examples
+    --------
+    >>> V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> mass_matrix(V, np.array([[0, 1, 2]]), "mixed").diagonal()
+    array([0.25 , 0.125, 0.125])
+    """
+    return mass_matrix_from_lengths(faces, edge_lengths(vertices, faces), vertices.shape[0], kind)
+
+
+def cotan_operator_matrices(
+    faces: Faces, lengths: FloatArray, n: int, kind: MassKind, topology: EdgeTopology
+) -> tuple[sp.csr_array, sp.csr_array]:
+    """Stiffness and mass sharing one computation of the per-face terms."""
+    terms = face_terms(lengths)
+    return _stiffness(faces, terms, n, topology), _mass(faces, terms, n, kind, topology)

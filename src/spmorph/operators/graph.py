@@ -1,0 +1,60 @@
+"""Graph Laplacians of a mesh's edge graph (Kirchhoff and Tutte)."""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from .._typing import IntArray
+from ..errors import MeshError, describe_indices
+from ._assembly import diagonal, symmetric_from_edges
+
+__all__ = ["kirchhoff_stiffness", "tutte_mass", "degrees"]
+
+
+def degrees(edges: IntArray, n: int) -> np.ndarray:
+    """Vertex degrees of an undirected edge list, float64."""
+    return np.bincount(edges.ravel(), minlength=n).astype(np.float64)
+
+
+def kirchhoff_stiffness(edges: IntArray, n: int) -> sp.csr_array:
+    """The combinatorial (Kirchhoff) Laplacian ``D − A`` of the edge graph.
+
+    Parameters
+    ----------
+    edges : (e, 2) ndarray of int64
+        Unique undirected edges ``(i, j)``, ``i < j``, sorted (as ``TriMesh.edges``).
+    n : int
+        Number of vertices.
+
+    References
+    ----------
+    G. Kirchhoff, 1847; as compared in R. Dyer, H. Zhang and T. Möller, "An
+    investigation of the spectral robustness of mesh Laplacians", 2007.
+
+    Examples
+    --------
+    >>> kirchhoff_stiffness(np.array([[0, 1], [1, 2]]), 3).toarray()
+    array([[ 1., -1.,  0.],
+           [-1.,  2., -1.],
+           [ 0., -1.,  1.]])
+    """
+    return symmetric_from_edges(edges, -np.ones(edges.shape[0]), degrees(edges, n), n)
+
+
+def tutte_mass(edges: IntArray, n: int) -> sp.csr_array:
+    """``M = D`` (vertex degrees), which makes ``L φ = λ M φ`` the Tutte Laplacian ``D⁻¹(D − A)``.
+
+    References
+    ----------
+    W. T. Tutte, "How to draw a graph", 1963; Dyer, Zhang & Möller 2007.
+    """
+    deg = degrees(edges, n)
+    bad = np.flatnonzero(deg == 0)
+    if bad.size:
+        raise MeshError(
+            f"{describe_indices(bad)} vertices have no edges, so the Tutte mass D is singular; "
+            "drop them with spmorph.geometry.clean(mesh)",
+            vertices=bad,
+        )
+    return diagonal(deg)

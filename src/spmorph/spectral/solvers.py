@@ -1,0 +1,280 @@
+"""Eigensolvers for ``L φ = λ M φ``: shift-invert Lanczos on a sparse Cholesky factor.
+
+The default path is ARPACK's shift-invert mode (``scipy.sparse.linalg.eigsh``
+with ``sigma`` slightly below zero) with an explicit ``OPinv`` that solves
+with a sparse factorization of ``L − σM``: CHOLMOD through the ``cholespy``
+wheel when it is importable, SuperLU otherwise (COLAMD ordering; SuperLU's
+MMD ordering is far slower on meshes).  Small problems use dense LAPACK.
+"""
+
+from __future__ import annotations
+
+import logging
+import time
+from collections.abc import Callable
+from typing import Literal
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from .._typing import RngLike
+from ..errors import ConvergenceError, OptionError, check_choice
+from ..operators.base import LaplaceOperator
+from .spectrum import Spectrum, fix_signs
+
+__all__ = ["eigs", "factorize", "backward_errors", "SOLVERS", "FACTORIZATIONS"]
+
+log = logging.getLogger(__name__)
+
+Solver = Literal["auto", "arpack", "dense"]
+Factorization = Literal["auto", "cholmod", "superlu"]
+SOLVERS: tuple[str, ...] = ("auto", "arpack", "dense")
+FACTORIZATIONS: tuple[str, ...] = ("auto", "cholmod", "superlu")
+
+#: Below this many unknowns (or when k is close to n) the dense solver is used.
+DENSE_LIMIT = 600
+
+
+def _cholespy_available() -> bool:
+    try:
+        import cholespy  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+def factorize(A: sp.csr_array, method: Factorization = "auto") -> tuple[Callable[[np.ndarray], np.ndarray], str]:
+    """A solver ``b -> A⁻¹ b`` for a sparse symmetric positive definite ``A``, and its name.
+
+    ``"cholmod"`` uses the ``cholespy`` wheel (CHOLMOD with its own
+    fill-reducing ordering); ``"superlu"`` uses SciPy's SuperLU with COLAMD;
+    ``"auto"`` picks CHOLMOD when installed.
+    """
+    check_choice("factorization", method, FACTORIZATIONS)
+    if method == "auto":
+        method = "cholmod" if _cholespy_available() else "superlu"
+    n = A.shape[0]
+    if method == "cholmod":
+        from .._optional import require
+
+        cholespy = require("cholespy", "fast", purpose="CHOLMOD factorizations")
+        A = sp.csr_array(A)
+        A.sort_indices()
+        solver = cholespy.CholeskySolverD(
+            n, A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(np.float64),
+            cholespy.MatrixType.CSR,
+        )
+
+        def solve(b: np.ndarray) -> np.ndarray:
+            b = np.ascontiguousarray(b, dtype=np.float64)
+            x = np.empty_like(b)
+            solver.solve(b, x)
+            return x
+
+        return solve, "cholmod (cholespy)"
+    lu = spla.splu(sp.csc_matrix(A), permc_spec="COLAMD", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    return lu.solve, "superlu (COLAMD)"
+
+
+def _norm1(A: sp.csr_array) -> float:
+    return float(abs(A).sum(axis=0).max())
+
+
+def backward_errors(L: sp.csr_array, M: sp.csr_array, lam: np.ndarray, phi: np.ndarray) -> np.ndarray:
+    """Normwise backward error of each eigenpair: ``‖Lφ − λMφ‖₁ / ((‖L‖₁ + |λ| ‖M‖₁) ‖φ‖₁)``.
+
+    A value near machine epsilon means the pair is exact for a nearby problem
+    (Higham & Higham, "Structured backward error and condition of generalized
+    eigenvalue problems", SIAM J. Matrix Anal. Appl. 20(2), 1998).
+    """
+    r = L @ phi - (M @ phi) * lam
+    denom = (_norm1(L) + np.abs(lam) * _norm1(M)) * np.abs(phi).sum(axis=0)
+    return np.abs(r).sum(axis=0) / np.maximum(denom, np.finfo(float).tiny)
+
+
+def _default_shift(L: sp.csr_array, M: sp.csr_array) -> float:
+    """A shift slightly below zero, relative to the operator's scale (mean of diag L / diag M)."""
+    scale = float(np.mean(L.diagonal() / M.diagonal()))
+    return -1e-5 * scale if scale > 0 else -1e-3
+
+
+#: Eigenpairs sought in each deflated check for copies of degenerate eigenvalues that Lanczos missed.
+GUARD = 6
+#: ARPACK tolerance of the detection run (a missed eigenvalue lies clearly below the k-th one).
+CHECK_TOL = 1e-5
+
+
+def _arpack(L, M, k, shift, opinv, tol, maxiter, v0, ncv=None):  # noqa: ANN001, ANN202
+    n = L.shape[0]
+    OPinv = spla.LinearOperator((n, n), matvec=opinv, matmat=opinv, dtype=np.float64)
+    try:
+        return spla.eigsh(
+            L, k=k, M=M, sigma=shift, which="LM", OPinv=OPinv, tol=tol, v0=v0, maxiter=maxiter, ncv=ncv
+        )
+    except spla.ArpackNoConvergence as exc:
+        raise ConvergenceError(
+            f"ARPACK converged on {len(exc.eigenvalues)} of {k} eigenpairs in {maxiter} iterations; "
+            "try a larger maxiter, a looser tol, a smaller k, or solver='dense' for small meshes",
+            converged=len(exc.eigenvalues),
+        ) from None
+
+
+def _shift_invert_lanczos(L, M, k, shift, solve, tol, maxiter, rng):  # noqa: ANN001, ANN202
+    """ARPACK, then deflated checks until no eigenvalue below the k-th one was missed.
+
+    Lanczos finds one vector per exactly degenerate eigenspace in exact
+    arithmetic and only picks up further copies through rounding, so on
+    symmetric meshes (icospheres) it can return a later eigenvalue in place
+    of a missed copy.  Each check runs ARPACK on the operator restricted to
+    the M-orthogonal complement of the vectors found, where a missed copy is
+    dominant; found pairs below the k-th eigenvalue are merged.
+    """
+    n = L.shape[0]
+    lam, phi = _arpack(L, M, k, shift, solve, tol, maxiter, rng.uniform(-1.0, 1.0, n))
+    rounds = 0
+    while n - k > 4 * GUARD + 10:
+        phi = np.ascontiguousarray(phi / np.sqrt(np.einsum("ij,ij->j", phi, M @ phi)))
+        # projections as (k, n) row blocks: one contiguous GEMV each
+        phiT = np.ascontiguousarray(phi.T)
+        MphiT = np.ascontiguousarray((M @ phi).T)
+
+        def deflated(b, phiT=phiT, MphiT=MphiT):  # noqa: ANN001, ANN202
+            b = np.asarray(b).ravel()
+            y = solve(b - MphiT.T @ (phiT @ b))
+            return y - phiT.T @ (MphiT @ y)
+
+        v0 = rng.uniform(-1.0, 1.0, n)
+        v0 -= phiT.T @ (MphiT @ v0)
+        ncv = min(n - k - 1, 4 * GUARD + 8)
+        top = np.max(lam)
+        # detect with a loose tolerance (cheap); recompute accurately only when something was missed
+        extra_lam, extra_phi = _arpack(L, M, GUARD, shift, deflated, max(tol, CHECK_TOL), maxiter, v0, ncv)
+        rounds += 1
+        if not np.any(extra_lam < top - 1e-6 * max(abs(top), 1.0)):
+            break
+        if tol < CHECK_TOL:
+            extra_lam, extra_phi = _arpack(L, M, GUARD, shift, deflated, tol, maxiter, v0, ncv)
+        missed = extra_lam < top - 1e-8 * max(abs(top), 1.0)
+        log.info("eigs: %d eigenpair(s) below the %d-th were missed by Lanczos; merged", missed.sum(), k)
+        lam = np.concatenate([lam, extra_lam[missed]])
+        phi = np.concatenate([phi, extra_phi[:, missed]], axis=1)
+        keep = np.argsort(lam)[:k]
+        lam, phi = lam[keep], phi[:, keep]
+    return lam, phi, rounds
+
+
+def eigs(
+    op: LaplaceOperator,
+    k: int = 50,
+    *,
+    solver: Solver = "auto",
+    factorization: Factorization = "auto",
+    sigma: float | None = None,
+    tol: float = 1e-10,
+    maxiter: int | None = None,
+    rng: RngLike = 0,
+    blas_threads: int | None = 1,
+) -> Spectrum:
+    """The ``k`` smallest eigenpairs of ``L φ = λ M φ``.
+
+    Parameters
+    ----------
+    op : LaplaceOperator
+        From :func:`spmorph.laplacian`; a Dirichlet operator is solved on its
+        interior and its eigenvectors are zero on the boundary.
+    k : int
+        Number of eigenpairs (``1 <= k < n``).
+    solver : {"auto", "arpack", "dense"}
+        ``"arpack"``: SciPy's ``eigsh`` in shift-invert mode with a deflated
+        check for missed degenerate copies; ``"dense"``: LAPACK on dense
+        matrices (n up to a few thousand); ``"auto"``: dense for small
+        problems, ARPACK otherwise.
+    factorization : {"auto", "cholmod", "superlu"}
+        The sparse factorization of ``L − σM`` (see :func:`factorize`).
+    sigma : float, optional
+        The shift; default slightly below zero, ``−1e-5 · mean(diag L / diag M)``.
+    tol : float
+        ARPACK's relative accuracy of the Ritz values.
+    maxiter : int, optional
+        ARPACK's iteration limit (default ``max(1000, 10 k)``).
+    rng : int or Generator
+        Seeds ARPACK's starting vector, so results are reproducible.
+    blas_threads : int or None
+        BLAS threads during the solve (``None``: leave as is).  The Lanczos
+        vector work is memory-bound, and several BLAS threads spinning beside
+        the factorization's own threads made it 2-4× slower on two cores.
+
+    Returns
+    -------
+    Spectrum
+        Ascending eigenvalues; M-orthonormal eigenvectors (``Φᵀ M Φ = I``)
+        with deterministic signs; ``solver`` records the method, the
+        factorization, the shift, the time and the largest backward error
+        (see :func:`backward_errors`).
+
+    Notes
+    -----
+    Single-vector Lanczos (ARPACK) can miss copies of exactly degenerate
+    eigenvalues on symmetric meshes such as icospheres and return a later
+    eigenvalue in their place.  After ARPACK, a deflated check (a small
+    ARPACK run on the M-orthogonal complement of the found eigenvectors,
+    where a missed copy is dominant) recovers them; the number of rounds is
+    ``solver["deflation_rounds"]``.
+
+    Raises
+    ------
+    ConvergenceError
+        When ARPACK stops early; says how many pairs converged and what to try.
+
+    Examples
+    --------
+    >>> import spmorph
+    >>> op = spmorph.laplacian(spmorph.shapes.icosphere(3))
+    >>> spec = spmorph.eigs(op, k=9, solver="arpack")
+    >>> np.round(spec.eigenvalues, 2) + 0.0   # l(l+1) = 0, 2 (×3), 6 (×5), a little low on a coarse mesh
+    array([0.  , 2.  , 2.  , 2.  , 5.97, 5.97, 5.97, 5.97, 5.97])
+    """
+    check_choice("solver", solver, SOLVERS)
+    if blas_threads is not None:
+        from threadpoolctl import threadpool_limits
+
+        with threadpool_limits(blas_threads, user_api="blas"):
+            return eigs(op, k, solver=solver, factorization=factorization, sigma=sigma, tol=tol,
+                        maxiter=maxiter, rng=rng, blas_threads=None)
+    k = int(k)
+    L, M, interior = op.restricted()
+    n = L.shape[0]
+    if not 1 <= k < n:
+        raise OptionError(f"k must satisfy 1 <= k < n = {n} (unknowns); got {k}")
+    start = time.perf_counter()
+    if solver == "auto":
+        solver = "dense" if n <= DENSE_LIMIT or k > n // 2 else "arpack"
+    info: dict[str, object] = {"solver": solver, "k": k}
+    if solver == "dense":
+        lam, phi = sla.eigh(L.toarray(), M.toarray(), subset_by_index=(0, k - 1))
+        info["factorization"] = "none (LAPACK)"
+    else:
+        shift = _default_shift(L, M) if sigma is None else float(sigma)
+        solve, name = factorize(sp.csr_array(L - shift * M), factorization)
+        rng = np.random.default_rng(rng)
+        maxiter = max(1000, 10 * k) if maxiter is None else int(maxiter)
+        lam, phi, rounds = _shift_invert_lanczos(L, M, k, shift, solve, tol, maxiter, rng)
+        info.update(factorization=name, sigma=shift, tol=tol, deflation_rounds=rounds)
+    order = np.argsort(lam)
+    lam, phi = lam[order], phi[:, order]
+    # M-orthonormalize (ARPACK's vectors are, up to round-off; LAPACK's are exactly)
+    gram = phi.T @ (M @ phi)
+    phi = phi / np.sqrt(np.diag(gram))
+    phi = fix_signs(phi)
+    info.update(max_residual=float(backward_errors(L, M, lam, phi).max()), seconds=time.perf_counter() - start)
+    log.debug("eigs: %s", info)
+    if interior.size != op.n:
+        full = np.zeros((op.n, k))
+        full[interior] = phi
+        phi = full
+        mass = op.mass
+    else:
+        mass = M
+    return Spectrum(lam, phi, mass, op.name, dict(op.parameters), info)

@@ -1,0 +1,166 @@
+"""Eigensolvers: convergence to analytic spectra, orthonormality, robustness, files."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import spmorph
+from spmorph import errors, shapes
+from spmorph.geometry import TriMesh
+from spmorph.spectral import Spectrum, group_eigenvalues
+
+
+@pytest.fixture(scope="module")
+def sphere_spectra():
+    """Mixed-mass cotan spectra (k = 50) of icospheres of levels 2..5."""
+    return {level: spmorph.eigs(spmorph.laplacian(shapes.icosphere(level)), k=50) for level in (2, 3, 4, 5)}
+
+
+def test_sphere_eigenvalues_converge_at_second_order(sphere_spectra):
+    exact = shapes.sphere_spectrum(50)  # l(l+1), multiplicity 2l+1
+    errs = [np.max(np.abs(s.eigenvalues[1:] - exact[1:]) / exact[1:]) for s in sphere_spectra.values()]
+    # each level halves h: second order means the error ratio tends to 4 (observed 3.6-4.0)
+    ratios = np.array(errs[:-1]) / np.array(errs[1:])
+    assert np.all(ratios[1:] > 3.5), (errs, ratios)
+    assert errs[-1] < 6e-3
+    assert abs(sphere_spectra[5].eigenvalues[0]) < 1e-9
+
+
+def test_sphere_multiplicities(sphere_spectra):
+    # the 49 nonzero eigenvalues: l = 1..6 (3, 5, ..., 13) and the first of l = 7
+    spec = sphere_spectra[5]
+    sizes = [len(g) for g in spec.eigenspaces(rtol=5e-3)]
+    assert sizes == [1, 3, 5, 7, 9, 11, 13, 1]
+
+
+def test_m_orthonormal_and_residuals(sphere_spectra):
+    spec = sphere_spectra[4]
+    phi, M = spec.eigenvectors, spec.mass
+    np.testing.assert_allclose(phi.T @ (M @ phi), np.eye(50), atol=1e-10)
+    assert spec.solver["max_residual"] < 1e-12
+    assert spec.solver["solver"] == "arpack"
+    # the constant mode is 1/sqrt(area)
+    np.testing.assert_allclose(np.abs(phi[:, 0]), 1 / np.sqrt(spec.total_mass), rtol=1e-8)
+
+
+def test_signs_are_deterministic():
+    op = spmorph.laplacian(shapes.icosphere(3))
+    a, b = spmorph.eigs(op, k=12, solver="arpack", rng=1), spmorph.eigs(op, k=12, solver="arpack", rng=7)
+    for phi in (a.eigenvectors, b.eigenvectors):
+        assert np.all(phi[np.argmax(np.abs(phi), axis=0), np.arange(12)] > 0)
+    # non-degenerate eigenvectors are then identical whatever the start vector
+    np.testing.assert_allclose(a.eigenvectors[:, 0], b.eigenvectors[:, 0], atol=1e-10)
+
+
+def test_arpack_dense_and_factorizations_agree():
+    op = spmorph.laplacian(shapes.harmonic_sphere({(2, 1): 0.2}, level=3), mass="fem")
+    dense = spmorph.eigs(op, k=30, solver="dense").eigenvalues
+    for fac in ("cholmod", "superlu"):
+        if fac == "cholmod":
+            pytest.importorskip("cholespy", reason="cholespy (CHOLMOD) is not installed")
+        lam = spmorph.eigs(op, k=30, solver="arpack", factorization=fac)
+        np.testing.assert_allclose(lam.eigenvalues[1:], dense[1:], rtol=1e-9)
+        assert fac in lam.solver["factorization"]
+
+
+def test_several_components_give_several_zero_eigenvalues():
+    a = shapes.icosphere(3)
+    V = np.concatenate([a.vertices, a.vertices + [3.0, 0, 0]])
+    F = np.concatenate([a.faces, a.faces + a.n_vertices])
+    spec = spmorph.eigs(spmorph.laplacian(TriMesh(V, F)), k=8, solver="arpack")
+    # two unit spheres: 0 twice, then 2 (six times: three per sphere)
+    np.testing.assert_allclose(spec.eigenvalues[:2], 0.0, atol=1e-9)
+    assert [len(g) for g in spec.eigenspaces(rtol=1e-2)] == [2, 6]
+
+
+def test_neumann_square_spectrum():
+    exact = shapes.square_neumann_spectrum(10)  # pi^2 (m^2 + n^2)
+    errs = []
+    for n in (8, 16, 32):
+        lam = spmorph.eigs(spmorph.laplacian(shapes.unit_square(n)), k=10).eigenvalues
+        errs.append(np.max(np.abs(lam[1:] - exact[1:]) / exact[1:]))
+    ratios = np.array(errs[:-1]) / np.array(errs[1:])
+    assert np.all(ratios > 3.5) and errs[-1] < 1e-2, (errs, ratios)
+
+
+def test_dirichlet_square_spectrum():
+    exact = shapes.square_dirichlet_spectrum(10)  # pi^2 (m^2 + n^2), m, n >= 1
+    errs = []
+    for n in (8, 16, 32):
+        op = spmorph.laplacian(shapes.unit_square(n), boundary="dirichlet")
+        spec = spmorph.eigs(op, k=10)
+        assert np.all(spec.eigenvectors[op.dirichlet] == 0)
+        errs.append(np.max(np.abs(spec.eigenvalues - exact) / exact))
+    ratios = np.array(errs[:-1]) / np.array(errs[1:])
+    assert np.all(ratios > 3.5) and errs[-1] < 2e-2, (errs, ratios)
+
+
+def test_missed_degenerate_copies_are_recovered():
+    # plain Lanczos drops copies of exactly degenerate eigenvalues on icospheres; the
+    # deflated check must return the same spectrum as the dense solver
+    op = spmorph.laplacian(shapes.icosphere(3), mass="barycentric")
+    dense = spmorph.eigs(op, k=40, solver="dense").eigenvalues
+    lam = spmorph.eigs(op, k=40, solver="arpack").eigenvalues
+    np.testing.assert_allclose(lam, dense, rtol=1e-9, atol=1e-10)
+
+
+def test_convergence_failure_says_what_converged():
+    op = spmorph.laplacian(shapes.icosphere(4))
+    with pytest.raises(errors.ConvergenceError, match=r"converged on \d+ of 30") as exc:
+        spmorph.eigs(op, k=30, solver="arpack", maxiter=1)
+    assert isinstance(exc.value, RuntimeError) and exc.value.converged < 30
+
+
+def test_bad_k_is_an_error():
+    op = spmorph.laplacian(shapes.icosphere(1))
+    with pytest.raises(errors.OptionError, match="1 <= k < n = 42"):
+        spmorph.eigs(op, k=42)
+    with pytest.raises(errors.OptionError, match="'arpack'"):
+        spmorph.eigs(op, k=3, solver="lanczos")
+
+
+def test_save_and_load_round_trip(tmp_path, sphere_spectra):
+    spec = sphere_spectra[2]
+    path = spec.save(tmp_path / "sphere")
+    assert path.name == "sphere.npz"
+    back = Spectrum.load(path)
+    np.testing.assert_array_equal(back.eigenvalues, spec.eigenvalues)
+    np.testing.assert_array_equal(back.eigenvectors, spec.eigenvectors)
+    assert (back.mass != spec.mass).nnz == 0
+    assert back.operator == "cotan" and back.parameters["mass"] == "mixed"
+    assert back.solver["factorization"] == spec.solver["factorization"]
+    (tmp_path / "junk.npz").write_bytes(b"not a zip file")
+    with pytest.raises(errors.FormatError, match="junk.npz"):
+        Spectrum.load(tmp_path / "junk.npz")
+
+
+def test_normalization_makes_scaled_spheres_agree():
+    small = spmorph.eigs(spmorph.laplacian(shapes.icosphere(3)), k=10)
+    big = spmorph.eigs(spmorph.laplacian(shapes.icosphere(3, radius=3.0)), k=10)
+    np.testing.assert_allclose(big.normalized("area")[1:], small.normalized("area")[1:], rtol=1e-10)
+    # on the unit sphere, area-normalized eigenvalues approach 4π l(l+1)
+    np.testing.assert_allclose(small.normalized("area")[1], 4 * np.pi * 2, rtol=2e-2)
+    np.testing.assert_allclose(small.normalized("first")[1:4], 1.0, rtol=1e-8)
+    # Kirchhoff: 1ᵀM1 is the vertex count
+    kir = spmorph.eigs(spmorph.laplacian(shapes.icosphere(2), "kirchhoff"), k=5)
+    np.testing.assert_allclose(kir.normalized("mass"), kir.eigenvalues * 162)
+
+
+def test_manifold_harmonics_reconstruct_coordinates():
+    mesh = shapes.icosphere(3)
+    spec = spmorph.eigs(spmorph.laplacian(mesh), k=20)
+    X = np.asarray(mesh.vertices)
+    coeff = spec.coefficients(X)
+    # on the sphere x, y, z lie in the l = 1 eigenspace: modes 1..3 reconstruct them
+    np.testing.assert_allclose(spec.reconstruct(coeff, 4), X, atol=2e-2)
+    assert np.linalg.norm(coeff[4:]) < 1e-2 * np.linalg.norm(coeff[1:4])
+    # all modes of a signal spanned by them come back exactly
+    signal = spec.eigenvectors @ np.arange(20.0)
+    np.testing.assert_allclose(spec.filter(signal, 20), signal, atol=1e-10)
+
+
+def test_group_eigenvalues_tolerance():
+    lam = np.array([0.0, 1e-12, 2.0, 2.0 * (1 + 1e-4), 2.1, 6.0])
+    assert [g.tolist() for g in group_eigenvalues(lam, rtol=1e-3)] == [[0, 1], [2, 3], [4], [5]]
+    assert [g.tolist() for g in group_eigenvalues(lam, rtol=1e-1)] == [[0, 1], [2, 3, 4], [5]]
