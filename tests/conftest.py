@@ -70,3 +70,9 @@ def flat_grid(nx: int, ny: int) -> TriMesh:
 @pytest.fixture
 def grid() -> TriMesh:
     return flat_grid(4, 3)
+
+
+@pytest.fixture
+def make_grid():
+    """``make_grid(nx, ny)``: the flat grid of :func:`flat_grid` (vertex ``(i, j)`` is ``i (ny+1) + j``)."""
+    return flat_grid

@@ -1,5 +1,6 @@
 """spmorph: discrete Laplace–Beltrami operators on meshes and point clouds, and their spectra."""
 
+import logging
 from importlib.metadata import PackageNotFoundError, version
 
 from . import descriptors, errors, geometry
@@ -8,6 +9,9 @@ from .geometry import PointCloud, TriMesh, shapes
 from .io import datasets, read, write
 from .operators import LaplaceOperator, laplacian
 from .spectral import Spectrum, eigs
+
+# library logging stays silent unless the application configures it
+logging.getLogger(__name__).addHandler(logging.NullHandler())
 
 try:
     __version__ = version("spmorph")

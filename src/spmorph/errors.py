@@ -28,6 +28,7 @@ __all__ = [
     "UnreferencedVertexError",
     "FormatError",
     "OptionError",
+    "DataNotFoundError",
     "OutputExistsError",
     "ConvergenceError",
     "MissingDependencyError",
@@ -139,6 +140,10 @@ class FormatError(SpmorphError, ValueError):
         self.detail = message
         where = f"{self.path}, line {line}" if line is not None else self.path
         super().__init__(f"{where}: {message}")
+
+
+class DataNotFoundError(SpmorphError, FileNotFoundError):
+    """The sample data folder (``SPMORPH_DATA``), or a file in it, is absent."""
 
 
 class OptionError(SpmorphError, ValueError):

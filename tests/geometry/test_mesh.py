@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 
-from conftest import flat_grid
 from spmorph.errors import ArrayShapeError, FaceIndexError, MeshError, NonFiniteVertexError
 from spmorph.geometry import PointCloud, TriMesh
 
@@ -79,8 +78,8 @@ def test_cube_topology(cube):
     assert volume == pytest.approx(1.0, rel=1e-14)
 
 
-def test_grid_boundary_loop_follows_face_orientation():
-    mesh = flat_grid(4, 3)
+def test_grid_boundary_loop_follows_face_orientation(make_grid):
+    mesh = make_grid(4, 3)
     assert mesh.n_boundary_loops == 1 and mesh.genus == 0 and mesh.euler_characteristic == 1
     (loop,) = mesh.boundary_loops
     assert loop.size == 2 * (4 + 3)
@@ -93,9 +92,9 @@ def test_grid_boundary_loop_follows_face_orientation():
     assert 0.5 * np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y) == pytest.approx(1.0)
 
 
-def test_annulus_has_two_loops_and_genus_zero():
+def test_annulus_has_two_loops_and_genus_zero(make_grid):
     # a 3 x 3 grid with the middle cell's two triangles removed
-    mesh = flat_grid(3, 3)
+    mesh = make_grid(3, 3)
     center = np.flatnonzero(np.all(np.isin(mesh.faces, [5, 6, 9, 10]), axis=1))
     assert center.size == 2
     annulus = TriMesh(mesh.vertices, np.delete(mesh.faces, center, axis=0))

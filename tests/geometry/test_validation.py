@@ -3,7 +3,6 @@
 import numpy as np
 import pytest
 
-from conftest import flat_grid
 from spmorph import errors
 from spmorph.geometry import CHECKS, TriMesh, clean, inspect, summarize, validate
 
@@ -56,10 +55,10 @@ def test_non_manifold_vertex_bow_tie():
     assert exc.value.vertices.tolist() == [0]
 
 
-def test_closed_fan_is_manifold(cube):
+def test_closed_fan_is_manifold(cube, make_grid):
     # every cube vertex has one closed fan; a flat grid's corners have open fans
     assert inspect(cube, checks=["non_manifold_vertices"]) == []
-    assert inspect(flat_grid(2, 2), checks=["non_manifold_vertices"]) == []
+    assert inspect(make_grid(2, 2), checks=["non_manifold_vertices"]) == []
 
 
 def test_inconsistent_orientation():

@@ -73,16 +73,12 @@ Examples
 (80, True)
 """
 
-import logging
 
+from ..errors import DataNotFoundError
 from . import datasets, texture
 from ._api import FORMATS, MeshFormat, format_of, read, read_point_cloud, write
 from ._obj import ObjData, parse_obj
-from .datasets import DataNotFoundError
 from .texture import bake_texture_colors, load_texture
-
-# A library logs; the application decides where that goes (no "No handlers" fallback to stderr).
-logging.getLogger("spmorph.io").addHandler(logging.NullHandler())
 
 __all__ = [
     "FORMATS",

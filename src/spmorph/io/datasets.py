@@ -24,7 +24,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
-from ..errors import OptionError, SpmorphError
+from ..errors import DataNotFoundError, OptionError
 
 if TYPE_CHECKING:
     from ..geometry.mesh import TriMesh
@@ -44,10 +44,6 @@ __all__ = [
 
 #: The environment variable naming the sample data folder.
 ENV_VAR = "SPMORPH_DATA"
-
-
-class DataNotFoundError(SpmorphError, FileNotFoundError):
-    """The sample data folder, or a file in it, is absent."""
 
 
 @dataclass(frozen=True)

@@ -1,0 +1,156 @@
+"""The command line: exit codes, one-line errors, outputs that are written and never clobbered."""
+
+from __future__ import annotations
+
+import csv
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import spmorph
+from spmorph import shapes
+from spmorph.cli import main
+from spmorph.spectral import Spectrum
+
+
+def run(capsys, *argv):
+    code = main(list(argv))
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def rows(path):
+    with open(path) as f:
+        return list(csv.DictReader(f))
+
+
+@pytest.fixture
+def sphere_file(tmp_path):
+    path = tmp_path / "sphere.ply"
+    spmorph.write(path, shapes.icosphere(3))
+    return path
+
+
+def test_version(capsys):
+    with pytest.raises(SystemExit) as exc:
+        main(["--version"])
+    assert exc.value.code == 0 and spmorph.__version__ in capsys.readouterr().out
+
+
+def test_usage_errors_exit_2(capsys):
+    for argv in ([], ["info"], ["spectrum", "x.ply"], ["nonsense"], ["spectrum", "x.ply", "--out", "o", "--mass", "area"]):
+        with pytest.raises(SystemExit) as exc:
+            main(argv)
+        assert exc.value.code == 2
+    capsys.readouterr()
+
+
+def test_help_shows_an_example(capsys):
+    for command in ("demo", "info", "convert", "spectrum", "shapedna", "operators"):
+        with pytest.raises(SystemExit):
+            main([command, "--help"])
+        assert f"spmorph {command}" in capsys.readouterr().out.split("example")[-1]
+
+
+def test_demo_writes_results_and_refuses_to_clobber(tmp_path, capsys):
+    out = tmp_path / "demo"
+    code, stdout, err = run(capsys, "demo", "--out", str(out))
+    assert code == 0 and "[4/4" in err  # progress on stderr
+    refinement = rows(out / "sphere_refinement.csv")
+    assert [int(r["euler_characteristic"]) for r in refinement] == [2] * 7
+    errors = [float(r["relative_area_error"]) for r in refinement]
+    assert all(a > 3.5 * b for a, b in zip(errors[1:], errors[2:], strict=False))  # area error O(h²)
+    spectrum = rows(out / "sphere_spectrum.csv")
+    rel = np.array([float(r["relative_error"]) for r in spectrum[1:]])
+    assert len(spectrum) == 50 and rel.max() < 6e-3  # l(l+1) on a 10,242-vertex icosphere
+    assert Spectrum.load(out / "sphere_spectrum.npz").k == 50
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["torus"]["genus"] == 1 and summary["ellipsoid"]["genus"] == 0
+    assert spmorph.read(out / "meshes" / "torus.ply").n_faces == 2 * 64 * 32
+    before = (out / "summary.json").stat().st_mtime_ns
+    code, _, err = run(capsys, "demo", "--out", str(out))
+    assert code == 1 and "--force" in err and len(err.strip().splitlines()) == 1
+    assert (out / "summary.json").stat().st_mtime_ns == before
+    assert run(capsys, "demo", "--out", str(out), "--force")[0] == 0
+
+
+def test_info_text_and_json(sphere_file, capsys):
+    code, out, _ = run(capsys, "info", str(sphere_file))
+    assert code == 0 and "vertices 642" in out and "genus 0" in out and "all checks pass" in out
+    code, out, _ = run(capsys, "info", str(sphere_file), "--json")
+    data = json.loads(out)
+    assert data["n_faces"] == 1280 and data["euler_characteristic"] == 2 and data["valid"] is True
+
+
+def test_info_reports_validation_findings(tmp_path, capsys):
+    V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1], [5, 5, 5]])
+    bad = spmorph.TriMesh(V, [[0, 1, 2], [1, 0, 3], [0, 1, 4]])  # non-manifold edge, unused vertex
+    path = tmp_path / "bad.off"
+    spmorph.write(path, bad)
+    code, out, _ = run(capsys, "info", str(path))
+    assert code == 0 and "non_manifold_edges" in out and "unreferenced" in out
+
+
+def test_bad_input_is_one_line_exit_1(tmp_path, capsys):
+    garbage = tmp_path / "garbage.ply"
+    garbage.write_bytes(b"\x00\x01 not a ply file")
+    for argv in (["info", str(garbage)], ["info", str(tmp_path / "missing.obj")]):
+        code, out, err = run(capsys, *argv)
+        assert code == 1 and out == ""
+        assert len(err.strip().splitlines()) == 1 and "Traceback" not in err and argv[1] in err
+    with pytest.raises(spmorph.errors.FormatError):
+        main(["--debug", "info", str(garbage)])
+
+
+def test_convert_round_trip_and_output_safety(sphere_file, tmp_path, capsys):
+    target = tmp_path / "sphere.obj"
+    assert run(capsys, "convert", str(sphere_file), str(target))[0] == 0
+    a, b = spmorph.read(sphere_file), spmorph.read(target)
+    np.testing.assert_array_equal(a.faces, b.faces)
+    np.testing.assert_allclose(a.vertices, b.vertices, rtol=1e-15)
+    # an existing output needs --force; an input is never overwritten
+    assert run(capsys, "convert", str(sphere_file), str(target))[0] == 1
+    assert run(capsys, "convert", str(sphere_file), str(target), "--force")[0] == 0
+    code, _, err = run(capsys, "convert", str(sphere_file), str(sphere_file), "--force")
+    assert code == 1 and "input" in err
+
+
+def test_spectrum_command(sphere_file, tmp_path, capsys):
+    out = tmp_path / "spec"
+    code, stdout, _ = run(capsys, "spectrum", str(sphere_file), "-k", "9", "--normalize", "area", "--out", str(out))
+    assert code == 0 and "9 eigenvalues" in stdout
+    table = rows(out / "eigenvalues.csv")
+    spec = Spectrum.load(out / "spectrum.npz")
+    np.testing.assert_array_equal([float(r["eigenvalue"]) for r in table], spec.eigenvalues)
+    np.testing.assert_allclose([float(r["normalized_area"]) for r in table][1:4], 4 * np.pi * 2, rtol=2e-2)
+    assert spec.parameters["mass"] == "mixed"
+    assert run(capsys, "spectrum", str(sphere_file), "-k", "9", "--out", str(out))[0] == 1  # exists
+
+
+def test_shapedna_command(tmp_path, capsys):
+    paths = []
+    for name, mesh in {"a": shapes.icosphere(3), "b": shapes.icosphere(3, radius=2.0), "c": shapes.torus()}.items():
+        paths.append(tmp_path / f"{name}.ply")
+        spmorph.write(paths[-1], mesh)
+    table = tmp_path / "d.csv"
+    assert run(capsys, "shapedna", *map(str, paths), "-k", "8", "--out", str(table))[0] == 0
+    D = np.array([[float(v) for v in list(r.values())[1:]] for r in rows(table)])
+    assert np.allclose(D, D.T) and np.all(np.diag(D) == 0)
+    assert D[0, 1] < 1e-6 * D[0, 2]  # Shape-DNA is scale invariant; a torus is not a sphere
+
+
+def test_operators_lists_every_method(capsys):
+    code, out, _ = run(capsys, "operators")
+    assert code == 0
+    for method in spmorph.operators.METHODS:
+        assert f"{method}\n" in out
+    assert "Pinkall" in out and "Meyer" in out
+
+
+def test_python_dash_m(sphere_file):
+    proc = subprocess.run([sys.executable, "-m", "spmorph", "info", str(sphere_file), "--json"],
+                          capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0 and json.loads(proc.stdout)["n_vertices"] == 642
