@@ -26,7 +26,7 @@ def spmorph_fresh(size: str):
 
     def run():
         spmorph.laplacian(spmorph.TriMesh(V, F), "cotan", mass="mixed")
-        return "new TriMesh each time: includes edge extraction"
+        return "new TriMesh each time: includes edges, CSR pattern and lengths"
 
     return run
 
@@ -36,12 +36,13 @@ def spmorph_cached(size: str):
 
     V, F = _arrays(size)
     mesh = spmorph.TriMesh(V, F)
-    mesh.edge_topology  # noqa: B018 - the mesh's edges, computed once per mesh
+    # what a TriMesh computes once and keeps: its edges, their CSR pattern, the edge lengths
+    mesh.edge_topology.laplacian_pattern  # noqa: B018
     mesh.edge_lengths  # noqa: B018
 
     def run():
         spmorph.laplacian(mesh, "cotan", mass="mixed")
-        return "edges and lengths cached on the mesh"
+        return "edges, CSR pattern and lengths already on the mesh"
 
     return run
 

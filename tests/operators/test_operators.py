@@ -185,7 +185,7 @@ def test_degenerate_policies():
         assert np.all(np.isfinite(L.data)) and np.all(M.diagonal() > 0)
     # mollification keeps a healthy mesh unchanged
     good = shapes.icosphere(1)
-    np.testing.assert_array_equal(prepare_lengths(good.faces, good.edge_lengths, "mollify"), good.edge_lengths)
+    np.testing.assert_array_equal(prepare_lengths(good.edge_lengths, "mollify"), good.edge_lengths)
 
 
 def test_dirichlet_marks_boundary_vertices():

@@ -20,6 +20,7 @@ __all__ = [
     "face_normals_unnormalized",
     "face_areas",
     "face_areas_from_lengths",
+    "areas_and_longest",
     "corner_angles",
     "corner_angles_from_lengths",
     "cotangents",
@@ -94,9 +95,14 @@ def face_areas_from_lengths(lengths: FloatArray) -> FloatArray:
     >>> float(face_areas_from_lengths(np.array([[3.0, 4.0, 5.0]]))[0])
     6.0
     """
+    return areas_and_longest(lengths)[0]
+
+
+def areas_and_longest(lengths: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """Kahan areas (see :func:`face_areas_from_lengths`) and the longest edge of each face."""
     a, b, c = _sorted_columns(lengths)
     q = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c))
-    return 0.25 * np.sqrt(np.maximum(q, 0.0))
+    return 0.25 * np.sqrt(np.maximum(q, 0.0)), a
 
 
 def corner_angles(vertices: Vertices, faces: Faces) -> FloatArray:

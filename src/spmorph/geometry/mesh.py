@@ -195,8 +195,15 @@ class TriMesh:
     # -- measures -------------------------------------------------------------
     @cached_property
     def edge_lengths(self) -> FloatArray:
-        """(m, 3) length of the edge opposite each corner."""
-        return _readonly(measures.edge_lengths(self.vertices, self.faces))
+        """(m, 3) length of the edge opposite each corner (gathered from :attr:`unique_edge_lengths`)."""
+        return _readonly(self.unique_edge_lengths[self.face_edges])
+
+    @cached_property
+    def unique_edge_lengths(self) -> FloatArray:
+        """(e,) length of each edge of :attr:`edges`."""
+        E, V = self.edges, self.vertices
+        d = V[E[:, 1]] - V[E[:, 0]]
+        return _readonly(np.sqrt(np.einsum("ij,ij->i", d, d)))
 
     @cached_property
     def face_normals(self) -> FloatArray:
@@ -327,9 +334,7 @@ class TriMesh:
         with np.errstate(divide="ignore", invalid="ignore"):
             aspect = L.max(axis=1) * L.sum(axis=1) / (4.0 * np.sqrt(3.0) * A)
         aspect = np.where(A > 0, aspect, np.inf)
-        edge_len = np.linalg.norm(
-            self.vertices[self.edges[:, 1]] - self.vertices[self.edges[:, 0]], axis=1
-        )
+        edge_len = self.unique_edge_lengths
         return MeshQuality(
             min_angle=float(ang.min()),
             max_angle=float(ang.max()),

@@ -8,6 +8,7 @@ boundary edges only.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
@@ -17,6 +18,8 @@ from .._typing import Faces, IntArray
 
 __all__ = [
     "EdgeTopology",
+    "LaplacianPattern",
+    "laplacian_pattern",
     "edge_topology",
     "half_edges",
     "vertex_face_adjacency",
@@ -36,6 +39,22 @@ def half_edges(faces: Faces) -> tuple[IntArray, IntArray]:
 
 
 @dataclass(frozen=True)
+class LaplacianPattern:
+    """CSR structure of a symmetric matrix with one entry per edge (both ways) and the diagonal.
+
+    ``data[upper] = w``, ``data[lower] = w`` and ``data[diagonal] = d`` fill
+    a matrix with ``A_ij = A_ji = w[e]`` for edge ``e = (i, j)`` and
+    ``A_ii = d[i]``, in canonical CSR order, without sorting.
+    """
+
+    indptr: IntArray
+    indices: IntArray
+    upper: IntArray
+    lower: IntArray
+    diagonal: IntArray
+
+
+@dataclass(frozen=True)
 class EdgeTopology:
     """Unique undirected edges and how faces use them.
 
@@ -48,11 +67,37 @@ class EdgeTopology:
     edge_face_counts : (e,) ndarray of int64
         Number of faces using each edge: 1 on the boundary, 2 inside a
         manifold, more at a non-manifold edge.
+    n_vertices : int
+        Number of vertices (some may be on no edge).
     """
 
     edges: IntArray
     face_edges: IntArray
     edge_face_counts: IntArray
+    n_vertices: int
+
+    @cached_property
+    def laplacian_pattern(self) -> LaplacianPattern:
+        """The CSR pattern of every edge-based operator on this mesh, computed once."""
+        return laplacian_pattern(self.edges, self.n_vertices)
+
+
+
+def _sort_with_order(keys: IntArray) -> tuple[IntArray, IntArray]:
+    """``(sorted keys, argsort)`` of non-negative int64 keys.
+
+    When key and position fit together in 63 bits they are packed into one
+    integer and sorted with ``np.sort`` (SIMD-accelerated, several times
+    faster than ``np.argsort``); otherwise ``np.argsort`` is used.
+    """
+    n = keys.size
+    pos_bits = max(int(n - 1).bit_length(), 1)
+    key_bits = int(keys.max(initial=0)).bit_length()
+    if key_bits + pos_bits <= 63:
+        packed = np.sort((keys << pos_bits) | np.arange(n, dtype=np.int64))
+        return packed >> pos_bits, packed & ((1 << pos_bits) - 1)
+    order = np.argsort(keys)
+    return keys[order], order
 
 
 def edge_topology(faces: Faces, n_vertices: int) -> EdgeTopology:
@@ -60,9 +105,8 @@ def edge_topology(faces: Faces, n_vertices: int) -> EdgeTopology:
     tails, heads = half_edges(faces)
     n = np.int64(max(n_vertices, 1))
     keys = (np.minimum(tails, heads) * n + np.maximum(tails, heads)).ravel()
-    # one stable argsort gives unique, inverse and counts (np.unique(return_inverse) sorts twice)
-    order = np.argsort(keys, kind="stable")
-    sorted_keys = keys[order]
+    # one sort gives unique, inverse and counts (np.unique(return_inverse) sorts twice)
+    sorted_keys, order = _sort_with_order(keys)
     first = np.empty(sorted_keys.size, dtype=bool)
     first[:1] = True
     np.not_equal(sorted_keys[1:], sorted_keys[:-1], out=first[1:])
@@ -72,7 +116,33 @@ def edge_topology(faces: Faces, n_vertices: int) -> EdgeTopology:
     starts = np.flatnonzero(first)
     counts = np.diff(np.append(starts, sorted_keys.size))
     edges = np.stack([unique // n, unique % n], axis=1)
-    return EdgeTopology(edges, inverse.reshape(faces.shape), counts.astype(np.int64))
+    return EdgeTopology(edges, inverse.reshape(faces.shape), counts.astype(np.int64), int(n_vertices))
+
+
+def laplacian_pattern(edges: IntArray, n: int) -> LaplacianPattern:
+    """CSR pattern for unique sorted edges ``(i, j)``, ``i < j`` (see :class:`LaplacianPattern`)."""
+    i, j = edges[:, 0], edges[:, 1]
+    e = i.size
+    n_upper = np.bincount(i, minlength=n)
+    n_lower = np.bincount(j, minlength=n)
+    indptr = np.zeros(n + 1, dtype=np.int64)
+    np.cumsum(n_upper + n_lower + 1, out=indptr[1:])
+    indices = np.empty(indptr[-1], dtype=np.int64)
+    rank = np.arange(e, dtype=np.int64)
+    # row j holds columns i < j: group the edges by j (stable keeps i ascending)
+    order = np.argsort(j, kind="stable")
+    lj = j[order]
+    lower = np.empty(e, dtype=np.int64)
+    lower[order] = indptr[lj] + rank - (np.cumsum(n_lower) - n_lower)[lj]
+    diagonal = indptr[:-1] + n_lower
+    # row i holds columns j > i after its diagonal; edges are already grouped by i, j ascending
+    upper = indptr[i] + n_lower[i] + 1 + rank - (np.cumsum(n_upper) - n_upper)[i]
+    indices[lower] = i
+    indices[diagonal] = np.arange(n)
+    indices[upper] = j
+    for a in (indptr, indices, upper, lower, diagonal):
+        a.flags.writeable = False
+    return LaplacianPattern(indptr, indices, upper, lower, diagonal)
 
 
 def vertex_face_adjacency(faces: Faces, n_vertices: int) -> sp.csr_array:

@@ -16,7 +16,7 @@ from ..errors import OptionError, check_choice
 from ..geometry import TriMesh
 from ._assembly import diagonal
 from .base import LaplaceOperator
-from .cotan import MASS_KINDS, cotan_operator_matrices, prepare_lengths
+from .cotan import MASS_KINDS, cotan_operator_matrices
 from .graph import kirchhoff_stiffness, tutte_mass
 
 __all__ = ["LaplaceOperator", "OperatorInfo", "laplacian", "operators", "METHODS", "MASS_KINDS"]
@@ -86,7 +86,8 @@ def laplacian(
         vertices (the eigenproblem is then solved on the interior).
     degenerate : {"raise", "clamp", "mollify"}
         What to do with zero-area faces (see
-        :func:`spmorph.operators.cotan.prepare_lengths`).
+        :func:`spmorph.operators.cotan.prepare_lengths` and
+        :func:`spmorph.operators.cotan.face_terms`).
 
     Returns
     -------
@@ -109,12 +110,11 @@ def laplacian(
     n, F = mesh.n_vertices, np.asarray(mesh.faces)
     if method == "cotan":
         check_choice("mass", mass, MASS_KINDS)
-        lengths = prepare_lengths(F, np.asarray(mesh.edge_lengths), degenerate)
-        L, M = cotan_operator_matrices(F, lengths, n, mass, mesh.edge_topology)  # type: ignore[arg-type]
+        L, M = cotan_operator_matrices(F, np.asarray(mesh.edge_lengths), n, mass, mesh.edge_topology, degenerate)  # type: ignore[arg-type]
         params: dict[str, object] = {"mass": mass, "boundary": boundary, "degenerate": degenerate}
     else:
         edges = np.asarray(mesh.edges)
-        L = kirchhoff_stiffness(edges, n)
+        L = kirchhoff_stiffness(edges, n, pattern=mesh.edge_topology.laplacian_pattern)
         M = tutte_mass(edges, n) if method == "tutte" else diagonal(np.ones(n))
         params = {"boundary": boundary}
     dirichlet = None

@@ -16,7 +16,7 @@ import scipy.sparse as sp
 
 from .._typing import DegeneratePolicy, Faces, FloatArray
 from ..errors import DegenerateFaceError, MeshError, check_choice, describe_indices
-from ..geometry.measures import edge_lengths, face_areas_from_lengths
+from ..geometry.measures import areas_and_longest, edge_lengths
 from ..geometry.topology import EdgeTopology, edge_topology
 from ._assembly import diagonal, edge_sums, symmetric_from_edges
 
@@ -39,17 +39,13 @@ MASS_KINDS: tuple[str, ...] = ("identity", "barycentric", "voronoi", "mixed", "f
 DEGENERATE_RTOL = 1e-12
 
 
-def prepare_lengths(
-    faces: Faces, lengths: FloatArray, degenerate: DegeneratePolicy = "raise", *, delta: float = 1e-4
-) -> FloatArray:
-    """Apply a degenerate-face policy to edge lengths.
+def prepare_lengths(lengths: FloatArray, degenerate: DegeneratePolicy = "raise", *, delta: float = 1e-4) -> FloatArray:
+    """Edge lengths for a degenerate-face policy: mollified for ``"mollify"``, unchanged otherwise.
 
-    ``"raise"`` raises :class:`~spmorph.errors.DegenerateFaceError` naming
-    zero-area faces; ``"clamp"`` keeps the lengths and bounds each face's
-    area below by ``DEGENERATE_RTOL · l_max²`` (finite, huge cotangents);
     ``"mollify"`` adds the smallest constant ``ε`` to every length such that
     each triangle inequality holds with margin ``δ = delta · mean length``
-    (intrinsic mollification, Sharp & Crane 2020).
+    (intrinsic mollification, Sharp & Crane 2020); ``"raise"`` and
+    ``"clamp"`` act in :func:`face_terms`.
 
     References
     ----------
@@ -58,23 +54,11 @@ def prepare_lengths(
     """
     check_choice("degenerate policy", degenerate, ("raise", "clamp", "mollify"))
     L = np.asarray(lengths, dtype=np.float64)
-    if L.shape[0] == 0 or degenerate == "clamp":
+    if L.shape[0] == 0 or degenerate != "mollify":
         return L
-    if degenerate == "mollify":
-        d = delta * float(L.mean())
-        slack = L.sum(axis=1, keepdims=True) - 2.0 * L  # l_j + l_k - l_i
-        return L + max(0.0, float(np.max(d - slack)))
-    lmax = L.max(axis=1)
-    bad = np.flatnonzero(face_areas_from_lengths(L) <= DEGENERATE_RTOL * lmax * lmax)
-    if bad.size:
-        raise DegenerateFaceError(
-            f"{describe_indices(bad)} faces have zero area, so their cotangents are infinite; "
-            "pass degenerate='mollify' (or 'clamp'), or drop them with "
-            "spmorph.geometry.clean(mesh, degenerate='drop')",
-            faces=bad,
-            vertices=np.unique(faces[bad]),
-        )
-    return L
+    d = delta * float(L.mean())
+    slack = L.sum(axis=1, keepdims=True) - 2.0 * L  # l_j + l_k - l_i
+    return L + max(0.0, float(np.max(d - slack)))
 
 
 @dataclass(frozen=True)
@@ -91,12 +75,31 @@ class FaceTerms:
     """(m, 3) cotangent of each corner angle."""
 
 
-def face_terms(lengths: FloatArray) -> FaceTerms:
-    """Areas and cotangents from edge lengths: ``cot αᵢ = (lⱼ² + lₖ² − lᵢ²) / (4A)``."""
+def face_terms(lengths: FloatArray, *, degenerate: DegeneratePolicy = "clamp", faces: Faces | None = None) -> FaceTerms:
+    """Areas and cotangents from edge lengths: ``cot αᵢ = (lⱼ² + lₖ² − lᵢ²) / (4A)``.
+
+    A face with ``A <= DEGENERATE_RTOL · l_max²`` is degenerate: ``"raise"``
+    raises :class:`~spmorph.errors.DegenerateFaceError` naming it (and its
+    vertices when ``faces`` is given); otherwise its area is bounded below
+    by that value, which keeps the cotangents finite.
+    """
     L = np.asarray(lengths, dtype=np.float64)
+    area, longest = areas_and_longest(L)
+    floor = DEGENERATE_RTOL * longest * longest
+    if degenerate == "raise":
+        bad = np.flatnonzero(area <= floor)
+        if bad.size:
+            raise DegenerateFaceError(
+                f"{describe_indices(bad)} faces have zero area, so their cotangents are infinite; "
+                "pass degenerate='mollify' (or 'clamp'), or drop them with "
+                "spmorph.geometry.clean(mesh, degenerate='drop')",
+                faces=bad,
+                vertices=np.unique(faces[bad]) if faces is not None else (),
+            )
+    area = np.maximum(area, floor)
     sq = L * L
-    area = np.maximum(face_areas_from_lengths(L), DEGENERATE_RTOL * L.max(axis=1, initial=0.0) ** 2)
-    cot = (sq.sum(axis=1, keepdims=True) - 2.0 * sq) / (4.0 * area[:, None])
+    total = sq[:, 0] + sq[:, 1] + sq[:, 2]
+    cot = (total[:, None] - 2.0 * sq) / (4.0 * area[:, None])
     return FaceTerms(L, sq, area, cot)
 
 
@@ -109,8 +112,8 @@ def cotan_stiffness_from_lengths(
     ----------
     faces : (m, 3) ndarray of int64
     lengths : (m, 3) ndarray of float64
-        Length of the edge opposite each corner, with positive areas (see
-        :func:`prepare_lengths`).
+        Length of the edge opposite each corner; zero-area faces are clamped
+        (see :func:`face_terms`).
     n : int
         Number of vertices.
     topology : EdgeTopology, optional
@@ -136,7 +139,7 @@ def cotan_stiffness_from_lengths(
 def _stiffness(faces: Faces, terms: FaceTerms, n: int, topo: EdgeTopology) -> sp.csr_array:
     w = edge_sums(topo.face_edges, 0.5 * terms.cot, topo.edges.shape[0])
     diag = np.bincount(topo.edges.ravel(), weights=np.repeat(w, 2), minlength=n)
-    return symmetric_from_edges(topo.edges, -w, diag, n)
+    return symmetric_from_edges(topo.laplacian_pattern, -w, diag)
 
 
 def cotan_stiffness(
@@ -152,8 +155,9 @@ def cotan_stiffness(
            [-0.5,  0.5,  0. ],
            [-0.5,  0. ,  0.5]])
     """
-    lengths = prepare_lengths(faces, edge_lengths(vertices, faces), degenerate)
-    return cotan_stiffness_from_lengths(faces, lengths, vertices.shape[0])
+    n = vertices.shape[0]
+    terms = face_terms(prepare_lengths(edge_lengths(vertices, faces), degenerate), degenerate=degenerate, faces=faces)
+    return _stiffness(faces, terms, n, edge_topology(faces, n))
 
 
 def _corner_areas(terms: FaceTerms, kind: str) -> FloatArray:
@@ -184,7 +188,7 @@ def _mass(faces: Faces, terms: FaceTerms, n: int, kind: str, topo: EdgeTopology 
         topo = topo if topo is not None else edge_topology(faces, n)
         off = edge_sums(topo.face_edges, np.repeat(terms.areas[:, None] / 12.0, 3, axis=1), topo.edges.shape[0])
         diag = np.bincount(faces.ravel(), weights=np.repeat(terms.areas / 6.0, 3), minlength=n)
-        return symmetric_from_edges(topo.edges, off, diag, n)
+        return symmetric_from_edges(topo.laplacian_pattern, off, diag)
     vertex_area = np.bincount(faces.ravel(), weights=_corner_areas(terms, kind).ravel(), minlength=n)
     bad = np.flatnonzero(vertex_area <= 0)
     if bad.size:
@@ -241,8 +245,9 @@ def mass_matrix(vertices: FloatArray, faces: Faces, kind: MassKind = "mixed") ->
 
 
 def cotan_operator_matrices(
-    faces: Faces, lengths: FloatArray, n: int, kind: MassKind, topology: EdgeTopology
+    faces: Faces, lengths: FloatArray, n: int, kind: MassKind, topology: EdgeTopology,
+    degenerate: DegeneratePolicy = "raise",
 ) -> tuple[sp.csr_array, sp.csr_array]:
     """Stiffness and mass sharing one computation of the per-face terms."""
-    terms = face_terms(lengths)
+    terms = face_terms(prepare_lengths(lengths, degenerate), degenerate=degenerate, faces=faces)
     return _stiffness(faces, terms, n, topology), _mass(faces, terms, n, kind, topology)

@@ -7,6 +7,7 @@ import scipy.sparse as sp
 
 from .._typing import IntArray
 from ..errors import MeshError, describe_indices
+from ..geometry.topology import LaplacianPattern, laplacian_pattern
 from ._assembly import diagonal, symmetric_from_edges
 
 __all__ = ["kirchhoff_stiffness", "tutte_mass", "degrees"]
@@ -17,7 +18,7 @@ def degrees(edges: IntArray, n: int) -> np.ndarray:
     return np.bincount(edges.ravel(), minlength=n).astype(np.float64)
 
 
-def kirchhoff_stiffness(edges: IntArray, n: int) -> sp.csr_array:
+def kirchhoff_stiffness(edges: IntArray, n: int, *, pattern: LaplacianPattern | None = None) -> sp.csr_array:
     """The combinatorial (Kirchhoff) Laplacian ``D − A`` of the edge graph.
 
     Parameters
@@ -26,6 +27,8 @@ def kirchhoff_stiffness(edges: IntArray, n: int) -> sp.csr_array:
         Unique undirected edges ``(i, j)``, ``i < j``, sorted (as ``TriMesh.edges``).
     n : int
         Number of vertices.
+    pattern : LaplacianPattern, optional
+        The CSR pattern of ``edges`` (``TriMesh.edge_topology.laplacian_pattern``), built if not given.
 
     References
     ----------
@@ -39,7 +42,8 @@ def kirchhoff_stiffness(edges: IntArray, n: int) -> sp.csr_array:
            [-1.,  2., -1.],
            [ 0., -1.,  1.]])
     """
-    return symmetric_from_edges(edges, -np.ones(edges.shape[0]), degrees(edges, n), n)
+    pattern = pattern if pattern is not None else laplacian_pattern(edges, n)
+    return symmetric_from_edges(pattern, -np.ones(edges.shape[0]), degrees(edges, n))
 
 
 def tutte_mass(edges: IntArray, n: int) -> sp.csr_array:
