@@ -141,8 +141,9 @@ def _shift_invert_lanczos(L, M, k, shift, solve, tol, maxiter, rng):  # noqa: AN
         MphiT = np.ascontiguousarray((M @ phi).T)
 
         def deflated(b, phiT=phiT, MphiT=MphiT):  # noqa: ANN001, ANN202
-            b = np.asarray(b).ravel()
-            y = solve(b - MphiT.T @ (phiT @ b))
+            # ARPACK only ever passes M x for x in the span of v0 and earlier outputs, all
+            # M-orthogonal to Φ, so projecting the output alone keeps the iteration deflated
+            y = solve(np.asarray(b).ravel())
             return y - phiT.T @ (MphiT @ y)
 
         v0 = rng.uniform(-1.0, 1.0, n)
