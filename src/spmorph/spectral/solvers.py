@@ -101,7 +101,7 @@ def _default_shift(L: sp.csr_array, M: sp.csr_array) -> float:
 
 
 #: Eigenpairs sought in each deflated check for copies of degenerate eigenvalues that Lanczos missed.
-GUARD = 6
+GUARD = 3
 #: ARPACK tolerance of the detection run (a missed eigenvalue lies clearly below the k-th one).
 CHECK_TOL = 1e-5
 
