@@ -46,6 +46,16 @@ def versions(*names: str) -> str:
     return ", ".join(out)
 
 
+def icosphere_arrays(size: str):
+    """Vertices and faces of ``spmorph.shapes.icosphere(level)`` as plain writable arrays."""
+    import numpy as np
+
+    import spmorph
+
+    mesh = spmorph.shapes.icosphere(int(size))
+    return np.array(mesh.vertices), np.array(mesh.faces)
+
+
 def child(cases: dict[str, Callable], name: str, size: str, repeat: int) -> None:
     fn = cases[name](size)
     before = _rss_mb()

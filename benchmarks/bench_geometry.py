@@ -5,25 +5,17 @@
 
 from __future__ import annotations
 
-import numpy as np
-from _harness import main
+from _harness import icosphere_arrays, main
 
 DERIVED = ("edge_lengths", "face_areas", "face_normals", "corner_angles", "cotangents", "edges",
            "vertex_faces", "boundary_edges", "n_boundary_loops", "n_components", "euler_characteristic",
            "genus", "quality")
 
 
-def _arrays(size: str):
-    import spmorph
-
-    mesh = spmorph.shapes.icosphere(int(size))
-    return np.array(mesh.vertices), np.array(mesh.faces)
-
-
 def spmorph_all_derived(size: str):
     import spmorph
 
-    V, F = _arrays(size)
+    V, F = icosphere_arrays(size)
 
     def run():
         mesh = spmorph.TriMesh(V, F)
@@ -37,7 +29,7 @@ def spmorph_all_derived(size: str):
 def trimesh_comparable(size: str):
     import trimesh
 
-    V, F = _arrays(size)
+    V, F = icosphere_arrays(size)
 
     def run():
         m = trimesh.Trimesh(V, F, process=False)

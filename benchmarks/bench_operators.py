@@ -9,20 +9,13 @@ Target (issue 3): spmorph's cotan + mixed mass at most 0.5x libigl's time on the
 from __future__ import annotations
 
 import numpy as np
-from _harness import main
-
-
-def _arrays(size: str):
-    import spmorph
-
-    mesh = spmorph.shapes.icosphere(int(size))
-    return np.array(mesh.vertices), np.array(mesh.faces)
+from _harness import icosphere_arrays, main
 
 
 def spmorph_fresh(size: str):
     import spmorph
 
-    V, F = _arrays(size)
+    V, F = icosphere_arrays(size)
 
     def run():
         spmorph.laplacian(spmorph.TriMesh(V, F), "cotan", mass="mixed")
@@ -34,7 +27,7 @@ def spmorph_fresh(size: str):
 def spmorph_cached(size: str):
     import spmorph
 
-    V, F = _arrays(size)
+    V, F = icosphere_arrays(size)
     mesh = spmorph.TriMesh(V, F)
     # what a TriMesh computes once and keeps: its edges, their CSR pattern, the edge lengths
     mesh.edge_topology.laplacian_pattern  # noqa: B018
@@ -50,7 +43,7 @@ def spmorph_cached(size: str):
 def libigl(size: str):
     import igl
 
-    V, F = _arrays(size)
+    V, F = icosphere_arrays(size)
 
     def run():
         igl.cotmatrix(V, F)
@@ -63,7 +56,7 @@ def libigl(size: str):
 def lapy(size: str):
     from lapy import Solver, TriaMesh
 
-    V, F = _arrays(size)
+    V, F = icosphere_arrays(size)
 
     def run():
         Solver(TriaMesh(V, F), lump=True)
@@ -75,7 +68,7 @@ def lapy(size: str):
 def robust_laplacian(size: str):
     import robust_laplacian as rl
 
-    V, F = _arrays(size)
+    V, F = icosphere_arrays(size)
 
     def run():
         rl.mesh_laplacian(V, F)
@@ -87,7 +80,7 @@ def robust_laplacian(size: str):
 def scipy_coo(size: str):
     import scipy.sparse as sp
 
-    V, F = _arrays(size)
+    V, F = icosphere_arrays(size)
     n = V.shape[0]
 
     def run():

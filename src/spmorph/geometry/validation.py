@@ -153,60 +153,47 @@ class Finding:
         return self.error(self.message, faces=self.faces, vertices=self.vertices)
 
 
+#: check -> (finder, error, what the found elements do, how to fix it); finders return face
+#: indices, except for the vertex checks named in _VERTEX_CHECKS.
+_CHECK_TABLE: dict[str, tuple] = {
+    "repeated_vertex": (repeated_vertex_faces, RepeatedVertexFaceError, "faces repeat a vertex",
+                        "drop them with clean(mesh, degenerate='drop')"),
+    "degenerate": (degenerate_faces, DegenerateFaceError, "faces have zero area",
+                   "drop them with clean(mesh, degenerate='drop')"),
+    "duplicate_faces": (duplicate_faces, DuplicateFaceError, "faces repeat the vertices of an earlier face",
+                        "drop them with clean(mesh, duplicate_faces='drop')"),
+    "non_manifold_vertices": (non_manifold_vertices, NonManifoldVertexError,
+                              "vertices join separate fans of faces (bow-ties)", ""),
+    "orientation": (inconsistent_orientation_faces, OrientationError,
+                    "faces disagree in orientation with a neighbour across a shared edge", ""),
+    "unreferenced": (unreferenced_vertices, UnreferencedVertexError, "vertices are used by no face",
+                     "drop them with clean(mesh, unreferenced='drop')"),
+}
+_VERTEX_CHECKS = ("non_manifold_vertices", "unreferenced")
+
+
 def _run_check(mesh: TriMesh, check: Check) -> Finding | None:
-    if check == "repeated_vertex":
-        f = repeated_vertex_faces(mesh)
-        if f.size:
-            return Finding(check, RepeatedVertexFaceError,
-                           f"{describe_indices(f)} faces repeat a vertex (first: face {f[0]} = "
-                           f"{mesh.faces[f[0]].tolist()}); drop them with clean(mesh, degenerate='drop')",
-                           faces=f, vertices=np.unique(mesh.faces[f]))
-    elif check == "degenerate":
-        f = degenerate_faces(mesh)
-        if f.size:
-            return Finding(check, DegenerateFaceError,
-                           f"{describe_indices(f)} faces have zero area; "
-                           "drop them with clean(mesh, degenerate='drop')",
-                           faces=f, vertices=np.unique(mesh.faces[f]))
-    elif check == "duplicate_faces":
-        f = duplicate_faces(mesh)
-        if f.size:
-            return Finding(check, DuplicateFaceError,
-                           f"{describe_indices(f)} faces repeat the vertices of an earlier face; "
-                           "drop them with clean(mesh, duplicate_faces='drop')",
-                           faces=f, vertices=np.unique(mesh.faces[f]))
-    elif check == "non_manifold_edges":
+    if check == "non_manifold_edges":
         e = non_manifold_edges(mesh)
-        if e.size:
-            verts = mesh.edges[e]
-            on_bad = np.isin(mesh.face_edges, e).any(axis=1)
-            f = np.flatnonzero(on_bad)
-            return Finding(check, NonManifoldEdgeError,
-                           f"{describe_indices(e)} edges have more than two faces (first: edge "
-                           f"{verts[0].tolist()} with {int(mesh.edge_face_counts[e[0]])} faces; "
-                           f"faces involved: {describe_indices(f)})",
-                           faces=f, vertices=np.unique(verts))
-    elif check == "non_manifold_vertices":
-        v = non_manifold_vertices(mesh)
-        if v.size:
-            return Finding(check, NonManifoldVertexError,
-                           f"{describe_indices(v)} vertices join separate fans of faces (bow-ties)",
-                           vertices=v)
-    elif check == "orientation":
-        f = inconsistent_orientation_faces(mesh)
-        if f.size:
-            return Finding(check, OrientationError,
-                           f"{describe_indices(f)} faces disagree in orientation with a neighbour "
-                           "across a shared edge",
-                           faces=f)
-    elif check == "unreferenced":
-        v = unreferenced_vertices(mesh)
-        if v.size:
-            return Finding(check, UnreferencedVertexError,
-                           f"{describe_indices(v)} vertices are used by no face; "
-                           "drop them with clean(mesh, unreferenced='drop')",
-                           vertices=v)
-    return None
+        if not e.size:
+            return None
+        verts = mesh.edges[e]
+        f = np.flatnonzero(np.isin(mesh.face_edges, e).any(axis=1))
+        return Finding(check, NonManifoldEdgeError,
+                       f"{describe_indices(e)} edges have more than two faces (first: edge "
+                       f"{verts[0].tolist()} with {int(mesh.edge_face_counts[e[0]])} faces; "
+                       f"faces involved: {describe_indices(f)})",
+                       faces=f, vertices=np.unique(verts))
+    finder, error, what, fix = _CHECK_TABLE[check]
+    idx = finder(mesh)
+    if not idx.size:
+        return None
+    fix = f"; {fix}" if fix else ""
+    if check in _VERTEX_CHECKS:
+        return Finding(check, error, f"{describe_indices(idx)} {what}{fix}", vertices=idx)
+    first = f" (first: face {idx[0]} = {mesh.faces[idx[0]].tolist()})"
+    return Finding(check, error, f"{describe_indices(idx)} {what}{first}{fix}",
+                   faces=idx, vertices=np.unique(mesh.faces[idx]))
 
 
 def _checks(checks: Iterable[str] | None) -> tuple[Check, ...]:
