@@ -68,7 +68,7 @@ def laplacian(
     geometry: TriMesh,
     method: str = "cotan",
     *,
-    mass: str = "mixed",
+    mass: str | None = None,
     boundary: str = "neumann",
     degenerate: DegeneratePolicy = "raise",
 ) -> LaplaceOperator:
@@ -79,8 +79,9 @@ def laplacian(
     geometry : TriMesh
     method : str
         One of :data:`METHODS` (``spmorph operators`` lists them).
-    mass : str
-        For ``cotan``: one of :data:`MASS_KINDS` (default ``"mixed"``).
+    mass : str, optional
+        For ``cotan``: one of :data:`MASS_KINDS` (default ``"mixed"``).  The
+        graph Laplacians fix their own mass (``I`` or ``D``), so giving one is an error.
     boundary : {"neumann", "dirichlet"}
         Neumann (natural) boundary, or zero Dirichlet values on the boundary
         vertices (the eigenproblem is then solved on the interior).
@@ -109,10 +110,13 @@ def laplacian(
     mesh = geometry
     n, F = mesh.n_vertices, np.asarray(mesh.faces)
     if method == "cotan":
+        mass = "mixed" if mass is None else mass
         check_choice("mass", mass, MASS_KINDS)
         L, M = cotan_operator_matrices(F, np.asarray(mesh.edge_lengths), n, mass, mesh.edge_topology, degenerate)  # type: ignore[arg-type]
         params: dict[str, object] = {"mass": mass, "boundary": boundary, "degenerate": degenerate}
     else:
+        if mass is not None:
+            raise OptionError(f"method {method!r} has a fixed mass matrix; mass= applies to 'cotan' only")
         edges = np.asarray(mesh.edges)
         L = kirchhoff_stiffness(edges, n, pattern=mesh.edge_topology.laplacian_pattern)
         M = tutte_mass(edges, n) if method == "tutte" else diagonal(np.ones(n))

@@ -158,6 +158,8 @@ def _shift_invert_lanczos(L, M, k, shift, solve, tol, maxiter, rng):  # noqa: AN
         if tol < CHECK_TOL:
             extra_lam, extra_phi = _arpack(L, M, GUARD, shift, deflated, tol, maxiter, v0, ncv)
         missed = extra_lam < top - 1e-8 * max(abs(top), 1.0)
+        if not missed.any() or rounds > k:  # the loose detection was a false alarm
+            break
         log.info("eigs: %d eigenpair(s) below the %d-th were missed by Lanczos; merged", missed.sum(), k)
         lam = np.concatenate([lam, extra_lam[missed]])
         phi = np.concatenate([phi, extra_phi[:, missed]], axis=1)
