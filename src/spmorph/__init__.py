@@ -3,7 +3,7 @@
 import logging
 from importlib.metadata import PackageNotFoundError, version
 
-from . import descriptors, errors, geometry
+from . import descriptors, errors, geometry, viz
 from .errors import SpmorphError
 from .geometry import PointCloud, TriMesh, shapes
 from .io import datasets, read, write
@@ -25,6 +25,7 @@ __all__ = [
     "PointCloud",
     "errors",
     "descriptors",
+    "viz",
     "geometry",
     "shapes",
     "datasets",

@@ -49,7 +49,7 @@ def test_usage_errors_exit_2(capsys):
 
 
 def test_help_shows_an_example(capsys):
-    for command in ("demo", "info", "convert", "spectrum", "shapedna", "operators"):
+    for command in ("demo", "info", "convert", "spectrum", "shapedna", "operators", "render", "view"):
         with pytest.raises(SystemExit):
             main([command, "--help"])
         assert f"spmorph {command}" in capsys.readouterr().out.split("example")[-1]
@@ -58,7 +58,7 @@ def test_help_shows_an_example(capsys):
 def test_demo_writes_results_and_refuses_to_clobber(tmp_path, capsys):
     out = tmp_path / "demo"
     code, stdout, err = run(capsys, "demo", "--out", str(out))
-    assert code == 0 and "[4/4" in err  # progress on stderr
+    assert code == 0 and "[6/6" in err  # progress on stderr
     refinement = rows(out / "sphere_refinement.csv")
     assert [int(r["euler_characteristic"]) for r in refinement] == [2] * 7
     errors = [float(r["relative_area_error"]) for r in refinement]
@@ -70,6 +70,13 @@ def test_demo_writes_results_and_refuses_to_clobber(tmp_path, capsys):
     summary = json.loads((out / "summary.json").read_text())
     assert summary["torus"]["genus"] == 1 and summary["ellipsoid"]["genus"] == 0
     assert spmorph.read(out / "meshes" / "torus.ply").n_faces == 2 * 64 * 32
+    from PIL import Image
+
+    for name in ("sphere_spectrum.png", "sphere_eigenfunctions.png", "torus_eigenfunctions.png"):
+        with Image.open(out / name) as png:
+            assert png.format == "PNG" and min(png.size) > 200
+    html = (out / "viewer.html").read_text()
+    assert "eigenfunction 20" in html and "http://" not in html and "https://" not in html
     before = (out / "summary.json").stat().st_mtime_ns
     code, _, err = run(capsys, "demo", "--out", str(out))
     assert code == 1 and "--force" in err and len(err.strip().splitlines()) == 1
@@ -154,3 +161,27 @@ def test_python_dash_m(sphere_file):
     proc = subprocess.run([sys.executable, "-m", "spmorph", "info", str(sphere_file), "--json"],
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0 and json.loads(proc.stdout)["n_vertices"] == 642
+
+
+def test_render_command(sphere_file, tmp_path, capsys):
+    pytest.importorskip("pyvista", reason="the viz extra (pyvista) is not installed")
+    from PIL import Image
+
+    single, modes = tmp_path / "x.png", tmp_path / "modes.png"
+    assert run(capsys, "render", str(sphere_file), "--field", "x", "--nodal", "--size", "200x150", "--out", str(single))[0] == 0
+    with Image.open(single) as png:
+        assert png.size == (200, 150)
+    assert run(capsys, "render", str(sphere_file), "--field", "eig:1-3", "--size", "100x100", "--out", str(modes))[0] == 0
+    with Image.open(modes) as png:
+        assert png.size[0] >= 3 * 100
+    code, _, err = run(capsys, "render", str(sphere_file), "--field", "eig:5-2", "--out", str(tmp_path / "y.png"))
+    assert code == 1 and "ascend" in err
+    code, _, err = run(capsys, "render", str(sphere_file), "--field", "colors", "--out", str(tmp_path / "c.png"))
+    assert code == 1 and "no vertex colours" in err
+
+
+def test_view_command(sphere_file, tmp_path, capsys):
+    out = tmp_path / "viewer.html"
+    assert run(capsys, "view", str(sphere_file), "-k", "5", "--out", str(out))[0] == 0
+    html = out.read_text()
+    assert "eigenfunction 5" in html and "https://" not in html

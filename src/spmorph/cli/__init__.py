@@ -13,11 +13,11 @@ from collections.abc import Sequence
 
 from .. import __version__
 from ..errors import SpmorphError
-from . import convert, demo, info, operators, shapedna, spectrum
+from . import convert, demo, info, operators, render, shapedna, spectrum, view
 
 __all__ = ["main", "build_parser"]
 
-COMMANDS = (demo, info, convert, spectrum, shapedna, operators)
+COMMANDS = (demo, info, convert, spectrum, shapedna, operators, render, view)
 
 EPILOG = """examples:
   spmorph demo --out spmorph-demo
@@ -25,6 +25,8 @@ EPILOG = """examples:
   spmorph convert mesh.obj mesh.ply --texture-colors
   spmorph spectrum scan.ply -k 50 --mass mixed --out scan-spectrum
   spmorph operators
+  spmorph render scan.ply --field eig:1-14 --nodal --out modes.png
+  spmorph view scan.ply -k 20 --out viewer.html
 """
 
 

@@ -6,7 +6,11 @@
    smallest eigenvalues beside the exact l(l+1) (``sphere_spectrum.csv``,
    ``sphere_spectrum.npz``);
 3. the same on a torus and an ellipsoid, written as meshes with their
-   summaries (``meshes/*.ply``, ``summary.json``).
+   summaries (``meshes/*.ply``, ``summary.json``);
+4. pictures: the sphere spectrum against l(l+1) (``sphere_spectrum.png``),
+   eigenfunctions of the sphere and the torus with their nodal curves
+   (``sphere_eigenfunctions.png``, ``torus_eigenfunctions.png``) and an
+   interactive viewer of the torus's first 20 eigenfunctions (``viewer.html``).
 """
 
 from __future__ import annotations
@@ -27,7 +31,8 @@ EXAMPLE = """example:
 """
 
 OUTPUTS = ("sphere_refinement.csv", "sphere_spectrum.csv", "sphere_spectrum.npz", "summary.json",
-           "meshes/icosphere5.ply", "meshes/torus.ply", "meshes/ellipsoid.ply")
+           "meshes/icosphere5.ply", "meshes/torus.ply", "meshes/ellipsoid.ply", "sphere_spectrum.png",
+           "sphere_eigenfunctions.png", "torus_eigenfunctions.png", "viewer.html")
 
 
 def register(sub) -> None:  # noqa: ANN001
@@ -42,7 +47,7 @@ def run(args) -> int:  # noqa: ANN001
     out: Path = args.out
     check_outputs([out / name for name in OUTPUTS], force=args.force)
     (out / "meshes").mkdir(parents=True, exist_ok=True)
-    progress = Progress(4)
+    progress = Progress(6)
 
     progress("icospheres of levels 0..6: area and Euler characteristic")
     rows = []
@@ -73,6 +78,24 @@ def run(args) -> int:  # noqa: ANN001
         "max_relative_error_vs_l(l+1)": float(rel[1:].max()),
     }
     write_json(out / "summary.json", summary)
+
+    progress("pictures: spectrum plot and eigenfunction renders")
+    from ..viz import grid, spectrum_plot, write_viewer
+
+    spectrum_plot([spec], labels=["cotan, mixed mass (10,242 vertices)"], exact=exact,
+                  path=out / "sphere_spectrum.png")
+    # one row per eigenspace l = 1, 2, 3 (eigenfunctions 1-3, 4-8, 9-15)
+    modes = [[spec.eigenvectors[:, i] for i in range(l * l, (l + 1) ** 2)] for l in (1, 2, 3)]  # noqa: E741
+    grid(sphere, modes, row_titles=["l = 1", "l = 2", "l = 3"], cell_size=(200, 200), camera="front",
+         nodal=True, path=out / "sphere_eigenfunctions.png")
+    torus = surfaces["torus"]
+    torus_spec = eigs(laplacian(torus, "cotan", mass="mixed"), k=21)
+    grid(torus, [[torus_spec.eigenvectors[:, i] for i in range(1, 6)], [torus_spec.eigenvectors[:, i] for i in range(6, 11)]],
+         cell_size=(240, 240), camera="front", nodal=True, path=out / "torus_eigenfunctions.png")
+    progress("interactive viewer of the torus's eigenfunctions")
+    write_viewer(out / "viewer.html", torus,
+                 {f"eigenfunction {i} (λ = {torus_spec.eigenvalues[i]:.4g})": torus_spec.eigenvectors[:, i]
+                  for i in range(1, 21)}, title="spmorph demo: torus eigenfunctions")
 
     progress(f"done: results in {out}")
     print(f"spmorph demo: icosphere area error {rows[-1][4]:.2e} at level 6 (Euler characteristic "
