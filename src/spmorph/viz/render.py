@@ -248,6 +248,16 @@ def save_png(path: str | os.PathLike[str], image: np.ndarray) -> Path:
     return path
 
 
+def _title_font(ImageFont, size: int):  # noqa: ANN001, ANN202
+    """DejaVu Sans from matplotlib's data (it has Greek: φ, λ), else Pillow's default font."""
+    try:
+        from matplotlib import font_manager
+
+        return ImageFont.truetype(font_manager.findfont("DejaVu Sans", fallback_to_default=True), size)
+    except (ImportError, OSError, ValueError):
+        return ImageFont.load_default(size=size)
+
+
 def grid(
     meshes: TriMesh | Sequence[TriMesh],
     fields: Sequence[Sequence[FloatArray | None]],
@@ -295,7 +305,7 @@ def grid(
     pad_top = 0 if not col_titles else max(24, h // 8)
     canvas = Image.new("RGB", (pad_left + n_cols * w, pad_top + len(rows) * h), "white")
     draw = ImageDraw.Draw(canvas)
-    font = ImageFont.load_default(size=max(12, min(w, h) // 14))
+    font = _title_font(ImageFont, max(12, min(w, h) // 14))
     render_options.setdefault("colorbar", False)
     for r, (mesh, row) in enumerate(zip(mesh_list, rows, strict=True)):
         for c, field in enumerate(row):
