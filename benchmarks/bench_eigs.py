@@ -28,17 +28,23 @@ def _one_blas_thread():
     return threadpool_limits(1, user_api="blas")
 
 
-def spmorph_eigs(size: str):
+def spmorph_eigs(size: str, factorization: str = "auto"):
     import spmorph
 
     op = spmorph.laplacian(_mesh(size), mass="barycentric")
 
     def run():
-        spec = spmorph.eigs(op, k=K, tol=TOL)
+        spec = spmorph.eigs(op, k=K, tol=TOL, factorization=factorization)
         s = spec.solver
         return f"{s['factorization']}, backward error {s['max_residual']:.1e}, deflation rounds {s['deflation_rounds']}"
 
     return run
+
+
+def spmorph_eigs_scikit_sparse(size: str):
+    import sksparse.cholmod  # noqa: F401 - skip the case when scikit-sparse is absent
+
+    return spmorph_eigs(size, "scikit-sparse")
 
 
 def _lapy(size: str, cholmod: bool):
@@ -79,7 +85,8 @@ def scipy_superlu(size: str):
 
 
 if __name__ == "__main__":
-    main({"spmorph eigs": spmorph_eigs, "lapy (CHOLMOD)": lapy_cholmod, "lapy (default)": lapy_default,
+    main({"spmorph eigs": spmorph_eigs, "spmorph eigs (scikit-sparse)": spmorph_eigs_scikit_sparse,
+          "lapy (CHOLMOD)": lapy_cholmod, "lapy (default)": lapy_default,
           "scipy eigsh + SuperLU": scipy_superlu},
          ["5", "6", "7"], packages=("spmorph", "numpy", "scipy", "cholespy", "lapy"), repeat=1,
          title=f"{K} smallest eigenpairs on icospheres (size = level: 5 = 10,242, 6 = 40,962, 7 = 163,842 vertices)")

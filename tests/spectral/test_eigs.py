@@ -56,12 +56,19 @@ def test_signs_are_deterministic():
 def test_arpack_dense_and_factorizations_agree():
     op = spmorph.laplacian(shapes.harmonic_sphere({(2, 1): 0.2}, level=3), mass="fem")
     dense = spmorph.eigs(op, k=30, solver="dense").eigenvalues
-    for fac in ("cholmod", "superlu"):
-        if fac == "cholmod":
-            pytest.importorskip("cholespy", reason="cholespy (CHOLMOD) is not installed")
-        lam = spmorph.eigs(op, k=30, solver="arpack", factorization=fac)
-        np.testing.assert_allclose(lam.eigenvalues[1:], dense[1:], rtol=1e-9)
-        assert fac in lam.solver["factorization"]
+    lam = spmorph.eigs(op, k=30, solver="arpack", factorization="superlu")
+    np.testing.assert_allclose(lam.eigenvalues[1:], dense[1:], rtol=1e-9)
+    assert "superlu" in lam.solver["factorization"]
+
+
+@pytest.mark.parametrize(("factorization", "module"), [("cholespy", "cholespy"), ("scikit-sparse", "sksparse.cholmod")])
+def test_cholmod_backends_agree_with_dense(factorization, module):
+    pytest.importorskip(module, reason=f"{factorization} is not installed (optional CHOLMOD backend)")
+    op = spmorph.laplacian(shapes.harmonic_sphere({(2, 1): 0.2}, level=3), mass="fem")
+    dense = spmorph.eigs(op, k=30, solver="dense").eigenvalues
+    spec = spmorph.eigs(op, k=30, solver="arpack", factorization=factorization)
+    np.testing.assert_allclose(spec.eigenvalues[1:], dense[1:], rtol=1e-9)
+    assert spec.solver["factorization"] == f"cholmod ({factorization})"
 
 
 def test_several_components_give_several_zero_eigenvalues():

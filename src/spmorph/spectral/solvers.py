@@ -9,6 +9,7 @@ MMD ordering is far slower on meshes).  Small problems use dense LAPACK.
 
 from __future__ import annotations
 
+import importlib
 import logging
 import time
 from collections.abc import Callable
@@ -20,7 +21,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from .._typing import RngLike
-from ..errors import ConvergenceError, OptionError, check_choice
+from ..errors import ConvergenceError, MissingDependencyError, OptionError, check_choice
 from ..operators.base import LaplaceOperator
 from .spectrum import Spectrum, fix_signs
 
@@ -29,51 +30,78 @@ __all__ = ["eigs", "factorize", "backward_errors", "SOLVERS", "FACTORIZATIONS"]
 log = logging.getLogger(__name__)
 
 Solver = Literal["auto", "arpack", "dense"]
-Factorization = Literal["auto", "cholmod", "superlu"]
+Factorization = Literal["auto", "cholmod", "cholespy", "scikit-sparse", "superlu"]
 SOLVERS: tuple[str, ...] = ("auto", "arpack", "dense")
-FACTORIZATIONS: tuple[str, ...] = ("auto", "cholmod", "superlu")
+FACTORIZATIONS: tuple[str, ...] = ("auto", "cholmod", "cholespy", "scikit-sparse", "superlu")
+#: CHOLMOD through these packages, in order of preference: (factorization name, module)
+_CHOLMOD_BACKENDS = (("cholespy", "cholespy"), ("scikit-sparse", "sksparse.cholmod"))
 
 #: Below this many unknowns (or when k is close to n) the dense solver is used.
 DENSE_LIMIT = 600
 
 
-def _cholespy_available() -> bool:
+def _importable(module: str) -> bool:
     try:
-        import cholespy  # noqa: F401
+        importlib.import_module(module)
     except ImportError:
         return False
     return True
 
 
+def _cholespy_solver(A: sp.csr_array) -> Callable[[np.ndarray], np.ndarray]:
+    import cholespy
+
+    A = sp.csr_array(A)
+    A.sort_indices()
+    solver = cholespy.CholeskySolverD(
+        A.shape[0], A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(np.float64),
+        cholespy.MatrixType.CSR,
+    )
+
+    def solve(b: np.ndarray) -> np.ndarray:
+        b = np.ascontiguousarray(b, dtype=np.float64)
+        x = np.empty_like(b)
+        solver.solve(b, x)
+        return x
+
+    return solve
+
+
+def _scikit_sparse_solver(A: sp.csr_array) -> Callable[[np.ndarray], np.ndarray]:
+    from sksparse.cholmod import cholesky
+
+    return cholesky(sp.csc_matrix(A))
+
+
 def factorize(A: sp.csr_array, method: Factorization = "auto") -> tuple[Callable[[np.ndarray], np.ndarray], str]:
     """A solver ``b -> A⁻¹ b`` for a sparse symmetric positive definite ``A``, and its name.
 
-    ``"cholmod"`` uses the ``cholespy`` wheel (CHOLMOD with its own
-    fill-reducing ordering); ``"superlu"`` uses SciPy's SuperLU with COLAMD;
-    ``"auto"`` picks CHOLMOD when installed.
+    ``"cholespy"`` and ``"scikit-sparse"`` are CHOLMOD (with its own
+    fill-reducing ordering) through either package; ``"cholmod"`` takes the
+    first of them that is installed; ``"superlu"`` is SciPy's SuperLU with
+    COLAMD ordering; ``"auto"`` is CHOLMOD when installed, SuperLU otherwise.
+    cholespy installs from a wheel with no system library and is a
+    dependency of spmorph; scikit-sparse below 0.5 builds against Debian's
+    ``libsuitesparse-dev``.
     """
     check_choice("factorization", method, FACTORIZATIONS)
-    if method == "auto":
-        method = "cholmod" if _cholespy_available() else "superlu"
-    n = A.shape[0]
-    if method == "cholmod":
-        from .._optional import require
-
-        cholespy = require("cholespy", "fast", purpose="CHOLMOD factorizations")
-        A = sp.csr_array(A)
-        A.sort_indices()
-        solver = cholespy.CholeskySolverD(
-            n, A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(np.float64),
-            cholespy.MatrixType.CSR,
-        )
-
-        def solve(b: np.ndarray) -> np.ndarray:
-            b = np.ascontiguousarray(b, dtype=np.float64)
-            x = np.empty_like(b)
-            solver.solve(b, x)
-            return x
-
-        return solve, "cholmod (cholespy)"
+    if method in ("auto", "cholmod"):
+        backend = next((m for m, mod in _CHOLMOD_BACKENDS if _importable(mod)), None)
+        if backend is None and method == "cholmod":
+            raise MissingDependencyError(
+                "CHOLMOD needs cholespy (pip install cholespy) or scikit-sparse; neither is importable"
+            )
+        method = backend or "superlu"
+    if method == "cholespy":
+        if not _importable("cholespy"):
+            raise MissingDependencyError("factorization='cholespy' needs cholespy: pip install cholespy")
+        return _cholespy_solver(A), "cholmod (cholespy)"
+    if method == "scikit-sparse":
+        if not _importable("sksparse.cholmod"):
+            raise MissingDependencyError(
+                "factorization='scikit-sparse' needs scikit-sparse (with SuiteSparse): pip install scikit-sparse"
+            )
+        return _scikit_sparse_solver(A), "cholmod (scikit-sparse)"
     lu = spla.splu(sp.csc_matrix(A), permc_spec="COLAMD", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
     return lu.solve, "superlu (COLAMD)"
 
@@ -194,7 +222,7 @@ def eigs(
         check for missed degenerate copies; ``"dense"``: LAPACK on dense
         matrices (n up to a few thousand); ``"auto"``: dense for small
         problems, ARPACK otherwise.
-    factorization : {"auto", "cholmod", "superlu"}
+    factorization : {"auto", "cholmod", "cholespy", "scikit-sparse", "superlu"}
         The sparse factorization of ``L − σM`` (see :func:`factorize`).
     sigma : float, optional
         The shift; default slightly below zero, ``−1e-5 · mean(diag L / diag M)``.
