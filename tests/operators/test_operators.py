@@ -160,7 +160,7 @@ def test_laplacian_of_x_squared_on_the_sphere_converges():
 def test_libigl_sign_and_unpacking(tetrahedron):
     op = laplacian(tetrahedron)
     L, M = op
-    assert (op.to_libigl_sign() + L).nnz == 0 or abs(op.to_libigl_sign() + L).max() == 0
+    assert abs(op.to_libigl_sign() + L).max() == 0
     assert M is op.mass and "cotan" in repr(op)
 
 

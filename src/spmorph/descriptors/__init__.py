@@ -41,9 +41,7 @@ def shape_dna(spectrum: Spectrum, k: int | None = None, *, normalization: str = 
     >>> np.round(shape_dna(spec) / (4 * np.pi), 1)   # ≈ l(l+1) on the unit sphere (coarse mesh)
     array([2. , 2. , 2. , 5.9])
     """
-    lam = spectrum.normalized("area" if normalization == "area" else normalization)
-    raw = spectrum.eigenvalues
-    nonzero = lam[raw > 1e-8 * max(float(np.max(np.abs(raw))), 1e-300)]
+    nonzero = spectrum.normalized(normalization)[spectrum.nonzero]
     if k is not None:
         if not 1 <= k <= nonzero.size:
             raise OptionError(f"k must lie in 1..{nonzero.size} (non-zero eigenvalues available); got {k}")
@@ -77,11 +75,10 @@ def distance_matrix(dnas: Sequence[FloatArray], *, metric: str = "euclidean") ->
 
 
 def _nonzero(spectrum: Spectrum) -> tuple[FloatArray, FloatArray]:
-    lam = spectrum.eigenvalues
-    keep = lam > 1e-8 * max(float(lam[-1]), 1e-300)
+    keep = spectrum.nonzero
     if keep.sum() < 2:
         raise OptionError("kernel signatures need at least two non-zero eigenvalues")
-    return lam[keep], spectrum.eigenvectors[:, keep]
+    return spectrum.eigenvalues[keep], spectrum.eigenvectors[:, keep]
 
 
 def heat_kernel_signature(spectrum: Spectrum, times: FloatArray | None = None, *, n_times: int = 100) -> FloatArray:

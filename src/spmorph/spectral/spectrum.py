@@ -128,6 +128,14 @@ class Spectrum:
         return len(self)
 
     @cached_property
+    def nonzero(self) -> np.ndarray:
+        """(k,) bool: eigenvalues above ``1e-8 · max |λ|`` (zero ones: one per component, Neumann)."""
+        lam = self.eigenvalues
+        mask = lam > 1e-8 * max(float(np.max(np.abs(lam), initial=0.0)), 1e-300)
+        mask.flags.writeable = False
+        return mask
+
+    @cached_property
     def total_mass(self) -> float:
         """``1ᵀ M 1``: the area for geometric operators, ``n`` for ``M = I``."""
         if self.mass is None:
@@ -150,7 +158,7 @@ class Spectrum:
         if how in ("mass", "area"):
             return self.eigenvalues * self.total_mass
         if how == "first":
-            nz = self.eigenvalues[self.eigenvalues > 1e-8 * max(1.0, float(self.eigenvalues[-1]))]
+            nz = self.eigenvalues[self.nonzero]
             if nz.size == 0:
                 raise OptionError("no non-zero eigenvalue to normalize by")
             return self.eigenvalues / nz[0]
