@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable, Sequence
+from numbers import Integral, Real
 
 import numpy as np
 
@@ -32,10 +33,15 @@ __all__ = [
     "DataNotFoundError",
     "OutputExistsError",
     "ConvergenceError",
+    "TimeLimitError",
+    "ResourceLimitError",
     "MissingDependencyError",
     "describe_indices",
     "check_choice",
     "check_positive",
+    "check_integer",
+    "check_number",
+    "check_rng",
 ]
 
 
@@ -170,6 +176,14 @@ class ConvergenceError(SpmorphError, RuntimeError):
         super().__init__(message)
 
 
+class TimeLimitError(ConvergenceError):
+    """A computation ran past the ``time_limit`` it was given."""
+
+
+class ResourceLimitError(SpmorphError, MemoryError):
+    """A structure would need more memory than the limit (``SPMORPH_MAX_BYTES``); nothing was allocated."""
+
+
 class MissingDependencyError(SpmorphError, ImportError):
     """An optional dependency is not installed; the message names the extra."""
 
@@ -194,3 +208,105 @@ def check_choice(option: str, value: object, valid: Iterable[str]) -> str:
         listed = ", ".join(repr(v) for v in valid)
         raise OptionError(f"unknown {option} {value!r}; valid values are {listed}")
     return value  # type: ignore[return-value]
+
+
+def check_integer(option: str, value: object, *, minimum: int | None = None, maximum: int | None = None) -> int:
+    """Return ``value`` as an ``int`` if it is an integer (not a bool) within ``[minimum, maximum]``.
+
+    Raises
+    ------
+    OptionError
+        Naming the option, the value and the valid range.
+
+    Examples
+    --------
+    >>> check_integer("k", 5, minimum=1)
+    5
+    >>> check_integer("k", 0, minimum=1)
+    Traceback (most recent call last):
+    ...
+    spmorph.errors.OptionError: k must be an integer >= 1; got 0
+    """
+    if minimum is not None and maximum is not None:
+        wanted = f"an integer in [{minimum}, {maximum}]"
+    elif minimum is not None:
+        wanted = f"an integer >= {minimum}"
+    elif maximum is not None:
+        wanted = f"an integer <= {maximum}"
+    else:
+        wanted = "an integer"
+    if isinstance(value, bool) or not isinstance(value, Integral):
+        raise OptionError(f"{option} must be {wanted}; got {value!r}")
+    v = int(value)
+    if (minimum is not None and v < minimum) or (maximum is not None and v > maximum):
+        raise OptionError(f"{option} must be {wanted}; got {v}")
+    return v
+
+
+def check_number(
+    option: str,
+    value: object,
+    *,
+    minimum: float | None = None,
+    maximum: float | None = None,
+    strict: bool = False,
+) -> float:
+    """Return ``value`` as a finite ``float`` within ``[minimum, maximum]`` (open bounds with ``strict``).
+
+    Booleans, strings, NaN and infinities are refused.
+
+    Raises
+    ------
+    OptionError
+        Naming the option, the value and the valid range.
+
+    Examples
+    --------
+    >>> check_number("tol", 1e-8, minimum=0)
+    1e-08
+    >>> check_number("sigma", float("nan"))
+    Traceback (most recent call last):
+    ...
+    spmorph.errors.OptionError: sigma must be a finite number; got nan
+    """
+    lo, hi = ("(", ")") if strict else ("[", "]")
+    if minimum is not None and maximum is not None:
+        wanted = f"a finite number in {lo}{minimum}, {maximum}{hi}"
+    elif minimum is not None:
+        wanted = f"a finite number {'>' if strict else '>='} {minimum}"
+    elif maximum is not None:
+        wanted = f"a finite number {'<' if strict else '<='} {maximum}"
+    else:
+        wanted = "a finite number"
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise OptionError(f"{option} must be {wanted}; got {value!r}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise OptionError(f"{option} must be {wanted}; got {v}")
+    if minimum is not None and (v < minimum or (strict and v == minimum)):
+        raise OptionError(f"{option} must be {wanted}; got {v}")
+    if maximum is not None and (v > maximum or (strict and v == maximum)):
+        raise OptionError(f"{option} must be {wanted}; got {v}")
+    return v
+
+
+def check_rng(option: str, value: object) -> np.random.Generator:
+    """A :class:`numpy.random.Generator` from a seed (a non-negative integer), a Generator, or None.
+
+    Raises
+    ------
+    OptionError
+        For anything else (a string, a float, a negative seed).
+
+    Examples
+    --------
+    >>> bool(check_rng("rng", 0).integers(10) == check_rng("rng", 0).integers(10))
+    True
+    """
+    if isinstance(value, np.random.Generator):
+        return value
+    if value is None or (isinstance(value, Integral) and not isinstance(value, bool) and int(value) >= 0):
+        return np.random.default_rng(value)  # type: ignore[arg-type]
+    if isinstance(value, np.random.SeedSequence | np.random.BitGenerator):
+        return np.random.default_rng(value)
+    raise OptionError(f"{option} must be a non-negative integer seed, a numpy Generator or None; got {value!r}")

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import logging
-import os
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from itertools import chain
@@ -11,7 +10,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import FormatError, OptionError
+from .._limits import DEFAULT_MAX_BYTES, format_bytes, max_bytes
+from ..errors import FormatError
 
 __all__ = [
     "MeshData",
@@ -28,53 +28,6 @@ __all__ = [
 ]
 
 logger = logging.getLogger("spmorph.io")
-
-#: The default memory limit of the readers (4 GiB): a file whose declared element counts, or whose
-#: size, would need more is refused before anything is allocated.  ``SPMORPH_MAX_BYTES`` overrides it.
-DEFAULT_MAX_BYTES = 4 * 2**30
-
-
-def max_bytes() -> int:
-    """The readers' memory limit in bytes: ``$SPMORPH_MAX_BYTES`` if set, else :data:`DEFAULT_MAX_BYTES`.
-
-    Read at every call, so that a process (or a test) can change it.
-
-    Raises
-    ------
-    OptionError
-        If ``SPMORPH_MAX_BYTES`` is not a positive integer (``1e9``-style floats are accepted).
-
-    Examples
-    --------
-    >>> max_bytes() >= 1
-    True
-    """
-    text = os.environ.get("SPMORPH_MAX_BYTES", "").strip()
-    if not text:
-        return DEFAULT_MAX_BYTES
-    try:
-        value = int(float(text)) if any(c in text for c in ".eE") else int(text)
-    except (ValueError, OverflowError):
-        value = 0
-    if value < 1:
-        raise OptionError(f"SPMORPH_MAX_BYTES must be a positive number of bytes; got {text!r}")
-    return value
-
-
-def format_bytes(n: float) -> str:
-    """``n`` bytes as a short human-readable size (binary units).
-
-    Examples
-    --------
-    >>> format_bytes(512), format_bytes(3 * 2**30), format_bytes(2.4e13)
-    ('512 B', '3.0 GiB', '21.8 TiB')
-    """
-    for unit in ("B", "KiB", "MiB", "GiB", "TiB", "PiB"):
-        if abs(n) < 1024 or unit == "PiB":
-            return f"{int(n)} B" if unit == "B" else f"{n:.1f} {unit}"
-        n /= 1024
-    raise AssertionError("unreachable")  # pragma: no cover
-
 
 def check_memory(path: Path, element: str, count: int, bytes_each: int, *, file_size: int | None = None) -> None:
     """Refuse (with :class:`FormatError`) a declared ``count`` of ``element`` that would exceed :func:`max_bytes`.
