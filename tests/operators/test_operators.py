@@ -232,3 +232,14 @@ def test_matches_lapy(shared_data):
         lam_ref, _ = solver.eigs(k=20)
         lam = spmorph.eigs(L, k=20).eigenvalues
         np.testing.assert_allclose(lam[1:], lam_ref[1:], rtol=1e-8)
+
+
+def test_solvable_methods_are_those_that_give_a_stiffness_and_mass_pair():
+    from spmorph.operators import METHODS, SOLVABLE_METHODS, LaplaceOperator
+
+    mesh = spmorph.shapes.icosphere(1)
+    for method in METHODS:
+        if method in ("burago", "belkin-niyogi"):
+            continue  # point clouds only
+        op = spmorph.laplacian(mesh, method)
+        assert isinstance(op, LaplaceOperator) == (method in SOLVABLE_METHODS), method

@@ -15,10 +15,12 @@ from ._registry import OperatorInfo, build, option_names, registered
 from .base import LaplaceOperator
 from .cotan import MASS_KINDS
 
-__all__ = ["LaplaceOperator", "OperatorInfo", "laplacian", "operators", "option_names", "METHODS", "MASS_KINDS"]
+__all__ = ["LaplaceOperator", "OperatorInfo", "laplacian", "operators", "option_names", "METHODS", "SOLVABLE_METHODS", "MASS_KINDS"]
 
 #: Every method name :func:`laplacian` accepts, in the order ``spmorph operators`` lists them.
 METHODS: tuple[str, ...] = tuple(i.method for i in registered())
+#: The methods whose operators have a spectrum (a stiffness and a mass matrix), for commands that solve.
+SOLVABLE_METHODS: tuple[str, ...] = tuple(i.method for i in registered() if i.solvable)
 
 
 def operators() -> tuple[OperatorInfo, ...]:

@@ -22,12 +22,17 @@ __all__ = ["OperatorInfo", "register_operator", "build", "registered", "option_n
 
 @dataclass(frozen=True)
 class OperatorInfo:
-    """One discretization: its method name, options, and the paper behind it."""
+    """One discretization: its method name, options, and the paper behind it.
+
+    ``solvable`` is False for a method that only ever gives an apply-only
+    operator (no symmetric stiffness and mass pair, so no spectrum).
+    """
 
     method: str
     summary: str
     options: str
     reference: str
+    solvable: bool = True
 
 
 @dataclass(frozen=True)
@@ -48,18 +53,20 @@ def register_operator(
     reference: str,
     options: Mapping[str, str],
     geometry: tuple[type, ...] = (TriMesh,),
+    solvable: bool = True,
 ) -> Callable[[Callable[..., Any]], Callable[..., Any]]:
     """Register ``build(geometry, **options)`` as :func:`spmorph.laplacian`'s ``method``.
 
     ``options`` maps each keyword the builder accepts to a short description
-    (``spmorph operators`` prints them); ``geometry`` lists the accepted types.
+    (``spmorph operators`` prints them); ``geometry`` lists the accepted types;
+    ``solvable=False`` marks a method whose operators have ``apply`` only.
     """
 
     def decorate(fn: Callable[..., Any]) -> Callable[..., Any]:
         if method in _REGISTRY:
             raise ValueError(f"operator {method!r} is registered twice")
         listed = "; ".join(f"{k}: {v}" for k, v in options.items()) or "none"
-        info = OperatorInfo(method, summary, listed, reference)
+        info = OperatorInfo(method, summary, listed, reference, solvable)
         _REGISTRY[method] = _Entry(info, fn, geometry, tuple(options))
         return fn
 

@@ -425,6 +425,7 @@ def _desbrun2(
     summary="Green's formula on the 1-ring with edge-length weights over the 1-ring area (not symmetric; apply only)",
     reference="Mayer 2001, as written by Xu 2004; Afrose & Shen 2016",
     options=_OPTION_DEGENERATE,
+    solvable=False,
 )
 def _mayer(mesh: TriMesh, *, degenerate: DegeneratePolicy = "raise") -> ApplyOnlyOperator:
     """Mayer: ``Δf(vᵢ) = 1/A₁(i) Σⱼ (|v_a − vⱼ| + |v_b − vⱼ|) / (2|vᵢ − vⱼ|) (fⱼ − fᵢ)``.
