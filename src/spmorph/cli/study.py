@@ -44,14 +44,15 @@ def write_study(result: StudyResult, out: Path) -> list[Path]:
     from ..viz import draw
 
     out.mkdir(parents=True, exist_ok=True)
-    written = [write_csv(out / f"{t.name}.csv", t.header, t.rows()) for t in result.tables]
+    written = [write_csv(out / f"{t.name}.csv", t.header, t.rows()) for t in result.output_tables()]
     written += [draw(spec, out) for spec in result.figures]
     written.append(write_json(out / "parameters.json", {"study": result.name, **dict(result.parameters)}))
     report = out / "report.md"
     from .._files import atomic_output
 
     with atomic_output(report, overwrite=True) as tmp:
-        tmp.write_text(result.report if result.report.endswith("\n") else result.report + "\n")
+        report_text = result.full_report()
+        tmp.write_text(report_text if report_text.endswith("\n") else report_text + "\n")
     written.append(report)
     return written
 

@@ -4,6 +4,7 @@ Run them with ``spmorph study NAME --out DIR``; the library functions never
 print and never draw (:mod:`spmorph.viz.figures` draws the figure specs).
 """
 
+from .claims import Claim, claims_markdown, claims_table
 from .results import (
     BarFigure,
     ContourFigure,
@@ -28,4 +29,7 @@ __all__ = [
     "ViewerSpec",
     "FigureSpec",
     "markdown_table",
+    "Claim",
+    "claims_table",
+    "claims_markdown",
 ]

@@ -9,13 +9,16 @@ from __future__ import annotations
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import TypeAlias
+from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
 
 from .._typing import FloatArray
 from ..errors import ArrayShapeError
 from ..geometry import TriMesh
+
+if TYPE_CHECKING:
+    from .claims import Claim
 
 __all__ = [
     "Table",
@@ -196,7 +199,9 @@ class StudyResult:
 
     ``report`` refers to figures by file name (``<name>.png`` or
     ``<name>.html``) and to tables as ``<name>.csv``, as ``spmorph study``
-    writes them side by side.
+    writes them side by side.  ``claims`` is the ledger of the source's
+    claims (:mod:`spmorph.studies.claims`): :meth:`output_tables` adds it as
+    the ``claims`` table and :meth:`full_report` opens the report with it.
     """
 
     name: str
@@ -204,6 +209,25 @@ class StudyResult:
     figures: tuple[FigureSpec, ...]
     report: str
     parameters: Mapping[str, object] = field(default_factory=dict)
+    claims: tuple[Claim, ...] = ()
+
+    def output_tables(self) -> tuple[Table, ...]:
+        """The tables to write: the claims ledger first (when there is one), then the study's own."""
+        from .claims import claims_table
+
+        return ((claims_table(self.claims),) if self.claims else ()) + self.tables
+
+    def full_report(self) -> str:
+        """The Markdown report with the claims ledger after its title line (failures first)."""
+        from .claims import claims_markdown
+
+        ledger = claims_markdown(self.claims)
+        if not ledger:
+            return self.report
+        head, sep, rest = self.report.partition("\n")
+        if head.startswith("# "):
+            return f"{head}\n\n{ledger}\n{rest.lstrip()}"
+        return f"{ledger}\n{self.report}"
 
     def table(self, name: str) -> Table:
         for t in self.tables:
