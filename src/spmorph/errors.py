@@ -29,6 +29,8 @@ __all__ = [
     "OrientationError",
     "UnreferencedVertexError",
     "FormatError",
+    "MissingFileError",
+    "FilePermissionError",
     "OptionError",
     "DataNotFoundError",
     "OutputExistsError",
@@ -148,6 +150,19 @@ class FormatError(SpmorphError, ValueError):
         self.detail = message
         where = f"{self.path}, line {line}" if line is not None else self.path
         super().__init__(f"{where}: {message}")
+
+
+class MissingFileError(FormatError, FileNotFoundError):
+    """An input file (a mesh, a material library, a texture image) does not exist.
+
+    Both a :class:`FormatError` (with its ``path``) and a
+    :class:`FileNotFoundError`, so ``except FileNotFoundError`` and
+    ``except OSError`` catch it as they would for ``open``.
+    """
+
+
+class FilePermissionError(FormatError, PermissionError):
+    """An input file exists but may not be read; also a :class:`PermissionError`."""
 
 
 class DataNotFoundError(SpmorphError, FileNotFoundError):

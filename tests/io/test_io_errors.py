@@ -60,7 +60,7 @@ def test_missing_file_and_directory(tmp_path: Path, fmt: str) -> None:
 
 
 def test_unknown_format(tmp_path: Path) -> None:
-    with pytest.raises(OptionError, match="'ply', 'obj', 'off', 'stl', 'vtk', 'vtu'"):
+    with pytest.raises(OptionError, match="'ply', 'obj', 'off', 'stl', 'vtk', 'vtp', 'vtu'"):
         spmorph.io.read(tmp_path / "mesh.xyz")
     with pytest.raises(OptionError, match="valid values are"):
         spmorph.io.write(tmp_path / "mesh.ply", spmorph.shapes.icosphere(0), format="glb")

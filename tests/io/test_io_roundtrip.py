@@ -2,12 +2,12 @@
 
 Tolerances, by what each writer stores:
 
-* PLY (binary and ASCII), OBJ, OFF, VTK (both), VTU binary, STL ASCII:
-  positions exact (float64, or shortest round-trip decimal repr);
+* PLY, VTK, VTP, VTU (binary and ASCII), OBJ, OFF, STL ASCII: positions
+  exact (float64, or shortest round-trip decimal repr);
 * STL binary: float32 — positions equal ``float32(x)`` exactly;
-* VTU ASCII: meshio prints 12 significant digits — relative 1e-11;
-* colours (k/255) exact wherever stored (8-bit in PLY/OFF/VTK/VTU, repr in
-  OBJ); texture coordinates with the position tolerance of the format;
+* colours (k/255) exact wherever stored (8-bit in PLY/OFF/VTK/VTP/VTU, repr
+  in OBJ; OFF only with ``colors=True``, as COFF); texture coordinates with
+  the position tolerance of the format;
 * faces equal, except STL, which has no shared vertices: there the
   triangle soups ``V[F]`` are compared.
 """
@@ -25,10 +25,8 @@ from io_helpers import meshes
 import spmorph
 from spmorph.geometry import TriMesh
 
-COLORS = {"ply", "obj", "off", "vtk", "vtu"}
-UVS = {"ply", "obj", "off", "vtk", "vtu"}
 CASES = [(fmt, binary) for fmt in spmorph.io.FORMATS for binary in (True, False)
-         if binary or fmt in {"ply", "stl", "vtk", "vtu"}]
+         if binary or fmt in {"ply", "stl", "vtk", "vtp", "vtu"}]
 
 
 def _expected_positions(V: np.ndarray, fmt: str, binary: bool) -> np.ndarray:
@@ -38,15 +36,12 @@ def _expected_positions(V: np.ndarray, fmt: str, binary: bool) -> np.ndarray:
 
 
 def _check_close(actual: np.ndarray, expected: np.ndarray, fmt: str, binary: bool) -> None:
-    if fmt == "vtu" and not binary:
-        np.testing.assert_allclose(actual, expected, rtol=1e-11, atol=0)
-    else:
-        np.testing.assert_array_equal(actual, expected)
+    np.testing.assert_array_equal(actual, expected)
 
 
 def roundtrip(mesh: TriMesh, fmt: str, binary: bool, folder: Path) -> TriMesh:
     path = folder / f"mesh.{fmt}"
-    spmorph.io.write(path, mesh, binary=binary, overwrite=True)
+    spmorph.io.write(path, mesh, binary=binary, colors=True, overwrite=True)
     return spmorph.io.read(path)
 
 
@@ -78,13 +73,13 @@ def test_roundtrip(fmt: str, binary: bool, mesh: TriMesh) -> None:
         assert back.uvs is None
 
 
-@pytest.mark.parametrize("fmt", ["ply", "obj", "off"])
+@pytest.mark.parametrize("fmt", ["ply", "obj", "off", "vtk", "vtp", "vtu"])
 @settings(max_examples=15, deadline=None)
 @given(mesh=meshes(colors=True, uvs=False))
 def test_point_cloud_reads_the_vertices(fmt: str, mesh: TriMesh) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / f"mesh.{fmt}"
-        spmorph.io.write(path, mesh)
+        spmorph.io.write(path, mesh, colors=True)
         cloud = spmorph.io.read_point_cloud(path)
     np.testing.assert_array_equal(cloud.points, mesh.vertices)
     np.testing.assert_array_equal(cloud.colors, mesh.colors)
@@ -112,7 +107,7 @@ def test_colour_quantization_rounds(tmp_path: Path) -> None:
     """Colours that are not k/255 are written as round(255 c)."""
     c = np.array([[0.0, 0.5, 1.0], [0.2, 0.002, 0.998], [1 / 3, 2 / 3, 0.999]])
     mesh = TriMesh(np.eye(3), [[0, 1, 2]], colors=c)
-    for fmt in ("ply", "off", "vtk", "vtu"):
+    for fmt in ("ply", "off", "vtk", "vtp", "vtu"):
         back = roundtrip(mesh, fmt, True, tmp_path)
         np.testing.assert_array_equal(back.colors * 255, np.rint(c * 255))
     back = roundtrip(mesh, "obj", True, tmp_path)

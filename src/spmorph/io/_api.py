@@ -12,17 +12,17 @@ import numpy as np
 from .._files import atomic_output
 from ..errors import FormatError, MeshError, OptionError, check_choice
 from ..geometry.mesh import PointCloud, TriMesh
-from ._common import DEFAULT_MAX_BYTES, MeshData, check_file_size, max_bytes
+from ._common import DEFAULT_MAX_BYTES, MeshData, max_bytes
 from ._obj import ObjData
 
 __all__ = ["FORMATS", "MeshFormat", "format_of", "read", "read_point_cloud", "write", "DEFAULT_MAX_BYTES", "max_bytes"]
 
 logger = logging.getLogger("spmorph.io")
 
-MeshFormat = Literal["ply", "obj", "off", "stl", "vtk", "vtu"]
+MeshFormat = Literal["ply", "obj", "off", "stl", "vtk", "vtp", "vtu"]
 #: The formats :func:`read` and :func:`write` know, by name (and file suffix).
 FORMATS: tuple[str, ...] = get_args(MeshFormat)
-_POINT_FORMATS = ("ply", "obj", "off")
+_POINT_FORMATS = ("ply", "obj", "off", "vtk", "vtp", "vtu")
 
 
 def format_of(path: str | os.PathLike[str], format: str | None = None) -> str:
@@ -50,12 +50,11 @@ def format_of(path: str | os.PathLike[str], format: str | None = None) -> str:
 
 
 def _read_data(path: Path, fmt: str, *, faces: bool) -> tuple[MeshData, ObjData | None]:
-    """The format reader's record, and for OBJ the parsed file with its per-corner UVs."""
-    if not path.exists():
-        raise FormatError(path, "no such file")
-    if path.is_dir():
-        raise FormatError(path, "is a directory, not a mesh file")
-    check_file_size(path)
+    """The format reader's record, and for OBJ the parsed file with its per-corner UVs.
+
+    Every reader opens its file through :func:`spmorph.io._common.open_input`
+    (regular files only, at most :func:`max_bytes`).
+    """
     if fmt == "ply":
         from ._ply import read_ply
 
@@ -69,9 +68,17 @@ def _read_data(path: Path, fmt: str, *, faces: bool) -> tuple[MeshData, ObjData 
         from ._off import read_off
 
         return read_off(path, faces=faces), None
-    from ._meshio import read_meshio
+    if fmt == "stl":
+        from ._stl import read_stl
 
-    return read_meshio(path, fmt), None
+        return read_stl(path), None
+    if fmt == "vtk":
+        from ._vtk import read_vtk
+
+        return read_vtk(path, faces=faces), None
+    from ._vtkxml import read_vtk_xml
+
+    return read_vtk_xml(path, fmt, faces=faces), None
 
 
 def read(
@@ -80,15 +87,17 @@ def read(
     format: MeshFormat | None = None,
     texture_colors: bool = False,
     texture: str | os.PathLike[str] | None = None,
+    allow_external_textures: bool = False,
 ) -> TriMesh:
-    """Read a triangle mesh from a PLY, OBJ, OFF, STL, VTK or VTU file.
+    """Read a triangle mesh from a PLY, OBJ, OFF, STL, legacy VTK, VTP or VTU file.
 
     Parameters
     ----------
     path : str or path-like
-        The file.  Its suffix (any case) gives the format unless ``format``
-        is given.
-    format : {"ply", "obj", "off", "stl", "vtk", "vtu"}, optional
+        The file: a regular file (FIFOs, devices and sockets are refused, so
+        that nothing blocks or reads without end).  Its suffix (any case)
+        gives the format unless ``format`` is given.
+    format : {"ply", "obj", "off", "stl", "vtk", "vtp", "vtu"}, optional
         The format, overriding the suffix.
     texture_colors : bool, default False
         OBJ only: bake the texture image into per-vertex colours, replacing
@@ -101,7 +110,13 @@ def read(
         for its stem or a ``_``-separated prefix of it
         (``spot_triangulated.obj`` finds ``spot_texture.png``).
     texture : str or path-like, optional
-        The texture image to bake; implies ``texture_colors=True``.
+        The texture image to bake; implies ``texture_colors=True``.  Taken
+        as given (it is the caller's choice, not the file's).
+    allow_external_textures : bool, default False
+        Let the file's ``mtllib`` and ``map_Kd`` paths lead outside the
+        OBJ file's folder (``../``, absolute paths, symbolic links out of
+        it); by default they are refused, so that a downloaded model cannot
+        make spmorph read other files.  CLI: ``--allow-external-textures``.
 
     Returns
     -------
@@ -113,12 +128,17 @@ def read(
 
     Raises
     ------
+    MissingFileError
+        No such file; a :class:`FileNotFoundError` too.
+    FilePermissionError
+        The file may not be read; a :class:`PermissionError` too.
     FormatError
-        The file is missing, malformed, truncated, or has no faces; or its
-        size or the element counts its header declares would need more
-        memory than :func:`~spmorph.io.max_bytes` (``SPMORPH_MAX_BYTES``,
-        default 4 GiB), checked before anything is allocated.  The message
-        names the file (and the line, for text formats).
+        The file is not a regular file, is malformed, truncated, or has no
+        faces; or its size, its parse, or the element counts its header
+        declares would need more memory than :func:`~spmorph.io.max_bytes`
+        (``SPMORPH_MAX_BYTES``, default 4 GiB), checked before anything is
+        allocated.  The message names the file (and the line, for text
+        formats).
     MeshError
         The data parse but do not make a valid mesh (NaN coordinates, a
         face index out of range in a binary file); the message names the file.
@@ -156,7 +176,8 @@ def read(
         obj = cast(ObjData, obj)  # fmt == "obj"
         if not (obj.corner_uv >= 0).any():
             raise FormatError(path, "texture_colors=True, but no face corner has a texture coordinate (vt)")
-        image_path = Path(texture) if texture is not None else find_texture(path, obj)
+        image_path = (Path(texture) if texture is not None
+                      else find_texture(path, obj, allow_external=bool(allow_external_textures)))
         has_uv = (obj.corner_uv >= 0)[..., None]
         cuv = np.where(has_uv, obj.uv_table[np.maximum(obj.corner_uv, 0)], np.nan)
         colors = bake_texture_colors(load_texture(image_path), obj.faces, cuv, data.vertices.shape[0])
@@ -167,20 +188,22 @@ def read(
         raise exc.with_path(str(path)) from None
 
 
-def read_point_cloud(path: str | os.PathLike[str], *, format: Literal["ply", "obj", "off"] | None = None) -> PointCloud:
-    """Read the vertices of a PLY, OBJ or OFF file as a point cloud (faces, if any, are ignored).
+def read_point_cloud(
+    path: str | os.PathLike[str], *, format: Literal["ply", "obj", "off", "vtk", "vtp", "vtu"] | None = None
+) -> PointCloud:
+    """Read the vertices of a PLY, OBJ, OFF, VTK, VTP or VTU file as a point cloud (faces are ignored).
 
     Parameters
     ----------
     path : str or path-like
-    format : {"ply", "obj", "off"}, optional
+    format : {"ply", "obj", "off", "vtk", "vtp", "vtu"}, optional
         Overrides the suffix.
 
     Returns
     -------
     PointCloud
-        Points in file order, with normals (PLY ``nx ny nz``, ``NOFF``) and
-        colours when the file has them.
+        Points in file order, with normals (PLY ``nx ny nz``, ``NOFF``, VTK
+        ``NORMALS``) and colours when the file has them.
 
     Raises
     ------
@@ -213,7 +236,8 @@ def write(
     mesh: TriMesh,
     *,
     format: MeshFormat | None = None,
-    binary: bool = True,
+    binary: bool | None = None,
+    colors: bool | None = None,
     overwrite: bool = False,
 ) -> None:
     """Write a triangle mesh, atomically.
@@ -223,10 +247,19 @@ def write(
     path : str or path-like
         The output file; its suffix gives the format unless ``format`` is given.
     mesh : TriMesh
-    format : {"ply", "obj", "off", "stl", "vtk", "vtu"}, optional
-    binary : bool, default True
-        Binary PLY (little-endian), STL, VTK, VTU (zlib-compressed); False
-        for their ASCII forms.  OBJ and OFF are always text.
+    format : {"ply", "obj", "off", "stl", "vtk", "vtp", "vtu"}, optional
+    binary : bool, optional
+        Binary PLY (little-endian), STL, legacy VTK (big-endian), VTP and
+        VTU (appended raw data, zlib-compressed); False for their ASCII
+        forms.  The default is binary, except for legacy ``.vtk``, which is
+        ASCII (the only form lapy's ``TriaMesh.read_vtk`` reads).  OBJ and
+        OFF are always text.
+    colors : bool, optional
+        Write the mesh's vertex colours.  The default writes them where the
+        usual readers of the format understand them: every format but OFF,
+        which is written as plain ``OFF`` (``COFF`` is read by neither lapy
+        nor VTK) unless ``colors=True``.  ``colors=False`` drops them
+        everywhere.  CLI: ``spmorph convert --colors``.
     overwrite : bool, default False
         Replace an existing file; otherwise an existing ``path`` raises
         :class:`~spmorph.errors.OutputExistsError`.
@@ -237,15 +270,17 @@ def write(
 
     ========  ======================  ===============  ========
     format    positions               colours          uvs
-    ========  ======================  ===============  ========
-    ply       float64 (exact)         uchar (8-bit)    s, t
-    obj       shortest repr (exact)   float (exact)    vt
-    off       shortest repr (exact)   0..255 (8-bit)   ST
-    stl       float32                 —                —
-    vtk       float64 (exact)         uint8 RGB(A)     uvs
-    vtu       float64 (exact; ASCII:  uint8 RGB(A)     uvs
-              12 digits)
-    ========  ======================  ===============  ========
+    ========  ======================  ===================  ========
+    ply       float64 (exact)         uchar (8-bit)        s, t
+    obj       shortest repr (exact)   float (exact)        vt
+    off       shortest repr (exact)   COFF 0..255, if      ST
+                                      ``colors=True``
+    stl       binary float32; ASCII   —                    —
+              shortest repr (exact)
+    vtk       double (exact)          uint8 ``RGB(A)``     uvs
+                                      ``SCALARS``
+    vtp, vtu  Float64 (exact)         UInt8 ``RGB(A)``     uvs
+    ========  ======================  ===================  ========
 
     8-bit colours are ``round(255 c)``.  The data go to a temporary file in
     the same directory, which is renamed over ``path`` only when complete;
@@ -270,8 +305,17 @@ def write(
     F = np.asarray(mesh.faces)
     C = None if mesh.colors is None else np.asarray(mesh.colors)
     UV = None if mesh.uvs is None else np.asarray(mesh.uvs)
+    if colors is None:
+        if fmt == "off" and C is not None:
+            logger.info("%s: written as plain OFF without its vertex colours; pass colors=True for COFF", path)
+        keep = fmt != "off"
+    else:
+        keep = bool(colors)
+    if not keep:
+        C = None
+    as_binary = (fmt != "vtk") if binary is None else bool(binary)
     with atomic_output(path, overwrite=overwrite) as tmp:
-        _write_data(tmp, fmt, mesh, V, F, C, UV, binary=bool(binary), comment=comment)
+        _write_data(tmp, fmt, mesh, V, F, C, UV, binary=as_binary, comment=comment)
     logger.debug("wrote %s (%s, %d vertices, %d faces)", path, fmt, mesh.n_vertices, mesh.n_faces)
 
 
@@ -299,12 +343,17 @@ def _write_data(tmp: Path, fmt: str, mesh: TriMesh, V: np.ndarray, F: np.ndarray
         from ._off import write_off
 
         write_off(tmp, V, F, C, UV, comment=comment)
-    else:
-        from ._meshio import write_meshio
+    elif fmt == "stl":
+        from ._stl import write_stl
 
-        normals = None
-        if fmt == "stl":
-            normals = np.asarray(mesh.face_normals)
-            if C is not None or UV is not None:
-                logger.info("%s: STL stores no vertex colours or texture coordinates; they are not written", tmp)
-        write_meshio(tmp, fmt, V, F, C, UV, normals, binary=binary)
+        if C is not None or UV is not None:
+            logger.info("%s: STL stores no vertex colours or texture coordinates; they are not written", tmp)
+        write_stl(tmp, V, F, np.asarray(mesh.face_normals), binary=binary, comment=comment)
+    elif fmt == "vtk":
+        from ._vtk import write_vtk
+
+        write_vtk(tmp, V, F, C, UV, binary=binary, comment=comment)
+    else:
+        from ._vtkxml import write_vtk_xml
+
+        write_vtk_xml(tmp, fmt, V, F, C, UV, binary=binary, comment=comment)

@@ -2,28 +2,38 @@
 
 from __future__ import annotations
 
+import errno
+import fcntl
 import logging
+import os
+import stat
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from itertools import chain
 from pathlib import Path
+from typing import BinaryIO
 
 import numpy as np
 
 from .._limits import DEFAULT_MAX_BYTES, format_bytes, max_bytes
-from ..errors import FormatError
+from ..errors import FilePermissionError, FormatError, MissingFileError
 
 __all__ = [
     "MeshData",
+    "open_input",
     "read_bytes",
+    "read_open",
+    "strip_bom",
+    "normalize_text",
+    "check_parse_memory",
     "check_text",
+    "refuse_digit_separators",
     "parse_floats",
     "parse_ints",
     "fan_triangulate",
     "DEFAULT_MAX_BYTES",
     "max_bytes",
     "check_memory",
-    "check_file_size",
     "format_bytes",
 ]
 
@@ -52,16 +62,112 @@ def check_memory(path: Path, element: str, count: int, bytes_each: int, *, file_
     )
 
 
-def check_file_size(path: Path) -> None:
-    """Refuse a file larger than :func:`max_bytes` (its bytes alone would pass the limit)."""
+_KINDS = ((stat.S_ISFIFO, "a FIFO (named pipe)"), (stat.S_ISCHR, "a character device"),
+          (stat.S_ISBLK, "a block device"), (stat.S_ISSOCK, "a socket"), (stat.S_ISDIR, "a directory"))
+
+
+def open_input(path: Path, *, what: str = "mesh file") -> BinaryIO:
+    """Open ``path`` for binary reading if it is a regular file no larger than :func:`max_bytes`.
+
+    The file is opened without blocking (``O_NONBLOCK``, so that a FIFO
+    cannot hang the open) and checked with ``fstat`` on the open descriptor
+    (so that what is checked is what is read): FIFOs, devices (a symlink to
+    ``/dev/zero``), sockets and directories are refused, as are symlink
+    loops.
+
+    Raises
+    ------
+    MissingFileError
+        No such file (a :class:`FileNotFoundError` too).
+    FilePermissionError
+        Not readable (a :class:`PermissionError` too).
+    FormatError
+        Not a regular file, a symlink loop, another OS error, or larger than the limit.
+    """
     try:
-        size = path.stat().st_size
-    except OSError:
-        return  # reported by the reader
+        fd = os.open(path, os.O_RDONLY | os.O_NONBLOCK | os.O_CLOEXEC)
+    except FileNotFoundError:
+        dangling = " (a symbolic link to a missing file)" if os.path.islink(path) else ""
+        raise MissingFileError(path, f"no such file{dangling}") from None
+    except PermissionError:
+        raise FilePermissionError(path, f"permission denied: the {what} cannot be read") from None
+    except OSError as exc:
+        if exc.errno == errno.ELOOP:
+            raise FormatError(path, "a symbolic link loop (too many levels of symbolic links)") from None
+        raise FormatError(path, f"cannot open the {what} ({exc.strerror or exc})") from None
+    try:
+        info = os.fstat(fd)
+        if not stat.S_ISREG(info.st_mode):
+            kind = next((name for test, name in _KINDS if test(info.st_mode)), "not a regular file")
+            if kind == "a directory":
+                raise FormatError(path, f"is a directory, not a {what}")
+            raise FormatError(path, f"is {kind}, not a regular file; spmorph reads regular files only")
+        limit = max_bytes()
+        if info.st_size > limit:
+            raise FormatError(path, f"the file is {format_bytes(info.st_size)}, more than the memory limit of "
+                              f"{format_bytes(limit)} (set SPMORPH_MAX_BYTES to raise it)")
+        fcntl.fcntl(fd, fcntl.F_SETFL, fcntl.fcntl(fd, fcntl.F_GETFL) & ~os.O_NONBLOCK)
+        return os.fdopen(fd, "rb")
+    except BaseException:
+        os.close(fd)
+        raise
+
+
+def read_bytes(path: Path, *, what: str = "mesh file") -> bytes:
+    """The whole of a regular file (see :func:`open_input`), at most :func:`max_bytes` of it.
+
+    The cap holds while reading too: a file that grows past the limit (or a
+    pseudo-file whose size is reported as 0) is refused, not read on.
+    """
+    with open_input(path, what=what) as fh:
+        return read_open(path, fh, what=what)
+
+
+def read_open(path: Path, fh: BinaryIO, *, what: str = "mesh file") -> bytes:
+    """The rest of an open input (from :func:`open_input`), at most :func:`max_bytes` of it."""
     limit = max_bytes()
-    if size > limit:
-        raise FormatError(path, f"the file is {format_bytes(size)}, more than the memory limit of "
-                          f"{format_bytes(limit)} (set SPMORPH_MAX_BYTES to raise it)")
+    try:
+        data = fh.read(limit + 1)
+    except OSError as exc:
+        raise FormatError(path, f"cannot read the {what} ({exc.strerror or exc})") from None
+    if len(data) > limit:
+        raise FormatError(path, f"the file is larger than the memory limit of {format_bytes(limit)} "
+                          "(set SPMORPH_MAX_BYTES to raise it)")
+    return data
+
+
+_BOM = b"\xef\xbb\xbf"
+
+
+def strip_bom(data: bytes) -> bytes:
+    """``data`` without a leading UTF-8 byte-order mark."""
+    return data[3:] if data.startswith(_BOM) else data
+
+
+def normalize_text(data: bytes) -> bytes:
+    """A text file's bytes without a UTF-8 byte-order mark and with CRLF (or lone CR) line ends as LF.
+
+    Line numbers stay those of the file.
+    """
+    data = strip_bom(data)
+    if b"\r" in data:
+        data = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n")
+    return data
+
+
+def check_parse_memory(path: Path, what: str, size: int, factor: float) -> None:
+    """Refuse a text file whose parse would need more than :func:`max_bytes`.
+
+    ``factor`` is the parser's measured peak memory per byte of input (its
+    temporary token lists and buffers; the tests measure it with
+    :mod:`tracemalloc` and hold each reader to it).
+    """
+    need = int(size * factor)
+    limit = max_bytes()
+    if need > limit:
+        raise FormatError(path, f"parsing this {format_bytes(size)} {what} file needs about {format_bytes(need)} "
+                          f"of memory, more than the limit of {format_bytes(limit)} "
+                          "(set SPMORPH_MAX_BYTES to raise it)")
 
 
 @dataclass
@@ -78,16 +184,14 @@ class MeshData:
     normals: np.ndarray | None = None
 
 
-def read_bytes(path: Path) -> bytes:
-    """The whole file, or :class:`FormatError` naming it."""
-    try:
-        return path.read_bytes()
-    except FileNotFoundError:
-        raise FormatError(path, "no such file") from None
-    except IsADirectoryError:
-        raise FormatError(path, "is a directory, not a mesh file") from None
-    except OSError as exc:
-        raise FormatError(path, f"cannot read the file ({exc.strerror or exc})") from None
+def refuse_digit_separators(path: Path, rows: Sequence[bytes], lines: Sequence[int], what: str) -> None:
+    """Refuse a ``_`` in numeric statements: Python's ``float`` and ``int`` accept ``1_0``, no mesh format does."""
+    if not rows or not any(b"_" in r for r in rows):
+        return
+    i = next(k for k, r in enumerate(rows) if b"_" in r)
+    token = next(t for t in rows[i].split() if b"_" in t)
+    raise FormatError(path, f"{what}: {token[:40].decode('ascii', 'replace')!r} is not a number "
+                      "('_' digit separators are Python syntax, not part of the format)", line=lines[i])
 
 
 def check_text(path: Path, data: bytes, what: str) -> None:

@@ -11,6 +11,8 @@ this reader keeps them and stores texture coordinates per face corner.
 
 from __future__ import annotations
 
+import os
+import re
 from dataclasses import dataclass, field
 from itertools import compress
 from operator import methodcaller
@@ -19,7 +21,21 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FormatError
-from ._common import MeshData, check_text, fan_triangulate, logger, parse_floats, read_bytes
+from ._common import (
+    MeshData,
+    check_parse_memory,
+    check_text,
+    fan_triangulate,
+    logger,
+    normalize_text,
+    parse_floats,
+    read_bytes,
+    refuse_digit_separators,
+)
+
+#: peak memory of :func:`parse_obj` per byte of file (measured with tracemalloc in tests/io)
+PARSE_FACTOR = 16.0
+_KEYWORD = re.compile(rb"[A-Za-z_][A-Za-z0-9_]*")
 
 __all__ = ["ObjData", "parse_obj", "read_obj", "write_obj", "find_texture"]
 
@@ -331,6 +347,17 @@ def _classify(data: bytes) -> dict[str, np.ndarray]:
     }
 
 
+def _check_first_statement(path: Path, data: bytes) -> None:
+    """Fail fast on a file that is not OBJ: its first statement must start with a keyword."""
+    for number, line in enumerate(data[: 1 << 16].split(b"\n")[:-1] or [data[: 1 << 16]], 1):
+        tok = line.split(b"#", 1)[0].split()
+        if tok:
+            if _KEYWORD.fullmatch(tok[0]) is None:
+                raise FormatError(path, f"not an OBJ file: the first statement starts with "
+                                  f"{tok[0][:40].decode('ascii', 'replace')!r}, not an OBJ keyword", line=number)
+            return
+
+
 def parse_obj(path: Path, data: bytes) -> ObjData:
     """Parse the bytes of an OBJ file (see :class:`ObjData`).
 
@@ -339,6 +366,9 @@ def parse_obj(path: Path, data: bytes) -> ObjData:
     through Python one by one.
     """
     check_text(path, data, "OBJ")
+    data = normalize_text(data)
+    _check_first_statement(path, data)
+    check_parse_memory(path, "OBJ", len(data), PARSE_FACTOR)
     lines = data.split(b"\n")
     numbers: np.ndarray | None = None
     if b"\\\n" in data or b"\\\r\n" in data:
@@ -370,6 +400,9 @@ def parse_obj(path: Path, data: bytes) -> ObjData:
             usemtl_id.append(materials.setdefault(_material_name(tok), len(materials)))
         elif key == b"mtllib":
             mtllibs.append(_material_name(tok))
+        elif _KEYWORD.fullmatch(key) is None:
+            raise FormatError(path, f"{key[:40].decode('ascii', 'replace')!r} is not an OBJ statement",
+                              line=int(numbers[i]) if numbers is not None else i + 1)
         else:
             unknown.setdefault(key, int(numbers[i]) if numbers is not None else i + 1)
     if unknown:
@@ -386,10 +419,13 @@ def parse_obj(path: Path, data: bytes) -> ObjData:
     if not v_raw:
         raise FormatError(path, "no vertices: not an OBJ file, or one without 'v' lines")
     _, vt_raw, vt_line = select(is_vt)
+    f_idx, f_raw, f_line = select(is_f)
+    for raw, nums, what in ((v_raw, v_line, "vertex"), (vt_raw, vt_line, "texture coordinate"),
+                            (f_raw, f_line, "face")):
+        refuse_digit_separators(path, raw, nums, what)
     vertices, colors = _parse_vertices(path, v_raw, v_line)
     uv_table = _parse_uvs(path, vt_raw, vt_line)
     n_v = vertices.shape[0]
-    f_idx, f_raw, f_line = select(is_f)
     if not f_raw:
         return ObjData(vertices, np.zeros((0, 3), np.int64), np.zeros((0, 3), np.int64), uv_table, colors,
                        materials=list(materials), mtllibs=mtllibs)
@@ -425,7 +461,7 @@ def _parse_mtl(path: Path) -> dict[str, str]:
     """``newmtl`` name -> ``map_Kd`` file name, from an MTL file."""
     maps: dict[str, str] = {}
     current = None
-    text = path.read_bytes().decode("utf-8", "replace")
+    text = normalize_text(read_bytes(path, what="material library")).decode("utf-8", "replace")
     for line in text.splitlines():
         tok = line.split("#", 1)[0].split()
         if not tok:
@@ -441,7 +477,31 @@ def _parse_mtl(path: Path) -> dict[str, str]:
     return maps
 
 
-def find_texture(path: Path, obj: ObjData) -> Path:
+def _confined(path: Path, name: str, what: str, allow: bool) -> Path:
+    """The file an OBJ's ``mtllib`` or an MTL's ``map_Kd`` names, relative to the OBJ file's folder.
+
+    Unless ``allow``, a name that leads outside that folder (``..``, an
+    absolute path, a symbolic link out of it) is refused: a model's files
+    must not make spmorph read others.
+    """
+    folder = path.parent
+    candidate = Path(name.replace("\\", "/"))
+    target = candidate if candidate.is_absolute() else folder / candidate
+    if allow:
+        return target
+    inside = not candidate.is_absolute() and ".." not in candidate.parts
+    if inside:
+        try:
+            inside = target.resolve().is_relative_to(folder.resolve())
+        except (OSError, RuntimeError):  # a symlink loop: reported when the file is read
+            inside = True
+    if not inside:
+        raise FormatError(path, f"{what} {name!r} points outside the model's folder {folder}; pass "
+                          "allow_external_textures=True (CLI: --allow-external-textures) to read it, or texture=PATH")
+    return target
+
+
+def find_texture(path: Path, obj: ObjData, *, allow_external: bool = False) -> Path:
     """The diffuse texture image of an OBJ file.
 
     First the ``map_Kd`` of the materials the faces use, from the file's
@@ -449,22 +509,24 @@ def find_texture(path: Path, obj: ObjData) -> Path:
     it: ``<stem>``, ``<stem>_texture`` or ``<stem>_diffuse`` with an image
     suffix, for the full stem and each shorter ``_``-separated prefix of it
     (``spot_triangulated.obj`` finds ``spot_texture.png``), when exactly one
-    such file exists.  Raises :class:`FormatError` otherwise.
+    such file exists.  Raises :class:`FormatError` otherwise, and (unless
+    ``allow_external``) when an ``mtllib`` or ``map_Kd`` path leads outside
+    the OBJ file's folder.
     """
     folder = path.parent
     tried: list[str] = []
     images: set[Path] = set()
     libs = [n for lib in obj.mtllibs for n in ([lib] if (folder / lib).is_file() or " " not in lib else lib.split())]
     for lib in libs:  # "mtllib a.mtl b.mtl" names two files, unless "a.mtl b.mtl" is one
-        mtl = folder / lib
-        if not mtl.is_file():
+        mtl = _confined(path, lib, "mtllib", allow_external)
+        if not os.path.lexists(mtl):
             tried.append(f"mtllib {lib!r} (missing)")
             continue
         maps = _parse_mtl(mtl)
         used = obj.materials or list(maps)
         for name in used:
             if name in maps:
-                images.add((folder / maps[name].replace("\\", "/")).resolve())
+                images.add(_confined(path, maps[name], f"map_Kd of material {name!r}", allow_external))
         tried.append(f"mtllib {lib!r} (map_Kd of the used materials: {sorted(str(p.name) for p in images) or 'none'})")
     if len(images) == 1:
         return images.pop()

@@ -19,13 +19,19 @@ from ..errors import FormatError
 from ._common import (
     MeshData,
     check_memory,
+    check_parse_memory,
     check_text,
     fan_triangulate,
     logger,
+    normalize_text,
     parse_floats,
     parse_ints,
     read_bytes,
+    refuse_digit_separators,
 )
+
+#: peak memory of :func:`read_off` per byte of file (measured with tracemalloc in tests/io)
+PARSE_FACTOR = 12.0
 
 __all__ = ["read_off", "write_off"]
 
@@ -151,7 +157,12 @@ def read_off(path: Path, *, faces: bool = True) -> MeshData:
     """Read an ASCII OFF file (see the module docstring for the variants accepted)."""
     data = read_bytes(path)
     check_text(path, data, "OFF")
-    rows, numbers = _significant_lines(data)
+    data = normalize_text(data)
+    # the header from the first lines alone: counts are checked before the whole file is split
+    prefix = data[: 1 << 16]
+    rows, numbers = _significant_lines(prefix if len(data) > len(prefix) else data)
+    if len(rows) < 3 and len(data) > len(prefix):
+        rows, numbers = _significant_lines(data)
     if not rows:
         raise FormatError(path, "empty file: no OFF header")
     line0 = numbers[0]
@@ -184,6 +195,9 @@ def read_off(path: Path, *, faces: bool = True) -> MeshData:
         raise FormatError(path, "negative vertex or face count", line=count_line)
     check_memory(path, "vertex", n_v, 24, file_size=len(data))
     check_memory(path, "face", n_f, 24, file_size=len(data))
+    check_parse_memory(path, "OFF", len(data), PARSE_FACTOR)
+    if len(data) > len(prefix):
+        rows, numbers = _significant_lines(data)
     have = len(rows) - body
     if have < n_v + n_f:
         raise FormatError(path, f"the header announces {n_v} vertices and {n_f} faces, but the file ends "
@@ -191,6 +205,7 @@ def read_off(path: Path, *, faces: bool = True) -> MeshData:
     if have > n_v + n_f:
         raise FormatError(path, f"more data than the header's {n_v} vertices and {n_f} faces announce "
                           "(wrong counts?)", line=numbers[body + n_v + n_f])
+    refuse_digit_separators(path, rows[body:], numbers[body:], "vertex" if n_v else "face")
     out = _vertices(path, rows[body:body + n_v], numbers[body:body + n_v], normals=normals, color=color, st=st)
     if faces and n_f:
         out.faces = _faces(path, rows[body + n_v:], numbers[body + n_v:], n_v)
@@ -199,7 +214,7 @@ def read_off(path: Path, *, faces: bool = True) -> MeshData:
 
 def write_off(path: Path, vertices: np.ndarray, faces: np.ndarray, colors: np.ndarray | None,
               uvs: np.ndarray | None, *, comment: str) -> None:
-    """``[ST][C]OFF``: positions as shortest exact reprs, colours as 0..255 integers, then s t."""
+    """``[ST][C]OFF``: positions as shortest exact reprs, colours (when given) as 0..255 integers, then s t."""
     keyword = ("ST" if uvs is not None else "") + ("C" if colors is not None else "") + "OFF"
     parts = [f"{x!r} {y!r} {z!r}" for x, y, z in vertices.tolist()]
     if colors is not None:

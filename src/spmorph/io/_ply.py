@@ -2,16 +2,31 @@
 
 from __future__ import annotations
 
+import io
 import re
 import warnings
 from pathlib import Path
+from typing import BinaryIO
 
 import numpy as np
 import plyfile
 from numpy.lib.recfunctions import structured_to_unstructured
 
 from ..errors import FormatError
-from ._common import MeshData, check_memory, fan_triangulate, logger
+from ._common import (
+    MeshData,
+    check_memory,
+    check_parse_memory,
+    fan_triangulate,
+    logger,
+    normalize_text,
+    open_input,
+    read_open,
+    strip_bom,
+)
+
+#: peak memory of plyfile's ASCII reader per byte of file (measured with tracemalloc in tests/io)
+ASCII_PARSE_FACTOR = 12.0
 
 __all__ = ["read_ply", "write_ply"]
 
@@ -26,7 +41,7 @@ _HEADER_END_RE = re.compile(rb"end_header\r?\n")
 _HEADER_LINE_RE = re.compile(rb"^\s*(element|property)\b(.*)$", re.MULTILINE)
 
 
-def _check_counts(path: Path) -> None:
+def _check_counts(path: Path, head: bytes, size: int) -> None:
     """Cheap guards before plyfile allocates arrays, from the header alone.
 
     A corrupt header can declare billions of rows.  Each element's count
@@ -36,12 +51,6 @@ def _check_counts(path: Path) -> None:
     the file, so a count above the file size is an error found without
     reading (or allocating) anything.
     """
-    try:
-        size = path.stat().st_size
-        with path.open("rb") as fh:
-            head = fh.read(min(size, 1 << 16))
-    except OSError:
-        return  # reported properly by the reader
     end = _HEADER_END_RE.search(head)
     header = head[: end.end()] if end else head
     elements: list[tuple[str, int | None, int]] = []  # name, count, bytes per row
@@ -70,7 +79,7 @@ def _check_counts(path: Path) -> None:
         check_memory(path, repr(name), count, max(row, 8))
 
 
-def _check_trailing(path: Path, ply: plyfile.PlyData) -> None:
+def _check_trailing(path: Path, ply: plyfile.PlyData, head: bytes, total: int) -> None:
     """A binary file read through the fixed-size fast path must end with its last element.
 
     Bytes left over mean the header's counts are wrong (say, 70 faces
@@ -87,12 +96,6 @@ def _check_trailing(path: Path, ply: plyfile.PlyData) -> None:
             return  # variable-length lists: no size to compare with
         sizes.append(data.dtype.itemsize)
     expected = sum(len(e.data) * k for e, k in zip(ply.elements, sizes, strict=True))
-    try:
-        with path.open("rb") as fh:
-            head = fh.read(1 << 16)
-        total = path.stat().st_size
-    except OSError:
-        return
     end = _HEADER_END_RE.search(head)
     if end is None:
         return
@@ -103,31 +106,88 @@ def _check_trailing(path: Path, ply: plyfile.PlyData) -> None:
                           "(wrong counts in the header?)")
 
 
-def _plyfile_read(path: Path, known: dict) -> plyfile.PlyData:
+def _plyfile_read(path: Path, stream: BinaryIO, known: dict) -> plyfile.PlyData:
     # plyfile (through numpy's loadtxt) warns on some corrupt bodies, e.g. "input contained no data";
     # the problem is reported as a FormatError (or by the checks after), so the warning goes to the log
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         try:
-            return plyfile.PlyData.read(str(path), mmap="c", known_list_len=known)
+            stream.seek(0)
+            return plyfile.PlyData.read(stream, mmap="c", known_list_len=known)
         finally:
             for w in caught:
                 logger.debug("%s: warning inside plyfile: %s: %s", path, w.category.__name__, w.message)
 
 
+def _ascii_body(path: Path, data: bytes) -> bytes:
+    """An ASCII PLY without byte-order mark, CR line ends and blank body lines; digit separators refused.
+
+    plyfile reads one row per line (a blank line is an "early end-of-line")
+    and converts with Python's ``float``/``int``, which accept ``1_0``.
+    """
+    data = normalize_text(data)
+    end = _HEADER_END_RE.search(data)
+    if end is None:
+        return data  # plyfile names what is missing
+    header, body = data[: end.end()], data[end.end():]
+    under = body.find(b"_")
+    if under >= 0:
+        line = header.count(b"\n") + body.count(b"\n", 0, under) + 1
+        token = body[body.rfind(b"\n", 0, under) + 1:].split(b"\n", 1)[0].split()
+        bad = next((t for t in token if b"_" in t), b"_")
+        raise FormatError(path, f"{bad.decode('ascii', 'replace')[:40]!r} is not a number "
+                          "('_' digit separators are Python syntax, not PLY)", line=line)
+    if b"\n\n" in body or body.startswith(b"\n") or b"\n \n" in body:
+        body = b"\n".join(ln for ln in body.split(b"\n") if ln.strip()) + b"\n"
+    return header + body
+
+
 def _load(path: Path) -> plyfile.PlyData:
-    """Read with plyfile, trying its memory-mapped fixed-length-list fast path for triangles first."""
-    _check_counts(path)
+    """Read with plyfile, trying its memory-mapped fixed-length-list fast path for triangles first.
+
+    Binary files are read from the open (regular) file, memory-mapped;
+    ASCII files, and any file with a byte-order mark or CR line ends in its
+    header, from a normalized copy in memory (see :func:`_ascii_body`).
+    """
+    with open_input(path) as fh:
+        size = fh.seek(0, io.SEEK_END)
+        fh.seek(0)
+        head = fh.read(1 << 16)
+        clean_head = strip_bom(head)
+        _check_counts(path, normalize_text(clean_head), size)
+        text = re.search(rb"^format\s+ascii\b", clean_head, re.MULTILINE) is not None
+        if text or clean_head is not head or b"\r" in head.split(b"end_header", 1)[0]:
+            if text:
+                check_parse_memory(path, "ASCII PLY", size, ASCII_PARSE_FACTOR)
+            fh.seek(0)
+            data = read_open(path, fh)
+            data = _ascii_body(path, data) if text else _binary_header(data)
+            return _parse(path, io.BytesIO(data), data[: 1 << 16], len(data))
+        return _parse(path, fh, head, size)
+
+
+def _binary_header(data: bytes) -> bytes:
+    """A binary PLY with its header's byte-order mark and CR line ends removed (the body untouched)."""
+    data = strip_bom(data)
+    end = data.find(b"end_header")
+    if end < 0:
+        return data
+    stop = data.find(b"\n", end) + 1 or len(data)
+    return normalize_text(data[:stop]).rstrip(b"\n") + b"\n" + data[stop:]
+
+
+def _parse(path: Path, stream: BinaryIO, head: bytes, size: int) -> plyfile.PlyData:
     known = {"face": {name: 3 for name in _FACE_LISTS} | {"texcoord": 6}}
     try:
         try:
-            ply = _plyfile_read(path, known)
+            ply = _plyfile_read(path, stream, known)
         except plyfile.PlyElementParseError as exc:
-            if "unexpected list length" not in str(exc):
+            if "unexpected list length" not in str(exc) and not ("'vertex'" in str(exc) and "list" in str(exc)):
                 raise
-            logger.debug("%s: faces are not all triangles; reading them one by one", path)
-            return _plyfile_read(path, {})
-        _check_trailing(path, ply)
+            logger.debug("%s: faces are not all triangles (or the vertex element has lists); "
+                         "reading them one by one", path)
+            return _plyfile_read(path, stream, {})
+        _check_trailing(path, ply, head, size)
         return ply
     except FormatError:
         raise
