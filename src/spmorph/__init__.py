@@ -7,7 +7,7 @@ from . import descriptors, errors, geometry, viz
 from .applications import sharpen
 from .errors import SpmorphError
 from .geometry import PointCloud, TriMesh, shapes
-from .io import datasets, read, write
+from .io import as_mesh, as_point_cloud, datasets, read, write
 from .operators import LaplaceOperator, laplacian
 from .spectral import Spectrum, eigs
 
@@ -32,6 +32,8 @@ __all__ = [
     "datasets",
     "read",
     "write",
+    "as_mesh",
+    "as_point_cloud",
     "LaplaceOperator",
     "laplacian",
     "Spectrum",

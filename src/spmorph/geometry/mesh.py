@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 import scipy.sparse as sp
@@ -99,6 +101,10 @@ def _as_faces(values: object, n_vertices: int) -> Faces:
     return _readonly(a)
 
 
+#: how far float colours may stray outside [0, 1] and be clipped (averages of colours in [0, 1] do, by rounding)
+_COLOR_TOLERANCE = 1e-9
+
+
 def _as_colors(values: object, n: int) -> FloatArray:
     a = _asarray("colors", values)
     if a.ndim != 2 or a.shape[0] != n or a.shape[1] not in (3, 4):
@@ -108,12 +114,15 @@ def _as_colors(values: object, n: int) -> FloatArray:
             raise ArrayShapeError("integer colors must lie in 0..255")
         a = a.astype(np.float64) / 255.0
     a = np.array(a, dtype=np.float64, order="C", copy=True)
-    bad = np.flatnonzero(~(np.isfinite(a) & (a >= 0.0) & (a <= 1.0)).all(axis=1))
+    tol = _COLOR_TOLERANCE
+    bad = np.flatnonzero(~(np.isfinite(a) & (a >= -tol) & (a <= 1.0 + tol)).all(axis=1))
     if bad.size:
         raise ArrayShapeError(
-            f"float colors must be finite and lie in [0, 1]; {describe_indices(bad)} vertices do not",
+            f"float colors must be finite and lie in [0, 1] (within {tol:g}); {describe_indices(bad)} vertices "
+            "do not",
             vertices=bad,
         )
+    np.clip(a, 0.0, 1.0, out=a)
     return _readonly(a)
 
 
@@ -150,7 +159,9 @@ class TriMesh:
         for an outward normal); stored as read-only int64.
     colors : (n, 3) or (n, 4) array_like, optional
         Per-vertex RGB(A): floats in [0, 1], or integers in 0..255 (divided
-        by 255).  Stored as float64 in [0, 1].
+        by 255).  Stored as float64 in [0, 1]; floats up to
+        1e-9 outside the interval, as averages
+        of colours produce, are clipped to it, larger excursions refused.
     uvs : (n, 2) array_like of float, optional
         Per-vertex texture coordinates.
 
@@ -200,6 +211,69 @@ class TriMesh:
         fields = {"vertices": self.vertices, "faces": self.faces, "colors": self.colors, "uvs": self.uvs}
         fields.update(changes)
         return TriMesh(**fields)  # type: ignore[arg-type]
+
+    # -- other libraries ---------------------------------------------------------
+    def _colors_uint8(self) -> np.ndarray | None:
+        return None if self.colors is None else np.rint(np.asarray(self.colors) * 255.0).astype(np.uint8)
+
+    def to_trimesh(self) -> Any:
+        """A :class:`trimesh.Trimesh` with the same vertices (in order, ``process=False``) and faces.
+
+        Colours become its vertex colours (uint8); texture coordinates, when
+        there are no colours, its ``TextureVisuals`` UVs.  Needs trimesh
+        (``pip install "spmorph[interop]"``).
+        """
+        from .._optional import require
+
+        trimesh = require("trimesh", "interop", purpose="TriMesh.to_trimesh")
+        kwargs: dict[str, Any] = {}
+        if self.colors is not None:
+            kwargs["vertex_colors"] = self._colors_uint8()
+        elif self.uvs is not None:
+            kwargs["visual"] = trimesh.visual.TextureVisuals(uv=np.array(self.uvs))
+        return trimesh.Trimesh(np.array(self.vertices), np.array(self.faces), process=False, **kwargs)
+
+    def to_pyvista(self, fields: Mapping[str, object] | None = None) -> Any:
+        """A :class:`pyvista.PolyData` of the triangles, with colours and fields as point data.
+
+        Parameters
+        ----------
+        fields : mapping of str to (n,) or (n, k) arrays, optional
+            Vertex functions (eigenvectors, curvatures, ...) stored as point
+            data under their names.
+
+        Notes
+        -----
+        Colours are the uint8 ``"RGB"``/``"RGBA"`` point array (shown as
+        colours by ``plot(rgb=True)`` and read as colours by VTK),
+        texture coordinates the active texture coordinates.  Needs PyVista
+        (``pip install "spmorph[viz]"``).
+        """
+        from .._optional import require
+
+        pv = require("pyvista", "viz", purpose="TriMesh.to_pyvista")
+        poly = pv.PolyData.from_regular_faces(np.array(self.vertices), np.array(self.faces))
+        if self.colors is not None:
+            poly.point_data["RGB" if self.colors.shape[1] == 3 else "RGBA"] = self._colors_uint8()
+        if self.uvs is not None:
+            poly.active_texture_coordinates = np.array(self.uvs)
+        for name, values in (fields or {}).items():
+            a = np.asarray(values)
+            if a.shape[:1] != (self.n_vertices,):
+                raise ArrayShapeError(f"field {name!r} must have {self.n_vertices} rows (one per vertex); "
+                                      f"got shape {a.shape}")
+            poly.point_data[str(name)] = a
+        return poly
+
+    def to_lapy(self) -> Any:
+        """A :class:`lapy.TriaMesh` of the same vertices and faces (lapy keeps no colours).
+
+        Needs lapy (``pip install "spmorph[interop]"``).
+        """
+        from .._optional import require
+
+        lapy = require("lapy", "interop", purpose="TriMesh.to_lapy")
+        return lapy.TriaMesh(np.array(self.vertices), np.array(self.faces))
 
     def transformed(self, matrix: np.ndarray | None = None, *, translate: object = 0.0, scale: float = 1.0) -> TriMesh:
         """A new mesh with vertices ``scale * vertices @ matrix.T + translate``."""

@@ -87,6 +87,7 @@ Examples
 from ..errors import DataNotFoundError
 from . import datasets, texture
 from ._api import DEFAULT_MAX_BYTES, FORMATS, MeshFormat, format_of, max_bytes, read, read_point_cloud, write
+from ._convert import as_mesh, as_point_cloud
 from ._obj import ObjData, parse_obj
 from .texture import bake_texture_colors, load_texture
 
@@ -97,6 +98,8 @@ __all__ = [
     "read",
     "read_point_cloud",
     "write",
+    "as_mesh",
+    "as_point_cloud",
     "max_bytes",
     "DEFAULT_MAX_BYTES",
     "datasets",

@@ -153,7 +153,10 @@ def data_dir() -> Path:
     """The sample data folder.
 
     ``$SPMORPH_DATA`` if set, else the first existing of
-    ``<repository root>/../shared/data`` and ``<cwd>/../shared/data``.
+    ``<repository root>/../shared/data`` and ``<cwd>/../shared/data``.  The
+    first default only exists for a source checkout (an editable install):
+    after ``pip install spmorph`` the package lives in ``site-packages``,
+    beside no data folder, so set ``SPMORPH_DATA``.
 
     Raises
     ------
@@ -183,8 +186,10 @@ def data_dir() -> Path:
         if d.is_dir():
             return d
         looked.append(f"{d} ({label})")
+    checkout = "" if (Path(__file__).resolve().parents[3] / "pyproject.toml").is_file() else (
+        " (the default location only works from a source checkout; this spmorph is installed without one)")
     raise DataNotFoundError(
-        "the sample data folder was not found; looked in " + " and ".join(looked)
+        "the sample data folder was not found; looked in " + " and ".join(looked) + checkout
         + f"; set {ENV_VAR}=/path/to/data (the folder with the sample meshes and their README.md)"
     )
 

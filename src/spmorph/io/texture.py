@@ -9,11 +9,14 @@ reproduces them exactly after rounding to 8 bits.
 from __future__ import annotations
 
 import os
+import warnings
 from pathlib import Path
 
 import numpy as np
 
+from .._limits import format_bytes, max_bytes
 from ..errors import ArrayShapeError, FormatError
+from ._common import open_input
 
 __all__ = ["load_texture", "sample_bilinear", "bake_texture_colors"]
 
@@ -32,8 +35,13 @@ def load_texture(path: str | os.PathLike[str]) -> np.ndarray:
 
     Raises
     ------
+    MissingFileError, FilePermissionError
+        The file is missing or unreadable (also a FileNotFoundError / PermissionError).
     FormatError
-        If the file is missing or is not an image Pillow can decode.
+        If the file is not a regular file (a FIFO, a device), is not an image
+        Pillow can decode, or its decoded pixels would need more memory than
+        :func:`~spmorph.io.max_bytes`: the size in the image header is
+        checked before anything is decoded.
 
     Examples
     --------
@@ -48,15 +56,32 @@ def load_texture(path: str | os.PathLike[str]) -> np.ndarray:
     from PIL import Image, UnidentifiedImageError
 
     path = Path(path)
-    try:
-        with Image.open(path) as im:
+    with open_input(path, what="texture image") as fh:
+        try:
+            with warnings.catch_warnings():
+                # Pillow's own pixel-count guard warns (or raises) inside open; the check below decides
+                warnings.simplefilter("ignore", Image.DecompressionBombWarning)
+                im = Image.open(fh)
+        except Image.DecompressionBombError:
+            raise FormatError(path, "texture image: too many pixels to decode (Pillow's limit)") from None
+        except (UnidentifiedImageError, OSError, ValueError) as exc:
+            raise FormatError(path, f"texture image cannot be decoded ({exc})") from None
+        with im:
+            width, height = im.size
             has_alpha = "A" in im.getbands() or "transparency" in im.info
-            rgb = im.convert("RGBA" if has_alpha else "RGB")
-            arr = np.asarray(rgb, dtype=np.float64) / 255.0
-    except FileNotFoundError:
-        raise FormatError(path, "texture image: no such file") from None
-    except (UnidentifiedImageError, OSError, ValueError) as exc:
-        raise FormatError(path, f"texture image cannot be decoded ({exc})") from None
+            channels = 4 if has_alpha else 3
+            # the file's decoded pixels and Pillow's RGB(A) copy (4 bytes a pixel each), then the float64 result
+            need = width * height * (8 + 8 * channels)
+            if need > max_bytes():
+                raise FormatError(path, f"texture image of {width} x {height} pixels would need "
+                                  f"{format_bytes(need)} of memory to decode, more than the limit of "
+                                  f"{format_bytes(max_bytes())} (set SPMORPH_MAX_BYTES to raise it)")
+            try:
+                rgb = im.convert("RGBA" if has_alpha else "RGB")
+                arr = np.asarray(rgb, dtype=np.float64)
+                arr /= 255.0
+            except (OSError, ValueError, SyntaxError) as exc:
+                raise FormatError(path, f"texture image cannot be decoded ({exc})") from None
     return arr
 
 

@@ -57,6 +57,9 @@ def laplacian(geometry: TriMesh | PointCloud, method: str = "cotan", **options: 
     LaplaceOperator
         ``L, M = op``; ``op.apply(f)`` is ``Δf = −M⁻¹ L f``.  Methods whose
         operator is not symmetric return an object with ``apply`` only.
+        ``L`` and ``M`` are :class:`scipy.sparse.csr_array`: use ``L @ f``
+        (``L * f`` is element-wise); ``op.matrices(kind="matrix")`` gives
+        ``csr_matrix`` for code written for igl or lapy.
 
     Examples
     --------

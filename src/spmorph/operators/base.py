@@ -50,6 +50,12 @@ class LaplaceOperator:
     ``Δf = −M⁻¹ L f`` (so on the unit sphere ``Δ x² ≈ 2 − 6x²``), and the
     eigenproblem is ``L φ = λ M φ`` with ``λ ≥ 0``.  libigl's ``cotmatrix``
     is ``−L``; :meth:`to_libigl_sign` returns it.  ``L, M = op`` unpacks.
+
+    ``L`` and ``M`` are :class:`scipy.sparse.csr_array`: use ``L @ f`` for
+    the product (``L * f`` is element-wise, broadcasting, unlike the
+    ``csr_matrix`` of igl, lapy and robust-laplacian);
+    :meth:`matrices` with ``kind="matrix"`` gives ``csr_matrix`` for code
+    written for them.
     """
 
     stiffness: sp.csr_array
@@ -114,6 +120,27 @@ class LaplaceOperator:
         from scipy.sparse.linalg import splu
 
         return -splu(M.tocsc()).solve(Lf)
+
+    def matrices(self, kind: str = "array") -> tuple[sp.csr_array, sp.csr_array] | tuple[sp.csr_matrix, sp.csr_matrix]:
+        """``(L, M)`` as :class:`scipy.sparse.csr_array` (``kind="array"``) or ``csr_matrix`` (``"matrix"``).
+
+        With sparse *arrays* ``*`` is element-wise: use ``L @ f``.  The
+        ``"matrix"`` kind is for code written for igl, lapy or
+        robust-laplacian, whose ``L * f`` is a matrix product.
+
+        Examples
+        --------
+        >>> import spmorph
+        >>> L, M = spmorph.laplacian(spmorph.shapes.icosphere(1)).matrices(kind="matrix")
+        >>> type(L).__name__, bool(abs((L * np.ones(L.shape[0])).sum()) < 1e-9)
+        ('csr_matrix', True)
+        """
+        from ..errors import check_choice
+
+        check_choice("kind", kind, ("array", "matrix"))
+        if kind == "matrix":
+            return sp.csr_matrix(self.stiffness), sp.csr_matrix(self.mass)
+        return self.stiffness, self.mass
 
     def to_libigl_sign(self) -> sp.csr_array:
         """libigl's ``cotmatrix`` convention: ``−L`` (negative semi-definite)."""
