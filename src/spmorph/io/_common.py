@@ -26,6 +26,7 @@ __all__ = [
     "strip_bom",
     "normalize_text",
     "check_parse_memory",
+    "parse_estimate",
     "check_text",
     "refuse_digit_separators",
     "parse_floats",
@@ -124,10 +125,23 @@ def read_bytes(path: Path, *, what: str = "mesh file") -> bytes:
 
 
 def read_open(path: Path, fh: BinaryIO, *, what: str = "mesh file") -> bytes:
-    """The rest of an open input (from :func:`open_input`), at most :func:`max_bytes` of it."""
+    """The rest of an open input (from :func:`open_input`), at most :func:`max_bytes` of it.
+
+    Reads the size ``fstat`` reports (no buffer of the limit's size is
+    allocated), then on in 1 MiB pieces while the file gives more, up to the
+    limit.
+    """
     limit = max_bytes()
     try:
-        data = fh.read(limit + 1)
+        size = max(os.fstat(fh.fileno()).st_size - fh.tell(), 0)
+        want = min(size, limit) + 1
+        data = fh.read(want)
+        if len(data) == want:  # more than fstat said: a growing file or a pseudo-file
+            parts, total = [data], len(data)
+            while total <= limit and (piece := fh.read(min(1 << 20, limit + 1 - total))):
+                parts.append(piece)
+                total += len(piece)
+            data = b"".join(parts)
     except OSError as exc:
         raise FormatError(path, f"cannot read the {what} ({exc.strerror or exc})") from None
     if len(data) > limit:
@@ -155,18 +169,29 @@ def normalize_text(data: bytes) -> bytes:
     return data
 
 
-def check_parse_memory(path: Path, what: str, size: int, factor: float) -> None:
-    """Refuse a text file whose parse would need more than :func:`max_bytes`.
+def parse_estimate(data: bytes, per_byte: float, per_word: float) -> int:
+    """Bytes a text parser needs for ``data``: ``per_byte`` of them a byte and ``per_word`` a word.
 
-    ``factor`` is the parser's measured peak memory per byte of input (its
-    temporary token lists and buffers; the tests measure it with
-    :mod:`tracemalloc` and hold each reader to it).
+    Words are counted as the blanks, tabs and line ends (a C-speed count,
+    no split): Python parsers pay mostly per token (an object and a list
+    slot each), numpy parsers per byte.
     """
-    need = int(size * factor)
+    words = data.count(b" ") + data.count(b"\t") + data.count(b"\n") + 1
+    return int(per_byte * len(data) + per_word * words)
+
+
+def check_parse_memory(path: Path, what: str, data: bytes, per_byte: float, per_word: float = 0.0) -> None:
+    """Refuse a text file whose parse would need more than :func:`max_bytes` (see :func:`parse_estimate`).
+
+    Each reader's constants are its measured peak memory (the tests measure
+    it with :mod:`tracemalloc` on files of many shapes and hold each reader
+    to its estimate).
+    """
+    need = parse_estimate(data, per_byte, per_word)
     limit = max_bytes()
     if need > limit:
-        raise FormatError(path, f"parsing this {format_bytes(size)} {what} file needs about {format_bytes(need)} "
-                          f"of memory, more than the limit of {format_bytes(limit)} "
+        raise FormatError(path, f"parsing this {format_bytes(len(data))} {what} file needs about "
+                          f"{format_bytes(need)} of memory, more than the limit of {format_bytes(limit)} "
                           "(set SPMORPH_MAX_BYTES to raise it)")
 
 

@@ -33,8 +33,8 @@ from ._common import (
     refuse_digit_separators,
 )
 
-#: peak memory of :func:`parse_obj` per byte of file (measured with tracemalloc in tests/io)
-PARSE_FACTOR = 16.0
+#: peak memory of :func:`parse_obj` per byte and per word of the file (held to by tests/io)
+PARSE_COST = (3.0, 120.0)
 _KEYWORD = re.compile(rb"[A-Za-z_][A-Za-z0-9_]*")
 
 __all__ = ["ObjData", "parse_obj", "read_obj", "write_obj", "find_texture"]
@@ -368,7 +368,7 @@ def parse_obj(path: Path, data: bytes) -> ObjData:
     check_text(path, data, "OBJ")
     data = normalize_text(data)
     _check_first_statement(path, data)
-    check_parse_memory(path, "OBJ", len(data), PARSE_FACTOR)
+    check_parse_memory(path, "OBJ", data, *PARSE_COST)
     lines = data.split(b"\n")
     numbers: np.ndarray | None = None
     if b"\\\n" in data or b"\\\r\n" in data:

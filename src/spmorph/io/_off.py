@@ -30,8 +30,8 @@ from ._common import (
     refuse_digit_separators,
 )
 
-#: peak memory of :func:`read_off` per byte of file (measured with tracemalloc in tests/io)
-PARSE_FACTOR = 12.0
+#: peak memory of :func:`read_off` per byte and per word of the file (held to by tests/io)
+PARSE_COST = (3.0, 80.0)
 
 __all__ = ["read_off", "write_off"]
 
@@ -195,7 +195,7 @@ def read_off(path: Path, *, faces: bool = True) -> MeshData:
         raise FormatError(path, "negative vertex or face count", line=count_line)
     check_memory(path, "vertex", n_v, 24, file_size=len(data))
     check_memory(path, "face", n_f, 24, file_size=len(data))
-    check_parse_memory(path, "OFF", len(data), PARSE_FACTOR)
+    check_parse_memory(path, "OFF", data, *PARSE_COST)
     if len(data) > len(prefix):
         rows, numbers = _significant_lines(data)
     have = len(rows) - body

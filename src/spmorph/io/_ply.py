@@ -25,8 +25,8 @@ from ._common import (
     strip_bom,
 )
 
-#: peak memory of plyfile's ASCII reader per byte of file (measured with tracemalloc in tests/io)
-ASCII_PARSE_FACTOR = 12.0
+#: peak memory of plyfile's ASCII reader per byte and per word of the file (held to by tests/io)
+ASCII_PARSE_COST = (3.0, 80.0)
 
 __all__ = ["read_ply", "write_ply"]
 
@@ -157,10 +157,10 @@ def _load(path: Path) -> plyfile.PlyData:
         _check_counts(path, normalize_text(clean_head), size)
         text = re.search(rb"^format\s+ascii\b", clean_head, re.MULTILINE) is not None
         if text or clean_head is not head or b"\r" in head.split(b"end_header", 1)[0]:
-            if text:
-                check_parse_memory(path, "ASCII PLY", size, ASCII_PARSE_FACTOR)
             fh.seek(0)
             data = read_open(path, fh)
+            if text:
+                check_parse_memory(path, "ASCII PLY", data, *ASCII_PARSE_COST)
             data = _ascii_body(path, data) if text else _binary_header(data)
             return _parse(path, io.BytesIO(data), data[: 1 << 16], len(data))
         return _parse(path, fh, head, size)

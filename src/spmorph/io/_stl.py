@@ -15,7 +15,10 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FormatError
-from ._common import MeshData, check_memory, normalize_text, read_bytes
+from ._common import MeshData, check_memory, check_parse_memory, normalize_text, read_bytes
+
+#: peak memory of the ASCII reader per byte of file (held to by tests/io)
+ASCII_PARSE_COST = (5.0, 0.0)
 
 __all__ = ["read_stl", "write_stl"]
 
@@ -35,6 +38,7 @@ def read_stl(path: Path) -> MeshData:
             check_memory(path, "triangle", n, 150)
             soup = np.frombuffer(data, dtype=_RECORD, count=n, offset=84)["points"]
             return _merge(path, soup.reshape(-1, 3))
+    check_parse_memory(path, "ASCII STL", data, *ASCII_PARSE_COST)
     text = normalize_text(data)
     if not text.lstrip().lower().startswith(b"solid"):
         n = int.from_bytes(data[80:84], "little") if size >= 84 else 0

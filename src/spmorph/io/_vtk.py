@@ -26,8 +26,11 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FormatError
-from ._common import MeshData, check_memory, logger, read_bytes, strip_bom
+from ._common import MeshData, check_memory, check_parse_memory, logger, read_bytes, strip_bom
 from ._vtkcells import CellBlocks, point_attributes
+
+#: peak memory of the ASCII reader per byte of file, beyond its arrays (held to by tests/io)
+ASCII_PARSE_COST = (3.0, 0.0)
 
 __all__ = ["read_vtk", "write_vtk"]
 
@@ -54,6 +57,7 @@ class _Reader:
         self.data = data
         self.pos = 0
         self.binary = False
+        self.parse_checked = False
 
     def line_number(self, pos: int | None = None) -> int:
         return self.data.count(b"\n", 0, self.pos if pos is None else pos) + 1
@@ -128,6 +132,9 @@ class _Reader:
         if count > (left + 1) // 2:
             raise FormatError(self.path, f"{what}: {count} numbers cannot fit in the {left} bytes left "
                               "(truncated, or wrong counts)", line=start_line)
+        if not self.parse_checked:  # after the first section's declared counts, before any parsing
+            check_parse_memory(self.path, "ASCII VTK", self.data, *ASCII_PARSE_COST)
+            self.parse_checked = True
         match = _KEYWORD_LINE.search(self.data, self.pos)
         end = match.start() if match else len(self.data)
         block = self.data[self.pos:end]

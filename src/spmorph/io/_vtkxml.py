@@ -39,8 +39,12 @@ import numpy as np
 
 from .._limits import max_bytes
 from ..errors import FormatError
-from ._common import MeshData, check_memory, format_bytes, read_bytes, strip_bom
+from ._common import MeshData, check_memory, check_parse_memory, format_bytes, read_bytes, strip_bom
 from ._vtkcells import COLOR_KEYS, UV_KEYS, CellBlocks, point_attributes
+
+#: peak memory of parsing the XML (element tree, text, base64) per byte of the part before
+#: <AppendedData>, beyond the decoded arrays (held to by tests/io)
+XML_PARSE_COST = (5.0, 0.0)
 
 __all__ = ["read_vtk_xml", "write_vtk_xml"]
 
@@ -252,12 +256,24 @@ def _split(path: Path, data: bytes) -> tuple[bytes, bytes | None, str]:
     return data[:at] + b"</VTKFile>", body, enc
 
 
+_COUNT_RE = re.compile(rb'NumberOf(Points|Cells|Polys|Strips|Verts|Lines)\s*=\s*["\']\s*(\d+)')
+
+
+def _declared_counts(path: Path, xml: bytes) -> None:
+    """The Piece counts against the memory limit, before the XML is parsed (which costs memory itself)."""
+    for kind, text in _COUNT_RE.findall(xml[: 1 << 20]):
+        what = "point" if kind == b"Points" else "cell"
+        check_memory(path, f"NumberOf{kind.decode()} ({what})", int(text), 24 if what == "point" else 16)
+
+
 def read_vtk_xml(path: Path, fmt: str, *, faces: bool = True) -> MeshData:
     """Read a ``.vtp`` (PolyData) or ``.vtu`` (UnstructuredGrid) file."""
     data = strip_bom(read_bytes(path))
     if not data.strip():
         raise FormatError(path, "empty file")
     xml, appended, encoding = _split(path, data)
+    _declared_counts(path, xml)
+    check_parse_memory(path, f"VTK XML ({fmt})", xml, *XML_PARSE_COST)
     if re.search(rb"<!\s*(DOCTYPE|ENTITY)", xml[:1 << 16], re.IGNORECASE):
         raise FormatError(path, "document type declarations are not allowed in VTK XML files")
     try:
