@@ -214,7 +214,10 @@ def read_off(path: Path, *, faces: bool = True) -> MeshData:
 
 def write_off(path: Path, vertices: np.ndarray, faces: np.ndarray, colors: np.ndarray | None,
               uvs: np.ndarray | None, *, comment: str) -> None:
-    """``[ST][C]OFF``: positions as shortest exact reprs, colours (when given) as 0..255 integers, then s t."""
+    """``[ST][C]OFF``: positions as shortest exact reprs, colours (when given) as 0..255 integers, then s t.
+
+    ``comment`` is not written (see below).
+    """
     keyword = ("ST" if uvs is not None else "") + ("C" if colors is not None else "") + "OFF"
     parts = [f"{x!r} {y!r} {z!r}" for x, y, z in vertices.tolist()]
     if colors is not None:
@@ -223,6 +226,7 @@ def write_off(path: Path, vertices: np.ndarray, faces: np.ndarray, colors: np.nd
     if uvs is not None:
         parts = [f"{p} {s!r} {t!r}" for p, (s, t) in zip(parts, uvs.tolist(), strict=True)]
     with path.open("wb") as fh:
-        fh.write(f"{keyword}\n# {comment}\n{vertices.shape[0]} {faces.shape[0]} 0\n".encode())
+        # no comment line: lapy and other simple readers take the line after the keyword for the counts
+        fh.write(f"{keyword}\n{vertices.shape[0]} {faces.shape[0]} 0\n".encode())
         fh.write("".join(f"{p}\n" for p in parts).encode("ascii"))
         fh.write("".join(f"3 {a} {b} {c}\n" for a, b, c in faces.tolist()).encode("ascii"))

@@ -32,7 +32,7 @@ from ._vtkcells import CellBlocks, point_attributes
 #: peak memory of the ASCII reader per byte of file, beyond its arrays (held to by tests/io)
 ASCII_PARSE_COST = (3.0, 0.0)
 
-__all__ = ["read_vtk", "write_vtk"]
+__all__ = ["read_vtk", "write_vtk", "as_declared"]
 
 _TYPES = {
     "unsigned_char": "u1", "char": "i1", "unsigned_short": "u2", "short": "i2", "unsigned_int": "u4", "int": "i4",
@@ -115,7 +115,8 @@ class _Reader:
     def numbers(self, count: int, dtype: np.dtype, what: str) -> np.ndarray:
         """``count`` values of ``dtype`` from here: raw big-endian bytes, or whitespace-separated text."""
         left = len(self.data) - self.pos
-        if not self.binary:  # text has no byte widths: parse wide, range-checked where it matters
+        declared = dtype
+        if not self.binary:  # text is parsed wide, then taken to the declared type (as VTK does)
             dtype = np.dtype("i8") if dtype.kind in "iu" else np.dtype("f8")
         check_memory(self.path, what, count, max(dtype.itemsize, 8), file_size=len(self.data))
         start_line = self.line_number()
@@ -147,7 +148,7 @@ class _Reader:
         if values is None or values.size != count:
             self._explain(block, count, dtype, what)
         self.pos = end
-        return values
+        return as_declared(self.path, values, declared.newbyteorder("="), what, start_line)
 
     def _explain(self, block: bytes, count: int, dtype: np.dtype, what: str) -> None:
         pattern = _INTEGER if dtype.kind in "iu" else _NUMBER
@@ -162,6 +163,16 @@ class _Reader:
         if found == count:  # every token looks right: a value out of the type's range
             raise self.error(f"{what}: a value does not fit the declared type {dtype.name}", self.pos)
         raise self.error(f"{what}: {count} values declared, {found} found (truncated, or wrong counts)", self.pos)
+
+
+def as_declared(path: Path, values: np.ndarray, dtype: np.dtype, what: str, line: int | None = None) -> np.ndarray:
+    """Text values in their declared type: float32 rounded as the writer meant; integers range-checked."""
+    if dtype.kind == "f":
+        return values.astype(dtype) if dtype.itemsize < 8 else values
+    info = np.iinfo(dtype)
+    if values.size and (values.min() < info.min or values.max() > info.max):
+        raise FormatError(path, f"{what}: a value does not fit the declared type {dtype.name}", line=line)
+    return values
 
 
 def read_vtk(path: Path, *, faces: bool = True) -> MeshData:

@@ -40,6 +40,7 @@ import numpy as np
 from .._limits import max_bytes
 from ..errors import FormatError
 from ._common import MeshData, check_memory, check_parse_memory, format_bytes, read_bytes, strip_bom
+from ._vtk import as_declared
 from ._vtkcells import COLOR_KEYS, UV_KEYS, CellBlocks, point_attributes
 
 #: peak memory of parsing the XML (element tree, text, base64) per byte of the part before
@@ -233,7 +234,7 @@ def _ascii(path: Path, text: bytes, dtype: np.dtype, count: int, where: str) -> 
                           f"{'an integer' if dtype.kind in 'iu' else 'a number'}") from None
     if values.size != count:
         raise FormatError(path, f"{where}: {count} values expected, {values.size} found")
-    return values
+    return as_declared(path, values, dtype.newbyteorder("="), where)
 
 
 def _split(path: Path, data: bytes) -> tuple[bytes, bytes | None, str]:
