@@ -209,7 +209,7 @@ def _columns(data: np.ndarray, names: tuple[str, ...]) -> np.ndarray:
     one type, so that the TriMesh constructor's copy is the only one."""
     fields = data[list(names)]
     kinds = {fields.dtype.fields[n][0] for n in names}
-    if len(kinds) == 1:
+    if len(kinds) == 1 and not data.dtype.hasobject:  # no view through records that hold lists
         return structured_to_unstructured(fields)
     return np.column_stack([np.asarray(data[n]) for n in names])
 
@@ -219,6 +219,9 @@ def _vertex_attributes(path: Path, vertex: plyfile.PlyElement) -> MeshData:
     names = set(data.dtype.names or ())
     if not {"x", "y", "z"} <= names:
         raise FormatError(path, f"the 'vertex' element has no x, y, z properties (it has {sorted(names)})")
+    lists = [p.name for p in vertex.properties if isinstance(p, plyfile.PlyListProperty)]
+    if lists:
+        logger.info("%s: list properties of the 'vertex' element ignored: %s", path, ", ".join(lists))
     out = MeshData(vertices=_columns(data, ("x", "y", "z")))
     for r, g, b, a in _COLOR_NAMES:
         if {r, g, b} <= names:

@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FormatError
-from ._common import MeshData, check_memory, check_parse_memory, logger, read_bytes, strip_bom
+from ._common import MeshData, check_memory, check_parse_memory, logger, normalize_text, read_bytes, strip_bom
 from ._vtkcells import CellBlocks, point_attributes
 
 #: peak memory of the ASCII reader per byte of file, beyond its arrays (held to by tests/io)
@@ -180,6 +180,8 @@ def read_vtk(path: Path, *, faces: bool = True) -> MeshData:
     data = strip_bom(read_bytes(path))
     if not data:
         raise FormatError(path, "empty file")
+    if re.search(rb"^[ \t]*ASCII[ \t]*\r?$", data[:1024], re.MULTILINE | re.IGNORECASE):
+        data = normalize_text(data)  # CR line ends; binary files keep their bytes
     r = _Reader(path, data)
     first = r.raw_line() or b""
     if not re.match(rb"\s*#\s*vtk\s+DataFile\s+Version\s+\d", first, re.IGNORECASE):
@@ -192,8 +194,6 @@ def read_vtk(path: Path, *, faces: bool = True) -> MeshData:
     if mode is None or mode[0].upper() not in ("ASCII", "BINARY"):
         raise r.error("the third line must be ASCII or BINARY", r.start if mode else None)
     r.binary = mode[0].upper() == "BINARY"
-    if not r.binary and b"\r" in data:
-        r.data = data = data.replace(b"\r\n", b"\n")
     words = r.line()
     while words and words[0].upper() == "FIELD":
         _skip_field(r, words)
