@@ -1,8 +1,15 @@
-"""Reading a million-face binary PLY: spmorph.read beside trimesh, meshio and plyfile.
+"""Reading a million-face binary PLY beside trimesh, meshio and plyfile; VTP and legacy VTK beside PyVista.
 
 Run from the repository root (spmorph need not be installed)::
 
-    python benchmarks/bench_io.py [--faces-major 1000] [--repeat 5] [--keep FILE]
+    python benchmarks/bench_io.py [--faces-major 1000] [--repeat 5] [--keep FILE] [--only ply|vtk]
+
+Part two (``--only vtk``) writes and reads the same million-face mesh as
+``.vtp`` (binary: spmorph's appended zlib blocks; PyVista's inline base64
+zlib) and legacy ``.vtk`` (binary and ASCII), spmorph beside PyVista (VTK's
+own readers and writers), each reader on the same files (the one spmorph
+wrote and the one PyVista wrote), best of ``--repeat``.  The requirement is
+spmorph within 1.5x of PyVista for each read and write.
 
 It writes one binary little-endian PLY (a grid torus with
 ``2 * n_major * n_minor`` triangles: 1,000,000 by default; float64
@@ -84,7 +91,64 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--plain-repeat", type=int, default=1, help="runs of plain plyfile (default 1)")
     ap.add_argument("--no-plain-plyfile", action="store_true", help="skip plyfile's slow general reader")
     ap.add_argument("--keep", type=Path, help="write the PLY here and keep it (default: a temporary file)")
+    ap.add_argument("--only", choices=("ply", "vtk"), help="run one part only")
     args = ap.parse_args(argv)
+    ok = True
+    if args.only != "vtk":
+        ok &= _ply_part(args)
+    if args.only != "ply":
+        ok &= _vtk_part(args)
+    return 0 if ok else 1
+
+
+def _vtk_part(args: argparse.Namespace) -> bool:
+    """VTP and legacy VTK, read and written by spmorph and by PyVista, side by side."""
+    import pyvista as pv
+
+    mesh = spmorph.shapes.torus(n_major=args.faces_major, n_minor=args.faces_minor)
+    poly = mesh.to_pyvista()
+    print(f"\nspmorph I/O benchmark: VTP and legacy VTK, {mesh.n_vertices:,} vertices, {mesh.n_faces:,} triangles")
+    print(f"  machine: {platform.platform()}, {_cpu_name()}, {os.cpu_count()} CPUs; Python {platform.python_version()}; "
+          f"load average {os.getloadavg()[0]:.2f}")
+    print("  versions: " + ", ".join(f"{p} {_pkg(p)}" for p in ("spmorph", "numpy", "pyvista", "vtk")))
+    print(f"  best of {args.repeat} runs each; ratio = spmorph / PyVista\n")
+    ok = True
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        print(f"  {'case':<34} {'spmorph s':>10} {'PyVista s':>10} {'ratio':>6}  {'MB':>6}")
+        for suffix, binary in ((".vtp", True), (".vtk", True), (".vtk", False)):
+            label = f"{suffix} {'binary' if binary else 'ASCII'}"
+            ours, theirs = folder / f"spmorph{suffix}", folder / f"pyvista{suffix}"
+            t_ours, _ = _best(lambda o=ours, b=binary: spmorph.io.write(o, mesh, binary=b, overwrite=True),
+                              args.repeat)
+            t_theirs, _ = _best(lambda t=theirs, b=binary: poly.save(t, binary=b), args.repeat)
+            ok &= _row(f"write {label}", t_ours, t_theirs, ours.stat().st_size / 1e6)
+
+            def ours_read(p: Path) -> tuple[np.ndarray, np.ndarray]:
+                m = spmorph.io.read(p)
+                return m.vertices, m.faces
+
+            def theirs_read(p: Path) -> tuple[np.ndarray, np.ndarray]:
+                m = pv.read(p)
+                return np.asarray(m.points), m.regular_faces
+
+            for file, who in ((ours, "spmorph's"), (theirs, "PyVista's")):
+                t_a, (V, F) = _best(lambda f=file: ours_read(f), args.repeat)
+                t_b, (V2, F2) = _best(lambda f=file: theirs_read(f), args.repeat)
+                if not (np.array_equal(F, mesh.faces) and np.array_equal(F2, mesh.faces)):
+                    raise SystemExit(f"{file.name}: the readers disagree with the mesh")
+                ok &= _row(f"read {label} ({who} file)", t_a, t_b, file.stat().st_size / 1e6)
+    print(f"\n  spmorph within {RATIO_LIMIT}x of PyVista on every row: {'PASS' if ok else 'FAIL'}")
+    return ok
+
+
+def _row(name: str, ours: float, theirs: float, mb: float) -> bool:
+    ratio = ours / theirs
+    print(f"  {name:<34} {ours:10.3f} {theirs:10.3f} {ratio:6.2f}  {mb:6.1f}")
+    return ratio <= RATIO_LIMIT
+
+
+def _ply_part(args: argparse.Namespace) -> bool:
 
     import meshio
     import plyfile
@@ -167,7 +231,7 @@ def main(argv: list[str] | None = None) -> int:
     print(f"  spmorph.read / fastest other reader = {ratio:.2f} (limit {RATIO_LIMIT}): {'PASS' if ok else 'FAIL'}")
     if tmpdir is not None:
         tmpdir.cleanup()
-    return 0 if ok else 1
+    return ok
 
 
 if __name__ == "__main__":

@@ -5,7 +5,9 @@ stores one (atomically), :func:`read_point_cloud` returns the vertices of a
 file as a :class:`~spmorph.geometry.PointCloud`; :mod:`spmorph.io.datasets`
 finds and loads the sample meshes.  The format comes from the file suffix,
 in any case, unless ``format=`` names one of ``"ply"``, ``"obj"``, ``"off"``,
-``"stl"``, ``"vtk"``, ``"vtu"``.
+``"stl"``, ``"vtk"``, ``"vtp"``, ``"vtu"``.  :func:`as_mesh` and
+:func:`as_point_cloud` take the objects of trimesh, PyVista, meshio, lapy and
+Open3D.
 
 Which library reads what, and why
 ---------------------------------
@@ -41,20 +43,21 @@ OFF — spmorph's own reader and writer
     header line, and parses numbers with ``np.fromfile(sep=" ")``, which
     stops at a bad token with only a DeprecationWarning; the format is
     small enough to parse here (``[ST][C][N]OFF``, polygons, comments).
-STL, VTK (legacy), VTU — meshio
-    meshio's per-format modules handle binary and ASCII STL, legacy VTK
-    4.2/5.1 and XML VTU (with compression) well.  spmorph calls them
-    directly rather than ``meshio.read``, which prints and calls
-    ``sys.exit`` on a malformed file, and sends their console output to the
-    ``spmorph.io`` logger.  STL has no shared vertices: meshio merges
-    exactly equal positions in order of first appearance.  Quads and
-    polygons are fan-triangulated; volume cells are a :class:`FormatError`.
+Legacy VTK, VTP, VTU, STL — spmorph's own readers and writers
+    meshio reads no POLYDATA and no ``.vtp``, and it (like VTK) allocates
+    what headers declare; these small documented formats are parsed here
+    with every count checked against :func:`max_bytes` first, compressed
+    blocks inflated with an output bound, and errors naming the line.
+    ``.vtk`` is written as ASCII POLYDATA 4.2 by default (what lapy reads).
+    See ``docs/io.md`` for the measurements beside PyVista.
 Texture images — Pillow
     Imported only when a texture is baked.
 
 Errors
 ------
-Any malformed input (missing file, garbage bytes, truncation, wrong counts,
+Only regular files are read (FIFOs and devices are refused; a missing file
+is a :class:`~spmorph.errors.MissingFileError`, also a FileNotFoundError).
+Any malformed input (garbage bytes, truncation, wrong counts,
 bad numbers, indices out of range) raises
 :class:`~spmorph.errors.FormatError` naming the file, and the line for the
 text formats; data that parse but make no valid mesh raise the
@@ -66,8 +69,9 @@ Resource limit
 --------------
 Before reading, a file larger than :func:`max_bytes`, or whose header
 declares element counts (PLY elements, OFF counts, VTK ``POINTS`` and
-``CELLS``, VTU ``NumberOfPoints`` and ``NumberOfCells``, the triangle count
-of a binary STL) that would need more memory than it, is refused with a
+``CELLS``, VTP/VTU ``NumberOf...``, the triangle count of a binary STL), or
+whose text parse (estimated from its bytes and words) would need more memory
+than it, is refused with a
 :class:`~spmorph.errors.FormatError` naming the file, the element and the
 size.  The limit is ``$SPMORPH_MAX_BYTES`` (bytes), else
 :data:`DEFAULT_MAX_BYTES` (4 GiB).

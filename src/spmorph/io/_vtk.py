@@ -36,7 +36,8 @@ __all__ = ["read_vtk", "write_vtk", "as_declared"]
 
 _TYPES = {
     "unsigned_char": "u1", "char": "i1", "unsigned_short": "u2", "short": "i2", "unsigned_int": "u4", "int": "i4",
-    "unsigned_long": "u8", "long": "i8", "float": "f4", "double": "f8", "vtkidtype": "i8",
+    "unsigned_long": "u8", "long": "i8", "float": "f4", "double": "f8",
+    "vtkidtype": "i4",  # VTK writes vtkIdType arrays of legacy files as 32-bit integers
     "vtktypeint8": "i1", "vtktypeuint8": "u1", "vtktypeint16": "i2", "vtktypeuint16": "u2", "vtktypeint32": "i4",
     "vtktypeuint32": "u4", "vtktypeint64": "i8", "vtktypeuint64": "u8", "vtktypefloat32": "f4",
     "vtktypefloat64": "f8",
@@ -129,6 +130,8 @@ class _Reader:
             self.pos += need
             while self.pos < len(self.data) and self.data[self.pos] in b" \t\r\n":
                 self.pos += 1  # the line end after a binary block
+            if dtype.kind in "iu":  # indices: straight to int64, one conversion
+                return values.astype(np.int64)
             return values.astype(dtype.newbyteorder("="))
         if count > (left + 1) // 2:
             raise FormatError(self.path, f"{what}: {count} numbers cannot fit in the {left} bytes left "
@@ -274,16 +277,16 @@ def _cell_section(r: _Reader, words: list[str], major: int) -> tuple[np.ndarray,
     if nxt and nxt[0].upper() == "OFFSETS":
         r.line()
         dt = r.dtype(nxt[1] if len(nxt) > 1 else "", f"{key} OFFSETS")
-        offsets = r.numbers(n, dt, f"{key} OFFSETS").astype(np.int64)
+        offsets = r.numbers(n, dt, f"{key} OFFSETS").astype(np.int64, copy=False)
         words = r.line()
         if not words or words[0].upper() != "CONNECTIVITY":
             raise r.error(f"{key}: CONNECTIVITY expected after OFFSETS", r.start if words else None)
         dt = r.dtype(words[1] if len(words) > 1 else "", f"{key} CONNECTIVITY")
-        conn = r.numbers(size, dt, f"{key} CONNECTIVITY").astype(np.int64)
+        conn = r.numbers(size, dt, f"{key} CONNECTIVITY").astype(np.int64, copy=False)
         return conn, offsets
     if major >= 5 and n and size:
         logger.debug("%s: a version-5 file with version-4 cells", r.path)
-    flat = r.numbers(size, np.dtype(">i4" if r.binary else "i8"), key).astype(np.int64)
+    flat = r.numbers(size, np.dtype(">i4" if r.binary else "i8"), key).astype(np.int64, copy=False)
     return _split_counted(r, flat, n, key)
 
 

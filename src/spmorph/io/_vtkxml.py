@@ -19,7 +19,8 @@ are base64, the header encoded on its own when compressed.
 
 Written files are version 1.0, little-endian, ``UInt64`` headers, with the
 data appended raw (``binary=True``, zlib-compressed in 32 KiB blocks, as
-VTK writes them) or as ASCII text; points ``Float64``, connectivity and
+VTK writes them; level 1, which is 3 to 4 times faster than zlib's default
+and makes files 10 % larger) or as ASCII text; points ``Float64``, connectivity and
 offsets ``Int64``, colours ``UInt8`` (the ``Scalars`` of the point data),
 texture coordinates ``Float64`` (``TCoords``).
 """
@@ -101,7 +102,7 @@ class _Arrays:
                                   encoded=self.appended_encoding == "base64")
         else:
             raise FormatError(self.path, f"{where}: unknown format {fmt[:40]!r}")
-        return values.astype(dtype.newbyteorder("="), copy=False)
+        return values if values.dtype.isnative else values.astype(dtype.newbyteorder("="))
 
     def _binary(self, data: bytes, dtype: np.dtype, count: int, where: str, *, encoded: bool) -> np.ndarray:
         """Decode one array's header and data (raw bytes, or base64 text), checking sizes before decoding."""
@@ -136,7 +137,7 @@ class _Arrays:
             out[at:at + want] = self._inflate(body[pos:pos + size], want, where, i)
             pos += size
             at += want
-        return np.frombuffer(bytes(out), dtype=dtype, count=count)
+        return np.frombuffer(out, dtype=dtype, count=count)
 
     def _check_declared(self, declared: int, need: int, count: int, dtype: np.dtype, where: str) -> None:
         if declared != need:
@@ -359,12 +360,12 @@ def _cells(path: Path, arrays: _Arrays, piece: ET.Element, section: str, count: 
     conn_el = _named(piece, section, "connectivity")
     if offsets_el is None or conn_el is None:
         raise FormatError(path, f"<{section}> needs 'connectivity' and 'offsets' arrays")
-    offsets = arrays.read(offsets_el, count, f"{section} offsets").astype(np.int64)
+    offsets = arrays.read(offsets_el, count, f"{section} offsets").astype(np.int64, copy=False)
     # the connectivity length is the last offset (offsets may or may not start with 0)
     length = int(offsets[-1]) if offsets.size else 0
     if length < 0:
         raise FormatError(path, f"<{section}> offsets end at {length}")
-    conn = arrays.read(conn_el, length, f"{section} connectivity").astype(np.int64)
+    conn = arrays.read(conn_el, length, f"{section} connectivity").astype(np.int64, copy=False)
     return conn, offsets
 
 
@@ -391,7 +392,7 @@ def _point_data(path: Path, arrays: _Arrays, piece: ET.Element, n: int) -> dict[
 
 
 def write_vtk_xml(path: Path, fmt: str, vertices: np.ndarray, faces: np.ndarray, colors: np.ndarray | None,
-                  uvs: np.ndarray | None, *, binary: bool, comment: str, level: int = 6) -> None:
+                  uvs: np.ndarray | None, *, binary: bool, comment: str, level: int = 1) -> None:
     """PolyData (``fmt="vtp"``) or UnstructuredGrid (``"vtu"``) of triangles; see the module docstring."""
     n, m = vertices.shape[0], faces.shape[0]
     arrays: list[tuple[str, str, np.ndarray, int]] = []  # section, name, values, components
