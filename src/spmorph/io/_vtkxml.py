@@ -38,9 +38,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .._limits import max_bytes
 from ..errors import FormatError
-from ._common import MeshData, check_memory, check_parse_memory, format_bytes, read_bytes, strip_bom
+from ._common import MeshData, check_memory, check_parse_memory, read_bytes, strip_bom
 from ._vtk import as_declared
 from ._vtkcells import COLOR_KEYS, UV_KEYS, CellBlocks, point_attributes
 
@@ -466,8 +465,6 @@ def _encode(values: np.ndarray, level: int) -> bytes:
     blocks = [zlib.compress(raw[i:i + _BLOCK], level) for i in range(0, size, _BLOCK)]
     last = size % _BLOCK
     header = np.array([len(blocks), _BLOCK, last] + [len(b) for b in blocks], dtype="<u8")
-    if size > max_bytes():  # pragma: no cover - the mesh itself would not fit
-        raise FormatError("", f"an array of {format_bytes(size)} exceeds the memory limit")
     return header.tobytes() + b"".join(blocks)
 
 
