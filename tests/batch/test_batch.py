@@ -15,7 +15,7 @@ import pytest
 
 import spmorph
 from spmorph import shapes
-from spmorph.batch import BatchConfig, find_inputs, load_spectrum, result_folder, run_batch
+from spmorph.batch import BatchConfig, find_inputs, load_spectrum, local_cluster, result_folder, run_batch
 from spmorph.cli import main
 
 distributed = pytest.importorskip("distributed", reason="the batch extra (dask.distributed) is not installed")
@@ -36,9 +36,8 @@ def _cohort(folder: Path, n: int, level: int = 3) -> list[Path]:
 
 @pytest.fixture(scope="module")
 def client():
-    # two separate worker processes, as a user's laptop would run
-    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
-            distributed.Client(cluster) as c:
+    # two separate worker processes, as a user's laptop would run (the cluster spmorph batch starts)
+    with local_cluster(2) as cluster, distributed.Client(cluster) as c:
         yield c
 
 
@@ -50,8 +49,9 @@ def test_cli_batch_records_a_corrupt_file_and_keeps_going(tmp_path, capsys):
     code = main(["batch", str(tmp_path / "scans"), "--out", str(tmp_path / "out"), "-k", "10", "--workers", "2",
                  "--descriptors", "shapedna,hks", "--csv", "--labels", str(labels), "--label-column", "group"])
     assert code == 1  # one mesh failed
-    err = capsys.readouterr().err
-    assert "4 computed, 0 reused, 1 failed" in err and "corrupt.ply" in err
+    out, err = capsys.readouterr()
+    assert "4 computed, 0 reused, 1 failed" in out and "failed: " in err and "corrupt.ply" in err
+    assert "INFO" not in err and "distributed" not in err  # Dask stays quiet without --debug
     table = pq.read_table(tmp_path / "out" / "cohort.parquet").to_pylist()
     assert sorted(r["name"] for r in table) == ["corrupt"] + [f"ellipsoid{i:02d}" for i in range(4)]
     bad = next(r for r in table if r["name"] == "corrupt")
@@ -132,3 +132,158 @@ def test_an_interrupted_batch_resumes_without_recomputing(tmp_path, client):
     changed = run_batch(paths[:2], out, BatchConfig(k=11, descriptors=("shapedna", "hks")), client=client)
     assert [r["status"] for r in changed.rows] == ["done", "done"]
     assert json.loads((result_folder(out, paths[0]) / "result.json").read_text())["key"] == changed.rows[0]["key"]
+
+
+# --------------------------------------------------------------------------- workers that die, locks, stored results
+POISON_PRELOAD = '''
+import os, signal, sys
+
+def _kill_on_poison(event, args):
+    # the worker dies (as if out of memory) the moment it opens the poison mesh
+    if event == "open" and args and "poison" in os.path.basename(str(args[0])):
+        os.kill(os.getpid(), signal.SIGKILL)
+
+sys.addaudithook(_kill_on_poison)
+'''
+
+
+def test_a_mesh_that_kills_its_worker_becomes_a_failure_row(tmp_path, capsys):
+    """A mesh that takes its worker down (here: a SIGKILL when the worker opens it, like the kernel's OOM killer)
+    dies twice on the cluster spmorph batch starts, then is a failure row; the run ends and writes its table."""
+    import dask
+
+    _cohort(tmp_path / "scans", 3)
+    spmorph.write(tmp_path / "scans" / "poison.ply", shapes.icosphere(2))
+    preload = tmp_path / "worker_preload.py"
+    preload.write_text(POISON_PRELOAD)
+    out = tmp_path / "out"
+    start = time.monotonic()
+    with dask.config.set({"distributed.worker.preload": [str(preload)]}):
+        code = main(["batch", str(tmp_path / "scans"), "--out", str(out), "-k", "8", "--workers", "2", "--csv"])
+    assert time.monotonic() - start < 120
+    assert code == 1
+    table = {r["name"]: r for r in pq.read_table(out / "cohort.parquet").to_pylist()}
+    assert set(table) == {"poison", "ellipsoid00", "ellipsoid01", "ellipsoid02"}
+    assert table["poison"]["status"] == "failed" and "WorkerDied" in table["poison"]["error"]
+    # a good mesh whose worker the poison mesh took down is recomputed, or found complete on disk
+    assert all(table[f"ellipsoid{i:02d}"]["status"] in ("done", "cached") for i in range(3))
+    assert all(table[f"ellipsoid{i:02d}"]["dna_7"] > 0 for i in range(3))
+    assert (out / "cohort.csv").exists() and json.loads((out / "batch.json").read_text())["failed"] == 1
+    assert "poison.ply" in capsys.readouterr().err
+    assert not [p for p in out.rglob("*") if p.name.endswith((".tmp", ".old"))]
+
+
+def test_a_second_run_on_the_same_folder_is_refused(tmp_path, client):
+    from spmorph.batch import batch_lock
+    from spmorph.errors import OutputExistsError
+
+    paths = _cohort(tmp_path / "scans", 1)
+    out = tmp_path / "out"
+    out.mkdir()
+    with batch_lock(out):  # as a first run holds it
+        with pytest.raises(OutputExistsError, match="another spmorph batch .*pid"):
+            run_batch(paths, out, CONFIG, client=client)
+    assert run_batch(paths, out, CONFIG, client=client).rows[0]["status"] == "done"  # released
+
+
+def _tamper(path: Path, **changes: object) -> None:
+    record = json.loads(path.read_text())
+    record.update(changes)
+    path.write_text(json.dumps(record))
+
+
+def test_stored_results_are_checked_before_they_are_reused(tmp_path, client):
+    paths = _cohort(tmp_path / "scans", 2)
+    out = tmp_path / "out"
+    first = run_batch(paths, out, CONFIG, client=client)
+    good = {r["name"]: r for r in first.rows}
+    folder = result_folder(out, paths[0])
+    done = folder / "result.json"
+    # a value in result.json is never reported: the row comes from the verified arrays and the input
+    _tamper(done, summary={"n_vertices": -5, "area": "x"}, eigensolver_seconds="slow")
+    row = run_batch(paths[:1], out, CONFIG, client=client).rows[0]
+    assert row["status"] == "cached" and row["n_vertices"] == good[paths[0].stem]["n_vertices"]
+    assert row["dna_3"] == good[paths[0].stem]["dna_3"] and row["eigensolver_seconds"] is None
+    # garbage, a wrong configuration hash, a replaced array file, an out-of-range index: recomputed
+    for damage in (lambda: done.write_text("{not json"),
+                   lambda: _tamper(done, config_hash="0" * 64),
+                   lambda: (folder / "descriptors.npz").write_bytes(b"PK junk"),
+                   lambda: _bad_mass_index(folder / "spectrum.npz")):
+        damage()
+        again = run_batch(paths[:1], out, CONFIG, client=client).rows[0]
+        assert again["status"] == "done", again["error"]
+        assert again["dna_3"] == pytest.approx(good[paths[0].stem]["dna_3"], rel=1e-10)
+    assert run_batch(paths[:1], out, CONFIG, client=client).rows[0]["status"] == "cached"
+
+
+def _bad_mass_index(path: Path) -> None:
+    """A spectrum whose mass matrix points past its last vertex (and a result.json that agrees with it)."""
+    with np.load(path) as z:
+        arrays = {k: z[k] for k in z.files}
+    arrays["mass_indices"] = arrays["mass_indices"].copy()
+    arrays["mass_indices"][0] = 10**6
+    with open(path, "wb") as f:
+        np.savez(f, **arrays)
+    from spmorph.batch.job import _file_digest
+
+    done = path.parent / "result.json"
+    record = json.loads(done.read_text())
+    record["files"]["spectrum.npz"] = _file_digest(path)
+    done.write_text(json.dumps(record))
+
+
+def test_runs_with_other_parameters_never_leave_a_mixed_folder(tmp_path, client):
+    """Every result folder is one run's: its result.json describes exactly the arrays beside it."""
+    paths = _cohort(tmp_path / "scans", 2)
+    out = tmp_path / "out"
+    for k in (10, 12, 10):
+        config = BatchConfig(k=k, descriptors=("shapedna", "hks"))
+        result = run_batch(paths, out, config, client=client)
+        assert {r["status"] for r in result.rows} == {"done"}
+        for p in paths:
+            folder = result_folder(out, p)
+            record = json.loads((folder / "result.json").read_text())
+            assert record["config_hash"] == config.digest
+            assert spmorph.Spectrum.load(folder / "spectrum.npz").k == k
+            with np.load(folder / "descriptors.npz") as z:
+                assert z["shapedna"].size == k - 1
+    assert not [p for p in out.rglob("*") if p.name.endswith((".tmp", ".old"))]
+
+
+def test_batch_passes_with_port_8787_taken(tmp_path):
+    """The cluster spmorph starts uses ports the OS picks, so a dashboard elsewhere on 8787 is no matter."""
+    import socket
+
+    listener = socket.socket()
+    try:
+        listener.bind(("127.0.0.1", 8787))
+        listener.listen()
+    except OSError:
+        pass  # another process has it: the condition under test holds anyway
+    try:
+        paths = _cohort(tmp_path / "scans", 1)
+        result = run_batch(paths, tmp_path / "out", CONFIG, workers=1)
+        assert result.rows[0]["status"] == "done"
+    finally:
+        listener.close()
+
+
+def test_point_clouds_in_a_batch(tmp_path, client):
+    folder = tmp_path / "clouds"
+    folder.mkdir()
+    for i in range(2):
+        np.save(folder / f"cloud{i}.npy", spmorph.geometry.sphere_points(400, 3, rng=i) * (1 + i))
+    paths = find_inputs([folder], points=True)
+    config = BatchConfig("burago", (), 8, ("shapedna",), points=True)
+    rows = run_batch(paths, tmp_path / "out", config, client=client).rows
+    assert [r["status"] for r in rows] == ["done", "done"], [r["error"] for r in rows]
+    # area-normalized Shape-DNA is scale invariant: the two spheres agree to the sampling's accuracy
+    a, b = (np.array([r[f"dna_{i}"] for i in range(1, 4)]) for r in rows)
+    assert np.all(np.abs(a - b) / a < 0.2)
+
+
+def test_a_bad_scheduler_is_one_line(tmp_path, capsys):
+    _cohort(tmp_path / "scans", 1)
+    code = main(["batch", str(tmp_path / "scans"), "--out", str(tmp_path / "out"), "--scheduler", "nonsense://x"])
+    err = capsys.readouterr().err
+    assert code == 1 and len(err.strip().splitlines()) == 1 and "scheduler nonsense://x" in err

@@ -375,6 +375,7 @@ def analyze_symmetry(
     k: int = DEFAULT_K,
     operator_options: dict[str, Any] | None = None,
     rng: int = 0,
+    time_limit: float | None = None,
 ) -> SymmetryAnalysis:
     """Plane, correspondence, eigenpairs, scores, spectral index and baseline of a face.
 
@@ -396,6 +397,8 @@ def analyze_symmetry(
         Options of the operator (e.g. ``{"mass": "fem"}``).
     rng : int
         Seeds the eigensolver.
+    time_limit : float, optional
+        Seconds the eigensolve may take (:func:`spmorph.eigs`).
 
     Examples
     --------
@@ -415,7 +418,8 @@ def analyze_symmetry(
     if operator == "cotan":
         options.setdefault("mass", "mixed")
     op = laplacian(mesh, operator, **options)
-    spectrum = eigs(op, k=min(mesh.n_vertices - 1, k + mesh.n_components + GUARD), rng=rng)
+    spectrum = eigs(op, k=min(mesh.n_vertices - 1, k + mesh.n_components + GUARD), rng=rng,
+                    time_limit=time_limit)
     scores = symmetry_scores(spectrum, mirror, k=k)
     index = spectral_asymmetry_index(spectrum, mirror, k=k)
     baseline = asymmetry_baseline(mesh, mirror, plane)

@@ -12,11 +12,22 @@ from .job import (
     HEAT_TRACE_TIMES,
     BatchConfig,
     cache_key,
+    failure_row,
     load_spectrum,
     process_mesh,
     result_folder,
+    reuse,
 )
-from .runner import BatchResult, classical_mds, find_inputs, run_batch
+from .runner import (
+    LOCK_NAME,
+    WORKER_DEATHS,
+    BatchResult,
+    batch_lock,
+    classical_mds,
+    find_inputs,
+    local_cluster,
+    run_batch,
+)
 
 __all__ = [
     "BatchConfig",
@@ -30,4 +41,10 @@ __all__ = [
     "cache_key",
     "load_spectrum",
     "classical_mds",
+    "local_cluster",
+    "batch_lock",
+    "reuse",
+    "failure_row",
+    "WORKER_DEATHS",
+    "LOCK_NAME",
 ]

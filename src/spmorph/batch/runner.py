@@ -1,37 +1,58 @@
-"""Run :func:`~spmorph.batch.job.process_mesh` over a cohort on Dask, and assemble the cohort's results."""
+"""Run :func:`~spmorph.batch.job.process_mesh` over a cohort on Dask, and assemble the cohort's results.
+
+A batch folder is used by one run at a time (a lock file in it); a mesh
+whose worker dies (out of memory, a crash in a C extension) is retried on
+a fresh worker a bounded number of times and then becomes a failure row,
+so a run always ends with a row for every mesh.
+"""
 
 from __future__ import annotations
 
+import contextlib
 import glob
 import logging
 import os
+import shutil
+import tempfile
 import uuid
-from collections.abc import Sequence
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
+from .._files import is_temporary
 from .._optional import require
 from .._typing import FloatArray, ProgressCallback
 from ..descriptors import distance_matrix
-from ..errors import DataNotFoundError, OptionError
-from ..io import FORMATS
-from .job import BatchConfig, process_mesh
+from ..errors import DataNotFoundError, OptionError, OutputExistsError
+from ..io import FORMATS, POINT_SET_FORMATS
+from .job import BatchConfig, failure_row, process_mesh
 
-__all__ = ["find_inputs", "run_batch", "BatchResult", "classical_mds"]
+__all__ = ["find_inputs", "run_batch", "BatchResult", "classical_mds", "local_cluster", "batch_lock",
+           "WORKER_DEATHS", "LOCK_NAME"]
 
 log = logging.getLogger(__name__)
 
+#: How many times a mesh may take its worker down with it before it becomes a failure row
+#: (Dask's ``distributed.scheduler.allowed-failures`` is this minus one, on the clusters spmorph starts).
+WORKER_DEATHS = 2
+#: The lock file in a batch folder, held by the run that uses the folder.
+LOCK_NAME = ".spmorph-batch.lock"
 
-def find_inputs(inputs: Sequence[str | os.PathLike[str]]) -> list[Path]:
-    """Mesh files from folders (searched recursively), globs and file names; sorted, without repeats."""
+
+def find_inputs(inputs: Sequence[str | os.PathLike[str]], *, points: bool = False) -> list[Path]:
+    """Mesh files from folders (searched recursively), globs and file names; sorted, without repeats.
+
+    With ``points``, folders are searched for point sets (``.xyz``, ``.npy``) too.
+    """
+    suffixes = set(FORMATS) | (set(POINT_SET_FORMATS) if points else set())
     found: set[Path] = set()
     for item in inputs:
         text = str(item)
         p = Path(text)
         if p.is_dir():
-            matches = [q for q in p.rglob("*") if q.is_file() and q.suffix.lower().lstrip('.') in FORMATS]
+            matches = [q for q in p.rglob("*") if q.is_file() and q.suffix.lower().lstrip('.') in suffixes]
         elif p.is_file():
             matches = [p]
         else:
@@ -40,7 +61,7 @@ def find_inputs(inputs: Sequence[str | os.PathLike[str]]) -> list[Path]:
                 raise DataNotFoundError(f"{text}: no such file or folder, and no file matches it as a glob")
         found.update(q.resolve() for q in matches)
     if not found:
-        raise DataNotFoundError(f"no mesh files (.{', .'.join(FORMATS)}) in {', '.join(map(str, inputs))}")
+        raise DataNotFoundError(f"no mesh files (.{', .'.join(sorted(suffixes))}) in {', '.join(map(str, inputs))}")
     return sorted(found)
 
 
@@ -88,15 +109,113 @@ def classical_mds(distances: FloatArray, dims: int = 2) -> FloatArray:
     return Y
 
 
-def _client(workers: int | None, scheduler: str | None):  # noqa: ANN202
+def _cpus() -> int:
+    return max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
+
+
+def local_cluster(workers: int | None = None, *, dashboard: bool = False, local_directory: str | None = None):  # noqa: ANN201
+    """A ``distributed.LocalCluster`` as spmorph runs batches on one machine.
+
+    One single-threaded worker process per CPU (or ``workers``); every
+    server on 127.0.0.1 at a port the operating system chooses, so nothing
+    is reachable from the network and a port in use elsewhere (8787) never
+    matters; no dashboard unless ``dashboard`` (it needs bokeh); one task
+    per worker at a time, so a mesh that kills its worker takes no other
+    mesh with it, and such a mesh is given up after :data:`WORKER_DEATHS`
+    deaths.
+    """
     distributed = require("distributed", "batch", purpose="running a batch on Dask")
-    if scheduler:
-        return distributed.Client(scheduler), None
-    n = workers if workers is not None else max(1, len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else os.cpu_count() or 1)
-    if n < 1:
-        raise OptionError(f"workers must be at least 1; got {n}")
-    cluster = distributed.LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
-    return distributed.Client(cluster), cluster
+    import dask
+
+    n = _cpus() if workers is None else workers
+    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+        raise OptionError(f"workers must be an integer >= 1; got {n!r}")
+    if dashboard:
+        require("bokeh", "dashboard", purpose="the Dask dashboard")
+    settings = {"distributed.scheduler.allowed-failures": WORKER_DEATHS - 1,
+                "distributed.scheduler.worker-saturation": 1.0}
+    with dask.config.set(settings):
+        return distributed.LocalCluster(
+            n_workers=n, threads_per_worker=1, processes=True, host="127.0.0.1", scheduler_port=0,
+            dashboard_address="127.0.0.1:0" if dashboard else None,
+            scheduler_kwargs={"dashboard": dashboard, "dashboard_address": "127.0.0.1:0"},
+            local_directory=local_directory)
+
+
+@contextlib.contextmanager
+def batch_lock(out: Path) -> Iterator[None]:
+    """Hold the batch folder's lock for the duration; another run on the same folder is refused, naming it."""
+    try:
+        import fcntl
+    except ImportError:  # pragma: no cover - no POSIX locks on this system
+        yield
+        return
+    path = out / LOCK_NAME
+    fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+    try:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 200, 0).decode("utf-8", "replace").strip() or "another process"
+            raise OutputExistsError(f"{out}: another spmorph batch ({holder}) is using this folder; wait for it "
+                                    "to finish, or choose another --out") from None
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"pid {os.getpid()} on {os.uname().nodename}\n".encode(), 0)
+        yield
+    finally:
+        os.close(fd)  # releases the lock
+
+
+def _remove_leftovers(out: Path) -> None:
+    """Staging folders and temporary files that killed writers left in the batch folder (the lock is held)."""
+    for folder in (out, out / "meshes"):
+        if not folder.is_dir():
+            continue
+        for entry in folder.iterdir():
+            if is_temporary(entry.name):
+                if entry.is_dir() and not entry.is_symlink():
+                    shutil.rmtree(entry, ignore_errors=True)
+                else:
+                    with contextlib.suppress(OSError):
+                        entry.unlink()
+        if folder.name == "meshes":
+            for mesh_folder in folder.iterdir():
+                if mesh_folder.is_dir():
+                    for entry in mesh_folder.iterdir():
+                        if is_temporary(entry.name):
+                            with contextlib.suppress(OSError):
+                                entry.unlink()
+
+
+@contextlib.contextmanager
+def _quiet_dask(verbose: bool) -> Iterator[None]:
+    """Dask's loggers at WARNING for the run (its INFO lines say nothing a user needs), unless ``verbose``."""
+    if verbose:
+        yield
+        return
+    loggers = [logging.getLogger(name) for name in ("distributed", "dask")]
+    levels = [lg.level for lg in loggers]
+    for lg in loggers:
+        lg.setLevel(logging.WARNING)
+    try:
+        yield
+    finally:
+        for lg, level in zip(loggers, levels, strict=True):
+            lg.setLevel(level)
+
+
+def _connect(scheduler: str, security: object, timeout: float):  # noqa: ANN202
+    distributed = require("distributed", "batch", purpose="running a batch on Dask")
+    try:
+        return distributed.Client(scheduler, security=security, timeout=timeout)
+    except (OSError, ValueError, TypeError) as exc:
+        raise OptionError(f"scheduler {scheduler}: cannot connect ({type(exc).__name__}: "
+                          f"{' '.join(str(exc).split()) or 'no answer'})") from None
+
+
+def _worker_death(exc: BaseException) -> str:
+    return ("WorkerDied: the worker processing this mesh died each time it was tried (out of memory, or a crash "
+            f"in a C extension); given up after the cluster's allowed retries ({type(exc).__name__})")
 
 
 def run_batch(
@@ -106,7 +225,11 @@ def run_batch(
     *,
     workers: int | None = None,
     scheduler: str | None = None,
+    security: object = None,
     client: object = None,
+    dashboard: bool = False,
+    verbose: bool = False,
+    connect_timeout: float = 20.0,
     progress: ProgressCallback | None = None,
 ) -> BatchResult:
     """Process every mesh on Dask; results are written per mesh as they finish.
@@ -118,46 +241,97 @@ def run_batch(
         must see the same file system as the client.
     out : path
         The batch folder; each mesh's results go to ``out/meshes/<name>-<hash>/``.
+        One run at a time: a second run on the same folder raises
+        :class:`~spmorph.errors.OutputExistsError` while the first holds its lock.
     config : BatchConfig, optional
         What to compute (default ``BatchConfig()``: cotan with mixed mass, 50 pairs, Shape-DNA).
     workers : int, optional
-        Size of the local cluster (default: the CPUs available), one thread each.
+        Size of the local cluster (default: the CPUs available), one thread each (:func:`local_cluster`).
     scheduler : str, optional
-        Address of a running Dask scheduler (``tcp://host:port``) to use instead.
+        Address of a running Dask scheduler (``tcp://host:port``, ``tls://host:port``) to use instead.
+    security : distributed.security.Security, optional
+        TLS certificates for ``scheduler`` (default: Dask's configuration).
     client : distributed.Client, optional
         An existing client (for tests and notebooks); neither closed nor resized.
+    dashboard : bool
+        Serve the Dask dashboard of the local cluster (on 127.0.0.1, a free port; needs bokeh).
+    verbose : bool
+        Leave Dask's loggers at their INFO level.
+    connect_timeout : float
+        Seconds to wait for ``scheduler``.
     progress : callable, optional
         ``progress(done, total, message)`` after each mesh.
 
     Returns
     -------
     BatchResult
-        Reruns reuse every result whose input and parameters are unchanged
-        (rows with ``status="cached"``); failed meshes are retried.
+        One row per mesh, whatever happened to it: reruns reuse every result
+        whose input and parameters are unchanged and that checks out
+        (``status="cached"``); failed meshes are retried; a mesh that kills
+        its worker :data:`WORKER_DEATHS` times, or whose task the cluster
+        loses, is a failure row.
     """
     out = Path(out)
     config = BatchConfig() if config is None else config
     (out / "meshes").mkdir(parents=True, exist_ok=True)
-    own = None
-    if client is None:
-        client, own = _client(workers, scheduler)
-    try:
-        distributed = require("distributed", "batch", purpose="running a batch on Dask")
-        run = uuid.uuid4().hex[:8]  # task keys unique to this call: a client reuses a live key's old result
-        futures = {client.submit(process_mesh, str(p), str(out), config, key=f"spmorph-{p.stem}-{i}-{run}",  # type: ignore[attr-defined]
-                                 pure=False, retries=2): i for i, p in enumerate(paths)}
-        rows: list[dict[str, object] | None] = [None] * len(paths)
-        for done, future in enumerate(distributed.as_completed(futures), 1):
-            row = future.result()
-            rows[futures[future]] = row
-            if progress is not None:
-                progress(done, len(paths), f"{row['name']}: {row['status']}")
-    finally:
-        if own is not None:
-            client.close()  # type: ignore[attr-defined]
-            own.close()
-    final = tuple(r for r in rows if r is not None)
+    rows: list[dict[str, object] | None] = [None] * len(paths)
+    with batch_lock(out), _quiet_dask(verbose):
+        _remove_leftovers(out)
+        scratch = None
+        own: list[object] = []
+        try:
+            if client is None:
+                if scheduler:
+                    client = _connect(scheduler, security, connect_timeout)
+                    own = [client]
+                else:
+                    scratch = tempfile.mkdtemp(prefix="spmorph-dask-")
+                    cluster = local_cluster(workers, dashboard=dashboard, local_directory=scratch)
+                    distributed = require("distributed", "batch", purpose="running a batch on Dask")
+                    client = distributed.Client(cluster)
+                    own = [client, cluster]
+                    if dashboard:
+                        log.warning("Dask dashboard: %s", cluster.dashboard_link)
+            _gather(client, paths, out, config, rows, progress)
+        finally:
+            for thing in own:
+                with contextlib.suppress(Exception):
+                    thing.close()  # type: ignore[attr-defined]
+            if scratch is not None:
+                shutil.rmtree(scratch, ignore_errors=True)
+            _remove_leftovers(out)
+    final = tuple(r if r is not None else failure_row(p, out, "NotRun: the batch stopped before this mesh ran")
+                  for r, p in zip(rows, paths, strict=True))
     ok = [r for r in final if r["status"] != "failed" and "dna_1" in r]
     dnas = [np.array([r[f"dna_{i}"] for i in range(1, 1 + sum(1 for c in r if c.startswith("dna_")))]) for r in ok]
     D = distance_matrix(dnas) if dnas else np.zeros((0, 0))
     return BatchResult(final, tuple(str(r["name"]) for r in ok), D)
+
+
+def _gather(client, paths: Sequence[Path], out: Path, config: BatchConfig,  # noqa: ANN001
+            rows: list[dict[str, object] | None], progress: ProgressCallback | None) -> None:
+    """Submit every mesh and fill ``rows`` as they finish; a lost or killed task becomes its failure row."""
+    distributed = require("distributed", "batch", purpose="running a batch on Dask")
+    run = uuid.uuid4().hex[:8]  # task keys unique to this call: a client reuses a live key's old result
+    futures = {client.submit(process_mesh, str(p), str(out), config, key=f"spmorph-{p.stem}-{i}-{run}",
+                             pure=False): i for i, p in enumerate(paths)}
+    try:
+        for done, future in enumerate(distributed.as_completed(futures), 1):
+            i = futures[future]
+            try:
+                row = future.result()
+            except distributed.KilledWorker as exc:
+                row = failure_row(paths[i], out, _worker_death(exc))
+            except Exception as exc:  # noqa: BLE001 - the cluster lost the task: this mesh fails, the batch goes on
+                row = failure_row(paths[i], out, f"{type(exc).__name__}: the cluster lost this mesh's task ({exc})")
+            rows[i] = row
+            if progress is not None:
+                progress(done, len(paths), f"{row['name']}: {row['status']}")
+    except Exception as exc:  # noqa: BLE001 - the scheduler went away: every unfinished mesh becomes a failure row
+        log.warning("the Dask cluster failed (%s); the unfinished meshes are reported as failed", exc)
+        for i, p in enumerate(paths):
+            if rows[i] is None:
+                rows[i] = failure_row(p, out, f"{type(exc).__name__}: the Dask cluster failed ({exc})")
+    finally:
+        with contextlib.suppress(Exception):
+            client.cancel(list(futures))

@@ -1,4 +1,16 @@
-"""Helpers shared by the commands: output safety, tables, operator options, progress."""
+"""What the commands share: the output policy, input reading, operator options, tables, provenance, progress.
+
+The output policy, the same for every command:
+
+* an input is never an output;
+* missing parent folders are created, at the moment the output is written;
+* an existing output file, or a non-empty output folder, is refused before
+  any work unless ``--force`` is given, and the message names what is in
+  the way;
+* a file is replaced atomically, keeping its permission bits; a folder is
+  written beside and swapped in as a whole, never merged with an earlier
+  run's files.
+"""
 
 from __future__ import annotations
 
@@ -6,65 +18,370 @@ import argparse
 import csv
 import io
 import json
+import os
+import re
+import shlex
 import sys
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from datetime import UTC, datetime
 from pathlib import Path
 
+from .. import __version__
 from .._files import atomic_output
-from ..errors import OptionError, OutputExistsError
-from ..operators import MASS_KINDS, METHODS, option_names
+from .._optional import check_available
+from ..errors import OptionError, OutputExistsError, check_positive
 
-__all__ = ["check_outputs", "Progress", "ProgressBar", "help_formatter", "write_csv", "write_json", "add_operator_options"]
-
-help_formatter = argparse.RawDescriptionHelpFormatter
-
-
-def check_outputs(outputs: Iterable[Path], *, inputs: Iterable[Path] = (), force: bool = False) -> None:
-    """Refuse to write over an input (ever) or over an existing output (unless ``force``)."""
-    ins = [Path(p).resolve() for p in inputs]
-    for out in outputs:
-        target = Path(out).resolve()
-        if target in ins:
-            raise OutputExistsError(f"{out}: refusing to overwrite an input file; choose another output")
-        if target.exists() and not force:
-            raise OutputExistsError(f"{out} exists; pass --force to overwrite it")
+__all__ = [
+    "HelpFormatter", "help_formatter", "comma_list", "positive_int", "positive_float",
+    "check_file_output", "check_folder_output", "make_parents",
+    "write_csv", "write_json", "csv_cell", "provenance", "write_provenance", "sidecar",
+    "add_input_format", "add_operator_options", "add_time_limit", "operator_kwargs", "check_operator_extras",
+    "read_mesh", "read_input", "size_of", "FORMAT_ATTRIBUTES", "add_output_format", "output_format", "holding",
+    "attributes_of", "without_unheld", "check_pairs", "zero_modes", "describe_spectrum", "solver_summary", "cli_advice",
+    "Progress", "ProgressBar",
+]
 
 
-def write_csv(path: Path, header: Sequence[str], rows: Iterable[Sequence[object]]) -> Path:
-    """Write a CSV table atomically (floats with full precision)."""
+class HelpFormatter(argparse.RawDescriptionHelpFormatter):
+    """Descriptions and epilogs as written, and every option's default in its help line.
+
+    An option whose help already says what its default is keeps its text;
+    any other option that takes a value gets ``(default: VALUE)`` appended.
+    """
+
+    def _get_help_string(self, action: argparse.Action) -> str | None:
+        text = action.help or ""
+        if "default" in text or not action.option_strings or action.nargs == 0 or action.help == argparse.SUPPRESS:
+            return text
+        if action.default is None or action.default is argparse.SUPPRESS:
+            return text
+        return f"{text} (default: %(default)s)"
+
+
+help_formatter = HelpFormatter
+
+
+# --------------------------------------------------------------------------- argument types
+def comma_list(item: Callable[[str], object] = str, *, choices: Sequence[str] | None = None,
+               what: str = "values") -> Callable[[str], tuple[object, ...]]:
+    """An argparse type for ``a,b,c`` (spaces around the commas allowed): a tuple of ``item(text)``.
+
+    Every list option of the command line takes one argument of this form,
+    so a list never swallows the positional arguments after it.
+    """
+
+    def parse(text: str) -> tuple[object, ...]:
+        parts = [t for t in re.split(r"[,\s]+", text.strip()) if t]
+        if not parts:
+            raise argparse.ArgumentTypeError(f"expected comma-separated {what}; got {text!r}")
+        out = []
+        for part in parts:
+            if choices is not None and part not in choices:
+                raise argparse.ArgumentTypeError(f"unknown {what[:-1] if what.endswith('s') else what} {part!r}; "
+                                                 f"choose from {','.join(choices)}")
+            try:
+                out.append(item(part))
+            except (ValueError, TypeError):
+                raise argparse.ArgumentTypeError(f"expected comma-separated {what}; {part!r} is not one") from None
+        return tuple(out)
+
+    parse.__name__ = what  # argparse names the type in its own messages
+    return parse
+
+
+def positive_int(text: str) -> int:
+    """An argparse type: an integer >= 1."""
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1; got {text!r}") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 1; got {text!r}")
+    return value
+
+
+def positive_float(text: str) -> float:
+    """An argparse type: a finite number > 0."""
+    try:
+        return check_positive("value", float(text))
+    except (ValueError, OptionError):
+        raise argparse.ArgumentTypeError(f"expected a finite number > 0; got {text!r}") from None
+
+
+# --------------------------------------------------------------------------- the output policy
+def _same(a: Path, b: Path) -> bool:
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return a.resolve() == b.resolve()
+
+
+def _check_creatable(path: Path) -> None:
+    """The nearest existing folder above ``path`` must be a folder we can write into."""
+    ancestor = path.parent
+    while not ancestor.exists():
+        if ancestor.is_symlink():  # a dangling link: mkdir would fail
+            raise OutputExistsError(f"{path}: cannot create it, {ancestor} is a broken symbolic link")
+        ancestor = ancestor.parent
+    if not ancestor.is_dir():
+        raise OutputExistsError(f"{path}: cannot create it, {ancestor} is a file, not a folder")
+    if not os.access(ancestor, os.W_OK | os.X_OK):
+        try:
+            read_only = bool(os.statvfs(ancestor).f_flag & os.ST_RDONLY)
+        except OSError:
+            read_only = False
+        why = "is on a read-only file system" if read_only else "is not writable"
+        raise PermissionError(f"{path}: cannot write there, {ancestor} {why}")
+
+
+def _listing(folder: Path, first: int = 3) -> str:
+    names = sorted(p.name + ("/" if p.is_dir() else "") for p in folder.iterdir())
+    shown = ", ".join(names[:first])
+    return shown + (f" and {len(names) - first} more" if len(names) > first else "")
+
+
+def check_file_output(path: Path, *, inputs: Iterable[Path] = (), force: bool = False) -> Path:
+    """Refuse, before any work, to write ``path`` over an input (ever) or an existing file (without ``force``)."""
+    path = Path(path)
+    for source in inputs:
+        if Path(source).exists() and path.exists() and _same(path, Path(source)):
+            raise OutputExistsError(f"{path}: is an input of this command; choose another output")
+    if path.is_dir():
+        raise OutputExistsError(f"{path}: is a folder; name the file to write")
+    if (path.exists() or path.is_symlink()) and not force:
+        raise OutputExistsError(f"{path} exists; pass --force to replace it")
+    _check_creatable(path)
+    if path.exists() and not os.access(path.parent, os.W_OK | os.X_OK):
+        raise PermissionError(f"{path}: cannot replace it, {path.parent} is not writable")
+    return path
+
+
+def check_folder_output(path: Path, *, inputs: Iterable[Path] = (), force: bool = False) -> Path:
+    """Refuse, before any work, an output folder that is a file, holds an input, or is not empty (without ``force``)."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise OutputExistsError(f"{path}: is a file, not a folder; choose another --out")
+    if path.is_dir() and any(path.iterdir()):
+        if not force:
+            raise OutputExistsError(f"{path} is not empty (it holds {_listing(path)}); pass --force to replace "
+                                    "the folder as a whole, or choose another --out")
+        here = Path.cwd().resolve()
+        if here == path.resolve() or path.resolve() in here.parents:
+            raise OutputExistsError(f"{path}: --force would replace the folder you are working in; "
+                                    "choose another --out")
+        for source in inputs:
+            if Path(source).exists() and path.resolve() in Path(source).resolve().parents:
+                raise OutputExistsError(f"{path}: --force would delete the input {source} inside it; "
+                                        "choose another --out")
+        if not os.access(path.parent, os.W_OK | os.X_OK):
+            raise PermissionError(f"{path}: cannot replace it, {path.parent} is not writable")
+    _check_creatable(path)
+    return path
+
+
+def make_parents(path: Path) -> Path:
+    """Create the folders above ``path`` (at the moment an output is written, not before the work)."""
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    return Path(path)
+
+
+# --------------------------------------------------------------------------- tables and provenance
+_FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
+
+
+def csv_cell(value: object) -> object:
+    """A table value as written: floats in full precision; text that a spreadsheet would run as a
+    formula (starting with ``= + - @``, a tab or a carriage return) prefixed with ``'``."""
+    if isinstance(value, float):
+        return repr(value)
+    if isinstance(value, str) and value.startswith(_FORMULA_STARTS):
+        return "'" + value
+    return value
+
+
+def write_csv(path: Path, header: Sequence[str], rows: Iterable[Sequence[object]], *, overwrite: bool = True) -> Path:
+    """Write a CSV table atomically (parents created; floats in full precision; formula-like text escaped)."""
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
-    writer.writerow(header)
-    writer.writerows([repr(float(v)) if isinstance(v, float) else v for v in row] for row in rows)
-    with atomic_output(Path(path), overwrite=True) as tmp:
-        tmp.write_text(buf.getvalue())
+    writer.writerow([csv_cell(h) for h in header])
+    writer.writerows([csv_cell(v) for v in row] for row in rows)
+    with atomic_output(make_parents(Path(path)), overwrite=overwrite) as tmp:
+        tmp.write_text(buf.getvalue(), encoding="utf-8")
     return Path(path)
 
 
-def write_json(path: Path, data: object) -> Path:
-    with atomic_output(Path(path), overwrite=True) as tmp:
-        tmp.write_text(json.dumps(data, indent=2, default=str) + "\n")
+def _plain(value: object) -> object:
+    """JSON-ready: mappings and sequences as objects and lists, numpy scalars as numbers, paths as text."""
+    if isinstance(value, Mapping):
+        return {str(k): _plain(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_plain(v) for v in value]
+    if hasattr(value, "tolist") and not isinstance(value, str):
+        return _plain(value.tolist())  # type: ignore[union-attr]
+    if isinstance(value, float) and value != value:
+        return None
+    if value is None or isinstance(value, bool | int | float | str):
+        return value
+    return str(value)
+
+
+def write_json(path: Path, data: object, *, overwrite: bool = True) -> Path:
+    """Write plain JSON atomically (parents created)."""
+    with atomic_output(make_parents(Path(path)), overwrite=overwrite) as tmp:
+        tmp.write_text(json.dumps(_plain(data), indent=2, allow_nan=False) + "\n", encoding="utf-8")
     return Path(path)
 
 
-def add_operator_options(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--operator", default="cotan", choices=METHODS, help="discretization (default: cotan)")
-    p.add_argument("--mass", default="mixed", choices=MASS_KINDS, help="mass matrix for cotan (default: mixed)")
-    p.add_argument("--boundary", default="neumann", choices=("neumann", "dirichlet"), help="boundary condition")
+def provenance(args: argparse.Namespace, **fields: object) -> dict[str, object]:
+    """What produced a table: the spmorph version, the command line, the time, and ``fields``
+    (operator, options, k, correspondence, inputs: what the command computed with)."""
+    argv = getattr(args, "argv", None)
+    command = "spmorph " + shlex.join(argv) if argv is not None else "spmorph"
+    return {"spmorph_version": __version__, "command": command,
+            "created": datetime.now(UTC).isoformat(timespec="seconds"), **fields}
+
+
+def sidecar(table: Path) -> Path:
+    """``TABLE.json``: where the provenance of a single table file goes."""
+    return table.with_name(table.name + ".json")
+
+
+def write_provenance(table: Path, args: argparse.Namespace, *, overwrite: bool = True, **fields: object) -> Path:
+    """The sidecar ``TABLE.json`` beside a single table file (a folder output has one ``provenance.json``)."""
+    return write_json(sidecar(table), {"table": table.name, **provenance(args, **fields)}, overwrite=overwrite)
+
+
+# --------------------------------------------------------------------------- inputs
+def add_input_format(p: argparse.ArgumentParser, *, points: bool = False) -> None:
+    """``--format`` for the inputs (and ``--points`` where point clouds are read)."""
+    from ..io import FORMATS, POINT_FORMATS
+
+    formats = tuple(dict.fromkeys((*FORMATS, *POINT_FORMATS))) if points else FORMATS
+    p.add_argument("--format", choices=formats, default=None,
+                   help="format of the input file(s) (default: from each file's suffix)")
+    if points:
+        p.add_argument("--points", action="store_true",
+                       help="read the inputs as point clouds (faces ignored), for the point-cloud operators; "
+                            ".xyz and .npy files always are")
+
+
+def read_mesh(path: str | Path, args: argparse.Namespace, **options: object):  # noqa: ANN201
+    """A triangle mesh from ``path`` in ``--format`` (or its suffix)."""
+    from .. import io
+
+    return io.read(path, format=getattr(args, "format", None), **options)  # type: ignore[arg-type]
+
+
+def _is_point_set(path: Path, fmt: str | None) -> bool:
+    from ..io import POINT_SET_FORMATS
+
+    return (fmt or path.suffix.lower().lstrip(".")) in POINT_SET_FORMATS
+
+
+def read_input(path: str | Path, args: argparse.Namespace):  # noqa: ANN201
+    """A mesh, or a point cloud (``--points``, ``.xyz``, ``.npy``) for an operator that takes one."""
+    from .. import io
+
+    path = Path(path)
+    fmt = getattr(args, "format", None)
+    if getattr(args, "points", False) or _is_point_set(path, fmt):
+        if args.operator not in point_cloud_methods():
+            raise OptionError(f"{path}: a point cloud needs a point-cloud operator "
+                              f"(--operator {' | '.join(point_cloud_methods())}); {args.operator!r} needs a mesh")
+        return io.read_point_cloud(path, format=fmt)  # type: ignore[arg-type]
+    return io.read(path, format=fmt)  # type: ignore[arg-type]
+
+
+def size_of(geometry) -> str:  # noqa: ANN001
+    """``"642 vertices"`` or ``"20000 points"``."""
+    if hasattr(geometry, "n_vertices"):
+        return f"{geometry.n_vertices} vertices"
+    return f"{geometry.n_points} points"
+
+
+# --------------------------------------------------------------------------- outputs of meshes
+#: What each mesh format holds besides positions and faces (the table of :func:`spmorph.io.write`).
+FORMAT_ATTRIBUTES: dict[str, tuple[str, ...]] = {
+    "ply": ("colours", "UVs"), "obj": ("colours", "UVs"), "off": ("colours", "UVs"),
+    "stl": (), "vtk": ("colours", "UVs"), "vtu": ("colours", "UVs"),
+}
+
+
+def add_output_format(p: argparse.ArgumentParser) -> None:
+    from ..io import FORMATS
+
+    p.add_argument("--output-format", choices=FORMATS, default=None,
+                   help="format of the output file (default: from its suffix)")
+
+
+def output_format(path: str | Path, args: argparse.Namespace) -> str:
+    """The output's format: ``--output-format``, else its suffix; an unknown suffix is refused before any work."""
+    from ..io import FORMATS
+
+    chosen = getattr(args, "output_format", None)
+    if chosen is not None:
+        return str(chosen)
+    suffix = Path(path).suffix.lower().lstrip(".")
+    if suffix not in FORMATS:
+        raise OptionError(f"{path}: cannot tell the output format from its suffix; name the file .{', .'.join(FORMATS)} "
+                          "or pass --output-format")
+    return suffix
+
+
+def holding(fmt: str, needs: Sequence[str], path: str | Path, *, what: str) -> None:
+    """Refuse, before any work, an output format that cannot hold ``needs`` (colours, UVs) of what is written."""
+    missing = [n for n in needs if n not in FORMAT_ATTRIBUTES[fmt]]
+    if missing:
+        keep = ", ".join("." + f for f, held in FORMAT_ATTRIBUTES.items() if set(needs) <= set(held))
+        raise OptionError(f"{path}: {fmt.upper()} cannot hold {' or '.join(missing)}, and {what}; "
+                          f"choose {keep}")
+
+
+def attributes_of(mesh) -> tuple[str, ...]:  # noqa: ANN001
+    """The attributes a mesh carries besides positions and faces, by the names :data:`FORMAT_ATTRIBUTES` uses."""
+    return tuple(name for name, value in (("colours", mesh.colors), ("UVs", mesh.uvs)) if value is not None)
+
+
+def without_unheld(mesh, fmt: str, path: str | Path, *, drop: bool):  # noqa: ANN001, ANN201
+    """``(mesh, dropped)``: the mesh as ``fmt`` can hold it.  Attributes it cannot hold are an error
+    naming them, unless ``drop`` (``--drop-attributes``) says to leave them out."""
+    from ..geometry import TriMesh
+
+    dropped = [a for a in attributes_of(mesh) if a not in FORMAT_ATTRIBUTES[fmt]]
+    if not dropped:
+        return mesh, ()
+    if not drop:
+        raise OptionError(f"{path}: {fmt.upper()} cannot hold the input's {' and '.join(dropped)}; pass "
+                          "--drop-attributes to write it without them, or choose another format")
+    return TriMesh(mesh.vertices, mesh.faces, colors=None if "colours" in dropped else mesh.colors,
+                   uvs=None if "UVs" in dropped else mesh.uvs), tuple(dropped)
+
+
+# --------------------------------------------------------------------------- operators
+def point_cloud_methods() -> tuple[str, ...]:
+    """The solvable methods that take a :class:`~spmorph.geometry.PointCloud`."""
+    from ..geometry import PointCloud
+    from ..operators import SOLVABLE_METHODS
+    from ..operators._registry import _REGISTRY  # the registry's geometry types have no public accessor yet
+
+    return tuple(m for m in SOLVABLE_METHODS if PointCloud in _REGISTRY[m].geometry)
+
+
+def add_operator_options(p: argparse.ArgumentParser, *, default: str = "cotan", points: bool = False) -> None:
+    """``--operator`` (the solvable methods only), ``--mass``, ``--boundary``, ``--option``, ``--format``."""
+    from ..operators import MASS_KINDS, SOLVABLE_METHODS
+
+    p.add_argument("--operator", default=default, choices=SOLVABLE_METHODS,
+                   help="Laplace-Beltrami discretization ('spmorph operators' lists them)")
+    p.add_argument("--mass", default=None, choices=MASS_KINDS,
+                   help="mass matrix, for the operators that have one (cotan, idt-cotan; default mixed)")
+    p.add_argument("--boundary", default=None, choices=("neumann", "dirichlet"),
+                   help="boundary condition, for the operators that have one (default neumann)")
     p.add_argument("--option", action="append", default=[], metavar="NAME=VALUE",
                    help="another option of the operator, e.g. --option h=0.002 (repeatable; "
-                        "'spmorph operators' lists each method's options)")
-
-
-def floats(text: str) -> tuple[float, ...]:
-    """``"0.1,0.2 0.5"`` -> ``(0.1, 0.2, 0.5)``: list options of the study commands (commas or spaces)."""
-    return tuple(float(t) for t in text.replace(",", " ").split())
-
-
-def ints(text: str) -> tuple[int, ...]:
-    """``"1000,2000"`` -> ``(1000, 2000)``."""
-    return tuple(int(t) for t in text.replace(",", " ").split())
+                        "'spmorph operators' lists each method's options; default: none)")
+    add_input_format(p, points=points)
 
 
 def _value(text: str) -> object:
@@ -76,24 +393,141 @@ def _value(text: str) -> object:
     return text
 
 
+#: Operator flags with their defaults, passed to every operator that has the option.
+_FLAG_OPTIONS = (("boundary", "neumann"), ("mass", "mixed"))
+
+
 def operator_kwargs(args: argparse.Namespace) -> dict[str, object]:
-    """The keyword options for ``laplacian(mesh, args.operator, **options)`` from the command line."""
-    takes = option_names(args.operator)
+    """The keyword options for ``laplacian(geometry, args.operator, **options)`` from the command line.
+
+    The one place where option text becomes keyword arguments.  ``--mass``
+    and ``--boundary`` go to the operators that have them (their defaults
+    too, so that every command computes the same thing for the same
+    words); given for an operator without that option they are an error,
+    and so is an ``--option`` the operator does not take.
+    """
+    from ..operators import option_names
+
+    method = args.operator
+    takes = option_names(method)
+    listed = ", ".join(takes) or "none"
     kwargs: dict[str, object] = {}
-    if "boundary" in takes:
-        kwargs["boundary"] = args.boundary
-    elif args.boundary != "neumann":
-        raise OptionError(f"--boundary: operator {args.operator!r} has no boundary option")
-    if "mass" in takes:
-        kwargs["mass"] = args.mass
+    for name, default in _FLAG_OPTIONS:
+        given = getattr(args, name, None)
+        if given is not None and name not in takes:
+            raise OptionError(f"--{name}: operator {method!r} has no {name} option (its options: {listed})")
+        if name in takes:
+            kwargs[name] = default if given is None else given
+    explicit: set[str] = set()
     for item in getattr(args, "option", []):
         name, sep, value = item.partition("=")
+        name = name.strip()
         if not sep or not name:
             raise OptionError(f"--option wants NAME=VALUE; got {item!r}")
-        kwargs[name.strip()] = _value(value.strip())
+        if name not in takes:
+            raise OptionError(f"--option {name}: operator {method!r} does not take option {name!r} "
+                              f"(its options: {listed}; 'spmorph operators' lists them)")
+        if name in explicit or (name in dict(_FLAG_OPTIONS) and getattr(args, name, None) is not None):
+            raise OptionError(f"--option {name}: given twice")
+        explicit.add(name)
+        kwargs[name] = _value(value.strip())
     return kwargs
 
 
+def check_operator_extras(method: str, options: Mapping[str, object]) -> None:
+    """Refuse at once, with the install line, an operator whose optional dependency is missing."""
+    if method == "tufted" or options.get("measure") == "tufted":
+        check_available("robust_laplacian", "pointcloud", purpose="the tufted Laplacian and measure")
+    if options.get("distance") == "geodesic":
+        check_available("potpourri3d", "geodesic", purpose="geodesic distances in the heat Laplacian")
+
+
+def add_time_limit(p: argparse.ArgumentParser) -> None:
+    p.add_argument("--time-limit", type=positive_float, default=None, metavar="SECONDS",
+                   help="stop an eigensolve that takes longer than this, with an error (default: no limit)")
+
+
+def check_pairs(k: int, pairs: int, op, source: object, *, given: str | None = None,  # noqa: ANN001
+                bound: str = "-k") -> None:
+    """Refuse ``pairs`` eigenpairs that ``op`` cannot give, in the terms the user typed.
+
+    ``k`` is the number on the command line; the command asks for ``pairs``
+    (``k`` plus the zero modes it drops, or the constant a viewer skips).
+    """
+    unknowns = op.n - (0 if op.dirichlet is None else op.dirichlet.size)
+    if pairs >= unknowns:
+        most = unknowns - 1 - (pairs - k)
+        room = f"can be at most {most}" if most >= 1 else "cannot be satisfied: it is too small"
+        where = " off the boundary" if op.dirichlet is not None else ""
+        raise OptionError(f"{given or f'-k {k}'}: {source} has {unknowns} unknowns (vertices{where}), so {bound} {room}")
+
+
+def zero_modes(op) -> int:  # noqa: ANN001
+    """How many zero eigenvalues ``op`` has: one per connected part of its stiffness graph that no
+    Dirichlet vertex holds (the constants on that part)."""
+    from scipy.sparse.csgraph import connected_components
+
+    _, part = connected_components(op.stiffness, directed=False)
+    held = set() if op.dirichlet is None else set(part[op.dirichlet].tolist())
+    return len(set(part.tolist()) - held)
+
+
+def solver_summary(spec) -> str:  # noqa: ANN001
+    """``"cholmod, 0.12 s, backward error 3.1e-13"``: how a spectrum was computed (the one reader of ``spec.solver``)."""
+    info = spec.solver
+
+    def get(key: str) -> object:
+        return info.get(key) if isinstance(info, Mapping) else getattr(info, key, None)
+
+    parts = []
+    if get("factorization"):
+        parts.append(str(get("factorization")))
+    if isinstance(get("seconds"), int | float):
+        parts.append(f"{float(get('seconds')):.2f} s")  # type: ignore[arg-type]
+    if isinstance(get("max_residual"), int | float):
+        parts.append(f"backward error {float(get('max_residual')):.1e}")  # type: ignore[arg-type]
+    return ", ".join(parts)
+
+
+def describe_spectrum(spec) -> str:  # noqa: ANN001
+    """``"cotan (mass=fem, boundary=neumann, degenerate=raise)"``: the operator and every option it used."""
+    options = ", ".join(f"{k}={v}" for k, v in dict(spec.parameters).items() if not hasattr(v, "shape"))
+    return f"{spec.operator} ({options})" if options else str(spec.operator)
+
+
+# --------------------------------------------------------------------------- messages
+#: Python advice in library messages, and what to say on the command line instead.
+_ADVICE: tuple[tuple[str, str], ...] = (
+    (r"pass degenerate='mollify' \(or 'clamp'\)", "pass --option degenerate=mollify (or clamp)"),
+    (r"degenerate='(\w+)'", r"--option degenerate=\1"),
+    (r"(?:drop them|they can be dropped|can be dropped) with spmorph\.geometry\.clean\(mesh(?:, [^)]*)?\)",
+     "drop them with 'spmorph clean IN -o OUT'"),
+    (r"spmorph\.geometry\.clean\(mesh(?:, [^)]*)?\)", "'spmorph clean IN -o OUT'"),
+    (r"use mass='(\w+)'", r"use --mass \1"),
+    (r"pass format= one of", "pass --format, one of"),
+    (r"pass texture=PATH", "pass --texture IMAGE"),
+    (r"pass texture= to choose one", "pass --texture IMAGE to choose one"),
+    (r"raise mollify_factor", "raise --option mollify_factor (default 1e-05)"),
+    (r"pass overwrite=True to replace it", "pass --force to replace it"),
+    (r"set SPMORPH_MAX_BYTES to raise it", "set the environment variable SPMORPH_MAX_BYTES to raise it"),
+)
+
+
+def cli_advice(message: str, *, points: bool = False) -> str:
+    """A library message with its Python advice said the command line's way."""
+    for pattern, replacement in _ADVICE:
+        message = re.sub(pattern, replacement, message)
+    cloud = r"\(a point cloud\? use spmorph\.io\.read_point_cloud\)"
+    if points:
+        message = re.sub(cloud, "(a point cloud? pass --points with a point-cloud operator: --operator "
+                         + " | ".join(point_cloud_methods()) + ")", message)
+    else:
+        message = re.sub(cloud, "(a point cloud? 'spmorph spectrum', 'shapedna' and 'batch' read them with --points)",
+                         message)
+    return " ".join(message.split())
+
+
+# --------------------------------------------------------------------------- progress
 class Progress:
     """One line per step on stderr, with elapsed seconds."""
 

@@ -18,7 +18,7 @@ from dataclasses import replace
 from ..geometry.sampling import parse_coefficients
 from ..studies import StudyResult
 from ..studies.eigenspaces import EigenspacesConfig, eigenspaces_study
-from ._common import floats, ints
+from ._common import comma_list, positive_int
 
 NAME = "eigenspaces"
 HELP = "how the sphere's eigenspaces split under harmonic deformations (Burago point-cloud Laplacian)"
@@ -28,19 +28,17 @@ EXAMPLE = """examples:
   spmorph study eigenspaces --quick --out quick"""
 
 
-
-
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--coeffs", type=parse_coefficients, default=None, metavar='"l,m:c;..."',
                    help='coefficients c_lm of r = 1 + ε Σ c_lm Y_lm (default "2,1:0.1;3,-2:0.05")')
-    p.add_argument("--points", type=int, default=None, help="points of the deformation sweep (default 20000)")
-    p.add_argument("--sizes", type=ints, default=None, metavar="N,N,...",
+    p.add_argument("--points", type=positive_int, default=None, help="points of the deformation sweep (default 20000)")
+    p.add_argument("--sizes", type=comma_list(positive_int, what="point counts"), default=None, metavar="N,N,...",
                    help="point counts of the round-sphere convergence sweep (default 1250,2500,5000,10000,20000)")
-    p.add_argument("--rho-factors", type=floats, default=None, metavar="F,F,...",
+    p.add_argument("--rho-factors", type=comma_list(float, what="numbers"), default=None, metavar="F,F,...",
                    help="ρ as multiples of the default radius (default 0.5,0.7,1,1.4,2)")
-    p.add_argument("--epsilons", type=floats, default=None, metavar="E,E,...",
+    p.add_argument("--epsilons", type=comma_list(float, what="numbers"), default=None, metavar="E,E,...",
                    help="deformation amplitudes ε (default 0,0.25,0.5,0.75,1)")
-    p.add_argument("--lmax", type=int, default=None, help="follow the clusters l = 1..lmax (default 3)")
+    p.add_argument("--lmax", type=positive_int, default=None, help="follow the clusters l = 1..lmax (default 3)")
     p.add_argument("--seed", type=int, default=0, help="seed of the random samples (default 0)")
 
 

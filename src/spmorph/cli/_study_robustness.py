@@ -19,34 +19,37 @@ from pathlib import Path
 
 from ..errors import DataNotFoundError
 from ..geometry import TriMesh, shapes
+from ..operators import SOLVABLE_METHODS
 from ..studies import StudyResult
-from ..studies.robustness import DEFAULT_OPERATORS, FAMILIES, robustness_study
-from ._common import floats
+from ..studies.robustness import DEFAULT_OPERATORS, FAMILIES, OPERATORS, robustness_study
+from ._common import add_input_format, comma_list, positive_int
 
 NAME = "robustness"
 HELP = "spectral robustness of mesh Laplacians under decimation and edge flips (Dyer, Zhang & Möller 2007)"
 EXAMPLE = """examples:
   spmorph study robustness --out robustness-study
-  spmorph study robustness spot.obj --operators bary-cot kirchhoff --families flips --out flips
+  spmorph study robustness spot.obj --operators bary-cot,kirchhoff --families flips --out flips
   spmorph study robustness --quick --out quick"""
 
 DEFAULT_DATASETS = ("spot", "bob")
-
+#: The study's named operators, then every other method that has a spectrum.
+OPERATOR_CHOICES = tuple(OPERATORS) + tuple(m for m in SOLVABLE_METHODS if m not in OPERATORS)
 
 
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("meshes", nargs="*", metavar="MESH",
                    help="mesh files or sample dataset names (default: spot, bob and an icosphere)")
-    p.add_argument("--operators", nargs="+", default=list(DEFAULT_OPERATORS), metavar="OP",
-                   help="kirchhoff, tutte, sym-cot, bary-cot, fem, mixed-cot, or any method of "
-                        "'spmorph operators' (default: the first six)")
-    p.add_argument("--families", nargs="+", default=list(FAMILIES), choices=FAMILIES,
-                   help="mesh families (default: all)")
-    p.add_argument("--fractions", type=floats, default=None, metavar="F,F,...",
+    p.add_argument("--operators", type=comma_list(choices=OPERATOR_CHOICES, what="operators"),
+                   default=",".join(DEFAULT_OPERATORS), metavar="OP,OP,...",
+                   help="comma-separated: kirchhoff, tutte, sym-cot, bary-cot, fem, mixed-cot, or any method of "
+                        "'spmorph operators' that has a spectrum (default: the first six)")
+    p.add_argument("--families", type=comma_list(choices=FAMILIES, what="families"), default=",".join(FAMILIES),
+                   metavar="F,F,...", help=f"comma-separated mesh families of {', '.join(FAMILIES)} (default: all)")
+    p.add_argument("--fractions", type=comma_list(float, what="numbers"), default=None, metavar="F,F,...",
                    help="decimation targets as fractions of the vertex count (default 0.8,0.6,0.45,0.3,0.2)")
-    p.add_argument("--flips", type=floats, default=None, metavar="F,F,...",
+    p.add_argument("--flips", type=comma_list(float, what="numbers"), default=None, metavar="F,F,...",
                    help="edge-flip snapshots as fractions of the edge count (default 0.01,0.03,0.1,0.2)")
-    p.add_argument("-k", type=int, default=None, help="non-zero eigenvalues compared (default 50)")
+    p.add_argument("-k", type=positive_int, default=None, help="non-zero eigenvalues compared (default 50)")
     p.add_argument("--normal-threshold", type=float, default=0.95,
                    help="flip an edge only if its faces' normals have a dot product above this (default 0.95)")
     p.add_argument("--min-angle", type=float, default=2.0,
@@ -54,20 +57,26 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-sphere", action="store_true", help="leave out the generated icosphere")
     p.add_argument("--no-ellipsoids", action="store_true", help="leave out the ellipsoid family")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    add_input_format(p)
 
 
-def _load(spec: str) -> tuple[str, TriMesh]:
+def inputs(args: argparse.Namespace) -> list[Path]:
+    """The mesh files among the arguments (never inside an output folder that --force replaces)."""
+    return [Path(m) for m in args.meshes if Path(m).exists()]
+
+
+def _load(spec: str, fmt: str | None = None) -> tuple[str, TriMesh]:
     from ..io import datasets, read
 
     path = Path(spec)
     if path.exists():
-        return path.stem, read(path)
+        return path.stem, read(path, format=fmt)  # type: ignore[arg-type]
     return spec, datasets.load(spec)
 
 
 def run(args: argparse.Namespace, progress) -> StudyResult:  # noqa: ANN001
     notes: list[str] = []
-    meshes: list[tuple[str, TriMesh]] = [_load(m) for m in args.meshes]
+    meshes: list[tuple[str, TriMesh]] = [_load(m, args.format) for m in args.meshes]
     if args.quick:
         if not meshes and not args.no_sphere:
             meshes.append(("icosphere", shapes.icosphere(3)))
@@ -91,7 +100,7 @@ def run(args: argparse.Namespace, progress) -> StudyResult:  # noqa: ANN001
     if args.k is not None:
         k = args.k
     result = robustness_study(
-        meshes, operators=args.operators, families=args.families, fractions=fractions, flip_fractions=flips,
+        meshes, operators=list(args.operators), families=list(args.families), fractions=fractions, flip_fractions=flips,
         k=k, normal_threshold=args.normal_threshold, min_angle=args.min_angle,
         ellipsoid_axes=() if args.no_ellipsoids else axes, ellipsoid_level=level, rng=args.seed,
         progress=progress)

@@ -16,7 +16,7 @@ import argparse
 
 from ..studies import StudyResult
 from ..studies.sharpening import SharpeningConfig, sharpening_study
-from ._common import floats
+from ._common import comma_list, positive_int
 
 NAME = "sharpening"
 HELP = "mesh colour sharpening with five Laplace-Beltrami discretizations (Afrose & Shen 2016)"
@@ -26,16 +26,15 @@ EXAMPLE = """examples:
   spmorph study sharpening --quick --out quick"""
 
 
-
 def configure(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--strengths", type=floats, default=None, metavar="S,S,...",
+    p.add_argument("--strengths", type=comma_list(float, what="numbers"), default=None, metavar="S,S,...",
                    help="strengths swept (default: 23 values from 0.005 to 10, log-spaced)")
-    p.add_argument("--cube-n", type=int, default=None, help="cube subdivisions per edge (default 24)")
-    p.add_argument("--squares", type=int, default=4, help="checker squares per cube edge (default 4)")
+    p.add_argument("--cube-n", type=positive_int, default=None, help="cube subdivisions per edge (default 24)")
+    p.add_argument("--squares", type=positive_int, default=4, help="checker squares per cube edge (default 4)")
     p.add_argument("--blur-iterations", type=int, default=1, help="neighbour-averaging passes (default 1)")
     p.add_argument("--space", choices=("srgb", "linear"), default="srgb",
                    help="sharpen the stored sRGB values or linear light (default srgb)")
-    p.add_argument("--repeats", type=int, default=None, help="timing repeats per method and mesh (default 5)")
+    p.add_argument("--repeats", type=positive_int, default=None, help="timing repeats per method and mesh (default 5)")
 
 
 def run(args: argparse.Namespace, progress) -> StudyResult:  # noqa: ANN001

@@ -1,5 +1,12 @@
-"""The face is a mesh file or a sample-data name (default: ``ict_face`` from ../shared/data
-when it is there, otherwise a generated symmetric face-like surface)."""
+"""A symmetric face template made asymmetric by p percent: eigenfunctions, scores, swaps, spectral index, baseline.
+
+The face is a mesh file or a sample-data name (default: ``ict_face`` from
+the sample data folder when it is there, otherwise a generated symmetric
+face-like surface).  The template is made exactly symmetric, then one side
+grows by each asymmetry level; the study follows the eigenfunctions, their
+symmetry scores and order swaps, the spectral asymmetry index and the
+classical per-vertex baseline (Claes et al. 2011) across the levels.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +14,9 @@ import argparse
 from pathlib import Path
 
 from ..errors import OptionError
+from ..operators import SOLVABLE_METHODS
 from ..studies.symmetry import DEFAULT_LEVELS, symmetry_study
+from ._common import add_input_format, comma_list, positive_int
 
 NAME = "symmetry"
 HELP = "a symmetric face template made asymmetric by p percent: eigenfunctions, scores, swaps, spectral index, baseline"
@@ -17,27 +26,27 @@ EXAMPLE = """example:
 """
 
 
-def _levels(text: str) -> list[float]:
-    try:
-        return [float(t) for t in text.split(",") if t.strip()]
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"levels must be comma-separated numbers, e.g. 0,2,6,12,20; got {text!r}") from None
-
-
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("face", nargs="?", default=None,
                    help="mesh file or sample-data name (default: ict_face, else a generated face)")
-    p.add_argument("--levels", type=_levels, default=list(DEFAULT_LEVELS),
-                   help="asymmetry levels in percent, starting at 0 (default 0,2,6,12,20)")
-    p.add_argument("-k", type=int, default=14, help="non-zero eigenfunctions (default 14)")
-    p.add_argument("--operator", default="cotan", help="Laplace-Beltrami method (default cotan with mixed mass; heat)")
+    p.add_argument("--levels", type=comma_list(float, what="percentages"), default=None, metavar="P,P,...",
+                   help="asymmetry levels in percent, starting at 0 (default 0,2,6,12,20; --quick: 0,6,20)")
+    p.add_argument("-k", type=positive_int, default=14, help="non-zero eigenfunctions (default 14; --quick: at most 6)")
+    p.add_argument("--operator", default="cotan", choices=SOLVABLE_METHODS,
+                   help="Laplace-Beltrami method (default cotan with mixed mass; heat)")
     p.add_argument("--correspondence", default="closest", choices=("closest", "lscm", "resample"),
                    help="left-right correspondence used for the template (default closest; resample: "
                    "resample the face on a symmetric grid of its LSCM parameter domain first)")
-    p.add_argument("--side", type=int, default=1, choices=(1, -1), help="which side of the plane grows")
+    p.add_argument("--side", type=int, default=1, choices=(1, -1), help="which side of the plane grows (default 1)")
+    add_input_format(p)
 
 
-def load_face(name: str | None, *, quick: bool = False):  # noqa: ANN201
+def inputs(args: argparse.Namespace) -> list[Path]:
+    """The face file, if the argument names one (never inside an output folder that --force replaces)."""
+    return [Path(args.face)] if args.face is not None and Path(args.face).exists() else []
+
+
+def load_face(name: str | None, *, quick: bool = False, fmt: str | None = None):  # noqa: ANN201
     """(mesh, label) for a file path, a sample-data name, or None (the default face)."""
     from ..geometry import synthetic_face
     from ..io import datasets, read
@@ -50,16 +59,19 @@ def load_face(name: str | None, *, quick: bool = False):  # noqa: ANN201
         r = 10 if quick else 48
         return synthetic_face(r, holes=True), f"synthetic_face({r}, holes=True) (no sample data)"
     if Path(name).exists():
-        return read(name), Path(name).name
+        return read(name, format=fmt), Path(name).name  # type: ignore[arg-type]
     if name in datasets.names():
         return datasets.load(name), name
     raise OptionError(f"{name}: no such file, and not a sample-data name ({', '.join(datasets.names())})")
 
 
 def run(args: argparse.Namespace, progress):  # noqa: ANN001, ANN201
-    face, label = load_face(args.face, quick=args.quick)
+    face, label = load_face(args.face, quick=args.quick, fmt=args.format)
     k = min(args.k, 6) if args.quick else args.k
-    levels = args.levels if not args.quick or args.levels != list(DEFAULT_LEVELS) else [0.0, 6.0, 20.0]
+    if args.levels is not None:
+        levels = list(args.levels)
+    else:
+        levels = [0.0, 6.0, 20.0] if args.quick else list(DEFAULT_LEVELS)
     return symmetry_study(face, face_name=label, levels=levels, k=k, operator=args.operator,
                           correspondence=args.correspondence, side=args.side,
                           cell_size=(120, 120) if args.quick else (220, 220), progress=progress)

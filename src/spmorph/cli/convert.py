@@ -5,11 +5,24 @@ from __future__ import annotations
 from pathlib import Path
 
 from .. import io
-from ._common import check_outputs, help_formatter
+from ._common import (
+    add_input_format,
+    add_output_format,
+    check_file_output,
+    help_formatter,
+    make_parents,
+    output_format,
+    read_mesh,
+    without_unheld,
+)
 
-HELP = "convert a mesh between PLY, OBJ, OFF, STL, VTK and VTU (format from the suffix)"
+HELP = "convert a mesh between PLY, OBJ, OFF, STL, VTK and VTU (formats from the suffixes)"
 EXAMPLE = """example:
   spmorph convert spot_triangulated.obj spot.ply --texture-colors
+  spmorph convert scan.ply scan.stl --drop-attributes
+
+STL holds neither colours nor texture coordinates (UVs): converting a mesh
+that has them to STL is refused unless --drop-attributes says to leave them out.
 """
 
 
@@ -19,14 +32,22 @@ def register(sub) -> None:  # noqa: ANN001
     p.add_argument("output", help="mesh file to write")
     p.add_argument("--texture-colors", action="store_true",
                    help="OBJ input: bake the texture image into per-vertex colours")
+    p.add_argument("--drop-attributes", action="store_true",
+                   help="write without the colours or UVs that the output format cannot hold")
     p.add_argument("--ascii", action="store_true", help="write text instead of binary where the format has both")
-    p.add_argument("--force", action="store_true", help="overwrite OUT if it exists")
+    add_input_format(p)
+    add_output_format(p)
+    p.add_argument("--force", action="store_true", help="replace OUTPUT if it exists")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:  # noqa: ANN001
-    check_outputs([Path(args.output)], inputs=[Path(args.input)], force=args.force)
-    mesh = io.read(args.input, texture_colors=args.texture_colors)
-    io.write(args.output, mesh, binary=not args.ascii, overwrite=args.force)
-    print(f"wrote {args.output}: {mesh.n_vertices} vertices, {mesh.n_faces} faces")
+    out = Path(args.output)
+    fmt = output_format(out, args)
+    check_file_output(out, inputs=[Path(args.input)], force=args.force)
+    mesh = read_mesh(args.input, args, texture_colors=args.texture_colors)
+    mesh, dropped = without_unheld(mesh, fmt, out, drop=args.drop_attributes)
+    io.write(make_parents(out), mesh, format=fmt, binary=not args.ascii, overwrite=args.force)  # type: ignore[arg-type]
+    note = f" (without its {' and '.join(dropped)})" if dropped else ""
+    print(f"wrote {out}: {mesh.n_vertices} vertices, {mesh.n_faces} faces{note}")
     return 0

@@ -4,9 +4,8 @@ from __future__ import annotations
 
 import json
 
-from .. import io
 from ..geometry import summarize
-from ._common import help_formatter
+from ._common import add_input_format, help_formatter, read_mesh
 
 HELP = "counts, area, genus, boundaries, components, quality and validation findings"
 EXAMPLE = """example:
@@ -19,6 +18,7 @@ def register(sub) -> None:  # noqa: ANN001 - argparse private type
     p = sub.add_parser("info", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter)
     p.add_argument("mesh", help="mesh file (.ply, .obj, .off, .stl, .vtk, .vtu)")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
+    add_input_format(p)
     p.set_defaults(run=run)
 
 
@@ -47,7 +47,7 @@ def format_summary(path: str, s) -> str:  # noqa: ANN001
 
 
 def run(args) -> int:  # noqa: ANN001
-    summary = summarize(io.read(args.mesh))
+    summary = summarize(read_mesh(args.mesh, args))
     if args.json:
         print(json.dumps({"path": args.mesh, **summary.to_dict()}, indent=2))
     else:

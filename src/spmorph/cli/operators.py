@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-from ..operators import operators
-from ._common import help_formatter
+from ..operators import SOLVABLE_METHODS, operators
+from ._common import help_formatter, point_cloud_methods
 
 HELP = "list every Laplace-Beltrami discretization with its options and reference"
 
@@ -15,6 +15,13 @@ def register(sub) -> None:  # noqa: ANN001
 
 
 def run(args) -> int:  # noqa: ANN001, ARG001
+    clouds = point_cloud_methods()
     for info in operators():
-        print(f"{info.method}\n  {info.summary}\n  options: {info.options}\n  reference: {info.reference}")
+        notes = []
+        if info.method not in SOLVABLE_METHODS:
+            notes.append("apply only: no spectrum, so not offered by the commands that solve")
+        if info.method in clouds:
+            notes.append("also takes point clouds (--points, .xyz, .npy)")
+        extra = "".join(f"\n  note: {n}" for n in notes)
+        print(f"{info.method}\n  {info.summary}\n  options: {info.options}\n  reference: {info.reference}{extra}")
     return 0

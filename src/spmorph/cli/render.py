@@ -7,12 +7,24 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import io
+from .._optional import check_available
 from ..errors import OptionError
 from ..operators import laplacian
 from ..spectral import eigs
 from ..viz.render import CAMERAS, DISPLAYS, grid, render
-from ._common import Progress, add_operator_options, check_outputs, help_formatter, operator_kwargs
+from ._common import (
+    Progress,
+    add_operator_options,
+    add_time_limit,
+    check_file_output,
+    check_operator_extras,
+    check_pairs,
+    describe_spectrum,
+    help_formatter,
+    make_parents,
+    operator_kwargs,
+    read_mesh,
+)
 
 HELP = "render fields on a mesh off-screen to PNG (eigenfunctions, coordinates, vertex colours)"
 EXAMPLE = """examples:
@@ -49,50 +61,59 @@ def _size(text: str) -> tuple[int, int]:
 def register(sub) -> None:  # noqa: ANN001
     p = sub.add_parser("render", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter)
     p.add_argument("mesh", help="mesh file")
-    p.add_argument("--field", default="none", help="what to draw (see below; default: the mesh alone)")
+    p.add_argument("--field", default="none", help="what to draw (see below; default: none, the mesh alone)")
     add_operator_options(p)
+    add_time_limit(p)
     p.add_argument("--camera", default="fitted", choices=CAMERAS, help="view (default: fitted)")
-    p.add_argument("--display", default="linear", choices=DISPLAYS, help="quarter-root draws |u|^(1/4)")
+    p.add_argument("--display", default="linear", choices=DISPLAYS, help="how values map to colours; quarter-root draws |u|^(1/4)")
     p.add_argument("--nodal", action="store_true", help="draw the zero level set as a curve")
     p.add_argument("--wireframe", action="store_true", help="draw the edges")
     p.add_argument("--flat", action="store_true", help="flat shading")
-    p.add_argument("--size", default="1024x1024", help="image size WxH (one picture) or cell size (a grid)")
+    p.add_argument("--size", default=None,
+                   help="image size WxH (default 1024x1024), or the cell size of a grid (default 320x320)")
     p.add_argument("--out", required=True, type=Path, help="PNG file to write")
-    p.add_argument("--force", action="store_true", help="overwrite OUT if it exists")
+    p.add_argument("--force", action="store_true", help="replace OUT if it exists")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:  # noqa: ANN001
     kind, indices = parse_field(args.field)
-    size = _size(args.size)
-    check_outputs([args.out], inputs=[Path(args.mesh)], force=args.force)
+    size = _size(args.size) if args.size is not None else None
+    check_file_output(args.out, inputs=[Path(args.mesh)], force=args.force)
+    check_available("pyvista", "viz", purpose="off-screen rendering")
+    options = operator_kwargs(args) if kind == "eig" else {}
+    if kind != "eig" and (args.option or args.mass or args.boundary or args.time_limit):
+        raise OptionError("--option, --mass, --boundary and --time-limit apply to --field eig:... only")
+    check_operator_extras(args.operator, options)
     progress = Progress(3 if kind == "eig" else 2)
     progress(f"reading {args.mesh}")
-    mesh = io.read(args.mesh)
-    options = {"camera": args.camera, "display": args.display, "nodal": args.nodal,
-               "wireframe": args.wireframe, "shading": "flat" if args.flat else "smooth"}
-    args.out.parent.mkdir(parents=True, exist_ok=True)
+    mesh = read_mesh(args.mesh, args)
+    style = {"camera": args.camera, "display": args.display, "nodal": args.nodal,
+             "wireframe": args.wireframe, "shading": "flat" if args.flat else "smooth"}
+    what = args.field
     if kind == "eig":
+        op = laplacian(mesh, args.operator, **options)
+        check_pairs(max(indices), max(indices) + 1, op, args.mesh, given=f"--field {args.field}",
+                    bound="the largest eigenfunction index")
         progress(f"{max(indices) + 1} eigenpairs ({args.operator})")
-        op = laplacian(mesh, args.operator, **operator_kwargs(args))  # type: ignore[arg-type]
-        spec = eigs(op, k=max(indices) + 1)
+        spec = eigs(op, k=max(indices) + 1, time_limit=args.time_limit)
+        what = f"{args.field} of {describe_spectrum(spec)}"
         progress(f"rendering {len(indices)} eigenfunction(s)")
         if len(indices) == 1:
             i = indices[0]
-            render(mesh, spec.eigenvectors[:, i], path=args.out, size=size,
-                   title=f"eigenfunction {i}, λ = {spec.eigenvalues[i]:.4g}", **options)
+            render(mesh, spec.eigenvectors[:, i], path=make_parents(args.out), size=size or (1024, 1024),
+                   title=f"eigenfunction {i}, λ = {spec.eigenvalues[i]:.4g}", **style)
         else:
             cols = min(len(indices), 7)
             rows = [indices[r : r + cols] for r in range(0, len(indices), cols)]
             fields = [[spec.eigenvectors[:, i] for i in row] for row in rows]
             titles = [f"φ{i} λ={spec.eigenvalues[i]:.3g}" for i in rows[0]] if len(rows) == 1 else None
-            grid(mesh, fields, col_titles=titles, cell_size=size if args.size != "1024x1024" else (320, 320),
-                 path=args.out, **options)
+            grid(mesh, fields, col_titles=titles, cell_size=size or (320, 320), path=make_parents(args.out), **style)
     else:
         progress("rendering")
         if kind == "colors" and mesh.colors is None:
             raise OptionError(f"{args.mesh} has no vertex colours")
         field = None if kind in ("none", "colors") else np.asarray(mesh.vertices)[:, "xyz".index(kind)]
-        render(mesh, field, path=args.out, size=size, **options)
-    print(f"wrote {args.out}")
+        render(mesh, field, path=make_parents(args.out), size=size or (1024, 1024), **style)
+    print(f"wrote {args.out}: {what}")
     return 0

@@ -4,26 +4,44 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .. import io
 from ..descriptors import DISTANCES, distance_matrix, shape_dna
 from ..operators import laplacian
 from ..spectral import eigs
-from ._common import Progress, add_operator_options, check_outputs, help_formatter, operator_kwargs, write_csv
+from ._common import (
+    Progress,
+    add_operator_options,
+    add_time_limit,
+    check_file_output,
+    check_operator_extras,
+    check_pairs,
+    describe_spectrum,
+    help_formatter,
+    operator_kwargs,
+    positive_int,
+    read_input,
+    sidecar,
+    write_csv,
+    write_provenance,
+    zero_modes,
+)
 
-HELP = "pairwise Shape-DNA distances (Reuter et al. 2006) between meshes, as a CSV table"
-EXAMPLE = """example:
+HELP = "pairwise Shape-DNA distances (Reuter et al. 2006) between meshes or point clouds, as a CSV table"
+EXAMPLE = """examples:
   spmorph shapedna a.ply b.ply c.obj -k 30 --out distances.csv
+  spmorph shapedna a.xyz b.xyz -k 20 --operator burago --out cloud-distances.csv
+writes the table and, beside it, TABLE.json (operator, options, k, inputs, version)
 """
 
 
 def register(sub) -> None:  # noqa: ANN001
     p = sub.add_parser("shapedna", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter)
-    p.add_argument("meshes", nargs="+", help="two or more mesh files")
-    p.add_argument("-k", type=int, default=30, help="non-zero eigenvalues per mesh (default 30)")
-    add_operator_options(p)
+    p.add_argument("meshes", nargs="+", help="two or more mesh files (or point clouds: .xyz, .npy, --points)")
+    p.add_argument("-k", type=positive_int, default=30, help="non-zero eigenvalues per mesh (default 30)")
+    add_operator_options(p, points=True)
+    add_time_limit(p)
     p.add_argument("--metric", default="euclidean", choices=DISTANCES, help="distance between sequences")
-    p.add_argument("--out", required=True, type=Path, help="CSV file to write")
-    p.add_argument("--force", action="store_true", help="overwrite OUT if it exists")
+    p.add_argument("--out", required=True, type=Path, help="CSV file to write (and OUT.json beside it)")
+    p.add_argument("--force", action="store_true", help="replace OUT (and OUT.json) if they exist")
     p.set_defaults(run=run)
 
 
@@ -32,19 +50,27 @@ def run(args) -> int:  # noqa: ANN001
         from ..errors import OptionError
 
         raise OptionError("give at least two meshes to compare")
-    check_outputs([args.out], inputs=[Path(m) for m in args.meshes], force=args.force)
+    inputs = [Path(m) for m in args.meshes]
+    for target in (args.out, sidecar(args.out)):
+        check_file_output(target, inputs=inputs, force=args.force)
+    options = operator_kwargs(args)
+    check_operator_extras(args.operator, options)
     progress = Progress(len(args.meshes))
-    dnas = []
+    dnas, used = [], ""
     for path in args.meshes:
         progress(f"spectrum of {path}")
-        mesh = io.read(path)
-        op = laplacian(mesh, args.operator, **operator_kwargs(args))  # type: ignore[arg-type]
-        # one zero eigenvalue per component is dropped from the Shape-DNA
-        zeros = mesh.n_components if args.boundary == "neumann" else 0
-        dnas.append(shape_dna(eigs(op, k=args.k + zeros), k=args.k))
+        op = laplacian(read_input(path, args), args.operator, **options)
+        zeros = zero_modes(op)  # one zero eigenvalue per part is dropped from the Shape-DNA
+        check_pairs(args.k, args.k + zeros, op, path)
+        spec = eigs(op, k=args.k + zeros, time_limit=args.time_limit)
+        dnas.append(shape_dna(spec, k=args.k))
+        used = describe_spectrum(spec)
     D = distance_matrix(dnas, metric=args.metric)
     names = [Path(m).name for m in args.meshes]
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    write_csv(args.out, ["mesh", *names], ([name, *map(float, row)] for name, row in zip(names, D, strict=True)))
-    print(f"wrote {args.out}: {len(names)} x {len(names)} {args.metric} Shape-DNA distances (k = {args.k})")
+    write_provenance(args.out, args, overwrite=args.force, operator=args.operator, options=options, k=args.k,
+                     metric=args.metric, normalization="area", inputs=[str(m) for m in args.meshes])
+    write_csv(args.out, ["mesh", *names], ([name, *map(float, row)] for name, row in zip(names, D, strict=True)),
+              overwrite=args.force)
+    print(f"wrote {args.out}: {len(names)} x {len(names)} {args.metric} Shape-DNA distances "
+          f"(k = {args.k}, {used})")
     return 0

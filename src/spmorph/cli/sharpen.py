@@ -6,8 +6,19 @@ from pathlib import Path
 
 from .. import io
 from ..applications import sharpen
+from ..errors import FormatError, OptionError
 from ..operators.sharpening import SHARPENING_METHODS
-from ._common import check_outputs, help_formatter
+from ._common import (
+    add_input_format,
+    add_output_format,
+    check_file_output,
+    help_formatter,
+    holding,
+    make_parents,
+    output_format,
+    read_mesh,
+    without_unheld,
+)
 
 HELP = "sharpen per-vertex colours with a discrete Laplace-Beltrami operator (geometry untouched)"
 EXAMPLE = """examples:
@@ -26,7 +37,8 @@ with texture coordinates has its texture image baked into vertex colours
 def register(sub) -> None:  # noqa: ANN001
     p = sub.add_parser("sharpen", help=HELP, description=HELP + ".", epilog=EXAMPLE, formatter_class=help_formatter)
     p.add_argument("input", help="mesh with vertex colours (PLY, OFF, VTK...) or an OBJ with UVs and a texture")
-    p.add_argument("-o", "--output", required=True, help="mesh file to write (PLY keeps 8-bit colours)")
+    p.add_argument("-o", "--output", required=True,
+                   help="mesh file to write: PLY, OFF, VTK or VTU (8-bit colours) or OBJ (exact); not STL")
     p.add_argument("--method", default="desbrun2", choices=SHARPENING_METHODS, help="discretization (default desbrun2)")
     p.add_argument("--strength", type=float, default=0.5, help="sharpening strength s (default 0.5)")
     p.add_argument("--iterations", type=int, default=1, help="how many sharpening steps (default 1)")
@@ -38,42 +50,43 @@ def register(sub) -> None:  # noqa: ANN001
     p.add_argument("--texture", metavar="IMAGE", help="OBJ input: the texture image to bake (default: from its material)")
     p.add_argument("--no-texture", action="store_true", help="OBJ input: use its 'v x y z r g b' colours, not a texture")
     p.add_argument("--ascii", action="store_true", help="write text instead of binary where the format has both")
-    p.add_argument("--force", action="store_true", help="overwrite OUTPUT if it exists")
+    add_input_format(p)
+    add_output_format(p)
+    p.add_argument("--force", action="store_true", help="replace OUTPUT if it exists")
     p.set_defaults(run=run)
 
 
-def _read(args) -> object:  # noqa: ANN001
+def _read(args):  # noqa: ANN001, ANN202
     path = Path(args.input)
-    if io.format_of(path) == "obj" and not args.no_texture:
-        from ..errors import FormatError
-
+    if io.format_of(path, args.format) == "obj" and not args.no_texture:
         try:
-            return io.read(path, texture=args.texture) if args.texture else io.read(path, texture_colors=True)
+            return read_mesh(path, args, texture=args.texture) if args.texture else read_mesh(path, args, texture_colors=True)
         except FormatError:
             if args.texture:
                 raise
-            mesh = io.read(path)  # no UVs or no texture found: the file's own vertex colours, if any
+            mesh = read_mesh(path, args)  # no UVs or no texture found: the file's own vertex colours, if any
             if mesh.colors is None:
                 raise
             return mesh
     if args.texture:
-        from ..errors import OptionError
-
         raise OptionError("--texture applies to OBJ input only")
-    return io.read(path)
+    return read_mesh(path, args)
 
 
 def run(args) -> int:  # noqa: ANN001
-    from ..errors import OptionError
-
-    check_outputs([Path(args.output)], inputs=[Path(args.input)], force=args.force)
+    out = Path(args.output)
+    fmt = output_format(out, args)
+    holding(fmt, ("colours",), out, what="sharpen writes colours")
+    check_file_output(out, inputs=[Path(args.input)], force=args.force)
     if args.absolute and args.method != "desbrun2":
         raise OptionError("--absolute applies to --method desbrun2 only")
     mesh = _read(args)
     options = {"differences": "absolute"} if args.absolute else {}
-    out = sharpen(mesh, args.method, strength=args.strength, iterations=args.iterations, space=args.space,
-                  normalize=not args.raw_strength, **options)
-    io.write(args.output, out, binary=not args.ascii, overwrite=args.force)
-    print(f"wrote {args.output}: {out.n_vertices} vertices, colours sharpened with {args.method} "
-          f"(strength {args.strength:g}, {args.iterations} iteration(s), {args.space})")
+    result = sharpen(mesh, args.method, strength=args.strength, iterations=args.iterations, space=args.space,
+                     normalize=not args.raw_strength, **options)
+    result, _ = without_unheld(result, fmt, out, drop=False)
+    io.write(make_parents(out), result, format=fmt, binary=not args.ascii, overwrite=args.force)  # type: ignore[arg-type]
+    print(f"wrote {out}: {result.n_vertices} vertices, colours sharpened with {args.method} "
+          f"(strength {args.strength:g}{', raw' if args.raw_strength else ''}, {args.iterations} iteration(s), "
+          f"{args.space}{', absolute differences' if args.absolute else ''})")
     return 0

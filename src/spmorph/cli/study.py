@@ -1,23 +1,35 @@
 """``spmorph study NAME --out DIR``: run a reproducible study and write its tables, figures and report.
 
-Each study has a module here with ``NAME``, ``HELP``, ``EXAMPLE``,
-``configure(parser)`` (its own options) and ``run(args, progress) ->
-StudyResult``; this command adds ``--out``, ``--force`` and ``--quick``,
-and writes every table as CSV, every figure as PNG (viewers as HTML), the
-report as ``report.md`` and the parameters as ``parameters.json``.
+Each study has a module here with ``NAME``, ``HELP``, ``EXAMPLE``, a
+docstring (its ``--help`` text), ``configure(parser)`` (its own options)
+and ``run(args, progress) -> StudyResult``; this command adds ``--out``,
+``--force`` and ``--quick``, checks the pictures extra before any work, and
+writes every table as CSV, every figure as PNG (viewers as HTML), the
+report as ``report.md``, the parameters as ``parameters.json`` and the
+provenance as ``provenance.json`` into a new folder that replaces ``--out``
+as a whole.
 """
 
 from __future__ import annotations
 
 import argparse
-import sys
 from functools import partial
 from pathlib import Path
 from types import ModuleType
 
+from .._files import atomic_folder
+from .._optional import check_available
 from ..studies import StudyResult
 from . import _study_accuracy, _study_eigenspaces, _study_robustness, _study_sharpening, _study_symmetry
-from ._common import ProgressBar, check_outputs, help_formatter, write_csv, write_json
+from ._common import (
+    ProgressBar,
+    check_folder_output,
+    help_formatter,
+    make_parents,
+    provenance,
+    write_csv,
+    write_json,
+)
 
 HELP = "run a reproducible study (tables as CSV, figures as PNG/HTML, a Markdown report)"
 
@@ -30,17 +42,18 @@ def register(sub) -> None:  # noqa: ANN001
                        epilog="\n".join(["examples:"] + [f"  spmorph study {m.NAME} --out {m.NAME}-study" for m in STUDIES]))
     studies = p.add_subparsers(dest="study", metavar="STUDY", required=True)
     for module in STUDIES:
-        q = studies.add_parser(module.NAME, help=module.HELP, description=module.HELP + ".\n\n" + (module.__doc__ or ""),
+        q = studies.add_parser(module.NAME, help=module.HELP, description=module.__doc__,
                                epilog=module.EXAMPLE, formatter_class=help_formatter)
-        q.add_argument("--out", type=Path, required=True, help="output folder (created if missing)")
-        q.add_argument("--force", action="store_true", help="overwrite the results of an earlier run in --out")
+        q.add_argument("--out", type=Path, required=True, help="output folder (created; refused if not empty)")
+        q.add_argument("--force", action="store_true", help="replace a non-empty output folder as a whole")
         q.add_argument("--quick", action="store_true", help="a small configuration that runs in seconds, for trying it out")
         module.configure(q)
         q.set_defaults(run=partial(_run, module))
 
 
 def write_study(result: StudyResult, out: Path) -> list[Path]:
-    """Write a study's tables, figures, report and parameters into ``out``; return the files."""
+    """Write a study's tables, figures, report and parameters into the folder ``out``; return the files."""
+    from .._files import atomic_output
     from ..viz import draw
 
     out.mkdir(parents=True, exist_ok=True)
@@ -48,19 +61,24 @@ def write_study(result: StudyResult, out: Path) -> list[Path]:
     written += [draw(spec, out) for spec in result.figures]
     written.append(write_json(out / "parameters.json", {"study": result.name, **dict(result.parameters)}))
     report = out / "report.md"
-    from .._files import atomic_output
-
     with atomic_output(report, overwrite=True) as tmp:
-        tmp.write_text(result.report if result.report.endswith("\n") else result.report + "\n")
+        tmp.write_text(result.report if result.report.endswith("\n") else result.report + "\n", encoding="utf-8")
     written.append(report)
     return written
 
 
 def _run(module: ModuleType, args: argparse.Namespace) -> int:
     out: Path = args.out
-    check_outputs([out / "report.md"], force=args.force)
+    check_folder_output(out, inputs=getattr(module, "inputs", lambda a: [])(args), force=args.force)
+    for name in ("matplotlib", "pyvista"):
+        check_available(name, "viz", purpose=f"the figures of the {module.NAME} study")
+    if hasattr(module, "check"):
+        module.check(args)
     result: StudyResult = module.run(args, ProgressBar(f"study {module.NAME}"))
-    written = write_study(result, out)
-    print(f"spmorph study {module.NAME}: wrote {len(written)} files to {out}/ (start with {out / 'report.md'})",
-          file=sys.stderr)
+    with atomic_folder(make_parents(out), overwrite=args.force) as staging:
+        written = write_study(result, staging)
+        written.append(write_json(staging / "provenance.json", provenance(
+            args, study=result.name, parameters=dict(result.parameters),
+            tables={t.name + ".csv": t.description for t in result.tables})))
+    print(f"spmorph study {module.NAME}: wrote {len(written)} files to {out}/ (start with {out / 'report.md'})")
     return 0

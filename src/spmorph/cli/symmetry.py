@@ -2,16 +2,29 @@
 
 from __future__ import annotations
 
-import sys
 from pathlib import Path
 
-from .. import io
 from ..applications.symmetry import analyze_symmetry
-from ._common import Progress, check_outputs, help_formatter, write_csv
+from ._common import (
+    Progress,
+    add_operator_options,
+    add_time_limit,
+    check_file_output,
+    check_operator_extras,
+    describe_spectrum,
+    help_formatter,
+    operator_kwargs,
+    positive_int,
+    read_mesh,
+    sidecar,
+    write_csv,
+    write_provenance,
+)
 
 HELP = "spectral asymmetry index and classical per-vertex asymmetry (Claes et al. 2011) of face scans, as CSV"
 EXAMPLE = """example:
   spmorph symmetry scan1.ply scan2.obj -k 14 --out asymmetry.csv
+writes the table and, beside it, TABLE.json (operator, options, k, correspondence, version)
 """
 
 HEADER = ["mesh", "n_vertices", "spectral_asymmetry_index", "baseline_rms", "baseline_mean", "baseline_max",
@@ -21,26 +34,35 @@ HEADER = ["mesh", "n_vertices", "spectral_asymmetry_index", "baseline_rms", "bas
 def register(sub) -> None:  # noqa: ANN001
     p = sub.add_parser("symmetry", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter)
     p.add_argument("meshes", nargs="+", help="face meshes (disk-like, roughly bilaterally symmetric)")
-    p.add_argument("-k", type=int, default=14, help="non-zero eigenfunctions in the index (default 14)")
-    p.add_argument("--operator", default="cotan", help="Laplace-Beltrami method (default cotan with mixed mass)")
+    p.add_argument("-k", type=positive_int, default=14, help="non-zero eigenfunctions in the index (default 14)")
+    add_operator_options(p)
+    add_time_limit(p)
     p.add_argument("--correspondence", default="closest", choices=("closest", "lscm"),
                    help="left-right correspondence (default closest: mirrored closest points)")
-    p.add_argument("--out", required=True, type=Path, help="CSV file to write")
-    p.add_argument("--force", action="store_true", help="overwrite OUT if it exists")
+    p.add_argument("--out", required=True, type=Path, help="CSV file to write (and OUT.json beside it)")
+    p.add_argument("--force", action="store_true", help="replace OUT (and OUT.json) if they exist")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:  # noqa: ANN001
-    check_outputs([args.out], inputs=[Path(m) for m in args.meshes], force=args.force)
+    inputs = [Path(m) for m in args.meshes]
+    for target in (args.out, sidecar(args.out)):
+        check_file_output(target, inputs=inputs, force=args.force)
+    options = operator_kwargs(args)
+    check_operator_extras(args.operator, options)
     progress = Progress(len(args.meshes))
-    rows = []
+    rows, used = [], ""
     for path in args.meshes:
         progress(f"symmetry of {path}")
-        mesh = io.read(path)
-        a = analyze_symmetry(mesh, correspondence=args.correspondence, operator=args.operator, k=args.k)
+        mesh = read_mesh(path, args)
+        a = analyze_symmetry(mesh, correspondence=args.correspondence, operator=args.operator, k=args.k,
+                             operator_options=options, time_limit=args.time_limit)
+        used = describe_spectrum(a.spectrum)
         rows.append([Path(path).name, mesh.n_vertices, a.index, a.baseline.rms, a.baseline.mean, a.baseline.max,
                      *map(float, a.plane.normal), a.plane.offset, a.plane.residual, a.seconds])
-    args.out.parent.mkdir(parents=True, exist_ok=True)
-    write_csv(args.out, HEADER, rows)
-    print(f"wrote {args.out}: spectral asymmetry index and baseline of {len(rows)} scan(s)", file=sys.stderr)
+    write_provenance(args.out, args, overwrite=args.force, operator=args.operator, options=options, k=args.k,
+                     correspondence=args.correspondence, inputs=[str(m) for m in args.meshes])
+    write_csv(args.out, HEADER, rows, overwrite=args.force)
+    print(f"wrote {args.out}: spectral asymmetry index and baseline of {len(rows)} scan(s) "
+          f"(k = {args.k}, {used}, {args.correspondence} correspondence)")
     return 0

@@ -86,12 +86,25 @@ Examples
 
 from ..errors import DataNotFoundError
 from . import datasets, texture
-from ._api import DEFAULT_MAX_BYTES, FORMATS, MeshFormat, format_of, max_bytes, read, read_point_cloud, write
+from ._api import (
+    DEFAULT_MAX_BYTES,
+    FORMATS,
+    POINT_FORMATS,
+    MeshFormat,
+    format_of,
+    max_bytes,
+    read,
+    read_point_cloud,
+    write,
+)
 from ._obj import ObjData, parse_obj
+from ._points import POINT_SET_FORMATS
 from .texture import bake_texture_colors, load_texture
 
 __all__ = [
     "FORMATS",
+    "POINT_FORMATS",
+    "POINT_SET_FORMATS",
     "MeshFormat",
     "format_of",
     "read",

@@ -14,15 +14,17 @@ from ..errors import FormatError, MeshError, OptionError, check_choice
 from ..geometry.mesh import PointCloud, TriMesh
 from ._common import DEFAULT_MAX_BYTES, MeshData, check_file_size, max_bytes
 from ._obj import ObjData
+from ._points import POINT_SET_FORMATS, read_npy, read_xyz
 
-__all__ = ["FORMATS", "MeshFormat", "format_of", "read", "read_point_cloud", "write", "DEFAULT_MAX_BYTES", "max_bytes"]
+__all__ = ["FORMATS", "POINT_FORMATS", "MeshFormat", "format_of", "read", "read_point_cloud", "write", "DEFAULT_MAX_BYTES", "max_bytes"]
 
 logger = logging.getLogger("spmorph.io")
 
 MeshFormat = Literal["ply", "obj", "off", "stl", "vtk", "vtu"]
 #: The formats :func:`read` and :func:`write` know, by name (and file suffix).
 FORMATS: tuple[str, ...] = get_args(MeshFormat)
-_POINT_FORMATS = ("ply", "obj", "off")
+#: The formats :func:`read_point_cloud` knows: mesh formats with vertices, and point sets.
+POINT_FORMATS: tuple[str, ...] = ("ply", "obj", "off", "xyz", "npy")
 
 
 def format_of(path: str | os.PathLike[str], format: str | None = None) -> str:
@@ -167,14 +169,17 @@ def read(
         raise exc.with_path(str(path)) from None
 
 
-def read_point_cloud(path: str | os.PathLike[str], *, format: Literal["ply", "obj", "off"] | None = None) -> PointCloud:
-    """Read the vertices of a PLY, OBJ or OFF file as a point cloud (faces, if any, are ignored).
+def read_point_cloud(path: str | os.PathLike[str], *,
+                     format: Literal["ply", "obj", "off", "xyz", "npy"] | None = None) -> PointCloud:
+    """Read the vertices of a PLY, OBJ or OFF file, or a point set, as a point cloud (faces are ignored).
 
     Parameters
     ----------
     path : str or path-like
-    format : {"ply", "obj", "off"}, optional
-        Overrides the suffix.
+    format : {"ply", "obj", "off", "xyz", "npy"}, optional
+        Overrides the suffix.  ``xyz``: text, ``x y z`` per line (spaces,
+        tabs or commas; ``#`` comments; further columns ignored); ``npy``:
+        an ``(n, 3)`` NumPy array (never unpickled).
 
     Returns
     -------
@@ -198,10 +203,19 @@ def read_point_cloud(path: str | os.PathLike[str], *, format: Literal["ply", "ob
     [[0.0, 0.0, 0.0], [1.0, 2.0, 3.0]]
     """
     path = Path(path)
-    fmt = format_of(path, format)
-    if fmt not in _POINT_FORMATS:
-        check_choice("point-cloud format", fmt, _POINT_FORMATS)
-    data, _ = _read_data(path, fmt, faces=False)
+    if format is not None:
+        fmt = check_choice("point-cloud format", str(format).lower(), POINT_FORMATS)
+    elif path.suffix.lower().lstrip(".") in POINT_SET_FORMATS:
+        fmt = path.suffix.lower().lstrip(".")
+    else:
+        fmt = check_choice("point-cloud format", format_of(path), POINT_FORMATS)
+    if fmt in POINT_SET_FORMATS:
+        if not path.is_file():
+            raise FormatError(path, "no such file" if not path.exists() else "not a regular file")
+        check_file_size(path)
+        data = read_xyz(path) if fmt == "xyz" else read_npy(path)
+    else:
+        data, _ = _read_data(path, fmt, faces=False)
     try:
         return PointCloud(data.vertices, normals=data.normals, colors=data.colors)
     except MeshError as exc:
