@@ -53,18 +53,26 @@ def atomic_output(path: Path, *, overwrite: bool) -> Iterator[Path]:
         raise IsADirectoryError(f"{path}: is a directory")
     if not overwrite and path.exists():
         raise OutputExistsError(f"{path}: exists already; pass overwrite=True to replace it")
-    for _ in range(100):
-        tmp = temporary_name(path)
+    tmp: Path | None = None
+    try:  # from before the temporary file exists: an interrupt at any point removes it
+        for _ in range(100):
+            candidate = temporary_name(path)
+            try:
+                tmp = candidate
+                # 0o666 and the process umask give the file the usual permissions (mkstemp would give 0600)
+                os.close(os.open(candidate, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
+                break
+            except FileExistsError:  # pragma: no cover - a 48-bit random collision
+                tmp = None
+                continue
+        else:  # pragma: no cover
+            raise FileExistsError(f"{path}: could not create a temporary file in {parent}")
         try:
-            # 0o666 and the process umask give the file the usual permissions (mkstemp would give 0600)
-            os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
-            break
-        except FileExistsError:  # pragma: no cover - a 48-bit random collision
-            continue
-    else:  # pragma: no cover
-        raise FileExistsError(f"{path}: could not create a temporary file in {parent}")
-    try:
-        yield tmp
+            yield tmp
+        except OSError as exc:
+            if exc.filename is None and exc.errno is not None:  # name the output, not the temporary file
+                raise OSError(exc.errno, exc.strerror, str(path)) from exc
+            raise
         fd = os.open(tmp, os.O_RDONLY)
         try:
             os.fsync(fd)
@@ -87,10 +95,11 @@ def atomic_output(path: Path, *, overwrite: bool) -> Iterator[Path]:
             else:
                 os.unlink(tmp)
     except BaseException:
-        try:
-            os.unlink(tmp)
-        except FileNotFoundError:
-            pass
+        if tmp is not None:
+            try:
+                os.unlink(tmp)
+            except FileNotFoundError:
+                pass
         raise
 
 
@@ -112,9 +121,15 @@ def atomic_folder(path: Path, *, overwrite: bool) -> Iterator[Path]:
     if path.exists() and not path.is_dir():
         raise NotADirectoryError(f"{path}: is a file, not a folder")
     staging = temporary_name(path)
-    os.mkdir(staging)
-    try:
-        yield staging
+    try:  # from before the staging folder exists: an interrupt at any point removes it
+        os.mkdir(staging)
+        try:
+            yield staging
+        except OSError as exc:  # name the output, not the staging folder
+            where = str(exc.filename or "")
+            if where.startswith(str(staging)) and exc.errno is not None:
+                raise OSError(exc.errno, exc.strerror, str(path) + where[len(str(staging)):]) from exc
+            raise
         if path.is_dir() and any(path.iterdir()):
             if not overwrite:
                 raise OutputExistsError(f"{path}: is not empty; pass overwrite=True to replace it")

@@ -88,9 +88,12 @@ def test_demo_writes_results_and_refuses_to_clobber(tmp_path, capsys):
     assert "eigenfunction 20" in html and "http://" not in html and "https://" not in html
     before = (out / "summary.json").stat().st_mtime_ns
     code, _, err = run(capsys, "demo", "--out", str(out))
-    assert code == 1 and "--force" in err and len(err.strip().splitlines()) == 1
+    assert code == 1 and "--force" in err and "is not empty" in err and len(err.strip().splitlines()) == 1
     assert (out / "summary.json").stat().st_mtime_ns == before
-    assert run(capsys, "demo", "--out", str(out), "--force")[0] == 0
+    assert run(capsys, "demo", "--quick", "--out", str(out), "--force")[0] == 0
+    # replaced as a whole: the quick demo's files only, nothing left of the first run's
+    assert not (out / "meshes" / "icosphere5.ply").exists() and (out / "meshes" / "icosphere3.ply").exists()
+    assert json.loads((out / "provenance.json").read_text())["quick"] is True
 
 
 def test_info_text_and_json(sphere_file, capsys):
@@ -202,7 +205,7 @@ def test_operator_options_from_the_command_line(sphere_file, tmp_path, capsys):
     assert code == 0
     assert Spectrum.load(tmp_path / "a" / "spectrum.npz").parameters["degenerate"] == "clamp"
     code, _, err = run(capsys, "spectrum", str(sphere_file), "--option", "h=0.1", "--out", str(tmp_path / "b"))
-    assert code == 1 and "does not take option(s) 'h'" in err
+    assert code == 1 and "does not take option 'h'" in err and "mass, boundary, degenerate" in err
     code, _, err = run(capsys, "spectrum", str(sphere_file), "--operator", "kirchhoff", "--boundary", "dirichlet",
                        "--out", str(tmp_path / "c"))
     assert code == 1 and "closed" in err

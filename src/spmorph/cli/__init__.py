@@ -120,6 +120,42 @@ def _stop_signals_raise() -> Iterator[None]:
             signal.signal(s, handler)
 
 
+class _NamedStdout:
+    """The command's stdout, whose write errors name it ("standard output: No space left on device")."""
+
+    def __init__(self, stream) -> None:  # noqa: ANN001
+        self._stream = stream
+
+    def _call(self, name: str, *args: object) -> object:
+        try:
+            return getattr(self._stream, name)(*args)
+        except BrokenPipeError:
+            raise
+        except OSError as exc:
+            if exc.filename is not None or exc.errno is None:
+                raise
+            raise OSError(exc.errno, exc.strerror, "standard output") from exc
+
+    def write(self, text: str) -> object:
+        return self._call("write", text)
+
+    def flush(self) -> object:
+        return self._call("flush")
+
+    def __getattr__(self, name: str) -> object:
+        return getattr(self._stream, name)
+
+
+@contextlib.contextmanager
+def _named_stdout() -> Iterator[None]:
+    original = sys.stdout
+    sys.stdout = _NamedStdout(original)  # type: ignore[assignment]
+    try:
+        yield
+    finally:
+        sys.stdout = original
+
+
 def _silence_stdout() -> None:
     """After stdout failed (a closed pipe, a full disk), send what is left to /dev/null, so exiting prints nothing."""
     if sys.stdout is not sys.__stdout__ or sys.stdout is None:
@@ -169,8 +205,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     name = " ".join(filter(None, (args.command, getattr(args, "study", None))))
     with _stop_signals_raise():
         try:
-            code = int(args.run(args) or 0)
-            sys.stdout.flush()
+            with _named_stdout():
+                code = int(args.run(args) or 0)
+                sys.stdout.flush()
             return code
         except BrokenPipeError:
             _silence_stdout()
@@ -182,8 +219,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         except Exception as exc:
             if args.debug:
                 raise
-            if isinstance(exc, OSError) and exc.errno in (errno.EPIPE, errno.ENOSPC) and exc.filename is None:
-                _silence_stdout()  # stdout itself failed: say why on stderr, once
+            if isinstance(exc, OSError) and exc.filename in (None, "standard output"):
+                _silence_stdout()  # stdout itself may have failed: say why on stderr, once
             print(f"spmorph {name}: error: {_message(exc, getattr(args, 'points', None) is not None)}",
                   file=sys.stderr)
             return 1

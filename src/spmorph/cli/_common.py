@@ -15,6 +15,7 @@ The output policy, the same for every command:
 from __future__ import annotations
 
 import argparse
+import contextlib
 import csv
 import io
 import json
@@ -35,7 +36,7 @@ from ..errors import OptionError, OutputExistsError, check_positive
 __all__ = [
     "HelpFormatter", "help_formatter", "comma_list", "positive_int", "positive_float",
     "check_file_output", "check_folder_output", "make_parents",
-    "write_csv", "write_json", "csv_cell", "provenance", "write_provenance", "sidecar",
+    "write_csv", "write_json", "csv_cell", "provenance", "write_table", "write_texts", "sidecar",
     "add_input_format", "add_operator_options", "add_time_limit", "operator_kwargs", "check_operator_extras",
     "read_mesh", "read_input", "size_of", "FORMAT_ATTRIBUTES", "add_output_format", "output_format", "holding",
     "attributes_of", "without_unheld", "check_pairs", "zero_modes", "describe_spectrum", "solver_summary", "cli_advice",
@@ -117,6 +118,18 @@ def _same(a: Path, b: Path) -> bool:
         return a.resolve() == b.resolve()
 
 
+def _writable(folder: Path, path: Path, doing: str) -> None:
+    """Refuse, naming the reason, a folder that ``path`` cannot be written into."""
+    if os.access(folder, os.W_OK | os.X_OK):
+        return
+    try:
+        read_only = bool(os.statvfs(folder).f_flag & os.ST_RDONLY)
+    except OSError:
+        read_only = False
+    why = "is on a read-only file system" if read_only else "is not writable"
+    raise PermissionError(f"{path}: cannot {doing}, {folder} {why}")
+
+
 def _check_creatable(path: Path) -> None:
     """The nearest existing folder above ``path`` must be a folder we can write into."""
     ancestor = path.parent
@@ -126,13 +139,7 @@ def _check_creatable(path: Path) -> None:
         ancestor = ancestor.parent
     if not ancestor.is_dir():
         raise OutputExistsError(f"{path}: cannot create it, {ancestor} is a file, not a folder")
-    if not os.access(ancestor, os.W_OK | os.X_OK):
-        try:
-            read_only = bool(os.statvfs(ancestor).f_flag & os.ST_RDONLY)
-        except OSError:
-            read_only = False
-        why = "is on a read-only file system" if read_only else "is not writable"
-        raise PermissionError(f"{path}: cannot write there, {ancestor} {why}")
+    _writable(ancestor, path, "write there")
 
 
 def _listing(folder: Path, first: int = 3) -> str:
@@ -152,8 +159,6 @@ def check_file_output(path: Path, *, inputs: Iterable[Path] = (), force: bool = 
     if (path.exists() or path.is_symlink()) and not force:
         raise OutputExistsError(f"{path} exists; pass --force to replace it")
     _check_creatable(path)
-    if path.exists() and not os.access(path.parent, os.W_OK | os.X_OK):
-        raise PermissionError(f"{path}: cannot replace it, {path.parent} is not writable")
     return path
 
 
@@ -174,8 +179,7 @@ def check_folder_output(path: Path, *, inputs: Iterable[Path] = (), force: bool 
             if Path(source).exists() and path.resolve() in Path(source).resolve().parents:
                 raise OutputExistsError(f"{path}: --force would delete the input {source} inside it; "
                                         "choose another --out")
-        if not os.access(path.parent, os.W_OK | os.X_OK):
-            raise PermissionError(f"{path}: cannot replace it, {path.parent} is not writable")
+        _writable(path.parent, path, "replace it")
     _check_creatable(path)
     return path
 
@@ -200,14 +204,27 @@ def csv_cell(value: object) -> object:
     return value
 
 
-def write_csv(path: Path, header: Sequence[str], rows: Iterable[Sequence[object]], *, overwrite: bool = True) -> Path:
-    """Write a CSV table atomically (parents created; floats in full precision; formula-like text escaped)."""
+def _csv_text(header: Sequence[str], rows: Iterable[Sequence[object]]) -> str:
     buf = io.StringIO()
     writer = csv.writer(buf, lineterminator="\n")
     writer.writerow([csv_cell(h) for h in header])
     writer.writerows([csv_cell(v) for v in row] for row in rows)
-    with atomic_output(make_parents(Path(path)), overwrite=overwrite) as tmp:
-        tmp.write_text(buf.getvalue(), encoding="utf-8")
+    return buf.getvalue()
+
+
+def write_texts(texts: Mapping[Path, str], *, overwrite: bool = True) -> list[Path]:
+    """Write several text files as one: each to a temporary file first, then all moved into place
+    (parents created), so that a failure or an interrupt leaves none of them half-written or alone."""
+    with contextlib.ExitStack() as stack:
+        for path, text in texts.items():
+            tmp = stack.enter_context(atomic_output(make_parents(Path(path)), overwrite=overwrite))
+            tmp.write_text(text, encoding="utf-8")
+    return [Path(p) for p in texts]
+
+
+def write_csv(path: Path, header: Sequence[str], rows: Iterable[Sequence[object]], *, overwrite: bool = True) -> Path:
+    """Write a CSV table atomically (parents created; floats in full precision; formula-like text escaped)."""
+    write_texts({Path(path): _csv_text(header, rows)}, overwrite=overwrite)
     return Path(path)
 
 
@@ -226,10 +243,13 @@ def _plain(value: object) -> object:
     return str(value)
 
 
+def _json_text(data: object) -> str:
+    return json.dumps(_plain(data), indent=2, allow_nan=False) + "\n"
+
+
 def write_json(path: Path, data: object, *, overwrite: bool = True) -> Path:
     """Write plain JSON atomically (parents created)."""
-    with atomic_output(make_parents(Path(path)), overwrite=overwrite) as tmp:
-        tmp.write_text(json.dumps(_plain(data), indent=2, allow_nan=False) + "\n", encoding="utf-8")
+    write_texts({Path(path): _json_text(data)}, overwrite=overwrite)
     return Path(path)
 
 
@@ -247,9 +267,13 @@ def sidecar(table: Path) -> Path:
     return table.with_name(table.name + ".json")
 
 
-def write_provenance(table: Path, args: argparse.Namespace, *, overwrite: bool = True, **fields: object) -> Path:
-    """The sidecar ``TABLE.json`` beside a single table file (a folder output has one ``provenance.json``)."""
-    return write_json(sidecar(table), {"table": table.name, **provenance(args, **fields)}, overwrite=overwrite)
+def write_table(path: Path, header: Sequence[str], rows: Iterable[Sequence[object]], args: argparse.Namespace, *,
+                overwrite: bool = True, **fields: object) -> Path:
+    """A single table file and its provenance sidecar ``TABLE.json``, written together (see :func:`write_texts`)."""
+    path = Path(path)
+    write_texts({path: _csv_text(header, rows),
+                 sidecar(path): _json_text({"table": path.name, **provenance(args, **fields)})}, overwrite=overwrite)
+    return path
 
 
 # --------------------------------------------------------------------------- inputs

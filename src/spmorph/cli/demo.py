@@ -71,6 +71,7 @@ def run(args) -> int:  # noqa: ANN001
               'pip install "spmorph[viz]"', file=sys.stderr)
     level, k, levels = (3, 16, 5) if args.quick else (5, 50, 7)
     torus_size = {"n_major": 32, "n_minor": 16} if args.quick else {}
+    cell = 96 if args.quick else 200
     progress = Progress(6 if pictures else 5)
     with atomic_folder(make_parents(out), overwrite=args.force) as staging:
         progress(f"icospheres of levels 0..{levels - 1}: area and Euler characteristic")
@@ -112,13 +113,14 @@ def run(args) -> int:  # noqa: ANN001
 
             spectrum_plot([spec], labels=[f"cotan, mixed mass ({sphere.n_vertices:,} vertices)"], exact=exact,
                           path=staging / "sphere_spectrum.png")
-            # one row per eigenspace l = 1, 2, 3 (eigenfunctions 1-3, 4-8, 9-15)
-            modes = [[spec.eigenvectors[:, i] for i in range(l * l, (l + 1) ** 2)] for l in (1, 2, 3)]  # noqa: E741
-            grid(sphere, modes, row_titles=["l = 1", "l = 2", "l = 3"], cell_size=(200, 200), camera="front",
+            # one row per eigenspace l = 1, 2, 3 (eigenfunctions 1-3, 4-8, 9-15); --quick draws l = 1, 2
+            ls = (1, 2) if args.quick else (1, 2, 3)
+            modes = [[spec.eigenvectors[:, i] for i in range(l * l, (l + 1) ** 2)] for l in ls]  # noqa: E741
+            grid(sphere, modes, row_titles=[f"l = {l}" for l in ls], cell_size=(cell, cell), camera="front",  # noqa: E741
                  nodal=True, path=staging / "sphere_eigenfunctions.png")
-            grid(torus, [[torus_spec.eigenvectors[:, i] for i in range(1, 6)],
-                         [torus_spec.eigenvectors[:, i] for i in range(6, 11)]],
-                 cell_size=(240, 240), camera="front", nodal=True, path=staging / "torus_eigenfunctions.png")
+            torus_rows = ((1, 6),) if args.quick else ((1, 6), (6, 11))
+            grid(torus, [[torus_spec.eigenvectors[:, i] for i in range(a, b)] for a, b in torus_rows],
+                 cell_size=(cell + cell // 5, cell + cell // 5), camera="front", nodal=True, path=staging / "torus_eigenfunctions.png")
         progress("interactive viewer of the torus's eigenfunctions")
         from ..viz.html import write_viewer
 

@@ -20,8 +20,7 @@ from ._common import (
     positive_int,
     read_input,
     sidecar,
-    write_csv,
-    write_provenance,
+    write_table,
     zero_modes,
 )
 
@@ -67,10 +66,9 @@ def run(args) -> int:  # noqa: ANN001
         used = describe_spectrum(spec)
     D = distance_matrix(dnas, metric=args.metric)
     names = [Path(m).name for m in args.meshes]
-    write_provenance(args.out, args, overwrite=args.force, operator=args.operator, options=options, k=args.k,
-                     metric=args.metric, normalization="area", inputs=[str(m) for m in args.meshes])
-    write_csv(args.out, ["mesh", *names], ([name, *map(float, row)] for name, row in zip(names, D, strict=True)),
-              overwrite=args.force)
+    write_table(args.out, ["mesh", *names], ([name, *map(float, row)] for name, row in zip(names, D, strict=True)),
+                args, overwrite=args.force, operator=args.operator, options=options, k=args.k, metric=args.metric,
+                normalization="area", inputs=[str(m) for m in args.meshes])
     print(f"wrote {args.out}: {len(names)} x {len(names)} {args.metric} Shape-DNA distances "
           f"(k = {args.k}, {used})")
     return 0

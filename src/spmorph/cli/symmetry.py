@@ -17,8 +17,7 @@ from ._common import (
     positive_int,
     read_mesh,
     sidecar,
-    write_csv,
-    write_provenance,
+    write_table,
 )
 
 HELP = "spectral asymmetry index and classical per-vertex asymmetry (Claes et al. 2011) of face scans, as CSV"
@@ -60,9 +59,8 @@ def run(args) -> int:  # noqa: ANN001
         used = describe_spectrum(a.spectrum)
         rows.append([Path(path).name, mesh.n_vertices, a.index, a.baseline.rms, a.baseline.mean, a.baseline.max,
                      *map(float, a.plane.normal), a.plane.offset, a.plane.residual, a.seconds])
-    write_provenance(args.out, args, overwrite=args.force, operator=args.operator, options=options, k=args.k,
-                     correspondence=args.correspondence, inputs=[str(m) for m in args.meshes])
-    write_csv(args.out, HEADER, rows, overwrite=args.force)
+    write_table(args.out, HEADER, rows, args, overwrite=args.force, operator=args.operator, options=options,
+                k=args.k, correspondence=args.correspondence, inputs=[str(m) for m in args.meshes])
     print(f"wrote {args.out}: spectral asymmetry index and baseline of {len(rows)} scan(s) "
           f"(k = {args.k}, {used}, {args.correspondence} correspondence)")
     return 0
