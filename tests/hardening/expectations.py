@@ -64,7 +64,7 @@ NA = "n/a"  # the entry point cannot receive this input (no mesh could be built 
 OPERATORS = ("cotan", "kirchhoff", "tutte", "heat", "heat-voronoi", "burago", "belkin-niyogi",
              "pinkall", "meyer", "desbrun1", "desbrun2", "mayer")
 FORMATS = ("ply-ascii", "ply-binary", "obj", "off", "stl-ascii", "stl-binary", "vtk", "vtu")
-CLI_COMMANDS = ("info", "convert", "spectrum", "shapedna", "render", "view", "sharpen", "symmetry",
+CLI_COMMANDS = ("info", "convert", "clean", "spectrum", "shapedna", "render", "view", "sharpen", "symmetry",
                 "study-robustness", "study-symmetry")
 CLOUD_OPERATORS = ("burago", "belkin-niyogi")
 ENTRY_POINTS = (("mesh", "pointcloud", "validate", "clean") + tuple(f"op:{m}" for m in OPERATORS) + ("eigs",)
@@ -90,12 +90,14 @@ def _unbuildable(err: Err, *, read: object, pointcloud: object = NA, **more: obj
 def _mass(vertices: tuple[int, ...]) -> dict[str, object]:
     """Vertices in no face: every operator whose mass (or normalization) is an area refuses them, by name."""
     e = Err(MeshError, vertices=vertices, text="clean(mesh)")
+    on_cli = Err(MeshError, vertices=vertices, text="'spmorph clean IN -o OUT'")  # the command line's advice
     return {"operators": e, "op:kirchhoff": OK, "op:pinkall": OK,
             "op:burago": Err(OptionError, vertices=(), text="weight that is not finite and > 0"),
             "op:belkin-niyogi": Err(OptionError, vertices=(), text="weight that is not finite and > 0"),
-            "eigs": e, "cli": OK, "cli:info": OK, "cli:convert": OK, "cli:spectrum": e, "cli:shapedna": e,
-            "cli:view": e, "cli:symmetry": e, "cli:render": OK, "cli:sharpen": e,
-            "cli:study-robustness": Err(MeshError, text="connected components"), "cli:study-symmetry": e}
+            "eigs": e, "cli": OK, "cli:info": OK, "cli:convert": OK, "cli:clean": OK, "cli:spectrum": on_cli,
+            "cli:shapedna": on_cli, "cli:view": on_cli, "cli:symmetry": on_cli, "cli:render": OK,
+            "cli:sharpen": on_cli, "cli:study-robustness": Err(MeshError, text="connected components"),
+            "cli:study-symmetry": on_cli}
 
 
 _FILE_INDEX_ERROR = {"read:obj": Err(FormatError, text="out of range"), "read:off": Err(FormatError, text="out of range")}
@@ -122,7 +124,8 @@ EXPECTED: dict[str, dict[str, object]] = {
         "op:kirchhoff": Err(RepeatedVertexFaceError, faces=(2,), text="self-loops"),
         "op:tutte": Err(RepeatedVertexFaceError, faces=(2,), text="self-loops"),
         "eigs": Err(DegenerateFaceError, faces=(2,), text="zero area"),
-        "cli": Err(DegenerateFaceError, text="zero area"), "cli:info": OK, "cli:convert": OK, "cli:render": OK,
+        "cli": Err(DegenerateFaceError, text="--option degenerate=mollify"), "cli:info": OK, "cli:convert": OK,
+        "cli:render": OK, "cli:clean": OK,
         # the robustness study checks manifoldness first: the face (5, 5, 13) uses edge (5, 13) twice;
         # the symmetry study works on its symmetrized template, which has no such face
         "cli:study-robustness": Err(NonManifoldEdgeError, text="more than two faces"), "cli:study-symmetry": OK,
@@ -164,12 +167,16 @@ EXPECTED: dict[str, dict[str, object]] = {
                  "op:heat-voronoi": Err(OptionError, text="needs a mesh with edges and area"),
                  "cloud": Err(OptionError, text="at least 4 points"),
                  "read": Err(FormatError, text="no faces"),
-                 "cli": Err(FormatError, text="no faces")},
+                 "cli": Err(FormatError, text="no faces (a point cloud? 'spmorph spectrum', 'shapedna' and 'batch' "
+                                              "read them with --points)"),
+                 **{f"cli:{c}": Err(FormatError, text="no faces (a point cloud? pass --points")
+                    for c in ("spectrum", "shapedna")}},
     "one_face": {"mesh": OK, **_CONSTRUCTED_ONLY, "cloud": Err(OptionError, text="at least 4 points"),
                  # three unknowns: eigs(k=2) works; the commands' default k (3 and more) is refused
-                 "cli:spectrum": Err(OptionError, text="k must satisfy 1 <= k < n = 3"),
-                 "cli:shapedna": Err(OptionError, text="k must satisfy 1 <= k < n = 3"),
-                 "cli:view": Err(OptionError, text="k must satisfy 1 <= k < n = 3"),
+                 # the message says the k the user typed (view computes k + 1, shapedna k + the zero mode)
+                 "cli:spectrum": Err(OptionError, text="one_face.ply has 3 unknowns (vertices), so -k can be at most 2"),
+                 "cli:shapedna": Err(OptionError, text="one_face.ply has 3 unknowns (vertices), so -k can be at most 1"),
+                 "cli:view": Err(OptionError, text="one_face.ply has 3 unknowns (vertices), so -k can be at most 1"),
                  "cli:symmetry": Err(OptionError, text="non-zero eigenpairs"),
                  "cli:study-robustness": Err(OptionError, text="needs more than"),
                  "cli:study-symmetry": Err(OptionError, text="non-zero eigenpairs")},

@@ -306,6 +306,8 @@ def _argv(command: str, mesh: Path, out: Path, clean_mesh: Path) -> tuple[list[o
         return ["info", mesh], []
     if command == "convert":
         return ["convert", mesh, out / "converted.obj"], [out / "converted.obj"]
+    if command == "clean":
+        return ["clean", mesh, "-o", out / "cleaned.ply"], [out / "cleaned.ply"]
     if command == "spectrum":
         return ["spectrum", mesh, "-k", 3, "--out", out / "spectrum"], [out / "spectrum"]
     if command == "shapedna":
@@ -359,7 +361,8 @@ def test_cli(name: str, command: str, tmp_path: Path) -> None:
         return
     assert isinstance(want, Err)
     assert rc == 1, stderr
-    lines = [ln for ln in stderr.splitlines() if ln.startswith(f"spmorph {argv[0]}: error: ")]
+    name = " ".join(map(str, argv[:2])) if argv[0] == "study" else argv[0]
+    lines = [ln for ln in stderr.splitlines() if ln.startswith(f"spmorph {name}: error: ")]
     assert len(lines) == 1, stderr
     assert "Traceback" not in stderr
     assert want.text in lines[0], lines[0]

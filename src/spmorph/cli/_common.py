@@ -522,11 +522,9 @@ def describe_spectrum(spec) -> str:  # noqa: ANN001
 # --------------------------------------------------------------------------- messages
 #: Python advice in library messages, and what to say on the command line instead.
 _ADVICE: tuple[tuple[str, str], ...] = (
+    (r"spmorph\.geometry\.clean\(mesh(?:, [^)]*)?\)", "'spmorph clean IN -o OUT'"),
     (r"pass degenerate='mollify' \(or 'clamp'\)", "pass --option degenerate=mollify (or clamp)"),
     (r"degenerate='(\w+)'", r"--option degenerate=\1"),
-    (r"(?:drop them|they can be dropped|can be dropped) with spmorph\.geometry\.clean\(mesh(?:, [^)]*)?\)",
-     "drop them with 'spmorph clean IN -o OUT'"),
-    (r"spmorph\.geometry\.clean\(mesh(?:, [^)]*)?\)", "'spmorph clean IN -o OUT'"),
     (r"use mass='(\w+)'", r"use --mass \1"),
     (r"pass format= one of", "pass --format, one of"),
     (r"pass texture=PATH", "pass --texture IMAGE"),

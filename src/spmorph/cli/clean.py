@@ -108,7 +108,11 @@ def orient(mesh: TriMesh) -> tuple[TriMesh, int, int]:
     parent = parent[:m]
     relation = np.zeros(m, dtype=np.int8)
     child = np.flatnonzero(parent != m)
-    relation[child] = np.asarray(adjacency[child, parent[child]]).ravel() - 1
+    if child.size:  # the flip relation of each face to its parent in the tree, looked up among the pairs
+        keys = np.concatenate([f1 * m + f2, f2 * m + f1])
+        order = np.argsort(keys)
+        keys, needs = keys[order], np.concatenate([differ, differ])[order]
+        relation[child] = needs[np.searchsorted(keys, child * m + parent[child])]
     up = np.where(parent == m, np.arange(m), parent)
     parity = relation.copy()
     for _ in range(max(1, int(np.ceil(np.log2(m + 1))) + 1)):  # pointer jumping: XOR of the flips up to the root
