@@ -59,13 +59,14 @@ def main() -> None:
         root = Path(tmp)
         (root / "scans").mkdir()
         paths = cohort(root / "scans", args.meshes, args.vertices)
-        from distributed import Client, LocalCluster
+        from distributed import Client
+
+        from spmorph.batch import local_cluster
 
         rates, overhead = {}, 0.0
         for workers in (1, 2):
             t = time.perf_counter()
-            with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
-                    Client(cluster) as client:
+            with local_cluster(workers) as cluster, Client(cluster) as client:
                 start = time.perf_counter() - t
                 t = time.perf_counter()
                 result = run_batch(paths, root / f"out{workers}", config, client=client)

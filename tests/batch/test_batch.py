@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import signal
 import subprocess
 import sys
@@ -196,39 +197,41 @@ def test_stored_results_are_checked_before_they_are_reused(tmp_path, client):
     paths = _cohort(tmp_path / "scans", 2)
     out = tmp_path / "out"
     first = run_batch(paths, out, CONFIG, client=client)
-    good = {r["name"]: r for r in first.rows}
+    good = {r["name"]: r for r in first.rows}[paths[0].stem]
     folder = result_folder(out, paths[0])
     done = folder / "result.json"
-    # a value in result.json is never reported: the row comes from the verified arrays and the input
-    _tamper(done, summary={"n_vertices": -5, "area": "x"}, eigensolver_seconds="slow")
-    row = run_batch(paths[:1], out, CONFIG, client=client).rows[0]
-    assert row["status"] == "cached" and row["n_vertices"] == good[paths[0].stem]["n_vertices"]
-    assert row["dna_3"] == good[paths[0].stem]["dna_3"] and row["eigensolver_seconds"] is None
-    # garbage, a wrong configuration hash, a replaced array file, an out-of-range index: recomputed
-    for damage in (lambda: done.write_text("{not json"),
+    assert run_batch(paths[:1], out, CONFIG, client=client).rows[0]["status"] == "cached"
+    # an edited value, garbage, a wrong configuration hash, a replaced array file, and a consistent record of
+    # a spectrum whose mass matrix points past its last vertex: never reported, recomputed
+    for damage in (lambda: _tamper(done, summary={**json.loads(done.read_text())["summary"], "area": 1e9}),
+                   lambda: _tamper(done, eigensolver_seconds="slow"),
+                   lambda: done.write_text("{not json"),
+                   lambda: done.write_text('{"version": 2, "key": 1e999999}'),
                    lambda: _tamper(done, config_hash="0" * 64),
                    lambda: (folder / "descriptors.npz").write_bytes(b"PK junk"),
                    lambda: _bad_mass_index(folder / "spectrum.npz")):
         damage()
         again = run_batch(paths[:1], out, CONFIG, client=client).rows[0]
         assert again["status"] == "done", again["error"]
-        assert again["dna_3"] == pytest.approx(good[paths[0].stem]["dna_3"], rel=1e-10)
+        assert again["area"] == pytest.approx(good["area"], rel=1e-12)
+        assert again["dna_3"] == pytest.approx(good["dna_3"], rel=1e-10)
     assert run_batch(paths[:1], out, CONFIG, client=client).rows[0]["status"] == "cached"
 
 
 def _bad_mass_index(path: Path) -> None:
-    """A spectrum whose mass matrix points past its last vertex (and a result.json that agrees with it)."""
+    """A spectrum whose mass matrix points past its last vertex, and a result.json re-signed to agree with it."""
+    from spmorph.batch.job import _file_digest, _record_digest
+
     with np.load(path) as z:
         arrays = {k: z[k] for k in z.files}
     arrays["mass_indices"] = arrays["mass_indices"].copy()
     arrays["mass_indices"][0] = 10**6
     with open(path, "wb") as f:
         np.savez(f, **arrays)
-    from spmorph.batch.job import _file_digest
-
     done = path.parent / "result.json"
     record = json.loads(done.read_text())
     record["files"]["spectrum.npz"] = _file_digest(path)
+    record["digest"] = _record_digest(record)
     done.write_text(json.dumps(record))
 
 
@@ -287,3 +290,46 @@ def test_a_bad_scheduler_is_one_line(tmp_path, capsys):
     code = main(["batch", str(tmp_path / "scans"), "--out", str(tmp_path / "out"), "--scheduler", "nonsense://x"])
     err = capsys.readouterr().err
     assert code == 1 and len(err.strip().splitlines()) == 1 and "scheduler nonsense://x" in err
+
+
+def _certificates(folder: Path) -> dict[str, Path]:
+    """A certificate authority and one certificate it signed (for 127.0.0.1), as PEM files, with openssl."""
+    if shutil.which("openssl") is None:
+        pytest.skip("openssl is not installed: it makes the test's certificates")
+    ca_key, ca, key, csr, cert = (folder / n for n in ("ca-key.pem", "ca.pem", "key.pem", "req.csr", "cert.pem"))
+    ext = folder / "ext.cnf"
+    ext.write_text("subjectAltName=IP:127.0.0.1,DNS:localhost\n")
+    for argv in (["req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", ca_key, "-out", ca, "-days", "1",
+                  "-subj", "/CN=spmorph test CA"],
+                 ["req", "-newkey", "rsa:2048", "-nodes", "-keyout", key, "-out", csr, "-subj", "/CN=localhost"],
+                 ["x509", "-req", "-in", csr, "-CA", ca, "-CAkey", ca_key, "-CAcreateserial", "-out", cert,
+                  "-days", "1", "-extfile", ext]):
+        subprocess.run(["openssl", *map(str, argv)], check=True, capture_output=True, timeout=60)
+    return {"ca": ca, "cert": cert, "key": key}
+
+
+def test_a_tls_scheduler_with_certificates(tmp_path, capsys):
+    """The documented secure setup: a scheduler and workers that accept only TLS connections with certificates
+    signed by one authority; the command connects with --tls-ca-file/--tls-cert/--tls-key, and without them
+    it cannot (a one-line error)."""
+    from distributed.security import Security
+
+    pem = _certificates(tmp_path)
+    security = Security(tls_ca_file=str(pem["ca"]), tls_scheduler_cert=str(pem["cert"]),
+                        tls_scheduler_key=str(pem["key"]), tls_worker_cert=str(pem["cert"]),
+                        tls_worker_key=str(pem["key"]), tls_client_cert=str(pem["cert"]),
+                        tls_client_key=str(pem["key"]), require_encryption=True)
+    _cohort(tmp_path / "scans", 1)
+    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, protocol="tls://",
+                                  host="127.0.0.1", security=security, dashboard_address=None,
+                                  scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"}) as cluster:
+        address = cluster.scheduler_address
+        assert address.startswith("tls://")
+        argv = ["batch", str(tmp_path / "scans"), "--out", str(tmp_path / "out"), "-k", "6", "--scheduler", address]
+        code = main([*argv, "--tls-ca-file", str(pem["ca"]), "--tls-cert", str(pem["cert"]),
+                     "--tls-key", str(pem["key"])])
+        out, err = capsys.readouterr()
+        assert code == 0 and "1 computed" in out, err
+        code = main([*argv[:-2], "--scheduler", address.replace("tls://", "tcp://")])
+        err = capsys.readouterr().err
+        assert code == 1 and "cannot connect" in err and len([ln for ln in err.splitlines() if "error:" in ln]) == 1

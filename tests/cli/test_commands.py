@@ -347,6 +347,12 @@ def test_a_missing_extra_is_named_before_any_work(sphere_file, tmp_path, monkeyp
     assert code == 1 and 'pip install "spmorph[pointcloud]"' in error_line(err) and "[1/" not in err
 
 
+def test_the_dashboard_is_an_extra(sphere_file, tmp_path, monkeypatch, capsys):
+    _without(monkeypatch, "bokeh")
+    code, _, err = run(capsys, "batch", sphere_file, "--out", tmp_path / "b", "--dashboard")
+    assert code == 1 and 'pip install "spmorph[dashboard]"' in error_line(err) and not (tmp_path / "b").exists()
+
+
 def test_demo_without_the_pictures_extra_runs_without_pictures(tmp_path, monkeypatch, capsys):
     _without(monkeypatch, "pyvista", "matplotlib")
     code, out, err = run(capsys, "demo", "--quick", "--out", tmp_path / "d")

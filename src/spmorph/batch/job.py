@@ -5,12 +5,13 @@ without Dask.  A mesh's results are written into a new folder beside its
 result folder and swapped in as a whole, ``result.json`` included, so a
 result folder is always one run's: never a spectrum of one configuration
 beside the ``result.json`` of another.  ``result.json`` carries the
-content hash of the input and the configuration and the SHA-256 of each
-array file; on a rerun every reused result is checked against them and its
-arrays against each other (shapes, index ranges, finite values), and its
-row is rebuilt from the verified arrays and the input, so a value edited in
-``result.json`` is never reported.  Anything that does not check out is
-recomputed.
+content hash of the input and the configuration, the SHA-256 of each array
+file and of its own content; on a rerun every reused result is checked
+against them, its values against their types and the arrays, and the
+arrays against each other (shapes, index ranges, finite values), and the
+descriptor columns of its row are rebuilt from the verified arrays, so a
+value edited in ``result.json`` is never reported.  Anything that does not
+check out is recomputed.
 """
 
 from __future__ import annotations
@@ -201,9 +202,37 @@ def _compute(path: Path, folder: Path, config: BatchConfig, key: str) -> dict[st
         files["descriptors.npz"] = _file_digest(folder / "descriptors.npz")
     record = {"version": RESULT_VERSION, "key": key, "config_hash": config.digest, "files": files,
               "summary": summary, "eigensolver_seconds": _solver_seconds(spec)}
+    record["digest"] = _record_digest(record)
     with atomic_output(folder / "result.json", overwrite=True) as tmp:
         tmp.write_text(json.dumps(record, indent=1, sort_keys=True, allow_nan=False) + "\n")
     return {**summary, "eigensolver_seconds": record["eigensolver_seconds"], **_columns(spec, arrays, config)}
+
+
+def _record_digest(record: dict[str, object]) -> str:
+    """SHA-256 of a result record's content (all but the digest itself), so an edited value is noticed."""
+    body = {k: v for k, v in record.items() if k != "digest"}
+    return hashlib.sha256(json.dumps(body, sort_keys=True, allow_nan=False).encode()).hexdigest()
+
+
+#: The summary fields of a row and the types a stored value must have (None where a point cloud has none).
+_SUMMARY_TYPES: dict[str, tuple[type, ...]] = {
+    "n_vertices": (int,), "n_faces": (int,), "area": (float, int, type(None)), "components": (int, type(None)),
+    "genus": (int, type(None)), "boundary_loops": (int, type(None)), "validation_findings": (str,),
+}
+
+
+def _check_summary(summary: object) -> dict[str, object]:
+    if not isinstance(summary, dict) or set(summary) != set(_SUMMARY_TYPES):
+        raise _Stale("the summary's fields")
+    for name, types in _SUMMARY_TYPES.items():
+        value = summary[name]
+        if isinstance(value, bool) or not isinstance(value, types):
+            raise _Stale(f"summary value {name}={value!r}")
+        if isinstance(value, float) and not math.isfinite(value):
+            raise _Stale(f"summary value {name}={value!r}")
+    if summary["n_vertices"] < 2 or summary["n_faces"] < 0:  # type: ignore[operator]
+        raise _Stale("the summary's counts")
+    return summary
 
 
 def _solver_seconds(spec: Spectrum) -> float | None:
@@ -254,7 +283,7 @@ def _check_descriptors(path: Path, spec: Spectrum, n: int, config: BatchConfig) 
     return arrays
 
 
-def reuse(path: Path, folder: Path, config: BatchConfig, key: str) -> dict[str, object] | None:
+def reuse(folder: Path, config: BatchConfig, key: str) -> dict[str, object] | None:
     """The row of a stored result if every check passes (see the module docstring), else None (recompute)."""
     done = folder / "result.json"
     if not done.is_file():
@@ -267,6 +296,8 @@ def reuse(path: Path, folder: Path, config: BatchConfig, key: str) -> dict[str, 
             raise _Stale("an older or unknown result layout")
         if record.get("key") != key or record.get("config_hash") != config.digest:
             return None  # another input or configuration: stale, not damaged
+        if record.get("digest") != _record_digest(record):
+            raise _Stale("result.json was changed after it was written")
         files = record.get("files")
         expected = {"spectrum.npz"} | ({"descriptors.npz"} if config.descriptors else set())
         if not isinstance(files, dict) or set(files) != expected:
@@ -274,7 +305,7 @@ def reuse(path: Path, folder: Path, config: BatchConfig, key: str) -> dict[str, 
         for name, digest in files.items():
             if not (folder / name).is_file() or _file_digest(folder / name) != digest:
                 raise _Stale(f"{name} is not the file result.json describes")
-        summary = _summary(_read(path, config))  # from the input itself, never from result.json
+        summary = _check_summary(record.get("summary"))
         n = int(summary["n_vertices"])  # type: ignore[call-overload]
         spec = _check_spectrum(folder / "spectrum.npz", n, min(config.k, n - 1))
         arrays = _check_descriptors(folder / "descriptors.npz", spec, n, config) if config.descriptors else {}
@@ -283,7 +314,7 @@ def reuse(path: Path, folder: Path, config: BatchConfig, key: str) -> dict[str, 
                 and seconds >= 0):
             seconds = None
         return {**summary, "eigensolver_seconds": seconds, **_columns(spec, arrays, config)}
-    except (_Stale, OSError, UnicodeDecodeError, json.JSONDecodeError, FormatError) as exc:
+    except (_Stale, OSError, UnicodeDecodeError, ValueError, TypeError, FormatError) as exc:
         log.warning("%s: the stored result does not check out (%s); recomputing", folder, exc)
         return None
 
@@ -301,7 +332,7 @@ def process_mesh(path: str, out: str, config: BatchConfig) -> dict[str, object]:
     base: dict[str, object] = {"name": p.stem, "path": str(p), "folder": folder.name}
     try:
         key = cache_key(p, config)
-        cached = reuse(p, folder, config, key)
+        cached = reuse(folder, config, key)
         if cached is not None:
             return {**base, **cached, "key": key, "status": "cached", "error": "",
                     "seconds": time.perf_counter() - start}
