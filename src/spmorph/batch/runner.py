@@ -316,7 +316,8 @@ def _gather(client, paths: Sequence[Path], out: Path, config: BatchConfig,  # no
     futures = {client.submit(process_mesh, str(p), str(out), config, key=f"spmorph-{p.stem}-{i}-{run}",
                              pure=False): i for i, p in enumerate(paths)}
     try:
-        for done, future in enumerate(distributed.as_completed(futures), 1):
+        # as_completed would take the loop of Dask's default client, which need not be this one's
+        for done, future in enumerate(distributed.as_completed(futures, loop=client.loop), 1):
             i = futures[future]
             try:
                 row = future.result()

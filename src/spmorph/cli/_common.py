@@ -39,7 +39,7 @@ __all__ = [
     "write_csv", "write_json", "csv_cell", "provenance", "write_table", "write_texts", "sidecar",
     "add_input_format", "add_operator_options", "add_time_limit", "operator_kwargs", "check_operator_extras",
     "read_mesh", "read_input", "size_of", "FORMAT_ATTRIBUTES", "add_output_format", "output_format", "holding",
-    "attributes_of", "without_unheld", "check_pairs", "zero_modes", "describe_spectrum", "solver_summary", "cli_advice",
+    "attributes_of", "without_unheld", "write_mesh", "check_pairs", "zero_modes", "describe_spectrum", "solver_summary", "cli_advice",
     "Progress", "ProgressBar",
 ]
 
@@ -165,6 +165,8 @@ def check_file_output(path: Path, *, inputs: Iterable[Path] = (), force: bool = 
 def check_folder_output(path: Path, *, inputs: Iterable[Path] = (), force: bool = False) -> Path:
     """Refuse, before any work, an output folder that is a file, holds an input, or is not empty (without ``force``)."""
     path = Path(path)
+    if path.is_symlink():
+        raise OutputExistsError(f"{path}: is a symbolic link; name the folder it points to, or another --out")
     if path.exists() and not path.is_dir():
         raise OutputExistsError(f"{path}: is a file, not a folder; choose another --out")
     if path.is_dir() and any(path.iterdir()):
@@ -380,6 +382,16 @@ def without_unheld(mesh, fmt: str, path: str | Path, *, drop: bool):  # noqa: AN
                           "--drop-attributes to write it without them, or choose another format")
     return TriMesh(mesh.vertices, mesh.faces, colors=None if "colours" in dropped else mesh.colors,
                    uvs=None if "UVs" in dropped else mesh.uvs), tuple(dropped)
+
+
+def write_mesh(out: Path, mesh, fmt: str, args: argparse.Namespace, *, drop: bool = False) -> tuple[str, ...]:  # noqa: ANN001
+    """Write a command's mesh output in ``fmt`` (parents created, ``--ascii``, ``--force``); return the
+    attributes left out (only with ``drop``: otherwise one the format cannot hold is an error)."""
+    from .. import io
+
+    mesh, dropped = without_unheld(mesh, fmt, out, drop=drop)
+    io.write(make_parents(Path(out)), mesh, format=fmt, binary=not args.ascii, overwrite=args.force)  # type: ignore[arg-type]
+    return dropped
 
 
 # --------------------------------------------------------------------------- operators

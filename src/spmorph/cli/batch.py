@@ -236,8 +236,10 @@ def run(args) -> int:  # noqa: ANN001
             written.append(draw(LineFigure("embedding", f"Shape-DNA embedding (classical MDS, {len(result.names)} "
                                            "meshes)", "MDS 1", "MDS 2", series), out))
     written.append(write_json(out / "batch.json", meta))
+    used = ", ".join(f"{k}={v}" for k, v in options.items())
     print(f"spmorph batch: {len(paths)} meshes: {counts['done']} computed, {counts['cached']} reused, "
-          f"{counts['failed']} failed; wrote {out}/cohort.parquet")
+          f"{counts['failed']} failed ({args.operator}{f' ({used})' if used else ''}, k = {args.k}, "
+          f"{','.join(args.descriptors)}); wrote {out}/cohort.parquet")
     for r in result.failed:
         print(f"  failed: {r['path']}: {r['error']}", file=sys.stderr)
     return 1 if result.failed else 0

@@ -7,7 +7,6 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import io
 from ..geometry import TriMesh
 from ..geometry import clean as clean_mesh
 from ..geometry.validation import inconsistent_orientation_faces
@@ -16,10 +15,9 @@ from ._common import (
     add_output_format,
     check_file_output,
     help_formatter,
-    make_parents,
     output_format,
     read_mesh,
-    without_unheld,
+    write_mesh,
 )
 
 HELP = "repair a mesh: merge duplicate vertices, drop degenerate, duplicate and unused elements, orient faces"
@@ -145,8 +143,7 @@ def run(args) -> int:  # noqa: ANN001
     flipped = inconsistent = 0
     if not args.no_orient:
         fixed, flipped, inconsistent = orient(fixed)
-    fixed, dropped = without_unheld(fixed, fmt, out, drop=args.drop_attributes)
-    io.write(make_parents(out), fixed, format=fmt, binary=not args.ascii, overwrite=args.force)  # type: ignore[arg-type]
+    dropped = write_mesh(out, fixed, fmt, args, drop=args.drop_attributes)
     summary = {
         "input": str(args.input), "output": str(out),
         "vertices": [mesh.n_vertices, fixed.n_vertices], "faces": [mesh.n_faces, fixed.n_faces],

@@ -4,16 +4,14 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .. import io
 from ._common import (
     add_input_format,
     add_output_format,
     check_file_output,
     help_formatter,
-    make_parents,
     output_format,
     read_mesh,
-    without_unheld,
+    write_mesh,
 )
 
 HELP = "convert a mesh between PLY, OBJ, OFF, STL, VTK and VTU (formats from the suffixes)"
@@ -46,8 +44,7 @@ def run(args) -> int:  # noqa: ANN001
     fmt = output_format(out, args)
     check_file_output(out, inputs=[Path(args.input)], force=args.force)
     mesh = read_mesh(args.input, args, texture_colors=args.texture_colors)
-    mesh, dropped = without_unheld(mesh, fmt, out, drop=args.drop_attributes)
-    io.write(make_parents(out), mesh, format=fmt, binary=not args.ascii, overwrite=args.force)  # type: ignore[arg-type]
+    dropped = write_mesh(out, mesh, fmt, args, drop=args.drop_attributes)
     note = f" (without its {' and '.join(dropped)})" if dropped else ""
     print(f"wrote {out}: {mesh.n_vertices} vertices, {mesh.n_faces} faces{note}")
     return 0

@@ -14,10 +14,9 @@ from ._common import (
     check_file_output,
     help_formatter,
     holding,
-    make_parents,
     output_format,
     read_mesh,
-    without_unheld,
+    write_mesh,
 )
 
 HELP = "sharpen per-vertex colours with a discrete Laplace-Beltrami operator (geometry untouched)"
@@ -84,8 +83,7 @@ def run(args) -> int:  # noqa: ANN001
     options = {"differences": "absolute"} if args.absolute else {}
     result = sharpen(mesh, args.method, strength=args.strength, iterations=args.iterations, space=args.space,
                      normalize=not args.raw_strength, **options)
-    result, _ = without_unheld(result, fmt, out, drop=False)
-    io.write(make_parents(out), result, format=fmt, binary=not args.ascii, overwrite=args.force)  # type: ignore[arg-type]
+    write_mesh(out, result, fmt, args)
     print(f"wrote {out}: {result.n_vertices} vertices, colours sharpened with {args.method} "
           f"(strength {args.strength:g}{', raw' if args.raw_strength else ''}, {args.iterations} iteration(s), "
           f"{args.space}{', absolute differences' if args.absolute else ''})")
