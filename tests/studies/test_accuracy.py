@@ -102,7 +102,7 @@ def test_bad_configuration():
 def test_cli_quick_end_to_end(tmp_path, capsys):
     out = tmp_path / "acc"
     assert main(["study", "accuracy", "--quick", "--out", str(out)]) == 0
-    assert "wrote" in capsys.readouterr().err
+    assert "wrote" in capsys.readouterr().out
     for name in ("report.md", "errors.csv", "density.csv", "curvature.csv", "eigenvalues.csv", "geodesic.csv",
                  "error_maps.png", "error_vs_h_random.png", "optimal_h.png", "parameters.json"):
         assert (out / name).stat().st_size > 0, name

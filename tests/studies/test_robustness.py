@@ -88,8 +88,8 @@ def test_operator_names():
 
 def test_cli_quick_run(tmp_path):
     out = tmp_path / "study"
-    code = main(["study", "robustness", "--quick", "--operators", "bary-cot", "kirchhoff", "--no-ellipsoids",
-                 "--families", "quadric", "flips",
+    code = main(["study", "robustness", "--quick", "--operators", "bary-cot,kirchhoff", "--no-ellipsoids",
+                 "--families", "quadric,flips",
                  "--out", str(out)])
     assert code == 0
     assert (out / "report.md").read_text().startswith("# Spectral robustness")
