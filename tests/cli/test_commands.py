@@ -104,7 +104,12 @@ def test_convert_names_the_attributes_a_format_drops(tmp_path, capsys):
     code, stdout, _ = run(capsys, "convert", coloured, tmp_path / "c.stl", "--drop-attributes")
     assert code == 0 and "without its colours and UVs" in stdout
     assert spmorph.read(tmp_path / "c.stl").n_faces == ico.n_faces
-    assert run(capsys, "convert", coloured, tmp_path / "c.off")[0] == 0  # OFF holds both
+    # OFF holds colours only as COFF, which lapy and VTK do not read: asked for with --colors
+    code, _, err = run(capsys, "convert", coloured, tmp_path / "c.off")
+    assert code == 1 and "--colors" in error_line(err) and not (tmp_path / "c.off").exists()
+    assert run(capsys, "convert", coloured, tmp_path / "c.off", "--colors")[0] == 0
+    assert (tmp_path / "c.off").read_text().startswith("STCOFF")
+    assert spmorph.read(tmp_path / "c.off").colors is not None
     code, _, err = run(capsys, "convert", coloured, tmp_path / "c.dat")
     assert code == 1 and "--output-format" in error_line(err)
     assert run(capsys, "convert", coloured, tmp_path / "c.dat", "--output-format", "ply")[0] == 0
