@@ -36,6 +36,8 @@ __all__ = [
     "TimeLimitError",
     "ResourceLimitError",
     "MissingDependencyError",
+    "SpmorphWarning",
+    "NonManifoldWarning",
     "describe_indices",
     "check_choice",
     "check_positive",
@@ -96,7 +98,7 @@ class ArrayShapeError(MeshError):
 
 
 class NonFiniteVertexError(MeshError):
-    """Vertex coordinates contain NaN or infinity."""
+    """Vertex coordinates contain NaN or infinity, or are too large (or span too little) to compute with in float64."""
 
 
 class FaceIndexError(MeshError):
@@ -186,6 +188,14 @@ class ResourceLimitError(SpmorphError, MemoryError):
 
 class MissingDependencyError(SpmorphError, ImportError):
     """An optional dependency is not installed; the message names the extra."""
+
+
+class SpmorphWarning(UserWarning):
+    """Root of the warnings spmorph issues: a result was computed, but may not mean what the caller expects."""
+
+
+class NonManifoldWarning(SpmorphWarning):
+    """A cotangent-type operator was built on a mesh with non-manifold edges, where it is ill-defined."""
 
 
 def check_positive(option: str, value: object) -> float:

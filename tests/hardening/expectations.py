@@ -37,7 +37,7 @@ from spmorph.errors import (
 
 __all__ = ["Err", "OK", "NA", "EXPECTED", "ENTRY_POINTS", "expected", "markdown_table", "doc_tables", "malformed_table",
            "MALFORMED_OK", "CLI_COMMANDS", "SYMMETRY_STUDY_CASES",
-           "CLOUD_OPERATORS"]
+           "CLOUD_OPERATORS", "OPTION_OUTCOMES"]
 
 
 @dataclass(frozen=True)
@@ -61,12 +61,14 @@ class Err:
 OK = "ok"
 NA = "n/a"  # the entry point cannot receive this input (no mesh could be built from it)
 
-OPERATORS = ("cotan", "kirchhoff", "tutte", "heat", "heat-voronoi", "burago", "belkin-niyogi",
+#: the methods whose outcome on each case is written down below (a method registered later and not listed
+#: here is still run, at every option value, and must give a correct result or a typed one-line error)
+OPERATORS = ("cotan", "kirchhoff", "tutte", "heat", "heat-voronoi", "burago", "belkin-niyogi", "idt-cotan", "tufted",
              "pinkall", "meyer", "desbrun1", "desbrun2", "mayer")
 FORMATS = ("ply-ascii", "ply-binary", "obj", "off", "stl-ascii", "stl-binary", "vtk", "vtu")
 CLI_COMMANDS = ("info", "convert", "spectrum", "shapedna", "render", "view", "sharpen", "symmetry",
                 "study-robustness", "study-symmetry")
-CLOUD_OPERATORS = ("burago", "belkin-niyogi")
+CLOUD_OPERATORS = ("burago", "belkin-niyogi", "tufted")
 ENTRY_POINTS = (("mesh", "pointcloud", "validate", "clean") + tuple(f"op:{m}" for m in OPERATORS) + ("eigs",)
                 + tuple(f"cloud:{m}" for m in CLOUD_OPERATORS)
                 + tuple(f"read:{f}" for f in FORMATS) + tuple(f"cli:{c}" for c in CLI_COMMANDS))
@@ -91,6 +93,7 @@ def _mass(vertices: tuple[int, ...]) -> dict[str, object]:
     """Vertices in no face: every operator whose mass (or normalization) is an area refuses them, by name."""
     e = Err(MeshError, vertices=vertices, text="clean(mesh)")
     return {"operators": e, "op:kirchhoff": OK, "op:pinkall": OK,
+            "op:tufted": Err(UnreferencedVertexError, vertices=vertices, text="clean(mesh)"),
             "op:burago": Err(OptionError, vertices=(), text="weight that is not finite and > 0"),
             "op:belkin-niyogi": Err(OptionError, vertices=(), text="weight that is not finite and > 0"),
             "eigs": e, "cli": OK, "cli:info": OK, "cli:convert": OK, "cli:spectrum": e, "cli:shapedna": e,
@@ -118,7 +121,7 @@ EXPECTED: dict[str, dict[str, object]] = {
         "mesh": OK, "pointcloud": OK, "clean": OK, "read": OK, "operators": OK,
         "validate": Err(RepeatedVertexFaceError, faces=(2,), text="repeat a vertex"),
         **{f"op:{m}": Err(DegenerateFaceError, faces=(2,), text="zero area")
-           for m in ("cotan", "pinkall", "meyer", "desbrun1", "desbrun2", "mayer")},
+           for m in ("cotan", "pinkall", "meyer", "desbrun1", "desbrun2", "mayer", "idt-cotan")},
         "op:kirchhoff": Err(RepeatedVertexFaceError, faces=(2,), text="self-loops"),
         "op:tutte": Err(RepeatedVertexFaceError, faces=(2,), text="self-loops"),
         "eigs": Err(DegenerateFaceError, faces=(2,), text="zero area"),
@@ -135,16 +138,19 @@ EXPECTED: dict[str, dict[str, object]] = {
     "duplicate_vertices": dict(mesh=OK, **_CONSTRUCTED_ONLY),
     "duplicate_faces": {"mesh": OK, **_CONSTRUCTED_ONLY,
                         "validate": Err(DuplicateFaceError, faces=(80,), text="repeat the vertices"),
+                        "op:idt-cotan": Err(NonManifoldEdgeError, text="use method='tufted'"),
                         # the robustness study validates its meshes: a repeated face doubles three edges
                         "cli:study-robustness": Err(NonManifoldEdgeError, text="more than two faces")},
     "non_manifold_edge": {"mesh": OK, **_CONSTRUCTED_ONLY,
                           "validate": Err(NonManifoldEdgeError, faces=(0, 80), text="more than two faces"),
+                          "op:idt-cotan": Err(NonManifoldEdgeError, text="use method='tufted'"),
                           "cli:study-robustness": Err(NonManifoldEdgeError, text="more than two faces")},
     "bow_tie": {"mesh": OK, **_CONSTRUCTED_ONLY,
                 "validate": Err(NonManifoldVertexError, vertices=(0,), text="bow-ties"),
                 "cli:study-robustness": Err(NonManifoldVertexError, text="bow-ties")},
     "flipped_face": {"mesh": OK, **_CONSTRUCTED_ONLY,
                      "validate": Err(OrientationError, faces=(6,), text="orientation"),
+                     "op:idt-cotan": Err(OrientationError, faces=(6,), text="orientation"),
                      "cli:study-robustness": Err(OrientationError, text="orientation")},
     "isolated_vertices": {"mesh": OK, "pointcloud": OK, "clean": OK, "read": OK,
                           "validate": Err(UnreferencedVertexError, vertices=(42, 43), text="used by no face"),
@@ -154,7 +160,7 @@ EXPECTED: dict[str, dict[str, object]] = {
     "open_boundary": {"mesh": OK, "pointcloud": OK, "clean": OK, "read": OK,
                       "validate": Err(UnreferencedVertexError, vertices=(0,), text="used by no face"),
                       **_mass((0,))},
-    "open_disk": dict(mesh=OK, **_CONSTRUCTED_ONLY),
+    "open_disk": {"mesh": OK, **_CONSTRUCTED_ONLY, "cloud:tufted": Err(OptionError, text="n_neighbors")},
     "huge_coordinates": dict(mesh=OK, **_CONSTRUCTED_ONLY),
     "tiny_coordinates": dict(mesh=OK, **_CONSTRUCTED_ONLY),
     "no_faces": {"mesh": OK, "pointcloud": OK, "clean": OK,
@@ -162,10 +168,19 @@ EXPECTED: dict[str, dict[str, object]] = {
                  **{k: v for k, v in _mass((0, 1, 2)).items() if not k.startswith("cli")},
                  "op:heat": Err(OptionError, text="needs a mesh with edges and area"),
                  "op:heat-voronoi": Err(OptionError, text="needs a mesh with edges and area"),
+                 # no edges: the graph Laplacians and M = I would be zero (every eigenvalue 0)
+                 "op:kirchhoff": Err(MeshError, text="all-zero stiffness"),
+                 "op:pinkall": Err(MeshError, text="all-zero stiffness"),
+                 "op:tufted": Err(MeshError, text="no faces"),
                  "cloud": Err(OptionError, text="at least 4 points"),
+                 "cloud:tufted": Err(OptionError, text="n_neighbors"),
                  "read": Err(FormatError, text="no faces"),
                  "cli": Err(FormatError, text="no faces")},
     "one_face": {"mesh": OK, **_CONSTRUCTED_ONLY, "cloud": Err(OptionError, text="at least 4 points"),
+                 "cloud:tufted": Err(OptionError, text="n_neighbors"),
+                 # three points 1 apart and the default radius 0.375: no neighbours, the operator would be zero
+                 "op:burago": Err(OptionError, text="couples no two points"),
+                 "op:belkin-niyogi": Err(OptionError, text="couples no two points"),
                  # three unknowns: eigs(k=2) works; the commands' default k (3 and more) is refused
                  "cli:spectrum": Err(OptionError, text="k must satisfy 1 <= k < n = 3"),
                  "cli:shapedna": Err(OptionError, text="k must satisfy 1 <= k < n = 3"),
@@ -184,8 +199,29 @@ EXPECTED: dict[str, dict[str, object]] = {
                                    read=OK, pointcloud=OK,  # the readers fan-triangulate the quad
                                    # five coplanar points: the local Voronoi areas are unbounded
                                    cloud=Err(OptionError, text="no bounded cell"),
+                                   **{"cloud:tufted": Err(OptionError, text="n_neighbors")},
                                    **{"cli:study-robustness": Err(OptionError, text="needs more than")}),
     "colored": dict(mesh=OK, **_CONSTRUCTED_ONLY),
+}
+
+
+#: What a non-default option value must give, where it differs from "a correct result or a typed one-line
+#: error" (which every other option value of every operator must give on every case): the degenerate-face
+#: policies that the DegenerateFaceError message recommends do work on a face that repeats a vertex
+OPTION_OUTCOMES: dict[tuple[str, str, str, object], object] = {
+    **{(case, m, "degenerate", policy): OK
+       for case in ("repeated_vertex", "zero_area") for policy in ("clamp", "mollify")
+       for m in ("cotan", "pinkall", "meyer", "desbrun1", "desbrun2")},
+    ("zero_area", "mayer", "degenerate", "clamp"): OK,
+    ("zero_area", "mayer", "degenerate", "mollify"): OK,
+    ("repeated_vertex", "mayer", "degenerate", "mollify"): OK,
+    # the face (5, 5, 13) has an edge of length 0 (5 to 5): Mayer's weights divide by it
+    ("repeated_vertex", "mayer", "degenerate", "clamp"): Err(MeshError, faces=(2,), text="zero-length edge"),
+    **{("repeated_vertex", "idt-cotan", "degenerate", policy): Err(RepeatedVertexFaceError, faces=(2,),
+                                                                    text="repeat a vertex")
+       for policy in ("clamp", "mollify")},
+    ("zero_area", "idt-cotan", "degenerate", "clamp"): OK,
+    ("zero_area", "idt-cotan", "degenerate", "mollify"): OK,
 }
 
 

@@ -3,7 +3,8 @@
 Every case of :mod:`bad_inputs` goes through the ``TriMesh`` and
 ``PointCloud`` constructors, :func:`~spmorph.geometry.validate`,
 :func:`~spmorph.geometry.clean`, every method of
-:data:`spmorph.operators.METHODS` with its default options,
+:data:`spmorph.operators.METHODS` at its default options and at every
+other value of every option (the registry's list),
 :func:`spmorph.eigs`, :func:`spmorph.io.read` in every file format, and the
 CLI commands that take a mesh (in-process, through ``spmorph.cli.main``).
 :mod:`expectations` says what each must give: a correct result (checked
@@ -17,6 +18,7 @@ from __future__ import annotations
 import contextlib
 import io
 import json
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -30,6 +32,7 @@ from expectations import (
     NA,
     OK,
     OPERATORS,
+    OPTION_OUTCOMES,
     SYMMETRY_STUDY_CASES,
     Err,
     doc_tables,
@@ -37,11 +40,12 @@ from expectations import (
 )
 
 import spmorph
+from laplace_contract import assert_operator
 from spmorph.cli import main
-from spmorph.errors import FormatError, MeshError, SpmorphError
+from spmorph.errors import FormatError, MeshError, NonManifoldWarning, SpmorphError
 from spmorph.geometry import PointCloud, TriMesh, clean, validate
 from spmorph.geometry.validation import unreferenced_vertices
-from spmorph.operators import METHODS
+from spmorph.operators import METHODS, operator_info, operators
 
 DOCS = Path(__file__).resolve().parents[2] / "docs" / "hardening.md"
 
@@ -117,44 +121,84 @@ def test_validate_and_clean(name: str) -> None:
     validate(fixed, checks=("repeated_vertex", "degenerate", "duplicate_faces", "unreferenced"))
 
 
-def _operator_ok(mesh: TriMesh):  # noqa: ANN202
-    x = np.asarray(mesh.vertices)
+def _laplacian(geometry: TriMesh | PointCloud, method: str, **options: object) -> object:
+    """``spmorph.laplacian``, asserting its NonManifoldWarning: issued exactly when a manifold-only method is built
+    on a mesh with edges of more than two faces (and never when the build fails)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", NonManifoldWarning)
+        op = spmorph.laplacian(geometry, method, **options)
+    non_manifold = isinstance(geometry, TriMesh) and bool((np.asarray(geometry.edge_face_counts) > 2).any())
+    want = [NonManifoldWarning] if operator_info(method).manifold and non_manifold else []
+    assert [w.category for w in caught] == want, [str(w.message) for w in caught]
+    return op
+
+
+def _operator_ok(geometry: TriMesh | PointCloud):  # noqa: ANN202
+    n = geometry.n_vertices if isinstance(geometry, TriMesh) else geometry.n_points
 
     def check(op) -> None:  # noqa: ANN001
-        if getattr(op, "stiffness", None) is not None:
-            L, M = op
-            _finite(L, M)
-            assert L.shape == M.shape == (mesh.n_vertices, mesh.n_vertices)
-            scale = max(abs(L).max(), 1e-300)
-            assert abs(L - L.T).max() <= 1e-10 * scale  # symmetric (the convention)
-        y = op.apply(x)
-        _finite(y)
+        assert_operator(op, n)  # the contract of tests/laplace_contract.py: symmetric, PSD, L·1 = 0, M > 0, ...
+        x = np.asarray(geometry.vertices if isinstance(geometry, TriMesh) else geometry.points)
+        _finite(op.apply(x))
 
     return check
 
 
 def test_operator_list_is_current() -> None:
     assert set(OPERATORS) <= set(METHODS), "an operator of the expectations is no longer registered"
+    assert set(CLOUD_OPERATORS) == {i.method for i in operators() if PointCloud in i.geometry}
 
 
 #: registered methods without written expectations yet (new families): they must still give a
 #: correct result or a SpmorphError on every case, which test_operators checks
-_UNLISTED = tuple(m for m in METHODS if m not in OPERATORS)
+_UNLISTED = tuple(m for m in METHODS if m not in OPERATORS and TriMesh in operator_info(m).geometry)
+
+
+def _typed_one_line(run) -> None:  # noqa: ANN001
+    """``run()`` gives an operator that keeps the contract, or raises a SpmorphError with a one-line message."""
+    try:
+        op = run()
+    except SpmorphError as exc:
+        assert "\n" not in str(exc), str(exc)
+        return
+    return op
 
 
 @pytest.mark.parametrize("method", OPERATORS + _UNLISTED)
 @pytest.mark.parametrize("name", _buildable())
 def test_operators(name: str, method: str) -> None:
+    """Every method at its default options on every case: the written outcome (or, for a method without one,
+    a correct result or a typed one-line error)."""
     mesh = _mesh(name)
     if method in _UNLISTED:
-        try:
-            op = spmorph.laplacian(mesh, method)
-        except SpmorphError as exc:
-            assert "\n" not in str(exc)
-        else:
+        op = _typed_one_line(lambda: _laplacian(mesh, method))
+        if op is not None:
             _operator_ok(mesh)(op)
         return
-    _check(expected(name, f"op:{method}"), lambda: spmorph.laplacian(mesh, method), check_ok=_operator_ok(mesh))
+    _check(expected(name, f"op:{method}"), lambda: _laplacian(mesh, method), check_ok=_operator_ok(mesh))
+
+
+def _option_values(method: str) -> list[tuple[str, object]]:
+    """Every non-default value of every option of ``method`` (choices enumerated, numbers at the record's
+    representative values): the registry's own list, so a new option is covered without an edit."""
+    return [(o.name, v) for o in operator_info(method).options for v in o.values()[1:]]
+
+
+@pytest.mark.parametrize("method", [m for m in METHODS if TriMesh in operator_info(m).geometry])
+@pytest.mark.parametrize("name", _buildable())
+def test_operator_option_values(name: str, method: str) -> None:
+    """Every other option value on every case: its written outcome (OPTION_OUTCOMES) where there is one, else a
+    correct result (the full contract) or a typed one-line error, never a wrong result or an untyped error."""
+    mesh = _mesh(name)
+    for option, value in _option_values(method):
+        want = OPTION_OUTCOMES.get((name, method, option, value))
+        run = lambda o=option, v=value: _laplacian(mesh, method, **{o: v})  # noqa: E731
+        if want is not None:
+            _check(want, run, check_ok=_operator_ok(mesh))
+            continue
+        op = _typed_one_line(run)
+        if op is not None:
+            _operator_ok(mesh)(op)
 
 
 @pytest.mark.parametrize("name", _buildable())
@@ -163,7 +207,7 @@ def test_eigs(name: str) -> None:
     k = min(3, mesh.n_vertices - 1)
 
     def run():  # noqa: ANN202
-        op = spmorph.laplacian(mesh, "cotan")
+        op = _laplacian(mesh, "cotan")
         return op, spmorph.eigs(op, k=k)
 
     def check(result) -> None:  # noqa: ANN001
@@ -183,7 +227,8 @@ def test_eigs(name: str) -> None:
 @pytest.mark.parametrize("method", CLOUD_OPERATORS)
 @pytest.mark.parametrize("name", CASE_NAMES)
 def test_point_cloud_operators(name: str, method: str) -> None:
-    """The point-cloud methods (default options) on the case's vertices as a PointCloud, with eigs."""
+    """The point-cloud methods on the case's vertices as a PointCloud: at the defaults (the written outcome, with
+    eigs) and at every other option value (a correct result or a typed one-line error)."""
     want = expected(name, f"cloud:{method}")
     if want == NA:
         return
@@ -195,11 +240,14 @@ def test_point_cloud_operators(name: str, method: str) -> None:
 
     def check(result) -> None:  # noqa: ANN001
         op, spec = result
-        L, M = op
-        _finite(L, M, spec.eigenvalues, spec.eigenvectors)
-        assert abs(L - L.T).max() <= 1e-10 * abs(L).max()
+        _operator_ok(cloud)(op)
+        _finite(spec.eigenvalues, spec.eigenvectors)
 
     _check(want, run, check_ok=check)
+    for option, value in _option_values(method):
+        op = _typed_one_line(lambda o=option, v=value: spmorph.laplacian(cloud, method, **{o: v}))
+        if op is not None:
+            _operator_ok(cloud)(op)
 
 
 # --------------------------------------------------------------------------- files
@@ -295,7 +343,9 @@ def test_memory_limit_refuses_declared_counts(fmt: str, tmp_path: Path, monkeypa
 # --------------------------------------------------------------------------- command line
 def _cli(argv: list[str]) -> tuple[int, str]:
     err, out = io.StringIO(), io.StringIO()
-    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out):
+    with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out), warnings.catch_warnings():
+        # the cotangent operators warn on the cases with non-manifold edges (checked in test_operators)
+        warnings.simplefilter("ignore", NonManifoldWarning)
         rc = main([str(a) for a in argv])
     return rc, err.getvalue()
 
@@ -367,7 +417,8 @@ def test_cli(name: str, command: str, tmp_path: Path) -> None:
         assert not p.exists() or (p.is_dir() and not [f for f in p.rglob("*") if f.is_file()]), sorted(p.rglob("*"))
     # the same command with --debug raises the error itself: check its class
     with pytest.raises(SpmorphError) as info, contextlib.redirect_stderr(io.StringIO()), \
-            contextlib.redirect_stdout(io.StringIO()):
+            contextlib.redirect_stdout(io.StringIO()), warnings.catch_warnings():
+        warnings.simplefilter("ignore", NonManifoldWarning)
         main(["--debug", *map(str, argv)])
     assert type(info.value) is want.error, f"{type(info.value).__name__}: {info.value}"
 

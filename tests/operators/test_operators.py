@@ -1,25 +1,17 @@
-"""Operators: exact tiny cases, properties of every operator, libigl/lapy agreement."""
+"""Operators: exact tiny cases, convergence, libigl/lapy agreement on real meshes (the contract of every operator
+at every option value is in test_registry.py)."""
 
 from __future__ import annotations
 
 import numpy as np
 import pytest
-import scipy.linalg as sla
 import scipy.sparse as sp
 
 import spmorph
 from spmorph import errors, shapes
 from spmorph.geometry import TriMesh
-from spmorph.operators import MASS_KINDS, METHODS, laplacian, operators
-from spmorph.operators.cotan import mass_matrix, prepare_lengths
-
-GEOMETRIC = [("cotan", m) for m in MASS_KINDS if m != "identity"]
-ALL = [("cotan", m) for m in MASS_KINDS] + [("kirchhoff", None), ("tutte", None)]
-
-
-def build(mesh, method, mass):
-    return laplacian(mesh, method, mass=mass) if mass else laplacian(mesh, method)
-
+from spmorph.operators import METHODS, laplacian
+from spmorph.operators.cotan import MASS, mass_matrix, prepare_lengths
 
 # -- exact tiny cases -----------------------------------------------------------
 
@@ -81,7 +73,7 @@ def test_kirchhoff_and_tutte_on_the_cube(cube):
     np.testing.assert_array_equal(M2.diagonal(), L.diagonal())
 
 
-# -- properties of every operator ---------------------------------------------------
+# -- properties (the contract over every operator and option value is in test_registry.py) ------------
 
 
 @pytest.fixture(scope="module")
@@ -90,46 +82,12 @@ def bumpy():
     return shapes.harmonic_sphere({(2, 1): 0.15, (3, -2): 0.1}, level=2)
 
 
-@pytest.mark.parametrize(("method", "mass"), ALL)
-def test_symmetric_psd_rows_sum_to_zero(bumpy, method, mass):
-    op = build(bumpy, method, mass)
-    L, M = op
-    assert abs(L - L.T).max() < 1e-14 * abs(L).max()
-    np.testing.assert_allclose(L @ np.ones(op.n), 0.0, atol=1e-12 * abs(L).max())
-    assert abs(M - M.T).max() == 0
-    assert sla.eigvalsh(L.toarray())[0] > -1e-10 * abs(L).max()
-    assert sla.eigvalsh(M.toarray())[0] > 0
-    assert L.has_canonical_format and M.has_canonical_format
-
-
-@pytest.mark.parametrize(("method", "mass"), GEOMETRIC)
-def test_total_mass_is_the_area(bumpy, method, mass):
-    assert build(bumpy, method, mass).total_mass == pytest.approx(bumpy.area, rel=1e-12)
-
-
-@pytest.mark.parametrize(("method", "mass"), ALL)
-def test_invariant_under_rigid_motion_and_permutation(bumpy, method, mass):
-    rng = np.random.default_rng(3)
-    Q, _ = np.linalg.qr(rng.normal(size=(3, 3)))
-    moved = bumpy.transformed(Q, translate=[3.0, -1.0, 2.0])
-    perm = rng.permutation(bumpy.n_vertices)
-    inv = np.argsort(perm)
-    shuffled = TriMesh(bumpy.vertices[perm], inv[bumpy.faces])
-    L0, M0 = build(bumpy, method, mass)
-    for mesh, p in ((moved, np.arange(bumpy.n_vertices)), (shuffled, perm)):
-        L, M = build(mesh, method, mass)
-        assert abs(L - L0[p][:, p]).max() < 1e-12 * abs(L0).max()
-        assert abs(M - M0[p][:, p]).max() < 1e-12 * abs(M0).max()
-
-
-@pytest.mark.parametrize(("method", "mass"), ALL)
-def test_eigenvalues_scale_as_inverse_square(bumpy, method, mass):
-    s = 2.5
-    lam = spmorph.eigs(build(bumpy, method, mass), k=10, solver="dense").eigenvalues
-    lam_s = spmorph.eigs(build(bumpy.transformed(scale=s), method, mass), k=10, solver="dense").eigenvalues
-    # geometric operators: λ(sX) = λ(X)/s²; graph Laplacians and M = I do not see the scale
-    factor = 1.0 if method != "cotan" or mass == "identity" else 1 / s**2
-    np.testing.assert_allclose(lam_s[1:], factor * lam[1:], rtol=1e-10)
+@pytest.mark.parametrize("mass", [m for m in MASS.choices if m != "identity"])
+def test_total_mass_is_the_area(bumpy, mass):
+    # every mass kind but M = I distributes the faces' areas: barycentric thirds, circumcentric cells, mixed
+    # cells, the FEM mass (whose entries sum to the area) and its row sums
+    for method in ("cotan", "idt-cotan"):
+        assert laplacian(bumpy, method, mass=mass).total_mass == pytest.approx(bumpy.area, rel=1e-12)
 
 
 def test_apply_is_minus_m_inverse_l(bumpy):
@@ -173,7 +131,11 @@ def test_closed_vocabularies_list_valid_names(tetrahedron):
         laplacian(tetrahedron, "cotan", "mixed")  # options are keyword-only
     with pytest.raises(errors.OptionError, match="does not take option.*mass.*its options are .boundary."):
         laplacian(tetrahedron, "kirchhoff", mass="fem")
-    assert {i.method for i in operators()} == set(METHODS)
+    # the message lists the whole vocabulary, in the order spmorph operators prints it
+    with pytest.raises(errors.OptionError) as exc:
+        laplacian(tetrahedron, "cot")
+    listed = [m.strip(" '") for m in str(exc.value).split("valid values are ")[1].split(",")]
+    assert listed == list(METHODS) and len(listed) >= 14
 
 
 def test_degenerate_policies():
@@ -232,14 +194,3 @@ def test_matches_lapy(shared_data):
         lam_ref, _ = solver.eigs(k=20)
         lam = spmorph.eigs(L, k=20).eigenvalues
         np.testing.assert_allclose(lam[1:], lam_ref[1:], rtol=1e-8)
-
-
-def test_solvable_methods_are_those_that_give_a_stiffness_and_mass_pair():
-    from spmorph.operators import METHODS, SOLVABLE_METHODS, LaplaceOperator
-
-    mesh = spmorph.shapes.icosphere(1)
-    for method in METHODS:
-        if method in ("burago", "belkin-niyogi"):
-            continue  # point clouds only
-        op = spmorph.laplacian(mesh, method)
-        assert isinstance(op, LaplaceOperator) == (method in SOLVABLE_METHODS), method

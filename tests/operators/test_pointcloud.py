@@ -129,7 +129,7 @@ def test_bad_options():
     cloud = PointCloud(sphere_points(50, rng=0))
     with pytest.raises(errors.OptionError, match="measure"):
         spmorph.laplacian(cloud, "burago", measure="voronoi")
-    with pytest.raises(errors.ArrayShapeError):
+    with pytest.raises(errors.OptionError, match=r"one per point \(50\); got shape \(49,\)"):
         spmorph.laplacian(cloud, "burago", measure=np.ones(49))
     with pytest.raises(errors.OptionError, match="area"):
         spmorph.laplacian(cloud, "burago", measure="uniform")

@@ -236,8 +236,9 @@ def test_tufted_is_robust_laplacian_output(thin_sphere):
     t, i = laplacian(mesh, "tufted", mollify_factor=0.0), laplacian(mesh, "idt-cotan", mass="barycentric")
     np.testing.assert_allclose(t.stiffness.toarray(), i.stiffness.toarray(), atol=1e-12 * abs(i.stiffness).max())
     np.testing.assert_allclose(t.mass.diagonal(), i.mass.diagonal(), rtol=1e-12)
-    P = np.array(shapes.fibonacci_sphere(500).vertices)
-    L, M = rl.point_cloud_laplacian(P, 1e-5, 30)
+    # a point cloud: spmorph centres it first (robust-laplacian's result depends on where the cloud sits)
+    P = np.array(shapes.fibonacci_sphere(500).vertices) + [0.5, 0.0, 0.0]
+    L, M = rl.point_cloud_laplacian(P - P.mean(axis=0), 1e-5, 30)
     op = laplacian(PointCloud(P), "tufted")
     assert abs(op.stiffness - L).max() == 0 and abs(op.mass - M).max() == 0
 
@@ -273,7 +274,7 @@ def test_tufted_on_a_non_manifold_mesh_and_a_point_cloud():
 def test_tufted_options_and_missing_dependency(tetrahedron, monkeypatch):
     pytest.importorskip("robust_laplacian", reason="robust-laplacian is not installed")
     assert {"idt-cotan", "tufted"} <= set(METHODS)
-    with pytest.raises(errors.OptionError, match="point clouds only"):
+    with pytest.raises(errors.OptionError, match="applies to a PointCloud only"):
         laplacian(tetrahedron, "tufted", n_neighbors=10)
     with pytest.raises(errors.OptionError, match="mollify_factor"):
         laplacian(tetrahedron, "tufted", mollify_factor=-1.0)

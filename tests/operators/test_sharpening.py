@@ -189,4 +189,4 @@ def test_registered_with_references():
     infos = {i.method: i for i in spmorph.operators.operators()}
     for method in SHARPENING_METHODS:
         assert "Afrose & Shen 2016" in infos[method].reference
-    assert "absolute" in infos["desbrun2"].options
+    assert infos["desbrun2"].option("differences").choices == ("signed", "absolute")

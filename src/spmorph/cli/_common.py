@@ -13,7 +13,7 @@ from pathlib import Path
 
 from .._files import atomic_output
 from ..errors import OptionError, OutputExistsError
-from ..operators import MASS_KINDS, METHODS, option_names
+from ..operators import MASS_KINDS, METHODS, option_names, parse_option
 
 __all__ = ["check_outputs", "Progress", "ProgressBar", "help_formatter", "write_csv", "write_json", "add_operator_options"]
 
@@ -67,15 +67,6 @@ def ints(text: str) -> tuple[int, ...]:
     return tuple(int(t) for t in text.replace(",", " ").split())
 
 
-def _value(text: str) -> object:
-    for parse in (int, float):
-        try:
-            return parse(text)
-        except ValueError:
-            pass
-    return text
-
-
 def operator_kwargs(args: argparse.Namespace) -> dict[str, object]:
     """The keyword options for ``laplacian(mesh, args.operator, **options)`` from the command line."""
     takes = option_names(args.operator)
@@ -90,7 +81,7 @@ def operator_kwargs(args: argparse.Namespace) -> dict[str, object]:
         name, sep, value = item.partition("=")
         if not sep or not name:
             raise OptionError(f"--option wants NAME=VALUE; got {item!r}")
-        kwargs[name.strip()] = _value(value.strip())
+        kwargs[name.strip()] = parse_option(args.operator, name.strip(), value)
     return kwargs
 
 

@@ -16,5 +16,5 @@ def register(sub) -> None:  # noqa: ANN001
 
 def run(args) -> int:  # noqa: ANN001, ARG001
     for info in operators():
-        print(f"{info.method}\n  {info.summary}\n  options: {info.options}\n  reference: {info.reference}")
+        print(info.describe())
     return 0

@@ -12,7 +12,12 @@ from .._typing import Faces, FloatArray, IntArray, Vertices
 from ..errors import ArrayShapeError, FaceIndexError, NonFiniteVertexError, describe_indices
 from . import measures, topology
 
-__all__ = ["TriMesh", "PointCloud", "MeshQuality"]
+__all__ = ["TriMesh", "PointCloud", "MeshQuality", "COORDINATE_LIMIT"]
+
+#: The largest coordinate magnitude a :class:`TriMesh` or :class:`PointCloud` holds, and the inverse of the
+#: smallest non-zero extent: every computation then stays in float64 range, up to the fourth power of a length
+#: (Heron's formula, products of two areas) with a margin of 1e7 (the range is about 1e±308).
+COORDINATE_LIMIT = 1e75
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
@@ -42,6 +47,26 @@ def _as_points(name: str, values: object, columns: int) -> FloatArray:
             vertices=bad,
         )
     return _readonly(a)
+
+
+def _check_coordinate_range(name: str, a: FloatArray) -> None:
+    """Refuse positions beyond :data:`COORDINATE_LIMIT`, or spanning less than its inverse (but not nothing)."""
+    if a.size == 0:
+        return
+    big = np.abs(a).max(axis=1)
+    bad = np.flatnonzero(big >= COORDINATE_LIMIT)
+    if bad.size:
+        raise NonFiniteVertexError(
+            f"{name}: {describe_indices(bad)} rows have coordinates of magnitude {float(big.max()):.3g} >= "
+            f"{COORDINATE_LIMIT:.0e}, whose fourth powers (squared areas) overflow float64; rescale them",
+            vertices=bad,
+        )
+    extent = float((a.max(axis=0) - a.min(axis=0)).max())
+    if 0.0 < extent < 1.0 / COORDINATE_LIMIT:
+        raise NonFiniteVertexError(
+            f"{name} span only {extent:.3g} (less than {1.0 / COORDINATE_LIMIT:.0e}), so the fourth powers of their "
+            "distances (squared areas) underflow float64; rescale them"
+        )
 
 
 def _ragged_rows(values: object) -> np.ndarray | None:
@@ -157,7 +182,8 @@ class TriMesh:
     Notes
     -----
     The constructor checks only what is cheap: shapes, dtypes, finite
-    coordinates and face indices in range.  Manifoldness, orientation,
+    coordinates within ``±COORDINATE_LIMIT`` (1e75, so that no computation
+    overflows) and face indices in range.  Manifoldness, orientation,
     duplicates and degenerate faces are checked by
     :func:`spmorph.geometry.validate` and reported by
     :func:`spmorph.geometry.inspect`.
@@ -176,6 +202,7 @@ class TriMesh:
 
     def __post_init__(self) -> None:
         V = _as_points("vertices", self.vertices, 3)
+        _check_coordinate_range("vertices", V)
         object.__setattr__(self, "vertices", V)
         object.__setattr__(self, "faces", _as_faces(self.faces, V.shape[0]))
         if self.colors is not None:
@@ -415,6 +442,7 @@ class PointCloud:
             raise ArrayShapeError(f"dimension must be an integer >= 1; got {d!r}")
         object.__setattr__(self, "dimension", int(d))
         P = _as_points("points", self.points, int(d))
+        _check_coordinate_range("points", P)
         object.__setattr__(self, "points", P)
         if self.normals is not None:
             N = _as_points("normals", self.normals, int(d))

@@ -4,23 +4,64 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._limits import check_allocation
 from .._typing import FloatArray, IntArray
 from ..errors import ArrayShapeError, OptionError
 
-__all__ = ["radius_pairs"]
+__all__ = ["radius_pairs", "estimate_pair_count", "BYTES_PER_PAIR"]
+
+#: Peak bytes per neighbour pair of a pair-based operator: the search's ``(p, 2)`` output and index
+#: copies, the distances, the weights and the CSR assembly (rows, columns and values of both
+#: triangles, then the CSR arrays), which is what :func:`radius_pairs` checks against the memory limit.
+BYTES_PER_PAIR = 128
+
+#: Points sampled by :func:`estimate_pair_count`.
+_SAMPLE = 256
 
 
-def radius_pairs(points: FloatArray, radius: float) -> tuple[IntArray, IntArray, FloatArray]:
+def estimate_pair_count(tree: object, points: FloatArray, radius: float) -> float:
+    """About how many pairs ``i < j`` of ``points`` are closer than ``radius``, without listing them.
+
+    Counts the neighbours of up to 256 evenly spread points with a dual-tree
+    count (``cKDTree.count_neighbors``, which counts whole nodes that lie
+    inside the radius, so the cost does not grow with the answer) and scales
+    to ``n (mean count) / 2``.  Exact when ``n <= 256``.
+
+    Examples
+    --------
+    >>> from scipy.spatial import cKDTree
+    >>> x = np.arange(10.0)[:, None]
+    >>> estimate_pair_count(cKDTree(x), x, 1.5)   # 9 neighbouring pairs on a line of spacing 1
+    9.0
+    """
+    from scipy.spatial import cKDTree
+
+    X = np.asarray(points)
+    n = X.shape[0]
+    idx = np.unique(np.linspace(0, n - 1, min(n, _SAMPLE)).round().astype(np.int64))
+    within = float(tree.count_neighbors(cKDTree(X[idx]), np.nextafter(radius, 0.0)))  # type: ignore[attr-defined]
+    return max(within - idx.size, 0.0) / idx.size * n / 2.0
+
+
+def radius_pairs(
+    points: FloatArray, radius: float, *, what: str = "the neighbour pairs", hint: str = "pass a smaller radius",
+) -> tuple[IntArray, IntArray, FloatArray]:
     """Every pair ``i < j`` with ``|x_i − x_j| < radius``, and its distance.
 
     Uses :class:`scipy.spatial.cKDTree` (``query_pairs``), so time grows as
     ``n log n`` plus the number of pairs and memory as the number of pairs.
+    The pair count is estimated first (:func:`estimate_pair_count`) and
+    refused when ``BYTES_PER_PAIR`` times it passes the memory limit
+    (``SPMORPH_MAX_BYTES``), before anything is listed.
 
     Parameters
     ----------
     points : (n, d) ndarray of float64
     radius : float
         Strict upper bound on the distance; positive and finite.
+    what, hint : str
+        For the memory-limit message: what the pairs are for (e.g. "the
+        neighbour pairs of heat with h=0.5") and how to need fewer.
 
     Returns
     -------
@@ -28,6 +69,11 @@ def radius_pairs(points: FloatArray, radius: float) -> tuple[IntArray, IntArray,
         With ``i < j``, in no particular order (sorting would cost more
         than the search; CSR assembly sorts anyway).
     distance : (p,) ndarray of float64
+
+    Raises
+    ------
+    ResourceLimitError
+        When the pairs would pass the memory limit.
 
     Examples
     --------
@@ -47,7 +93,10 @@ def radius_pairs(points: FloatArray, radius: float) -> tuple[IntArray, IntArray,
     r = float(radius)
     if not (np.isfinite(r) and r > 0):
         raise OptionError(f"radius must be positive and finite; got {radius!r}")
-    pairs = cKDTree(X).query_pairs(np.nextafter(r, 0.0), output_type="ndarray").astype(np.int64, copy=False)
+    tree = cKDTree(X)
+    estimate = estimate_pair_count(tree, X, r)
+    check_allocation(f"{what} (radius {r:.3g}, about {estimate:.2g} pairs)", estimate * BYTES_PER_PAIR, hint=hint)
+    pairs = tree.query_pairs(np.nextafter(r, 0.0), output_type="ndarray").astype(np.int64, copy=False)
     i, j = pairs[:, 0].copy(), pairs[:, 1].copy()
     # one coordinate at a time: 1-D gathers, no (p, d) temporaries (7x faster than norm(X[i] - X[j]))
     squared = np.zeros(i.size)

@@ -7,7 +7,7 @@ boundary edges only.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
@@ -45,6 +45,12 @@ class LaplacianPattern:
     ``data[upper] = w``, ``data[lower] = w`` and ``data[diagonal] = d`` fill
     a matrix with ``A_ij = A_ji = w[e]`` for edge ``e = (i, j)`` and
     ``A_ii = d[i]``, in canonical CSR order, without sorting.
+
+    A loop edge ``(i, i)`` (from a face that repeats a vertex) has no slot
+    of its own: its ``upper`` and ``lower`` point at the diagonal slot of
+    ``i``, so the pattern stays canonical (one slot per row and column);
+    ``loops`` lists those edges, ``loop_vertices`` their vertex, for
+    assemblers that fold a loop's value onto the diagonal.
     """
 
     indptr: IntArray
@@ -52,6 +58,8 @@ class LaplacianPattern:
     upper: IntArray
     lower: IntArray
     diagonal: IntArray
+    loops: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
+    loop_vertices: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
 
 @dataclass(frozen=True)
@@ -120,8 +128,12 @@ def edge_topology(faces: Faces, n_vertices: int) -> EdgeTopology:
 
 
 def laplacian_pattern(edges: IntArray, n: int) -> LaplacianPattern:
-    """CSR pattern for unique sorted edges ``(i, j)``, ``i < j`` (see :class:`LaplacianPattern`)."""
-    i, j = edges[:, 0], edges[:, 1]
+    """CSR pattern for unique sorted edges ``(i, j)``, ``i <= j`` (see :class:`LaplacianPattern`; loops ``i = j``
+    share the diagonal slot)."""
+    loop_mask = edges[:, 0] == edges[:, 1]
+    loops = np.flatnonzero(loop_mask)
+    proper = np.flatnonzero(~loop_mask)
+    i, j = edges[proper, 0], edges[proper, 1]
     e = i.size
     n_upper = np.bincount(i, minlength=n)
     n_lower = np.bincount(j, minlength=n)
@@ -132,17 +144,22 @@ def laplacian_pattern(edges: IntArray, n: int) -> LaplacianPattern:
     # row j holds columns i < j: group the edges by j (stable keeps i ascending)
     order = np.argsort(j, kind="stable")
     lj = j[order]
-    lower = np.empty(e, dtype=np.int64)
-    lower[order] = indptr[lj] + rank - (np.cumsum(n_lower) - n_lower)[lj]
+    lower_proper = np.empty(e, dtype=np.int64)
+    lower_proper[order] = indptr[lj] + rank - (np.cumsum(n_lower) - n_lower)[lj]
     diagonal = indptr[:-1] + n_lower
     # row i holds columns j > i after its diagonal; edges are already grouped by i, j ascending
-    upper = indptr[i] + n_lower[i] + 1 + rank - (np.cumsum(n_upper) - n_upper)[i]
-    indices[lower] = i
+    upper_proper = indptr[i] + n_lower[i] + 1 + rank - (np.cumsum(n_upper) - n_upper)[i]
+    indices[lower_proper] = i
     indices[diagonal] = np.arange(n)
-    indices[upper] = j
-    for a in (indptr, indices, upper, lower, diagonal):
+    indices[upper_proper] = j
+    loop_vertices = edges[loops, 0].astype(np.int64)
+    upper = np.empty(edges.shape[0], dtype=np.int64)
+    lower = np.empty(edges.shape[0], dtype=np.int64)
+    upper[proper], lower[proper] = upper_proper, lower_proper
+    upper[loops] = lower[loops] = diagonal[loop_vertices]
+    for a in (indptr, indices, upper, lower, diagonal, loops, loop_vertices):
         a.flags.writeable = False
-    return LaplacianPattern(indptr, indices, upper, lower, diagonal)
+    return LaplacianPattern(indptr, indices, upper, lower, diagonal, loops, loop_vertices)
 
 
 def vertex_face_adjacency(faces: Faces, n_vertices: int) -> sp.csr_array:

@@ -1,21 +1,46 @@
 """Discrete Laplace–Beltrami operators: geometry in, :class:`LaplaceOperator` out.
 
 ``spmorph.laplacian(geometry, method=..., **options)`` is the one entry point;
-:func:`operators` lists every method with its options and reference.  Each
-family module registers its methods (see :mod:`spmorph.operators._registry`).
+:func:`operators` lists every method with its options (:class:`Option`
+records) and reference.  Each family module registers its methods (see
+:mod:`spmorph.operators._registry`).
 """
 
 from __future__ import annotations
 
-from typing import Any
-
 from ..geometry import PointCloud, TriMesh
 from . import cotan, graph, heat, pointcloud, robust, sharpening  # noqa: F401  (each registers its methods)
-from ._registry import OperatorInfo, build, option_names, registered
-from .base import LaplaceOperator
+from ._registry import (
+    OperatorInfo,
+    Option,
+    build,
+    operator_info,
+    option,
+    option_names,
+    options_doc,
+    parse_option,
+    registered,
+)
+from .base import DiscreteLaplacian, LaplaceOperator
 from .cotan import MASS_KINDS
+from .sharpening import ApplyOnlyOperator
 
-__all__ = ["LaplaceOperator", "OperatorInfo", "laplacian", "operators", "option_names", "METHODS", "SOLVABLE_METHODS", "MASS_KINDS"]
+__all__ = [
+    "LaplaceOperator",
+    "ApplyOnlyOperator",
+    "DiscreteLaplacian",
+    "Option",
+    "OperatorInfo",
+    "laplacian",
+    "operators",
+    "operator_info",
+    "option",
+    "option_names",
+    "parse_option",
+    "METHODS",
+    "SOLVABLE_METHODS",
+    "MASS_KINDS",
+]
 
 #: Every method name :func:`laplacian` accepts, in the order ``spmorph operators`` lists them.
 METHODS: tuple[str, ...] = tuple(i.method for i in registered())
@@ -28,7 +53,9 @@ def operators() -> tuple[OperatorInfo, ...]:
     return registered()
 
 
-def laplacian(geometry: TriMesh | PointCloud, method: str = "cotan", **options: Any) -> Any:
+def laplacian(
+    geometry: TriMesh | PointCloud, method: str = "cotan", **options: object
+) -> LaplaceOperator | ApplyOnlyOperator:
     """Build a discrete Laplace–Beltrami operator.
 
     Parameters
@@ -38,25 +65,34 @@ def laplacian(geometry: TriMesh | PointCloud, method: str = "cotan", **options: 
     method : str
         One of :data:`METHODS`.
     **options
-        Keyword options of the method; an option it does not take is an
-        :class:`~spmorph.errors.OptionError` listing those it does.  For
-        ``cotan``: ``mass`` (one of :data:`MASS_KINDS`, default ``"mixed"``),
-        ``boundary`` (``"neumann"`` or ``"dirichlet"``: zero values on the
-        boundary vertices, the eigenproblem then solved on the interior) and
-        ``degenerate`` (``"raise"``, ``"clamp"`` or ``"mollify"``, see
-        :func:`spmorph.operators.cotan.prepare_lengths`).  The graph
-        Laplacians ``kirchhoff`` and ``tutte`` fix their own mass (``I`` or
-        ``D``) and take ``boundary`` only.  ``heat`` and ``heat-voronoi``
-        take ``h``, ``cutoff`` and ``distance`` (:mod:`spmorph.operators.heat`);
-        ``burago`` and ``belkin-niyogi`` take ``rho`` or ``t``, ``dimension``
-        and ``measure`` (:mod:`spmorph.operators.pointcloud`); the
-        sharpening variants are in :mod:`spmorph.operators.sharpening`.
+        Keyword options of the method, each checked before the operator is
+        built: an option the method does not take, a value of the wrong
+        type, a non-finite number, a number out of range or a name outside
+        the vocabulary is an :class:`~spmorph.errors.OptionError` naming the
+        option and what it takes.  An option left out takes its default.
+        Every method's options (generated from the registry's
+        :class:`Option` records; ``spmorph operators`` prints the same):
+
+{options}
 
     Returns
     -------
-    LaplaceOperator
+    LaplaceOperator or ApplyOnlyOperator
         ``L, M = op``; ``op.apply(f)`` is ``Δf = −M⁻¹ L f``.  Methods whose
-        operator is not symmetric return an object with ``apply`` only.
+        operator is not symmetric (``mayer``; ``desbrun2`` with
+        ``differences="absolute"``) return an :class:`ApplyOnlyOperator`,
+        with ``apply`` only.  Both follow :class:`DiscreteLaplacian`.
+
+    Raises
+    ------
+    OptionError
+        An unknown method or option, or a bad option value; an operator
+        whose neighbourhood options couple no vertices (it would be zero).
+    MeshError
+        The geometry does not suit the method (the subclass names the
+        offending faces or vertices), or it gives non-finite entries.
+    ResourceLimitError
+        The operator would need more memory than ``SPMORPH_MAX_BYTES``.
 
     Examples
     --------
@@ -66,4 +102,7 @@ def laplacian(geometry: TriMesh | PointCloud, method: str = "cotan", **options: 
     >>> bool(abs(L.sum()) < 1e-9), round(op.total_mass, 2)   # rows sum to 0; area ≈ 4π (inscribed)
     (True, 12.51)
     """
-    return build(geometry, method, options)
+    return build(geometry, method, options)  # type: ignore[return-value]
+
+
+laplacian.__doc__ = (laplacian.__doc__ or "").replace("{options}", options_doc(indent=" " * 8))

@@ -21,11 +21,17 @@ def symmetric_from_edges(p: LaplacianPattern, off_diagonal: FloatArray, diag: Fl
 
     The CSR structure comes from a :class:`~spmorph.geometry.topology.LaplacianPattern`
     (``TriMesh.edge_topology.laplacian_pattern``, computed once per mesh), so
-    assembly is three scatters, with no sort of ``6m`` COO triplets.
+    assembly is three scatters, with no sort of ``6m`` COO triplets.  A loop
+    edge ``(i, i)`` (a face repeating a vertex) adds ``2 off_diagonal[e]``
+    to ``A_ii``, as its two entries would: a Laplacian whose ``diag`` counts
+    the loop in the vertex's weight sum keeps its zero row sums.
     """
     data = np.empty(p.indices.size, dtype=np.float64)
     data[p.upper] = off_diagonal
     data[p.lower] = off_diagonal
+    if p.loops.size:
+        off = np.asarray(off_diagonal, dtype=np.float64)
+        diag = diag + np.bincount(p.loop_vertices, weights=2.0 * off[p.loops], minlength=diag.shape[0])
     data[p.diagonal] = diag
     n = p.indptr.size - 1
     A = sp.csr_array((data, p.indices, p.indptr), shape=(n, n))

@@ -1,10 +1,11 @@
-"""The :class:`LaplaceOperator` every discretization returns."""
+"""The :class:`LaplaceOperator` every symmetric discretization returns, and the protocol all operators follow."""
 
 from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
+from typing import Protocol, runtime_checkable
 
 import numpy as np
 import scipy.sparse as sp
@@ -12,7 +13,7 @@ import scipy.sparse as sp
 from .._typing import FloatArray, IntArray
 from ..errors import ArrayShapeError
 
-__all__ = ["LaplaceOperator"]
+__all__ = ["LaplaceOperator", "DiscreteLaplacian"]
 
 
 def _csr(name: str, A: sp.sparray | sp.spmatrix, n: int | None = None) -> sp.csr_array:
@@ -22,6 +23,36 @@ def _csr(name: str, A: sp.sparray | sp.spmatrix, n: int | None = None) -> sp.csr
     A.sum_duplicates()
     A.sort_indices()
     return A
+
+
+@runtime_checkable
+class DiscreteLaplacian(Protocol):
+    """What every operator :func:`spmorph.laplacian` returns offers, with or without a spectrum.
+
+    :class:`LaplaceOperator` (a stiffness and a mass matrix) and
+    :class:`~spmorph.operators.sharpening.ApplyOnlyOperator` (``apply``
+    only) both follow it; code that only applies an operator (colour
+    sharpening, smoothing) takes a ``DiscreteLaplacian``.
+    """
+
+    @property
+    def name(self) -> str:
+        """The method name it was built with."""
+        ...
+
+    @property
+    def parameters(self) -> Mapping[str, object]:
+        """The options it was built with."""
+        ...
+
+    @property
+    def n(self) -> int:
+        """Number of vertices or points."""
+        ...
+
+    def apply(self, f: FloatArray) -> FloatArray:
+        """``Δf`` for ``f`` of shape ``(n,)`` or ``(n, k)`` (analytic sign: negative at a maximum)."""
+        ...
 
 
 @dataclass(frozen=True, eq=False)

@@ -20,7 +20,7 @@ from ..geometry import TriMesh
 from ..geometry.measures import areas_and_longest, corner_areas, edge_lengths
 from ..geometry.topology import EdgeTopology, edge_topology
 from ._assembly import diagonal, edge_sums, symmetric_from_edges
-from ._registry import dirichlet_vertices, register_operator
+from ._registry import BOUNDARY, DEGENERATE, Option, dirichlet_vertices, register_operator
 from .base import LaplaceOperator
 
 __all__ = [
@@ -33,10 +33,16 @@ __all__ = [
     "cotan_stiffness_from_lengths",
     "mass_matrix",
     "mass_matrix_from_lengths",
+    "MASS",
 ]
 
 MassKind = Literal["identity", "barycentric", "voronoi", "mixed", "fem", "lumped"]
 MASS_KINDS: tuple[str, ...] = ("identity", "barycentric", "voronoi", "mixed", "fem", "lumped")
+
+#: ``mass``: the mass matrix of the cotangent operators (see :func:`mass_matrix_from_lengths`).
+MASS = Option.choice("mass", MASS_KINDS, "mixed",
+                     "the mass matrix: M = I, a third of each face's area, circumcentric cells, Meyer's mixed area, "
+                     "the consistent linear-FEM mass, or its row sums")
 
 #: A face is degenerate when ``A <= DEGENERATE_RTOL * l_max²`` (as in spmorph.geometry.validate).
 DEGENERATE_RTOL = 1e-12
@@ -141,6 +147,7 @@ def cotan_stiffness_from_lengths(
 
 def _stiffness(faces: Faces, terms: FaceTerms, n: int, topo: EdgeTopology) -> sp.csr_array:
     w = edge_sums(topo.face_edges, 0.5 * terms.cot, topo.edges.shape[0])
+    w[topo.laplacian_pattern.loops] = 0.0  # a loop (i, i) adds w (f_i - f_i)² = 0 to the energy, whatever w is
     diag = np.bincount(topo.edges.ravel(), weights=np.repeat(w, 2), minlength=n)
     return symmetric_from_edges(topo.laplacian_pattern, -w, diag)
 
@@ -176,8 +183,14 @@ def _mass(faces: Faces, terms: FaceTerms, n: int, kind: str, topo: EdgeTopology 
         topo = topo if topo is not None else edge_topology(faces, n)
         off = edge_sums(topo.face_edges, np.repeat(terms.areas[:, None] / 12.0, 3, axis=1), topo.edges.shape[0])
         diag = np.bincount(faces.ravel(), weights=np.repeat(terms.areas / 6.0, 3), minlength=n)
+        _refuse_arealess(diag, kind)  # a vertex in no face has a zero row: M would be singular
         return symmetric_from_edges(topo.laplacian_pattern, off, diag)
     vertex_area = np.bincount(faces.ravel(), weights=_corner_areas(terms, kind).ravel(), minlength=n)
+    _refuse_arealess(vertex_area, kind)
+    return diagonal(vertex_area)
+
+
+def _refuse_arealess(vertex_area: FloatArray, kind: str) -> None:
     bad = np.flatnonzero(vertex_area <= 0)
     if bad.size:
         hint = " (use mass='mixed', which stays positive on obtuse triangles)" if kind == "voronoi" else ""
@@ -186,7 +199,6 @@ def _mass(faces: Faces, terms: FaceTerms, n: int, kind: str, topo: EdgeTopology 
             f"singular{hint}; unreferenced vertices can be dropped with spmorph.geometry.clean(mesh)",
             vertices=bad,
         )
-    return diagonal(vertex_area)
 
 
 def mass_matrix_from_lengths(
@@ -246,17 +258,12 @@ def cotan_operator_matrices(
     summary="cotangent stiffness with a choice of mass matrix",
     reference="Pinkall & Polthier 1993 (stiffness); Meyer, Desbrun, Schröder & Barr 2002 (mixed area); "
     "Dyer, Zhang & Möller 2007 (sym-cot = identity, bary-cot = barycentric)",
-    options={
-        "mass": "|".join(MASS_KINDS) + " (default mixed)",
-        "boundary": "neumann|dirichlet",
-        "degenerate": "raise|clamp|mollify",
-    },
+    options=(MASS, BOUNDARY, DEGENERATE),
+    manifold=True,
 )
-def _cotan(mesh: TriMesh, *, mass: str = "mixed", boundary: str = "neumann",
-           degenerate: DegeneratePolicy = "raise") -> LaplaceOperator:
-    check_choice("mass", mass, MASS_KINDS)
+def _cotan(mesh: TriMesh, *, mass: MassKind, boundary: str, degenerate: DegeneratePolicy) -> LaplaceOperator:
     dirichlet = dirichlet_vertices(mesh, boundary)
     L, M = cotan_operator_matrices(np.asarray(mesh.faces), np.asarray(mesh.edge_lengths), mesh.n_vertices,
-                                   mass, mesh.edge_topology, degenerate)  # type: ignore[arg-type]
+                                   mass, mesh.edge_topology, degenerate)
     params = {"mass": mass, "boundary": boundary, "degenerate": degenerate}
     return LaplaceOperator(L, M, "cotan", params, dirichlet=dirichlet)

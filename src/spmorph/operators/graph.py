@@ -6,11 +6,12 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._typing import IntArray
-from ..errors import MeshError, RepeatedVertexFaceError, describe_indices
+from ..errors import ArrayShapeError, MeshError, RepeatedVertexFaceError, describe_indices
 from ..geometry import TriMesh
 from ..geometry.topology import LaplacianPattern, laplacian_pattern
+from ..geometry.validation import repeated_vertex_faces
 from ._assembly import diagonal, symmetric_from_edges
-from ._registry import dirichlet_vertices, register_operator
+from ._registry import BOUNDARY, dirichlet_vertices, register_operator
 from .base import LaplaceOperator
 
 __all__ = ["kirchhoff_stiffness", "tutte_mass", "degrees"]
@@ -45,8 +46,27 @@ def kirchhoff_stiffness(edges: IntArray, n: int, *, pattern: LaplacianPattern | 
            [-1.,  2., -1.],
            [ 0., -1.,  1.]])
     """
-    pattern = pattern if pattern is not None else laplacian_pattern(edges, n)
+    if pattern is None:
+        edges = _checked_edges(edges, n)
+        pattern = laplacian_pattern(edges, n)
     return symmetric_from_edges(pattern, -np.ones(edges.shape[0]), degrees(edges, n))
+
+
+def _checked_edges(edges: IntArray, n: int) -> IntArray:
+    """``edges`` as ``TriMesh.edges`` has them (``(i, j)``, ``i <= j``, unique, sorted, in ``0..n-1``), or an error."""
+    E = np.asarray(edges)
+    if E.ndim != 2 or E.shape[1] != 2 or not (E.size == 0 or np.issubdtype(E.dtype, np.integer)):
+        raise ArrayShapeError(f"edges must be an (e, 2) array of vertex indices; got shape {E.shape}, dtype {E.dtype}")
+    E = E.astype(np.int64, copy=False)
+    if E.size == 0:
+        return E.reshape(0, 2)
+    outside = np.flatnonzero(((E < 0) | (E >= n)).any(axis=1))
+    if outside.size:
+        raise ArrayShapeError(f"edges {describe_indices(outside)} refer to vertices outside 0..{n - 1}")
+    keys = E[:, 0] * np.int64(n) + E[:, 1]
+    if np.any(E[:, 0] > E[:, 1]) or np.any(np.diff(keys) <= 0):
+        raise ArrayShapeError("edges must be unique pairs (i, j) with i <= j, sorted (as TriMesh.edges gives them)")
+    return E
 
 
 def tutte_mass(edges: IntArray, n: int) -> sp.csr_array:
@@ -69,7 +89,7 @@ def tutte_mass(edges: IntArray, n: int) -> sp.csr_array:
 
 def _graph_operator(mesh: TriMesh, method: str, boundary: str) -> LaplaceOperator:
     F = mesh.faces
-    repeated = np.flatnonzero((F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 2] == F[:, 0]))
+    repeated = repeated_vertex_faces(mesh)
     if repeated.size:  # their "edges" would be self-loops of the graph
         raise RepeatedVertexFaceError(
             f"{describe_indices(repeated)} faces repeat a vertex (first: face {repeated[0]} = "
@@ -87,9 +107,9 @@ def _graph_operator(mesh: TriMesh, method: str, boundary: str) -> LaplaceOperato
     "kirchhoff",
     summary="combinatorial graph Laplacian D - A of the edge graph, M = I",
     reference="Kirchhoff 1847; Dyer, Zhang & Möller 2007",
-    options={"boundary": "neumann|dirichlet"},
+    options=(BOUNDARY,),
 )
-def _kirchhoff(mesh: TriMesh, *, boundary: str = "neumann") -> LaplaceOperator:
+def _kirchhoff(mesh: TriMesh, *, boundary: str) -> LaplaceOperator:
     return _graph_operator(mesh, "kirchhoff", boundary)
 
 
@@ -97,7 +117,7 @@ def _kirchhoff(mesh: TriMesh, *, boundary: str = "neumann") -> LaplaceOperator:
     "tutte",
     summary="graph Laplacian D - A with M = D, i.e. the Tutte Laplacian D^-1 (D - A)",
     reference="Tutte 1963; Dyer, Zhang & Möller 2007",
-    options={"boundary": "neumann|dirichlet"},
+    options=(BOUNDARY,),
 )
-def _tutte(mesh: TriMesh, *, boundary: str = "neumann") -> LaplaceOperator:
+def _tutte(mesh: TriMesh, *, boundary: str) -> LaplaceOperator:
     return _graph_operator(mesh, "tutte", boundary)

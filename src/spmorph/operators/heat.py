@@ -36,10 +36,10 @@ import scipy.sparse as sp
 
 from .._optional import require
 from .._typing import FloatArray, IntArray
-from ..errors import OptionError, check_choice, check_positive
+from ..errors import OptionError, check_choice, check_positive, describe_indices
 from ..geometry import TriMesh
 from ..geometry.neighbors import radius_pairs
-from ._registry import dirichlet_vertices, register_operator
+from ._registry import BOUNDARY, Option, dirichlet_vertices, register_operator
 from .base import LaplaceOperator
 from .cotan import mass_matrix_from_lengths
 
@@ -163,7 +163,8 @@ def heat_pairs(
     """
     check_choice("distance", distance, HEAT_DISTANCES)
     radius = cutoff * math.sqrt(h)
-    i, j, d = radius_pairs(np.asarray(mesh.vertices), radius)
+    i, j, d = radius_pairs(np.asarray(mesh.vertices), radius, what=f"the neighbour pairs of the heat Laplacian with "
+                           f"h={h:.3g} and cutoff={cutoff:g}", hint="pass a smaller h or cutoff")
     if distance == "geodesic":
         d = _geodesic_pairs(mesh, i, j)
         keep = d < radius
@@ -272,8 +273,36 @@ def heat_laplacian(
                                  topology=mesh.edge_topology)
     i, j, d = heat_pairs(mesh, h_value, cutoff=c, distance=distance)  # type: ignore[arg-type]
     log.debug("heat Laplacian: n=%d, h=%.3g, radius=%.3g, %d pairs", n, h_value, c * math.sqrt(h_value), i.size)
-    return heat_operator_from_pairs(M, i, j, d, h_value, cutoff=c, areas=areas,
-                                    parameters={"distance": distance, "boundary": boundary}, dirichlet=dirichlet)
+    op = heat_operator_from_pairs(M, i, j, d, h_value, cutoff=c, areas=areas,
+                                  parameters={"distance": distance, "boundary": boundary}, dirichlet=dirichlet)
+    _refuse_uncoupled(mesh, op, i, j, h_value, c, h is None)
+    return op
+
+
+def _refuse_uncoupled(mesh: TriMesh, op: LaplaceOperator, i: IntArray, j: IntArray, h: float, cutoff: float,
+                      default: bool) -> None:
+    """Refuse a heat operator that couples some vertex to no other: it would be zero there (a false eigenvalue 0).
+
+    That happens when ``cutoff · √h`` is below the mesh spacing at a vertex
+    (no neighbour in range), or when ``h`` is so large that every weight
+    ``A_p A_q / h²`` underflows.
+    """
+    lonely = np.flatnonzero(op.stiffness.diagonal() <= 0)
+    if lonely.size == 0:
+        return
+    n = mesh.n_vertices
+    no_pair = lonely[(np.bincount(i, minlength=n) + np.bincount(j, minlength=n))[lonely] == 0]
+    where = f"h={h:.3g}, cutoff={cutoff:g}" + (" (the default h)" if default else "")
+    suggestion = f"the default h for this mesh is {default_h(mesh):.3g}" if not default else "pass a larger h"
+    if no_pair.size:
+        raise OptionError(
+            f"the heat Laplacian with {where} couples {describe_indices(no_pair)} vertices to no other vertex: "
+            f"none lies within cutoff*sqrt(h) = {cutoff * math.sqrt(h):.3g} of them (the mean edge length is "
+            f"{float(np.mean(mesh.unique_edge_lengths)):.3g}), so the operator is zero there; pass a larger h or "
+            f"cutoff ({suggestion})")
+    raise OptionError(
+        f"the heat Laplacian with {where} gives {describe_indices(lonely)} vertices weights that underflow to zero "
+        f"(A_p A_q / h^2 below floating-point range), so the operator is zero there; pass a smaller h ({suggestion})")
 
 
 def heat_operator_from_pairs(
@@ -289,21 +318,26 @@ def heat_operator_from_pairs(
     keep = distances < cutoff * math.sqrt(h)
     if not keep.all():
         i, j, distances = i[keep], j[keep], distances[keep]
-    A = mass.diagonal()
-    w = A[i] * A[j] * np.exp(-(distances * distances) / (4.0 * h)) / (4.0 * math.pi * h * h)
+    A = mass.diagonal() / h  # A_p A_q / h² as (A_p/h)(A_q/h): no overflow or underflow at any scale
+    z = distances / (2.0 * math.sqrt(h))
+    w = A[i] * A[j] * np.exp(-(z * z)) / (4.0 * math.pi)
     L = heat_stiffness(i, j, w, A.size)
     name = "heat" if areas == "barycentric" else "heat-voronoi"
     params = {"h": float(h), "cutoff": float(cutoff), **(parameters or {})}
     return LaplaceOperator(L, mass, name, params, dirichlet=dirichlet)
 
 
-_OPTIONS = {
-    "h": f"diffusion parameter (default {DEFAULT_H_FACTOR:g} e^{DEFAULT_H_EXPONENT:g} l^{2 - DEFAULT_H_EXPONENT:g}, "
-         "e the mean edge length, l = sqrt(area/4 pi))",
-    "cutoff": f"neighbour radius in units of sqrt(h) (default {DEFAULT_CUTOFF:g}: kernel exp(-c^2/4) there)",
-    "distance": "euclidean|geodesic (geodesic: heat method through potpourri3d)",
-    "boundary": "neumann|dirichlet",
-}
+_OPTIONS = (
+    Option.number("h", None, "the diffusion parameter: the kernel is exp(-d^2/4h), of width sqrt(2h)",
+                  minimum=0.0, strict=True, examples=(0.005, 0.05),
+                  default_doc=f"{DEFAULT_H_FACTOR:g} e^{DEFAULT_H_EXPONENT:g} l^{2 - DEFAULT_H_EXPONENT:g} "
+                              "(e the mean edge length, l = sqrt(area/4 pi))"),
+    Option.number("cutoff", DEFAULT_CUTOFF, "neighbour radius in units of sqrt(h); the kernel there is "
+                  "exp(-cutoff^2/4) of its peak", minimum=0.0, strict=True, examples=(3.0, 10.0)),
+    Option.choice("distance", HEAT_DISTANCES, "euclidean",
+                  "d(p, q) in the kernel; geodesic: the heat method through potpourri3d (one solve per vertex)"),
+    BOUNDARY,
+)
 
 
 @register_operator(
@@ -312,8 +346,7 @@ _OPTIONS = {
     reference="Belkin, Sun & Wang 2008, Discrete Laplace operator on meshed surfaces",
     options=_OPTIONS,
 )
-def _heat(mesh: TriMesh, *, h: float | None = None, cutoff: float = DEFAULT_CUTOFF,
-          distance: HeatDistance = "euclidean", boundary: str = "neumann") -> LaplaceOperator:
+def _heat(mesh: TriMesh, *, h: float | None, cutoff: float, distance: HeatDistance, boundary: str) -> LaplaceOperator:
     return heat_laplacian(mesh, h=h, cutoff=cutoff, distance=distance, areas="barycentric", boundary=boundary)
 
 
@@ -323,8 +356,8 @@ def _heat(mesh: TriMesh, *, h: float | None = None, cutoff: float = DEFAULT_CUTO
     reference="Belkin, Sun & Wang 2008; mixed areas of Meyer, Desbrun, Schröder & Barr 2002",
     options=_OPTIONS,
 )
-def _heat_voronoi(mesh: TriMesh, *, h: float | None = None, cutoff: float = DEFAULT_CUTOFF,
-                  distance: HeatDistance = "euclidean", boundary: str = "neumann") -> LaplaceOperator:
+def _heat_voronoi(mesh: TriMesh, *, h: float | None, cutoff: float, distance: HeatDistance,
+                  boundary: str) -> LaplaceOperator:
     return heat_laplacian(mesh, h=h, cutoff=cutoff, distance=distance, areas="mixed", boundary=boundary)
 
 

@@ -24,11 +24,11 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._typing import FloatArray
-from ..errors import ArrayShapeError, OptionError, check_choice, check_positive
+from ..errors import ArrayShapeError, MeshError, OptionError, SpmorphError, check_choice
 from ..geometry import PointCloud, TriMesh, mixed_areas
 from ..geometry.neighbors import radius_pairs
-from ..geometry.sampling import MEASURES, point_measure, unit_ball_volume
-from ._registry import register_operator
+from ..geometry.sampling import MEASURES, point_measure
+from ._registry import Option, register_operator
 from .base import LaplaceOperator
 
 __all__ = [
@@ -87,24 +87,27 @@ def default_radius(points: FloatArray, dimension: int = 2, *, area: float | None
     X = np.asarray(points, dtype=np.float64)
     N = X.shape[0]
     n = int(dimension)
+    log_ball = _log_unit_ball_volume(n)
     if area is None:
         from scipy.spatial import cKDTree
 
         d1 = cKDTree(X).query(X, k=2)[0][:, 1]
-        # uniform random points in the plane: E[d1] = 1/(2√density), so A ≈ 4 N E[d1]²; in n-D use Γ
-        mean_gap = float(d1.mean())
-        c = math.gamma(1 + 1 / n) ** n / unit_ball_volume(n)  # E[d1]^n ≈ c / density for Poisson points
-        area = N * mean_gap**n / c
+        # Poisson points of density δ in n dimensions: E[d1]^n ≈ c / δ with c = Γ(1 + 1/n)^n / ν_n (for n = 2,
+        # E[d1] = 1/(2√δ)), so the spacing h = δ^(−1/n) = E[d1] c^(−1/n); in logarithms, finite for any n
+        log_c = n * math.lgamma(1.0 + 1.0 / n) - log_ball
+        h = float(d1.mean()) * math.exp(-log_c / n)
+    else:
+        h = math.exp((math.log(float(area)) - math.log(N)) / n)
     k = _NEIGHBORS_AT_20K * (N / 20000.0) ** (n / (n + 4))
-    h = (float(area) / N) ** (1.0 / n)
-    return float((k / unit_ball_volume(n)) ** (1.0 / n) * h)
+    return float(math.exp((math.log(k) - log_ball) / n) * h)
 
 
-def _distances(points: FloatArray, radius: float, distance: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Pairs closer than ``radius`` in the chosen distance, with that distance."""
+def _distances(points: FloatArray, radius: float, distance: str, *, what: str,
+               hint: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Pairs closer than ``radius`` in the chosen distance, with that distance (``what``, ``hint``: as for radius_pairs)."""
     check_choice("distance", distance, DISTANCES)
     if distance == "euclidean":
-        return radius_pairs(points, radius)
+        return radius_pairs(points, radius, what=what, hint=hint)
     R = float(np.linalg.norm(points, axis=1).mean())
     if not R > 0:
         raise OptionError("distance='sphere' needs points on a sphere about the origin")
@@ -112,7 +115,7 @@ def _distances(points: FloatArray, radius: float, distance: str) -> tuple[np.nda
         chord = 2 * R * (1 + 1e-12)
     else:
         chord = 2 * R * math.sin(radius / (2 * R))
-    i, j, d = radius_pairs(points, chord * (1 + 1e-12))
+    i, j, d = radius_pairs(points, chord * (1 + 1e-12), what=what, hint=hint)
     geo = 2 * R * np.arcsin(np.clip(d / (2 * R), 0.0, 1.0))
     keep = geo < radius
     return i[keep], j[keep], geo[keep]
@@ -151,7 +154,7 @@ def resolve_measure(
                 raise OptionError("measure 'mesh' needs a TriMesh; a point cloud has no triangles")
             mu = mixed_areas(geometry)
         else:
-            mu = point_measure(X, measure, area=area)  # type: ignore[arg-type]
+            mu = _point_measure(X, measure, area)
         name = measure
     else:
         mu = np.asarray(measure, dtype=np.float64)
@@ -166,12 +169,46 @@ def resolve_measure(
     return mu, name
 
 
-def _dimension(dimension: object) -> int:
-    if isinstance(dimension, bool) or not isinstance(dimension, int | np.integer) or dimension < 1:
-        raise OptionError(f"dimension (the intrinsic dimension n) must be an integer >= 1; got {dimension!r}")
+def _log_unit_ball_volume(n: int) -> float:
+    """``log ν_n`` (``ν_n = π^(n/2) / Γ(n/2 + 1)``), finite for every ``n`` where ``ν_n`` itself over- or underflows."""
+    return 0.5 * n * math.log(math.pi) - math.lgamma(0.5 * n + 1.0)
+
+
+def _point_measure(X: FloatArray, measure: str, area: float | None) -> FloatArray:
+    """:func:`~spmorph.geometry.sampling.point_measure`, with the libraries' own errors (Qhull, robust-laplacian)
+    on too few or degenerate points as one-line :class:`~spmorph.errors.MeshError`."""
+    try:
+        return point_measure(X, measure, area=area)  # type: ignore[arg-type]
+    except SpmorphError:
+        raise
+    except (RuntimeError, ValueError) as exc:  # QhullError is a RuntimeError
+        detail = (str(exc).strip().splitlines() or [type(exc).__name__])[0]
+        raise MeshError(f"measure {measure!r} cannot be computed on these {X.shape[0]} points ({detail}); "
+                        "too few or degenerate points: pass another measure, or weights") from None
+
+
+def _dimension(geometry: TriMesh | PointCloud, dimension: int) -> int:
+    """The intrinsic dimension, at most the ambient one (3 for a mesh, ``PointCloud.dimension`` otherwise)."""
+    ambient = geometry.dimension if isinstance(geometry, PointCloud) else 3
+    if not 1 <= dimension <= ambient:
+        raise OptionError(f"dimension (the intrinsic dimension n of the sampled manifold) must be an integer in "
+                          f"[1, {ambient}] for points in R^{ambient}; got {dimension!r}")
     return int(dimension)
 
 
+def _pair_scale(mu: np.ndarray, log_constant: float, what: str, option: str) -> tuple[float, np.ndarray]:
+    """``(K, μ/μ̄)`` with ``K = exp(log_constant) μ̄²``, so that ``c μ_i μ_j = K (μ_i/μ̄)(μ_j/μ̄)``.
+
+    Factoring out the mean weight ``μ̄`` (and taking the constant ``c`` as a
+    logarithm) keeps the product in floating-point range at any scale of
+    the points and any dimension; a ``K`` outside that range is refused.
+    """
+    mean = float(np.mean(mu))
+    log_k = log_constant + 2.0 * math.log(mean)
+    if not -700.0 < log_k < 700.0:
+        raise OptionError(f"the weights of {what} are outside floating-point range (about 1e{log_k / math.log(10):.0f}) "
+                          f"at this scale and dimension; choose {option} near its default (leave it out)")
+    return math.exp(log_k), mu / mean
 
 
 def burago_weights(d: np.ndarray, mu_i: np.ndarray, mu_j: np.ndarray, rho: float, dimension: int) -> np.ndarray:
@@ -183,8 +220,12 @@ def burago_weights(d: np.ndarray, mu_i: np.ndarray, mu_j: np.ndarray, rho: float
     >>> round(float(w[0] * np.pi * 0.1**4), 12)
     8.0
     """
-    c = 2.0 * (dimension + 2) / (unit_ball_volume(dimension) * rho ** (dimension + 2))
-    return c * mu_i * mu_j * np.ones_like(d)
+    return math.exp(_burago_log_constant(rho, dimension)) * mu_i * mu_j * np.ones_like(d)
+
+
+def _burago_log_constant(rho: float, dimension: int) -> float:
+    """``log(2(n+2) / (ν_n ρ^(n+2)))``, the constant of :func:`burago_weights`."""
+    return math.log(2.0 * (dimension + 2)) - _log_unit_ball_volume(dimension) - (dimension + 2) * math.log(rho)
 
 
 def gaussian_weights(d: np.ndarray, mu_i: np.ndarray, mu_j: np.ndarray, t: float, dimension: int) -> np.ndarray:
@@ -192,21 +233,44 @@ def gaussian_weights(d: np.ndarray, mu_i: np.ndarray, mu_j: np.ndarray, t: float
     return mu_i * mu_j * np.exp(-(d * d) / (4.0 * t)) / (t * (4.0 * math.pi * t) ** (dimension / 2))
 
 
+def _refuse_no_pairs(i: np.ndarray, X: np.ndarray, what: str, option: str, value: float) -> None:
+    if i.size:
+        return
+    from scipy.spatial import cKDTree
+
+    gap = float(np.min(cKDTree(X).query(X, k=2)[0][:, 1])) if X.shape[0] > 1 else float("nan")
+    raise OptionError(f"{what} with {option}={value:.3g} couples no two points (the closest two are {gap:.3g} "
+                      f"apart), so the operator would be zero; pass a larger {option}{' or cutoff' if option == 't' else ''} "
+                      "(or leave it out for the default)")
+
+
+_MEASURE = Option.weights(
+    "measure", POINT_MEASURES, "the area each point stands for (a name, or one weight per point)",
+    default_doc="mesh on a TriMesh; local for dimension 2, else uniform")
+_DIMENSION = Option.integer("dimension", 2, "intrinsic dimension n of the sampled manifold (at most the ambient one)",
+                            minimum=1, examples=(1, 3))
+_DISTANCE = Option.choice("distance", DISTANCES, "euclidean",
+                          "sphere: the geodesic distance 2R arcsin(d/2R) on a sphere about the origin")
+
+
 @register_operator(
     "burago",
     summary="ε-graph Laplacian of points: edges closer than rho, weights 2(n+2)/(ν_n ρ^(n+2)) μ_i μ_j, mass μ",
     reference="Burago, Ivanov & Kurylev 2014, A graph discretization of the Laplace–Beltrami operator",
-    options={
-        "rho": "neighbourhood radius (default: default_radius, ≈ 0.1 for 20,000 points on the unit sphere)",
-        "dimension": "intrinsic dimension n (default 2)",
-        "measure": "|".join(POINT_MEASURES) + " or an (n,) array (default mesh on a TriMesh, local for n = 2, else uniform)",
-        "area": "total area, for measure='uniform' (and for the default rho)",
-        "distance": "euclidean|sphere (geodesic on a sphere about the origin)",
-    },
+    options=(
+        Option.number("rho", None, "neighbourhood radius", minimum=0.0, strict=True, examples=(0.4, 0.8),
+                      default_doc="default_radius: about 50 (N/20000)^(1/3) neighbours per point "
+                                  "(0.1 for 20,000 points on the unit sphere)"),
+        _DIMENSION,
+        _MEASURE,
+        Option.number("area", None, "total area, for measure='uniform' and the default rho", minimum=0.0,
+                      strict=True, examples=(4 * math.pi,), default_doc="the sum of the measure"),
+        _DISTANCE,
+    ),
     geometry=(TriMesh, PointCloud),
 )
-def _burago(geometry: TriMesh | PointCloud, *, rho: float | None = None, dimension: int = 2,
-            measure: object = None, area: float | None = None, distance: Distance = "euclidean") -> LaplaceOperator:
+def _burago(geometry: TriMesh | PointCloud, *, rho: float | None, dimension: int, measure: object,
+            area: float | None, distance: Distance) -> LaplaceOperator:
     """The Burago–Ivanov–Kurylev graph Laplacian (see the module docstring).
 
     On a :class:`TriMesh` only the vertices are used (the faces give the
@@ -216,12 +280,15 @@ def _burago(geometry: TriMesh | PointCloud, *, rho: float | None = None, dimensi
     geodesics spmorph knows in closed form); Euclidean and geodesic distances
     differ by ``O(d³)``, which moves eigenvalues by ``O(ρ²)``.
     """
-    n = _dimension(dimension)
+    n = _dimension(geometry, dimension)
     X = _points_of(geometry)
     mu, mname = resolve_measure(geometry, measure, area, n)
-    r = default_radius(X, n, area=area if area is not None else float(mu.sum())) if rho is None else check_positive("rho", rho)
-    i, j, d = _distances(X, r, distance)
-    L = pair_laplacian(i, j, burago_weights(d, mu[i], mu[j], r, n), X.shape[0])
+    r = default_radius(X, n, area=area if area is not None else float(mu.sum())) if rho is None else rho
+    what = f"burago with rho={r:.3g}"
+    i, j, d = _distances(X, r, distance, what=f"the neighbour pairs of {what}", hint="pass a smaller rho")
+    _refuse_no_pairs(i, X, "burago", "rho", r)
+    K, nu = _pair_scale(mu, _burago_log_constant(r, n), what, "rho")
+    L = pair_laplacian(i, j, K * nu[i] * nu[j], X.shape[0])
     params = {"rho": r, "dimension": n, "measure": mname, "distance": distance, "pairs": int(i.size)}
     return LaplaceOperator(L, sp.diags_array(mu).tocsr(), "burago", params)
 
@@ -230,33 +297,39 @@ def _burago(geometry: TriMesh | PointCloud, *, rho: float | None = None, dimensi
     "belkin-niyogi",
     summary="Gaussian-kernel point-cloud Laplacian, weights μ_i μ_j exp(-d²/4t)/(t (4πt)^(n/2)), mass μ",
     reference="Belkin & Niyogi 2007 (NIPS 2006), Convergence of Laplacian eigenmaps; Belkin & Niyogi 2008, JCSS 74",
-    options={
-        "t": "heat-kernel time t, bandwidth √(2t) (default (default_radius/3)², so neighbours within 1.89 default_radius)",
-        "cutoff": "neighbours within cutoff·√(2t) (default 4)",
-        "dimension": "intrinsic dimension n (default 2)",
-        "measure": "|".join(POINT_MEASURES) + " or an (n,) array (as for burago)",
-        "area": "total area, for measure='uniform'",
-        "distance": "euclidean|sphere",
-    },
+    options=(
+        Option.number("t", None, "heat-kernel time t, bandwidth sqrt(2t)", minimum=0.0, strict=True,
+                      examples=(0.005, 0.02),
+                      default_doc="(default_radius/3)^2, so neighbours within 1.89 default_radius"),
+        Option.number("cutoff", 4.0, "neighbours within cutoff*sqrt(2t)", minimum=0.0, strict=True,
+                      examples=(2.0, 6.0)),
+        _DIMENSION,
+        _MEASURE,
+        Option.number("area", None, "total area, for measure='uniform' and the default t", minimum=0.0,
+                      strict=True, examples=(4 * math.pi,), default_doc="the sum of the measure"),
+        _DISTANCE,
+    ),
     geometry=(TriMesh, PointCloud),
 )
-def _belkin_niyogi(geometry: TriMesh | PointCloud, *, t: float | None = None, cutoff: float = 4.0,
-                   dimension: int = 2, measure: object = None, area: float | None = None,
-                   distance: Distance = "euclidean") -> LaplaceOperator:
+def _belkin_niyogi(geometry: TriMesh | PointCloud, *, t: float | None, cutoff: float, dimension: int,
+                   measure: object, area: float | None, distance: Distance) -> LaplaceOperator:
     """The Belkin–Niyogi point-cloud Laplacian (see the module docstring).
 
     The truncation at ``cutoff · √(2t)`` drops a fraction of the kernel's
     second moment ``(1 + c²/2) exp(−c²/2)`` in two dimensions (3·10⁻³ at the
     default ``c = 4``; 6 % at 3).
     """
-    n = _dimension(dimension)
+    n = _dimension(geometry, dimension)
     X = _points_of(geometry)
     mu, mname = resolve_measure(geometry, measure, area, n)
     if t is None:
         t = (default_radius(X, n, area=area if area is not None else float(mu.sum())) / 3.0) ** 2
-    tt = check_positive("t", t)
-    cut = check_positive("cutoff", cutoff)
-    i, j, d = _distances(X, cut * math.sqrt(2 * tt), distance)
-    L = pair_laplacian(i, j, gaussian_weights(d, mu[i], mu[j], tt, n), X.shape[0])
-    params = {"t": tt, "cutoff": cut, "dimension": n, "measure": mname, "distance": distance, "pairs": int(i.size)}
+    what = f"belkin-niyogi with t={t:.3g}, cutoff={cutoff:g}"
+    i, j, d = _distances(X, cutoff * math.sqrt(2 * t), distance, what=f"the neighbour pairs of {what}",
+                         hint="pass a smaller t or cutoff")
+    _refuse_no_pairs(i, X, "belkin-niyogi", "t", t)
+    K, nu = _pair_scale(mu, -math.log(t) - 0.5 * n * math.log(4.0 * math.pi * t), what, "t")
+    z = d / (2.0 * math.sqrt(t))
+    L = pair_laplacian(i, j, K * nu[i] * nu[j] * np.exp(-(z * z)), X.shape[0])
+    params = {"t": t, "cutoff": cutoff, "dimension": n, "measure": mname, "distance": distance, "pairs": int(i.size)}
     return LaplaceOperator(L, sp.diags_array(mu).tocsr(), "belkin-niyogi", params)

@@ -23,19 +23,30 @@ semi-definite, ``Δf = −M⁻¹ L f``; libigl's ``cotmatrix`` and
 from __future__ import annotations
 
 import logging
+from collections.abc import Iterator
+from contextlib import contextmanager
+from dataclasses import replace
 
 import numpy as np
 import scipy.sparse as sp
 
 from .._optional import require
 from .._typing import DegeneratePolicy
-from ..errors import MeshError, OptionError, UnreferencedVertexError, check_choice, describe_indices
+from ..errors import (
+    MeshError,
+    OptionError,
+    RepeatedVertexFaceError,
+    UnreferencedVertexError,
+    check_choice,
+    describe_indices,
+)
 from ..geometry import PointCloud, TriMesh
 from ..geometry.intrinsic import IntrinsicTriangulation, intrinsic_delaunay
+from ..geometry.validation import repeated_vertex_faces
 from ._assembly import diagonal
-from ._registry import dirichlet_vertices, register_operator
+from ._registry import BOUNDARY, DEGENERATE, Option, dirichlet_vertices, register_operator
 from .base import LaplaceOperator
-from .cotan import MASS_KINDS, _mass, cotan_operator_matrices, face_terms, prepare_lengths
+from .cotan import MASS, MASS_KINDS, MassKind, _mass, cotan_operator_matrices, face_terms, prepare_lengths
 
 __all__ = ["intrinsic_operator_matrices", "TUFTED_MOLLIFY_FACTOR"]
 
@@ -43,6 +54,8 @@ log = logging.getLogger(__name__)
 
 #: robust-laplacian's default: lengths are mollified by this fraction of the mean edge length.
 TUFTED_MOLLIFY_FACTOR = 1e-5
+#: robust-laplacian's default number of neighbours of each point's local triangulation.
+_TUFTED_NEIGHBORS = 30
 
 
 def _stiffness(tri: IntrinsicTriangulation, cot: np.ndarray) -> sp.csr_array:
@@ -108,14 +121,14 @@ def intrinsic_operator_matrices(tri: IntrinsicTriangulation, mass: str = "mixed"
     summary="cotangent Laplacian of the intrinsic Delaunay triangulation (non-negative weights)",
     reference="Bobenko & Springborn 2007; Fisher, Springborn, Bobenko & Schröder 2007 (flip algorithm); "
     "Sharp & Crane 2020 (intrinsic mollification)",
-    options={
-        "mass": "|".join(MASS_KINDS) + " (default mixed), on the intrinsic triangles",
-        "boundary": "neumann|dirichlet (boundary edges are never flipped)",
-        "degenerate": "raise|clamp|mollify (mollify: lengths mollified before flipping)",
-    },
+    options=(
+        replace(MASS, doc=MASS.doc + ", on the intrinsic triangles"),
+        replace(BOUNDARY, doc=BOUNDARY.doc + "; boundary edges are never flipped"),
+        replace(DEGENERATE, doc=DEGENERATE.doc + " (before flipping)"),
+    ),
+    manifold=True,
 )
-def _idt_cotan(mesh: TriMesh, *, mass: str = "mixed", boundary: str = "neumann",
-               degenerate: DegeneratePolicy = "raise") -> LaplaceOperator:
+def _idt_cotan(mesh: TriMesh, *, mass: MassKind, boundary: str, degenerate: DegeneratePolicy) -> LaplaceOperator:
     """The intrinsic Delaunay cotangent Laplacian (see the module docstring).
 
     Zero-area faces follow ``degenerate``: ``"raise"`` names them, ``"clamp"``
@@ -148,8 +161,6 @@ def _idt_cotan(mesh: TriMesh, *, mass: str = "mixed", boundary: str = "neumann",
     >>> largest_off_diagonal(spmorph.laplacian(flipped, "cotan").stiffness) > 0           # some negative
     True
     """
-    check_choice("mass", mass, MASS_KINDS)
-    check_choice("degenerate policy", degenerate, ("raise", "clamp", "mollify"))
     dirichlet = dirichlet_vertices(mesh, boundary)
     F = np.asarray(mesh.faces)
     n = mesh.n_vertices
@@ -157,12 +168,18 @@ def _idt_cotan(mesh: TriMesh, *, mass: str = "mixed", boundary: str = "neumann",
     lengths = prepare_lengths(np.asarray(mesh.edge_lengths), degenerate)
     if degenerate == "raise":
         face_terms(lengths, degenerate="raise", faces=F)
+    repeated = repeated_vertex_faces(mesh)
+    if repeated.size:  # such a face uses one of its edges twice: no intrinsic flip is defined across it
+        raise RepeatedVertexFaceError(
+            f"{describe_indices(repeated)} faces repeat a vertex (first: face {repeated[0]} = {F[repeated[0]].tolist()}), "
+            "which intrinsic edge flips cannot handle; drop them with spmorph.geometry.clean(mesh, "
+            "degenerate='drop'), or use method='cotan' or 'tufted'",
+            faces=repeated, vertices=np.unique(F[repeated]))
     tri = intrinsic_delaunay(F, lengths, n, topology=mesh.edge_topology)
     log.debug("idt-cotan: %d intrinsic flips on %d edges", tri.n_flips, tri.n_edges)
     params["flips"] = tri.n_flips
     if tri.n_flips == 0:
-        L, M = cotan_operator_matrices(F, np.asarray(mesh.edge_lengths), n, mass, mesh.edge_topology,  # type: ignore[arg-type]
-                                       degenerate)
+        L, M = cotan_operator_matrices(F, np.asarray(mesh.edge_lengths), n, mass, mesh.edge_topology, degenerate)
     else:
         L, M = intrinsic_operator_matrices(tri, mass)
     return LaplaceOperator(L, M, "idt-cotan", params, dirichlet=dirichlet)
@@ -172,14 +189,16 @@ def _idt_cotan(mesh: TriMesh, *, mass: str = "mixed", boundary: str = "neumann",
     "tufted",
     summary="tufted-cover Laplacian for non-manifold meshes and point clouds (robust-laplacian library)",
     reference="Sharp & Crane 2020, 'A Laplacian for nonmanifold triangle meshes'",
-    options={
-        "mollify_factor": f"intrinsic mollification, fraction of the mean edge length (default {TUFTED_MOLLIFY_FACTOR})",
-        "n_neighbors": "point clouds: neighbours of each point's local triangulation (default 30)",
-    },
+    options=(
+        Option.number("mollify_factor", TUFTED_MOLLIFY_FACTOR, "intrinsic mollification: every edge is lengthened "
+                      "by up to this fraction of the mean edge length", minimum=0.0, maximum=1.0,
+                      examples=(0.0, 1e-3)),
+        Option.integer("n_neighbors", None, "neighbours of each point's local triangulation", minimum=3,
+                       geometry=(PointCloud,), examples=(8, 20), default_doc=f"{_TUFTED_NEIGHBORS}"),
+    ),
     geometry=(TriMesh, PointCloud),
 )
-def _tufted(geometry: TriMesh | PointCloud, *, mollify_factor: float = TUFTED_MOLLIFY_FACTOR,
-            n_neighbors: int | None = None) -> LaplaceOperator:
+def _tufted(geometry: TriMesh | PointCloud, *, mollify_factor: float, n_neighbors: int | None) -> LaplaceOperator:
     """Sharp & Crane's tufted-cover Laplacian, built by the ``robust-laplacian`` library.
 
     For a mesh, the intrinsic Delaunay cotangent Laplacian of its tufted
@@ -190,7 +209,14 @@ def _tufted(geometry: TriMesh | PointCloud, *, mollify_factor: float = TUFTED_MO
     triangulations of each point's ``n_neighbors`` nearest neighbours.  The
     mass is lumped (diagonal).  robust-laplacian already returns ``L``
     positive semi-definite (the opposite of libigl's sign) and its total
-    mass is the surface area; spmorph passes both through unchanged.
+    mass is the surface area; spmorph passes both through unchanged.  A
+    point cloud is centred on its mean first, because robust-laplacian's
+    point-cloud operator changes when the cloud is translated.  It also
+    depends on the order of the points (its union of local triangulations
+    does: three random reorderings of 2,000 points changed ``Δf`` by 14–18 %
+    of its largest value) and, with few neighbours (``n_neighbors`` of 8),
+    on the cloud's orientation; no canonical order of the points is both
+    rotation-invariant and stable, so those remain.
 
     References
     ----------
@@ -205,18 +231,23 @@ def _tufted(geometry: TriMesh | PointCloud, *, mollify_factor: float = TUFTED_MO
     (True, 12.33)
     """
     rl = require("robust_laplacian", "pointcloud", purpose="the tufted-cover Laplacian (method='tufted')")
-    factor = float(mollify_factor)
-    if not np.isfinite(factor) or factor < 0:
-        raise OptionError(f"mollify_factor must be a finite number >= 0; got {mollify_factor!r}")
+    factor = mollify_factor
     if isinstance(geometry, PointCloud):
-        k = 30 if n_neighbors is None else n_neighbors
-        if isinstance(k, bool) or not isinstance(k, int | np.integer) or not 3 <= k < geometry.n_points:
-            raise OptionError(f"n_neighbors must be an integer in 3..{geometry.n_points - 1}; got {n_neighbors!r}")
-        L, M = rl.point_cloud_laplacian(np.array(geometry.points, dtype=np.float64), factor, int(k))
+        k = _TUFTED_NEIGHBORS if n_neighbors is None else n_neighbors
+        if not k < geometry.n_points:
+            given = "" if n_neighbors is not None else " (the default)"
+            raise OptionError(f"n_neighbors must be fewer than the {geometry.n_points} points; got {k}{given}: "
+                              f"pass n_neighbors between 3 and {geometry.n_points - 1}")
+        if geometry.dimension != 3:
+            raise OptionError(f"the tufted Laplacian needs points in R^3; these are in R^{geometry.dimension}")
+        with _library_errors("the points' local triangulations", "points (coincident, collinear or coplanar "
+                             "neighbourhoods); drop duplicate points, or use method='burago'"):
+            # centred: robust-laplacian's local triangulations depend on where the cloud sits (1.1.0: a shift
+            # by (3, -1, 2) changed Δf by up to 69 % of its largest value on 2,000 random points of the unit sphere)
+            P = np.array(geometry.points, dtype=np.float64)
+            L, M = rl.point_cloud_laplacian(P - P.mean(axis=0), factor, int(k))
         params: dict[str, object] = {"mollify_factor": factor, "n_neighbors": int(k)}
     else:
-        if n_neighbors is not None:
-            raise OptionError("n_neighbors applies to point clouds only; a mesh brings its own triangles")
         if geometry.n_faces == 0:
             raise MeshError("the mesh has no faces, so the tufted Laplacian has nothing to integrate over")
         unused = np.flatnonzero(np.bincount(np.asarray(geometry.faces).ravel(), minlength=geometry.n_vertices) == 0)
@@ -224,8 +255,10 @@ def _tufted(geometry: TriMesh | PointCloud, *, mollify_factor: float = TUFTED_MO
             raise UnreferencedVertexError(
                 f"{describe_indices(unused)} vertices are used by no face, so they get no area in the tufted "
                 "Laplacian; drop them with spmorph.geometry.clean(mesh)", vertices=unused)
-        L, M = rl.mesh_laplacian(np.array(geometry.vertices, dtype=np.float64),
-                                 np.array(geometry.faces, dtype=np.int64), factor)
+        with _library_errors("the mesh's tufted cover", "mesh; repair it with spmorph.geometry.clean(mesh, "
+                             "degenerate='drop')"):
+            L, M = rl.mesh_laplacian(np.array(geometry.vertices, dtype=np.float64),
+                                     np.array(geometry.faces, dtype=np.int64), factor)
         params = {"mollify_factor": factor}
     mass = np.asarray(sp.csr_array(M).diagonal())
     bad = np.flatnonzero(~(mass > 0))
@@ -236,3 +269,14 @@ def _tufted(geometry: TriMesh | PointCloud, *, mollify_factor: float = TUFTED_MO
     if not np.all(np.isfinite(stiffness.data)):
         raise MeshError("the tufted Laplacian has non-finite entries (degenerate input): raise mollify_factor")
     return LaplaceOperator(stiffness, diagonal(mass), "tufted", params)
+
+
+@contextmanager
+def _library_errors(what: str, advice: str) -> Iterator[None]:
+    """robust-laplacian's assertion failures (C++ RuntimeError) as a one-line :class:`MeshError`."""
+    try:
+        yield
+    except RuntimeError as exc:
+        detail = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+        detail = detail.split(" - ")[-1]  # "GC_SAFETY_ASSERT FAILURE from <file>:<line> - <what failed>"
+        raise MeshError(f"robust-laplacian could not build {what} ({detail}): degenerate {advice}") from None

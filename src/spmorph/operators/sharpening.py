@@ -35,11 +35,11 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._typing import DegeneratePolicy, Faces, FloatArray
-from ..errors import ArrayShapeError, MeshError, check_choice, describe_indices
+from ..errors import ArrayShapeError, MeshError, describe_indices
 from ..geometry import TriMesh
 from ..geometry.topology import EdgeTopology
 from ._assembly import diagonal
-from ._registry import register_operator
+from ._registry import DEGENERATE, Option, register_operator
 from .base import LaplaceOperator
 from .cotan import FaceTerms, _mass, _stiffness, face_terms, prepare_lengths
 
@@ -61,8 +61,6 @@ AREA_NORMALIZED: Mapping[str, bool] = MappingProxyType(
 Differences = Literal["signed", "absolute"]
 DIFFERENCES: tuple[str, ...] = ("signed", "absolute")
 
-_DEGENERATE = ("raise", "clamp", "mollify")
-_OPTION_DEGENERATE = {"degenerate": "raise|clamp|mollify (default raise)"}
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,7 +69,9 @@ class ApplyOnlyOperator:
 
     ``Δf(vᵢ) = sᵢ Σⱼ wᵢⱼ (fⱼ − fᵢ)`` (``linear=True``) or
     ``sᵢ Σⱼ wᵢⱼ |fⱼ − fᵢ|`` (``linear=False``), with per-vertex scale ``sᵢ``
-    (one over an area) and non-negative weights ``wᵢⱼ``.
+    (one over an area) and weights ``wᵢⱼ`` (Mayer's are positive; the
+    cotangent weights of the absolute form are negative across an edge
+    whose two opposite angles sum to more than π).
 
     Parameters
     ----------
@@ -157,11 +157,10 @@ def _row_reduce(indptr: np.ndarray, values: np.ndarray, out: np.ndarray) -> None
         out[nonempty] = np.add.reduceat(values, indptr[nonempty], axis=0)
 
 
-def _terms(mesh: TriMesh, degenerate: str) -> tuple[Faces, FaceTerms]:
-    check_choice("degenerate policy", degenerate, _DEGENERATE)
+def _terms(mesh: TriMesh, degenerate: DegeneratePolicy) -> tuple[Faces, FaceTerms]:
     faces = np.asarray(mesh.faces)
-    lengths = prepare_lengths(np.asarray(mesh.edge_lengths), degenerate)  # type: ignore[arg-type]
-    return faces, face_terms(lengths, degenerate=degenerate, faces=faces)  # type: ignore[arg-type]
+    lengths = prepare_lengths(np.asarray(mesh.edge_lengths), degenerate)
+    return faces, face_terms(lengths, degenerate=degenerate, faces=faces)
 
 
 def one_ring_areas(faces: Faces, areas: FloatArray, n: int) -> FloatArray:
@@ -240,6 +239,7 @@ def mayer_weights(faces: Faces, lengths: FloatArray, topology: EdgeTopology) -> 
     backward = (tail != topology.edges[eid, 0]).astype(np.int64)
     w = np.bincount(2 * eid + backward, weights=np.concatenate(values), minlength=2 * e).reshape(e, 2)
     p = topology.laplacian_pattern  # row lo holds lo→hi at p.upper, row hi holds hi→lo at p.lower
+    w[p.loops] = 0.0  # a loop edge (a face repeating a vertex) weighs f_i - f_i = 0
     data = np.zeros(p.indices.size)
     data[p.upper] = w[:, 0]
     data[p.lower] = w[:, 1]
@@ -260,9 +260,10 @@ def _cot_weights(mesh: TriMesh, terms: FaceTerms) -> sp.csr_array:
     "pinkall",
     summary="cotangent weights with constant mass M = I (sharpening variant)",
     reference="Pinkall & Polthier 1993; compared for colour sharpening by Afrose & Shen 2016",
-    options=_OPTION_DEGENERATE,
+    options=(DEGENERATE,),
+    manifold=True,
 )
-def _pinkall(mesh: TriMesh, *, degenerate: DegeneratePolicy = "raise") -> LaplaceOperator:
+def _pinkall(mesh: TriMesh, *, degenerate: DegeneratePolicy) -> LaplaceOperator:
     """Pinkall & Polthier: ``Δf(vᵢ) = ½ Σⱼ (cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ)``, i.e. ``L`` with ``M = I``.
 
     No area: ``Δf`` is dimensionless (it does not converge to the smooth
@@ -292,9 +293,10 @@ def _pinkall(mesh: TriMesh, *, degenerate: DegeneratePolicy = "raise") -> Laplac
     "meyer",
     summary="cotangent weights over the mixed Voronoi area (sharpening variant)",
     reference="Meyer, Desbrun, Schröder & Barr 2002; Afrose & Shen 2016",
-    options=_OPTION_DEGENERATE,
+    options=(DEGENERATE,),
+    manifold=True,
 )
-def _meyer(mesh: TriMesh, *, degenerate: DegeneratePolicy = "raise") -> LaplaceOperator:
+def _meyer(mesh: TriMesh, *, degenerate: DegeneratePolicy) -> LaplaceOperator:
     """Meyer et al.: ``Δf(vᵢ) = 1/(2 A_mixed(i)) Σⱼ (cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ)``.
 
     The same operator as ``spmorph.laplacian(mesh, "cotan", mass="mixed")``:
@@ -325,9 +327,10 @@ def _meyer(mesh: TriMesh, *, degenerate: DegeneratePolicy = "raise") -> LaplaceO
     "desbrun1",
     summary="normalized cotangent weights: M = diag(L), weights summing to one (sharpening variant)",
     reference="Desbrun, Meyer, Schröder & Barr 1999; Afrose & Shen 2016",
-    options=_OPTION_DEGENERATE,
+    options=(DEGENERATE,),
+    manifold=True,
 )
-def _desbrun1(mesh: TriMesh, *, degenerate: DegeneratePolicy = "raise") -> LaplaceOperator:
+def _desbrun1(mesh: TriMesh, *, degenerate: DegeneratePolicy) -> LaplaceOperator:
     """Desbrun et al., normalized: ``Δf(vᵢ) = Σⱼ (cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ) / Σⱼ (cot αᵢⱼ + cot βᵢⱼ)``.
 
     The cotangent stiffness ``L`` with the mass ``M = diag(L)`` (as the Tutte
@@ -369,10 +372,12 @@ def _desbrun1(mesh: TriMesh, *, degenerate: DegeneratePolicy = "raise") -> Lapla
     summary="cotangent weights times 3 over the 1-ring area (barycentric mass); differences=absolute "
     "gives the paper's printed |f_j - f_i| form (apply only)",
     reference="Desbrun, Meyer, Schröder & Barr 1999, as written by Xu 2004; Afrose & Shen 2016",
-    options={"differences": "signed|absolute (default signed)", **_OPTION_DEGENERATE},
+    options=(Option.choice("differences", DIFFERENCES, "signed", "absolute: the paper's printed |f_j - f_i| form "
+                           "(not linear; apply only)"), DEGENERATE),
+    manifold=True,
 )
 def _desbrun2(
-    mesh: TriMesh, *, differences: Differences = "signed", degenerate: DegeneratePolicy = "raise"
+    mesh: TriMesh, *, differences: Differences, degenerate: DegeneratePolicy
 ) -> LaplaceOperator | ApplyOnlyOperator:
     """Desbrun et al., area form: ``Δf(vᵢ) = 3/A₁(i) Σⱼ ½(cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ)``.
 
@@ -405,7 +410,6 @@ def _desbrun2(
     >>> bool(np.allclose(a, b))
     True
     """
-    check_choice("differences", differences, DIFFERENCES)
     faces, terms = _terms(mesh, degenerate)
     n, topo = mesh.n_vertices, mesh.edge_topology
     params = {"differences": differences, "degenerate": degenerate}
@@ -424,10 +428,11 @@ def _desbrun2(
     "mayer",
     summary="Green's formula on the 1-ring with edge-length weights over the 1-ring area (not symmetric; apply only)",
     reference="Mayer 2001, as written by Xu 2004; Afrose & Shen 2016",
-    options=_OPTION_DEGENERATE,
+    options=(DEGENERATE,),
+    manifold=True,
     solvable=False,
 )
-def _mayer(mesh: TriMesh, *, degenerate: DegeneratePolicy = "raise") -> ApplyOnlyOperator:
+def _mayer(mesh: TriMesh, *, degenerate: DegeneratePolicy) -> ApplyOnlyOperator:
     """Mayer: ``Δf(vᵢ) = 1/A₁(i) Σⱼ (|v_a − vⱼ| + |v_b − vⱼ|) / (2|vᵢ − vⱼ|) (fⱼ − fᵢ)``.
 
     Green's formula on the 1-ring: the flux through the link polygon is
