@@ -231,8 +231,9 @@ def test_tufted_is_robust_laplacian_output(thin_sphere):
     op = laplacian(mesh, "tufted")
     assert abs(op.stiffness - L).max() == 0 and abs(op.mass - M).max() == 0
     assert op.stiffness.diagonal().min() > 0  # robust-laplacian returns L PSD: spmorph's sign, not libigl's
-    # Sharp & Crane: on a manifold mesh with no mollification it is the intrinsic Delaunay Laplacian
-    # (lumped barycentric mass): two independent implementations agree to round-off
+    # Sharp & Crane: on a closed manifold mesh with no mollification the tufted cover is two copies of the
+    # mesh, so it is the intrinsic Delaunay Laplacian (lumped barycentric mass): two implementations agree
+    assert mesh.is_closed
     t, i = laplacian(mesh, "tufted", mollify_factor=0.0), laplacian(mesh, "idt-cotan", mass="barycentric")
     np.testing.assert_allclose(t.stiffness.toarray(), i.stiffness.toarray(), atol=1e-12 * abs(i.stiffness).max())
     np.testing.assert_allclose(t.mass.diagonal(), i.mass.diagonal(), rtol=1e-12)
@@ -241,6 +242,70 @@ def test_tufted_is_robust_laplacian_output(thin_sphere):
     L, M = rl.point_cloud_laplacian(P - P.mean(axis=0), 1e-5, 30)
     op = laplacian(PointCloud(P), "tufted")
     assert abs(op.stiffness - L).max() == 0 and abs(op.mass - M).max() == 0
+
+
+def _jittered_cap(level=3, z0=0.3, jitter=0.2, rng=3):
+    """The part of a jittered icosphere above z = z0: one boundary loop, some obtuse angles opposite it."""
+    ico = shapes.icosphere(level)
+    V = np.array(ico.vertices) + jitter * ico.unique_edge_lengths.mean() * np.random.default_rng(rng).normal(
+        size=(ico.n_vertices, 3))
+    F = ico.faces[ico.vertices[ico.faces].mean(axis=1)[:, 2] > z0]
+    used = np.unique(F)
+    inverse = np.full(ico.n_vertices, -1)
+    inverse[used] = np.arange(used.size)
+    return TriMesh(V[used], inverse[F])
+
+
+def _folded_double_cover(mesh, igl):
+    """libigl's intrinsic Delaunay Laplacian of the explicit double cover of ``mesh``, folded back onto its vertices.
+
+    The double cover glues a reversed copy of the mesh (interior vertices duplicated) to the mesh along its
+    boundary: a closed surface of twice the area, in which a former boundary edge has the same face on both
+    sides and is flipped when the angle opposite it is obtuse.  Folding sums each vertex's copies and halves
+    (the cover counts every face twice): ``(P^T L P) / 2``, ``(P^T M) / 2`` with the barycentric mass.
+    """
+    from spmorph.geometry.measures import face_areas_from_lengths
+
+    V, F, n = np.asarray(mesh.vertices), np.asarray(mesh.faces), mesh.n_vertices
+    on_boundary = np.zeros(n, dtype=bool)
+    on_boundary[np.unique(mesh.boundary_edges)] = True
+    inner = np.flatnonzero(~on_boundary)
+    back = np.arange(n)
+    back[inner] = n + np.arange(inner.size)
+    V2, F2 = np.vstack([V, V[inner]]), np.vstack([F, back[F][:, ::-1]])
+    L2, lengths, F_intrinsic = igl.intrinsic_delaunay_cotmatrix(V2, F2)
+    P = sp.csr_array((np.ones(V2.shape[0]), (np.arange(V2.shape[0]), np.r_[np.arange(n), inner])),
+                     shape=(V2.shape[0], n))
+    M2 = np.bincount(np.asarray(F_intrinsic).ravel(),
+                     weights=np.repeat(face_areas_from_lengths(np.asarray(lengths)) / 3, 3), minlength=V2.shape[0])
+    return 0.5 * (P.T @ -sp.csr_array(L2) @ P), 0.5 * (P.T @ M2)
+
+
+def test_tufted_differs_from_idt_cotan_on_a_bounded_mesh_and_equals_the_folded_double_cover():
+    pytest.importorskip("robust_laplacian", reason="robust-laplacian is not installed")
+    igl = pytest.importorskip("igl", reason="libigl is not installed")
+    mesh = _jittered_cap()
+    on_boundary = np.zeros(mesh.n_vertices, dtype=bool)
+    on_boundary[np.unique(mesh.boundary_edges)] = True
+    E = mesh.edges
+    # the explicit cover below needs no interior edge between two boundary vertices (it would get four faces)
+    assert not ((mesh.edge_face_counts == 2) & on_boundary[E[:, 0]] & on_boundary[E[:, 1]]).any()
+    tri = intrinsic_delaunay(mesh.faces, mesh.edge_lengths, mesh.n_vertices, topology=mesh.edge_topology)
+    assert (tri.cotan_weights()[tri.is_boundary] < 0).any()  # idt-cotan keeps boundary edges facing obtuse angles
+    t, i = laplacian(mesh, "tufted", mollify_factor=0.0), laplacian(mesh, "idt-cotan", mass="barycentric")
+    # measured: 0.076 of max |L| and 0.117 of max M (the issue's face scans: 0.07-0.17 and 0.005-0.11)
+    assert abs(t.stiffness - i.stiffness).max() > 0.05 * abs(i.stiffness).max()
+    assert abs(t.mass.diagonal() - i.mass.diagonal()).max() > 0.05 * i.mass.diagonal().max()
+    L, M = _folded_double_cover(mesh, igl)
+    assert abs(t.stiffness - L).max() <= 1e-12 * abs(L).max()
+    np.testing.assert_allclose(t.mass.diagonal(), M, rtol=1e-12)
+    # without obtuse angles opposite the boundary (the unjittered cap) the cover flips no former boundary edge,
+    # and the two agree on a bounded mesh too
+    plain = _jittered_cap(level=2, z0=-0.2, jitter=0.0)
+    tri = intrinsic_delaunay(plain.faces, plain.edge_lengths, plain.n_vertices)
+    assert (tri.cotan_weights()[tri.is_boundary] >= 0).all()
+    t, i = laplacian(plain, "tufted", mollify_factor=0.0), laplacian(plain, "idt-cotan", mass="barycentric")
+    assert abs(t.stiffness - i.stiffness).max() <= 1e-12 * abs(i.stiffness).max()
 
 
 def test_tufted_on_a_non_manifold_mesh_and_a_point_cloud():
