@@ -71,7 +71,7 @@ def test_geometry_bit_identical_and_strength_zero_is_the_identity(method):
 def test_constant_colours_are_unchanged(method):
     # an irregular closed surface.  L·1 = 0 up to rounding (a few ulps of the largest weight), hence the
     # tolerance; each further iteration amplifies that rounding as it would any high frequency (by up to
-    # 1 + s·ā·λ_max), so one strong step is tested, and three in 8-bit colour, where it must be exact
+    # 1 + s·κ·λ_max), so one strong step is tested, and three in 8-bit colour, where it must be exact
     mesh = shapes.harmonic_sphere({(2, 1): 0.15, (3, -2): 0.1}, level=2)
     c = np.tile([0.2, 0.6, 0.9], (mesh.n_vertices, 1))
     out = spmorph.sharpen(mesh.replace(colors=c), method, strength=5.0)
@@ -82,21 +82,62 @@ def test_constant_colours_are_unchanged(method):
         assert u8.dtype == np.uint8 and np.all(u8 == 77)
 
 
-def test_update_is_c_minus_s_a_delta_c():
-    # one step, no clamping needed: c_out = c - s * a * Δc exactly, a = area / n for meyer, 1 for pinkall
+def _kappa(mesh, method):
+    """1 / trace(-Δ) * n from the dense matrix of Δ, built column by column from apply (independent of the code)."""
+    op = laplacian(mesh, method)
+    minus_delta = -op.apply(np.eye(mesh.n_vertices))
+    return mesh.n_vertices / np.trace(minus_delta)
+
+
+def test_update_is_c_minus_s_kappa_delta_c():
+    # one step, no clamping needed: c_out = c - s κ Δc exactly, κ = n / trace(-Δ) (the mean eigenvalue of -Δ is 1/κ)
     mesh = shapes.icosphere(3)
     c = 0.5 + 0.1 * mesh.vertices
-    for method in ("meyer", "pinkall"):
+    for method in ("meyer", "pinkall", "mayer"):
         op = laplacian(mesh, method)
-        a = mesh.area / mesh.n_vertices if method == "meyer" else 1.0
-        assert strength_scale(mesh, method) == pytest.approx(a, rel=1e-14)
+        kappa = _kappa(mesh, method)
+        assert strength_scale(mesh, method) == pytest.approx(kappa, rel=1e-12)
         got = sharpen_colors(mesh, c, method, strength=0.3)
-        np.testing.assert_allclose(got, c - 0.3 * a * op.apply(c), rtol=0, atol=1e-15)
+        np.testing.assert_allclose(got, c - 0.3 * kappa * op.apply(c), rtol=0, atol=1e-15)
         raw = sharpen_colors(mesh, c, method, strength=1e-4, normalize=False)
         np.testing.assert_allclose(raw, c - 1e-4 * op.apply(c), rtol=0, atol=1e-15)
-    # a peak goes up: Δ is negative at a maximum (DESIGN §2), so c - sΔc sharpens
+    # desbrun1's weights are normalized (each row of -Δ has diagonal 1), so κ = 1: plain unsharp masking
+    assert strength_scale(mesh, "desbrun1") == pytest.approx(1.0, rel=1e-13)
+    # the printed absolute form of desbrun2 takes the κ of its signed form
+    assert strength_scale(mesh, "desbrun2", differences="absolute") == pytest.approx(_kappa(mesh, "desbrun2"), rel=1e-12)
+    # a peak goes up: Δ is negative at a maximum, so c - sΔc sharpens
     peak = np.where(np.arange(mesh.n_vertices) == 0, 0.6, 0.5)[:, None].repeat(3, 1)
     assert sharpen_colors(mesh, peak, "meyer", strength=0.1)[0, 0] > 0.6
+
+
+def test_one_unit_of_strength_is_the_same_change_for_every_method():
+    # κ(-Δ) has mean eigenvalue 1 for every method (its trace is n), so on white noise one unit of strength
+    # changes colours by the same expected amount: E[fᵀ κ(-Δ) f] / E[fᵀ f] = trace(κ(-Δ)) / n = 1
+    mesh = shapes.random_sphere(200, rng=2)  # irregular: vertex areas vary by a factor of 30
+    for method in SHARPENING_METHODS:
+        assert _kappa(mesh, method) * np.trace(-laplacian(mesh, method).apply(np.eye(mesh.n_vertices))) \
+            == pytest.approx(mesh.n_vertices, rel=1e-12)
+    # and the measured colour change per unit strength agrees across methods within 6 % on the checkered cube
+    # (a near-uniform mesh, where the methods differ only by their normalization)
+    cube = checkered_cube(12, 3)
+    c = np.random.default_rng(0).random((cube.n_vertices, 3))
+    change = [np.sqrt(np.mean((sharpen_colors(cube, c, m, strength=0.01, clamp=False) - c) ** 2))
+              for m in SHARPENING_METHODS]
+    assert max(change) < 1.1 * min(change), change
+
+
+def test_strength_means_comparable_change_on_the_ogre(shared_data):
+    # the README's old example (meyer, strength 0.5 in units of the mean vertex area) changed colours 27 times
+    # more than desbrun1 at the same strength (measured, RMS over channels); with κ the five methods agree
+    # within a factor 2.1 (measured 2.04: meyer and desbrun2 still amplify most at the smallest vertices)
+    ogre = spmorph.read(shared_data / "ogre_rest_vertex_colors.ply")
+    c = np.asarray(ogre.colors)[:, :3]
+    change = {m: np.sqrt(np.mean((sharpen_colors(ogre, c, m, strength=0.01, clamp=False) - c) ** 2))
+              for m in SHARPENING_METHODS}
+    assert max(change.values()) < 2.1 * min(change.values()), change
+    # the README example, desbrun1 at strength 1, clips (to 0 or 1) under 0.2 % of the channel values
+    raw = sharpen_colors(ogre, c, "desbrun1", strength=1.0, clamp=False)
+    assert np.mean((raw < 0) | (raw > 1)) < 0.002
 
 
 def test_strength_is_scale_invariant():

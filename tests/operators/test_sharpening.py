@@ -190,3 +190,27 @@ def test_registered_with_references():
     for method in SHARPENING_METHODS:
         assert "Afrose & Shen 2016" in infos[method].reference
     assert infos["desbrun2"].option("differences").choices == ("signed", "absolute")
+
+
+#: The equation of Afrose & Shen (2016) each method is printed in, and the sign of its differences:
+#: Eq. 6 (with Pinkall's weights, Eq. 7, and Meyer's, Eq. 10) is (1/d_i) Σ w_ij [f(v_i) − f(v_j)]; Mayer's
+#: Eq. 13 and Desbrun's Eqs. 14–15 are Σ w (f(v_j) − f(v_i)).
+PAPER_EQUATION = {"pinkall": ("6, 7", -1), "meyer": ("6, 10", -1), "mayer": ("13", +1), "desbrun1": ("14", +1),
+                  "desbrun2": ("15", +1)}
+
+
+@pytest.mark.parametrize("method", SHARPENING_METHODS)
+def test_the_papers_sharpening_constant_per_equation(irregular, method):
+    """``g = f + c ∇²f`` with the paper's own ∇² of each equation: spmorph's ``c ← c − s κ Δc`` is it with
+    ``c = +s κ`` for Eq. 6 (``f_i − f_j``) and ``c = −s κ`` for Eqs. 13–15 (``f_j − f_i``)."""
+    from spmorph.applications.sharpening import sharpen_colors, strength_scale
+
+    _, sign = PAPER_EQUATION[method]
+    mesh = irregular[1]
+    f = 0.4 + 0.2 * np.random.default_rng(9).random(mesh.n_vertices)
+    paper_laplacian = sign * reference(mesh, method, f)  # the formula exactly as the equation is printed
+    s = 0.05
+    c = -sign * s * strength_scale(mesh, method)
+    got = sharpen_colors(mesh, np.repeat(f[:, None], 3, axis=1), method, strength=s, clamp=False)[:, 0]
+    np.testing.assert_allclose(got, f + c * paper_laplacian, rtol=0, atol=1e-13)
+    assert (c > 0) == (sign < 0)  # Eq. 6 sharpens with a positive constant, Eqs. 13-15 with a negative one

@@ -1,7 +1,7 @@
 """Mesh colour sharpening with a discrete Laplace–Beltrami operator (Afrose & Shen 2016).
 
 Each colour channel ``c`` of a mesh is sharpened by subtracting its
-Laplace–Beltrami operator, ``c ← c − s ā Δc`` (unsharp masking on the
+Laplace–Beltrami operator, ``c ← c − s κ Δc`` (unsharp masking on the
 surface), with any of the five discretizations of
 :mod:`spmorph.operators.sharpening`.  The geometry is never touched.
 Also here: the neighbour-averaging blur the paper sharpens back, and the
@@ -19,8 +19,8 @@ import scipy.sparse as sp
 from .._typing import FloatArray, IntArray
 from ..errors import ArrayShapeError, MeshError, OptionError, check_choice, describe_indices
 from ..geometry import TriMesh
-from ..operators import LaplaceOperator, laplacian
-from ..operators.sharpening import AREA_NORMALIZED, SHARPENING_METHODS
+from ..operators import DiscreteLaplacian, LaplaceOperator, laplacian
+from ..operators.sharpening import SHARPENING_METHODS
 
 __all__ = [
     "SHARPENING_METHODS",
@@ -28,6 +28,7 @@ __all__ = [
     "sharpen",
     "sharpen_colors",
     "strength_scale",
+    "self_weight",
     "blur_colors",
     "srgb_to_linear",
     "linear_to_srgb",
@@ -65,38 +66,77 @@ def linear_to_srgb(x: FloatArray) -> FloatArray:
     return np.where(x <= 0.0031308, 12.92 * x, 1.055 * np.maximum(x, 0.0031308) ** (1 / 2.4) - 0.055)
 
 
-def strength_scale(mesh: TriMesh, method: str) -> float:
-    """The factor ``ā`` that makes a sharpening strength dimensionless.
+def self_weight(operator: DiscreteLaplacian) -> FloatArray:
+    """The diagonal of the matrix of ``−Δ``: how much each vertex's own value moves its Laplacian, ``(n,)``.
 
-    ``ā = area / n_vertices`` (the mean vertex area) for the methods that
-    divide by an area (``meyer``, ``mayer``, ``desbrun2``), whose ``Δc``
-    has units 1/length²; 1 for ``pinkall`` and ``desbrun1``, whose ``Δc``
-    is dimensionless already.  With it, a strength means the same on a
-    mesh scaled by any factor and, for a uniform mesh, at any resolution.
+    ``L_ii / M_ii`` for a :class:`~spmorph.operators.LaplaceOperator` (with
+    the lumped row sums of ``M`` when it is not diagonal), ``s_i Σ_j w_ij``
+    for an :class:`~spmorph.operators.sharpening.ApplyOnlyOperator` (of the
+    absolute form too: the weights its signed form would have).  Its mean
+    is ``trace(−Δ) / n``, the operator's mean eigenvalue.
+
+    Examples
+    --------
+    >>> from spmorph import laplacian, shapes
+    >>> bool(np.allclose(self_weight(laplacian(shapes.icosphere(2), "desbrun1")), 1.0))   # normalized weights
+    True
+    """
+    if isinstance(operator, LaplaceOperator):
+        M = operator.mass
+        mass = M.diagonal() if M.nnz == operator.n else np.asarray(M.sum(axis=1)).ravel()
+        return np.asarray(operator.stiffness.diagonal() / mass)
+    weights = getattr(operator, "weights", None)
+    scale = getattr(operator, "scale", None)
+    if weights is None or scale is None:
+        raise OptionError(f"the sharpening strength needs an operator with a stiffness and mass, or weights and "
+                          f"scales; got {type(operator).__name__}")
+    return np.asarray(scale) * np.asarray(weights.sum(axis=1)).ravel()
+
+
+def strength_scale(mesh: TriMesh, method: str, *, operator: DiscreteLaplacian | None = None,
+                   **options: object) -> float:
+    """The factor ``κ = 1 / d̄`` that makes one unit of sharpening strength the same amount of change for every method.
+
+    ``d̄`` is the mean over the vertices of :func:`self_weight`, the
+    diagonal of ``−Δ``: how much a vertex's own value moves its Laplacian.
+    It equals ``trace(−Δ) / n``, the mean eigenvalue of ``−Δ``, so
+    ``κ (−Δ)`` has mean eigenvalue 1 whatever the discretization: on white
+    noise (every frequency in equal measure) one unit of strength changes
+    the values by the same expected amount ``E[fᵀ κ(−Δ) f] / E[fᵀ f] = 1``
+    with every method.  For ``desbrun1``, whose weights are normalized
+    (``d_i = 1``), ``κ = 1`` and the update
+    ``c ← c + s (c − Σ_j w_ij c_j / Σ_j w_ij)`` is classic unsharp masking
+    with amount ``s``.  ``κ`` scales as a squared length for the methods
+    that divide by an area, so a strength means the same on a mesh scaled by
+    any factor.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    method : str
+        One of :data:`SHARPENING_METHODS`.
+    operator : optional
+        The operator built already for ``mesh`` with ``method`` and
+        ``options`` (else it is built).
+    **options
+        Options of the operator.
 
     Examples
     --------
     >>> from spmorph import shapes
-    >>> m = shapes.icosphere(2)
-    >>> strength_scale(m, "pinkall"), bool(np.isclose(strength_scale(m, "meyer"), m.area / m.n_vertices))
-    (1.0, True)
+    >>> m = shapes.icosphere(3)
+    >>> round(strength_scale(m, "desbrun1"), 6)
+    1.0
+    >>> bool(np.isclose(strength_scale(m.transformed(scale=10.0), "meyer"), 100 * strength_scale(m, "meyer")))
+    True
     """
     check_choice("sharpening method", method, SHARPENING_METHODS)
-    return float(mesh.area) / mesh.n_vertices if AREA_NORMALIZED[method] else 1.0
-
-
-def _operator_scale(op: Any, mesh: TriMesh, method: str) -> float:
-    """:func:`strength_scale`, with the area taken from the operator when it knows it (no second area pass)."""
-    check_choice("sharpening method", method, SHARPENING_METHODS)
-    if not AREA_NORMALIZED[method]:
-        return 1.0
-    if isinstance(op, LaplaceOperator) and op.name in ("meyer", "desbrun2"):
-        area = op.total_mass  # the mixed and barycentric areas sum to the surface area
-    else:
-        area = float(getattr(op, "area", float("nan")))
-    if not np.isfinite(area):
-        area = float(mesh.area)
-    return area / mesh.n_vertices
+    op = operator if operator is not None else laplacian(mesh, method, **options)
+    mean = float(np.mean(self_weight(op)))
+    if not (np.isfinite(mean) and mean > 0):
+        raise MeshError(f"{method}: the operator's mean self-weight is {mean!r}, so the strength cannot be scaled; "
+                        "the mesh is degenerate (see spmorph.geometry.inspect)")
+    return 1.0 / mean
 
 
 def _mesh_colors(mesh: TriMesh) -> FloatArray:
@@ -121,7 +161,7 @@ def sharpen_colors(
     clamp: bool = True,
     space: ColorSpace = "srgb",
     normalize: bool = True,
-    operator: Any = None,
+    operator: DiscreteLaplacian | None = None,
     **options: Any,
 ) -> np.ndarray:
     """Sharpened per-vertex colours as an array (see :func:`sharpen` for the method).
@@ -180,7 +220,7 @@ def sharpen_colors(
     if strength == 0 or iterations == 0:
         return raw.copy()
     op = operator if operator is not None else laplacian(mesh, method, **options)
-    step = float(strength) * (_operator_scale(op, mesh, method) if normalize else 1.0)
+    step = float(strength) * (strength_scale(mesh, method, operator=op) if normalize else 1.0)
     rgb = c[:, :3]
     if space == "linear":
         rgb = srgb_to_linear(rgb)
@@ -219,8 +259,12 @@ def sharpen(
     method : {"pinkall", "meyer", "mayer", "desbrun1", "desbrun2"}
         The discretization (:mod:`spmorph.operators.sharpening`).
     strength : float
-        ``s`` in ``c ← c − s ā Δc``; 0 returns the colours unchanged,
-        negative values blur.
+        ``s`` in ``c ← c − s κ Δc``; 0 returns the colours unchanged,
+        negative values blur.  With ``κ`` (``normalize``) one unit is the
+        same amount of change for every method: ``desbrun1`` at ``s`` is
+        plain unsharp masking, ``c + s (c − weighted mean of the 1-ring)``.
+        0.5 to 1 sharpens visibly without artefacts on the sample scans;
+        more than about 2 exaggerates the texture.
     iterations : int
         How many times the step is applied (the operator is built once;
         colours are clamped after each step).
@@ -233,9 +277,10 @@ def sharpen(
         Sharpen the stored (sRGB-encoded) values, or linear light (decoded
         before and encoded after).
     normalize : bool
-        Multiply the step by ``ā`` (:func:`strength_scale`: the mean vertex
-        area for the area-normalized methods, 1 otherwise) so that
-        ``strength`` is dimensionless; False uses ``c ← c − s Δc`` literally.
+        Multiply the step by ``κ = n / trace(−Δ)`` (:func:`strength_scale`:
+        one over the operator's mean eigenvalue, so that ``κ (−Δ)`` has mean
+        eigenvalue 1 for every method and at every scale of the mesh);
+        False uses ``c ← c − s Δc`` literally.
     **options
         Options of the operator (``differences="absolute"`` for
         ``desbrun2``, ``degenerate=...``); see ``spmorph operators``.
@@ -258,14 +303,15 @@ def sharpen(
 
     Notes
     -----
-    ``Δ`` has the analytic sign of DESIGN §2 (``Δc = −M⁻¹ L c`` for the
-    symmetric methods; negative at a local maximum of ``c``), so
-    ``c − sΔc`` with ``s > 0`` raises maxima and lowers minima: it
-    sharpens.  Afrose & Shen write the update ``g = f + c∇²f`` with ``∇²f``
-    in the same sign (``Σ w (fⱼ − fᵢ)``), which sharpens for ``c < 0``, as
-    for the image Laplacian with a negative centre; their ``c`` is
-    ``−s ā`` here (``−s`` with ``normalize=False``).  A uint8 colour
-    source is held as float in [0, 1] by :class:`TriMesh` and written back
+    ``Δ`` has the analytic sign (``Δc = −M⁻¹ L c`` for the symmetric
+    methods; negative at a local maximum of ``c``), so ``c − sΔc`` with
+    ``s > 0`` raises maxima and lowers minima: it sharpens.  Afrose & Shen
+    write the update ``g = f + c∇²f`` (their Eq. 3) with two signs of
+    ``∇²``: their Eq. 6, which Pinkall's (Eq. 7) and Meyer's (Eq. 10)
+    weights plug into, is ``(1/dᵢ) Σ wᵢⱼ (fᵢ − fⱼ)``, the opposite of ``Δ``,
+    so their ``c`` is ``+s κ`` there; their Eqs. 13–15 (Mayer, Desbrun-1,
+    Desbrun-2) are ``Σ w (fⱼ − fᵢ)``, the sign of ``Δ``, so ``c = −s κ``
+    (``±s`` with ``normalize=False``).  A uint8 colour
     as ``round(255 c)`` by :func:`spmorph.write` (PLY); for uint8 arrays
     use :func:`sharpen_colors`.
 

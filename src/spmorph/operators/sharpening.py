@@ -20,7 +20,7 @@ desbrun2 ``3/A₁(i) Σⱼ ½(cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ)``     
 ``αᵢⱼ, βᵢⱼ`` are the angles opposite edge ``ij``; ``v_a, v_b`` the vertices
 opposite it (one of them on a boundary edge); ``A₁(i)`` is the area of the
 1-ring (all faces around ``vᵢ``).  The symmetric ones are
-``Δf = −M⁻¹ L f`` with the cotangent stiffness ``L`` (DESIGN §2).
+``Δf = −M⁻¹ L f`` with the cotangent stiffness ``L`` (docs/conventions.md).
 """
 
 from __future__ import annotations

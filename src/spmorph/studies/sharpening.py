@@ -261,7 +261,7 @@ def sharpening_study(
             tick(f"{mesh_name}: {label}")
         figures.append(LineFigure(
             f"rmse_{_slug(mesh_name)}", f"Blurred {mesh_name} sharpened back: RMSE to the original",
-            "strength s (dimensionless, c ← c − s ā Δc)", "colour RMSE", tuple(series), logx=True,
+            "strength s (c ← c − s κ Δc, κ = n / trace(−Δ))", "colour RMSE", tuple(series), logx=True,
             caption=f"{mesh.n_vertices} vertices; dashed: the blurred colours before sharpening."))
         synth_fields.append(tuple(row_fields))
     for (mesh_name, mesh), row in zip(synthetic, synth_fields, strict=True):
@@ -350,9 +350,11 @@ def _report(config, synthetic, real, best, winners, timing, real_strength, ref, 
         "# Mesh colour sharpening: five Laplace–Beltrami discretizations",
         "",
         "Reproduces Afrose & Shen, \"Mesh color sharpening\" (Advances in Engineering Software 91, 2016) with "
-        "spmorph: each colour channel c is updated as c ← c − s·ā·Δc (Δ in the analytic sign, negative at a "
-        "maximum; ā the mean vertex area for meyer, mayer and desbrun2, 1 for pinkall and desbrun1, so that s "
-        "is dimensionless). The paper's g = f + c∇²f is the same update with c = −s·ā.",
+        "spmorph: each colour channel c is updated as c ← c − s·κ·Δc (Δ in the analytic sign, negative at a "
+        "maximum; κ = n / trace(−Δ), one over the operator's mean eigenvalue, so that one unit of s is the same "
+        "amount of change with every method, and plain unsharp masking with desbrun1, whose κ is 1). The "
+        "paper's g = f + c∇²f (its Eq. 3) is the same update with c = +s·κ for its Eq. 6 (Pinkall, Meyer: "
+        "differences f_i − f_j) and c = −s·κ for its Eqs. 13–15 (Mayer, Desbrun-1, Desbrun-2: f_j − f_i).",
         "",
         "## Synthetic meshes: blurred, then sharpened back",
         "",
