@@ -339,6 +339,8 @@ class OperatorInfo:
     def describe(self, width: int = 100) -> str:
         """The text ``spmorph operators`` prints for it (lines of at most ``width`` characters)."""
         kinds = " or ".join(t.__name__ for t in self.geometry)
+        if self.manifold:
+            kinds += " (edge-manifold: it warns on edges of more than two faces)"
         lines = [self.method, *_wrap(self.summary, "  ", width), f"  geometry: {kinds}"]
         for o in self.options:
             lines += _wrap(o.describe(), "  option ", width, "      ")

@@ -330,8 +330,8 @@ def heat_operator_from_pairs(
 _OPTIONS = (
     Option.number("h", None, "the diffusion parameter: the kernel is exp(-d^2/4h), of width sqrt(2h)",
                   minimum=0.0, strict=True, examples=(0.005, 0.05),
-                  default_doc=f"{DEFAULT_H_FACTOR:g} e^{DEFAULT_H_EXPONENT:g} l^{2 - DEFAULT_H_EXPONENT:g} "
-                              "(e the mean edge length, l = sqrt(area/4 pi))"),
+                  default_doc=f"default_h: {DEFAULT_H_FACTOR:g} * e^{DEFAULT_H_EXPONENT:g} * l^{2 - DEFAULT_H_EXPONENT:g} "
+                              "with e the mean edge length and l = sqrt(area/4 pi)"),
     Option.number("cutoff", DEFAULT_CUTOFF, "neighbour radius in units of sqrt(h); the kernel there is "
                   "exp(-cutoff^2/4) of its peak", minimum=0.0, strict=True, examples=(3.0, 10.0)),
     Option.choice("distance", HEAT_DISTANCES, "euclidean",
