@@ -17,11 +17,14 @@ A new discretization is one module that registers its builder::
     @register_operator(
         "my-method", summary="...", reference="Author 2020, Title",
         options=(Option.choice("mass", ("fem", "lumped"), "fem", "mass matrix"), BOUNDARY),
+        manifold=True,   # defined on edge-manifold meshes only: warn on edges of 3+ faces
     )
     def _my_method(mesh: TriMesh, *, mass: str, boundary: str) -> LaplaceOperator:
         ...
 
 imported once in :mod:`spmorph.operators` (the ``from . import ...`` line).
+Numeric options give ``examples`` (representative values on a shape of unit
+size), at which the registry-driven tests build the operator.
 """
 
 from __future__ import annotations
@@ -30,7 +33,7 @@ import inspect
 import textwrap
 import warnings
 from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from numbers import Integral, Real
 from typing import Literal
 
@@ -126,7 +129,7 @@ class Option:
     strict: bool = False
     default_doc: str = ""
     geometry: tuple[type, ...] = ()
-    examples: tuple[object, ...] = field(default=())
+    examples: tuple[object, ...] = ()
 
     def __post_init__(self) -> None:
         check_choice("option kind", self.kind, OPTION_KINDS)
