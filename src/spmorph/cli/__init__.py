@@ -51,7 +51,7 @@ EPILOG = """examples:
   spmorph operators
   spmorph render scan.ply --field eig:1-14 --nodal --out modes.png
   spmorph view scan.ply -k 20 --out viewer.html
-  spmorph sharpen scan.ply -o scan-sharp.ply --method meyer --strength 0.5
+  spmorph sharpen scan.ply -o scan-sharp.ply --method desbrun1 --strength 1
   spmorph batch scans/ --out cohort -k 50 --workers 2
   spmorph symmetry scan1.ply scan2.ply --out asymmetry.csv
 

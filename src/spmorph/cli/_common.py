@@ -408,10 +408,9 @@ def write_mesh(out: Path, mesh, fmt: str, args: argparse.Namespace, *, drop: boo
 def point_cloud_methods() -> tuple[str, ...]:
     """The solvable methods that take a :class:`~spmorph.geometry.PointCloud`."""
     from ..geometry import PointCloud
-    from ..operators import SOLVABLE_METHODS
-    from ..operators._registry import _REGISTRY  # the registry's geometry types have no public accessor yet
+    from ..operators import SOLVABLE_METHODS, operator_info
 
-    return tuple(m for m in SOLVABLE_METHODS if PointCloud in _REGISTRY[m].geometry)
+    return tuple(m for m in SOLVABLE_METHODS if PointCloud in operator_info(m).geometry)
 
 
 def add_operator_options(p: argparse.ArgumentParser, *, default: str = "cotan", points: bool = False) -> None:
@@ -430,15 +429,6 @@ def add_operator_options(p: argparse.ArgumentParser, *, default: str = "cotan", 
     add_input_format(p, points=points)
 
 
-def _value(text: str) -> object:
-    for parse in (int, float):
-        try:
-            return parse(text)
-        except ValueError:
-            pass
-    return text
-
-
 #: Operator flags with their defaults, passed to every operator that has the option.
 _FLAG_OPTIONS = (("boundary", "neumann"), ("mass", "mixed"))
 
@@ -452,7 +442,7 @@ def operator_kwargs(args: argparse.Namespace) -> dict[str, object]:
     words); given for an operator without that option they are an error,
     and so is an ``--option`` the operator does not take.
     """
-    from ..operators import option_names
+    from ..operators import option_names, parse_option
 
     method = args.operator
     takes = option_names(method)
@@ -476,7 +466,7 @@ def operator_kwargs(args: argparse.Namespace) -> dict[str, object]:
         if name in explicit or (name in dict(_FLAG_OPTIONS) and getattr(args, name, None) is not None):
             raise OptionError(f"--option {name}: given twice")
         explicit.add(name)
-        kwargs[name] = _value(value.strip())
+        kwargs[name] = parse_option(method, name, value)
     return kwargs
 
 

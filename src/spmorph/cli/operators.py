@@ -23,5 +23,5 @@ def run(args) -> int:  # noqa: ANN001, ARG001
         if info.method in clouds:
             notes.append("also takes point clouds (--points, .xyz, .npy)")
         extra = "".join(f"\n  note: {n}" for n in notes)
-        print(f"{info.method}\n  {info.summary}\n  options: {info.options}\n  reference: {info.reference}{extra}")
+        print(info.describe() + extra)
     return 0

@@ -21,13 +21,14 @@ from ._common import (
 
 HELP = "sharpen per-vertex colours with a discrete Laplace-Beltrami operator (geometry untouched)"
 EXAMPLE = """examples:
-  spmorph sharpen scan.ply -o scan-sharp.ply --method meyer --strength 0.5
-  spmorph sharpen spot_triangulated.obj -o spot-sharp.ply --method desbrun2 --strength 0.2
-  spmorph sharpen scan.ply -o scan-sharp.ply --method pinkall --strength 0.3 --iterations 2 --space linear
+  spmorph sharpen scan.ply -o scan-sharp.ply --method desbrun1 --strength 1
+  spmorph sharpen spot_triangulated.obj -o spot-sharp.ply --method desbrun2 --strength 0.5
+  spmorph sharpen scan.ply -o scan-sharp.ply --method pinkall --strength 0.5 --iterations 2 --space linear
 
-Each colour channel c becomes c - s*a*Lap(c) (Lap negative at a colour peak;
-a = mean vertex area for meyer, mayer and desbrun2, 1 for pinkall and
-desbrun1, so that s is dimensionless; --raw-strength drops a).  An OBJ input
+Each colour channel c becomes c - s*k*Lap(c) (Lap negative at a colour peak;
+k = n / trace(-Lap), one over the operator's mean eigenvalue, so that one
+unit of strength is the same change for every method and at every scale;
+desbrun1 is then plain unsharp masking; --raw-strength drops k).  An OBJ input
 with texture coordinates has its texture image baked into vertex colours
 (the map_Kd of its material, or --texture IMAGE); PLY keeps its own.
 """
@@ -45,7 +46,7 @@ def register(sub) -> None:  # noqa: ANN001
                    help="sharpen the stored sRGB values or linear light (default srgb)")
     p.add_argument("--absolute", action="store_true",
                    help="desbrun2 only: the paper's printed |f_j - f_i| form (does not sharpen; for comparison)")
-    p.add_argument("--raw-strength", action="store_true", help="use c - s*Lap(c) without the area factor")
+    p.add_argument("--raw-strength", action="store_true", help="use c - s*Lap(c) without the scale factor k")
     p.add_argument("--texture", metavar="IMAGE", help="OBJ input: the texture image to bake (default: from its material)")
     p.add_argument("--no-texture", action="store_true", help="OBJ input: use its 'v x y z r g b' colours, not a texture")
     p.add_argument("--ascii", action="store_true", help="write text instead of binary where the format has both")
