@@ -86,7 +86,8 @@ def test_vertex_colours_are_drawn(sphere):
 
 def test_grid_tiles_cells_with_titles(sphere):
     fields = [[sphere.vertices[:, 0], sphere.vertices[:, 1], None], [sphere.vertices[:, 2], None, None]]
-    image = grid([sphere, sphere], fields, row_titles=["a", "b"], col_titles=["1", "2", "3"], cell_size=(80, 80))
+    image = grid([sphere, sphere], fields, row_titles=["a", "b"], col_titles=["1", "2", "3"], cell_size=(80, 80),
+                 colorbar="none")
     assert image.shape[0] > 2 * 80 and image.shape[1] > 3 * 80
     # blank cells stay white, drawn cells do not
     assert np.all(image[-80:, -80:] == 255) and not np.all(image[-80:, -3 * 80 : -2 * 80] == 255)
@@ -101,3 +102,179 @@ def test_bad_inputs_are_clear_errors(sphere):
         render(sphere, camera="side")
     with pytest.raises(errors.OptionError, match="'quarter-root'"):
         render(sphere, sphere.vertices[:, 0], display="log")
+    with pytest.raises(errors.OptionError, match="direction must be a non-zero 3-vector"):
+        render(sphere, camera={"direction": (0, 0, 0)})
+    x = sphere.vertices[:, 0]
+    with pytest.raises(errors.ArrayShapeError, match="2 labels for 1 colour bars"):
+        grid(sphere, [[x, x]], colorbar_label=["a", "b"], cell_size=(40, 40))
+    with pytest.raises(errors.ArrayShapeError, match="3 labels for 2 colour bars"):
+        grid(sphere, [[x, x]], colorbar="columns", colorbar_label=["a", "b", "c"], cell_size=(40, 40))
+    with pytest.raises(errors.OptionError, match="unknown render options"):
+        grid(sphere, [[x]], cell_size=(40, 40), colourmap="viridis")
+    with pytest.raises(errors.ArrayShapeError, match="row_options has 2 entries for 1"):
+        grid(sphere, [[x]], cell_size=(40, 40), row_options=[{}, {}])
+
+
+
+# -- colour bars, labels in a font with Greek letters ------------------------------------------------
+
+
+def _strip_columns(image):
+    """Columns that hold a vertical colour strip of RdBu_r: red at the top, blue at the bottom, varying."""
+    img = image.astype(int)
+    h = img.shape[0]
+    top, bottom = img[int(0.15 * h) : int(0.25 * h)], img[int(0.75 * h) : int(0.85 * h)]
+    red = (top[:, :, 0] - top[:, :, 2]).min(axis=0) > 60
+    blue = (bottom[:, :, 2] - bottom[:, :, 0]).min(axis=0) > 60
+    return np.flatnonzero(red & blue)
+
+
+def test_render_draws_a_labelled_colour_bar(sphere):
+    x = sphere.vertices[:, 0]
+    bare = render(sphere, x, size=(400, 300), camera="front", colorbar=False)
+    with_bar = render(sphere, x, size=(400, 300), camera="front", colorbar_label="height (m)")
+    other_label = render(sphere, x, size=(400, 300), camera="front", colorbar_label="a different label")
+    assert with_bar.shape == bare.shape == (300, 400, 3)
+    # the strip of the diverging map lies right of the view, and the bare render has none
+    strip = _strip_columns(with_bar)
+    assert strip.size >= 6 and strip.min() > 0.6 * 400, strip
+    assert _strip_columns(bare).size == 0
+    # the label is drawn right of the strip and its tick values: changing it changes only that region
+    changed = np.flatnonzero(np.any(with_bar != other_label, axis=(0, 2)))
+    assert changed.size and changed.min() > strip.max()
+    dark = np.all(with_bar[:, strip.max() + 1 :] < 80, axis=2)
+    assert dark.sum() > 50  # tick labels and the label are ink on white
+
+
+def test_the_colour_bar_shows_the_field_range(sphere):
+    from spmorph.viz._canvas import colorbar_ticks
+
+    ticks = colorbar_ticks(-0.0731, 0.0731)
+    values = [v for v, _ in ticks]
+    assert min(values) >= -0.0731 and max(values) <= 0.0731 and 0.0 in values
+    assert len({t for _, t in ticks}) == len(ticks) >= 3  # distinct labels
+    assert dict(ticks)[0.0] == "0"
+
+
+def test_greek_letters_are_drawn_not_left_blank(sphere):
+    x = sphere.vertices[:, 0]
+
+    def label_band(text):
+        image = grid(sphere, [[x]], cell_titles=[[text]], cell_size=(160, 160), colorbar="none")
+        return image[: image.shape[0] - 160].astype(int)  # the band above the cell
+
+    blank, lam, box = label_band(" "), label_band("λ"), label_band("\ue000")  # a private-use code point: no glyph
+    assert lam.shape == blank.shape
+    ink = np.all(lam < 128, axis=2)
+    assert ink.sum() > 15  # the letter is drawn ...
+    assert np.any(lam != box)  # ... as itself, not as the box of a missing glyph
+    assert not np.any(np.all(blank < 128, axis=2))
+    # the same for a title over a single render (the renderer's own font has no λ)
+    plain = render(sphere, x, size=(300, 300), camera="front", colorbar=False, title="φ₃, λ₃ = 2")
+    spaces = render(sphere, x, size=(300, 300), camera="front", colorbar=False, title="φ₃,    = 2")
+    assert np.any(plain[:40] != spaces[:40])
+
+
+def test_grid_shares_one_labelled_colour_bar_and_wraps_its_title(sphere):
+    x, y = sphere.vertices[:, 0], sphere.vertices[:, 1]
+    image = grid(sphere, [[x, y], [y, x]], cell_size=(120, 120), colorbar_label="coordinate",
+                 title="a title " * 12, caption="a caption " * 20)
+    wide = grid(sphere, [[x, y], [y, x]], cell_size=(120, 120), colorbar_label="coordinate")
+    assert wide.shape[0] == 2 * 120 and wide.shape[1] > 2 * 120  # the bar sits right of the cells ...
+    assert _strip_columns(wide[:, 2 * 120 :]).size  # ... as one strip of the shared scale
+    assert image.shape[1] == wide.shape[1] and image.shape[0] > wide.shape[0] + 60  # title and caption wrapped
+
+
+def test_grid_bars_per_row_and_column(sphere):
+    x = sphere.vertices[:, 0]
+    rows = grid(sphere, [[x, x], [10 * x, 10 * x]], cell_size=(100, 100), colorbar="rows",
+                colorbar_label=["small", "large"])
+    cols = grid(sphere, [[x, 10 * x], [x, 10 * x]], cell_size=(100, 100), colorbar="columns",
+                colorbar_label=["small", "large"])
+    assert rows.shape[1] > 200 and rows.shape[0] == 200  # bars beside the rows
+    assert cols.shape[1] == 200 and cols.shape[0] > 200  # bars under the columns
+
+
+def test_normalized_cells_use_the_whole_colour_range(sphere):
+    x = sphere.vertices[:, 0]
+    image = grid(sphere, [[x, 0.01 * x]], cell_size=(120, 120), normalize=True, colorbar="none",
+                 camera="front").astype(int)
+    left, right = image[:, :120], image[:, 120:240]
+    # each cell scaled to its own largest |value|: the same picture (but for a few anti-aliased edge pixels)
+    assert np.mean(np.any(left != right, axis=2)) < 0.01
+
+
+# -- the camera ---------------------------------------------------------------------------------------
+
+
+def _view(mesh, camera="auto"):
+    import sys
+
+    render_module = sys.modules["spmorph.viz.render"]
+    pos, focal, up = render_module._camera(mesh, camera)
+    return (pos - focal) / np.linalg.norm(pos - focal), up / np.linalg.norm(up)
+
+
+def _cap(direction):
+    """The part of the unit sphere within 60° of ``direction``: an open surface that bulges towards it."""
+    s = shapes.icosphere(3)
+    keep = s.vertices @ np.asarray(direction, float) > 0.5
+    faces = s.faces[keep[s.faces].all(axis=1)]
+    used = np.unique(faces)
+    remap = -np.ones(s.n_vertices, int)
+    remap[used] = np.arange(used.size)
+    return TriMesh(s.vertices[used], remap[faces])
+
+
+@pytest.mark.parametrize("direction", [(0, 0, 1), (-1, 0, 0), (0.0, 0.6, 0.8)])
+def test_open_meshes_are_seen_from_the_side_they_bulge_towards(direction):
+    d = np.asarray(direction, float) / np.linalg.norm(direction)
+    view, up = _view(_cap(d))
+    horizontal = d - d[1] * np.array([0, 1, 0])
+    np.testing.assert_allclose(view, horizontal / np.linalg.norm(horizontal), atol=0.02)  # level, facing the bulge
+    np.testing.assert_allclose(up, [0, 1, 0], atol=1e-9)  # upright
+
+
+def test_closed_meshes_get_a_three_quarter_view(sphere):
+    view, up = _view(sphere)
+    elevation = np.degrees(np.arcsin(view[1]))
+    azimuth = np.degrees(np.arctan2(view[0], view[2]))
+    assert abs(elevation - 20) < 1 and abs(azimuth - 35) < 1  # a sphere has no front: +z, turned and raised
+    upright = np.array([0, 1, 0]) - view[1] * view
+    np.testing.assert_allclose(up, upright / np.linalg.norm(upright), atol=1e-9)  # +y, tilted with the view
+    # a figure is looked at from the side of its highest part (its head)
+    body = shapes.ellipsoid(1.0, 0.4, 0.4)
+    V = body.vertices.copy()
+    V[:, 1] += 0.8 * np.clip(-V[:, 0], 0, None) ** 2  # the -x end is raised: a head
+    view, _ = _view(TriMesh(V, body.faces))
+    assert view[0] < -0.5
+
+
+def test_the_face_scans_are_seen_from_the_front(shared_data):
+    from spmorph import io
+
+    for name in ("ict_face_generic_neutral_mesh.ply", "mediapipe_canonical_face_model.obj"):
+        mesh = io.read(shared_data / name)
+        view, up = _view(mesh)
+        nose = mesh.vertices[np.argmax(mesh.vertices[:, 2])]  # the scans look along +z with +y up
+        assert view[2] > 0.95, (name, view)
+        assert (nose - mesh.vertices.mean(axis=0)) @ view > 0
+        np.testing.assert_allclose(up, [0, 1, 0], atol=1e-9)
+
+
+def test_an_explicit_direction_frames_the_mesh(sphere):
+    image = render(sphere, size=(200, 200), camera={"direction": (1, 0, 0), "view_up": (0, 0, 1)})
+    rows = np.flatnonzero(_sphere_pixels(image).any(axis=1))
+    assert rows.min() < 0.15 * 200 and rows.max() > 0.85 * 200  # as large as fits, with a margin
+
+
+def test_nodal_curves_are_unbroken(sphere):
+    from scipy import ndimage
+
+    x = sphere.vertices[:, 0]  # zero at the vertices of a great circle: the curve runs along edges
+    plain = render(sphere, x, size=(240, 240), colorbar=False)
+    curve = render(sphere, x, size=(240, 240), colorbar=False, nodal=True)
+    dark = np.all(curve < 60, axis=2) & ~np.all(plain < 60, axis=2)
+    labels, count = ndimage.label(dark, structure=np.ones((3, 3)))
+    sizes = np.bincount(labels.ravel())[1:]
+    assert count >= 1 and sizes.max() > 0.97 * dark.sum(), (count, sorted(sizes)[-5:])  # one piece, no gaps

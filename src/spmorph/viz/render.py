@@ -19,10 +19,11 @@ from .._optional import require
 from .._typing import FloatArray
 from ..errors import ArrayShapeError, OptionError, check_choice
 from ..geometry import TriMesh
+from . import _canvas
 
 __all__ = ["render", "grid", "CAMERAS", "DISPLAYS", "display_transform", "level_set_segments", "save_png"]
 
-CAMERAS: tuple[str, ...] = ("fitted", "front", "back", "left", "right", "top", "bottom")
+CAMERAS: tuple[str, ...] = ("auto", "three-quarter", "fitted", "front", "back", "left", "right", "top", "bottom")
 DISPLAYS: tuple[str, ...] = ("linear", "quarter-root")
 
 #: camera presets: direction from the centre to the camera, and the view-up vector
@@ -34,6 +35,8 @@ _PRESETS: dict[str, tuple[tuple[float, float, float], tuple[float, float, float]
     "top": ((0, 1, 0), (0, 0, -1)),
     "bottom": ((0, -1, 0), (0, 0, 1)),
 }
+_UP = np.array([0.0, 1.0, 0.0])  # the up axis of the mesh formats spmorph reads (OBJ, PLY, OFF scans: +y)
+_VIEW_ANGLE = 30.0  # degrees, vertical
 
 
 def _pyvista():
@@ -87,32 +90,117 @@ def _field(mesh: TriMesh, field: object) -> tuple[FloatArray | None, bool]:
     raise ArrayShapeError(f"field must have shape ({n},) or ({n}, 3|4) (one value or colour per vertex); got {a.shape}")
 
 
-def _camera(mesh: TriMesh, camera: str | Mapping[str, Sequence[float]]) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """(position, focal point, view up) for a preset name or an explicit mapping."""
+def _unit(v: np.ndarray) -> np.ndarray:
+    return v / (np.linalg.norm(v) or 1.0)
+
+
+def _open_view(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
+    """Direction and up for a mesh with a boundary: facing the side the surface bulges towards.
+
+    The largest boundary loop (a face scan's rim, a head's neck) spans a
+    plane; the surface bulges away from it on one side (the face, the
+    crown), and that side is the one people look at.  The view is made
+    horizontal about the up axis (+y) so that faces stand upright, unless
+    the bulge points almost straight up or down, where the three-quarter
+    view from the bulging side is used.
+    """
     V = np.asarray(mesh.vertices)
-    lo, hi = V.min(axis=0), V.max(axis=0)
-    centre = 0.5 * (lo + hi)
-    radius = 0.5 * float(np.linalg.norm(hi - lo)) or 1.0
-    if isinstance(camera, Mapping):
-        try:
-            pos = np.asarray(camera["position"], dtype=float)
-            focal = np.asarray(camera.get("focal_point", centre), dtype=float)
-            up = np.asarray(camera.get("view_up", (0, 1, 0)), dtype=float)
-        except KeyError:
-            raise OptionError("an explicit camera needs 'position' (and optionally 'focal_point', 'view_up')") from None
-        return pos, focal, up
-    check_choice("camera", camera, CAMERAS)
+    loop = max(mesh.boundary_loops, key=len)
+    B = V[loop]
+    centre_b = B.mean(axis=0)
+    normal = np.linalg.svd(B - centre_b, full_matrices=False)[2][2]
+    F = np.asarray(mesh.faces)
+    areas = np.asarray(mesh.face_areas)
+    centroid = (V[F].mean(axis=1) * areas[:, None]).sum(axis=0) / (areas.sum() or 1.0)
+    if (centroid - centre_b) @ normal < 0:
+        normal = -normal
+    horizontal = normal - (normal @ _UP) * _UP
+    if np.linalg.norm(horizontal) < 0.3:  # a bowl or a cap: from above (or below) at a slant
+        slant = _three_quarter(mesh)
+        return _unit(slant * np.array([1.0, np.sign(normal @ _UP) or 1.0, 1.0])), _UP
+    return _unit(horizontal), _UP
+
+
+def _three_quarter(mesh: TriMesh) -> np.ndarray:
+    """The three-quarter view of a closed mesh, from the side its highest part leans towards.
+
+    A figure or an animal is looked at from the side of its head, and its
+    head is usually its highest part: the front is the horizontal direction
+    from the centroid to the top 3 % of the vertices (by +y), when that
+    leans clearly to one side, else +z.  The view turns 35° round +y from
+    that front and looks 20° down.
+    """
+    V = np.asarray(mesh.vertices)
+    top = V[V[:, 1] >= np.quantile(V[:, 1], 0.97)].mean(axis=0) - V.mean(axis=0)
+    lean = top - (top @ _UP) * _UP
+    front = _unit(lean) if np.linalg.norm(lean) > 0.1 * float(np.ptp(V, axis=0).max()) else np.array([0.0, 0.0, 1.0])
+    side = np.cross(_UP, front)
+    turned = np.cos(np.radians(35)) * front + np.sin(np.radians(35)) * side
+    return _unit(np.cos(np.radians(20)) * turned + np.sin(np.radians(20)) * _UP)
+
+
+def _direction(mesh: TriMesh, camera: str) -> tuple[np.ndarray, np.ndarray]:
+    """(unit direction from the centre to the camera, view up) of a camera preset."""
+    if camera == "auto":
+        return _open_view(mesh) if mesh.n_boundary_loops else (_three_quarter(mesh), _UP)
+    if camera == "three-quarter":
+        return _three_quarter(mesh), _UP
     if camera == "fitted":
         # look along the axis of least extent, so the silhouette is as large as possible
+        V = np.asarray(mesh.vertices)
         X = V - V.mean(axis=0)
         _, _, axes = np.linalg.svd(X[:: max(1, len(X) // 20000)], full_matrices=False)
         direction, up = axes[2], axes[1]
         if direction @ np.array([0.2, 0.3, 1.0]) < 0:
             direction = -direction
+        return direction, up
+    direction, up = (np.asarray(v, dtype=float) for v in _PRESETS[camera])
+    return direction, up
+
+
+def _camera(mesh: TriMesh, camera: str | Mapping[str, Sequence[float]],
+            aspect: float = 1.0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(position, focal point, view up) for a preset name or an explicit mapping.
+
+    A preset's camera is as close as lets the whole mesh fit the picture
+    (``aspect`` = width / height) with a small margin, aimed at the centre of
+    the mesh's extent across the view.
+    """
+    V = np.asarray(mesh.vertices)
+    lo, hi = V.min(axis=0), V.max(axis=0)
+    centre = 0.5 * (lo + hi)
+    if isinstance(camera, Mapping) and "direction" in camera:
+        direction = np.asarray(camera["direction"], dtype=float)
+        up = np.asarray(camera.get("view_up", (0, 1, 0)), dtype=float)
+        if direction.shape != (3,) or not np.all(np.isfinite(direction)) or not np.any(direction):
+            raise OptionError(f"a camera direction must be a non-zero 3-vector; got {camera['direction']!r}")
+    elif isinstance(camera, Mapping):
+        try:
+            pos = np.asarray(camera["position"], dtype=float)
+            focal = np.asarray(camera.get("focal_point", centre), dtype=float)
+            up = np.asarray(camera.get("view_up", (0, 1, 0)), dtype=float)
+        except KeyError:
+            raise OptionError("an explicit camera needs 'position' (and optionally 'focal_point', 'view_up'), "
+                              "or 'direction' (and optionally 'view_up')") from None
+        return pos, focal, up
     else:
-        direction, up = (np.asarray(v, dtype=float) for v in _PRESETS[camera])
-    # distance that fits a sphere of the bounding radius in a 30° view angle
-    return centre + direction * radius / np.tan(np.radians(15.0)), centre, up
+        check_choice("camera", camera, CAMERAS)
+        direction, up = _direction(mesh, camera)
+    direction = _unit(np.asarray(direction, dtype=float))
+    up = np.asarray(up, dtype=float) - (np.asarray(up, dtype=float) @ direction) * direction
+    if np.linalg.norm(up) < 1e-6:  # up along the view: any perpendicular will do
+        up = np.cross(direction, [1.0, 0.0, 0.0] if abs(direction[0]) < 0.9 else [0.0, 0.0, 1.0])
+    up = _unit(up)
+    right = np.cross(direction * -1.0, up)
+    X = V[:: max(1, len(V) // 50000)] - centre
+    u, v, z = X @ right, X @ up, X @ direction
+    uc, vc = 0.5 * (u.min() + u.max()), 0.5 * (v.min() + v.max())
+    tan = np.tan(np.radians(_VIEW_ANGLE / 2)) * 0.9
+    distance = float(np.max(z + np.maximum(np.abs(u - uc) / (tan * aspect), np.abs(v - vc) / tan)))
+    if not np.isfinite(distance) or distance <= 0:
+        distance = 1.0
+    focal = centre + uc * right + vc * up
+    return focal + direction * distance, focal, up
 
 
 def _polydata(pv, mesh: TriMesh):  # noqa: ANN001, ANN202
@@ -123,13 +211,122 @@ def _polydata(pv, mesh: TriMesh):  # noqa: ANN001, ANN202
     return pv.PolyData(np.asarray(mesh.vertices), cells.ravel())
 
 
+def _scale(shown: FloatArray, colormap: str | None, clim: tuple[float, float] | None,
+           display: str) -> _canvas.Scale:
+    """The colour scale of display values: diverging and centred at zero for signed fields, else sequential."""
+    signed = display == "linear" and shown.min() < 0 < shown.max()
+    if clim is None:
+        top = float(np.max(np.abs(shown))) if shown.size else 1.0
+        clim = (-top, top) if signed else (float(shown.min()), float(shown.max()))
+        if not clim[1] > clim[0]:
+            clim = (clim[0] - 0.5, clim[1] + 0.5)
+    low, high = (float(c) for c in clim)
+    if not (np.isfinite(low) and np.isfinite(high) and high > low):
+        raise OptionError(f"clim must be two finite numbers, low < high; got {clim}")
+    return _canvas.Scale(colormap or ("RdBu_r" if signed else "viridis"), low, high)
+
+
+def _default_label(display: str) -> str:
+    return "|value|^(1/4)" if display == "quarter-root" else "value"
+
+
+class _Views:
+    """One off-screen plotter of one size that draws many views (a grid reuses it for every cell)."""
+
+    def __init__(self, size: tuple[int, int], background: str = "white") -> None:
+        self.pv = _pyvista()
+        self.size = (int(size[0]), int(size[1]))
+        self.background = background
+        self.plotter = self.pv.Plotter(off_screen=True, window_size=self.size)
+        self.plotter.set_background(background)
+
+    def __enter__(self) -> _Views:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.plotter.close()
+
+    def draw(
+        self,
+        mesh: TriMesh,
+        values: FloatArray | None,
+        is_colour: bool,
+        *,
+        scale: _canvas.Scale | None,
+        display: str,
+        camera: str | Mapping[str, Sequence[float]],
+        shading: str,
+        wireframe: bool,
+        levels: Sequence[float],
+        nodal: bool,
+        line_color: str,
+    ) -> np.ndarray:
+        pv, plotter = self.pv, self.plotter
+        plotter.clear_actors()
+        width, height = self.size
+        poly = _polydata(pv, mesh)
+        options = {"smooth_shading": shading == "smooth", "show_edges": wireframe, "edge_color": "#404040",
+                   "lighting": True, "specular": 0.1}
+        pos, focal, up = _camera(mesh, camera, width / height)
+        if values is None:
+            surface = plotter.add_mesh(poly, color="#d9d4c7", **options)
+        elif is_colour:
+            poly.point_data["rgb"] = np.clip(np.round(values * 255), 0, 255).astype(np.uint8)
+            surface = plotter.add_mesh(poly, scalars="rgb", rgb=True, **options)
+        else:
+            assert scale is not None
+            poly.point_data["field"] = display_transform(values, display)
+            surface = plotter.add_mesh(poly, scalars="field", cmap=scale.colormap, clim=(scale.low, scale.high),
+                                       show_scalar_bar=False, **options)
+        # push the surface back in depth so curves lying on it are not half hidden
+        surface.mapper.SetResolveCoincidentTopologyToPolygonOffset()
+        surface.mapper.SetRelativeCoincidentTopologyPolygonOffsetParameters(2.0, 4.0)
+        if values is not None and not is_colour:
+            curves = [level_set_segments(mesh, values, c) for c in (*levels, *([0.0] if nodal else []))]
+            segments = np.concatenate([c for c in curves if c.size] or [np.zeros((0, 2, 3))])
+            if segments.size:
+                # overlap neighbouring segments a little, so wide lines have no gaps where they meet
+                step = segments[:, 1] - segments[:, 0]
+                segments = np.stack([segments[:, 0] - 0.2 * step, segments[:, 1] + 0.2 * step], axis=1)
+                pts = segments.reshape(-1, 3)
+                # lift the curves towards the eye: their picture stays where it was (a point moves along its
+                # own line of sight) but they now lie in front of the surface, so they are drawn unbroken
+                lo, hi = np.asarray(mesh.vertices).min(axis=0), np.asarray(mesh.vertices).max(axis=0)
+                lift = 0.004 * float(np.linalg.norm(hi - lo))
+                sight = pos - pts
+                pts = pts + lift * sight / np.maximum(np.linalg.norm(sight, axis=1, keepdims=True), 1e-300)
+                lines = np.column_stack([np.full(len(segments), 2), np.arange(0, len(pts), 2),
+                                         np.arange(1, len(pts), 2)])
+                plotter.add_mesh(pv.PolyData(pts, lines=lines.ravel()), color=line_color,
+                                 line_width=max(2.0, min(width, height) / 170), render_lines_as_tubes=False,
+                                 lighting=False)
+        plotter.camera_position = [tuple(pos), tuple(focal), tuple(up)]
+        plotter.camera.view_angle = _VIEW_ANGLE
+        plotter.reset_camera_clipping_range()
+        return np.asarray(plotter.screenshot(return_img=True))[:, :, :3].copy()
+
+
+def _check_size(size: tuple[int, int], what: str = "size") -> tuple[int, int]:
+    try:
+        width, height = (int(s) for s in size)
+    except (TypeError, ValueError):
+        raise OptionError(f"{what} must be (width, height) in pixels; got {size!r}") from None
+    if not (16 <= width <= 8192 and 16 <= height <= 8192):
+        raise OptionError(f"{what} must be between 16 and 8192 pixels a side; got {size}")
+    return width, height
+
+
+def _font_size(width: int, height: int) -> int:
+    return int(np.clip(round(min(width, height) / 14), 11, 22))
+
+
 def render(
     mesh: TriMesh,
     field: FloatArray | None = None,
     *,
     path: str | os.PathLike[str] | None = None,
     size: tuple[int, int] = (1024, 1024),
-    camera: str | Mapping[str, Sequence[float]] = "fitted",
+    camera: str | Mapping[str, Sequence[float]] = "auto",
     colormap: str | None = None,
     clim: tuple[float, float] | None = None,
     display: str = "linear",
@@ -138,6 +335,7 @@ def render(
     levels: Sequence[float] = (),
     nodal: bool = False,
     colorbar: bool = True,
+    colorbar_label: str | None = None,
     title: str | None = None,
     background: str = "white",
     line_color: str = "black",
@@ -148,15 +346,27 @@ def render(
     ----------
     mesh : TriMesh
     field : (n,) or (n, 3|4) ndarray, optional
-        Scalar values (drawn with a colormap and a colour bar) or colours in
-        [0, 1]; by default the mesh's own colours, if any.
+        Scalar values (drawn with a colormap and a labelled colour bar) or
+        colours in [0, 1]; by default the mesh's own colours, if any.
     path : path, optional
         Write the image as PNG here (atomically).
     size : (width, height)
+        Of the whole picture: the view, its title above and its colour bar
+        on the right.
     camera : str or mapping
-        A preset (``"fitted"``: along the axis of least extent; ``"front"``
-        looks down −z with +y up; ``"back"``, ``"left"``, ``"right"``,
-        ``"top"``, ``"bottom"``), or ``{"position", "focal_point", "view_up"}``.
+        A preset, or ``{"position", "focal_point", "view_up"}``.
+        ``"auto"`` (the default) shows a shape as people look at it: a mesh
+        with a boundary (a face scan, a head open at the neck) from the side
+        its surface bulges towards, away from the boundary, level and upright
+        (+y up); a closed mesh from a three-quarter view (``"three-quarter"``:
+        35° round +y from its front, 20° above the horizon, where the front
+        is the side its highest part leans to, a figure's head, else +z).  ``"fitted"``
+        looks along the axis of least extent; ``"front"`` looks down −z with
+        +y up; ``"back"``, ``"left"``, ``"right"``, ``"top"``, ``"bottom"``.
+        Presets frame the mesh as large as fits, and so does
+        ``{"direction", "view_up"}``: a view from the centre towards
+        ``direction`` (``{"direction": (1, 0, 0), "view_up": (0, 0, 1)}``
+        shows a sphere's equator with its poles at ±z up and down).
     colormap : str, optional
         A matplotlib colormap name; default diverging ``"RdBu_r"`` centred at
         zero for a field with both signs, ``"viridis"`` otherwise.
@@ -171,6 +381,12 @@ def render(
         Draw these level sets of the (untransformed) field as curves.
     nodal : bool
         Draw the nodal set (the zero level) as a curve.
+    colorbar : bool
+        Draw a colour bar for a scalar field, labelled ``colorbar_label``
+        (default ``"value"``, or ``"|value|^(1/4)"`` for the quarter root).
+    title : str, optional
+        Written above the view (wrapped to its width), in a font with Greek
+        letters: ``"φ₃, λ₃ = 0.0376"``.
 
     Returns
     -------
@@ -184,55 +400,33 @@ def render(
     >>> image.shape
     (160, 200, 3)
     """
+    from PIL import Image
+
     check_choice("shading", shading, ("smooth", "flat"))
+    check_choice("display", display, DISPLAYS)
     values, is_colour = _field(mesh, field)
-    pv = _pyvista()
-    width, height = (int(s) for s in size)
-    if not (16 <= width <= 8192 and 16 <= height <= 8192):
-        raise OptionError(f"size must be between 16 and 8192 pixels a side; got {size}")
-    plotter = pv.Plotter(off_screen=True, window_size=(width, height))
-    try:
-        plotter.set_background(background)
-        poly = _polydata(pv, mesh)
-        options = {"smooth_shading": shading == "smooth", "show_edges": wireframe, "edge_color": "#404040",
-                   "lighting": True, "specular": 0.1}
-        if values is None:
-            plotter.add_mesh(poly, color="#d9d4c7", **options)
-        elif is_colour:
-            poly.point_data["rgb"] = np.clip(np.round(values * 255), 0, 255).astype(np.uint8)
-            plotter.add_mesh(poly, scalars="rgb", rgb=True, **options)
-        else:
-            shown = display_transform(values, display)
-            signed = display == "linear" and shown.min() < 0 < shown.max()
-            cmap = colormap or ("RdBu_r" if signed else "viridis")
-            if clim is None:
-                top = float(np.max(np.abs(shown))) or 1.0
-                clim = (-top, top) if signed else (float(shown.min()), float(shown.max()) or 1.0)
-                if clim[0] == clim[1]:
-                    clim = (clim[0] - 0.5, clim[1] + 0.5)
-            poly.point_data["field"] = shown
-            bar = {"title": "", "n_labels": 5, "fmt": "%.3g", "color": "black", "vertical": True,
-                   "position_x": 0.82, "position_y": 0.1, "height": 0.8, "width": 0.05} if colorbar else None
-            surface = plotter.add_mesh(poly, scalars="field", cmap=cmap, clim=clim, show_scalar_bar=colorbar,
-                                       scalar_bar_args=bar, **options)
-            # push the surface back in depth so curves lying on it are not half hidden
-            surface.mapper.SetResolveCoincidentTopologyToPolygonOffset()
-            surface.mapper.SetRelativeCoincidentTopologyPolygonOffsetParameters(2.0, 4.0)
-            curves = [level_set_segments(mesh, values, c) for c in (*levels, *([0.0] if nodal else []))]
-            segments = np.concatenate([c for c in curves if c.size] or [np.zeros((0, 2, 3))])
-            if segments.size:
-                pts = segments.reshape(-1, 3)
-                lines = np.column_stack([np.full(len(segments), 2), np.arange(0, len(pts), 2), np.arange(1, len(pts), 2)])
-                plotter.add_mesh(pv.PolyData(pts, lines=lines.ravel()), color=line_color,
-                                 line_width=max(2.0, width / 400), render_lines_as_tubes=False)
-        if title:
-            plotter.add_text(title, position="upper_left", font_size=max(8, width // 64), color="black")
-        pos, focal, up = _camera(mesh, camera)
-        plotter.camera_position = [tuple(pos), tuple(focal), tuple(up)]
-        plotter.camera.view_angle = 30.0
-        image = np.asarray(plotter.screenshot(return_img=True))[:, :, :3].copy()
-    finally:
-        plotter.close()
+    width, height = _check_size(size)
+    fs = _font_size(width, height)
+    scale = None if values is None or is_colour else _scale(display_transform(values, display), colormap, clim, display)
+    head = _canvas.text_block(title, int(fs * 1.15), width) if title else None
+    view_h = height - (head.height if head else 0)
+    bar = None
+    if scale is not None and colorbar:
+        label = _default_label(display) if colorbar_label is None else colorbar_label
+        bar = _canvas.colorbar_image(scale, label, length=view_h, size=fs)
+    view_w = width - (bar.width if bar else 0)
+    if view_w < 16 or view_h < 16:
+        raise OptionError(f"size {size} leaves no room for the view beside its title and colour bar")
+    with _Views((view_w, view_h), background) as views:
+        view = views.draw(mesh, values, is_colour, scale=scale, display=display, camera=camera, shading=shading,
+                          wireframe=wireframe, levels=levels, nodal=nodal, line_color=line_color)
+    canvas = Image.new("RGB", (width, height), background)
+    canvas.paste(Image.fromarray(view), (0, height - view_h))
+    if head is not None:
+        canvas.paste(head, (0, 0))
+    if bar is not None:
+        canvas.paste(bar, (view_w, height - view_h))
+    image = np.asarray(canvas)
     if path is not None:
         save_png(path, image)
     return image
@@ -248,14 +442,12 @@ def save_png(path: str | os.PathLike[str], image: np.ndarray) -> Path:
     return path
 
 
-def _title_font(ImageFont, size: int):  # noqa: ANN001, ANN202
-    """DejaVu Sans from matplotlib's data (it has Greek: φ, λ), else Pillow's default font."""
-    try:
-        from matplotlib import font_manager
-
-        return ImageFont.truetype(font_manager.findfont("DejaVu Sans", fallback_to_default=True), size)
-    except (ImportError, OSError, ValueError):
-        return ImageFont.load_default(size=size)
+def _per_cell(options: Sequence[Mapping[str, object]] | None, count: int, what: str) -> list[dict[str, object]]:
+    if not options:
+        return [{} for _ in range(count)]
+    if len(options) != count:
+        raise ArrayShapeError(f"{what} has {len(options)} entries for {count}; give one mapping each")
+    return [dict(o) for o in options]
 
 
 def grid(
@@ -264,7 +456,15 @@ def grid(
     *,
     row_titles: Sequence[str] | None = None,
     col_titles: Sequence[str] | None = None,
+    cell_titles: Sequence[Sequence[str | None]] | None = None,
+    title: str | None = None,
+    caption: str | None = None,
+    colorbar: str | None = None,
+    colorbar_label: str | Sequence[str] = "",
+    normalize: bool = False,
     cell_size: tuple[int, int] = (320, 320),
+    row_options: Sequence[Mapping[str, object]] | None = None,
+    column_options: Sequence[Mapping[str, object]] | None = None,
     path: str | os.PathLike[str] | None = None,
     **render_options: object,
 ) -> np.ndarray:
@@ -279,19 +479,41 @@ def grid(
     row_titles, col_titles : sequences of str, optional
         Written left of each row and above each column (e.g. asymmetry levels
         and eigenfunction indices).
+    cell_titles : sequence of sequences of str, optional
+        A label above each cell (``"φ₇, λ₇ = 12.01"``); ``None`` entries stay blank.
+    title, caption : str, optional
+        Written above and below the grid, wrapped to its width.
+    colorbar : {"shared", "rows", "columns", "none"}, optional
+        Scalar fields share one colour scale and one colour bar (``"shared"``,
+        the default when any cell is colour-mapped, drawn right of the grid),
+        or one per row (right of it) or per column (under it); the scale
+        spans the values of all the cells that share it (symmetric about
+        zero when they have both signs) unless ``clim`` fixes it.
+    colorbar_label : str or sequence of str
+        The quantity on the bar (one string, or one per row or column);
+        its meaning belongs here (``"error / the row's 99th percentile"``).
+    normalize : bool
+        Divide each scalar cell by its largest ``|value|`` first, so every
+        cell uses the whole colour range and the bar reads −1 to 1 (say so
+        in its label): for eigenfunctions, whose scale and sign are arbitrary.
+        Level sets (``levels``) are then levels of the divided field.
+    row_options, column_options : sequences of mappings, optional
+        Render options for one row or column, over ``render_options`` (a
+        second camera for the same fields, a row's own ``clim``).
     render_options
         Passed to :func:`render` for every cell (``camera``, ``display``,
-        ``nodal``, ...); colour bars are off unless ``colorbar=True``.
+        ``nodal``, ``colormap``, ``clim``, ...).
 
     Examples
     --------
     >>> from spmorph import shapes
     >>> s = shapes.icosphere(2)
-    >>> img = grid(s, [[s.vertices[:, 0], s.vertices[:, 1]]], col_titles=["x", "y"], cell_size=(96, 96))
+    >>> img = grid(s, [[s.vertices[:, 0], s.vertices[:, 1]]], col_titles=["x", "y"], cell_size=(96, 96),
+    ...            colorbar_label="coordinate")
     >>> img.shape[1] >= 2 * 96
     True
     """
-    from PIL import Image, ImageDraw, ImageFont
+    from PIL import Image
 
     rows = [list(r) for r in fields]
     if not rows or not all(rows):
@@ -299,25 +521,113 @@ def grid(
     mesh_list = [meshes] * len(rows) if isinstance(meshes, TriMesh) else list(meshes)
     if len(mesh_list) != len(rows):
         raise ArrayShapeError(f"{len(rows)} rows of fields but {len(mesh_list)} meshes")
-    n_cols = max(len(r) for r in rows)
-    w, h = (int(s) for s in cell_size)
-    pad_left = 0 if not row_titles else max(60, w // 3)
-    pad_top = 0 if not col_titles else max(24, h // 8)
-    canvas = Image.new("RGB", (pad_left + n_cols * w, pad_top + len(rows) * h), "white")
-    draw = ImageDraw.Draw(canvas)
-    font = _title_font(ImageFont, max(12, min(w, h) // 14))
-    render_options.setdefault("colorbar", False)
+    n_rows, n_cols = len(rows), max(len(r) for r in rows)
+    w, h = _check_size(cell_size, "cell_size")
+    legacy = render_options.pop("colorbar", None)  # render's per-picture switch: here one bar for the grid
+    if colorbar is None:
+        colorbar = "none" if legacy is False else "shared"
+    check_choice("colorbar", colorbar, ("shared", "rows", "columns", "none"))
+    by_row = _per_cell(row_options, n_rows, "row_options")
+    by_col = _per_cell(column_options, n_cols, "column_options")
+    allowed = {"camera", "colormap", "clim", "display", "shading", "wireframe", "levels", "nodal", "background",
+               "line_color"}
+    unknown = sorted({k for o in (render_options, *by_row, *by_col) for k in o} - allowed)
+    if unknown:
+        raise OptionError(f"unknown render options {unknown}; use {sorted(allowed)}")
+
+    cells: dict[tuple[int, int], tuple[FloatArray | None, bool, dict[str, object]]] = {}
     for r, (mesh, row) in enumerate(zip(mesh_list, rows, strict=True)):
-        for c, field in enumerate(row):
-            if field is None:
+        for c, f in enumerate(row):
+            if f is None:
                 continue
-            cell = render(mesh, field, size=(w, h), **render_options)  # type: ignore[arg-type]
-            canvas.paste(Image.fromarray(cell), (pad_left + c * w, pad_top + r * h))
-        if row_titles:
-            draw.text((6, pad_top + r * h + h // 2), str(row_titles[r]), fill="black", font=font, anchor="lm")
-    if col_titles:
-        for c, t in enumerate(col_titles):
-            draw.text((pad_left + c * w + w // 2, pad_top // 2), str(t), fill="black", font=font, anchor="mm")
+            values, is_colour = _field(mesh, f)
+            if normalize and values is not None and not is_colour:
+                values = values / (float(np.max(np.abs(values))) or 1.0)
+            options = {"camera": "auto", "display": "linear", **render_options, **by_row[r], **by_col[c]}
+            check_choice("display", options["display"], DISPLAYS)
+            cells[(r, c)] = (values, is_colour, options)
+    scalar = {k: v for k, v in cells.items() if v[0] is not None and not v[1]}
+    if not scalar:
+        colorbar = "none"
+
+    def group(key: tuple[int, int]) -> int:
+        return {"shared": 0, "rows": key[0], "columns": key[1]}.get(str(colorbar), key[0] * n_cols + key[1])
+
+    scales: dict[int, _canvas.Scale] = {}
+    for g in sorted({group(k) for k in scalar}):
+        members = [v for k, v in scalar.items() if group(k) == g]
+        shown = np.concatenate([display_transform(v[0], str(v[2]["display"])) for v in members])  # type: ignore[arg-type]
+        first = members[0][2]
+        scales[g] = _scale(shown, first.get("colormap"), first.get("clim"), str(first["display"]))  # type: ignore[arg-type]
+
+    n_bars = {"shared": 1, "rows": n_rows, "columns": n_cols}.get(str(colorbar), 0)
+    if n_bars:
+        labels = [colorbar_label] * n_bars if isinstance(colorbar_label, str) else [str(t) for t in colorbar_label]
+        if len(labels) != n_bars:
+            raise ArrayShapeError(f"colorbar_label has {len(labels)} labels for {n_bars} colour bars ({colorbar})")
+    if cell_titles is not None and (len(cell_titles) != n_rows or any(len(t) > n_cols for t in cell_titles)):
+        raise ArrayShapeError(f"cell_titles must have {n_rows} rows of at most {n_cols} labels")
+
+    fs = _font_size(w, h)
+    # the pieces, then the layout: [title] [column titles] rows of [row title | cell titles over cells | bar]
+    # [column bars] [caption]
+    room = max(60, int(w * 0.45))
+    pad_left = max((int(max(_canvas.text_width(line, fs) for line in _canvas.wrap(str(t), fs, room - 8))) + 12
+                    for t in row_titles or ()), default=0)
+    row_heads = [_canvas.text_block(str(t), fs, pad_left, align="left") for t in row_titles or ()]
+    col_heads = [_canvas.text_block(str(t), fs, w, max_lines=3) for t in col_titles or ()]
+    col_head_h = max((im.height for im in col_heads), default=0)
+    cell_head_h = 0
+    if cell_titles is not None:
+        cell_head_h = max((_canvas.text_block(str(t), fs, w, max_lines=2).height
+                           for row in cell_titles for t in row if t), default=0)
+    row_h = cell_head_h + h
+    bars: dict[int, Image.Image] = {}
+    if colorbar == "shared":
+        bars[0] = _canvas.colorbar_image(scales[0], labels[0], length=n_rows * row_h, size=fs)
+    elif colorbar == "rows":
+        bars = {g: _canvas.colorbar_image(scales[g], labels[g], length=row_h, size=fs) for g in scales}
+    elif colorbar == "columns":
+        bars = {g: _canvas.colorbar_image(scales[g], labels[g], length=w, size=fs, vertical=False) for g in scales}
+    bar_w = max((b.width for b in bars.values()), default=0) if colorbar in ("shared", "rows") else 0
+    bar_h = max((b.height for b in bars.values()), default=0) if colorbar == "columns" else 0
+    body_w = pad_left + n_cols * w + bar_w
+    head = _canvas.text_block(title, int(fs * 1.25), body_w) if title else None
+    foot = _canvas.text_block(caption, max(10, int(fs * 0.9)), body_w, align="left") if caption else None
+    top = (head.height if head else 0) + col_head_h
+    canvas = Image.new("RGB", (body_w, top + n_rows * row_h + bar_h + (foot.height if foot else 0)), "white")
+    if head:
+        canvas.paste(head, (0, 0))
+    for c, im in enumerate(col_heads):
+        canvas.paste(im, (pad_left + c * w, top - col_head_h + (col_head_h - im.height)))
+    with _Views((w, h)) as views:
+        for (r, c), (values, is_colour, options) in cells.items():
+            g = group((r, c))
+            view = views.draw(
+                mesh_list[r], values, is_colour, scale=scales.get(g), display=str(options["display"]),
+                camera=options["camera"], shading=str(options.get("shading", "smooth")),  # type: ignore[arg-type]
+                wireframe=bool(options.get("wireframe", False)), levels=tuple(options.get("levels", ())),  # type: ignore[arg-type]
+                nodal=bool(options.get("nodal", False)), line_color=str(options.get("line_color", "black")))
+            canvas.paste(Image.fromarray(view), (pad_left + c * w, top + r * row_h + cell_head_h))
+    if cell_titles is not None:
+        for r, row in enumerate(cell_titles):
+            for c, t in enumerate(row):
+                if t:
+                    im = _canvas.text_block(str(t), fs, w, max_lines=2)
+                    canvas.paste(im, (pad_left + c * w, top + r * row_h + (cell_head_h - im.height)))
+    for r, im in enumerate(row_heads):
+        canvas.paste(im, (2, top + r * row_h + cell_head_h + (h - im.height) // 2))
+    x_bar = pad_left + n_cols * w
+    if colorbar == "shared":
+        canvas.paste(bars[0], (x_bar, top + (n_rows * row_h - bars[0].height) // 2))
+    elif colorbar == "rows":
+        for g, b in bars.items():
+            canvas.paste(b, (x_bar, top + g * row_h))
+    elif colorbar == "columns":
+        for g, b in bars.items():
+            canvas.paste(b, (pad_left + g * w, top + n_rows * row_h))
+    if foot:
+        canvas.paste(foot, (0, canvas.height - foot.height))
     image = np.asarray(canvas)
     if path is not None:
         save_png(path, image)
