@@ -332,3 +332,11 @@ def test_browser_loads_100k_faces_20_fields(
         v.check_clean()
     finally:
         v.close()
+
+
+def test_caption_is_shown_escaped_under_the_title(sphere: TriMesh) -> None:
+    page = viewer_html(sphere, {"z": sphere.vertices[:, 2]}, title="t", caption="φ₁ <b>bold</b> & more")
+    assert '<p id="caption">φ₁ &lt;b&gt;bold&lt;/b&gt; &amp; more</p>' in page
+    assert 'id="caption"' not in viewer_html(sphere, {"z": sphere.vertices[:, 2]})
+    with pytest.raises(OptionError, match="caption must be a string"):
+        viewer_html(sphere, {"z": sphere.vertices[:, 2]}, caption=3)  # type: ignore[arg-type]

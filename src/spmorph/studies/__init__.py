@@ -15,7 +15,11 @@ from .results import (
     StudyResult,
     Table,
     ViewerSpec,
+    figure_problems,
+    line_panels,
     markdown_table,
+    mode_label,
+    subscript,
 )
 
 __all__ = [
@@ -29,6 +33,10 @@ __all__ = [
     "ViewerSpec",
     "FigureSpec",
     "markdown_table",
+    "figure_problems",
+    "line_panels",
+    "mode_label",
+    "subscript",
     "Claim",
     "claims_table",
     "claims_markdown",

@@ -31,7 +31,38 @@ __all__ = [
     "FigureSpec",
     "StudyResult",
     "markdown_table",
+    "figure_problems",
+    "line_panels",
+    "MAX_SERIES_PER_AXES",
+    "COLORBARS",
+    "subscript",
+    "mode_label",
 ]
+
+_SUBSCRIPTS = str.maketrans("0123456789-+=()", "₀₁₂₃₄₅₆₇₈₉₋₊₌₍₎")
+
+MAX_SERIES_PER_AXES = 8
+"""More series than this on one axes cannot be told apart: use small multiples (``Series.panel``)."""
+
+COLORBARS: tuple[str, ...] = ("shared", "rows", "columns", "none")
+"""Where a :class:`MeshFigure` draws its colour bars: one for the grid, one per row or column, or none."""
+
+
+def subscript(value: object) -> str:
+    """``subscript(12)`` is ``"₁₂"``: indices of labels such as ``φ₁₂``."""
+    return str(value).translate(_SUBSCRIPTS)
+
+
+def mode_label(index: int, eigenvalue: float | None = None, *, digits: int = 4) -> str:
+    """The panel label of eigenfunction ``index``: ``"φ₇, λ₇ = 12.01"`` (or ``"φ₇"`` without an eigenvalue).
+
+    Examples
+    --------
+    >>> mode_label(7, 12.0137)
+    'φ₇, λ₇ = 12.01'
+    """
+    i = subscript(index)
+    return f"φ{i}" if eigenvalue is None else f"φ{i}, λ{i} = {eigenvalue:.{digits}g}"
 
 
 @dataclass(frozen=True)
@@ -89,27 +120,49 @@ class Table:
 
 @dataclass(frozen=True)
 class Series:
-    """One curve of a :class:`LineFigure`."""
+    """One curve of a :class:`LineFigure`.
+
+    Series that share a ``label`` share a style (colour, marker, line style)
+    and one legend entry: a family of curves (the eigenvalues of one method)
+    reads as one thing.  ``marker``, ``linestyle`` and ``color`` left at
+    ``None`` are chosen by the drawing so that no two labels look alike.
+    ``panel`` puts the series on its own axes of a row of small multiples
+    (the axes are titled with it and share their scales); ``point_labels``
+    writes a name beside each point.
+    """
 
     label: str
     x: FloatArray
     y: FloatArray
-    marker: str = "o"
-    linestyle: str = "-"
+    marker: str | None = None
+    linestyle: str | None = None
     drawstyle: str = "default"
     """matplotlib's drawstyle: ``"steps-mid"`` draws eigenvalue staircases."""
+    color: str | None = None
+    panel: str = ""
+    point_labels: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         x, y = np.asarray(self.x, dtype=np.float64), np.asarray(self.y, dtype=np.float64)
         if x.shape != y.shape or x.ndim != 1:
             raise ArrayShapeError(f"series {self.label!r}: x and y must be 1-D of one length; got {x.shape}, {y.shape}")
+        if self.point_labels and len(self.point_labels) != x.size:
+            raise ArrayShapeError(f"series {self.label!r}: {len(self.point_labels)} point labels for {x.size} points")
         object.__setattr__(self, "x", x)
         object.__setattr__(self, "y", y)
+        object.__setattr__(self, "point_labels", tuple(str(t) for t in self.point_labels))
 
 
 @dataclass(frozen=True)
 class LineFigure:
-    """Curves on one axis (``<name>.png``); ``reference_slopes`` draws O(x^p) guides on log–log axes."""
+    """Curves on one axis, or on a row of small multiples (``<name>.png``).
+
+    ``reference_slopes`` draws ``C·x^p`` guides on log–log axes, labelled by
+    ``reference_labels`` (default ``O(h^p)``; say ``O(ē)`` when x is an edge
+    length).  ``aspect="equal"`` draws one unit alike on both axes, where
+    distances matter (an embedding).  ``tables`` names the tables the figure
+    is drawn from (``<table>.csv``).
+    """
 
     name: str
     title: str
@@ -120,6 +173,14 @@ class LineFigure:
     logy: bool = False
     reference_slopes: tuple[float, ...] = ()
     caption: str = ""
+    reference_labels: tuple[str, ...] = ()
+    aspect: str = "auto"
+    tables: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        if self.reference_labels and len(self.reference_labels) != len(self.reference_slopes):
+            raise ArrayShapeError(f"figure {self.name!r}: {len(self.reference_labels)} reference labels for "
+                                  f"{len(self.reference_slopes)} reference slopes")
 
 
 @dataclass(frozen=True)
@@ -129,7 +190,13 @@ class MeshFigure:
     A field is ``(n,)`` scalars or ``(n, 3)`` colours in [0, 1] (for a
     mesh's own colours pass ``mesh.colors[:, :3]``); ``None`` leaves the
     cell blank.  ``render_options`` go to :func:`spmorph.viz.render`
-    (``camera``, ``clim``, ``colormap``, ``nodal``, ...).
+    (``camera``, ``clim``, ``colormap``, ``nodal``, ...); ``row_options[r]``
+    and ``column_options[c]`` override them for one row or column (a
+    second camera, a row's own colour limits).  ``cell_titles[r][c]`` labels
+    one cell (``φ₇, λ₇ = 12.01``).  Scalar fields share colour scales and
+    colour bars as ``colorbar`` says (:data:`COLORBARS`): one for the grid
+    (``colorbar_label`` a string), one per row or per column (a label each).
+    ``tables`` names the tables the figure shows (``<table>.csv``).
     """
 
     name: str
@@ -141,10 +208,25 @@ class MeshFigure:
     cell_size: tuple[int, int] = (280, 280)
     render_options: Mapping[str, object] = field(default_factory=dict)
     caption: str = ""
+    cell_titles: tuple[tuple[str | None, ...], ...] | None = None
+    colorbar: str = "shared"
+    colorbar_label: str | tuple[str, ...] = ""
+    normalize: bool = False
+    """Divide each scalar cell by its largest ``|value|`` (eigenfunctions: arbitrary scale and sign)."""
+    row_options: tuple[Mapping[str, object], ...] = ()
+    column_options: tuple[Mapping[str, object], ...] = ()
+    tables: tuple[str, ...] = ()
 
     def __post_init__(self) -> None:
         if len(self.meshes) not in (1, len(self.fields)):
             raise ArrayShapeError(f"figure {self.name!r}: {len(self.fields)} rows but {len(self.meshes)} meshes")
+        if self.colorbar not in COLORBARS:
+            raise ArrayShapeError(f"figure {self.name!r}: colorbar must be one of {COLORBARS}; got {self.colorbar!r}")
+
+    @property
+    def has_scalar_fields(self) -> bool:
+        """Whether any cell is colour-mapped (an ``(n,)`` field), so needs a colour bar."""
+        return any(f is not None and np.ndim(f) == 1 for row in self.fields for f in row)
 
 
 @dataclass(frozen=True)
@@ -164,6 +246,7 @@ class ContourFigure:
     scale: str = "log"
     """Colour scale of the levels: ``"log"`` (positive levels) or ``"linear"``."""
     caption: str = ""
+    tables: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -177,6 +260,8 @@ class BarFigure:
     ylabel: str = ""
     logy: bool = False
     caption: str = ""
+    xlabel: str = ""
+    tables: tuple[str, ...] = ()
 
 
 @dataclass(frozen=True)
@@ -188,6 +273,7 @@ class ViewerSpec:
     mesh: TriMesh
     fields: Mapping[str, FloatArray]
     caption: str = ""
+    tables: tuple[str, ...] = ()
 
 
 FigureSpec: TypeAlias = LineFigure | MeshFigure | ContourFigure | BarFigure | ViewerSpec
@@ -245,3 +331,74 @@ def markdown_table(header: Sequence[str], rows: Sequence[Sequence[object]], *, f
     lines = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     lines += ["| " + " | ".join(cell(v) for v in row) + " |" for row in rows]
     return "\n".join(lines)
+
+
+def line_panels(spec: LineFigure) -> list[tuple[str, list[Series]]]:
+    """The axes of a line figure: ``(panel name, its series)`` in the order the panels first appear."""
+    panels: dict[str, list[Series]] = {}
+    for s in spec.series:
+        panels.setdefault(s.panel, []).append(s)
+    return list(panels.items())
+
+
+def _labels_of(series: Sequence[Series]) -> list[str]:
+    return list(dict.fromkeys(s.label for s in series))
+
+
+def figure_problems(spec: FigureSpec) -> list[str]:
+    """What keeps a figure from being read on its own; empty when nothing does.
+
+    A figure needs a title, a caption that says what is shown and how to
+    read it, labelled axes (or a labelled colour bar for every colour-mapped
+    render), and at most :data:`MAX_SERIES_PER_AXES` distinguishable series
+    per axes, each labelled when there are several.
+
+    Examples
+    --------
+    >>> figure_problems(LineFigure("f", "", "x", "", (Series("a", [1], [2]),)))
+    ['f: no title', 'f: no caption', 'f: no y label']
+    """
+    name = spec.name
+    problems: list[str] = []
+
+    def need(text: object, what: str) -> None:
+        if not str(text or "").strip():
+            problems.append(f"{name}: no {what}")
+
+    need(spec.title, "title")
+    if not str(spec.caption or "").strip():
+        problems.append(f"{name}: no caption")
+    elif len(spec.caption.strip()) < 40:
+        problems.append(f"{name}: the caption {spec.caption!r} is too short to say what is shown and how to read it")
+    if isinstance(spec, LineFigure):
+        need(spec.xlabel, "x label")
+        need(spec.ylabel, "y label")
+        for panel, series in line_panels(spec):
+            labels = _labels_of(series)
+            where = f" (panel {panel!r})" if panel else ""
+            if len(labels) > MAX_SERIES_PER_AXES:
+                problems.append(f"{name}: {len(labels)} series on one axes{where}, more than "
+                                f"{MAX_SERIES_PER_AXES}; split them into panels (Series.panel)")
+            if len(labels) > 1 and "" in labels:
+                problems.append(f"{name}: an unlabelled series among {len(labels)}{where}")
+    elif isinstance(spec, ContourFigure):
+        need(spec.xlabel, "x label")
+        need(spec.ylabel, "y label")
+        need(spec.colorbar_label, "colour bar label")
+    elif isinstance(spec, BarFigure):
+        need(spec.ylabel, "y label")
+        if len(spec.groups) > MAX_SERIES_PER_AXES:
+            problems.append(f"{name}: {len(spec.groups)} bar groups, more than {MAX_SERIES_PER_AXES}")
+        if len(spec.groups) > 1 and any(not str(k).strip() for k in spec.groups):
+            problems.append(f"{name}: an unlabelled bar group")
+    elif isinstance(spec, MeshFigure) and spec.has_scalar_fields:
+        labels = spec.colorbar_label
+        count = {"shared": 1, "rows": len(spec.fields), "columns": max(len(r) for r in spec.fields)}.get(spec.colorbar)
+        if count is None:
+            problems.append(f"{name}: colour-mapped renders without a colour bar (colorbar='none')")
+        elif spec.colorbar == "shared":
+            if not isinstance(labels, str) or not labels.strip():
+                problems.append(f"{name}: the shared colour bar has no label (colorbar_label)")
+        elif isinstance(labels, str) or len(labels) != count or not all(str(t).strip() for t in labels):
+            problems.append(f"{name}: one colour bar per {spec.colorbar[:-1]} needs {count} labels; got {labels!r}")
+    return problems

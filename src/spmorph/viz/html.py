@@ -154,6 +154,7 @@ def viewer_html(
     fields: Mapping[str, npt.ArrayLike],
     *,
     title: str = "spmorph",
+    caption: str = "",
     colormap: ViewerColormap = "auto",
     max_faces: int | None = None,
 ) -> str:
@@ -180,6 +181,8 @@ def viewer_html(
         or, without them, a plain grey surface (as a field ``"surface"``).
     title : str, default "spmorph"
         Page title, shown above the view.
+    caption : str, optional
+        What the page shows and how to read it, under the title.
     colormap : {"auto", "sequential", "diverging"}, default "auto"
         Colour ramp of the scalar fields.  ``"diverging"`` (blue, near-white,
         red) is centred at zero, over ``[-a, a]`` with ``a`` the largest
@@ -246,6 +249,8 @@ def viewer_html(
         )
     if not isinstance(title, str):
         raise OptionError(f"title must be a string; got {type(title).__name__}")
+    if not isinstance(caption, str):
+        raise OptionError(f"caption must be a string; got {type(caption).__name__}")
     check_choice("colormap", colormap, COLORMAPS)
     if max_faces is not None:
         if isinstance(max_faces, bool) or not isinstance(max_faces, int | np.integer) or max_faces < 1:
@@ -291,6 +296,7 @@ def viewer_html(
     )
     page = _TEMPLATE.format(
         title=html.escape(title),
+        caption=(f'<p id="caption">{html.escape(caption)}</p>' if caption else ""),
         options=options,
         info=f"{n:,} vertices, {mesh.n_faces:,} faces",
         background="rgb({},{},{})".format(*_BACKGROUND),
@@ -311,7 +317,7 @@ def write_viewer(path: str | Path, mesh: TriMesh, fields: Mapping[str, npt.Array
     mesh, fields
         As for :func:`viewer_html`.
     **kw
-        ``title``, ``colormap`` and ``max_faces``, as for :func:`viewer_html`.
+        ``title``, ``caption``, ``colormap`` and ``max_faces``, as for :func:`viewer_html`.
 
     Returns
     -------
@@ -356,6 +362,7 @@ body {{ display: flex; flex-direction: column; }}
 #info {{ color: #666; font-size: 12px; margin-left: auto; }}
 #view {{ flex: 1 1 0; width: 100%; min-height: 0; display: block; touch-action: none; cursor: grab; }}
 #message {{ padding: 16px; color: #a00; }}
+#caption {{ margin: 0; padding: 4px 12px 6px; background: #fff; border-bottom: 1px solid #ddd; font-size: 13px; }}
 </style>
 </head>
 <body>
@@ -367,6 +374,7 @@ body {{ display: flex; flex-direction: column; }}
 <div id="cb-labels"><span id="cb-min"></span><span id="cb-mid"></span><span id="cb-max"></span></div></div>
 <span id="info">{info} &middot; drag to rotate, scroll to zoom, double-click to reset</span>
 </div>
+{caption}
 <div id="message" hidden></div>
 <canvas id="view"></canvas>
 <script type="application/json" id="spmorph-data">{payload}</script>

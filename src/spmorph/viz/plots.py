@@ -43,6 +43,8 @@ __all__ = [
     "staircase_plot",
     "NORMALIZATIONS",
     "DEFAULT_ERROR_LEVELS",
+    "reference_lines",
+    "slope_label",
 ]
 
 Normalization = Literal["none", "mass", "area", "first"]
@@ -211,6 +213,27 @@ def _integer_ticks(axis: object) -> None:
     axis.set_major_locator(MaxNLocator(integer=True))  # type: ignore[attr-defined]
 
 
+def reference_lines(ax: Axes, xs: Sequence[FloatArray], curves: Sequence[FloatArray], slopes: Sequence[float],
+                    labels: Sequence[str]) -> None:
+    """Grey ``C · xˢ`` guides over the x range, anchored at half the first curve's error at its finer end.
+
+    The finer end is the end where that curve's error is smaller, so the
+    asymptotic rate is compared where it matters.  Each line has
+    ``gid="reference-slope"``.
+    """
+    lo = min(float(x.min()) for x in xs)
+    hi = max(float(x.max()) for x in xs)
+    if not hi > lo:
+        return
+    x0, e0 = xs[0], curves[0]
+    fine = int(np.argmin(x0)) if e0[np.argmin(x0)] <= e0[np.argmax(x0)] else int(np.argmax(x0))
+    xa, ya = float(x0[fine]), 0.5 * float(e0[fine])
+    for j, (s, name) in enumerate(zip(slopes, labels, strict=True)):
+        xr = np.array([lo, hi])
+        ax.plot(xr, ya * (xr / xa) ** s, color="0.4", linewidth=1.0,
+                linestyle=_REFERENCE_STYLES[j % len(_REFERENCE_STYLES)], label=name, gid="reference-slope")
+
+
 # -- the plots ------------------------------------------------------------------
 def spectrum_plot(
     spectra: object,
@@ -295,14 +318,14 @@ def spectrum_plot(
     return _finish(fig, ax, title, path)
 
 
-def _slope_label(slope: float) -> str:
-    """``O(h)``, ``O(h²)``, ``O(h⁻¹)``, ``O(1)``; mathtext ``O(h^{1.5})`` for a fraction."""
+def slope_label(slope: float, variable: str = "h") -> str:
+    """``O(h)``, ``O(h²)``, ``O(h⁻¹)``, ``O(1)``; mathtext ``O(h^{1.5})`` for a fraction (``variable`` replaces h)."""
     if slope == int(slope):
         s = int(slope)
         if s == 0:
             return "O(1)"
-        return "O(h)" if s == 1 else f"O(h{str(s).translate(_SUPERSCRIPTS)})"
-    return rf"$O(h^{{{slope:g}}})$"
+        return f"O({variable})" if s == 1 else f"O({variable}{str(s).translate(_SUPERSCRIPTS)})"
+    return rf"$O({variable}^{{{slope:g}}})$"
 
 
 def error_plot(
@@ -401,7 +424,7 @@ def error_plot(
         if isinstance(s, bool) or not isinstance(s, Real) or not np.isfinite(s):
             raise OptionError(f"reference_slopes must be finite numbers; got {s!r}")
         slopes.append(float(s))
-    ref_names = _labels("reference_labels", reference_labels, [_slope_label(s) for s in slopes])
+    ref_names = _labels("reference_labels", reference_labels, [slope_label(s) for s in slopes])
 
     fig = _figure(figsize, dpi)
     from matplotlib.ticker import NullFormatter
@@ -412,22 +435,11 @@ def error_plot(
     if loglog:
         ax.set_xscale("log")
         ax.set_yscale("log")
-        lo = min(float(x.min()) for x in xs)
-        hi = max(float(x.max()) for x in xs)
-        x0, e0 = xs[0], curves[0]
-        fine = int(np.argmin(x0)) if e0[np.argmin(x0)] <= e0[np.argmax(x0)] else int(np.argmax(x0))
-        xa, ya = float(x0[fine]), 0.5 * float(e0[fine])
         ticks = np.unique(np.concatenate(xs))
         if ticks.size <= 8:  # label the parameter values themselves: clearer than crowded minor labels
             ax.set_xticks(ticks, [f"{v:g}" for v in ticks])
             ax.xaxis.set_minor_formatter(NullFormatter())
-        if hi > lo:
-            for j, (s, name) in enumerate(zip(slopes, ref_names, strict=True)):
-                xr = np.array([lo, hi])
-                ax.plot(
-                    xr, ya * (xr / xa) ** s, color="0.4", linewidth=1.0,
-                    linestyle=_REFERENCE_STYLES[j % len(_REFERENCE_STYLES)], label=name, gid="reference-slope",
-                )
+        reference_lines(ax, xs, curves, slopes, ref_names)
     ax.set_xlabel(str(xlabel))
     ax.set_ylabel(str(ylabel))
     ax.grid(True, which="major", alpha=0.3)
