@@ -477,39 +477,67 @@ def _best(r: _MeshErrors, a: int, k: int = 0, norm: int = 0) -> tuple[int, float
 def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErrors], sizes: Sequence[int],
              cfg: AccuracyConfig, optimal: Table, h_fit: Table) -> tuple[LineFigure | MeshFigure, ...]:
     figs: list[LineFigure | MeshFigure] = []
+    error_label = "‖Δf − Δ_h f‖ / ‖Δf‖ (dimensionless)"
+    h_label = "heat-kernel time h (length², unit sphere)"
     # error maps (the report's figure 4): cotan and the heat operators at their best h, one row per discretization,
-    # each row divided by the 99th percentile of its heat-voronoi error (the scale in the row title)
-    rows, meshes, row_titles = [], [], []
-    for kind, r in main.items():
+    # each seen from the equator and from a pole (where the latitude-longitude sphere's slivers meet); one colour
+    # scale per row, topped at the 99th percentile of its heat-voronoi error
+    rows, meshes, row_scales = [], [], []
+    for r in main.values():
         fields = [r.cotan_field] + [r.heat_fields[a, _best(r, a)[0]] for a in range(2)]
         top = float(np.percentile(fields[2], 99)) or 1.0
-        rows.append(tuple(np.minimum(f / top, 1.0) for f in fields))
+        rows.append(tuple(f for f in fields for _ in range(2)))
         meshes.append(r.mesh)
-        row_titles.append(f"{kind}\n1 = {top:.2g}")
-    figs.append(MeshFigure("error_maps", "|Δf − Δ_h f| for f = x² (heat operators at their best h)", tuple(meshes),
-                           tuple(rows), row_titles=tuple(row_titles), col_titles=OPERATORS,
-                           cell_size=(cfg.map_cell, cfg.map_cell),
-                           render_options={"clim": (0.0, 1.0), "colormap": "viridis"},
-                           caption="pointwise absolute error, each row divided by the 99th percentile of its "
-                                   "heat-voronoi error (the value under the row name) and clipped at 1"))
+        row_scales.append(top)
+    views = ({"camera": {"direction": (1.0, 0.35, 0.0), "view_up": (0.0, 0.0, 1.0)}},
+             {"camera": {"direction": (0.0, 0.0, 1.0), "view_up": (0.0, 1.0, 0.0)}})
+    figs.append(MeshFigure(
+        "error_maps", "Pointwise error |Δf − Δ_h f| of f = x² on four unit-sphere discretizations", tuple(meshes),
+        tuple(rows), row_titles=tuple(main), col_titles=tuple(f"{op}, {v}" for op in OPERATORS
+                                                               for v in ("equator", "north pole")),
+        cell_size=(cfg.map_cell, cfg.map_cell), render_options={"colormap": "viridis"},
+        row_options=tuple({"clim": (0.0, top)} for top in row_scales), column_options=views * len(OPERATORS),
+        colorbar="rows", colorbar_label=tuple(f"|Δf − Δ_h f|, {kind}" for kind in main),
+        caption="Each row is one discretization of the unit sphere, each pair of columns one operator (the heat "
+                "operators at the h of their smallest error), seen from the equator (z up) and from the north "
+                "pole. Colour: the absolute error of Δ_h x² against the exact 2 − 6x² at each vertex, on the "
+                "row's scale (right), which tops out at the 99th percentile of the row's heat-voronoi error: "
+                "brighter is worse, and values above it are drawn at the top colour.",
+        tables=("errors",)))
     # error against h on each discretization (both norms), the report's figures 5 and 7
     for kind, r in main.items():
         series = []
         for a, op in enumerate(_HEAT):
-            series.append(Series(f"{op} (vertex sum)", r.h_values, r.heat[a, :, 0, 0]))
-            series.append(Series(f"{op} (area-weighted)", r.h_values, r.heat[a, :, 0, 1], marker="s", linestyle="--"))
+            series.append(Series(f"{op} (vertex sum)", r.h_values, r.heat[a, :, 0, 0], linestyle="-"))
+            series.append(Series(f"{op} (area-weighted)", r.h_values, r.heat[a, :, 0, 1], linestyle="--"))
         flat = np.array([r.h_values[0], r.h_values[-1]])
-        series.append(Series("cotan (vertex sum)", flat, np.full(2, r.cotan[0, 0]), marker="", linestyle=":"))
-        series.append(Series("cotan (area-weighted)", flat, np.full(2, r.cotan[0, 1]), marker="", linestyle="-."))
-        figs.append(LineFigure(f"error_vs_h_{kind}", f"Normalized L2 error of Δx², {kind} sphere ({r.mesh.n_vertices} vertices)",
-                               "h", "‖Δf − Δ_h f‖ / ‖Δf‖", tuple(series), logx=True, logy=True))
-    # per density (figure 5): heat solid, heat-voronoi dashed
+        series.append(Series("cotan (vertex sum)", flat, np.full(2, r.cotan[0, 0]), marker="", linestyle="-"))
+        series.append(Series("cotan (area-weighted)", flat, np.full(2, r.cotan[0, 1]), marker="", linestyle="--"))
+        figs.append(LineFigure(
+            f"error_vs_h_{kind}", f"Relative L2 error of Δx² against h, {kind} sphere ({r.mesh.n_vertices} vertices)",
+            h_label, error_label, tuple(series), logx=True, logy=True,
+            caption="Error of the heat operators (markers) against their time parameter h, in the vertex-sum norm "
+                    "(solid) and the area-weighted norm (dashed); the cotan Laplacian has no h and is the flat line "
+                    "of its colour. The minimum of a curve is that operator's best h on this mesh.",
+            tables=("errors",)))
+    # per density (figure 5): one panel per point count, cotan beside the heat operators
     for kind in cfg.density_kinds:
-        series = tuple(Series(f"{op}, n = {n}", sweep[(kind, n)].h_values, sweep[(kind, n)].heat[a, :, 0, 0],
-                              marker="o" if a == 0 else "s", linestyle="-" if a == 0 else "--")
-                       for a, op in enumerate(_HEAT) for n in sizes)
-        figs.append(LineFigure(f"density_{kind}", f"Heat operators on {kind} spheres: error of Δx² against h per density",
-                               "h", "‖Δf − Δ_h f‖ / ‖Δf‖ (vertex sum)", series, logx=True, logy=True))
+        series = []
+        for n in sizes:
+            run = sweep[(kind, n)]
+            panel = f"n = {n}"
+            for a, op in enumerate(_HEAT):
+                series.append(Series(op, run.h_values, run.heat[a, :, 0, 0], panel=panel))
+            series.append(Series("cotan (no h)", np.array([run.h_values[0], run.h_values[-1]]),
+                                 np.full(2, run.cotan[0, 0]), marker="", panel=panel))
+        figs.append(LineFigure(
+            f"density_{kind}", f"Error of Δx² against h at each density, {kind} spheres", h_label,
+            error_label + ", vertex sum", tuple(series), logx=True, logy=True,
+            caption=f"One panel per point count n of the {kind} unit sphere (shared axes): the heat operators' "
+                    "error against h beside the cotan Laplacian's (flat: it has no h). The minimum moves to "
+                    "smaller h as n grows; where a heat curve dips below the cotan line, that operator at that h "
+                    "beats cotan.",
+            tables=("density",)))
     # convergence under refinement
     for kind in cfg.density_kinds:
         runs = [sweep[(kind, n)] for n in sizes]
@@ -518,10 +546,15 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
         for a, op in enumerate(_HEAT):
             series.append(Series(f"{op}, default h", e, np.array([r.heat_rule[a, 0, 0] for r in runs])))
             series.append(Series(f"{op}, optimal h", e, np.array([_optimum(r.h_values, r.heat[a, :, 0, 0])[1] for r in runs]),
-                                 marker="s", linestyle="--"))
-        figs.append(LineFigure(f"convergence_{kind}", f"Error of Δx² under refinement, {kind} spheres", "mean edge length ē",
-                               "‖Δf − Δ_h f‖ / ‖Δf‖ (vertex sum)", tuple(series), logx=True, logy=True,
-                               reference_slopes=(1.0, 2.0)))
+                                 linestyle="--"))
+        figs.append(LineFigure(
+            f"convergence_{kind}", f"Error of Δx² under refinement, {kind} spheres", "mean edge length ē (unit sphere)",
+            error_label + ", vertex sum", tuple(series), logx=True, logy=True, reference_slopes=(1.0, 2.0),
+            reference_labels=("O(ē)", "O(ē²)"),
+            caption="Error against the mean edge length ē (finer meshes to the left) for cotan and for the heat "
+                    "operators with the default h rule and with the best h of the sweep (dashed); the grey guides "
+                    "have slopes 1 and 2, so a curve parallel to O(ē²) converges quadratically.",
+            tables=("convergence", "density")))
     # optimal h against the mean edge length
     series = []
     for kind in cfg.density_kinds:
@@ -533,8 +566,13 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
         series.append(Series(f"default rule {DEFAULT_H_FACTOR:g} ē^{DEFAULT_H_EXPONENT:g}", e,
                              DEFAULT_H_FACTOR * e**DEFAULT_H_EXPONENT, marker="", linestyle=":"))
         series.append(Series("ē²", e, e**2, marker="", linestyle="-."))
-        figs.append(LineFigure("optimal_h", "Optimal h against the mean edge length (unit spheres, f = x²)",
-                               "mean edge length ē", "h*", tuple(series), logx=True, logy=True))
+        figs.append(LineFigure(
+            "optimal_h", "Optimal h against the mean edge length (unit spheres, f = x²)",
+            "mean edge length ē (unit sphere)", "optimal heat-kernel time h* (length²)", tuple(series),
+            logx=True, logy=True,
+            caption="The h of the smallest error of Δx² at each density (markers) against the mean edge length, "
+                    "beside the default rule and ē² (lines without markers); a slope of 2 means h* ∝ ē².",
+            tables=("optimal_h", "h_fit")))
     return tuple(figs)
 
 

@@ -47,7 +47,7 @@ from ..geometry.shapes import star_triangulation
 from ..operators import laplacian
 from ..operators.pointcloud import default_radius
 from ..spectral import eigs, principal_angles
-from .results import BarFigure, LineFigure, MeshFigure, Series, StudyResult, Table, markdown_table
+from .results import BarFigure, LineFigure, MeshFigure, Series, StudyResult, Table, markdown_table, mode_label
 
 __all__ = ["EigenspacesConfig", "eigenspaces_study", "cluster_resemblance", "first_order_splitting"]
 
@@ -242,6 +242,7 @@ def eigenspaces_study(config: EigenspacesConfig | None = None, *, progress: Prog
     eigen_meshes: list[TriMesh] = []
     eigen_fields: list[tuple[FloatArray, ...]] = []
     eigen_rows: list[str] = []
+    eigen_titles: list[tuple[str, ...]] = []
     show = [1, 2, 3] + ([4, 5, 6, 7, 8] if cfg.lmax >= 2 else [])
     show = [i for i in show if i < k][: (4 if cfg.quick else 8)]
     for eps in cfg.epsilons:
@@ -274,6 +275,7 @@ def eigenspaces_study(config: EigenspacesConfig | None = None, *, progress: Prog
             eigen_meshes.append(star_triangulation(P))
             eigen_fields.append(tuple(spec.eigenvectors[:, i] for i in show))
             eigen_rows.append(f"ε = {eps:g}")
+            eigen_titles.append(tuple(mode_label(i, float(spec.eigenvalues[i]), digits=3) for i in show))
         tick(f"deformation ε = {eps:g}")
 
     splitting = Table.from_rows("splitting", ("epsilon", "operator", "l", "index", "eigenvalue"), split_rows,
@@ -312,52 +314,83 @@ def eigenspaces_study(config: EigenspacesConfig | None = None, *, progress: Prog
                               f"degree distribution of the Burago graph of {cfg.points} points at ε = {surface_max.epsilon:g}")
     tick("sample and graph")
 
+    error_label = "max over l of |λ / l(l+1) − 1| (dimensionless)"
     figures = [
-        MeshFigure("sampling", f"samples of the deformed sphere (ε = {surface_max.epsilon:g})",
+        MeshFigure("sampling", f"Samples of the deformed sphere (ε = {surface_max.epsilon:g}): measure and degree",
                    (small_mesh, big_mesh),
-                   ((mu_small, degree.astype(float)), (op_big.mass.diagonal(), deg_big.astype(float))),
+                   ((mu_small / mu_small.mean(), degree.astype(float)),
+                    (op_big.mass.diagonal() / op_big.mass.diagonal().mean(), deg_big.astype(float))),
                    row_titles=(f"{cfg.graph_points} points", f"{cfg.points} points"),
                    col_titles=("measure μ (local Voronoi)", "Burago graph degree"), cell_size=(cfg.cell, cfg.cell),
-                   render_options={"colormap": "viridis"},
-                   caption="the points through the triangulation that the convex hull of their directions "
-                           "induces; colour: the measure μ_i and the number of neighbours within ρ"),
+                   render_options={"colormap": "viridis"}, colorbar="columns",
+                   colorbar_label=("μᵢ / mean μ (dimensionless)", "neighbours within ρ"),
+                   caption="The sample points drawn through the triangulation that the convex hull of their "
+                           "directions induces (one row per sample size). Left: each point's measure μᵢ relative to "
+                           "the mean (1 = an even share of the area); right: how many points lie within the graph "
+                           "radius ρ. Even colours mean an even sample.",
+                   tables=("degrees",)),
         MeshFigure("graph", f"{cfg.graph_points} points: triangulation edges and graph degree", (small_mesh,),
                    ((degree.astype(float),),), cell_size=(2 * cfg.cell, 2 * cfg.cell),
-                   render_options={"colormap": "viridis", "wireframe": True, "colorbar": True},
-                   caption="edges of the hull-induced triangulation (the Delaunay neighbours); the ε-graph "
-                           f"joins each point to its {float(degree.mean()):.0f} neighbours within ρ on average"),
-        BarFigure("degree_histogram", "Burago graph degrees",
+                   render_options={"colormap": "viridis", "wireframe": True},
+                   colorbar_label="graph degree (neighbours within ρ)",
+                   caption="Edges of the hull-induced triangulation (the Delaunay neighbours) over the Burago graph "
+                           f"degree; the ε-graph joins each point to its {float(degree.mean()):.0f} neighbours within "
+                           "ρ on average, far more than its Delaunay neighbours.",
+                   tables=("degrees",)),
+        BarFigure("degree_histogram", f"Burago graph degrees ({cfg.points} points)",
                   tuple(f"{int(a)}–{int(b) - 1}" for a, b in zip(bins[:-1], bins[1:], strict=True)),
-                  {"points": [float(c) for c in hist]}, ylabel="points"),
-        LineFigure("convergence_n", f"round sphere: worst relative eigenvalue error, l ≤ {cfg.lmax}",
-                   "points N", "max |λ/l(l+1) − 1|",
+                  {"points": [float(c) for c in hist]}, ylabel="points", xlabel="degree (neighbours within ρ)",
+                  caption="How many sample points have each number of neighbours within the graph radius ρ, at the "
+                          "largest deformation: a narrow peak means the graph treats the points alike.",
+                  tables=("degrees",)),
+        LineFigure("convergence_n", f"Round sphere: worst relative eigenvalue error for l ≤ {cfg.lmax}",
+                   "points N", error_label,
                    tuple(Series(name, np.asarray(cfg.sizes, float), np.asarray(v)) for name, v in worst.items()),
-                   logx=True, logy=True),
-        LineFigure("convergence_rho", f"round sphere, N = {Nmax}: error against ρ", "ρ", "max |λ/l(l+1) − 1|",
+                   logx=True, logy=True,
+                   caption="The largest relative error of the first clusters' eigenvalues against l(l+1) on the "
+                           "round unit sphere, against the number of sample points (more points to the right), "
+                           "for the Burago graph Laplacian and the cotan Laplacian of the same points.",
+                   tables=("convergence_n",)),
+        LineFigure("convergence_rho", f"Round sphere, N = {Nmax}: error against the graph radius ρ",
+                   "graph radius ρ (unit sphere)", error_label,
                    (Series("burago", np.asarray(cfg.rho_factors) * rho0, np.asarray(rho_worst)),), logx=True,
-                   logy=True),
+                   logy=True,
+                   caption="The same worst relative eigenvalue error for the Burago graph Laplacian on one sample "
+                           "as the radius ρ of its neighbourhoods changes: too small a ρ is noisy, too large a ρ "
+                           "smooths the spectrum away.",
+                   tables=("convergence_rho",)),
     ]
     eps_axis = np.asarray(cfg.epsilons, float)
-    series = []
-    for idx in range(k - 1):
-        rows = splitting.where(operator="burago", index=idx + 1)
-        series.append(Series(f"burago {idx + 1}" if idx == 0 else "", eps_axis, rows.column("eigenvalue"),
-                             marker="o", linestyle="-"))
-    for idx in range(k - 1):
-        rows = splitting.where(operator=f"cotan (icosphere {cfg.reference_level})", index=idx + 1)
-        series.append(Series("cotan reference" if idx == 0 else "", eps_axis, rows.column("eigenvalue"),
-                             marker="", linestyle=":"))
-    for idx in range(k - 1):
-        rows = splitting.where(operator="first order", index=idx + 1)
-        series.append(Series("first order" if idx == 0 else "", eps_axis, rows.column("eigenvalue"),
-                             marker="", linestyle="--"))
-    figures.append(LineFigure("splitting", "eigenvalue clusters split as ε grows", "ε", "λ", tuple(series)))
-    figures.append(LineFigure("angles", "largest principal angle to span{Y_lm}", "ε", "degrees",
-                              tuple(Series(f"l = {l}", eps_axis, angles.where(l=l).column("max_angle_deg"))
-                                    for l in range(1, cfg.lmax + 1))))
-    figures.append(MeshFigure("eigenfunctions", "Burago eigenfunctions on the surface", tuple(eigen_meshes),
-                              tuple(eigen_fields), row_titles=tuple(eigen_rows),
-                              col_titles=tuple(f"φ{i}" for i in show), cell_size=(cfg.cell, cfg.cell)))
+    methods = (("burago", "Burago graph Laplacian", "o"),
+               (f"cotan (icosphere {cfg.reference_level})", f"cotan reference (icosphere {cfg.reference_level})", ""),
+               ("first order", "first-order perturbation theory", ""))
+    series = [Series(label, eps_axis, splitting.where(operator=operator, index=idx + 1).column("eigenvalue"),
+                     marker=marker)
+              for operator, label, marker in methods for idx in range(k - 1)]
+    figures.append(LineFigure(
+        "splitting", "Eigenvalue clusters split as the deformation ε grows", "deformation amplitude ε (dimensionless)",
+        "eigenvalue λ (unit sphere: l(l+1) at ε = 0)", tuple(series),
+        caption="Each curve follows one eigenvalue (index 1 = first non-zero) as ε grows; the 2l + 1 eigenvalues "
+                "of the cluster l(l+1) fan out. One colour per method: the Burago graph Laplacian of the sample "
+                "(markers), the cotan Laplacian of a fine icosphere mesh of the same surface, and first-order "
+                "perturbation theory.",
+        tables=("splitting", "first_order")))
+    figures.append(LineFigure(
+        "angles", "Largest principal angle between each cluster and span{Y_lm}",
+        "deformation amplitude ε (dimensionless)", "largest principal angle (degrees)",
+        tuple(Series(f"l = {l}", eps_axis, angles.where(l=l).column("max_angle_deg")) for l in range(1, cfg.lmax + 1)),
+        caption="How far the eigenvectors of each Burago cluster turn away from the span of the degree-l spherical "
+                "harmonics as ε grows (0° = inside the span; M inner product).",
+        tables=("angles",)))
+    figures.append(MeshFigure(
+        "eigenfunctions", "Burago eigenfunctions on the round and the most deformed surface", tuple(eigen_meshes),
+        tuple(eigen_fields), row_titles=tuple(eigen_rows), cell_titles=tuple(eigen_titles),
+        cell_size=(cfg.cell, cfg.cell), normalize=True, colorbar_label="φ / max|φ| in each panel",
+        caption="Eigenfunctions of the Burago graph Laplacian drawn on the sample's triangulation, one row per ε "
+                "(each panel scaled to its own largest |φ|, red positive, blue negative). Within a degenerate "
+                "cluster the solver's basis is arbitrary, so compare spans (the angles figure) rather than single "
+                "panels.",
+        tables=("resemblance",)))
     tick("figures")
 
     # -- report ------------------------------------------------------------------------------------

@@ -37,6 +37,8 @@ from .results import (
     StudyResult,
     Table,
     markdown_table,
+    mode_label,
+    subscript,
 )
 
 __all__ = ["OPERATORS", "FAMILIES", "DEFAULT_OPERATORS", "PAPER_OPERATORS", "operator_spec", "robustness_study", "contour_levels"]
@@ -402,20 +404,33 @@ def robustness_study(
             ell_match_rows.append((i + 1, int(match.permutation[i]) + 1, float(match.overlaps[i]),
                                    bool(match.swapped[i]), float(match.signs[i])))
         swaps = [(i + 1, j + 1) for i, j in match.swaps()]
-        series = tuple(Series(f"λ{i}", np.array(axes), np.array([spectra[a][1][i] for a in axes]), marker=".")
-                       for i in range(1, min(ke, 10) + 1))
+        # eight eigenvalues (all one axes can tell apart), around the first swap if there is one
+        first_shown = max(1, min(ke - 7, swaps[0][0] - 3)) if swaps else 1
+        series = tuple(Series(f"λ{subscript(i)}", np.array(axes), np.array([spectra[a][1][i] for a in axes]))
+                       for i in range(first_shown, min(ke, first_shown + 7) + 1))
         ell_figures.append(LineFigure(
             "ellipsoid_eigenvalues", f"Ellipsoid (a, 0.5, 0.7), {ellipsoid_operator}: normalized eigenvalues",
-            "major semi-axis a", "λ · area", series,
-            caption="Curves that cross mark eigenfunctions that change order."))
+            "major semi-axis a (length)", "λ · area (dimensionless)", series,
+            caption=f"Eigenvalues {first_shown} to {min(ke, first_shown + 7)} of the ellipsoid family against its "
+                    "major semi-axis (the other two fixed), each scaled by the area: curves that cross mark "
+                    "eigenfunctions that change order as the shape changes.",
+            tables=("ellipsoid",)))
         if swaps:
             i, j = swaps[0]
             if render:
                 ell_figures.append(MeshFigure(
                     "ellipsoid_swap", f"Eigenfunctions {i} and {j} swap between a = {axes[0]:g} and {axes[-1]:g}",
                     (m0, m1), ((v0[:, i], v0[:, j]), (v1[:, i], v1[:, j])),
-                    row_titles=(f"a = {axes[0]:g}", f"a = {axes[-1]:g}"), col_titles=(f"φ{i}", f"φ{j}"),
-                    render_options={"colormap": "coolwarm"}))
+                    row_titles=(f"a = {axes[0]:g}", f"a = {axes[-1]:g}"),
+                    cell_titles=tuple((mode_label(i, float(sp[1][i]), digits=3), mode_label(j, float(sp[1][j]), digits=3))
+                                      for sp in (spectra[axes[0]], spectra[axes[-1]])),
+                    render_options={"colormap": "coolwarm"}, normalize=True,
+                    colorbar_label="φ / max|φ| in each panel",
+                    caption=f"Eigenfunctions {i} and {j} of the shortest (top) and the longest (bottom) ellipsoid of "
+                            "the family, on the same vertices: the pattern of the left column at the top is the "
+                            "pattern of the right column at the bottom, so the two changed order (each panel scaled "
+                            "to its own largest |φ|; the labels give the area-normalized eigenvalues).",
+                    tables=("ellipsoid_matching",)))
             ell_text = (f"Matching the first {ke} eigenfunctions of a = {axes[0]:g} to those of a = {axes[-1]:g} "
                         f"(same vertices, so no transfer) finds the order swaps {swaps}: eigenfunction {i} of "
                         f"the first ellipsoid is eigenfunction {match.permutation[i - 1] + 1} of the second "
@@ -460,9 +475,14 @@ def robustness_study(
             if len(curves) >= 2:
                 figures.append(LineFigure(
                     f"staircase_{first}_{fam}_{op}", f"{first}, {fam} decimation: {op} eigenvalues",
-                    "eigenvalue index", "λ · 1ᵀM1",
+                    "eigenvalue index", "normalized eigenvalue λ · 1ᵀM1 (dimensionless)",
                     tuple(Series(f"{nv} vertices", np.arange(1, k + 1), lam, marker="", drawstyle="steps-mid")
-                          for nv, lam in curves)))
+                          for nv, lam in curves),
+                    caption=f"The first {k} non-zero eigenvalues of the {op} operator on {first} and its {fam} "
+                            "decimations, each scaled by its mesh's total mass, as staircases (one step per "
+                            "eigenvalue): where the curves of the coarser meshes leave the input's, decimation has "
+                            "changed the spectrum.",
+                    tables=("eigenvalues",)))
         for dataset, op in ((d, o) for d in names for o in ops):
             rows = sorted({(int(r["n_vertices"]), r["parameter"]) for r in error_rows  # type: ignore[call-overload]
                            if r["dataset"] == dataset and r["family"] == fam and r["operator"] == op})
@@ -474,16 +494,26 @@ def robustness_study(
                     figures.append(ContourFigure(
                         f"contour_{dataset}_{fam}_{op}", f"{dataset}, {fam} decimation: {op} relative error",
                         np.arange(1, k + 1, dtype=float), nvs, Z, levels=contour_levels(),
-                        xlabel="eigenvalue index", ylabel="vertices", colorbar_label="relative error",
-                        yscale="linear", scale="linear"))
+                        xlabel="eigenvalue index", ylabel="vertices of the decimated mesh",
+                        colorbar_label="relative error |λ/λ_input − 1| (dimensionless)",
+                        yscale="linear", scale="linear",
+                        caption=f"Relative error of each normalized eigenvalue of {op} on the {fam} decimations of "
+                                f"{dataset} against the input mesh, over eigenvalue index (x) and the decimated "
+                                "mesh's vertex count (y), on the paper's fixed levels 0 to 0.1: dark is close to "
+                                "the input, and errors above 0.1 take the top colour.",
+                        tables=("eigenvalues",)))
         avg = _mean_by([r for r in error_rows if r["family"] == fam], ("operator", "parameter"), "mean_error")
         if avg:
             figures.append(LineFigure(
                 f"average_errors_{fam}", f"{fam} decimation: mean relative error, averaged over {len(names)} meshes",
-                "fraction of vertices kept", "mean relative error (indices 1..k)",
+                "fraction of vertices kept (dimensionless)", "mean relative eigenvalue error, indices 1..k",
                 tuple(Series(op, np.array(sorted(p for (o, p) in avg if o == op)),
                              np.array([avg[(op, p)] for p in sorted(p for (o, p) in avg if o == op)]))
-                      for op in ops if any(o == op for o, _ in avg)), logy=True))
+                      for op in ops if any(o == op for o, _ in avg)), logy=True,
+                caption=f"Each operator's relative eigenvalue error against the input mesh, averaged over the first "
+                        f"{k} eigenvalues and over the meshes, against how many vertices the {fam} decimation "
+                        "kept (1 = the input): lower curves are more robust.",
+                tables=("errors",)))
             by_index = {}
             for op in ops:
                 sel = [e for (d, f, p, nv, o, i, lam, ref, e, s) in eig_rows if f == fam and o == op]
@@ -491,8 +521,12 @@ def robustness_study(
                     by_index[op] = np.asarray(sel).reshape(-1, k).mean(axis=0)
             figures.append(LineFigure(
                 f"average_errors_by_index_{fam}", f"{fam} decimation: relative error by index, mean over meshes "
-                "and resolutions", "eigenvalue index", "relative error",
-                tuple(Series(op, np.arange(1, k + 1), v, marker="") for op, v in by_index.items()), logy=True))
+                "and resolutions", "eigenvalue index", "relative eigenvalue error (dimensionless)",
+                tuple(Series(op, np.arange(1, k + 1), v, marker="") for op, v in by_index.items()), logy=True,
+                caption=f"Each operator's relative eigenvalue error after {fam} decimation, averaged over meshes "
+                        "and decimation levels, by eigenvalue index: higher eigenvalues (finer patterns) suffer "
+                        "more from coarsening.",
+                tables=("eigenvalues",)))
     if "flips" in families:
         flips_avg: dict[str, list[tuple[float, float]]] = {}
         for op in ops:
@@ -504,10 +538,14 @@ def robustness_study(
             flips_avg[op] = sorted((p, float(np.mean(v))) for p, v in pts.items())
         if any(flips_avg.values()):
             figures.append(LineFigure(
-                "flip_errors", "Edge flips: mean relative eigenvalue error", "edges flipped (%)",
-                "mean relative error (indices 1..k)",
+                "flip_errors", "Edge flips: mean relative eigenvalue error", "edges flipped (% of all edges)",
+                "mean relative eigenvalue error, indices 1..k",
                 tuple(Series(op, np.array([p for p, _ in v]), np.array([e for _, e in v]))
-                      for op, v in flips_avg.items() if v), logy=True))
+                      for op, v in flips_avg.items() if v), logy=True,
+                caption=f"Each operator's relative eigenvalue error (first {k}, averaged over the meshes) after "
+                        "flipping a share of the edges at random on the same vertices: an operator that depends "
+                        "only on the geometry, not on the connectivity, stays low.",
+                tables=("errors",)))
         compare_ops = [op for op in ("bary-cot", "kirchhoff") if op in ops]
         series = []
         for name, _ in items:
@@ -521,23 +559,33 @@ def robustness_study(
                 series.append(Series(f"{name}, {op} ({int(most)} flips)", np.arange(1, k + 1), np.asarray(e),
                                      marker="", linestyle="-" if op == "bary-cot" else "--"))
         if series:
-            figures.append(LineFigure("flip_errors_by_index", "Edge flips: bary-cot vs Kirchhoff by index",
-                                      "eigenvalue index", "relative error", tuple(series), logy=True))
+            figures.append(LineFigure(
+                "flip_errors_by_index", "Edge flips: bary-cot vs Kirchhoff by index", "eigenvalue index",
+                "relative eigenvalue error (dimensionless)", tuple(series), logy=True,
+                caption="Relative error of each eigenvalue after the most edge flips, for the geometric bary-cot "
+                        "operator (solid) and the combinatorial Kirchhoff graph Laplacian (dashed), per mesh.",
+                tables=("eigenvalues",)))
     inputs_t = [r for r in timing_rows if r[1] == "input"]
     figures.append(BarFigure("timings", f"Seconds for {k + 1} eigenpairs on the input meshes", tuple(ops),
                              {name: [next(r[8] for r in inputs_t if r[0] == name and r[5] == op) for op in ops]
-                              for name in names}, ylabel="seconds"))
+                              for name in names}, ylabel="seconds (assembly + eigensolver)", xlabel="operator",
+                             caption=f"Wall-clock seconds to assemble each operator and compute {k + 1} eigenpairs "
+                                     "on each input mesh (one colour per mesh), on the machine that ran the study.",
+                             tables=("timings",)))
     for fam in families:
         for metric, label in (("median_space_max_angle_deg", "median over eigenspaces of the largest angle (°)"),
-                              ("energy_error", "relative error of the coordinates' eigenspace energies")):
+                              ("energy_error", "relative error of the coordinates' eigenspace energies (dimensionless)")):
             avg = _mean_by([r for r in vector_rows if r["family"] == fam], ("operator", "parameter"), metric)
             if avg:
                 xs = {op: sorted(p for (o, p) in avg if o == op) for op in ops}
                 figures.append(LineFigure(
                     f"eigenvectors_{metric.split('_')[0]}_{fam}", f"{fam}: {label}",
-                    "fraction of vertices kept" if fam != "flips" else "flips", label,
+                    "fraction of vertices kept (dimensionless)" if fam != "flips" else "number of edges flipped", label,
                     tuple(Series(op, np.array(xs[op]), np.array([avg[(op, p)] for p in xs[op]]))
-                          for op in ops if xs[op]), logy=metric == "energy_error"))
+                          for op in ops if xs[op]), logy=metric == "energy_error",
+                    caption=f"Eigenfunction robustness under {fam}: the {label}, averaged over the meshes, "
+                            "against the input mesh's eigenfunctions; lower is more robust.",
+                    tables=("eigenvectors",)))
     figures += ell_figures
 
     # -- the paper's claims ---------------------------------------------------------------

@@ -21,7 +21,7 @@ from functools import partial
 
 import numpy as np
 
-from .._typing import ProgressCallback
+from .._typing import FloatArray, ProgressCallback
 from ..applications.sharpening import (
     blur_colors,
     border_edges,
@@ -119,7 +119,8 @@ class SharpeningConfig:
     border_threshold: float = 0.25
     space: str = "srgb"
     timing_repeats: int = 5
-    cell_size: tuple[int, int] = (240, 240)
+    cell_size: tuple[int, int] = (420, 420)
+    """Pixel size of each before/after render."""
     quick: bool = False
 
 
@@ -128,12 +129,18 @@ def _slug(name: str) -> str:
 
 
 def _camera(name: str, mesh: TriMesh) -> object:
-    """A view per mesh: the cube from a corner (three sides), the ogre's face from the front, else fitted."""
+    """A view per mesh: the cube from a corner (three sides), else the renderer's view of the shape."""
     if name == "checkered cube":
-        return {"position": (2.9, 2.3, 3.3), "focal_point": (0.5, 0.5, 0.5), "view_up": (0.0, 1.0, 0.0)}
-    if name == "ogre":
-        return "front"
-    return "fitted"
+        return {"direction": (2.4, 1.8, 2.8), "view_up": (0.0, 1.0, 0.0)}
+    return "auto"
+
+
+def _panels(fields: Sequence[FloatArray], titles: Sequence[str], per_row: int
+            ) -> tuple[tuple[tuple[FloatArray | None, ...], ...], tuple[tuple[str | None, ...], ...]]:
+    """Before/after renders in rows of ``per_row`` large panels, each with its label above it."""
+    rows = [tuple(fields[i : i + per_row]) for i in range(0, len(fields), per_row)]
+    names = [tuple(titles[i : i + per_row]) for i in range(0, len(titles), per_row)]
+    return tuple(r + (None,) * (per_row - len(r)) for r in rows), tuple(n + (None,) * (per_row - len(n)) for n in names)
 
 
 def _load(name: str) -> TriMesh:
@@ -261,14 +268,25 @@ def sharpening_study(
             tick(f"{mesh_name}: {label}")
         figures.append(LineFigure(
             f"rmse_{_slug(mesh_name)}", f"Blurred {mesh_name} sharpened back: RMSE to the original",
-            "strength s (dimensionless, c ← c − s ā Δc)", "colour RMSE", tuple(series), logx=True,
-            caption=f"{mesh.n_vertices} vertices; dashed: the blurred colours before sharpening."))
+            "strength s (dimensionless, c ← c − s ā Δc)", f"colour RMSE ({config.space} values in [0, 1])",
+            tuple(series), logx=True,
+            caption=f"The {mesh_name} ({mesh.n_vertices} vertices) blurred by neighbour averaging, then sharpened "
+                    "back by each method over a sweep of strengths: the RMS colour difference to the sharp "
+                    "original (lower is better). The flat dashed line is the blurred colours before sharpening; "
+                    "a curve below it undid part of the blur, and its minimum is the method's best strength.",
+            tables=("sweep", "best")))
         synth_fields.append(tuple(row_fields))
     for (mesh_name, mesh), row in zip(synthetic, synth_fields, strict=True):
+        cells, labels = _panels(row, ("original", "blurred", *(f"{m}, s = {best_strength[(mesh_name, m)]:.3g}"
+                                                                for m in SHARPENING_METHODS)), 4)
         figures.append(MeshFigure(
             f"renders_{_slug(mesh_name)}", f"{mesh_name}: original, blurred, each method at its best strength",
-            (mesh,), (row,), col_titles=("original", "blurred", *SHARPENING_METHODS), cell_size=config.cell_size,
-            render_options={"camera": _camera(mesh_name, mesh)}))
+            (mesh,), cells, cell_titles=labels, cell_size=config.cell_size,
+            render_options={"camera": _camera(mesh_name, mesh)},
+            caption=f"The {mesh_name}'s own vertex colours: the sharp original, the blurred input and each "
+                    "method's result at the strength s that best undid the blur (lowest RMSE). Sharper borders "
+                    "between the colour patches, without halos, mean a better method.",
+            tables=("best",)))
 
     # real meshes: the strength that best undid the blur on Spot (else on the first synthetic mesh)
     ref = "spot" if any(n == "spot" for n, _ in synthetic) else synthetic[0][0]
@@ -281,10 +299,16 @@ def sharpening_study(
             tick(f"{mesh_name}: {method}")
         real_fields.append(tuple(row))
     for (mesh_name, mesh), row in zip(real, real_fields, strict=True):
+        cells, labels = _panels(row, ("original", *(f"{m}, s = {real_strength[m]:.3g}" for m in SHARPENING_METHODS)),
+                                3)
         figures.append(MeshFigure(
-            f"renders_{_slug(mesh_name)}", f"{mesh_name} before and after (strength per method: best on {ref})",
-            (mesh,), (row,), col_titles=("original", *(f"{m} s={real_strength[m]:.3g}" for m in SHARPENING_METHODS)),
-            cell_size=config.cell_size, render_options={"camera": _camera(mesh_name, mesh)}))
+            f"renders_{_slug(mesh_name)}", f"{mesh_name} before and after sharpening (strength per method: best on "
+            f"{ref})", (mesh,), cells, cell_titles=labels, cell_size=config.cell_size,
+            render_options={"camera": _camera(mesh_name, mesh)},
+            caption=f"The {mesh_name}'s vertex colours ({mesh.n_vertices} vertices) as read, then sharpened by each "
+                    f"method at the strength that best undid a blur on {ref} (no ground truth exists here): look "
+                    "for crisper detail and for halos or speckle where a method over-sharpens.",
+            tables=("best",)))
 
     timing_rows = []
     all_meshes = [*synthetic, *real]

@@ -37,7 +37,17 @@ from ..geometry.symmetry import (
 )
 from ..operators import laplacian
 from ..spectral import eigs
-from .results import BarFigure, LineFigure, MeshFigure, Series, StudyResult, Table, markdown_table
+from .results import (
+    BarFigure,
+    LineFigure,
+    MeshFigure,
+    Series,
+    StudyResult,
+    Table,
+    markdown_table,
+    mode_label,
+    subscript,
+)
 
 __all__ = ["symmetry_study", "DEFAULT_LEVELS"]
 
@@ -211,30 +221,52 @@ def symmetry_study(
         tuple(spectra[li].eigenvectors[:, nz[li][i]] for li in range(len(levels))) for i in range(k)
     )
     grid = MeshFigure(
-        "eigenfunctions", f"First {k} non-zero eigenfunctions vs asymmetry ({face_name})",
+        "eigenfunctions", f"First {k} non-zero eigenfunctions against asymmetry ({face_name})",
         (template,), fields,
-        row_titles=tuple(f"φ{i + 1}" for i in range(k)), col_titles=tuple(_pct(p) for p in levels),
-        cell_size=cell_size,
+        row_titles=tuple(mode_label(i + 1) for i in range(k)), col_titles=tuple(_pct(p) for p in levels),
+        cell_size=cell_size, normalize=True, colorbar_label="|φ / max|φ||^(1/4) in each panel",
         render_options={"display": "quarter-root", "nodal": True, "line_color": "darkblue", "camera": camera},
-        caption="|u|^(1/4) with the nodal lines in dark blue (the report's figure 9); rows are eigenfunction "
-        "indices, columns asymmetry levels; every column is drawn on the symmetric template (the fields are "
-        "per vertex, and the vertices correspond).",
+        caption="The display |u|^(1/4) (the report's figure 9: it flattens the field away from zero so the nodal "
+        "lines, in dark blue, stand out, and a mode and its negative look alike); rows are eigenfunction indices, "
+        "columns asymmetry levels. Every column is drawn on the symmetric template (the fields are per vertex, "
+        "and the vertices correspond), so a change along a row is the eigenfunction changing, not the shape.",
+        tables=("tracking",),
     )
     x = np.array(levels)
+    per_panel = 7
     shifts = LineFigure(
-        "eigenvalue_shifts", "Eigenvalue shifts vs asymmetry", "asymmetry p (%)", "λ_i(p) / λ_i(0) − 1 (%)",
-        tuple(Series(f"λ{i + 1}", x, 100.0 * (matched[:, i] / lam[0, i] - 1.0)) for i in range(k)),
-        caption="each curve follows one eigenfunction across levels (matched by M-overlap)",
+        "eigenvalue_shifts", "Eigenvalue shifts against asymmetry", "asymmetry p (%)",
+        "λᵢ(p) / λᵢ(0) − 1 (%)",
+        tuple(Series(f"λ{subscript(i + 1)}", x, 100.0 * (matched[:, i] / lam[0, i] - 1.0),
+                     panel="" if k <= 8 else f"λ{subscript(per_panel * (i // per_panel) + 1)}–"
+                                             f"λ{subscript(min(k, per_panel * (i // per_panel + 1)))}")
+              for i in range(k)),
+        caption="How far each eigenvalue moves from its symmetric value as one side of the face grows by p %; "
+        "each curve follows one eigenfunction across levels (matched by M-overlap, so a swap of order does not "
+        "break a curve).",
+        tables=("eigenvalues", "tracking"),
     )
-    index_fig = LineFigure("asymmetry_index", "Spectral asymmetry index", "asymmetry p (%)",
-                           f"index (K = {k})", (Series("spectral index", x, np.array(indices)),))
+    index_fig = LineFigure("asymmetry_index", "Spectral asymmetry index against asymmetry", "asymmetry p (%)",
+                           f"spectral asymmetry index, K = {k} (dimensionless)",
+                           (Series("spectral index", x, np.array(indices)),),
+                           caption=f"The spectral asymmetry index over the first {k} eigenfunctions at each "
+                                   "asymmetry level: 0 for a perfectly symmetric face, growing with the asymmetry.",
+                           tables=("summary",))
     base_fig = LineFigure("baseline", "Classical per-vertex asymmetry (Claes et al. 2011)", "asymmetry p (%)",
-                          "area-weighted RMS (mesh units)",
+                          "distance to the mirrored face (mesh units)",
                           (Series("RMS", x, np.array([b.rms for b in baselines])),
-                           Series("max", x, np.array([b.max for b in baselines]), linestyle="--")))
-    score_fig = BarFigure("scores", "Symmetry score per eigenfunction", tuple(f"φ{i + 1}" for i in range(k)),
+                           Series("max", x, np.array([b.max for b in baselines]))),
+                          caption="The classical measure beside the spectral one: the area-weighted RMS and the "
+                                  "largest distance between each vertex and its mirror image's partner, at each "
+                                  "asymmetry level.",
+                          tables=("summary",))
+    score_fig = BarFigure("scores", "Symmetry score per eigenfunction", tuple(mode_label(i + 1) for i in range(k)),
                           {_pct(p): [float(v) for v in scores[li]] for li, p in enumerate(levels)},
-                          ylabel="corr(u, u ∘ mirror)")
+                          ylabel="corr(u, u ∘ mirror) (dimensionless, −1 to 1)", xlabel="eigenfunction",
+                          caption="How symmetric each eigenfunction is at each asymmetry level (one colour per "
+                                  "level): +1 symmetric, −1 antisymmetric about the mid-sagittal plane; bars "
+                                  "shrinking towards 0 mean the asymmetry mixes the two kinds.",
+                          tables=("scores",))
 
     # -- report ---------------------------------------------------------------------------------------
     swaps_text = ", ".join(f"φ{s.first + 1}↔φ{s.second + 1} at {_pct(levels[s.level])}" for s in tracking.swaps) or "none"
