@@ -16,7 +16,7 @@ from .job import (
     process_mesh,
     result_folder,
 )
-from .runner import BatchResult, classical_mds, find_inputs, run_batch
+from .runner import BatchResult, classical_mds, embedding_figure, find_inputs, run_batch
 
 __all__ = [
     "BatchConfig",
@@ -30,4 +30,5 @@ __all__ = [
     "cache_key",
     "load_spectrum",
     "classical_mds",
+    "embedding_figure",
 ]

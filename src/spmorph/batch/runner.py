@@ -9,6 +9,7 @@ import uuid
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -19,7 +20,10 @@ from ..errors import DataNotFoundError, OptionError
 from ..io import FORMATS
 from .job import BatchConfig, process_mesh
 
-__all__ = ["find_inputs", "run_batch", "BatchResult", "classical_mds"]
+if TYPE_CHECKING:
+    from ..studies import LineFigure
+
+__all__ = ["find_inputs", "run_batch", "BatchResult", "classical_mds", "embedding_figure"]
 
 log = logging.getLogger(__name__)
 
@@ -86,6 +90,34 @@ def classical_mds(distances: FloatArray, dims: int = 2) -> FloatArray:
     if Y.shape[1] < dims:
         Y = np.pad(Y, ((0, 0), (0, dims - Y.shape[1])))
     return Y
+
+
+def embedding_figure(names: Sequence[str], labels: Sequence[str], coordinates: FloatArray) -> LineFigure:
+    """The ``embedding`` figure: classical-MDS coordinates of the meshes, named, one colour per label.
+
+    The axes have one scale (``aspect="equal"``): the distance between two
+    points is their Shape-DNA distance as well as two dimensions can show
+    it, so a figure that stretched one axis would mislead.
+    """
+    from ..studies import LineFigure, Series
+
+    Y = np.asarray(coordinates, dtype=np.float64)
+    names, labels = list(names), [str(x) for x in labels]
+    if Y.shape != (len(names), 2) or len(labels) != len(names):
+        raise OptionError(f"{len(names)} names and {len(labels)} labels for coordinates of shape {Y.shape}")
+    groups = sorted(set(labels))
+    series = tuple(Series(lab, Y[[i for i, x in enumerate(labels) if x == lab], 0],
+                          Y[[i for i, x in enumerate(labels) if x == lab], 1], linestyle="none",
+                          point_labels=tuple(n for n, x in zip(names, labels, strict=True) if x == lab))
+                   for lab in groups)
+    return LineFigure(
+        "embedding", f"Shape-DNA embedding (classical MDS, {len(names)} meshes)",
+        "MDS coordinate 1 (Shape-DNA distance)", "MDS coordinate 2 (Shape-DNA distance)", series, aspect="equal",
+        caption="Each mesh is a point, placed so that the distances between points approximate the Shape-DNA "
+                "distances between the meshes (classical multidimensional scaling; both axes on one scale): "
+                "meshes close together have similar spectra."
+                + (" One colour per label." if len(groups) > 1 else ""),
+        tables=("embedding", "shapedna_distances"))
 
 
 def _client(workers: int | None, scheduler: str | None):  # noqa: ANN202

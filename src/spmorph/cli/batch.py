@@ -28,9 +28,7 @@ import csv
 import sys
 from pathlib import Path
 
-import numpy as np
-
-from ..batch import DESCRIPTORS, BatchConfig, classical_mds, find_inputs, run_batch
+from ..batch import DESCRIPTORS, BatchConfig, classical_mds, embedding_figure, find_inputs, run_batch
 from ..errors import DataNotFoundError, OptionError
 from ._common import ProgressBar, add_operator_options, help_formatter, operator_kwargs, write_csv, write_json
 
@@ -113,17 +111,13 @@ def run(args) -> int:  # noqa: ANN001
         written.append(write_csv(out / "shapedna_distances.csv", ["name", *names],
                                  [[n, *map(float, d)] for n, d in zip(names, result.distances, strict=True)]))
     if len(result.names) >= 3:
-        from ..studies import LineFigure, Series
         from ..viz import draw
 
         Y = classical_mds(result.distances)
         labels = _labels(args.labels, args.label_column, result.names)
         written.append(write_csv(out / "embedding.csv", ["name", "label", "x", "y"],
                                  [[n, lab, float(x), float(y)] for n, lab, (x, y) in zip(result.names, labels, Y, strict=True)]))
-        series = tuple(Series(lab, Y[np.array(labels) == lab, 0], Y[np.array(labels) == lab, 1], linestyle="none")
-                       for lab in sorted(set(labels)))
-        written.append(draw(LineFigure("embedding", f"Shape-DNA embedding (classical MDS, {len(names)} meshes)",
-                                       "MDS 1", "MDS 2", series), out))
+        written.append(draw(embedding_figure(result.names, labels, Y), out))
     counts = {s: sum(r["status"] == s for r in rows) for s in ("done", "cached", "failed")}
     written.append(write_json(out / "batch.json", {"config": config.to_json(), "inputs": len(paths), **counts}))
     print(f"spmorph batch: {len(paths)} meshes: {counts['done']} computed, {counts['cached']} reused, "

@@ -8,9 +8,12 @@
 3. the same on a torus and an ellipsoid, written as meshes with their
    summaries (``meshes/*.ply``, ``summary.json``);
 4. pictures: the sphere spectrum against l(l+1) (``sphere_spectrum.png``),
-   eigenfunctions of the sphere and the torus with their nodal curves
+   eigenfunctions of the sphere (each eigenspace in the real spherical
+   harmonics' basis) and of the torus with their nodal curves
    (``sphere_eigenfunctions.png``, ``torus_eigenfunctions.png``) and an
-   interactive viewer of the torus's first 20 eigenfunctions (``viewer.html``).
+   interactive viewer of the torus's first 20 eigenfunctions (``viewer.html``);
+5. ``report.md`` and ``report.html`` (one self-contained page with the
+   pictures, their captions and tables).
 """
 
 from __future__ import annotations
@@ -20,9 +23,11 @@ from pathlib import Path
 import numpy as np
 
 from .. import io, shapes
-from ..geometry import summarize
+from .._files import atomic_output
+from ..geometry import TriMesh, summarize
 from ..operators import laplacian
-from ..spectral import eigs
+from ..spectral import Spectrum, eigs
+from ..studies import LineFigure, MeshFigure, Series, StudyResult, Table, ViewerSpec, mode_label, subscript
 from ._common import Progress, check_outputs, help_formatter, write_csv, write_json
 
 HELP = "run spmorph's main job on built-in surfaces and write tables, spectra and meshes"
@@ -32,7 +37,7 @@ EXAMPLE = """example:
 
 OUTPUTS = ("sphere_refinement.csv", "sphere_spectrum.csv", "sphere_spectrum.npz", "summary.json",
            "meshes/icosphere5.ply", "meshes/torus.ply", "meshes/ellipsoid.ply", "sphere_spectrum.png",
-           "sphere_eigenfunctions.png", "torus_eigenfunctions.png", "viewer.html")
+           "sphere_eigenfunctions.png", "torus_eigenfunctions.png", "viewer.html", "report.md", "report.html")
 
 
 def register(sub) -> None:  # noqa: ANN001
@@ -55,16 +60,21 @@ def run(args) -> int:  # noqa: ANN001
         mesh = shapes.icosphere(level)
         rows.append((level, mesh.n_vertices, mesh.n_faces, mesh.area, abs(mesh.area - 4 * np.pi) / (4 * np.pi),
                      mesh.euler_characteristic, mesh.genus))
-    write_csv(out / "sphere_refinement.csv",
-              ["level", "vertices", "faces", "area", "relative_area_error", "euler_characteristic", "genus"], rows)
+    refinement = Table.from_rows("sphere_refinement", ("level", "vertices", "faces", "area", "relative_area_error",
+                                                       "euler_characteristic", "genus"), rows,
+                                 "one icosphere per row: its size, area and topology against the unit sphere's")
+    write_csv(out / "sphere_refinement.csv", refinement.header, refinement.rows())
 
     progress("cotan Laplacian (mixed mass) of a 10,242-vertex icosphere: 50 eigenpairs")
     sphere = shapes.icosphere(5)
     spec = eigs(laplacian(sphere, "cotan", mass="mixed"), k=50)
     exact = shapes.sphere_spectrum(50)
     rel = np.abs(spec.eigenvalues - exact) / np.where(exact > 0, exact, 1.0)
-    write_csv(out / "sphere_spectrum.csv", ["index", "eigenvalue", "exact", "relative_error"],
-              ((i, float(a), float(b), float(c)) for i, (a, b, c) in enumerate(zip(spec.eigenvalues, exact, rel, strict=True))))
+    spectrum = Table.from_rows("sphere_spectrum", ("index", "eigenvalue", "exact", "relative_error"),
+                               [(i, float(a), float(b), float(c))
+                                for i, (a, b, c) in enumerate(zip(spec.eigenvalues, exact, rel, strict=True))],
+                               "one eigenvalue of the 10,242-vertex icosphere's cotan Laplacian per row, beside l(l+1)")
+    write_csv(out / "sphere_spectrum.csv", spectrum.header, spectrum.rows())
     spec.save(out / "sphere_spectrum.npz")
 
     progress("torus and ellipsoid: meshes and summaries")
@@ -80,25 +90,109 @@ def run(args) -> int:  # noqa: ANN001
     write_json(out / "summary.json", summary)
 
     progress("pictures: spectrum plot and eigenfunction renders")
-    from ..viz import grid, spectrum_plot, write_viewer
-
-    spectrum_plot([spec], labels=["cotan, mixed mass (10,242 vertices)"], exact=exact,
-                  path=out / "sphere_spectrum.png")
-    # one row per eigenspace l = 1, 2, 3 (eigenfunctions 1-3, 4-8, 9-15)
-    modes = [[spec.eigenvectors[:, i] for i in range(l * l, (l + 1) ** 2)] for l in (1, 2, 3)]  # noqa: E741
-    grid(sphere, modes, row_titles=["l = 1", "l = 2", "l = 3"], cell_size=(200, 200), camera="front",
-         nodal=True, path=out / "sphere_eigenfunctions.png")
     torus = surfaces["torus"]
     torus_spec = eigs(laplacian(torus, "cotan", mass="mixed"), k=21)
-    grid(torus, [[torus_spec.eigenvectors[:, i] for i in range(1, 6)], [torus_spec.eigenvectors[:, i] for i in range(6, 11)]],
-         cell_size=(240, 240), camera="front", nodal=True, path=out / "torus_eigenfunctions.png")
-    progress("interactive viewer of the torus's eigenfunctions")
-    write_viewer(out / "viewer.html", torus,
-                 {f"eigenfunction {i} (λ = {torus_spec.eigenvalues[i]:.4g})": torus_spec.eigenvectors[:, i]
-                  for i in range(1, 21)}, title="spmorph demo: torus eigenfunctions")
+    figures = _figures(sphere, spec, exact, torus, torus_spec)
+    from ..viz import draw_figures, write_report_html
+
+    written = draw_figures(figures[:-1], out)
+    progress("interactive viewer of the torus's eigenfunctions; report.md and report.html")
+    written += draw_figures(figures[-1:], out)
+    result = StudyResult("demo", (refinement, spectrum), figures, _report(rows, spec, rel), {})
+    tables = ("sphere_refinement.csv", "sphere_spectrum.csv", "sphere_spectrum.npz", "summary.json")
+    with atomic_output(out / "report.md", overwrite=True) as tmp:
+        tmp.write_text(result.report)
+    write_report_html(result, out, [*tables, *written, "report.md", "meshes"])
 
     progress(f"done: results in {out}")
     print(f"spmorph demo: icosphere area error {rows[-1][4]:.2e} at level 6 (Euler characteristic "
           f"{rows[-1][5]}); sphere eigenvalues 1..49 within {rel[1:].max():.2%} of l(l+1) "
           f"({spec.solver['seconds']:.2f} s, {spec.solver['factorization']}); wrote {out}/")
     return 0
+
+
+#: the real spherical harmonics Y_lm of degrees 1 to 3 as polynomials on the unit sphere, m = −l..l
+_HARMONICS = {1: ("y", "z", "x"), 2: ("xy", "yz", "3z² − 1", "xz", "x² − y²"),
+              3: ("y(3x² − y²)", "xyz", "y(5z² − 1)", "z(5z² − 3)", "x(5z² − 1)", "z(x² − y²)", "x(x² − 3y²)")}
+
+
+def _figures(sphere: TriMesh, spec: Spectrum, exact: np.ndarray, torus: TriMesh,
+             torus_spec: Spectrum) -> tuple[object, ...]:
+    """The demo's pictures as figure specifications (drawn by spmorph.viz like a study's)."""
+    from ..viz import harmonic_basis
+
+    index = np.arange(spec.eigenvalues.size, dtype=float)
+    spectrum = LineFigure(
+        "sphere_spectrum", "Cotan Laplacian spectrum of the unit sphere against l(l+1)", "eigenvalue index i",
+        "eigenvalue λᵢ (unit sphere, dimensionless)",
+        (Series("cotan, mixed mass (10,242 vertices)", index, spec.eigenvalues, marker="o", linestyle=""),
+         Series("exact l(l+1)", index, exact, marker="", linestyle="--", drawstyle="steps-mid", color="black")),
+        caption="The 50 smallest eigenvalues of the cotan Laplacian (mixed mass) of a 10,242-vertex icosphere "
+                "(dots) on the exact spectrum of the unit sphere (dashed staircase: l(l+1), 2l + 1 times, so each "
+                "degenerate eigenvalue is a flat tread as wide as its multiplicity).",
+        tables=("sphere_spectrum",))
+    rows, titles, worst = [], [], 1.0
+    for l in (1, 2, 3):  # noqa: E741 - the degree's usual name
+        block = spec.eigenvectors[:, l * l : (l + 1) ** 2]
+        rotated, match = harmonic_basis(block, sphere.vertices, l, mass=spec.mass)
+        worst = min(worst, float(match.min()))
+        rows.append(tuple(rotated.T))
+        titles.append(tuple(f"Y{subscript(l)},{subscript(m)} ∝ {poly}" for m, poly in zip(range(-l, l + 1),
+                                                                                      _HARMONICS[l], strict=True)))
+    row_titles = tuple(f"l = {l}\nλ ≈ {spec.eigenvalues[l * l : (l + 1) ** 2].mean():.4g}\n(exact {l * (l + 1)})"
+                       for l in (1, 2, 3))  # noqa: E741
+    sphere_modes = MeshFigure(
+        "sphere_eigenfunctions", "Sphere eigenfunctions l = 1, 2, 3 in the real spherical harmonics' basis",
+        (sphere,), tuple(rows), row_titles=row_titles, cell_titles=tuple(titles), cell_size=(200, 200),
+        normalize=True, colorbar_label="φ / max|φ| in each panel",
+        render_options={"nodal": True, "camera": {"direction": (1.0, 0.7, 0.45), "view_up": (0.0, 0.0, 1.0)}},
+        caption="One row per eigenspace l (2l + 1 eigenfunctions of the eigenvalue l(l+1)), with the nodal curves "
+                "in black, seen from above the first octant with z up. The solver's basis of a degenerate "
+                "eigenspace is an arbitrary mixture; each eigenspace here is rotated (an orthogonal Procrustes fit "
+                "in the mass inner product) to best match the real spherical harmonics Y_lm, so each panel is "
+                f"the computed eigenfunction closest to the named polynomial (match ≥ {worst:.4f}, 1 = exact). "
+                "Each panel is scaled to its own largest |φ|.",
+        tables=("sphere_spectrum",))
+    torus_rows = (tuple(range(1, 6)), tuple(range(6, 11)))
+    torus_modes = MeshFigure(
+        "torus_eigenfunctions", "Eigenfunctions 1–10 of the torus (R = 1, r = 0.4)", (torus,),
+        tuple(tuple(torus_spec.eigenvectors[:, i] for i in row) for row in torus_rows),
+        cell_titles=tuple(tuple(mode_label(i, float(torus_spec.eigenvalues[i]), digits=4) for i in row)
+                          for row in torus_rows),
+        cell_size=(240, 240), normalize=True, colorbar_label="φ / max|φ| in each panel",
+        render_options={"nodal": True},
+        caption="The first ten non-constant eigenfunctions of the cotan Laplacian (mixed mass) of a torus with "
+                "radii 1 and 0.4, with their nodal curves in black and their eigenvalues above; pairs of equal "
+                "eigenvalues are rotations of one pattern round the torus's axis. Each panel is scaled to its "
+                "own largest |φ|.")
+    viewer = ViewerSpec(
+        "viewer", "spmorph demo: torus eigenfunctions", torus,
+        {f"eigenfunction {i} (λ = {torus_spec.eigenvalues[i]:.4g})": torus_spec.eigenvectors[:, i]
+         for i in range(1, 21)},
+        caption="The torus's first 20 non-constant eigenfunctions in 3-D: pick one in the list; blue is negative, "
+                "red positive, and the colour bar gives the range.")
+    return spectrum, sphere_modes, torus_modes, viewer
+
+
+def _report(rows: list[tuple], spec: Spectrum, rel: np.ndarray) -> str:
+    return "\n".join([
+        "# spmorph demo: Laplace–Beltrami spectra of built-in surfaces",
+        "",
+        f"Icospheres of levels 0 to 6 approach the unit sphere: at level 6 the area is within {rows[-1][4]:.2e} of "
+        f"4π and the Euler characteristic is {rows[-1][5]} (`sphere_refinement.csv`).",
+        "",
+        f"The cotan Laplacian (mixed mass) of the 10,242-vertex icosphere has its eigenvalues 1 to 49 within "
+        f"{rel[1:].max():.2%} of l(l+1) (`sphere_spectrum.csv`, `sphere_spectrum.npz`; solved in "
+        f"{spec.solver['seconds']:.2f} s).",
+        "",
+        "![](sphere_spectrum.png)",
+        "",
+        "The eigenfunctions of the sphere and of a torus, and a viewer of the torus's first 20 (`viewer.html`):",
+        "",
+        "![](sphere_eigenfunctions.png)",
+        "",
+        "![](torus_eigenfunctions.png)",
+        "",
+        "The meshes are in `meshes/`, their summaries in `summary.json`.",
+        "",
+    ])

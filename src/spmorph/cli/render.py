@@ -11,6 +11,7 @@ from .. import io
 from ..errors import OptionError
 from ..operators import laplacian
 from ..spectral import eigs
+from ..studies import mode_label
 from ..viz.render import CAMERAS, DISPLAYS, grid, render
 from ._common import Progress, add_operator_options, check_outputs, help_formatter, operator_kwargs
 
@@ -51,7 +52,9 @@ def register(sub) -> None:  # noqa: ANN001
     p.add_argument("mesh", help="mesh file")
     p.add_argument("--field", default="none", help="what to draw (see below; default: the mesh alone)")
     add_operator_options(p)
-    p.add_argument("--camera", default="fitted", choices=CAMERAS, help="view (default: fitted)")
+    p.add_argument("--camera", default="auto", choices=CAMERAS,
+                   help="view (default auto: an open mesh such as a face from the front, upright; a closed one "
+                        "from a three-quarter view)")
     p.add_argument("--display", default="linear", choices=DISPLAYS, help="quarter-root draws |u|^(1/4)")
     p.add_argument("--nodal", action="store_true", help="draw the zero level set as a curve")
     p.add_argument("--wireframe", action="store_true", help="draw the edges")
@@ -77,22 +80,33 @@ def run(args) -> int:  # noqa: ANN001
         op = laplacian(mesh, args.operator, **operator_kwargs(args))  # type: ignore[arg-type]
         spec = eigs(op, k=max(indices) + 1)
         progress(f"rendering {len(indices)} eigenfunction(s)")
+        what = f"{Path(args.mesh).name}, {args.operator} Laplacian"
+        shown = "|φ|^(1/4)" if args.display == "quarter-root" else "φ"
         if len(indices) == 1:
             i = indices[0]
             render(mesh, spec.eigenvectors[:, i], path=args.out, size=size,
-                   title=f"eigenfunction {i}, λ = {spec.eigenvalues[i]:.4g}", **options)
+                   title=f"{mode_label(i, float(spec.eigenvalues[i]))} ({what})",
+                   colorbar_label=f"{shown} (mass-normalized: ∫φ² dA = 1)", **options)
         else:
             cols = min(len(indices), 7)
             rows = [indices[r : r + cols] for r in range(0, len(indices), cols)]
-            fields = [[spec.eigenvectors[:, i] for i in row] for row in rows]
-            titles = [f"φ{i} λ={spec.eigenvalues[i]:.3g}" for i in rows[0]] if len(rows) == 1 else None
-            grid(mesh, fields, col_titles=titles, cell_size=size if args.size != "1024x1024" else (320, 320),
-                 path=args.out, **options)
+            grid(mesh, [[spec.eigenvectors[:, i] for i in row] for row in rows],
+                 cell_titles=[[mode_label(i, float(spec.eigenvalues[i]), digits=3) for i in row] for row in rows],
+                 title=f"Eigenfunctions {indices[0]}–{indices[-1]} of {what}",
+                 caption="Each panel is one eigenfunction φᵢ with its eigenvalue λᵢ, scaled to its own largest "
+                         + ("|φ| and drawn as |φ|^(1/4), which flattens it away from zero (bright: far from zero)"
+                            if args.display == "quarter-root" else
+                            "|φ| (red positive, blue negative; the sign of an eigenfunction is arbitrary)")
+                         + (", with its nodal curve (φ = 0) in black." if args.nodal else "."),
+                 normalize=True, colorbar_label=f"{'|φ / max|φ||^(1/4)' if args.display == 'quarter-root' else 'φ / max|φ|'}"
+                                                " in each panel",
+                 cell_size=size if args.size != "1024x1024" else (320, 320), path=args.out, **options)
     else:
         progress("rendering")
         if kind == "colors" and mesh.colors is None:
             raise OptionError(f"{args.mesh} has no vertex colours")
         field = None if kind in ("none", "colors") else np.asarray(mesh.vertices)[:, "xyz".index(kind)]
-        render(mesh, field, path=args.out, size=size, **options)
+        render(mesh, field, path=args.out, size=size, title=Path(args.mesh).name,
+               colorbar_label=f"{kind} coordinate (mesh units)", **options)
     print(f"wrote {args.out}")
     return 0

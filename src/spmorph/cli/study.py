@@ -39,13 +39,13 @@ def register(sub) -> None:  # noqa: ANN001
         q.set_defaults(run=partial(_run, module))
 
 
-def write_study(result: StudyResult, out: Path) -> list[Path]:
-    """Write a study's tables, figures, report and parameters into ``out``; return the files."""
-    from ..viz import draw
+def write_study(result: StudyResult, out: Path, progress=None) -> list[Path]:  # noqa: ANN001
+    """Write a study's tables, figures, report (``report.md``, ``report.html``) and parameters into ``out``."""
+    from ..viz import draw_figures, write_report_html
 
     out.mkdir(parents=True, exist_ok=True)
     written = [write_csv(out / f"{t.name}.csv", t.header, t.rows()) for t in result.output_tables()]
-    written += [draw(spec, out) for spec in result.figures]
+    written += draw_figures(result.figures, out, progress=progress)
     written.append(write_json(out / "parameters.json", {"study": result.name, **dict(result.parameters)}))
     report = out / "report.md"
     from .._files import atomic_output
@@ -54,6 +54,7 @@ def write_study(result: StudyResult, out: Path) -> list[Path]:
         report_text = result.full_report()
         tmp.write_text(report_text if report_text.endswith("\n") else report_text + "\n")
     written.append(report)
+    written.append(write_report_html(result, out, written))
     return written
 
 
@@ -61,7 +62,7 @@ def _run(module: ModuleType, args: argparse.Namespace) -> int:
     out: Path = args.out
     check_outputs([out / "report.md"], force=args.force)
     result: StudyResult = module.run(args, ProgressBar(f"study {module.NAME}"))
-    written = write_study(result, out)
+    written = write_study(result, out, ProgressBar("figures"))
     print(f"spmorph study {module.NAME}: wrote {len(written)} files to {out}/ (start with {out / 'report.md'})",
           file=sys.stderr)
     return 0

@@ -42,6 +42,9 @@ def run(args) -> int:  # noqa: ANN001
         fields[f"eigenfunction {i} (λ = {spec.eigenvalues[i]:.4g})"] = spec.eigenvectors[:, i]
     progress(f"writing {args.out}")
     args.out.parent.mkdir(parents=True, exist_ok=True)
-    write_viewer(args.out, mesh, fields, title=Path(args.mesh).name)
+    write_viewer(args.out, mesh, fields, title=Path(args.mesh).name,
+                 caption=f"Eigenfunctions 1 to {args.k} of the {args.operator} Laplacian (pick one in the list; blue "
+                         "negative, red positive, the colour bar gives its range), and the mesh's own colours if it "
+                         "has them.")
     print(f"wrote {args.out}: {len(fields)} fields")
     return 0
