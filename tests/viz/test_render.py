@@ -89,8 +89,11 @@ def test_grid_tiles_cells_with_titles(sphere):
     image = grid([sphere, sphere], fields, row_titles=["a", "b"], col_titles=["1", "2", "3"], cell_size=(80, 80),
                  colorbar="none")
     assert image.shape[0] > 2 * 80 and image.shape[1] > 3 * 80
-    # blank cells stay white, drawn cells do not
+    # blank cells stay white, drawn cells do not, and each cell shows its own field
     assert np.all(image[-80:, -80:] == 255) and not np.all(image[-80:, -3 * 80 : -2 * 80] == 255)
+    top = image.shape[0] - 2 * 80
+    first, second = image[top : top + 80, -3 * 80 : -2 * 80], image[top : top + 80, -2 * 80 : -80]
+    assert np.mean(np.any(first != second, axis=2)) > 0.2
 
 
 def test_bad_inputs_are_clear_errors(sphere):
@@ -278,3 +281,16 @@ def test_nodal_curves_are_unbroken(sphere):
     labels, count = ndimage.label(dark, structure=np.ones((3, 3)))
     sizes = np.bincount(labels.ravel())[1:]
     assert count >= 1 and sizes.max() > 0.97 * dark.sum(), (count, sorted(sizes)[-5:])  # one piece, no gaps
+
+
+@pytest.mark.parametrize("display", ["linear", "quarter-root"])
+def test_every_cell_of_a_grid_is_the_picture_of_its_own_field(sphere, display):
+    # a grid keeps one surface and changes only its values from cell to cell: each cell must still be
+    # exactly what a grid of that field alone draws, nodal curves and all
+    x, y, z = sphere.vertices.T
+    options = {"cell_size": (100, 100), "colorbar": "none", "camera": "front", "nodal": True, "clim": (-1.0, 1.0),
+               "display": display}
+    together = grid(sphere, [[x, y, z]], **options)
+    for c, f in enumerate((x, y, z)):
+        alone = grid(sphere, [[f]], **options)
+        np.testing.assert_array_equal(together[:, 100 * c : 100 * (c + 1)], alone)

@@ -26,7 +26,7 @@ from .._files import atomic_output
 from ..errors import ArrayShapeError, MeshError, OptionError, check_choice, describe_indices
 from ..geometry import TriMesh
 
-__all__ = ["viewer_html", "write_viewer", "COLORMAPS", "ViewerColormap"]
+__all__ = ["viewer_html", "write_viewer", "write_page", "PAGE_HEAD", "COLORMAPS", "ViewerColormap"]
 
 logger = logging.getLogger(__name__)
 
@@ -334,21 +334,28 @@ def write_viewer(path: str | Path, mesh: TriMesh, fields: Mapping[str, npt.Array
     ...     out.name, out.stat().st_size > 1000
     ('grid.html', True)
     """
+    return write_page(path, viewer_html(mesh, fields, **kw))
+
+
+def write_page(path: str | Path, page: str) -> Path:
+    """Write an HTML page as UTF-8, atomically (a reader never sees half a page); return its path."""
     path = Path(path)
-    page = viewer_html(mesh, fields, **kw)
     with atomic_output(path, overwrite=True) as tmp:
         tmp.write_text(page, encoding="utf-8")
     return path
 
 
-_TEMPLATE = """<!DOCTYPE html>
+#: the start of every page spmorph writes, up to its style sheet (``{title}`` filled in, braces doubled)
+PAGE_HEAD = """<!DOCTYPE html>
 <html lang="en">
 <head>
 <meta charset="utf-8">
 <meta name="viewport" content="width=device-width, initial-scale=1">
 <meta name="generator" content="spmorph">
 <title>{title}</title>
-<style>
+"""
+
+_TEMPLATE = PAGE_HEAD + """<style>
 html, body {{ margin: 0; height: 100%; font: 14px system-ui, sans-serif; color: #222; background: {background}; }}
 body {{ display: flex; flex-direction: column; }}
 #bar {{ display: flex; flex-wrap: wrap; align-items: center; gap: 6px 16px; padding: 8px 12px;

@@ -231,7 +231,13 @@ def _default_label(display: str) -> str:
 
 
 class _Views:
-    """One off-screen plotter of one size that draws many views (a grid reuses it for every cell)."""
+    """One off-screen plotter of one size that draws many views (a grid reuses it for every cell).
+
+    A grid draws many fields on one mesh: its surface (with the vertex
+    normals of smooth shading) and its camera are made once per mesh, the
+    surface's actor is kept while only its values change, and a view renders
+    once (adding actors does not render).
+    """
 
     def __init__(self, size: tuple[int, int], background: str = "white") -> None:
         self.pv = _pyvista()
@@ -239,12 +245,46 @@ class _Views:
         self.background = background
         self.plotter = self.pv.Plotter(off_screen=True, window_size=self.size)
         self.plotter.set_background(background)
+        self._surfaces: dict[tuple[int, str], object] = {}
+        self._cameras: dict[tuple[int, str], tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+        self._meshes: list[TriMesh] = []  # keeps the meshes alive, so their ids stay theirs
+        self._key: tuple[object, ...] | None = None  # what the surface actor shows, but for its values
+        self._actor: object = None
+        self._lines: object = None
+
+    def _surface(self, mesh: TriMesh, shading: str):  # noqa: ANN202 - a PyVista PolyData
+        key = (id(mesh), shading)
+        if key not in self._surfaces:
+            poly = _polydata(self.pv, mesh)
+            if shading == "smooth":  # the point normals, once: VTK shades smoothly with them
+                poly = poly.compute_normals(cell_normals=False, point_normals=True, split_vertices=False,
+                                            consistent_normals=False, auto_orient_normals=False)
+            self._surfaces[key] = poly
+            self._meshes.append(mesh)
+        return self._surfaces[key].copy(deep=False)
+
+    def _camera(self, mesh: TriMesh, camera: str | Mapping[str, Sequence[float]]
+                ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        key = (id(mesh), repr(camera))
+        if key not in self._cameras:
+            self._cameras[key] = _camera(mesh, camera, self.size[0] / self.size[1])
+            self._meshes.append(mesh)
+        return self._cameras[key]
 
     def __enter__(self) -> _Views:
         return self
 
     def __exit__(self, *exc: object) -> None:
+        self.plotter.clear_actors()
+        self._key = self._actor = self._lines = None
+        self._surfaces.clear()
+        self._cameras.clear()
+        self._meshes.clear()
+
+    def close(self) -> None:
         self.plotter.close()
+
+
 
     def draw(
         self,
@@ -262,25 +302,46 @@ class _Views:
         line_color: str,
     ) -> np.ndarray:
         pv, plotter = self.pv, self.plotter
-        plotter.clear_actors()
         width, height = self.size
-        poly = _polydata(pv, mesh)
-        options = {"smooth_shading": shading == "smooth", "show_edges": wireframe, "edge_color": "#404040",
-                   "lighting": True, "specular": 0.1}
-        pos, focal, up = _camera(mesh, camera, width / height)
-        if values is None:
-            surface = plotter.add_mesh(poly, color="#d9d4c7", **options)
-        elif is_colour:
-            poly.point_data["rgb"] = np.clip(np.round(values * 255), 0, 255).astype(np.uint8)
-            surface = plotter.add_mesh(poly, scalars="rgb", rgb=True, **options)
+        pos, focal, up = self._camera(mesh, camera)
+        if self._lines is not None:
+            plotter.remove_actor(self._lines, render=False)
+            self._lines = None
+        kind = "plain" if values is None else "rgb" if is_colour else "scalar"
+        key = (id(mesh), shading, wireframe, kind, scale.colormap if scale is not None else None)
+        if key == self._key:
+            # the same surface again with other values: only the values change, which VTK draws about three
+            # times as fast as a new actor
+            from vtkmodules.util.numpy_support import vtk_to_numpy
+
+            name, new = (("rgb", np.clip(np.round(values * 255), 0, 255).astype(np.uint8)) if kind == "rgb" else  # type: ignore[operator]
+                         ("field", display_transform(values, display)) if kind == "scalar" else (None, None))  # type: ignore[arg-type]
+            if name is not None:
+                array = self._actor.mapper.GetInput().GetPointData().GetArray(name)  # type: ignore[union-attr]
+                vtk_to_numpy(array)[...] = new.reshape(vtk_to_numpy(array).shape)  # in place: the mapper's own array
+                array.Modified()
+            if kind == "scalar":
+                assert scale is not None
+                self._actor.mapper.scalar_range = (scale.low, scale.high)  # type: ignore[union-attr]
         else:
-            assert scale is not None
-            poly.point_data["field"] = display_transform(values, display)
-            surface = plotter.add_mesh(poly, scalars="field", cmap=scale.colormap, clim=(scale.low, scale.high),
-                                       show_scalar_bar=False, **options)
-        # push the surface back in depth so curves lying on it are not half hidden
-        surface.mapper.SetResolveCoincidentTopologyToPolygonOffset()
-        surface.mapper.SetRelativeCoincidentTopologyPolygonOffsetParameters(2.0, 4.0)
+            plotter.clear_actors()
+            poly = self._surface(mesh, shading)
+            options = {"show_edges": wireframe, "edge_color": "#404040", "lighting": True, "specular": 0.1,
+                       "interpolation": "gouraud" if shading == "smooth" else "flat", "render": False}
+            if values is None:
+                surface = plotter.add_mesh(poly, color="#d9d4c7", **options)
+            elif is_colour:
+                poly.point_data["rgb"] = np.clip(np.round(values * 255), 0, 255).astype(np.uint8)
+                surface = plotter.add_mesh(poly, scalars="rgb", rgb=True, **options)
+            else:
+                assert scale is not None
+                poly.point_data["field"] = display_transform(values, display)
+                surface = plotter.add_mesh(poly, scalars="field", cmap=scale.colormap, clim=(scale.low, scale.high),
+                                           show_scalar_bar=False, **options)
+            # push the surface back in depth so curves lying on it are not half hidden
+            surface.mapper.SetResolveCoincidentTopologyToPolygonOffset()
+            surface.mapper.SetRelativeCoincidentTopologyPolygonOffsetParameters(2.0, 4.0)
+            self._key, self._actor = key, surface
         if values is not None and not is_colour:
             curves = [level_set_segments(mesh, values, c) for c in (*levels, *([0.0] if nodal else []))]
             segments = np.concatenate([c for c in curves if c.size] or [np.zeros((0, 2, 3))])
@@ -297,13 +358,30 @@ class _Views:
                 pts = pts + lift * sight / np.maximum(np.linalg.norm(sight, axis=1, keepdims=True), 1e-300)
                 lines = np.column_stack([np.full(len(segments), 2), np.arange(0, len(pts), 2),
                                          np.arange(1, len(pts), 2)])
-                plotter.add_mesh(pv.PolyData(pts, lines=lines.ravel()), color=line_color,
-                                 line_width=max(2.0, min(width, height) / 170), render_lines_as_tubes=False,
-                                 lighting=False)
+                self._lines = plotter.add_mesh(pv.PolyData(pts, lines=lines.ravel()), color=line_color,
+                                               line_width=max(2.0, min(width, height) / 170),
+                                               render_lines_as_tubes=False, lighting=False, render=False)
         plotter.camera_position = [tuple(pos), tuple(focal), tuple(up)]
         plotter.camera.view_angle = _VIEW_ANGLE
         plotter.reset_camera_clipping_range()
+        plotter.render()  # the one frame of this view (a screenshot alone returns the last frame drawn)
         return np.asarray(plotter.screenshot(return_img=True))[:, :, :3].copy()
+
+
+#: plotters kept for reuse, by size and background: making one and its first frame (the OpenGL context and
+#: its shaders) costs 0.2-0.5 s, far more than a view (10-40 ms), and a study draws many grids of one size
+_POOL: dict[tuple[int, int, str], _Views] = {}
+_POOL_SIZE = 3
+
+
+def _views(size: tuple[int, int], background: str = "white") -> _Views:
+    """A plotter of ``size`` from the pool (the least recently used one is closed past three)."""
+    key = (int(size[0]), int(size[1]), str(background))
+    views = _POOL.pop(key, None) or _Views(size, background)
+    _POOL[key] = views  # most recently used last
+    while len(_POOL) > _POOL_SIZE:
+        _POOL.pop(next(iter(_POOL))).close()
+    return views
 
 
 def _check_size(size: tuple[int, int], what: str = "size") -> tuple[int, int]:
@@ -417,7 +495,7 @@ def render(
     view_w = width - (bar.width if bar else 0)
     if view_w < 16 or view_h < 16:
         raise OptionError(f"size {size} leaves no room for the view beside its title and colour bar")
-    with _Views((view_w, view_h), background) as views:
+    with _views((view_w, view_h), background) as views:
         view = views.draw(mesh, values, is_colour, scale=scale, display=display, camera=camera, shading=shading,
                           wireframe=wireframe, levels=levels, nodal=nodal, line_color=line_color)
     canvas = Image.new("RGB", (width, height), background)
@@ -600,7 +678,7 @@ def grid(
         canvas.paste(head, (0, 0))
     for c, im in enumerate(col_heads):
         canvas.paste(im, (pad_left + c * w, top - col_head_h + (col_head_h - im.height)))
-    with _Views((w, h)) as views:
+    with _views((w, h)) as views:
         for (r, c), (values, is_colour, options) in cells.items():
             g = group((r, c))
             view = views.draw(

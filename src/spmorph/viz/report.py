@@ -19,10 +19,10 @@ import os
 from collections.abc import Sequence
 from pathlib import Path
 
-from .._files import atomic_output
 from .._optional import require
 from ..studies.claims import claims_table
 from ..studies.results import FigureSpec, StudyResult, Table, ViewerSpec
+from .html import PAGE_HEAD, write_page
 
 __all__ = ["report_html", "write_report_html", "TABLE_PREVIEW_ROWS"]
 
@@ -163,21 +163,10 @@ def report_html(result: StudyResult, folder: str | os.PathLike[str], files: Sequ
 def write_report_html(result: StudyResult, folder: str | os.PathLike[str],
                       files: Sequence[str | os.PathLike[str]] = ()) -> Path:
     """Write :func:`report_html` as ``folder/report.html`` (UTF-8, atomically) and return its path."""
-    path = Path(folder) / "report.html"
-    page = report_html(result, folder, files)
-    with atomic_output(path, overwrite=True) as tmp:
-        tmp.write_text(page, encoding="utf-8")
-    return path
+    return write_page(Path(folder) / "report.html", report_html(result, folder, files))
 
 
-_TEMPLATE = """<!DOCTYPE html>
-<html lang="en">
-<head>
-<meta charset="utf-8">
-<meta name="viewport" content="width=device-width, initial-scale=1">
-<meta name="generator" content="spmorph">
-<title>{title}</title>
-<style>
+_TEMPLATE = PAGE_HEAD + """<style>
 body {{ font: 15px/1.5 system-ui, sans-serif; color: #222; max-width: 1200px; margin: 0 auto; padding: 0 16px 48px; }}
 h1 {{ font-size: 24px; margin: 20px 0 4px; }}
 h2 {{ font-size: 19px; margin-top: 32px; border-bottom: 1px solid #ddd; }}
