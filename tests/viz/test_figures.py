@@ -131,3 +131,17 @@ def test_every_kind_of_spec_is_drawn(tmp_path):
         path = draw(spec, tmp_path)
         with Image.open(path) as png:
             assert png.format == "PNG" and png.size[0] > 80
+
+
+def test_the_mds_embedding_has_equal_axes_and_names_its_points(tmp_path):
+    from spmorph.batch import embedding_figure
+    from spmorph.studies import figure_problems
+
+    Y = np.array([[0.0, 0.0], [4.0, 0.1], [1.0, 2.0], [3.0, -1.0]])
+    spec = embedding_figure(["a", "b", "c", "d"], ["x", "x", "y", "y"], Y)
+    assert spec.aspect == "equal" and figure_problems(spec) == []
+    assert sorted(n for s in spec.series for n in s.point_labels) == ["a", "b", "c", "d"]
+    fig = plot_figure(spec)
+    assert fig.axes[0].get_aspect() == 1.0 and _legend_texts(fig) == ["x", "y"]
+    assert sorted(t.get_text() for t in fig.axes[0].texts) == ["a", "b", "c", "d"]
+    assert draw(spec, tmp_path).name == "embedding.png"

@@ -294,3 +294,12 @@ def test_every_cell_of_a_grid_is_the_picture_of_its_own_field(sphere, display):
     for c, f in enumerate((x, y, z)):
         alone = grid(sphere, [[f]], **options)
         np.testing.assert_array_equal(together[:, 100 * c : 100 * (c + 1)], alone)
+
+
+def test_every_cell_of_a_grid_shows_its_own_colours(sphere):
+    V = sphere.vertices
+    colours = [(V + 1) / 2, (1 - V) / 2, np.tile([0.9, 0.2, 0.1], (len(V), 1))]
+    options = {"cell_size": (90, 90), "camera": "front"}
+    together = grid(sphere, [colours], **options)
+    for c, f in enumerate(colours):
+        np.testing.assert_array_equal(together[:, 90 * c : 90 * (c + 1)], grid(sphere, [[f]], **options))

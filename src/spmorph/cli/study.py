@@ -48,13 +48,13 @@ def write_study(result: StudyResult, out: Path, progress=None) -> list[Path]:  #
     written += draw_figures(result.figures, out, progress=progress)
     written.append(write_json(out / "parameters.json", {"study": result.name, **dict(result.parameters)}))
     report = out / "report.md"
+    written.append(write_report_html(result, out, [*written, report]))  # before report.md, which comes last
     from .._files import atomic_output
 
     with atomic_output(report, overwrite=True) as tmp:
         report_text = result.full_report()
         tmp.write_text(report_text if report_text.endswith("\n") else report_text + "\n")
     written.append(report)
-    written.append(write_report_html(result, out, written))
     return written
 
 

@@ -108,7 +108,10 @@ def _open_view(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
     loop = max(mesh.boundary_loops, key=len)
     B = V[loop]
     centre_b = B.mean(axis=0)
-    normal = np.linalg.svd(B - centre_b, full_matrices=False)[2][2]
+    spread, axes = np.linalg.svd(B - centre_b, full_matrices=True)[1:]
+    if len(B) < 3 or spread[1] <= 1e-9 * max(float(spread[0]), 1e-300):  # no plane to speak of: a slit, an edge
+        return _three_quarter(mesh), _UP
+    normal = axes[2]
     F = np.asarray(mesh.faces)
     areas = np.asarray(mesh.face_areas)
     centroid = (V[F].mean(axis=1) * areas[:, None]).sum(axis=0) / (areas.sum() or 1.0)
@@ -516,7 +519,7 @@ def save_png(path: str | os.PathLike[str], image: np.ndarray) -> Path:
 
     path = Path(path)
     with atomic_output(path, overwrite=True) as tmp:
-        Image.fromarray(np.asarray(image, dtype=np.uint8)).save(tmp, format="PNG")
+        Image.fromarray(np.asarray(image, dtype=np.uint8)).save(tmp, format="PNG", compress_level=3)  # 2x faster than 6, 5-10 % larger
     return path
 
 
