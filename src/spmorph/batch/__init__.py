@@ -24,6 +24,7 @@ from .runner import (
     BatchResult,
     batch_lock,
     classical_mds,
+    embedding_figure,
     find_inputs,
     local_cluster,
     run_batch,
@@ -47,4 +48,5 @@ __all__ = [
     "failure_row",
     "WORKER_DEATHS",
     "LOCK_NAME",
+    "embedding_figure",
 ]

@@ -34,10 +34,17 @@ import shutil
 import sys
 from pathlib import Path
 
-import numpy as np
-
 from .._optional import available, check_available
-from ..batch import DESCRIPTORS, LOCK_NAME, BatchConfig, batch_lock, classical_mds, find_inputs, run_batch
+from ..batch import (
+    DESCRIPTORS,
+    LOCK_NAME,
+    BatchConfig,
+    batch_lock,
+    classical_mds,
+    embedding_figure,
+    find_inputs,
+    run_batch,
+)
 from ..errors import DataNotFoundError, OptionError
 from ._common import (
     ProgressBar,
@@ -228,13 +235,9 @@ def run(args) -> int:  # noqa: ANN001
         written.append(write_csv(out / "embedding.csv", ["name", "label", "x", "y"],
                                  [[n, lab, float(x), float(y)] for n, lab, (x, y) in zip(result.names, labels, Y, strict=True)]))
         if pictures:
-            from ..studies import LineFigure, Series
             from ..viz import draw
 
-            series = tuple(Series(lab, Y[np.array(labels) == lab, 0], Y[np.array(labels) == lab, 1], linestyle="none")
-                           for lab in sorted(set(labels)))
-            written.append(draw(LineFigure("embedding", f"Shape-DNA embedding (classical MDS, {len(result.names)} "
-                                           "meshes)", "MDS 1", "MDS 2", series), out))
+            written.append(draw(embedding_figure(result.names, labels, Y), out))
     written.append(write_json(out / "batch.json", meta))
     used = ", ".join(f"{k}={v}" for k, v in options.items())
     print(f"spmorph batch: {len(paths)} meshes: {counts['done']} computed, {counts['cached']} reused, "

@@ -11,6 +11,7 @@ from .._optional import check_available
 from ..errors import OptionError
 from ..operators import laplacian
 from ..spectral import eigs
+from ..studies import mode_label
 from ..viz.render import CAMERAS, DISPLAYS, grid, render
 from ._common import (
     Progress,
@@ -64,7 +65,9 @@ def register(sub) -> None:  # noqa: ANN001
     p.add_argument("--field", default="none", help="what to draw (see below; default: none, the mesh alone)")
     add_operator_options(p)
     add_time_limit(p)
-    p.add_argument("--camera", default="fitted", choices=CAMERAS, help="view (default: fitted)")
+    p.add_argument("--camera", default="auto", choices=CAMERAS,
+                   help="view (default auto: an open mesh such as a face from the front, upright; a closed one "
+                        "from a three-quarter view)")
     p.add_argument("--display", default="linear", choices=DISPLAYS, help="how values map to colours; quarter-root draws |u|^(1/4)")
     p.add_argument("--nodal", action="store_true", help="draw the zero level set as a curve")
     p.add_argument("--wireframe", action="store_true", help="draw the edges")
@@ -91,6 +94,7 @@ def run(args) -> int:  # noqa: ANN001
     style = {"camera": args.camera, "display": args.display, "nodal": args.nodal,
              "wireframe": args.wireframe, "shading": "flat" if args.flat else "smooth"}
     what = args.field
+    name = Path(args.mesh).name
     if kind == "eig":
         op = laplacian(mesh, args.operator, **options)
         check_pairs(max(indices), max(indices) + 1, op, args.mesh, given=f"--field {args.field}",
@@ -99,21 +103,33 @@ def run(args) -> int:  # noqa: ANN001
         spec = eigs(op, k=max(indices) + 1, time_limit=args.time_limit)
         what = f"{args.field} of {describe_spectrum(spec)}"
         progress(f"rendering {len(indices)} eigenfunction(s)")
+        what = f"{Path(args.mesh).name}, {args.operator} Laplacian"
+        shown = "|φ|^(1/4)" if args.display == "quarter-root" else "φ"
         if len(indices) == 1:
             i = indices[0]
             render(mesh, spec.eigenvectors[:, i], path=make_parents(args.out), size=size or (1024, 1024),
-                   title=f"eigenfunction {i}, λ = {spec.eigenvalues[i]:.4g}", **style)
+                   title=f"{mode_label(i, float(spec.eigenvalues[i]))} ({name}, {describe_spectrum(spec)})",
+                   colorbar_label=f"{shown} (mass-normalized: ∫φ² dA = 1)", **style)
         else:
             cols = min(len(indices), 7)
             rows = [indices[r : r + cols] for r in range(0, len(indices), cols)]
-            fields = [[spec.eigenvectors[:, i] for i in row] for row in rows]
-            titles = [f"φ{i} λ={spec.eigenvalues[i]:.3g}" for i in rows[0]] if len(rows) == 1 else None
-            grid(mesh, fields, col_titles=titles, cell_size=size or (320, 320), path=make_parents(args.out), **style)
+            grid(mesh, [[spec.eigenvectors[:, i] for i in row] for row in rows],
+                 cell_titles=[[mode_label(i, float(spec.eigenvalues[i]), digits=3) for i in row] for row in rows],
+                 title=f"Eigenfunctions {indices[0]}–{indices[-1]} of {name} ({describe_spectrum(spec)})",
+                 caption="Each panel is one eigenfunction φᵢ with its eigenvalue λᵢ, scaled to its own largest "
+                         + ("|φ| and drawn as |φ|^(1/4), which flattens it away from zero (bright: far from zero)"
+                            if args.display == "quarter-root" else
+                            "|φ| (red positive, blue negative; the sign of an eigenfunction is arbitrary)")
+                         + (", with its nodal curve (φ = 0) in black." if args.nodal else "."),
+                 normalize=True, colorbar_label=f"{'|φ / max|φ||^(1/4)' if args.display == 'quarter-root' else 'φ / max|φ|'}"
+                                                " in each panel",
+                 cell_size=size or (320, 320), path=make_parents(args.out), **style)
     else:
         progress("rendering")
         if kind == "colors" and mesh.colors is None:
             raise OptionError(f"{args.mesh} has no vertex colours")
         field = None if kind in ("none", "colors") else np.asarray(mesh.vertices)[:, "xyz".index(kind)]
-        render(mesh, field, path=make_parents(args.out), size=size or (1024, 1024), **style)
+        render(mesh, field, path=make_parents(args.out), size=size or (1024, 1024), title=name,
+               colorbar_label=None if field is None else f"{kind} coordinate (mesh units)", **style)
     print(f"wrote {args.out}: {what}")
     return 0

@@ -51,16 +51,17 @@ def register(sub) -> None:  # noqa: ANN001
         q.set_defaults(run=partial(_run, module))
 
 
-def write_study(result: StudyResult, out: Path) -> list[Path]:
-    """Write a study's tables, figures, report and parameters into the folder ``out``; return the files."""
+def write_study(result: StudyResult, out: Path, progress=None) -> list[Path]:  # noqa: ANN001
+    """Write a study's tables, figures, report (``report.md``, ``report.html``) and parameters into ``out``."""
     from .._files import atomic_output
-    from ..viz import draw
+    from ..viz import draw_figures, write_report_html
 
     out.mkdir(parents=True, exist_ok=True)
     written = [write_csv(out / f"{t.name}.csv", t.header, t.rows()) for t in result.output_tables()]
-    written += [draw(spec, out) for spec in result.figures]
+    written += draw_figures(result.figures, out, progress=progress)
     written.append(write_json(out / "parameters.json", {"study": result.name, **dict(result.parameters)}))
     report = out / "report.md"
+    written.append(write_report_html(result, out, [*written, report]))  # before report.md, which comes last
     with atomic_output(report, overwrite=True) as tmp:
         report_text = result.full_report()
         tmp.write_text(report_text if report_text.endswith("\n") else report_text + "\n", encoding="utf-8")
@@ -77,9 +78,10 @@ def _run(module: ModuleType, args: argparse.Namespace) -> int:
         module.check(args)
     result: StudyResult = module.run(args, ProgressBar(f"study {module.NAME}"))
     with atomic_folder(make_parents(out), overwrite=args.force) as staging:
-        written = write_study(result, staging)
+        written = write_study(result, staging, ProgressBar("figures"))
         written.append(write_json(staging / "provenance.json", provenance(
             args, study=result.name, parameters=dict(result.parameters),
-            tables={t.name + ".csv": t.description for t in result.tables})))
-    print(f"spmorph study {module.NAME}: wrote {len(written)} files to {out}/ (start with {out / 'report.md'})")
+            tables={t.name + ".csv": t.description for t in result.output_tables()})))
+    print(f"spmorph study {module.NAME}: wrote {len(written)} files to {out}/ "
+          f"(start with {out / 'report.html'} or {out / 'report.md'})")
     return 0

@@ -58,6 +58,9 @@ def run(args) -> int:  # noqa: ANN001
     for i in range(1, args.k + 1):
         fields[f"eigenfunction {i} (λ = {spec.eigenvalues[i]:.4g})"] = spec.eigenvectors[:, i]
     progress(f"writing {args.out}")
-    write_viewer(make_parents(args.out), mesh, fields, title=f"{Path(args.mesh).name}: {describe_spectrum(spec)}")
+    write_viewer(make_parents(args.out), mesh, fields, title=f"{Path(args.mesh).name}: {describe_spectrum(spec)}",
+                 caption=f"Eigenfunctions 1 to {args.k} of {describe_spectrum(spec)} (pick one in the list; blue "
+                         "negative, red positive, the colour bar gives its range), and the mesh's own colours if it "
+                         "has them.")
     print(f"wrote {args.out}: {len(fields)} fields, eigenfunctions 1..{args.k} of {describe_spectrum(spec)}")
     return 0
