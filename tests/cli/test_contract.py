@@ -59,7 +59,7 @@ COMMANDS = (
     Command("spectrum", lambda i, t: ["spectrum", i / "sphere.ply", "-k", "3", "--out", t], "folder"),
     Command("shapedna", lambda i, t: ["shapedna", i / "sphere.ply", i / "big.ply", "-k", "3", "--out", t],
             "file", ".csv", sidecar=True),
-    Command("render", lambda i, t: ["render", i / "sphere.ply", "--size", "32x32", "--out", t], "file", ".png",
+    Command("render", lambda i, t: ["render", i / "sphere.ply", "--size", "160x160", "--out", t], "file", ".png",
             needs=("viz",)),
     Command("view", lambda i, t: ["view", i / "sphere.ply", "-k", "3", "--out", t], "file", ".html"),
     Command("sharpen", lambda i, t: ["sharpen", i / "coloured.ply", "-o", t], "file", ".ply"),

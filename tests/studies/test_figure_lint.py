@@ -144,7 +144,7 @@ def test_the_demo_figures_pass_the_lint() -> None:
 
     sphere, torus = shapes.icosphere(3), shapes.torus(1.0, 0.4)
     spec = eigs(laplacian(sphere, "cotan", mass="mixed"), k=16)
-    figures = _figures(sphere, spec, shapes.sphere_spectrum(16), torus, eigs(laplacian(torus), k=21))
+    figures = _figures(sphere, spec, shapes.sphere_spectrum(16), torus, eigs(laplacian(torus), k=21), quick=True)
     assert [p for f in figures for p in figure_problems(f)] == []
     modes = next(f for f in figures if f.name == "sphere_eigenfunctions")
     assert "real spherical harmonics" in modes.caption  # the canonical basis is said
