@@ -35,11 +35,11 @@ def spmorph_eigs(size: str, factorization: str = "auto", solver: str = "auto"):
     op = spmorph.laplacian(_mesh(size), mass="barycentric")
 
     def run():
-        spec = spmorph.eigs(op, k=K, tol=TOL, factorization=factorization, solver=solver)
+        spec = spmorph.eigs(op, k=K, tol=TOL, factorization=factorization, solver=solver, blas_threads=1)
         s = spec.solver
-        solves = f", {s['solves']} solves" if "solves" in s else ""
-        return (f"{s['solver']}, {s['factorization']}, backward error {s['max_residual']:.1e}, "
-                f"deflation rounds {s['deflation_rounds']}{solves}")
+        solves = f", {s.solves} solves" if s.solves is not None else ""
+        return (f"{s.solver}, {s.factorization}, backward error {s.max_backward_error:.1e}, "
+                f"deflation rounds {s.deflation_rounds}{solves}")
 
     return run
 

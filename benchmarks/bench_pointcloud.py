@@ -31,7 +31,7 @@ def _note(spec, extra: str = "") -> str:
     exact = spmorph.shapes.sphere_spectrum(K)[1:]
     err = float(np.abs(spec.eigenvalues[1:] / exact - 1).max())
     s = spec.solver
-    return f"{extra}worst error of 49 {100 * err:.1f} %, {s['solver']}, {s['factorization']}"
+    return f"{extra}worst error of 49 {100 * err:.1f} %, {s.solver}, {s.factorization}"
 
 
 def _burago(size: str, **options):
@@ -41,7 +41,7 @@ def _burago(size: str, **options):
 
     def run():
         op = spmorph.laplacian(spmorph.PointCloud(X), "burago", **options)
-        spec = spmorph.eigs(op, K)
+        spec = spmorph.eigs(op, K, blas_threads=1)
         return _note(spec, f"rho {op.parameters['rho']:.3f}, mean degree {2 * op.parameters['pairs'] / len(X):.0f}, ")
 
     return run
@@ -77,7 +77,7 @@ def robust_laplacian_eigs(size: str):
 
     def run():
         L, M = robust_laplacian.point_cloud_laplacian(X)
-        spec = spmorph.eigs(LaplaceOperator(L, M, "robust-laplacian"), K)
+        spec = spmorph.eigs(LaplaceOperator(L, M, "robust-laplacian"), K, blas_threads=1)
         return _note(spec, "point_cloud_laplacian, ")
 
     return run

@@ -134,7 +134,7 @@ def accuracy(meshes: list[tuple[str, object]], k: int = 50) -> None:
             t0 = time.perf_counter()
             op = spmorph.laplacian(mesh, method, mass="mixed")
             t1 = time.perf_counter()
-            spec = spmorph.eigs(op, k + 1)
+            spec = spmorph.eigs(op, k + 1, blas_threads=1)
             t2 = time.perf_counter()
             b = best[label + method]
             b[0], b[1], b[2] = min(b[0], t1 - t0), min(b[1], t2 - t1), spec.eigenvalues[1:] * op.total_mass

@@ -39,8 +39,8 @@ def test_m_orthonormal_and_residuals(sphere_spectra):
     spec = sphere_spectra[4]
     phi, M = spec.eigenvectors, spec.mass
     np.testing.assert_allclose(phi.T @ (M @ phi), np.eye(50), atol=1e-10)
-    assert spec.solver["max_residual"] < 1e-12
-    assert spec.solver["solver"] == "block"  # the default above the dense limit
+    assert spec.solver.max_backward_error < 1e-12
+    assert spec.solver.solver == "block"  # the default above the dense limit
     # the constant mode is 1/sqrt(area)
     np.testing.assert_allclose(np.abs(phi[:, 0]), 1 / np.sqrt(spec.total_mass), rtol=1e-8)
 
@@ -64,7 +64,7 @@ def test_sparse_dense_and_factorizations_agree(solver):
     dense = spmorph.eigs(op, k=30, solver="dense").eigenvalues
     lam = spmorph.eigs(op, k=30, solver=solver, factorization="superlu")
     np.testing.assert_allclose(lam.eigenvalues[1:], dense[1:], rtol=1e-9)
-    assert "superlu" in lam.solver["factorization"]
+    assert "superlu" in lam.solver.factorization
 
 
 @pytest.mark.parametrize(("factorization", "module"), [("cholespy", "cholespy"), ("scikit-sparse", "sksparse.cholmod")])
@@ -74,7 +74,7 @@ def test_cholmod_backends_agree_with_dense(factorization, module):
     dense = spmorph.eigs(op, k=30, solver="dense").eigenvalues
     spec = spmorph.eigs(op, k=30, solver="arpack", factorization=factorization)
     np.testing.assert_allclose(spec.eigenvalues[1:], dense[1:], rtol=1e-9)
-    assert spec.solver["factorization"] == f"cholmod ({factorization})"
+    assert spec.solver.factorization == f"cholmod ({factorization})"
 
 
 @SPARSE_SOLVERS
@@ -121,18 +121,39 @@ def test_missed_degenerate_copies_are_recovered(solver):
     np.testing.assert_allclose(lam, dense, rtol=1e-9, atol=1e-10)
 
 
-def test_block_solver_checks_clusters_larger_than_its_block():
-    # eight separate spheres: λ = 0 eight times, more than the block of 6 can hold, so the
-    # deflated check runs and must find the missing copies (the dense solver as reference)
-    a = shapes.icosphere(2)
-    V = np.concatenate([a.vertices + [3.0 * i, 0, 0] for i in range(8)])
-    F = np.concatenate([a.faces + i * a.n_vertices for i in range(8)])
-    op = spmorph.laplacian(TriMesh(V, F))
-    spec = spmorph.eigs(op, k=12, solver="block")
-    dense = spmorph.eigs(op, k=12, solver="dense").eigenvalues
-    np.testing.assert_allclose(spec.eigenvalues, dense, atol=1e-9)
-    assert spec.solver["deflation_rounds"] >= 1
-    np.testing.assert_allclose(spec.eigenvectors.T @ (op.mass @ spec.eigenvectors), np.eye(12), atol=1e-9)
+def _torus_grid(m: int) -> spmorph.LaplaceOperator:
+    """The graph Laplacian of the m × m periodic grid (a connected Kronecker sum of two cycles), M = I."""
+    cycle = sp.lil_array(sp.diags_array([2.0 * np.ones(m), -np.ones(m - 1), -np.ones(m - 1)], offsets=[0, 1, -1]))
+    cycle[0, m - 1] = cycle[m - 1, 0] = -1.0
+    eye = sp.eye_array(m)
+    return spmorph.LaplaceOperator(sp.kron(cycle, eye) + sp.kron(eye, cycle), sp.eye_array(m * m), "torus grid")
+
+
+def _torus_grid_spectrum(m: int, k: int) -> np.ndarray:
+    # the cycle's eigenvalues are 2 − 2 cos(2π a / m); the grid's are their pairwise sums
+    mu = 2 - 2 * np.cos(2 * np.pi * np.arange(m) / m)
+    return np.sort((mu[:, None] + mu[None, :]).ravel())[:k]
+
+
+@SPARSE_SOLVERS
+def test_clusters_larger_than_the_block_are_recovered(solver):
+    # the periodic grid's eigenvalue μ_1 + μ_2 has 8 exact copies ((±1, ±2) and (±2, ±1)), more than the
+    # block of 6 can hold: the deflated check must find the others (exact values: sums of cycle eigenvalues)
+    op = _torus_grid(30)
+    spec = spmorph.eigs(op, k=21, solver=solver)
+    np.testing.assert_allclose(spec.eigenvalues, _torus_grid_spectrum(30, 21), atol=1e-12)
+    assert spec.solver.deflation_rounds >= 1
+    np.testing.assert_allclose(spec.eigenvectors.T @ spec.eigenvectors, np.eye(21), atol=1e-9)
+
+
+@pytest.mark.parametrize("k", range(1, 15))
+def test_block_solver_converges_for_every_k(k):
+    # the thick restart must keep a multiple of the block: with 8 kept vectors (k = 2 before) it never converged
+    op = spmorph.laplacian(shapes.icosphere(3))
+    dense = spmorph.eigs(op, k=k, solver="dense").eigenvalues
+    spec = spmorph.eigs(op, k=k, solver="block", fallback=False)
+    np.testing.assert_allclose(spec.eigenvalues, dense, rtol=1e-9, atol=1e-10)
+    assert spec.solver.solver == "block" and spec.solver.restarts < 30
 
 
 @SPARSE_SOLVERS
@@ -160,7 +181,7 @@ def test_save_and_load_round_trip(tmp_path, sphere_spectra):
     np.testing.assert_array_equal(back.eigenvectors, spec.eigenvectors)
     assert (back.mass != spec.mass).nnz == 0
     assert back.operator == "cotan" and back.parameters["mass"] == "mixed"
-    assert back.solver["factorization"] == spec.solver["factorization"]
+    assert back.solver == spec.solver
     (tmp_path / "junk.npz").write_bytes(b"not a zip file")
     with pytest.raises(errors.FormatError, match="junk.npz"):
         Spectrum.load(tmp_path / "junk.npz")
@@ -227,7 +248,7 @@ def test_lobpcg_with_amg_agrees_with_dense():
     spec = spmorph.eigs(op, k=12, solver="lobpcg")
     # LOBPCG is accurate to a backward error of ~1e-10 (LOBPCG_BACKWARD_ERROR accepts 1e-7), not to round-off
     np.testing.assert_allclose(spec.eigenvalues, dense, rtol=1e-6, atol=1e-8)
-    assert spec.solver["solver"] == "lobpcg" and spec.solver["max_residual"] < 1e-7
+    assert spec.solver.solver == "lobpcg" and spec.solver.max_backward_error < 1e-7
 
 
 def test_failed_factorization_falls_back_to_a_lower_shift():
@@ -239,7 +260,7 @@ def test_failed_factorization_falls_back_to_a_lower_shift():
     spec = spmorph.eigs(op, k=10)
     dense = spmorph.eigs(op, k=10, solver="dense").eigenvalues
     np.testing.assert_allclose(spec.eigenvalues, dense, rtol=1e-8, atol=1e-9)
-    assert any("factorization" in f for f in spec.solver["fallbacks"])
+    assert any("factorization" in f for f in spec.solver.fallbacks)
     with pytest.raises(errors.ConvergenceError, match="not positive definite"):
         spmorph.eigs(op, k=10, solver="block")  # a named solver: no fallback
 
@@ -254,5 +275,6 @@ def test_every_fallback_is_reported_when_all_fail():
 
 def test_time_limit():
     op = spmorph.laplacian(shapes.icosphere(5))
-    with pytest.raises(errors.ConvergenceError, match="time limit"):
+    with pytest.raises(errors.TimeLimitError, match="time_limit=0.001 s") as exc:
         spmorph.eigs(op, k=30, time_limit=1e-3)
+    assert isinstance(exc.value, errors.ConvergenceError) and "\n" not in str(exc.value)

@@ -102,13 +102,13 @@ def _compute(path: Path, folder: Path, config: BatchConfig) -> dict[str, object]
     mesh = read(path)
     summary = summarize(mesh)
     op = laplacian(mesh, config.operator, **dict(config.options))
-    spec = eigs(op, k=min(config.k, mesh.n_vertices - 1))
+    spec = eigs(op, k=min(config.k, mesh.n_vertices - 1), blas_threads=1)
     spec.save(folder / "spectrum.npz")
     row: dict[str, object] = {
         "n_vertices": summary.n_vertices, "n_faces": summary.n_faces, "area": summary.area,
         "components": summary.n_components, "genus": summary.genus, "boundary_loops": summary.n_boundary_loops,
         "validation_findings": ", ".join(check for check, _ in summary.findings),
-        "eigensolver_seconds": float(spec.solver["seconds"]),
+        "eigensolver_seconds": float(spec.solver.seconds),
     }
     arrays: dict[str, np.ndarray] = {}
     area = op.total_mass

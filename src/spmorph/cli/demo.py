@@ -74,7 +74,7 @@ def run(args) -> int:  # noqa: ANN001
         io.write(out / "meshes" / f"{name}.ply", mesh, overwrite=True)
         summary[name] = summarize(mesh).to_dict()
     summary["sphere_spectrum"] = {
-        "operator": spec.operator, "parameters": dict(spec.parameters), "solver": dict(spec.solver),
+        "operator": spec.operator, "parameters": dict(spec.parameters), "solver": spec.solver.to_dict(),
         "max_relative_error_vs_l(l+1)": float(rel[1:].max()),
     }
     write_json(out / "summary.json", summary)
@@ -100,5 +100,5 @@ def run(args) -> int:  # noqa: ANN001
     progress(f"done: results in {out}")
     print(f"spmorph demo: icosphere area error {rows[-1][4]:.2e} at level 6 (Euler characteristic "
           f"{rows[-1][5]}); sphere eigenvalues 1..49 within {rel[1:].max():.2%} of l(l+1) "
-          f"({spec.solver['seconds']:.2f} s, {spec.solver['factorization']}); wrote {out}/")
+          f"({spec.solver.seconds:.2f} s, {spec.solver.factorization}); wrote {out}/")
     return 0

@@ -46,6 +46,6 @@ def run(args) -> int:  # noqa: ANN001
     spec.save(npz_path)
     lam = spec.eigenvalues
     print(f"{args.mesh}: {spec.k} eigenvalues {lam[0]:.4g}..{lam[-1]:.4g} ({args.operator}"
-          f"{'/' + args.mass if args.operator == 'cotan' else ''}, {spec.solver['factorization']}, "
-          f"{spec.solver['seconds']:.2f} s, backward error {spec.solver['max_residual']:.1e}) -> {out}")
+          f"{'/' + args.mass if args.operator == 'cotan' else ''}, {spec.solver.factorization}, "
+          f"{spec.solver.seconds:.2f} s, backward error {spec.solver.max_backward_error:.1e}) -> {out}")
     return 0

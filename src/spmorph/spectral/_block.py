@@ -23,7 +23,7 @@ from ..errors import ConvergenceError
 
 log = logging.getLogger(__name__)
 
-__all__ = ["block_lanczos"]
+__all__ = ["block_lanczos", "basis_size", "restart_size"]
 
 #: Columns of the basis rotated at a time in a thick restart.
 RESTART_CHUNK = 16384
@@ -92,6 +92,28 @@ def _symmetric(A: np.ndarray) -> np.ndarray:
     return 0.5 * (A + A.T)
 
 
+def restart_size(k: int, block: int, basis: int) -> int:
+    """Ritz vectors a thick restart keeps: a multiple of ``block``, at least ``k + block``, about half the basis.
+
+    The basis grows a whole block at a time from there, so the kept size
+    must be a multiple of the block: otherwise the basis never refills to
+    ``basis`` exactly, and the Ritz pairs are read from a half-built one
+    (they never converge).
+    """
+    at_least = block * -(-(k + block) // block)
+    return min(basis - block, max(at_least, (basis + k) // 2 // block * block))
+
+
+def basis_size(k: int, block: int) -> int:
+    """Basis size before a restart for ``k`` pairs: a multiple of ``block``, about ``2.5 k + 2 block``.
+
+    At least two blocks more than :func:`restart_size` keeps, so that every
+    restart adds two blocks or more (for small ``k`` too).
+    """
+    m = block * -(-(5 * k + 4 * block) // (2 * block))
+    return max(m, block * -(-(k + block) // block) + 2 * block)
+
+
 def block_lanczos(
     M,  # noqa: ANN001
     k: int,
@@ -113,7 +135,7 @@ def block_lanczos(
     block : int
         Block size ``b``.
     basis : int
-        Basis size before a restart (a multiple of ``block``, more than ``k + block``).
+        Basis size before a restart (a multiple of ``block``; :func:`basis_size`).
     tol : float
         A pair converges when ``‖T x − θ x‖_M ≤ tol · θ``.
     maxiter : int
@@ -143,7 +165,9 @@ def block_lanczos(
     Vt[:b] = _cholesky_rows(_cholesky_rows(rng.uniform(-1.0, 1.0, (b, n)), M), M)
     a = 0  # the block Vt[a:a+b] is the next one to multiply by T
     solves = restarts = 0
-    keep = min(m - b, max(k + b, (m + k) // 2 // b * b))
+    if m % b or m < restart_size(k, b, m) + b:
+        raise ValueError(f"basis {m} must be a multiple of the block {b} with room for k = {k} and a block")
+    keep = restart_size(k, b, m)
     while True:
         while a + b <= m:
             W = np.ascontiguousarray(solve(np.ascontiguousarray(M.rows(Vt[a : a + b]).T)).T)

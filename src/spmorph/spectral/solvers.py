@@ -1,49 +1,206 @@
-"""Eigensolvers for ``L φ = λ M φ``: shift-invert Lanczos on a sparse Cholesky factor.
+"""Eigensolvers for ``L φ = λ M φ``: backends as data, shift-invert on a certified factorization.
 
-Both sparse paths work on ``T = (L − σM)⁻¹ M`` with ``σ`` slightly below zero
-and a sparse factorization of ``L − σM``: CHOLMOD through the ``cholespy``
-wheel when it is importable, SuperLU otherwise (COLAMD ordering; SuperLU's
-MMD ordering is far slower on meshes).  The default is a thick-restart block
-Lanczos (:mod:`spmorph.spectral._block`), whose batched solves and
-matrix-matrix products run about twice as fast as ARPACK's single-vector
-shift-invert mode (``scipy.sparse.linalg.eigsh``), which stays available as
-``solver="arpack"``.  Small problems use dense LAPACK.
+The solvers and the sparse factorizations are tables
+(:data:`SOLVER_BACKENDS`, :data:`FACTORIZATION_BACKENDS`): each entry says
+when it applies, how to run or build it and what to try next when it fails,
+and :func:`eigs` walks them.  Adding a backend is adding an entry.
+
+The shift-invert solvers work on ``T = (L − σM)⁻¹ M`` with a sparse
+factorization of ``L − σM``: CHOLMOD through the ``cholespy`` wheel when it
+is importable, SuperLU otherwise (COLAMD ordering; SuperLU's MMD ordering is
+far slower on meshes).  Every factorization used certifies that ``L − σM``
+is positive definite (CHOLMOD fails otherwise; SuperLU's pivots are checked),
+which by Sylvester's law of inertia proves ``σ`` lies below every eigenvalue,
+so the eigenvalues shift-invert finds nearest ``σ`` are the smallest.  The
+default solver is a thick-restart block Lanczos (:mod:`spmorph.spectral._block`),
+whose batched solves and matrix-matrix products run about twice as fast as
+ARPACK's single-vector shift-invert mode (``scipy.sparse.linalg.eigsh``),
+which stays available as ``solver="arpack"``.  Small problems use dense LAPACK.
 """
 
 from __future__ import annotations
 
 import importlib
 import logging
+import math
 import time
 import warnings
 from collections.abc import Callable
+from dataclasses import dataclass, field, replace
+from functools import cached_property
 from typing import Literal
 
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
+import scipy.sparse.csgraph as csgraph
 import scipy.sparse.linalg as spla
 
+from .._limits import check_allocation
 from .._optional import require
 from .._typing import RngLike
-from ..errors import ConvergenceError, MissingDependencyError, OptionError, check_choice
+from ..errors import (
+    ConvergenceError,
+    MissingDependencyError,
+    OptionError,
+    TimeLimitError,
+    check_choice,
+    check_integer,
+    check_number,
+    check_positive,
+    check_rng,
+    describe_indices,
+)
 from ..operators.base import LaplaceOperator
-from ._block import _symmetric, block_lanczos
-from .spectrum import Spectrum, fix_signs, group_eigenvalues
+from ._block import _symmetric, basis_size, block_lanczos
+from .spectrum import SolverInfo, Spectrum, fix_signs, group_eigenvalues
 
-__all__ = ["eigs", "factorize", "backward_errors", "SOLVERS", "FACTORIZATIONS", "BLOCK", "BLOCK_TOL_FLOOR"]
+__all__ = [
+    "eigs",
+    "factorize",
+    "backward_errors",
+    "SolverBackend",
+    "FactorizationBackend",
+    "SOLVER_BACKENDS",
+    "FACTORIZATION_BACKENDS",
+    "SOLVERS",
+    "FACTORIZATIONS",
+    "BLOCK",
+    "BLOCK_TOL_FLOOR",
+]
 
 log = logging.getLogger(__name__)
 
 Solver = Literal["auto", "block", "arpack", "lobpcg", "dense"]
 Factorization = Literal["auto", "cholmod", "cholespy", "scikit-sparse", "superlu"]
-SOLVERS: tuple[str, ...] = ("auto", "block", "arpack", "lobpcg", "dense")
-FACTORIZATIONS: tuple[str, ...] = ("auto", "cholmod", "cholespy", "scikit-sparse", "superlu")
-#: CHOLMOD through these packages, in order of preference: (factorization name, module)
-_CHOLMOD_BACKENDS = (("cholespy", "cholespy"), ("scikit-sparse", "sksparse.cholmod"))
+Solve = Callable[[np.ndarray], np.ndarray]
 
-#: Below this many unknowns (or when k is close to n) the dense solver is used.
+#: Below this many unknowns (or when k is more than n/2) ``solver="auto"`` uses the dense solver.
 DENSE_LIMIT = 600
+#: Eigenpairs sought in each deflated check for copies of degenerate eigenvalues that Lanczos missed.
+GUARD = 3
+#: ARPACK tolerance of the detection run (a missed eigenvalue lies clearly below the k-th one).
+CHECK_TOL = 1e-5
+#: Block size of the block solver: exactly degenerate eigenvalues of up to this many copies are found
+#: without a check (5 is the largest irreducible representation of a finite point group, the icosahedral).
+BLOCK = 6
+#: The block solver's residual tolerance never goes below this: its round-off floor.  Pairs at 1e-14
+#: have backward errors of ~1e-15, as ARPACK's at tol=0 (machine precision) do.
+BLOCK_TOL_FLOOR = 1e-14
+#: A result whose largest backward error exceeds ``max(the backend's limit, TRUST_FACTOR · tol)`` is not
+#: trusted: it counts as a failure (and the next fallback runs).
+TRUST_FACTOR = 1e3
+#: The default shift, ``−DEFAULT_SHIFT · s`` with ``s`` the operator's scale (mean of diag L / diag M).
+DEFAULT_SHIFT = 1e-5
+#: A shift above ``−SHIFT_MARGIN · s`` must be certified: ``L − (σ + SHIFT_MARGIN · s) M`` positive definite.
+#: Closer to an eigenvalue than this, the block solver loses accuracy (backward error 1e-8 at 1e-9 · s).
+SHIFT_MARGIN = 1e-7
+#: Components of at most this many unknowns are solved together, by batched dense LAPACK.
+SMALL_COMPONENT = 64
+#: Unknowns of the probe whose timing estimates a large factorization's (only under a ``time_limit``).
+PROBE_SIZE = 4096
+
+
+# --------------------------------------------------------------------------- the call's context
+class _Clock:
+    """The ``time_limit`` of one :func:`eigs` call: every step asks it before it starts."""
+
+    def __init__(self, limit: float | None) -> None:
+        self.limit = limit
+        self.start = time.perf_counter()
+        self.deadline = None if limit is None else self.start + limit
+
+    @property
+    def limited(self) -> bool:
+        return self.deadline is not None
+
+    def left(self) -> float:
+        return math.inf if self.deadline is None else self.deadline - time.perf_counter()
+
+    def check(self, doing: str) -> None:
+        """Raise :class:`TimeLimitError` when the time is up; ``doing`` says where."""
+        if self.deadline is not None and time.perf_counter() > self.deadline:
+            raise TimeLimitError(f"eigs ran past its time limit (time_limit={self.limit:g} s) {doing}")
+
+    def afford(self, seconds: float, doing: str, how: str) -> None:
+        """Refuse to start a step that cannot be interrupted and is estimated to take ``seconds``."""
+        if seconds > self.left():
+            raise TimeLimitError(
+                f"{doing} would take about {seconds:.2g} s by estimate ({how}), more than the "
+                f"{max(self.left(), 0.0):.2g} s left of time_limit={self.limit:g} s; raise time_limit or ask "
+                "for a smaller problem"
+            )
+
+    def timed(self, solve: Solve, doing: str) -> Solve:
+        """``solve`` that first checks the clock (solves are short: the iterations stop within one)."""
+        if self.deadline is None:
+            return solve
+
+        def timed(b: np.ndarray) -> np.ndarray:
+            self.check(doing)
+            return solve(b)
+
+        return timed
+
+
+@dataclass(frozen=True)
+class _Problem:
+    """One eigenproblem with the options of the call: the context every backend receives."""
+
+    L: sp.csr_array
+    M: sp.csr_array
+    k: int
+    tol: float
+    maxiter: int | None
+    rng: np.random.Generator
+    clock: _Clock
+    fallback: bool
+    sigma: float | None
+    factorizations: tuple[FactorizationBackend, ...]
+
+    @property
+    def n(self) -> int:
+        return int(self.L.shape[0])
+
+    @property
+    def iterations(self) -> int:
+        """Restarts (ARPACK: iterations) allowed: ``maxiter``, by default ``max(1000, 10 k)``."""
+        return max(1000, 10 * self.k) if self.maxiter is None else self.maxiter
+
+    @cached_property
+    def scale(self) -> float:
+        """The operator's scale: the mean of ``diag L / diag M`` (1 when that is not positive)."""
+        d = self.M.diagonal()
+        ratio = self.L.diagonal()[d > 0] / d[d > 0]
+        s = float(np.mean(ratio)) if ratio.size else 0.0
+        return s if math.isfinite(s) and s > 0 else 1.0
+
+    def part(self, L: sp.csr_array, M: sp.csr_array, k: int) -> _Problem:
+        """The same options on another matrix pair (a connected component)."""
+        return replace(self, L=L, M=M, k=k)
+
+
+@dataclass(frozen=True)
+class _ShiftInvert:
+    """A working factorization of ``L − σM``: ``solve(B) = (L − σM)⁻¹ B``."""
+
+    sigma: float
+    solve: Solve
+    factorization: str
+
+
+@dataclass
+class _Pairs:
+    """What a solver backend returns: eigenpairs (not yet sorted or normalized) and counters."""
+
+    eigenvalues: np.ndarray
+    eigenvectors: np.ndarray
+    details: dict[str, int] = field(default_factory=dict)
+
+
+# --------------------------------------------------------------------------- factorizations
+class _NotPositiveDefinite(ValueError):
+    """The matrix handed to a factorization is not (numerically) positive definite."""
 
 
 def _importable(module: str) -> bool:
@@ -54,15 +211,18 @@ def _importable(module: str) -> bool:
     return True
 
 
-def _cholespy_solver(A: sp.csr_array) -> Callable[[np.ndarray], np.ndarray]:
+def _cholespy(A: sp.csr_array) -> Solve:
     import cholespy
 
     A = sp.csr_array(A)
     A.sort_indices()
-    solver = cholespy.CholeskySolverD(
-        A.shape[0], A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(np.float64),
-        cholespy.MatrixType.CSR,
-    )
+    try:
+        solver = cholespy.CholeskySolverD(
+            A.shape[0], A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(np.float64),
+            cholespy.MatrixType.CSR,
+        )
+    except ValueError as exc:  # cholespy's only report of a failed Cholesky factorization
+        raise _NotPositiveDefinite(str(exc).rstrip("!.")) from None
 
     def solve(b: np.ndarray) -> np.ndarray:
         b = np.ascontiguousarray(b, dtype=np.float64)
@@ -73,13 +233,110 @@ def _cholespy_solver(A: sp.csr_array) -> Callable[[np.ndarray], np.ndarray]:
     return solve
 
 
-def _scikit_sparse_solver(A: sp.csr_array) -> Callable[[np.ndarray], np.ndarray]:
-    from sksparse.cholmod import cholesky
+def _scikit_sparse(A: sp.csr_array) -> Solve:
+    from sksparse.cholmod import CholmodNotPositiveDefiniteError, cholesky
 
-    return cholesky(sp.csc_matrix(A))
+    try:
+        return cholesky(sp.csc_matrix(A))
+    except CholmodNotPositiveDefiniteError as exc:
+        raise _NotPositiveDefinite(str(exc)) from None
 
 
-def factorize(A: sp.csr_array, method: Factorization = "auto") -> tuple[Callable[[np.ndarray], np.ndarray], str]:
+def _superlu(A: sp.csr_array) -> Solve:
+    lu = spla.splu(sp.csc_matrix(A), permc_spec="COLAMD", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    # with symmetric pivoting P A Pᵀ = L U = L D Lᵀ, D = diag U: by Sylvester's law of inertia A is positive
+    # definite exactly when every pivot is positive; a row interchange leaves it uncertified
+    if not np.array_equal(lu.perm_r, lu.perm_c):
+        raise _NotPositiveDefinite("SuperLU pivoted off the diagonal, so definiteness is not certified")
+    pivots = lu.U.diagonal()
+    if not np.all(pivots > 0):
+        raise _NotPositiveDefinite(f"{int(np.sum(~(pivots > 0)))} of SuperLU's pivots are not positive")
+    return lu.solve
+
+
+@dataclass(frozen=True)
+class FactorizationBackend:
+    """A sparse factorization of a symmetric positive definite matrix: one entry of :data:`FACTORIZATION_BACKENDS`.
+
+    Attributes
+    ----------
+    name : str
+        The value of ``factorization=`` that picks it.
+    label : str
+        How :class:`SolverInfo` names it.
+    family : str
+        ``"cholmod"`` for the CHOLMOD packages (``factorization="cholmod"`` takes the first installed).
+    module : str
+        The module it needs; ``install`` says how to get it.
+    build : callable
+        ``build(A) -> solve`` with ``solve(B) = A⁻¹ B``; raises when ``A`` is not positive definite.
+    growth : float
+        Its time grows about as ``n ** growth`` on surface meshes (measured 1.35–1.5 for CHOLMOD and
+        1.7–1.9 for SuperLU on icospheres of 41k–655k vertices; these round up): a ``time_limit``
+        refuses a factorization whose estimate, from a probe, does not fit.
+    next : str or None
+        Tried next when it fails (with ``fallback``).
+    """
+
+    name: str
+    label: str
+    family: str
+    module: str
+    install: str
+    build: Callable[[sp.csr_array], Solve]
+    growth: float
+    next: str | None
+
+    @property
+    def available(self) -> bool:
+        return _importable(self.module)
+
+
+#: The sparse factorizations, in order of preference for ``factorization="auto"``.
+FACTORIZATION_BACKENDS: dict[str, FactorizationBackend] = {
+    b.name: b
+    for b in (
+        FactorizationBackend("cholespy", "cholmod (cholespy)", "cholmod", "cholespy", "pip install cholespy",
+                             _cholespy, 1.5, "superlu"),
+        FactorizationBackend("scikit-sparse", "cholmod (scikit-sparse)", "cholmod", "sksparse.cholmod",
+                             "pip install scikit-sparse (with SuiteSparse)", _scikit_sparse, 1.5, "superlu"),
+        FactorizationBackend("superlu", "superlu (COLAMD)", "superlu", "scipy.sparse.linalg", "pip install scipy",
+                             _superlu, 2.0, None),
+    )
+}
+FACTORIZATIONS: tuple[str, ...] = ("auto", "cholmod", *FACTORIZATION_BACKENDS)
+
+
+def _factorization_backend(method: str) -> FactorizationBackend:
+    """The backend ``factorization=method`` means (``"auto"``, ``"cholmod"`` or a name); it must be installed."""
+    check_choice("factorization", method, FACTORIZATIONS)
+    if method in ("auto", "cholmod"):
+        wanted = [b for b in FACTORIZATION_BACKENDS.values() if method == "auto" or b.family == method]
+        found = next((b for b in wanted if b.available), None)
+        if found is None:
+            raise MissingDependencyError(
+                "CHOLMOD needs cholespy (pip install cholespy) or scikit-sparse; neither is importable"
+                if method == "cholmod" else "no sparse factorization is importable"
+            )
+        return found
+    backend = FACTORIZATION_BACKENDS[method]
+    if not backend.available:
+        raise MissingDependencyError(f"factorization={method!r} needs {backend.module}: {backend.install}")
+    return backend
+
+
+def _factorization_chain(method: str, fallback: bool) -> tuple[FactorizationBackend, ...]:
+    """The factorizations to try in order: the chosen one, then (with ``fallback``) its ``next`` links."""
+    chain = [_factorization_backend(method)]
+    while fallback and chain[-1].next is not None and chain[-1].next not in {b.name for b in chain}:
+        nxt = FACTORIZATION_BACKENDS[chain[-1].next]
+        if not nxt.available:
+            break
+        chain.append(nxt)
+    return tuple(chain)
+
+
+def factorize(A: sp.csr_array, method: Factorization = "auto") -> tuple[Solve, str]:
     """A solver ``b -> A⁻¹ b`` for a sparse symmetric positive definite ``A``, and its name.
 
     ``"cholespy"`` and ``"scikit-sparse"`` are CHOLMOD (with its own
@@ -89,31 +346,120 @@ def factorize(A: sp.csr_array, method: Factorization = "auto") -> tuple[Callable
     cholespy installs from a wheel with no system library and is a
     dependency of spmorph; scikit-sparse below 0.5 builds against Debian's
     ``libsuitesparse-dev``.
+
+    Raises
+    ------
+    ValueError
+        When ``A`` is not positive definite (for SuperLU: when a pivot is
+        not positive, or it pivoted off the diagonal).
+    MissingDependencyError
+        When the named package is not installed.
     """
-    check_choice("factorization", method, FACTORIZATIONS)
-    if method in ("auto", "cholmod"):
-        backend = next((m for m, mod in _CHOLMOD_BACKENDS if _importable(mod)), None)
-        if backend is None and method == "cholmod":
-            raise MissingDependencyError(
-                "CHOLMOD needs cholespy (pip install cholespy) or scikit-sparse; neither is importable"
-            )
-        method = backend or "superlu"
-    if method == "cholespy":
-        if not _importable("cholespy"):
-            raise MissingDependencyError("factorization='cholespy' needs cholespy: pip install cholespy")
-        return _cholespy_solver(A), "cholmod (cholespy)"
-    if method == "scikit-sparse":
-        if not _importable("sksparse.cholmod"):
-            raise MissingDependencyError(
-                "factorization='scikit-sparse' needs scikit-sparse (with SuiteSparse): pip install scikit-sparse"
-            )
-        return _scikit_sparse_solver(A), "cholmod (scikit-sparse)"
-    lu = spla.splu(sp.csc_matrix(A), permc_spec="COLAMD", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
-    return lu.solve, "superlu (COLAMD)"
+    backend = _factorization_backend(method)
+    return backend.build(sp.csr_array(A)), backend.label
 
 
+def _neighbourhood(A: sp.csr_array, size: int) -> np.ndarray:
+    """About ``size`` unknowns around unknown 0, grown ring by ring along the matrix graph (sorted)."""
+    seen = np.zeros(A.shape[0], dtype=bool)
+    seen[0] = True
+    frontier = np.array([0])
+    while frontier.size and seen.sum() < size:
+        rows = A[frontier]
+        frontier = np.unique(rows.indices)
+        frontier = frontier[~seen[frontier]]
+        seen[frontier] = True
+    return np.flatnonzero(seen)[:size]
+
+
+def _estimate(A: sp.csr_array, build: Callable[[sp.csr_array], object], growth: float) -> tuple[float, str]:
+    """Seconds ``build(A)`` should take, from timing it on a patch of :data:`PROBE_SIZE` unknowns."""
+    n = A.shape[0]
+    if n <= 4 * PROBE_SIZE:
+        return 0.0, "small enough not to estimate"
+    idx = _neighbourhood(A, PROBE_SIZE)
+    sub = sp.csr_array(A[idx][:, idx])
+    start = time.perf_counter()
+    build(sub)  # a principal submatrix of a positive definite matrix is positive definite
+    probe = time.perf_counter() - start
+    m = idx.size
+    return probe * (n / m) ** growth, f"{m:,} unknowns took {probe:.2g} s; time grows as n^{growth:g}"
+
+
+class _Factors:
+    """The factorizations of ``L − σM`` to try, in order, each built once: the first that works is used.
+
+    Without ``fallback`` that is one: the chosen factorization at the shift.
+    With it, a shift 100 times further below zero (for a user's shift at
+    or above zero, the default shift), then the next factorization
+    (SuperLU after CHOLMOD) at both.
+    """
+
+    def __init__(self, problem: _Problem) -> None:
+        self.problem = problem
+        first = _shift(problem)
+        shifts = [first]
+        if problem.fallback:
+            shifts.append(100.0 * first if first < 0 else -DEFAULT_SHIFT * problem.scale)
+        self.plan = [(b, s) for b in problem.factorizations for s in shifts]
+        self.built: dict[tuple[str, float], _ShiftInvert | None] = {}
+
+    def working(self, attempts: list[str]) -> _ShiftInvert | None:
+        """The first factorization of the plan that works (failures are appended to ``attempts``)."""
+        for backend, sigma in self.plan:
+            key = (backend.name, sigma)
+            if key not in self.built:
+                self.built[key] = self._build(backend, sigma, attempts)
+            if self.built[key] is not None:
+                return self.built[key]
+        return None
+
+    def _build(self, backend: FactorizationBackend, sigma: float, attempts: list[str]) -> _ShiftInvert | None:
+        p = self.problem
+        A = sp.csr_array(p.L - sigma * p.M)
+        p.clock.check("before factorizing L − σM")
+        if p.clock.limited:  # CHOLMOD holds the GIL and cannot be interrupted: do not start what cannot finish
+            seconds, how = _estimate(A, backend.build, backend.growth)
+            p.clock.afford(seconds, f"the {backend.label} factorization of L − σM (n = {p.n:,})", how)
+        try:
+            solve = backend.build(A)
+        except _NotPositiveDefinite as exc:
+            attempts.append(f"{backend.label} factorization at sigma={sigma:.3g}: L − σM is not positive "
+                            f"definite ({exc})")
+            return None
+        except (ValueError, RuntimeError, MemoryError, np.linalg.LinAlgError) as exc:
+            attempts.append(f"{backend.label} factorization at sigma={sigma:.3g}: {exc}")
+            return None
+        return _ShiftInvert(sigma, p.clock.timed(solve, "during the eigensolver's iterations"), backend.label)
+
+
+def _shift(problem: _Problem) -> float:
+    """The first shift: the default, or the user's once certified to lie below every eigenvalue."""
+    s = problem.scale
+    sigma = problem.sigma
+    if sigma is None:
+        return -DEFAULT_SHIFT * s
+    if sigma <= -SHIFT_MARGIN * s:  # L is positive semi-definite: every eigenvalue is >= 0 > sigma
+        return sigma
+    margin = SHIFT_MARGIN * s
+    backend = problem.factorizations[0]
+    try:
+        backend.build(sp.csr_array(problem.L - (sigma + margin) * problem.M))
+    except (ValueError, RuntimeError, np.linalg.LinAlgError) as exc:
+        why = "" if isinstance(exc, _NotPositiveDefinite) else f" ({backend.label}: {exc})"
+        raise OptionError(
+            f"sigma={sigma:g} is not safely below the smallest eigenvalue: L − (σ + {SHIFT_MARGIN:g}·s) M is not "
+            f"positive definite{why}, so an eigenvalue lies below σ + {margin:.3g} (s = mean(diag L / diag M) = "
+            f"{s:.3g}), and shift-invert would return the eigenvalues nearest σ instead of the smallest; pass "
+            f"sigma <= {-margin:.3g} or leave it None (the default, {-DEFAULT_SHIFT * s:.3g})"
+        ) from None
+    log.info("eigs: sigma=%g is below the smallest eigenvalue (L − σM is positive definite)", sigma)
+    return sigma
+
+
+# --------------------------------------------------------------------------- solvers
 def _norm1(A: sp.csr_array) -> float:
-    return float(abs(A).sum(axis=0).max())
+    return float(abs(A).sum(axis=0).max()) if A.nnz else 0.0
 
 
 def backward_errors(L: sp.csr_array, M: sp.csr_array, lam: np.ndarray, phi: np.ndarray) -> np.ndarray:
@@ -128,42 +474,23 @@ def backward_errors(L: sp.csr_array, M: sp.csr_array, lam: np.ndarray, phi: np.n
     return np.abs(r).sum(axis=0) / np.maximum(denom, np.finfo(float).tiny)
 
 
-def _default_shift(L: sp.csr_array, M: sp.csr_array) -> float:
-    """A shift slightly below zero, relative to the operator's scale (mean of diag L / diag M)."""
-    scale = float(np.mean(L.diagonal() / M.diagonal()))
-    return -1e-5 * scale if scale > 0 else -1e-3
-
-
-#: Eigenpairs sought in each deflated check for copies of degenerate eigenvalues that Lanczos missed.
-GUARD = 3
-#: ARPACK tolerance of the detection run (a missed eigenvalue lies clearly below the k-th one).
-CHECK_TOL = 1e-5
-#: Block size of the block solver: exactly degenerate eigenvalues of up to this many copies are found
-#: without a check (5 is the largest irreducible representation of a finite point group, the icosahedral).
-BLOCK = 6
-#: A LOBPCG pair is accepted below this backward error (it reaches about 1e-10, not round-off).
-LOBPCG_BACKWARD_ERROR = 1e-7
-#: The block solver's residual tolerance never goes below this: its round-off floor.  Pairs at 1e-14
-#: have backward errors of ~1e-15, as ARPACK's at tol=0 (machine precision) do.
-BLOCK_TOL_FLOOR = 1e-14
-
-
-def _arpack(L, M, k, shift, opinv, tol, maxiter, v0, ncv=None):  # noqa: ANN001, ANN202
-    n = L.shape[0]
+def _arpack(p: _Problem, shifted: _ShiftInvert, k: int, v0: np.ndarray, *, tol: float | None = None,
+            solve: Solve | None = None, ncv: int | None = None) -> tuple[np.ndarray, np.ndarray]:
+    n = p.n
+    opinv = solve or shifted.solve
     OPinv = spla.LinearOperator((n, n), matvec=opinv, matmat=opinv, dtype=np.float64)
     try:
-        return spla.eigsh(
-            L, k=k, M=M, sigma=shift, which="LM", OPinv=OPinv, tol=tol, v0=v0, maxiter=maxiter, ncv=ncv
-        )
+        return spla.eigsh(p.L, k=k, M=p.M, sigma=shifted.sigma, which="LM", OPinv=OPinv,
+                          tol=p.tol if tol is None else tol, v0=v0, maxiter=p.iterations, ncv=ncv)
     except spla.ArpackNoConvergence as exc:
         raise ConvergenceError(
-            f"ARPACK converged on {len(exc.eigenvalues)} of {k} eigenpairs in {maxiter} iterations; "
+            f"ARPACK converged on {len(exc.eigenvalues)} of {k} eigenpairs in {p.iterations} iterations; "
             "try a larger maxiter, a looser tol, a smaller k, or solver='dense' for small meshes",
             converged=len(exc.eigenvalues),
         ) from None
 
 
-def _recover_missed(L, M, k, shift, solve, tol, maxiter, rng, lam, phi):  # noqa: ANN001, ANN202
+def _recover_missed(p: _Problem, shifted: _ShiftInvert, lam: np.ndarray, phi: np.ndarray):  # noqa: ANN202
     """Deflated checks until no eigenvalue below the k-th one was missed; found pairs are merged.
 
     Lanczos with a block of ``b`` vectors finds at most ``b`` copies of an
@@ -174,7 +501,7 @@ def _recover_missed(L, M, k, shift, solve, tol, maxiter, rng, lam, phi):  # noqa
     operator restricted to the M-orthogonal complement of the vectors found,
     where a missed copy is dominant.
     """
-    n = L.shape[0]
+    n, k, M = p.n, p.k, p.M
     rounds = 0
     while n - k > 4 * GUARD + 10:
         phi = np.ascontiguousarray(phi / np.sqrt(np.einsum("ij,ij->j", phi, M @ phi)))
@@ -185,20 +512,20 @@ def _recover_missed(L, M, k, shift, solve, tol, maxiter, rng, lam, phi):  # noqa
         def deflated(b, phiT=phiT, MphiT=MphiT):  # noqa: ANN001, ANN202
             # ARPACK only ever passes M x for x in the span of v0 and earlier outputs, all
             # M-orthogonal to Φ, so projecting the output alone keeps the iteration deflated
-            y = solve(np.asarray(b).ravel())
+            y = shifted.solve(np.asarray(b).ravel())
             return y - phiT.T @ (MphiT @ y)
 
-        v0 = rng.uniform(-1.0, 1.0, n)
+        v0 = p.rng.uniform(-1.0, 1.0, n)
         v0 -= phiT.T @ (MphiT @ v0)
         ncv = min(n - k - 1, 4 * GUARD + 8)
         top = np.max(lam)
         # detect with a loose tolerance (cheap); recompute accurately only when something was missed
-        extra_lam, extra_phi = _arpack(L, M, GUARD, shift, deflated, max(tol, CHECK_TOL), maxiter, v0, ncv)
+        extra_lam, extra_phi = _arpack(p, shifted, GUARD, v0, tol=max(p.tol, CHECK_TOL), solve=deflated, ncv=ncv)
         rounds += 1
         if not np.any(extra_lam < top - 1e-6 * max(abs(top), 1.0)):
             break
-        if tol < CHECK_TOL:
-            extra_lam, extra_phi = _arpack(L, M, GUARD, shift, deflated, tol, maxiter, v0, ncv)
+        if p.tol < CHECK_TOL:
+            extra_lam, extra_phi = _arpack(p, shifted, GUARD, v0, solve=deflated, ncv=ncv)
         missed = extra_lam < top - 1e-8 * max(abs(top), 1.0)
         if not missed.any() or rounds > k:  # the loose detection was a false alarm
             break
@@ -210,41 +537,45 @@ def _recover_missed(L, M, k, shift, solve, tol, maxiter, rng, lam, phi):  # noqa
     return lam, phi, rounds
 
 
-def _block_size_and_basis(k: int, n: int) -> tuple[int, int] | None:
-    """Block size and basis size of the block solver for ``k`` pairs, or None when ``n`` is too small."""
-    b = BLOCK
-    m = b * int(np.ceil((2.5 * k + 2 * b) / b))
-    return (b, m) if m + 2 * b < n else None
+def _block_fits(n: int, k: int) -> str | None:
+    m = basis_size(k, BLOCK)
+    return None if m + 2 * BLOCK < n else f"needs n > {m + 2 * BLOCK} for k = {k} (its basis); n = {n}"
 
 
-def _block(L, M, k, shift, solve, tol, maxiter, rng):  # noqa: ANN001, ANN202
+def _run_block(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
     """Block Lanczos, then the deflated check only if some eigenvalue came with ``b`` or more exact copies."""
-    b, m = _block_size_and_basis(k, L.shape[0])  # type: ignore[misc]
-    theta, X, stats = block_lanczos(M, k, solve, block=b, basis=m, tol=max(tol, BLOCK_TOL_FLOOR),
-                                    maxiter=maxiter, rng=rng)
+    assert shifted is not None
+    b, m = BLOCK, basis_size(p.k, BLOCK)
+    check_allocation(f"the block Lanczos basis ({m + b} vectors of {p.n:,} unknowns)", 8.0 * (m + b) * p.n,
+                     hint="ask for fewer pairs")
+    theta, X, stats = block_lanczos(p.M, p.k, shifted.solve, block=b, basis=m, tol=max(p.tol, BLOCK_TOL_FLOOR),
+                                    maxiter=p.iterations, rng=p.rng)
     # a final Rayleigh-Ritz step on L itself: Ritz values θ carry an absolute error of ε·θ_max = ε/|σ|,
     # which is a large relative error in λ = σ + 1/θ for the larger λ; Rayleigh quotients do not
-    lam, Y = np.linalg.eigh(_symmetric(X @ (L @ X.T)))
+    lam, Y = np.linalg.eigh(_symmetric(X @ (p.L @ X.T)))
     phi = np.ascontiguousarray(X.T @ Y)
     rounds = 0
-    if max(len(g) for g in group_eigenvalues(np.sort(lam), rtol=1e-9, atol=1e-9 * max(abs(lam).max(), 1.0))) >= b:
-        lam, phi, rounds = _recover_missed(L, M, k, shift, solve, tol, maxiter, rng, lam, phi)
-    return lam, phi, rounds, stats
+    scale = max(float(abs(lam).max()), 1.0)
+    if max(len(g) for g in group_eigenvalues(np.sort(lam), rtol=1e-9, atol=1e-9 * scale)) >= b:
+        lam, phi, rounds = _recover_missed(p, shifted, lam, phi)
+    return _Pairs(lam, phi, {"deflation_rounds": rounds, "block": b, **stats})
 
 
-def _timed(solve: Callable[[np.ndarray], np.ndarray], deadline: float | None) -> Callable[[np.ndarray], np.ndarray]:
-    if deadline is None:
-        return solve
-
-    def timed(b: np.ndarray) -> np.ndarray:
-        if time.perf_counter() > deadline:
-            raise ConvergenceError("the eigensolver ran out of its time limit", converged=0)
-        return solve(b)
-
-    return timed
+def _arpack_fits(n: int, k: int) -> str | None:
+    return None if k < n - 1 else f"needs k < n - 1; n = {n}, k = {k}"
 
 
-def _lobpcg(L, M, k, tol, maxiter, rng, deadline):  # noqa: ANN001, ANN202
+def _run_arpack(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
+    assert shifted is not None
+    ncv = min(p.n, max(2 * p.k + 1, 20))  # eigsh's default
+    check_allocation(f"ARPACK's Lanczos basis ({ncv} vectors of {p.n:,} unknowns)", 8.0 * ncv * p.n,
+                     hint="ask for fewer pairs")
+    lam, phi = _arpack(p, shifted, p.k, p.rng.uniform(-1.0, 1.0, p.n))
+    lam, phi, rounds = _recover_missed(p, shifted, lam, phi)
+    return _Pairs(lam, phi, {"deflation_rounds": rounds})
+
+
+def _run_lobpcg(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
     """LOBPCG preconditioned by smoothed-aggregation AMG (pyamg) on ``L + δM``.
 
     References
@@ -255,98 +586,332 @@ def _lobpcg(L, M, k, tol, maxiter, rng, deadline):  # noqa: ANN001, ANN202
     "Algebraic multigrid by smoothed aggregation for second and fourth order
     elliptic problems", Computing 56, 179–196, 1996.
     """
-    pyamg = require("pyamg", "amg", purpose="the LOBPCG fallback of eigs")
-    n = L.shape[0]
-    shift = -_default_shift(L, M)  # δ > 0 makes L + δM definite
-    amg = pyamg.smoothed_aggregation_solver(sp.csr_matrix(L + shift * M)).aspreconditioner(cycle="V")
-    precondition = _timed(lambda b: amg @ b, deadline)  # LOBPCG calls it every iteration
+    pyamg = require("pyamg", "amg", purpose="the LOBPCG solver of eigs")
+    n, k = p.n, p.k
+    A = sp.csr_matrix(p.L + DEFAULT_SHIFT * p.scale * p.M)  # δ > 0 makes L + δM definite
+
+    def setup(B: sp.csr_matrix):  # noqa: ANN202
+        return pyamg.smoothed_aggregation_solver(sp.csr_matrix(B)).aspreconditioner(cycle="V")
+
+    p.clock.check("before the AMG setup")
+    if p.clock.limited:
+        seconds, how = _estimate(sp.csr_array(A), setup, 1.2)
+        p.clock.afford(seconds, f"the AMG setup (n = {n:,})", how)
+    amg = setup(A)
+    precondition = p.clock.timed(lambda b: amg @ b, "during LOBPCG")  # LOBPCG calls it every iteration
     P = spla.LinearOperator((n, n), matvec=precondition, matmat=precondition, dtype=np.float64)
     guard = max(10, k // 3)
-    X = rng.uniform(-1.0, 1.0, (n, k + guard))
+    check_allocation(f"LOBPCG's blocks ({k + guard} vectors of {n:,} unknowns)", 8.0 * 12 * (k + guard) * n,
+                     hint="ask for fewer pairs")
+    X = p.rng.uniform(-1.0, 1.0, (n, k + guard))
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")  # lobpcg warns on non-convergence; the residuals below decide
-        lam, phi = spla.lobpcg(L, X, B=M, M=P, largest=False, tol=max(tol, 1e-10), maxiter=maxiter)
+        lam, phi = spla.lobpcg(p.L, X, B=p.M, M=P, largest=False, tol=max(p.tol, 1e-10), maxiter=p.iterations)
     order = np.argsort(lam)[:k]
     lam, phi = lam[order], phi[:, order]
-    good = backward_errors(L, M, lam, phi) < LOBPCG_BACKWARD_ERROR
+    good = backward_errors(p.L, p.M, lam, phi) < SOLVER_BACKENDS["lobpcg"].max_backward_error
     if not good.all():
-        raise ConvergenceError(f"LOBPCG converged on {int(good.sum())} of {k} eigenpairs in {maxiter} iterations",
-                               converged=int(good.sum()))
-    return lam, phi
+        raise ConvergenceError(f"LOBPCG converged on {int(good.sum())} of {k} eigenpairs in {p.iterations} "
+                               "iterations", converged=int(good.sum()))
+    return _Pairs(lam, phi)
 
 
-def _sparse(L, M, k, solver, factorization, sigma, tol, maxiter, rng, deadline, info, *, fallback):  # noqa: ANN001, ANN202
-    """Shift-invert with the chosen solver; with ``fallback``, the documented chain when it fails.
+def _dense_fits(n: int, k: int) -> str | None:
+    return None if k <= n else f"needs k <= n; n = {n}, k = {k}"
 
-    1. the solver (block Lanczos, or ARPACK) on a factorization of ``L − σM``;
-    2. if the factorization fails (not positive definite: round-off in a
-       nearly singular problem), a shift 100 times further below zero, then
-       SuperLU, which does not need definiteness;
-    3. if the solver does not converge, the other shift-invert solver on the
-       same factorization;
-    4. LOBPCG with an algebraic multigrid preconditioner (pyamg), which needs
-       no factorization;
-    then a :class:`ConvergenceError` naming every attempt and what converged.
+
+def _run_dense(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
+    n, k = p.n, p.k
+    # L and M as dense arrays, LAPACK's copies of both (measured peak 2.1-2.7 n² doubles), and the vectors
+    check_allocation(f"the dense eigensolver's matrices (n = {n:,})", 8.0 * (4 * n * n + 2 * n * k),
+                     hint="ask for k <= n/2 pairs (a sparse solver) or name solver='block' or 'arpack'")
+    if p.clock.limited and n > DENSE_LIMIT:  # LAPACK holds the GIL: estimate from a small dense problem
+        m = 256
+        start = time.perf_counter()
+        sla.eigh(p.L[:m, :m].toarray(), p.M[:m, :m].toarray(), subset_by_index=(0, max(0, k * m // n - 1)))
+        took = time.perf_counter() - start
+        p.clock.afford(took * (n / m) ** 3, f"the dense eigensolver (n = {n:,})",
+                       f"n = {m} took {took:.2g} s; time grows as n^3")
+    try:
+        lam, phi = sla.eigh(p.L.toarray(), p.M.toarray(), subset_by_index=(0, k - 1))
+    except np.linalg.LinAlgError as exc:
+        raise ConvergenceError(f"LAPACK failed ({exc}): the mass matrix is not positive definite") from None
+    return _Pairs(lam, phi)
+
+
+@dataclass(frozen=True)
+class SolverBackend:
+    """One eigensolver: an entry of :data:`SOLVER_BACKENDS`.
+
+    Attributes
+    ----------
+    name : str
+        The value of ``solver=`` that picks it.
+    summary : str
+        What it is, in a few words.
+    shift_invert : bool
+        Whether it needs a factorization of ``L − σM`` (see :data:`FACTORIZATION_BACKENDS`).
+    cannot_solve : callable
+        ``cannot_solve(n, k)``: why it cannot take ``k`` pairs of ``n`` unknowns, or None.
+    chosen_by_auto : callable
+        ``chosen_by_auto(n, k)``: whether ``solver="auto"`` takes it (the first in the table that does).
+    run : callable
+        ``run(problem, shift_invert) -> pairs`` (the second argument is None unless ``shift_invert``).
+    max_backward_error : float
+        A result with a larger backward error (and larger than ``TRUST_FACTOR · tol``) is not trusted.
+    next : str or None
+        Tried next when it fails (with ``fallback``).
     """
-    default = _default_shift(L, M) if sigma is None else float(sigma)
+
+    name: str
+    summary: str
+    shift_invert: bool
+    cannot_solve: Callable[[int, int], str | None]
+    chosen_by_auto: Callable[[int, int], bool]
+    run: Callable[[_Problem, _ShiftInvert | None], _Pairs]
+    max_backward_error: float
+    next: str | None
+
+
+#: The eigensolvers, in the order ``solver="auto"`` considers them.
+SOLVER_BACKENDS: dict[str, SolverBackend] = {
+    b.name: b
+    for b in (
+        SolverBackend("dense", "LAPACK on dense matrices", False, _dense_fits,
+                      lambda n, k: n <= DENSE_LIMIT or k > n // 2, _run_dense, 1e-8, None),
+        SolverBackend("block", "thick-restart block Lanczos, shift-invert", True, _block_fits,
+                      lambda n, k: True, _run_block, 1e-8, "arpack"),
+        SolverBackend("arpack", "ARPACK (scipy eigsh), shift-invert", True, _arpack_fits,
+                      lambda n, k: True, _run_arpack, 1e-8, "lobpcg"),
+        SolverBackend("lobpcg", "LOBPCG with an AMG preconditioner (pyamg)", False,
+                      lambda n, k: None if 5 * (k + max(10, k // 3)) < n else f"needs n > 5 (k + max(10, k/3)); n = {n}",
+                      lambda n, k: False, _run_lobpcg, 1e-7, None),
+    )
+}
+SOLVERS: tuple[str, ...] = ("auto", *SOLVER_BACKENDS)
+
+
+def _chosen(solver: str, n: int, k: int, *, parts: bool = False) -> str:
+    """The backend for ``k`` pairs of ``n`` unknowns: auto's choice, or the named one if it can take them.
+
+    With ``parts`` (one component of several) a named solver that cannot take
+    it gives way to the dense solver, which takes any small problem.
+    """
+    if solver == "auto":
+        return next(b.name for b in SOLVER_BACKENDS.values() if b.chosen_by_auto(n, k) and not b.cannot_solve(n, k))
+    why = SOLVER_BACKENDS[solver].cannot_solve(n, k)
+    if why is None:
+        return solver
+    if parts and SOLVER_BACKENDS["dense"].cannot_solve(n, k) is None:
+        return "dense"
+    raise OptionError(f"solver={solver!r} {why}: use 'auto', 'arpack' or 'dense'")
+
+
+@dataclass
+class _Solved:
+    """Eigenpairs of one connected problem and how they were found."""
+
+    eigenvalues: np.ndarray
+    eigenvectors: np.ndarray
+    solver: str
+    factorization: str
+    sigma: float | None
+    details: dict[str, int]
+    fallbacks: list[str]
+    max_backward_error: float
+
+
+def _solve_connected(p: _Problem, solver: str) -> _Solved:
+    """Walk the solver table from ``solver`` (along ``next`` with ``fallback``) until a result is trusted."""
     attempts: list[str] = []
-    best = 0
-    if solver == "lobpcg":
-        plan: list[tuple[str, float, str]] = []
-    else:
-        shifts = [default, 100.0 * default] if fallback else [default]
-        factorizations = [factorization] + (["superlu"] if fallback and factorization != "superlu" else [])
-        others = {"block": "arpack", "arpack": "block"}
-        solvers = [solver] + ([others[solver]] if fallback else [])
-        plan = [(f, sh, sv) for f in factorizations for sh in shifts for sv in solvers]
-    tried_factor: dict[tuple[str, float], object] = {}
-    for fact, shift, which in plan:
-        if which == "block" and _block_size_and_basis(k, L.shape[0]) is None:
+    failures: list[ConvergenceError | MissingDependencyError] = []
+    factors: _Factors | None = None
+    name: str | None = solver
+    tried: set[str] = set()
+    while name is not None and name not in tried:
+        tried.add(name)
+        backend = SOLVER_BACKENDS[name]
+        nxt = backend.next if p.fallback else None
+        if backend.cannot_solve(p.n, p.k) is not None:
+            name = nxt
             continue
-        key = (fact, shift)
-        if key not in tried_factor:
-            try:
-                tried_factor[key] = factorize(sp.csr_array(L - shift * M), fact)  # type: ignore[arg-type]
-            except (ValueError, RuntimeError, np.linalg.LinAlgError) as exc:
-                tried_factor[key] = exc
-                attempts.append(f"{fact} factorization at sigma={shift:.3g}: {exc}")
-        factored = tried_factor[key]
-        if isinstance(factored, Exception):
-            continue
-        solve, name = factored  # type: ignore[misc]
-        solve = _timed(solve, deadline)
+        p.clock.check(f"before trying {name}")
+        shifted = None
+        if backend.shift_invert:
+            factors = factors or _Factors(p)
+            shifted = factors.working(attempts)
+            if shifted is None:  # no factorization works: no shift-invert solver can run
+                name = nxt
+                continue
+        where = f" with {shifted.factorization} at sigma={shifted.sigma:.3g}" if shifted else ""
         try:
-            if which == "block":
-                lam, phi, rounds, stats = _block(L, M, k, shift, solve, tol, maxiter, rng)
-                info.update(block=BLOCK, **stats)
-            else:
-                lam, phi = _arpack(L, M, k, shift, solve, tol, maxiter, rng.uniform(-1.0, 1.0, L.shape[0]))
-                lam, phi, rounds = _recover_missed(L, M, k, shift, solve, tol, maxiter, rng, lam, phi)
-        except ConvergenceError as exc:
-            attempts.append(f"{which} with {name} at sigma={shift:.3g}: {exc}")
-            best = max(best, exc.converged)
-            if "time limit" in str(exc):
-                break
-            continue
-        info.update(solver=which, factorization=name, sigma=shift, tol=tol, deflation_rounds=rounds,
-                    **({"fallbacks": attempts} if attempts else {}))
-        return lam, phi
-    if solver == "lobpcg" or (fallback and not (attempts and "time limit" in attempts[-1])):
-        try:
-            lam, phi = _lobpcg(L, M, k, tol, maxiter, rng, deadline)
-            info.update(solver="lobpcg", factorization="none (pyamg preconditioner)", tol=tol, deflation_rounds=0,
-                        **({"fallbacks": attempts} if attempts else {}))
-            return lam, phi
+            pairs = backend.run(p, shifted)
+        except TimeLimitError as exc:
+            raise TimeLimitError(str(exc) + ("; before it: " + "; ".join(attempts) if attempts else ""),
+                                 converged=exc.converged) from None
         except (ConvergenceError, MissingDependencyError) as exc:
-            attempts.append(f"lobpcg with pyamg: {exc}")
-            best = max(best, getattr(exc, "converged", 0))
+            attempts.append(f"{name}{where}: {exc}")
+            failures.append(exc)
+            name = nxt
+            continue
+        worst = float(np.max(backward_errors(p.L, p.M, pairs.eigenvalues, pairs.eigenvectors), initial=0.0))
+        trusted = max(backend.max_backward_error, TRUST_FACTOR * p.tol)
+        if not worst <= trusted:  # NaN too
+            attempts.append(f"{name}{where}: a backward error of {worst:.1e}, above {trusted:.0e}: not trusted")
+            failures.append(ConvergenceError(attempts[-1].split(": ", 1)[1]))
+            name = nxt
+            continue
+        return _Solved(pairs.eigenvalues, pairs.eigenvectors, name, shifted.factorization if shifted else
+                       ("none (LAPACK)" if name == "dense" else "none (pyamg preconditioner)"),
+                       shifted.sigma if shifted else None, pairs.details, attempts, worst)
+    best = max((getattr(f, "converged", 0) for f in failures), default=0)
+    if len(attempts) == 1 and failures and isinstance(failures[0], MissingDependencyError):
+        raise failures[0]
     if len(attempts) == 1:
-        raise ConvergenceError(attempts[0].split(": ", 1)[1] if plan else attempts[0], converged=best)
+        raise ConvergenceError(str(failures[0]) if failures else attempts[0], converged=best)
     raise ConvergenceError(
-        f"no eigensolver converged on {k} eigenpairs (best: {best}); tried: " + "; ".join(attempts)
+        f"no eigensolver converged on {p.k} eigenpairs (best: {best}); tried: " + "; ".join(attempts)
         + ". Try a larger maxiter or time_limit, a looser tol, or a smaller k",
         converged=best,
     )
+
+
+# --------------------------------------------------------------------------- components
+@dataclass
+class _Components:
+    """The connected components of the operator's graph, and which have a zero eigenvalue."""
+
+    count: int
+    labels: np.ndarray  # (n,) component of each unknown
+    members: list[np.ndarray]  # unknowns of each component, ascending
+    zero_mode: np.ndarray  # (count,) bool: the constant is in the component's kernel (L 1 = 0)
+
+
+def _components(L: sp.csr_array, M: sp.csr_array) -> _Components:
+    diagonal_mass = M.nnz == M.shape[0] and np.all(M.indices == np.arange(M.shape[0]))
+    graph = L if diagonal_mass else sp.csr_array((L != 0).astype(np.int8) + (M != 0).astype(np.int8))
+    count, labels = csgraph.connected_components(graph, directed=False)
+    if count == 1:
+        return _Components(1, labels, [np.arange(L.shape[0])], np.array([True]))
+    order = np.argsort(labels, kind="stable")
+    members = np.split(order, np.cumsum(np.bincount(labels, minlength=count))[:-1])
+    worst_sum = np.zeros(count)
+    np.maximum.at(worst_sum, labels, np.abs(L @ np.ones(L.shape[0])))
+    worst_diag = np.zeros(count)
+    np.maximum.at(worst_diag, labels, np.abs(L.diagonal()))
+    return _Components(count, labels, members, worst_sum <= 1e-10 * worst_diag)
+
+
+def _pairs_wanted(comps: _Components, k: int) -> np.ndarray:
+    """How many of each component's smallest pairs can be among the ``k`` smallest of all.
+
+    Every other component with a zero eigenvalue contributes one pair at 0,
+    the least an operator that is positive semi-definite can have, so a
+    component contributes at most ``k − (zero-mode components besides it)``.
+    """
+    sizes = np.array([m.size for m in comps.members])
+    zeros = int(comps.zero_mode.sum())
+    bound = k - zeros + comps.zero_mode.astype(int)
+    return np.where(comps.zero_mode, np.maximum(np.minimum(sizes, bound), 1), np.clip(np.minimum(sizes, bound), 0, None))
+
+
+def _batched_dense(L: sp.csr_array, M: sp.csr_array, members: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
+    """All eigenpairs of equally sized small components at once: ``(g, s)`` values and ``(g, s, s)`` vectors."""
+    g, s = len(members), members[0].size
+    idx = np.concatenate(members)
+    blocks = []
+    for A in (L, M):
+        sub = sp.coo_array(A[idx][:, idx])
+        dense = np.zeros((g, s, s))
+        dense[sub.row // s, sub.row % s, sub.col % s] = sub.data
+        blocks.append(dense)
+    Lb, Mb = blocks
+    try:
+        C = np.linalg.cholesky(Mb)  # M = C Cᵀ: the standard problem C⁻¹ L C⁻ᵀ y = λ y, φ = C⁻ᵀ y
+    except np.linalg.LinAlgError:
+        raise ConvergenceError("the mass matrix of a small component is not positive definite") from None
+    Ci = np.linalg.solve(C, np.broadcast_to(np.eye(s), (g, s, s)))
+    w, Y = np.linalg.eigh(_symmetric_batch(Ci @ Lb @ np.swapaxes(Ci, 1, 2)))
+    return w, np.swapaxes(Ci, 1, 2) @ Y
+
+
+def _symmetric_batch(A: np.ndarray) -> np.ndarray:
+    return 0.5 * (A + np.swapaxes(A, 1, 2))
+
+
+def _solve_components(p: _Problem, solver: str, comps: _Components) -> _Solved:
+    """Each component on its own (exact: the problem is block diagonal), merged: the ``k`` smallest of all."""
+    n, k = p.n, p.k
+    wanted = _pairs_wanted(comps, k)
+    values: list[np.ndarray] = []
+    vectors: list[tuple[np.ndarray, np.ndarray]] = []  # (unknowns, their (size, j) eigenvector block)
+    largest: _Solved | None = None
+    fallbacks: list[str] = []
+    small: dict[int, list[int]] = {}
+    # 1ᵀ L_c 1 and 1ᵀ M_c 1 of every component at once (the matrices are block diagonal by component)
+    stiffness = np.bincount(comps.labels, weights=p.L @ np.ones(n), minlength=comps.count)
+    mass = np.bincount(comps.labels, weights=p.M @ np.ones(n), minlength=comps.count)
+    for c in np.argsort([-m.size for m in comps.members], kind="stable"):
+        idx, kc = comps.members[c], int(wanted[c])
+        if kc == 0:
+            continue
+        if comps.zero_mode[c] and kc == 1:  # the constant, exactly: no solve
+            values.append(np.array([stiffness[c] / mass[c]]))
+            vectors.append((idx, np.full((idx.size, 1), 1.0 / math.sqrt(mass[c]))))
+            continue
+        if idx.size <= SMALL_COMPONENT and largest is not None:
+            small.setdefault(idx.size, []).append(c)
+            continue
+        p.clock.check("between components")
+        part = p.part(sp.csr_array(p.L[idx][:, idx]), sp.csr_array(p.M[idx][:, idx]), kc)
+        solved = _solve_connected(part, _chosen(solver, idx.size, kc, parts=True))
+        if largest is None:
+            largest = solved
+        else:
+            fallbacks += [f"component of {idx.size} unknowns: {a}" for a in solved.fallbacks]
+        values.append(solved.eigenvalues)
+        vectors.append((idx, solved.eigenvectors))
+    for size, cs in small.items():
+        p.clock.check("between components")
+        for start in range(0, len(cs), max(1, 2**21 // size**2)):  # bounded memory per batch
+            chunk = cs[start : start + max(1, 2**21 // size**2)]
+            w, Y = _batched_dense(p.L, p.M, [comps.members[c] for c in chunk])
+            for j, c in enumerate(chunk):
+                values.append(w[j, : wanted[c]])
+                vectors.append((comps.members[c], Y[j, :, : wanted[c]]))
+    lam_all = np.concatenate(values)
+    owner = np.repeat(np.arange(len(values)), [v.size for v in values])
+    column = np.concatenate([np.arange(v.size) for v in values])
+    chosen = np.argsort(lam_all, kind="stable")[:k]
+    phi = np.zeros((n, k))
+    for j, i in enumerate(chosen):
+        idx, block = vectors[owner[i]]
+        phi[idx, j] = block[:, column[i]]
+    worst = float(np.max(backward_errors(p.L, p.M, lam_all[chosen], phi), initial=0.0))
+    if largest is None:  # every component was a constant or small
+        return _Solved(lam_all[chosen], phi, "dense", "none (LAPACK)", None, {}, fallbacks, worst)
+    return _Solved(lam_all[chosen], phi, largest.solver, largest.factorization, largest.sigma, largest.details,
+                   largest.fallbacks + fallbacks, worst)
+
+
+# --------------------------------------------------------------------------- eigs
+def _checked_operator(op: object) -> tuple[sp.csr_array, sp.csr_array, np.ndarray]:
+    if not isinstance(op, LaplaceOperator):
+        raise OptionError(
+            f"eigs needs a LaplaceOperator (a stiffness and a mass matrix); {getattr(op, 'name', type(op).__name__)!r} "
+            f"is a {type(op).__name__}, which has apply() only" + (f": {op.reason}" if hasattr(op, "reason") else "")
+        )
+    L, M, interior = op.restricted()
+    for name, A in (("stiffness", L), ("mass", M)):
+        bad = ~np.isfinite(A.data)
+        if bad.any():
+            raise OptionError(f"the operator's {name} matrix has {int(bad.sum())} entries that are NaN or infinite")
+    d = M.diagonal()
+    if not np.all(d > 0):
+        where = interior[np.flatnonzero(~(d > 0))]
+        raise OptionError(f"the operator's mass matrix is not positive definite: vertices {describe_indices(where)} "
+                          "have no positive mass; drop unused vertices (spmorph.geometry.clean)")
+    return L, M, interior
 
 
 def eigs(
@@ -359,7 +924,7 @@ def eigs(
     tol: float = 1e-12,
     maxiter: int | None = None,
     rng: RngLike = 0,
-    blas_threads: int | None = 1,
+    blas_threads: int | None = None,
     time_limit: float | None = None,
     fallback: bool | None = None,
 ) -> Spectrum:
@@ -380,59 +945,97 @@ def eigs(
         preconditioned by algebraic multigrid (pyamg; ``pip install
         "spmorph[amg]"``), which needs no factorization; ``"dense"``:
         LAPACK on dense matrices (n up to a few thousand); ``"auto"``: dense
-        for small problems, block otherwise, with the fallbacks below.
+        for small problems, block otherwise, with the fallbacks below.  The
+        table :data:`SOLVER_BACKENDS` holds them.
     factorization : {"auto", "cholmod", "cholespy", "scikit-sparse", "superlu"}
         The sparse factorization of ``L − σM`` (see :func:`factorize`).
     sigma : float, optional
-        The shift; default slightly below zero, ``−1e-5 · mean(diag L / diag M)``.
+        The shift of the shift-invert solvers; default slightly below zero,
+        ``−1e-5 · s`` with ``s = mean(diag L / diag M)``.  Any shift must lie
+        below every eigenvalue, or shift-invert returns those nearest it
+        instead of the smallest: a shift above ``−1e-7 · s`` is used only if
+        ``L − (σ + 1e-7 · s) M`` is positive definite (a Dirichlet operator
+        can take ``sigma=0``), and otherwise refused with an
+        :class:`~spmorph.errors.OptionError` that says why.
     tol : float
         Relative residual of the shift-inverted problem at which a pair has
         converged, ``‖T x − θ x‖_M ≤ tol · θ`` (ARPACK's criterion; the
-        backward error of the result is about ``tol`` or smaller).  The block
-        solver does not go below :data:`BLOCK_TOL_FLOOR`; ``0`` means machine
-        precision for ARPACK and that floor for the block solver.
+        backward error of the result is about ``tol`` or smaller); in
+        ``[0, 1]``.  The block solver does not go below
+        :data:`BLOCK_TOL_FLOOR`; ``0`` means machine precision for ARPACK
+        and that floor for the block solver.
     maxiter : int, optional
-        Restarts (ARPACK: iterations) allowed (default ``max(1000, 10 k)``).
+        Restarts (ARPACK: iterations) allowed, ``>= 1`` (default ``max(1000, 10 k)``).
     rng : int or Generator
         Seeds the starting vectors, so results are reproducible.
-    blas_threads : int or None
-        BLAS threads during the solve (``None``: leave as is).  The Lanczos
-        vector work is memory-bound, and several BLAS threads spinning beside
-        the factorization's own threads made it 2-4× slower on two cores.
+    blas_threads : int, optional
+        BLAS threads during the solve; None (the default) leaves the
+        environment's setting (``OMP_NUM_THREADS`` and the like).  One thread
+        suits a process that runs several solves side by side (the batch
+        workers set it): the Lanczos vector work is memory-bound, and BLAS
+        threads spinning beside other processes made it 2–4× slower on two
+        cores.
     time_limit : float, optional
-        Seconds the solve may take; past them a :class:`ConvergenceError`.
+        Seconds the whole call may take (factorizations, iterations, dense
+        solves, fallbacks), ``> 0``; past them a
+        :class:`~spmorph.errors.TimeLimitError`.  Steps that cannot be
+        interrupted (a CHOLMOD or SuperLU factorization, the AMG setup, a
+        dense solve) are timed first on a small probe and extrapolated, and
+        not started when the estimate does not fit the time left; the
+        estimates err high (by up to 1.3–2× for CHOLMOD on meshes), so the
+        limit is kept up to one probe (about 0.02 s) and one iteration.
     fallback : bool, optional
         When the factorization or the solver fails, try the next of: a
         shift 100 times further below zero, SuperLU instead of CHOLMOD, the
-        other shift-invert solver, LOBPCG with an AMG preconditioner (if
-        pyamg is installed); ``solver["fallbacks"]`` lists what failed.
-        Default: on for ``solver="auto"``, off when a solver is named.
+        next solver of the table (block → ARPACK → LOBPCG with an AMG
+        preconditioner, if pyamg is installed); ``solver.fallbacks`` lists
+        what failed.  Default: on for ``solver="auto"``, off when a solver
+        is named.
 
     Returns
     -------
     Spectrum
         Ascending eigenvalues; M-orthonormal eigenvectors (``Φᵀ M Φ = I``)
-        with deterministic signs; ``solver`` records the method, the
-        factorization, the shift, the time and the largest backward error
-        (see :func:`backward_errors`).
+        with deterministic signs; ``spectrum.solver`` is a
+        :class:`~spmorph.spectral.SolverInfo` (the method, the factorization,
+        the shift, the time and the largest backward error, see
+        :func:`backward_errors`).
 
     Notes
     -----
+    Every result is checked: a pair whose backward error exceeds ``1e-8``
+    (LOBPCG: ``1e-7``) and ``1000 · tol`` is not trusted, and counts as a
+    failure of that solver.
+
     Lanczos with a block of ``b`` vectors finds at most ``b`` copies of an
     exactly degenerate eigenvalue (ARPACK: ``b = 1``) and can return a later
     eigenvalue in place of a missed copy, as on symmetric meshes such as
     icospheres.  A deflated check (a small ARPACK run on the M-orthogonal
     complement of the found eigenvectors, where a missed copy is dominant)
     recovers them; it runs after ARPACK always, and after the block solver
-    when some eigenvalue came with ``b`` or more copies (several components,
-    say).  The number of rounds is ``solver["deflation_rounds"]``.
+    when some eigenvalue came with ``b`` or more copies.  The number of
+    rounds is ``solver.deflation_rounds``.
+
+    An operator whose graph has several connected components (a scan with
+    debris) is solved one component at a time, which is exact (the problem
+    is block diagonal): each component contributes at most as many pairs as
+    can be among the ``k`` smallest, components of up to
+    :data:`SMALL_COMPONENT` unknowns are solved together by batched LAPACK,
+    and a note is logged (at INFO level) that the first of them are zero.
 
     Raises
     ------
+    OptionError
+        For an argument of the wrong type or out of range, or a shift not
+        below the smallest eigenvalue.
     ConvergenceError
-        When the solver (and every fallback) stops early or runs out of
-        ``time_limit``; says what was tried, how many pairs converged and
-        what to try next.
+        When the solver (and every fallback) stops early; says what was
+        tried, how many pairs converged and what to try next.
+    TimeLimitError
+        When ``time_limit`` is spent, or a step would not fit in what is left.
+    ResourceLimitError
+        When the eigenvectors (or the dense solver's matrices) would need
+        more memory than ``SPMORPH_MAX_BYTES``.
 
     Examples
     --------
@@ -441,47 +1044,65 @@ def eigs(
     >>> spec = spmorph.eigs(op, k=9)
     >>> np.round(spec.eigenvalues, 2) + 0.0   # l(l+1) = 0, 2 (×3), 6 (×5), a little low on a coarse mesh
     array([0.  , 2.  , 2.  , 2.  , 5.97, 5.97, 5.97, 5.97, 5.97])
+    >>> spec.solver.solver, spec.solver.k
+    ('block', 9)
     """
-    check_choice("solver", solver, SOLVERS)
-    fallback = solver == "auto" if fallback is None else bool(fallback)
+    check_choice("solver", solver, ("auto", *SOLVER_BACKENDS))
+    k = check_integer("k", k, minimum=1)
+    sigma = None if sigma is None else check_number("sigma", sigma)
+    tol = check_number("tol", tol, minimum=0.0, maximum=1.0)
+    maxiter = None if maxiter is None else check_integer("maxiter", maxiter, minimum=1)
+    generator = check_rng("rng", rng)
     if blas_threads is not None:
-        from threadpoolctl import threadpool_limits
-
-        with threadpool_limits(blas_threads, user_api="blas"):
-            return eigs(op, k, solver=solver, factorization=factorization, sigma=sigma, tol=tol,
-                        maxiter=maxiter, rng=rng, blas_threads=None, time_limit=time_limit, fallback=fallback)
-    if not isinstance(op, LaplaceOperator):
-        raise OptionError(
-            f"eigs needs a LaplaceOperator (a stiffness and a mass matrix); {getattr(op, 'name', type(op).__name__)!r} "
-            f"is a {type(op).__name__}, which has apply() only" + (f": {op.reason}" if hasattr(op, "reason") else "")
-        )
-    k = int(k)
-    L, M, interior = op.restricted()
+        blas_threads = check_integer("blas_threads", blas_threads, minimum=1)
+    time_limit = None if time_limit is None else check_positive("time_limit", time_limit)
+    if fallback is not None and not isinstance(fallback, bool | np.bool_):
+        raise OptionError(f"fallback must be True, False or None; got {fallback!r}")
+    fallback = solver == "auto" if fallback is None else bool(fallback)
+    factorizations = _factorization_chain(factorization, fallback)
+    clock = _Clock(time_limit)
+    L, M, interior = _checked_operator(op)
     n = L.shape[0]
-    if not 1 <= k < n:
+    if not k < n:
         raise OptionError(f"k must satisfy 1 <= k < n = {n} (unknowns); got {k}")
-    start = time.perf_counter()
-    if solver == "auto":
-        solver = "dense" if n <= DENSE_LIMIT or k > n // 2 else "block" if _block_size_and_basis(k, n) else "arpack"
-    if solver == "block" and _block_size_and_basis(k, n) is None:
-        raise OptionError(f"solver='block' needs n well above 2.5 k + {3 * BLOCK}; n = {n}, k = {k}: use 'arpack' or 'dense'")
-    info: dict[str, object] = {"solver": solver, "k": k}
-    deadline = None if time_limit is None else start + float(time_limit)
-    if solver == "dense":
-        lam, phi = sla.eigh(L.toarray(), M.toarray(), subset_by_index=(0, k - 1))
-        info["factorization"] = "none (LAPACK)"
+    problem = _Problem(L, M, k, tol, maxiter, generator, clock, fallback, sigma, factorizations)
+    if blas_threads is None:
+        return _eigs(op, problem, solver, interior)
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(blas_threads, user_api="blas"):
+        return _eigs(op, problem, solver, interior)
+
+
+def _eigs(op: LaplaceOperator, p: _Problem, solver: str, interior: np.ndarray) -> Spectrum:
+    n, k = p.n, p.k
+    comps = _components(p.L, p.M)
+    hint = ""
+    if comps.count > 1:
+        zeros = int(comps.zero_mode.sum())
+        log.info("eigs: the operator has %d connected components, so its first %d eigenvalues are zero (one "
+                 "constant mode per component): of the k = %d pairs asked for, %d are non-zero",
+                 comps.count, zeros, k, max(k - zeros, 0))
+        hint = (f"the operator has {comps.count:,} connected components, one zero eigenvalue each: remove the "
+                "small ones first (keep the faces of the largest component, by mesh.component_labels; "
+                "spmorph.geometry.clean then drops the unused vertices)")
+    # the eigenvectors and the Spectrum's copy (each solver checks its own workspace)
+    check_allocation(f"{k:,} eigenvectors of {n:,} unknowns", 16.0 * n * k, hint=hint or "ask for fewer pairs")
+    if comps.count == 1:
+        solved = _solve_connected(p, _chosen(solver, n, k))
     else:
-        rng = np.random.default_rng(rng)
-        maxiter = max(1000, 10 * k) if maxiter is None else int(maxiter)
-        lam, phi = _sparse(L, M, k, solver, factorization, sigma, tol, maxiter, rng, deadline, info,
-                           fallback=fallback)
-    order = np.argsort(lam)
-    lam, phi = lam[order], phi[:, order]
+        solved = _solve_components(p, solver, comps)
+    order = np.argsort(solved.eigenvalues, kind="stable")
+    lam, phi = solved.eigenvalues[order], solved.eigenvectors[:, order]
     # M-orthonormalize (ARPACK's vectors are, up to round-off; LAPACK's are exactly)
-    gram = phi.T @ (M @ phi)
-    phi = phi / np.sqrt(np.diag(gram))
-    phi = fix_signs(phi)
-    info.update(max_residual=float(backward_errors(L, M, lam, phi).max()), seconds=time.perf_counter() - start)
+    phi = fix_signs(phi / np.sqrt(np.einsum("ij,ij->j", phi, p.M @ phi)))
+    info = SolverInfo(
+        solver=solved.solver, factorization=solved.factorization, k=k, sigma=solved.sigma,
+        tol=None if solved.solver == "dense" else p.tol, max_backward_error=solved.max_backward_error,
+        seconds=time.perf_counter() - p.clock.start, deflation_rounds=solved.details.get("deflation_rounds", 0),
+        solves=solved.details.get("solves"), restarts=solved.details.get("restarts"),
+        block=solved.details.get("block"), components=comps.count, fallbacks=tuple(solved.fallbacks),
+    )
     log.debug("eigs: %s", info)
     if interior.size != op.n:
         full = np.zeros((op.n, k))
@@ -489,5 +1110,5 @@ def eigs(
         phi = full
         mass = op.mass
     else:
-        mass = M
+        mass = p.M
     return Spectrum(lam, phi, mass, op.name, dict(op.parameters), info)

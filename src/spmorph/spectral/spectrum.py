@@ -1,12 +1,15 @@
-"""The :class:`Spectrum`: eigenpairs of ``L φ = λ M φ`` with what produced them."""
+"""The :class:`Spectrum`: eigenpairs of ``L φ = λ M φ`` with what produced them (:class:`SolverInfo`)."""
 
 from __future__ import annotations
 
 import json
+import math
 import os
+import zipfile
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 from functools import cached_property
+from numbers import Integral, Real
 from pathlib import Path
 from types import MappingProxyType
 
@@ -14,10 +17,11 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._files import atomic_output
+from .._limits import format_bytes, max_bytes
 from .._typing import FloatArray, IntArray
 from ..errors import ArrayShapeError, FormatError, OptionError, check_choice
 
-__all__ = ["Spectrum", "group_eigenvalues", "fix_signs"]
+__all__ = ["Spectrum", "SolverInfo", "group_eigenvalues", "fix_signs"]
 
 FORMAT_VERSION = 1
 
@@ -56,6 +60,143 @@ def fix_signs(vectors: FloatArray) -> FloatArray:
     return V * signs
 
 
+def _json_float(value: float | None) -> float | None:
+    """A float for JSON: NaN and infinities (not JSON) become None."""
+    return None if value is None or not math.isfinite(value) else float(value)
+
+
+@dataclass(frozen=True)
+class SolverInfo:
+    """How :func:`~spmorph.spectral.eigs` computed a :class:`Spectrum` (a frozen record).
+
+    Attributes
+    ----------
+    solver : str
+        The backend that produced the eigenpairs (of the largest component when
+        the operator has several): ``"block"``, ``"arpack"``, ``"lobpcg"`` or
+        ``"dense"``; ``""`` when unknown.
+    factorization : str
+        The factorization of ``L − σM`` it used: ``"cholmod (cholespy)"``,
+        ``"cholmod (scikit-sparse)"``, ``"superlu (COLAMD)"``, or
+        ``"none (LAPACK)"`` / ``"none (pyamg preconditioner)"``.
+    k : int
+        Eigenpairs computed.
+    sigma : float or None
+        The shift of shift-invert (None for the dense solver and LOBPCG).
+    tol : float or None
+        The convergence tolerance asked for (None for the dense solver).
+    max_backward_error : float
+        The largest normwise backward error of the pairs (see
+        :func:`~spmorph.spectral.solvers.backward_errors`); NaN when unknown.
+    seconds : float
+        Wall time of the whole solve; NaN when unknown.
+    deflation_rounds : int
+        Deflated checks for missed copies of degenerate eigenvalues.
+    solves, restarts, block : int or None
+        The block solver's solves with the factor, thick restarts and block
+        size (None for the other solvers).
+    components : int
+        Connected components of the operator's graph; each was solved on its own.
+    fallbacks : tuple of str
+        What failed, in order, before the attempt that succeeded.
+
+    Examples
+    --------
+    >>> info = SolverInfo(solver="dense", factorization="none (LAPACK)", k=4, max_backward_error=1e-16)
+    >>> SolverInfo.from_dict(info.to_dict()) == info
+    True
+    """
+
+    solver: str = ""
+    factorization: str = ""
+    k: int = 0
+    sigma: float | None = None
+    tol: float | None = None
+    max_backward_error: float = math.nan
+    seconds: float = math.nan
+    deflation_rounds: int = 0
+    solves: int | None = None
+    restarts: int | None = None
+    block: int | None = None
+    components: int = 1
+    fallbacks: tuple[str, ...] = ()
+
+    def __post_init__(self) -> None:
+        checked = _checked_solver_fields({f.name: getattr(self, f.name) for f in fields(self)})
+        for name, value in checked.items():
+            object.__setattr__(self, name, value)
+
+    def to_dict(self) -> dict[str, object]:
+        """The record as JSON-serializable values (NaN and infinities as None, fallbacks as a list)."""
+        d: dict[str, object] = {f.name: getattr(self, f.name) for f in fields(self)}
+        for name in ("sigma", "tol", "max_backward_error", "seconds"):
+            d[name] = _json_float(d[name])  # type: ignore[arg-type]
+        d["fallbacks"] = list(self.fallbacks)
+        return d
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, object]) -> SolverInfo:
+        """The record from :meth:`to_dict`'s output (older files' ``max_residual`` is read too).
+
+        Keys it does not know are ignored; a known key with a wrong type is an
+        :class:`~spmorph.errors.OptionError` naming it.
+        """
+        if not isinstance(data, Mapping):
+            raise OptionError(f"solver information must be a mapping; got {type(data).__name__}")
+        values = {f.name: data[f.name] for f in fields(cls) if f.name in data}
+        if "max_backward_error" not in values and "max_residual" in data:
+            values["max_backward_error"] = data["max_residual"]
+        for name in ("max_backward_error", "seconds"):
+            if values.get(name, 0.0) is None:
+                values[name] = math.nan
+        return cls(**values)  # type: ignore[arg-type]
+
+    def summary(self) -> str:
+        """One line: solver, factorization, time and backward error."""
+        parts = [self.solver or "unknown solver", self.factorization or "unknown factorization"]
+        if math.isfinite(self.seconds):
+            parts.append(f"{self.seconds:.2f} s")
+        if math.isfinite(self.max_backward_error):
+            parts.append(f"backward error {self.max_backward_error:.1e}")
+        if self.components > 1:
+            parts.append(f"{self.components} components")
+        return ", ".join(parts)
+
+
+def _checked_solver_fields(values: dict[str, object]) -> dict[str, object]:
+    """The fields of a :class:`SolverInfo`, type-checked (an :class:`OptionError` names a bad one)."""
+
+    def bad(name: str, wanted: str) -> OptionError:
+        return OptionError(f"solver information: {name} must be {wanted}; got {values[name]!r}")
+
+    out = dict(values)
+    for name in ("solver", "factorization"):
+        if not isinstance(values[name], str):
+            raise bad(name, "a string")
+    for name, minimum, optional in (("k", 0, False), ("deflation_rounds", 0, False), ("components", 1, False),
+                                    ("solves", 0, True), ("restarts", 0, True), ("block", 1, True)):
+        v = values[name]
+        if v is None and optional:
+            continue
+        if isinstance(v, bool) or not isinstance(v, Integral) or int(v) < minimum:
+            raise bad(name, f"an integer >= {minimum}" + (" or None" if optional else ""))
+        out[name] = int(v)
+    for name, optional in (("sigma", True), ("tol", True), ("max_backward_error", False), ("seconds", False)):
+        v = values[name]
+        if v is None and optional:
+            continue
+        if isinstance(v, bool) or not isinstance(v, Real):
+            raise bad(name, "a number" + (" or None" if optional else ""))
+        out[name] = float(v)
+    fallbacks = values["fallbacks"]
+    if isinstance(fallbacks, str) or not isinstance(fallbacks, list | tuple) or not all(
+        isinstance(f, str) for f in fallbacks
+    ):
+        raise bad("fallbacks", "a list of strings")
+    out["fallbacks"] = tuple(fallbacks)
+    return out
+
+
 @dataclass(frozen=True, eq=False)
 class Spectrum:
     """The ``k`` smallest eigenpairs of ``L φ = λ M φ``.
@@ -74,8 +215,10 @@ class Spectrum:
         The method that built the operator (e.g. ``"cotan"``).
     parameters : mapping
         The operator's options.
-    solver : mapping
-        How the eigenpairs were computed (solver, factorization, shift, tolerance, residual).
+    solver : SolverInfo, optional
+        How the eigenpairs were computed (solver, factorization, shift,
+        tolerance, backward error, time); a mapping is read with
+        :meth:`SolverInfo.from_dict`.  None for a spectrum built by hand.
 
     Examples
     --------
@@ -92,7 +235,7 @@ class Spectrum:
     mass: sp.csr_array | None = None
     operator: str = ""
     parameters: Mapping[str, object] = field(default_factory=dict)
-    solver: Mapping[str, object] = field(default_factory=dict)
+    solver: SolverInfo | None = None
 
     def __post_init__(self) -> None:
         lam = np.array(self.eigenvalues, dtype=np.float64).ravel()
@@ -111,7 +254,10 @@ class Spectrum:
                 raise ArrayShapeError(f"mass must be ({phi.shape[0]}, {phi.shape[0]}); got {M.shape}")
             object.__setattr__(self, "mass", M)
         object.__setattr__(self, "parameters", MappingProxyType(dict(self.parameters)))
-        object.__setattr__(self, "solver", MappingProxyType(dict(self.solver)))
+        if isinstance(self.solver, Mapping):
+            object.__setattr__(self, "solver", SolverInfo.from_dict(self.solver))
+        elif self.solver is not None and not isinstance(self.solver, SolverInfo):
+            raise OptionError(f"solver must be a SolverInfo or None; got {type(self.solver).__name__}")
 
     def __len__(self) -> int:
         return int(self.eigenvalues.size)
@@ -203,7 +349,7 @@ class Spectrum:
             "format_version": FORMAT_VERSION,
             "operator": self.operator,
             "parameters": dict(self.parameters),
-            "solver": dict(self.solver),
+            "solver": None if self.solver is None else self.solver.to_dict(),
         }
         arrays: dict[str, np.ndarray] = {
             "eigenvalues": self.eigenvalues,
@@ -218,23 +364,134 @@ class Spectrum:
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Spectrum:
-        """Read a spectrum written by :meth:`save` (never unpickles)."""
+        """Read a spectrum written by :meth:`save` (never unpickles).
+
+        Every array's dtype, shape and size (from the archive's directory and
+        each array's header, before anything is decompressed), every index of
+        the mass matrix and every metadata field is checked first.
+
+        Raises
+        ------
+        FormatError
+            Naming the file and what is wrong with it: not a spectrum file, a
+            missing or malformed array or field, an index out of range, or
+            arrays larger than the memory limit (``SPMORPH_MAX_BYTES``).
+        """
         path = Path(path)
+        if not path.exists():
+            raise FormatError(str(path), "no such file")
+        if not path.is_file():
+            raise FormatError(str(path), "not a regular file")
+        arrays = _read_spectrum_arrays(path)
+        meta = _read_meta(path, arrays.pop("meta"))
+        lam, phi = arrays["eigenvalues"], arrays["eigenvectors"]
+        if lam.ndim != 1 or phi.ndim != 2 or phi.shape[1] != lam.size:
+            raise FormatError(str(path), f"eigenvalues {lam.shape} and eigenvectors {phi.shape} do not match: "
+                                         "want (k,) and (n, k)")
+        for name in ("eigenvalues", "eigenvectors"):
+            if not np.isfinite(arrays[name]).all():
+                raise FormatError(str(path), f"{name} contain NaN or infinity")
+        mass = _read_mass(path, arrays, phi.shape[0]) if "mass_data" in arrays else None
         try:
-            with np.load(path, allow_pickle=False) as z:
-                lam, phi = z["eigenvalues"], z["eigenvectors"]
-                meta = json.loads(str(z["meta"]))
-                mass = None
-                if "mass_data" in z:
-                    n = phi.shape[0]
-                    mass = sp.csr_array((z["mass_data"], z["mass_indices"], z["mass_indptr"]), shape=(n, n))
-        except FileNotFoundError:
-            raise FormatError(str(path), "no such file") from None
-        except (OSError, ValueError, KeyError, json.JSONDecodeError) as exc:
-            raise FormatError(str(path), f"not a spmorph spectrum file ({exc})") from None
-        if meta.get("format_version") != FORMAT_VERSION:
-            raise FormatError(str(path), f"unsupported spectrum format version {meta.get('format_version')!r}")
-        try:
-            return cls(lam, phi, mass, meta.get("operator", ""), meta.get("parameters", {}), meta.get("solver", {}))
-        except ArrayShapeError as exc:
+            solver = None if meta["solver"] is None else SolverInfo.from_dict(meta["solver"])  # type: ignore[arg-type]
+            return cls(lam, phi, mass, meta["operator"], meta["parameters"], solver)  # type: ignore[arg-type]
+        except (ArrayShapeError, OptionError) as exc:
             raise FormatError(str(path), str(exc)) from None
+
+
+#: The arrays of a spectrum file: name -> the dtype kinds accepted ("f" float, "iu" integer, "U" text).
+_MEMBERS = {"eigenvalues": "f", "eigenvectors": "f", "meta": "U", "mass_data": "f", "mass_indices": "iu",
+            "mass_indptr": "iu"}
+_MASS_MEMBERS = ("mass_data", "mass_indices", "mass_indptr")
+
+
+def _read_spectrum_arrays(path: Path) -> dict[str, np.ndarray]:
+    """The arrays of a spectrum ``.npz``, each checked against the archive's directory before it is read."""
+    try:
+        with zipfile.ZipFile(path) as z:
+            members = {info.filename: info for info in z.infolist()}
+            present = {name for name in _MEMBERS if f"{name}.npy" in members}
+            missing = sorted({"eigenvalues", "eigenvectors", "meta"} - present)
+            if missing:
+                raise FormatError(str(path), f"not a spmorph spectrum file (no {', '.join(missing)})")
+            if present & set(_MASS_MEMBERS) and not set(_MASS_MEMBERS) <= present:
+                raise FormatError(str(path), "the mass matrix needs mass_data, mass_indices and mass_indptr")
+            total = sum(members[f"{name}.npy"].file_size for name in present)
+            if total > max_bytes():
+                raise FormatError(str(path), f"its arrays would need {format_bytes(total)} of memory, more than the "
+                                             f"limit of {format_bytes(max_bytes())} (set SPMORPH_MAX_BYTES to raise it)")
+            return {name: _read_member(path, z, members[f"{name}.npy"], _MEMBERS[name]) for name in present}
+    except zipfile.BadZipFile as exc:
+        raise FormatError(str(path), f"not a spmorph spectrum file (not a valid .npz archive: {exc})") from None
+    except (OSError, EOFError, ValueError) as exc:
+        if isinstance(exc, FormatError):
+            raise
+        raise FormatError(str(path), f"not a spmorph spectrum file ({exc})") from None
+
+
+def _read_member(path: Path, z: zipfile.ZipFile, info: zipfile.ZipInfo, kinds: str) -> np.ndarray:
+    """One ``.npy`` member: its header's dtype and shape must match the size the directory gives."""
+    name = info.filename.removesuffix(".npy")
+    fmt = np.lib.format
+    with z.open(info) as f:
+        version = fmt.read_magic(f)
+        if version not in ((1, 0), (2, 0)):
+            raise FormatError(str(path), f"{name}: unsupported .npy version {version}")
+        read_header = fmt.read_array_header_1_0 if version == (1, 0) else fmt.read_array_header_2_0
+        shape, fortran, dtype = read_header(f)
+        if any(d < 0 for d in shape):
+            raise FormatError(str(path), f"{name}: negative dimension in shape {shape}")
+        if dtype.kind not in kinds or dtype.hasobject:
+            raise FormatError(str(path), f"{name}: dtype {dtype} is not allowed here")
+        nbytes = math.prod(shape) * dtype.itemsize
+        if f.tell() + nbytes != info.file_size:
+            raise FormatError(str(path), f"{name}: its header declares {format_bytes(nbytes)} of data "
+                                         f"({shape} {dtype}) but the archive holds {format_bytes(info.file_size - f.tell())}")
+        data = f.read(nbytes)
+    array = np.frombuffer(data, dtype=dtype).reshape(shape, order="F" if fortran else "C")
+    return array.astype(np.float64) if kinds == "f" else array
+
+
+def _read_meta(path: Path, meta: np.ndarray) -> dict[str, object]:
+    """The JSON metadata, with every field's type checked."""
+    if meta.ndim != 0:
+        raise FormatError(str(path), f"meta must be one string; got an array of shape {meta.shape}")
+    try:
+        data = json.loads(str(meta))
+    except (json.JSONDecodeError, RecursionError) as exc:
+        raise FormatError(str(path), f"meta is not valid JSON ({exc})") from None
+    if not isinstance(data, dict):
+        raise FormatError(str(path), f"meta must be a JSON object; got {type(data).__name__}")
+    if data.get("format_version") != FORMAT_VERSION or isinstance(data.get("format_version"), bool):
+        raise FormatError(str(path), f"unsupported spectrum format version {data.get('format_version')!r}")
+    out = {"operator": data.get("operator", ""), "parameters": data.get("parameters", {}),
+           "solver": data.get("solver")}
+    if not isinstance(out["operator"], str):
+        raise FormatError(str(path), f"meta: operator must be a string; got {out['operator']!r}")
+    if not isinstance(out["parameters"], dict):
+        raise FormatError(str(path), f"meta: parameters must be a JSON object; got {out['parameters']!r}")
+    if out["solver"] is not None and not isinstance(out["solver"], dict):
+        raise FormatError(str(path), f"meta: solver must be a JSON object; got {out['solver']!r}")
+    return out
+
+
+def _read_mass(path: Path, arrays: dict[str, np.ndarray], n: int) -> sp.csr_array:
+    """The CSR mass matrix, with every index checked (scipy trusts them, and a bad one crashes products)."""
+    data, indices, indptr = (arrays[name] for name in _MASS_MEMBERS)
+    if data.ndim != 1 or indices.ndim != 1 or indptr.ndim != 1:
+        raise FormatError(str(path), "mass_data, mass_indices and mass_indptr must be one-dimensional")
+    if indptr.size != n + 1:
+        raise FormatError(str(path), f"mass_indptr must have n + 1 = {n + 1} entries; got {indptr.size}")
+    nnz = data.size
+    if indices.size != nnz:
+        raise FormatError(str(path), f"mass_indices has {indices.size} entries but mass_data {nnz}")
+    ptr = indptr.astype(np.int64)
+    if ptr[0] != 0 or ptr[-1] != nnz or np.any(np.diff(ptr) < 0):
+        raise FormatError(str(path), f"mass_indptr must rise from 0 to {nnz}")
+    if nnz and (indices.min() < 0 or indices.max() >= n):
+        bad = np.flatnonzero((indices < 0) | (indices >= n))
+        raise FormatError(str(path), f"mass_indices: {bad.size} entries outside 0..{n - 1} "
+                                     f"(first at position {int(bad[0])}: {int(indices[bad[0]])})")
+    if not np.isfinite(data).all():
+        raise FormatError(str(path), "mass_data contains NaN or infinity")
+    return sp.csr_array((data, indices.astype(np.int64), ptr), shape=(n, n))
