@@ -91,3 +91,52 @@ def test_courant_bound_on_sphere_eigenfunctions(sphere_spec):
     mesh = shapes.icosphere(4)
     bad = spmorph.spectral.courant_violations(mesh, sphere_spec.eigenvectors, sphere_spec.eigenvalues)
     assert bad.size == 0
+
+
+def test_wks_follows_its_docstring_formula(sphere_spec):
+    # WKS(x, e) = Σ φ_i(x)² w_e(λ_i) / Σ w_e(λ_i) with w_e(λ) = exp(−(e − log λ)² / (2σ²)) (Aubry et al.
+    # 2011; pyFM), evaluated here term by term as the docstring writes it
+    e = np.array([1.0, 2.0, 3.5])
+    sigma = 0.4
+    wks = descriptors.wave_kernel_signature(sphere_spec, e, sigma=sigma)
+    keep = sphere_spec.nonzero
+    lam, phi = sphere_spec.eigenvalues[keep], sphere_spec.eigenvectors[:, keep]
+    expected = np.empty_like(wks)
+    for j, ej in enumerate(e):
+        w = np.array([np.exp(-((ej - np.log(li)) ** 2) / (2 * sigma**2)) for li in lam])
+        expected[:, j] = (phi**2 @ w) / w.sum()
+    np.testing.assert_allclose(wks, expected, rtol=1e-12)
+    # the docstring's formula once had σ² where 2σ² belongs: that would differ by far more than round-off
+    w_wrong = np.exp(-((e[None, :] - np.log(lam)[:, None]) ** 2) / sigma**2)
+    assert np.max(np.abs(phi**2 @ w_wrong / w_wrong.sum(axis=0) - wks)) > 1e-3 * np.max(wks)
+
+
+def test_compute_shape_dna_matches_lapy():
+    # Reuter's Shape-DNA as lapy computes it: linear FEM stiffness and mass (lump=False), eigenvalues times
+    # the area (normalize_ev, method "geometry"); spmorph's default follows it to solver round-off
+    lapy = pytest.importorskip("lapy", reason="lapy is not installed")
+    from lapy import shapedna
+
+    mesh = shapes.harmonic_sphere({(2, 1): 0.3, (3, -2): 0.2}, level=3)
+    tria = lapy.TriaMesh(np.asarray(mesh.vertices), np.asarray(mesh.faces))
+    theirs = shapedna.normalize_ev(tria, shapedna.compute_shapedna(tria, k=21)["Eigenvalues"])[1:]
+    ours = descriptors.compute_shape_dna(mesh, k=20)
+    np.testing.assert_allclose(ours, theirs, rtol=1e-8)
+    # the mixed (Voronoi) mass, spmorph.laplacian's default, is a different discretization
+    mixed = descriptors.shape_dna(spmorph.eigs(spmorph.laplacian(mesh, mass="mixed"), k=21))
+    assert np.max(np.abs(mixed - ours) / ours) > 1e-3
+
+
+def test_compute_shape_dna_of_several_components_notes_the_zeros(caplog):
+    import logging
+
+    a = shapes.icosphere(3)
+    two = spmorph.TriMesh(np.concatenate([a.vertices, a.vertices + [3.0, 0, 0]]),
+                          np.concatenate([a.faces, a.faces + a.n_vertices]))
+    caplog.set_level(logging.INFO, logger="spmorph")
+    dna = descriptors.compute_shape_dna(two, k=6)
+    # two unit spheres: the area doubles, so area x l(l+1) doubles; six copies of l = 1
+    single = descriptors.compute_shape_dna(a, k=3)
+    np.testing.assert_allclose(dna, 2 * np.repeat(single, 2), rtol=1e-9)
+    assert "2 connected components, so its first 2 eigenvalues are zero" in caplog.text
+    assert "k + 2 = 8 eigenpairs" in caplog.text

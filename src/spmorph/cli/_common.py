@@ -50,7 +50,7 @@ def write_json(path: Path, data: object) -> Path:
 
 def add_operator_options(p: argparse.ArgumentParser) -> None:
     p.add_argument("--operator", default="cotan", choices=METHODS, help="discretization (default: cotan)")
-    p.add_argument("--mass", default="mixed", choices=MASS_KINDS, help="mass matrix for cotan (default: mixed)")
+    p.add_argument("--mass", default="mixed", choices=MASS_KINDS, help="mass matrix for cotan (default: %(default)s)")
     p.add_argument("--boundary", default="neumann", choices=("neumann", "dirichlet"), help="boundary condition")
     p.add_argument("--option", action="append", default=[], metavar="NAME=VALUE",
                    help="another option of the operator, e.g. --option h=0.002 (repeatable; "

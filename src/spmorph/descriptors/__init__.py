@@ -2,24 +2,33 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import logging
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
 from .._typing import FloatArray
-from ..errors import OptionError, check_choice
-from ..spectral import Spectrum
+from ..errors import OptionError, check_choice, check_integer
+from ..geometry import TriMesh
+from ..operators import laplacian
+from ..spectral import Spectrum, eigs
 
 __all__ = [
+    "compute_shape_dna",
     "shape_dna",
     "shape_dna_distance",
     "distance_matrix",
     "heat_kernel_signature",
     "wave_kernel_signature",
     "DISTANCES",
+    "SHAPE_DNA_MASS",
 ]
 
 DISTANCES: tuple[str, ...] = ("euclidean", "relative")
+#: The mass matrix of Reuter's Shape-DNA (and lapy's): the consistent linear FEM mass.
+SHAPE_DNA_MASS = "fem"
+
+log = logging.getLogger(__name__)
 
 
 def shape_dna(spectrum: Spectrum, k: int | None = None, *, normalization: str = "area") -> FloatArray:
@@ -28,6 +37,13 @@ def shape_dna(spectrum: Spectrum, k: int | None = None, *, normalization: str = 
     Zero eigenvalues (one per connected component, within ``1e-8 · λ_max``)
     are dropped.  ``normalization="area"`` multiplies by ``1ᵀM1`` (the
     surface area), which makes the sequence invariant to scale.
+
+    Reuter et al. discretize with linear finite elements: the cotan
+    stiffness and the consistent FEM mass (``laplacian(mesh, mass="fem")``),
+    as lapy does; :func:`compute_shape_dna` and ``spmorph shapedna`` use it
+    by default.  The spectrum given here may come from any operator; with
+    :func:`spmorph.laplacian`'s default mixed (Voronoi) mass λ₂₀ differs from
+    the FEM one by 0.3–2 % on scanned meshes and by up to 24 % on coarse ones.
 
     References
     ----------
@@ -47,6 +63,50 @@ def shape_dna(spectrum: Spectrum, k: int | None = None, *, normalization: str = 
             raise OptionError(f"k must lie in 1..{nonzero.size} (non-zero eigenvalues available); got {k}")
         nonzero = nonzero[:k]
     return nonzero
+
+
+def compute_shape_dna(
+    mesh: TriMesh,
+    k: int = 50,
+    *,
+    operator: str = "cotan",
+    normalization: str = "area",
+    eigs_options: Mapping[str, object] | None = None,
+    **operator_options: object,
+) -> FloatArray:
+    """Reuter's Shape-DNA of a mesh: its first ``k`` non-zero eigenvalues, normalized.
+
+    The operator is ``laplacian(mesh, operator, **operator_options)``; for
+    ``"cotan"`` the mass defaults to :data:`SHAPE_DNA_MASS` (the linear FEM
+    mass of Reuter et al. and lapy), not :func:`spmorph.laplacian`'s mixed
+    mass.  With the Neumann condition each connected component has a zero
+    eigenvalue, so ``k`` plus the number of components pairs are computed
+    (a note saying so is logged when there are several); ``eigs_options``
+    go to :func:`spmorph.eigs` (e.g. ``{"time_limit": 60}``).
+
+    References
+    ----------
+    M. Reuter, F.-E. Wolter and N. Peinecke, "Laplace–Beltrami spectra as
+    'Shape-DNA' of surfaces and solids", Computer-Aided Design 38(4), 2006.
+
+    Examples
+    --------
+    >>> import spmorph
+    >>> dna = compute_shape_dna(spmorph.shapes.icosphere(3), k=3)
+    >>> np.round(dna / (4 * np.pi), 1)   # ≈ l(l+1) = 2 on the unit sphere
+    array([2., 2., 2.])
+    """
+    k = check_integer("k", k, minimum=1)
+    options = dict(operator_options)
+    if operator == "cotan":
+        options.setdefault("mass", SHAPE_DNA_MASS)
+    op = laplacian(mesh, operator, **options)  # type: ignore[arg-type]
+    zeros = mesh.n_components if op.dirichlet is None else 0
+    if zeros > 1:
+        log.info("Shape-DNA: the mesh has %d connected components, so its first %d eigenvalues are zero; "
+                 "asking for k + %d = %d eigenpairs to get %d non-zero ones", zeros, zeros, zeros, k + zeros, k)
+    spectrum = eigs(op, k=min(k + zeros, op.n - 1), **dict(eigs_options or {}))  # type: ignore[arg-type]
+    return shape_dna(spectrum, k, normalization=normalization)
 
 
 def shape_dna_distance(a: FloatArray, b: FloatArray, *, metric: str = "euclidean") -> float:
@@ -112,12 +172,14 @@ def heat_kernel_signature(spectrum: Spectrum, times: FloatArray | None = None, *
 def wave_kernel_signature(
     spectrum: Spectrum, energies: FloatArray | None = None, *, n_energies: int = 100, sigma: float | None = None
 ) -> FloatArray:
-    """Wave kernel signature, ``(n, E)``: ``Σ_i φ_i(x)² f_e(λ_i)² / Σ_i f_e(λ_i)²``.
+    """Wave kernel signature, ``(n, E)``: ``WKS(x, e) = Σ_i φ_i(x)² w_e(λ_i) / Σ_i w_e(λ_i)``.
 
-    ``f_e(λ) = exp(−(e − log λ)² / (2σ²))`` over log-energies ``e``; by
-    default ``n_energies`` values evenly spaced in ``[log λ_1, log λ_max]``
-    (shrunk by 2σ at both ends) and ``σ = 7 × spacing``, as Aubry et al.
-    Zero eigenvalues are left out.
+    The weight of eigenvalue ``λ`` at log-energy ``e`` is
+    ``w_e(λ) = exp(−(e − log λ)² / (2σ²))``: a Gaussian of standard
+    deviation ``σ`` in ``log λ``, the weight Aubry et al. and pyFM use.  By
+    default ``n_energies`` values of ``e`` evenly spaced in
+    ``[log λ_1, log λ_max]`` (shrunk by 2σ at both ends) and
+    ``σ = 7 × spacing``, as Aubry et al.  Zero eigenvalues are left out.
 
     References
     ----------
