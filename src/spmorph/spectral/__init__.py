@@ -11,10 +11,10 @@ from .matching import (
 )
 from .nodal import NodalDomains, courant_violations, nodal_domains, nodal_set
 from .solvers import FACTORIZATIONS, SOLVERS, eigs, factorize
-from .spectrum import Spectrum, fix_signs, group_eigenvalues
+from .spectrum import SolverInfo, Spectrum, fix_signs, group_eigenvalues
 from .subspaces import principal_angles
 
-__all__ = ["Spectrum", "eigs", "factorize", "group_eigenvalues", "fix_signs", "SOLVERS", "FACTORIZATIONS",
+__all__ = ["Spectrum", "SolverInfo", "eigs", "factorize", "group_eigenvalues", "fix_signs", "SOLVERS", "FACTORIZATIONS",
            "NodalDomains", "nodal_domains", "nodal_set", "courant_violations", "principal_angles",
            "ClosestPoints", "closest_points", "transfer_matrix", "EigenspaceComparison", "compare_eigenspaces",
            "EigenMatching", "match_eigenvectors"]
