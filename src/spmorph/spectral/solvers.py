@@ -271,9 +271,10 @@ class FactorizationBackend:
     build : callable
         ``build(A) -> solve`` with ``solve(B) = A⁻¹ B``; raises when ``A`` is not positive definite.
     growth : float
-        Its time grows about as ``n ** growth`` on surface meshes (measured 1.35–1.5 for CHOLMOD and
-        1.7–1.9 for SuperLU on icospheres of 41k–655k vertices; these round up): a ``time_limit``
-        refuses a factorization whose estimate, from a probe, does not fit.
+        Its time grows about as ``n ** growth`` on surface meshes, from a probe of
+        :data:`PROBE_SIZE` unknowns to the whole (measured 1.35–1.38 for CHOLMOD and 1.66–1.88 for
+        SuperLU, icospheres of 41k–655k vertices): a ``time_limit`` refuses a factorization whose
+        estimate does not fit.
     next : str or None
         Tried next when it fails (with ``fallback``).
     """
@@ -297,11 +298,11 @@ FACTORIZATION_BACKENDS: dict[str, FactorizationBackend] = {
     b.name: b
     for b in (
         FactorizationBackend("cholespy", "cholmod (cholespy)", "cholmod", "cholespy", "pip install cholespy",
-                             _cholespy, 1.5, "superlu"),
+                             _cholespy, 1.4, "superlu"),
         FactorizationBackend("scikit-sparse", "cholmod (scikit-sparse)", "cholmod", "sksparse.cholmod",
-                             "pip install scikit-sparse (with SuiteSparse)", _scikit_sparse, 1.5, "superlu"),
+                             "pip install scikit-sparse (with SuiteSparse)", _scikit_sparse, 1.4, "superlu"),
         FactorizationBackend("superlu", "superlu (COLAMD)", "superlu", "scipy.sparse.linalg", "pip install scipy",
-                             _superlu, 2.0, None),
+                             _superlu, 1.9, None),
     )
 }
 FACTORIZATIONS: tuple[str, ...] = ("auto", "cholmod", *FACTORIZATION_BACKENDS)
@@ -980,10 +981,12 @@ def eigs(
         solves, fallbacks), ``> 0``; past them a
         :class:`~spmorph.errors.TimeLimitError`.  Steps that cannot be
         interrupted (a CHOLMOD or SuperLU factorization, the AMG setup, a
-        dense solve) are timed first on a small probe and extrapolated, and
-        not started when the estimate does not fit the time left; the
-        estimates err high (by up to 1.3–2× for CHOLMOD on meshes), so the
-        limit is kept up to one probe (about 0.02 s) and one iteration.
+        dense solve) are timed first on a small probe (about 0.02 s) and
+        extrapolated, and not started when the estimate does not fit the
+        time left.  The estimates err a little high on meshes (1.1–1.3× for
+        CHOLMOD at 41k–655k vertices on an idle machine); a step that runs
+        longer than its estimate (on a machine whose load changes) can
+        overrun the limit by the difference.
     fallback : bool, optional
         When the factorization or the solver fails, try the next of: a
         shift 100 times further below zero, SuperLU instead of CHOLMOD, the
