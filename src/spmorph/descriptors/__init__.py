@@ -42,8 +42,9 @@ def shape_dna(spectrum: Spectrum, k: int | None = None, *, normalization: str = 
     stiffness and the consistent FEM mass (``laplacian(mesh, mass="fem")``),
     as lapy does; :func:`compute_shape_dna` and ``spmorph shapedna`` use it
     by default.  The spectrum given here may come from any operator; with
-    :func:`spmorph.laplacian`'s default mixed (Voronoi) mass λ₂₀ differs from
-    the FEM one by 0.3–2 % on scanned meshes and by up to 24 % on coarse ones.
+    :func:`spmorph.laplacian`'s default mixed (Voronoi) mass the area-normalized
+    λ₂₀ differed from the FEM one by 0.3–2.2 % on sample meshes of 2,930 to
+    26,719 vertices and by 7.5–28 % on meshes of 160 to 600 vertices.
 
     References
     ----------
