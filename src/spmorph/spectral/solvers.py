@@ -463,16 +463,30 @@ def _norm1(A: sp.csr_array) -> float:
     return float(abs(A).sum(axis=0).max()) if A.nnz else 0.0
 
 
-def backward_errors(L: sp.csr_array, M: sp.csr_array, lam: np.ndarray, phi: np.ndarray) -> np.ndarray:
+def backward_errors(L: sp.csr_array, M: sp.csr_array, lam: np.ndarray, phi: np.ndarray, *,
+                    norms: tuple[float, float] | None = None) -> np.ndarray:
     """Normwise backward error of each eigenpair: ``‖Lφ − λMφ‖₁ / ((‖L‖₁ + |λ| ‖M‖₁) ‖φ‖₁)``.
 
     A value near machine epsilon means the pair is exact for a nearby problem
     (Higham & Higham, "Structured backward error and condition of generalized
-    eigenvalue problems", SIAM J. Matrix Anal. Appl. 20(2), 1998).
+    eigenvalue problems", SIAM J. Matrix Anal. Appl. 20(2), 1998).  ``norms``
+    gives ``(‖L‖₁, ‖M‖₁)`` of the whole problem when ``L, M`` are a block of it
+    (a connected component, whose eigenvectors are zero elsewhere).
     """
     r = L @ phi - (M @ phi) * lam
-    denom = (_norm1(L) + np.abs(lam) * _norm1(M)) * np.abs(phi).sum(axis=0)
-    return np.abs(r).sum(axis=0) / np.maximum(denom, np.finfo(float).tiny)
+    normL, normM = (_norm1(L), _norm1(M)) if norms is None else norms
+    return _relative(np.abs(r).sum(axis=0), normL, normM, lam, np.abs(phi).sum(axis=0))
+
+
+def _relative(residual: np.ndarray, normL: float, normM: float, lam: np.ndarray, size: np.ndarray) -> np.ndarray:
+    return residual / np.maximum((normL + np.abs(lam) * normM) * size, np.finfo(float).tiny)
+
+
+def _finished(lam: np.ndarray, phi: np.ndarray, M: sp.csr_array) -> tuple[np.ndarray, np.ndarray]:
+    """Ascending eigenvalues; eigenvectors M-normalized (ARPACK's are, up to round-off) with fixed signs."""
+    order = np.argsort(lam, kind="stable")
+    lam, phi = lam[order], phi[:, order]
+    return lam, fix_signs(phi / np.sqrt(np.einsum("ij,ij->j", phi, M @ phi)))
 
 
 def _arpack(p: _Problem, shifted: _ShiftInvert, k: int, v0: np.ndarray, *, tol: float | None = None,
@@ -762,7 +776,8 @@ def _solve_connected(p: _Problem, solver: str) -> _Solved:
             failures.append(ConvergenceError(attempts[-1].split(": ", 1)[1]))
             name = nxt
             continue
-        return _Solved(pairs.eigenvalues, pairs.eigenvectors, name, shifted.factorization if shifted else
+        lam, phi = _finished(pairs.eigenvalues, pairs.eigenvectors, p.M)
+        return _Solved(lam, phi, name, shifted.factorization if shifted else
                        ("none (LAPACK)" if name == "dense" else "none (pyamg preconditioner)"),
                        shifted.sigma if shifted else None, pairs.details, attempts, worst)
     best = max((getattr(f, "converged", 0) for f in failures), default=0)
@@ -816,8 +831,12 @@ def _pairs_wanted(comps: _Components, k: int) -> np.ndarray:
     return np.where(comps.zero_mode, np.maximum(np.minimum(sizes, bound), 1), np.clip(np.minimum(sizes, bound), 0, None))
 
 
-def _batched_dense(L: sp.csr_array, M: sp.csr_array, members: list[np.ndarray]) -> tuple[np.ndarray, np.ndarray]:
-    """All eigenpairs of equally sized small components at once: ``(g, s)`` values and ``(g, s, s)`` vectors."""
+def _batched_dense(L: sp.csr_array, M: sp.csr_array, members: list[np.ndarray]):  # noqa: ANN202
+    """All eigenpairs of equally sized small components at once.
+
+    Returns ``(g, s)`` ascending values, ``(g, s, s)`` M-orthonormal vectors
+    with fixed signs, and the ``(g, s)`` 1-norms of their residuals.
+    """
     g, s = len(members), members[0].size
     idx = np.concatenate(members)
     blocks = []
@@ -833,7 +852,10 @@ def _batched_dense(L: sp.csr_array, M: sp.csr_array, members: list[np.ndarray]) 
         raise ConvergenceError("the mass matrix of a small component is not positive definite") from None
     Ci = np.linalg.solve(C, np.broadcast_to(np.eye(s), (g, s, s)))
     w, Y = np.linalg.eigh(_symmetric_batch(Ci @ Lb @ np.swapaxes(Ci, 1, 2)))
-    return w, np.swapaxes(Ci, 1, 2) @ Y
+    phi = np.swapaxes(Ci, 1, 2) @ Y  # M-orthonormal, ascending
+    residual = np.abs(Lb @ phi - (Mb @ phi) * w[:, None, :]).sum(axis=1)
+    signs = np.sign(np.take_along_axis(phi, np.abs(phi).argmax(axis=1)[:, None, :], axis=1))
+    return w, phi * np.where(signs == 0, 1.0, signs), residual
 
 
 def _symmetric_batch(A: np.ndarray) -> np.ndarray:
@@ -841,23 +863,35 @@ def _symmetric_batch(A: np.ndarray) -> np.ndarray:
 
 
 def _solve_components(p: _Problem, solver: str, comps: _Components) -> _Solved:
-    """Each component on its own (exact: the problem is block diagonal), merged: the ``k`` smallest of all."""
+    """Each component on its own (exact: the problem is block diagonal), merged: the ``k`` smallest of all.
+
+    Every pair's backward error is computed on its component with the whole
+    problem's norms (the eigenvector is zero elsewhere): no product with the
+    ``n × k`` merged eigenvectors.
+    """
     n, k = p.n, p.k
     wanted = _pairs_wanted(comps, k)
+    norms = (_norm1(p.L), _norm1(p.M))
     values: list[np.ndarray] = []
+    errors: list[np.ndarray] = []
     vectors: list[tuple[np.ndarray, np.ndarray]] = []  # (unknowns, their (size, j) eigenvector block)
     largest: _Solved | None = None
     fallbacks: list[str] = []
     small: dict[int, list[int]] = {}
-    # 1ᵀ L_c 1 and 1ᵀ M_c 1 of every component at once (the matrices are block diagonal by component)
-    stiffness = np.bincount(comps.labels, weights=p.L @ np.ones(n), minlength=comps.count)
-    mass = np.bincount(comps.labels, weights=p.M @ np.ones(n), minlength=comps.count)
+    # the constant modes of all components at once (the matrices are block diagonal by component)
+    L1, M1 = p.L @ np.ones(n), p.M @ np.ones(n)
+    mass = np.bincount(comps.labels, weights=M1, minlength=comps.count)
+    constant_lam = np.bincount(comps.labels, weights=L1, minlength=comps.count) / mass
+    constant_residual = np.bincount(comps.labels, weights=np.abs(L1 - constant_lam[comps.labels] * M1),
+                                    minlength=comps.count) / np.sqrt(mass)
     for c in np.argsort([-m.size for m in comps.members], kind="stable"):
         idx, kc = comps.members[c], int(wanted[c])
         if kc == 0:
             continue
         if comps.zero_mode[c] and kc == 1:  # the constant, exactly: no solve
-            values.append(np.array([stiffness[c] / mass[c]]))
+            values.append(constant_lam[c : c + 1])
+            errors.append(_relative(constant_residual[c : c + 1], *norms, constant_lam[c : c + 1],
+                                    np.array([idx.size / math.sqrt(mass[c])])))
             vectors.append((idx, np.full((idx.size, 1), 1.0 / math.sqrt(mass[c]))))
             continue
         if idx.size <= SMALL_COMPONENT and largest is not None:
@@ -871,15 +905,19 @@ def _solve_components(p: _Problem, solver: str, comps: _Components) -> _Solved:
         else:
             fallbacks += [f"component of {idx.size} unknowns: {a}" for a in solved.fallbacks]
         values.append(solved.eigenvalues)
+        errors.append(backward_errors(part.L, part.M, solved.eigenvalues, solved.eigenvectors, norms=norms))
         vectors.append((idx, solved.eigenvectors))
     for size, cs in small.items():
         p.clock.check("between components")
-        for start in range(0, len(cs), max(1, 2**21 // size**2)):  # bounded memory per batch
-            chunk = cs[start : start + max(1, 2**21 // size**2)]
-            w, Y = _batched_dense(p.L, p.M, [comps.members[c] for c in chunk])
+        batch = max(1, 2**21 // size**2)  # bounded memory per batch
+        for start in range(0, len(cs), batch):
+            chunk = cs[start : start + batch]
+            w, Y, residual = _batched_dense(p.L, p.M, [comps.members[c] for c in chunk])
             for j, c in enumerate(chunk):
-                values.append(w[j, : wanted[c]])
-                vectors.append((comps.members[c], Y[j, :, : wanted[c]]))
+                kc = wanted[c]
+                values.append(w[j, :kc])
+                errors.append(_relative(residual[j, :kc], *norms, w[j, :kc], np.abs(Y[j, :, :kc]).sum(axis=0)))
+                vectors.append((comps.members[c], Y[j, :, :kc]))
     lam_all = np.concatenate(values)
     owner = np.repeat(np.arange(len(values)), [v.size for v in values])
     column = np.concatenate([np.arange(v.size) for v in values])
@@ -888,7 +926,7 @@ def _solve_components(p: _Problem, solver: str, comps: _Components) -> _Solved:
     for j, i in enumerate(chosen):
         idx, block = vectors[owner[i]]
         phi[idx, j] = block[:, column[i]]
-    worst = float(np.max(backward_errors(p.L, p.M, lam_all[chosen], phi), initial=0.0))
+    worst = float(np.max(np.concatenate(errors)[chosen], initial=0.0))
     if largest is None:  # every component was a constant or small
         return _Solved(lam_all[chosen], phi, "dense", "none (LAPACK)", None, {}, fallbacks, worst)
     return _Solved(lam_all[chosen], phi, largest.solver, largest.factorization, largest.sigma, largest.details,
@@ -1095,10 +1133,7 @@ def _eigs(op: LaplaceOperator, p: _Problem, solver: str, interior: np.ndarray) -
         solved = _solve_connected(p, _chosen(solver, n, k))
     else:
         solved = _solve_components(p, solver, comps)
-    order = np.argsort(solved.eigenvalues, kind="stable")
-    lam, phi = solved.eigenvalues[order], solved.eigenvectors[:, order]
-    # M-orthonormalize (ARPACK's vectors are, up to round-off; LAPACK's are exactly)
-    phi = fix_signs(phi / np.sqrt(np.einsum("ij,ij->j", phi, p.M @ phi)))
+    lam, phi = solved.eigenvalues, solved.eigenvectors  # ascending, M-orthonormal, with fixed signs
     info = SolverInfo(
         solver=solved.solver, factorization=solved.factorization, k=k, sigma=solved.sigma,
         tol=None if solved.solver == "dense" else p.tol, max_backward_error=solved.max_backward_error,
