@@ -129,5 +129,6 @@ def test_bad_operators_are_refused() -> None:
         spmorph.eigs(spmorph.LaplaceOperator(bad, M, "nan"), k=3)
     zero = M.copy()
     zero.data[[4, 9]] = 0.0
-    with pytest.raises(errors.OptionError, match=r"vertices 2 \(4, 9\) have no positive mass"):
+    with pytest.raises(errors.MeshError, match=r"vertices 2 \(4, 9\) have no positive mass") as exc:
         spmorph.eigs(spmorph.LaplaceOperator(L, zero, "massless"), k=3)
+    assert exc.value.vertices.tolist() == [4, 9]

@@ -41,6 +41,7 @@ from .._optional import require
 from .._typing import RngLike
 from ..errors import (
     ConvergenceError,
+    MeshError,
     MissingDependencyError,
     OptionError,
     TimeLimitError,
@@ -946,10 +947,11 @@ def _checked_operator(op: object) -> tuple[sp.csr_array, sp.csr_array, np.ndarra
         if bad.any():
             raise OptionError(f"the operator's {name} matrix has {int(bad.sum())} entries that are NaN or infinite")
     d = M.diagonal()
-    if not np.all(d > 0):
+    if not np.all(d > 0):  # a vertex in no face has no area: the generalized problem is singular there
         where = interior[np.flatnonzero(~(d > 0))]
-        raise OptionError(f"the operator's mass matrix is not positive definite: vertices {describe_indices(where)} "
-                          "have no positive mass; drop unused vertices (spmorph.geometry.clean)")
+        raise MeshError(f"the operator's mass matrix is not positive definite: vertices {describe_indices(where)} "
+                        "have no positive mass (used by no face?); drop them with spmorph.geometry.clean(mesh)",
+                        vertices=where)
     return L, M, interior
 
 
@@ -1067,8 +1069,10 @@ def eigs(
     Raises
     ------
     OptionError
-        For an argument of the wrong type or out of range, or a shift not
-        below the smallest eigenvalue.
+        For an argument of the wrong type or out of range (an operator with
+        NaN entries too), or a shift not below the smallest eigenvalue.
+    MeshError
+        When vertices have no mass (used by no face), naming them.
     ConvergenceError
         When the solver (and every fallback) stops early; says what was
         tried, how many pairs converged and what to try next.
