@@ -484,10 +484,15 @@ def _relative(residual: np.ndarray, normL: float, normM: float, lam: np.ndarray,
 
 
 def _finished(lam: np.ndarray, phi: np.ndarray, M: sp.csr_array) -> tuple[np.ndarray, np.ndarray]:
-    """Ascending eigenvalues; eigenvectors M-normalized (ARPACK's are, up to round-off) with fixed signs."""
+    """Ascending eigenvalues; eigenvectors M-normalized (ARPACK's are, up to round-off) with fixed signs.
+
+    ``phi`` is a solver's own array: it is changed in place (at n × k it is the largest array of the solve).
+    """
     order = np.argsort(lam, kind="stable")
-    lam, phi = lam[order], phi[:, order]
-    return lam, fix_signs(phi / np.sqrt(np.einsum("ij,ij->j", phi, M @ phi)))
+    if np.any(order != np.arange(order.size)):
+        lam, phi = lam[order], phi[:, order]
+    phi /= np.sqrt(np.einsum("ij,ij->j", phi, M @ phi))
+    return lam, fix_signs(phi, in_place=True)
 
 
 def _arpack(p: _Problem, shifted: _ShiftInvert, k: int, v0: np.ndarray, *, tol: float | None = None,
@@ -777,10 +782,12 @@ def _solve_connected(p: _Problem, solver: str) -> _Solved:
             failures.append(ConvergenceError(attempts[-1].split(": ", 1)[1]))
             name = nxt
             continue
+        details = pairs.details
         lam, phi = _finished(pairs.eigenvalues, pairs.eigenvectors, p.M)
+        del pairs  # its eigenvectors were finished in place
         return _Solved(lam, phi, name, shifted.factorization if shifted else
                        ("none (LAPACK)" if name == "dense" else "none (pyamg preconditioner)"),
-                       shifted.sigma if shifted else None, pairs.details, attempts, worst)
+                       shifted.sigma if shifted else None, details, attempts, worst)
     best = max((getattr(f, "converged", 0) for f in failures), default=0)
     if len(attempts) == 1 and failures and isinstance(failures[0], MissingDependencyError):
         raise failures[0]

@@ -49,15 +49,29 @@ def group_eigenvalues(eigenvalues: FloatArray, *, rtol: float = 1e-3, atol: floa
     return [np.flatnonzero(labels == g) for g in range(labels[-1] + 1)]
 
 
-def fix_signs(vectors: FloatArray) -> FloatArray:
-    """Flip each column so that its entry of largest magnitude is positive (first one on ties)."""
-    V = np.array(vectors, dtype=np.float64, copy=True)
+def fix_signs(vectors: FloatArray, *, in_place: bool = False) -> FloatArray:
+    """Flip each column so that its entry of largest magnitude is positive (first one on ties).
+
+    With ``in_place`` the float64 array given is flipped and returned (no copy of it).
+
+    Examples
+    --------
+    >>> fix_signs(np.array([[1.0, -3.0], [-2.0, 3.0]]))   # column 1: a tie, the first entry decides
+    array([[-1.,  3.],
+           [ 2., -3.]])
+    """
+    V = vectors if in_place else np.array(vectors, dtype=np.float64, copy=True)
     if V.size == 0:
         return V
-    idx = np.argmax(np.abs(V), axis=0)
-    signs = np.sign(V[idx, np.arange(V.shape[1])])
+    # the largest magnitude is the largest entry or minus the smallest (no |V| temporary: V may be large)
+    cols = np.arange(V.shape[1])
+    hi, lo = V.argmax(axis=0), V.argmin(axis=0)
+    top, bottom = V[hi, cols], V[lo, cols]
+    negative = (-bottom > top) | ((-bottom == top) & (lo < hi))
+    signs = np.where(negative, np.sign(bottom), np.sign(top))
     signs[signs == 0] = 1.0
-    return V * signs
+    V *= signs
+    return V
 
 
 def _json_float(value: float | None) -> float | None:
