@@ -100,6 +100,9 @@ SHIFT_MARGIN = 1e-7
 SMALL_COMPONENT = 64
 #: Unknowns of the probe whose timing estimates a large factorization's (only under a ``time_limit``).
 PROBE_SIZE = 4096
+#: A step that cannot be interrupted starts only if this many times its estimate fits in the time left:
+#: CHOLMOD estimates were 1.1-1.3x the factorization's time on an idle machine, 0.7-1.0x under load.
+ESTIMATE_MARGIN = 1.5
 
 
 # --------------------------------------------------------------------------- the call's context
@@ -124,12 +127,15 @@ class _Clock:
             raise TimeLimitError(f"eigs ran past its time limit (time_limit={self.limit:g} s) {doing}")
 
     def afford(self, seconds: float, doing: str, how: str) -> None:
-        """Refuse to start a step that cannot be interrupted and is estimated to take ``seconds``."""
-        if seconds > self.left():
+        """Refuse to start a step that cannot be interrupted and is estimated to take ``seconds``.
+
+        It starts only when :data:`ESTIMATE_MARGIN` times the estimate fits in the time left.
+        """
+        if ESTIMATE_MARGIN * seconds > self.left():
             raise TimeLimitError(
-                f"{doing} would take about {seconds:.2g} s by estimate ({how}), more than the "
-                f"{max(self.left(), 0.0):.2g} s left of time_limit={self.limit:g} s; raise time_limit or ask "
-                "for a smaller problem"
+                f"{doing} would take about {seconds:.2g} s by estimate ({how}), and the "
+                f"{max(self.left(), 0.0):.2g} s left of time_limit={self.limit:g} s are less than "
+                f"{ESTIMATE_MARGIN:g} times that; raise time_limit or ask for a smaller problem"
             )
 
     def timed(self, solve: Solve, doing: str) -> Solve:
@@ -1029,11 +1035,11 @@ def eigs(
         :class:`~spmorph.errors.TimeLimitError`.  Steps that cannot be
         interrupted (a CHOLMOD or SuperLU factorization, the AMG setup, a
         dense solve) are timed first on a small probe (about 0.02 s) and
-        extrapolated, and not started when the estimate does not fit the
-        time left.  The estimates err a little high on meshes (1.1–1.3× for
-        CHOLMOD at 41k–655k vertices on an idle machine); a step that runs
-        longer than its estimate (on a machine whose load changes) can
-        overrun the limit by the difference.
+        extrapolated, and started only when 1.5 times the estimate fits in
+        the time left.  The estimates were 1.1–1.3× the CHOLMOD
+        factorization's time at 41k–655k vertices on an idle machine and
+        0.7–1.0× under load; a step that runs longer than 1.5 times its
+        estimate can overrun the limit by the difference.
     fallback : bool, optional
         When the factorization or the solver fails, try the next of: a
         shift 100 times further below zero, SuperLU instead of CHOLMOD, the
