@@ -169,6 +169,16 @@ def test_a_factorization_that_cannot_finish_in_time_is_not_started():
     assert took < 5.0, took  # the whole solve takes 2-3 s idle, 5-20 s on this loaded machine
 
 
+@pytest.mark.parametrize("sigma", [None, 0.0])
+def test_a_refused_factorization_ends_the_call(monkeypatch, sigma):
+    # a TimeLimitError is a RuntimeError too: it must not count as a failed factorization (no SuperLU,
+    # no lower shift after it) nor as a shift that is not below the spectrum
+    monkeypatch.setattr(solvers, "_estimate", lambda A, build, growth: (1e3, "a test's estimate"))
+    op = spmorph.laplacian(shapes.unit_square(40), boundary="dirichlet")
+    with pytest.raises(errors.TimeLimitError, match=r"the cholmod \(cholespy\) factorization .* about 1e\+03 s"):
+        spmorph.eigs(op, k=8, sigma=sigma, time_limit=30)
+
+
 def test_the_dense_solver_keeps_the_time_limit():
     op = spmorph.laplacian(shapes.icosphere(4))  # 2,562 unknowns, above the dense limit: estimated first
     with pytest.raises(errors.TimeLimitError, match="time_limit=0.001 s"):

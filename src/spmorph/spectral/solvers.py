@@ -424,13 +424,10 @@ class _Factors:
 
     def _build(self, backend: FactorizationBackend, sigma: float, attempts: list[str]) -> _ShiftInvert | None:
         p = self.problem
-        A = sp.csr_array(p.L - sigma * p.M)
-        p.clock.check("before factorizing L − σM")
-        if p.clock.limited:  # CHOLMOD holds the GIL and cannot be interrupted: do not start what cannot finish
-            seconds, how = _estimate(A, backend.build, backend.growth)
-            p.clock.afford(seconds, f"the {backend.label} factorization of L − σM (n = {p.n:,})", how)
         try:
-            solve = backend.build(A)
+            solve = _factor_in_time(p, backend, sigma)
+        except TimeLimitError:  # a RuntimeError too: not a failed factorization to fall back from
+            raise
         except _NotPositiveDefinite as exc:
             attempts.append(f"{backend.label} factorization at sigma={sigma:.3g}: L − σM is not positive "
                             f"definite ({exc})")
@@ -439,6 +436,16 @@ class _Factors:
             attempts.append(f"{backend.label} factorization at sigma={sigma:.3g}: {exc}")
             return None
         return _ShiftInvert(sigma, p.clock.timed(solve, "during the eigensolver's iterations"), backend.label)
+
+
+def _factor_in_time(p: _Problem, backend: FactorizationBackend, sigma: float) -> Solve:
+    """``backend``'s factorization of ``L − σM``, started only when it can finish within the time limit."""
+    A = sp.csr_array(p.L - sigma * p.M)
+    p.clock.check("before factorizing L − σM")
+    if p.clock.limited:  # CHOLMOD holds the GIL and cannot be interrupted: do not start what cannot finish
+        seconds, how = _estimate(A, backend.build, backend.growth)
+        p.clock.afford(seconds, f"the {backend.label} factorization of L − σM (n = {p.n:,})", how)
+    return backend.build(A)
 
 
 def _shift(problem: _Problem) -> float:
@@ -452,7 +459,9 @@ def _shift(problem: _Problem) -> float:
     margin = SHIFT_MARGIN * s
     backend = problem.factorizations[0]
     try:
-        backend.build(sp.csr_array(problem.L - (sigma + margin) * problem.M))
+        _factor_in_time(problem, backend, sigma + margin)
+    except TimeLimitError:
+        raise
     except (ValueError, RuntimeError, np.linalg.LinAlgError) as exc:
         why = "" if isinstance(exc, _NotPositiveDefinite) else f" ({backend.label}: {exc})"
         raise OptionError(
