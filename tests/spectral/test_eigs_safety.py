@@ -175,8 +175,9 @@ def test_a_refused_factorization_ends_the_call(monkeypatch, sigma):
     # no lower shift after it) nor as a shift that is not below the spectrum
     monkeypatch.setattr(solvers, "_estimate", lambda A, build, growth: (1e3, "a test's estimate"))
     op = spmorph.laplacian(shapes.unit_square(40), boundary="dirichlet")
-    with pytest.raises(errors.TimeLimitError, match=r"the cholmod \(cholespy\) factorization .* about 1e\+03 s"):
+    with pytest.raises(errors.TimeLimitError, match=r"^the cholmod \(cholespy\) factorization .* about 1e\+03 s") as exc:
         spmorph.eigs(op, k=8, sigma=sigma, time_limit=30)
+    assert "superlu" not in str(exc.value) and "AMG" not in str(exc.value)
 
 
 def test_the_dense_solver_keeps_the_time_limit():
