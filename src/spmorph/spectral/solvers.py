@@ -611,6 +611,12 @@ def _run_arpack(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
     return _Pairs(lam, phi, {"deflation_rounds": rounds})
 
 
+def _lobpcg_fits(n: int, k: int) -> str | None:
+    # below five times its block SciPy's lobpcg hands the problem to a dense solver (with a warning)
+    blocksize = k + max(10, k // 3)
+    return None if 5 * blocksize < n else f"needs n > {5 * blocksize} for k = {k} (5 times its block); n = {n}"
+
+
 def _run_lobpcg(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
     """LOBPCG preconditioned by smoothed-aggregation AMG (pyamg) on ``L + δM``.
 
@@ -636,7 +642,7 @@ def _run_lobpcg(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
     amg = setup(A)
     precondition = p.clock.timed(lambda b: amg @ b, "during LOBPCG")  # LOBPCG calls it every iteration
     P = spla.LinearOperator((n, n), matvec=precondition, matmat=precondition, dtype=np.float64)
-    guard = max(10, k // 3)
+    guard = max(10, k // 3)  # extra vectors: LOBPCG converges the lowest of its block first
     check_allocation(f"LOBPCG's blocks ({k + guard} vectors of {n:,} unknowns)", 8.0 * 12 * (k + guard) * n,
                      hint="ask for fewer pairs")
     X = p.rng.uniform(-1.0, 1.0, (n, k + guard))
@@ -719,8 +725,7 @@ SOLVER_BACKENDS: dict[str, SolverBackend] = {
                       lambda n, k: True, _run_block, 1e-8, "arpack"),
         SolverBackend("arpack", "ARPACK (scipy eigsh), shift-invert", True, _arpack_fits,
                       lambda n, k: True, _run_arpack, 1e-8, "lobpcg"),
-        SolverBackend("lobpcg", "LOBPCG with an AMG preconditioner (pyamg)", False,
-                      lambda n, k: None if 5 * (k + max(10, k // 3)) < n else f"needs n > 5 (k + max(10, k/3)); n = {n}",
+        SolverBackend("lobpcg", "LOBPCG with an AMG preconditioner (pyamg)", False, _lobpcg_fits,
                       lambda n, k: False, _run_lobpcg, 1e-7, None),
     )
 }
