@@ -14,6 +14,7 @@ import spmorph
 from spmorph import errors, shapes
 from spmorph.geometry import TriMesh
 from spmorph.spectral import solvers
+from spmorph.spectral.factorizations import NotPositiveDefiniteError
 from spmorph.spectral.solvers import SOLVER_BACKENDS, SolverBackend, factorize
 
 
@@ -84,8 +85,9 @@ def test_factorizations_refuse_matrices_that_are_not_positive_definite(method):
     # SuperLU needs no definiteness, so its pivots are checked: by Sylvester's law of inertia a negative
     # pivot means an eigenvalue below the shift
     L, M = spmorph.laplacian(shapes.icosphere(3))
-    with pytest.raises(ValueError, match="not positive|positive definite"):
+    with pytest.raises(NotPositiveDefiniteError, match="not positive|positive definite") as exc:
         factorize(sp.csr_array(L - 3.0 * M), method)
+    assert isinstance(exc.value, ValueError) and isinstance(exc.value, errors.SpmorphError)
     solve, name = factorize(sp.csr_array(L + 1e-2 * M), method)
     b = np.arange(L.shape[0], dtype=float)
     np.testing.assert_allclose((L + 1e-2 * M) @ solve(b), b, rtol=1e-9, atol=1e-9)

@@ -20,7 +20,6 @@ which stays available as ``solver="arpack"``.  Small problems use dense LAPACK.
 
 from __future__ import annotations
 
-import importlib
 import logging
 import math
 import time
@@ -54,6 +53,17 @@ from ..errors import (
 )
 from ..operators.base import LaplaceOperator
 from ._block import _symmetric, basis_size, block_lanczos
+from .factorizations import (
+    FACTORIZATION_BACKENDS,
+    FACTORIZATIONS,
+    Factorization,
+    FactorizationBackend,
+    NotPositiveDefiniteError,
+    Solve,
+    factorize,
+)
+from .factorizations import chain as _factorization_chain
+from .factorizations import estimate_seconds as _estimate
 from .spectrum import SolverInfo, Spectrum, fix_signs, group_eigenvalues
 
 __all__ = [
@@ -73,8 +83,6 @@ __all__ = [
 log = logging.getLogger(__name__)
 
 Solver = Literal["auto", "block", "arpack", "lobpcg", "dense"]
-Factorization = Literal["auto", "cholmod", "cholespy", "scikit-sparse", "superlu"]
-Solve = Callable[[np.ndarray], np.ndarray]
 
 #: Below this many unknowns (or when k is more than n/2) ``solver="auto"`` uses the dense solver.
 DENSE_LIMIT = 600
@@ -98,8 +106,6 @@ DEFAULT_SHIFT = 1e-5
 SHIFT_MARGIN = 1e-7
 #: Components of at most this many unknowns are solved together, by batched dense LAPACK.
 SMALL_COMPONENT = 64
-#: Unknowns of the probe whose timing estimates a large factorization's (only under a ``time_limit``).
-PROBE_SIZE = 4096
 #: A step that cannot be interrupted starts only if this many times its estimate fits in the time left:
 #: CHOLMOD estimates were 1.1-1.3x the factorization's time on an idle machine, 0.7-1.0x under load.
 ESTIMATE_MARGIN = 1.5
@@ -205,195 +211,6 @@ class _Pairs:
     details: dict[str, int] = field(default_factory=dict)
 
 
-# --------------------------------------------------------------------------- factorizations
-class _NotPositiveDefinite(ValueError):
-    """The matrix handed to a factorization is not (numerically) positive definite."""
-
-
-def _importable(module: str) -> bool:
-    try:
-        importlib.import_module(module)
-    except ImportError:
-        return False
-    return True
-
-
-def _cholespy(A: sp.csr_array) -> Solve:
-    import cholespy
-
-    A = sp.csr_array(A)
-    A.sort_indices()
-    try:
-        solver = cholespy.CholeskySolverD(
-            A.shape[0], A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(np.float64),
-            cholespy.MatrixType.CSR,
-        )
-    except ValueError as exc:  # cholespy's only report of a failed Cholesky factorization
-        raise _NotPositiveDefinite(str(exc).rstrip("!.")) from None
-
-    def solve(b: np.ndarray) -> np.ndarray:
-        b = np.ascontiguousarray(b, dtype=np.float64)
-        x = np.empty_like(b)
-        solver.solve(b, x)
-        return x
-
-    return solve
-
-
-def _scikit_sparse(A: sp.csr_array) -> Solve:
-    from sksparse.cholmod import CholmodNotPositiveDefiniteError, cholesky
-
-    try:
-        return cholesky(sp.csc_matrix(A))
-    except CholmodNotPositiveDefiniteError as exc:
-        raise _NotPositiveDefinite(str(exc)) from None
-
-
-def _superlu(A: sp.csr_array) -> Solve:
-    lu = spla.splu(sp.csc_matrix(A), permc_spec="COLAMD", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
-    # with symmetric pivoting P A Pᵀ = L U = L D Lᵀ, D = diag U: by Sylvester's law of inertia A is positive
-    # definite exactly when every pivot is positive; a row interchange leaves it uncertified
-    if not np.array_equal(lu.perm_r, lu.perm_c):
-        raise _NotPositiveDefinite("SuperLU pivoted off the diagonal, so definiteness is not certified")
-    pivots = lu.U.diagonal()
-    if not np.all(pivots > 0):
-        raise _NotPositiveDefinite(f"{int(np.sum(~(pivots > 0)))} of SuperLU's pivots are not positive")
-    return lu.solve
-
-
-@dataclass(frozen=True)
-class FactorizationBackend:
-    """A sparse factorization of a symmetric positive definite matrix: one entry of :data:`FACTORIZATION_BACKENDS`.
-
-    Attributes
-    ----------
-    name : str
-        The value of ``factorization=`` that picks it.
-    label : str
-        How :class:`SolverInfo` names it.
-    family : str
-        ``"cholmod"`` for the CHOLMOD packages (``factorization="cholmod"`` takes the first installed).
-    module : str
-        The module it needs; ``install`` says how to get it.
-    build : callable
-        ``build(A) -> solve`` with ``solve(B) = A⁻¹ B``; raises when ``A`` is not positive definite.
-    growth : float
-        Its time grows about as ``n ** growth`` on surface meshes, from a probe of
-        :data:`PROBE_SIZE` unknowns to the whole (measured 1.35–1.38 for CHOLMOD and 1.66–1.88 for
-        SuperLU, icospheres of 41k–655k vertices): a ``time_limit`` refuses a factorization whose
-        estimate does not fit.
-    next : str or None
-        Tried next when it fails (with ``fallback``).
-    """
-
-    name: str
-    label: str
-    family: str
-    module: str
-    install: str
-    build: Callable[[sp.csr_array], Solve]
-    growth: float
-    next: str | None
-
-    @property
-    def available(self) -> bool:
-        return _importable(self.module)
-
-
-#: The sparse factorizations, in order of preference for ``factorization="auto"``.
-FACTORIZATION_BACKENDS: dict[str, FactorizationBackend] = {
-    b.name: b
-    for b in (
-        FactorizationBackend("cholespy", "cholmod (cholespy)", "cholmod", "cholespy", "pip install cholespy",
-                             _cholespy, 1.4, "superlu"),
-        FactorizationBackend("scikit-sparse", "cholmod (scikit-sparse)", "cholmod", "sksparse.cholmod",
-                             "pip install scikit-sparse (with SuiteSparse)", _scikit_sparse, 1.4, "superlu"),
-        FactorizationBackend("superlu", "superlu (COLAMD)", "superlu", "scipy.sparse.linalg", "pip install scipy",
-                             _superlu, 1.9, None),
-    )
-}
-FACTORIZATIONS: tuple[str, ...] = ("auto", "cholmod", *FACTORIZATION_BACKENDS)
-
-
-def _factorization_backend(method: str) -> FactorizationBackend:
-    """The backend ``factorization=method`` means (``"auto"``, ``"cholmod"`` or a name); it must be installed."""
-    check_choice("factorization", method, FACTORIZATIONS)
-    if method in ("auto", "cholmod"):
-        wanted = [b for b in FACTORIZATION_BACKENDS.values() if method == "auto" or b.family == method]
-        found = next((b for b in wanted if b.available), None)
-        if found is None:
-            raise MissingDependencyError(
-                "CHOLMOD needs cholespy (pip install cholespy) or scikit-sparse; neither is importable"
-                if method == "cholmod" else "no sparse factorization is importable"
-            )
-        return found
-    backend = FACTORIZATION_BACKENDS[method]
-    if not backend.available:
-        raise MissingDependencyError(f"factorization={method!r} needs {backend.module}: {backend.install}")
-    return backend
-
-
-def _factorization_chain(method: str, fallback: bool) -> tuple[FactorizationBackend, ...]:
-    """The factorizations to try in order: the chosen one, then (with ``fallback``) its ``next`` links."""
-    chain = [_factorization_backend(method)]
-    while fallback and chain[-1].next is not None and chain[-1].next not in {b.name for b in chain}:
-        nxt = FACTORIZATION_BACKENDS[chain[-1].next]
-        if not nxt.available:
-            break
-        chain.append(nxt)
-    return tuple(chain)
-
-
-def factorize(A: sp.csr_array, method: Factorization = "auto") -> tuple[Solve, str]:
-    """A solver ``b -> A⁻¹ b`` for a sparse symmetric positive definite ``A``, and its name.
-
-    ``"cholespy"`` and ``"scikit-sparse"`` are CHOLMOD (with its own
-    fill-reducing ordering) through either package; ``"cholmod"`` takes the
-    first of them that is installed; ``"superlu"`` is SciPy's SuperLU with
-    COLAMD ordering; ``"auto"`` is CHOLMOD when installed, SuperLU otherwise.
-    cholespy installs from a wheel with no system library and is a
-    dependency of spmorph; scikit-sparse below 0.5 builds against Debian's
-    ``libsuitesparse-dev``.
-
-    Raises
-    ------
-    ValueError
-        When ``A`` is not positive definite (for SuperLU: when a pivot is
-        not positive, or it pivoted off the diagonal).
-    MissingDependencyError
-        When the named package is not installed.
-    """
-    backend = _factorization_backend(method)
-    return backend.build(sp.csr_array(A)), backend.label
-
-
-def _neighbourhood(A: sp.csr_array, size: int) -> np.ndarray:
-    """About ``size`` unknowns around unknown 0, grown ring by ring along the matrix graph (sorted)."""
-    seen = np.zeros(A.shape[0], dtype=bool)
-    seen[0] = True
-    frontier = np.array([0])
-    while frontier.size and seen.sum() < size:
-        rows = A[frontier]
-        frontier = np.unique(rows.indices)
-        frontier = frontier[~seen[frontier]]
-        seen[frontier] = True
-    return np.flatnonzero(seen)[:size]
-
-
-def _estimate(A: sp.csr_array, build: Callable[[sp.csr_array], object], growth: float) -> tuple[float, str]:
-    """Seconds ``build(A)`` should take, from timing it on a patch of :data:`PROBE_SIZE` unknowns."""
-    n = A.shape[0]
-    if n <= 4 * PROBE_SIZE:
-        return 0.0, "small enough not to estimate"
-    idx = _neighbourhood(A, PROBE_SIZE)
-    sub = sp.csr_array(A[idx][:, idx])
-    start = time.perf_counter()
-    build(sub)  # a principal submatrix of a positive definite matrix is positive definite
-    probe = time.perf_counter() - start
-    m = idx.size
-    return probe * (n / m) ** growth, f"{m:,} unknowns took {probe:.2g} s; time grows as n^{growth:g}"
-
-
 class _Factors:
     """The factorizations of ``L − σM`` to try, in order, each built once: the first that works is used.
 
@@ -428,7 +245,7 @@ class _Factors:
             solve = _factor_in_time(p, backend, sigma)
         except TimeLimitError:  # a RuntimeError too: not a failed factorization to fall back from
             raise
-        except _NotPositiveDefinite as exc:
+        except NotPositiveDefiniteError as exc:
             attempts.append(f"{backend.label} factorization at sigma={sigma:.3g}: L − σM is not positive "
                             f"definite ({exc})")
             return None
@@ -463,7 +280,7 @@ def _shift(problem: _Problem) -> float:
     except TimeLimitError:
         raise
     except (ValueError, RuntimeError, np.linalg.LinAlgError) as exc:
-        why = "" if isinstance(exc, _NotPositiveDefinite) else f" ({backend.label}: {exc})"
+        why = "" if isinstance(exc, NotPositiveDefiniteError) else f" ({backend.label}: {exc})"
         raise OptionError(
             f"sigma={sigma:g} is not safely below the smallest eigenvalue: L − (σ + {SHIFT_MARGIN:g}·s) M is not "
             f"positive definite{why}, so an eigenvalue lies below σ + {margin:.3g} (s = mean(diag L / diag M) = "

@@ -1,0 +1,229 @@
+"""Sparse factorizations of symmetric positive definite matrices, as a table: CHOLMOD or SuperLU.
+
+:data:`FACTORIZATION_BACKENDS` holds one entry per backend (the module it
+needs, how to build it, how its time grows, what to try next);
+:func:`factorize` builds one.  Every backend certifies definiteness: CHOLMOD
+fails on a matrix that is not positive definite, and SuperLU (which needs no
+definiteness) has its pivots checked.  :func:`estimate_seconds` times a
+backend on a small patch of a large matrix, for time limits: CHOLMOD holds
+the GIL and cannot be interrupted.
+"""
+
+from __future__ import annotations
+
+import importlib
+import time
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Literal
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as spla
+
+from ..errors import MissingDependencyError, SpmorphError, check_choice
+
+__all__ = ["FactorizationBackend", "FACTORIZATION_BACKENDS", "FACTORIZATIONS", "factorize", "estimate_seconds",
+           "NotPositiveDefiniteError", "PROBE_SIZE"]
+
+Factorization = Literal["auto", "cholmod", "cholespy", "scikit-sparse", "superlu"]
+Solve = Callable[[np.ndarray], np.ndarray]
+
+#: Unknowns of the probe whose timing estimates a large factorization's (only under a ``time_limit``).
+PROBE_SIZE = 4096
+
+
+class NotPositiveDefiniteError(SpmorphError, ValueError):
+    """The matrix handed to :func:`factorize` is not (numerically) positive definite."""
+
+
+def _importable(module: str) -> bool:
+    try:
+        importlib.import_module(module)
+    except ImportError:
+        return False
+    return True
+
+
+def _cholespy(A: sp.csr_array) -> Solve:
+    import cholespy
+
+    A = sp.csr_array(A)
+    A.sort_indices()
+    try:
+        solver = cholespy.CholeskySolverD(
+            A.shape[0], A.indptr.astype(np.int32), A.indices.astype(np.int32), A.data.astype(np.float64),
+            cholespy.MatrixType.CSR,
+        )
+    except ValueError as exc:  # cholespy's only report of a failed Cholesky factorization
+        raise NotPositiveDefiniteError(str(exc).rstrip("!.")) from None
+
+    def solve(b: np.ndarray) -> np.ndarray:
+        b = np.ascontiguousarray(b, dtype=np.float64)
+        x = np.empty_like(b)
+        solver.solve(b, x)
+        return x
+
+    return solve
+
+
+def _scikit_sparse(A: sp.csr_array) -> Solve:
+    from sksparse.cholmod import CholmodNotPositiveDefiniteError, cholesky
+
+    try:
+        return cholesky(sp.csc_matrix(A))
+    except CholmodNotPositiveDefiniteError as exc:
+        raise NotPositiveDefiniteError(str(exc)) from None
+
+
+def _superlu(A: sp.csr_array) -> Solve:
+    lu = spla.splu(sp.csc_matrix(A), permc_spec="COLAMD", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    # with symmetric pivoting P A Pᵀ = L U = L D Lᵀ, D = diag U: by Sylvester's law of inertia A is positive
+    # definite exactly when every pivot is positive; a row interchange leaves it uncertified
+    if not np.array_equal(lu.perm_r, lu.perm_c):
+        raise NotPositiveDefiniteError("SuperLU pivoted off the diagonal, so definiteness is not certified")
+    pivots = lu.U.diagonal()
+    if not np.all(pivots > 0):
+        raise NotPositiveDefiniteError(f"{int(np.sum(~(pivots > 0)))} of SuperLU's pivots are not positive")
+    return lu.solve
+
+
+@dataclass(frozen=True)
+class FactorizationBackend:
+    """A sparse factorization of a symmetric positive definite matrix: one entry of :data:`FACTORIZATION_BACKENDS`.
+
+    Attributes
+    ----------
+    name : str
+        The value of ``factorization=`` that picks it.
+    label : str
+        How :class:`SolverInfo` names it.
+    family : str
+        ``"cholmod"`` for the CHOLMOD packages (``factorization="cholmod"`` takes the first installed).
+    module : str
+        The module it needs; ``install`` says how to get it.
+    build : callable
+        ``build(A) -> solve`` with ``solve(B) = A⁻¹ B``; raises when ``A`` is not positive definite.
+    growth : float
+        Its time grows about as ``n ** growth`` on surface meshes, from a probe of
+        :data:`PROBE_SIZE` unknowns to the whole (measured 1.35–1.38 for CHOLMOD and 1.66–1.88 for
+        SuperLU, icospheres of 41k–655k vertices): a ``time_limit`` refuses a factorization whose
+        estimate does not fit.
+    next : str or None
+        Tried next when it fails (with ``fallback``).
+    """
+
+    name: str
+    label: str
+    family: str
+    module: str
+    install: str
+    build: Callable[[sp.csr_array], Solve]
+    growth: float
+    next: str | None
+
+    @property
+    def available(self) -> bool:
+        return _importable(self.module)
+
+
+#: The sparse factorizations, in order of preference for ``factorization="auto"``.
+FACTORIZATION_BACKENDS: dict[str, FactorizationBackend] = {
+    b.name: b
+    for b in (
+        FactorizationBackend("cholespy", "cholmod (cholespy)", "cholmod", "cholespy", "pip install cholespy",
+                             _cholespy, 1.4, "superlu"),
+        FactorizationBackend("scikit-sparse", "cholmod (scikit-sparse)", "cholmod", "sksparse.cholmod",
+                             "pip install scikit-sparse (with SuiteSparse)", _scikit_sparse, 1.4, "superlu"),
+        FactorizationBackend("superlu", "superlu (COLAMD)", "superlu", "scipy.sparse.linalg", "pip install scipy",
+                             _superlu, 1.9, None),
+    )
+}
+FACTORIZATIONS: tuple[str, ...] = ("auto", "cholmod", *FACTORIZATION_BACKENDS)
+
+
+def resolve(method: str) -> FactorizationBackend:
+    """The backend ``factorization=method`` means (``"auto"``, ``"cholmod"`` or a name).
+
+    Raises
+    ------
+    OptionError
+        For an unknown name.
+    MissingDependencyError
+        When the backend it means is not installed.
+    """
+    check_choice("factorization", method, FACTORIZATIONS)
+    if method in ("auto", "cholmod"):
+        wanted = [b for b in FACTORIZATION_BACKENDS.values() if method == "auto" or b.family == method]
+        found = next((b for b in wanted if b.available), None)
+        if found is None:
+            raise MissingDependencyError(
+                "CHOLMOD needs cholespy (pip install cholespy) or scikit-sparse; neither is importable"
+                if method == "cholmod" else "no sparse factorization is importable"
+            )
+        return found
+    backend = FACTORIZATION_BACKENDS[method]
+    if not backend.available:
+        raise MissingDependencyError(f"factorization={method!r} needs {backend.module}: {backend.install}")
+    return backend
+
+
+def chain(method: str, fallback: bool) -> tuple[FactorizationBackend, ...]:
+    """The factorizations to try in order: the chosen one, then (with ``fallback``) its ``next`` links."""
+    chain = [resolve(method)]
+    while fallback and chain[-1].next is not None and chain[-1].next not in {b.name for b in chain}:
+        nxt = FACTORIZATION_BACKENDS[chain[-1].next]
+        if not nxt.available:
+            break
+        chain.append(nxt)
+    return tuple(chain)
+
+
+def factorize(A: sp.csr_array, method: Factorization = "auto") -> tuple[Solve, str]:
+    """A solver ``b -> A⁻¹ b`` for a sparse symmetric positive definite ``A``, and its name.
+
+    ``"cholespy"`` and ``"scikit-sparse"`` are CHOLMOD (with its own
+    fill-reducing ordering) through either package; ``"cholmod"`` takes the
+    first of them that is installed; ``"superlu"`` is SciPy's SuperLU with
+    COLAMD ordering; ``"auto"`` is CHOLMOD when installed, SuperLU otherwise.
+    cholespy installs from a wheel with no system library and is a
+    dependency of spmorph; scikit-sparse below 0.5 builds against Debian's
+    ``libsuitesparse-dev``.
+
+    Raises
+    ------
+    NotPositiveDefiniteError
+        (a ``ValueError``) When ``A`` is not positive definite (for SuperLU:
+        when a pivot is not positive, or it pivoted off the diagonal).
+    MissingDependencyError
+        When the named package is not installed.
+    """
+    backend = resolve(method)
+    return backend.build(sp.csr_array(A)), backend.label
+
+
+def _neighbourhood(A: sp.csr_array, size: int) -> np.ndarray:
+    """About ``size`` unknowns around unknown 0, grown ring by ring along the matrix graph (sorted)."""
+    seen = np.zeros(A.shape[0], dtype=bool)
+    seen[0] = True
+    frontier = np.array([0])
+    while frontier.size and seen.sum() < size:
+        rows = A[frontier]
+        frontier = np.unique(rows.indices)
+        frontier = frontier[~seen[frontier]]
+        seen[frontier] = True
+    return np.flatnonzero(seen)[:size]
+
+
+def estimate_seconds(A: sp.csr_array, build: Callable[[sp.csr_array], object], growth: float) -> tuple[float, str]:
+    """Seconds ``build(A)`` should take, from timing it on a patch of :data:`PROBE_SIZE` unknowns."""
+    n = A.shape[0]
+    if n <= 4 * PROBE_SIZE:
+        return 0.0, "small enough not to estimate"
+    idx = _neighbourhood(A, PROBE_SIZE)
+    sub = sp.csr_array(A[idx][:, idx])
+    start = time.perf_counter()
+    build(sub)  # a principal submatrix of a positive definite matrix is positive definite
+    probe = time.perf_counter() - start
+    m = idx.size
+    return probe * (n / m) ** growth, f"{m:,} unknowns took {probe:.2g} s; time grows as n^{growth:g}"
