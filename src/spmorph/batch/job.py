@@ -183,7 +183,8 @@ def _compute(path: Path, folder: Path, config: BatchConfig, key: str) -> dict[st
     summary = _summary(geometry)
     op = laplacian(geometry, config.operator, **dict(config.options))
     n = summary["n_vertices"]
-    spec = eigs(op, k=min(config.k, int(n) - 1), time_limit=config.time_limit)  # type: ignore[call-overload]
+    # one BLAS thread: each worker process is single-threaded, one per core
+    spec = eigs(op, k=min(config.k, int(n) - 1), time_limit=config.time_limit, blas_threads=1)  # type: ignore[call-overload]
     arrays: dict[str, np.ndarray] = {}
     if "shapedna" in config.descriptors:
         arrays["shapedna"] = shape_dna(spec, normalization="area")
@@ -236,9 +237,8 @@ def _check_summary(summary: object) -> dict[str, object]:
 
 
 def _solver_seconds(spec: Spectrum) -> float | None:
-    info = spec.solver
-    seconds = info.get("seconds") if hasattr(info, "get") else getattr(info, "seconds", None)
-    return float(seconds) if isinstance(seconds, int | float) and math.isfinite(seconds) else None
+    seconds = spec.solver.seconds if spec.solver is not None else math.nan
+    return float(seconds) if math.isfinite(seconds) else None
 
 
 class _Stale(Exception):

@@ -413,14 +413,17 @@ def point_cloud_methods() -> tuple[str, ...]:
     return tuple(m for m in SOLVABLE_METHODS if PointCloud in operator_info(m).geometry)
 
 
-def add_operator_options(p: argparse.ArgumentParser, *, default: str = "cotan", points: bool = False) -> None:
-    """``--operator`` (the solvable methods only), ``--mass``, ``--boundary``, ``--option``, ``--format``."""
+def add_operator_options(p: argparse.ArgumentParser, *, default: str = "cotan", points: bool = False,
+                         mass: str = "mixed") -> None:
+    """``--operator`` (the solvable methods only), ``--mass`` (default ``mass``), ``--boundary``, ``--option``,
+    ``--format``."""
     from ..operators import MASS_KINDS, SOLVABLE_METHODS
 
     p.add_argument("--operator", default=default, choices=SOLVABLE_METHODS,
                    help="Laplace-Beltrami discretization ('spmorph operators' lists them)")
     p.add_argument("--mass", default=None, choices=MASS_KINDS,
-                   help="mass matrix, for the operators that have one (cotan, idt-cotan; default mixed)")
+                   help=f"mass matrix, for the operators that have one (cotan, idt-cotan; default {mass})")
+    p.set_defaults(default_mass=mass)
     p.add_argument("--boundary", default=None, choices=("neumann", "dirichlet"),
                    help="boundary condition, for the operators that have one (default neumann)")
     p.add_argument("--option", action="append", default=[], metavar="NAME=VALUE",
@@ -449,6 +452,7 @@ def operator_kwargs(args: argparse.Namespace) -> dict[str, object]:
     listed = ", ".join(takes) or "none"
     kwargs: dict[str, object] = {}
     for name, default in _FLAG_OPTIONS:
+        default = getattr(args, f"default_{name}", default)
         given = getattr(args, name, None)
         if given is not None and name not in takes:
             raise OptionError(f"--{name}: operator {method!r} has no {name} option (its options: {listed})")
@@ -509,20 +513,8 @@ def zero_modes(op) -> int:  # noqa: ANN001
 
 
 def solver_summary(spec) -> str:  # noqa: ANN001
-    """``"cholmod, 0.12 s, backward error 3.1e-13"``: how a spectrum was computed (the one reader of ``spec.solver``)."""
-    info = spec.solver
-
-    def get(key: str) -> object:
-        return info.get(key) if isinstance(info, Mapping) else getattr(info, key, None)
-
-    parts = []
-    if get("factorization"):
-        parts.append(str(get("factorization")))
-    if isinstance(get("seconds"), int | float):
-        parts.append(f"{float(get('seconds')):.2f} s")  # type: ignore[arg-type]
-    if isinstance(get("max_residual"), int | float):
-        parts.append(f"backward error {float(get('max_residual')):.1e}")  # type: ignore[arg-type]
-    return ", ".join(parts)
+    """``"block, cholmod (cholespy), 0.12 s, backward error 3.1e-13"``: how a spectrum was computed."""
+    return spec.solver.summary() if spec.solver is not None else "solver not recorded"
 
 
 def describe_spectrum(spec) -> str:  # noqa: ANN001

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..descriptors import DISTANCES, distance_matrix, shape_dna
+from ..descriptors import DISTANCES, SHAPE_DNA_MASS, distance_matrix, shape_dna
 from ..operators import laplacian
 from ..spectral import eigs
 from ._common import (
@@ -24,7 +24,8 @@ from ._common import (
     zero_modes,
 )
 
-HELP = "pairwise Shape-DNA distances (Reuter et al. 2006) between meshes or point clouds, as a CSV table"
+HELP = ("pairwise Shape-DNA distances (Reuter et al. 2006; cotan with their linear FEM mass by default) between "
+        "meshes or point clouds, as a CSV table")
 EXAMPLE = """examples:
   spmorph shapedna a.ply b.ply c.obj -k 30 --out distances.csv
   spmorph shapedna a.xyz b.xyz -k 20 --operator burago --out cloud-distances.csv
@@ -36,7 +37,7 @@ def register(sub) -> None:  # noqa: ANN001
     p = sub.add_parser("shapedna", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter)
     p.add_argument("meshes", nargs="+", help="two or more mesh files (or point clouds: .xyz, .npy, --points)")
     p.add_argument("-k", type=positive_int, default=30, help="non-zero eigenvalues per mesh (default 30)")
-    add_operator_options(p, points=True)
+    add_operator_options(p, points=True, mass=SHAPE_DNA_MASS)  # Reuter's Shape-DNA (and lapy's): linear FEM
     add_time_limit(p)
     p.add_argument("--metric", default="euclidean", choices=DISTANCES, help="distance between sequences")
     p.add_argument("--out", required=True, type=Path, help="CSV file to write (and OUT.json beside it)")
