@@ -12,6 +12,7 @@ specific typed, one-line error, within a time limit.  Every argument of
 from __future__ import annotations
 
 import time
+import warnings
 
 import numpy as np
 import pytest
@@ -83,7 +84,11 @@ def _eigs_cases() -> list[str]:
 def test_every_solver_and_factorization_on_the_corpus(name: str) -> None:
     c = case(name)
     mesh = TriMesh(c.vertices, c.faces, colors=c.colors)
-    _run_every_combination(spmorph.laplacian(mesh), min(3, mesh.n_vertices - 1))
+    with warnings.catch_warnings():
+        # the operator's warning on non-manifold edges is the operator corpus's to check; here: the solvers
+        warnings.simplefilter("ignore", errors.NonManifoldWarning)
+        op = spmorph.laplacian(mesh)
+    _run_every_combination(op, min(3, mesh.n_vertices - 1))
 
 
 @pytest.mark.parametrize("boundary", ["neumann", "dirichlet"])
