@@ -13,6 +13,10 @@ Exact fields and values, for tests and accuracy studies:
 :func:`ellipsoid_area`, :func:`sphere_curvature`,
 :func:`ellipsoid_curvature` and :func:`torus_curvature`.
 
+Closest-point maps onto the surfaces (for curved finite elements):
+:func:`sphere_projection`, :func:`torus_projection` and
+:func:`ellipsoid_projection`.
+
 Conventions
 -----------
 * The Laplace–Beltrami operator is ``Δ = div grad`` (negative
@@ -30,7 +34,7 @@ Conventions
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Callable, Mapping
 from typing import NamedTuple
 
 import numpy as np
@@ -61,6 +65,9 @@ __all__ = [
     "sphere_curvature",
     "ellipsoid_curvature",
     "torus_curvature",
+    "sphere_projection",
+    "torus_projection",
+    "ellipsoid_projection",
 ]
 
 #: Highest icosphere subdivision level accepted (level 10 has 10,485,762 vertices).
@@ -1124,3 +1131,127 @@ def torus_curvature(R: float, r: float, points: object) -> tuple[FloatArray, Flo
     cos_v = w / d
     denom = R + r * cos_v
     return (R + 2.0 * r * cos_v) / (2.0 * r * denom), cos_v / (r * denom)
+
+
+# -- projections onto the analytic surfaces ------------------------------------------
+
+
+def sphere_projection(radius: float = 1.0) -> Callable[[object], FloatArray]:
+    """The closest-point map onto the sphere of ``radius`` about the origin: ``x ↦ radius · x / |x|``.
+
+    For :func:`icosphere`, :func:`latlon_sphere`, :func:`random_sphere` and
+    :func:`fibonacci_sphere`; pass it as ``project=`` to the curved finite
+    elements of ``spmorph.laplacian(mesh, "fem", ...)``.  The returned map
+    raises :class:`~spmorph.errors.OptionError` for the origin.
+
+    Examples
+    --------
+    >>> project = sphere_projection(2.0)
+    >>> project([[3.0, 0.0, 4.0]]).tolist()
+    [[1.2, 0.0, 1.6]]
+    """
+    radius = check_positive("radius", radius)
+
+    def project_to_sphere(points: object) -> FloatArray:
+        return radius * _directions(points)
+
+    return project_to_sphere
+
+
+def torus_projection(R: float = 1.0, r: float = 0.4) -> Callable[[object], FloatArray]:
+    """The closest-point map onto the ring torus of :func:`torus` (tube radius ``r`` about a circle of radius ``R``).
+
+    A point goes to ``c + r (x − c) / |x − c|`` with ``c`` the nearest point
+    of the core circle ``R (x, y, 0) / ρ``; the map raises
+    :class:`~spmorph.errors.OptionError` for points on the z axis or on the
+    core circle, where it is undefined.
+
+    Examples
+    --------
+    >>> project = torus_projection(2.0, 0.5)
+    >>> np.round(project([[3.0, 0.0, 0.0], [0.0, 2.0, 1.0]]), 12).tolist()
+    [[2.5, 0.0, 0.0], [0.0, 2.0, 0.5]]
+    """
+    R = check_positive("R", R)
+    r = check_positive("r", r)
+    if not R > r:
+        raise OptionError(f"a ring torus needs R > r; got R={R}, r={r}")
+
+    def project_to_torus(points: object) -> FloatArray:
+        P = _points(points)
+        rho = np.hypot(P[:, 0], P[:, 1])
+        bad = np.flatnonzero(rho == 0.0)
+        if bad.size:
+            raise OptionError(f"points: {describe_indices(bad)} rows lie on the z axis, where the torus projection is undefined")
+        core = np.column_stack([R * P[:, 0] / rho, R * P[:, 1] / rho, np.zeros(P.shape[0])])
+        d = P - core
+        dist = np.linalg.norm(d, axis=1)
+        bad = np.flatnonzero(dist == 0.0)
+        if bad.size:
+            raise OptionError(f"points: {describe_indices(bad)} rows lie on the core circle, where the torus projection is undefined")
+        return core + (r / dist)[:, None] * d
+
+    return project_to_torus
+
+
+def ellipsoid_projection(a: float, b: float, c: float) -> Callable[[object], FloatArray]:
+    """The closest-point map onto the ellipsoid ``x²/a² + y²/b² + z²/c² = 1`` of :func:`ellipsoid`.
+
+    The closest point of ``p`` is ``x_i = a_i² p_i / (a_i² + t)`` with ``t``
+    the root above ``−min a_i²`` of ``Σ a_i² p_i² / (a_i² + t)² = 1``
+    (found by Newton's method, safeguarded by bisection).  When ``p`` has a
+    zero coordinate along the smallest axis and lies deep enough inside, that
+    root is not the closest point: it is then on ``t = −min a_i²``, with the
+    coordinate along the smallest axis positive (of the two mirror images).
+    The map raises :class:`~spmorph.errors.OptionError` for the centre.
+
+    References
+    ----------
+    D. Eberly, "Distance from a point to an ellipse, an ellipsoid, or a
+    hyperellipsoid", Geometric Tools, 2013.
+
+    Examples
+    --------
+    >>> project = ellipsoid_projection(2.0, 1.0, 0.5)
+    >>> np.round(project([[3.0, 0.0, 0.0], [0.0, 0.0, 0.1]]), 12).tolist()
+    [[2.0, 0.0, 0.0], [0.0, 0.0, 0.5]]
+    """
+    axes2 = np.array([check_positive("a", a), check_positive("b", b), check_positive("c", c)]) ** 2
+    j = int(np.argmin(axes2))
+
+    def project_to_ellipsoid(points: object) -> FloatArray:
+        P = _points(points)
+        bad = np.flatnonzero(~P.any(axis=1))
+        if bad.size:
+            raise OptionError(f"points: {describe_indices(bad)} rows are the centre, which has no closest point")
+        s2 = P * P * axes2
+        lo = np.full(P.shape[0], -axes2[j])
+        hi = math.sqrt(float(axes2.max())) * np.linalg.norm(P, axis=1)  # F(hi) <= 0 there
+        t = np.zeros(P.shape[0])
+        for _ in range(200):
+            q = axes2 + t[:, None]
+            f = np.sum(s2 / (q * q), axis=1) - 1.0
+            lo = np.where(f > 0, t, lo)
+            hi = np.where(f > 0, hi, t)
+            newton = t + f / (2.0 * np.sum(s2 / (q * q * q), axis=1))
+            inside = (newton > lo) & (newton < hi)
+            t_new = np.where(inside, newton, 0.5 * (lo + hi))
+            if np.all(np.abs(t_new - t) <= 1e-15 * np.maximum(np.abs(t_new), float(axes2.max()))):
+                t = t_new
+                break
+            t = t_new
+        x = P * axes2 / (axes2 + t[:, None])
+        # a zero coordinate along the smallest axis: the root above −min a_i² may be a stationary
+        # point in the coordinate plane only; the closest point is then off the plane, at t = −min a_i²
+        others = axes2 > axes2[j]
+        flat = (P[:, j] == 0.0) & np.all(P[:, ~others & (np.arange(3) != j)] == 0.0, axis=1)
+        if np.any(flat):
+            y = np.zeros_like(P)
+            y[:, others] = P[:, others] * axes2[others] / (axes2[others] - axes2[j])
+            rest = 1.0 - np.sum(y[:, others] ** 2 / axes2[others], axis=1)
+            use = flat & (rest > 0.0)
+            y[:, j] = np.sqrt(axes2[j] * np.maximum(rest, 0.0))
+            x[use] = y[use]
+        return x
+
+    return project_to_ellipsoid

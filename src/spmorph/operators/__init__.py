@@ -10,7 +10,7 @@ from __future__ import annotations
 from typing import Any
 
 from ..geometry import PointCloud, TriMesh
-from . import cotan, graph, heat, pointcloud, robust, sharpening  # noqa: F401  (each registers its methods)
+from . import cotan, fem, graph, heat, pointcloud, robust, sharpening  # noqa: F401  (each registers its methods)
 from ._registry import OperatorInfo, build, option_names, registered
 from .base import LaplaceOperator
 from .cotan import MASS_KINDS
@@ -28,13 +28,14 @@ def operators() -> tuple[OperatorInfo, ...]:
     return registered()
 
 
-def laplacian(geometry: TriMesh | PointCloud, method: str = "cotan", **options: Any) -> Any:
+def laplacian(geometry: TriMesh | PointCloud, /, method: str = "cotan", **options: Any) -> Any:
     """Build a discrete Laplace–Beltrami operator.
 
     Parameters
     ----------
     geometry : TriMesh or PointCloud
-        What the method accepts (``spmorph operators`` says).
+        What the method accepts (``spmorph operators`` says); positional, so
+        that ``geometry=`` stays free for an option (``fem`` has one).
     method : str
         One of :data:`METHODS`.
     **options
@@ -50,7 +51,9 @@ def laplacian(geometry: TriMesh | PointCloud, method: str = "cotan", **options: 
         take ``h``, ``cutoff`` and ``distance`` (:mod:`spmorph.operators.heat`);
         ``burago`` and ``belkin-niyogi`` take ``rho`` or ``t``, ``dimension``
         and ``measure`` (:mod:`spmorph.operators.pointcloud`); the
-        sharpening variants are in :mod:`spmorph.operators.sharpening`.
+        sharpening variants are in :mod:`spmorph.operators.sharpening`;
+        ``fem`` takes ``order`` (1, 2, 3), ``geometry`` (``"curved"`` or
+        ``"flat"``), ``project`` and ``boundary`` (:mod:`spmorph.operators.fem`).
 
     Returns
     -------

@@ -43,6 +43,11 @@ class LaplaceOperator:
         Vertices held at zero (homogeneous Dirichlet condition): the
         eigenproblem is solved on the other vertices and eigenvectors are
         zero here.
+    n_vertices : int, optional
+        How many of the leading unknowns are the mesh's vertices, for
+        operators with more unknowns than vertices (higher-order finite
+        elements add edge and face nodes after them); ``None``: every
+        unknown is a vertex (or point).
 
     Notes
     -----
@@ -57,6 +62,7 @@ class LaplaceOperator:
     name: str
     parameters: Mapping[str, object] = field(default_factory=dict)
     dirichlet: IntArray | None = None
+    n_vertices: int | None = None
 
     def __post_init__(self) -> None:
         L = _csr("stiffness", self.stiffness)
@@ -69,6 +75,8 @@ class LaplaceOperator:
                 raise ArrayShapeError(f"dirichlet vertices must lie in 0..{L.shape[0] - 1}")
             d.flags.writeable = False
             object.__setattr__(self, "dirichlet", d)
+        if self.n_vertices is not None and not 0 < int(self.n_vertices) <= L.shape[0]:
+            raise ArrayShapeError(f"n_vertices must lie in 1..{L.shape[0]}; got {self.n_vertices}")
 
     def __iter__(self) -> Iterator[sp.csr_array]:
         yield self.stiffness

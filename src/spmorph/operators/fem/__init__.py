@@ -1,0 +1,117 @@
+"""Higher-order Lagrange finite elements (P1, P2, P3) for the Laplace–Beltrami operator.
+
+``spmorph.laplacian(mesh, "fem", order=2, geometry="curved", project=None)``
+builds the stiffness ``K_ab = ∫ ∇φ_a · ∇φ_b`` and the consistent mass
+``M_ab = ∫ φ_a φ_b`` of the Lagrange space of degree ``order`` on each
+triangle (:mod:`.space` numbers the degrees of freedom: the vertices first,
+then the edge nodes, then the face nodes), integrated by Gaussian quadrature
+on each element (:mod:`.assembly`).  With ``geometry="curved"`` the elements
+are isoparametric: each triangle is mapped onto the degree-``order``
+interpolant of the surface, through nodes placed by ``project`` (exact for
+the analytic surfaces of :mod:`spmorph.shapes`) or on curved PN triangles
+estimated from the vertex normals; ``geometry="flat"`` keeps the mesh's
+triangles, which limits every order to ``O(h²)`` eigenvalue errors.  P1 is
+the cotangent stiffness with the linear-FEM mass (``cotan`` with
+``mass="fem"``).
+
+Eigenvectors of a higher-order operator have one entry per degree of
+freedom; ``Spectrum.vertex_values()`` gives their values at the mesh
+vertices (the first ``n_vertices`` entries).
+
+References
+----------
+M. Reuter, F.-E. Wolter and N. Peinecke, "Laplace–Beltrami spectra as
+'Shape-DNA' of surfaces and solids", Computer-Aided Design 38(4), 342–366,
+2006 (cubic elements for Shape-DNA).
+G. Dziuk, "Finite elements for the Beltrami operator on arbitrary
+surfaces", in Partial Differential Equations and Calculus of Variations,
+Lecture Notes in Mathematics 1357, Springer, 1988, 142–155.
+A. Demlow, "Higher-order finite element methods and pointwise error
+estimates for elliptic problems on surfaces", SIAM Journal on Numerical
+Analysis 47(2), 805–827, 2009 (isoparametric surface elements).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ...errors import OptionError, check_choice
+from ...geometry import TriMesh
+from .._registry import register_operator
+from ..base import LaplaceOperator
+from .assembly import element_matrices, fem_matrices, quadrature_degree
+from .reference import TriangleRule, lagrange_element, triangle_rule
+from .space import GEOMETRIES, LagrangeSpace, Projection, lagrange_space, node_numbering, pn_points
+
+__all__ = ["ORDERS", "GEOMETRIES", "fem_operator", "lagrange_space", "LagrangeSpace", "Projection",
+           "fem_matrices", "element_matrices", "quadrature_degree", "node_numbering", "pn_points",
+           "lagrange_element", "triangle_rule", "TriangleRule"]
+
+#: The element orders ``laplacian(mesh, "fem", order=...)`` accepts.
+ORDERS: tuple[int, ...] = (1, 2, 3)
+
+
+def fem_operator(mesh: TriMesh, order: int = 2, *, geometry: str = "curved", project: Projection | None = None,
+                 boundary: str = "neumann") -> LaplaceOperator:
+    """The Lagrange finite-element Laplace–Beltrami operator of ``order`` on ``mesh``.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    order : {1, 2, 3}
+        Polynomial degree on each triangle.
+    geometry : {"curved", "flat"}
+        Isoparametric elements on the surface, or the mesh's flat triangles.
+    project : callable, optional
+        Maps ``(k, 3)`` points to the surface (``spmorph.shapes.sphere_projection()``,
+        ``torus_projection``, ``ellipsoid_projection``); without it a curved
+        geometry is estimated from the mesh (PN triangles).
+    boundary : {"neumann", "dirichlet"}
+        ``"dirichlet"`` holds every degree of freedom on the boundary (the
+        boundary vertices and the nodes of boundary edges) at zero.
+
+    Returns
+    -------
+    LaplaceOperator
+        ``n`` = number of degrees of freedom, ``n_vertices`` = the mesh's
+        vertex count (the first ``n_vertices`` unknowns are the vertex values).
+
+    Examples
+    --------
+    >>> import spmorph
+    >>> sphere = spmorph.shapes.icosphere(2)
+    >>> op = fem_operator(sphere, 2, project=spmorph.shapes.sphere_projection())
+    >>> op.n, op.n_vertices, round(op.total_mass / (4 * np.pi), 3)    # the curved area is ≈ 4π
+    (642, 162, 1.0)
+    """
+    if isinstance(order, bool) or not isinstance(order, int | np.integer) or int(order) not in ORDERS:
+        raise OptionError(f"order must be one of {', '.join(map(str, ORDERS))}; got {order!r}")
+    check_choice("geometry", geometry, GEOMETRIES)
+    check_choice("boundary", boundary, ("neumann", "dirichlet"))
+    space = lagrange_space(mesh, int(order), geometry=geometry, project=project)
+    dirichlet = None
+    if boundary == "dirichlet":
+        dirichlet = space.boundary_dofs
+        if dirichlet.size == 0:
+            raise OptionError("boundary='dirichlet' needs a mesh with a boundary; this one is closed")
+    K, M = fem_matrices(space)
+    params = {"order": int(order), "geometry": geometry, "boundary": boundary,
+              "project": None if project is None else getattr(project, "__name__", type(project).__name__)}
+    return LaplaceOperator(K, M, "fem", params, dirichlet=dirichlet, n_vertices=mesh.n_vertices)
+
+
+@register_operator(
+    "fem",
+    summary="Lagrange finite elements of order 1-3 (P1 = cotan with the FEM mass), isoparametric on curved triangles",
+    reference="Reuter, Wolter & Peinecke 2006 (Shape-DNA with higher-order FEM); Dziuk 1988 (surface FEM); "
+    "Demlow 2009 (isoparametric surface elements); Vlachos et al. 2001 (PN triangles)",
+    options={
+        "order": "1|2|3 (default 2)",
+        "geometry": "curved|flat (default curved)",
+        "project": "callable mapping points onto the surface (default: estimated, PN triangles)",
+        "boundary": "neumann|dirichlet",
+    },
+)
+def _fem(mesh: TriMesh, *, order: int = 2, geometry: str = "curved", project: Projection | None = None,
+         boundary: str = "neumann") -> LaplaceOperator:
+    return fem_operator(mesh, order, geometry=geometry, project=project, boundary=boundary)

@@ -1,0 +1,231 @@
+"""Stiffness and mass of a Lagrange space by vectorized Gaussian quadrature, and their sparse assembly.
+
+On each (possibly curved) triangle with element map ``x(ξ)`` and Jacobian
+``J = ∂x/∂ξ`` (3 × 2), the surface gradient of a basis function is
+``J G⁻¹ ∇̂φ`` with the metric ``G = JᵀJ``, so
+
+    K_ab = ∫ ∇̂φ_aᵀ G⁻¹ ∇̂φ_b √det G dξ,    M_ab = ∫ φ_a φ_b √det G dξ
+
+(Dziuk 1988).  Both are sums over quadrature points of per-point geometric
+factors (three of ``G⁻¹ √det G`` and one ``√det G``) times per-point basis
+products, i.e. one matrix product per matrix for all faces at once.  On flat
+triangles the factors are constant and the rule of degree ``2p`` integrates
+both matrices exactly; curved elements use the rule of degree ``2p`` too
+(:data:`CURVED_RULE_EXTRA` more), which keeps the eigenvalue error at the
+order of the elements (Banerjee & Osborn 1990 on quadrature in eigenvalue
+problems).
+
+The global matrices share one CSR pattern per mesh and order, built once
+(one sort of the face-local index pairs) and kept while the mesh lives.
+"""
+
+from __future__ import annotations
+
+import weakref
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..._typing import FloatArray, IntArray
+from ...errors import DegenerateFaceError, MeshError, describe_indices
+from ...geometry import TriMesh
+from ...geometry.measures import areas_and_longest
+from ...geometry.topology import LaplacianPattern, _sort_with_order, laplacian_pattern
+from ..cotan import DEGENERATE_RTOL
+from .reference import lagrange_element, triangle_rule
+from .space import LagrangeSpace
+
+__all__ = ["CURVED_RULE_EXTRA", "element_matrices", "assemble", "quadrature_degree", "local_pairs"]
+
+#: Extra degree of the quadrature on curved elements beyond the ``2p`` that is exact on flat ones.
+CURVED_RULE_EXTRA = 0
+#: Faces per block of the element computation (keeps the temporaries in cache).
+BLOCK = 4096
+
+
+def quadrature_degree(space: LagrangeSpace) -> int:
+    """``2p`` (the mass of flat elements exactly), plus :data:`CURVED_RULE_EXTRA` on curved ones."""
+    return 2 * space.order + (CURVED_RULE_EXTRA if space.geometry_order > 1 else 0)
+
+
+def local_pairs(n: int) -> tuple[IntArray, IntArray]:
+    """Rows and columns of all ``n²`` local pairs ``(a, b)``, row by row (the layout of the element matrices)."""
+    a, b = np.divmod(np.arange(n * n, dtype=np.int64), n)
+    return a, b
+
+
+def _products(p: int, points: FloatArray, weights: FloatArray, constant: bool) -> tuple[FloatArray, FloatArray, IntArray]:
+    """Basis products at the quadrature points, weights folded in, on the pairs ``a <= b``.
+
+    Returns ``(3Q, P)`` for the stiffness, ``(Q, P)`` for the mass and the
+    ``(n²,)`` index of each pair ``(a, b)`` among the ``P = n(n+1)/2``
+    (so both triangles of an element matrix take one value: exactly
+    symmetric).  The stiffness rows come in three blocks of ``Q``, for the
+    entries ``11``, ``12`` (both off-diagonal ones) and ``22`` of ``G⁻¹``.
+    For flat elements (``constant``) the geometric factors do not vary, so
+    the products are summed over the points first (``Q = 1``).
+    """
+    element = lagrange_element(p)
+    n = element.size
+    N = element.values(points)  # (Q, n)
+    D = element.gradients(points)  # (Q, n, 2)
+    ra, rb = np.triu_indices(n)
+    w = weights[:, None]
+    b11 = w * D[:, ra, 0] * D[:, rb, 0]
+    b12 = w * (D[:, ra, 0] * D[:, rb, 1] + D[:, ra, 1] * D[:, rb, 0])
+    b22 = w * D[:, ra, 1] * D[:, rb, 1]
+    bm = w * N[:, ra] * N[:, rb]
+    if constant:
+        b11, b12, b22, bm = (x.sum(axis=0, keepdims=True) for x in (b11, b12, b22, bm))
+    index = np.empty((n, n), dtype=np.int64)
+    index[ra, rb] = index[rb, ra] = np.arange(ra.size)
+    return np.ascontiguousarray(np.concatenate([b11, b12, b22])), np.ascontiguousarray(bm), index.ravel()
+
+
+def _degenerate(space: LagrangeSpace, bad: IntArray, what: str) -> DegenerateFaceError:
+    F = np.asarray(space.mesh.faces)
+    return DegenerateFaceError(
+        f"{describe_indices(bad)} faces {what}, so the element matrices are undefined; drop them with "
+        "spmorph.geometry.clean(mesh, degenerate='drop')"
+        + (" or use geometry='flat'" if space.geometry_order > 1 else ""),
+        faces=bad, vertices=np.unique(F[bad]),
+    )
+
+
+def element_matrices(space: LagrangeSpace) -> tuple[FloatArray, FloatArray]:
+    """``(K, M)``, each ``(m, n²)``: every face's element matrices, row by row (see :func:`local_pairs`).
+
+    Raises
+    ------
+    DegenerateFaceError
+        For faces of zero area (``A <= 1e-12 · l_max²``, as the cotangent
+        operator) or, on curved geometry, a vanishing or reversed area element
+        at a quadrature point (a folded element: the mesh is too coarse for
+        the surface's curvature).
+    """
+    from threadpoolctl import threadpool_limits
+
+    mesh = space.mesh
+    areas, longest = areas_and_longest(np.asarray(mesh.edge_lengths))
+    bad = np.flatnonzero(areas <= DEGENERATE_RTOL * longest * longest)
+    if bad.size:
+        raise _degenerate(space, bad, "have zero area")
+    constant = space.geometry_order == 1
+    rule = triangle_rule(quadrature_degree(space))
+    stiff, mass, expand = _products(space.order, rule.points, rule.weights, constant)
+    points = rule.points[:1] if constant else rule.points
+    q = points.shape[0]
+    dg = np.ascontiguousarray(lagrange_element(space.geometry_order).gradients(points).transpose(2, 1, 0))  # (2, n_g, Q)
+    m = mesh.n_faces
+    K = np.empty((m, expand.size))
+    M = np.empty((m, expand.size))
+    coords = np.ascontiguousarray(space.geometry_positions.T)  # (3, N_g)
+    normals = np.ascontiguousarray(np.asarray(mesh.face_normals).T)
+    folded: list[IntArray] = []
+    # the products are small and memory-bound: BLAS threads only contend (as in spmorph.eigs)
+    with threadpool_limits(1, user_api="blas"):
+        for lo in range(0, m, BLOCK):
+            hi = min(m, lo + BLOCK)
+            X = coords[:, space.geometry_nodes[lo:hi]]  # (3, b, n_g)
+            J = np.matmul(X[:, None], dg[None])  # (3, 2, b, Q): component d of ∂x/∂ξ and ∂x/∂η
+            J0, J1 = J[:, 0], J[:, 1]
+            g11 = np.einsum("dbq,dbq->bq", J0, J0)
+            g12 = np.einsum("dbq,dbq->bq", J0, J1)
+            g22 = np.einsum("dbq,dbq->bq", J1, J1)
+            det = g11 * g22
+            det -= g12 * g12
+            root = np.sqrt(np.maximum(det, 0.0))  # √det G, the area element
+            if not constant:  # (∂ξx × ∂ηx) · n must stay positive: else the element folds over
+                (x0, y0, z0), (x1, y1, z1), f = J0, J1, normals[:, lo:hi, None]
+                orient = (y0 * z1 - z0 * y1) * f[0]
+                orient += (z0 * x1 - x0 * z1) * f[1]
+                orient += (x0 * y1 - y0 * x1) * f[2]
+                fold = np.flatnonzero((orient <= DEGENERATE_RTOL * root).any(axis=1))
+                if fold.size:
+                    folded.append(lo + fold)
+                    continue
+            inv = 1.0 / root
+            factors = np.empty((hi - lo, 3 * q))  # G⁻¹ √det G = adj(G) / √det G
+            np.multiply(g22, inv, out=factors[:, :q])
+            np.multiply(g12, -inv, out=factors[:, q:2 * q])
+            np.multiply(g11, inv, out=factors[:, 2 * q:])
+            np.take(factors @ stiff, expand, axis=1, out=K[lo:hi])
+            np.take(root @ mass, expand, axis=1, out=M[lo:hi])
+    if folded:
+        raise _degenerate(space, np.concatenate(folded), "fold over on the curved geometry (the area element "
+                          "vanishes or turns against the face normal)")
+    return K, M
+
+
+# -- the shared sparse pattern -------------------------------------------------
+
+@dataclass(frozen=True)
+class _Pattern:
+    csr: LaplacianPattern
+    positions: IntArray  # (m, n²): where each face's local pair (a, b) goes in the CSR data
+
+
+_PATTERNS: weakref.WeakKeyDictionary[TriMesh, dict[int, _Pattern]] = weakref.WeakKeyDictionary()
+
+
+def _pattern(space: LagrangeSpace) -> _Pattern:
+    """The CSR pattern of the order's matrices on this mesh and each face's positions in it; kept per mesh.
+
+    The unique off-diagonal pairs of degrees of freedom come from one sort of
+    the face-local pairs; with them sorted, the pattern is the one of every
+    edge-based operator (:func:`spmorph.geometry.topology.laplacian_pattern`)
+    on the graph whose edges are those pairs.  Order 1 reuses the mesh's own
+    edges and pattern.
+    """
+    cache = _PATTERNS.setdefault(space.mesh, {})
+    if space.order in cache:
+        return cache[space.order]
+    fd = space.face_dofs
+    m, n = fd.shape
+    a, b = np.triu_indices(n, 1)
+    if space.order == 1:
+        topo = space.mesh.edge_topology
+        csr = topo.laplacian_pattern
+        # corners (0, 1), (0, 2), (1, 2) are the edges opposite corners 2, 1, 0
+        ids = topo.face_edges[:, [2, 1, 0]]
+    else:
+        lo, hi = np.minimum(fd[:, a], fd[:, b]), np.maximum(fd[:, a], fd[:, b])
+        N = np.int64(space.n_dofs)
+        sorted_keys, order = _sort_with_order((lo * N + hi).ravel())
+        first = np.empty(sorted_keys.size, dtype=bool)
+        first[:1] = True
+        np.not_equal(sorted_keys[1:], sorted_keys[:-1], out=first[1:])
+        unique = sorted_keys[first]
+        ids = np.empty(sorted_keys.size, dtype=np.int64)
+        ids[order] = np.cumsum(first) - 1
+        ids = ids.reshape(m, -1)
+        csr = laplacian_pattern(np.stack([unique // N, unique % N], axis=1), space.n_dofs)
+    positions = np.empty((m, n, n), dtype=np.int64)
+    forward = fd[:, a] < fd[:, b]  # the pair (a, b) is in the upper triangle
+    up, low = csr.upper[ids], csr.lower[ids]
+    positions[:, a, b] = np.where(forward, up, low)
+    positions[:, b, a] = np.where(forward, low, up)
+    positions[:, np.arange(n), np.arange(n)] = csr.diagonal[fd]
+    pattern = _Pattern(csr, positions.reshape(m, n * n))
+    cache[space.order] = pattern
+    return pattern
+
+
+def assemble(space: LagrangeSpace, local: FloatArray) -> sp.csr_array:
+    """The global matrix from element matrices ``(m, n²)`` (of :func:`element_matrices`)."""
+    p = _pattern(space)
+    data = np.bincount(p.positions.ravel(), weights=local.ravel(), minlength=p.csr.indices.size)
+    n = p.csr.indptr.size - 1
+    A = sp.csr_array((data, p.csr.indices, p.csr.indptr), shape=(n, n))
+    A.has_sorted_indices = True
+    A.has_canonical_format = True
+    return A
+
+
+def fem_matrices(space: LagrangeSpace) -> tuple[sp.csr_array, sp.csr_array]:
+    """The stiffness and mass matrices of ``space``."""
+    K, M = element_matrices(space)
+    if not np.all(np.isfinite(K)) or not np.all(np.isfinite(M)):
+        raise MeshError("the element matrices are not finite; the mesh or the projected geometry is degenerate")
+    return assemble(space, K), assemble(space, M)
