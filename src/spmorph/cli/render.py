@@ -79,12 +79,12 @@ def run(args) -> int:  # noqa: ANN001
         progress(f"rendering {len(indices)} eigenfunction(s)")
         if len(indices) == 1:
             i = indices[0]
-            render(mesh, spec.eigenvectors[:, i], path=args.out, size=size,
+            render(mesh, spec.vertex_values()[:, i], path=args.out, size=size,
                    title=f"eigenfunction {i}, λ = {spec.eigenvalues[i]:.4g}", **options)
         else:
             cols = min(len(indices), 7)
             rows = [indices[r : r + cols] for r in range(0, len(indices), cols)]
-            fields = [[spec.eigenvectors[:, i] for i in row] for row in rows]
+            fields = [[spec.vertex_values()[:, i] for i in row] for row in rows]
             titles = [f"φ{i} λ={spec.eigenvalues[i]:.3g}" for i in rows[0]] if len(rows) == 1 else None
             grid(mesh, fields, col_titles=titles, cell_size=size if args.size != "1024x1024" else (320, 320),
                  path=args.out, **options)

@@ -39,7 +39,7 @@ def run(args) -> int:  # noqa: ANN001
     if mesh.colors is not None:
         fields["vertex colours"] = np.asarray(mesh.colors)
     for i in range(1, args.k + 1):
-        fields[f"eigenfunction {i} (λ = {spec.eigenvalues[i]:.4g})"] = spec.eigenvectors[:, i]
+        fields[f"eigenfunction {i} (λ = {spec.eigenvalues[i]:.4g})"] = spec.vertex_values()[:, i]
     progress(f"writing {args.out}")
     args.out.parent.mkdir(parents=True, exist_ok=True)
     write_viewer(args.out, mesh, fields, title=Path(args.mesh).name)

@@ -86,11 +86,11 @@ def _nonzero(spectrum: Spectrum) -> tuple[FloatArray, FloatArray]:
     keep = spectrum.nonzero
     if keep.sum() < 2:
         raise OptionError("kernel signatures need at least two non-zero eigenvalues")
-    return spectrum.eigenvalues[keep], spectrum.eigenvectors[:, keep]
+    return spectrum.eigenvalues[keep], spectrum.vertex_values()[:, keep]
 
 
 def heat_kernel_signature(spectrum: Spectrum, times: FloatArray | None = None, *, n_times: int = 100) -> FloatArray:
-    """Heat kernel signature ``HKS(x, t) = Σ_i exp(−λ_i t) φ_i(x)²``, ``(n, T)``.
+    """Heat kernel signature ``HKS(x, t) = Σ_i exp(−λ_i t) φ_i(x)²`` at the mesh vertices, ``(n, T)``.
 
     The constant mode is included (it adds ``1/area`` at every point).
     Default times: ``n_times`` values log-spaced from ``4 ln 10 / λ_max`` to
@@ -106,13 +106,13 @@ def heat_kernel_signature(spectrum: Spectrum, times: FloatArray | None = None, *
         times = np.geomspace(4 * np.log(10) / lam_nz[-1], 4 * np.log(10) / lam_nz[0], n_times)
     t = np.asarray(times, dtype=np.float64)
     lam = np.maximum(spectrum.eigenvalues, 0.0)
-    return (spectrum.eigenvectors**2) @ np.exp(-np.outer(lam, t))
+    return (spectrum.vertex_values() ** 2) @ np.exp(-np.outer(lam, t))
 
 
 def wave_kernel_signature(
     spectrum: Spectrum, energies: FloatArray | None = None, *, n_energies: int = 100, sigma: float | None = None
 ) -> FloatArray:
-    """Wave kernel signature, ``(n, E)``: ``Σ_i φ_i(x)² f_e(λ_i)² / Σ_i f_e(λ_i)²``.
+    """Wave kernel signature at the mesh vertices, ``(n, E)``: ``Σ_i φ_i(x)² f_e(λ_i)² / Σ_i f_e(λ_i)²``.
 
     ``f_e(λ) = exp(−(e − log λ)² / (2σ²))`` over log-energies ``e``; by
     default ``n_energies`` values evenly spaced in ``[log λ_1, log λ_max]``

@@ -490,4 +490,4 @@ def eigs(
         mass = op.mass
     else:
         mass = M
-    return Spectrum(lam, phi, mass, op.name, dict(op.parameters), info)
+    return Spectrum(lam, phi, mass, op.name, dict(op.parameters), info, op.n_vertices)

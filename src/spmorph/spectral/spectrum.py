@@ -76,6 +76,10 @@ class Spectrum:
         The operator's options.
     solver : mapping
         How the eigenpairs were computed (solver, factorization, shift, tolerance, residual).
+    n_vertices : int, optional
+        How many leading rows of the eigenvectors are mesh vertices when the
+        operator has more unknowns (higher-order finite elements); ``None``:
+        all of them.  :meth:`vertex_values` uses it.
 
     Examples
     --------
@@ -93,6 +97,7 @@ class Spectrum:
     operator: str = ""
     parameters: Mapping[str, object] = field(default_factory=dict)
     solver: Mapping[str, object] = field(default_factory=dict)
+    n_vertices: int | None = None
 
     def __post_init__(self) -> None:
         lam = np.array(self.eigenvalues, dtype=np.float64).ravel()
@@ -112,6 +117,11 @@ class Spectrum:
             object.__setattr__(self, "mass", M)
         object.__setattr__(self, "parameters", MappingProxyType(dict(self.parameters)))
         object.__setattr__(self, "solver", MappingProxyType(dict(self.solver)))
+        if self.n_vertices is not None:
+            nv = int(self.n_vertices)
+            if not 0 < nv <= phi.shape[0]:
+                raise ArrayShapeError(f"n_vertices must lie in 1..{phi.shape[0]}; got {self.n_vertices}")
+            object.__setattr__(self, "n_vertices", nv)
 
     def __len__(self) -> int:
         return int(self.eigenvalues.size)
@@ -126,6 +136,16 @@ class Spectrum:
     @property
     def k(self) -> int:
         return len(self)
+
+    def vertex_values(self) -> FloatArray:
+        """``(n_vertices, k)``: the eigenvectors at the mesh vertices (read-only).
+
+        For operators with one unknown per vertex this is :attr:`eigenvectors`;
+        for higher-order finite elements it drops the edge and face nodes
+        (their values interpolate between the vertices).  Renders,
+        viewers and per-vertex descriptors use it.
+        """
+        return self.eigenvectors if self.n_vertices is None else self.eigenvectors[: self.n_vertices]
 
     @cached_property
     def nonzero(self) -> np.ndarray:
@@ -204,6 +224,7 @@ class Spectrum:
             "operator": self.operator,
             "parameters": dict(self.parameters),
             "solver": dict(self.solver),
+            "n_vertices": self.n_vertices,
         }
         arrays: dict[str, np.ndarray] = {
             "eigenvalues": self.eigenvalues,
@@ -235,6 +256,7 @@ class Spectrum:
         if meta.get("format_version") != FORMAT_VERSION:
             raise FormatError(str(path), f"unsupported spectrum format version {meta.get('format_version')!r}")
         try:
-            return cls(lam, phi, mass, meta.get("operator", ""), meta.get("parameters", {}), meta.get("solver", {}))
+            return cls(lam, phi, mass, meta.get("operator", ""), meta.get("parameters", {}), meta.get("solver", {}),
+                       meta.get("n_vertices"))
         except ArrayShapeError as exc:
             raise FormatError(str(path), str(exc)) from None
