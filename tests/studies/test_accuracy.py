@@ -21,7 +21,7 @@ from spmorph.studies.accuracy import (
 )
 
 TINY = AccuracyConfig(n_points=300, sizes=(300, 600), h_factors=(0.5, 1.0, 2.0, 4.0), eig_points=0, geodesic_points=0,
-                      curvature_level=2, density_kinds=("random",))
+                      curvature_level=2, density_kinds=("random",), fem_max_dofs=0)
 
 
 @pytest.fixture(scope="module")

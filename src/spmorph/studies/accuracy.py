@@ -19,8 +19,11 @@ the mixed Voronoi areas (the same weights for every operator).  It does so
   :func:`spmorph.operators.heat.default_h` and at their optimum;
 * on the eigenvalues (``l(l+1)``, multiplicity ``2l+1``) of each operator;
 * with geodesic instead of Euclidean distances in the kernel (small meshes);
-* and for the curvature estimates of :mod:`spmorph.geometry.curvature` on
-  spheres, an ellipsoid and a torus.
+* for the curvature estimates of :mod:`spmorph.geometry.curvature` on
+  spheres, an ellipsoid and a torus;
+* and for the eigenvalues of Lagrange finite elements of order 1 to 3, flat
+  and curved, against degrees of freedom on a sphere, a torus and an
+  ellipsoid (:mod:`spmorph.studies.eigen_convergence`).
 
 The heat operators' errors over many ``h`` come from
 :func:`spmorph.operators.heat.heat_apply` (one neighbour search, no matrix),
@@ -53,6 +56,7 @@ from ..operators.heat import (
     heat_pairs,
 )
 from ..spectral import eigs
+from .eigen_convergence import ConvergenceConfig, eigen_convergence
 from .results import LineFigure, MeshFigure, Series, StudyResult, Table, markdown_table
 
 __all__ = ["AccuracyConfig", "accuracy_study", "sphere_discretization", "DISCRETIZATIONS", "OPERATORS",
@@ -96,12 +100,19 @@ class AccuracyConfig:
     """Discretizations of the density sweep."""
     map_cell: int = 300
     """Pixel size of each error-map cell."""
+    fem_eigenvalues: int = 49
+    """Non-zero eigenvalues of the finite-element convergence study."""
+    fem_max_dofs: int = 45_000
+    """Largest problem of its refinement series (0 skips that part)."""
+    fem_coarser_reference: int = 0
+    """Refinements below the default of its reference solves (torus, ellipsoid)."""
 
     @classmethod
     def quick_config(cls, seed: int = 0) -> AccuracyConfig:
         """Small meshes (a few hundred points) and few ``h``: seconds, for trying it out and for tests."""
         return cls(n_points=600, sizes=(400, 800), h_factors=(0.5, 1.0, 2.0, 4.0, 8.0), eig_points=162,
-                   geodesic_points=162, curvature_level=3, seed=seed, quick=True, map_cell=160)
+                   geodesic_points=162, curvature_level=3, seed=seed, quick=True, map_cell=160,
+                   fem_eigenvalues=15, fem_max_dofs=1500, fem_coarser_reference=2)
 
 
 def sphere_discretization(kind: str, n: int, *, seed: int = 0) -> TriMesh:
@@ -308,7 +319,7 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
     ----------
     config : AccuracyConfig, optional
         Sizes and ranges; default :class:`AccuracyConfig` (about 3 minutes on
-        two cores); ``AccuracyConfig.quick_config()`` runs in seconds.
+        two cores, plus the finite-element convergence); ``AccuracyConfig.quick_config()`` runs in seconds.
     progress : callable, optional
         ``progress(done, total, message)``.
 
@@ -317,8 +328,11 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
     StudyResult
         Tables ``errors`` (main discretizations), ``density``, ``optimal_h``,
         ``h_fit``, ``convergence``, ``eigenvalues``, ``geodesic``,
-        ``curvature``; error maps, error-vs-h curves, density curves,
-        convergence and optimal-h plots; a Markdown report.
+        ``curvature`` and (unless ``fem_max_dofs`` is 0) ``eigen_convergence``,
+        ``eigen_rates`` and ``eigen_reference``; error maps, error-vs-h
+        curves, density curves, convergence and optimal-h plots, the
+        finite-element convergence plots ``eigen_convergence_<surface>``; a
+        Markdown report.
 
     References
     ----------
@@ -330,7 +344,7 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
     Examples
     --------
     >>> cfg = AccuracyConfig(n_points=200, sizes=(200,), h_factors=(1.0, 4.0), eig_points=0,
-    ...                      geodesic_points=0, curvature_level=1, density_kinds=("fibonacci",))
+    ...                      geodesic_points=0, curvature_level=1, density_kinds=("fibonacci",), fem_max_dofs=0)
     >>> result = accuracy_study(cfg)
     >>> sorted(set(result.table("errors").columns["operator"]))
     ['cotan', 'heat', 'heat-voronoi']
@@ -344,7 +358,8 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
     sizes = tuple(sorted(set(int(s) for s in cfg.sizes)))
     eig_kinds = DISCRETIZATIONS if cfg.eig_points > 0 else ()
     geo_kinds = ("icosphere", "latlon") if cfg.geodesic_points > 0 else ()
-    total = len(DISCRETIZATIONS) + len(cfg.density_kinds) * len(sizes) + len(eig_kinds) + len(geo_kinds) + 2
+    total = (len(DISCRETIZATIONS) + len(cfg.density_kinds) * len(sizes) + len(eig_kinds) + len(geo_kinds) + 2
+             + (5 if cfg.fem_max_dofs > 0 else 0))
     done = 0
 
     def step(message: str) -> None:
@@ -459,13 +474,25 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
                            "the RMS of the exact value); Gauss-Bonnet residual sum(K A) - 2 pi chi")
     step("curvature")
 
-    figures = _figures(main, sweep, sizes, cfg, optimal, h_fit)
+    # 7. finite elements of order 1-3: eigenvalue convergence
+    fem_tables: tuple[Table, ...] = ()
+    fem_figures: tuple[LineFigure, ...] = ()
+    fem_report = ""
+    if cfg.fem_max_dofs > 0:
+        fem_tables, fem_figures, fem_report = eigen_convergence(
+            ConvergenceConfig(eigenvalues=cfg.fem_eigenvalues, max_dofs=cfg.fem_max_dofs,
+                              coarser_reference=cfg.fem_coarser_reference), step=step)
+
+    figures = _figures(main, sweep, sizes, cfg, optimal, h_fit) + fem_figures
     tables = (errors, density, optimal, h_fit, convergence, eigen, geodesic, curv)
-    report = _report(main, sweep, sizes, cfg, tables, figures)
+    tables += fem_tables
+    report = _report(main, sweep, sizes, cfg, tables, figures, fem_report)
     params = {"n_points": cfg.n_points, "sizes": list(sizes), "h_factors": list(cfg.h_factors),
               "eig_points": cfg.eig_points, "geodesic_points": cfg.geodesic_points,
               "curvature_level": cfg.curvature_level, "cutoff": cfg.cutoff, "seed": cfg.seed, "quick": cfg.quick,
-              "density_kinds": list(cfg.density_kinds), "default_h_rule": [DEFAULT_H_FACTOR, DEFAULT_H_EXPONENT]}
+              "density_kinds": list(cfg.density_kinds), "default_h_rule": [DEFAULT_H_FACTOR, DEFAULT_H_EXPONENT],
+              "fem_eigenvalues": cfg.fem_eigenvalues, "fem_max_dofs": cfg.fem_max_dofs,
+              "fem_coarser_reference": cfg.fem_coarser_reference}
     return StudyResult("accuracy", tables, figures, report, params)
 
 
@@ -543,8 +570,8 @@ def _fmt(v: float) -> str:
 
 
 def _report(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErrors], sizes: Sequence[int],
-            cfg: AccuracyConfig, tables: tuple[Table, ...], figures: Sequence[object]) -> str:
-    errors, density, optimal, h_fit, convergence, eigen, geodesic, curv = tables
+            cfg: AccuracyConfig, tables: tuple[Table, ...], figures: Sequence[object], fem_report: str = "") -> str:
+    errors, density, optimal, h_fit, convergence, eigen, geodesic, curv = tables[:8]
     lines = ["# Accuracy of discrete Laplace–Beltrami operators on the sphere", ""]
     lines += [
         "Operators: `cotan` (mixed mass, Pinkall & Polthier 1993; Meyer et al. 2002), `heat` and `heat-voronoi` "
@@ -641,6 +668,8 @@ def _report(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
               "H = ½|Δx| (cotan Laplacian of the positions over the mixed area, sign from the normal), "
               "K = angle deficit over the mixed area; errors area-weighted and relative to the RMS of the exact value.",
               "", markdown_table(curv.header, curv.rows(), floats=".3g"), ""]
+    if fem_report:
+        lines += [fem_report]
     lines += ["## Tables", ""] + [f"- `{t.name}.csv`: {t.description}" for t in tables] + [""]
     return "\n".join(lines)
 

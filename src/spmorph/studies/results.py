@@ -92,9 +92,12 @@ class Series:
     x: FloatArray
     y: FloatArray
     marker: str = "o"
-    linestyle: str = "-"
+    linestyle: str | tuple[float, tuple[float, ...]] = "-"
+    """A matplotlib line style: a name, or ``(offset, (on, off, ...))`` dashes for more than four distinct ones."""
     drawstyle: str = "default"
     """matplotlib's drawstyle: ``"steps-mid"`` draws eigenvalue staircases."""
+    color: str | None = None
+    """A matplotlib colour (``"C3"``: the fourth of the cycle); ``None`` takes the next of the cycle."""
 
     def __post_init__(self) -> None:
         x, y = np.asarray(self.x, dtype=np.float64), np.asarray(self.y, dtype=np.float64)

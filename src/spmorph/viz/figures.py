@@ -29,14 +29,14 @@ def _line(spec: LineFigure, path: Path) -> None:
     ax = fig.add_subplot()
     for s in spec.series:
         ax.plot(s.x, s.y, marker=s.marker, markersize=4, linestyle=s.linestyle, drawstyle=s.drawstyle,
-                linewidth=1.2, label=s.label)
+                linewidth=1.2, label=s.label, **({"color": s.color} if s.color else {}))
     ax.set_xscale("log" if spec.logx else "linear")
     ax.set_yscale("log" if spec.logy else "linear")
     ax.set_xlabel(spec.xlabel)
     ax.set_ylabel(spec.ylabel)
     ax.grid(True, which="major", alpha=0.3)
     if any(s.label for s in spec.series):
-        ax.legend(fontsize="small")
+        ax.legend(fontsize="small", handlelength=3.5)  # long enough to tell the dash patterns apart
     _finish(fig, ax, spec.title, path)
 
 
