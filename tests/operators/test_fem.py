@@ -408,3 +408,21 @@ def test_inputs_are_not_modified_and_the_operator_records_its_options():
                                    "project": "project_to_sphere"}
     assert op.n_vertices == mesh.n_vertices and op.n == mesh.n_vertices + 2 * mesh.n_edges + mesh.n_faces
     assert "fem" in spmorph.operators.METHODS and "fem" in spmorph.operators.SOLVABLE_METHODS
+
+
+def test_cubic_element_maps_would_cap_p3_at_h4():
+    # isoparametric P3 (cubic maps): the surface's interpolation error, O(h⁴) in the integrals (Demlow 2009),
+    # dominates; the quartic maps that geometry="curved" uses for P3 keep h⁶ (icosphere levels 2 -> 3, λ_1..λ_8)
+    exact = shapes.sphere_spectrum(9)[1:]
+    rates = {}
+    for degree in (3, 4):
+        errs = []
+        for level in (2, 3):
+            space = fem.lagrange_space(shapes.icosphere(level), 3, project=SPHERE, map_degree=degree)
+            K, M = fem.fem_matrices(space)
+            lam = spmorph.eigs(spmorph.LaplaceOperator(K, M, "fem"), 9).eigenvalues[1:]
+            errs.append(np.max(np.abs(lam - exact) / exact))
+        rates[degree] = math.log2(errs[0] / errs[1])  # the mean edge halves from one level to the next
+    assert abs(rates[3] - 4.0) < 0.3 and abs(rates[4] - 6.0) < 0.3, rates
+    with pytest.raises(errors.OptionError, match="map_degree"):
+        fem.lagrange_space(shapes.icosphere(1), 3, map_degree=5)

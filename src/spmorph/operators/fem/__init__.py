@@ -5,12 +5,13 @@ builds the stiffness ``K_ab = ∫ ∇φ_a · ∇φ_b`` and the consistent mass
 ``M_ab = ∫ φ_a φ_b`` of the Lagrange space of degree ``order`` on each
 triangle (:mod:`.space` numbers the degrees of freedom: the vertices first,
 then the edge nodes, then the face nodes), integrated by Gaussian quadrature
-on each element (:mod:`.assembly`).  With ``geometry="curved"`` the elements
-are isoparametric: each triangle is mapped onto the degree-``order``
-interpolant of the surface, through nodes placed by ``project`` (exact for
-the analytic surfaces of :mod:`spmorph.shapes`) or on curved PN triangles
-estimated from the vertex normals; ``geometry="flat"`` keeps the mesh's
-triangles, which limits every order to ``O(h²)`` eigenvalue errors.  P1 is
+on each element (:mod:`.assembly`).  With ``geometry="curved"`` each
+triangle is mapped onto a polynomial interpolant of the surface through
+nodes placed by ``project`` (exact for the analytic surfaces of
+:mod:`spmorph.shapes`) or on curved PN triangles estimated from the vertex
+normals: of degree ``order`` for P1 and P2 (isoparametric), quartic for P3
+(:func:`.space.geometry_order` says why); ``geometry="flat"`` keeps the
+mesh's triangles, which limits every order to ``O(h²)`` eigenvalue errors.  P1 is
 the cotangent stiffness with the linear-FEM mass (``cotan`` with
 ``mass="fem"``).
 
@@ -102,7 +103,7 @@ def fem_operator(mesh: TriMesh, order: int = 2, *, geometry: str = "curved", pro
 
 @register_operator(
     "fem",
-    summary="Lagrange finite elements of order 1-3 (P1 = cotan with the FEM mass), isoparametric on curved triangles",
+    summary="Lagrange finite elements of order 1-3 on flat or curved triangles (P1 = cotan with the FEM mass)",
     reference="Reuter, Wolter & Peinecke 2006 (Shape-DNA with higher-order FEM); Dziuk 1988 (surface FEM); "
     "Demlow 2009 (isoparametric surface elements); Vlachos et al. 2001 (PN triangles)",
     options={

@@ -21,7 +21,6 @@ The global matrices share one CSR pattern per mesh and order, built once
 
 from __future__ import annotations
 
-import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -34,7 +33,7 @@ from ...geometry.measures import areas_and_longest
 from ...geometry.topology import LaplacianPattern, _sort_with_order, laplacian_pattern
 from ..cotan import DEGENERATE_RTOL
 from .reference import lagrange_element, triangle_rule
-from .space import LagrangeSpace
+from .space import LagrangeSpace, per_mesh
 
 __all__ = ["CURVED_RULE_EXTRA", "element_matrices", "assemble", "quadrature_degree", "local_pairs"]
 
@@ -83,6 +82,12 @@ def _products(p: int, points: FloatArray, weights: FloatArray, constant: bool) -
     return np.ascontiguousarray(np.concatenate([b11, b12, b22])), np.ascontiguousarray(bm), index.ravel()
 
 
+def _zero_area_faces(mesh: TriMesh) -> IntArray:
+    """Faces with ``A <= DEGENERATE_RTOL · l_max²``, as the cotangent operator counts them."""
+    areas, longest = areas_and_longest(np.asarray(mesh.edge_lengths))
+    return np.flatnonzero(areas <= DEGENERATE_RTOL * longest * longest)
+
+
 def _degenerate(space: LagrangeSpace, bad: IntArray, what: str) -> DegenerateFaceError:
     F = np.asarray(space.mesh.faces)
     return DegenerateFaceError(
@@ -107,8 +112,7 @@ def element_matrices(space: LagrangeSpace) -> tuple[FloatArray, FloatArray]:
     from threadpoolctl import threadpool_limits
 
     mesh = space.mesh
-    areas, longest = areas_and_longest(np.asarray(mesh.edge_lengths))
-    bad = np.flatnonzero(areas <= DEGENERATE_RTOL * longest * longest)
+    bad = per_mesh(mesh, "zero-area faces", lambda: _zero_area_faces(mesh))
     if bad.size:
         raise _degenerate(space, bad, "have zero area")
     constant = space.geometry_order == 1
@@ -166,9 +170,6 @@ class _Pattern:
     positions: IntArray  # (m, n²): where each face's local pair (a, b) goes in the CSR data
 
 
-_PATTERNS: weakref.WeakKeyDictionary[TriMesh, dict[int, _Pattern]] = weakref.WeakKeyDictionary()
-
-
 def _pattern(space: LagrangeSpace) -> _Pattern:
     """The CSR pattern of the order's matrices on this mesh and each face's positions in it; kept per mesh.
 
@@ -178,9 +179,10 @@ def _pattern(space: LagrangeSpace) -> _Pattern:
     on the graph whose edges are those pairs.  Order 1 reuses the mesh's own
     edges and pattern.
     """
-    cache = _PATTERNS.setdefault(space.mesh, {})
-    if space.order in cache:
-        return cache[space.order]
+    return per_mesh(space.mesh, ("pattern", space.order), lambda: _build_pattern(space))
+
+
+def _build_pattern(space: LagrangeSpace) -> _Pattern:
     fd = space.face_dofs
     m, n = fd.shape
     a, b = np.triu_indices(n, 1)
@@ -207,9 +209,7 @@ def _pattern(space: LagrangeSpace) -> _Pattern:
     positions[:, a, b] = np.where(forward, up, low)
     positions[:, b, a] = np.where(forward, low, up)
     positions[:, np.arange(n), np.arange(n)] = csr.diagonal[fd]
-    pattern = _Pattern(csr, positions.reshape(m, n * n))
-    cache[space.order] = pattern
-    return pattern
+    return _Pattern(csr, positions.reshape(m, n * n))
 
 
 def assemble(space: LagrangeSpace, local: FloatArray) -> sp.csr_array:

@@ -12,10 +12,11 @@ are numbered deterministically:
   for ``p = 3``), in the local order of :mod:`~spmorph.operators.fem.reference`.
 
 ``geometry="flat"`` places the nodes on the mesh's flat triangles (the
-element map is affine).  ``geometry="curved"`` places them on the surface and
-maps each reference triangle by the Lagrange interpolant of those nodes
-(isoparametric elements, Dziuk 1988; Demlow 2009): with ``project`` by that
-map of points to the surface, otherwise on curved PN triangles (Vlachos,
+element map is affine).  ``geometry="curved"`` maps each reference triangle
+by the Lagrange interpolant of nodes on the surface (isoparametric elements
+for P1 and P2, quartic maps for P3, see :func:`geometry_order`; Dziuk 1988;
+Demlow 2009): with ``project``, nodes placed by that map of points to the
+surface, otherwise on curved PN triangles (Vlachos,
 Peters, Boyd & Mitchell 2001) built from the mesh's vertex normals — a cubic
 Bézier patch per triangle whose edge curves depend only on the edge's two
 vertices and normals, so neighbouring triangles agree.
@@ -23,9 +24,11 @@ vertices and normals, so neighbouring triangles agree.
 
 from __future__ import annotations
 
+import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any
 
 import numpy as np
 
@@ -36,13 +39,28 @@ from ...geometry.curvature import vertex_normals
 from .reference import lagrange_element
 
 __all__ = ["GEOMETRIES", "Projection", "LagrangeSpace", "lagrange_space", "node_numbering", "node_positions",
-           "pn_points", "geometry_order"]
+           "pn_points", "geometry_order", "per_mesh"]
 
 GEOMETRIES: tuple[str, ...] = ("curved", "flat")
 #: A map of ``(k, 3)`` points to ``(k, 3)`` points on the surface (``spmorph.shapes`` has one per analytic surface).
 Projection = Callable[[FloatArray], FloatArray]
 #: The vertex normals of the PN-triangle surface estimate (see :func:`pn_points`).
 PN_NORMALS = "angle"
+
+
+_PER_MESH: weakref.WeakKeyDictionary[TriMesh, dict[object, Any]] = weakref.WeakKeyDictionary()
+
+
+def per_mesh(mesh: TriMesh, key: object, build: Callable[[], Any]) -> Any:
+    """``build()``, computed once per mesh and ``key`` and kept while the mesh lives (meshes are immutable).
+
+    What depends only on the connectivity (numberings, sparse patterns) or
+    on the mesh alone (vertex normals), as a ``TriMesh`` keeps its edges.
+    """
+    cache = _PER_MESH.setdefault(mesh, {})
+    if key not in cache:
+        cache[key] = build()
+    return cache[key]
 
 
 def geometry_order(order: int, geometry: str) -> int:
@@ -172,7 +190,7 @@ def node_positions(mesh: TriMesh, q: int, geometry: str = "flat", project: Proje
     interior = element.nodes[3 + 3 * (q - 1):]
     A, B = V[edges[:, 0]], V[edges[:, 1]]
     if geometry == "curved" and project is None and q > 1:
-        normals = vertex_normals(mesh, PN_NORMALS)
+        normals = per_mesh(mesh, ("normals", PN_NORMALS), lambda: vertex_normals(mesh, PN_NORMALS))
         Na, Nb = normals[edges[:, 0]], normals[edges[:, 1]]
         # the cubic Bézier edge curve of the PN triangles (pn_points on an edge), from the edge alone
         ab = (2.0 * A + B - np.einsum("ed,ed->e", B - A, Na)[:, None] * Na) / 3.0
@@ -245,7 +263,7 @@ class LagrangeSpace:
 
 
 def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
-                   project: Projection | None = None) -> LagrangeSpace:
+                   project: Projection | None = None, map_degree: int | None = None) -> LagrangeSpace:
     """The Lagrange space of ``order`` (1..3) on ``mesh``, with flat or curved element geometry.
 
     Parameters
@@ -260,6 +278,10 @@ def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
     project : callable, optional
         ``(k, 3)`` points to ``(k, 3)`` points on the surface; for analytic
         surfaces ``spmorph.shapes`` gives it (e.g. ``shapes.sphere_projection()``).
+    map_degree : int, optional
+        The degree (1..4) of the curved element maps instead of
+        :func:`geometry_order`'s, for studies (``3`` with ``order=3``: the
+        isoparametric P3 whose eigenvalues converge as ``h⁴`` only).
 
     Examples
     --------
@@ -278,8 +300,12 @@ def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
         raise OptionError(f"project must be a callable mapping (k, 3) points to the surface; got {type(project).__name__}")
     if mesh.n_faces == 0:
         raise ArrayShapeError("a finite-element space needs a mesh with at least one face")
-    face_dofs, n = node_numbering(mesh, order)
+    face_dofs, n = per_mesh(mesh, ("numbering", order), lambda: node_numbering(mesh, order))
     g = geometry_order(order, geometry)
-    geometry_nodes = face_dofs if g == order else node_numbering(mesh, g)[0]
+    if map_degree is not None and geometry == "curved":
+        if isinstance(map_degree, bool) or not isinstance(map_degree, int | np.integer) or not 1 <= map_degree <= 4:
+            raise OptionError(f"map_degree must be an integer in 1..4; got {map_degree!r}")
+        g = int(map_degree)
+    geometry_nodes = face_dofs if g == order else per_mesh(mesh, ("numbering", g), lambda: node_numbering(mesh, g))[0]
     positions = node_positions(mesh, g, geometry, project)
     return LagrangeSpace(mesh, order, geometry, g, face_dofs, n, geometry_nodes, positions, project is not None and g > 1)
