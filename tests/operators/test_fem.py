@@ -387,6 +387,12 @@ def test_bad_options_are_one_line_errors():
         laplacian(mesh, "fem", mass="fem")
 
 
+def test_vertices_in_no_face_are_named():
+    mesh = TriMesh([[0.0, 0, 0], [1, 0, 0], [0, 1, 0], [5, 5, 5]], [[0, 1, 2]])
+    with pytest.raises(errors.MeshError, match="1 \\(3\\) vertices are in no face"):
+        laplacian(mesh, "fem", order=2)
+
+
 def test_degenerate_and_folded_elements_are_named():
     V = np.array([[0.0, 0, 0], [1, 0, 0], [2, 0, 0], [0, 1, 0]])
     with pytest.raises(errors.DegenerateFaceError, match="1 \\(0\\) faces have zero area"):
@@ -426,3 +432,30 @@ def test_cubic_element_maps_would_cap_p3_at_h4():
     assert abs(rates[3] - 4.0) < 0.3 and abs(rates[4] - 6.0) < 0.3, rates
     with pytest.raises(errors.OptionError, match="map_degree"):
         fem.lagrange_space(shapes.icosphere(1), 3, map_degree=5)
+
+
+@pytest.mark.parametrize("order", [2, 3])
+def test_structured_pattern_equals_the_sorted_one(order):
+    from spmorph.operators.fem.pattern import sorted_pattern, structured_pattern
+
+    # closed, open, a torus, random points' hull and a non-manifold edge with three faces
+    V = np.array([[0, 0, 0], [1, 0, 0], [0, 1, 0], [0, -1, 0], [0, 0, 1.0]])
+    fin = TriMesh(V, [[0, 1, 2], [1, 0, 3], [0, 1, 4]])
+    for mesh in (shapes.icosphere(2), shapes.unit_square(3), shapes.torus(1, 0.4, n_major=10, n_minor=5),
+                 shapes.random_sphere(150, rng=3), fin):
+        space = fem.lagrange_space(mesh, order, geometry="flat")
+        a, b = sorted_pattern(space), structured_pattern(space)
+        assert b is not None
+        np.testing.assert_array_equal(a.indptr, b.indptr)
+        np.testing.assert_array_equal(a.indices, b.indices)
+        np.testing.assert_array_equal(a.positions, b.positions)
+
+
+def test_repeated_faces_fall_back_to_the_sorted_pattern():
+    from spmorph.operators.fem.pattern import structured_pattern
+
+    mesh = TriMesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0.5]], [[0, 1, 2], [0, 1, 2], [1, 3, 2]])
+    space = fem.lagrange_space(mesh, 2, geometry="flat")
+    assert structured_pattern(space) is None
+    L, M = laplacian(mesh, "fem", order=2, geometry="flat")  # still assembles, on the sorted pattern
+    assert abs(L @ np.ones(L.shape[0])).max() < 1e-12 and M.sum() == pytest.approx(2 * 0.5 + mesh.face_areas[2])

@@ -186,7 +186,8 @@ def eigen_convergence(config: ConvergenceConfig | None = None, *, step: Callable
                     continue
                 rel = np.abs(lam - reference) / reference
                 h = float(np.mean(mesh.unique_edge_lengths))
-                rows.append((surf.name, label, order, geometry, "exact" if projected else "estimated", j,
+                nodes = "exact" if projected else "PN estimate" if geometry == "curved" and order > 1 else "flat"
+                rows.append((surf.name, label, order, geometry, nodes, j,
                              mesh.n_vertices, n, h, float(rel.max()), float(rel.mean()), time.perf_counter() - t0))
                 dofs.append(n)
                 errs.append(float(rel.max()))
@@ -217,7 +218,8 @@ def eigen_convergence(config: ConvergenceConfig | None = None, *, step: Callable
                                               "n_vertices", "dofs", "mean_edge", "max_rel_error", "mean_rel_error",
                                               "seconds"), rows,
                         f"relative error of the first {k} non-zero eigenvalues of one element variant on one mesh "
-                        "(surface_nodes: exact = projected onto the surface, estimated = PN triangles)"),
+                        "(surface_nodes: exact = projected onto the surface, PN estimate = on the PN triangles, "
+                        "flat = on the mesh's triangles)"),
         Table.from_rows("eigen_rates", ("surface", "variant", "order", "geometry", "rate_h", "rate_dofs",
                                         "meshes_fitted", "finest_dofs", "finest_max_rel_error"), rate_rows,
                         "least-squares slope of log(max relative error) against log(mean edge length) (rate_h) and "

@@ -36,7 +36,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ...errors import OptionError, check_choice
+from ...errors import MeshError, OptionError, check_choice, describe_indices
 from ...geometry import TriMesh
 from .._registry import register_operator
 from ..base import LaplaceOperator
@@ -89,6 +89,10 @@ def fem_operator(mesh: TriMesh, order: int = 2, *, geometry: str = "curved", pro
         raise OptionError(f"order must be one of {', '.join(map(str, ORDERS))}; got {order!r}")
     check_choice("geometry", geometry, GEOMETRIES)
     check_choice("boundary", boundary, ("neumann", "dirichlet"))
+    lonely = np.flatnonzero(np.bincount(np.asarray(mesh.faces).ravel(), minlength=mesh.n_vertices) == 0)
+    if lonely.size:
+        raise MeshError(f"{describe_indices(lonely)} vertices are in no face, so the mass matrix is singular; drop "
+                        "them with spmorph.geometry.clean(mesh)", vertices=lonely)
     space = lagrange_space(mesh, int(order), geometry=geometry, project=project)
     dirichlet = None
     if boundary == "dirichlet":

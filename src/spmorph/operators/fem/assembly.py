@@ -16,12 +16,10 @@ order of the elements (Banerjee & Osborn 1990 on quadrature in eigenvalue
 problems).
 
 The global matrices share one CSR pattern per mesh and order, built once
-(one sort of the face-local index pairs) and kept while the mesh lives.
+(:mod:`spmorph.operators.fem.pattern`) and kept while the mesh lives.
 """
 
 from __future__ import annotations
-
-from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
@@ -30,8 +28,8 @@ from ..._typing import FloatArray, IntArray
 from ...errors import DegenerateFaceError, MeshError, describe_indices
 from ...geometry import TriMesh
 from ...geometry.measures import areas_and_longest
-from ...geometry.topology import LaplacianPattern, _sort_with_order, laplacian_pattern
 from ..cotan import DEGENERATE_RTOL
+from .pattern import pattern
 from .reference import lagrange_element, triangle_rule
 from .space import LagrangeSpace, per_mesh
 
@@ -162,62 +160,17 @@ def element_matrices(space: LagrangeSpace) -> tuple[FloatArray, FloatArray]:
     return K, M
 
 
-# -- the shared sparse pattern -------------------------------------------------
-
-@dataclass(frozen=True)
-class _Pattern:
-    csr: LaplacianPattern
-    positions: IntArray  # (m, n²): where each face's local pair (a, b) goes in the CSR data
-
-
-def _pattern(space: LagrangeSpace) -> _Pattern:
-    """The CSR pattern of the order's matrices on this mesh and each face's positions in it; kept per mesh.
-
-    The unique off-diagonal pairs of degrees of freedom come from one sort of
-    the face-local pairs; with them sorted, the pattern is the one of every
-    edge-based operator (:func:`spmorph.geometry.topology.laplacian_pattern`)
-    on the graph whose edges are those pairs.  Order 1 reuses the mesh's own
-    edges and pattern.
-    """
-    return per_mesh(space.mesh, ("pattern", space.order), lambda: _build_pattern(space))
-
-
-def _build_pattern(space: LagrangeSpace) -> _Pattern:
-    fd = space.face_dofs
-    m, n = fd.shape
-    a, b = np.triu_indices(n, 1)
-    if space.order == 1:
-        topo = space.mesh.edge_topology
-        csr = topo.laplacian_pattern
-        # corners (0, 1), (0, 2), (1, 2) are the edges opposite corners 2, 1, 0
-        ids = topo.face_edges[:, [2, 1, 0]]
-    else:
-        lo, hi = np.minimum(fd[:, a], fd[:, b]), np.maximum(fd[:, a], fd[:, b])
-        N = np.int64(space.n_dofs)
-        sorted_keys, order = _sort_with_order((lo * N + hi).ravel())
-        first = np.empty(sorted_keys.size, dtype=bool)
-        first[:1] = True
-        np.not_equal(sorted_keys[1:], sorted_keys[:-1], out=first[1:])
-        unique = sorted_keys[first]
-        ids = np.empty(sorted_keys.size, dtype=np.int64)
-        ids[order] = np.cumsum(first) - 1
-        ids = ids.reshape(m, -1)
-        csr = laplacian_pattern(np.stack([unique // N, unique % N], axis=1), space.n_dofs)
-    positions = np.empty((m, n, n), dtype=np.int64)
-    forward = fd[:, a] < fd[:, b]  # the pair (a, b) is in the upper triangle
-    up, low = csr.upper[ids], csr.lower[ids]
-    positions[:, a, b] = np.where(forward, up, low)
-    positions[:, b, a] = np.where(forward, low, up)
-    positions[:, np.arange(n), np.arange(n)] = csr.diagonal[fd]
-    return _Pattern(csr, positions.reshape(m, n * n))
-
-
 def assemble(space: LagrangeSpace, local: FloatArray) -> sp.csr_array:
-    """The global matrix from element matrices ``(m, n²)`` (of :func:`element_matrices`)."""
-    p = _pattern(space)
-    data = np.bincount(p.positions.ravel(), weights=local.ravel(), minlength=p.csr.indices.size)
-    n = p.csr.indptr.size - 1
-    A = sp.csr_array((data, p.csr.indices, p.csr.indptr), shape=(n, n))
+    """The global matrix from element matrices ``(m, n²)`` (of :func:`element_matrices`).
+
+    One scatter-add of every face's matrix into the data of the shared CSR
+    pattern (:func:`spmorph.operators.fem.pattern.pattern`), face by face so
+    that each face's entries land close together.
+    """
+    p = pattern(space)
+    data = np.bincount(p.positions.ravel(), weights=local.ravel(), minlength=p.indices.size)
+    n = p.indptr.size - 1
+    A = sp.csr_array((data, p.indices, p.indptr), shape=(n, n))
     A.has_sorted_indices = True
     A.has_canonical_format = True
     return A
