@@ -26,7 +26,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..._typing import IntArray
-from ...geometry.topology import _sort_with_order, laplacian_pattern
+from ...geometry.topology import laplacian_pattern
 from .space import LagrangeSpace, per_mesh
 
 __all__ = ["Pattern", "pattern", "sorted_pattern", "structured_pattern"]
@@ -60,13 +60,8 @@ def sorted_pattern(space: LagrangeSpace) -> Pattern:
     else:
         lo, hi = np.minimum(fd[:, a], fd[:, b]), np.maximum(fd[:, a], fd[:, b])
         N = np.int64(space.n_dofs)
-        sorted_keys, order = _sort_with_order((lo * N + hi).ravel())
-        first = np.empty(sorted_keys.size, dtype=bool)
-        first[:1] = True
-        np.not_equal(sorted_keys[1:], sorted_keys[:-1], out=first[1:])
-        unique = sorted_keys[first]
-        ids = np.empty(sorted_keys.size, dtype=np.int64)
-        ids[order] = np.cumsum(first) - 1
+        # the fallback for unusual meshes, so clarity over speed: numpy's unique
+        unique, ids = np.unique((lo * N + hi).ravel(), return_inverse=True)
         ids = ids.reshape(m, -1)
         csr = laplacian_pattern(np.stack([unique // N, unique % N], axis=1), space.n_dofs)
     positions = np.empty((m, n, n), dtype=np.int64)
