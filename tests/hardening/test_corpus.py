@@ -121,13 +121,19 @@ def _operator_ok(mesh: TriMesh):  # noqa: ANN202
     x = np.asarray(mesh.vertices)
 
     def check(op) -> None:  # noqa: ANN001
+        f = x
         if getattr(op, "stiffness", None) is not None:
             L, M = op
             _finite(L, M)
-            assert L.shape == M.shape == (mesh.n_vertices, mesh.n_vertices)
+            n = L.shape[0]
+            assert M.shape == (n, n)
+            # one unknown per vertex, or (higher-order elements) the vertices first, then more
+            assert n == mesh.n_vertices or (op.n_vertices == mesh.n_vertices and n > mesh.n_vertices)
             scale = max(abs(L).max(), 1e-300)
             assert abs(L - L.T).max() <= 1e-10 * scale  # symmetric (the convention)
-        y = op.apply(x)
+            if n != mesh.n_vertices:
+                f = np.ones((n, 3))
+        y = op.apply(f)
         _finite(y)
 
     return check

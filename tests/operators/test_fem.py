@@ -459,3 +459,56 @@ def test_repeated_faces_fall_back_to_the_sorted_pattern():
     assert structured_pattern(space) is None
     L, M = laplacian(mesh, "fem", order=2, geometry="flat")  # still assembles, on the sorted pattern
     assert abs(L @ np.ones(L.shape[0])).max() < 1e-12 and M.sum() == pytest.approx(2 * 0.5 + mesh.face_areas[2])
+
+
+def test_pn_edge_nodes_lie_on_both_faces_patches():
+    # the edge curve of a PN triangle depends only on the edge: both faces of an edge agree on its nodes
+    from spmorph.geometry import vertex_normals
+
+    mesh = shapes.torus(1.0, 0.4, n_major=12, n_minor=6)
+    space = fem.lagrange_space(mesh, 3)
+    X = space.dof_positions
+    P, N = np.asarray(mesh.vertices)[mesh.faces], vertex_normals(mesh, "angle")[mesh.faces]
+    local = lagrange_element(3).nodes
+    on_patch = fem.pn_points(P, N, local[:9])  # (m, 9, 3): corners and edge nodes of every face's patch
+    np.testing.assert_allclose(on_patch, X[space.face_dofs[:, :9]], atol=1e-14)
+
+
+def _spike() -> TriMesh:
+    g = shapes.grid(4, 4)
+    P = np.array(g.vertices)
+    P[np.argmin(np.linalg.norm(P[:, :2] - 0.5, axis=1)), 2] = 2.0  # a spike twice as tall as the square
+    return TriMesh(P, g.faces)
+
+
+def test_faces_the_pn_estimate_would_fold_are_kept_flat():
+    from spmorph.operators.fem.assembly import element_matrices_and_folds, fem_matrices_flattening_folds
+
+    mesh = _spike()
+    folded = element_matrices_and_folds(fem.lagrange_space(mesh, 2))[2]
+    assert folded.size > 0  # the PN patches around the spike turn over
+    L, M, space = fem_matrices_flattening_folds(fem.lagrange_space(mesh, 2))
+    assert set(folded.tolist()) <= set(space.flat_faces.tolist())
+    assert element_matrices_and_folds(space)[2].size == 0
+    # the kept-flat faces' edge nodes are the straight edges' midpoints
+    e = np.unique(mesh.edge_topology.face_edges[space.flat_faces])
+    P = np.asarray(mesh.vertices)
+    np.testing.assert_allclose(space.dof_positions[mesh.n_vertices + e], P[mesh.edges[e]].mean(axis=1), atol=1e-15)
+    assert np.abs(L @ np.ones(L.shape[0])).max() < 1e-12 * abs(L).max()
+    op = laplacian(mesh, "fem", order=2)  # the default does the same
+    assert abs(op.stiffness - L).max() == 0.0
+    # with a projection given, a fold is the user's geometry: an error, not a silent fix
+    with pytest.raises(errors.DegenerateFaceError, match="fold over"):
+        laplacian(mesh, "fem", order=2, project=lambda p: p + np.array([0, 0, 1.0]) * (p[:, :1] * 40))
+
+
+def test_scan_spectrum_on_the_estimated_surface(shared_data):
+    # the ICT face (9,409 vertices, creases and slivers): P2 on the PN estimate builds (with a few faces
+    # kept flat) and its first area-normalized eigenvalues are within 1 % of the linear FEM's
+    face = spmorph.datasets.load("ict_face")
+    p2 = spmorph.eigs(laplacian(face, "fem", order=2), 6)
+    p1 = spmorph.eigs(laplacian(face, "cotan", mass="fem"), 6)
+    np.testing.assert_allclose(p2.normalized("area")[1:], p1.normalized("area")[1:], rtol=1e-2)
+    # on the same flat triangles P1 ⊂ P2 with the same forms, so by min-max every P2 eigenvalue is lower
+    flat = spmorph.eigs(laplacian(face, "fem", order=2, geometry="flat"), 6)
+    assert np.all(flat.eigenvalues[1:] <= p1.eigenvalues[1:] * (1 + 1e-10))

@@ -165,7 +165,7 @@ def test_libigl_sign_and_unpacking(tetrahedron):
 
 
 def test_closed_vocabularies_list_valid_names(tetrahedron):
-    with pytest.raises(errors.OptionError, match="'cotan', 'kirchhoff', 'tutte'"):
+    with pytest.raises(errors.OptionError, match="'cotan', 'fem', 'kirchhoff', 'tutte'"):
         laplacian(tetrahedron, "cot")
     with pytest.raises(errors.OptionError, match="'mixed'"):
         laplacian(tetrahedron, mass="area")

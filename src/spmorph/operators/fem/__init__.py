@@ -34,19 +34,23 @@ Analysis 47(2), 805–827, 2009 (isoparametric surface elements).
 
 from __future__ import annotations
 
+import logging
+
 import numpy as np
 
 from ...errors import MeshError, OptionError, check_choice, describe_indices
 from ...geometry import TriMesh
 from .._registry import register_operator
 from ..base import LaplaceOperator
-from .assembly import element_matrices, fem_matrices, quadrature_degree
+from .assembly import element_matrices, fem_matrices, fem_matrices_flattening_folds, quadrature_degree
 from .reference import TriangleRule, lagrange_element, triangle_rule
 from .space import GEOMETRIES, LagrangeSpace, Projection, lagrange_space, node_numbering, pn_points
 
 __all__ = ["ORDERS", "GEOMETRIES", "fem_operator", "lagrange_space", "LagrangeSpace", "Projection",
            "fem_matrices", "element_matrices", "quadrature_degree", "node_numbering", "pn_points",
            "lagrange_element", "triangle_rule", "TriangleRule"]
+
+log = logging.getLogger(__name__)
 
 #: The element orders ``laplacian(mesh, "fem", order=...)`` accepts.
 ORDERS: tuple[int, ...] = (1, 2, 3)
@@ -66,7 +70,9 @@ def fem_operator(mesh: TriMesh, order: int = 2, *, geometry: str = "curved", pro
     project : callable, optional
         Maps ``(k, 3)`` points to the surface (``spmorph.shapes.sphere_projection()``,
         ``torus_projection``, ``ellipsoid_projection``); without it a curved
-        geometry is estimated from the mesh (PN triangles).
+        geometry is estimated from the mesh (PN triangles), and the few
+        faces it would fold over (at creases and slivers of scans) are kept
+        flat (:func:`~spmorph.operators.fem.assembly.fem_matrices_flattening_folds`).
     boundary : {"neumann", "dirichlet"}
         ``"dirichlet"`` holds every degree of freedom on the boundary (the
         boundary vertices and the nodes of boundary edges) at zero.
@@ -99,7 +105,12 @@ def fem_operator(mesh: TriMesh, order: int = 2, *, geometry: str = "curved", pro
         dirichlet = space.boundary_dofs
         if dirichlet.size == 0:
             raise OptionError("boundary='dirichlet' needs a mesh with a boundary; this one is closed")
-    K, M = fem_matrices(space)
+    if geometry == "curved" and project is None and order > 1:
+        K, M, space = fem_matrices_flattening_folds(space)
+        if space.flat_faces.size:
+            log.info("fem: %d faces kept flat where the PN estimate would fold them", space.flat_faces.size)
+    else:
+        K, M = fem_matrices(space)
     params = {"order": int(order), "geometry": geometry, "boundary": boundary,
               "project": None if project is None else getattr(project, "__name__", type(project).__name__)}
     return LaplaceOperator(K, M, "fem", params, dirichlet=dirichlet, n_vertices=mesh.n_vertices)

@@ -33,7 +33,8 @@ from .pattern import pattern
 from .reference import lagrange_element, triangle_rule
 from .space import LagrangeSpace, per_mesh
 
-__all__ = ["CURVED_RULE_EXTRA", "element_matrices", "assemble", "quadrature_degree", "local_pairs"]
+__all__ = ["CURVED_RULE_EXTRA", "element_matrices", "element_matrices_and_folds", "folded_error", "assemble",
+           "fem_matrices", "quadrature_degree", "local_pairs"]
 
 #: Extra degree of the quadrature on curved elements beyond the ``2p`` that is exact on flat ones.
 CURVED_RULE_EXTRA = 0
@@ -107,6 +108,20 @@ def element_matrices(space: LagrangeSpace) -> tuple[FloatArray, FloatArray]:
         at a quadrature point (a folded element: the mesh is too coarse for
         the surface's curvature).
     """
+    K, M, folded = element_matrices_and_folds(space)
+    if folded.size:
+        raise folded_error(space, folded)
+    return K, M
+
+
+def folded_error(space: LagrangeSpace, faces: IntArray) -> DegenerateFaceError:
+    """The error for elements that fold over on the curved geometry."""
+    return _degenerate(space, faces, "fold over on the curved geometry (the area element vanishes or turns "
+                       "against the face normal)")
+
+
+def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatArray, IntArray]:
+    """As :func:`element_matrices`, with the faces that fold over returned instead of raised (their rows unset)."""
     from threadpoolctl import threadpool_limits
 
     mesh = space.mesh
@@ -154,10 +169,7 @@ def element_matrices(space: LagrangeSpace) -> tuple[FloatArray, FloatArray]:
             np.multiply(g11, inv, out=factors[:, 2 * q:])
             np.take(factors @ stiff, expand, axis=1, out=K[lo:hi])
             np.take(root @ mass, expand, axis=1, out=M[lo:hi])
-    if folded:
-        raise _degenerate(space, np.concatenate(folded), "fold over on the curved geometry (the area element "
-                          "vanishes or turns against the face normal)")
-    return K, M
+    return K, M, np.concatenate(folded) if folded else np.empty(0, dtype=np.int64)
 
 
 def assemble(space: LagrangeSpace, local: FloatArray) -> sp.csr_array:
@@ -179,6 +191,39 @@ def assemble(space: LagrangeSpace, local: FloatArray) -> sp.csr_array:
 def fem_matrices(space: LagrangeSpace) -> tuple[sp.csr_array, sp.csr_array]:
     """The stiffness and mass matrices of ``space``."""
     K, M = element_matrices(space)
+    return _checked(K, M, space)
+
+
+def _checked(K: FloatArray, M: FloatArray, space: LagrangeSpace) -> tuple[sp.csr_array, sp.csr_array]:
     if not np.all(np.isfinite(K)) or not np.all(np.isfinite(M)):
         raise MeshError("the element matrices are not finite; the mesh or the projected geometry is degenerate")
     return assemble(space, K), assemble(space, M)
+
+
+#: Rounds of flattening folded elements of the PN estimate before giving up.
+FLATTENING_ROUNDS = 4
+
+
+def fem_matrices_flattening_folds(space: LagrangeSpace) -> tuple[sp.csr_array, sp.csr_array, LagrangeSpace]:
+    """Stiffness and mass on the PN estimate, with the elements it would fold kept flat.
+
+    Where the estimated surface folds an element over (a crease, a sliver
+    triangle, a poorly estimated normal), that face's edge and interior
+    nodes go back to the flat triangle — its neighbours then share a
+    straight edge with it — and the matrices are recomputed, for at most
+    :data:`FLATTENING_ROUNDS` rounds.  Returns the matrices and the space
+    used (its ``flat_faces`` lists the faces kept flat).
+    """
+    from .space import lagrange_space
+
+    K, M, folded = element_matrices_and_folds(space)
+    flat = space.flat_faces
+    for _ in range(FLATTENING_ROUNDS):
+        if not folded.size:
+            break
+        flat = np.union1d(flat, folded)
+        space = lagrange_space(space.mesh, space.order, geometry=space.geometry, flat_faces=flat)
+        K, M, folded = element_matrices_and_folds(space)
+    if folded.size:
+        raise folded_error(space, folded)
+    return (*_checked(K, M, space), space)

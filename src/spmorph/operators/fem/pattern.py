@@ -26,7 +26,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..._typing import IntArray
-from ...geometry.topology import laplacian_pattern
+from ...geometry.topology import _sort_with_order, laplacian_pattern
 from .space import LagrangeSpace, per_mesh
 
 __all__ = ["Pattern", "pattern", "sorted_pattern", "structured_pattern"]
@@ -74,8 +74,8 @@ def sorted_pattern(space: LagrangeSpace) -> Pattern:
 
 
 def _ranks(keys: IntArray, n_groups: int) -> tuple[IntArray, IntArray]:
-    """Rank of each entry among the entries of its group (stable), and the group sizes."""
-    order = np.argsort(keys, kind="stable")
+    """A distinct slot ``0 .. size−1`` for each entry within its group (the stable rank), and the group sizes."""
+    _, order = _sort_with_order(keys)
     counts = np.bincount(keys, minlength=n_groups)
     starts = np.cumsum(counts) - counts
     rank = np.empty(keys.size, dtype=np.int64)

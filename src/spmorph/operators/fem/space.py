@@ -71,9 +71,9 @@ def geometry_order(order: int, geometry: str) -> int:
     elements caps the eigenvalue error at ``O(h⁴)`` instead of the ``O(h⁶)``
     of the elements themselves; even degrees gain an order in the integrals
     (their interpolation errors cancel over each element, as Simpson's rule
-    does), so quartic maps restore ``O(h⁶)``.  Measured on the unit sphere:
-    P3 with cubic maps converges as ``h^4.0`` over icosphere levels 4 to 5,
-    with quartic maps as ``h^6.0`` (docs/fem.md).
+    does), so quartic maps restore ``O(h⁶)``.  Measured on the unit sphere
+    (first 8 non-zero eigenvalues, icosphere levels 2 to 3): P3 with cubic
+    maps converges as ``h^3.98``, with quartic maps as ``h^5.98`` (docs/fem.md).
     """
     if geometry == "flat":
         return 1
@@ -111,6 +111,12 @@ def node_numbering(mesh: TriMesh, q: int) -> tuple[IntArray, int]:
     return np.ascontiguousarray(np.concatenate(cols, axis=1)), V + k * E + n_int * m
 
 
+def _edge_control_point(Pi: FloatArray, Pj: FloatArray, Ni: FloatArray) -> FloatArray:
+    """The PN edge control point near ``P_i`` towards ``P_j``: ``(2 P_i + P_j − ((P_j − P_i)·N_i) N_i) / 3``."""
+    w = np.einsum("fd,fd->f", Pj - Pi, Ni)
+    return (2.0 * Pi + Pj - w[:, None] * Ni) / 3.0
+
+
 def _bezier_control_points(P: FloatArray, N: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Edge control points ``b[:, i, j]`` (near corner i towards j) and the centre ``b111`` of PN triangles."""
     m = P.shape[0]
@@ -118,8 +124,7 @@ def _bezier_control_points(P: FloatArray, N: FloatArray) -> tuple[FloatArray, Fl
     for i in range(3):
         for j in range(3):
             if i != j:
-                w = np.einsum("fd,fd->f", P[:, j] - P[:, i], N[:, i])
-                b[:, i, j] = (2.0 * P[:, i] + P[:, j] - w[:, None] * N[:, i]) / 3.0
+                b[:, i, j] = _edge_control_point(P[:, i], P[:, j], N[:, i])
     E = sum(b[:, i, j] for i in range(3) for j in range(3) if i != j) / 6.0
     centre = E + (E - P.mean(axis=1)) / 2.0
     return b, centre
@@ -173,14 +178,16 @@ def _checked_projection(project: Projection, points: FloatArray) -> FloatArray:
     return out
 
 
-def node_positions(mesh: TriMesh, q: int, geometry: str = "flat", project: Projection | None = None) -> FloatArray:
+def node_positions(mesh: TriMesh, q: int, geometry: str = "flat", project: Projection | None = None, *,
+                   flat_faces: IntArray | None = None) -> FloatArray:
     """``(n_nodes, 3)``: the nodes of the degree-``q`` lattice (numbered as :func:`node_numbering`) on the geometry.
 
     Vertices stay where they are; edge and face nodes lie on the flat
     triangles (``"flat"``), or for ``"curved"`` are mapped onto the surface
     by ``project``, or lie on the PN triangles of the vertex normals
     (:func:`pn_points`, whose edge curves depend on the edge alone, so each
-    edge node is computed once for both of its faces).
+    edge node is computed once for both of its faces).  ``flat_faces`` keep
+    the PN estimate's nodes on their edges and inside them flat.
     """
     V = np.asarray(mesh.vertices)
     F = np.asarray(mesh.faces)
@@ -193,12 +200,16 @@ def node_positions(mesh: TriMesh, q: int, geometry: str = "flat", project: Proje
         normals = per_mesh(mesh, ("normals", PN_NORMALS), lambda: vertex_normals(mesh, PN_NORMALS))
         Na, Nb = normals[edges[:, 0]], normals[edges[:, 1]]
         # the cubic Bézier edge curve of the PN triangles (pn_points on an edge), from the edge alone
-        ab = (2.0 * A + B - np.einsum("ed,ed->e", B - A, Na)[:, None] * Na) / 3.0
-        ba = (2.0 * B + A - np.einsum("ed,ed->e", A - B, Nb)[:, None] * Nb) / 3.0
+        ab, ba = _edge_control_point(A, B, Na), _edge_control_point(B, A, Nb)
         s = 1.0 - t
         on_edges = (np.multiply.outer(s**3, A) + np.multiply.outer(3 * s * s * t, ab)
                     + np.multiply.outer(3 * s * t * t, ba) + np.multiply.outer(t**3, B)).transpose(1, 0, 2)
         inside = pn_points(V[F], normals[F], interior) if interior.size else np.empty((0, 3))
+        if flat_faces is not None and flat_faces.size:
+            e = np.unique(mesh.edge_topology.face_edges[flat_faces])
+            on_edges[e] = A[e, None, :] * (1.0 - t)[None, :, None] + B[e, None, :] * t[None, :, None]
+            if interior.size:
+                inside[flat_faces] = np.einsum("kc,fcd->fkd", interior, V[F[flat_faces]])
     else:
         on_edges = A[:, None, :] * (1.0 - t)[None, :, None] + B[:, None, :] * t[None, :, None]
         inside = np.einsum("kc,fcd->fkd", interior, V[F]) if interior.size else np.empty((0, 3))
@@ -232,6 +243,8 @@ class LagrangeSpace:
     geometry_nodes: IntArray
     geometry_positions: FloatArray
     projected: bool
+    flat_faces: IntArray
+    """Faces kept flat on the PN estimate (where it would fold them over); usually none."""
 
     @property
     def n_vertices(self) -> int:
@@ -263,7 +276,8 @@ class LagrangeSpace:
 
 
 def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
-                   project: Projection | None = None, map_degree: int | None = None) -> LagrangeSpace:
+                   project: Projection | None = None, map_degree: int | None = None,
+                   flat_faces: IntArray | None = None) -> LagrangeSpace:
     """The Lagrange space of ``order`` (1..3) on ``mesh``, with flat or curved element geometry.
 
     Parameters
@@ -282,6 +296,10 @@ def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
         The degree (1..4) of the curved element maps instead of
         :func:`geometry_order`'s, for studies (``3`` with ``order=3``: the
         isoparametric P3 whose eigenvalues converge as ``h⁴`` only).
+    flat_faces : (j,) array of int, optional
+        Faces whose edges and interior keep flat nodes on the PN estimate
+        (where it would fold an element over; see
+        :func:`spmorph.operators.fem.fem_operator`).
 
     Examples
     --------
@@ -307,5 +325,7 @@ def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
             raise OptionError(f"map_degree must be an integer in 1..4; got {map_degree!r}")
         g = int(map_degree)
     geometry_nodes = face_dofs if g == order else per_mesh(mesh, ("numbering", g), lambda: node_numbering(mesh, g))[0]
-    positions = node_positions(mesh, g, geometry, project)
-    return LagrangeSpace(mesh, order, geometry, g, face_dofs, n, geometry_nodes, positions, project is not None and g > 1)
+    flat = None if flat_faces is None else np.asarray(flat_faces, dtype=np.int64)
+    positions = node_positions(mesh, g, geometry, project, flat_faces=flat)
+    return LagrangeSpace(mesh, order, geometry, g, face_dofs, n, geometry_nodes, positions, project is not None and g > 1,
+                         np.empty(0, dtype=np.int64) if flat is None else flat)
