@@ -230,7 +230,7 @@ def test_degrees_of_freedom_are_vertices_then_edges_then_faces():
 @pytest.mark.parametrize("geometry,project", [("flat", None), ("curved", None), ("curved", SPHERE)],
                          ids=["flat", "pn", "projected"])
 def test_symmetric_constants_in_the_null_space_positive_mass(order, geometry, project):
-    mesh = shapes.icosphere(2)
+    mesh = shapes.icosphere(1)
     L, M = laplacian(mesh, "fem", order=order, geometry=geometry, project=project)
     assert abs(L - L.T).max() <= 1e-14 * abs(L).max()
     assert abs(M - M.T).max() == 0.0
