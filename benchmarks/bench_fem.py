@@ -8,8 +8,10 @@ Targets (issue: higher-order FEM):
   (assembly + eigs, same run);
 * assembly of P2 on the 163,842-vertex icosphere within 3x the P1 assembly.
 
-Each case runs in a fresh process (``_harness.child``); times are the best of
-``--repeat``.
+Each case runs in a fresh process; times are the best of ``--repeat``, as
+wall-clock seconds and as CPU seconds of the process (the latter less
+disturbed by other jobs on a shared machine, though memory-bandwidth
+contention still inflates it).
 
     python benchmarks/bench_fem.py [--repeat 3] [--only NAME]
 """
@@ -19,11 +21,13 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import resource
 import subprocess
 import sys
+import time
 
 import numpy as np
-from _harness import child, icosphere_arrays, machine, versions
+from _harness import _rss_mb, icosphere_arrays, machine, versions
 
 
 def _error(spec) -> str:
@@ -88,6 +92,20 @@ GROUPS = {"eigenvalues (assembly + eigs, k = 50)": EIGS, "assembly on the 163,84
 CASES = {name: (lambda size, f=f: f()) for group in GROUPS.values() for name, f in group.items()}
 
 
+def child(name: str, repeat: int) -> None:
+    fn = CASES[name]("")
+    before = _rss_mb()
+    wall, cpu = [], []
+    note = ""
+    for _ in range(repeat):
+        t, c = time.perf_counter(), time.process_time()
+        note = fn()
+        wall.append(time.perf_counter() - t)
+        cpu.append(time.process_time() - c)
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
+    print(json.dumps({"seconds": min(wall), "cpu": min(cpu), "peak_mb": peak - before, "note": note}))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--case")
@@ -96,7 +114,7 @@ def main() -> None:
     parser.add_argument("--only", action="append", help="run only cases whose name contains this")
     args = parser.parse_args()
     if args.case:
-        child(CASES, args.case, "", args.repeat)
+        child(args.case, args.repeat)
         return
     print(f"# {__doc__.splitlines()[0]}\n# machine: {machine()}\n# versions: "
           f"{versions('numpy', 'scipy', 'cholespy', 'threadpoolctl')}\n# load before: {os.getloadavg()}")
@@ -113,10 +131,12 @@ def main() -> None:
             results[name] = json.loads(proc.stdout.strip().splitlines()[-1])
         if not results:
             continue
-        first = next(iter(results.values()))["seconds"]
-        print(f"\n## {title}\n| case | seconds | x first row | peak MB above start | note |\n|---|---|---|---|---|")
+        first = next(iter(results.values()))
+        print(f"\n## {title}\n| case | wall s | x first | CPU s | x first | peak MB above start | note |\n"
+              "|---|---|---|---|---|---|---|")
         for name, r in results.items():
-            print(f"| {name} | {r['seconds']:.3f} | {r['seconds'] / first:.2f} | {r['peak_mb']:.0f} | {r['note']} |")
+            print(f"| {name} | {r['seconds']:.3f} | {r['seconds'] / first['seconds']:.2f} | {r['cpu']:.3f} | "
+                  f"{r['cpu'] / first['cpu']:.2f} | {r['peak_mb']:.0f} | {r['note']} |")
         sys.stdout.flush()
     print(f"\n# load after: {os.getloadavg()}")
 

@@ -121,7 +121,7 @@ def folded_error(space: LagrangeSpace, faces: IntArray) -> DegenerateFaceError:
 
 
 def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatArray, IntArray]:
-    """As :func:`element_matrices`, with the faces that fold over returned instead of raised (their rows unset)."""
+    """As :func:`element_matrices`, with the faces that fold over returned instead of raised (their rows meaningless)."""
     from threadpoolctl import threadpool_limits
 
     mesh = space.mesh
@@ -161,14 +161,16 @@ def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatA
                 fold = np.flatnonzero((orient <= DEGENERATE_RTOL * root).any(axis=1))
                 if fold.size:
                     folded.append(lo + fold)
-                    continue
             inv = 1.0 / root
             factors = np.empty((hi - lo, 3 * q))  # G⁻¹ √det G = adj(G) / √det G
             np.multiply(g22, inv, out=factors[:, :q])
             np.multiply(g12, -inv, out=factors[:, q:2 * q])
             np.multiply(g11, inv, out=factors[:, 2 * q:])
-            np.take(factors @ stiff, expand, axis=1, out=K[lo:hi])
-            np.take(root @ mass, expand, axis=1, out=M[lo:hi])
+            if not (np.isfinite(factors).all() and np.isfinite(root).all()):
+                raise MeshError("the element matrices are not finite: the mesh or the projected geometry has "
+                                f"non-finite coordinates near faces {lo}..{hi - 1}")
+            K[lo:hi] = np.take(factors @ stiff, expand, axis=1)  # (take with out= is several times slower)
+            M[lo:hi] = np.take(root @ mass, expand, axis=1)
     return K, M, np.concatenate(folded) if folded else np.empty(0, dtype=np.int64)
 
 
@@ -191,13 +193,10 @@ def assemble(space: LagrangeSpace, local: FloatArray) -> sp.csr_array:
 def fem_matrices(space: LagrangeSpace) -> tuple[sp.csr_array, sp.csr_array]:
     """The stiffness and mass matrices of ``space``."""
     K, M = element_matrices(space)
-    return _checked(K, M, space)
-
-
-def _checked(K: FloatArray, M: FloatArray, space: LagrangeSpace) -> tuple[sp.csr_array, sp.csr_array]:
-    if not np.all(np.isfinite(K)) or not np.all(np.isfinite(M)):
-        raise MeshError("the element matrices are not finite; the mesh or the projected geometry is degenerate")
     return assemble(space, K), assemble(space, M)
+
+
+
 
 
 #: Rounds of flattening folded elements of the PN estimate before giving up.
@@ -226,4 +225,4 @@ def fem_matrices_flattening_folds(space: LagrangeSpace) -> tuple[sp.csr_array, s
         K, M, folded = element_matrices_and_folds(space)
     if folded.size:
         raise folded_error(space, folded)
-    return (*_checked(K, M, space), space)
+    return assemble(space, K), assemble(space, M), space
