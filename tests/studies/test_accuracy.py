@@ -104,7 +104,9 @@ def test_cli_quick_end_to_end(tmp_path, capsys):
     assert main(["study", "accuracy", "--quick", "--out", str(out)]) == 0
     assert "wrote" in capsys.readouterr().err
     for name in ("report.md", "errors.csv", "density.csv", "curvature.csv", "eigenvalues.csv", "geodesic.csv",
-                 "error_maps.png", "error_vs_h_random.png", "optimal_h.png", "parameters.json"):
+                 "error_maps.png", "error_vs_h_random.png", "optimal_h.png", "parameters.json",
+                 "eigen_convergence.csv", "eigen_rates.csv", "eigen_reference.csv", "eigen_convergence_sphere.png",
+                 "eigen_convergence_torus.png", "eigen_convergence_ellipsoid.png"):
         assert (out / name).stat().st_size > 0, name
     with open(out / "errors.csv") as f:
         rows = list(csv.DictReader(f))
