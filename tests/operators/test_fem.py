@@ -512,3 +512,9 @@ def test_scan_spectrum_on_the_estimated_surface(shared_data):
     # on the same flat triangles P1 ⊂ P2 with the same forms, so by min-max every P2 eigenvalue is lower
     flat = spmorph.eigs(laplacian(face, "fem", order=2, geometry="flat"), 6)
     assert np.all(flat.eigenvalues[1:] <= p1.eigenvalues[1:] * (1 + 1e-10))
+
+
+def test_memory_limit_is_checked_before_assembly(monkeypatch):
+    monkeypatch.setenv("SPMORPH_MAX_BYTES", "100000")
+    with pytest.raises(errors.ResourceLimitError, match="the P3 element matrices of 1280 faces"):
+        laplacian(shapes.icosphere(3), "fem", order=3)

@@ -24,6 +24,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
+from ..._limits import check_allocation
 from ..._typing import FloatArray, IntArray
 from ...errors import DegenerateFaceError, MeshError, describe_indices
 from ...geometry import TriMesh
@@ -125,6 +126,10 @@ def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatA
     from threadpoolctl import threadpool_limits
 
     mesh = space.mesh
+    n_loc = space.face_dofs.shape[1]
+    # the element matrices, the pattern's positions and the assembled data: about four (m, n²) arrays
+    check_allocation(f"the P{space.order} element matrices of {mesh.n_faces} faces", 4.0 * mesh.n_faces * n_loc**2 * 8,
+                     hint="use a lower order or a coarser mesh")
     bad = per_mesh(mesh, "zero-area faces", lambda: _zero_area_faces(mesh))
     if bad.size:
         raise _degenerate(space, bad, "have zero area")
