@@ -87,8 +87,12 @@ for _cached in (True, False):
         f"P2 curved (PN estimate), {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 2}, cached=c),
         f"P3 curved (exact sphere), {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 3, "project": "sphere"},
                                                                           cached=c),
+        # the same number of unknowns as P1 on the 163,842-vertex mesh
+        f"P2 curved (exact sphere) on 40,962 vertices, {_tag}":
+            lambda c=_cached: _assemble(6, "fem", {"order": 2, "project": "sphere"}, cached=c),
     })
-GROUPS = {"eigenvalues (assembly + eigs, k = 50)": EIGS, "assembly on the 163,842-vertex icosphere": ASSEMBLY}
+GROUPS = {"eigenvalues (assembly + eigs, k = 50)": EIGS,
+          "assembly on the 163,842-vertex icosphere (and P2 with as many unknowns)": ASSEMBLY}
 CASES = {name: (lambda size, f=f: f()) for group in GROUPS.values() for name, f in group.items()}
 
 
