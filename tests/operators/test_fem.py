@@ -292,8 +292,8 @@ def test_curved_geometry_is_what_lifts_p2_above_h_squared():
 
 
 def test_pn_triangles_estimate_the_surface_at_fourth_order():
-    # without a projection: nodes on the PN triangles of the angle-weighted normals (exact on a
-    # sphere up to O(h²)); the measured rate on icospheres is about 4 (docs/fem.md)
+    # without a projection: nodes on the PN triangles of the fitted normals (second-order accurate);
+    # the measured rate on icospheres is about 4 (docs/fem.md)
     measured, _ = _sphere_rate(2, "curved", (1, 2, 3), project=None)
     assert measured > 3.5
 
@@ -463,12 +463,10 @@ def test_repeated_faces_fall_back_to_the_sorted_pattern():
 
 def test_pn_edge_nodes_lie_on_both_faces_patches():
     # the edge curve of a PN triangle depends only on the edge: both faces of an edge agree on its nodes
-    from spmorph.geometry import vertex_normals
-
     mesh = shapes.torus(1.0, 0.4, n_major=12, n_minor=6)
     space = fem.lagrange_space(mesh, 3)
     X = space.dof_positions
-    P, N = np.asarray(mesh.vertices)[mesh.faces], vertex_normals(mesh, "angle")[mesh.faces]
+    P, N = np.asarray(mesh.vertices)[mesh.faces], fem.fitted_normals(mesh)[mesh.faces]
     local = lagrange_element(3).nodes
     on_patch = fem.pn_points(P, N, local[:9])  # (m, 9, 3): corners and edge nodes of every face's patch
     np.testing.assert_allclose(on_patch, X[space.face_dofs[:, :9]], atol=1e-14)
@@ -477,7 +475,7 @@ def test_pn_edge_nodes_lie_on_both_faces_patches():
 def _spike() -> TriMesh:
     g = shapes.grid(4, 4)
     P = np.array(g.vertices)
-    P[np.argmin(np.linalg.norm(P[:, :2] - 0.5, axis=1)), 2] = 2.0  # a spike twice as tall as the square
+    P[np.argmin(np.linalg.norm(P[:, :2] - 0.5, axis=1)), 2] = 20.0  # a needle 20 times as tall as the square
     return TriMesh(P, g.faces)
 
 

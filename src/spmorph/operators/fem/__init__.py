@@ -44,10 +44,18 @@ from .._registry import register_operator
 from ..base import LaplaceOperator
 from .assembly import element_matrices, fem_matrices, fem_matrices_flattening_folds, quadrature_degree
 from .reference import TriangleRule, lagrange_element, triangle_rule
-from .space import GEOMETRIES, LagrangeSpace, Projection, lagrange_space, node_numbering, pn_points
+from .space import (
+    GEOMETRIES,
+    LagrangeSpace,
+    Projection,
+    fitted_normals,
+    lagrange_space,
+    node_numbering,
+    pn_points,
+)
 
 __all__ = ["ORDERS", "GEOMETRIES", "fem_operator", "lagrange_space", "LagrangeSpace", "Projection",
-           "fem_matrices", "element_matrices", "quadrature_degree", "node_numbering", "pn_points",
+           "fem_matrices", "element_matrices", "quadrature_degree", "node_numbering", "pn_points", "fitted_normals",
            "lagrange_element", "triangle_rule", "TriangleRule"]
 
 log = logging.getLogger(__name__)

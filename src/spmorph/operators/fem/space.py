@@ -39,13 +39,14 @@ from ...geometry.curvature import vertex_normals
 from .reference import lagrange_element
 
 __all__ = ["GEOMETRIES", "Projection", "LagrangeSpace", "lagrange_space", "node_numbering", "node_positions",
-           "pn_points", "geometry_order", "per_mesh"]
+           "pn_points", "fitted_normals", "geometry_order", "per_mesh"]
 
 GEOMETRIES: tuple[str, ...] = ("curved", "flat")
 #: A map of ``(k, 3)`` points to ``(k, 3)`` points on the surface (``spmorph.shapes`` has one per analytic surface).
 Projection = Callable[[FloatArray], FloatArray]
-#: The vertex normals of the PN-triangle surface estimate (see :func:`pn_points`).
-PN_NORMALS = "angle"
+#: The quadric fit of :func:`fitted_normals` is not trusted where the determinant of its scaled normal matrix is
+#: below this fraction of ``(trace/5)⁵`` (which it reaches for a well-spread neighbourhood).
+FIT_DETERMINANT = 1e-6
 
 
 _PER_MESH: weakref.WeakKeyDictionary[TriMesh, dict[object, Any]] = weakref.WeakKeyDictionary()
@@ -61,6 +62,75 @@ def per_mesh(mesh: TriMesh, key: object, build: Callable[[], Any]) -> Any:
     if key not in cache:
         cache[key] = build()
     return cache[key]
+
+
+def fitted_normals(mesh: TriMesh) -> FloatArray:
+    """Unit vertex normals from a least-squares quadric fit to each vertex's neighbours, ``(n, 3)``.
+
+    In the frame of the angle-weighted normal ``n₀`` (Thürmer & Wüthrich
+    1998) the neighbours' offsets ``(x, y, z)`` are fitted by
+    ``z = a x² + b xy + c y² + d x + e y``; the normal is ``(−d, −e, 1)`` in
+    that frame.  Second-order accurate on any sampling of a smooth surface,
+    where area- or angle-weighted normals are only first-order on irregular
+    meshes — on hulls of random sphere points it lifts curved P2 on the PN
+    estimate from ``h^2.3`` to ``h^3.8`` (docs/fem.md).  Vertices with fewer
+    than five neighbours, or whose scaled fit is close to singular (see
+    :data:`FIT_DETERMINANT`), keep ``n₀``.
+
+    References
+    ----------
+    F. Cazals and M. Pouget, "Estimating differential quantities using
+    polynomial fitting of osculating jets", Computer Aided Geometric Design
+    22(2), 121–146, 2005.  D. S. Meek and D. J. Walton, "On surface normal
+    and Gaussian curvature approximations given data sampled from a smooth
+    surface", Computer Aided Geometric Design 17(6), 521–543, 2000.
+
+    Examples
+    --------
+    >>> from spmorph.geometry import shapes
+    >>> sphere = shapes.random_sphere(2000, rng=0)
+    >>> error = np.linalg.norm(np.cross(fitted_normals(sphere), sphere.vertices), axis=1)
+    >>> bool(np.median(error) < 1e-3)   # the sphere's normal is its position
+    True
+    """
+    P = np.asarray(mesh.vertices)
+    n = P.shape[0]
+    n0 = vertex_normals(mesh, "angle")
+    # each vertex's neighbours are its row of the mesh's CSR pattern (the diagonal adds a zero offset)
+    pattern = mesh.edge_topology.laplacian_pattern
+    count = np.diff(pattern.indptr)
+    rows = np.repeat(np.arange(n), count)
+    helper = np.where(np.abs(n0[:, :1]) < 0.9, [[1.0, 0.0, 0.0]], [[0.0, 1.0, 0.0]])
+    t1 = np.cross(n0, helper)
+    t1 /= np.maximum(np.linalg.norm(t1, axis=1, keepdims=True), np.finfo(float).tiny)
+    t2 = np.cross(n0, t1)
+    d = P[pattern.indices] - P[rows]
+    x, y, z = (np.einsum("ed,ed->e", d, t[rows]) for t in (t1, t2, n0))
+    phi = (x * x, x * y, y * y, x, y)
+    upper = np.triu_indices(5)
+    terms = np.empty((21, x.size))
+    for row, (r, c) in enumerate(zip(*upper, strict=True)):
+        np.multiply(phi[r], phi[c], out=terms[row])
+    for r in range(5):
+        np.multiply(phi[r], z, out=terms[15 + r])
+    np.hypot(x, y, out=terms[20])
+    # sums over each vertex's row of the pattern (contiguous; every row has its diagonal, so none is empty)
+    sums = np.add.reduceat(terms, pattern.indptr[:-1], axis=1).T
+    # in units of each vertex's mean neighbour distance s: monomial r scales as s^p_r, the slopes do not change
+    s_v = np.maximum(sums[:, -1] / np.maximum(count - 1, 1), np.finfo(float).tiny)
+    power = np.array([2, 2, 2, 1, 1])
+    A = np.empty((n, 5, 5))
+    A[:, upper[0], upper[1]] = sums[:, :15] / s_v[:, None] ** (power[upper[0]] + power[upper[1]])
+    A[:, upper[1], upper[0]] = A[:, upper[0], upper[1]]
+    b = sums[:, 15:20] / s_v[:, None] ** (power + 1)
+    out = n0.copy()
+    use = np.flatnonzero(count - 1 >= 5)
+    trace = np.einsum("vii->v", A[use])
+    use = use[np.linalg.det(A[use]) > FIT_DETERMINANT * (trace / 5.0) ** 5]
+    coef = np.linalg.solve(A[use], b[use][:, :, None])[:, :, 0]
+    N = -coef[:, 3:4] * t1[use] - coef[:, 4:5] * t2[use] + n0[use]
+    out[use] = N / np.linalg.norm(N, axis=1, keepdims=True)
+    return out
 
 
 def geometry_order(order: int, geometry: str) -> int:
@@ -133,6 +203,9 @@ def _bezier_control_points(P: FloatArray, N: FloatArray) -> tuple[FloatArray, Fl
 def pn_points(P: FloatArray, N: FloatArray, bary: FloatArray) -> FloatArray:
     """Points of the PN triangles of corners ``P (m, 3, 3)`` and unit normals ``N (m, 3, 3)`` at barycentrics ``(k, 3)``.
 
+    The surface estimate of curved elements without a projection uses the
+    vertex normals of :func:`fitted_normals`.
+
     The cubic Bézier triangle of Vlachos et al.: corner control points at
     the vertices, each edge control point ``(2 P_i + P_j − w_ij N_i) / 3``
     with ``w_ij = (P_j − P_i)·N_i`` (a third of the edge, projected on the
@@ -197,7 +270,7 @@ def node_positions(mesh: TriMesh, q: int, geometry: str = "flat", project: Proje
     interior = element.nodes[3 + 3 * (q - 1):]
     A, B = V[edges[:, 0]], V[edges[:, 1]]
     if geometry == "curved" and project is None and q > 1:
-        normals = per_mesh(mesh, ("normals", PN_NORMALS), lambda: vertex_normals(mesh, PN_NORMALS))
+        normals = per_mesh(mesh, "fitted normals", lambda: fitted_normals(mesh))
         Na, Nb = normals[edges[:, 0]], normals[edges[:, 1]]
         # the cubic Bézier edge curve of the PN triangles (pn_points on an edge), from the edge alone
         ab, ba = _edge_control_point(A, B, Na), _edge_control_point(B, A, Nb)
