@@ -26,13 +26,11 @@ import scipy.sparse as sp
 
 from ..._limits import check_allocation
 from ..._typing import FloatArray, IntArray
-from ...errors import DegenerateFaceError, MeshError, describe_indices
-from ...geometry import TriMesh
-from ...geometry.measures import areas_and_longest
+from ...errors import DegenerateFaceError, MeshError
 from ..cotan import DEGENERATE_RTOL
 from .pattern import pattern
 from .reference import lagrange_element, triangle_rule
-from .space import LagrangeSpace, per_mesh
+from .space import LagrangeSpace, check_areas, degenerate_error
 
 __all__ = ["CURVED_RULE_EXTRA", "element_matrices", "element_matrices_and_folds", "folded_error", "assemble",
            "fem_matrices", "quadrature_degree", "local_pairs"]
@@ -82,22 +80,6 @@ def _products(p: int, points: FloatArray, weights: FloatArray, constant: bool) -
     return np.ascontiguousarray(np.concatenate([b11, b12, b22])), np.ascontiguousarray(bm), index.ravel()
 
 
-def _zero_area_faces(mesh: TriMesh) -> IntArray:
-    """Faces with ``A <= DEGENERATE_RTOL · l_max²``, as the cotangent operator counts them."""
-    areas, longest = areas_and_longest(np.asarray(mesh.edge_lengths))
-    return np.flatnonzero(areas <= DEGENERATE_RTOL * longest * longest)
-
-
-def _degenerate(space: LagrangeSpace, bad: IntArray, what: str) -> DegenerateFaceError:
-    F = np.asarray(space.mesh.faces)
-    return DegenerateFaceError(
-        f"{describe_indices(bad)} faces {what}, so the element matrices are undefined; drop them with "
-        "spmorph.geometry.clean(mesh, degenerate='drop')"
-        + (" or use geometry='flat'" if space.geometry_order > 1 else ""),
-        faces=bad, vertices=np.unique(F[bad]),
-    )
-
-
 def element_matrices(space: LagrangeSpace) -> tuple[FloatArray, FloatArray]:
     """``(K, M)``, each ``(m, n²)``: every face's element matrices, row by row (see :func:`local_pairs`).
 
@@ -117,8 +99,8 @@ def element_matrices(space: LagrangeSpace) -> tuple[FloatArray, FloatArray]:
 
 def folded_error(space: LagrangeSpace, faces: IntArray) -> DegenerateFaceError:
     """The error for elements that fold over on the curved geometry."""
-    return _degenerate(space, faces, "fold over on the curved geometry (the area element vanishes or turns "
-                       "against the face normal)")
+    return degenerate_error(space.mesh, faces, "fold over on the curved geometry (the area element vanishes or "
+                            "turns against the face normal)", curved=True)
 
 
 def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatArray, IntArray]:
@@ -130,9 +112,7 @@ def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatA
     # the element matrices, the pattern's positions and the assembled data: about four (m, n²) arrays
     check_allocation(f"the P{space.order} element matrices of {mesh.n_faces} faces", 4.0 * mesh.n_faces * n_loc**2 * 8,
                      hint="use a lower order or a coarser mesh")
-    bad = per_mesh(mesh, "zero-area faces", lambda: _zero_area_faces(mesh))
-    if bad.size:
-        raise _degenerate(space, bad, "have zero area")
+    check_areas(mesh, curved=space.geometry_order > 1)
     constant = space.geometry_order == 1
     rule = triangle_rule(quadrature_degree(space))
     stiff, mass, expand = _products(space.order, rule.points, rule.weights, constant)

@@ -33,9 +33,11 @@ from typing import Any
 import numpy as np
 
 from ..._typing import FloatArray, IntArray
-from ...errors import ArrayShapeError, OptionError, check_choice, describe_indices
+from ...errors import ArrayShapeError, DegenerateFaceError, OptionError, check_choice, describe_indices
 from ...geometry import TriMesh
 from ...geometry.curvature import vertex_normals
+from ...geometry.measures import areas_and_longest
+from ..cotan import DEGENERATE_RTOL
 from .reference import lagrange_element
 
 __all__ = ["GEOMETRIES", "Projection", "LagrangeSpace", "lagrange_space", "node_numbering", "node_positions",
@@ -129,7 +131,7 @@ def fitted_normals(mesh: TriMesh) -> FloatArray:
     use = use[np.linalg.det(A[use]) > FIT_DETERMINANT * (trace / 5.0) ** 5]
     coef = np.linalg.solve(A[use], b[use][:, :, None])[:, :, 0]
     N = -coef[:, 3:4] * t1[use] - coef[:, 4:5] * t2[use] + n0[use]
-    out[use] = N / np.linalg.norm(N, axis=1, keepdims=True)
+    out[use] = N / np.maximum(np.linalg.norm(N, axis=1, keepdims=True), np.finfo(float).tiny)
     return out
 
 
@@ -348,6 +350,29 @@ class LagrangeSpace:
         return out
 
 
+def _zero_area_faces(mesh: TriMesh) -> IntArray:
+    """Faces with ``A <= DEGENERATE_RTOL · l_max²``, as the cotangent operator counts them."""
+    areas, longest = areas_and_longest(np.asarray(mesh.edge_lengths))
+    return np.flatnonzero(areas <= DEGENERATE_RTOL * longest * longest)
+
+
+def degenerate_error(mesh: TriMesh, bad: IntArray, what: str, *, curved: bool) -> DegenerateFaceError:
+    """A :class:`~spmorph.errors.DegenerateFaceError` naming the faces and their vertices."""
+    F = np.asarray(mesh.faces)
+    return DegenerateFaceError(
+        f"{describe_indices(bad)} faces {what}, so the element matrices are undefined; drop them with "
+        "spmorph.geometry.clean(mesh, degenerate='drop')" + (" or use geometry='flat'" if curved else ""),
+        faces=bad, vertices=np.unique(F[bad]),
+    )
+
+
+def check_areas(mesh: TriMesh, *, curved: bool) -> None:
+    """Raise :class:`~spmorph.errors.DegenerateFaceError` for faces of zero area (found once per mesh)."""
+    bad = per_mesh(mesh, "zero-area faces", lambda: _zero_area_faces(mesh))
+    if bad.size:
+        raise degenerate_error(mesh, bad, "have zero area", curved=curved)
+
+
 def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
                    project: Projection | None = None, map_degree: int | None = None,
                    flat_faces: IntArray | None = None) -> LagrangeSpace:
@@ -398,7 +423,8 @@ def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
             raise OptionError(f"map_degree must be an integer in 1..4; got {map_degree!r}")
         g = int(map_degree)
     geometry_nodes = face_dofs if g == order else per_mesh(mesh, ("numbering", g), lambda: node_numbering(mesh, g))[0]
-    flat = None if flat_faces is None else np.asarray(flat_faces, dtype=np.int64)
+    flat = np.empty(0, dtype=np.int64) if flat_faces is None else np.asarray(flat_faces, dtype=np.int64)
+    check_areas(mesh, curved=g > 1)  # first: the curved geometry's normals are undefined on zero-area faces
     positions = node_positions(mesh, g, geometry, project, flat_faces=flat)
     return LagrangeSpace(mesh, order, geometry, g, face_dofs, n, geometry_nodes, positions, project is not None and g > 1,
-                         np.empty(0, dtype=np.int64) if flat is None else flat)
+                         flat)
