@@ -128,7 +128,8 @@ def fem_operator(mesh: TriMesh, order: int = 2, *, geometry: str = "curved", pro
     "fem",
     summary="Lagrange finite elements of order 1-3 on flat or curved triangles (P1 = cotan with the FEM mass)",
     reference="Reuter, Wolter & Peinecke 2006 (Shape-DNA with higher-order FEM); Dziuk 1988 (surface FEM); "
-    "Demlow 2009 (isoparametric surface elements); Vlachos et al. 2001 (PN triangles)",
+    "Demlow 2009 (isoparametric surface elements); Vlachos et al. 2001 (PN triangles); "
+    "Cazals & Pouget 2005 (fitted normals)",
     options={
         "order": "1|2|3 (default 2)",
         "geometry": "curved|flat (default curved)",
