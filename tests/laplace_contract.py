@@ -33,10 +33,16 @@ def _scale(A: sp.csr_array) -> float:
 
 
 def assert_laplace_pair(op: LaplaceOperator, n: int | None = None) -> None:
-    """Assert the stiffness/mass contract of a :class:`LaplaceOperator` on ``n`` vertices (see the module docstring)."""
+    """Assert the stiffness/mass contract of a :class:`LaplaceOperator` on ``n`` vertices (see the module docstring).
+
+    Higher-order finite elements have more unknowns than vertices: the vertices first (``op.n_vertices == n``),
+    then edge and face nodes.
+    """
     assert isinstance(op, LaplaceOperator), type(op)
     L, M = op
-    n = op.n if n is None else n
+    if n is not None and op.n != n:
+        assert op.n_vertices == n and op.n > n, (op.n, op.n_vertices, n)
+    n = op.n
     for name, A in (("L", L), ("M", M)):
         assert isinstance(A, sp.csr_array) and A.dtype == np.float64, (name, type(A), A.dtype)
         assert A.shape == (n, n), (name, A.shape)

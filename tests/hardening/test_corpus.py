@@ -139,6 +139,8 @@ def _operator_ok(geometry: TriMesh | PointCloud):  # noqa: ANN202
     def check(op) -> None:  # noqa: ANN001
         assert_operator(op, n)  # the contract of tests/laplace_contract.py: symmetric, PSD, L·1 = 0, M > 0, ...
         x = np.asarray(geometry.vertices if isinstance(geometry, TriMesh) else geometry.points)
+        if op.n != n:  # higher-order elements: vertices first, then edge and face nodes
+            x = np.ones((op.n, 3))
         _finite(op.apply(x))
 
     return check

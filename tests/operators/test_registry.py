@@ -262,6 +262,8 @@ def _bad_values(o: Option) -> list[object]:
         return ["no-such-measure", 2.5, np.ones((2, 2))]
     if o.kind == "bool":
         return ["true", 1]
+    if o.kind == "callable":
+        return ["sphere", 3, np.ones(3)]
     out: list[object] = ["abc", True, float("nan"), float("inf")]
     out += [o.minimum] if o.minimum is not None and (o.strict or o.kind == "int") and o.minimum == 0 else []
     out += [o.minimum - 1] if o.minimum is not None else []
@@ -295,7 +297,7 @@ def test_parse_option_gives_typed_values(method: str) -> None:
             parsed = parse_option(method, o.name, text)
             assert parsed == value and type(parsed) is type(value), (o.name, text, parsed)
         with pytest.raises(errors.OptionError, match=o.name):
-            parse_option(method, o.name, "not-a-value")
+            parse_option(method, o.name, "not-a-value")  # a callable option takes no text at all
     with pytest.raises(errors.OptionError, match="does not take option"):
         parse_option(method, "no_such_option", "1")
 

@@ -21,7 +21,7 @@ from spmorph.studies.accuracy import (
 )
 
 TINY = AccuracyConfig(n_points=300, sizes=(300, 600), h_factors=(0.5, 1.0, 2.0, 4.0), eig_points=0, geodesic_points=0,
-                      curvature_level=2, density_kinds=("random",))
+                      curvature_level=2, density_kinds=("random",), fem_max_dofs=0)
 
 
 @pytest.fixture(scope="module")
@@ -104,7 +104,9 @@ def test_cli_quick_end_to_end(tmp_path, capsys):
     assert main(["study", "accuracy", "--quick", "--out", str(out)]) == 0
     assert "wrote" in capsys.readouterr().out
     for name in ("report.md", "errors.csv", "density.csv", "curvature.csv", "eigenvalues.csv", "geodesic.csv",
-                 "error_maps.png", "error_vs_h_random.png", "optimal_h.png", "parameters.json"):
+                 "error_maps.png", "error_vs_h_random.png", "optimal_h.png", "parameters.json",
+                 "eigen_convergence.csv", "eigen_rates.csv", "eigen_reference.csv", "eigen_convergence_sphere.png",
+                 "eigen_convergence_torus.png", "eigen_convergence_ellipsoid.png"):
         assert (out / name).stat().st_size > 0, name
     with open(out / "errors.csv") as f:
         rows = list(csv.DictReader(f))

@@ -105,15 +105,16 @@ def run(args) -> int:  # noqa: ANN001
         progress(f"rendering {len(indices)} eigenfunction(s)")
         what = f"{Path(args.mesh).name}, {args.operator} Laplacian"
         shown = "|φ|^(1/4)" if args.display == "quarter-root" else "φ"
+        values = spec.vertex_values()
         if len(indices) == 1:
             i = indices[0]
-            render(mesh, spec.eigenvectors[:, i], path=make_parents(args.out), size=size or (1024, 1024),
+            render(mesh, values[:, i], path=make_parents(args.out), size=size or (1024, 1024),
                    title=f"{mode_label(i, float(spec.eigenvalues[i]))} ({name}, {describe_spectrum(spec)})",
                    colorbar_label=f"{shown} (mass-normalized: ∫φ² dA = 1)", **style)
         else:
             cols = min(len(indices), 7)
             rows = [indices[r : r + cols] for r in range(0, len(indices), cols)]
-            grid(mesh, [[spec.eigenvectors[:, i] for i in row] for row in rows],
+            grid(mesh, [[values[:, i] for i in row] for row in rows],
                  cell_titles=[[mode_label(i, float(spec.eigenvalues[i]), digits=3) for i in row] for row in rows],
                  title=f"Eigenfunctions {indices[0]}–{indices[-1]} of {name} ({describe_spectrum(spec)})",
                  caption="Each panel is one eigenfunction φᵢ with its eigenvalue λᵢ, scaled to its own largest "

@@ -56,7 +56,7 @@ def run(args) -> int:  # noqa: ANN001
     if mesh.colors is not None:
         fields["vertex colours"] = np.asarray(mesh.colors)
     for i in range(1, args.k + 1):
-        fields[f"eigenfunction {i} (λ = {spec.eigenvalues[i]:.4g})"] = spec.eigenvectors[:, i]
+        fields[f"eigenfunction {i} (λ = {spec.eigenvalues[i]:.4g})"] = spec.vertex_values()[:, i]
     progress(f"writing {args.out}")
     write_viewer(make_parents(args.out), mesh, fields, title=f"{Path(args.mesh).name}: {describe_spectrum(spec)}",
                  caption=f"Eigenfunctions 1 to {args.k} of {describe_spectrum(spec)} (pick one in the list; blue "

@@ -147,11 +147,11 @@ def _nonzero(spectrum: Spectrum) -> tuple[FloatArray, FloatArray]:
     keep = spectrum.nonzero
     if keep.sum() < 2:
         raise OptionError("kernel signatures need at least two non-zero eigenvalues")
-    return spectrum.eigenvalues[keep], spectrum.eigenvectors[:, keep]
+    return spectrum.eigenvalues[keep], spectrum.vertex_values()[:, keep]
 
 
 def heat_kernel_signature(spectrum: Spectrum, times: FloatArray | None = None, *, n_times: int = 100) -> FloatArray:
-    """Heat kernel signature ``HKS(x, t) = Σ_i exp(−λ_i t) φ_i(x)²``, ``(n, T)``.
+    """Heat kernel signature ``HKS(x, t) = Σ_i exp(−λ_i t) φ_i(x)²`` at the mesh vertices, ``(n, T)``.
 
     The constant mode is included (it adds ``1/area`` at every point).
     Default times: ``n_times`` values log-spaced from ``4 ln 10 / λ_max`` to
@@ -167,13 +167,13 @@ def heat_kernel_signature(spectrum: Spectrum, times: FloatArray | None = None, *
         times = np.geomspace(4 * np.log(10) / lam_nz[-1], 4 * np.log(10) / lam_nz[0], n_times)
     t = np.asarray(times, dtype=np.float64)
     lam = np.maximum(spectrum.eigenvalues, 0.0)
-    return (spectrum.eigenvectors**2) @ np.exp(-np.outer(lam, t))
+    return (spectrum.vertex_values() ** 2) @ np.exp(-np.outer(lam, t))
 
 
 def wave_kernel_signature(
     spectrum: Spectrum, energies: FloatArray | None = None, *, n_energies: int = 100, sigma: float | None = None
 ) -> FloatArray:
-    """Wave kernel signature, ``(n, E)``: ``WKS(x, e) = Σ_i φ_i(x)² w_e(λ_i) / Σ_i w_e(λ_i)``.
+    """Wave kernel signature at the mesh vertices, ``(n, E)``: ``WKS(x, e) = Σ_i φ_i(x)² w_e(λ_i) / Σ_i w_e(λ_i)``.
 
     The weight of eigenvalue ``λ`` at log-energy ``e`` is
     ``w_e(λ) = exp(−(e − log λ)² / (2σ²))``: a Gaussian of standard

@@ -9,7 +9,7 @@ records) and reference.  Each family module registers its methods (see
 from __future__ import annotations
 
 from ..geometry import PointCloud, TriMesh
-from . import cotan, graph, heat, pointcloud, robust, sharpening  # noqa: F401  (each registers its methods)
+from . import cotan, fem, graph, heat, pointcloud, robust, sharpening  # noqa: F401  (each registers its methods)
 from ._registry import (
     OperatorInfo,
     Option,
@@ -54,14 +54,15 @@ def operators() -> tuple[OperatorInfo, ...]:
 
 
 def laplacian(
-    geometry: TriMesh | PointCloud, method: str = "cotan", **options: object
+    geometry: TriMesh | PointCloud, /, method: str = "cotan", **options: object
 ) -> LaplaceOperator | ApplyOnlyOperator:
     """Build a discrete Laplace–Beltrami operator.
 
     Parameters
     ----------
     geometry : TriMesh or PointCloud
-        What the method accepts (``spmorph operators`` says).
+        What the method accepts (``spmorph operators`` says); positional, so
+        that ``geometry=`` stays free for an option (``fem`` has one).
     method : str
         One of :data:`METHODS`.
     **options

@@ -71,9 +71,9 @@ __all__ = [
     "dirichlet_vertices",
 ]
 
-OptionKind = Literal["choice", "bool", "int", "float", "weights"]
+OptionKind = Literal["choice", "bool", "int", "float", "weights", "callable"]
 #: The kinds of value an :class:`Option` can take.
-OPTION_KINDS: tuple[str, ...] = ("choice", "bool", "int", "float", "weights")
+OPTION_KINDS: tuple[str, ...] = ("choice", "bool", "int", "float", "weights", "callable")
 
 _TRUE = ("true", "yes", "on", "1")
 _FALSE = ("false", "no", "off", "0")
@@ -84,18 +84,19 @@ class Option:
     """One keyword option of an operator: what values it takes, its default and what it means.
 
     Build one with :meth:`choice`, :meth:`flag`, :meth:`integer`,
-    :meth:`number` or :meth:`weights`.
+    :meth:`number`, :meth:`weights` or :meth:`function`.
 
     Attributes
     ----------
     name : str
         The keyword.
-    kind : {"choice", "bool", "int", "float", "weights"}
+    kind : {"choice", "bool", "int", "float", "weights", "callable"}
         ``choice``: one of ``choices``; ``bool``: True or False; ``int``: an
         integer in ``[minimum, maximum]``; ``float``: a finite number in
         ``[minimum, maximum]`` (open bounds when ``strict``); ``weights``:
         one of ``choices`` or a ``(n,)`` array of finite positive weights,
-        one per vertex or point.
+        one per vertex or point; ``callable``: a Python function (given from
+        Python only, never on the command line).
     default : object
         The value used when the option is not given.  ``None`` means "from
         the geometry" (``default_doc`` says how); ``None`` is then accepted
@@ -170,6 +171,11 @@ class Option:
         return cls(name, "weights", None, doc, choices=tuple(choices), default_doc=default_doc,  # type: ignore[arg-type]
                    **more)
 
+    @classmethod
+    def function(cls, name: str, doc: str, *, default_doc: str, **more: object) -> Option:
+        """A Python callable (default None: ``default_doc`` says what is done without one)."""
+        return cls(name, "callable", None, doc, default_doc=default_doc, **more)  # type: ignore[arg-type]
+
     # -- checking and parsing ---------------------------------------------------------
     def check(self, value: object, geometry: object = None) -> object:
         """``value`` checked and coerced (``int``, ``float``, ``bool``, ``str`` or a float64 array).
@@ -191,6 +197,10 @@ class Option:
             if isinstance(value, bool | np.bool_):
                 return bool(value)
             raise OptionError(f"{self.name} must be True or False; got {_short(value)}")
+        if self.kind == "callable":
+            if callable(value):
+                return value
+            raise OptionError(f"{self.name} must be a callable or None; got {_short(value)}")
         if self.kind == "int":
             lo = None if self.minimum is None else int(self.minimum)
             hi = None if self.maximum is None else int(self.maximum)
@@ -223,6 +233,9 @@ class Option:
         0.002
         """
         t = str(text).strip()
+        if self.kind == "callable":
+            raise OptionError(f"{self.name} takes a Python function, which cannot be given as text; "
+                              f"leave it out ({self.default_doc}) or call spmorph from Python")
         if self.kind in ("choice", "weights"):
             return check_choice(self.name, t, self.choices)
         if self.kind == "bool":
@@ -257,6 +270,8 @@ class Option:
             return "|".join(self.choices) + " or an (n,) array of weights > 0"
         if self.kind == "bool":
             return "true|false"
+        if self.kind == "callable":
+            return "a Python callable"
         kind = "integer" if self.kind == "int" else "number"
         lo, hi = self.minimum, self.maximum
         if lo is not None and hi is not None:

@@ -997,4 +997,4 @@ def _eigs(op: LaplaceOperator, p: _Problem, solver: str, interior: np.ndarray) -
         mass = op.mass
     else:
         mass = p.M
-    return Spectrum(lam, phi, mass, op.name, dict(op.parameters), info)
+    return Spectrum(lam, phi, mass, op.name, dict(op.parameters), info, op.n_vertices)

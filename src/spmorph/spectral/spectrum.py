@@ -233,6 +233,10 @@ class Spectrum:
         How the eigenpairs were computed (solver, factorization, shift,
         tolerance, backward error, time); a mapping is read with
         :meth:`SolverInfo.from_dict`.  None for a spectrum built by hand.
+    n_vertices : int, optional
+        How many leading rows of the eigenvectors are mesh vertices when the
+        operator has more unknowns (higher-order finite elements); ``None``:
+        all of them.  :meth:`vertex_values` uses it.
 
     Examples
     --------
@@ -250,6 +254,7 @@ class Spectrum:
     operator: str = ""
     parameters: Mapping[str, object] = field(default_factory=dict)
     solver: SolverInfo | None = None
+    n_vertices: int | None = None
 
     def __post_init__(self) -> None:
         lam = np.array(self.eigenvalues, dtype=np.float64).ravel()
@@ -272,6 +277,13 @@ class Spectrum:
             object.__setattr__(self, "solver", SolverInfo.from_dict(self.solver))
         elif self.solver is not None and not isinstance(self.solver, SolverInfo):
             raise OptionError(f"solver must be a SolverInfo or None; got {type(self.solver).__name__}")
+        if self.n_vertices is not None:
+            if isinstance(self.n_vertices, bool) or not isinstance(self.n_vertices, int | np.integer):
+                raise ArrayShapeError(f"n_vertices must be an integer or None; got {self.n_vertices!r}")
+            nv = int(self.n_vertices)
+            if not 0 < nv <= phi.shape[0]:
+                raise ArrayShapeError(f"n_vertices must lie in 1..{phi.shape[0]}; got {self.n_vertices}")
+            object.__setattr__(self, "n_vertices", nv)
 
     def __len__(self) -> int:
         return int(self.eigenvalues.size)
@@ -286,6 +298,16 @@ class Spectrum:
     @property
     def k(self) -> int:
         return len(self)
+
+    def vertex_values(self) -> FloatArray:
+        """``(n_vertices, k)``: the eigenvectors at the mesh vertices (read-only).
+
+        For operators with one unknown per vertex this is :attr:`eigenvectors`;
+        for higher-order finite elements it drops the edge and face nodes
+        (their values interpolate between the vertices).  Renders,
+        viewers and per-vertex descriptors use it.
+        """
+        return self.eigenvectors if self.n_vertices is None else self.eigenvectors[: self.n_vertices]
 
     @cached_property
     def nonzero(self) -> np.ndarray:
@@ -364,6 +386,7 @@ class Spectrum:
             "operator": self.operator,
             "parameters": dict(self.parameters),
             "solver": None if self.solver is None else self.solver.to_dict(),
+            "n_vertices": self.n_vertices,
         }
         arrays: dict[str, np.ndarray] = {
             "eigenvalues": self.eigenvalues,
@@ -408,7 +431,8 @@ class Spectrum:
         mass = _read_mass(path, arrays, phi.shape[0]) if "mass_data" in arrays else None
         try:
             solver = None if meta["solver"] is None else SolverInfo.from_dict(meta["solver"])  # type: ignore[arg-type]
-            return cls(lam, phi, mass, meta["operator"], meta["parameters"], solver)  # type: ignore[arg-type]
+            return cls(lam, phi, mass, meta["operator"], meta["parameters"], solver,  # type: ignore[arg-type]
+                       meta["n_vertices"])  # type: ignore[arg-type]
         except (ArrayShapeError, OptionError) as exc:
             raise FormatError(str(path), str(exc)) from None
 
@@ -479,13 +503,16 @@ def _read_meta(path: Path, meta: np.ndarray) -> dict[str, object]:
     if data.get("format_version") != FORMAT_VERSION or isinstance(data.get("format_version"), bool):
         raise FormatError(str(path), f"unsupported spectrum format version {data.get('format_version')!r}")
     out = {"operator": data.get("operator", ""), "parameters": data.get("parameters", {}),
-           "solver": data.get("solver")}
+           "solver": data.get("solver"), "n_vertices": data.get("n_vertices")}
     if not isinstance(out["operator"], str):
         raise FormatError(str(path), f"meta: operator must be a string; got {out['operator']!r}")
     if not isinstance(out["parameters"], dict):
         raise FormatError(str(path), f"meta: parameters must be a JSON object; got {out['parameters']!r}")
     if out["solver"] is not None and not isinstance(out["solver"], dict):
         raise FormatError(str(path), f"meta: solver must be a JSON object; got {out['solver']!r}")
+    nv = out["n_vertices"]
+    if nv is not None and (isinstance(nv, bool) or not isinstance(nv, int)):
+        raise FormatError(str(path), f"meta: n_vertices must be an integer or null; got {nv!r}")
     return out
 
 

@@ -135,7 +135,8 @@ class Series:
     x: FloatArray
     y: FloatArray
     marker: str | None = None
-    linestyle: str | None = None
+    linestyle: str | tuple[float, tuple[float, ...]] | None = None
+    """A matplotlib line style: a name, or ``(offset, (on, off, ...))`` dashes; ``None`` chooses one."""
     drawstyle: str = "default"
     """matplotlib's drawstyle: ``"steps-mid"`` draws eigenvalue staircases."""
     color: str | None = None

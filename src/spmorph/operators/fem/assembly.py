@@ -1,0 +1,213 @@
+"""Stiffness and mass of a Lagrange space by vectorized Gaussian quadrature, and their sparse assembly.
+
+On each (possibly curved) triangle with element map ``x(ξ)`` and Jacobian
+``J = ∂x/∂ξ`` (3 × 2), the surface gradient of a basis function is
+``J G⁻¹ ∇̂φ`` with the metric ``G = JᵀJ``, so
+
+    K_ab = ∫ ∇̂φ_aᵀ G⁻¹ ∇̂φ_b √det G dξ,    M_ab = ∫ φ_a φ_b √det G dξ
+
+(Dziuk 1988).  Both are sums over quadrature points of per-point geometric
+factors (three of ``G⁻¹ √det G`` and one ``√det G``) times per-point basis
+products, i.e. one matrix product per matrix for all faces at once.  On flat
+triangles the factors are constant and the rule of degree ``2p`` integrates
+both matrices exactly; curved elements use the rule of degree ``2p`` too
+(:data:`CURVED_RULE_EXTRA` more), which keeps the eigenvalue error at the
+order of the elements (Banerjee & Osborn 1990 on quadrature in eigenvalue
+problems).
+
+The global matrices share one CSR pattern per mesh and order, built once
+(:mod:`spmorph.operators.fem.pattern`) and kept while the mesh lives.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..._limits import check_allocation
+from ..._typing import FloatArray, IntArray
+from ...errors import DegenerateFaceError, MeshError
+from ..cotan import DEGENERATE_RTOL
+from .pattern import pattern
+from .reference import lagrange_element, triangle_rule
+from .space import LagrangeSpace, check_areas, degenerate_error
+
+__all__ = ["CURVED_RULE_EXTRA", "element_matrices", "element_matrices_and_folds", "folded_error", "assemble",
+           "fem_matrices", "quadrature_degree", "local_pairs"]
+
+#: Extra degree of the quadrature on curved elements beyond the ``2p`` that is exact on flat ones.
+CURVED_RULE_EXTRA = 0
+#: Faces per block of the element computation (keeps the temporaries in cache).
+BLOCK = 4096
+
+
+def quadrature_degree(space: LagrangeSpace) -> int:
+    """``2p`` (the mass of flat elements exactly), plus :data:`CURVED_RULE_EXTRA` on curved ones."""
+    return 2 * space.order + (CURVED_RULE_EXTRA if space.geometry_order > 1 else 0)
+
+
+def local_pairs(n: int) -> tuple[IntArray, IntArray]:
+    """Rows and columns of all ``n²`` local pairs ``(a, b)``, row by row (the layout of the element matrices)."""
+    a, b = np.divmod(np.arange(n * n, dtype=np.int64), n)
+    return a, b
+
+
+def _products(p: int, points: FloatArray, weights: FloatArray, constant: bool) -> tuple[FloatArray, FloatArray, IntArray]:
+    """Basis products at the quadrature points, weights folded in, on the pairs ``a <= b``.
+
+    Returns ``(3Q, P)`` for the stiffness, ``(Q, P)`` for the mass and the
+    ``(n²,)`` index of each pair ``(a, b)`` among the ``P = n(n+1)/2``
+    (so both triangles of an element matrix take one value: exactly
+    symmetric).  The stiffness rows come in three blocks of ``Q``, for the
+    entries ``11``, ``12`` (both off-diagonal ones) and ``22`` of ``G⁻¹``.
+    For flat elements (``constant``) the geometric factors do not vary, so
+    the products are summed over the points first (``Q = 1``).
+    """
+    element = lagrange_element(p)
+    n = element.size
+    N = element.values(points)  # (Q, n)
+    D = element.gradients(points)  # (Q, n, 2)
+    ra, rb = np.triu_indices(n)
+    w = weights[:, None]
+    b11 = w * D[:, ra, 0] * D[:, rb, 0]
+    b12 = w * (D[:, ra, 0] * D[:, rb, 1] + D[:, ra, 1] * D[:, rb, 0])
+    b22 = w * D[:, ra, 1] * D[:, rb, 1]
+    bm = w * N[:, ra] * N[:, rb]
+    if constant:
+        b11, b12, b22, bm = (x.sum(axis=0, keepdims=True) for x in (b11, b12, b22, bm))
+    index = np.empty((n, n), dtype=np.int64)
+    index[ra, rb] = index[rb, ra] = np.arange(ra.size)
+    return np.ascontiguousarray(np.concatenate([b11, b12, b22])), np.ascontiguousarray(bm), index.ravel()
+
+
+def element_matrices(space: LagrangeSpace) -> tuple[FloatArray, FloatArray]:
+    """``(K, M)``, each ``(m, n²)``: every face's element matrices, row by row (see :func:`local_pairs`).
+
+    Raises
+    ------
+    DegenerateFaceError
+        For faces of zero area (``A <= 1e-12 · l_max²``, as the cotangent
+        operator) or, on curved geometry, a vanishing or reversed area element
+        at a quadrature point (a folded element: the mesh is too coarse for
+        the surface's curvature).
+    """
+    K, M, folded = element_matrices_and_folds(space)
+    if folded.size:
+        raise folded_error(space, folded)
+    return K, M
+
+
+def folded_error(space: LagrangeSpace, faces: IntArray) -> DegenerateFaceError:
+    """The error for elements that fold over on the curved geometry."""
+    return degenerate_error(space.mesh, faces, "fold over on the curved geometry (the area element vanishes or "
+                            "turns against the face normal)", curved=True)
+
+
+def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatArray, IntArray]:
+    """As :func:`element_matrices`, with the faces that fold over returned instead of raised (their rows meaningless)."""
+    from threadpoolctl import threadpool_limits
+
+    mesh = space.mesh
+    n_loc = space.face_dofs.shape[1]
+    # the element matrices, the pattern's positions and the assembled data: about four (m, n²) arrays
+    check_allocation(f"the P{space.order} element matrices of {mesh.n_faces} faces", 4.0 * mesh.n_faces * n_loc**2 * 8,
+                     hint="use a lower order or a coarser mesh")
+    check_areas(mesh, curved=space.geometry_order > 1)
+    constant = space.geometry_order == 1
+    rule = triangle_rule(quadrature_degree(space))
+    stiff, mass, expand = _products(space.order, rule.points, rule.weights, constant)
+    points = rule.points[:1] if constant else rule.points
+    q = points.shape[0]
+    dg = np.ascontiguousarray(lagrange_element(space.geometry_order).gradients(points).transpose(2, 1, 0))  # (2, n_g, Q)
+    m = mesh.n_faces
+    K = np.empty((m, expand.size))
+    M = np.empty((m, expand.size))
+    coords = np.ascontiguousarray(space.geometry_positions.T)  # (3, N_g)
+    normals = np.ascontiguousarray(np.asarray(mesh.face_normals).T)
+    folded: list[IntArray] = []
+    # the products are small and memory-bound: BLAS threads only contend (as in spmorph.eigs)
+    with threadpool_limits(1, user_api="blas"):
+        for lo in range(0, m, BLOCK):
+            hi = min(m, lo + BLOCK)
+            X = coords[:, space.geometry_nodes[lo:hi]]  # (3, b, n_g)
+            J = np.matmul(X[:, None], dg[None])  # (3, 2, b, Q): component d of ∂x/∂ξ and ∂x/∂η
+            J0, J1 = J[:, 0], J[:, 1]
+            g11 = np.einsum("dbq,dbq->bq", J0, J0)
+            g12 = np.einsum("dbq,dbq->bq", J0, J1)
+            g22 = np.einsum("dbq,dbq->bq", J1, J1)
+            det = g11 * g22
+            det -= g12 * g12
+            root = np.sqrt(np.maximum(det, 0.0))  # √det G, the area element
+            if not constant:  # (∂ξx × ∂ηx) · n must stay positive: else the element folds over
+                (x0, y0, z0), (x1, y1, z1), f = J0, J1, normals[:, lo:hi, None]
+                orient = (y0 * z1 - z0 * y1) * f[0]
+                orient += (z0 * x1 - x0 * z1) * f[1]
+                orient += (x0 * y1 - y0 * x1) * f[2]
+                fold = np.flatnonzero((orient <= DEGENERATE_RTOL * root).any(axis=1))
+                if fold.size:
+                    folded.append(lo + fold)
+            inv = 1.0 / root
+            factors = np.empty((hi - lo, 3 * q))  # G⁻¹ √det G = adj(G) / √det G
+            np.multiply(g22, inv, out=factors[:, :q])
+            np.multiply(g12, -inv, out=factors[:, q:2 * q])
+            np.multiply(g11, inv, out=factors[:, 2 * q:])
+            if not (np.isfinite(factors).all() and np.isfinite(root).all()):
+                raise MeshError("the element matrices are not finite: the mesh or the projected geometry has "
+                                f"non-finite coordinates near faces {lo}..{hi - 1}")
+            K[lo:hi] = np.take(factors @ stiff, expand, axis=1)  # (take with out= is several times slower)
+            M[lo:hi] = np.take(root @ mass, expand, axis=1)
+    return K, M, np.concatenate(folded) if folded else np.empty(0, dtype=np.int64)
+
+
+def assemble(space: LagrangeSpace, local: FloatArray) -> sp.csr_array:
+    """The global matrix from element matrices ``(m, n²)`` (of :func:`element_matrices`).
+
+    One scatter-add of every face's matrix into the data of the shared CSR
+    pattern (:func:`spmorph.operators.fem.pattern.pattern`), face by face so
+    that each face's entries land close together.
+    """
+    p = pattern(space)
+    data = np.bincount(p.positions.ravel(), weights=local.ravel(), minlength=p.indices.size)
+    n = p.indptr.size - 1
+    A = sp.csr_array((data, p.indices, p.indptr), shape=(n, n))
+    A.has_sorted_indices = True
+    A.has_canonical_format = True
+    return A
+
+
+def fem_matrices(space: LagrangeSpace) -> tuple[sp.csr_array, sp.csr_array]:
+    """The stiffness and mass matrices of ``space``."""
+    K, M = element_matrices(space)
+    return assemble(space, K), assemble(space, M)
+
+
+
+
+
+#: Rounds of flattening folded elements of the PN estimate before giving up.
+FLATTENING_ROUNDS = 4
+
+
+def fem_matrices_flattening_folds(space: LagrangeSpace) -> tuple[sp.csr_array, sp.csr_array, LagrangeSpace]:
+    """Stiffness and mass on the PN estimate, with the elements it would fold kept flat.
+
+    Where the estimated surface folds an element over (a crease, a sliver
+    triangle, a poorly estimated normal), that face's edge and interior
+    nodes go back to the flat triangle — its neighbours then share a
+    straight edge with it — and the matrices are recomputed, for at most
+    :data:`FLATTENING_ROUNDS` rounds.  Returns the matrices and the space
+    used (its ``flat_faces`` lists the faces kept flat).
+    """
+    from .space import lagrange_space
+
+    K, M, folded = element_matrices_and_folds(space)
+    flat = space.flat_faces
+    for _ in range(FLATTENING_ROUNDS):
+        if not folded.size:
+            break
+        flat = np.union1d(flat, folded)
+        space = lagrange_space(space.mesh, space.order, geometry=space.geometry, flat_faces=flat)
+        K, M, folded = element_matrices_and_folds(space)
+    if folded.size:
+        raise folded_error(space, folded)
+    return assemble(space, K), assemble(space, M), space
