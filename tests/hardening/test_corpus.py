@@ -121,7 +121,7 @@ def test_validate_and_clean(name: str) -> None:
     validate(fixed, checks=("repeated_vertex", "degenerate", "duplicate_faces", "unreferenced"))
 
 
-def _laplacian(geometry: TriMesh | PointCloud, method: str, **options: object) -> object:
+def _laplacian(geometry: TriMesh | PointCloud, method: str, /, **options: object) -> object:
     """``spmorph.laplacian``, asserting its NonManifoldWarning: issued exactly when a manifold-only method is built
     on a mesh with edges of more than two faces (and never when the build fails)."""
     with warnings.catch_warnings(record=True) as caught:

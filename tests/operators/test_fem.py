@@ -369,9 +369,9 @@ def test_projections_refuse_points_where_they_are_undefined():
 
 def test_bad_options_are_one_line_errors():
     mesh = shapes.icosphere(1)
-    with pytest.raises(errors.OptionError, match="order must be one of 1, 2, 3"):
+    with pytest.raises(errors.OptionError, match=r"order must be an integer in \[1, 3\]; got 4"):
         laplacian(mesh, "fem", order=4)
-    with pytest.raises(errors.OptionError, match="order must be one of"):
+    with pytest.raises(errors.OptionError, match="order must be an integer"):
         laplacian(mesh, "fem", order=2.0)
     with pytest.raises(errors.OptionError, match="unknown geometry 'bent'"):
         laplacian(mesh, "fem", geometry="bent")
@@ -457,7 +457,8 @@ def test_repeated_faces_fall_back_to_the_sorted_pattern():
     mesh = TriMesh([[0, 0, 0], [1, 0, 0], [0, 1, 0], [1, 1, 0.5]], [[0, 1, 2], [0, 1, 2], [1, 3, 2]])
     space = fem.lagrange_space(mesh, 2, geometry="flat")
     assert structured_pattern(space) is None
-    L, M = laplacian(mesh, "fem", order=2, geometry="flat")  # still assembles, on the sorted pattern
+    with pytest.warns(errors.NonManifoldWarning, match="more than two faces"):  # edge (1, 2) has three
+        L, M = laplacian(mesh, "fem", order=2, geometry="flat")  # still assembles, on the sorted pattern
     assert abs(L @ np.ones(L.shape[0])).max() < 1e-12 and M.sum() == pytest.approx(2 * 0.5 + mesh.face_areas[2])
 
 

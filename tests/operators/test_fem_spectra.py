@@ -97,7 +97,7 @@ def test_commands_take_the_higher_order_operator(sphere_file, tmp_path, capsys):
     assert "eigenfunction 3" in html.read_text()
     code, _, err = _run(capsys, "spectrum", str(sphere_file), "--operator", "fem", "--option", "order=5",
                         "--out", str(tmp_path / "bad"))
-    assert code == 1 and "order must be one of 1, 2, 3" in err
+    assert code == 1 and "order must be an integer in [1, 3]; got 5" in err
     code, _, _ = _run(capsys, "operators")
     assert code == 0
 

@@ -111,7 +111,10 @@ def test_contract_over_every_option_value(method: str, name: str, value: object)
         assert_operator(op, n)
         assert op.name == method
         if isinstance(op, LaplaceOperator) and name == "boundary" and value == "dirichlet":
-            np.testing.assert_array_equal(op.dirichlet, np.unique(geometry.boundary_edges))
+            # the boundary vertices (and, for higher-order elements, the nodes of the boundary edges after them)
+            held = np.asarray(op.dirichlet)
+            np.testing.assert_array_equal(held[held < n], np.unique(geometry.boundary_edges))
+            assert held.size == np.unique(geometry.boundary_edges).size or op.n > n
         built += 1
     assert built, f"{method} with {options} was built on none of the test shapes"
 
@@ -159,6 +162,11 @@ def test_sign_and_values_against_libigl(method: str) -> None:
 
 
 def _apply(op: object, f: np.ndarray) -> np.ndarray:
+    """``Δf`` for a function at the vertices; for higher-order elements, whose edge and face nodes have no
+    vertex function to apply to (and are renumbered with the vertices), the 12 smallest eigenvalues instead,
+    which are just as invariant."""
+    if getattr(op, "n", f.shape[0]) != f.shape[0]:
+        return spmorph.eigs(op, k=12, solver="dense").eigenvalues  # type: ignore[arg-type]
     return op.apply(f)  # type: ignore[attr-defined]
 
 
@@ -194,7 +202,8 @@ def test_invariant_under_rigid_motion_and_permutation(method: str, label: str, c
         perm = rng.permutation(X.shape[0])
         inverse = np.argsort(perm)
         moved = TriMesh(X[perm], inverse[geometry.faces]) if isinstance(geometry, TriMesh) else PointCloud(X[perm])
-        got, want = _apply(laplacian(moved, method), f[perm]), ref[perm]
+        got = _apply(laplacian(moved, method), f[perm])
+        want = ref[perm] if ref.shape == f.shape else ref  # values per vertex move with them; eigenvalues do not
     np.testing.assert_allclose(got, want, rtol=0, atol=1e-9 * np.abs(ref).max())
 
 

@@ -40,7 +40,7 @@ import numpy as np
 
 from ...errors import MeshError, OptionError, check_choice, describe_indices
 from ...geometry import TriMesh
-from .._registry import BOUNDARY, Option, register_operator
+from .._registry import BOUNDARY, Option, dirichlet_vertices, register_operator
 from ..base import LaplaceOperator
 from .assembly import element_matrices, fem_matrices, fem_matrices_flattening_folds, quadrature_degree
 from .reference import TriangleRule, lagrange_element, triangle_rule
@@ -110,9 +110,8 @@ def fem_operator(mesh: TriMesh, order: int = 2, *, geometry: str = "curved", pro
     space = lagrange_space(mesh, int(order), geometry=geometry, project=project)
     dirichlet = None
     if boundary == "dirichlet":
+        dirichlet_vertices(mesh, boundary)  # the refusals every operator makes: closed, no interior, closed parts
         dirichlet = space.boundary_dofs
-        if dirichlet.size == 0:
-            raise OptionError("boundary='dirichlet' needs a mesh with a boundary; this one is closed")
     if geometry == "curved" and project is None and order > 1:
         K, M, space = fem_matrices_flattening_folds(space)
         if space.flat_faces.size:

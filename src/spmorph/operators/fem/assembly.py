@@ -112,7 +112,7 @@ def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatA
     # the element matrices, the pattern's positions and the assembled data: about four (m, n²) arrays
     check_allocation(f"the P{space.order} element matrices of {mesh.n_faces} faces", 4.0 * mesh.n_faces * n_loc**2 * 8,
                      hint="use a lower order or a coarser mesh")
-    check_areas(mesh, curved=space.geometry_order > 1)
+    check_areas(mesh)
     constant = space.geometry_order == 1
     rule = triangle_rule(quadrature_degree(space))
     stiff, mass, expand = _products(space.order, rule.points, rule.weights, constant)

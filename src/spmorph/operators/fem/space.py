@@ -36,7 +36,7 @@ from ..._typing import FloatArray, IntArray
 from ...errors import ArrayShapeError, DegenerateFaceError, OptionError, check_choice, describe_indices
 from ...geometry import TriMesh
 from ...geometry.curvature import vertex_normals
-from ...geometry.measures import areas_and_longest
+from ...geometry.validation import degenerate_faces
 from ..cotan import DEGENERATE_RTOL
 from .reference import lagrange_element
 
@@ -351,9 +351,8 @@ class LagrangeSpace:
 
 
 def _zero_area_faces(mesh: TriMesh) -> IntArray:
-    """Faces with ``A <= DEGENERATE_RTOL · l_max²``, as the cotangent operator counts them."""
-    areas, longest = areas_and_longest(np.asarray(mesh.edge_lengths))
-    return np.flatnonzero(areas <= DEGENERATE_RTOL * longest * longest)
+    """Faces with ``A <= DEGENERATE_RTOL · l_max²``, as validation and the cotangent operator count them."""
+    return degenerate_faces(mesh, rtol=DEGENERATE_RTOL)
 
 
 def degenerate_error(mesh: TriMesh, bad: IntArray, what: str, *, curved: bool) -> DegenerateFaceError:
@@ -366,11 +365,11 @@ def degenerate_error(mesh: TriMesh, bad: IntArray, what: str, *, curved: bool) -
     )
 
 
-def check_areas(mesh: TriMesh, *, curved: bool) -> None:
+def check_areas(mesh: TriMesh) -> None:
     """Raise :class:`~spmorph.errors.DegenerateFaceError` for faces of zero area (found once per mesh)."""
     bad = per_mesh(mesh, "zero-area faces", lambda: _zero_area_faces(mesh))
-    if bad.size:
-        raise degenerate_error(mesh, bad, "have zero area", curved=curved)
+    if bad.size:  # flat elements cannot help here: the triangle itself has no area
+        raise degenerate_error(mesh, bad, "have zero area", curved=False)
 
 
 def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
@@ -424,7 +423,7 @@ def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
         g = int(map_degree)
     geometry_nodes = face_dofs if g == order else per_mesh(mesh, ("numbering", g), lambda: node_numbering(mesh, g))[0]
     flat = np.empty(0, dtype=np.int64) if flat_faces is None else np.asarray(flat_faces, dtype=np.int64)
-    check_areas(mesh, curved=g > 1)  # first: the curved geometry's normals are undefined on zero-area faces
+    check_areas(mesh)  # first: the curved geometry's normals are undefined on zero-area faces
     positions = node_positions(mesh, g, geometry, project, flat_faces=flat)
     return LagrangeSpace(mesh, order, geometry, g, face_dofs, n, geometry_nodes, positions, project is not None and g > 1,
                          flat)
