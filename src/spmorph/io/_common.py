@@ -176,6 +176,8 @@ def parse_estimate(data: bytes, per_byte: float, per_word: float) -> int:
     no split): Python parsers pay mostly per token (an object and a list
     slot each), numpy parsers per byte.
     """
+    if not per_word:  # the numpy parsers: no pass over the file to count words
+        return int(per_byte * len(data))
     words = data.count(b" ") + data.count(b"\t") + data.count(b"\n") + 1
     return int(per_byte * len(data) + per_word * words)
 

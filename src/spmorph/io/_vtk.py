@@ -44,8 +44,11 @@ _TYPES = {
 }
 _SURFACES = ("POLYDATA", "UNSTRUCTURED_GRID")
 _CELL_SECTIONS = ("VERTICES", "LINES", "POLYGONS", "TRIANGLE_STRIPS")
-# a line that starts a new section (a keyword), as opposed to one of numbers (nan and inf are numbers)
-_KEYWORD_LINE = re.compile(rb"^[ \t]*(?![+-]?(?:nan|inf)(?![A-Za-z_]))[A-Za-z_]", re.MULTILINE | re.IGNORECASE)
+# a line that starts a new section (a keyword), as opposed to one of numbers (nan and inf are numbers);
+# searched from each line end (a literal that the regex engine skips to), not from every byte
+_KEYWORD = rb"[ \t]*(?!(?:nan|inf)(?![A-Za-z_]))[A-Za-z_]"
+_KEYWORD_HERE = re.compile(_KEYWORD, re.IGNORECASE)
+_KEYWORD_NEXT = re.compile(rb"\n" + _KEYWORD, re.IGNORECASE)
 _NUMBER = re.compile(rb"[+-]?(?:\d+\.?\d*(?:[eE][+-]?\d+)?|\.\d+(?:[eE][+-]?\d+)?|nan|inf|infinity)", re.IGNORECASE)
 _INTEGER = re.compile(rb"[+-]?\d+")
 
@@ -114,44 +117,52 @@ class _Reader:
         return np.dtype((">" if self.binary else "=") + code)
 
     def numbers(self, count: int, dtype: np.dtype, what: str) -> np.ndarray:
-        """``count`` values of ``dtype`` from here: raw big-endian bytes, or whitespace-separated text."""
+        """``count`` values of ``dtype`` from here: raw big-endian bytes, or whitespace-separated text.
+
+        Binary values are a read-only view of the file's bytes in the file's
+        (big-endian) byte order; their one conversion to native numbers is
+        the copy that :class:`~spmorph.geometry.TriMesh` makes anyway.  Text
+        values are native.
+        """
         left = len(self.data) - self.pos
         declared = dtype
+        start = self.pos  # line numbers are counted only for an error (a pass over the file before here)
         if not self.binary:  # text is parsed wide, then taken to the declared type (as VTK does)
             dtype = np.dtype("i8") if dtype.kind in "iu" else np.dtype("f8")
         check_memory(self.path, what, count, max(dtype.itemsize, 8), file_size=len(self.data))
-        start_line = self.line_number()
         if self.binary:
             need = count * dtype.itemsize
             if need > left:
-                raise FormatError(self.path, f"{what}: {count} values of {dtype.itemsize} bytes need {need} bytes, "
-                                  f"but {left} are left (truncated, or wrong counts)", line=start_line)
+                raise self.error(f"{what}: {count} values of {dtype.itemsize} bytes need {need} bytes, "
+                                 f"but {left} are left (truncated, or wrong counts)", start)
             values = np.frombuffer(self.data, dtype=dtype, count=count, offset=self.pos)
             self.pos += need
             while self.pos < len(self.data) and self.data[self.pos] in b" \t\r\n":
                 self.pos += 1  # the line end after a binary block
-            if dtype.kind in "iu":  # indices: straight to int64, one conversion
-                return values.astype(np.int64)
-            return values.astype(dtype.newbyteorder("="))
+            return values
         if count > (left + 1) // 2:
-            raise FormatError(self.path, f"{what}: {count} numbers cannot fit in the {left} bytes left "
-                              "(truncated, or wrong counts)", line=start_line)
+            raise self.error(f"{what}: {count} numbers cannot fit in the {left} bytes left "
+                             "(truncated, or wrong counts)", start)
         if not self.parse_checked:  # after the first section's declared counts, before any parsing
             check_parse_memory(self.path, "ASCII VTK", self.data, *ASCII_PARSE_COST)
             self.parse_checked = True
-        match = _KEYWORD_LINE.search(self.data, self.pos)
-        end = match.start() if match else len(self.data)
+        end = _block_end(self.data, self.pos)
         block = self.data[self.pos:end]
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("error")
-                values = np.fromstring(block, dtype=dtype, sep=" ") if block.strip() else np.zeros(0, dtype)
+                # (numpy reads a blank string as [-1.0]: isspace, which stops at the first number, guards it)
+                values = (np.fromstring(block, dtype=dtype, sep=" ") if block and not block.isspace()
+                          else np.zeros(0, dtype))
         except (ValueError, DeprecationWarning):
             values = None
         if values is None or values.size != count:
             self._explain(block, count, dtype, what)
         self.pos = end
-        return as_declared(self.path, values, declared.newbyteorder("="), what, start_line)
+        try:
+            return as_declared(self.path, values, declared.newbyteorder("="), what)
+        except FormatError as exc:  # a value out of the declared type's range: name the section's line
+            raise self.error(exc.detail, start) from None
 
     def _explain(self, block: bytes, count: int, dtype: np.dtype, what: str) -> None:
         pattern = _INTEGER if dtype.kind in "iu" else _NUMBER
@@ -166,6 +177,14 @@ class _Reader:
         if found == count:  # every token looks right: a value out of the type's range
             raise self.error(f"{what}: a value does not fit the declared type {dtype.name}", self.pos)
         raise self.error(f"{what}: {count} values declared, {found} found (truncated, or wrong counts)", self.pos)
+
+
+def _block_end(data: bytes, pos: int) -> int:
+    """Where the numbers that start at ``pos`` (a line start) end: the next keyword line, or the end."""
+    if _KEYWORD_HERE.match(data, pos):
+        return pos
+    match = _KEYWORD_NEXT.search(data, pos)
+    return match.start() + 1 if match else len(data)
 
 
 def as_declared(path: Path, values: np.ndarray, dtype: np.dtype, what: str, line: int | None = None) -> np.ndarray:
@@ -209,7 +228,7 @@ def read_vtk(path: Path, *, faces: bool = True) -> MeshData:
                       "not structured grids or images", r.start)
     cells = CellBlocks(path)
     points: np.ndarray | None = None
-    ugrid: dict[str, np.ndarray] = {}
+    ugrid: dict[str, np.ndarray | None] = {}
     attributes: list[tuple[str, str, np.ndarray]] = []
     while (words := r.line()) is not None:
         key = words[0].upper()
@@ -228,7 +247,8 @@ def read_vtk(path: Path, *, faces: bool = True) -> MeshData:
             elif key == "CELLS":
                 ugrid["connectivity"], ugrid["offsets"] = conn, offsets
             else:
-                cells.skip({"VERTICES": "vertex", "LINES": "line"}[key], max(offsets.size - 1, 0))
+                cells.skip({"VERTICES": "vertex", "LINES": "line"}[key],
+                           conn.shape[0] if offsets is None else max(offsets.size - 1, 0))
         elif key == "CELL_TYPES":
             if len(words) < 2:
                 raise r.error("CELL_TYPES needs a count", r.start)
@@ -253,7 +273,7 @@ def read_vtk(path: Path, *, faces: bool = True) -> MeshData:
         if "types" not in ugrid or "connectivity" not in ugrid:
             raise FormatError(path, "an UNSTRUCTURED_GRID needs both CELLS and CELL_TYPES")
         cells.add_cells(ugrid["connectivity"], ugrid["offsets"], ugrid["types"])
-    out = MeshData(vertices=points.astype(np.float64))
+    out = MeshData(vertices=points)  # binary: the file's big-endian doubles, converted by TriMesh
     attrs = point_attributes(path, attributes, points.shape[0])
     out.colors, out.uvs, out.normals = attrs.get("colors"), attrs.get("uvs"), attrs.get("normals")
     if faces:
@@ -261,12 +281,14 @@ def read_vtk(path: Path, *, faces: bool = True) -> MeshData:
     return out
 
 
-def _cell_section(r: _Reader, words: list[str], major: int) -> tuple[np.ndarray, np.ndarray]:
+def _cell_section(r: _Reader, words: list[str], major: int) -> tuple[np.ndarray, np.ndarray | None]:
     """Connectivity and ``n + 1`` offsets of a POLYGONS/TRIANGLE_STRIPS/VERTICES/LINES/CELLS section.
 
     Versions before 5 store ``k i0 .. ik-1`` per cell; version 5 ``OFFSETS``
     and ``CONNECTIVITY`` arrays (told apart by what follows, not by the
-    version line, which writers get wrong).
+    version line, which writers get wrong).  Cells all of one size ``k`` in
+    the older layout come as ``(n, k)`` rows (a view, no copy) and no
+    offsets (see :class:`~spmorph.io._vtkcells.CellBlocks`).
     """
     key = words[0].upper()
     if len(words) < 3:
@@ -277,21 +299,20 @@ def _cell_section(r: _Reader, words: list[str], major: int) -> tuple[np.ndarray,
     if nxt and nxt[0].upper() == "OFFSETS":
         r.line()
         dt = r.dtype(nxt[1] if len(nxt) > 1 else "", f"{key} OFFSETS")
-        offsets = r.numbers(n, dt, f"{key} OFFSETS").astype(np.int64, copy=False)
+        offsets = r.numbers(n, dt, f"{key} OFFSETS")
         words = r.line()
         if not words or words[0].upper() != "CONNECTIVITY":
             raise r.error(f"{key}: CONNECTIVITY expected after OFFSETS", r.start if words else None)
         dt = r.dtype(words[1] if len(words) > 1 else "", f"{key} CONNECTIVITY")
-        conn = r.numbers(size, dt, f"{key} CONNECTIVITY").astype(np.int64, copy=False)
-        return conn, offsets
+        return r.numbers(size, dt, f"{key} CONNECTIVITY"), offsets
     if major >= 5 and n and size:
         logger.debug("%s: a version-5 file with version-4 cells", r.path)
-    flat = r.numbers(size, np.dtype(">i4" if r.binary else "i8"), key).astype(np.int64, copy=False)
+    flat = r.numbers(size, np.dtype(">i4" if r.binary else "i8"), key)
     return _split_counted(r, flat, n, key)
 
 
-def _split_counted(r: _Reader, flat: np.ndarray, n: int, key: str) -> tuple[np.ndarray, np.ndarray]:
-    """``[k, i0, .., ik-1] * n`` to connectivity and offsets."""
+def _split_counted(r: _Reader, flat: np.ndarray, n: int, key: str) -> tuple[np.ndarray, np.ndarray | None]:
+    """``[k, i0, .., ik-1] * n`` to connectivity and offsets (or ``(n, k)`` rows, when all ``k`` are one)."""
     if n == 0:
         if flat.size:
             raise r.error(f"{key}: 0 cells but {flat.size} values")
@@ -300,7 +321,7 @@ def _split_counted(r: _Reader, flat: np.ndarray, n: int, key: str) -> tuple[np.n
         k = flat.size // n - 1
         rows = flat.reshape(n, k + 1)
         if k >= 0 and np.all(rows[:, 0] == k):
-            return rows[:, 1:].ravel(), np.arange(n + 1, dtype=np.int64) * k
+            return rows[:, 1:], None
     heads = np.empty(n, dtype=np.int64)
     pos = 0
     values = flat.tolist()

@@ -35,7 +35,16 @@ _OTHER = {0: "empty cell", 22: "quadratic triangle", 23: "quadratic quad", 28: "
 
 
 class CellBlocks:
-    """Triangles gathered from a file's cell sections, and the cells without area it skipped."""
+    """Triangles gathered from a file's cell sections, and the cells without area it skipped.
+
+    A section's cells come as flat ``connectivity`` with ``offsets`` (``n +
+    1`` starting at 0, or ``n`` end offsets), or, when all have the same
+    number ``k`` of points, as ``(n, k)`` rows with ``offsets`` None.
+    Arrays may be read-only views of a file's bytes in its byte order:
+    triangles that need no splitting are kept as such views (the
+    conversion to native int64 is the copy :class:`~spmorph.geometry.TriMesh`
+    makes anyway).
+    """
 
     def __init__(self, path: Path) -> None:
         self.path = path
@@ -47,8 +56,13 @@ class CellBlocks:
         if count:
             self.skipped[kind] = self.skipped.get(kind, 0) + int(count)
 
-    def add_polygons(self, connectivity: np.ndarray, offsets: np.ndarray, what: str = "polygon") -> None:
-        """Polygons given as connectivity and ``n + 1`` offsets (or ``n`` end offsets); fan-triangulated."""
+    def add_polygons(self, connectivity: np.ndarray, offsets: np.ndarray | None, what: str = "polygon") -> None:
+        """Polygons; fan-triangulated."""
+        rows = _rows(connectivity, offsets)
+        if rows is not None and rows.shape[1] == 3:
+            self.triangles.append(rows)
+            return
+        connectivity, offsets = _flat(connectivity, offsets)
         sizes = _sizes(self.path, connectivity, offsets, what)
         if sizes.size == 0:
             return
@@ -59,13 +73,15 @@ class CellBlocks:
         self.polygons += int(np.count_nonzero(sizes > 3))
         self.triangles.append(tri)
 
-    def add_strips(self, connectivity: np.ndarray, offsets: np.ndarray) -> None:
+    def add_strips(self, connectivity: np.ndarray, offsets: np.ndarray | None) -> None:
+        connectivity, offsets = _flat(connectivity, offsets)
         sizes = _sizes(self.path, connectivity, offsets, "triangle strip")
         if sizes.size:
             self.triangles.append(strips_to_triangles(self.path, connectivity.astype(np.int64, copy=False), sizes))
 
-    def add_cells(self, connectivity: np.ndarray, offsets: np.ndarray, types: np.ndarray) -> None:
+    def add_cells(self, connectivity: np.ndarray, offsets: np.ndarray | None, types: np.ndarray) -> None:
         """Unstructured-grid cells: triangles, quads, pixels, polygons and strips; no-area cells skipped."""
+        connectivity, offsets = _flat(connectivity, offsets)
         sizes = _sizes(self.path, connectivity, offsets, "cell")
         types = np.asarray(types, dtype=np.int64)
         if types.shape != sizes.shape:
@@ -131,6 +147,29 @@ class CellBlocks:
         if not self.triangles:
             return None
         return np.concatenate(self.triangles) if len(self.triangles) > 1 else self.triangles[0]
+
+
+def _flat(connectivity: np.ndarray, offsets: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+    """Flat connectivity and ``n + 1`` offsets, from either form :class:`CellBlocks` takes."""
+    if offsets is not None:
+        return connectivity, offsets
+    n, k = connectivity.shape
+    return connectivity.reshape(-1), np.arange(n + 1, dtype=np.int64) * k
+
+
+def _rows(connectivity: np.ndarray, offsets: np.ndarray | None) -> np.ndarray | None:
+    """The cells as ``(n, k)`` rows when all have ``k`` points (the usual case: one comparison), else None."""
+    if offsets is None:
+        return connectivity
+    total = connectivity.size
+    if offsets.size < 2 or total == 0:
+        return None
+    first = int(offsets[0])
+    n = offsets.size - 1 if first == 0 else offsets.size  # n + 1 offsets from 0, or n end offsets
+    k = total // n
+    if k == 0 or k * n != total or not np.array_equal(offsets, np.arange(first, total + 1, k)):
+        return None
+    return connectivity.reshape(n, k)
 
 
 def _sizes(path: Path, connectivity: np.ndarray, offsets: np.ndarray, what: str) -> np.ndarray:

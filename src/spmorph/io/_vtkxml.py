@@ -324,7 +324,7 @@ def read_vtk_xml(path: Path, fmt: str, *, faces: bool = True) -> MeshData:
                 if adder is None:
                     blocks.skip({"Verts": "vertex", "Lines": "line"}[section], count)
                 else:
-                    adder(conn + base, offsets)
+                    adder(conn + base if base else conn, offsets)
         else:
             count = _int(path, piece.get("NumberOfCells", "0"), "NumberOfCells")
             if count:
@@ -333,7 +333,7 @@ def read_vtk_xml(path: Path, fmt: str, *, faces: bool = True) -> MeshData:
                 if types_el is None:
                     raise FormatError(path, f"Piece {p_index}: Cells without a 'types' array")
                 types = arrays.read(types_el, count, "cell types")
-                blocks.add_cells(conn + base, offsets, types)
+                blocks.add_cells(conn + base if base else conn, offsets, types)
         attrs_all.append(_point_data(path, arrays, piece, n))
         base += n
     V = np.concatenate(vertices) if len(vertices) > 1 else vertices[0]
