@@ -27,7 +27,6 @@ texture coordinates ``Float64`` (``TCoords``).
 
 from __future__ import annotations
 
-import base64
 import binascii
 import lzma
 import re
@@ -71,7 +70,7 @@ class _Arrays:
         self.compressor = root.get("compressor", "")
         if self.compressor and self.compressor not in _COMPRESSORS:
             raise FormatError(path, f"unknown compressor {self.compressor[:40]!r}")
-        self.appended = appended
+        self.appended = None if appended is None else memoryview(appended)  # arrays are read from views
         self.appended_encoding = appended_encoding
 
     def read(self, element: ET.Element, count: int, what: str) -> np.ndarray:
@@ -88,8 +87,8 @@ class _Arrays:
             text = (element.text or "").encode("ascii", "replace")
             values = _ascii(self.path, text, dtype, count, where)
         elif fmt == "binary":
-            payload = b"".join((element.text or "").encode("ascii", "replace").split())
-            values = self._binary(payload, dtype, count, where, encoded=True)
+            payload = (element.text or "").encode("ascii", "replace").translate(None, b" \t\r\n")
+            values = self._binary(memoryview(payload), dtype, count, where, encoded=True)
         elif fmt == "appended":
             if self.appended is None:
                 raise FormatError(self.path, f"{where}: format 'appended' but the file has no AppendedData")
@@ -103,13 +102,13 @@ class _Arrays:
             raise FormatError(self.path, f"{where}: unknown format {fmt[:40]!r}")
         return values if values.dtype.isnative else values.astype(dtype.newbyteorder("="))
 
-    def _binary(self, data: bytes, dtype: np.dtype, count: int, where: str, *, encoded: bool) -> np.ndarray:
+    def _binary(self, data: bytes | memoryview, dtype: np.dtype, count: int, where: str, *, encoded: bool) -> np.ndarray:
         """Decode one array's header and data (raw bytes, or base64 text), checking sizes before decoding."""
         h = self.header.itemsize
         need = count * dtype.itemsize
         take = _Take(self.path, data, encoded, where)
         if not self.compressor:
-            if encoded and b"=" not in data[: _chars(h)]:  # header and data encoded together
+            if encoded and b"=" not in bytes(data[: _chars(h)]):  # header and data encoded together
                 declared = int(np.frombuffer(take.peek(h), self.header, count=1)[0])
                 self._check_declared(declared, need, count, dtype, where)
                 body = take.bytes(h + declared)[h:]
@@ -128,7 +127,7 @@ class _Arrays:
         if total != need:
             raise FormatError(self.path, f"{where}: the compression header declares {total} bytes, but {count} "
                               f"values of {dtype.itemsize} bytes take {need}")
-        body = take.bytes(int(sizes.sum()))
+        body = memoryview(take.bytes(int(sizes.sum())))
         out = bytearray(need)
         pos = at = 0
         for i, size in enumerate(sizes.tolist()):
@@ -181,18 +180,18 @@ def _chars(n: int) -> int:
 class _Take:
     """Consecutive pieces of an array's bytes: raw, or base64 pieces each encoded on its own."""
 
-    def __init__(self, path: Path, data: bytes, encoded: bool, where: str) -> None:
+    def __init__(self, path: Path, data: bytes | memoryview, encoded: bool, where: str) -> None:
         self.path, self.data, self.encoded, self.where = path, data, encoded, where
         self.pos = 0
 
-    def peek(self, n: int) -> bytes:
+    def peek(self, n: int) -> bytes | memoryview:
         """The next ``n`` bytes without moving on (base64: decoded from the characters that hold them)."""
         if not self.encoded:
             return self.bytes(n, move=False)
         piece = self.data[self.pos:self.pos + _chars(n)]
         return _b64(self.path, piece[: len(piece) // 4 * 4], self.where)[:n].ljust(n, b"\0")
 
-    def bytes(self, n: int, *, move: bool = True) -> bytes:
+    def bytes(self, n: int, *, move: bool = True) -> bytes | memoryview:
         size = _chars(n) if self.encoded else n
         piece = self.data[self.pos:self.pos + size]
         if len(piece) < size:
@@ -207,9 +206,10 @@ class _Take:
         return out
 
 
-def _b64(path: Path, text: bytes, where: str) -> bytes:
+def _b64(path: Path, text: bytes | memoryview, where: str) -> bytes:
+    """Strict base64 (no whitespace: the callers take whole pieces of whitespace-free text)."""
     try:
-        return base64.b64decode(b"".join(text.split()), validate=True)
+        return binascii.a2b_base64(text, strict_mode=True)
     except (binascii.Error, ValueError):
         raise FormatError(path, f"{where}: invalid base64 data") from None
 
@@ -225,7 +225,8 @@ def _ascii(path: Path, text: bytes, dtype: np.dtype, count: int, where: str) -> 
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            values = np.fromstring(text, dtype=wide, sep=" ") if text.strip() else np.zeros(0, wide)
+            values = (np.fromstring(text, dtype=wide, sep=" ") if text and not text.isspace()
+                      else np.zeros(0, wide))  # (numpy reads a blank string as [-1])
     except (ValueError, DeprecationWarning):
         bad = next((t for t in text.split() if not re.fullmatch(
             rb"[+-]?\d+" if dtype.kind in "iu" else rb"[+-]?(\d+\.?\d*([eE][+-]?\d+)?|\.\d+([eE][+-]?\d+)?|nan|inf)",
@@ -270,7 +271,7 @@ def _declared_counts(path: Path, xml: bytes) -> None:
 def read_vtk_xml(path: Path, fmt: str, *, faces: bool = True) -> MeshData:
     """Read a ``.vtp`` (PolyData) or ``.vtu`` (UnstructuredGrid) file."""
     data = strip_bom(read_bytes(path))
-    if not data.strip():
+    if not data or data.isspace():  # (isspace stops at the first other byte; strip would copy the file)
         raise FormatError(path, "empty file")
     xml, appended, encoding = _split(path, data)
     _declared_counts(path, xml)
