@@ -22,11 +22,13 @@ from __future__ import annotations
 import re
 import warnings
 from pathlib import Path
+from typing import BinaryIO
 
 import numpy as np
 
 from ..errors import FormatError
 from ._common import MeshData, check_memory, check_parse_memory, logger, normalize_text, read_bytes, strip_bom
+from ._numtext import number_text
 from ._vtkcells import CellBlocks, point_attributes
 
 #: peak memory of the ASCII reader per byte of file, beyond its arrays (held to by tests/io)
@@ -436,32 +438,27 @@ def write_vtk(path: Path, vertices: np.ndarray, faces: np.ndarray, colors: np.nd
     cells[:, 1:] = faces
     with path.open("wb") as fh:
         fh.write(head)
-        fh.write(vertices.astype(">f8").tobytes() + b"\n" if binary else _text_rows(vertices, 3, "%r"))
-        fh.write(f"POLYGONS {m} {4 * m}\n".encode("ascii"))
         if faces.size and faces.max() > np.iinfo(np.int32).max:
             raise FormatError(path, "legacy VTK cells store 32-bit indices; use .vtp for more than 2**31 points")
-        fh.write(cells.astype(">i4").tobytes() + b"\n" if binary else _text_rows(cells, 4, "%d"))
+        _section(fh, vertices, ">f8", 3, binary)
+        fh.write(f"POLYGONS {m} {4 * m}\n".encode("ascii"))
+        _section(fh, cells, ">i4", 4, binary)
         if colors is None and uvs is None:
             return
         fh.write(f"POINT_DATA {n}\n".encode("ascii"))
         if colors is not None:
             k = colors.shape[1]
-            q = np.rint(colors * 255.0).astype(np.uint8)
             fh.write(f"SCALARS {'RGB' if k == 3 else 'RGBA'} unsigned_char {k}\nLOOKUP_TABLE default\n".encode())
-            fh.write(q.tobytes() + b"\n" if binary else _text_rows(q.astype(np.int64), k, "%d"))
+            _section(fh, np.rint(colors * 255.0).astype(np.uint8), "u1", k, binary)
         if uvs is not None:
             fh.write(b"TEXTURE_COORDINATES uvs 2 double\n")
-            fh.write(uvs.astype(">f8").tobytes() + b"\n" if binary else _text_rows(uvs, 2, "%r"))
+            _section(fh, uvs, ">f8", 2, binary)
 
 
-def _text_rows(values: np.ndarray, width: int, spec: str) -> bytes:
-    """Rows of ``width`` values as text lines; ``%r`` gives floats' shortest exact repr."""
-    line = " ".join([spec] * width) + "\n"
-    rows = values.shape[0]
-    out = []
-    step = 1 << 16  # a bounded argument tuple per format call
-    flat = values.reshape(rows, width)
-    for s in range(0, rows, step):
-        chunk = flat[s:s + step]
-        out.append((line * chunk.shape[0]) % tuple(chunk.ravel().tolist()))
-    return "".join(out).encode("ascii")
+def _section(fh: BinaryIO, values: np.ndarray, binary_type: str, per_line: int, binary: bool) -> None:
+    """An array's values: big-endian bytes and a line end, or text lines of ``per_line`` numbers."""
+    if binary:
+        fh.write(values.astype(binary_type).tobytes())
+        fh.write(b"\n")
+    else:
+        fh.writelines(number_text(values, per_line))

@@ -39,6 +39,7 @@ import numpy as np
 
 from ..errors import FormatError
 from ._common import MeshData, check_memory, check_parse_memory, read_bytes, strip_bom
+from ._numtext import format_numbers
 from ._vtk import as_declared
 from ._vtkcells import COLOR_KEYS, UV_KEYS, CellBlocks, point_attributes
 
@@ -426,9 +427,7 @@ def write_vtk_xml(path: Path, fmt: str, vertices: np.ndarray, faces: np.ndarray,
             blobs.append(blob)
             offset += len(blob)
         else:
-            spec = "%r" if values.dtype.kind == "f" else "%d"
-            flat = values.reshape(-1).astype(np.int64) if values.dtype.kind != "f" else values.reshape(-1)
-            rows = _rows(flat, spec)
+            rows = format_numbers(values, 12).decode("ascii")
             text = f'<DataArray {attrs} format="ascii">\n{rows}</DataArray>'
         elements.setdefault(section, []).append(text)
     counts = (f'NumberOfPoints="{n}" NumberOfVerts="0" NumberOfLines="0" NumberOfStrips="0" NumberOfPolys="{m}"'
@@ -467,16 +466,3 @@ def _encode(values: np.ndarray, level: int) -> bytes:
     last = size % _BLOCK
     header = np.array([len(blocks), _BLOCK, last] + [len(b) for b in blocks], dtype="<u8")
     return header.tobytes() + b"".join(blocks)
-
-
-def _rows(flat: np.ndarray, spec: str, per_line: int = 12) -> str:
-    values = flat.tolist()
-    out = []
-    for s in range(0, len(values), 1 << 16):
-        chunk = values[s:s + (1 << 16)]
-        full, rest = divmod(len(chunk), per_line)
-        line = " ".join([spec] * per_line) + "\n"
-        out.append((line * full) % tuple(chunk[: full * per_line]))
-        if rest:
-            out.append(" ".join([spec] * rest) % tuple(chunk[full * per_line:]) + "\n")
-    return "".join(out)
