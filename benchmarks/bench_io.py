@@ -2,14 +2,18 @@
 
 Run from the repository root (spmorph need not be installed)::
 
-    python benchmarks/bench_io.py [--faces-major 1000] [--repeat 5] [--keep FILE] [--only ply|vtk]
+    python benchmarks/bench_io.py [--faces-major 1000] [--repeat 5] [--seconds 3] [--keep FILE] [--only ply|vtk]
 
 Part two (``--only vtk``) writes and reads the same million-face mesh as
 ``.vtp`` (binary: spmorph's appended zlib blocks; PyVista's inline base64
 zlib) and legacy ``.vtk`` (binary and ASCII), spmorph beside PyVista (VTK's
 own readers and writers), each reader on the same files (the one spmorph
-wrote and the one PyVista wrote), best of ``--repeat``.  The requirement is
-spmorph within 1.5x of PyVista for each read and write.
+wrote and the one PyVista wrote), best of ``--repeat``, the two libraries
+taking turns within each round so that a change in the machine's load
+falls on both.  spmorph's reads end at a checked
+:class:`~spmorph.geometry.TriMesh` (its construction, a copy and index
+checks, is also timed on its own); PyVista's at its arrays.  The
+requirement is spmorph within 1.5x of PyVista for each read and write.
 
 It writes one binary little-endian PLY (a grid torus with
 ``2 * n_major * n_minor`` triangles: 1,000,000 by default; float64
@@ -88,6 +92,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--faces-major", type=int, default=1000, help="torus cells around (faces = 2 * this * minor)")
     ap.add_argument("--faces-minor", type=int, default=500, help="torus cells across")
     ap.add_argument("--repeat", type=int, default=5, help="runs per reader; the best counts (default 5)")
+    ap.add_argument("--seconds", type=float, default=3.0,
+                    help="VTK part: more rounds of a fast case until they took this long (default 3)")
     ap.add_argument("--plain-repeat", type=int, default=1, help="runs of plain plyfile (default 1)")
     ap.add_argument("--no-plain-plyfile", action="store_true", help="skip plyfile's slow general reader")
     ap.add_argument("--keep", type=Path, help="write the PLY here and keep it (default: a temporary file)")
@@ -105,24 +111,28 @@ def _vtk_part(args: argparse.Namespace) -> bool:
     """VTP and legacy VTK, read and written by spmorph and by PyVista, side by side."""
     import pyvista as pv
 
+    from spmorph.io._api import _read_data
+
     mesh = spmorph.shapes.torus(n_major=args.faces_major, n_minor=args.faces_minor)
     poly = mesh.to_pyvista()
     print(f"\nspmorph I/O benchmark: VTP and legacy VTK, {mesh.n_vertices:,} vertices, {mesh.n_faces:,} triangles")
-    print(f"  machine: {platform.platform()}, {_cpu_name()}, {os.cpu_count()} CPUs; Python {platform.python_version()}; "
-          f"load average {os.getloadavg()[0]:.2f}")
+    print(f"  machine: {platform.platform()}, {_cpu_name()}, {os.cpu_count()} CPUs; Python {platform.python_version()}")
     print("  versions: " + ", ".join(f"{p} {_pkg(p)}" for p in ("spmorph", "numpy", "pyvista", "vtk")))
-    print(f"  best of {args.repeat} runs each; ratio = spmorph / PyVista\n")
+    print(f"  best of {args.repeat} runs each (more, up to {10 * args.repeat}, for cases faster than "
+          f"{args.seconds:g} s in all), spmorph and PyVista taking turns; ratio = spmorph / PyVista;")
+    print("  spmorph's reads include building the checked TriMesh (its share in 'TriMesh s');")
+    print("  load: the 1-minute load average when the row finished\n")
     ok = True
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        print(f"  {'case':<34} {'spmorph s':>10} {'PyVista s':>10} {'ratio':>6}  {'MB':>6}")
+        print(f"  {'case':<34} {'spmorph s':>10} {'TriMesh s':>10} {'PyVista s':>10} {'ratio':>6}  {'MB':>6}  {'load':>5}")
         for suffix, binary in ((".vtp", True), (".vtk", True), (".vtk", False)):
             label = f"{suffix} {'binary' if binary else 'ASCII'}"
             ours, theirs = folder / f"spmorph{suffix}", folder / f"pyvista{suffix}"
-            t_ours, _ = _best(lambda o=ours, b=binary: spmorph.io.write(o, mesh, binary=b, overwrite=True),
-                              args.repeat)
-            t_theirs, _ = _best(lambda t=theirs, b=binary: poly.save(t, binary=b), args.repeat)
-            ok &= _row(f"write {label}", t_ours, t_theirs, ours.stat().st_size / 1e6)
+            (t_ours, _), (t_theirs, _) = _interleaved(
+                [lambda o=ours, b=binary: spmorph.io.write(o, mesh, binary=b, overwrite=True),
+                 lambda t=theirs, b=binary: poly.save(t, binary=b)], args.repeat, args.seconds)
+            ok &= _row(f"write {label}", t_ours, None, t_theirs, ours.stat().st_size / 1e6)
 
             def ours_read(p: Path) -> tuple[np.ndarray, np.ndarray]:
                 m = spmorph.io.read(p)
@@ -133,18 +143,45 @@ def _vtk_part(args: argparse.Namespace) -> bool:
                 return np.asarray(m.points), m.regular_faces
 
             for file, who in ((ours, "spmorph's"), (theirs, "PyVista's")):
-                t_a, (V, F) = _best(lambda f=file: ours_read(f), args.repeat)
-                t_b, (V2, F2) = _best(lambda f=file: theirs_read(f), args.repeat)
+                data, _ = _read_data(file, suffix.lstrip("."), faces=True)
+                (t_a, (V, F)), (t_b, (V2, F2)), (t_mesh, _) = _interleaved(
+                    [lambda f=file: ours_read(f), lambda f=file: theirs_read(f),
+                     lambda d=data: spmorph.TriMesh(d.vertices, d.faces, colors=d.colors, uvs=d.uvs)],
+                    args.repeat, args.seconds)
+                del data
                 if not (np.array_equal(F, mesh.faces) and np.array_equal(F2, mesh.faces)):
                     raise SystemExit(f"{file.name}: the readers disagree with the mesh")
-                ok &= _row(f"read {label} ({who} file)", t_a, t_b, file.stat().st_size / 1e6)
+                if not binary or suffix == ".vtp" or who == "spmorph's":  # PyVista's binary .vtk is exact too
+                    if not np.array_equal(V, V2):
+                        raise SystemExit(f"{file.name}: the readers read other points")
+                ok &= _row(f"read {label} ({who} file)", t_a, t_mesh, t_b, file.stat().st_size / 1e6)
     print(f"\n  spmorph within {RATIO_LIMIT}x of PyVista on every row: {'PASS' if ok else 'FAIL'}")
     return ok
 
 
-def _row(name: str, ours: float, theirs: float, mb: float) -> bool:
+def _interleaved(fns: list[Callable[[], object]], repeat: int, seconds: float = 0.0) -> list[tuple[float, object]]:
+    """Each function's best time over ``repeat`` rounds (more, up to ten times as many, until the rounds
+    took ``seconds``), the functions taking turns within each round (so that a change in the machine's
+    load falls on all of them alike)."""
+    best = [float("inf")] * len(fns)
+    results: list[object] = [None] * len(fns)
+    start = time.perf_counter()
+    rounds = 0
+    while rounds < repeat or (time.perf_counter() - start < seconds and rounds < 10 * repeat):
+        rounds += 1
+        for i, fn in enumerate(fns):
+            results[i] = None
+            gc.collect()
+            t = time.perf_counter()
+            results[i] = fn()
+            best[i] = min(best[i], time.perf_counter() - t)
+    return list(zip(best, results, strict=True))
+
+
+def _row(name: str, ours: float, mesh: float | None, theirs: float, mb: float) -> bool:
     ratio = ours / theirs
-    print(f"  {name:<34} {ours:10.3f} {theirs:10.3f} {ratio:6.2f}  {mb:6.1f}")
+    share = f"{mesh:10.3f}" if mesh is not None else f"{'':>10}"
+    print(f"  {name:<34} {ours:10.3f} {share} {theirs:10.3f} {ratio:6.2f}  {mb:6.1f}  {os.getloadavg()[0]:5.2f}")
     return ratio <= RATIO_LIMIT
 
 

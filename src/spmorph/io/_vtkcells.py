@@ -167,8 +167,13 @@ def _rows(connectivity: np.ndarray, offsets: np.ndarray | None) -> np.ndarray | 
     first = int(offsets[0])
     n = offsets.size - 1 if first == 0 else offsets.size  # n + 1 offsets from 0, or n end offsets
     k = total // n
-    if k == 0 or k * n != total or not np.array_equal(offsets, np.arange(first, total + 1, k)):
+    if k == 0 or k * n != total or int(offsets[-1]) != total:
         return None
+    step = 1 << 16  # compared a piece at a time: no array of the offsets' size is made
+    for s in range(0, offsets.size, step):
+        piece = offsets[s:s + step]
+        if not np.array_equal(piece, np.arange(piece.size) * k + (first + s * k)):
+            return None
     return connectivity.reshape(n, k)
 
 

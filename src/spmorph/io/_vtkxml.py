@@ -21,8 +21,10 @@ Written files are version 1.0, little-endian, ``UInt64`` headers, with the
 data appended raw (``binary=True``, zlib-compressed in 32 KiB blocks, as
 VTK writes them; level 1, which is 3 to 4 times faster than zlib's default
 and makes files 10 % larger) or as ASCII text; points ``Float64``, connectivity and
-offsets ``Int64``, colours ``UInt8`` (the ``Scalars`` of the point data),
-texture coordinates ``Float64`` (``TCoords``).
+offsets ``Int32`` (``Int64`` for meshes with 2**31 or more corners or points: VTK reads
+either, and the narrower type leaves a third less to inflate and convert), colours
+``UInt8`` (the ``Scalars`` of the point data), texture coordinates ``Float64``
+(``TCoords``).
 """
 
 from __future__ import annotations
@@ -58,7 +60,7 @@ _BLOCK = 1 << 15  # VTK's default compression block size
 class _Arrays:
     """Decodes the DataArray elements of one file."""
 
-    def __init__(self, path: Path, root: ET.Element, appended: bytes | None, appended_encoding: str) -> None:
+    def __init__(self, path: Path, root: ET.Element, appended: memoryview | None, appended_encoding: str) -> None:
         self.path = path
         order = root.get("byte_order", "LittleEndian")
         if order not in ("LittleEndian", "BigEndian"):
@@ -71,7 +73,7 @@ class _Arrays:
         self.compressor = root.get("compressor", "")
         if self.compressor and self.compressor not in _COMPRESSORS:
             raise FormatError(path, f"unknown compressor {self.compressor[:40]!r}")
-        self.appended = None if appended is None else memoryview(appended)  # arrays are read from views
+        self.appended = appended  # a view of the file's bytes: arrays are read from views of it
         self.appended_encoding = appended_encoding
 
     def read(self, element: ET.Element, count: int, what: str) -> np.ndarray:
@@ -239,7 +241,7 @@ def _ascii(path: Path, text: bytes, dtype: np.dtype, count: int, where: str) -> 
     return as_declared(path, values, dtype.newbyteorder("="), where)
 
 
-def _split(path: Path, data: bytes) -> tuple[bytes, bytes | None, str]:
+def _split(path: Path, data: bytes) -> tuple[bytes, memoryview | None, str]:
     """The XML before ``<AppendedData>`` (closed again), the appended bytes after its ``_``, their encoding."""
     at = data.find(b"<AppendedData")
     if at < 0:
@@ -255,7 +257,7 @@ def _split(path: Path, data: bytes) -> tuple[bytes, bytes | None, str]:
     if underscore < 0:
         raise FormatError(path, "AppendedData without its '_' marker")
     end = data.rfind(b"</AppendedData>")
-    body = data[underscore + 1: end if end > underscore else len(data)]
+    body = memoryview(data)[underscore + 1: end if end > underscore else len(data)]  # a view: no copy
     return data[:at] + b"</VTKFile>", body, enc
 
 
@@ -403,8 +405,10 @@ def write_vtk_xml(path: Path, fmt: str, vertices: np.ndarray, faces: np.ndarray,
         point_data.append((name, np.rint(colors * 255.0).astype(np.uint8), colors.shape[1]))
     if uvs is not None:
         point_data.append(("uvs", np.ascontiguousarray(uvs, dtype=np.float64), 2))
-    offsets = np.arange(1, m + 1, dtype=np.int64) * 3
-    conn = np.ascontiguousarray(faces, dtype=np.int64)
+    # 32-bit cells where they fit (every VTK reader takes them): a third less to inflate and read
+    index = np.int32 if 3 * m <= np.iinfo(np.int32).max and n <= np.iinfo(np.int32).max else np.int64
+    offsets = np.arange(1, m + 1, dtype=index) * index(3)
+    conn = np.ascontiguousarray(faces, dtype=index)
     for name, values, comps in point_data:
         arrays.append(("PointData", name, values, comps))
     arrays.append(("Points", "Points", np.ascontiguousarray(vertices, dtype=np.float64), 3))
