@@ -22,9 +22,10 @@ converted with numpy operations, to the same shortest digits:
   ``repr`` (Steele and White, "How to print floating-point numbers
   accurately", PLDI 1990: the shortest, and the nearest of the shortest),
   except that where two candidates are equally good the choice may differ;
-  either reads back to the same double.  (One more digit than ``repr`` is
-  written where the shorter decimal lies exactly halfway between two
-  doubles, which happens only for integers above ``2**53``.)
+  either reads back to the same double.  Where ``repr``'s decimal lies
+  exactly halfway between two doubles (it reads back by the rule of ties to
+  even), which happens only for integers above ``2**53``, it is refused as
+  too close to call, and a longer one written.
 
 Every string reads back bit for bit through a correctly rounded decimal
 parser (C's ``strtod``, VTK, numpy, Python's ``float``).  Numbers from

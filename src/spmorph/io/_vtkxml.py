@@ -31,10 +31,12 @@ from __future__ import annotations
 
 import binascii
 import lzma
+import os
 import re
 import warnings
 import xml.etree.ElementTree as ET
 import zlib
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -55,6 +57,7 @@ _TYPES = {"Int8": "i1", "UInt8": "u1", "Int16": "i2", "UInt16": "u2", "Int32": "
           "Int64": "i8", "UInt64": "u8", "Float32": "f4", "Float64": "f8"}
 _COMPRESSORS = ("vtkZLibDataCompressor", "vtkLZMADataCompressor", "vtkLZ4DataCompressor")
 _BLOCK = 1 << 15  # VTK's default compression block size
+_PARALLEL_BLOCKS = 64  # arrays of this many compressed blocks (2 MiB at VTK's size) are inflated in threads
 
 
 class _Arrays:
@@ -132,12 +135,23 @@ class _Arrays:
                               f"values of {dtype.itemsize} bytes take {need}")
         body = memoryview(take.bytes(int(sizes.sum())))
         out = bytearray(need)
-        pos = at = 0
-        for i, size in enumerate(sizes.tolist()):
-            want = block if i < n_blocks - 1 or not last else last
-            out[at:at + want] = self._inflate(body[pos:pos + size], want, where, i)
-            pos += size
-            at += want
+        starts = (np.cumsum(sizes) - sizes).tolist()
+        ends = np.cumsum(sizes).tolist()
+
+        def inflate(first: int, stop: int) -> None:
+            for i in range(first, stop):
+                want = block if i < n_blocks - 1 or not last else last
+                out[i * block:i * block + want] = self._inflate(body[starts[i]:ends[i]], want, where, i)
+
+        workers = _workers(n_blocks)
+        if workers == 1:
+            inflate(0, n_blocks)
+        else:  # zlib and lzma let go of the GIL while they inflate: the blocks in parallel
+            bounds = np.linspace(0, n_blocks, 4 * workers + 1).astype(int).tolist()
+            with ThreadPoolExecutor(workers) as pool:
+                done = [pool.submit(inflate, a, b) for a, b in zip(bounds, bounds[1:], strict=False)]
+                for future in done:  # in order: the error of the first corrupt block is the one raised
+                    future.result()
         return np.frombuffer(out, dtype=dtype, count=count)
 
     def _check_declared(self, declared: int, need: int, count: int, dtype: np.dtype, where: str) -> None:
@@ -173,6 +187,14 @@ class _Arrays:
             raise FormatError(self.path, f"{where}: compressed block {index} inflates to "
                               f"{'more' if extra else len(out)} bytes, not the {want} its header declares")
         return out
+
+
+def _workers(blocks: int) -> int:
+    """Threads to inflate ``blocks`` compressed blocks with: one for small arrays, else up to 4 (the CPUs)."""
+    if blocks < _PARALLEL_BLOCKS:
+        return 1
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return max(1, min(4, cpus))
 
 
 def _chars(n: int) -> int:
@@ -328,7 +350,7 @@ def read_vtk_xml(path: Path, fmt: str, *, faces: bool = True) -> MeshData:
                 if adder is None:
                     blocks.skip({"Verts": "vertex", "Lines": "line"}[section], count)
                 else:
-                    adder(conn + base if base else conn, offsets)
+                    adder(conn.astype(np.int64) + base if base else conn, offsets)
         else:
             count = _int(path, piece.get("NumberOfCells", "0"), "NumberOfCells")
             if count:
@@ -337,7 +359,7 @@ def read_vtk_xml(path: Path, fmt: str, *, faces: bool = True) -> MeshData:
                 if types_el is None:
                     raise FormatError(path, f"Piece {p_index}: Cells without a 'types' array")
                 types = arrays.read(types_el, count, "cell types")
-                blocks.add_cells(conn + base if base else conn, offsets, types)
+                blocks.add_cells(conn.astype(np.int64) + base if base else conn, offsets, types)
         attrs_all.append(_point_data(path, arrays, piece, n))
         base += n
     V = np.concatenate(vertices) if len(vertices) > 1 else vertices[0]
@@ -363,13 +385,13 @@ def _cells(path: Path, arrays: _Arrays, piece: ET.Element, section: str, count: 
     conn_el = _named(piece, section, "connectivity")
     if offsets_el is None or conn_el is None:
         raise FormatError(path, f"<{section}> needs 'connectivity' and 'offsets' arrays")
-    offsets = arrays.read(offsets_el, count, f"{section} offsets").astype(np.int64, copy=False)
+    offsets = arrays.read(offsets_el, count, f"{section} offsets")
     # the connectivity length is the last offset (offsets may or may not start with 0)
     length = int(offsets[-1]) if offsets.size else 0
     if length < 0:
         raise FormatError(path, f"<{section}> offsets end at {length}")
-    conn = arrays.read(conn_el, length, f"{section} connectivity").astype(np.int64, copy=False)
-    return conn, offsets
+    # in the file's integer type (TriMesh makes the one conversion to int64)
+    return arrays.read(conn_el, length, f"{section} connectivity"), offsets
 
 
 def _point_data(path: Path, arrays: _Arrays, piece: ET.Element, n: int) -> dict[str, np.ndarray]:
