@@ -189,13 +189,13 @@ def _block_end(data: bytes, pos: int) -> int:
     return match.start() + 1 if match else len(data)
 
 
-def as_declared(path: Path, values: np.ndarray, dtype: np.dtype, what: str, line: int | None = None) -> np.ndarray:
+def as_declared(path: Path, values: np.ndarray, dtype: np.dtype, what: str) -> np.ndarray:
     """Text values in their declared type: float32 rounded as the writer meant; integers range-checked."""
     if dtype.kind == "f":
         return values.astype(dtype) if dtype.itemsize < 8 else values
     info = np.iinfo(dtype)
     if values.size and (values.min() < info.min or values.max() > info.max):
-        raise FormatError(path, f"{what}: a value does not fit the declared type {dtype.name}", line=line)
+        raise FormatError(path, f"{what}: a value does not fit the declared type {dtype.name}")
     return values
 
 

@@ -9,7 +9,9 @@ entity expansion), and every array's size is checked before it is decoded:
 its declared element count against the memory limit, the sizes in its
 compression header against what the array must hold, and each compressed
 block is inflated with an output bound (``max_length``), so that a lying
-header cannot make a small file expand.
+header cannot make a small file expand.  The blocks of a large array (64 or
+more) are inflated in up to four threads (zlib and lzma release the GIL);
+arrays that need no inflating are views of the file's bytes.
 
 The binary layout is that of the VTK file formats document (Kitware, "VTK
 File Formats"): each array is a header of ``header_type`` integers (the byte
