@@ -22,11 +22,13 @@ from __future__ import annotations
 import re
 import warnings
 from pathlib import Path
+from typing import BinaryIO
 
 import numpy as np
 
 from ..errors import FormatError
 from ._common import MeshData, check_memory, check_parse_memory, logger, normalize_text, read_bytes, strip_bom
+from ._numtext import number_text
 from ._vtkcells import CellBlocks, point_attributes
 
 #: peak memory of the ASCII reader per byte of file, beyond its arrays (held to by tests/io)
@@ -44,8 +46,11 @@ _TYPES = {
 }
 _SURFACES = ("POLYDATA", "UNSTRUCTURED_GRID")
 _CELL_SECTIONS = ("VERTICES", "LINES", "POLYGONS", "TRIANGLE_STRIPS")
-# a line that starts a new section (a keyword), as opposed to one of numbers (nan and inf are numbers)
-_KEYWORD_LINE = re.compile(rb"^[ \t]*(?![+-]?(?:nan|inf)(?![A-Za-z_]))[A-Za-z_]", re.MULTILINE | re.IGNORECASE)
+# a line that starts a new section (a keyword), as opposed to one of numbers (nan and inf are numbers);
+# searched from each line end (a literal that the regex engine skips to), not from every byte
+_KEYWORD = rb"[ \t]*(?!(?:nan|inf)(?![A-Za-z_]))[A-Za-z_]"
+_KEYWORD_HERE = re.compile(_KEYWORD, re.IGNORECASE)
+_KEYWORD_NEXT = re.compile(rb"\n" + _KEYWORD, re.IGNORECASE)
 _NUMBER = re.compile(rb"[+-]?(?:\d+\.?\d*(?:[eE][+-]?\d+)?|\.\d+(?:[eE][+-]?\d+)?|nan|inf|infinity)", re.IGNORECASE)
 _INTEGER = re.compile(rb"[+-]?\d+")
 
@@ -114,44 +119,52 @@ class _Reader:
         return np.dtype((">" if self.binary else "=") + code)
 
     def numbers(self, count: int, dtype: np.dtype, what: str) -> np.ndarray:
-        """``count`` values of ``dtype`` from here: raw big-endian bytes, or whitespace-separated text."""
+        """``count`` values of ``dtype`` from here: raw big-endian bytes, or whitespace-separated text.
+
+        Binary values are a read-only view of the file's bytes in the file's
+        (big-endian) byte order; their one conversion to native numbers is
+        the copy that :class:`~spmorph.geometry.TriMesh` makes anyway.  Text
+        values are native.
+        """
         left = len(self.data) - self.pos
         declared = dtype
+        start = self.pos  # line numbers are counted only for an error (a pass over the file before here)
         if not self.binary:  # text is parsed wide, then taken to the declared type (as VTK does)
             dtype = np.dtype("i8") if dtype.kind in "iu" else np.dtype("f8")
         check_memory(self.path, what, count, max(dtype.itemsize, 8), file_size=len(self.data))
-        start_line = self.line_number()
         if self.binary:
             need = count * dtype.itemsize
             if need > left:
-                raise FormatError(self.path, f"{what}: {count} values of {dtype.itemsize} bytes need {need} bytes, "
-                                  f"but {left} are left (truncated, or wrong counts)", line=start_line)
+                raise self.error(f"{what}: {count} values of {dtype.itemsize} bytes need {need} bytes, "
+                                 f"but {left} are left (truncated, or wrong counts)", start)
             values = np.frombuffer(self.data, dtype=dtype, count=count, offset=self.pos)
             self.pos += need
             while self.pos < len(self.data) and self.data[self.pos] in b" \t\r\n":
                 self.pos += 1  # the line end after a binary block
-            if dtype.kind in "iu":  # indices: straight to int64, one conversion
-                return values.astype(np.int64)
-            return values.astype(dtype.newbyteorder("="))
+            return values
         if count > (left + 1) // 2:
-            raise FormatError(self.path, f"{what}: {count} numbers cannot fit in the {left} bytes left "
-                              "(truncated, or wrong counts)", line=start_line)
+            raise self.error(f"{what}: {count} numbers cannot fit in the {left} bytes left "
+                             "(truncated, or wrong counts)", start)
         if not self.parse_checked:  # after the first section's declared counts, before any parsing
             check_parse_memory(self.path, "ASCII VTK", self.data, *ASCII_PARSE_COST)
             self.parse_checked = True
-        match = _KEYWORD_LINE.search(self.data, self.pos)
-        end = match.start() if match else len(self.data)
+        end = _block_end(self.data, self.pos)
         block = self.data[self.pos:end]
         try:
             with warnings.catch_warnings():
                 warnings.simplefilter("error")
-                values = np.fromstring(block, dtype=dtype, sep=" ") if block.strip() else np.zeros(0, dtype)
+                # (numpy reads a blank string as [-1.0]: isspace, which stops at the first number, guards it)
+                values = (np.fromstring(block, dtype=dtype, sep=" ") if block and not block.isspace()
+                          else np.zeros(0, dtype))
         except (ValueError, DeprecationWarning):
             values = None
         if values is None or values.size != count:
             self._explain(block, count, dtype, what)
         self.pos = end
-        return as_declared(self.path, values, declared.newbyteorder("="), what, start_line)
+        try:
+            return as_declared(self.path, values, declared.newbyteorder("="), what)
+        except FormatError as exc:  # a value out of the declared type's range: name the section's line
+            raise self.error(exc.detail, start) from None
 
     def _explain(self, block: bytes, count: int, dtype: np.dtype, what: str) -> None:
         pattern = _INTEGER if dtype.kind in "iu" else _NUMBER
@@ -168,13 +181,21 @@ class _Reader:
         raise self.error(f"{what}: {count} values declared, {found} found (truncated, or wrong counts)", self.pos)
 
 
-def as_declared(path: Path, values: np.ndarray, dtype: np.dtype, what: str, line: int | None = None) -> np.ndarray:
+def _block_end(data: bytes, pos: int) -> int:
+    """Where the numbers that start at ``pos`` (a line start) end: the next keyword line, or the end."""
+    if _KEYWORD_HERE.match(data, pos):
+        return pos
+    match = _KEYWORD_NEXT.search(data, pos)
+    return match.start() + 1 if match else len(data)
+
+
+def as_declared(path: Path, values: np.ndarray, dtype: np.dtype, what: str) -> np.ndarray:
     """Text values in their declared type: float32 rounded as the writer meant; integers range-checked."""
     if dtype.kind == "f":
         return values.astype(dtype) if dtype.itemsize < 8 else values
     info = np.iinfo(dtype)
     if values.size and (values.min() < info.min or values.max() > info.max):
-        raise FormatError(path, f"{what}: a value does not fit the declared type {dtype.name}", line=line)
+        raise FormatError(path, f"{what}: a value does not fit the declared type {dtype.name}")
     return values
 
 
@@ -209,7 +230,7 @@ def read_vtk(path: Path, *, faces: bool = True) -> MeshData:
                       "not structured grids or images", r.start)
     cells = CellBlocks(path)
     points: np.ndarray | None = None
-    ugrid: dict[str, np.ndarray] = {}
+    ugrid: dict[str, np.ndarray | None] = {}
     attributes: list[tuple[str, str, np.ndarray]] = []
     while (words := r.line()) is not None:
         key = words[0].upper()
@@ -228,7 +249,8 @@ def read_vtk(path: Path, *, faces: bool = True) -> MeshData:
             elif key == "CELLS":
                 ugrid["connectivity"], ugrid["offsets"] = conn, offsets
             else:
-                cells.skip({"VERTICES": "vertex", "LINES": "line"}[key], max(offsets.size - 1, 0))
+                cells.skip({"VERTICES": "vertex", "LINES": "line"}[key],
+                           conn.shape[0] if offsets is None else max(offsets.size - 1, 0))
         elif key == "CELL_TYPES":
             if len(words) < 2:
                 raise r.error("CELL_TYPES needs a count", r.start)
@@ -253,7 +275,7 @@ def read_vtk(path: Path, *, faces: bool = True) -> MeshData:
         if "types" not in ugrid or "connectivity" not in ugrid:
             raise FormatError(path, "an UNSTRUCTURED_GRID needs both CELLS and CELL_TYPES")
         cells.add_cells(ugrid["connectivity"], ugrid["offsets"], ugrid["types"])
-    out = MeshData(vertices=points.astype(np.float64))
+    out = MeshData(vertices=points)  # binary: the file's big-endian doubles, converted by TriMesh
     attrs = point_attributes(path, attributes, points.shape[0])
     out.colors, out.uvs, out.normals = attrs.get("colors"), attrs.get("uvs"), attrs.get("normals")
     if faces:
@@ -261,12 +283,14 @@ def read_vtk(path: Path, *, faces: bool = True) -> MeshData:
     return out
 
 
-def _cell_section(r: _Reader, words: list[str], major: int) -> tuple[np.ndarray, np.ndarray]:
+def _cell_section(r: _Reader, words: list[str], major: int) -> tuple[np.ndarray, np.ndarray | None]:
     """Connectivity and ``n + 1`` offsets of a POLYGONS/TRIANGLE_STRIPS/VERTICES/LINES/CELLS section.
 
     Versions before 5 store ``k i0 .. ik-1`` per cell; version 5 ``OFFSETS``
     and ``CONNECTIVITY`` arrays (told apart by what follows, not by the
-    version line, which writers get wrong).
+    version line, which writers get wrong).  Cells all of one size ``k`` in
+    the older layout come as ``(n, k)`` rows (a view, no copy) and no
+    offsets (see :class:`~spmorph.io._vtkcells.CellBlocks`).
     """
     key = words[0].upper()
     if len(words) < 3:
@@ -277,21 +301,20 @@ def _cell_section(r: _Reader, words: list[str], major: int) -> tuple[np.ndarray,
     if nxt and nxt[0].upper() == "OFFSETS":
         r.line()
         dt = r.dtype(nxt[1] if len(nxt) > 1 else "", f"{key} OFFSETS")
-        offsets = r.numbers(n, dt, f"{key} OFFSETS").astype(np.int64, copy=False)
+        offsets = r.numbers(n, dt, f"{key} OFFSETS")
         words = r.line()
         if not words or words[0].upper() != "CONNECTIVITY":
             raise r.error(f"{key}: CONNECTIVITY expected after OFFSETS", r.start if words else None)
         dt = r.dtype(words[1] if len(words) > 1 else "", f"{key} CONNECTIVITY")
-        conn = r.numbers(size, dt, f"{key} CONNECTIVITY").astype(np.int64, copy=False)
-        return conn, offsets
+        return r.numbers(size, dt, f"{key} CONNECTIVITY"), offsets
     if major >= 5 and n and size:
         logger.debug("%s: a version-5 file with version-4 cells", r.path)
-    flat = r.numbers(size, np.dtype(">i4" if r.binary else "i8"), key).astype(np.int64, copy=False)
+    flat = r.numbers(size, np.dtype(">i4" if r.binary else "i8"), key)
     return _split_counted(r, flat, n, key)
 
 
-def _split_counted(r: _Reader, flat: np.ndarray, n: int, key: str) -> tuple[np.ndarray, np.ndarray]:
-    """``[k, i0, .., ik-1] * n`` to connectivity and offsets."""
+def _split_counted(r: _Reader, flat: np.ndarray, n: int, key: str) -> tuple[np.ndarray, np.ndarray | None]:
+    """``[k, i0, .., ik-1] * n`` to connectivity and offsets (or ``(n, k)`` rows, when all ``k`` are one)."""
     if n == 0:
         if flat.size:
             raise r.error(f"{key}: 0 cells but {flat.size} values")
@@ -300,7 +323,7 @@ def _split_counted(r: _Reader, flat: np.ndarray, n: int, key: str) -> tuple[np.n
         k = flat.size // n - 1
         rows = flat.reshape(n, k + 1)
         if k >= 0 and np.all(rows[:, 0] == k):
-            return rows[:, 1:].ravel(), np.arange(n + 1, dtype=np.int64) * k
+            return rows[:, 1:], None
     heads = np.empty(n, dtype=np.int64)
     pos = 0
     values = flat.tolist()
@@ -415,32 +438,27 @@ def write_vtk(path: Path, vertices: np.ndarray, faces: np.ndarray, colors: np.nd
     cells[:, 1:] = faces
     with path.open("wb") as fh:
         fh.write(head)
-        fh.write(vertices.astype(">f8").tobytes() + b"\n" if binary else _text_rows(vertices, 3, "%r"))
-        fh.write(f"POLYGONS {m} {4 * m}\n".encode("ascii"))
         if faces.size and faces.max() > np.iinfo(np.int32).max:
             raise FormatError(path, "legacy VTK cells store 32-bit indices; use .vtp for more than 2**31 points")
-        fh.write(cells.astype(">i4").tobytes() + b"\n" if binary else _text_rows(cells, 4, "%d"))
+        _section(fh, vertices, ">f8", 3, binary)
+        fh.write(f"POLYGONS {m} {4 * m}\n".encode("ascii"))
+        _section(fh, cells, ">i4", 4, binary)
         if colors is None and uvs is None:
             return
         fh.write(f"POINT_DATA {n}\n".encode("ascii"))
         if colors is not None:
             k = colors.shape[1]
-            q = np.rint(colors * 255.0).astype(np.uint8)
             fh.write(f"SCALARS {'RGB' if k == 3 else 'RGBA'} unsigned_char {k}\nLOOKUP_TABLE default\n".encode())
-            fh.write(q.tobytes() + b"\n" if binary else _text_rows(q.astype(np.int64), k, "%d"))
+            _section(fh, np.rint(colors * 255.0).astype(np.uint8), "u1", k, binary)
         if uvs is not None:
             fh.write(b"TEXTURE_COORDINATES uvs 2 double\n")
-            fh.write(uvs.astype(">f8").tobytes() + b"\n" if binary else _text_rows(uvs, 2, "%r"))
+            _section(fh, uvs, ">f8", 2, binary)
 
 
-def _text_rows(values: np.ndarray, width: int, spec: str) -> bytes:
-    """Rows of ``width`` values as text lines; ``%r`` gives floats' shortest exact repr."""
-    line = " ".join([spec] * width) + "\n"
-    rows = values.shape[0]
-    out = []
-    step = 1 << 16  # a bounded argument tuple per format call
-    flat = values.reshape(rows, width)
-    for s in range(0, rows, step):
-        chunk = flat[s:s + step]
-        out.append((line * chunk.shape[0]) % tuple(chunk.ravel().tolist()))
-    return "".join(out).encode("ascii")
+def _section(fh: BinaryIO, values: np.ndarray, binary_type: str, per_line: int, binary: bool) -> None:
+    """An array's values: big-endian bytes and a line end, or text lines of ``per_line`` numbers."""
+    if binary:
+        fh.write(values.astype(binary_type).tobytes())
+        fh.write(b"\n")
+    else:
+        fh.writelines(number_text(values, per_line))

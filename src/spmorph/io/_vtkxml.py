@@ -9,7 +9,9 @@ entity expansion), and every array's size is checked before it is decoded:
 its declared element count against the memory limit, the sizes in its
 compression header against what the array must hold, and each compressed
 block is inflated with an output bound (``max_length``), so that a lying
-header cannot make a small file expand.
+header cannot make a small file expand.  The blocks of a large array (64 or
+more) are inflated in up to four threads (zlib and lzma release the GIL);
+arrays that need no inflating are views of the file's bytes.
 
 The binary layout is that of the VTK file formats document (Kitware, "VTK
 File Formats"): each array is a header of ``header_type`` integers (the byte
@@ -21,25 +23,29 @@ Written files are version 1.0, little-endian, ``UInt64`` headers, with the
 data appended raw (``binary=True``, zlib-compressed in 32 KiB blocks, as
 VTK writes them; level 1, which is 3 to 4 times faster than zlib's default
 and makes files 10 % larger) or as ASCII text; points ``Float64``, connectivity and
-offsets ``Int64``, colours ``UInt8`` (the ``Scalars`` of the point data),
-texture coordinates ``Float64`` (``TCoords``).
+offsets ``Int32`` (``Int64`` for meshes with 2**31 or more corners or points: VTK reads
+either, and the narrower type leaves a third less to inflate and convert), colours
+``UInt8`` (the ``Scalars`` of the point data), texture coordinates ``Float64``
+(``TCoords``).
 """
 
 from __future__ import annotations
 
-import base64
 import binascii
 import lzma
+import os
 import re
 import warnings
 import xml.etree.ElementTree as ET
 import zlib
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import FormatError
 from ._common import MeshData, check_memory, check_parse_memory, read_bytes, strip_bom
+from ._numtext import format_numbers
 from ._vtk import as_declared
 from ._vtkcells import COLOR_KEYS, UV_KEYS, CellBlocks, point_attributes
 
@@ -53,12 +59,13 @@ _TYPES = {"Int8": "i1", "UInt8": "u1", "Int16": "i2", "UInt16": "u2", "Int32": "
           "Int64": "i8", "UInt64": "u8", "Float32": "f4", "Float64": "f8"}
 _COMPRESSORS = ("vtkZLibDataCompressor", "vtkLZMADataCompressor", "vtkLZ4DataCompressor")
 _BLOCK = 1 << 15  # VTK's default compression block size
+_PARALLEL_BLOCKS = 64  # arrays of this many compressed blocks (2 MiB at VTK's size) are inflated in threads
 
 
 class _Arrays:
     """Decodes the DataArray elements of one file."""
 
-    def __init__(self, path: Path, root: ET.Element, appended: bytes | None, appended_encoding: str) -> None:
+    def __init__(self, path: Path, root: ET.Element, appended: memoryview | None, appended_encoding: str) -> None:
         self.path = path
         order = root.get("byte_order", "LittleEndian")
         if order not in ("LittleEndian", "BigEndian"):
@@ -71,7 +78,7 @@ class _Arrays:
         self.compressor = root.get("compressor", "")
         if self.compressor and self.compressor not in _COMPRESSORS:
             raise FormatError(path, f"unknown compressor {self.compressor[:40]!r}")
-        self.appended = appended
+        self.appended = appended  # a view of the file's bytes: arrays are read from views of it
         self.appended_encoding = appended_encoding
 
     def read(self, element: ET.Element, count: int, what: str) -> np.ndarray:
@@ -88,8 +95,8 @@ class _Arrays:
             text = (element.text or "").encode("ascii", "replace")
             values = _ascii(self.path, text, dtype, count, where)
         elif fmt == "binary":
-            payload = b"".join((element.text or "").encode("ascii", "replace").split())
-            values = self._binary(payload, dtype, count, where, encoded=True)
+            payload = (element.text or "").encode("ascii", "replace").translate(None, b" \t\r\n")
+            values = self._binary(memoryview(payload), dtype, count, where, encoded=True)
         elif fmt == "appended":
             if self.appended is None:
                 raise FormatError(self.path, f"{where}: format 'appended' but the file has no AppendedData")
@@ -103,13 +110,13 @@ class _Arrays:
             raise FormatError(self.path, f"{where}: unknown format {fmt[:40]!r}")
         return values if values.dtype.isnative else values.astype(dtype.newbyteorder("="))
 
-    def _binary(self, data: bytes, dtype: np.dtype, count: int, where: str, *, encoded: bool) -> np.ndarray:
+    def _binary(self, data: bytes | memoryview, dtype: np.dtype, count: int, where: str, *, encoded: bool) -> np.ndarray:
         """Decode one array's header and data (raw bytes, or base64 text), checking sizes before decoding."""
         h = self.header.itemsize
         need = count * dtype.itemsize
         take = _Take(self.path, data, encoded, where)
         if not self.compressor:
-            if encoded and b"=" not in data[: _chars(h)]:  # header and data encoded together
+            if encoded and b"=" not in bytes(data[: _chars(h)]):  # header and data encoded together
                 declared = int(np.frombuffer(take.peek(h), self.header, count=1)[0])
                 self._check_declared(declared, need, count, dtype, where)
                 body = take.bytes(h + declared)[h:]
@@ -128,14 +135,25 @@ class _Arrays:
         if total != need:
             raise FormatError(self.path, f"{where}: the compression header declares {total} bytes, but {count} "
                               f"values of {dtype.itemsize} bytes take {need}")
-        body = take.bytes(int(sizes.sum()))
+        body = memoryview(take.bytes(int(sizes.sum())))
         out = bytearray(need)
-        pos = at = 0
-        for i, size in enumerate(sizes.tolist()):
-            want = block if i < n_blocks - 1 or not last else last
-            out[at:at + want] = self._inflate(body[pos:pos + size], want, where, i)
-            pos += size
-            at += want
+        starts = (np.cumsum(sizes) - sizes).tolist()
+        ends = np.cumsum(sizes).tolist()
+
+        def inflate(first: int, stop: int) -> None:
+            for i in range(first, stop):
+                want = block if i < n_blocks - 1 or not last else last
+                out[i * block:i * block + want] = self._inflate(body[starts[i]:ends[i]], want, where, i)
+
+        workers = _workers(n_blocks)
+        if workers == 1:
+            inflate(0, n_blocks)
+        else:  # zlib and lzma let go of the GIL while they inflate: the blocks in parallel
+            bounds = np.linspace(0, n_blocks, 4 * workers + 1).astype(int).tolist()
+            with ThreadPoolExecutor(workers) as pool:
+                done = [pool.submit(inflate, a, b) for a, b in zip(bounds, bounds[1:], strict=False)]
+                for future in done:  # in order: the error of the first corrupt block is the one raised
+                    future.result()
         return np.frombuffer(out, dtype=dtype, count=count)
 
     def _check_declared(self, declared: int, need: int, count: int, dtype: np.dtype, where: str) -> None:
@@ -173,6 +191,14 @@ class _Arrays:
         return out
 
 
+def _workers(blocks: int) -> int:
+    """Threads to inflate ``blocks`` compressed blocks with: one for small arrays, else up to 4 (the CPUs)."""
+    if blocks < _PARALLEL_BLOCKS:
+        return 1
+    cpus = len(os.sched_getaffinity(0)) if hasattr(os, "sched_getaffinity") else (os.cpu_count() or 1)
+    return max(1, min(4, cpus))
+
+
 def _chars(n: int) -> int:
     """Base64 characters that encode ``n`` bytes."""
     return 4 * -(-n // 3)
@@ -181,18 +207,18 @@ def _chars(n: int) -> int:
 class _Take:
     """Consecutive pieces of an array's bytes: raw, or base64 pieces each encoded on its own."""
 
-    def __init__(self, path: Path, data: bytes, encoded: bool, where: str) -> None:
+    def __init__(self, path: Path, data: bytes | memoryview, encoded: bool, where: str) -> None:
         self.path, self.data, self.encoded, self.where = path, data, encoded, where
         self.pos = 0
 
-    def peek(self, n: int) -> bytes:
+    def peek(self, n: int) -> bytes | memoryview:
         """The next ``n`` bytes without moving on (base64: decoded from the characters that hold them)."""
         if not self.encoded:
             return self.bytes(n, move=False)
         piece = self.data[self.pos:self.pos + _chars(n)]
         return _b64(self.path, piece[: len(piece) // 4 * 4], self.where)[:n].ljust(n, b"\0")
 
-    def bytes(self, n: int, *, move: bool = True) -> bytes:
+    def bytes(self, n: int, *, move: bool = True) -> bytes | memoryview:
         size = _chars(n) if self.encoded else n
         piece = self.data[self.pos:self.pos + size]
         if len(piece) < size:
@@ -207,9 +233,10 @@ class _Take:
         return out
 
 
-def _b64(path: Path, text: bytes, where: str) -> bytes:
+def _b64(path: Path, text: bytes | memoryview, where: str) -> bytes:
+    """Strict base64 (no whitespace: the callers take whole pieces of whitespace-free text)."""
     try:
-        return base64.b64decode(b"".join(text.split()), validate=True)
+        return binascii.a2b_base64(text, strict_mode=True)
     except (binascii.Error, ValueError):
         raise FormatError(path, f"{where}: invalid base64 data") from None
 
@@ -225,7 +252,8 @@ def _ascii(path: Path, text: bytes, dtype: np.dtype, count: int, where: str) -> 
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")
-            values = np.fromstring(text, dtype=wide, sep=" ") if text.strip() else np.zeros(0, wide)
+            values = (np.fromstring(text, dtype=wide, sep=" ") if text and not text.isspace()
+                      else np.zeros(0, wide))  # (numpy reads a blank string as [-1])
     except (ValueError, DeprecationWarning):
         bad = next((t for t in text.split() if not re.fullmatch(
             rb"[+-]?\d+" if dtype.kind in "iu" else rb"[+-]?(\d+\.?\d*([eE][+-]?\d+)?|\.\d+([eE][+-]?\d+)?|nan|inf)",
@@ -237,7 +265,7 @@ def _ascii(path: Path, text: bytes, dtype: np.dtype, count: int, where: str) -> 
     return as_declared(path, values, dtype.newbyteorder("="), where)
 
 
-def _split(path: Path, data: bytes) -> tuple[bytes, bytes | None, str]:
+def _split(path: Path, data: bytes) -> tuple[bytes, memoryview | None, str]:
     """The XML before ``<AppendedData>`` (closed again), the appended bytes after its ``_``, their encoding."""
     at = data.find(b"<AppendedData")
     if at < 0:
@@ -253,7 +281,7 @@ def _split(path: Path, data: bytes) -> tuple[bytes, bytes | None, str]:
     if underscore < 0:
         raise FormatError(path, "AppendedData without its '_' marker")
     end = data.rfind(b"</AppendedData>")
-    body = data[underscore + 1: end if end > underscore else len(data)]
+    body = memoryview(data)[underscore + 1: end if end > underscore else len(data)]  # a view: no copy
     return data[:at] + b"</VTKFile>", body, enc
 
 
@@ -270,7 +298,7 @@ def _declared_counts(path: Path, xml: bytes) -> None:
 def read_vtk_xml(path: Path, fmt: str, *, faces: bool = True) -> MeshData:
     """Read a ``.vtp`` (PolyData) or ``.vtu`` (UnstructuredGrid) file."""
     data = strip_bom(read_bytes(path))
-    if not data.strip():
+    if not data or data.isspace():  # (isspace stops at the first other byte; strip would copy the file)
         raise FormatError(path, "empty file")
     xml, appended, encoding = _split(path, data)
     _declared_counts(path, xml)
@@ -324,7 +352,7 @@ def read_vtk_xml(path: Path, fmt: str, *, faces: bool = True) -> MeshData:
                 if adder is None:
                     blocks.skip({"Verts": "vertex", "Lines": "line"}[section], count)
                 else:
-                    adder(conn + base, offsets)
+                    adder(conn.astype(np.int64) + base if base else conn, offsets)
         else:
             count = _int(path, piece.get("NumberOfCells", "0"), "NumberOfCells")
             if count:
@@ -333,7 +361,7 @@ def read_vtk_xml(path: Path, fmt: str, *, faces: bool = True) -> MeshData:
                 if types_el is None:
                     raise FormatError(path, f"Piece {p_index}: Cells without a 'types' array")
                 types = arrays.read(types_el, count, "cell types")
-                blocks.add_cells(conn + base, offsets, types)
+                blocks.add_cells(conn.astype(np.int64) + base if base else conn, offsets, types)
         attrs_all.append(_point_data(path, arrays, piece, n))
         base += n
     V = np.concatenate(vertices) if len(vertices) > 1 else vertices[0]
@@ -359,13 +387,13 @@ def _cells(path: Path, arrays: _Arrays, piece: ET.Element, section: str, count: 
     conn_el = _named(piece, section, "connectivity")
     if offsets_el is None or conn_el is None:
         raise FormatError(path, f"<{section}> needs 'connectivity' and 'offsets' arrays")
-    offsets = arrays.read(offsets_el, count, f"{section} offsets").astype(np.int64, copy=False)
+    offsets = arrays.read(offsets_el, count, f"{section} offsets")
     # the connectivity length is the last offset (offsets may or may not start with 0)
     length = int(offsets[-1]) if offsets.size else 0
     if length < 0:
         raise FormatError(path, f"<{section}> offsets end at {length}")
-    conn = arrays.read(conn_el, length, f"{section} connectivity").astype(np.int64, copy=False)
-    return conn, offsets
+    # in the file's integer type (TriMesh makes the one conversion to int64)
+    return arrays.read(conn_el, length, f"{section} connectivity"), offsets
 
 
 def _point_data(path: Path, arrays: _Arrays, piece: ET.Element, n: int) -> dict[str, np.ndarray]:
@@ -401,8 +429,10 @@ def write_vtk_xml(path: Path, fmt: str, vertices: np.ndarray, faces: np.ndarray,
         point_data.append((name, np.rint(colors * 255.0).astype(np.uint8), colors.shape[1]))
     if uvs is not None:
         point_data.append(("uvs", np.ascontiguousarray(uvs, dtype=np.float64), 2))
-    offsets = np.arange(1, m + 1, dtype=np.int64) * 3
-    conn = np.ascontiguousarray(faces, dtype=np.int64)
+    # 32-bit cells where they fit (every VTK reader takes them): a third less to inflate and read
+    index = np.int32 if 3 * m <= np.iinfo(np.int32).max and n <= np.iinfo(np.int32).max else np.int64
+    offsets = np.arange(1, m + 1, dtype=index) * index(3)
+    conn = np.ascontiguousarray(faces, dtype=index)
     for name, values, comps in point_data:
         arrays.append(("PointData", name, values, comps))
     arrays.append(("Points", "Points", np.ascontiguousarray(vertices, dtype=np.float64), 3))
@@ -425,9 +455,7 @@ def write_vtk_xml(path: Path, fmt: str, vertices: np.ndarray, faces: np.ndarray,
             blobs.append(blob)
             offset += len(blob)
         else:
-            spec = "%r" if values.dtype.kind == "f" else "%d"
-            flat = values.reshape(-1).astype(np.int64) if values.dtype.kind != "f" else values.reshape(-1)
-            rows = _rows(flat, spec)
+            rows = format_numbers(values, 12).decode("ascii")
             text = f'<DataArray {attrs} format="ascii">\n{rows}</DataArray>'
         elements.setdefault(section, []).append(text)
     counts = (f'NumberOfPoints="{n}" NumberOfVerts="0" NumberOfLines="0" NumberOfStrips="0" NumberOfPolys="{m}"'
@@ -466,16 +494,3 @@ def _encode(values: np.ndarray, level: int) -> bytes:
     last = size % _BLOCK
     header = np.array([len(blocks), _BLOCK, last] + [len(b) for b in blocks], dtype="<u8")
     return header.tobytes() + b"".join(blocks)
-
-
-def _rows(flat: np.ndarray, spec: str, per_line: int = 12) -> str:
-    values = flat.tolist()
-    out = []
-    for s in range(0, len(values), 1 << 16):
-        chunk = values[s:s + (1 << 16)]
-        full, rest = divmod(len(chunk), per_line)
-        line = " ".join([spec] * per_line) + "\n"
-        out.append((line * full) % tuple(chunk[: full * per_line]))
-        if rest:
-            out.append(" ".join([spec] * rest) % tuple(chunk[full * per_line:]) + "\n")
-    return "".join(out)
