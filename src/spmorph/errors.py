@@ -235,6 +235,18 @@ def check_choice(option: str, value: object, valid: Iterable[str]) -> str:
     return value  # type: ignore[return-value]
 
 
+def _wanted(what: str, minimum: float | None, maximum: float | None, *, strict: bool) -> str:
+    """``"an integer in [1, 7]"``, ``"a finite number > 0"``: what a range check asks for, in words."""
+    if minimum is not None and maximum is not None:
+        lo, hi = ("(", ")") if strict else ("[", "]")
+        return f"{what} in {lo}{minimum}, {maximum}{hi}"
+    if minimum is not None:
+        return f"{what} {'>' if strict else '>='} {minimum}"
+    if maximum is not None:
+        return f"{what} {'<' if strict else '<='} {maximum}"
+    return what
+
+
 def check_integer(option: str, value: object, *, minimum: int | None = None, maximum: int | None = None) -> int:
     """Return ``value`` as an ``int`` if it is an integer (not a bool) within ``[minimum, maximum]``.
 
@@ -252,14 +264,7 @@ def check_integer(option: str, value: object, *, minimum: int | None = None, max
     ...
     spmorph.errors.OptionError: k must be an integer >= 1; got 0
     """
-    if minimum is not None and maximum is not None:
-        wanted = f"an integer in [{minimum}, {maximum}]"
-    elif minimum is not None:
-        wanted = f"an integer >= {minimum}"
-    elif maximum is not None:
-        wanted = f"an integer <= {maximum}"
-    else:
-        wanted = "an integer"
+    wanted = _wanted("an integer", minimum, maximum, strict=False)
     if isinstance(value, bool) or not isinstance(value, Integral):
         raise OptionError(f"{option} must be {wanted}; got {value!r}")
     v = int(value)
@@ -294,15 +299,7 @@ def check_number(
     ...
     spmorph.errors.OptionError: sigma must be a finite number; got nan
     """
-    lo, hi = ("(", ")") if strict else ("[", "]")
-    if minimum is not None and maximum is not None:
-        wanted = f"a finite number in {lo}{minimum}, {maximum}{hi}"
-    elif minimum is not None:
-        wanted = f"a finite number {'>' if strict else '>='} {minimum}"
-    elif maximum is not None:
-        wanted = f"a finite number {'<' if strict else '<='} {maximum}"
-    else:
-        wanted = "a finite number"
+    wanted = _wanted("a finite number", minimum, maximum, strict=strict)
     if isinstance(value, bool) or not isinstance(value, Real):
         raise OptionError(f"{option} must be {wanted}; got {value!r}")
     v = float(value)
