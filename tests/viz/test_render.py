@@ -303,3 +303,11 @@ def test_every_cell_of_a_grid_shows_its_own_colours(sphere):
     together = grid(sphere, [colours], **options)
     for c, f in enumerate(colours):
         np.testing.assert_array_equal(together[:, 90 * c : 90 * (c + 1)], grid(sphere, [[f]], **options))
+
+
+def test_a_grid_canvas_beyond_the_memory_limit_is_refused_before_drawing(monkeypatch):
+    # 10 x 20 cells of 300 x 300 RGB pixels, twice over while composing: 108 MB against a 1 MB limit
+    monkeypatch.setenv("SPMORPH_MAX_BYTES", "1000000")
+    s = shapes.icosphere(1)
+    with pytest.raises(errors.ResourceLimitError, match=r"a grid of 10 × 20 cells of 300 × 300 pixels"):
+        grid(s, [[s.vertices[:, 0]] * 20] * 10, cell_size=(300, 300))

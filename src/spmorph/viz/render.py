@@ -15,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from .._files import atomic_output
+from .._limits import check_allocation
 from .._optional import require
 from .._typing import FloatArray
 from ..errors import ArrayShapeError, OptionError, check_choice
@@ -604,6 +605,9 @@ def grid(
         raise ArrayShapeError(f"{len(rows)} rows of fields but {len(mesh_list)} meshes")
     n_rows, n_cols = len(rows), max(len(r) for r in rows)
     w, h = _check_size(cell_size, "cell_size")
+    # the canvas (RGB), with the cells' own frames while they are composed: about twice the picture
+    check_allocation(f"a grid of {n_rows} × {n_cols} cells of {w} × {h} pixels", 2.0 * n_rows * n_cols * w * h * 3,
+                     hint="draw fewer or smaller cells")
     legacy = render_options.pop("colorbar", None)  # render's per-picture switch: here one bar for the grid
     if colorbar is None:
         colorbar = "none" if legacy is False else "shared"
