@@ -97,12 +97,14 @@ def robust_laplacian(size: str):
 def accuracy(meshes: list[tuple[str, object]], k: int = 50) -> None:
     """Robustness study (flips family) with mixed-cot and idt-cotan; eigensolver time on a large flipped mesh."""
     import spmorph
-    from spmorph.studies.robustness import robustness_study
+    from spmorph.studies.robustness import RobustnessConfig, robustness_study
 
     print(f"# idt-cotan vs cotan on thin-triangle meshes\n# machine: {machine()}\n"
           f"# versions: {versions('spmorph', 'numpy', 'scipy', 'cholespy')}")
-    result = robustness_study(meshes, operators=("mixed-cot", "idt-cotan"), families=("flips",), k=k,
-                              ellipsoid_axes=(), render=False, rng=0)
+    # the flip test these numbers were measured with (every new angle at least 2 degrees)
+    cfg = RobustnessConfig(operators=("mixed-cot", "idt-cotan"), families=("flips",), k=k, flip_criterion="min-angle",
+                           spheres=(), ellipsoid_axes=(), render=False, seed=0)
+    result = robustness_study(meshes, cfg)
     errors = result.table("errors").columns
     timings = result.table("timings").columns
     print(f"\n## mean relative error of the first {k} normalized eigenvalues vs the unflipped mesh (same operator)")

@@ -5,23 +5,30 @@ without any, the study uses the sample meshes spot and bob (skipped, with a
 note, when the data folder is absent) and an icosphere of 2,562 vertices.
 Each mesh is decimated by quadric error and by random vertex removal to the
 given fractions of its vertices (each directly from the input) and has edges
-flipped at random on its own vertex set; every operator's first k non-zero
-eigenvalues (normalized by 1ᵀM1) are compared with the input mesh's, and so
-are its eigenfunctions (principal angles, order swaps, sign flips) and the
-spectral coefficients of the vertex coordinates.  An ellipsoid family (major
-semi-axis 1.59 to 1.65, others 0.5 and 0.7) shows an eigenfunction order swap.
+flipped at random on its own vertex set (the paper's test by default: nearly
+coplanar faces, and a new edge that subtends no angle above 150 degrees).
+Beside them, independent unit spheres (icospheres, Fibonacci and random
+samplings of 642 to 16,000 vertices) are measured against a 40,962-vertex
+icosphere.  Every operator's first k non-zero eigenvalues (normalized by
+1ᵀM1) are compared with the reference mesh's, and so are its eigenfunctions
+(principal angles, order swaps, sign flips) and the spectral coefficients of
+the vertex coordinates.  An ellipsoid family (major semi-axis 1.59 to 1.65,
+others 0.5 and 0.7) shows an eigenfunction order swap.  The paper's claims
+are judged per mesh and per decimation method in claims.csv.
 """
 
 from __future__ import annotations
 
 import argparse
+from dataclasses import replace
 from pathlib import Path
 
 from ..errors import DataNotFoundError
 from ..geometry import TriMesh, shapes
+from ..geometry.edits import FLIP_CRITERIA
 from ..operators import SOLVABLE_METHODS
 from ..studies import StudyResult
-from ..studies.robustness import DEFAULT_OPERATORS, FAMILIES, OPERATORS, robustness_study
+from ..studies.robustness import DEFAULT_OPERATORS, FAMILIES, OPERATORS, RobustnessConfig, robustness_study
 from ._common import add_input_format, comma_list, positive_int
 
 NAME = "robustness"
@@ -52,9 +59,16 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("-k", type=positive_int, default=None, help="non-zero eigenvalues compared (default 50)")
     p.add_argument("--normal-threshold", type=float, default=0.95,
                    help="flip an edge only if its faces' normals have a dot product above this (default 0.95)")
+    p.add_argument("--flip-criterion", choices=FLIP_CRITERIA, default="subtended",
+                   help="the angle test of a flip: subtended (the paper's: the new edge subtends at most "
+                        "--max-subtended-angle) or min-angle (every new angle at least --min-angle); default subtended")
+    p.add_argument("--max-subtended-angle", type=float, default=150.0,
+                   help="largest angle (degrees) the new edge may subtend, for --flip-criterion subtended (default 150)")
     p.add_argument("--min-angle", type=float, default=2.0,
-                   help="smallest angle (degrees) a flip may create (default 2)")
+                   help="smallest angle (degrees) a flip may create, for --flip-criterion min-angle (default 2)")
     p.add_argument("--no-sphere", action="store_true", help="leave out the generated icosphere")
+    p.add_argument("--no-sphere-family", action="store_true",
+                   help="leave out the family of independent spheres (icospheres, Fibonacci and random samplings)")
     p.add_argument("--no-ellipsoids", action="store_true", help="leave out the ellipsoid family")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     add_input_format(p)
@@ -77,35 +91,33 @@ def _load(spec: str, fmt: str | None = None) -> tuple[str, TriMesh]:
 def run(args: argparse.Namespace, progress) -> StudyResult:  # noqa: ANN001
     notes: list[str] = []
     meshes: list[tuple[str, TriMesh]] = [_load(m, args.format) for m in args.meshes]
-    if args.quick:
-        if not meshes and not args.no_sphere:
-            meshes.append(("icosphere", shapes.icosphere(3)))
-        fractions, flips, k = [0.7, 0.4], [0.02, 0.05], 20
-        axes, level = (1.59, 1.62, 1.65), 3
-    else:
-        if not args.meshes:
+    cfg = RobustnessConfig.quick_config(args.seed) if args.quick else RobustnessConfig(seed=args.seed)
+    if not args.meshes:
+        if not args.quick:
             for name in DEFAULT_DATASETS:
                 try:
                     meshes.append((name, _load(name)[1]))
                 except DataNotFoundError as exc:
                     notes.append(f"sample mesh {name} skipped: {exc}")
-        if not args.no_sphere and not args.meshes:
-            meshes.append(("icosphere", shapes.icosphere(4)))
-        fractions, flips, k = [0.8, 0.6, 0.45, 0.3, 0.2], [0.01, 0.03, 0.1, 0.2], 50
-        axes, level = (1.59, 1.6, 1.61, 1.62, 1.63, 1.64, 1.65), 4
+        if not args.no_sphere:
+            meshes.append(("icosphere", shapes.icosphere(3 if args.quick else 4)))
+    changes: dict[str, object] = {
+        "operators": tuple(args.operators), "families": tuple(args.families),
+        "normal_threshold": args.normal_threshold, "flip_criterion": args.flip_criterion,
+        "max_subtended_angle": args.max_subtended_angle, "min_angle": args.min_angle}
     if args.fractions is not None:
-        fractions = args.fractions
+        changes["fractions"] = tuple(args.fractions)
     if args.flips is not None:
-        flips = args.flips
+        changes["flip_fractions"] = tuple(args.flips)
     if args.k is not None:
-        k = args.k
-    result = robustness_study(
-        meshes, operators=list(args.operators), families=list(args.families), fractions=fractions, flip_fractions=flips,
-        k=k, normal_threshold=args.normal_threshold, min_angle=args.min_angle,
-        ellipsoid_axes=() if args.no_ellipsoids else axes, ellipsoid_level=level, rng=args.seed,
-        progress=progress)
+        changes["k"] = args.k
+    if args.no_sphere_family:
+        changes["spheres"] = ()
+    if args.no_ellipsoids:
+        changes["ellipsoid_axes"] = ()
+    result = robustness_study(meshes, replace(cfg, **changes), progress=progress)  # type: ignore[arg-type]
     if not notes:
         return result
     report = result.report + "\n\n## Skipped inputs\n\n" + "\n".join(f"- {n}" for n in notes) + "\n"
     return StudyResult(result.name, result.tables, result.figures, report,
-                       {**dict(result.parameters), "skipped": notes})
+                       {**dict(result.parameters), "skipped": notes}, claims=result.claims)

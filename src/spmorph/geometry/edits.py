@@ -22,11 +22,15 @@ from .._typing import IntArray, RngLike
 from ..errors import ConvergenceError, MeshError, OptionError, check_choice
 from .mesh import TriMesh
 
-__all__ = ["random_edge_flips", "decimate", "DECIMATION_METHODS", "DECIMATION_RTOL"]
+__all__ = ["random_edge_flips", "decimate", "DECIMATION_METHODS", "DECIMATION_RTOL", "FLIP_CRITERIA"]
 
 log = logging.getLogger(__name__)
 
 DecimationMethod = Literal["quadric", "random"]
+FlipCriterion = Literal["min-angle", "subtended"]
+#: The angle tests of :func:`random_edge_flips`: every new angle at least ``min_angle``, or the angles that
+#: the new edge subtends at most ``max_subtended_angle`` (Dyer, Zhang & Möller's test).
+FLIP_CRITERIA: tuple[str, ...] = ("min-angle", "subtended")
 DECIMATION_METHODS: tuple[str, ...] = ("quadric", "random")
 #: The relative vertex-count tolerance :func:`decimate` guarantees (else it raises).
 DECIMATION_RTOL = 0.02
@@ -79,6 +83,14 @@ def _min_angle(p: list[float], q: list[float], r: list[float]) -> float:
     return min(ang(p, q, r), ang(q, r, p), ang(r, p, q))
 
 
+def _angle_at(a: list[float], b: list[float], c: list[float]) -> float:
+    """The angle (radians) at ``a`` between ``b − a`` and ``c − a``: what segment bc subtends at a."""
+    u = (b[0] - a[0], b[1] - a[1], b[2] - a[2])
+    v = (c[0] - a[0], c[1] - a[1], c[2] - a[2])
+    cr = _cross(u, v)
+    return math.atan2(math.sqrt(cr[0] ** 2 + cr[1] ** 2 + cr[2] ** 2), u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
+
+
 def _dot(u: tuple[float, float, float], v: tuple[float, float, float]) -> float:
     return u[0] * v[0] + u[1] * v[1] + u[2] * v[2]
 
@@ -92,6 +104,8 @@ def random_edge_flips(
     min_angle: float = 2.0,
     snapshots: Sequence[int] | None = None,
     return_flips: bool = False,
+    criterion: FlipCriterion = "min-angle",
+    max_subtended_angle: float = 150.0,
 ) -> TriMesh | tuple[TriMesh, ...] | tuple[TriMesh | tuple[TriMesh, ...], IntArray]:
     """Flip ``n_flips`` random interior edges, one after another, on a fixed vertex set.
 
@@ -102,7 +116,12 @@ def random_edge_flips(
       ``normal_threshold`` (the two faces are nearly coplanar, so the flip
       barely moves the surface), and so do those of the new faces (which
       rules out folding a non-convex quad);
-    * every angle of the two new triangles is at least ``min_angle`` degrees;
+    * with ``criterion="min-angle"`` (the default), every angle of the two
+      new triangles is at least ``min_angle`` degrees; with
+      ``criterion="subtended"`` (Dyer, Zhang & Möller's test), the angles
+      that the new edge ``cd`` subtends at ``a`` and at ``b`` (the angles of
+      the new triangles opposite it) are at most ``max_subtended_angle``
+      degrees, so that neither new triangle is nearly flat;
     * ``cd`` is not an edge already (that would make the mesh non-manifold);
     * neither ``ab`` nor ``cd`` took part in an earlier flip: every vertex
       pair is flipped away or created at most once, so no edge is flipped
@@ -131,6 +150,12 @@ def random_edge_flips(
     return_flips : bool, default False
         Also return the ``(k, 4)`` array of flips ``(a, b, c, d)``: edge
         ``ab`` was replaced by ``cd``, in order.
+    criterion : {"min-angle", "subtended"}, default "min-angle"
+        Which angle test a flip must pass (see above); ``min_angle`` applies
+        to the first, ``max_subtended_angle`` to the second.
+    max_subtended_angle : float, default 150.0
+        Degrees, in ``(60, 180)``: the largest angle the new edge may
+        subtend at either of the old edge's ends (``criterion="subtended"``).
 
     Returns
     -------
@@ -180,6 +205,11 @@ def random_edge_flips(
         raise OptionError(f"normal_threshold must lie in [-1, 1); got {normal_threshold}")
     if not 0.0 <= float(min_angle) < 60.0:
         raise OptionError(f"min_angle must lie in [0, 60) degrees; got {min_angle}")
+    check_choice("criterion", criterion, FLIP_CRITERIA)
+    if not 60.0 < float(max_subtended_angle) < 180.0:
+        raise OptionError(f"max_subtended_angle must lie in (60, 180) degrees; got {max_subtended_angle}")
+    subtended = criterion == "subtended"
+    subtended_max = math.radians(float(max_subtended_angle))
     marks = sorted({int(s) for s in snapshots}) if snapshots is not None else [n_flips]
     if snapshots is not None and (not marks or marks[0] < 0 or marks[-1] > n_flips):
         raise OptionError(f"snapshots must be flip counts in 0..n_flips={n_flips}; got {list(snapshots)}")
@@ -236,7 +266,10 @@ def random_edge_flips(
             m1, m2 = _unit_normal(pc, pa, pd), _unit_normal(pd, pb, pc)
             if m1 is None or m2 is None or _dot(m1, m2) <= cos_min:
                 continue
-            if _min_angle(pc, pa, pd) < angle_min or _min_angle(pd, pb, pc) < angle_min:
+            if subtended:
+                if _angle_at(pa, pc, pd) > subtended_max or _angle_at(pb, pd, pc) > subtended_max:
+                    continue
+            elif _min_angle(pc, pa, pd) < angle_min or _min_angle(pd, pb, pc) < angle_min:
                 continue
             # the four outer half-edges and their twins, before rewriting
             h_ca, h_bc = 3 * f + (i + 2) % 3, 3 * f + (i + 1) % 3
@@ -267,7 +300,8 @@ def random_edge_flips(
     if done < n_flips:
         raise ConvergenceError(
             f"only {done} of {n_flips} edge flips satisfy the constraints (normal_threshold={normal_threshold}, "
-            f"min_angle={min_angle}°, each vertex pair once); ask for fewer flips or relax the thresholds",
+            + (f"max_subtended_angle={max_subtended_angle}°" if subtended else f"min_angle={min_angle}°")
+            + ", each vertex pair once); ask for fewer flips or relax the thresholds",
             converged=done,
         )
     result: TriMesh | tuple[TriMesh, ...]
