@@ -15,6 +15,7 @@ from spmorph.applications.sharpening import (
     linear_to_srgb,
     psnr,
     sharpen_colors,
+    sharpen_image,
     srgb_to_linear,
     strength_scale,
 )
@@ -214,3 +215,104 @@ def test_ply_round_trip_keeps_8_bit_colours(tmp_path):
     again = spmorph.read(tmp_path / "s.ply")
     np.testing.assert_array_equal(again.colors, np.rint(out.colors * 255) / 255)
     np.testing.assert_array_equal(again.vertices, mesh.vertices)
+
+
+# -- images seen as grid meshes -------------------------------------------------------------------
+
+
+def _step(height: int = 12, width: int = 16) -> np.ndarray:
+    """A vertical step edge: 0.25 left of the middle column, 0.75 right of it (grey)."""
+    return np.where(np.arange(width) < width // 2, 0.25, 0.75)[None, :].repeat(height, axis=0)
+
+
+@pytest.mark.parametrize("method", SHARPENING_METHODS)
+def test_a_constant_image_is_unchanged(method):
+    flat = np.full((9, 11, 3), 0.4)
+    np.testing.assert_allclose(sharpen_image(flat, method, strength=2.0), flat, atol=1e-12)
+    grey = np.full((5, 6), 77, dtype=np.uint8)  # uint8 stays uint8, grey stays grey
+    out = sharpen_image(grey, method, strength=2.0)
+    assert out.dtype == np.uint8 and out.shape == grey.shape and (out == 77).all()
+
+
+@pytest.mark.parametrize("method", SHARPENING_METHODS)
+def test_a_step_edge_gains_contrast(method):
+    """Across the edge the dark side gets darker and the bright side brighter; far from it nothing moves."""
+    step = _step()
+    out = sharpen_image(step, method, strength=0.5)
+    left, right = out[:, 7], out[:, 8]
+    assert (left < 0.25).all() and (right > 0.75).all()
+    assert (right - left).min() > 0.5  # the jump of the original
+    np.testing.assert_allclose(out[:, :5], 0.25, atol=1e-12)  # three columns from the edge: unchanged
+    np.testing.assert_allclose(out[:, 11:], 0.75, atol=1e-12)
+
+
+@pytest.mark.parametrize("method", SHARPENING_METHODS)
+def test_the_change_has_the_direction_of_pillows_unsharp_mask(method):
+    """Pillow's ImageFilter.UnsharpMask (radius 1, threshold 0) is the reference: at every pixel where both change
+    by more than one 8-bit level, the mesh operator changes it the same way (a step and a bright square)."""
+    from PIL import Image, ImageFilter
+
+    image = np.full((24, 24), 0.3)
+    image[:, 12:] = 0.6
+    image[5:10, 4:9] = 0.9
+    out = sharpen_image(image, method, strength=1.0)
+    im = Image.fromarray(np.rint(image * 255).astype(np.uint8))
+    usm = np.asarray(im.filter(ImageFilter.UnsharpMask(radius=1, percent=100, threshold=0)), dtype=float) / 255
+    a, b = out - image, usm - image
+    both = (np.abs(a) > 1 / 255) & (np.abs(b) > 1 / 255)
+    assert both.sum() > 40  # the edges of both shapes
+    assert (np.sign(a[both]) == np.sign(b[both])).all()
+
+
+def test_on_a_grid_pinkall_is_the_image_laplacian_of_the_paper():
+    """Afrose & Shen, Eq. 3 with the mask of Fig. 1(a): g = f − ∇²f.  The grid's right triangles give the
+    diagonal edges cotangent weight 0 and the others 1, so Pinkall with c = −1 is that mask at interior pixels."""
+    from scipy.ndimage import convolve
+
+    rng = np.random.default_rng(0)
+    image = rng.random((10, 13, 3))
+    out = sharpen_image(image, "pinkall", strength=1.0, normalize=False, clamp=False)
+    mask = np.array([[0, 1, 0], [1, -4, 1], [0, 1, 0]], dtype=float)
+    want = image - np.stack([convolve(image[:, :, c], mask) for c in range(3)], axis=2)
+    np.testing.assert_allclose(out[1:-1, 1:-1], want[1:-1, 1:-1], atol=1e-12)
+
+
+def test_image_mesh_layout_and_errors():
+    from spmorph.applications.sharpening import image_mesh
+
+    image = np.zeros((3, 4, 3))
+    image[0, 1] = (1.0, 0.5, 0.25)  # row 0 is the top of the image
+    mesh = image_mesh(image)
+    assert mesh.n_vertices == 12 and mesh.n_faces == 2 * 2 * 3 and mesh.area == pytest.approx(6.0)
+    top_row = mesh.vertices[:, 1] == 2.0
+    hit = np.flatnonzero(top_row & (mesh.vertices[:, 0] == 1.0))
+    assert hit.size == 1 and mesh.colors[hit[0]].tolist() == [1.0, 0.5, 0.25]
+    with pytest.raises(errors.ArrayShapeError, match="2 x 2"):
+        image_mesh(np.zeros((1, 5)))
+    with pytest.raises(errors.ArrayShapeError, match="shape"):
+        image_mesh(np.zeros((4, 4, 2)))
+    with pytest.raises(errors.ArrayShapeError, match=r"\[0, 1\]"):
+        image_mesh(np.full((3, 3), 2.0))
+
+
+def test_meyer_with_the_printed_voronoi_area():
+    """area="voronoi" is Afrose & Shen's Eq. 9; without obtuse triangles it is the mixed area, and where obtuse
+    triangles leave a vertex no positive circumcentric area it is refused with a one-line error."""
+    cube = checkered_cube(6, 2)  # right triangles only: no obtuse angle
+    a = laplacian(cube, "meyer", area="voronoi").mass.diagonal()
+    np.testing.assert_allclose(a, laplacian(cube, "meyer").mass.diagonal(), rtol=1e-12)
+    # a fan of very obtuse triangles round a vertex: its circumcentric area is negative
+    angles = np.linspace(0, 2 * np.pi, 7)[:-1]
+    ring = np.c_[np.cos(angles), np.sin(angles), np.zeros(6)]
+    V = np.vstack([[0, 0, 0.0], ring, 3 * ring])
+    F = [[0, 1 + i, 1 + (i + 1) % 6] for i in range(6)] + \
+        [[1 + i, 7 + i, 1 + (i + 1) % 6] for i in range(6)] + [[1 + (i + 1) % 6, 7 + i, 7 + (i + 1) % 6] for i in range(6)]
+    flat = TriMesh(V, np.asarray(F))
+    lengths = flat.edge_lengths  # triangles (ring_i, outer_i, ring_i+1) are obtuse at the ring vertices
+    assert np.isfinite(lengths).all()
+    try:
+        mass = laplacian(flat, "meyer", area="voronoi").mass.diagonal()
+    except errors.MeshError as exc:
+        assert "voronoi area" in str(exc) and "\n" not in str(exc)
+    else:
+        assert not np.allclose(mass, laplacian(flat, "meyer").mass.diagonal())

@@ -10,7 +10,15 @@ import pytest
 import spmorph
 from spmorph.cli import main
 from spmorph.operators.sharpening import SHARPENING_METHODS
-from spmorph.studies.sharpening import SharpeningConfig, checkered_cube, sharpening_study
+from spmorph.geometry import TriMesh
+from spmorph.studies.sharpening import (
+    VARIANTS,
+    SharpeningConfig,
+    checkered_cube,
+    sharpening_study,
+    strength_sweep,
+    subdivide_textured,
+)
 
 
 def test_checkered_cube():
@@ -27,7 +35,8 @@ def test_checkered_cube():
 
 
 def test_study_on_the_cube_alone():
-    cfg = SharpeningConfig(strengths=(0.02, 0.2, 1.0, 4.0), cube_n=10, cube_squares=2, timing_repeats=1, quick=True)
+    cfg = SharpeningConfig(strengths=(0.02, 0.2, 1.0, 4.0), cube_n=10, cube_squares=2, timing_repeats=1,
+                           texture_models=(), image="synthetic", image_size=32, cell_size=(400, 400), quick=True)
     calls = []
     res = sharpening_study(cfg, synthetic=[("checkered cube", checkered_cube(10, 2))], real=[],
                            progress=lambda d, t, m: calls.append((d, t)))
@@ -36,8 +45,64 @@ def test_study_on_the_cube_alone():
     for method in SHARPENING_METHODS:
         row = best.where(method=method)
         assert row.column("rmse_after")[0] < row.column("rmse_before")[0]
-    assert res.table("sweep").n_rows == 6 * 4 and res.table("timing").n_rows == 6
-    assert "Desbrun-2" in res.report and "Compared with the paper" in res.report
+    # each variant's sweep holds the four strengths and whatever it added past an end (and says so)
+    sweep = res.table("sweep")
+    for label, _, _ in VARIANTS:
+        strengths = sweep.where(method=label).column("strength")
+        assert {0.02, 0.2, 1.0, 4.0} <= set(strengths.tolist())
+        extended = strengths.size > 4
+        assert extended == (f"{label} on the checkered cube: the sweep was extended" in res.report)
+    assert res.table("timing").n_rows == len(VARIANTS)
+    assert "## Claims ledger" in res.full_report() and "(the paper's Table 1)" in res.report
+    cube = next(c for c in res.claims if c.claim.startswith("All five"))
+    rows = {m: (b, a, cb, ca) for m, b, a, cb, ca in zip(best.column("method"), best.column("rmse_before"),
+                                                         best.column("rmse_after"), best.column("contrast_ratio_before"),
+                                                         best.column("contrast_ratio_after"), strict=True)}
+    expected = all(a < b and ca > cb for m, (b, a, cb, ca) in rows.items() if m in SHARPENING_METHODS)
+    assert cube.verdict == ("reproduced" if expected else cube.verdict) and cube.verdict != "not testable"
+    # the image experiment: Pinkall on the grid is the paper's image Laplacian to rounding
+    exact = next(c for c in res.claims if "extends the image Laplacian" in c.claim)
+    assert exact.verdict == "reproduced"
+    renders = [f for f in res.figures if f.name.startswith(("renders_", "image_"))]
+    assert renders and all(min(f.cell_size) >= 400 for f in renders)
+
+
+def test_the_sweep_extends_itself_past_an_end():
+    # the minimum of (log10 s − 2)² lies at s = 100, two steps above a sweep that ends at 10
+    sweep = strength_sweep(lambda s: (np.log10(s) - 2.0) ** 2, (0.1, 1.0, 10.0))
+    assert sweep.strengths == pytest.approx((0.1, 1.0, 10.0, 100.0, 1000.0))
+    assert sweep.best_strength == pytest.approx(100.0) and not sweep.at_edge
+    assert "extended by 2 steps above" in sweep.note("x")
+    # a monotone curve runs out of extensions and says the best is still at the end
+    falling = strength_sweep(lambda s: s, (1.0, 2.0, 4.0), max_extensions=3)
+    assert falling.strengths[0] == pytest.approx(0.125) and falling.at_edge
+    assert "still at the end" in falling.note("y")
+    inside = strength_sweep(lambda s: (s - 2.0) ** 2, (1.0, 2.0, 4.0))
+    assert inside.note("z") == "" and inside.strengths == (1.0, 2.0, 4.0)
+
+
+def test_midpoint_subdivision_keeps_the_surface_and_its_texture_coordinates():
+    cube = checkered_cube(3, 1)
+    uv = cube.vertices[cube.faces][:, :, :2]  # any per-corner coordinates: here x, y
+    V, F, UV = subdivide_textured(cube.vertices, cube.faces, uv)
+    fine = TriMesh(V, F)
+    assert fine.n_faces == 4 * cube.n_faces and fine.n_vertices == cube.n_vertices + cube.n_edges
+    assert fine.area == pytest.approx(cube.area, rel=1e-14) and fine.is_closed
+    # a corner coordinate is the linear one at its position (x, y of the point), as on the coarse faces
+    np.testing.assert_allclose(UV, V[F][:, :, :2], atol=1e-14)
+
+
+def test_texture_experiment_on_spot(shared_data):
+    cfg = SharpeningConfig(strengths=(0.01, 0.1, 1.0), max_extensions=2, texture_models=(("spot", 1),),
+                           texture_samples=20_000, image="synthetic", image_size=24, timing_repeats=1, quick=True)
+    res = sharpening_study(cfg, synthetic=[("checkered cube", checkered_cube(6, 2))], real=[])
+    tex = res.table("texture")
+    assert sorted(set(tex.column("n_vertices").tolist())) == [2930, 2930 + 8784]  # one subdivision: + edges
+    # the finer mesh holds more of the texture (a lower RMSE of the baked colours), as the ledger reports
+    rmse = dict(zip(tex.column("n_vertices").tolist(), tex.column("rmse_baked").tolist(), strict=True))
+    assert rmse[2930 + 8784] < rmse[2930]
+    lost = next(c for c in res.claims if c.claim.startswith("Converting a texture"))
+    assert lost.verdict in ("reproduced", "partly reproduced") and "spot" in lost.measured
 
 
 def _rows(path):
@@ -49,8 +114,9 @@ def test_study_command_quick(tmp_path, capsys):
     out = tmp_path / "study"
     assert main(["study", "sharpening", "--quick", "--out", str(out)]) == 0
     names = {p.name for p in out.iterdir()}
-    assert {"report.md", "best.csv", "sweep.csv", "timing.csv", "winners.csv", "parameters.json",
-            "renders_checkered_cube.png", "rmse_checkered_cube.png"} <= names
+    assert {"report.md", "best.csv", "sweep.csv", "timing.csv", "winners.csv", "parameters.json", "claims.csv",
+            "texture.csv", "image.csv", "image_sharpening.png", "renders_checkered_cube.png",
+            "rmse_checkered_cube.png"} <= names
     best = _rows(out / "best.csv")
     assert {r["method"] for r in best} >= set(SHARPENING_METHODS)
     for r in best:

@@ -4,8 +4,10 @@ Each colour channel ``c`` of a mesh is sharpened by subtracting its
 Laplace–Beltrami operator, ``c ← c − s κ Δc`` (unsharp masking on the
 surface), with any of the five discretizations of
 :mod:`spmorph.operators.sharpening`.  The geometry is never touched.
-Also here: the neighbour-averaging blur the paper sharpens back, and the
-measures the study reports (RMSE, PSNR, contrast across colour borders).
+Also here: the neighbour-averaging blur the paper sharpens back, the
+measures the study reports (RMSE, PSNR, contrast across colour borders),
+and images seen as grid meshes (:func:`image_mesh`, :func:`sharpen_image`),
+where the mesh operators meet the image Laplacian of the paper's Eq. 2.
 """
 
 from __future__ import annotations
@@ -36,6 +38,8 @@ __all__ = [
     "psnr",
     "border_edges",
     "edge_contrast",
+    "image_mesh",
+    "sharpen_image",
 ]
 
 ColorSpace = Literal["srgb", "linear"]
@@ -453,3 +457,109 @@ def edge_contrast(mesh: TriMesh, colors: FloatArray, edges: IntArray) -> float:
         return float("nan")
     c = np.asarray(colors, dtype=np.float64)[:, :3]
     return float(np.mean(np.linalg.norm(c[e[:, 0]] - c[e[:, 1]], axis=1)))
+
+
+def _image_array(image: object) -> tuple[np.ndarray, bool]:
+    """``(H, W, C)`` pixels (C = 3 or 4; grey images as three equal channels) and whether the input was grey."""
+    a = np.asarray(image)
+    if a.ndim == 2:
+        return np.repeat(a[:, :, None], 3, axis=2), True
+    if a.ndim != 3 or a.shape[2] not in (3, 4):
+        raise ArrayShapeError(f"an image must have shape (H, W) or (H, W, 3|4); got {a.shape}")
+    return a, False
+
+
+def image_mesh(image: object) -> TriMesh:
+    """An image as a flat grid mesh: one vertex per pixel, unit spacing, coloured by the pixel.
+
+    Pixel ``(r, c)`` of an ``H × W`` image is vertex ``(H − 1 − r) W + c`` at
+    ``(c, H − 1 − r, 0)`` (rows run down the image, y up the mesh), and each
+    square of four pixels is cut along the same diagonal
+    (:func:`spmorph.geometry.shapes.grid`).  On these right isosceles
+    triangles the cotangent weight of a diagonal edge is zero and that of a
+    row or column edge is one, so the cotangent Laplacians are the image
+    Laplacian of Afrose & Shen's Eq. 2 (the four-neighbour mask of their
+    Fig. 1(a)) at every interior pixel.
+
+    Parameters
+    ----------
+    image : (H, W) or (H, W, 3|4) array_like
+        uint8 in 0..255 or floats in [0, 1]; ``H, W >= 2``.
+
+    Returns
+    -------
+    TriMesh
+        ``H W`` vertices with colours in [0, 1] (grey repeated in three channels).
+
+    Examples
+    --------
+    >>> m = image_mesh(np.array([[0, 255], [255, 0]], dtype=np.uint8))
+    >>> m.n_vertices, m.colors[:, 0].tolist()      # bottom row first: pixels (1, 0), (1, 1), (0, 0), (0, 1)
+    (4, [1.0, 0.0, 0.0, 1.0])
+    """
+    from ..geometry import shapes
+
+    pixels, _ = _image_array(image)
+    h, w = pixels.shape[:2]
+    if h < 2 or w < 2:
+        raise ArrayShapeError(f"an image needs at least 2 x 2 pixels to make a grid mesh; got {h} x {w}")
+    if pixels.dtype == np.uint8:
+        colours = pixels.astype(np.float64) / 255.0
+    elif np.issubdtype(pixels.dtype, np.floating):
+        colours = np.asarray(pixels, dtype=np.float64)
+        if not (np.isfinite(colours).all() and colours.min() >= 0.0 and colours.max() <= 1.0):
+            raise ArrayShapeError("float images must be finite and lie in [0, 1]")
+    else:
+        raise ArrayShapeError(f"images must be uint8 (0..255) or float in [0, 1]; got dtype {pixels.dtype}")
+    grid = shapes.grid(w - 1, h - 1, width=float(w - 1), height=float(h - 1))
+    return TriMesh(grid.vertices, grid.faces, colors=colours[::-1].reshape(h * w, -1))
+
+
+def sharpen_image(
+    image: object,
+    method: str = "desbrun2",
+    *,
+    strength: float = 0.5,
+    iterations: int = 1,
+    clamp: bool = True,
+    space: ColorSpace = "srgb",
+    normalize: bool = True,
+    **options: Any,
+) -> np.ndarray:
+    """Sharpen an image with a mesh Laplace–Beltrami operator, the image seen as a grid mesh (:func:`image_mesh`).
+
+    The image is sharpened exactly as a mesh's vertex colours are
+    (:func:`sharpen_colors`: ``c ← c − s κ Δc``); on this grid the
+    cotangent methods are the four-neighbour image Laplacian in the
+    interior, so ``method="pinkall"`` with ``normalize=False`` and
+    ``strength=1`` is Afrose & Shen's Eq. 3 with the mask of their Fig. 1(a)
+    (``g = f − ∇²f``) there.  Along the border the mesh has fewer
+    neighbours, which acts as a mirror (a zero normal derivative) rather
+    than as a padding of the image.
+
+    Parameters
+    ----------
+    image : (H, W) or (H, W, 3|4) array_like
+        uint8 or floats in [0, 1].
+    method, strength, iterations, clamp, space, normalize, options
+        As for :func:`sharpen`.
+
+    Returns
+    -------
+    ndarray
+        Same shape and kind (uint8 or float64) as ``image``.
+
+    Examples
+    --------
+    >>> step = np.where(np.arange(8) < 4, 0.25, 0.75)[None, :].repeat(6, axis=0)
+    >>> out = sharpen_image(step, "meyer", strength=0.5)
+    >>> bool(out[:, 3].max() < 0.25 and out[:, 4].min() > 0.75)   # the dark side darker, the bright brighter
+    True
+    """
+    pixels, grey = _image_array(image)
+    mesh = image_mesh(pixels)
+    raw = pixels[::-1].reshape(mesh.n_vertices, -1)
+    out = sharpen_colors(mesh, raw, method, strength=strength, iterations=iterations, clamp=clamp, space=space,
+                         normalize=normalize, **options)
+    result = out.reshape(pixels.shape)[::-1]
+    return np.ascontiguousarray(result[:, :, 0] if grey else result)

@@ -445,7 +445,8 @@ def sample_surface(
     return _rejection(surface, n, gen) if method == "rejection" else _stratified(surface, n, gen)
 
 
-def sample_mesh(mesh: TriMesh, n: int, *, rng: RngLike = None) -> tuple[FloatArray, IntArray]:
+def sample_mesh(mesh: TriMesh, n: int, *, rng: RngLike = None,
+                barycentric: bool = False) -> tuple[FloatArray, IntArray] | tuple[FloatArray, IntArray, FloatArray]:
     """``n`` points uniform with respect to area on a triangle mesh.
 
     Triangles are drawn with probability proportional to their area, and a
@@ -457,6 +458,10 @@ def sample_mesh(mesh: TriMesh, n: int, *, rng: RngLike = None) -> tuple[FloatArr
     points : (n, 3) ndarray of float64
     faces : (n,) ndarray of int64
         The triangle each point lies in.
+    weights : (n, 3) ndarray of float64
+        Only with ``barycentric=True``: the point's barycentric coordinates
+        in its triangle (corner order of ``mesh.faces``), to interpolate
+        per-vertex or per-corner data (colours, texture coordinates) there.
 
     References
     ----------
@@ -481,8 +486,9 @@ def sample_mesh(mesh: TriMesh, n: int, *, rng: RngLike = None) -> tuple[FloatArr
     s = np.sqrt(gen.random(n))
     t = gen.random(n)
     V, F = np.asarray(mesh.vertices), np.asarray(mesh.faces)
-    P = ((1 - s)[:, None] * V[F[f, 0]] + (s * (1 - t))[:, None] * V[F[f, 1]] + (s * t)[:, None] * V[F[f, 2]])
-    return P, f
+    W = np.stack([1 - s, s * (1 - t), s * t], axis=1)
+    P = np.einsum("nc,ncd->nd", W, V[F[f]])
+    return (P, f, W) if barycentric else (P, f)
 
 
 @dataclass(frozen=True)

@@ -47,6 +47,7 @@ __all__ = [
     "SHARPENING_METHODS",
     "AREA_NORMALIZED",
     "Differences",
+    "MEYER_AREAS",
     "ApplyOnlyOperator",
     "mayer_weights",
     "one_ring_areas",
@@ -60,6 +61,9 @@ AREA_NORMALIZED: Mapping[str, bool] = MappingProxyType(
 )
 Differences = Literal["signed", "absolute"]
 DIFFERENCES: tuple[str, ...] = ("signed", "absolute")
+MeyerArea = Literal["mixed", "voronoi"]
+#: The vertex areas of the ``meyer`` method: the mixed area (default) or the paper's pure Voronoi area.
+MEYER_AREAS: tuple[str, ...] = ("mixed", "voronoi")
 
 
 
@@ -291,17 +295,31 @@ def _pinkall(mesh: TriMesh, *, degenerate: DegeneratePolicy) -> LaplaceOperator:
 
 @register_operator(
     "meyer",
-    summary="cotangent weights over the mixed Voronoi area (sharpening variant)",
+    summary="cotangent weights over the mixed Voronoi area (sharpening variant); area=voronoi gives the "
+    "paper's printed pure Voronoi area",
     reference="Meyer, Desbrun, Schröder & Barr 2002; Afrose & Shen 2016",
-    options=(DEGENERATE,),
+    options=(Option.choice("area", MEYER_AREAS, "mixed", "voronoi: the pure circumcentric area "
+                           "(1/8) Σ (cot α + cot β)|vᵢ − vⱼ|² as Afrose & Shen print it (Eq. 9); it fails where "
+                           "obtuse triangles leave a vertex no positive area"), DEGENERATE),
     manifold=True,
 )
-def _meyer(mesh: TriMesh, *, degenerate: DegeneratePolicy) -> LaplaceOperator:
-    """Meyer et al.: ``Δf(vᵢ) = 1/(2 A_mixed(i)) Σⱼ (cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ)``.
+def _meyer(mesh: TriMesh, *, area: MeyerArea, degenerate: DegeneratePolicy) -> LaplaceOperator:
+    """Meyer et al.: ``Δf(vᵢ) = 1/(2 A(i)) Σⱼ (cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ)``.
 
-    The same operator as ``spmorph.laplacian(mesh, "cotan", mass="mixed")``:
-    Voronoi cells for non-obtuse triangles; an obtuse triangle gives half
-    its area to the obtuse vertex and a quarter to each other one.
+    ``area="mixed"`` (the default) is the same operator as
+    ``spmorph.laplacian(mesh, "cotan", mass="mixed")``: Voronoi cells for
+    non-obtuse triangles; an obtuse triangle gives half its area to the
+    obtuse vertex and a quarter to each other one.  ``area="voronoi"`` is
+    the area Afrose & Shen print (their Eq. 9),
+    ``A(i) = (1/8) Σⱼ (cot αᵢⱼ + cot βᵢⱼ) |vᵢ − vⱼ|²``, the circumcentric
+    cell.  The mixed area stays the default because the circumcentric one
+    is not a partition of the surface where triangles are obtuse: an obtuse
+    triangle's circumcentre lies outside it, so its corners get areas that
+    do not add up to its own and can be negative, and a vertex among obtuse
+    triangles can end with no positive area at all (a :class:`MeshError`
+    here).  Meyer et al. introduced the mixed area for exactly this reason,
+    and the paper itself notes that its formula fails on obtuse triangles.
+    On meshes without obtuse triangles the two coincide.
 
     References
     ----------
@@ -320,7 +338,7 @@ def _meyer(mesh: TriMesh, *, degenerate: DegeneratePolicy) -> LaplaceOperator:
     faces, terms = _terms(mesh, degenerate)
     n, topo = mesh.n_vertices, mesh.edge_topology
     L = _stiffness(faces, terms, n, topo)
-    return LaplaceOperator(L, _mass(faces, terms, n, "mixed", topo), "meyer", {"degenerate": degenerate})
+    return LaplaceOperator(L, _mass(faces, terms, n, area, topo), "meyer", {"area": area, "degenerate": degenerate})
 
 
 @register_operator(
