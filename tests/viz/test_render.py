@@ -303,3 +303,25 @@ def test_every_cell_of_a_grid_shows_its_own_colours(sphere):
     together = grid(sphere, [colours], **options)
     for c, f in enumerate(colours):
         np.testing.assert_array_equal(together[:, 90 * c : 90 * (c + 1)], grid(sphere, [[f]], **options))
+
+
+def test_segments_are_drawn_as_lines_over_the_surface():
+    """A line across a plain square shows as a dark stripe where it lies, and nowhere else."""
+    square = shapes.grid(4, 4)  # [0, 1]² in z = 0, seen from the front (+z)
+    plain = np.full((square.n_vertices, 3), 0.9)
+    line = np.array([[[0.1, 0.5, 0.0], [0.9, 0.5, 0.0]]])  # horizontal, through the middle
+    image = render(square, plain, segments=line, line_width=3.0, camera="front", size=(200, 200),
+                   line_color="black").astype(float)
+    bare = render(square, plain, camera="front", size=(200, 200)).astype(float)
+    darker = (bare - image).sum(axis=2) > 150
+    rows, cols = np.nonzero(darker)
+    assert rows.size > 100  # a drawn line, several pixels thick
+    assert np.ptp(rows) <= 8 and abs(rows.mean() - 100) < 6  # horizontal, at mid height
+    assert np.ptp(cols) > 100  # long, as the segment
+    same = grid(square, [[plain]], row_options=[{"segments": line, "line_width": 3.0}], camera="front",
+                cell_size=(200, 200))
+    assert ((bare.mean(axis=2) - same.astype(float).mean(axis=2)) > 50).sum() > 100  # grids draw them too
+    with pytest.raises(errors.ArrayShapeError, match="segments"):
+        render(square, plain, segments=np.zeros((3, 3)))
+    with pytest.raises(errors.ArrayShapeError, match="NaN"):
+        render(square, plain, segments=np.full((1, 2, 3), np.nan))

@@ -9,7 +9,9 @@
   (area-weighted triangles, uniform barycentric coordinates).
 * :func:`sphere_points` — uniform points on the unit sphere ``S^(d−1) ⊂ R^d``.
 * :func:`epsilon_net` — ε-separated, ε-covering subsets (greedy farthest
-  point, or greedy in random order through a KD-tree), achieved ε reported.
+  point, or greedy in random order through a KD-tree), achieved ε reported;
+  :func:`epsilon_net_of_size` — the net of a given number of points, its ε
+  measured.
 * :func:`point_measure` — weights ``μ_i`` approximating the surface area
   carried by each point (Burago, Ivanov & Kurylev 2014): ``area/N``,
   Voronoi cells of the spherical triangulation, the cells of a triangulation
@@ -44,6 +46,7 @@ __all__ = [
     "sphere_points",
     "EpsilonNet",
     "epsilon_net",
+    "epsilon_net_of_size",
     "point_measure",
     "local_voronoi_areas",
     "SURFACE_SAMPLERS",
@@ -597,6 +600,64 @@ def epsilon_net(points: object, epsilon: float, *, method: NetMethod = "farthest
     covering = float(tree.query(X)[0].max())
     separation = float(tree.query(X[idx], k=2)[0][:, 1].min()) if idx.size > 1 else math.inf
     return EpsilonNet(idx, eps, separation, covering)
+
+
+def epsilon_net_of_size(points: object, size: int, *, rng: RngLike = None) -> EpsilonNet:
+    """The first ``size`` points of greedy farthest-point sampling: an ε-net of ``size`` points, ε measured.
+
+    Farthest-point sampling (Gonzalez 1985) adds, one at a time, the input
+    point farthest from those chosen.  After ``size`` points the largest
+    distance from an input point to the chosen ones is the covering radius
+    ``ε``, and every two chosen points are at least as far apart as the
+    distance at which the last one was added, which is ``>= ε``: the subset
+    is an ε-separated ε-net of the input with ``ε`` as reported.  Distances
+    are updated through a KD-tree, only within the current covering radius
+    of the newly chosen point (no other distance can shrink), so the cost is
+    about ``O(n log n · log size)`` rather than the ``O(n · size)`` of
+    :func:`epsilon_net`'s ``"farthest"``.
+
+    Parameters
+    ----------
+    points : (n, d) array_like of float
+    size : int
+        Points of the net, ``1 <= size <= n``.
+    rng : int, Generator or None
+        Picks the first point (point 0 when None).
+
+    Returns
+    -------
+    EpsilonNet
+        ``epsilon`` = ``covering`` (the measured covering radius of the
+        input) and ``separation >= epsilon``.
+
+    Examples
+    --------
+    >>> X = sphere_points(5000, rng=0)
+    >>> net = epsilon_net_of_size(X, 300)
+    >>> net.indices.size, bool(net.separation >= net.epsilon == net.covering)
+    (300, True)
+    """
+    from scipy.spatial import cKDTree
+
+    X = _points_array(points)
+    n = X.shape[0]
+    size = shapes._int_option("size", size, 1, n)
+    gen = _as_generator(rng)
+    start = 0 if rng is None else int(gen.integers(n))
+    tree = cKDTree(X)
+    dist = np.linalg.norm(X - X[start], axis=1)
+    chosen = np.empty(size, dtype=np.int64)
+    chosen[0] = start
+    for k in range(1, size):
+        far = int(np.argmax(dist))
+        chosen[k] = far
+        near = np.asarray(tree.query_ball_point(X[far], float(dist[far])), dtype=np.int64)
+        if near.size:
+            np.minimum.at(dist, near, np.linalg.norm(X[near] - X[far], axis=1))
+        dist[far] = 0.0
+    covering = float(dist.max())
+    separation = float(cKDTree(X[chosen]).query(X[chosen], k=2)[0][:, 1].min()) if size > 1 else math.inf
+    return EpsilonNet(chosen, covering, separation, covering)
 
 
 def point_measure(

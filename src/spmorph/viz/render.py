@@ -90,6 +90,16 @@ def _field(mesh: TriMesh, field: object) -> tuple[FloatArray | None, bool]:
     raise ArrayShapeError(f"field must have shape ({n},) or ({n}, 3|4) (one value or colour per vertex); got {a.shape}")
 
 
+def _segments(segments: object) -> FloatArray:
+    """Line segments to draw over a view: ``(s, 2, 3)`` finite coordinates (each row two end points)."""
+    a = np.asarray(segments, dtype=np.float64)
+    if a.ndim != 3 or a.shape[1:] != (2, 3):
+        raise ArrayShapeError(f"segments must have shape (s, 2, 3) (two 3-D end points each); got {a.shape}")
+    if not np.all(np.isfinite(a)):
+        raise ArrayShapeError("segments have NaN or infinite coordinates")
+    return a
+
+
 def _unit(v: np.ndarray) -> np.ndarray:
     return v / (np.linalg.norm(v) or 1.0)
 
@@ -303,6 +313,8 @@ class _Views:
         levels: Sequence[float],
         nodal: bool,
         line_color: str,
+        segments: FloatArray | None = None,
+        line_width: float | None = None,
     ) -> np.ndarray:
         pv, plotter = self.pv, self.plotter
         width, height = self.size
@@ -345,8 +357,10 @@ class _Views:
             surface.mapper.SetResolveCoincidentTopologyToPolygonOffset()
             surface.mapper.SetRelativeCoincidentTopologyPolygonOffsetParameters(2.0, 4.0)
             self._key, self._actor = key, surface
+        curves = [_segments(segments)] if segments is not None else []
         if values is not None and not is_colour:
-            curves = [level_set_segments(mesh, values, c) for c in (*levels, *([0.0] if nodal else []))]
+            curves += [level_set_segments(mesh, values, c) for c in (*levels, *([0.0] if nodal else []))]
+        if curves:
             segments = np.concatenate([c for c in curves if c.size] or [np.zeros((0, 2, 3))])
             if segments.size:
                 # overlap neighbouring segments a little, so wide lines have no gaps where they meet
@@ -361,8 +375,9 @@ class _Views:
                 pts = pts + lift * sight / np.maximum(np.linalg.norm(sight, axis=1, keepdims=True), 1e-300)
                 lines = np.column_stack([np.full(len(segments), 2), np.arange(0, len(pts), 2),
                                          np.arange(1, len(pts), 2)])
+                width_px = max(2.0, min(width, height) / 170) if line_width is None else float(line_width)
                 self._lines = plotter.add_mesh(pv.PolyData(pts, lines=lines.ravel()), color=line_color,
-                                               line_width=max(2.0, min(width, height) / 170),
+                                               line_width=width_px,
                                                render_lines_as_tubes=False, lighting=False, render=False)
         plotter.camera_position = [tuple(pos), tuple(focal), tuple(up)]
         plotter.camera.view_angle = _VIEW_ANGLE
@@ -420,6 +435,8 @@ def render(
     title: str | None = None,
     background: str = "white",
     line_color: str = "black",
+    segments: FloatArray | None = None,
+    line_width: float | None = None,
 ) -> np.ndarray:
     """Render a mesh, optionally with a field, off-screen; return the image (and save a PNG).
 
@@ -468,6 +485,16 @@ def render(
     title : str, optional
         Written above the view (wrapped to its width), in a font with Greek
         letters: ``"φ₃, λ₃ = 0.0376"``.
+    line_color : str
+        The colour of level sets, nodal lines and ``segments``.
+    segments : (s, 2, 3) array_like, optional
+        Line segments drawn over the surface (a graph's edges, curves on
+        it), each from ``segments[i, 0]`` to ``segments[i, 1]``, lifted a
+        little towards the eye like level sets so that lines lying on the
+        surface are not half hidden by it.
+    line_width : float, optional
+        Pixels; default ``max(2, min(size) / 170)``.  Thin lines (0.5-1) suit
+        dense graphs.
 
     Returns
     -------
@@ -480,6 +507,9 @@ def render(
     >>> image = render(sphere, sphere.vertices[:, 0], size=(200, 160), camera="front", nodal=True)
     >>> image.shape
     (160, 200, 3)
+    >>> edges = sphere.vertices[sphere.edges]          # the mesh's own edges as lines
+    >>> render(sphere, segments=edges, line_width=1.0, size=(120, 120)).shape
+    (120, 120, 3)
     """
     from PIL import Image
 
@@ -500,7 +530,8 @@ def render(
         raise OptionError(f"size {size} leaves no room for the view beside its title and colour bar")
     with _views((view_w, view_h), background) as views:
         view = views.draw(mesh, values, is_colour, scale=scale, display=display, camera=camera, shading=shading,
-                          wireframe=wireframe, levels=levels, nodal=nodal, line_color=line_color)
+                          wireframe=wireframe, levels=levels, nodal=nodal, line_color=line_color,
+                          segments=None if segments is None else _segments(segments), line_width=line_width)
     canvas = Image.new("RGB", (width, height), background)
     canvas.paste(Image.fromarray(view), (0, height - view_h))
     if head is not None:
@@ -611,7 +642,7 @@ def grid(
     by_row = _per_cell(row_options, n_rows, "row_options")
     by_col = _per_cell(column_options, n_cols, "column_options")
     allowed = {"camera", "colormap", "clim", "display", "shading", "wireframe", "levels", "nodal", "background",
-               "line_color"}
+               "line_color", "segments", "line_width"}
     unknown = sorted({k for o in (render_options, *by_row, *by_col) for k in o} - allowed)
     if unknown:
         raise OptionError(f"unknown render options {unknown}; use {sorted(allowed)}")
@@ -688,7 +719,9 @@ def grid(
                 mesh_list[r], values, is_colour, scale=scales.get(g), display=str(options["display"]),
                 camera=options["camera"], shading=str(options.get("shading", "smooth")),  # type: ignore[arg-type]
                 wireframe=bool(options.get("wireframe", False)), levels=tuple(options.get("levels", ())),  # type: ignore[arg-type]
-                nodal=bool(options.get("nodal", False)), line_color=str(options.get("line_color", "black")))
+                nodal=bool(options.get("nodal", False)), line_color=str(options.get("line_color", "black")),
+                segments=None if options.get("segments") is None else _segments(options["segments"]),
+                line_width=None if options.get("line_width") is None else float(options["line_width"]))  # type: ignore[arg-type]
             canvas.paste(Image.fromarray(view), (pad_left + c * w, top + r * row_h + cell_head_h))
     if cell_titles is not None:
         for r, row in enumerate(cell_titles):
