@@ -940,6 +940,29 @@ def _missing(where: str, claim: str, test: str, ops: Sequence[str], run: _Run) -
     return None
 
 
+def _judge_levels(run: _Run, where: str, claim: str, test: str, ops: Sequence[str], groups: list[tuple[str, str]],
+                  ok: Callable[[str, str, float], bool], *, share: float | None = None) -> Claim:
+    """A claim judged on every level (resolution or flip count) of each family, then combined over the families.
+
+    ``share`` None: it must hold at every level of a family (``judge_all``);
+    else at that share of them (``judge_fraction``).  Flip families are
+    named by their mesh alone.
+    """
+    miss = _missing(where, claim, test, ops, run)
+    if miss is not None or not groups:
+        return miss or not_testable(SEED, where, claim, test, "no family of this run tests it")
+    per, counts = {}, []
+    for d, f in groups:
+        cases = {(f"{int(p)} flips" if f == "flips" else f"{run.n_vertices[(d, f, p)]} vertices"): ok(d, f, p)
+                 for p in run.levels(d, f)}
+        name = d if f == "flips" else _name(d, f)
+        per[name] = (judge_all(SEED, where, claim, test, cases) if share is None else
+                     judge_fraction(SEED, where, claim, test, cases, threshold=share))
+        counts.append(f"{name} {sum(cases.values())}/{len(cases)}")
+    what = "flip counts" if groups[0][1] == "flips" else "resolutions"
+    return _per_group(where, claim, test, per, f"{what} where it holds: " + ", ".join(counts))
+
+
 def _density_claims(run: _Run) -> list[Claim]:
     out: list[Claim] = []
     groups = run.groups(flips=False)
@@ -951,17 +974,7 @@ def _density_claims(run: _Run) -> list[Claim]:
 
     def each_level(where: str, claim: str, test: str, ops: Sequence[str], which: list[tuple[str, str]],
                    ok: Callable[[str, str, float], bool], *, share: float | None = None) -> None:
-        miss = _missing(where, claim, test, ops, run)
-        if miss is not None or not which:
-            out.append(miss or not_testable(SEED, where, claim, test, "no family of this run tests it"))
-            return
-        per, counts = {}, []
-        for d, f in which:
-            cases = {f"{run.n_vertices[(d, f, p)]} vertices": ok(d, f, p) for p in run.levels(d, f)}
-            per[_name(d, f)] = (judge_all(SEED, where, claim, test, cases) if share is None else
-                                judge_fraction(SEED, where, claim, test, cases, threshold=share))
-            counts.append(f"{_name(d, f)} {sum(cases.values())}/{len(cases)}")
-        out.append(_per_group(where, claim, test, per, "resolutions where it holds: " + ", ".join(counts)))
+        out.append(_judge_levels(run, where, claim, test, ops, which, ok, share=share))
 
     each_level("Sec. 5.1, first paragraph",
                "Under decimation the Tutte operator's eigenvalue errors can barely be told from Kirchhoff's.",
@@ -1157,16 +1170,7 @@ def _flip_claims(run: _Run) -> list[Claim]:
         return run.mean_error(d, "flips", p, a) / max(run.mean_error(d, "flips", p, b), 1e-300)
 
     def per_mesh(where: str, claim: str, test: str, ops: Sequence[str], ok: Callable[[str, float], bool]) -> None:
-        miss = _missing(where, claim, test, ops, run)
-        if miss is not None or not groups:
-            out.append(miss or not_testable(SEED, where, claim, test, "the run has no edge-flip family"))
-            return
-        per, counts = {}, []
-        for d, f in groups:
-            cases = {f"{int(p)} flips": ok(d, p) for p in run.levels(d, f)}
-            per[d] = judge_fraction(SEED, where, claim, test, cases)
-            counts.append(f"{d} {sum(cases.values())}/{len(cases)}")
-        out.append(_per_group(where, claim, test, per, "flip counts where it holds: " + ", ".join(counts)))
+        out.append(_judge_levels(run, where, claim, test, ops, groups, lambda d, f, p: ok(d, p), share=CONSISTENTLY))
 
     per_mesh("Sec. 5.2, first paragraph", "Under edge flips bary-cot consistently and significantly outperforms Kirchhoff.",
              f"per mesh: Kirchhoff's mean error is at least {SIMILAR_FACTOR:g}x bary-cot's at ≥ {CONSISTENTLY:.0%} of the flip counts",

@@ -71,6 +71,9 @@ PAPER_TABLE_1: dict[str, tuple[int, ...]] = {
     "desbrun2": (171, 4056, 47, 3963, 4851)}
 #: A change in one colour channel smaller than one 8-bit level does not count as a change.
 _LEVEL = 1.0 / 255.0
+#: "restores part of the detail": the RMSE to the texture falls by at least this share (the paper shows a visible
+#: recovery; a smaller change cannot be seen in a render).
+RESTORED = 0.01
 
 RED, BLUE = (1.0, 0.0, 0.0), (0.0, 0.0, 1.0)
 
@@ -907,10 +910,12 @@ def _texture_claims(st: _State, textured: list[list[_Textured]]) -> list[Claim]:
         **{f"{a[2]} → {b[2]} vertices": b[5] < a[5] for a, b in zip(levels(m)[:-1], levels(m)[1:], strict=True)}},
         measured=", ".join(f"{r[2]} vertices RMSE {r[5]:.4g}, spread {r[7]:.2f}" for r in levels(m))))
     claim = "Sharpening the converted colours restores part of the texture's detail, with every method."
-    test = "per model: at every resolution each method's best strength brings the colours closer to the texture (lower RMSE)"
+    test = (f"per model: at every resolution each method's best strength brings the colours closer to the texture, "
+            f"the RMSE falling by at least {RESTORED:.0%}")
     one(claim, test, lambda m: judge_all(SEED, where, claim, test, {
-        f"{r[2]} vertices, {r[3]}": r[6] < r[5] for r in rows if r[0] == m},
-        measured=", ".join(f"{r[2]} v {r[3]} {r[5]:.4g} → {r[6]:.4g}" for r in rows if r[0] == m)))
+        f"{r[2]} vertices, {r[3]}": r[6] <= (1 - RESTORED) * r[5] for r in rows if r[0] == m},
+        measured=", ".join(f"{r[2]} v {r[3]} {r[5]:.4g} → {r[6]:.4g} (spread {r[7]:.3f} → {r[8]:.3f})"
+                           for r in rows if r[0] == m)))
 
     def gains(m: str, n: int) -> dict[str, float]:
         return {r[3]: r[5] - r[6] for r in rows if r[0] == m and r[2] == n}
