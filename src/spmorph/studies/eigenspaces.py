@@ -53,7 +53,17 @@ from ..geometry.shapes import star_triangulation
 from ..operators import LaplaceOperator, laplacian
 from ..spectral import eigs, principal_angles
 from .claims import SIMILAR_FACTOR, Claim, judge_all, not_testable
-from .results import BarFigure, LineFigure, MeshFigure, Series, StudyResult, Table, markdown_table, mode_label
+from .results import (
+    BarFigure,
+    LineFigure,
+    MeshFigure,
+    Series,
+    StudyResult,
+    Table,
+    markdown_table,
+    mode_label,
+    subscript,
+)
 
 __all__ = ["EigenspacesConfig", "eigenspaces_study", "cluster_resemblance", "first_order_splitting",
            "surface_net", "SurfaceNet", "stretched_s3_samples"]
@@ -230,10 +240,8 @@ def _spectrum(op: LaplaceOperator, k: int) -> tuple[FloatArray, FloatArray]:
     return spec.eigenvalues, spec.eigenvectors
 
 
-def shapes_label(l: int, m: int) -> str:
+def _harmonic_label(l: int, m: int) -> str:
     """``"₂,₁"``: the subscript of ``Y_lm`` in a label."""
-    from .results import subscript
-
     return subscript(f"{l},{m}")
 
 
@@ -475,7 +483,7 @@ def _pipeline(st: _State, gen: np.random.Generator, tick: Callable[[str], None])
                               float(zscore[j])) for j, (l, m) in enumerate(terms)]
             uni_bars = BarFigure(
                 "sampling_uniformity", f"Area-uniform sampling of the deformed surface (ε = {eps_max:g})",
-                tuple(f"Y{shapes_label(l, m)}" for l, m in terms), {k: [float(v) for v in vals] for k, vals in means.items()},
+                tuple(f"Y{_harmonic_label(l, m)}" for l, m in terms), {k: [float(v) for v in vals] for k, vals in means.items()},
                 ylabel="mean of Y_lm(x/|x|) over the samples (dimensionless)",
                 xlabel="the deformation's own harmonics",
                 caption="The mean of each harmonic of the deformation over the samples of the most deformed surface, "
@@ -898,19 +906,21 @@ def _s3(st: _State, gen: np.random.Generator, tick: Callable[[str], None]) -> No
         r2 = (y * y).sum(axis=1, keepdims=True)
         x = np.hstack([2 * y, r2 - 1]) / (r2 + 1)  # on the round S³
         x[:, 3] *= a_max  # the same point of the stretched one
-        f = _interpolate(net.points, vectors[:, show], x)
+        # each eigenfunction on one scale for all three spheres: its largest |φ| on the net
+        f = _interpolate(net.points, vectors[:, show], x) / np.abs(vectors[:, show]).max(axis=0)
         meshes.append(TriMesh(y, ball.faces))
         fields.append(tuple(f[:, j] for j in range(len(show))))
     st.figures.append(MeshFigure(
         "s3_stereographic", f"Eigenfunctions of S³ (stretched by {a_max:g}) in the stereographic picture",
         tuple(meshes), tuple(fields), row_titles=tuple(f"|y| = {R:g}" for R in radii),
         cell_titles=tuple(tuple(mode_label(i, float(values[i]), digits=3) for i in show) for _ in radii),
-        cell_size=(cfg.cell, cfg.cell), normalize=True, colorbar_label="φ / max|φ| in each panel",
+        cell_size=(cfg.cell, cfg.cell), colorbar="columns",
+        colorbar_label=tuple(f"φ{subscript(i)} / max|φ{subscript(i)}| on the net" for i in show),
         caption="Stereographic projection from the pole (0, 0, 0, 1) carries S³ onto R³, and the 2-sphere x₄ = "
-                "(R² − 1)/(R² + 1) of S³ onto the sphere |y| = R (rows). Each panel shows an eigenfunction of the "
-                "graph Laplacian of the S³ net there (inverse-distance weights of its nearest net points): the "
-                "singlets change only from row to row (they depend on x₄), the triplets look like S²'s l = 1 "
-                "functions on every sphere.",
+                "(R² − 1)/(R² + 1) of S³ onto the sphere |y| = R (rows). Each column shows one eigenfunction of "
+                "the graph Laplacian of the S³ net on the three spheres (inverse-distance weights of its nearest "
+                "net points), on one colour scale per column: a singlet (a function of x₄) is constant on each "
+                "sphere and changes from row to row, a triplet member looks like one of S²'s l = 1 functions.",
         tables=("s3",)))
     claim = ("The graph discretization still approximates the spectrum in higher dimension: on S³ the eigenvalues "
              "l(l+2) with their multiplicities (l+1)².")
