@@ -9,8 +9,8 @@ import pytest
 
 import spmorph
 from spmorph.cli import main
-from spmorph.operators.sharpening import SHARPENING_METHODS
 from spmorph.geometry import TriMesh
+from spmorph.operators.sharpening import SHARPENING_METHODS
 from spmorph.studies.sharpening import (
     VARIANTS,
     SharpeningConfig,
