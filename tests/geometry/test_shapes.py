@@ -169,6 +169,9 @@ CLOSED = {
     "icosphere": (lambda: shapes.icosphere(3), 2),
     "icosphere-r2": (lambda: shapes.icosphere(1, radius=2.0), 2),
     "latlon": (lambda: shapes.latlon_sphere(8, 16), 2),
+    "latlon-delaunay": (lambda: shapes.latlon_sphere(8, 16, triangulation="delaunay"), 2),
+    "geodesic": (lambda: shapes.geodesic_sphere(5), 2),
+    "geodesic-min": (lambda: shapes.geodesic_sphere(1), 2),
     "latlon-min": (lambda: shapes.latlon_sphere(2, 3), 2),
     "random": (lambda: shapes.random_sphere(300, rng=1), 2),
     "random-min": (lambda: shapes.random_sphere(4, rng=5), 2),
@@ -238,6 +241,42 @@ def test_latlon_sphere_layout_and_convergence():
     # area → 4π at O(h²); observed errors 0.400, 0.101, 0.0252, 0.0063 for (n, 2n), n = 8..64
     errors = [4 * math.pi - shapes.latlon_sphere(n, 2 * n).area for n in (8, 16, 32, 64)]
     assert np.all((ratios(errors) > 3.8) & (ratios(errors) < 4.2))
+
+
+def test_delaunay_latlon_sphere_is_a_spherical_delaunay_triangulation_of_the_latlon_points():
+    grid = shapes.latlon_sphere(8, 16)
+    hull = shapes.latlon_sphere(8, 16, triangulation="delaunay")
+    np.testing.assert_array_equal(hull.vertices, grid.vertices)  # exactly the lat-long points, in order
+    assert hull.n_faces == grid.n_faces and hull.is_closed
+    # empty circumcircles: no vertex beyond the plane of any face (cocircular quads sit on it, up to round-off)
+    assert shapes.spherical_delaunay_violation(hull) < 1e-12
+    # the check can fail: an icosphere with flipped edges is not Delaunay
+    from spmorph.geometry.edits import random_edge_flips
+
+    flipped = random_edge_flips(shapes.icosphere(2), 20, rng=0, min_angle=1.0)
+    assert shapes.spherical_delaunay_violation(flipped) > 1e-3
+    # the two triangulations differ only in the diagonals of the quads between rings (none at the pole fans)
+    grid_faces = {tuple(sorted(f)) for f in grid.faces.tolist()}
+    hull_faces = {tuple(sorted(f)) for f in hull.faces.tolist()}
+    differ = grid_faces ^ hull_faces
+    assert differ and not any(0 in f or grid.n_vertices - 1 in f for f in differ)
+    with pytest.raises(OptionError, match="triangulation"):
+        shapes.latlon_sphere(8, 16, triangulation="quads")
+
+
+def test_geodesic_sphere_counts_valences_and_nesting():
+    for nu in (1, 2, 7, 28):
+        mesh = shapes.geodesic_sphere(nu)
+        assert (mesh.n_vertices, mesh.n_faces) == (10 * nu * nu + 2, 20 * nu * nu)
+        valence = np.bincount(mesh.faces.ravel())
+        assert np.sum(valence == 5) == 12 and np.all((valence == 5) | (valence == 6))  # 12 pentagons, else 6
+        np.testing.assert_allclose(np.linalg.norm(mesh.vertices, axis=1), 1.0, rtol=1e-15)
+    # frequency 2^L has icosphere(L)'s vertex count; the icosahedron's corners are vertices of both
+    coarse, fine = shapes.geodesic_sphere(1), shapes.geodesic_sphere(4)
+    d = np.linalg.norm(fine.vertices[None] - coarse.vertices[:, None], axis=2).min(axis=1)
+    assert d.max() < 1e-15 and fine.n_vertices == shapes.icosphere(2).n_vertices
+    with pytest.raises(OptionError, match="frequency"):
+        shapes.geodesic_sphere(0)
 
 
 def test_torus_area_and_volume_converge():

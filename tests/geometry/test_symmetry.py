@@ -11,6 +11,7 @@ from spmorph.geometry import (
     Plane,
     TriMesh,
     controlled_asymmetry,
+    face_variants,
     lscm,
     midsagittal_plane,
     mirror_correspondence,
@@ -221,21 +222,63 @@ def test_template_of_the_sample_faces(shared_data):
         assert np.abs(t.vertices - mesh.vertices).max() < 0.01 * mesh.quality.mean_edge_length
 
 
-def test_controlled_asymmetry(face):
-    p = 12.0
-    out = controlled_asymmetry(face, X_PLANE, p)
+def test_plain_scaling_moves_the_left_side_by_exactly_p_percent_of_its_plane_distance(face):
+    """The report's Fig. 8 operation: left distances to the plane times 1 + p/100, the right side fixed."""
+    p = 20.0
+    # an oblique plane through the face, so that the check does not rest on one coordinate
+    plane = Plane.from_point_normal([0.05, -0.1, 0.2], [0.9, 0.3, -0.2])
+    out = controlled_asymmetry(face, plane, p)
+    s0, s1 = plane.signed_distance(face.vertices), plane.signed_distance(out.vertices)
+    left = s0 > 0
+    assert left.sum() > 0.3 * face.n_vertices and (~left).sum() > 0.3 * face.n_vertices
+    assert np.array_equal(out.vertices[~left], face.vertices[~left])  # the right side does not move
+    moved = out.vertices[left] - face.vertices[left]
+    # the displacement is p % of the plane distance, along the normal (tolerance: a few ulps of the coordinates)
+    assert np.allclose(moved, (p / 100) * s0[left, None] * plane.normal[None], rtol=0, atol=1e-15)
+    assert np.allclose(s1[left], 1.2 * s0[left], rtol=1e-13, atol=0)
+    other = controlled_asymmetry(face, X_PLANE, 12.0, side=-1)
+    m = mirror_correspondence(face, X_PLANE)
+    assert np.allclose(other.vertices[m.partner] * [-1, 1, 1], controlled_asymmetry(face, X_PLANE, 12.0).vertices)
+    with pytest.raises(OptionError, match="above -100"):
+        controlled_asymmetry(face, X_PLANE, -100)
+    with pytest.raises(OptionError, match="transition"):
+        controlled_asymmetry(face, X_PLANE, 10, transition=0.0)
+
+
+def test_the_transition_band_is_smooth_and_exact_beyond_its_width(face):
+    p, w = 12.0, 0.08
+    out = controlled_asymmetry(face, X_PLANE, p, transition=w)
     s0, s1 = face.vertices[:, 0], out.vertices[:, 0]
     assert np.array_equal(out.vertices[s0 <= 0], face.vertices[s0 <= 0])  # the other side does not move
     assert np.array_equal(out.vertices[:, 1:], face.vertices[:, 1:])
-    far = s0 >= 0.1 * s0.max()
-    assert np.allclose(s1[far], 1.12 * s0[far], rtol=1e-14)  # distances grow by exactly p %
+    far = s0 >= w
+    assert np.allclose(s1[far], 1.12 * s0[far], rtol=1e-14)  # beyond the band: distances grow by exactly p %
+    inside = (s0 > 0) & (s0 < w)
+    assert np.all(s1[inside] < 1.12 * s0[inside])  # inside it: less, rising smoothly
     order = np.argsort(s0)
     assert np.all(np.diff(s1[order]) >= 0)  # monotone: no fold-over
-    other = controlled_asymmetry(face, X_PLANE, p, side=-1)
+
+
+def test_face_variants_are_in_correspondence_and_asymmetric(face):
+    faces = face_variants(face, 4, amplitude=0.02, rng=3)
     m = mirror_correspondence(face, X_PLANE)
-    assert np.allclose(other.vertices[m.partner] * [-1, 1, 1], out.vertices)  # side -1 is the mirror image
+    size = float(np.linalg.norm(face.vertices.max(0) - face.vertices.min(0)))
+    for f in faces:
+        assert np.array_equal(f.faces, face.faces)
+        moved = np.linalg.norm(f.vertices - face.vertices, axis=1)
+        # a bump moves at most amplitude·D, twelve overlapping ones and a 2 % stretch a few times that
+        assert 0 < moved.max() < 0.2 * size
+        asym = np.linalg.norm(X_PLANE.reflect(f.vertices[m.partner]) - f.vertices, axis=1)
+        assert asym.max() > 1e-3 * size  # each variant is asymmetric
+    assert not np.allclose(faces[0].vertices, faces[1].vertices)
+    again = face_variants(face, 4, amplitude=0.02, rng=3)
+    assert all(np.array_equal(a.vertices, b.vertices) for a, b in zip(faces, again, strict=True))
+    t = symmetric_template(faces, m, X_PLANE)
+    assert np.allclose(X_PLANE.reflect(t.vertices), t.vertices[m.partner], atol=1e-15)  # the average is symmetric
     with pytest.raises(OptionError):
-        controlled_asymmetry(face, X_PLANE, -100)
+        face_variants(face, 0)
+    with pytest.raises(OptionError):
+        face_variants(face, 2, amplitude=0.5)
 
 
 def test_asymmetry_profile_is_smooth():

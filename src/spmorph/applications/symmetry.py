@@ -13,11 +13,18 @@ and a Laplace–Beltrami operator, this module measures
 * the **classical baseline** (:func:`asymmetry_baseline`): per-vertex magnitude
   of the asymmetric component of the face against its mirrored, relabelled
   and Procrustes-aligned copy (Claes et al. 2011).
+
+The method is meant for open face scans (a connected surface of genus 0
+with a boundary, holes for the eyes and mouth allowed);
+:func:`warn_unless_face_scan` warns on anything else (a sphere, a closed
+animal), where a mid-sagittal plane and a left side still exist but the
+spectral measures were never meant to be read.
 """
 
 from __future__ import annotations
 
 import time
+import warnings
 from dataclasses import dataclass
 from typing import Any
 
@@ -25,7 +32,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._typing import FloatArray, IntArray
-from ..errors import ArrayShapeError, OptionError
+from ..errors import ArrayShapeError, OptionError, SpmorphWarning
 from ..geometry import TriMesh
 from ..geometry.symmetry import MirrorMap, Plane, midsagittal_plane, mirror_correspondence
 from ..operators import laplacian
@@ -41,6 +48,8 @@ __all__ = [
     "asymmetry_baseline",
     "track_eigenfunctions",
     "analyze_symmetry",
+    "face_scan_problem",
+    "warn_unless_face_scan",
     "DEFAULT_K",
 ]
 
@@ -48,6 +57,46 @@ __all__ = [
 DEFAULT_K = 14
 #: Extra eigenpairs computed beyond K, so a mode that moves past the K-th can still be matched.
 GUARD = 4
+
+
+def face_scan_problem(mesh: TriMesh) -> str | None:
+    """Why ``mesh`` is not shaped like an open face scan, or ``None`` when it is.
+
+    A face scan is one connected surface of genus 0 with at least one
+    boundary loop (a disk, possibly with holes for the eyes and the mouth).
+
+    Examples
+    --------
+    >>> from spmorph.geometry import shapes, synthetic_face
+    >>> face_scan_problem(synthetic_face(8, holes=True)) is None
+    True
+    >>> face_scan_problem(shapes.icosphere(1))
+    'it is closed (no boundary, genus 0)'
+    """
+    parts = []
+    if mesh.n_components != 1:
+        parts.append(f"it has {mesh.n_components} components")
+    if mesh.n_boundary_loops == 0:
+        parts.append("it is closed (no boundary" + (f", genus {mesh.genus})" if mesh.n_components == 1 else ")"))
+    elif mesh.n_components == 1 and mesh.genus != 0:
+        parts.append(f"it has genus {mesh.genus}")
+    return ", ".join(parts) if parts else None
+
+
+def warn_unless_face_scan(mesh: TriMesh, name: str = "the mesh", *, stacklevel: int = 2) -> bool:
+    """Warn (:class:`~spmorph.errors.SpmorphWarning`) when ``mesh`` is not an open face scan; return whether it is.
+
+    The symmetry measures need a bilateral surface with a boundary, such as
+    a face; on a closed or non-disk mesh (a sphere, Spot the cow) they are
+    still computed, but the method was not meant for them.
+    """
+    problem = face_scan_problem(mesh)
+    if problem is None:
+        return True
+    warnings.warn(f"{name}: the symmetry analysis is meant for open face scans (one connected surface of genus 0 "
+                  f"with a boundary); {problem}, so its scores and index may not mean what they mean on a face",
+                  SpmorphWarning, stacklevel=stacklevel + 1)
+    return False
 
 
 def _nonzero_modes(spectrum: Spectrum, k: int | None) -> tuple[IntArray, FloatArray]:
@@ -408,6 +457,7 @@ def analyze_symmetry(
     (True, True)
     """
     start = time.perf_counter()
+    warn_unless_face_scan(mesh, stacklevel=2)
     plane = plane if plane is not None else midsagittal_plane(mesh)
     if mirror is None:
         if correspondence == "dense":

@@ -2,8 +2,8 @@
 
 Surfaces (each a :class:`~spmorph.geometry.TriMesh`, consistently oriented
 with outward normals, i.e. positive signed volume for closed ones):
-:func:`icosphere`, :func:`latlon_sphere`, :func:`random_sphere`,
-:func:`fibonacci_sphere`, :func:`ellipsoid`, :func:`torus`,
+:func:`icosphere`, :func:`geodesic_sphere`, :func:`latlon_sphere`,
+:func:`random_sphere`, :func:`fibonacci_sphere`, :func:`ellipsoid`, :func:`torus`,
 :func:`harmonic_sphere`, :func:`grid` and :func:`unit_square`.
 
 Exact fields and values, for tests and accuracy studies:
@@ -40,12 +40,15 @@ from typing import NamedTuple
 import numpy as np
 
 from .._typing import Faces, FloatArray, IntArray, RngLike, Vertices
-from ..errors import ArrayShapeError, OptionError, check_positive, describe_indices
+from ..errors import ArrayShapeError, MeshError, OptionError, check_choice, check_positive, describe_indices
 from .mesh import TriMesh
 
 __all__ = [
     "icosphere",
+    "geodesic_sphere",
     "latlon_sphere",
+    "LATLON_TRIANGULATIONS",
+    "spherical_delaunay_violation",
     "random_sphere",
     "star_triangulation",
     "fibonacci_sphere",
@@ -271,7 +274,85 @@ def icosphere(level: int = 3, *, radius: float = 1.0) -> TriMesh:
     return TriMesh(V, F)
 
 
-def latlon_sphere(n_lat: int = 32, n_lon: int = 64, *, radius: float = 1.0) -> TriMesh:
+#: Highest frequency :func:`geodesic_sphere` accepts (10,240,002 vertices, as icosphere level 10).
+MAX_GEODESIC_FREQUENCY = 1024
+
+
+def geodesic_sphere(frequency: int, *, radius: float = 1.0) -> TriMesh:
+    """A class-I icosahedral geodesic sphere of any frequency: ``10ν² + 2`` vertices.
+
+    Each face of the regular icosahedron is cut into ``ν²`` triangles by the
+    grid of points ``(i·B + j·C + (ν − i − j)·A) / ν`` (``A, B, C`` its corners),
+    and the grid points are pushed radially onto the sphere.  Unlike
+    :func:`icosphere`, which only reaches ``ν = 2^level``, any point count
+    ``10ν² + 2`` can be had (``ν = 28``: 7,842 vertices).
+
+    Parameters
+    ----------
+    frequency : int
+        ``ν``, the number of segments each icosahedron edge is cut into, 1 to 1024.
+    radius : float, default 1.0
+
+    Returns
+    -------
+    TriMesh
+        ``10ν² + 2`` vertices and ``20ν²`` faces, outward oriented; the 12
+        icosahedron vertices have valence 5, every other vertex 6.
+
+    Notes
+    -----
+    A point shared by two faces (on an icosahedron edge or corner) is
+    computed once, from its integer weights on the icosahedron's vertices in
+    a fixed order, so the mesh has no duplicate vertices.  The projection is
+    the plain radial one of each flat grid point (not the recursive midpoint
+    projection of :func:`icosphere`), so ``geodesic_sphere(2**L)`` has the
+    same connectivity as ``icosphere(L)`` but slightly different vertex
+    positions away from the icosahedron's edges.
+
+    Examples
+    --------
+    >>> mesh = geodesic_sphere(28)
+    >>> mesh.n_vertices, mesh.n_faces, mesh.euler_characteristic
+    (7842, 15680, 2)
+    """
+    nu = _int_option("frequency", frequency, 1, MAX_GEODESIC_FREQUENCY)
+    radius = check_positive("radius", radius)
+    corners = _ICOSAHEDRON_VERTICES / np.linalg.norm(_ICOSAHEDRON_VERTICES, axis=1, keepdims=True)
+    i, j = (g.ravel() for g in np.meshgrid(np.arange(nu + 1), np.arange(nu + 1), indexing="ij"))
+    keep = i + j <= nu
+    i, j = i[keep], j[keep]
+    local = -np.ones((nu + 1, nu + 1), dtype=np.int64)
+    local[i, j] = np.arange(i.size)
+    F0 = _ICOSAHEDRON_FACES
+    m = F0.shape[0]
+    # a point is its (vertex, weight) pairs on the icosahedron's corners, weights (ν − i − j, i, j) on the
+    # corners (a, b, c) of a face; as one sorted key per point, a point shared by faces has one key, and its
+    # coordinates are computed from the key alone (so in one floating-point order)
+    verts = np.repeat(F0[:, None, :], i.size, axis=1)                        # (m, p, 3)
+    weights = np.broadcast_to(np.stack([nu - i - j, i, j], axis=1), (m, i.size, 3))
+    keys = -np.sort(-np.where(weights > 0, verts * (nu + 1) + weights, -1).reshape(-1, 3), axis=1)
+    unique, inverse = np.unique(keys, axis=0, return_inverse=True)
+    inverse = inverse.reshape(m, i.size)
+    used = unique >= 0
+    Vi, W = np.where(used, unique // (nu + 1), 0), np.where(used, unique % (nu + 1), 0).astype(np.float64)
+    P = (W[:, 0, None] * corners[Vi[:, 0]] + W[:, 1, None] * corners[Vi[:, 1]]
+         + W[:, 2, None] * corners[Vi[:, 2]])
+    P /= np.linalg.norm(P, axis=1, keepdims=True)
+    up_i, up_j = np.nonzero((np.add.outer(np.arange(nu), np.arange(nu)) <= nu - 1))
+    dn_i, dn_j = np.nonzero((np.add.outer(np.arange(nu), np.arange(nu)) <= nu - 2))
+    up = np.stack([local[up_i, up_j], local[up_i + 1, up_j], local[up_i, up_j + 1]], axis=1)
+    down = np.stack([local[dn_i + 1, dn_j], local[dn_i + 1, dn_j + 1], local[dn_i, dn_j + 1]], axis=1)
+    small = np.concatenate([up, down])                                       # (ν², 3) local indices
+    F = inverse[:, small].reshape(-1, 3)
+    centroids = P[F].mean(axis=1)
+    return TriMesh(radius * P, _outward(P, F, centroids))
+
+
+#: How :func:`latlon_sphere` triangulates its points.
+LATLON_TRIANGULATIONS: tuple[str, ...] = ("grid", "delaunay")
+
+
+def latlon_sphere(n_lat: int = 32, n_lon: int = 64, *, radius: float = 1.0, triangulation: str = "grid") -> TriMesh:
     """A latitude–longitude ("UV") sphere with one vertex at each pole.
 
     Parameters
@@ -283,6 +364,13 @@ def latlon_sphere(n_lat: int = 32, n_lon: int = 64, *, radius: float = 1.0) -> T
         Number of vertices per ring, >= 3, at azimuths ``φ_j = 2π j / n_lon``.
     radius : float, default 1.0
         Sphere radius, > 0.
+    triangulation : {"grid", "delaunay"}, default "grid"
+        ``"grid"`` splits every quad between two rings along the same
+        diagonal (from its north-west to its south-east corner);
+        ``"delaunay"`` triangulates the same points by their convex hull
+        (Qhull through :class:`scipy.spatial.ConvexHull`), which is the
+        spherical Delaunay triangulation, as a program that triangulates a
+        point set would.
 
     Returns
     -------
@@ -303,15 +391,29 @@ def latlon_sphere(n_lat: int = 32, n_lon: int = 64, *, radius: float = 1.0) -> T
     triangles there are thin slivers: a deliberately anisotropic, irregular
     test mesh, unlike :func:`icosphere`.
 
+    The four corners of a quad between two rings are cocircular (an
+    isosceles trapezoid on the sphere), so both of its diagonals are
+    Delaunay and both triangulations are spherical Delaunay triangulations
+    (:func:`spherical_delaunay_violation` is zero to round-off for either).
+    They differ only in which diagonal splits each quad: the grid uses the
+    same one everywhere, Qhull's choice varies from quad to quad.  The
+    cotangent stiffness matrices are equal (the weight of a cocircular
+    diagonal is zero), but vertex areas that depend on the triangles (the
+    barycentric and the mixed Voronoi areas) differ, most near the poles.
+
     Examples
     --------
     >>> mesh = latlon_sphere(8, 16)
     >>> mesh.n_vertices, mesh.n_faces, mesh.is_closed
     (114, 224, True)
+    >>> hull = latlon_sphere(8, 16, triangulation="delaunay")
+    >>> bool((hull.vertices == mesh.vertices).all()), hull.n_faces
+    (True, 224)
     """
     n_lat = _int_option("n_lat", n_lat, 2)
     n_lon = _int_option("n_lon", n_lon, 3)
     radius = check_positive("radius", radius)
+    check_choice("triangulation", triangulation, LATLON_TRIANGULATIONS)
     theta = np.pi * np.arange(1, n_lat) / n_lat
     phi = 2.0 * np.pi * np.arange(n_lon) / n_lon
     st, ct = np.sin(theta)[:, None], np.cos(theta)[:, None]
@@ -329,8 +431,40 @@ def latlon_sphere(n_lat: int = 32, n_lon: int = 64, *, radius: float = 1.0) -> T
     ).reshape(-1, 3)
     top = np.stack([np.full(n_lon, north), idx[0], nxt[0]], axis=1)
     bottom = np.stack([idx[-1], np.full(n_lon, south), nxt[-1]], axis=1)
+    if triangulation == "delaunay":
+        hull = star_triangulation(V)
+        missing = np.setdiff1d(np.arange(V.shape[0]), np.asarray(hull.faces).ravel())
+        if missing.size:  # pragma: no cover - Qhull kept every point of these lattices up to 300 x 600
+            raise MeshError(f"the convex hull left out {describe_indices(missing)} lat-long points")
+        return hull
     F = np.concatenate([top, quads, bottom]).astype(np.int64)
     return TriMesh(V, F)
+
+
+def spherical_delaunay_violation(mesh: TriMesh) -> float:
+    """How far a triangulation of points on a sphere is from being Delaunay (0 or less: it is).
+
+    On a sphere the circumcircle of a triangle is the sphere's intersection
+    with the plane through its corners, and the triangle is Delaunay when no
+    vertex lies strictly beyond that plane (inside the cap the circle
+    bounds).  Returned: the largest ``n_t · (x − p_t)`` over faces ``t`` and
+    vertices ``x``, with ``n_t`` the unit outward normal of face ``t`` and
+    ``p_t`` one of its corners, in units of the sphere's radius; round-off
+    makes it ``~1e-16`` for a Delaunay triangulation with cocircular
+    vertices.  Brute force, ``O(faces · vertices)``: for small meshes (tests).
+
+    Examples
+    --------
+    >>> spherical_delaunay_violation(icosphere(1)) < 1e-12
+    True
+    """
+    V = np.asarray(mesh.vertices)
+    P = V[np.asarray(mesh.faces)]
+    n = np.cross(P[:, 1] - P[:, 0], P[:, 2] - P[:, 0])
+    n /= np.linalg.norm(n, axis=1, keepdims=True)
+    radius = float(np.linalg.norm(V, axis=1).max())
+    offsets = np.einsum("ij,ij->i", n, P[:, 0])
+    return float((V @ n.T - offsets[None, :]).max()) / radius
 
 
 def star_triangulation(points: object) -> TriMesh:

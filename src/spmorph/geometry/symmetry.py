@@ -11,7 +11,8 @@ builds the spectral measures on top of these.
   barycentric resampling through a least-squares conformal map).
 * :func:`lscm` flattens a disk-like mesh conformally (Lévy et al. 2002).
 * :func:`symmetric_template` averages a face (or a set in correspondence) with
-  its mirror image; :func:`controlled_asymmetry` enlarges one side by ``p`` %.
+  its mirror image; :func:`controlled_asymmetry` enlarges one side by ``p`` %;
+  :func:`face_variants` makes a family of individual faces in correspondence.
 * :func:`synthetic_face` is a generated, exactly symmetric face-like surface
   for tests and for studies without the sample data.
 """
@@ -26,8 +27,18 @@ from typing import Literal
 import numpy as np
 import scipy.sparse as sp
 
-from .._typing import FloatArray, IntArray
-from ..errors import ArrayShapeError, ConvergenceError, MeshError, OptionError, check_choice, describe_indices
+from .._typing import FloatArray, IntArray, RngLike
+from ..errors import (
+    ArrayShapeError,
+    ConvergenceError,
+    MeshError,
+    OptionError,
+    check_choice,
+    check_integer,
+    check_number,
+    check_rng,
+    describe_indices,
+)
 from .mesh import PointCloud, TriMesh
 
 __all__ = [
@@ -43,6 +54,7 @@ __all__ = [
     "symmetric_template",
     "symmetrize_faces",
     "controlled_asymmetry",
+    "face_variants",
     "asymmetry_profile",
     "synthetic_face",
 ]
@@ -995,13 +1007,19 @@ def controlled_asymmetry(
     """Enlarge one side of a face: scale the distance to the mid-sagittal plane by ``1 + p/100``.
 
     With ``s = side · (n · x − offset)`` the signed distance on the chosen
-    side, each vertex moves to ``x + side · (p/100) · s · h(s / w) · n`` where
-    ``h`` is :func:`asymmetry_profile` (0 on the other side, rising smoothly
-    to 1 at distance ``w``).  Far from the midline, distances grow by exactly
-    ``p`` %; the other side does not move; the new distance
-    ``s (1 + p/100 · h(s/w))`` grows monotonically with ``s`` (no fold-over)
-    and the displacement is C² across the midline (a C¹ kink at ``s = w``
-    would show in the cotangent weights).
+    side, each vertex with ``s > 0`` moves along the normal to distance
+    ``s (1 + p/100)`` and every other vertex stays where it is: the plain
+    scaling of the SP-MORPH report (its Fig. 8: the left side's distances to
+    the mid-sagittal plane grow by ``p`` %).  The displacement is continuous
+    across the plane, with a kink there (its derivative jumps from 0 to
+    ``p/100``).
+
+    With ``transition = w`` the kink is smoothed over a band: each vertex
+    moves to ``x + side · (p/100) · s · h(s / w) · n`` where ``h`` is
+    :func:`asymmetry_profile` (0 on the other side, rising smoothly to 1 at
+    distance ``w``), so distances beyond ``w`` still grow by exactly ``p`` %,
+    the new distance ``s (1 + p/100 · h(s/w))`` grows monotonically with
+    ``s`` (no fold-over) and the displacement is C² across the midline.
 
     Parameters
     ----------
@@ -1012,7 +1030,7 @@ def controlled_asymmetry(
     side : {1, -1}
         Which half-space grows: ``1`` where ``n · x > offset``.
     transition : float, optional
-        ``w``; default 10 % of the largest distance to the plane on that side.
+        ``w`` in mesh units, ``> 0``; default none (plain scaling).
 
     Examples
     --------
@@ -1020,6 +1038,8 @@ def controlled_asymmetry(
     >>> wide = controlled_asymmetry(face, Plane([1.0, 0, 0], 0.0), 20)
     >>> round(float(wide.vertices[:, 0].max() / face.vertices[:, 0].max()), 6)
     1.2
+    >>> bool(np.array_equal(wide.vertices[face.vertices[:, 0] <= 0], face.vertices[face.vertices[:, 0] <= 0]))
+    True
     """
     if side not in (1, -1):
         raise OptionError(f"side must be 1 or -1; got {side!r}")
@@ -1028,12 +1048,81 @@ def controlled_asymmetry(
     V = np.asarray(mesh.vertices)
     s = side * plane.signed_distance(V)
     if transition is None:
-        top = float(s.max(initial=0.0))
-        transition = 0.1 * top if top > 0 else 1.0
-    if not transition > 0:
-        raise OptionError(f"transition must be positive; got {transition}")
-    shift = (percent / 100.0) * s * asymmetry_profile(s, transition)
+        profile = (s > 0).astype(np.float64)
+    elif not (np.isfinite(transition) and transition > 0):
+        raise OptionError(f"transition must be a positive width in mesh units (or None for plain scaling); "
+                          f"got {transition}")
+    else:
+        profile = asymmetry_profile(s, transition)
+    shift = (percent / 100.0) * s * profile
     return mesh.replace(vertices=V + side * np.outer(shift, plane.normal))
+
+
+def face_variants(
+    face: TriMesh,
+    n: int,
+    *,
+    amplitude: float = 0.02,
+    bumps: int = 12,
+    width: float = 0.2,
+    rng: RngLike = 0,
+) -> tuple[TriMesh, ...]:
+    """``n`` individual faces in dense correspondence with ``face``: smooth random, asymmetric deformations of it.
+
+    Each variant moves every vertex by ``Σ_j a_j exp(−|x − c_j|² / (2σ²))``:
+    ``bumps`` Gaussian displacement fields centred at random vertices
+    ``c_j``, with random directions ``a_j`` of length up to ``amplitude · D``
+    and ``σ = width · D``, where ``D`` is the diagonal of the face's bounding
+    box, then stretches the face by random factors ``1 ± amplitude`` along
+    its principal axes.  The centres are drawn independently on both sides,
+    so each variant is asymmetric as a real face is, while the family shares
+    ``face``'s vertices and triangles (a stand-in for a cohort of scans put in
+    dense correspondence, for :func:`symmetric_template`).
+
+    Parameters
+    ----------
+    face : TriMesh
+    n : int
+        Number of variants, ``>= 1``.
+    amplitude : float
+        Largest displacement of one bump as a fraction of ``D``, in (0, 0.2].
+    bumps : int
+        Displacement fields per variant, ``>= 1``.
+    width : float
+        ``σ / D``, in (0, 1].
+    rng : int, Generator or None
+
+    Examples
+    --------
+    >>> face = synthetic_face(8)
+    >>> faces = face_variants(face, 3, rng=1)
+    >>> len(faces), faces[0].n_vertices == face.n_vertices, bool(np.array_equal(faces[0].faces, face.faces))
+    (3, True, True)
+    """
+    n = check_integer("n", n, minimum=1)
+    bumps = check_integer("bumps", bumps, minimum=1)
+    amplitude = check_number("amplitude", amplitude, minimum=0.0, maximum=0.2)
+    width = check_number("width", width, minimum=0.0, maximum=1.0)
+    if amplitude <= 0.0 or width <= 0.0:
+        raise OptionError(f"amplitude and width must be positive; got {amplitude} and {width}")
+    gen = check_rng("rng", rng)
+    V = np.asarray(face.vertices)
+    centre = V.mean(axis=0)
+    _, _, axes = np.linalg.svd(V - centre, full_matrices=False)
+    D = float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))
+    sigma = width * D
+    out = []
+    for _ in range(n):
+        centres = V[gen.integers(0, V.shape[0], bumps)]
+        directions = gen.normal(size=(bumps, 3))
+        directions *= (amplitude * D * gen.uniform(0.0, 1.0, bumps)
+                       / np.linalg.norm(directions, axis=1))[:, None]
+        d2 = ((V[:, None, :] - centres[None, :, :]) ** 2).sum(axis=2)
+        moved = V + np.exp(-d2 / (2.0 * sigma * sigma)) @ directions
+        stretch = 1.0 + amplitude * gen.uniform(-1.0, 1.0, 3)
+        moved = centre + ((moved - centre) @ axes.T * stretch) @ axes
+        out.append(face.replace(vertices=moved))
+    return tuple(out)
 
 
 # -- a generated symmetric face ------------------------------------------------------------------------
