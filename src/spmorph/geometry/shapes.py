@@ -338,8 +338,8 @@ def geodesic_sphere(frequency: int, *, radius: float = 1.0) -> TriMesh:
     P = (W[:, 0, None] * corners[Vi[:, 0]] + W[:, 1, None] * corners[Vi[:, 1]]
          + W[:, 2, None] * corners[Vi[:, 2]])
     P /= np.linalg.norm(P, axis=1, keepdims=True)
-    up_i, up_j = np.nonzero((np.add.outer(np.arange(nu), np.arange(nu)) <= nu - 1))
-    dn_i, dn_j = np.nonzero((np.add.outer(np.arange(nu), np.arange(nu)) <= nu - 2))
+    up_i, up_j = np.nonzero(np.add.outer(np.arange(nu), np.arange(nu)) <= nu - 1)
+    dn_i, dn_j = np.nonzero(np.add.outer(np.arange(nu), np.arange(nu)) <= nu - 2)
     up = np.stack([local[up_i, up_j], local[up_i + 1, up_j], local[up_i, up_j + 1]], axis=1)
     down = np.stack([local[dn_i + 1, dn_j], local[dn_i + 1, dn_j + 1], local[dn_i, dn_j + 1]], axis=1)
     small = np.concatenate([up, down])                                       # (ν², 3) local indices
