@@ -425,6 +425,7 @@ def analyze_symmetry(
     operator_options: dict[str, Any] | None = None,
     rng: int = 0,
     time_limit: float | None = None,
+    name: str = "the mesh",
 ) -> SymmetryAnalysis:
     """Plane, correspondence, eigenpairs, scores, spectral index and baseline of a face.
 
@@ -448,6 +449,14 @@ def analyze_symmetry(
         Seeds the eigensolver.
     time_limit : float, optional
         Seconds the eigensolve may take (:func:`spmorph.eigs`).
+    name : str
+        How the warning for a mesh that is not an open face scan names it
+        (:func:`warn_unless_face_scan`).
+
+    Warns
+    -----
+    SpmorphWarning
+        When the mesh is closed, has several components or a genus above 0.
 
     Examples
     --------
@@ -457,7 +466,7 @@ def analyze_symmetry(
     (True, True)
     """
     start = time.perf_counter()
-    warn_unless_face_scan(mesh, stacklevel=2)
+    warn_unless_face_scan(mesh, name, stacklevel=2)
     plane = plane if plane is not None else midsagittal_plane(mesh)
     if mirror is None:
         if correspondence == "dense":

@@ -1,11 +1,18 @@
-"""A symmetric face template made asymmetric by p percent: eigenfunctions, scores, swaps, spectral index, baseline.
+"""Symmetric face templates made asymmetric by p percent: eigenfunctions, scores, swaps, spectral index, baseline.
 
 The face is a mesh file or a sample-data name (default: ``ict_face`` from
 the sample data folder when it is there, otherwise a generated symmetric
-face-like surface).  The template is made exactly symmetric, then one side
-grows by each asymmetry level; the study follows the eigenfunctions, their
-symmetry scores and order swaps, the spectral asymmetry index and the
-classical per-vertex baseline (Claes et al. 2011) across the levels.
+face-like surface).  Templates are made exactly symmetric by averaging with
+mirror images: the face alone, the face with generated variants of it (a
+stand-in for the report's average of many scans), and spmorph's generated
+face with its variants.  Then the left side grows by each asymmetry level
+(plain scaling of its distances to the mid-sagittal plane, as the SP-MORPH
+report's Fig. 8; --band smooths the midline); the study follows the
+eigenfunctions on the template and on the deformed faces, their symmetry
+scores and order swaps, the spectral asymmetry index and the classical
+per-vertex baseline (Claes et al. 2011), runs the diffusion (heat) operator
+beside cotan, and judges the report's claims in claims.csv.  It is meant
+for open face scans: a closed or non-disk mesh gets a warning.
 """
 
 from __future__ import annotations
@@ -15,15 +22,35 @@ from pathlib import Path
 
 from ..errors import OptionError
 from ..operators import SOLVABLE_METHODS
-from ..studies.symmetry import DEFAULT_LEVELS, symmetry_study
+from ..studies.symmetry import DEFAULT_LEVELS, DEFAULT_VARIANTS, symmetry_study
 from ._common import add_input_format, comma_list, positive_int
 
 NAME = "symmetry"
-HELP = "a symmetric face template made asymmetric by p percent: eigenfunctions, scores, swaps, spectral index, baseline"
+HELP = "symmetric face templates made asymmetric by p percent: eigenfunctions, swaps, spectral index, claims"
 EXAMPLE = """example:
   spmorph study symmetry ict_face --levels 0,2,6,12,20 --out symmetry-study
-  spmorph study symmetry scan.ply --operator heat --out symmetry-heat
+  spmorph study symmetry scan.ply --operator heat --compare none --out symmetry-heat
 """
+
+
+def _fraction(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number in (0, 1]; got {text!r}") from None
+    if not 0.0 < value <= 1.0:
+        raise argparse.ArgumentTypeError(f"expected a number in (0, 1]; got {text!r}")
+    return value
+
+
+def _count(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0; got {text!r}") from None
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"expected a whole number >= 0; got {text!r}")
+    return value
 
 
 def configure(p: argparse.ArgumentParser) -> None:
@@ -34,10 +61,22 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("-k", type=positive_int, default=14, help="non-zero eigenfunctions (default 14; --quick: at most 6)")
     p.add_argument("--operator", default="cotan", choices=SOLVABLE_METHODS,
                    help="Laplace-Beltrami method (default cotan with mixed mass; heat)")
+    p.add_argument("--compare", default="heat", choices=(*SOLVABLE_METHODS, "none"),
+                   help="a second operator run beside it on the smallest template (default heat, the report's "
+                   "diffusion operator; none skips it)")
     p.add_argument("--correspondence", default="closest", choices=("closest", "lscm", "resample"),
                    help="left-right correspondence used for the template (default closest; resample: "
                    "resample the face on a symmetric grid of its LSCM parameter domain first)")
-    p.add_argument("--side", type=int, default=1, choices=(1, -1), help="which side of the plane grows (default 1)")
+    p.add_argument("--side", type=int, default=1, choices=(1, -1),
+                   help="which side of the plane grows (default 1: +x, the subject's left)")
+    p.add_argument("--band", type=_fraction, default=None, metavar="F",
+                   help="smooth the scaling over a band across the midline, F times the largest plane distance "
+                   "wide (default: none, plain scaling as the report)")
+    p.add_argument("--variants", type=_count, default=None, metavar="N",
+                   help=f"generated variants averaged with each face into its main template (default "
+                   f"{DEFAULT_VARIANTS}; --quick: 2; 0: the faces alone)")
+    p.add_argument("--no-synthetic", action="store_true", help="leave out spmorph's generated face as a template")
+    p.add_argument("--seed", type=int, default=0, help="seed of the generated variants (default 0)")
     add_input_format(p)
 
 
@@ -72,6 +111,10 @@ def run(args: argparse.Namespace, progress):  # noqa: ANN001, ANN201
         levels = list(args.levels)
     else:
         levels = [0.0, 6.0, 20.0] if args.quick else list(DEFAULT_LEVELS)
+    variants = args.variants if args.variants is not None else (2 if args.quick else DEFAULT_VARIANTS)
     return symmetry_study(face, face_name=label, levels=levels, k=k, operator=args.operator,
-                          correspondence=args.correspondence, side=args.side,
+                          compare_operator=None if args.compare == "none" else args.compare,
+                          correspondence=args.correspondence, side=args.side, band=args.band, variants=variants,
+                          synthetic=not args.no_synthetic, synthetic_resolution=10 if args.quick else 32,
+                          seed=args.seed,
                           cell_size=(120, 120) if args.quick else (220, 220), progress=progress)

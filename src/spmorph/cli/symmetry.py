@@ -32,7 +32,8 @@ HEADER = ["mesh", "n_vertices", "spectral_asymmetry_index", "baseline_rms", "bas
 
 def register(sub) -> None:  # noqa: ANN001
     p = sub.add_parser("symmetry", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter)
-    p.add_argument("meshes", nargs="+", help="face meshes (disk-like, roughly bilaterally symmetric)")
+    p.add_argument("meshes", nargs="+", help="face meshes (open scans, disk-like with holes allowed, roughly "
+                   "bilaterally symmetric; a closed or non-disk mesh gets a warning)")
     p.add_argument("-k", type=positive_int, default=14, help="non-zero eigenfunctions in the index (default 14)")
     add_operator_options(p)
     add_time_limit(p)
@@ -55,7 +56,7 @@ def run(args) -> int:  # noqa: ANN001
         progress(f"symmetry of {path}")
         mesh = read_mesh(path, args)
         a = analyze_symmetry(mesh, correspondence=args.correspondence, operator=args.operator, k=args.k,
-                             operator_options=options, time_limit=args.time_limit)
+                             operator_options=options, time_limit=args.time_limit, name=str(path))
         used = describe_spectrum(a.spectrum)
         rows.append([Path(path).name, mesh.n_vertices, a.index, a.baseline.rms, a.baseline.mean, a.baseline.max,
                      *map(float, a.plane.normal), a.plane.offset, a.plane.residual, a.seconds])

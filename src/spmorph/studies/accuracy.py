@@ -1,22 +1,33 @@
-"""How accurately discrete Laplacians reproduce the sphere's: the SP-MORPH comparisons and beyond.
+"""How accurately discrete Laplacians reproduce the sphere's: the SP-MORPH comparisons, tested claim by claim.
 
 :func:`accuracy_study` applies cotan (mixed mass), ``heat`` and
 ``heat-voronoi`` (Belkin, Sun & Wang 2008) to ``f = x²`` on the unit sphere,
 whose exact Laplacian is ``2 − 6x²``, and to the spherical harmonic ``Y₃¹``
 (``ΔY = −12 Y``), and measures the normalized L2 error
 ``‖Δf − Δ_h f‖ / ‖Δf‖`` in two norms: the plain vertex sum
-``(Σ_i e_i²)^½`` and the area-weighted one ``(Σ_i A_i e_i²)^½`` with ``A_i``
-the mixed Voronoi areas (the same weights for every operator).  It does so
+``(Σ_i e_i²)^½`` (the report's) and the area-weighted one
+``(Σ_i A_i e_i²)^½`` with ``A_i`` the mixed Voronoi areas (the same weights
+for every operator).  It does so
 
-* on the report's three sphere discretizations of about 8000 points:
-  latitude–longitude (uniform in the azimuth–elevation plane, dense at the
-  poles), near-uniform (icosphere and Fibonacci spiral), and random uniform
-  points (convex hull), for the heat operators over a log range of ``h``;
-* over a sweep of densities (Fibonacci and random points), giving the error
-  against ``h`` per density, the optimal ``h`` as a function of the mean edge
-  length ``ē`` (with a fit ``h* = C ē^p``) and the observed convergence rate
-  of every operator, the heat operators with ``h`` from the default rule of
-  :func:`spmorph.operators.heat.default_h` and at their optimum;
+* on the report's sphere discretizations of about 8,000 points:
+  latitude–longitude points (uniform in the azimuth–elevation plane, dense
+  at the poles) triangulated as a program would triangulate them (their
+  convex hull, the spherical Delaunay triangulation: ``latlon``) and as a
+  structured grid split (``latlon-grid``), two near-uniform ones (an
+  icosahedral geodesic sphere and Fibonacci spiral points) and random
+  uniform points, for the heat operators over a log range of ``h``, with
+  the pole-against-equator errors, the error against the triangles' edge
+  ratios and the agreement of the error patterns between the near-uniform
+  spheres;
+* over a sweep of densities (Fibonacci, both lat–long triangulations and
+  random points), giving the error against ``h`` per density (the report's
+  Fig. 5 and 7), the optimal ``h`` against the mean edge length ``ē`` (with
+  a fit ``h* = C ē^p``) and the observed convergence rates;
+* on one point set with a controlled spread of vertex valences (a geodesic
+  sphere with more and more edges flipped), for the heat operator's valence
+  sensitivity;
+* on the cost (non-zeros, bytes, build time) of the assembled heat operator
+  against ``h``;
 * on the eigenvalues (``l(l+1)``, multiplicity ``2l+1``) of each operator;
 * with geodesic instead of Euclidean distances in the kernel (small meshes);
 * for the curvature estimates of :mod:`spmorph.geometry.curvature` on
@@ -24,6 +35,10 @@ the mixed Voronoi areas (the same weights for every operator).  It does so
 * and for the eigenvalues of Lagrange finite elements of order 1 to 3, flat
   and curved, against degrees of freedom on a sphere, a torus and an
   ellipsoid (:mod:`spmorph.studies.eigen_convergence`).
+
+Each claim of the report these numbers touch is restated and judged with a
+literal threshold (:mod:`spmorph.studies.accuracy_claims`); the ledger opens
+the report.
 
 The heat operators' errors over many ``h`` come from
 :func:`spmorph.operators.heat.heat_apply` (one neighbour search, no matrix),
@@ -36,6 +51,7 @@ operators (a test checks this); eigenvalues use the assembled operators.
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -44,6 +60,7 @@ import numpy as np
 from .._typing import FloatArray, ProgressCallback
 from ..errors import OptionError
 from ..geometry import TriMesh, curvatures, mixed_areas, shapes
+from ..geometry.edits import random_edge_flips
 from ..operators import laplacian
 from ..operators.cotan import mass_matrix_from_lengths
 from ..operators.heat import (
@@ -56,22 +73,37 @@ from ..operators.heat import (
     heat_pairs,
 )
 from ..spectral import eigs
+from . import accuracy_claims as ac
+from .claims import Claim
 from .eigen_convergence import ConvergenceConfig, eigen_convergence
-from .results import LineFigure, MeshFigure, Series, StudyResult, Table, markdown_table
+from .results import BarFigure, LineFigure, MeshFigure, Series, StudyResult, Table, markdown_table
 
 __all__ = ["AccuracyConfig", "accuracy_study", "sphere_discretization", "DISCRETIZATIONS", "OPERATORS",
-           "FUNCTIONS", "relative_error", "continuous_heat_eigenvalue"]
+           "FUNCTIONS", "REPORT_SPHERES", "NEAR_UNIFORM", "UNEVEN", "relative_error", "continuous_heat_eigenvalue",
+           "pole_equator_ratio", "POLE_Z", "EQUATOR_Z"]
 
-#: The sphere discretizations: SP-MORPH's three kinds, near-uniform in two constructions.
-DISCRETIZATIONS: tuple[str, ...] = ("latlon", "icosphere", "fibonacci", "random")
+#: The sphere discretizations: the report's lat-long points in two triangulations, two near-uniform ones, random.
+DISCRETIZATIONS: tuple[str, ...] = ("latlon", "latlon-grid", "icosphere", "fibonacci", "random")
+#: The three spheres of the report's Fig. 3 and 4 (lat-long and the two near-uniform ones).
+REPORT_SPHERES: tuple[str, ...] = ("latlon", "icosphere", "fibonacci")
+#: The near-uniform spheres (consistency is the spread of an operator's error over them).
+NEAR_UNIFORM: tuple[str, ...] = ("icosphere", "fibonacci")
+#: The report's uneven triangulations (its Fig. 6 and 7).
+UNEVEN: tuple[str, ...] = ("latlon", "random")
 #: The operators compared.
 OPERATORS: tuple[str, ...] = ("cotan", "heat", "heat-voronoi")
 #: Test functions: x² (exact Δ = 2 − 6x²) and the real spherical harmonic Y_3^1 (exact Δ = −12 Y).
 FUNCTIONS: tuple[str, ...] = ("x^2", "Y_3^1")
+#: The poles and the equator band of the pole-against-equator comparison (|z| of the unit sphere).
+POLE_Z, EQUATOR_Z = 0.95, 0.2
+#: The range of the exact Δx² = 2 − 6x² on the unit sphere (its colour scale in Fig. 3).
+_X2_RANGE = (-4.0, 2.0)
 _HEAT = ("heat", "heat-voronoi")
 _DESCRIPTION = {
-    "latlon": "latitude-longitude (uniform in azimuth-elevation, dense at the poles)",
-    "icosphere": "subdivided icosahedron (near-uniform)",
+    "latlon": "latitude-longitude points (uniform in azimuth-elevation, dense at the poles), convex hull "
+              "(spherical Delaunay)",
+    "latlon-grid": "the same latitude-longitude points, every quad split along the same diagonal",
+    "icosphere": "icosahedral geodesic sphere, 10ν² + 2 vertices (near-uniform)",
     "fibonacci": "Fibonacci spiral points, convex hull (near-uniform)",
     "random": "uniform random points, convex hull",
 }
@@ -79,16 +111,16 @@ _DESCRIPTION = {
 
 @dataclass(frozen=True)
 class AccuracyConfig:
-    """What :func:`accuracy_study` computes; :meth:`quick` is a configuration that runs in seconds."""
+    """What :func:`accuracy_study` computes; :meth:`quick_config` is a configuration that runs in seconds."""
 
     n_points: int = 8000
-    """Points of each main discretization (the icosphere takes the nearest level)."""
-    sizes: tuple[int, ...] = (1000, 2000, 4000, 8000, 16000, 32000)
-    """Point counts of the density sweep (Fibonacci and random)."""
-    h_factors: tuple[float, ...] = (0.25, 0.5, 1.0, 2.0, 4.0, 8.0, 16.0)
+    """Points of each main discretization (about: lat-long and the geodesic sphere take the nearest count)."""
+    sizes: tuple[int, ...] = (500, 1000, 2000, 4000, 8000)
+    """Point counts of the density sweep."""
+    h_factors: tuple[float, ...] = (0.25, 0.5, 1.0, 2.0, 4.0, 8.0)
     """``h / ē²`` of the sweep (``ē`` the mean edge length of each mesh)."""
-    eig_points: int = 2562
-    """Points of the meshes whose first 25 eigenvalues are compared."""
+    eig_points: int = 1000
+    """Points of the meshes whose first 25 eigenvalues are compared (0 skips it)."""
     geodesic_points: int = 2562
     """Points of the meshes of the geodesic-distance comparison (0 skips it)."""
     curvature_level: int = 5
@@ -96,42 +128,51 @@ class AccuracyConfig:
     cutoff: float = DEFAULT_CUTOFF
     seed: int = 0
     quick: bool = False
-    density_kinds: tuple[str, ...] = ("fibonacci", "random")
-    """Discretizations of the density sweep."""
+    density_kinds: tuple[str, ...] = ("fibonacci", "latlon", "latlon-grid", "random")
+    """Discretizations of the density sweep (the first is the near-uniform one of the report's Fig. 5)."""
     map_cell: int = 300
     """Pixel size of each error-map cell."""
-    fem_eigenvalues: int = 49
-    """Non-zero eigenvalues of the finite-element convergence study."""
-    fem_max_dofs: int = 45_000
+    valence_points: int = 2562
+    """Points of the geodesic sphere of the valence experiment (0 skips it)."""
+    valence_flips: tuple[float, ...] = (0.0, 0.05, 0.1, 0.2, 0.3)
+    """Shares of its edges flipped, in increasing order (the first should be 0: the unflipped sphere)."""
+    cost_points: int = 2000
+    """Points of the Fibonacci sphere whose assembled heat operator is timed over the h grid (0 skips it)."""
+    fem_eigenvalues: int = 15
+    """Non-zero eigenvalues of the finite-element convergence study (15: degrees l = 1..3 on the sphere)."""
+    fem_max_dofs: int = 3000
     """Largest problem of its refinement series (0 skips that part)."""
-    fem_coarser_reference: int = 0
+    fem_coarser_reference: int = 2
     """Refinements below the default of its reference solves (torus, ellipsoid)."""
 
     @classmethod
     def quick_config(cls, seed: int = 0) -> AccuracyConfig:
         """Small meshes (a few hundred points) and few ``h``: seconds, for trying it out and for tests."""
-        return cls(n_points=600, sizes=(400, 800), h_factors=(0.5, 1.0, 2.0, 4.0, 8.0), eig_points=162,
+        return cls(n_points=600, sizes=(300, 600), h_factors=(0.5, 1.0, 2.0, 4.0, 8.0), eig_points=162,
                    geodesic_points=162, curvature_level=3, seed=seed, quick=True, map_cell=160,
-                   fem_eigenvalues=15, fem_max_dofs=1500, fem_coarser_reference=2)
+                   valence_points=252, valence_flips=(0.0, 0.1, 0.2), cost_points=2000,
+                   fem_eigenvalues=8, fem_max_dofs=600, fem_coarser_reference=3)
 
 
 def sphere_discretization(kind: str, n: int, *, seed: int = 0) -> TriMesh:
     """A unit sphere of about ``n`` vertices of one of :data:`DISCRETIZATIONS`.
 
-    ``latlon``: ``latlon_sphere(k, 2k)`` with ``k = round(√(n/2))``;
-    ``icosphere``: the level nearest ``n`` in log scale; ``fibonacci`` and
-    ``random`` (seeded): exactly ``n`` points.
+    ``latlon`` and ``latlon-grid``: the points of ``latlon_sphere(k, 2k)``
+    with ``k = round(√(n/2))``, triangulated by their convex hull or by the
+    grid; ``icosphere``: the geodesic sphere of frequency
+    ``ν = round(√((n − 2)/10))``; ``fibonacci`` and ``random`` (seeded):
+    exactly ``n`` points.
 
     Examples
     --------
     >>> [sphere_discretization(k, 8000).n_vertices for k in DISCRETIZATIONS]
-    [7814, 10242, 8000, 8000]
+    [7814, 7814, 7842, 8000, 8000]
     """
-    if kind == "latlon":
+    if kind in ("latlon", "latlon-grid"):
         k = max(2, round(math.sqrt(n / 2)))
-        return shapes.latlon_sphere(k, 2 * k)
+        return shapes.latlon_sphere(k, 2 * k, triangulation="delaunay" if kind == "latlon" else "grid")
     if kind == "icosphere":
-        return shapes.icosphere(max(0, min(10, round(math.log(max(n - 2, 10) / 10) / math.log(4)))))
+        return shapes.geodesic_sphere(max(1, round(math.sqrt(max(n - 2, 10) / 10))))
     if kind == "fibonacci":
         return shapes.fibonacci_sphere(n)
     if kind == "random":
@@ -152,12 +193,19 @@ def relative_error(approx: FloatArray, exact: FloatArray, weights: FloatArray | 
     return float(math.sqrt(np.sum(w * e * e) / np.sum(w * np.asarray(exact) ** 2)))
 
 
-def _functions(mesh: TriMesh) -> tuple[FloatArray, FloatArray]:
-    """``(n, 2)`` values of x² and Y_3^1 and their exact Laplacians."""
+def _functions(mesh: TriMesh, functions: Sequence[str] = FUNCTIONS) -> tuple[FloatArray, FloatArray]:
+    """``(n, k)`` values of the named test functions (of :data:`FUNCTIONS`) and their exact Laplacians."""
     V = np.asarray(mesh.vertices)
-    x = V[:, 0]
-    y = shapes.real_spherical_harmonic(3, 1, V)
-    return np.stack([x * x, y], axis=1), np.stack([shapes.sphere_laplacian_of_x_squared(V), -12.0 * y], axis=1)
+    values, exact = [], []
+    for name in functions:
+        if name == "x^2":
+            values.append(V[:, 0] ** 2)
+            exact.append(shapes.sphere_laplacian_of_x_squared(V))
+        else:
+            y = shapes.real_spherical_harmonic(3, 1, V)
+            values.append(y)
+            exact.append(-12.0 * y)
+    return np.stack(values, axis=1), np.stack(exact, axis=1)
 
 
 def _vertex_areas(mesh: TriMesh) -> FloatArray:
@@ -173,30 +221,153 @@ class _MeshErrors:
 
     name: str
     mesh: TriMesh
+    functions: tuple[str, ...]
     mean_edge: float
     h_values: FloatArray
     h_rule: float
-    cotan: FloatArray  # (2 functions, 2 norms)
-    heat: FloatArray  # (2 operators, len(h), 2 functions, 2 norms)
-    heat_rule: FloatArray  # (2 operators, 2 functions, 2 norms)
-    cotan_field: FloatArray  # (n,) pointwise |error| of x²
-    heat_fields: FloatArray  # (2 operators, len(h), n) pointwise |error| of x²
+    cotan: FloatArray  # (functions, 2 norms)
+    heat: FloatArray  # (2 operators, len(h), functions, 2 norms)
+    heat_rule: FloatArray  # (2 operators, functions, 2 norms)
+    heat_rule_max: FloatArray  # (2 operators,) largest pointwise |error| of x² at the default h
+    cotan_field: FloatArray  # (n,) pointwise signed error of x²
+    heat_fields: FloatArray  # (2 operators, len(h), n) pointwise signed error of x²
+
+    def best(self, a: int, k: int = 0, norm: int = 0) -> tuple[int, float]:
+        """Grid index and error of the smallest error of heat operator ``a`` (measured, not interpolated)."""
+        i = int(np.argmin(self.heat[a, :, k, norm]))
+        return i, float(self.heat[a, i, k, norm])
+
+    def best_error(self, op: str) -> float:
+        """The operator's error of x² (vertex sum); the heat operators at their best h of the grid."""
+        return float(self.cotan[0, 0]) if op == "cotan" else self.best(_HEAT.index(op))[1]
+
+    def optimal_h(self, op: str) -> float:
+        """The heat operator's optimal h, refined by a parabola through the grid minimum (log-log)."""
+        return _optimum(self.h_values, self.heat[_HEAT.index(op), :, 0, 0])[0]
+
+    def error_field(self, op: str) -> FloatArray:
+        """Signed pointwise error of Δ_h x² (the heat operators at their best h of the grid)."""
+        if op == "cotan":
+            return self.cotan_field
+        a = _HEAT.index(op)
+        return self.heat_fields[a, self.best(a)[0]]
 
 
-def _mesh_errors(name: str, mesh: TriMesh, h_factors: Sequence[float], cutoff: float) -> _MeshErrors:
-    F, exact = _functions(mesh)
+def _mesh_errors(name: str, mesh: TriMesh, h_factors: Sequence[float], cutoff: float,
+                 functions: Sequence[str] = FUNCTIONS) -> _MeshErrors:
+    F, exact = _functions(mesh, functions)
     weights = mixed_areas(mesh)
     ebar = float(np.mean(mesh.unique_edge_lengths))
     hs = np.asarray(h_factors, dtype=np.float64) * ebar * ebar
     h_rule = default_h(mesh)
-    cot = laplacian(mesh, "cotan", mass="mixed").apply(F)
-    cotan = np.array([[relative_error(cot[:, k], exact[:, k], w) for w in (None, weights)] for k in range(2)])
+    nf = F.shape[1]
+    cot = laplacian(mesh, "cotan", mass="mixed").apply(F).reshape(-1, nf)
+    cotan = np.array([[relative_error(cot[:, k], exact[:, k], w) for w in (None, weights)] for k in range(nf)])
     out = heat_apply(mesh, F, np.append(hs, h_rule), areas=_vertex_areas(mesh), cutoff=cutoff)
     err = np.array([[[[relative_error(out[i, a, :, k], exact[:, k], w) for w in (None, weights)]
-                      for k in range(2)] for i in range(out.shape[0])] for a in range(2)])
-    fields = np.abs(out[:-1, :, :, 0] - exact[None, None, :, 0]).transpose(1, 0, 2)
-    return _MeshErrors(name, mesh, ebar, hs, h_rule, cotan, err[:, :-1], err[:, -1],
-                       np.abs(cot[:, 0] - exact[:, 0]), fields)
+                      for k in range(nf)] for i in range(out.shape[0])] for a in range(2)])
+    fields = (out[:, :, :, 0] - exact[None, None, :, 0]).transpose(1, 0, 2)  # (2, len(h) + 1, n)
+    return _MeshErrors(name, mesh, tuple(functions), ebar, hs, h_rule, cotan, err[:, :-1], err[:, -1],
+                       np.abs(fields[:, -1]).max(axis=1), cot[:, 0] - exact[:, 0], fields[:, :-1])
+
+
+def pole_equator_ratio(mesh: TriMesh, error: FloatArray) -> float:
+    """RMS of ``error`` over the vertices with ``|z| > 0.95`` (poles) over its RMS where ``|z| < 0.2`` (equator).
+
+    Examples
+    --------
+    >>> m = shapes.latlon_sphere(20, 40)
+    >>> round(pole_equator_ratio(m, m.vertices[:, 2] ** 2), 2)  # z² is about 0.95²..1 at the poles, ~0.01 at the equator
+    81.77
+    """
+    z = np.abs(np.asarray(mesh.vertices)[:, 2])
+    e = np.asarray(error, dtype=np.float64)
+    pole, equator = e[z > POLE_Z], e[z < EQUATOR_Z]
+    if not (pole.size and equator.size):
+        raise OptionError(f"the mesh has no vertex with |z| > {POLE_Z} or none with |z| < {EQUATOR_Z}")
+    return float(np.sqrt(np.mean(pole**2)) / max(np.sqrt(np.mean(equator**2)), 1e-300))
+
+
+def _edge_ratio_per_vertex(mesh: TriMesh) -> FloatArray:
+    """Longest over shortest edge of the worst triangle at each vertex."""
+    L = np.asarray(mesh.edge_lengths)
+    ratio = L.max(axis=1) / L.min(axis=1)
+    out = np.zeros(mesh.n_vertices)
+    np.maximum.at(out, np.asarray(mesh.faces).ravel(), np.repeat(ratio, 3))
+    return out
+
+
+def _aspect_quartile_ratio(mesh: TriMesh, error: FloatArray) -> tuple[float, float, float]:
+    """RMS error in the top quarter of worst edge ratio, over the bottom quarter; and the two ratio quartiles."""
+    r = _edge_ratio_per_vertex(mesh)
+    lo, hi = np.quantile(r, [0.25, 0.75])
+    e = np.asarray(error)
+    top, bottom = e[r >= hi], e[r <= lo]
+    return float(np.sqrt(np.mean(top**2)) / np.sqrt(np.mean(bottom**2))), float(lo), float(hi)
+
+
+def _pattern_correlation(a: TriMesh, ea: FloatArray, b: TriMesh, eb: FloatArray) -> float:
+    """Pearson correlation of ``|ea|`` with ``|eb|`` sampled at the nearest vertex of ``b`` to each vertex of ``a``."""
+    from scipy.spatial import cKDTree
+
+    _, idx = cKDTree(np.asarray(b.vertices)).query(np.asarray(a.vertices))
+    return float(np.corrcoef(np.abs(ea), np.abs(eb)[idx])[0, 1])
+
+
+def _neighbours_within(mesh: TriMesh, h: float) -> float:
+    """Mean number of other vertices within ``2√h`` (the kernel's 1/e radius) of a vertex."""
+    from scipy.spatial import cKDTree
+
+    V = np.asarray(mesh.vertices)
+    return float(np.mean(cKDTree(V).query_ball_point(V, 2.0 * math.sqrt(h), return_length=True)) - 1.0)
+
+
+def _mean_valence(mesh: TriMesh) -> float:
+    return float(np.mean(np.bincount(np.asarray(mesh.edges).ravel(), minlength=mesh.n_vertices)))
+
+
+@dataclass
+class _ValenceRun:
+    """One flip level of the valence experiment."""
+
+    label: str
+    flips: int
+    valence_std: float
+    min_angle: float
+    max_edge_ratio: float
+    errors: _MeshErrors
+
+
+def _valence_runs(cfg: AccuracyConfig) -> list[_ValenceRun]:
+    """The same points (a geodesic sphere) with more and more edges flipped: a controlled spread of valences."""
+    base = sphere_discretization("icosphere", cfg.valence_points)
+    counts = [int(round(f * base.n_edges)) for f in cfg.valence_flips]
+    meshes = random_edge_flips(base, max(counts), rng=cfg.seed, snapshots=counts) if max(counts) else (base,)
+    runs = []
+    for f, count, mesh in zip(cfg.valence_flips, counts, meshes, strict=True):
+        valence = np.bincount(np.asarray(mesh.edges).ravel(), minlength=mesh.n_vertices)
+        L = np.asarray(mesh.edge_lengths)
+        runs.append(_ValenceRun(f"{100 * f:g} % flipped", count, float(valence.std()),
+                                float(np.degrees(np.asarray(mesh.corner_angles).min())),
+                                float((L.max(axis=1) / L.min(axis=1)).max()),
+                                _mesh_errors(f"icosphere, {100 * f:g} % flipped", mesh, cfg.h_factors, cfg.cutoff,
+                                             ("x^2",))))
+    return runs
+
+
+def _cost_rows(mesh: TriMesh, factors: Sequence[float], cutoff: float) -> list[tuple[object, ...]]:
+    """Non-zeros, bytes and build time of the assembled heat operator at each h."""
+    ebar = float(np.mean(mesh.unique_edge_lengths))
+    rows: list[tuple[object, ...]] = []
+    for f in factors:
+        h = f * ebar * ebar
+        t0 = time.perf_counter()
+        op = laplacian(mesh, "heat", h=h, cutoff=cutoff)
+        seconds = time.perf_counter() - t0
+        S = op.stiffness
+        nbytes = int(S.data.nbytes + S.indices.nbytes + S.indptr.nbytes)
+        rows.append(("fibonacci", mesh.n_vertices, float(f), h, int(S.nnz), S.nnz / mesh.n_vertices, nbytes, seconds))
+    return rows
 
 
 def _optimum(hs: FloatArray, errors: FloatArray) -> tuple[float, float]:
@@ -312,27 +483,50 @@ def _geodesic_rows(kind: str, mesh: TriMesh, factors: Sequence[float], cutoff: f
     return rows
 
 
+_ERROR_HEADER = ("discretization", "n", "mean_edge", "operator", "h", "h_over_e2", "h_rule", "function",
+                 "error_vertex", "error_mass")
+
+
+def _error_rows(r: _MeshErrors) -> list[tuple[object, ...]]:
+    out: list[tuple[object, ...]] = []
+    e2 = r.mean_edge**2
+    for k, fn in enumerate(r.functions):
+        out.append((r.name, r.mesh.n_vertices, r.mean_edge, "cotan", float("nan"), float("nan"), False, fn,
+                    float(r.cotan[k, 0]), float(r.cotan[k, 1])))
+        for a, op in enumerate(_HEAT):
+            for i, h in enumerate(r.h_values):
+                out.append((r.name, r.mesh.n_vertices, r.mean_edge, op, float(h), float(h / e2), False, fn,
+                            float(r.heat[a, i, k, 0]), float(r.heat[a, i, k, 1])))
+            out.append((r.name, r.mesh.n_vertices, r.mean_edge, op, r.h_rule, r.h_rule / e2, True, fn,
+                        float(r.heat_rule[a, k, 0]), float(r.heat_rule[a, k, 1])))
+    return out
+
+
 def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCallback | None = None) -> StudyResult:
-    """Run the accuracy study (see the module docstring) and return its tables, figures and report.
+    """Run the accuracy study (see the module docstring) and return its tables, figures, ledger and report.
 
     Parameters
     ----------
     config : AccuracyConfig, optional
-        Sizes and ranges; default :class:`AccuracyConfig` (about 3 minutes on
-        two cores, plus the finite-element convergence); ``AccuracyConfig.quick_config()`` runs in seconds.
+        Sizes and ranges; default :class:`AccuracyConfig` (about 2 minutes on
+        two cores, the finite-element convergence included);
+        ``AccuracyConfig.quick_config()`` runs in seconds.
     progress : callable, optional
         ``progress(done, total, message)``.
 
     Returns
     -------
     StudyResult
-        Tables ``errors`` (main discretizations), ``density``, ``optimal_h``,
-        ``h_fit``, ``convergence``, ``eigenvalues``, ``geodesic``,
-        ``curvature`` and (unless ``fem_max_dofs`` is 0) ``eigen_convergence``,
-        ``eigen_rates`` and ``eigen_reference``; error maps, error-vs-h
-        curves, density curves, convergence and optimal-h plots, the
-        finite-element convergence plots ``eigen_convergence_<surface>``; a
-        Markdown report.
+        Tables ``errors`` (main discretizations), ``regions`` (pole, equator
+        and edge-ratio errors per operator), ``density``, ``optimal_h``,
+        ``h_fit``, ``convergence``, ``valence``, ``cost``, ``eigenvalues``,
+        ``geodesic``, ``curvature`` and (unless ``fem_max_dofs`` is 0)
+        ``eigen_convergence``, ``eigen_rates`` and ``eigen_reference``; the
+        exact and discrete Δx² (the report's Fig. 3), error maps (Fig. 4),
+        wireframes (Fig. 6), error-vs-h curves, density curves (Fig. 5 and
+        7), convergence, optimal-h, valence, pole and cost plots, the
+        finite-element convergence plots; the claims ledger; a Markdown
+        report.
 
     References
     ----------
@@ -343,8 +537,9 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
 
     Examples
     --------
-    >>> cfg = AccuracyConfig(n_points=200, sizes=(200,), h_factors=(1.0, 4.0), eig_points=0,
-    ...                      geodesic_points=0, curvature_level=1, density_kinds=("fibonacci",), fem_max_dofs=0)
+    >>> cfg = AccuracyConfig(n_points=200, sizes=(200,), h_factors=(1.0, 4.0), eig_points=0, geodesic_points=0,
+    ...                      curvature_level=1, density_kinds=("fibonacci",), fem_max_dofs=0, valence_points=0,
+    ...                      cost_points=0)
     >>> result = accuracy_study(cfg)
     >>> sorted(set(result.table("errors").columns["operator"]))
     ['cotan', 'heat', 'heat-voronoi']
@@ -355,11 +550,14 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
             raise OptionError(f"unknown density kind {kind!r}; valid values are {', '.join(map(repr, DISCRETIZATIONS))}")
     if not cfg.h_factors or min(cfg.h_factors) <= 0:
         raise OptionError(f"h_factors must be positive numbers; got {cfg.h_factors}")
+    if cfg.valence_points and (not cfg.valence_flips or cfg.valence_flips[0] != 0.0
+                               or list(cfg.valence_flips) != sorted(cfg.valence_flips) or max(cfg.valence_flips) >= 1):
+        raise OptionError(f"valence_flips must rise from 0 and stay below 1; got {cfg.valence_flips}")
     sizes = tuple(sorted(set(int(s) for s in cfg.sizes)))
     eig_kinds = DISCRETIZATIONS if cfg.eig_points > 0 else ()
     geo_kinds = ("icosphere", "latlon") if cfg.geodesic_points > 0 else ()
-    total = (len(DISCRETIZATIONS) + len(cfg.density_kinds) * len(sizes) + len(eig_kinds) + len(geo_kinds) + 2
-             + (5 if cfg.fem_max_dofs > 0 else 0))
+    total = (len(DISCRETIZATIONS) + len(cfg.density_kinds) * len(sizes) + len(eig_kinds) + len(geo_kinds) + 3
+             + (1 if cfg.valence_points else 0) + (1 if cfg.cost_points else 0) + (6 if cfg.fem_max_dofs > 0 else 0))
     done = 0
 
     def step(message: str) -> None:
@@ -368,85 +566,57 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
         if progress is not None:
             progress(done, total, message)
 
-    header = ("discretization", "n", "mean_edge", "operator", "h", "h_over_e2", "h_rule", "function",
-              "error_vertex", "error_mass")
-
-    def rows_of(r: _MeshErrors) -> list[tuple[object, ...]]:
-        out: list[tuple[object, ...]] = []
-        e2 = r.mean_edge**2
-        for k, fn in enumerate(FUNCTIONS):
-            out.append((r.name, r.mesh.n_vertices, r.mean_edge, "cotan", float("nan"), float("nan"), False, fn,
-                        float(r.cotan[k, 0]), float(r.cotan[k, 1])))
-            for a, op in enumerate(_HEAT):
-                for i, h in enumerate(r.h_values):
-                    out.append((r.name, r.mesh.n_vertices, r.mean_edge, op, float(h), float(h / e2), False, fn,
-                                float(r.heat[a, i, k, 0]), float(r.heat[a, i, k, 1])))
-                out.append((r.name, r.mesh.n_vertices, r.mean_edge, op, r.h_rule, r.h_rule / e2, True, fn,
-                            float(r.heat_rule[a, k, 0]), float(r.heat_rule[a, k, 1])))
-        return out
-
-    # 1. the three discretizations of the report (near-uniform in two constructions)
+    # 1. the main discretizations
     main: dict[str, _MeshErrors] = {}
     for kind in DISCRETIZATIONS:
         mesh = sphere_discretization(kind, cfg.n_points, seed=cfg.seed)
         main[kind] = _mesh_errors(kind, mesh, cfg.h_factors, cfg.cutoff)
         step(f"{kind} sphere, {mesh.n_vertices} vertices: cotan and heat over {len(cfg.h_factors)} h")
-    errors = Table.from_rows("errors", header, [row for r in main.values() for row in rows_of(r)],
+    errors = Table.from_rows("errors", _ERROR_HEADER, [row for r in main.values() for row in _error_rows(r)],
                              "one operator, function and h on one of the main sphere discretizations "
                              "(h_rule marks the default rule's h)")
+    regions = _region_table(main)
 
-    # 2. density sweep
+    # 2. density sweep (x² only)
     sweep: dict[tuple[str, int], _MeshErrors] = {}
     for kind in cfg.density_kinds:
         for n in sizes:
-            if n == main[kind].mesh.n_vertices:
+            if n == cfg.n_points:
                 sweep[(kind, n)] = main[kind]
             else:
                 mesh = sphere_discretization(kind, n, seed=cfg.seed)
-                sweep[(kind, n)] = _mesh_errors(kind, mesh, cfg.h_factors, cfg.cutoff)
+                sweep[(kind, n)] = _mesh_errors(kind, mesh, cfg.h_factors, cfg.cutoff, ("x^2",))
             step(f"density sweep: {kind}, {n} points")
-    density = Table.from_rows("density", header, [row for r in sweep.values() for row in rows_of(r)],
-                              "as errors, for the density sweep")
+    density = Table.from_rows("density", _ERROR_HEADER,
+                              [row for r in sweep.values() for row in _error_rows(r) if row[7] == "x^2"],
+                              "as errors, for the density sweep (f = x²)")
 
     # 3. optimal h, its fit against the mean edge length, convergence rates
-    opt_rows: list[tuple[object, ...]] = []
-    fit_rows: list[tuple[object, ...]] = []
-    conv_rows: list[tuple[object, ...]] = []
-    for kind in cfg.density_kinds:
-        runs = [sweep[(kind, n)] for n in sizes]
-        ebars = [r.mean_edge for r in runs]
-        for a, op in enumerate(_HEAT):
-            for k, fn in enumerate(FUNCTIONS):
-                opts = [_optimum(r.h_values, r.heat[a, :, k, 0]) for r in runs]
-                opts_mass = [_optimum(r.h_values, r.heat[a, :, k, 1]) for r in runs]
-                inside = [bool(r.h_values[0] < h < r.h_values[-1]) for r, (h, _) in zip(runs, opts, strict=True)]
-                for r, (h, e), ok in zip(runs, opts, inside, strict=True):
-                    opt_rows.append((kind, r.mesh.n_vertices, r.mean_edge, op, fn, h, h / r.mean_edge**2, e, ok))
-                use = [i for i, ok in enumerate(inside) if ok]
-                if len(use) >= 2:
-                    p, logc = np.polyfit(np.log([ebars[i] for i in use]), np.log([opts[i][0] for i in use]), 1)
-                    fit_rows.append((kind, op, fn, float(math.exp(logc)), float(p), len(use)))
-                if len(runs) >= 2:
-                    conv_rows.append((kind, op + " (optimal h)", fn, _slope(ebars, [e for _, e in opts]),
-                                      _slope(ebars, [e for _, e in opts_mass])))
-                    conv_rows.append((kind, op + " (default rule)", fn, _slope(ebars, [r.heat_rule[a, k, 0] for r in runs]),
-                                      _slope(ebars, [r.heat_rule[a, k, 1] for r in runs])))
-        if len(runs) >= 2:
-            for k, fn in enumerate(FUNCTIONS):
-                conv_rows.append((kind, "cotan", fn, _slope(ebars, [r.cotan[k, 0] for r in runs]),
-                                  _slope(ebars, [r.cotan[k, 1] for r in runs])))
+    optimal, h_fit, convergence = _optimum_tables(sweep, sizes, cfg)
     step("optimal h and convergence rates")
-    optimal = Table.from_rows("optimal_h", ("kind", "n", "mean_edge", "operator", "function", "h_opt", "h_opt_over_e2",
-                                            "error_at_opt", "inside_grid"), opt_rows,
-                              "the h minimizing the vertex-sum error (parabola through the grid minimum, log-log); "
-                              "inside_grid is false when the minimum sits at an end of the h range")
-    h_fit = Table.from_rows("h_fit", ("kind", "operator", "function", "C", "p", "sizes_used"), fit_rows,
-                            "least-squares fit h_opt = C * mean_edge^p over the sweep sizes whose optimum is inside "
-                            "the h range (unit spheres)")
-    convergence = Table.from_rows("convergence", ("kind", "operator", "function", "rate_vertex", "rate_mass"), conv_rows,
-                                  "slope of log error against log mean edge length over the density sweep")
 
-    # 4. eigenvalues
+    # 4. valence, neighbourhood cost
+    valence_runs = _valence_runs(cfg) if cfg.valence_points else []
+    if valence_runs:
+        step(f"valence: {len(valence_runs)} flip levels of a {valence_runs[0].errors.mesh.n_vertices}-vertex sphere")
+    valence = Table.from_rows(
+        "valence", ("flipped_share", "flips", "valence_std", "min_angle_deg", "max_edge_ratio", "operator", "h_opt",
+                    "error_vertex"),
+        [(cfg.valence_flips[i], v.flips, v.valence_std, v.min_angle, v.max_edge_ratio, op,
+          float("nan") if op == "cotan" else v.errors.optimal_h(op), v.errors.best_error(op))
+         for i, v in enumerate(valence_runs) for op in OPERATORS],
+        "the same points (a geodesic sphere) with a share of its edges flipped: valence spread, triangle quality and "
+        "each operator's x² error (heat operators at their best h of the grid)")
+    cost_rows = (_cost_rows(sphere_discretization("fibonacci", cfg.cost_points), cfg.h_factors, cfg.cutoff)
+                 if cfg.cost_points else [])
+    if cost_rows:
+        step("cost of the assembled heat operator against h")
+    cost = Table.from_rows("cost", ("discretization", "n", "h_over_e2", "h", "nonzeros", "nonzeros_per_row", "bytes",
+                                    "build_seconds"), cost_rows,
+                           "the assembled heat operator (stiffness) at each h: non-zeros, bytes of its CSR arrays and "
+                           "build time (wall clock, machine-dependent)")
+
+    # 5. eigenvalues
     eig_rows: list[tuple[object, ...]] = []
     for kind in eig_kinds:
         eig_rows += _eigen_rows(kind, sphere_discretization(kind, cfg.eig_points, seed=cfg.seed), cfg.cutoff)
@@ -456,7 +626,7 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
                             "eigenvalue i (1..24) of L phi = lambda M phi beside l(l+1); heat operators at the default h, "
                             "with the relative error of the continuous heat operator at that h (Funk-Hecke)")
 
-    # 5. geodesic distances
+    # 6. geodesic distances
     geo_rows: list[tuple[object, ...]] = []
     for kind in geo_kinds:
         geo_rows += _geodesic_rows(kind, sphere_discretization(kind, cfg.geodesic_points, seed=cfg.seed),
@@ -467,14 +637,14 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
                                "x^2 error with Euclidean, heat-method geodesic (potpourri3d) and exact great-circle "
                                "distances in the kernel")
 
-    # 6. curvature
+    # 7. curvature
     curv = Table.from_rows("curvature", ("shape", "discretization", "n", "quantity", "rel_l2_error", "rel_max_error",
                                          "gauss_bonnet_residual"), _curvature_rows(cfg.curvature_level),
                            "curvature estimates against the exact H and K (area-weighted L2 and max, relative to "
                            "the RMS of the exact value); Gauss-Bonnet residual sum(K A) - 2 pi chi")
     step("curvature")
 
-    # 7. finite elements of order 1-3: eigenvalue convergence
+    # 8. finite elements of order 1-3: eigenvalue convergence
     fem_tables: tuple[Table, ...] = ()
     fem_figures: tuple[LineFigure, ...] = ()
     fem_report = ""
@@ -483,55 +653,238 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
             ConvergenceConfig(eigenvalues=cfg.fem_eigenvalues, max_dofs=cfg.fem_max_dofs,
                               coarser_reference=cfg.fem_coarser_reference), step=step)
 
-    figures = _figures(main, sweep, sizes, cfg, optimal, h_fit) + fem_figures
-    tables = (errors, density, optimal, h_fit, convergence, eigen, geodesic, curv)
-    tables += fem_tables
-    report = _report(main, sweep, sizes, cfg, tables, figures, fem_report)
+    claims = _claims(main, sweep, sizes, cfg, valence_runs, cost, geodesic)
+    step("claims ledger")
+    figures = _figures(main, sweep, sizes, cfg, optimal, valence_runs, cost) + fem_figures
+    tables = (errors, regions, density, optimal, h_fit, convergence, valence, cost, eigen, geodesic, curv) + fem_tables
+    report = _report(main, sweep, sizes, cfg, tables, valence_runs, fem_report)
     params = {"n_points": cfg.n_points, "sizes": list(sizes), "h_factors": list(cfg.h_factors),
               "eig_points": cfg.eig_points, "geodesic_points": cfg.geodesic_points,
               "curvature_level": cfg.curvature_level, "cutoff": cfg.cutoff, "seed": cfg.seed, "quick": cfg.quick,
               "density_kinds": list(cfg.density_kinds), "default_h_rule": [DEFAULT_H_FACTOR, DEFAULT_H_EXPONENT],
-              "fem_eigenvalues": cfg.fem_eigenvalues, "fem_max_dofs": cfg.fem_max_dofs,
-              "fem_coarser_reference": cfg.fem_coarser_reference}
-    return StudyResult("accuracy", tables, figures, report, params)
+              "valence_points": cfg.valence_points, "valence_flips": list(cfg.valence_flips),
+              "cost_points": cfg.cost_points, "fem_eigenvalues": cfg.fem_eigenvalues,
+              "fem_max_dofs": cfg.fem_max_dofs, "fem_coarser_reference": cfg.fem_coarser_reference}
+    return StudyResult("accuracy", tables, figures, report, params, claims)
 
 
-def _best(r: _MeshErrors, a: int, k: int = 0, norm: int = 0) -> tuple[int, float]:
-    i = int(np.argmin(r.heat[a, :, k, norm]))
-    return i, float(r.heat[a, i, k, norm])
+def _region_table(main: dict[str, _MeshErrors]) -> Table:
+    rows: list[tuple[object, ...]] = []
+    for kind, r in main.items():
+        for op in OPERATORS:
+            field = r.error_field(op)
+            quart, lo, hi = _aspect_quartile_ratio(r.mesh, field)
+            rows.append((kind, r.mesh.n_vertices, op, pole_equator_ratio(r.mesh, field), quart, lo, hi,
+                         float(np.quantile(np.abs(field), ac.VISIBLE_QUANTILE)), float(np.abs(field).max())))
+    return Table.from_rows("regions", ("discretization", "n", "operator", "pole_over_equator", "aspect_top_over_bottom",
+                                       "edge_ratio_q25", "edge_ratio_q75", "abs_error_p99", "abs_error_max"), rows,
+                           f"where each operator errs on x² (heat operators at their best h): RMS error over |z| > "
+                           f"{POLE_Z:g} over RMS error over |z| < {EQUATOR_Z:g}; RMS error at the vertices in the top "
+                           "quarter of worst-triangle edge ratio over the bottom quarter; 99th percentile and maximum "
+                           "of |error|")
+
+
+def _optimum_tables(sweep: dict[tuple[str, int], _MeshErrors], sizes: Sequence[int],
+                    cfg: AccuracyConfig) -> tuple[Table, Table, Table]:
+    opt_rows: list[tuple[object, ...]] = []
+    fit_rows: list[tuple[object, ...]] = []
+    conv_rows: list[tuple[object, ...]] = []
+    for kind in cfg.density_kinds:
+        runs = [sweep[(kind, n)] for n in sizes]
+        ebars = [r.mean_edge for r in runs]
+        for a, op in enumerate(_HEAT):
+            opts = [_optimum(r.h_values, r.heat[a, :, 0, 0]) for r in runs]
+            opts_mass = [_optimum(r.h_values, r.heat[a, :, 0, 1]) for r in runs]
+            inside = [bool(r.h_values[0] < h < r.h_values[-1]) for r, (h, _) in zip(runs, opts, strict=True)]
+            for r, (h, e), ok in zip(runs, opts, inside, strict=True):
+                opt_rows.append((kind, r.mesh.n_vertices, r.mean_edge, op, "x^2", h, h / r.mean_edge**2, e, ok))
+            use = [i for i, ok in enumerate(inside) if ok]
+            if len(use) >= 2:
+                p, logc = np.polyfit(np.log([ebars[i] for i in use]), np.log([opts[i][0] for i in use]), 1)
+                fit_rows.append((kind, op, "x^2", float(math.exp(logc)), float(p), len(use)))
+            if len(runs) >= 2:
+                conv_rows.append((kind, op + " (optimal h)", "x^2", _slope(ebars, [e for _, e in opts]),
+                                  _slope(ebars, [e for _, e in opts_mass])))
+                conv_rows.append((kind, op + " (default rule)", "x^2", _slope(ebars, [r.heat_rule[a, 0, 0] for r in runs]),
+                                  _slope(ebars, [r.heat_rule[a, 0, 1] for r in runs])))
+        if len(runs) >= 2:
+            conv_rows.append((kind, "cotan", "x^2", _slope(ebars, [r.cotan[0, 0] for r in runs]),
+                              _slope(ebars, [r.cotan[0, 1] for r in runs])))
+    optimal = Table.from_rows("optimal_h", ("kind", "n", "mean_edge", "operator", "function", "h_opt", "h_opt_over_e2",
+                                            "error_at_opt", "inside_grid"), opt_rows,
+                              "the h minimizing the vertex-sum error (parabola through the grid minimum, log-log); "
+                              "inside_grid is false when the minimum sits at an end of the h range")
+    h_fit = Table.from_rows("h_fit", ("kind", "operator", "function", "C", "p", "sizes_used"), fit_rows,
+                            "least-squares fit h_opt = C * mean_edge^p over the sweep sizes whose optimum is inside "
+                            "the h range (unit spheres)")
+    convergence = Table.from_rows("convergence", ("kind", "operator", "function", "rate_vertex", "rate_mass"), conv_rows,
+                                  "slope of log error against log mean edge length over the density sweep")
+    return optimal, h_fit, convergence
+
+
+def _claims(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErrors], sizes: Sequence[int],
+            cfg: AccuracyConfig, valence_runs: list[_ValenceRun], cost: Table, geodesic: Table) -> tuple[Claim, ...]:
+    """The ledger: the numbers of this run handed to the claim tests of :mod:`spmorph.studies.accuracy_claims`."""
+    claims: list[Claim] = []
+    report = [k for k in REPORT_SPHERES if k in main]
+    grid = main.get("latlon-grid")
+    # Fig. 3 / Fig. 4
+    claims.append(ac.visual_similarity(
+        {k: {op: float(np.quantile(np.abs(main[k].error_field(op)), ac.VISIBLE_QUANTILE)) for op in OPERATORS}
+         for k in report}, _X2_RANGE[1] - _X2_RANGE[0]))
+    claims.append(ac.cotan_more_accurate({k: main[k].best_error("cotan") for k in report},
+                                         {k: main[k].best_error("heat") for k in report}))
+    claims.append(ac.cotan_more_consistent({op: {k: main[k].best_error(op) for k in NEAR_UNIFORM} for op in OPERATORS}))
+    a, b = (main[k] for k in NEAR_UNIFORM)
+    claims.append(ac.heat_patterns_differ({op: _pattern_correlation(a.mesh, a.error_field(op), b.mesh, b.error_field(op))
+                                           for op in OPERATORS}))
+    ll = main["latlon"]
+    grid_note = (lambda op: f"latlon-grid: {pole_equator_ratio(grid.mesh, grid.error_field(op)):.3g}") if grid else (
+        lambda op: "")
+    claims.append(ac.cotan_pole_errors(pole_equator_ratio(ll.mesh, ll.error_field("cotan")), grid_note("cotan")))
+    claims.append(ac.heat_no_pole_errors(pole_equator_ratio(ll.mesh, ll.error_field("heat")), grid_note("heat")))
+    # quantitative comparisons: uneven triangulations, aspect ratios, valence
+    ratio = {k: main[k].best_error("cotan") / main[k].best_error("heat") for k in (*UNEVEN, *NEAR_UNIFORM)}
+    claims.append(ac.cotan_hurt_by_uneven_triangulations(ratio, UNEVEN, NEAR_UNIFORM))
+    claims.append(ac.cotan_hurt_by_aspect_ratio(
+        {k: _aspect_quartile_ratio(main[k].mesh, main[k].error_field("cotan"))[0] for k in UNEVEN}))
+    claims.append(ac.noise_not_testable())
+    if len(valence_runs) >= 2:
+        errs = {v.label: {op: v.errors.best_error(op) for op in OPERATORS} for v in valence_runs}
+        spread = {v.label: v.valence_std for v in valence_runs}
+        claims.append(ac.heat_sensitive_to_valence(errs, spread))
+        claims.append(ac.voronoi_attenuates_valence(errs, spread))
+    # Fig. 5: the near-uniform density sweep
+    uniform = cfg.density_kinds[0] if cfg.density_kinds and cfg.density_kinds[0] in NEAR_UNIFORM else None
+    if uniform is not None:
+        runs = {f"n={n}": sweep[(uniform, n)] for n in sizes}
+        claims.append(ac.valley_in_h({d: (r.h_values, r.heat[0, :, 0, 0]) for d, r in runs.items()}))
+        claims.append(ac.optimum_depends_on_density({d: r.optimal_h("heat") for d, r in runs.items()}))
+        cases = {f"{uniform} {d}": r for d, r in runs.items()}
+        cases.update({f"{k} n={main[k].mesh.n_vertices}": main[k] for k in NEAR_UNIFORM if k != uniform})
+        claims.append(ac.cotan_always_best(*({c: r.best_error(op) for c, r in cases.items()} for op in OPERATORS)))
+        claims.append(ac.voronoi_lowers_error_and_h(
+            *({d: r.best_error(op) for d, r in runs.items()} for op in _HEAT),
+            *({d: r.optimal_h(op) for d, r in runs.items()} for op in _HEAT)))
+        claims.append(ac.density_improves_all({op: {d: r.best_error(op) for d, r in runs.items()} for op in OPERATORS}))
+        claims.append(ac.heat_converges_pointwise({d: float(r.heat_rule_max[0]) for d, r in runs.items()}))
+    # Fig. 7: lat-long and random sweeps
+    if "latlon" in cfg.density_kinds:
+        runs = {f"n={n}": sweep[("latlon", n)] for n in sizes}
+        other = ({f"n={n}": sweep[("latlon-grid", n)] for n in sizes} if "latlon-grid" in cfg.density_kinds else {})
+        note_sim = ("latlon-grid: " + ", ".join(f"{d} ×{r.best_error('cotan') / r.best_error('heat'):.3g}"
+                                               for d, r in other.items())) if other else ""
+        note_best = ("latlon-grid, heat-voronoi lowest at "
+                     + (", ".join(d for d, r in other.items() if r.best_error("heat-voronoi")
+                                  < min(r.best_error("cotan"), r.best_error("heat"))) or "no density")) if other else ""
+        claims.append(ac.latlon_cotan_similar_to_heat({d: r.best_error("cotan") for d, r in runs.items()},
+                                                      {d: r.best_error("heat") for d, r in runs.items()}, note_sim))
+        claims.append(ac.latlon_voronoi_best(*({d: r.best_error(op) for d, r in runs.items()} for op in OPERATORS),
+                                             note_best))
+    if "random" in cfg.density_kinds:
+        runs = {f"n={n}": sweep[("random", n)] for n in sizes}
+        claims.append(ac.random_cotan_worse(*({d: r.best_error(op) for d, r in runs.items()} for op in OPERATORS)))
+        if uniform is not None:
+            claims.append(ac.random_needs_larger_neighbourhood(
+                {op: {d: r.optimal_h(op) for d, r in runs.items()} for op in _HEAT},
+                {op: {f"n={n}": sweep[(uniform, n)].optimal_h(op) for n in sizes} for op in _HEAT}))
+        claims.append(ac.random_voronoi_little_impact(*({d: r.best_error(op) for d, r in runs.items()} for op in _HEAT)))
+    everything = {f"{k} n={r.mesh.n_vertices}": r for (k, _), r in sweep.items()}
+    everything.update({f"{k} n={r.mesh.n_vertices}": r for k, r in main.items()})
+    claims.append(ac.voronoi_helps_somewhere({c: (r.best_error("heat"), r.best_error("heat-voronoi"), r.optimal_h("heat"),
+                                                  r.optimal_h("heat-voronoi")) for c, r in everything.items()}))
+    # neighbourhoods
+    claims.append(ac.heat_needs_large_neighbourhoods(
+        {k: (_neighbours_within(r.mesh, r.optimal_h("heat")), _mean_valence(r.mesh)) for k, r in main.items()}))
+    if cost.n_rows >= 2:
+        claims.append(ac.large_neighbourhoods_cost(cost.column("h").astype(float), cost.column("nonzeros_per_row"),
+                                                   cost.column("bytes"), cost.column("build_seconds")))
+    # geodesic distances
+    if geodesic.n_rows:
+        chord, arc, chord_small, arc_small = {}, {}, {}, {}
+        for kind in dict.fromkeys(geodesic.column("discretization").tolist()):
+            for op in _HEAT:
+                t = geodesic.where(discretization=kind, operator=op)
+                e = t.where(distance="euclidean")
+                g = t.where(distance="great-circle")
+                # the optimal h of this mesh's own grid (chords)
+                h_values, errs = e.column("h").astype(float), e.column("error_vertex").astype(float)
+                h_star = _optimum(h_values, errs)[0]
+                for h, f, ee, eg in zip(h_values, e.column("h_over_e2"), errs, g.column("error_vertex").astype(float),
+                                        strict=True):
+                    case = f"{kind} {op} h={float(f):g}ē²"
+                    chord[case], arc[case] = float(ee), float(eg)
+                    if h <= h_star * (1 + 1e-12):
+                        chord_small[case], arc_small[case] = float(ee), float(eg)
+        claims.append(ac.geodesic_distances_better(chord, arc))
+        claims.append(ac.chords_fine_for_small_h(chord_small, arc_small))
+    return tuple(claims)
+
+
+_EQUATOR_VIEW = {"camera": {"direction": (1.0, 0.35, 0.0), "view_up": (0.0, 0.0, 1.0)}}
+_POLE_VIEW = {"camera": {"direction": (0.0, 0.0, 1.0), "view_up": (0.0, 1.0, 0.0)}}
+_ERROR_LABEL = "‖Δf − Δ_h f‖ / ‖Δf‖ (dimensionless)"
+_H_LABEL = "heat-kernel time h (length², unit sphere)"
 
 
 def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErrors], sizes: Sequence[int],
-             cfg: AccuracyConfig, optimal: Table, h_fit: Table) -> tuple[LineFigure | MeshFigure, ...]:
-    figs: list[LineFigure | MeshFigure] = []
-    error_label = "‖Δf − Δ_h f‖ / ‖Δf‖ (dimensionless)"
-    h_label = "heat-kernel time h (length², unit sphere)"
-    # error maps (the report's figure 4): cotan and the heat operators at their best h, one row per discretization,
-    # each seen from the equator and from a pole (where the latitude-longitude sphere's slivers meet); one colour
-    # scale per row, topped at the 99th percentile of its heat-voronoi error
-    rows, meshes, row_scales = [], [], []
-    for r in main.values():
-        fields = [r.cotan_field] + [r.heat_fields[a, _best(r, a)[0]] for a in range(2)]
-        top = float(np.percentile(fields[2], 99)) or 1.0
-        rows.append(tuple(f for f in fields for _ in range(2)))
-        meshes.append(r.mesh)
-        row_scales.append(top)
-    views = ({"camera": {"direction": (1.0, 0.35, 0.0), "view_up": (0.0, 0.0, 1.0)}},
-             {"camera": {"direction": (0.0, 0.0, 1.0), "view_up": (0.0, 1.0, 0.0)}})
+             cfg: AccuracyConfig, optimal: Table, valence_runs: list[_ValenceRun],
+             cost: Table) -> tuple[LineFigure | MeshFigure | BarFigure, ...]:
+    figs: list[LineFigure | MeshFigure | BarFigure] = []
+    report = [k for k in REPORT_SPHERES if k in main]
+    # the report's Fig. 3 with each operator's Δ_h x² beside it
+    rows = []
+    for k in report:
+        r = main[k]
+        exact = shapes.sphere_laplacian_of_x_squared(r.mesh.vertices)
+        rows.append((exact, *(exact + r.error_field(op) for op in OPERATORS)))
     figs.append(MeshFigure(
-        "error_maps", "Pointwise error |Δf − Δ_h f| of f = x² on four unit-sphere discretizations", tuple(meshes),
-        tuple(rows), row_titles=tuple(main), col_titles=tuple(f"{op}, {v}" for op in OPERATORS
-                                                               for v in ("equator", "north pole")),
+        "laplacian_x2", "Exact Δx² = 2 − 6x² on the unit sphere beside each operator's Δ_h x²",
+        tuple(main[k].mesh for k in report), tuple(rows), row_titles=tuple(report),
+        col_titles=("exact (Fig. 3)", "cotan", "heat (best h)", "heat-voronoi (best h)"),
+        cell_size=(cfg.map_cell, cfg.map_cell), render_options={"colormap": "viridis", "clim": _X2_RANGE, **_EQUATOR_VIEW},
+        colorbar="shared", colorbar_label="Δx² and Δ_h x² (dimensionless)",
+        caption="The report's Fig. 3 (left column: the exact Laplacian of x², from −4 on the equator's x = ±1 "
+                "meridians to 2 on the circle x = 0) and each operator's discrete Laplacian of x² on the report's "
+                "three spheres, all on one colour scale, seen from the equator (z up). How close to the eye the "
+                "columns are is the ledger's visual-similarity row (99th percentile of the pointwise error).",
+        tables=("regions",)))
+    # the report's Fig. 4: error maps, each seen from the equator and from a pole
+    rows, row_scales = [], []
+    for r in main.values():
+        fields = [np.abs(r.error_field(op)) for op in OPERATORS]
+        row_scales.append(float(np.percentile(fields[2], 99)) or 1.0)
+        rows.append(tuple(f for f in fields for _ in range(2)))
+    figs.append(MeshFigure(
+        "error_maps", "Pointwise error |Δf − Δ_h f| of f = x² on five unit-sphere discretizations",
+        tuple(r.mesh for r in main.values()), tuple(rows), row_titles=tuple(main),
+        col_titles=tuple(f"{op}, {v}" for op in OPERATORS for v in ("equator", "north pole")),
         cell_size=(cfg.map_cell, cfg.map_cell), render_options={"colormap": "viridis"},
-        row_options=tuple({"clim": (0.0, top)} for top in row_scales), column_options=views * len(OPERATORS),
+        row_options=tuple({"clim": (0.0, top)} for top in row_scales),
+        column_options=(_EQUATOR_VIEW, _POLE_VIEW) * len(OPERATORS),
         colorbar="rows", colorbar_label=tuple(f"|Δf − Δ_h f|, {kind}" for kind in main),
-        caption="Each row is one discretization of the unit sphere, each pair of columns one operator (the heat "
-                "operators at the h of their smallest error), seen from the equator (z up) and from the north "
-                "pole. Colour: the absolute error of Δ_h x² against the exact 2 − 6x² at each vertex, on the "
-                "row's scale (right), which tops out at the 99th percentile of the row's heat-voronoi error: "
-                "brighter is worse, and values above it are drawn at the top colour.",
-        tables=("errors",)))
-    # error against h on each discretization (both norms), the report's figures 5 and 7
+        caption="The report's Fig. 4 with the second lat-long triangulation and the random sphere added. Each row is "
+                "one discretization of the unit sphere, each pair of columns one operator (the heat operators at "
+                "the h of their smallest error), seen from the equator (z up) and from the north pole. Colour: the "
+                "absolute error of Δ_h x² against the exact 2 − 6x² at each vertex, on the row's scale (right), "
+                "which tops out at the 99th percentile of the row's heat-voronoi error: brighter is worse, and "
+                "values above it are drawn at the top colour.",
+        tables=("errors", "regions")))
+    # the report's Fig. 6: the test spheres as wireframes, small enough to see the triangles
+    small = {k: sphere_discretization(k, 800 if not cfg.quick else 200, seed=cfg.seed) for k in main}
+    grey = tuple((np.full((m.n_vertices, 3), 0.85),) * 2 for m in small.values())
+    figs.append(MeshFigure(
+        "wireframes", "The test spheres' triangulations (about 800 points each)", tuple(small.values()), grey,
+        row_titles=tuple(f"{k}, {m.n_vertices} vertices" for k, m in small.items()),
+        col_titles=("equator", "north pole"), cell_size=(cfg.map_cell, cfg.map_cell),
+        render_options={"wireframe": True, "shading": "flat"}, column_options=(_EQUATOR_VIEW, _POLE_VIEW),
+        colorbar="none",
+        caption="The report's Fig. 6 and its near-uniform counterparts: each discretization built as in the study "
+                "but with about 800 points so the edges can be seen, from the equator and from the north pole. "
+                "The lat-long points crowd at the poles in thin triangles (the two lat-long rows differ only in "
+                "which diagonal splits each quad); random points give triangles of every size and shape.",
+        tables=()))
+    # error against h on each discretization (both norms)
     for kind, r in main.items():
         series = []
         for a, op in enumerate(_HEAT):
@@ -542,24 +895,25 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
         series.append(Series("cotan (area-weighted)", flat, np.full(2, r.cotan[0, 1]), marker="", linestyle="--"))
         figs.append(LineFigure(
             f"error_vs_h_{kind}", f"Relative L2 error of Δx² against h, {kind} sphere ({r.mesh.n_vertices} vertices)",
-            h_label, error_label, tuple(series), logx=True, logy=True,
+            _H_LABEL, _ERROR_LABEL, tuple(series), logx=True, logy=True,
             caption="Error of the heat operators (markers) against their time parameter h, in the vertex-sum norm "
                     "(solid) and the area-weighted norm (dashed); the cotan Laplacian has no h and is the flat line "
                     "of its colour. The minimum of a curve is that operator's best h on this mesh.",
             tables=("errors",)))
-    # per density (figure 5): one panel per point count, cotan beside the heat operators
+    # per density (the report's Fig. 5 and 7): one panel per point count, cotan beside the heat operators
     for kind in cfg.density_kinds:
         series = []
         for n in sizes:
             run = sweep[(kind, n)]
-            panel = f"n = {n}"
+            panel = f"n = {run.mesh.n_vertices}"
             for a, op in enumerate(_HEAT):
                 series.append(Series(op, run.h_values, run.heat[a, :, 0, 0], panel=panel))
             series.append(Series("cotan (no h)", np.array([run.h_values[0], run.h_values[-1]]),
                                  np.full(2, run.cotan[0, 0]), marker="", panel=panel))
+        which = "Fig. 5" if kind in NEAR_UNIFORM else "Fig. 7"
         figs.append(LineFigure(
-            f"density_{kind}", f"Error of Δx² against h at each density, {kind} spheres", h_label,
-            error_label + ", vertex sum", tuple(series), logx=True, logy=True,
+            f"density_{kind}", f"Error of Δx² against h at each density, {kind} spheres ({which})", _H_LABEL,
+            _ERROR_LABEL + ", vertex sum", tuple(series), logx=True, logy=True,
             caption=f"One panel per point count n of the {kind} unit sphere (shared axes): the heat operators' "
                     "error against h beside the cotan Laplacian's (flat: it has no h). The minimum moves to "
                     "smaller h as n grows; where a heat curve dips below the cotan line, that operator at that h "
@@ -572,34 +926,68 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
         series = [Series("cotan", e, np.array([r.cotan[0, 0] for r in runs]))]
         for a, op in enumerate(_HEAT):
             series.append(Series(f"{op}, default h", e, np.array([r.heat_rule[a, 0, 0] for r in runs])))
-            series.append(Series(f"{op}, optimal h", e, np.array([_optimum(r.h_values, r.heat[a, :, 0, 0])[1] for r in runs]),
-                                 linestyle="--"))
+            series.append(Series(f"{op}, optimal h", e, np.array([_optimum(r.h_values, r.heat[a, :, 0, 0])[1]
+                                                                    for r in runs]), linestyle="--"))
         figs.append(LineFigure(
             f"convergence_{kind}", f"Error of Δx² under refinement, {kind} spheres", "mean edge length ē (unit sphere)",
-            error_label + ", vertex sum", tuple(series), logx=True, logy=True, reference_slopes=(1.0, 2.0),
+            _ERROR_LABEL + ", vertex sum", tuple(series), logx=True, logy=True, reference_slopes=(1.0, 2.0),
             reference_labels=("O(ē)", "O(ē²)"),
             caption="Error against the mean edge length ē (finer meshes to the left) for cotan and for the heat "
                     "operators with the default h rule and with the best h of the sweep (dashed); the grey guides "
                     "have slopes 1 and 2, so a curve parallel to O(ē²) converges quadratically.",
             tables=("convergence", "density")))
-    # optimal h against the mean edge length
+    # optimal h against the mean edge length, one panel per heat operator
     series = []
-    for kind in cfg.density_kinds:
-        for op in _HEAT:
-            t = optimal.where(kind=kind, operator=op, function="x^2")
-            series.append(Series(f"{op}, {kind}", t.column("mean_edge").astype(float), t.column("h_opt").astype(float)))
+    for op in _HEAT:
+        for kind in cfg.density_kinds:
+            t = optimal.where(kind=kind, operator=op)
+            series.append(Series(kind, t.column("mean_edge").astype(float), t.column("h_opt").astype(float), panel=op))
     if series and len(sizes) >= 2:
         e = np.array(sorted({float(v) for s in series for v in s.x}))
-        series.append(Series(f"default rule {DEFAULT_H_FACTOR:g} ē^{DEFAULT_H_EXPONENT:g}", e,
-                             DEFAULT_H_FACTOR * e**DEFAULT_H_EXPONENT, marker="", linestyle=":"))
-        series.append(Series("ē²", e, e**2, marker="", linestyle="-."))
+        for op in _HEAT:
+            series.append(Series(f"default rule {DEFAULT_H_FACTOR:g} ē^{DEFAULT_H_EXPONENT:g}", e,
+                                 DEFAULT_H_FACTOR * e**DEFAULT_H_EXPONENT, marker="", linestyle=":", panel=op))
+            series.append(Series("ē²", e, e**2, marker="", linestyle="-.", panel=op))
         figs.append(LineFigure(
             "optimal_h", "Optimal h against the mean edge length (unit spheres, f = x²)",
             "mean edge length ē (unit sphere)", "optimal heat-kernel time h* (length²)", tuple(series),
             logx=True, logy=True,
-            caption="The h of the smallest error of Δx² at each density (markers) against the mean edge length, "
-                    "beside the default rule and ē² (lines without markers); a slope of 2 means h* ∝ ē².",
+            caption="One panel per heat operator: the h of the smallest error of Δx² at each density of each sweep "
+                    "(markers) against the mean edge length, beside the default rule and ē² (lines without "
+                    "markers); a slope of 2 means h* ∝ ē².",
             tables=("optimal_h", "h_fit")))
+    # pole against equator on the two lat-long triangulations
+    lat = [k for k in ("latlon", "latlon-grid") if k in main]
+    figs.append(BarFigure(
+        "poles", "Pole against equator error on the lat-long sphere, per operator", OPERATORS,
+        {k: [pole_equator_ratio(main[k].mesh, main[k].error_field(op)) for op in OPERATORS] for k in lat},
+        ylabel=f"RMS error |z| > {POLE_Z:g} / RMS error |z| < {EQUATOR_Z:g}", xlabel="operator", logy=True,
+        caption="How much larger each operator's error of Δx² is at the poles than on the equator (heat operators at "
+                "their best h), on the lat-long points triangulated as their convex hull (latlon) and by the grid "
+                "(latlon-grid). A bar at 1 means no difference; the ledger calls a ratio above 1.5 'bigger'.",
+        tables=("regions",)))
+    if valence_runs:
+        x = np.array([v.valence_std for v in valence_runs])
+        figs.append(LineFigure(
+            "valence", "Error of Δx² against the spread of vertex valences (same points, flipped edges)",
+            "standard deviation of the vertex valence", _ERROR_LABEL + ", vertex sum",
+            tuple(Series(op if op == "cotan" else f"{op} (best h)", x,
+                         np.array([v.errors.best_error(op) for v in valence_runs])) for op in OPERATORS),
+            logy=True,
+            caption=f"A geodesic sphere of {valence_runs[0].errors.mesh.n_vertices} vertices with "
+                    + ", ".join(f"{100 * f:g}" for f in cfg.valence_flips)
+                    + " % of its edges flipped at random (the points never move): each operator's error against "
+                      "the valence spread. Flips also make thinner triangles (valence.csv gives the smallest angle).",
+            tables=("valence",)))
+    if cost.n_rows:
+        figs.append(LineFigure(
+            "cost", "Size of the assembled heat operator against h", "h / ē² (ē the mean edge length)",
+            "stored non-zeros per row of the stiffness matrix", (Series(
+                f"heat, fibonacci {int(cost.column('n')[0])} points", cost.column("h_over_e2").astype(float),
+                cost.column("nonzeros_per_row").astype(float)),), logx=True, logy=True,
+            caption="Non-zeros per row of the heat operator's stiffness matrix (the vertices within the kernel's "
+                    "cutoff) against its time parameter: memory and build time grow with it (cost.csv has bytes and "
+                    "seconds).", tables=("cost",)))
     return tuple(figs)
 
 
@@ -607,61 +995,110 @@ def _fmt(v: float) -> str:
     return f"{v:.3g}"
 
 
+def _latlon_choice(main: dict[str, _MeshErrors]) -> list[str]:
+    """The effect of triangulating the lat-long points by their hull instead of the grid."""
+    if not {"latlon", "latlon-grid"} <= set(main):
+        return []
+    hull, grid = main["latlon"], main["latlon-grid"]
+    Lh = laplacian(hull.mesh, "cotan", mass="mixed")
+    Lg = laplacian(grid.mesh, "cotan", mass="mixed")
+    stiff = float(abs(Lh.stiffness - Lg.stiffness).max())
+    z = np.abs(np.asarray(hull.mesh.vertices)[:, 2])
+    mh, mg = Lh.mass.diagonal(), Lg.mass.diagonal()
+    rel = np.abs(mh - mg) / mg
+    rows = [(k, *(main[k].best_error(op) for op in OPERATORS),
+             *(pole_equator_ratio(main[k].mesh, main[k].error_field(op)) for op in OPERATORS))
+            for k in ("latlon", "latlon-grid")]
+    return ["## The lat-long points: Delaunay or grid", "",
+            "The same points in two triangulations: their convex hull (`latlon`, the spherical Delaunay "
+            "triangulation a program computes from the points, as the report's would have been) and the grid split "
+            "(`latlon-grid`, every quad cut along the same diagonal). Both are Delaunay (each quad's corners are "
+            "cocircular), and their cotan stiffness matrices agree to "
+            f"{stiff:.1e}: the difference is in the vertex areas, whose triangles depend on the diagonal. The mixed "
+            f"(Voronoi) areas differ by up to {100 * float(rel[z > POLE_Z].max()):.3g} % at the poles "
+            f"(|z| > {POLE_Z:g}) and {100 * float(rel[z < EQUATOR_Z].max()):.3g} % on the equator.", "",
+            markdown_table(("triangulation", "cotan", "heat (best h)", "heat-voronoi (best h)", "cotan pole/equator",
+                            "heat pole/equator", "heat-voronoi pole/equator"), rows), "",
+            f"With the grid split cotan is {_fmt(hull.best_error('cotan') / grid.best_error('cotan'))} × more accurate "
+            f"than on the hull, and the lat-long claims of the report (Fig. 4 poles, Fig. 7 left) are judged on the "
+            "hull; the grid's numbers stand beside them in the ledger's measured column.", "",
+            "![poles](poles.png)", ""]
+
+
 def _report(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErrors], sizes: Sequence[int],
-            cfg: AccuracyConfig, tables: tuple[Table, ...], figures: Sequence[object], fem_report: str = "") -> str:
-    errors, density, optimal, h_fit, convergence, eigen, geodesic, curv = tables[:8]
+            cfg: AccuracyConfig, tables: tuple[Table, ...], valence_runs: list[_ValenceRun],
+            fem_report: str = "") -> str:
+    errors, regions, density, optimal, h_fit, convergence, valence, cost, eigen, geodesic, curv = tables[:11]
     lines = ["# Accuracy of discrete Laplace–Beltrami operators on the sphere", ""]
     lines += [
         "Operators: `cotan` (mixed mass, Pinkall & Polthier 1993; Meyer et al. 2002), `heat` and `heat-voronoi` "
         "(Belkin, Sun & Wang 2008; barycentric and mixed Voronoi vertex areas), applied to f = x² on the unit "
-        "sphere (exact Δf = 2 − 6x²) and to Y₃¹ (exact ΔY = −12Y). Error: ‖Δf − Δ_h f‖ / ‖Δf‖ in the vertex-sum "
-        "norm (as the report) and area-weighted with the mixed areas. ē is the mean edge length; "
-        f"h is swept over {', '.join(f'{f:g}' for f in cfg.h_factors)} × ē², and the default rule "
+        "sphere (exact Δf = 2 − 6x², the report's test) and to Y₃¹ (exact ΔY = −12Y). Error: ‖Δf − Δ_h f‖ / ‖Δf‖ "
+        "in the vertex-sum norm (the report's) and area-weighted with the mixed areas. ē is the mean edge length; "
+        f"h is swept over {', '.join(f'{f:g}' for f in cfg.h_factors)} × ē² and each heat operator is judged at the "
+        "h of its smallest error (\"best h\"); the default rule "
         f"h = {DEFAULT_H_FACTOR:g} ē^{DEFAULT_H_EXPONENT:g} ℓ^{2 - DEFAULT_H_EXPONENT:g} (ℓ = √(area/4π)) is marked "
-        f"`h_rule`. Kernel cutoff {cfg.cutoff:g}√h.", ""]
+        f"`h_rule`. Kernel cutoff {cfg.cutoff:g}√h. The claims ledger above restates each claim of the SP-MORPH "
+        "report that these numbers touch, with its literal test; the sections below hold the numbers.", ""]
     if cfg.quick:
-        lines += ["*Quick configuration: small meshes; the numbers are indicative only.*", ""]
-    # main comparison
+        lines += ["*Quick configuration: small meshes; the numbers and verdicts are indicative only.*", ""]
     rows = []
     for kind, r in main.items():
-        best = [_best(r, a) for a in range(2)]
-        bestm = [_best(r, a, 0, 1) for a in range(2)]
+        degree = np.bincount(np.asarray(r.mesh.edges).ravel(), minlength=r.mesh.n_vertices)
+        L = np.asarray(r.mesh.edge_lengths)
+        rows.append((kind, _DESCRIPTION[kind], r.mesh.n_vertices, r.mean_edge,
+                     float(np.degrees(np.asarray(r.mesh.corner_angles).min())), float((L.max(1) / L.min(1)).max()),
+                     float(degree.std())))
+    lines += ["## The spheres", "",
+              markdown_table(("sphere", "construction", "n", "mean edge", "min angle (°)", "max edge ratio",
+                              "valence std"), rows), "",
+              "![wireframes](wireframes.png)", ""]
+    rows = []
+    for kind, r in main.items():
+        best = [r.best(a) for a in range(2)]
+        bestm = [r.best(a, 0, 1) for a in range(2)]
         rows.append((kind, r.mesh.n_vertices, r.cotan[0, 0], best[0][1], r.h_values[best[0][0]] / r.mean_edge**2,
                      best[1][1], r.h_values[best[1][0]] / r.mean_edge**2, r.heat_rule[0, 0, 0], r.heat_rule[1, 0, 0],
                      r.cotan[0, 1], bestm[0][1], bestm[1][1]))
-    lines += ["## The three discretizations (f = x²)", "",
+    lines += ["## Errors on the main spheres (f = x²; the report's Fig. 3 and 4)", "",
               markdown_table(("sphere", "n", "cotan", "heat best", "at h/ē²", "heat-voronoi best", "at h/ē²",
                               "heat (rule)", "heat-voronoi (rule)", "cotan (area)", "heat best (area)",
                               "heat-voronoi best (area)"), rows), "",
-              "Error maps (the report's figure 4): cotan and the heat operators at their best h on each sphere.", "",
-              "![error maps](error_maps.png)", "",
-              "Error against h on each sphere, both norms, cotan as horizontal lines; the latitude–longitude and "
-              "random spheres are the report's non-uniform cases (its figure 7).", ""]
+              "![exact and discrete](laplacian_x2.png)", "", "![error maps](error_maps.png)", "",
+              "Where the errors sit (pole against equator, worst triangles against the best, the pointwise size):", "",
+              markdown_table(("sphere", "operator", "pole/equator", "edge-ratio top/bottom quarter", "p99 |error|",
+                              "max |error|"),
+                             [(r[0], r[2], r[3], r[4], r[7], r[8]) for r in regions.rows()]), ""]
     lines += [f"![error vs h {kind}](error_vs_h_{kind}.png)" for kind in main] + [""]
-    # comparison with SP-MORPH's conclusions
-    lines += ["## Against the SP-MORPH report's conclusions", ""]
-    lines += _conclusions(main)
-    # density, optimal h, convergence
+    lines += _latlon_choice(main)
+    if valence_runs:
+        lines += ["## Valence: the same points, more and more edges flipped", "",
+                  f"A geodesic sphere of {valence_runs[0].errors.mesh.n_vertices} vertices (valence 6 but for 12 "
+                  "vertices of valence 5) with a share of its edges flipped at random (`spmorph.geometry.edits."
+                  "random_edge_flips`: each flip keeps the points and needs nearly coplanar faces and angles of at "
+                  "least 2°). The valence spread grows; so does the triangles' irregularity, which the cotan column "
+                  "shows.", "",
+                  markdown_table(valence.header, valence.rows()), "", "![valence](valence.png)", ""]
     lines += ["## Density sweep, optimal h and convergence", "",
-              "Error against h per density (the report's figure 5): density_*.png; the error under refinement: "
-              "convergence_*.png; the optimal h against ē: optimal_h.png.", ""]
+              "Error against h per density (the report's Fig. 5 on the near-uniform points, Fig. 7 on the lat-long "
+              "and random ones): density_*.png; the error under refinement: convergence_*.png; the optimal h "
+              "against ē: optimal_h.png.", ""]
     if convergence.n_rows:
         lines += ["Fit of the optimal h (vertex-sum error) as h* = C ē^p over the sweep "
                   f"({', '.join(map(str, sizes))} points), using the sizes whose optimum lies inside the h range:", "",
                   markdown_table(h_fit.header, h_fit.rows()) if h_fit.n_rows else "(no optimum inside the h range)", ""]
         lines += [f"The default rule of `spmorph.laplacian(..., 'heat')` is h = {DEFAULT_H_FACTOR:g} ē^{DEFAULT_H_EXPONENT:g} "
-                  "on a unit sphere."]
-        lines += _fixed_ratio(sweep, sizes, cfg) + [""]
+                  "on a unit sphere.", ""]
         lines += ["Observed convergence rates (slope of log error against log ē):", "",
                   markdown_table(convergence.header, convergence.rows()), ""]
         for kind in cfg.density_kinds:
-            lines += [f"![convergence {kind}](convergence_{kind}.png)"]
-            lines += [f"![density {kind}](density_{kind}.png)"]
+            lines += [f"![density {kind}](density_{kind}.png)", f"![convergence {kind}](convergence_{kind}.png)"]
         lines += ["![optimal h](optimal_h.png)", ""]
-        rows = [(r[0], r[1], r[3], r[4], r[5], r[6], r[7], r[8]) for r in optimal.rows() if r[4] == "x^2"]
-        lines += [markdown_table(("kind", "n", "operator", "function", "h*", "h*/ē²", "error at h*", "inside h range"),
-                                 rows), ""]
-    # eigenvalues
+        rows = [(r[0], r[1], r[3], r[5], r[6], r[7], r[8]) for r in optimal.rows()]
+        lines += [markdown_table(("kind", "n", "operator", "h*", "h*/ē²", "error at h*", "inside h range"), rows), ""]
+    if cost.n_rows:
+        lines += ["## Cost of large neighbourhoods", "",
+                  markdown_table(cost.header, cost.rows()), "", "![cost](cost.png)", ""]
     if eigen.n_rows:
         lines += ["## Eigenvalues against l(l+1)", "",
                   "Mean relative error of the eigenvalues of degree l (heat operators at the default h):", ""]
@@ -708,60 +1145,6 @@ def _report(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
               "", markdown_table(curv.header, curv.rows(), floats=".3g"), ""]
     if fem_report:
         lines += [fem_report]
-    lines += ["## Tables", ""] + [f"- `{t.name}.csv`: {t.description}" for t in tables] + [""]
+    lines += ["## Tables", "", "- `claims.csv`: the claims ledger."]
+    lines += [f"- `{t.name}.csv`: {t.description}" for t in tables] + [""]
     return "\n".join(lines)
-
-
-def _conclusions(main: dict[str, _MeshErrors]) -> list[str]:
-    out: list[str] = []
-    # 1. sensitivity to h
-    spans = {k: float(r.heat[0, :, 0, 0].max() / r.heat[0, :, 0, 0].min()) for k, r in main.items()}
-    out.append("1. **The report: the heat-kernel operator is sensitive to h.** Ours: over the swept range of h "
-               "the heat operator's error varies by a factor of "
-               + ", ".join(f"{_fmt(v)} ({k})" for k, v in spans.items())
-               + "; below about ē² the kernel is narrower than the mesh spacing and the error grows fast, above "
-                 "the optimum a bias of order h takes over. "
-               + ("**Agrees.**" if min(spans.values()) > 3 else "**Differs** (the error is flat over the range)."))
-    # 2. Voronoi weighting on non-uniform meshes
-    parts, agree = [], []
-    for kind in ("latlon", "random"):
-        if kind in main:
-            r = main[kind]
-            h, hv = _best(r, 0)[1], _best(r, 1)[1]
-            parts.append(f"{kind}: heat {_fmt(h)}, heat-voronoi {_fmt(hv)} at their best h")
-            agree.append(hv < h)
-    verdict = ("**Agrees.**" if all(agree) else "**Agrees on the latitude–longitude sphere**, not on random points."
-               if agree and agree[0] else "**Differs.**")
-    out.append("2. **The report: Voronoi weighting helps on non-uniform meshes.** Ours: " + "; ".join(parts) + ". "
-               + verdict)
-    # 3. cotan accurate on near-uniform
-    parts, agree = [], []
-    for kind in ("icosphere", "fibonacci"):
-        if kind in main:
-            r = main[kind]
-            parts.append(f"{kind}: cotan {_fmt(r.cotan[0, 0])}, heat best {_fmt(_best(r, 0)[1])}, "
-                         f"heat-voronoi best {_fmt(_best(r, 1)[1])}")
-            agree.append(r.cotan[0, 0] < _best(r, 0)[1])
-    beaten = [kind for kind in ("icosphere", "fibonacci") if kind in main and _best(main[kind], 1)[1] < main[kind].cotan[0, 0]]
-    out.append("3. **The report: cotan is accurate on near-uniform meshes.** Ours: " + "; ".join(parts) + ". "
-               + ("**Agrees** (cotan below heat)." if all(agree) else "**Differs.**")
-               + (f" Heat-voronoi at its best h does beat cotan on the {', '.join(beaten)} sphere." if beaten else "")
-               + (f" On random points cotan's vertex-sum error is {_fmt(main['random'].cotan[0, 0])} against "
-                  f"{_fmt(_best(main['random'], 0)[1])} for heat at its best h: the hull's sliver and obtuse "
-                  "triangles give cotan large errors all over the mesh (error_maps.png)." if "random" in main else ""))
-    return out + [""]
-
-
-def _fixed_ratio(sweep: dict[tuple[str, int], _MeshErrors], sizes: Sequence[int], cfg: AccuracyConfig) -> list[str]:
-    """What happens to the heat error at a fixed h/ē² (a fixed neighbour count) under refinement."""
-    if len(sizes) < 2:
-        return []
-    out = []
-    for kind in cfg.density_kinds:
-        lo, hi = sweep[(kind, sizes[0])], sweep[(kind, sizes[-1])]
-        parts = []
-        for i, f in enumerate(cfg.h_factors):
-            parts.append(f"{f:g} ē²: {_fmt(lo.heat[0, i, 0, 0])} → {_fmt(hi.heat[0, i, 0, 0])}")
-        out.append(f"At fixed h/ē² (a fixed number of neighbours), heat's error on {kind} spheres from "
-                   f"{sizes[0]} to {sizes[-1]} points: " + "; ".join(parts) + ".")
-    return out
