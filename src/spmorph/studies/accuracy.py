@@ -1012,8 +1012,9 @@ def _latlon_choice(main: dict[str, _MeshErrors]) -> list[str]:
     return ["## The lat-long points: Delaunay or grid", "",
             "The same points in two triangulations: their convex hull (`latlon`, the spherical Delaunay "
             "triangulation a program computes from the points, as the report's would have been) and the grid split "
-            "(`latlon-grid`, every quad cut along the same diagonal). Both are Delaunay (each quad's corners are "
-            "cocircular), and their cotan stiffness matrices agree to "
+            "(`latlon-grid`, every quad cut along the same diagonal). Both are spherical Delaunay triangulations (each "
+            "quad's corners are cocircular, so either diagonal passes the empty-circle test; the test suite checks "
+            "it on a small one), and their cotan stiffness matrices agree to "
             f"{stiff:.1e}: the difference is in the vertex areas, whose triangles depend on the diagonal. The mixed "
             f"(Voronoi) areas differ by up to {100 * float(rel[z > POLE_Z].max()):.3g} % at the poles "
             f"(|z| > {POLE_Z:g}) and {100 * float(rel[z < EQUATOR_Z].max()):.3g} % on the equator.", "",
