@@ -33,26 +33,6 @@ EXAMPLE = """example:
 """
 
 
-def _fraction(text: str) -> float:
-    try:
-        value = float(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a number in (0, 1]; got {text!r}") from None
-    if not 0.0 < value <= 1.0:
-        raise argparse.ArgumentTypeError(f"expected a number in (0, 1]; got {text!r}")
-    return value
-
-
-def _count(text: str) -> int:
-    try:
-        value = int(text)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 0; got {text!r}") from None
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"expected a whole number >= 0; got {text!r}")
-    return value
-
-
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("face", nargs="?", default=None,
                    help="mesh file or sample-data name (default: ict_face, else a generated face)")
@@ -69,10 +49,10 @@ def configure(p: argparse.ArgumentParser) -> None:
                    "resample the face on a symmetric grid of its LSCM parameter domain first)")
     p.add_argument("--side", type=int, default=1, choices=(1, -1),
                    help="which side of the plane grows (default 1: +x, the subject's left)")
-    p.add_argument("--band", type=_fraction, default=None, metavar="F",
-                   help="smooth the scaling over a band across the midline, F times the largest plane distance "
-                   "wide (default: none, plain scaling as the report)")
-    p.add_argument("--variants", type=_count, default=None, metavar="N",
+    p.add_argument("--band", type=float, default=None, metavar="F",
+                   help="smooth the scaling over a band across the midline, F (in (0, 1]) times the largest plane "
+                   "distance wide (default: none, plain scaling as the report)")
+    p.add_argument("--variants", type=int, default=None, metavar="N",
                    help=f"generated variants averaged with each face into its main template (default "
                    f"{DEFAULT_VARIANTS}; --quick: 2; 0: the faces alone)")
     p.add_argument("--no-synthetic", action="store_true", help="leave out spmorph's generated face as a template")

@@ -112,10 +112,17 @@ def _oriented(plane: Plane) -> Plane:
     return Plane(-plane.normal, -plane.offset, residual=plane.residual, iterations=plane.iterations)
 
 
-def _template(name: str, faces: Sequence[TriMesh], correspondence: str) -> tuple[TriMesh, Plane, MirrorMap, str]:
-    """The symmetric template of faces in correspondence (the first one's labelling), its plane and mirror map."""
-    plane = _oriented(midsagittal_plane(faces[0]))
-    mirror = mirror_correspondence(faces[0], plane, method=correspondence)  # type: ignore[arg-type]
+def _template(name: str, faces: Sequence[TriMesh], correspondence: str,
+              given: tuple[Plane, MirrorMap] | None = None) -> tuple[TriMesh, Plane, MirrorMap, str]:
+    """The symmetric template of faces in correspondence (the first one's labelling), its plane and mirror map.
+
+    ``given``: the plane and mirror map of the first face when they are known (a symmetric resampling).
+    """
+    if given is not None:
+        plane, mirror = given
+    else:
+        plane = _oriented(midsagittal_plane(faces[0]))
+        mirror = mirror_correspondence(faces[0], plane, method=correspondence)  # type: ignore[arg-type]
     try:
         template = symmetric_template(list(faces), mirror, plane, connectivity="mirror")
         connectivity = "mirrored"
@@ -259,20 +266,23 @@ def symmetry_study(
         options.setdefault("mass", "mixed")
 
     # -- the templates ------------------------------------------------------------------------------
+    given: tuple[Plane, MirrorMap] | None = None
     if correspondence == "resample":
-        face, _ = symmetric_resample(face, _oriented(midsagittal_plane(face)))
+        plane = _oriented(midsagittal_plane(face))
+        face, mirror = symmetric_resample(face, plane)
+        given = (plane, mirror)  # the resampled vertices come in exact mirror pairs: keep that map
         face_name = f"{face_name}, resampled on a symmetric LSCM grid ({face.n_vertices} vertices)"
-        correspondence = "closest"  # the resampled vertices are symmetric in pairs: closest points find them
-    sources: list[tuple[str, tuple[TriMesh, ...]]] = []
-    bases = [(face_name, face)]
+    sources: list[tuple[str, tuple[TriMesh, ...], tuple[Plane, MirrorMap] | None]] = []
+    bases = [(face_name, face, given)]
     if synthetic:
         bases.append((f"synthetic_face({synthetic_resolution}, holes=True)",
-                      synthetic_face(synthetic_resolution, holes=True)))
-    for i, (name, base) in enumerate(bases):
+                      synthetic_face(synthetic_resolution, holes=True), None))
+    for i, (name, base, known) in enumerate(bases):
         if variants:
-            sources.append((f"{name} + {variants} variants", (base, *face_variants(base, variants, rng=seed))))
+            sources.append((f"{name} + {variants} variants", (base, *face_variants(base, variants, rng=seed)),
+                            known))
         if i == 0 or not variants:  # the generated face is exactly symmetric already: its family is the test
-            sources.append((name, (base,)))
+            sources.append((name, (base,), known))
     total = len(sources) + (1 if compare_operator else 0) + 1
     done = 0
 
@@ -283,8 +293,9 @@ def symmetry_study(
             progress(done, total, message)
 
     runs: list[TemplateRun] = []
-    for name, faces in sources:
-        template, plane, mirror, connectivity = _template(name, faces, correspondence)
+    for name, faces, known in sources:
+        template, plane, mirror, connectivity = _template(name, faces, "closest" if known else correspondence,
+                                                          known)
         runs.append(_analyse(name, len(faces), template, plane, mirror, connectivity, levels, k, operator, options,
                              side, band))
         tick(f"{name}: {template.n_vertices} vertices, {len(levels)} levels, index at {_pct(levels[-1])} "
