@@ -40,6 +40,7 @@ __all__ = [
     "MissingDependencyError",
     "SpmorphWarning",
     "NonManifoldWarning",
+    "NotAFaceScanWarning",
     "describe_indices",
     "check_choice",
     "check_positive",
@@ -211,6 +212,10 @@ class SpmorphWarning(UserWarning):
 
 class NonManifoldWarning(SpmorphWarning):
     """A cotangent-type operator was built on a mesh with non-manifold edges, where it is ill-defined."""
+
+
+class NotAFaceScanWarning(SpmorphWarning):
+    """A symmetry analysis ran on a mesh that is not an open face scan (closed, several components, genus > 0)."""
 
 
 def check_positive(option: str, value: object) -> float:

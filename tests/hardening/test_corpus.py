@@ -42,7 +42,7 @@ from expectations import (
 import spmorph
 from laplace_contract import assert_operator
 from spmorph.cli import main
-from spmorph.errors import FormatError, MeshError, NonManifoldWarning, SpmorphError
+from spmorph.errors import FormatError, MeshError, NonManifoldWarning, NotAFaceScanWarning, SpmorphError
 from spmorph.geometry import PointCloud, TriMesh, clean, validate
 from spmorph.geometry.validation import unreferenced_vertices
 from spmorph.operators import METHODS, operator_info, operators
@@ -346,8 +346,10 @@ def test_memory_limit_refuses_declared_counts(fmt: str, tmp_path: Path, monkeypa
 def _cli(argv: list[str]) -> tuple[int, str]:
     err, out = io.StringIO(), io.StringIO()
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out), warnings.catch_warnings():
-        # the cotangent operators warn on the cases with non-manifold edges (checked in test_operators)
+        # the cotangent operators warn on the cases with non-manifold edges (checked in test_operators), the
+        # symmetry command on closed meshes (checked in tests/studies/test_symmetry_study.py)
         warnings.simplefilter("ignore", NonManifoldWarning)
+        warnings.simplefilter("ignore", NotAFaceScanWarning)
         rc = main([str(a) for a in argv])
     return rc, err.getvalue()
 
@@ -424,6 +426,7 @@ def test_cli(name: str, command: str, tmp_path: Path) -> None:
     with pytest.raises(SpmorphError) as info, contextlib.redirect_stderr(io.StringIO()), \
             contextlib.redirect_stdout(io.StringIO()), warnings.catch_warnings():
         warnings.simplefilter("ignore", NonManifoldWarning)
+        warnings.simplefilter("ignore", NotAFaceScanWarning)
         main(["--debug", *map(str, argv)])
     assert type(info.value) is want.error, f"{type(info.value).__name__}: {info.value}"
 

@@ -9,7 +9,7 @@ import pytest
 
 import spmorph
 from spmorph.cli import main
-from spmorph.errors import SpmorphWarning
+from spmorph.errors import NotAFaceScanWarning
 from spmorph.geometry import Plane, controlled_asymmetry, shapes, synthetic_face
 from spmorph.studies import symmetry_claims as sc
 from spmorph.studies.claims import VERDICTS
@@ -70,7 +70,7 @@ def test_the_ledger_judges_every_claim_it_makes(study):
 
 
 def test_closed_meshes_get_a_warning_and_faces_do_not():
-    with pytest.warns(SpmorphWarning, match="open face scans.*closed"):
+    with pytest.warns(NotAFaceScanWarning, match="open face scans.*closed"):
         symmetry_study(shapes.random_sphere(300, rng=1), levels=(0, 10), k=4, variants=0, synthetic=False,
                        compare_operator=None)
     # a face raises nothing (pytest turns any warning into an error here)
@@ -165,7 +165,7 @@ def test_symmetry_command(tmp_path, capsys):
 def test_symmetry_command_warns_on_a_closed_mesh(tmp_path, capsys):
     sphere = tmp_path / "sphere.ply"
     spmorph.write(sphere, shapes.random_sphere(300, rng=1))
-    with pytest.warns(SpmorphWarning, match="sphere.ply: the symmetry analysis is meant for open face scans"):
+    with pytest.warns(NotAFaceScanWarning, match="sphere.ply: the symmetry analysis is meant for open face scans"):
         assert main(["symmetry", str(sphere), "-k", "4", "--out", str(tmp_path / "s.csv")]) == 0
     capsys.readouterr()
 

@@ -32,7 +32,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._typing import FloatArray, IntArray
-from ..errors import ArrayShapeError, OptionError, SpmorphWarning
+from ..errors import ArrayShapeError, NotAFaceScanWarning, OptionError
 from ..geometry import TriMesh
 from ..geometry.symmetry import MirrorMap, Plane, midsagittal_plane, mirror_correspondence
 from ..operators import laplacian
@@ -84,7 +84,7 @@ def face_scan_problem(mesh: TriMesh) -> str | None:
 
 
 def warn_unless_face_scan(mesh: TriMesh, name: str = "the mesh", *, stacklevel: int = 2) -> bool:
-    """Warn (:class:`~spmorph.errors.SpmorphWarning`) when ``mesh`` is not an open face scan; return whether it is.
+    """Warn (:class:`~spmorph.errors.NotAFaceScanWarning`) when ``mesh`` is not an open face scan; return whether it is.
 
     The symmetry measures need a bilateral surface with a boundary, such as
     a face; on a closed or non-disk mesh (a sphere, Spot the cow) they are
@@ -95,7 +95,7 @@ def warn_unless_face_scan(mesh: TriMesh, name: str = "the mesh", *, stacklevel: 
         return True
     warnings.warn(f"{name}: the symmetry analysis is meant for open face scans (one connected surface of genus 0 "
                   f"with a boundary); {problem}, so its scores and index may not mean what they mean on a face",
-                  SpmorphWarning, stacklevel=stacklevel + 1)
+                  NotAFaceScanWarning, stacklevel=stacklevel + 1)
     return False
 
 
@@ -455,7 +455,7 @@ def analyze_symmetry(
 
     Warns
     -----
-    SpmorphWarning
+    NotAFaceScanWarning
         When the mesh is closed, has several components or a genus above 0.
 
     Examples
