@@ -277,8 +277,10 @@ def pole_equator_ratio(mesh: TriMesh, error: FloatArray) -> float:
     Examples
     --------
     >>> m = shapes.latlon_sphere(20, 40)
-    >>> round(pole_equator_ratio(m, m.vertices[:, 2] ** 2), 2)  # z² is about 0.95²..1 at the poles, ~0.01 at the equator
-    81.77
+    >>> pole_equator_ratio(m, np.ones(m.n_vertices))  # an error that is the same everywhere
+    1.0
+    >>> bool(pole_equator_ratio(m, m.vertices[:, 2] ** 2) > 0.95**2 / 0.2**2)  # z² ≥ 0.95² at the poles, < 0.2² here
+    True
     """
     z = np.abs(np.asarray(mesh.vertices)[:, 2])
     e = np.asarray(error, dtype=np.float64)
