@@ -21,6 +21,8 @@ The global matrices share one CSR pattern per mesh and order, built once
 
 from __future__ import annotations
 
+from collections.abc import Iterator
+
 import numpy as np
 import scipy.sparse as sp
 
@@ -28,12 +30,12 @@ from ..._limits import check_allocation
 from ..._typing import FloatArray, IntArray
 from ...errors import DegenerateFaceError, MeshError
 from ..cotan import DEGENERATE_RTOL
-from .pattern import pattern
+from .pattern import Pattern, pattern
 from .reference import lagrange_element, triangle_rule
 from .space import LagrangeSpace, check_areas, degenerate_error
 
 __all__ = ["CURVED_RULE_EXTRA", "element_matrices", "element_matrices_and_folds", "folded_error", "assemble",
-           "fem_matrices", "quadrature_degree", "local_pairs"]
+           "assembled_matrices_and_folds", "fem_matrices", "quadrature_degree", "local_pairs"]
 
 #: Extra degree of the quadrature on curved elements beyond the ``2p`` that is exact on flat ones.
 CURVED_RULE_EXTRA = 0
@@ -105,8 +107,31 @@ def folded_error(space: LagrangeSpace, faces: IntArray) -> DegenerateFaceError:
 
 def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatArray, IntArray]:
     """As :func:`element_matrices`, with the faces that fold over returned instead of raised (their rows meaningless)."""
-    from threadpoolctl import threadpool_limits
+    m = space.mesh.n_faces
+    n = space.face_dofs.shape[1]
+    K = np.empty((m, n * n))
+    M = np.empty((m, n * n))
+    blocks, folded, expand = _element_blocks(space)
+    for lo, hi, k_pairs, m_pairs in blocks:
+        K[lo:hi] = np.take(k_pairs, expand, axis=1)  # (take with out= is several times slower)
+        M[lo:hi] = np.take(m_pairs, expand, axis=1)
+    return K, M, _faces(folded)
 
+
+def _faces(parts: list[IntArray]) -> IntArray:
+    return np.concatenate(parts) if parts else np.empty(0, dtype=np.int64)
+
+
+def _element_blocks(space: LagrangeSpace) -> tuple[Iterator[tuple[int, int, FloatArray, FloatArray]], list[IntArray],
+                                                    IntArray]:
+    """The element matrices block by block on the pairs ``a <= b``, the list the folded faces go into, the expansion.
+
+    The blocks are ``(lo, hi, K, M)`` with ``K`` and ``M`` of shape
+    ``(hi − lo, n(n+1)/2)`` (reused between blocks: consume each before the
+    next); the folded faces of each block are appended to the list as it is
+    computed; the expansion is the ``(n²,)`` index of each local pair
+    ``(a, b)`` among the pairs ``a <= b`` (see :func:`_products`).
+    """
     mesh = space.mesh
     n_loc = space.face_dofs.shape[1]
     # the element matrices, the pattern's positions and the assembled data: about four (m, n²) arrays
@@ -116,15 +141,26 @@ def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatA
     constant = space.geometry_order == 1
     rule = triangle_rule(quadrature_degree(space))
     stiff, mass, expand = _products(space.order, rule.points, rule.weights, constant)
+    folded: list[IntArray] = []
     points = rule.points[:1] if constant else rule.points
+    return _blocks(space, stiff, mass, points, folded), folded, expand
+
+
+def _blocks(space: LagrangeSpace, stiff: FloatArray, mass: FloatArray, points: FloatArray,
+            folded: list[IntArray]) -> Iterator[tuple[int, int, FloatArray, FloatArray]]:
+    from threadpoolctl import threadpool_limits
+
+    mesh = space.mesh
+    constant = space.geometry_order == 1
     q = points.shape[0]
     dg = np.ascontiguousarray(lagrange_element(space.geometry_order).gradients(points).transpose(2, 1, 0))  # (2, n_g, Q)
     m = mesh.n_faces
-    K = np.empty((m, expand.size))
-    M = np.empty((m, expand.size))
     coords = np.ascontiguousarray(space.geometry_positions.T)  # (3, N_g)
     normals = np.ascontiguousarray(np.asarray(mesh.face_normals).T)
-    folded: list[IntArray] = []
+    size = min(m, BLOCK)
+    k_out = np.empty((size, stiff.shape[1]))
+    m_out = np.empty((size, mass.shape[1]))
+    factors_out = np.empty((size, 3 * q))
     # the products are small and memory-bound: BLAS threads only contend (as in spmorph.eigs)
     with threadpool_limits(1, user_api="blas"):
         for lo in range(0, m, BLOCK):
@@ -147,16 +183,39 @@ def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatA
                 if fold.size:
                     folded.append(lo + fold)
             inv = 1.0 / root
-            factors = np.empty((hi - lo, 3 * q))  # G⁻¹ √det G = adj(G) / √det G
+            factors = factors_out[: hi - lo]  # G⁻¹ √det G = adj(G) / √det G
             np.multiply(g22, inv, out=factors[:, :q])
             np.multiply(g12, -inv, out=factors[:, q:2 * q])
             np.multiply(g11, inv, out=factors[:, 2 * q:])
             if not (np.isfinite(factors).all() and np.isfinite(root).all()):
                 raise MeshError("the element matrices are not finite: the mesh or the projected geometry has "
                                 f"non-finite coordinates near faces {lo}..{hi - 1}")
-            K[lo:hi] = np.take(factors @ stiff, expand, axis=1)  # (take with out= is several times slower)
-            M[lo:hi] = np.take(root @ mass, expand, axis=1)
-    return K, M, np.concatenate(folded) if folded else np.empty(0, dtype=np.int64)
+            yield lo, hi, np.matmul(factors, stiff, out=k_out[: hi - lo]), np.matmul(root, mass, out=m_out[: hi - lo])
+
+
+def assembled_matrices_and_folds(space: LagrangeSpace) -> tuple[sp.csr_array, sp.csr_array, IntArray]:
+    """The stiffness and mass of ``space`` and the faces that fold over (where they do, the matrices are meaningless).
+
+    Each block of element matrices is expanded to all ``n²`` local pairs
+    while it is in cache and scatter-added into the data of the shared CSR
+    pattern at once, face by face: the same sums, in the same order, as
+    :func:`assemble` of :func:`element_matrices_and_folds`, without the
+    ``(m, n²)`` arrays.
+    """
+    p = pattern(space)
+    n = space.face_dofs.shape[1]
+    blocks, folded, expand = _element_blocks(space)
+    size = min(space.mesh.n_faces, BLOCK)
+    # the flat index of each face's pairs in a block's (b, n(n+1)/2) array
+    gather = (np.arange(size, dtype=np.int64)[:, None] * (n * (n + 1) // 2) + expand).ravel()
+    expanded = np.empty(size * n * n)
+    K, M = np.zeros(p.indices.size), np.zeros(p.indices.size)
+    for lo, hi, k_pairs, m_pairs in blocks:
+        at = p.positions[lo:hi].ravel()
+        used, out = gather[: at.size], expanded[: at.size]
+        np.add.at(K, at, np.take(k_pairs.ravel(), used, out=out))
+        np.add.at(M, at, np.take(m_pairs.ravel(), used, out=out))
+    return _csr(p, K), _csr(p, M), _faces(folded)
 
 
 def assemble(space: LagrangeSpace, local: FloatArray) -> sp.csr_array:
@@ -167,7 +226,10 @@ def assemble(space: LagrangeSpace, local: FloatArray) -> sp.csr_array:
     that each face's entries land close together.
     """
     p = pattern(space)
-    data = np.bincount(p.positions.ravel(), weights=local.ravel(), minlength=p.indices.size)
+    return _csr(p, np.bincount(p.positions.ravel(), weights=local.ravel(), minlength=p.indices.size))
+
+
+def _csr(p: Pattern, data: FloatArray) -> sp.csr_array:
     n = p.indptr.size - 1
     A = sp.csr_array((data, p.indices, p.indptr), shape=(n, n))
     A.has_sorted_indices = True
@@ -177,8 +239,10 @@ def assemble(space: LagrangeSpace, local: FloatArray) -> sp.csr_array:
 
 def fem_matrices(space: LagrangeSpace) -> tuple[sp.csr_array, sp.csr_array]:
     """The stiffness and mass matrices of ``space``."""
-    K, M = element_matrices(space)
-    return assemble(space, K), assemble(space, M)
+    K, M, folded = assembled_matrices_and_folds(space)
+    if folded.size:
+        raise folded_error(space, folded)
+    return K, M
 
 
 
@@ -200,14 +264,14 @@ def fem_matrices_flattening_folds(space: LagrangeSpace) -> tuple[sp.csr_array, s
     """
     from .space import lagrange_space
 
-    K, M, folded = element_matrices_and_folds(space)
+    K, M, folded = assembled_matrices_and_folds(space)
     flat = space.flat_faces
     for _ in range(FLATTENING_ROUNDS):
         if not folded.size:
             break
         flat = np.union1d(flat, folded)
         space = lagrange_space(space.mesh, space.order, geometry=space.geometry, flat_faces=flat)
-        K, M, folded = element_matrices_and_folds(space)
+        K, M, folded = assembled_matrices_and_folds(space)
     if folded.size:
         raise folded_error(space, folded)
-    return assemble(space, K), assemble(space, M), space
+    return K, M, space
