@@ -372,6 +372,11 @@ def check_areas(mesh: TriMesh) -> None:
         raise degenerate_error(mesh, bad, "have zero area", curved=False)
 
 
+def _read_only(a: FloatArray) -> FloatArray:
+    a.flags.writeable = False
+    return a
+
+
 def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
                    project: Projection | None = None, map_degree: int | None = None,
                    flat_faces: IntArray | None = None) -> LagrangeSpace:
@@ -424,6 +429,9 @@ def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
     geometry_nodes = face_dofs if g == order else per_mesh(mesh, ("numbering", g), lambda: node_numbering(mesh, g))[0]
     flat = np.empty(0, dtype=np.int64) if flat_faces is None else np.asarray(flat_faces, dtype=np.int64)
     check_areas(mesh)  # first: the curved geometry's normals are undefined on zero-area faces
-    positions = node_positions(mesh, g, geometry, project, flat_faces=flat)
+    if project is None and not flat.size:  # the mesh alone decides them: kept with the mesh, read-only
+        positions = per_mesh(mesh, ("nodes", g, geometry), lambda: _read_only(node_positions(mesh, g, geometry)))
+    else:
+        positions = node_positions(mesh, g, geometry, project, flat_faces=flat)
     return LagrangeSpace(mesh, order, geometry, g, face_dofs, n, geometry_nodes, positions, project is not None and g > 1,
                          flat)
