@@ -6,7 +6,9 @@ Targets (issue: higher-order FEM):
   first 49 non-zero eigenvalues at least as accurate as P1 (cotan +
   barycentric mass) on the 163,842-vertex icosphere, in at most half its time
   (assembly + eigs, same run);
-* assembly of P2 on the 163,842-vertex icosphere within 3x the P1 assembly.
+* assembly of P2 on the 163,842-vertex icosphere within 3x the P1 assembly
+  (printed after the assembly table: P2 with the default geometry against
+  P1 through the same finite-element code and against the cotangent code).
 
 Each case runs in a fresh process; times are the best of ``--repeat``, as
 wall-clock seconds and as CPU seconds of the process (the latter less
@@ -141,8 +143,21 @@ def main() -> None:
         for name, r in results.items():
             print(f"| {name} | {r['seconds']:.3f} | {r['seconds'] / first['seconds']:.2f} | {r['cpu']:.3f} | "
                   f"{r['cpu'] / first['cpu']:.2f} | {r['peak_mb']:.0f} | {r['note']} |")
+        if group is ASSEMBLY:
+            _target_ratios(results)
         sys.stdout.flush()
     print(f"\n# load after: {os.getloadavg()}")
+
+
+def _target_ratios(results: dict) -> None:
+    """The assembly target: P2 with the default geometry (curved; the PN estimate without a projection) within 3x P1."""
+    for tag in ("mesh built", "new mesh"):
+        p2 = results.get(f"P2 curved (PN estimate), {tag}")
+        for p1_name in (f"P1 fem order=1, {tag}", f"P1 cotan + FEM mass, {tag}"):
+            p1 = results.get(p1_name)
+            if p2 and p1:
+                print(f"target (within 3x): P2 default / {p1_name}: {p2['seconds'] / p1['seconds']:.2f}x wall, "
+                      f"{p2['cpu'] / p1['cpu']:.2f}x CPU")
 
 
 if __name__ == "__main__":

@@ -17,9 +17,13 @@ __all__ = ["LaplaceOperator", "DiscreteLaplacian"]
 
 
 def _csr(name: str, A: sp.sparray | sp.spmatrix, n: int | None = None) -> sp.csr_array:
+    # a CSR input already known to be canonical (as the assemblies mark theirs) skips another pass over its indices
+    canonical = isinstance(A, sp.csr_array | sp.csr_matrix) and A.dtype == np.float64 and A.has_canonical_format
     A = sp.csr_array(A, dtype=np.float64)
     if A.shape[0] != A.shape[1] or (n is not None and A.shape[0] != n):
         raise ArrayShapeError(f"{name} must be square ({n} x {n}); got {A.shape}")
+    if canonical:  # the same index arrays
+        A.has_canonical_format = True
     A.sum_duplicates()
     A.sort_indices()
     return A

@@ -30,12 +30,12 @@ from ..._limits import check_allocation
 from ..._typing import FloatArray, IntArray
 from ...errors import DegenerateFaceError, MeshError
 from ..cotan import DEGENERATE_RTOL
-from .pattern import Pattern, pattern
+from .pattern import Pattern, build_pattern, pattern
 from .reference import lagrange_element, triangle_rule
-from .space import LagrangeSpace, check_areas, degenerate_error
+from .space import LagrangeSpace, check_areas, degenerate_error, per_mesh
 
 __all__ = ["CURVED_RULE_EXTRA", "element_matrices", "element_matrices_and_folds", "folded_error", "assemble",
-           "assembled_matrices_and_folds", "fem_matrices", "quadrature_degree", "local_pairs"]
+           "assembled_matrices_and_folds", "fem_matrices", "quadrature_degree", "local_pairs", "block_order"]
 
 #: Extra degree of the quadrature on curved elements beyond the ``2p`` that is exact on flat ones.
 CURVED_RULE_EXTRA = 0
@@ -54,22 +54,34 @@ def local_pairs(n: int) -> tuple[IntArray, IntArray]:
     return a, b
 
 
-def _products(p: int, points: FloatArray, weights: FloatArray, constant: bool) -> tuple[FloatArray, FloatArray, IntArray]:
+def block_order(n: int) -> IntArray:
+    """The local pair ``a·n + b`` of each column of the element-matrix blocks: ``(a, a)``, then ``a < b``, then ``b > a``.
+
+    The products of :func:`_products` give the first ``n(n+1)/2`` columns;
+    the last ``n(n−1)/2`` repeat the strictly upper ones for the lower
+    triangle (so both triangles of an element matrix take one value:
+    exactly symmetric).
+    """
+    d = np.arange(n, dtype=np.int64)
+    a, b = np.triu_indices(n, 1)
+    return np.concatenate([d * (n + 1), a * n + b, b * n + a])
+
+
+def _products(p: int, points: FloatArray, weights: FloatArray, constant: bool) -> tuple[FloatArray, FloatArray]:
     """Basis products at the quadrature points, weights folded in, on the pairs ``a <= b``.
 
-    Returns ``(3Q, P)`` for the stiffness, ``(Q, P)`` for the mass and the
-    ``(n²,)`` index of each pair ``(a, b)`` among the ``P = n(n+1)/2``
-    (so both triangles of an element matrix take one value: exactly
-    symmetric).  The stiffness rows come in three blocks of ``Q``, for the
-    entries ``11``, ``12`` (both off-diagonal ones) and ``22`` of ``G⁻¹``.
-    For flat elements (``constant``) the geometric factors do not vary, so
-    the products are summed over the points first (``Q = 1``).
+    Returns ``(3Q, P)`` for the stiffness and ``(Q, P)`` for the mass, on
+    the ``P = n(n+1)/2`` pairs in the order of :func:`block_order`.  The
+    stiffness rows come in three blocks of ``Q``, for the entries ``11``,
+    ``12`` (both off-diagonal ones) and ``22`` of ``G⁻¹``.  For flat
+    elements (``constant``) the geometric factors do not vary, so the
+    products are summed over the points first (``Q = 1``).
     """
     element = lagrange_element(p)
     n = element.size
     N = element.values(points)  # (Q, n)
     D = element.gradients(points)  # (Q, n, 2)
-    ra, rb = np.triu_indices(n)
+    ra, rb = np.divmod(block_order(n)[: n * (n + 1) // 2], n)
     w = weights[:, None]
     b11 = w * D[:, ra, 0] * D[:, rb, 0]
     b12 = w * (D[:, ra, 0] * D[:, rb, 1] + D[:, ra, 1] * D[:, rb, 0])
@@ -77,9 +89,7 @@ def _products(p: int, points: FloatArray, weights: FloatArray, constant: bool) -
     bm = w * N[:, ra] * N[:, rb]
     if constant:
         b11, b12, b22, bm = (x.sum(axis=0, keepdims=True) for x in (b11, b12, b22, bm))
-    index = np.empty((n, n), dtype=np.int64)
-    index[ra, rb] = index[rb, ra] = np.arange(ra.size)
-    return np.ascontiguousarray(np.concatenate([b11, b12, b22])), np.ascontiguousarray(bm), index.ravel()
+    return np.ascontiguousarray(np.concatenate([b11, b12, b22])), np.ascontiguousarray(bm)
 
 
 def element_matrices(space: LagrangeSpace) -> tuple[FloatArray, FloatArray]:
@@ -111,10 +121,11 @@ def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatA
     n = space.face_dofs.shape[1]
     K = np.empty((m, n * n))
     M = np.empty((m, n * n))
-    blocks, folded, expand = _element_blocks(space)
-    for lo, hi, k_pairs, m_pairs in blocks:
-        K[lo:hi] = np.take(k_pairs, expand, axis=1)  # (take with out= is several times slower)
-        M[lo:hi] = np.take(m_pairs, expand, axis=1)
+    expand = np.argsort(block_order(n))  # the block column of each pair a·n + b
+    blocks, folded = _element_blocks(space)
+    for lo, hi, k_block, m_block in blocks:
+        K[lo:hi] = np.take(k_block, expand, axis=1)
+        M[lo:hi] = np.take(m_block, expand, axis=1)
     return K, M, _faces(folded)
 
 
@@ -122,15 +133,13 @@ def _faces(parts: list[IntArray]) -> IntArray:
     return np.concatenate(parts) if parts else np.empty(0, dtype=np.int64)
 
 
-def _element_blocks(space: LagrangeSpace) -> tuple[Iterator[tuple[int, int, FloatArray, FloatArray]], list[IntArray],
-                                                    IntArray]:
-    """The element matrices block by block on the pairs ``a <= b``, the list the folded faces go into, the expansion.
+def _element_blocks(space: LagrangeSpace) -> tuple[Iterator[tuple[int, int, FloatArray, FloatArray]], list[IntArray]]:
+    """The element matrices block by block, and the list the folded faces go into.
 
     The blocks are ``(lo, hi, K, M)`` with ``K`` and ``M`` of shape
-    ``(hi − lo, n(n+1)/2)`` (reused between blocks: consume each before the
-    next); the folded faces of each block are appended to the list as it is
-    computed; the expansion is the ``(n²,)`` index of each local pair
-    ``(a, b)`` among the pairs ``a <= b`` (see :func:`_products`).
+    ``(hi − lo, n²)``, their columns in the order of :func:`block_order`
+    (buffers reused between blocks: consume each before the next); the
+    folded faces of each block are appended to the list as it is computed.
     """
     mesh = space.mesh
     n_loc = space.face_dofs.shape[1]
@@ -138,28 +147,28 @@ def _element_blocks(space: LagrangeSpace) -> tuple[Iterator[tuple[int, int, Floa
     check_allocation(f"the P{space.order} element matrices of {mesh.n_faces} faces", 4.0 * mesh.n_faces * n_loc**2 * 8,
                      hint="use a lower order or a coarser mesh")
     check_areas(mesh)
-    constant = space.geometry_order == 1
-    rule = triangle_rule(quadrature_degree(space))
-    stiff, mass, expand = _products(space.order, rule.points, rule.weights, constant)
     folded: list[IntArray] = []
-    points = rule.points[:1] if constant else rule.points
-    return _blocks(space, stiff, mass, points, folded), folded, expand
+    return _blocks(space, folded), folded
 
 
-def _blocks(space: LagrangeSpace, stiff: FloatArray, mass: FloatArray, points: FloatArray,
-            folded: list[IntArray]) -> Iterator[tuple[int, int, FloatArray, FloatArray]]:
+def _blocks(space: LagrangeSpace, folded: list[IntArray]) -> Iterator[tuple[int, int, FloatArray, FloatArray]]:
     from threadpoolctl import threadpool_limits
 
     mesh = space.mesh
     constant = space.geometry_order == 1
+    rule = triangle_rule(quadrature_degree(space))
+    stiff, mass = _products(space.order, rule.points, rule.weights, constant)
+    points = rule.points[:1] if constant else rule.points
     q = points.shape[0]
     dg = np.ascontiguousarray(lagrange_element(space.geometry_order).gradients(points).transpose(2, 1, 0))  # (2, n_g, Q)
     m = mesh.n_faces
+    n = space.face_dofs.shape[1]
+    pairs = stiff.shape[1]
     coords = np.ascontiguousarray(space.geometry_positions.T)  # (3, N_g)
     normals = np.ascontiguousarray(np.asarray(mesh.face_normals).T)
     size = min(m, BLOCK)
-    k_out = np.empty((size, stiff.shape[1]))
-    m_out = np.empty((size, mass.shape[1]))
+    k_out = np.empty((size, n * n))
+    m_out = np.empty((size, n * n))
     factors_out = np.empty((size, 3 * q))
     # the products are small and memory-bound: BLAS threads only contend (as in spmorph.eigs)
     with threadpool_limits(1, user_api="blas"):
@@ -190,31 +199,38 @@ def _blocks(space: LagrangeSpace, stiff: FloatArray, mass: FloatArray, points: F
             if not (np.isfinite(factors).all() and np.isfinite(root).all()):
                 raise MeshError("the element matrices are not finite: the mesh or the projected geometry has "
                                 f"non-finite coordinates near faces {lo}..{hi - 1}")
-            yield lo, hi, np.matmul(factors, stiff, out=k_out[: hi - lo]), np.matmul(root, mass, out=m_out[: hi - lo])
+            Kb, Mb = k_out[: hi - lo], m_out[: hi - lo]
+            np.matmul(factors, stiff, out=Kb[:, :pairs])
+            np.matmul(root, mass, out=Mb[:, :pairs])
+            Kb[:, pairs:] = Kb[:, n:pairs]  # the lower triangle: the same values as the upper
+            Mb[:, pairs:] = Mb[:, n:pairs]
+            yield lo, hi, Kb, Mb
+
+
+def _scatter_positions(space: LagrangeSpace) -> Pattern:
+    """The CSR pattern with each face's positions in the order of :func:`block_order`, kept while the mesh lives."""
+    def build() -> Pattern:
+        p = build_pattern(space)
+        return Pattern(p.indptr, p.indices, np.ascontiguousarray(p.positions[:, block_order(space.face_dofs.shape[1])]))
+
+    return per_mesh(space.mesh, ("pattern in block order", space.order), build)
 
 
 def assembled_matrices_and_folds(space: LagrangeSpace) -> tuple[sp.csr_array, sp.csr_array, IntArray]:
     """The stiffness and mass of ``space`` and the faces that fold over (where they do, the matrices are meaningless).
 
-    Each block of element matrices is expanded to all ``n²`` local pairs
-    while it is in cache and scatter-added into the data of the shared CSR
-    pattern at once, face by face: the same sums, in the same order, as
-    :func:`assemble` of :func:`element_matrices_and_folds`, without the
-    ``(m, n²)`` arrays.
+    Each block of element matrices is scatter-added into the data of the
+    shared CSR pattern while it is in cache, face by face: the same sums,
+    in the same order, as :func:`assemble` of :func:`element_matrices_and_folds`,
+    without the ``(m, n²)`` arrays.
     """
-    p = pattern(space)
-    n = space.face_dofs.shape[1]
-    blocks, folded, expand = _element_blocks(space)
-    size = min(space.mesh.n_faces, BLOCK)
-    # the flat index of each face's pairs in a block's (b, n(n+1)/2) array
-    gather = (np.arange(size, dtype=np.int64)[:, None] * (n * (n + 1) // 2) + expand).ravel()
-    expanded = np.empty(size * n * n)
+    p = _scatter_positions(space)
+    blocks, folded = _element_blocks(space)
     K, M = np.zeros(p.indices.size), np.zeros(p.indices.size)
-    for lo, hi, k_pairs, m_pairs in blocks:
+    for lo, hi, k_block, m_block in blocks:
         at = p.positions[lo:hi].ravel()
-        used, out = gather[: at.size], expanded[: at.size]
-        np.add.at(K, at, np.take(k_pairs.ravel(), used, out=out))
-        np.add.at(M, at, np.take(m_pairs.ravel(), used, out=out))
+        np.add.at(K, at, k_block.ravel())
+        np.add.at(M, at, m_block.ravel())
     return _csr(p, K), _csr(p, M), _faces(folded)
 
 

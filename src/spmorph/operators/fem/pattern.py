@@ -29,7 +29,7 @@ from ..._typing import IntArray
 from ...geometry.topology import _sort_with_order, laplacian_pattern
 from .space import LagrangeSpace, per_mesh
 
-__all__ = ["Pattern", "pattern", "sorted_pattern", "structured_pattern"]
+__all__ = ["Pattern", "pattern", "build_pattern", "sorted_pattern", "structured_pattern"]
 
 
 @dataclass(frozen=True)
@@ -44,7 +44,12 @@ class Pattern:
 
 def pattern(space: LagrangeSpace) -> Pattern:
     """The pattern of ``space``'s order on its mesh, built once per mesh and kept while the mesh lives."""
-    return per_mesh(space.mesh, ("pattern", space.order), lambda: structured_pattern(space) or sorted_pattern(space))
+    return per_mesh(space.mesh, ("pattern", space.order), lambda: build_pattern(space))
+
+
+def build_pattern(space: LagrangeSpace) -> Pattern:
+    """The pattern of ``space``'s order on its mesh, built afresh: from the mesh's structure, or by a sort."""
+    return structured_pattern(space) or sorted_pattern(space)
 
 
 def sorted_pattern(space: LagrangeSpace) -> Pattern:
