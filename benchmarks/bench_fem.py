@@ -37,7 +37,7 @@ def _error(spec) -> str:
 
     exact = spmorph.shapes.sphere_spectrum(50)[1:]
     rel = np.abs(spec.eigenvalues[1:] - exact) / exact
-    return f"max rel error {rel.max():.2e} ({spec.n} dofs, {spec.solver['factorization']})"
+    return f"max rel error {rel.max():.2e} ({spec.n} dofs, {spec.solver.factorization})"
 
 
 def _solve(level: int, method: str, options: dict):

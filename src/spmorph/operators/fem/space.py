@@ -49,6 +49,8 @@ Projection = Callable[[FloatArray], FloatArray]
 #: The quadric fit of :func:`fitted_normals` is not trusted where the determinant of its scaled normal matrix is
 #: below this fraction of ``(trace/5)⁵`` (which it reaches for a well-spread neighbourhood).
 FIT_DETERMINANT = 1e-6
+#: Vertices per block of the quadric fit's sums.
+FIT_ROWS = 4096
 
 
 _PER_MESH: weakref.WeakKeyDictionary[TriMesh, dict[object, Any]] = weakref.WeakKeyDictionary()
@@ -110,21 +112,28 @@ def fitted_normals(mesh: TriMesh) -> FloatArray:
     x, y, z = (np.einsum("ed,ed->e", d, t[rows]) for t in (t1, t2, n0))
     phi = (x * x, x * y, y * y, x, y)
     upper = np.triu_indices(5)
-    terms = np.empty((21, x.size))
-    for row, (r, c) in enumerate(zip(*upper, strict=True)):
-        np.multiply(phi[r], phi[c], out=terms[row])
-    for r in range(5):
-        np.multiply(phi[r], z, out=terms[15 + r])
-    np.hypot(x, y, out=terms[20])
-    # sums over each vertex's row of the pattern (contiguous; every row has its diagonal, so none is empty)
-    sums = np.add.reduceat(terms, pattern.indptr[:-1], axis=1).T
+    # sums over each vertex's row of the pattern (contiguous; every row has its diagonal, so none is empty), a few
+    # thousand rows at a time so that the 21 products stay in cache
+    sums = np.empty((n, 21))
+    indptr = pattern.indptr
+    for lo in range(0, n, FIT_ROWS):
+        hi = min(n, lo + FIT_ROWS)
+        part = slice(indptr[lo], indptr[hi])
+        terms = np.empty((21, part.stop - part.start))
+        for row, (r, c) in enumerate(zip(*upper, strict=True)):
+            np.multiply(phi[r][part], phi[c][part], out=terms[row])
+        for r in range(5):
+            np.multiply(phi[r][part], z[part], out=terms[15 + r])
+        np.hypot(x[part], y[part], out=terms[20])
+        sums[lo:hi] = np.add.reduceat(terms, indptr[lo:hi] - part.start, axis=1).T
     # in units of each vertex's mean neighbour distance s: monomial r scales as s^p_r, the slopes do not change
     s_v = np.maximum(sums[:, -1] / np.maximum(count - 1, 1), np.finfo(float).tiny)
     power = np.array([2, 2, 2, 1, 1])
+    scale = s_v[:, None] ** np.arange(5)  # s^k for the degrees k = 0..4 that occur
     A = np.empty((n, 5, 5))
-    A[:, upper[0], upper[1]] = sums[:, :15] / s_v[:, None] ** (power[upper[0]] + power[upper[1]])
+    A[:, upper[0], upper[1]] = sums[:, :15] / scale[:, power[upper[0]] + power[upper[1]]]
     A[:, upper[1], upper[0]] = A[:, upper[0], upper[1]]
-    b = sums[:, 15:20] / s_v[:, None] ** (power + 1)
+    b = sums[:, 15:20] / scale[:, power + 1]
     out = n0.copy()
     use = np.flatnonzero(count - 1 >= 5)
     trace = np.einsum("vii->v", A[use])
