@@ -176,4 +176,4 @@ def structured_pattern(space: LagrangeSpace) -> Pattern | None:
     if repeated.any():
         return None
     # face-major for the assembly: each face's entries together
-    return Pattern(indptr, sorted_indices, np.ascontiguousarray(moved[positions.transpose(2, 0, 1)]).reshape(m, n * n))
+    return Pattern(indptr, sorted_indices, moved[positions.transpose(2, 0, 1)].reshape(m, n * n))
