@@ -55,12 +55,13 @@ def local_pairs(n: int) -> tuple[IntArray, IntArray]:
 
 
 def block_order(n: int) -> IntArray:
-    """The local pair ``a·n + b`` of each column of the element-matrix blocks: ``(a, a)``, then ``a < b``, then ``b > a``.
+    """The local pair ``a·n + b`` of each column of the element-matrix blocks.
 
-    The products of :func:`_products` give the first ``n(n+1)/2`` columns;
-    the last ``n(n−1)/2`` repeat the strictly upper ones for the lower
-    triangle (so both triangles of an element matrix take one value:
-    exactly symmetric).
+    First the diagonal pairs ``(a, a)``, then the pairs ``(a, b)`` with
+    ``a < b`` row by row, then the same pairs transposed, ``(b, a)``.  The
+    products of :func:`_products` give the first ``n(n+1)/2`` columns; the
+    last ``n(n−1)/2`` are copies of the strictly upper ones (so both
+    triangles of an element matrix take one value: exactly symmetric).
     """
     d = np.arange(n, dtype=np.int64)
     a, b = np.triu_indices(n, 1)
