@@ -18,6 +18,7 @@ import pytest
 
 from spmorph import shapes
 from spmorph.cli import build_parser
+from spmorph.cli._common import ProgressBar
 from spmorph.cli.study import STUDIES, write_study
 from spmorph.studies import (
     BarFigure,
@@ -124,9 +125,13 @@ def test_a_representative_subset_is_drawn(quick_results: dict[str, StudyResult],
                 assert png.format == "PNG" and min(png.size) > 100
 
 
-def test_a_written_study_shows_every_png_in_report_html(quick_results: dict[str, StudyResult], tmp_path: Path) -> None:
+def test_a_written_study_shows_every_png_in_report_html(quick_results: dict[str, StudyResult], tmp_path: Path,
+                                                       capsys: pytest.CaptureFixture[str]) -> None:
     result = quick_results["symmetry"]
-    write_study(result, tmp_path)
+    write_study(result, tmp_path, ProgressBar("figures"))
+    n = len(result.figures)
+    lines = capsys.readouterr().err.splitlines()  # the figures' progress: always the first and the last
+    assert lines[0].startswith(f"figures [1/{n} ") and lines[-1].startswith(f"figures [{n}/{n} ")
     page = (tmp_path / "report.html").read_text(encoding="utf-8")
     pngs = sorted(p.name for p in tmp_path.glob("*.png"))
     assert len(pngs) == sum(not isinstance(s, ViewerSpec) for s in result.figures)
