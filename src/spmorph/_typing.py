@@ -3,12 +3,12 @@
 from __future__ import annotations
 
 from collections.abc import Callable  # noqa: F401  (used in a string alias)
-from typing import Literal, TypeAlias
+from typing import Literal, TypeAlias, get_args
 
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Vertices", "Faces", "FloatArray", "IntArray", "RngLike", "DegeneratePolicy", "ProgressCallback"]
+__all__ = ["Vertices", "Faces", "FloatArray", "IntArray", "RngLike", "DegeneratePolicy", "DEGENERATE_POLICIES", "ProgressCallback"]
 
 Vertices: TypeAlias = npt.NDArray[np.float64]
 """(n, 3) float64 vertex positions."""
@@ -18,6 +18,8 @@ FloatArray: TypeAlias = npt.NDArray[np.float64]
 IntArray: TypeAlias = npt.NDArray[np.int64]
 RngLike: TypeAlias = "int | np.random.Generator | None"
 DegeneratePolicy: TypeAlias = Literal["raise", "clamp", "mollify"]
+#: The values of :data:`DegeneratePolicy`, for run-time checks.
+DEGENERATE_POLICIES: tuple[str, ...] = get_args(DegeneratePolicy)
 
 ProgressCallback: TypeAlias = "Callable[[int, int, str], None]"
 """``progress(done, total, message)``: how long work reports how far it has got (the CLI prints it)."""

@@ -23,7 +23,9 @@ def test_radius_pairs_equal_brute_force(d):
 def test_radius_is_strict_and_inputs_checked():
     X = np.array([[0.0, 0.0], [1.0, 0.0]])
     assert radius_pairs(X, 1.0)[0].size == 0 and radius_pairs(X, 1.0 + 1e-12)[0].size == 1
-    with pytest.raises(errors.OptionError, match="positive"):
+    with pytest.raises(errors.OptionError, match="radius must be a finite number > 0"):
         radius_pairs(X, 0.0)
-    with pytest.raises(errors.ArrayShapeError, match="non-finite"):
+    with pytest.raises(errors.NonFiniteVertexError, match="NaN or infinite"):
         radius_pairs(np.array([[0.0, np.nan]]), 1.0)
+    with pytest.raises(errors.ArrayShapeError, match="non-empty"):
+        radius_pairs(np.zeros((0, 2)), 1.0)

@@ -22,6 +22,7 @@ import spmorph
 from spmorph import errors, shapes
 from spmorph.geometry import PointCloud, TriMesh, random_edge_flips
 from spmorph.geometry.intrinsic import DELAUNAY_TOL, intrinsic_delaunay
+from spmorph.geometry.topology import repeats_vertex
 from spmorph.operators import MASS_KINDS, METHODS, laplacian
 
 
@@ -53,7 +54,7 @@ def spiky():
 
 
 def _repeats(F):
-    return int(((F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 2] == F[:, 0])).sum())
+    return int(repeats_vertex(F).sum())
 
 
 # -- the intrinsic triangulation -------------------------------------------------

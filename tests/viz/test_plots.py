@@ -130,7 +130,7 @@ def test_spectrum_plot_png_has_the_asked_size(spectra, exact, tmp_path):
         ({"spectra": [0.0, 0.0], "normalize": "first"}, errors.OptionError, "no non-zero eigenvalue"),
         ({"spectra": [0.0, 1.0], "normalize": "log"}, errors.OptionError, "unknown normalize 'log'.*'first'"),
         ({"spectra": [0.0, 1.0], "exact": [[1.0]]}, errors.ArrayShapeError, "exact must be 1-D"),
-        ({"spectra": [0.0, 1.0], "dpi": 0}, errors.OptionError, "dpi must be a positive number"),
+        ({"spectra": [0.0, 1.0], "dpi": 0}, errors.OptionError, "dpi must be a finite number > 0"),
         ({"spectra": [0.0, 1.0], "figsize": (4,)}, errors.OptionError, "figsize must be"),
         ({"spectra": [0.0, 1.0], "figsize": (4, -1)}, errors.OptionError, "figsize height"),
     ],
@@ -226,7 +226,7 @@ def test_error_plot_fractional_and_negative_slope_labels():
         ((-H, H), {}, errors.OptionError, "parameter must be positive on log axes"),
         ((H, [1, 2, np.inf, 3]), {}, errors.OptionError, "errors has NaN or infinite values at 1 \\(2\\)"),
         ((H, [H, H]), {"labels": ["one"]}, errors.ArrayShapeError, "labels has 1 entries for 2"),
-        ((H, H), {"reference_slopes": (1, "x")}, errors.OptionError, "reference_slopes must be finite"),
+        ((H, H), {"reference_slopes": (1, "x")}, errors.OptionError, "reference_slopes must be a finite number"),
         ((H, H), {"reference_labels": ["a"]}, errors.ArrayShapeError, "reference_labels has 1 entries for 2"),
     ],
 )

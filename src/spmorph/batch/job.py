@@ -30,7 +30,7 @@ import numpy as np
 from .._files import atomic_folder, atomic_output
 from ..applications.symmetry import analyze_symmetry
 from ..descriptors import heat_kernel_signature, shape_dna
-from ..errors import FormatError, OptionError, check_choice
+from ..errors import FormatError, OptionError, check_choice, check_integer
 from ..geometry import PointCloud, summarize
 from ..io import POINT_SET_FORMATS, read, read_point_cloud
 from ..operators import laplacian
@@ -93,8 +93,7 @@ class BatchConfig:
     def __post_init__(self) -> None:
         for d in self.descriptors:
             check_choice("descriptor", d, DESCRIPTORS)
-        if isinstance(self.k, bool) or not isinstance(self.k, int | np.integer) or int(self.k) < 2:
-            raise OptionError(f"k must be an integer >= 2; got {self.k!r}")
+        check_integer("k", self.k, minimum=2)
         if self.time_limit is not None and not (isinstance(self.time_limit, int | float)
                                                 and math.isfinite(self.time_limit) and self.time_limit > 0):
             raise OptionError(f"time_limit must be a finite number of seconds > 0; got {self.time_limit!r}")

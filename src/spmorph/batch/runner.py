@@ -26,7 +26,7 @@ from .._files import is_temporary
 from .._optional import require
 from .._typing import FloatArray, ProgressCallback
 from ..descriptors import distance_matrix
-from ..errors import DataNotFoundError, OptionError, OutputExistsError
+from ..errors import DataNotFoundError, OptionError, OutputExistsError, check_integer
 from ..io import FORMATS, POINT_SET_FORMATS
 from .job import BatchConfig, failure_row, process_mesh
 
@@ -160,8 +160,7 @@ def local_cluster(workers: int | None = None, *, dashboard: bool = False, local_
     import dask
 
     n = _cpus() if workers is None else workers
-    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-        raise OptionError(f"workers must be an integer >= 1; got {n!r}")
+    n = check_integer("workers", n, minimum=1)
     if dashboard:
         require("bokeh", "dashboard", purpose="the Dask dashboard")
     settings = {"distributed.scheduler.allowed-failures": WORKER_DEATHS - 1,

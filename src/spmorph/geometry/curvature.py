@@ -30,7 +30,7 @@ the ``boundary`` argument decides, explicitly:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 import scipy.sparse as sp
@@ -55,8 +55,8 @@ __all__ = [
 
 CurvatureBoundary = Literal["extrapolate", "deficit"]
 NormalWeighting = Literal["area", "angle", "mean-curvature"]
-_BOUNDARY = ("extrapolate", "deficit")
-_WEIGHTINGS = ("area", "angle", "mean-curvature")
+_BOUNDARY: tuple[str, ...] = get_args(CurvatureBoundary)
+_WEIGHTINGS: tuple[str, ...] = get_args(NormalWeighting)
 
 
 def mixed_areas(mesh: TriMesh) -> FloatArray:

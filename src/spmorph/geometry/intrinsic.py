@@ -33,7 +33,7 @@ from ..errors import (
     OrientationError,
     describe_indices,
 )
-from .measures import areas_and_longest
+from .measures import DEGENERATE_RTOL, areas_and_longest
 from .topology import EdgeTopology, edge_topology
 
 __all__ = ["IntrinsicTriangulation", "intrinsic_delaunay", "DELAUNAY_TOL"]
@@ -42,8 +42,6 @@ log = logging.getLogger(__name__)
 
 #: An edge is flipped while ``cot α + cot β < −DELAUNAY_TOL`` (a dimensionless margin against round-off).
 DELAUNAY_TOL = 1e-10
-#: As in :mod:`spmorph.geometry.validation`: a face with ``A <= rtol · l_max²`` counts as degenerate.
-_DEGENERATE_RTOL = 1e-12
 _TINY = np.finfo(np.float64).tiny
 
 
@@ -59,7 +57,7 @@ def _prev(h: IntArray) -> IntArray:
 def _area(a: FloatArray, b: FloatArray, c: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Kahan's Heron area of triangles with sides a, b, c, floored as for a degenerate face."""
     area, longest = areas_and_longest(np.stack([a, b, c], axis=1))
-    return np.maximum(np.maximum(area, _DEGENERATE_RTOL * longest * longest), _TINY), longest
+    return np.maximum(np.maximum(area, DEGENERATE_RTOL * longest * longest), _TINY), longest
 
 
 def _corner_cot(h: IntArray, he_edge: IntArray, elen: FloatArray) -> FloatArray:

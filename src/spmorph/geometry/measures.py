@@ -15,6 +15,8 @@ import numpy as np
 from .._typing import Faces, FloatArray, Vertices
 
 __all__ = [
+    "DEGENERATE_RTOL",
+    "degenerate_mask",
     "edge_vectors",
     "edge_lengths",
     "face_normals_unnormalized",
@@ -27,6 +29,32 @@ __all__ = [
     "cotangents",
     "cotangents_from_lengths",
 ]
+
+
+#: Relative area at or below which a triangle counts as degenerate: ``A <= DEGENERATE_RTOL · l_max²``.
+#: Validation, mesh quality, the cotangent operators, finite elements and intrinsic triangulations all
+#: use this one threshold, so that a face one of them calls degenerate is degenerate for all.
+DEGENERATE_RTOL = 1e-12
+
+
+def degenerate_mask(areas: FloatArray, longest: FloatArray, *, rtol: float = DEGENERATE_RTOL) -> np.ndarray:
+    """Which faces are (numerically) of zero area: ``A <= rtol · l_max²``.
+
+    Parameters
+    ----------
+    areas : (m,) array of float
+        Face areas.
+    longest : (m,) array of float
+        The longest edge length of each face.
+    rtol : float, optional
+        The relative threshold; :data:`DEGENERATE_RTOL` by default.
+
+    Returns
+    -------
+    (m,) ndarray of bool
+        True for a degenerate face (a face repeating a vertex included: its area is 0).
+    """
+    return np.asarray(areas) <= rtol * np.asarray(longest) ** 2
 
 
 def _corners(vertices: Vertices, faces: Faces) -> tuple[FloatArray, FloatArray, FloatArray]:

@@ -11,8 +11,16 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._typing import Faces, FloatArray, IntArray, Vertices
-from ..errors import ArrayShapeError, FaceIndexError, NonFiniteVertexError, describe_indices
+from ..errors import (
+    ArrayShapeError,
+    FaceIndexError,
+    NonFiniteVertexError,
+    OptionError,
+    check_integer,
+    describe_indices,
+)
 from . import measures, topology
+from .arrays import as_array, as_points, readonly
 
 __all__ = ["TriMesh", "PointCloud", "MeshQuality", "COORDINATE_LIMIT"]
 
@@ -20,35 +28,6 @@ __all__ = ["TriMesh", "PointCloud", "MeshQuality", "COORDINATE_LIMIT"]
 #: smallest non-zero extent: every computation then stays in float64 range, up to the fourth power of a length
 #: (Heron's formula, products of two areas) with a margin of 1e7 (the range is about 1e±308).
 COORDINATE_LIMIT = 1e75
-
-
-def _readonly(a: np.ndarray) -> np.ndarray:
-    a = np.ascontiguousarray(a)
-    a.flags.writeable = False
-    return a
-
-
-def _as_points(name: str, values: object, columns: int) -> FloatArray:
-    """Coerce to a read-only C-contiguous ``(n, columns)`` float64 array, or raise."""
-    a = _asarray(name, values)
-    if a.ndim != 2 or a.shape[1] != columns:
-        raise ArrayShapeError(
-            f"{name} must have shape (n, {columns}); got {a.shape}"
-            + (" (transposed?)" if a.ndim == 2 and a.shape[0] == columns else "")
-        )
-    if not (np.issubdtype(a.dtype, np.floating) or np.issubdtype(a.dtype, np.integer)):
-        raise ArrayShapeError(f"{name} must be numeric; got dtype {a.dtype}")
-    with np.errstate(invalid="ignore"):  # a signalling NaN (float32 file data) casts quietly, reported below
-        a = np.array(a, dtype=np.float64, order="C", copy=True)
-    if np.isfinite(a).all():  # the common case, without a per-row pass
-        return _readonly(a)
-    bad = np.flatnonzero(~np.isfinite(a).all(axis=1))
-    if bad.size:
-        raise NonFiniteVertexError(
-            f"{name}: {describe_indices(bad)} rows have NaN or infinite coordinates",
-            vertices=bad,
-        )
-    return _readonly(a)
 
 
 def _check_coordinate_range(name: str, a: FloatArray) -> None:
@@ -71,35 +50,8 @@ def _check_coordinate_range(name: str, a: FloatArray) -> None:
         )
 
 
-def _ragged_rows(values: object) -> np.ndarray | None:
-    """Row lengths of a sequence of sequences (None when ``values`` is not one)."""
-    try:
-        return np.fromiter((len(r) for r in values), dtype=np.int64)  # type: ignore[union-attr]
-    except TypeError:
-        return None
-
-
-def _asarray(name: str, values: object) -> np.ndarray:
-    """``np.asarray(values)``, or :class:`ArrayShapeError` for ragged or unconvertible input."""
-    try:
-        return np.asarray(values)
-    except (ValueError, TypeError) as exc:
-        lengths = _ragged_rows(values)
-        if lengths is not None and lengths.size and np.unique(lengths).size > 1:
-            usual = int(np.bincount(lengths).argmax())
-            odd = np.flatnonzero(lengths != usual)
-            raise ArrayShapeError(
-                f"{name} must be a rectangular array; its rows have lengths {sorted(set(lengths.tolist()))} "
-                f"({describe_indices(odd)} rows differ from the usual {usual})"
-                + ("; fan-triangulate polygons first (the readers do)" if name == "faces" else ""),
-                faces=odd if name == "faces" else (),
-                vertices=odd if name != "faces" else (),
-            ) from None
-        raise ArrayShapeError(f"{name} cannot be converted to a numeric array ({exc})") from None
-
-
 def _as_faces(values: object, n_vertices: int) -> Faces:
-    a = _asarray("faces", values)
+    a = as_array("faces", values)
     if a.size == 0 and a.ndim <= 2:
         a = a.reshape(0, 3)
     if a.ndim != 2 or a.shape[1] != 3:
@@ -115,7 +67,7 @@ def _as_faces(values: object, n_vertices: int) -> Faces:
             raise ArrayShapeError(f"faces must hold integer vertex indices; got dtype {a.dtype}")
     a = np.array(a, dtype=np.int64, order="C", copy=True)
     if a.size == 0 or (a.min() >= 0 and a.max() < n_vertices):
-        return _readonly(a)
+        return readonly(a)
     bad = np.flatnonzero(((a < 0) | (a >= n_vertices)).any(axis=1))
     if bad.size:
         raise FaceIndexError(
@@ -123,7 +75,7 @@ def _as_faces(values: object, n_vertices: int) -> Faces:
             f" (first: face {bad[0]} = {a[bad[0]].tolist()})",
             faces=bad,
         )
-    return _readonly(a)
+    return readonly(a)
 
 
 #: how far float colours may stray outside [0, 1] and be clipped (averages of colours in [0, 1] do, by rounding)
@@ -131,7 +83,7 @@ _COLOR_TOLERANCE = 1e-9
 
 
 def _as_colors(values: object, n: int) -> FloatArray:
-    a = _asarray("colors", values)
+    a = as_array("colors", values)
     if a.ndim != 2 or a.shape[0] != n or a.shape[1] not in (3, 4):
         raise ArrayShapeError(f"colors must have shape ({n}, 3) or ({n}, 4); got {a.shape}")
     if np.issubdtype(a.dtype, np.integer):
@@ -148,7 +100,7 @@ def _as_colors(values: object, n: int) -> FloatArray:
             vertices=bad,
         )
     np.clip(a, 0.0, 1.0, out=a)
-    return _readonly(a)
+    return readonly(a)
 
 
 @dataclass(frozen=True)
@@ -212,14 +164,14 @@ class TriMesh:
     uvs: FloatArray | None = None
 
     def __post_init__(self) -> None:
-        V = _as_points("vertices", self.vertices, 3)
+        V = as_points(self.vertices, "vertices")
         _check_coordinate_range("vertices", V)
         object.__setattr__(self, "vertices", V)
         object.__setattr__(self, "faces", _as_faces(self.faces, V.shape[0]))
         if self.colors is not None:
             object.__setattr__(self, "colors", _as_colors(self.colors, V.shape[0]))
         if self.uvs is not None:
-            uv = _as_points("uvs", self.uvs, 2)
+            uv = as_points(self.uvs, "uvs", columns=2)
             if uv.shape[0] != V.shape[0]:
                 raise ArrayShapeError(f"uvs must have shape ({V.shape[0]}, 2); got {uv.shape}")
             object.__setattr__(self, "uvs", uv)
@@ -326,26 +278,26 @@ class TriMesh:
     @cached_property
     def edge_lengths(self) -> FloatArray:
         """(m, 3) length of the edge opposite each corner (gathered from :attr:`unique_edge_lengths`)."""
-        return _readonly(self.unique_edge_lengths[self.face_edges])
+        return readonly(self.unique_edge_lengths[self.face_edges])
 
     @cached_property
     def unique_edge_lengths(self) -> FloatArray:
         """(e,) length of each edge of :attr:`edges`."""
         E, V = self.edges, self.vertices
         d = V[E[:, 1]] - V[E[:, 0]]
-        return _readonly(np.sqrt(np.einsum("ij,ij->i", d, d)))
+        return readonly(np.sqrt(np.einsum("ij,ij->i", d, d)))
 
     @cached_property
     def face_normals(self) -> FloatArray:
         """(m, 3) unit normals (zero for degenerate faces)."""
         N = measures.face_normals_unnormalized(self.vertices, self.faces)
         norm = np.linalg.norm(N, axis=1, keepdims=True)
-        return _readonly(np.divide(N, norm, out=np.zeros_like(N), where=norm > 0))
+        return readonly(np.divide(N, norm, out=np.zeros_like(N), where=norm > 0))
 
     @cached_property
     def face_areas(self) -> FloatArray:
         """(m,) triangle areas."""
-        return _readonly(measures.face_areas(self.vertices, self.faces))
+        return readonly(measures.face_areas(self.vertices, self.faces))
 
     @cached_property
     def area(self) -> float:
@@ -355,19 +307,19 @@ class TriMesh:
     @cached_property
     def corner_angles(self) -> FloatArray:
         """(m, 3) interior angle at each corner, radians."""
-        return _readonly(measures.corner_angles(self.vertices, self.faces))
+        return readonly(measures.corner_angles(self.vertices, self.faces))
 
     @cached_property
     def cotangents(self) -> FloatArray:
         """(m, 3) cotangent of each corner angle (±inf at degenerate corners)."""
-        return _readonly(measures.cotangents(self.vertices, self.faces))
+        return readonly(measures.cotangents(self.vertices, self.faces))
 
     @cached_property
     def bounding_box(self) -> FloatArray:
         """(2, 3) minimum and maximum corner of the axis-aligned bounding box."""
         if self.n_vertices == 0:
-            return _readonly(np.zeros((2, 3)))
-        return _readonly(np.stack([self.vertices.min(axis=0), self.vertices.max(axis=0)]))
+            return readonly(np.zeros((2, 3)))
+        return readonly(np.stack([self.vertices.min(axis=0), self.vertices.max(axis=0)]))
 
     # -- topology -------------------------------------------------------------
     @cached_property
@@ -401,7 +353,7 @@ class TriMesh:
     @cached_property
     def boundary_edges(self) -> IntArray:
         """(b, 2) edges used by exactly one face."""
-        return _readonly(self.edges[self.edge_face_counts == 1])
+        return readonly(self.edges[self.edge_face_counts == 1])
 
     @cached_property
     def boundary_loops(self) -> list[IntArray]:
@@ -430,7 +382,7 @@ class TriMesh:
     @property
     def component_labels(self) -> IntArray:
         """(n,) component index of each vertex."""
-        return _readonly(self._components[1])
+        return readonly(self._components[1])
 
     @cached_property
     def euler_characteristic(self) -> int:
@@ -453,8 +405,6 @@ class TriMesh:
     @cached_property
     def quality(self) -> MeshQuality:
         """Angle, aspect-ratio and edge-length statistics, counts of obtuse and degenerate faces."""
-        from .validation import degenerate_faces
-
         L = self.edge_lengths
         if self.n_faces == 0:
             nan = float("nan")
@@ -475,7 +425,7 @@ class TriMesh:
             mean_edge_length=float(edge_len.mean()),
             max_edge_length=float(edge_len.max()),
             n_obtuse=int(np.count_nonzero(ang.max(axis=1) > 90.0)),
-            n_degenerate=int(degenerate_faces(self).size),
+            n_degenerate=int(np.count_nonzero(measures.degenerate_mask(A, L.max(axis=1)))),
         )
 
 
@@ -511,15 +461,16 @@ class PointCloud:
     dimension: int = 3
 
     def __post_init__(self) -> None:
-        d = self.dimension
-        if isinstance(d, bool) or not isinstance(d, int | np.integer) or d < 1:
-            raise ArrayShapeError(f"dimension must be an integer >= 1; got {d!r}")
-        object.__setattr__(self, "dimension", int(d))
-        P = _as_points("points", self.points, int(d))
+        try:  # the dimension is the points' shape, so a bad one is a shape error
+            d = check_integer("dimension", self.dimension, minimum=1)
+        except OptionError as exc:
+            raise ArrayShapeError(str(exc)) from None
+        object.__setattr__(self, "dimension", d)
+        P = as_points(self.points, "points", columns=d)
         _check_coordinate_range("points", P)
         object.__setattr__(self, "points", P)
         if self.normals is not None:
-            N = _as_points("normals", self.normals, int(d))
+            N = as_points(self.normals, "normals", columns=d)
             if N.shape[0] != P.shape[0]:
                 raise ArrayShapeError(f"normals must have shape ({P.shape[0]}, {d}); got {N.shape}")
             object.__setattr__(self, "normals", N)

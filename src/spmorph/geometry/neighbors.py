@@ -6,7 +6,8 @@ import numpy as np
 
 from .._limits import check_allocation
 from .._typing import FloatArray, IntArray
-from ..errors import ArrayShapeError, OptionError
+from ..errors import check_number
+from .arrays import as_points
 
 __all__ = ["radius_pairs", "estimate_pair_count", "BYTES_PER_PAIR"]
 
@@ -74,6 +75,11 @@ def radius_pairs(
     ------
     ResourceLimitError
         When the pairs would pass the memory limit.
+    ArrayShapeError, NonFiniteVertexError
+        ``points`` is not a non-empty ``(n, d)`` numeric array, or has NaN or
+        infinite coordinates (see :func:`spmorph.geometry.arrays.as_points`).
+    OptionError
+        ``radius`` is not a finite number > 0.
 
     Examples
     --------
@@ -84,15 +90,8 @@ def radius_pairs(
     """
     from scipy.spatial import cKDTree
 
-    X = np.ascontiguousarray(points, dtype=np.float64)
-    if X.ndim != 2 or X.shape[0] == 0:
-        raise ArrayShapeError(f"points must be a non-empty (n, d) array; got shape {X.shape}")
-    if not np.isfinite(X).all():
-        bad = np.flatnonzero(~np.isfinite(X).all(axis=1))
-        raise ArrayShapeError(f"points {bad[:5].tolist()} have non-finite coordinates")
-    r = float(radius)
-    if not (np.isfinite(r) and r > 0):
-        raise OptionError(f"radius must be positive and finite; got {radius!r}")
+    X = as_points(points, columns=None, nonempty=True)
+    r = check_number("radius", radius, minimum=0, strict=True)
     tree = cKDTree(X)
     estimate = estimate_pair_count(tree, X, r)
     check_allocation(f"{what} (radius {r:.3g}, about {estimate:.2g} pairs)", estimate * BYTES_PER_PAIR, hint=hint)

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
+import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
@@ -26,8 +27,30 @@ __all__ = [
     "vertex_adjacency",
     "connected_component_labels",
     "boundary_loops",
-    "vertex_fan_counts",
+    "repeats_vertex",
 ]
+
+
+def repeats_vertex(faces: Faces) -> npt.NDArray[np.bool_]:
+    """Which faces use one vertex twice or three times.
+
+    Parameters
+    ----------
+    faces : (m, 3) array of int
+        Vertex indices per face.
+
+    Returns
+    -------
+    (m,) ndarray of bool
+        True where two corners of the face are the same vertex.
+
+    Examples
+    --------
+    >>> repeats_vertex(np.array([[0, 1, 2], [3, 3, 4]])).tolist()
+    [False, True]
+    """
+    F = np.asarray(faces)
+    return (F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 2] == F[:, 0])
 
 
 def half_edges(faces: Faces) -> tuple[IntArray, IntArray]:
@@ -228,39 +251,3 @@ def boundary_loops(faces: Faces, topo: EdgeTopology) -> list[IntArray]:
                 break
             k = candidates[0]
         loops.append(np.asarray(loop, dtype=np.int64))
-
-
-def vertex_fan_counts(faces: Faces, topo: EdgeTopology, n_vertices: int) -> IntArray:
-    """Number of face fans around each vertex (1 for a manifold vertex, 0 if unused).
-
-    Two corners at the same vertex are in one fan when their faces share a
-    manifold edge (used by exactly two faces) through that vertex; the fans
-    are the connected components of that relation.
-    """
-    m = faces.shape[0]
-    if m == 0:
-        return np.zeros(n_vertices, dtype=np.int64)
-    corner_vertex = faces.ravel()  # corner id = 3 f + c
-    # Each face's half-edge opposite corner c joins corners (c+1) and (c+2).
-    fe = topo.face_edges.ravel()
-    manifold = topo.edge_face_counts[fe] == 2
-    corner_ids = np.arange(3 * m, dtype=np.int64).reshape(m, 3)
-    a_corner = corner_ids[:, [1, 2, 0]].ravel()[manifold]
-    b_corner = corner_ids[:, [2, 0, 1]].ravel()[manifold]
-    edge_of = fe[manifold]
-    # Pair the two face-uses of each manifold edge.
-    order = np.argsort(edge_of, kind="stable")
-    a_corner, b_corner = a_corner[order], b_corner[order]
-    a1, a2 = a_corner[0::2], a_corner[1::2]
-    b1, b2 = b_corner[0::2], b_corner[1::2]
-    # Join corners at the same vertex: (a1 with whichever of a2/b2 shares its vertex).
-    same = corner_vertex[a1] == corner_vertex[a2]
-    src = np.concatenate([a1, b1])
-    dst = np.concatenate([np.where(same, a2, b2), np.where(same, b2, a2)])
-    G = sp.coo_array(
-        (np.ones(src.size, dtype=np.int8), (src, dst)), shape=(3 * m, 3 * m)
-    ).tocsr()
-    _, labels = connected_components(G, directed=False)
-    # Count distinct fan labels per vertex.
-    pairs = np.unique(corner_vertex * np.int64(3 * m) + labels)
-    return np.bincount(pairs // np.int64(3 * m), minlength=n_vertices).astype(np.int64)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 import scipy.sparse as sp
@@ -31,6 +31,7 @@ from ..errors import (
     describe_indices,
 )
 from . import topology
+from .measures import DEGENERATE_RTOL, degenerate_mask
 from .mesh import TriMesh
 
 __all__ = [
@@ -59,30 +60,18 @@ Check = Literal[
     "orientation",
     "unreferenced",
 ]
-CHECKS: tuple[Check, ...] = (
-    "repeated_vertex",
-    "degenerate",
-    "duplicate_faces",
-    "non_manifold_edges",
-    "non_manifold_vertices",
-    "orientation",
-    "unreferenced",
-)
-
-#: Relative area below which a triangle counts as degenerate: ``A <= rtol * l_max²``.
-DEGENERATE_RTOL = 1e-12
+CHECKS: tuple[Check, ...] = get_args(Check)
 
 
 def repeated_vertex_faces(mesh: TriMesh) -> IntArray:
     """Faces that use one vertex twice or three times."""
-    F = mesh.faces
-    return np.flatnonzero((F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 2] == F[:, 0]))
+    return np.flatnonzero(topology.repeats_vertex(mesh.faces))
 
 
 def degenerate_faces(mesh: TriMesh, *, rtol: float = DEGENERATE_RTOL) -> IntArray:
     """Faces of (numerically) zero area: ``A <= rtol * l_max²`` (faces repeating a vertex included)."""
     lmax = mesh.edge_lengths.max(axis=1) if mesh.n_faces else np.zeros(0)
-    return np.flatnonzero(mesh.face_areas <= rtol * lmax * lmax)
+    return np.flatnonzero(degenerate_mask(mesh.face_areas, lmax, rtol=rtol))
 
 
 def _first_occurrences(faces: np.ndarray, n_vertices: int) -> np.ndarray:
@@ -120,9 +109,7 @@ def non_manifold_edges(mesh: TriMesh) -> IntArray:
 def vertex_fan_counts(mesh: TriMesh) -> IntArray:
     """Number of face fans around each vertex (1 for a manifold vertex, 0 if unused).
 
-    The same answer as :func:`spmorph.geometry.topology.vertex_fan_counts`,
-    faster (see ``docs/hardening.md`` for the timing on 1.3 million faces):
-    each corner is linked to the corner of the neighbouring face across each
+    Each corner is linked to the corner of the neighbouring face across each
     of its two edges that is used by exactly two faces, so every corner has at
     most two links, stored in two slots (a missing link points to the corner
     itself).  That gives the corner graph directly in CSR form (no COO

@@ -13,6 +13,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import FormatError
+from ..geometry.topology import repeats_vertex
 from ._common import fan_triangulate, logger
 
 __all__ = ["CellBlocks", "strips_to_triangles", "point_attributes", "COLOR_KEYS", "UV_KEYS"]
@@ -213,7 +214,7 @@ def strips_to_triangles(path: Path, corners: np.ndarray, sizes: np.ndarray) -> n
     a = np.where(odd, base + 1, base)
     b = np.where(odd, base, base + 1)
     tri = np.stack([corners[a], corners[b], corners[base + 2]], axis=1)
-    repeated = (tri[:, 0] == tri[:, 1]) | (tri[:, 1] == tri[:, 2]) | (tri[:, 0] == tri[:, 2])
+    repeated = repeats_vertex(tri)
     if repeated.any():
         logger.info("%s: %d degenerate triangles of triangle strips dropped", path, int(repeated.sum()))
         tri = tri[~repeated]

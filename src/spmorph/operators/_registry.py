@@ -35,12 +35,12 @@ import warnings
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from numbers import Integral, Real
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 import scipy.sparse as sp
 
-from .._typing import IntArray
+from .._typing import DEGENERATE_POLICIES, IntArray
 from ..errors import (
     MeshError,
     NonManifoldWarning,
@@ -73,7 +73,7 @@ __all__ = [
 
 OptionKind = Literal["choice", "bool", "int", "float", "weights", "callable"]
 #: The kinds of value an :class:`Option` can take.
-OPTION_KINDS: tuple[str, ...] = ("choice", "bool", "int", "float", "weights", "callable")
+OPTION_KINDS: tuple[str, ...] = get_args(OptionKind)
 
 _TRUE = ("true", "yes", "on", "1")
 _FALSE = ("false", "no", "off", "0")
@@ -316,7 +316,7 @@ def _point_count(geometry: object) -> int | None:
 BOUNDARY = Option.choice("boundary", ("neumann", "dirichlet"), "neumann",
                          "dirichlet holds the boundary vertices at zero (the eigenproblem is solved on the interior)")
 #: ``degenerate``: what to do with zero-area faces (see :func:`spmorph.operators.cotan.prepare_lengths`).
-DEGENERATE = Option.choice("degenerate", ("raise", "clamp", "mollify"), "raise",
+DEGENERATE = Option.choice("degenerate", DEGENERATE_POLICIES, "raise",
                            "zero-area faces: raise names them, clamp bounds their area below, mollify lengthens "
                            "every edge by the smallest constant that makes each triangle inequality strict")
 

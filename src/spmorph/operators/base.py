@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 from types import MappingProxyType
 from typing import Protocol, runtime_checkable
 
@@ -13,7 +14,37 @@ import scipy.sparse as sp
 from .._typing import FloatArray, IntArray
 from ..errors import ArrayShapeError
 
-__all__ = ["LaplaceOperator", "DiscreteLaplacian"]
+__all__ = ["LaplaceOperator", "DiscreteLaplacian", "is_diagonal"]
+
+
+def is_diagonal(matrix: sp.sparray | sp.spmatrix) -> bool:
+    """Whether a square sparse matrix has non-zero entries on its diagonal only.
+
+    The one test for a lumped (diagonal) mass matrix: explicitly stored
+    zeros off the diagonal do not count, so the answer depends on the
+    values, not on how the matrix was assembled.
+
+    Parameters
+    ----------
+    matrix : (n, n) scipy.sparse array or matrix
+        The matrix to test.
+
+    Returns
+    -------
+    bool
+        True when every off-diagonal entry is zero (and the matrix is square).
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> is_diagonal(sp.diags_array([1.0, 2.0])), is_diagonal(sp.csr_array([[1.0, 1.0], [0.0, 1.0]]))
+    (True, False)
+    """
+    A = sp.csr_array(matrix)
+    if A.shape[0] != A.shape[1]:
+        return False
+    rows = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))
+    return not np.any(A.data[rows != A.indices])
 
 
 def _csr(name: str, A: sp.sparray | sp.spmatrix, n: int | None = None) -> sp.csr_array:
@@ -138,6 +169,11 @@ class LaplaceOperator:
         keep[self.dirichlet] = False
         return np.flatnonzero(keep)
 
+    @cached_property
+    def has_diagonal_mass(self) -> bool:
+        """Whether ``M`` is diagonal (lumped), so that ``M⁻¹`` is a division (see :func:`is_diagonal`)."""
+        return is_diagonal(self.mass)
+
     @property
     def total_mass(self) -> float:
         """``1ᵀ M 1``: the surface area for geometric operators, ``n`` for ``M = I``."""
@@ -153,7 +189,7 @@ class LaplaceOperator:
             raise ArrayShapeError(f"f must have {self.n} rows (one per vertex); got shape {f.shape}")
         Lf = self.stiffness @ f
         M = self.mass
-        if M.nnz == self.n and np.all(M.indices == np.arange(self.n)):
+        if self.has_diagonal_mass:
             d = M.diagonal()
             return -(Lf / (d if Lf.ndim == 1 else d[:, None]))
         from scipy.sparse.linalg import splu

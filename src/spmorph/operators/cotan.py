@@ -9,15 +9,21 @@ mollified meshes) reuse them.  Corner convention as in
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 import scipy.sparse as sp
 
-from .._typing import DegeneratePolicy, Faces, FloatArray
+from .._typing import DEGENERATE_POLICIES, DegeneratePolicy, Faces, FloatArray
 from ..errors import DegenerateFaceError, MeshError, check_choice, describe_indices
 from ..geometry import TriMesh
-from ..geometry.measures import areas_and_longest, corner_areas, edge_lengths
+from ..geometry.measures import (
+    DEGENERATE_RTOL,
+    areas_and_longest,
+    corner_areas,
+    degenerate_mask,
+    edge_lengths,
+)
 from ..geometry.topology import EdgeTopology, edge_topology
 from ._assembly import diagonal, edge_sums, symmetric_from_edges
 from ._registry import BOUNDARY, DEGENERATE, Option, dirichlet_vertices, register_operator
@@ -37,15 +43,13 @@ __all__ = [
 ]
 
 MassKind = Literal["identity", "barycentric", "voronoi", "mixed", "fem", "lumped"]
-MASS_KINDS: tuple[str, ...] = ("identity", "barycentric", "voronoi", "mixed", "fem", "lumped")
+MASS_KINDS: tuple[str, ...] = get_args(MassKind)
 
 #: ``mass``: the mass matrix of the cotangent operators (see :func:`mass_matrix_from_lengths`).
 MASS = Option.choice("mass", MASS_KINDS, "mixed",
                      "the mass matrix: M = I, a third of each face's area, circumcentric cells, Meyer's mixed area, "
                      "the consistent linear-FEM mass, or its row sums")
 
-#: A face is degenerate when ``A <= DEGENERATE_RTOL * l_max²`` (as in spmorph.geometry.validate).
-DEGENERATE_RTOL = 1e-12
 
 
 def prepare_lengths(lengths: FloatArray, degenerate: DegeneratePolicy = "raise", *, delta: float = 1e-4) -> FloatArray:
@@ -61,7 +65,7 @@ def prepare_lengths(lengths: FloatArray, degenerate: DegeneratePolicy = "raise",
     N. Sharp and K. Crane, "A Laplacian for nonmanifold triangle meshes",
     Computer Graphics Forum 39(5), 2020 (§4.5, intrinsic mollification).
     """
-    check_choice("degenerate policy", degenerate, ("raise", "clamp", "mollify"))
+    check_choice("degenerate policy", degenerate, DEGENERATE_POLICIES)
     L = np.asarray(lengths, dtype=np.float64)
     if L.shape[0] == 0 or degenerate != "mollify":
         return L
@@ -96,7 +100,7 @@ def face_terms(lengths: FloatArray, *, degenerate: DegeneratePolicy = "clamp", f
     area, longest = areas_and_longest(L)
     floor = DEGENERATE_RTOL * longest * longest
     if degenerate == "raise":
-        bad = np.flatnonzero(area <= floor)
+        bad = np.flatnonzero(degenerate_mask(area, longest))
         if bad.size:
             raise DegenerateFaceError(
                 f"{describe_indices(bad)} faces have zero area, so their cotangents are infinite; "

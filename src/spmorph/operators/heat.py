@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import logging
 import math
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 import scipy.sparse as sp
@@ -60,7 +60,7 @@ __all__ = [
 log = logging.getLogger(__name__)
 
 HeatDistance = Literal["euclidean", "geodesic"]
-HEAT_DISTANCES: tuple[str, ...] = ("euclidean", "geodesic")
+HEAT_DISTANCES: tuple[str, ...] = get_args(HeatDistance)
 
 #: Default neighbourhood radius in units of ``√h``: the kernel there is
 #: ``exp(−c²/4) = 7.8e-7`` of its peak and the dropped share of the Laplacian,

@@ -17,13 +17,13 @@ from collections.abc import Mapping
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, get_args
 
 import numpy as np
 import numpy.typing as npt
 
 from .._files import atomic_output
-from ..errors import ArrayShapeError, MeshError, OptionError, check_choice, describe_indices
+from ..errors import ArrayShapeError, MeshError, OptionError, check_choice, check_integer, describe_indices
 from ..geometry import TriMesh
 
 __all__ = ["viewer_html", "write_viewer", "write_page", "PAGE_HEAD", "COLORMAPS", "ViewerColormap"]
@@ -33,7 +33,7 @@ logger = logging.getLogger(__name__)
 ViewerColormap = Literal["auto", "sequential", "diverging"]
 #: colormap choices: ``"auto"`` picks ``"diverging"`` (centred at zero) for a
 #: field with both signs and ``"sequential"`` otherwise
-COLORMAPS: tuple[str, ...] = ("auto", "sequential", "diverging")
+COLORMAPS: tuple[str, ...] = get_args(ViewerColormap)
 
 #: control points (position, RGB in [0, 1]) of the two colour ramps, linearly
 #: interpolated into 256-entry tables: a dark-violet to yellow ramp of
@@ -253,8 +253,7 @@ def viewer_html(
         raise OptionError(f"caption must be a string; got {type(caption).__name__}")
     check_choice("colormap", colormap, COLORMAPS)
     if max_faces is not None:
-        if isinstance(max_faces, bool) or not isinstance(max_faces, int | np.integer) or max_faces < 1:
-            raise OptionError(f"max_faces must be a positive integer or None; got {max_faces!r}")
+        max_faces = check_integer("max_faces", max_faces, minimum=1)
         if mesh.n_faces > max_faces:
             raise OptionError(
                 f"the mesh has {mesh.n_faces} faces, more than max_faces={max_faces}; "

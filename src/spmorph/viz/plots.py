@@ -19,16 +19,15 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterable, Sequence
-from numbers import Real
 from pathlib import Path
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Literal, get_args
 
 import numpy as np
 
 from .._files import atomic_output
 from .._optional import require
 from .._typing import FloatArray
-from ..errors import ArrayShapeError, OptionError, check_choice, describe_indices
+from ..errors import ArrayShapeError, OptionError, check_choice, check_number, describe_indices
 from ..spectral.spectrum import Spectrum
 
 if TYPE_CHECKING:
@@ -48,7 +47,7 @@ __all__ = [
 ]
 
 Normalization = Literal["none", "mass", "area", "first"]
-NORMALIZATIONS: tuple[str, ...] = ("none", "mass", "area", "first")
+NORMALIZATIONS: tuple[str, ...] = get_args(Normalization)
 """The ``normalize=`` choices (see :meth:`spmorph.Spectrum.normalized`)."""
 
 DEFAULT_ERROR_LEVELS: FloatArray = np.logspace(-4.0, 0.0, 9)
@@ -150,18 +149,13 @@ def _labels(name: str, labels: object, defaults: Sequence[str]) -> list[str]:
     return out
 
 
-def _positive_number(name: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, Real) or not np.isfinite(value) or value <= 0:
-        raise OptionError(f"{name} must be a positive number; got {value!r}")
-    return float(value)
-
-
 def _figsize(figsize: object) -> tuple[float, float]:
     try:
         w, h = figsize  # type: ignore[misc]
     except (TypeError, ValueError):
         raise OptionError(f"figsize must be (width, height) in inches; got {figsize!r}") from None
-    return _positive_number("figsize width", w), _positive_number("figsize height", h)
+    return (check_number("figsize width", w, minimum=0, strict=True),
+            check_number("figsize height", h, minimum=0, strict=True))
 
 
 def _positive(name: str, a: FloatArray, why: str) -> None:
@@ -179,7 +173,7 @@ def _increasing(name: str, a: FloatArray) -> None:
 def _figure(figsize: object, dpi: object) -> Figure:
     """A new Figure on its own Agg canvas (no pyplot, no backend switch)."""
     size = _figsize(figsize)
-    dpi = _positive_number("dpi", dpi)
+    dpi = check_number("dpi", dpi, minimum=0, strict=True)
     require("matplotlib", "viz", purpose="plots")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -421,9 +415,7 @@ def error_plot(
     names = _labels("labels", labels, defaults)
     slopes: list[float] = []
     for s in () if reference_slopes is None else reference_slopes:
-        if isinstance(s, bool) or not isinstance(s, Real) or not np.isfinite(s):
-            raise OptionError(f"reference_slopes must be finite numbers; got {s!r}")
-        slopes.append(float(s))
+        slopes.append(check_number("reference_slopes", s))
     ref_names = _labels("reference_labels", reference_labels, [slope_label(s) for s in slopes])
 
     fig = _figure(figsize, dpi)
@@ -667,8 +659,7 @@ def staircase_plot(
     res = _vector("resolutions", resolutions)
     if res.size != len(series):
         raise ArrayShapeError(f"resolutions has {res.size} values for {len(series)} eigenvalue sets; give one per set")
-    if isinstance(offset, bool) or not isinstance(offset, Real) or not np.isfinite(offset):
-        raise OptionError(f"offset must be a finite number; got {offset!r}")
+    offset = check_number("offset", offset)
     reference = None if exact is None else _vector("exact", exact)
 
     fig = _figure(figsize, dpi)

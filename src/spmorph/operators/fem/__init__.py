@@ -38,7 +38,7 @@ import logging
 
 import numpy as np
 
-from ...errors import MeshError, OptionError, check_choice, describe_indices
+from ...errors import MeshError, check_choice, check_integer, describe_indices
 from ...geometry import TriMesh
 from .._registry import BOUNDARY, Option, dirichlet_vertices, register_operator
 from ..base import LaplaceOperator
@@ -99,8 +99,7 @@ def fem_operator(mesh: TriMesh, order: int = 2, *, geometry: str = "curved", pro
     >>> op.n, op.n_vertices, round(op.total_mass / (4 * np.pi), 3)    # the curved area is ≈ 4π
     (642, 162, 1.0)
     """
-    if isinstance(order, bool) or not isinstance(order, int | np.integer) or int(order) not in ORDERS:
-        raise OptionError(f"order must be one of {', '.join(map(str, ORDERS))}; got {order!r}")
+    order = check_integer("order", order, minimum=min(ORDERS), maximum=max(ORDERS))
     check_choice("geometry", geometry, GEOMETRIES)
     check_choice("boundary", boundary, ("neumann", "dirichlet"))
     lonely = np.flatnonzero(np.bincount(np.asarray(mesh.faces).ravel(), minlength=mesh.n_vertices) == 0)

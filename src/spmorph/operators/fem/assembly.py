@@ -27,7 +27,7 @@ import scipy.sparse as sp
 from ..._limits import check_allocation
 from ..._typing import FloatArray, IntArray
 from ...errors import DegenerateFaceError, MeshError
-from ..cotan import DEGENERATE_RTOL
+from ...geometry.measures import DEGENERATE_RTOL
 from .pattern import pattern
 from .reference import lagrange_element, triangle_rule
 from .space import LagrangeSpace, check_areas, degenerate_error

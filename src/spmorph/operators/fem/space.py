@@ -33,11 +33,17 @@ from typing import Any
 import numpy as np
 
 from ..._typing import FloatArray, IntArray
-from ...errors import ArrayShapeError, DegenerateFaceError, OptionError, check_choice, describe_indices
+from ...errors import (
+    ArrayShapeError,
+    DegenerateFaceError,
+    OptionError,
+    check_choice,
+    check_integer,
+    describe_indices,
+)
 from ...geometry import TriMesh
 from ...geometry.curvature import vertex_normals
 from ...geometry.validation import degenerate_faces
-from ..cotan import DEGENERATE_RTOL
 from .reference import lagrange_element
 
 __all__ = ["GEOMETRIES", "Projection", "LagrangeSpace", "lagrange_space", "node_numbering", "node_positions",
@@ -352,7 +358,7 @@ class LagrangeSpace:
 
 def _zero_area_faces(mesh: TriMesh) -> IntArray:
     """Faces with ``A <= DEGENERATE_RTOL · l_max²``, as validation and the cotangent operator count them."""
-    return degenerate_faces(mesh, rtol=DEGENERATE_RTOL)
+    return degenerate_faces(mesh)
 
 
 def degenerate_error(mesh: TriMesh, bad: IntArray, what: str, *, curved: bool) -> DegenerateFaceError:
@@ -407,9 +413,7 @@ def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
     >>> bool(np.allclose(np.linalg.norm(space.dof_positions, axis=1), 1.0))
     True
     """
-    if isinstance(order, bool) or not isinstance(order, int | np.integer) or not 1 <= int(order) <= 3:
-        raise OptionError(f"order must be 1, 2 or 3; got {order!r}")
-    order = int(order)
+    order = check_integer("order", order, minimum=1, maximum=3)
     check_choice("geometry", geometry, GEOMETRIES)
     if project is not None and not callable(project):
         raise OptionError(f"project must be a callable mapping (k, 3) points to the surface; got {type(project).__name__}")
@@ -418,9 +422,7 @@ def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
     face_dofs, n = per_mesh(mesh, ("numbering", order), lambda: node_numbering(mesh, order))
     g = geometry_order(order, geometry)
     if map_degree is not None and geometry == "curved":
-        if isinstance(map_degree, bool) or not isinstance(map_degree, int | np.integer) or not 1 <= map_degree <= 4:
-            raise OptionError(f"map_degree must be an integer in 1..4; got {map_degree!r}")
-        g = int(map_degree)
+        g = check_integer("map_degree", map_degree, minimum=1, maximum=4)
     geometry_nodes = face_dofs if g == order else per_mesh(mesh, ("numbering", g), lambda: node_numbering(mesh, g))[0]
     flat = np.empty(0, dtype=np.int64) if flat_faces is None else np.asarray(flat_faces, dtype=np.int64)
     check_areas(mesh)  # first: the curved geometry's normals are undefined on zero-area faces
