@@ -1,7 +1,8 @@
 """spmorph: discrete Laplace–Beltrami operators on meshes and point clouds, and their spectra."""
 
-import logging
-from importlib.metadata import PackageNotFoundError, version
+import logging as _logging
+from importlib.metadata import PackageNotFoundError as _PackageNotFoundError
+from importlib.metadata import version as _installed_version
 
 from . import descriptors, errors, geometry, viz
 from .applications import sharpen
@@ -12,11 +13,11 @@ from .operators import LaplaceOperator, laplacian
 from .spectral import Spectrum, eigs
 
 # library logging stays silent unless the application configures it
-logging.getLogger(__name__).addHandler(logging.NullHandler())
+_logging.getLogger(__name__).addHandler(_logging.NullHandler())
 
 try:
-    __version__ = version("spmorph")
-except PackageNotFoundError:  # running from a source tree without installation
+    __version__ = _installed_version("spmorph")
+except _PackageNotFoundError:  # running from a source tree without installation
     __version__ = "0+unknown"
 
 __all__ = [

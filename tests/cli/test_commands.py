@@ -218,7 +218,7 @@ def test_list_options_never_swallow_the_positional_arguments(tmp_path):
 
 def test_every_default_is_in_the_help(capsys):
     """Every optional option that takes a value says its default in --help (the value, or what leaving it out does)."""
-    from spmorph.cli import _all_parsers
+    from spmorph.cli._main import _all_parsers
     from spmorph.cli._common import HelpFormatter
 
     parsers = list(_all_parsers(build_parser()))
