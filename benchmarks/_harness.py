@@ -65,7 +65,11 @@ def child(cases: dict[str, Callable], name: str, size: str, repeat: int) -> None
         note = fn()
         times.append(time.perf_counter() - t)
     peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024
-    print(json.dumps({"seconds": min(times), "peak_mb": peak - before, "note": note if isinstance(note, str) else ""}))
+    print(
+        json.dumps(
+            {"seconds": min(times), "peak_mb": peak - before, "note": note if isinstance(note, str) else ""}
+        )
+    )
 
 
 def main(cases: dict[str, Callable], sizes: list[str], *, packages: tuple[str, ...], repeat: int = 3,
@@ -95,7 +99,13 @@ def main(cases: dict[str, Callable], sizes: list[str], *, packages: tuple[str, .
         if not results:
             continue
         best = min(r["seconds"] for r in results.values())
-        print(f"\n## size {size}\n| case | seconds | x fastest | peak MB above start | note |\n|---|---|---|---|---|")
+        print(
+            f"\n## size {size}\n| case | seconds | x fastest | peak MB above start | note "
+            "|\n|---|---|---|---|---|"
+        )
         for name, r in results.items():
-            print(f"| {name} | {r['seconds']:.3f} | {r['seconds'] / best:.2f} | {r['peak_mb']:.0f} | {r['note']} |")
+            print(
+                f"| {name} | {r['seconds']:.3f} | {r['seconds'] / best:.2f} | {r['peak_mb']:.0f} | "
+                f"{r['note']} |"
+            )
         sys.stdout.flush()

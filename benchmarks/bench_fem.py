@@ -60,7 +60,8 @@ def _assemble(level: int, method: str, options: dict, *, cached: bool):
         options = {**options, "project": spmorph.shapes.sphere_projection()}
     mesh = spmorph.TriMesh(V, F)
     if cached:
-        spmorph.laplacian(mesh, method, **options)  # edges, lengths, normals and the CSR pattern stay on the mesh
+        # edges, lengths, normals and the CSR pattern stay on the mesh
+        spmorph.laplacian(mesh, method, **options)
 
     def run():
         op = spmorph.laplacian(mesh if cached else spmorph.TriMesh(V, F), method, **options)
@@ -78,19 +79,28 @@ EIGS = {
 ASSEMBLY = {}
 for _cached in (True, False):
     _tag = "mesh built" if _cached else "new mesh"
-    ASSEMBLY.update({
-        f"P1 cotan + FEM mass, {_tag}": lambda c=_cached: _assemble(7, "cotan", {"mass": "fem"}, cached=c),
-        f"P1 fem order=1, {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 1}, cached=c),
-        f"P2 flat, {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 2, "geometry": "flat"}, cached=c),
-        f"P2 curved (exact sphere), {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 2, "project": "sphere"},
-                                                                          cached=c),
-        f"P2 curved (PN estimate), {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 2}, cached=c),
-        f"P3 curved (exact sphere), {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 3, "project": "sphere"},
-                                                                          cached=c),
-        # the same number of unknowns as P1 on the 163,842-vertex mesh
-        f"P2 curved (exact sphere) on 40,962 vertices, {_tag}":
-            lambda c=_cached: _assemble(6, "fem", {"order": 2, "project": "sphere"}, cached=c),
-    })
+    ASSEMBLY.update(
+        {
+            f"P1 cotan + FEM mass, {_tag}": lambda c=_cached: _assemble(
+                7, "cotan", {"mass": "fem"}, cached=c
+            ),
+            f"P1 fem order=1, {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 1}, cached=c),
+            f"P2 flat, {_tag}": lambda c=_cached: _assemble(
+                7, "fem", {"order": 2, "geometry": "flat"}, cached=c
+            ),
+            f"P2 curved (exact sphere), {_tag}": lambda c=_cached: _assemble(
+                7, "fem", {"order": 2, "project": "sphere"}, cached=c
+            ),
+            f"P2 curved (PN estimate), {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 2}, cached=c),
+            f"P3 curved (exact sphere), {_tag}": lambda c=_cached: _assemble(
+                7, "fem", {"order": 3, "project": "sphere"}, cached=c
+            ),
+            # the same number of unknowns as P1 on the 163,842-vertex mesh
+            f"P2 curved (exact sphere) on 40,962 vertices, {_tag}": lambda c=_cached: _assemble(
+                6, "fem", {"order": 2, "project": "sphere"}, cached=c
+            ),
+        }
+    )
 GROUPS = {"eigenvalues (assembly + eigs, k = 50)": EIGS,
           "assembly on the 163,842-vertex icosphere (and P2 with as many unknowns)": ASSEMBLY}
 CASES = {name: (lambda size, f=f: f()) for group in GROUPS.values() for name, f in group.items()}

@@ -1,6 +1,6 @@
 """Building a TriMesh with all derived quantities (issue: under 2 s and 1.5 GB at 655,362 vertices).
 
-    python benchmarks/bench_geometry.py [--size 8]
+python benchmarks/bench_geometry.py [--size 8]
 """
 
 from __future__ import annotations

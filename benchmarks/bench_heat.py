@@ -69,12 +69,19 @@ def scipy_direct(size: str):
     n = V.shape[0]
 
     def run():
-        A = np.bincount(F.ravel(), np.repeat(0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]],
-                                                                          V[F[:, 2]] - V[F[:, 0]]), axis=1) / 3, 3),
-                        minlength=n)
+        A = np.bincount(
+            F.ravel(),
+            np.repeat(
+                0.5 * np.linalg.norm(np.cross(V[F[:, 1]] - V[F[:, 0]], V[F[:, 2]] - V[F[:, 0]]), axis=1) / 3,
+                3,
+            ),
+            minlength=n,
+        )
         D = cKDTree(V).sparse_distance_matrix(cKDTree(V), c * math.sqrt(h), output_type="coo_matrix")
-        W = sp.csr_array((A[D.row] * A[D.col] * np.exp(-D.data**2 / (4 * h)) / (4 * math.pi * h * h), (D.row, D.col)),
-                         shape=(n, n))
+        W = sp.csr_array(
+            (A[D.row] * A[D.col] * np.exp(-(D.data**2) / (4 * h)) / (4 * math.pi * h * h), (D.row, D.col)),
+            shape=(n, n),
+        )
         sp.diags_array(np.asarray(W.sum(axis=1)).ravel()) - W
         return "cKDTree.sparse_distance_matrix + COO->CSR (no symmetry used)"
 
@@ -108,7 +115,16 @@ def robust_pointcloud(size: str):
 
 
 if __name__ == "__main__":
-    main({"spmorph heat": spmorph_heat, "spmorph heat-voronoi": spmorph_heat_voronoi, "scipy direct": scipy_direct,
-          "libigl cotmatrix": libigl_cotmatrix, "robust-laplacian point cloud": robust_pointcloud},
-         ["100000"], packages=("spmorph", "numpy", "scipy", "libigl", "robust-laplacian"), repeat=3,
-         title="heat-kernel Laplacian, ~100 neighbours per vertex (size = vertices)")
+    main(
+        {
+            "spmorph heat": spmorph_heat,
+            "spmorph heat-voronoi": spmorph_heat_voronoi,
+            "scipy direct": scipy_direct,
+            "libigl cotmatrix": libigl_cotmatrix,
+            "robust-laplacian point cloud": robust_pointcloud,
+        },
+        ["100000"],
+        packages=("spmorph", "numpy", "scipy", "libigl", "robust-laplacian"),
+        repeat=3,
+        title="heat-kernel Laplacian, ~100 neighbours per vertex (size = vertices)",
+    )

@@ -2,7 +2,8 @@
 
 Run from the repository root (spmorph need not be installed)::
 
-    python benchmarks/bench_io.py [--faces-major 1000] [--repeat 5] [--seconds 3] [--keep FILE] [--only ply|vtk]
+    python benchmarks/bench_io.py [--faces-major 1000] [--repeat 5] [--seconds 3] [--keep FILE] [--only
+    ply|vtk]
 
 Part two (``--only vtk``) writes and reads the same million-face mesh as
 ``.vtp`` (binary: spmorph's appended zlib blocks; PyVista's inline base64
@@ -89,7 +90,9 @@ def _cpu_name() -> str:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
-    ap.add_argument("--faces-major", type=int, default=1000, help="torus cells around (faces = 2 * this * minor)")
+    ap.add_argument(
+        "--faces-major", type=int, default=1000, help="torus cells around (faces = 2 * this * minor)"
+    )
     ap.add_argument("--faces-minor", type=int, default=500, help="torus cells across")
     ap.add_argument("--repeat", type=int, default=5, help="runs per reader; the best counts (default 5)")
     ap.add_argument("--seconds", type=float, default=3.0,
@@ -115,8 +118,14 @@ def _vtk_part(args: argparse.Namespace) -> bool:
 
     mesh = spmorph.shapes.torus(n_major=args.faces_major, n_minor=args.faces_minor)
     poly = mesh.to_pyvista()
-    print(f"\nspmorph I/O benchmark: VTP and legacy VTK, {mesh.n_vertices:,} vertices, {mesh.n_faces:,} triangles")
-    print(f"  machine: {platform.platform()}, {_cpu_name()}, {os.cpu_count()} CPUs; Python {platform.python_version()}")
+    print(
+        f"\nspmorph I/O benchmark: VTP and legacy VTK, {mesh.n_vertices:,} vertices, {mesh.n_faces:,} "
+        "triangles"
+    )
+    print(
+        f"  machine: {platform.platform()}, {_cpu_name()}, {os.cpu_count()} CPUs; Python "
+        f"{platform.python_version()}"
+    )
     print("  versions: " + ", ".join(f"{p} {_pkg(p)}" for p in ("spmorph", "numpy", "pyvista", "vtk")))
     print(f"  best of {args.repeat} runs each (more, up to {10 * args.repeat}, for cases faster than "
           f"{args.seconds:g} s in all), spmorph and PyVista taking turns; ratio = spmorph / PyVista;")
@@ -125,7 +134,10 @@ def _vtk_part(args: argparse.Namespace) -> bool:
     ok = True
     with tempfile.TemporaryDirectory() as tmp:
         folder = Path(tmp)
-        print(f"  {'case':<34} {'spmorph s':>10} {'TriMesh s':>10} {'PyVista s':>10} {'ratio':>6}  {'MB':>6}  {'load':>5}")
+        print(
+            f"  {'case':<34} {'spmorph s':>10} {'TriMesh s':>10} {'PyVista s':>10} {'ratio':>6}  {'MB':>6}  "
+            f"{'load':>5}"
+        )
         for suffix, binary in ((".vtp", True), (".vtk", True), (".vtk", False)):
             label = f"{suffix} {'binary' if binary else 'ASCII'}"
             ours, theirs = folder / f"spmorph{suffix}", folder / f"pyvista{suffix}"
@@ -159,10 +171,14 @@ def _vtk_part(args: argparse.Namespace) -> bool:
     return ok
 
 
-def _interleaved(fns: list[Callable[[], object]], repeat: int, seconds: float = 0.0) -> list[tuple[float, object]]:
-    """Each function's best time over ``repeat`` rounds (more, up to ten times as many, until the rounds
-    took ``seconds``), the functions taking turns within each round (so that a change in the machine's
-    load falls on all of them alike)."""
+def _interleaved(
+    fns: list[Callable[[], object]], repeat: int, seconds: float = 0.0
+) -> list[tuple[float, object]]:
+    """Each function's best time over ``repeat`` rounds, the functions taking turns within each round.
+
+    More rounds, up to ten times as many, run until the rounds took ``seconds``;
+    taking turns makes a change in the machine's load fall on all of them alike.
+    """
     best = [float("inf")] * len(fns)
     results: list[object] = [None] * len(fns)
     start = time.perf_counter()
@@ -181,7 +197,9 @@ def _interleaved(fns: list[Callable[[], object]], repeat: int, seconds: float = 
 def _row(name: str, ours: float, mesh: float | None, theirs: float, mb: float) -> bool:
     ratio = ours / theirs
     share = f"{mesh:10.3f}" if mesh is not None else f"{'':>10}"
-    print(f"  {name:<34} {ours:10.3f} {share} {theirs:10.3f} {ratio:6.2f}  {mb:6.1f}  {os.getloadavg()[0]:5.2f}")
+    print(
+        f"  {name:<34} {ours:10.3f} {share} {theirs:10.3f} {ratio:6.2f}  {mb:6.1f}  {os.getloadavg()[0]:5.2f}"
+    )
     return ratio <= RATIO_LIMIT
 
 
@@ -250,8 +268,14 @@ def _ply_part(args: argparse.Namespace) -> bool:
     print("spmorph I/O benchmark: read one binary little-endian PLY")
     print(f"  file: {mesh.n_vertices:,} vertices, {mesh.n_faces:,} triangles, {size_mb:.1f} MB "
           "(float64 x y z, uchar count + int32 indices)")
-    print(f"  machine: {platform.platform()}, {_cpu_name()}, {os.cpu_count()} CPUs; Python {platform.python_version()}")
-    print("  versions: " + ", ".join(f"{p} {_pkg(p)}" for p in ("spmorph", "numpy", "plyfile", "trimesh", "meshio")))
+    print(
+        f"  machine: {platform.platform()}, {_cpu_name()}, {os.cpu_count()} CPUs; Python "
+        f"{platform.python_version()}"
+    )
+    print(
+        "  versions: "
+        + ", ".join(f"{p} {_pkg(p)}" for p in ("spmorph", "numpy", "plyfile", "trimesh", "meshio"))
+    )
     print(f"  best of {args.repeat} runs each (plain plyfile: {args.plain_repeat}); ratio to the fastest\n")
     width = max(map(len, times))
     print(f"  {'reader':<{width}}  {'seconds':>8}  {'ratio':>6}")
@@ -265,7 +289,10 @@ def _ply_part(args: argparse.Namespace) -> bool:
     print(f"\n  of which: PLY reader {t_reader:.4f} s, TriMesh construction (copy + checks) {t_mesh:.4f} s")
     ratio = times["spmorph.read"] / fastest_other
     ok = ratio <= RATIO_LIMIT
-    print(f"  spmorph.read / fastest other reader = {ratio:.2f} (limit {RATIO_LIMIT}): {'PASS' if ok else 'FAIL'}")
+    print(
+        f"  spmorph.read / fastest other reader = {ratio:.2f} (limit {RATIO_LIMIT}): "
+        f"{'PASS' if ok else 'FAIL'}"
+    )
     if tmpdir is not None:
         tmpdir.cleanup()
     return ok

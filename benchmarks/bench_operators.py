@@ -100,7 +100,17 @@ def scipy_coo(size: str):
 
 
 if __name__ == "__main__":
-    main({"spmorph cotan+mixed (fresh mesh)": spmorph_fresh, "spmorph cotan+mixed (cached mesh)": spmorph_cached,
-          "libigl": libigl, "lapy": lapy, "robust-laplacian": robust_laplacian, "scipy COO": scipy_coo},
-         ["7", "8"], packages=("spmorph", "numpy", "scipy", "libigl", "lapy", "robust-laplacian"), repeat=3,
-         title="cotan L and lumped M assembly on icospheres (size = level; 8 is 655,362 vertices)")
+    main(
+        {
+            "spmorph cotan+mixed (fresh mesh)": spmorph_fresh,
+            "spmorph cotan+mixed (cached mesh)": spmorph_cached,
+            "libigl": libigl,
+            "lapy": lapy,
+            "robust-laplacian": robust_laplacian,
+            "scipy COO": scipy_coo,
+        },
+        ["7", "8"],
+        packages=("spmorph", "numpy", "scipy", "libigl", "lapy", "robust-laplacian"),
+        repeat=3,
+        title="cotan L and lumped M assembly on icospheres (size = level; 8 is 655,362 vertices)",
+    )

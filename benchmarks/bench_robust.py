@@ -95,7 +95,10 @@ def robust_laplacian(size: str):
 
 
 def accuracy(meshes: list[tuple[str, object]], k: int = 50) -> None:
-    """Robustness study (flips family) with mixed-cot and idt-cotan; eigensolver time on a large flipped mesh."""
+    """Robustness study (flips family) with mixed-cot and idt-cotan.
+
+    Also the eigensolver time on a large flipped mesh.
+    """
     import spmorph
     from spmorph.studies.robustness import robustness_study
 
@@ -105,8 +108,14 @@ def accuracy(meshes: list[tuple[str, object]], k: int = 50) -> None:
                               ellipsoid_axes=(), render=False, rng=0)
     errors = result.table("errors").columns
     timings = result.table("timings").columns
-    print(f"\n## mean relative error of the first {k} normalized eigenvalues vs the unflipped mesh (same operator)")
-    print("| mesh | flips | mixed-cot mean | idt-cotan mean | mixed-cot max | idt-cotan max |\n|---|---|---|---|---|---|")
+    print(
+        f"\n## mean relative error of the first {k} normalized eigenvalues vs the unflipped mesh (same "
+        "operator)"
+    )
+    print(
+        "| mesh | flips | mixed-cot mean | idt-cotan mean | mixed-cot max | idt-cotan max "
+        "|\n|---|---|---|---|---|---|"
+    )
     rows: dict[tuple, dict[str, tuple[float, float]]] = {}
     for i in range(len(errors["dataset"])):
         key = (errors["dataset"][i], errors["family"][i], errors["parameter"][i])
@@ -118,13 +127,18 @@ def accuracy(meshes: list[tuple[str, object]], k: int = 50) -> None:
     print(f"\n## seconds to build the operator and to compute {k + 1} eigenpairs (study meshes)")
     print("| mesh | family | flips | operator | build | eigs | min angle |\n|---|---|---|---|---|---|---|")
     for i in range(len(timings["dataset"])):
-        print(f"| {timings['dataset'][i]} | {timings['family'][i]} | {int(timings['parameter'][i])} | "
-              f"{timings['operator'][i]} | {timings['build_seconds'][i]:.3f} | {timings['eigs_seconds'][i]:.3f} | "
-              f"{timings['min_angle'][i]:.2f} |")
+        print(
+            f"| {timings['dataset'][i]} | {timings['family'][i]} | {int(timings['parameter'][i])} | "
+            f"{timings['operator'][i]} | {timings['build_seconds'][i]:.3f} | "
+            f"{timings['eigs_seconds'][i]:.3f} | "
+            f"{timings['min_angle'][i]:.2f} |"
+        )
     # one large thin-triangle mesh: where the eigensolver's time would show
     clean = spmorph.TriMesh(*mesh_arrays("delaunay-100000"))
     thin = spmorph.TriMesh(*mesh_arrays("flipped-100000"))
-    print(f"\n## {k} eigenpairs of 100,000-vertex Fibonacci spheres (mixed mass; best of 3, runs interleaved)")
+    print(
+        f"\n## {k} eigenpairs of 100,000-vertex Fibonacci spheres (mixed mass; best of 3, runs interleaved)"
+    )
     print("| mesh | operator | build s | eigs s | mean rel. error vs clean cotan | vs exact l(l+1) |\n"
           "|---|---|---|---|---|---|")
     cases = [("clean", clean, "cotan"), ("20 % flipped", thin, "cotan"), ("20 % flipped", thin, "idt-cotan")]
@@ -158,8 +172,15 @@ if __name__ == "__main__":
                 print(f"# {name} skipped: {exc}")
         accuracy(meshes)
         sys.exit(0)
-    main({"spmorph idt-cotan+mixed": spmorph_idt, "spmorph cotan+mixed (no flips)": spmorph_cotan,
-          "libigl intrinsic_delaunay_cotmatrix": libigl_idt, "robust-laplacian mesh_laplacian": robust_laplacian},
-         ["delaunay-100000", "stretched-100000", "flipped-100000"],
-         packages=("spmorph", "numpy", "scipy", "libigl", "robust-laplacian"), repeat=3,
-         title="intrinsic Delaunay cotan Laplacian of 100,000-vertex spheres (KIND-N)")
+    main(
+        {
+            "spmorph idt-cotan+mixed": spmorph_idt,
+            "spmorph cotan+mixed (no flips)": spmorph_cotan,
+            "libigl intrinsic_delaunay_cotmatrix": libigl_idt,
+            "robust-laplacian mesh_laplacian": robust_laplacian,
+        },
+        ["delaunay-100000", "stretched-100000", "flipped-100000"],
+        packages=("spmorph", "numpy", "scipy", "libigl", "robust-laplacian"),
+        repeat=3,
+        title="intrinsic Delaunay cotan Laplacian of 100,000-vertex spheres (KIND-N)",
+    )

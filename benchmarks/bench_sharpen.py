@@ -72,10 +72,18 @@ def libigl(size: str):
 
 CASES = {f"spmorph sharpen {m} (fresh mesh)": partial(spmorph_fresh, m)
          for m in ("pinkall", "meyer", "mayer", "desbrun1", "desbrun2")}
-CASES["spmorph sharpen desbrun2 absolute (fresh mesh)"] = partial(spmorph_fresh, "desbrun2", differences="absolute")
+CASES["spmorph sharpen desbrun2 absolute (fresh mesh)"] = partial(
+    spmorph_fresh, "desbrun2", differences="absolute"
+)
 CASES["spmorph sharpen meyer (cached mesh)"] = partial(spmorph_cached, "meyer")
 CASES["libigl cotmatrix+massmatrix"] = libigl
 
 if __name__ == "__main__":
-    main(CASES, ["30000", "1000000"], packages=("spmorph", "numpy", "scipy", "libigl"), repeat=7,
-         title="spmorph.sharpen per method (size = vertices of a Fibonacci sphere); paper: MeshLab 2.6-5.1 s at 30k")
+    main(
+        CASES,
+        ["30000", "1000000"],
+        packages=("spmorph", "numpy", "scipy", "libigl"),
+        repeat=7,
+        title="spmorph.sharpen per method (size = vertices of a Fibonacci sphere); paper: MeshLab 2.6-5.1 s "
+              "at 30k",
+    )

@@ -80,8 +80,11 @@ def make_grid():
 
 @pytest.fixture(autouse=True, scope="session")
 def one_blas_thread():
-    """One BLAS thread for the run, as the batch workers have: ``eigs`` leaves BLAS threads to the
-    environment, and on a shared two-core machine two per process made solves up to 10x slower."""
+    """One BLAS thread for the run, as the batch workers have.
+
+    ``eigs`` leaves BLAS threads to the environment, and on a shared two-core
+    machine two per process made solves up to 10x slower.
+    """
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(1, user_api="blas"):

@@ -33,10 +33,10 @@ def _scale(A: sp.csr_array) -> float:
 
 
 def assert_laplace_pair(op: LaplaceOperator, n: int | None = None) -> None:
-    """Assert the stiffness/mass contract of a :class:`LaplaceOperator` on ``n`` vertices (see the module docstring).
+    """Assert the stiffness/mass contract of a :class:`LaplaceOperator` on ``n`` vertices (module docstring).
 
-    Higher-order finite elements have more unknowns than vertices: the vertices first (``op.n_vertices == n``),
-    then edge and face nodes.
+    Higher-order finite elements have more unknowns than vertices: the vertices first
+    (``op.n_vertices == n``), then edge and face nodes.
     """
     assert isinstance(op, LaplaceOperator), type(op)
     L, M = op
@@ -69,12 +69,15 @@ def assert_laplace_pair(op: LaplaceOperator, n: int | None = None) -> None:
 
 
 def assert_apply_only(op: ApplyOnlyOperator, n: int | None = None) -> None:
-    """Assert the contract of an :class:`ApplyOnlyOperator`: finite weights, none on the diagonal, scales > 0,
-    constants -> 0."""
+    """Assert the contract of an :class:`ApplyOnlyOperator`.
+
+    Finite weights, none on the diagonal, scales > 0, constants -> 0.
+    """
     assert isinstance(op, ApplyOnlyOperator), type(op)
     n = op.n if n is None else n
     W = op.weights
-    assert W.shape == (n, n) and np.isfinite(W.data).all()  # cotangent weights may be negative; Mayer's are not
+    # cotangent weights may be negative; Mayer's are not
+    assert W.shape == (n, n) and np.isfinite(W.data).all()
     assert not np.any(W.diagonal()), "a vertex weighs itself"
     assert np.isfinite(op.scale).all() and (op.scale > 0).all()
     assert op.reason, "an apply-only operator says why it has no stiffness/mass pair"

@@ -51,7 +51,9 @@ def test_every_public_name_of_a_package_is_exported_or_a_submodule(name):
         if isinstance(value, types.ModuleType) and value.__name__ == f"{name}.{attr}":
             continue  # a submodule, bound by importing it
         leaked.append(attr)
-    assert not leaked, f"{name} shows {leaked} in dir() but not in __all__; import them as _name or export them"
+    assert not leaked, (
+        f"{name} shows {leaked} in dir() but not in __all__; import them as _name or export them"
+    )
 
 
 def _command_module(name: str) -> bool:

@@ -87,10 +87,14 @@ def atomic_output(path: Path, *, overwrite: bool) -> Iterator[Path]:
             try:
                 os.link(tmp, path)
             except FileExistsError:
-                raise OutputExistsError(f"{path}: exists already; pass overwrite=True to replace it") from None
+                raise OutputExistsError(
+                    f"{path}: exists already; pass overwrite=True to replace it"
+                ) from None
             except OSError:  # no hard links on this file system: a rename after a check
                 if path.exists():
-                    raise OutputExistsError(f"{path}: exists already; pass overwrite=True to replace it") from None
+                    raise OutputExistsError(
+                        f"{path}: exists already; pass overwrite=True to replace it"
+                    ) from None
                 os.replace(tmp, path)
             else:
                 os.unlink(tmp)

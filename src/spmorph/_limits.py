@@ -15,7 +15,8 @@ from .errors import OptionError, ResourceLimitError
 
 __all__ = ["DEFAULT_MAX_BYTES", "max_bytes", "format_bytes", "check_allocation"]
 
-#: The default memory limit (4 GiB) of any single structure spmorph allocates; ``SPMORPH_MAX_BYTES`` overrides it.
+# : The default memory limit (4 GiB) of any single structure spmorph allocates; ``SPMORPH_MAX_BYTES``
+# overrides it.
 DEFAULT_MAX_BYTES = 4 * 2**30
 
 
@@ -78,7 +79,8 @@ def check_allocation(what: str, nbytes: float, *, hint: str = "") -> None:
     >>> check_allocation("a huge array", 2.0**80)
     Traceback (most recent call last):
     ...
-    spmorph.errors.ResourceLimitError: a huge array would need 1073741824.0 PiB of memory, more than the limit of 4.0 GiB (set SPMORPH_MAX_BYTES to raise it)
+    spmorph.errors.ResourceLimitError: a huge array would need 1073741824.0 PiB of memory, more than the limit
+    of 4.0 GiB (set SPMORPH_MAX_BYTES to raise it)
     """
     limit = max_bytes()
     if nbytes <= limit:

@@ -8,7 +8,16 @@ from typing import Literal, TypeAlias, get_args
 import numpy as np
 import numpy.typing as npt
 
-__all__ = ["Vertices", "Faces", "FloatArray", "IntArray", "RngLike", "DegeneratePolicy", "DEGENERATE_POLICIES", "ProgressCallback"]
+__all__ = [
+    "Vertices",
+    "Faces",
+    "FloatArray",
+    "IntArray",
+    "RngLike",
+    "DegeneratePolicy",
+    "DEGENERATE_POLICIES",
+    "ProgressCallback",
+]
 
 Vertices: TypeAlias = npt.NDArray[np.float64]
 """(n, 3) float64 vertex positions."""

@@ -100,7 +100,7 @@ class ArrayShapeError(MeshError):
 
 
 class NonFiniteVertexError(MeshError):
-    """Vertex coordinates contain NaN or infinity, or are too large (or span too little) to compute with in float64."""
+    """Vertex coordinates contain NaN or infinity, or are too large (or span too little) for float64."""
 
 
 class FaceIndexError(MeshError):
@@ -206,7 +206,7 @@ class MissingDependencyError(SpmorphError, ImportError):
 
 
 class SpmorphWarning(UserWarning):
-    """Root of the warnings spmorph issues: a result was computed, but may not mean what the caller expects."""
+    """Root of spmorph's warnings: a result was computed, but may not mean what the caller expects."""
 
 
 class NonManifoldWarning(SpmorphWarning):
@@ -247,7 +247,9 @@ def _wanted(what: str, minimum: float | None, maximum: float | None, *, strict: 
     return what
 
 
-def check_integer(option: str, value: object, *, minimum: int | None = None, maximum: int | None = None) -> int:
+def check_integer(
+    option: str, value: object, *, minimum: int | None = None, maximum: int | None = None
+) -> int:
     """Return ``value`` as an ``int`` if it is an integer (not a bool) within ``[minimum, maximum]``.
 
     Raises
@@ -331,4 +333,6 @@ def check_rng(option: str, value: object) -> np.random.Generator:
         return np.random.default_rng(value)  # type: ignore[arg-type]
     if isinstance(value, np.random.SeedSequence | np.random.BitGenerator):
         return np.random.default_rng(value)
-    raise OptionError(f"{option} must be a non-negative integer seed, a numpy Generator or None; got {value!r}")
+    raise OptionError(
+        f"{option} must be a non-negative integer seed, a numpy Generator or None; got {value!r}"
+    )

@@ -44,11 +44,32 @@ def client():
 
 def test_cli_batch_records_a_corrupt_file_and_keeps_going(tmp_path, capsys):
     _cohort(tmp_path / "scans", 4)
-    (tmp_path / "scans" / "corrupt.ply").write_bytes(b"ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n")
+    (tmp_path / "scans" / "corrupt.ply").write_bytes(
+        b"ply\nformat ascii 1.0\nelement vertex 3\nend_header\n1 2\n"
+    )
     labels = tmp_path / "labels.csv"
-    labels.write_text("name,group\n" + "".join(f"ellipsoid{i:02d},{'a' if i < 2 else 'b'}\n" for i in range(4)))
-    code = main(["batch", str(tmp_path / "scans"), "--out", str(tmp_path / "out"), "-k", "10", "--workers", "2",
-                 "--descriptors", "shapedna,hks", "--csv", "--labels", str(labels), "--label-column", "group"])
+    labels.write_text(
+        "name,group\n" + "".join(f"ellipsoid{i:02d},{'a' if i < 2 else 'b'}\n" for i in range(4))
+    )
+    code = main(
+        [
+            "batch",
+            str(tmp_path / "scans"),
+            "--out",
+            str(tmp_path / "out"),
+            "-k",
+            "10",
+            "--workers",
+            "2",
+            "--descriptors",
+            "shapedna,hks",
+            "--csv",
+            "--labels",
+            str(labels),
+            "--label-column",
+            "group",
+        ]
+    )
     assert code == 1  # one mesh failed
     out, err = capsys.readouterr()
     assert "4 computed, 0 reused, 1 failed" in out and "failed: " in err and "corrupt.ply" in err
@@ -132,10 +153,14 @@ def test_an_interrupted_batch_resumes_without_recomputing(tmp_path, client):
     # a changed parameter makes every result stale
     changed = run_batch(paths[:2], out, BatchConfig(k=11, descriptors=("shapedna", "hks")), client=client)
     assert [r["status"] for r in changed.rows] == ["done", "done"]
-    assert json.loads((result_folder(out, paths[0]) / "result.json").read_text())["key"] == changed.rows[0]["key"]
+    assert (
+        json.loads((result_folder(out, paths[0]) / "result.json").read_text())["key"]
+        == changed.rows[0]["key"]
+    )
 
 
-# --------------------------------------------------------------------------- workers that die, locks, stored results
+# --------------------------------------------------------------------------- workers that die, locks, stored
+# results
 POISON_PRELOAD = '''
 import os, signal, sys
 
@@ -149,8 +174,11 @@ sys.addaudithook(_kill_on_poison)
 
 
 def test_a_mesh_that_kills_its_worker_becomes_a_failure_row(tmp_path, capsys):
-    """A mesh that takes its worker down (here: a SIGKILL when the worker opens it, like the kernel's OOM killer)
-    dies twice on the cluster spmorph batch starts, then is a failure row; the run ends and writes its table."""
+    """A mesh that takes its worker down dies twice, then is a failure row; the run ends with its table.
+
+    The worker gets a SIGKILL when it opens the mesh, as from the kernel's OOM
+    killer, on the cluster spmorph batch starts.
+    """
     import dask
 
     _cohort(tmp_path / "scans", 3)
@@ -160,7 +188,9 @@ def test_a_mesh_that_kills_its_worker_becomes_a_failure_row(tmp_path, capsys):
     out = tmp_path / "out"
     start = time.monotonic()
     with dask.config.set({"distributed.worker.preload": [str(preload)]}):
-        code = main(["batch", str(tmp_path / "scans"), "--out", str(out), "-k", "8", "--workers", "2", "--csv"])
+        code = main(
+            ["batch", str(tmp_path / "scans"), "--out", str(out), "-k", "8", "--workers", "2", "--csv"]
+        )
     assert time.monotonic() - start < 120
     assert code == 1
     table = {r["name"]: r for r in pq.read_table(out / "cohort.parquet").to_pylist()}
@@ -219,7 +249,7 @@ def test_stored_results_are_checked_before_they_are_reused(tmp_path, client):
 
 
 def _bad_mass_index(path: Path) -> None:
-    """A spectrum whose mass matrix points past its last vertex, and a result.json re-signed to agree with it."""
+    """A spectrum whose mass matrix points past its last vertex, and a result.json re-signed to match."""
     from spmorph.batch.job import _file_digest, _record_digest
 
     with np.load(path) as z:
@@ -296,22 +326,57 @@ def _certificates(folder: Path) -> dict[str, Path]:
     """A certificate authority and one certificate it signed (for 127.0.0.1), as PEM files, with openssl."""
     if shutil.which("openssl") is None:
         pytest.skip("openssl is not installed: it makes the test's certificates")
-    ca_key, ca, key, csr, cert = (folder / n for n in ("ca-key.pem", "ca.pem", "key.pem", "req.csr", "cert.pem"))
+    ca_key, ca, key, csr, cert = (
+        folder / n for n in ("ca-key.pem", "ca.pem", "key.pem", "req.csr", "cert.pem")
+    )
     ext = folder / "ext.cnf"
     ext.write_text("subjectAltName=IP:127.0.0.1,DNS:localhost\n")
-    for argv in (["req", "-x509", "-newkey", "rsa:2048", "-nodes", "-keyout", ca_key, "-out", ca, "-days", "1",
-                  "-subj", "/CN=spmorph test CA"],
-                 ["req", "-newkey", "rsa:2048", "-nodes", "-keyout", key, "-out", csr, "-subj", "/CN=localhost"],
-                 ["x509", "-req", "-in", csr, "-CA", ca, "-CAkey", ca_key, "-CAcreateserial", "-out", cert,
-                  "-days", "1", "-extfile", ext]):
+    for argv in (
+        [
+            "req",
+            "-x509",
+            "-newkey",
+            "rsa:2048",
+            "-nodes",
+            "-keyout",
+            ca_key,
+            "-out",
+            ca,
+            "-days",
+            "1",
+            "-subj",
+            "/CN=spmorph test CA",
+        ],
+        ["req", "-newkey", "rsa:2048", "-nodes", "-keyout", key, "-out", csr, "-subj", "/CN=localhost"],
+        [
+            "x509",
+            "-req",
+            "-in",
+            csr,
+            "-CA",
+            ca,
+            "-CAkey",
+            ca_key,
+            "-CAcreateserial",
+            "-out",
+            cert,
+            "-days",
+            "1",
+            "-extfile",
+            ext,
+        ],
+    ):
         subprocess.run(["openssl", *map(str, argv)], check=True, capture_output=True, timeout=60)
     return {"ca": ca, "cert": cert, "key": key}
 
 
 def test_a_tls_scheduler_with_certificates(tmp_path, capsys):
-    """The documented secure setup: a scheduler and workers that accept only TLS connections with certificates
-    signed by one authority; the command connects with --tls-ca-file/--tls-cert/--tls-key, and without them
-    it cannot (a one-line error)."""
+    """The documented secure setup: TLS only, with certificates signed by one authority.
+
+    A scheduler and workers accept only such connections; the command connects
+    with --tls-ca-file/--tls-cert/--tls-key, and without them it cannot (a
+    one-line error).
+    """
     from distributed.security import Security
 
     pem = _certificates(tmp_path)
@@ -320,16 +385,36 @@ def test_a_tls_scheduler_with_certificates(tmp_path, capsys):
                         tls_worker_key=str(pem["key"]), tls_client_cert=str(pem["cert"]),
                         tls_client_key=str(pem["key"]), require_encryption=True)
     _cohort(tmp_path / "scans", 1)
-    with distributed.LocalCluster(n_workers=1, threads_per_worker=1, processes=True, protocol="tls://",
-                                  host="127.0.0.1", security=security, dashboard_address=None,
-                                  scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"}) as cluster:
+    with distributed.LocalCluster(
+        n_workers=1,
+        threads_per_worker=1,
+        processes=True,
+        protocol="tls://",
+        host="127.0.0.1",
+        security=security,
+        dashboard_address=None,
+        scheduler_kwargs={"dashboard": False, "dashboard_address": "127.0.0.1:0"},
+    ) as cluster:
         address = cluster.scheduler_address
         assert address.startswith("tls://")
-        argv = ["batch", str(tmp_path / "scans"), "--out", str(tmp_path / "out"), "-k", "6", "--scheduler", address]
+        argv = [
+            "batch",
+            str(tmp_path / "scans"),
+            "--out",
+            str(tmp_path / "out"),
+            "-k",
+            "6",
+            "--scheduler",
+            address,
+        ]
         code = main([*argv, "--tls-ca-file", str(pem["ca"]), "--tls-cert", str(pem["cert"]),
                      "--tls-key", str(pem["key"])])
         out, err = capsys.readouterr()
         assert code == 0 and "1 computed" in out, err
         code = main([*argv[:-2], "--scheduler", address.replace("tls://", "tcp://")])
         err = capsys.readouterr().err
-        assert code == 1 and "cannot connect" in err and len([ln for ln in err.splitlines() if "error:" in ln]) == 1
+        assert (
+            code == 1
+            and "cannot connect" in err
+            and len([ln for ln in err.splitlines() if "error:" in ln]) == 1
+        )

@@ -41,7 +41,13 @@ def test_version(capsys):
 
 
 def test_usage_errors_exit_2(capsys):
-    for argv in ([], ["info"], ["spectrum", "x.ply"], ["nonsense"], ["spectrum", "x.ply", "--out", "o", "--mass", "area"]):
+    for argv in (
+        [],
+        ["info"],
+        ["spectrum", "x.ply"],
+        ["nonsense"],
+        ["spectrum", "x.ply", "--out", "o", "--mass", "area"],
+    ):
         with pytest.raises(SystemExit) as exc:
             main(argv)
         assert exc.value.code == 2
@@ -139,7 +145,9 @@ def test_convert_round_trip_and_output_safety(sphere_file, tmp_path, capsys):
 
 def test_spectrum_command(sphere_file, tmp_path, capsys):
     out = tmp_path / "spec"
-    code, stdout, _ = run(capsys, "spectrum", str(sphere_file), "-k", "9", "--normalize", "area", "--out", str(out))
+    code, stdout, _ = run(
+        capsys, "spectrum", str(sphere_file), "-k", "9", "--normalize", "area", "--out", str(out)
+    )
     assert code == 0 and "9 eigenvalues" in stdout
     table = rows(out / "eigenvalues.csv")
     spec = Spectrum.load(out / "spectrum.npz")
@@ -151,7 +159,11 @@ def test_spectrum_command(sphere_file, tmp_path, capsys):
 
 def test_shapedna_command(tmp_path, capsys):
     paths = []
-    for name, mesh in {"a": shapes.icosphere(3), "b": shapes.icosphere(3, radius=2.0), "c": shapes.torus()}.items():
+    for name, mesh in {
+        "a": shapes.icosphere(3),
+        "b": shapes.icosphere(3, radius=2.0),
+        "c": shapes.torus(),
+    }.items():
         paths.append(tmp_path / f"{name}.ply")
         spmorph.write(paths[-1], mesh)
     table = tmp_path / "d.csv"
@@ -180,15 +192,38 @@ def test_render_command(sphere_file, tmp_path, capsys):
     from PIL import Image
 
     single, modes = tmp_path / "x.png", tmp_path / "modes.png"
-    assert run(capsys, "render", str(sphere_file), "--field", "x", "--nodal", "--size", "200x150", "--out", str(single))[0] == 0
+    assert (
+        run(
+            capsys,
+            "render",
+            str(sphere_file),
+            "--field",
+            "x",
+            "--nodal",
+            "--size",
+            "200x150",
+            "--out",
+            str(single),
+        )[0]
+        == 0
+    )
     with Image.open(single) as png:
         assert png.size == (200, 150)
-    assert run(capsys, "render", str(sphere_file), "--field", "eig:1-3", "--size", "100x100", "--out", str(modes))[0] == 0
+    assert (
+        run(
+            capsys, "render", str(sphere_file), "--field", "eig:1-3", "--size", "100x100", "--out", str(modes)
+        )[0]
+        == 0
+    )
     with Image.open(modes) as png:
         assert png.size[0] >= 3 * 100
-    code, _, err = run(capsys, "render", str(sphere_file), "--field", "eig:5-2", "--out", str(tmp_path / "y.png"))
+    code, _, err = run(
+        capsys, "render", str(sphere_file), "--field", "eig:5-2", "--out", str(tmp_path / "y.png")
+    )
     assert code == 1 and "ascend" in err
-    code, _, err = run(capsys, "render", str(sphere_file), "--field", "colors", "--out", str(tmp_path / "c.png"))
+    code, _, err = run(
+        capsys, "render", str(sphere_file), "--field", "colors", "--out", str(tmp_path / "c.png")
+    )
     assert code == 1 and "no vertex colours" in err
 
 
@@ -204,10 +239,23 @@ def test_operator_options_from_the_command_line(sphere_file, tmp_path, capsys):
                      "--out", str(tmp_path / "a"))
     assert code == 0
     assert Spectrum.load(tmp_path / "a" / "spectrum.npz").parameters["degenerate"] == "clamp"
-    code, _, err = run(capsys, "spectrum", str(sphere_file), "--option", "h=0.1", "--out", str(tmp_path / "b"))
+    code, _, err = run(
+        capsys, "spectrum", str(sphere_file), "--option", "h=0.1", "--out", str(tmp_path / "b")
+    )
     assert code == 1 and "does not take option 'h'" in err and "mass, boundary, degenerate" in err
-    code, _, err = run(capsys, "spectrum", str(sphere_file), "--operator", "kirchhoff", "--boundary", "dirichlet",
-                       "--out", str(tmp_path / "c"))
+    code, _, err = run(
+        capsys,
+        "spectrum",
+        str(sphere_file),
+        "--operator",
+        "kirchhoff",
+        "--boundary",
+        "dirichlet",
+        "--out",
+        str(tmp_path / "c"),
+    )
     assert code == 1 and "closed" in err
-    code, _, err = run(capsys, "spectrum", str(sphere_file), "--option", "degenerate", "--out", str(tmp_path / "d"))
+    code, _, err = run(
+        capsys, "spectrum", str(sphere_file), "--option", "degenerate", "--out", str(tmp_path / "d")
+    )
     assert code == 1 and "NAME=VALUE" in err

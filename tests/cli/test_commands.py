@@ -1,5 +1,8 @@
-"""What each command promises beyond the output policy: clean, formats and attributes, point clouds, options,
-messages, provenance, help texts, errors of every kind."""
+"""What each command promises beyond the output policy.
+
+Clean, formats and attributes, point clouds, options, messages, provenance,
+help texts, errors of every kind.
+"""
 
 from __future__ import annotations
 
@@ -36,8 +39,11 @@ def sphere_file(tmp_path):
 
 # --------------------------------------------------------------------------- spmorph clean
 def test_clean_repairs_a_triangle_soup(tmp_path, capsys):
-    """An STL-like soup of the icosphere (every face with its own three vertices), two faces flipped, a
-    degenerate face, a duplicate face and an unused vertex: clean gives back the icosphere's counts, oriented."""
+    """Clean gives back the icosphere's counts, oriented, from an STL-like soup of it.
+
+    The soup: every face with its own three vertices, two faces flipped, a
+    degenerate face, a duplicate face and an unused vertex.
+    """
     ico = shapes.icosphere(2)
     V, F = np.asarray(ico.vertices), np.asarray(ico.faces)
     soup_v = V[F.ravel()]
@@ -45,7 +51,8 @@ def test_clean_repairs_a_triangle_soup(tmp_path, capsys):
     soup_f[[3, 7]] = soup_f[[3, 7]][:, [0, 2, 1]]
     extra = soup_v.shape[0]
     soup_v = np.vstack([soup_v, [[5.0, 5.0, 5.0], [6.0, 5.0, 5.0], [7.0, 5.0, 5.0], [9.0, 9.0, 9.0]]])
-    soup_f = np.vstack([soup_f, [[extra, extra + 1, extra + 2]], soup_f[:1]])  # collinear; a duplicate of face 0
+    # collinear; a duplicate of face 0
+    soup_f = np.vstack([soup_f, [[extra, extra + 1, extra + 2]], soup_f[:1]])
     path = tmp_path / "soup.ply"
     spmorph.write(path, spmorph.TriMesh(soup_v, soup_f))
     out = tmp_path / "clean.ply"
@@ -77,7 +84,9 @@ def test_clean_says_what_a_non_orientable_part_keeps(tmp_path, capsys):
     """A Möbius strip of 5 quads: no orientation makes every shared edge opposite."""
     n = 5
     t = np.arange(n)
-    V = np.concatenate([[(np.cos(2 * np.pi * i / n), np.sin(2 * np.pi * i / n), s * 0.3) for i in t] for s in (-1, 1)])
+    V = np.concatenate(
+        [[(np.cos(2 * np.pi * i / n), np.sin(2 * np.pi * i / n), s * 0.3) for i in t] for s in (-1, 1)]
+    )
     F = []
     for i in t:
         j = (i + 1) % n
@@ -95,8 +104,15 @@ def test_clean_says_what_a_non_orientable_part_keeps(tmp_path, capsys):
 def test_convert_names_the_attributes_a_format_drops(tmp_path, capsys):
     ico = shapes.icosphere(1)
     coloured = tmp_path / "c.ply"
-    spmorph.write(coloured, spmorph.TriMesh(ico.vertices, ico.faces, colors=np.ones((ico.n_vertices, 3)) * 0.5,
-                                            uvs=np.zeros((ico.n_vertices, 2))))
+    spmorph.write(
+        coloured,
+        spmorph.TriMesh(
+            ico.vertices,
+            ico.faces,
+            colors=np.ones((ico.n_vertices, 3)) * 0.5,
+            uvs=np.zeros((ico.n_vertices, 2)),
+        ),
+    )
     code, _, err = run(capsys, "convert", coloured, tmp_path / "c.stl")
     line = error_line(err)
     assert code == 1 and "colours and UVs" in line and "--drop-attributes" in line
@@ -172,26 +188,35 @@ def test_a_point_cloud_needs_a_point_cloud_operator(tmp_path, sphere_file, capsy
 
 # --------------------------------------------------------------------------- options and messages
 def test_summaries_say_what_was_computed(sphere_file, tmp_path, capsys):
-    code, out, _ = run(capsys, "spectrum", sphere_file, "-k", "4", "--option", "mass=fem", "--out", tmp_path / "a")
+    code, out, _ = run(
+        capsys, "spectrum", sphere_file, "-k", "4", "--option", "mass=fem", "--out", tmp_path / "a"
+    )
     assert code == 0 and "cotan (mass=fem, boundary=neumann, degenerate=raise)" in out
     provenance = json.loads((tmp_path / "a" / "provenance.json").read_text())
     assert provenance["options"]["mass"] == "fem" and provenance["k"] == 4
-    assert provenance["spmorph_version"] == spmorph.__version__ and provenance["command"].startswith("spmorph spectrum")
+    assert provenance["spmorph_version"] == spmorph.__version__ and provenance["command"].startswith(
+        "spmorph spectrum"
+    )
 
 
 def test_an_inapplicable_option_is_an_error(sphere_file, tmp_path, capsys):
-    for argv, phrase in ((["--operator", "kirchhoff", "--mass", "fem"], "--mass: operator 'kirchhoff' has no mass"),
-                         (["--operator", "burago", "--boundary", "neumann"], "--boundary: operator 'burago'"),
-                         (["--mass", "fem", "--option", "mass=mixed"], "--option mass: given twice"),
-                         (["--option", "rho=0.1"], "does not take option 'rho'")):
+    for argv, phrase in (
+        (["--operator", "kirchhoff", "--mass", "fem"], "--mass: operator 'kirchhoff' has no mass"),
+        (["--operator", "burago", "--boundary", "neumann"], "--boundary: operator 'burago'"),
+        (["--mass", "fem", "--option", "mass=mixed"], "--option mass: given twice"),
+        (["--option", "rho=0.1"], "does not take option 'rho'"),
+    ):
         code, _, err = run(capsys, "spectrum", sphere_file, *argv, "--out", tmp_path / "x")
         assert code == 1 and phrase in error_line(err), err
         assert not (tmp_path / "x").exists()
 
 
 def test_only_solvable_operators_are_offered_where_a_spectrum_is_needed(sphere_file, tmp_path, capsys):
-    for command in (["spectrum", sphere_file, "--out", tmp_path / "x"], ["view", sphere_file, "--out", tmp_path / "v"],
-                    ["shapedna", sphere_file, sphere_file, "--out", tmp_path / "d.csv"]):
+    for command in (
+        ["spectrum", sphere_file, "--out", tmp_path / "x"],
+        ["view", sphere_file, "--out", tmp_path / "v"],
+        ["shapedna", sphere_file, sphere_file, "--out", tmp_path / "d.csv"],
+    ):
         with pytest.raises(SystemExit) as exc:
             main([*map(str, command), "--operator", "mayer"])
         assert exc.value.code == 2
@@ -211,15 +236,21 @@ def test_messages_echo_the_k_the_user_typed(tmp_path, capsys):
 def test_list_options_never_swallow_the_positional_arguments(tmp_path):
     args = build_parser().parse_args(["study", "robustness", "--operators", "kirchhoff,tutte", "mesh.ply",
                                       "--families", "flips", "--out", str(tmp_path)])
-    assert args.operators == ("kirchhoff", "tutte") and args.meshes == ["mesh.ply"] and args.families == ("flips",)
-    args = build_parser().parse_args(["study", "robustness", "--operators", "kirchhoff, fem", "--out", str(tmp_path)])
+    assert (
+        args.operators == ("kirchhoff", "tutte")
+        and args.meshes == ["mesh.ply"]
+        and args.families == ("flips",)
+    )
+    args = build_parser().parse_args(
+        ["study", "robustness", "--operators", "kirchhoff, fem", "--out", str(tmp_path)]
+    )
     assert args.operators == ("kirchhoff", "fem")
 
 
 def test_every_default_is_in_the_help(capsys):
-    """Every optional option that takes a value says its default in --help (the value, or what leaving it out does)."""
-    from spmorph.cli._main import _all_parsers
+    """Every optional option with a value says its default in --help (a value, or what its absence does)."""
     from spmorph.cli._common import HelpFormatter
+    from spmorph.cli._main import _all_parsers
 
     parsers = list(_all_parsers(build_parser()))
     assert len(parsers) > 15
@@ -256,7 +287,8 @@ def test_the_time_limit_reaches_the_eigensolver(tmp_path, capsys):
     capsys.readouterr()
 
 
-# --------------------------------------------------------------------------- tables: provenance, plain JSON, escaping
+# --------------------------------------------------------------------------- tables: provenance, plain JSON,
+# escaping
 def test_single_tables_have_a_provenance_sidecar_and_escaped_names(tmp_path, capsys):
     a, b = tmp_path / "=HYPERLINK(1).ply", tmp_path / "-2+3.ply"
     spmorph.write(a, shapes.icosphere(2))
@@ -270,7 +302,9 @@ def test_single_tables_have_a_provenance_sidecar_and_escaped_names(tmp_path, cap
     assert [r[0] for r in rows[1:]] == ["'=HYPERLINK(1).ply", "'-2+3.ply"]
     assert float(rows[1][2]) >= 0  # numbers stay numbers
     sidecar = json.loads((tmp_path / "d.csv.json").read_text())
-    assert sidecar["table"] == "d.csv" and sidecar["operator"] == "cotan" and sidecar["options"]["mass"] == "fem"
+    assert (
+        sidecar["table"] == "d.csv" and sidecar["operator"] == "cotan" and sidecar["options"]["mass"] == "fem"
+    )
     assert sidecar["k"] == 3 and sidecar["inputs"] == [str(a), str(b)] and sidecar["spmorph_version"]
 
 
@@ -297,9 +331,12 @@ def test_json_outputs_are_plain(sphere_file, tmp_path, capsys):
 def test_any_exception_is_one_line_and_debug_shows_the_traceback(sphere_file, monkeypatch, capsys):
     import spmorph.cli.info as info
 
-    for exc, phrase in ((MemoryError(), "out of memory"), (PermissionError(13, "Permission denied", "x.ply"),
-                                                              "x.ply: Permission denied"),
-                        (ZeroDivisionError("boom"), "ZeroDivisionError: boom (an unexpected error; rerun with --debug")):
+    for exc, phrase in (
+        (MemoryError(), "out of memory"),
+        (PermissionError(13, "Permission denied", "x.ply"), "x.ply: Permission denied"),
+        (ZeroDivisionError("boom"), "ZeroDivisionError: boom (an unexpected error; rerun with --debug"),
+    ):
+
         def fail(args, exc=exc):  # noqa: ANN001, ANN202
             raise exc
 
@@ -323,8 +360,12 @@ def test_advice_is_said_the_command_line_way():
 
     said = cli_advice("2 faces have zero area, so their cotangents are infinite; pass degenerate='mollify' "
                       "(or 'clamp'), or drop them with spmorph.geometry.clean(mesh, degenerate='drop')")
-    assert said.endswith("pass --option degenerate=mollify (or clamp), or drop them with 'spmorph clean IN -o OUT'")
-    assert "pass --format, one of" in cli_advice("x: cannot tell the format from its suffix; pass format= one of 'ply'")
+    assert said.endswith(
+        "pass --option degenerate=mollify (or clamp), or drop them with 'spmorph clean IN -o OUT'"
+    )
+    assert "pass --format, one of" in cli_advice(
+        "x: cannot tell the format from its suffix; pass format= one of 'ply'"
+    )
     assert "pass --force" in cli_advice("x: exists already; pass overwrite=True to replace it")
 
 
@@ -355,7 +396,9 @@ def test_a_missing_extra_is_named_before_any_work(sphere_file, tmp_path, monkeyp
 def test_the_dashboard_is_an_extra(sphere_file, tmp_path, monkeypatch, capsys):
     _without(monkeypatch, "bokeh")
     code, _, err = run(capsys, "batch", sphere_file, "--out", tmp_path / "b", "--dashboard")
-    assert code == 1 and 'pip install "spmorph[dashboard]"' in error_line(err) and not (tmp_path / "b").exists()
+    assert (
+        code == 1 and 'pip install "spmorph[dashboard]"' in error_line(err) and not (tmp_path / "b").exists()
+    )
 
 
 def test_demo_without_the_pictures_extra_runs_without_pictures(tmp_path, monkeypatch, capsys):

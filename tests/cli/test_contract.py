@@ -57,18 +57,53 @@ COMMANDS = (
     Command("convert", lambda i, t: ["convert", i / "sphere.ply", t], "file", ".obj"),
     Command("clean", lambda i, t: ["clean", i / "sphere.ply", "-o", t], "file", ".ply"),
     Command("spectrum", lambda i, t: ["spectrum", i / "sphere.ply", "-k", "3", "--out", t], "folder"),
-    Command("shapedna", lambda i, t: ["shapedna", i / "sphere.ply", i / "big.ply", "-k", "3", "--out", t],
-            "file", ".csv", sidecar=True),
-    Command("render", lambda i, t: ["render", i / "sphere.ply", "--size", "160x160", "--out", t], "file", ".png",
-            needs=("viz",)),
+    Command(
+        "shapedna",
+        lambda i, t: ["shapedna", i / "sphere.ply", i / "big.ply", "-k", "3", "--out", t],
+        "file",
+        ".csv",
+        sidecar=True,
+    ),
+    Command(
+        "render",
+        lambda i, t: ["render", i / "sphere.ply", "--size", "160x160", "--out", t],
+        "file",
+        ".png",
+        needs=("viz",),
+    ),
     Command("view", lambda i, t: ["view", i / "sphere.ply", "-k", "3", "--out", t], "file", ".html"),
     Command("sharpen", lambda i, t: ["sharpen", i / "coloured.ply", "-o", t], "file", ".ply"),
-    Command("symmetry", lambda i, t: ["symmetry", i / "face.ply", "-k", "3", "--out", t], "file", ".csv",
-            sidecar=True),
-    Command("study", lambda i, t: ["study", "sharpening", "--quick", "--cube-n", "6", "--strengths", "0.1",
-                                   "--repeats", "1", "--out", t], "folder", needs=("viz",)),
-    Command("batch", lambda i, t: ["batch", i / "scans", "--out", t, "-k", "3", "--scheduler", _CLUSTER["address"]],
-            "folder", needs=("dask",)),
+    Command(
+        "symmetry",
+        lambda i, t: ["symmetry", i / "face.ply", "-k", "3", "--out", t],
+        "file",
+        ".csv",
+        sidecar=True,
+    ),
+    Command(
+        "study",
+        lambda i, t: [
+            "study",
+            "sharpening",
+            "--quick",
+            "--cube-n",
+            "6",
+            "--strengths",
+            "0.1",
+            "--repeats",
+            "1",
+            "--out",
+            t,
+        ],
+        "folder",
+        needs=("viz",),
+    ),
+    Command(
+        "batch",
+        lambda i, t: ["batch", i / "scans", "--out", t, "-k", "3", "--scheduler", _CLUSTER["address"]],
+        "folder",
+        needs=("dask",),
+    ),
 )
 #: The address of the module's Dask cluster (one for every batch case; tests/batch starts its own clusters).
 _CLUSTER: dict[str, str] = {}
@@ -103,8 +138,10 @@ def inputs(tmp_path_factory) -> Path:
     spmorph.write(folder / "sphere.ply", sphere)
     spmorph.write(folder / "big.ply", shapes.icosphere(2, radius=2.0))
     rng = np.random.default_rng(0)
-    spmorph.write(folder / "coloured.ply", spmorph.TriMesh(sphere.vertices, sphere.faces,
-                                                           colors=rng.integers(0, 256, (sphere.n_vertices, 3))))
+    spmorph.write(
+        folder / "coloured.ply",
+        spmorph.TriMesh(sphere.vertices, sphere.faces, colors=rng.integers(0, 256, (sphere.n_vertices, 3))),
+    )
     spmorph.write(folder / "face.ply", spmorph.geometry.synthetic_face(8))
     (folder / "scans").mkdir()
     spmorph.write(folder / "scans" / "a.ply", sphere)
@@ -117,8 +154,11 @@ def _snapshot(folder: Path) -> dict[str, tuple[str, int, int]]:
     for p in sorted(folder.rglob("*")):
         if p.is_file():
             st = p.stat()
-            out[str(p.relative_to(folder))] = (hashlib.sha256(p.read_bytes()).hexdigest(), stat.S_IMODE(st.st_mode),
-                                               st.st_mtime_ns)
+            out[str(p.relative_to(folder))] = (
+                hashlib.sha256(p.read_bytes()).hexdigest(),
+                stat.S_IMODE(st.st_mode),
+                st.st_mtime_ns,
+            )
     return out
 
 
@@ -179,8 +219,9 @@ def test_missing_parent_folders_are_created(request: pytest.FixtureRequest, comm
 
 
 @pytest.mark.parametrize("command", WRITERS, ids=repr)
-def test_an_existing_target_is_refused_without_force(request: pytest.FixtureRequest, command: Command, inputs: Path,
-                                                     tmp_path: Path) -> None:
+def test_an_existing_target_is_refused_without_force(
+    request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path
+) -> None:
     _skip_missing(command, request)
     target = _target(tmp_path, command)
     _make_earlier(command, target)
@@ -196,8 +237,9 @@ def test_an_existing_target_is_refused_without_force(request: pytest.FixtureRequ
 
 
 @pytest.mark.parametrize("command", WRITERS, ids=repr)
-def test_force_replaces_an_existing_target_as_a_whole(request: pytest.FixtureRequest, command: Command, inputs: Path,
-                                                      tmp_path: Path) -> None:
+def test_force_replaces_an_existing_target_as_a_whole(
+    request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path
+) -> None:
     _skip_missing(command, request)
     target = _target(tmp_path, command)
     _make_earlier(command, target)
@@ -221,7 +263,9 @@ def _tmpfs(where: Path, *, size: str) -> Path:
         subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size},mode=0777", "tmpfs", str(where)],
                        check=True, capture_output=True, timeout=30)
     except (OSError, subprocess.SubprocessError) as exc:
-        pytest.skip(f"cannot mount a tmpfs here ({type(exc).__name__}); the read-only and full-disk cases need one")
+        pytest.skip(
+            f"cannot mount a tmpfs here ({type(exc).__name__}); the read-only and full-disk cases need one"
+        )
     try:
         yield where
     finally:
@@ -241,8 +285,9 @@ def _fill(where: Path) -> None:
 
 @pytest.mark.parametrize("existing", [False, True], ids=["new", "existing+force"])
 @pytest.mark.parametrize("command", WRITERS, ids=repr)
-def test_a_read_only_target_is_one_line(request: pytest.FixtureRequest, command: Command, existing: bool, inputs: Path,
-                                        tmp_path: Path) -> None:
+def test_a_read_only_target_is_one_line(
+    request: pytest.FixtureRequest, command: Command, existing: bool, inputs: Path, tmp_path: Path
+) -> None:
     _skip_missing(command, request)
     with _tmpfs(tmp_path / "ro", size="1m") as mnt:
         target = _target(mnt, command)
@@ -260,8 +305,9 @@ def test_a_read_only_target_is_one_line(request: pytest.FixtureRequest, command:
 
 
 @pytest.mark.parametrize("command", COMMANDS, ids=repr)
-def test_a_full_disk_is_one_line_and_leaves_nothing(request: pytest.FixtureRequest, command: Command, inputs: Path,
-                                                    tmp_path: Path) -> None:
+def test_a_full_disk_is_one_line_and_leaves_nothing(
+    request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path
+) -> None:
     _skip_missing(command, request)
     with _tmpfs(tmp_path / "full", size="256k") as mnt:
         if command.target != "stdout":
@@ -285,7 +331,11 @@ def test_a_full_disk_is_one_line_and_leaves_nothing(request: pytest.FixtureReque
         assert code == 1 and "No space left on device" in line, line
         assert not _leftovers(mnt)
         after = _snapshot(mnt)
-        mine = ("target/", "stdout.txt")  # the command's own output: checked below, or the stdout it could not write
+        # the command's own output: checked below, or the stdout it could not write
+        mine = (
+            "target/",
+            "stdout.txt",
+        )
         assert {k: v for k, v in after.items() if not k.startswith(mine)} == \
             {k: v for k, v in before.items() if not k.startswith(mine)}
         if command.target == "folder":  # the output folder holds no data (a batch keeps its lock file)
@@ -298,7 +348,7 @@ _SIGNAL: dict[str, int | None] = {"signum": None}
 
 
 def _signal_inside_a_write(event: str, args: tuple) -> None:
-    """While armed: send the signal the moment a temporary file that already exists is opened (a write under way)."""
+    """While armed: send the signal the moment an existing temporary file is opened (a write under way)."""
     signum = _SIGNAL["signum"]
     if signum is None or event != "open" or not args:
         return
@@ -318,18 +368,23 @@ SIGNAL_CASES = [(c, signal.SIGTERM) for c in WRITERS] + [(c, signal.SIGHUP) for 
 
 @pytest.mark.parametrize(("command", "signum"), SIGNAL_CASES,
                          ids=[f"{c.name}-{signal.Signals(s).name}" for c, s in SIGNAL_CASES])
-def test_a_signal_mid_write_removes_the_temporary_files(request: pytest.FixtureRequest, command: Command, signum: int,
-                                                        inputs: Path, tmp_path: Path) -> None:
+def test_a_signal_mid_write_removes_the_temporary_files(
+    request: pytest.FixtureRequest, command: Command, signum: int, inputs: Path, tmp_path: Path
+) -> None:
     _skip_missing(command, request)
     target = _target(tmp_path, command)
-    if command.name == "batch":  # an earlier batch's folder: the run resumes it, then is stopped writing its table
+    if (
+        command.name == "batch"
+    ):  # an earlier batch's folder: the run resumes it, then is stopped writing its table
         assert _run(command.argv(inputs, target))[0] == 0
     else:
         _make_earlier(command, target)
     before, inputs_before = _snapshot(tmp_path), _snapshot(inputs)
     _SIGNAL["signum"] = signum
     try:
-        code, _, err = _run([*command.argv(inputs, target), *([] if command.name == "batch" else ["--force"])])
+        code, _, err = _run(
+            [*command.argv(inputs, target), *([] if command.name == "batch" else ["--force"])]
+        )
     finally:
         fired = _SIGNAL["signum"] is None
         _SIGNAL["signum"] = None
@@ -378,7 +433,9 @@ class _ClosedPipe(io.TextIOBase):
 
 
 @pytest.mark.parametrize("command", COMMANDS, ids=repr)
-def test_a_closed_pipe_is_quiet(request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path) -> None:
+def test_a_closed_pipe_is_quiet(
+    request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path
+) -> None:
     _skip_missing(command, request)
     target = _target(tmp_path, command)
     err = io.StringIO()
@@ -401,7 +458,9 @@ def test_a_real_closed_pipe_is_quiet(tmp_path: Path) -> None:
 
 # --------------------------------------------------------------------------- the batch folder's own rules
 @pytest.mark.skipif(not HAS_DASK, reason="the batch extra (dask.distributed, pyarrow) is not installed")
-def test_a_batch_reruns_in_its_own_folder_and_force_starts_afresh(inputs: Path, tmp_path: Path, cluster) -> None:
+def test_a_batch_reruns_in_its_own_folder_and_force_starts_afresh(
+    inputs: Path, tmp_path: Path, cluster
+) -> None:
     out = tmp_path / "cohort"
     argv = ["batch", inputs / "scans", "--out", out, "-k", "3", "--scheduler", cluster.scheduler_address]
     assert _run(argv)[0] == 0

@@ -59,7 +59,9 @@ def test_check_allocation_reads_the_environment(monkeypatch):
     monkeypatch.setenv("SPMORPH_MAX_BYTES", "1000")
     assert max_bytes() == 1000
     check_allocation("a small table", 1000)
-    with pytest.raises(ResourceLimitError, match="a big table would need 1001 B of memory, more than the limit of 1000 B") as info:
+    with pytest.raises(
+        ResourceLimitError, match="a big table would need 1001 B of memory, more than the limit of 1000 B"
+    ) as info:
         check_allocation("a big table", 1001, hint="use fewer rows")
     assert "use fewer rows" in str(info.value)
     assert isinstance(info.value, MemoryError) and isinstance(info.value, SpmorphError)

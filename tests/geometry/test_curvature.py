@@ -1,4 +1,4 @@
-"""Discrete curvature (Meyer et al. 2002): spheres, Gauss–Bonnet, ellipsoid, torus, boundary handling, normals."""
+"""Discrete curvature (Meyer et al. 2002): spheres, Gauss–Bonnet, ellipsoid, torus, boundaries, normals."""
 
 from __future__ import annotations
 
@@ -18,7 +18,7 @@ from spmorph.operators.cotan import mass_matrix
 
 
 def test_sphere_curvature_error_shrinks_with_refinement():
-    """H = 1/r and K = 1/r² on icospheres of radius 2; the max error falls ≥ 3× per level (observed 4×, O(ē²))."""
+    """H = 1/r and K = 1/r² on icospheres of radius 2; the max error falls ≥ 3× a level (seen: 4×, O(ē²))."""
     r = 2.0
     errs_h, errs_k = [], []
     for level in (2, 3, 4):
@@ -30,10 +30,17 @@ def test_sphere_curvature_error_shrinks_with_refinement():
     assert errs_h[-1] < 1e-4 and errs_k[-1] < 2e-3
 
 
-@pytest.mark.parametrize("mesh", [shapes.icosphere(3), shapes.random_sphere(800, rng=2), shapes.latlon_sphere(12, 24),
-                                  shapes.torus(1.0, 0.3, n_major=40, n_minor=20),
-                                  shapes.harmonic_sphere({(2, 0): 0.3, (3, 1): 0.2}, level=3)],
-                         ids=["icosphere", "random", "latlon", "torus", "harmonic"])
+@pytest.mark.parametrize(
+    "mesh",
+    [
+        shapes.icosphere(3),
+        shapes.random_sphere(800, rng=2),
+        shapes.latlon_sphere(12, 24),
+        shapes.torus(1.0, 0.3, n_major=40, n_minor=20),
+        shapes.harmonic_sphere({(2, 0): 0.3, (3, 1): 0.2}, level=3),
+    ],
+    ids=["icosphere", "random", "latlon", "torus", "harmonic"],
+)
 def test_gauss_bonnet_exact_on_closed_meshes(mesh):
     c = curvatures(mesh)
     assert mesh.is_closed
@@ -56,8 +63,11 @@ def test_mixed_areas_match_the_operator_mass():
 
 
 def test_ellipsoid_and_torus_converge():
-    """Ellipsoid (a stretched icosphere): the area-weighted L2 error falls ≥ 1.8× per level (observed 2.2×);
-    its maximum does not (pointwise cotan curvature is not consistent on irregular meshes). Torus grid: O(ē²)."""
+    """Ellipsoid: the area-weighted L2 error falls ≥ 1.8× per level (observed 2.2×); torus grid: O(ē²).
+
+    On the ellipsoid (a stretched icosphere) the maximum error does not fall:
+    pointwise cotan curvature is not consistent on irregular meshes.
+    """
     a, b, c = 1.5, 1.0, 0.7
     errs = []
     for level in (3, 4):

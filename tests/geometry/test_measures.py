@@ -57,7 +57,11 @@ def test_intrinsic_and_extrinsic_measures_agree(P):
     L, V3 = L[keep], V.reshape(4, 3, 3)[keep].reshape(-1, 3)
     F3 = np.arange(3 * keep.sum()).reshape(-1, 3)
     np.testing.assert_allclose(measures.face_areas_from_lengths(L), area[keep], rtol=1e-9)
-    np.testing.assert_allclose(measures.corner_angles_from_lengths(L), measures.corner_angles(V3, F3), rtol=1e-9, atol=1e-12)
-    np.testing.assert_allclose(measures.cotangents_from_lengths(L), measures.cotangents(V3, F3), rtol=1e-7, atol=1e-9)
+    np.testing.assert_allclose(
+        measures.corner_angles_from_lengths(L), measures.corner_angles(V3, F3), rtol=1e-9, atol=1e-12
+    )
+    np.testing.assert_allclose(
+        measures.cotangents_from_lengths(L), measures.cotangents(V3, F3), rtol=1e-7, atol=1e-9
+    )
     # angles of a triangle sum to pi
     np.testing.assert_allclose(measures.corner_angles(V3, F3).sum(axis=1), np.pi, rtol=1e-12)

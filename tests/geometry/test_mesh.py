@@ -109,7 +109,9 @@ def test_grid_torus_has_genus_one():
     V = np.stack([(2 + np.cos(v)) * np.cos(u), (2 + np.cos(v)) * np.sin(u), np.sin(v)], axis=1)
     idx = lambda a, b: (a % n) * k + (b % k)  # noqa: E731
     a, b, c, d = idx(i, j), idx(i + 1, j), idx(i + 1, j + 1), idx(i, j + 1)
-    F = np.concatenate([np.stack([a.ravel(), b.ravel(), c.ravel()], 1), np.stack([a.ravel(), c.ravel(), d.ravel()], 1)])
+    F = np.concatenate(
+        [np.stack([a.ravel(), b.ravel(), c.ravel()], 1), np.stack([a.ravel(), c.ravel(), d.ravel()], 1)]
+    )
     torus = TriMesh(V, F)
     assert torus.euler_characteristic == 0 and torus.genus == 1 and torus.is_closed
 

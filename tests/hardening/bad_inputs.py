@@ -63,7 +63,9 @@ def _make_cases() -> list[Case]:
     a, b, c = F[0]
     out: list[Case] = []
 
-    def add(name: str, description: str, vertices: object, faces: object, colors: np.ndarray | None = None) -> None:
+    def add(
+        name: str, description: str, vertices: object, faces: object, colors: np.ndarray | None = None
+    ) -> None:
         out.append(Case(name, description, vertices, faces, colors))
 
     add("clean", "the unit icosphere of level 1 (the control)", V, F)
@@ -84,15 +86,24 @@ def _make_cases() -> list[Case]:
     add("repeated_vertex", "face 2 uses one vertex twice", V, f)
     v = V.copy()
     v[c] = 0.5 * (V[a] + V[b])
-    add("zero_area", "face 0 is collinear (its third vertex moved to the midpoint of the opposite edge)", v, F)
+    add(
+        "zero_area", "face 0 is collinear (its third vertex moved to the midpoint of the opposite edge)", v, F
+    )
     v = V.copy()
     v[c] = V[a] + 1e-3 * (V[c] - V[a])
     add("needle", "face 0 is a needle: one edge 1000 times shorter than the others", v, F)
     # duplicated vertices: vertex 0 copied, and half of its faces use the copy (a slit, as in an STL soup)
     around = np.flatnonzero((F == 0).any(axis=1))
     f = F.copy()
-    f[around[: around.size // 2]] = np.where(f[around[: around.size // 2]] == 0, n, f[around[: around.size // 2]])
-    add("duplicate_vertices", "vertex 42 is an exact copy of vertex 0, used by half its faces", np.vstack([V, V[:1]]), f)
+    f[around[: around.size // 2]] = np.where(
+        f[around[: around.size // 2]] == 0, n, f[around[: around.size // 2]]
+    )
+    add(
+        "duplicate_vertices",
+        "vertex 42 is an exact copy of vertex 0, used by half its faces",
+        np.vstack([V, V[:1]]),
+        f,
+    )
     add("duplicate_faces", "face 80 repeats face 0", V, np.vstack([F, F[:1]]))
     p = 1.5 * (V[a] + V[b]) / 2
     add("non_manifold_edge", "a third face (80) on the edge of face 0 between its first two vertices",
@@ -103,7 +114,9 @@ def _make_cases() -> list[Case]:
     f = F.copy()
     f[6] = f[6, ::-1]
     add("flipped_face", "face 6 is oriented against its neighbours", V, f)
-    add("isolated_vertices", "vertices 42 and 43 belong to no face", np.vstack([V, [[3, 0, 0], [0, 3, 0]]]), F)
+    add(
+        "isolated_vertices", "vertices 42 and 43 belong to no face", np.vstack([V, [[3, 0, 0], [0, 3, 0]]]), F
+    )
     add("two_components", "two disjoint icospheres", np.vstack([V, V + [3.0, 0, 0]]), np.vstack([F, F + n]))
     keep = ~(F == 0).any(axis=1)
     add("open_boundary", "a hole: the five faces around vertex 0 removed (vertex 0 unreferenced)", V, F[keep])
@@ -332,8 +345,12 @@ def malformed_files() -> list[Malformed]:
         ply_a.replace(b"element vertex 42", b"element vertex 50"), "header says 50 vertices, the file has 42")
     add("fewer-faces-declared-ply-binary.ply", "ply-binary",
         ply_b.replace(b"element face 80", b"element face 70"), "header says 70 faces, the file has 80")
-    add("huge-count-ply-ascii.ply", "ply-ascii",
-        ply_a.replace(b"element vertex 42", f"element vertex {_HUGE}".encode()), f"header declares {_HUGE} vertices")
+    add(
+        "huge-count-ply-ascii.ply",
+        "ply-ascii",
+        ply_a.replace(b"element vertex 42", f"element vertex {_HUGE}".encode()),
+        f"header declares {_HUGE} vertices",
+    )
     add("huge-count-ply-binary.ply", "ply-binary",
         ply_b.replace(b"element face 80", f"element face {_HUGE}".encode()), f"header declares {_HUGE} faces")
     add("negative-count-ply.ply", "ply-ascii",
@@ -341,17 +358,38 @@ def malformed_files() -> list[Malformed]:
     head, _, body = ply_b.partition(b"end_header\n")
     add("text-in-binary-ply.ply", "ply-binary", head + b"end_header\n" + ply_a.partition(b"end_header\n")[2],
         "a binary header with an ASCII body")
-    add("binary-in-text-ply.ply", "ply-ascii", ply_a.partition(b"end_header\n")[0].replace(
-        b"format binary_little_endian", b"format ascii") + b"end_header\n" + body, "an ASCII header with a binary body")
+    add(
+        "binary-in-text-ply.ply",
+        "ply-ascii",
+        ply_a.partition(b"end_header\n")[0].replace(b"format binary_little_endian", b"format ascii")
+        + b"end_header\n"
+        + body,
+        "an ASCII header with a binary body",
+    )
     add("bad-format-line-ply.ply", "ply-ascii", ply_a.replace(b"format ascii 1.0", b"format ascii 9.9 extra"),
         "an unknown format line")
     add("float-indices-ply.ply", "ply-ascii",
         ply_a.replace(b"property list uchar int vertex_indices", b"property list uchar float vertex_indices"),
         "face indices of type float")
     off = valid_bytes("off")
-    add("more-vertices-declared-off.off", "off", off.replace(b"42 80 0", b"50 80 0", 1), "counts say 50 vertices")
-    add("fewer-faces-declared-off.off", "off", off.replace(b"42 80 0", b"42 70 0", 1), "counts say 70 faces of 80")
-    add("huge-count-off.off", "off", off.replace(b"42 80 0", f"{_HUGE} {_HUGE} 0".encode(), 1), "counts of 1e12")
+    add(
+        "more-vertices-declared-off.off",
+        "off",
+        off.replace(b"42 80 0", b"50 80 0", 1),
+        "counts say 50 vertices",
+    )
+    add(
+        "fewer-faces-declared-off.off",
+        "off",
+        off.replace(b"42 80 0", b"42 70 0", 1),
+        "counts say 70 faces of 80",
+    )
+    add(
+        "huge-count-off.off",
+        "off",
+        off.replace(b"42 80 0", f"{_HUGE} {_HUGE} 0".encode(), 1),
+        "counts of 1e12",
+    )
     add("text-token-off.off", "off", off.replace(b"\n3 ", b"\n3 x ", 1), "a word among the face indices")
     add("binary-in-text-off.off", "off", off[:60] + ply_b[-200:], "binary bytes inside the text")
     add("binary-off.off", "off", b"OFF BINARY\n" + struct.pack(">3i", 3, 1, 0), "binary OFF")
@@ -370,17 +408,38 @@ def malformed_files() -> list[Malformed]:
     add("text-in-binary-stl.stl", "stl-binary", stl_b[:84] + valid_bytes("stl-ascii")[: 50 * 80],
         "binary STL header, ASCII body")
     stl_a = valid_bytes("stl-ascii")
-    add("missing-endloop-stl-ascii.stl", "stl-ascii", stl_a.replace(b" endloop\n", b"", 1), "a facet without endloop")
+    add(
+        "missing-endloop-stl-ascii.stl",
+        "stl-ascii",
+        stl_a.replace(b" endloop\n", b"", 1),
+        "a facet without endloop",
+    )
     vtk = valid_bytes("vtk")
     add("huge-count-vtk.vtk", "vtk", vtk.replace(b"POINTS 42 double", f"POINTS {_HUGE} double".encode()),
         "POINTS 1e12")
-    add("huge-cells-vtk.vtk", "vtk", vtk.replace(b"CELLS 80 320", f"CELLS {_HUGE} {4 * _HUGE}".encode()), "CELLS 1e12")
-    add("wrong-count-vtk.vtk", "vtk", vtk.replace(b"POINTS 42 double", b"POINTS 50 double"), "POINTS 50 of 42")
+    add(
+        "huge-cells-vtk.vtk",
+        "vtk",
+        vtk.replace(b"CELLS 80 320", f"CELLS {_HUGE} {4 * _HUGE}".encode()),
+        "CELLS 1e12",
+    )
+    add(
+        "wrong-count-vtk.vtk", "vtk", vtk.replace(b"POINTS 42 double", b"POINTS 50 double"), "POINTS 50 of 42"
+    )
     add("binary-vtk.vtk", "vtk", vtk.replace(b"ASCII", b"BINARY"), "declared BINARY, body ASCII")
     vtu = valid_bytes("vtu")
-    add("huge-count-vtu.vtu", "vtu", vtu.replace(b'NumberOfPoints="42"', f'NumberOfPoints="{_HUGE}"'.encode()),
-        "NumberOfPoints 1e12")
-    add("wrong-count-vtu.vtu", "vtu", vtu.replace(b'NumberOfCells="80"', b'NumberOfCells="90"'), "NumberOfCells 90 of 80")
+    add(
+        "huge-count-vtu.vtu",
+        "vtu",
+        vtu.replace(b'NumberOfPoints="42"', f'NumberOfPoints="{_HUGE}"'.encode()),
+        "NumberOfPoints 1e12",
+    )
+    add(
+        "wrong-count-vtu.vtu",
+        "vtu",
+        vtu.replace(b'NumberOfCells="80"', b'NumberOfCells="90"'),
+        "NumberOfCells 90 of 80",
+    )
     add("broken-xml-vtu.vtu", "vtu", vtu.replace(b"</Points>", b""), "unbalanced XML")
     add("volume-cells-vtk.vtk", "vtk", vtk.replace(b"CELL_TYPES 80\n5\n", b"CELL_TYPES 80\n10\n"),
         "a tetrahedron cell type for a triangle")

@@ -35,14 +35,27 @@ from spmorph.errors import (
     UnreferencedVertexError,
 )
 
-__all__ = ["Err", "OK", "NA", "EXPECTED", "ENTRY_POINTS", "expected", "markdown_table", "doc_tables", "malformed_table",
-           "MALFORMED_OK", "CLI_COMMANDS", "SYMMETRY_STUDY_CASES",
-           "CLOUD_OPERATORS", "OPTION_OUTCOMES"]
+__all__ = [
+    "Err",
+    "OK",
+    "NA",
+    "EXPECTED",
+    "ENTRY_POINTS",
+    "expected",
+    "markdown_table",
+    "doc_tables",
+    "malformed_table",
+    "MALFORMED_OK",
+    "CLI_COMMANDS",
+    "SYMMETRY_STUDY_CASES",
+    "CLOUD_OPERATORS",
+    "OPTION_OUTCOMES",
+]
 
 
 @dataclass(frozen=True)
 class Err:
-    """An expected error: its exact class, the face/vertex indices it must carry (or name), a message phrase."""
+    """An expected error: its exact class, the face/vertex indices it must carry or name, a message phrase."""
 
     error: type[SpmorphError]
     faces: tuple[int, ...] = ()
@@ -63,8 +76,22 @@ NA = "n/a"  # the entry point cannot receive this input (no mesh could be built 
 
 #: the methods whose outcome on each case is written down below (a method registered later and not listed
 #: here is still run, at every option value, and must give a correct result or a typed one-line error)
-OPERATORS = ("cotan", "kirchhoff", "tutte", "heat", "heat-voronoi", "burago", "belkin-niyogi", "idt-cotan", "tufted",
-             "pinkall", "meyer", "desbrun1", "desbrun2", "mayer")
+OPERATORS = (
+    "cotan",
+    "kirchhoff",
+    "tutte",
+    "heat",
+    "heat-voronoi",
+    "burago",
+    "belkin-niyogi",
+    "idt-cotan",
+    "tufted",
+    "pinkall",
+    "meyer",
+    "desbrun1",
+    "desbrun2",
+    "mayer",
+)
 FORMATS = ("ply-ascii", "ply-binary", "obj", "off", "stl-ascii", "stl-binary", "vtk", "vtu")
 CLI_COMMANDS = ("info", "convert", "clean", "spectrum", "shapedna", "render", "view", "sharpen", "symmetry",
                 "study-robustness", "study-symmetry")
@@ -75,16 +102,42 @@ ENTRY_POINTS = (("mesh", "pointcloud", "validate", "clean") + tuple(f"op:{m}" fo
 
 #: ``spmorph study symmetry`` takes a few seconds per case: it runs on the cases that fail before the study
 #: starts and on one of each kind that gets into it; the others show "not run" in the table
-SYMMETRY_STUDY_CASES = ("clean", "nan_coordinate", "index_out_of_range", "repeated_vertex", "non_manifold_edge",
-                        "isolated_vertices", "no_faces", "one_face", "mixed_polygons", "planar_2d")
+SYMMETRY_STUDY_CASES = (
+    "clean",
+    "nan_coordinate",
+    "index_out_of_range",
+    "repeated_vertex",
+    "non_manifold_edge",
+    "isolated_vertices",
+    "no_faces",
+    "one_face",
+    "mixed_polygons",
+    "planar_2d",
+)
 
-_CONSTRUCTED_ONLY = {"pointcloud": OK, "validate": OK, "clean": OK, "operators": OK, "eigs": OK, "read": OK, "cli": OK}
+_CONSTRUCTED_ONLY = {
+    "pointcloud": OK,
+    "validate": OK,
+    "clean": OK,
+    "operators": OK,
+    "eigs": OK,
+    "read": OK,
+    "cli": OK,
+}
 
 
 def _unbuildable(err: Err, *, read: object, pointcloud: object = NA, **more: object) -> dict[str, object]:
     """A case the TriMesh constructor refuses: nothing downstream can receive it."""
-    d: dict[str, object] = {"mesh": err, "pointcloud": pointcloud, "validate": NA, "clean": NA, "operators": NA,
-                            "eigs": NA, "read": read, "cli": read}
+    d: dict[str, object] = {
+        "mesh": err,
+        "pointcloud": pointcloud,
+        "validate": NA,
+        "clean": NA,
+        "operators": NA,
+        "eigs": NA,
+        "read": read,
+        "cli": read,
+    }
     d.update(more)
     return d
 
@@ -103,111 +156,192 @@ def _mass(vertices: tuple[int, ...]) -> dict[str, object]:
             "cli:study-symmetry": on_cli}
 
 
-_FILE_INDEX_ERROR = {"read:obj": Err(FormatError, text="out of range"), "read:off": Err(FormatError, text="out of range")}
+_FILE_INDEX_ERROR = {
+    "read:obj": Err(FormatError, text="out of range"),
+    "read:off": Err(FormatError, text="out of range"),
+}
 
 EXPECTED: dict[str, dict[str, object]] = {
     "clean": dict(mesh=OK, **_CONSTRUCTED_ONLY),
-    "nan_coordinate": _unbuildable(Err(NonFiniteVertexError, vertices=(5,), text="NaN"),
-                                   read=Err(NonFiniteVertexError, text="NaN"),
-                                   pointcloud=Err(NonFiniteVertexError, vertices=(5,), text="NaN")),
-    "inf_coordinate": _unbuildable(Err(NonFiniteVertexError, vertices=(7,), text="infinite"),
-                                   read=Err(NonFiniteVertexError, text="infinite"),
-                                   pointcloud=Err(NonFiniteVertexError, vertices=(7,), text="infinite")),
-    "index_out_of_range": _unbuildable(Err(FaceIndexError, faces=(3,), text="outside 0..41"),
-                                       read=Err(FaceIndexError, faces=(3,), text="outside 0..41"),
-                                       pointcloud=OK, **_FILE_INDEX_ERROR),
-    "negative_index": _unbuildable(Err(FaceIndexError, faces=(4,), text="outside 0..41"),
-                                   read=Err(FaceIndexError, faces=(4,), text="outside 0..41"),
-                                   pointcloud=OK, **_FILE_INDEX_ERROR),
+    "nan_coordinate": _unbuildable(
+        Err(NonFiniteVertexError, vertices=(5,), text="NaN"),
+        read=Err(NonFiniteVertexError, text="NaN"),
+        pointcloud=Err(NonFiniteVertexError, vertices=(5,), text="NaN"),
+    ),
+    "inf_coordinate": _unbuildable(
+        Err(NonFiniteVertexError, vertices=(7,), text="infinite"),
+        read=Err(NonFiniteVertexError, text="infinite"),
+        pointcloud=Err(NonFiniteVertexError, vertices=(7,), text="infinite"),
+    ),
+    "index_out_of_range": _unbuildable(
+        Err(FaceIndexError, faces=(3,), text="outside 0..41"),
+        read=Err(FaceIndexError, faces=(3,), text="outside 0..41"),
+        pointcloud=OK,
+        **_FILE_INDEX_ERROR,
+    ),
+    "negative_index": _unbuildable(
+        Err(FaceIndexError, faces=(4,), text="outside 0..41"),
+        read=Err(FaceIndexError, faces=(4,), text="outside 0..41"),
+        pointcloud=OK,
+        **_FILE_INDEX_ERROR,
+    ),
     "repeated_vertex": {
-        "mesh": OK, "pointcloud": OK, "clean": OK, "read": OK, "operators": OK,
+        "mesh": OK,
+        "pointcloud": OK,
+        "clean": OK,
+        "read": OK,
+        "operators": OK,
         "validate": Err(RepeatedVertexFaceError, faces=(2,), text="repeat a vertex"),
-        **{f"op:{m}": Err(DegenerateFaceError, faces=(2,), text="zero area")
-           for m in ("cotan", "pinkall", "meyer", "desbrun1", "desbrun2", "mayer", "idt-cotan")},
+        **{
+            f"op:{m}": Err(DegenerateFaceError, faces=(2,), text="zero area")
+            for m in ("cotan", "pinkall", "meyer", "desbrun1", "desbrun2", "mayer", "idt-cotan")
+        },
         "op:kirchhoff": Err(RepeatedVertexFaceError, faces=(2,), text="self-loops"),
         "op:tutte": Err(RepeatedVertexFaceError, faces=(2,), text="self-loops"),
         "eigs": Err(DegenerateFaceError, faces=(2,), text="zero area"),
-        "cli": Err(DegenerateFaceError, text="--option degenerate=mollify"), "cli:info": OK, "cli:convert": OK,
-        "cli:render": OK, "cli:clean": OK,
+        "cli": Err(DegenerateFaceError, text="--option degenerate=mollify"),
+        "cli:info": OK,
+        "cli:convert": OK,
+        "cli:render": OK,
+        "cli:clean": OK,
         # the robustness study checks manifoldness first: the face (5, 5, 13) uses edge (5, 13) twice;
         # the symmetry study works on its symmetrized template, which has no such face
-        "cli:study-robustness": Err(NonManifoldEdgeError, text="more than two faces"), "cli:study-symmetry": OK,
+        "cli:study-robustness": Err(NonManifoldEdgeError, text="more than two faces"),
+        "cli:study-symmetry": OK,
     },
     # Kahan's Heron formula on the rounded edge lengths gives the collinear face an area of ~1e-8 l², above
-    # the operators' 1e-12 l² threshold: they build (huge but finite weights), validate() flags it from positions
-    "zero_area": {"mesh": OK, "pointcloud": OK, "clean": OK, "read": OK, "operators": OK, "eigs": OK, "cli": OK,
-                  "validate": Err(DegenerateFaceError, faces=(0,), text="zero area")},
+    # the operators' 1e-12 l² threshold: they build (huge but finite weights), validate() flags it from
+    # positions
+    "zero_area": {
+        "mesh": OK,
+        "pointcloud": OK,
+        "clean": OK,
+        "read": OK,
+        "operators": OK,
+        "eigs": OK,
+        "cli": OK,
+        "validate": Err(DegenerateFaceError, faces=(0,), text="zero area"),
+    },
     "needle": dict(mesh=OK, **_CONSTRUCTED_ONLY),
     "duplicate_vertices": dict(mesh=OK, **_CONSTRUCTED_ONLY),
-    "duplicate_faces": {"mesh": OK, **_CONSTRUCTED_ONLY,
-                        "validate": Err(DuplicateFaceError, faces=(80,), text="repeat the vertices"),
-                        "op:idt-cotan": Err(NonManifoldEdgeError, text="use method='tufted'"),
-                        # the robustness study validates its meshes: a repeated face doubles three edges
-                        "cli:study-robustness": Err(NonManifoldEdgeError, text="more than two faces")},
-    "non_manifold_edge": {"mesh": OK, **_CONSTRUCTED_ONLY,
-                          "validate": Err(NonManifoldEdgeError, faces=(0, 80), text="more than two faces"),
-                          "op:idt-cotan": Err(NonManifoldEdgeError, text="use method='tufted'"),
-                          "cli:study-robustness": Err(NonManifoldEdgeError, text="more than two faces")},
-    "bow_tie": {"mesh": OK, **_CONSTRUCTED_ONLY,
-                "validate": Err(NonManifoldVertexError, vertices=(0,), text="bow-ties"),
-                "cli:study-robustness": Err(NonManifoldVertexError, text="bow-ties")},
-    "flipped_face": {"mesh": OK, **_CONSTRUCTED_ONLY,
-                     "validate": Err(OrientationError, faces=(6,), text="orientation"),
-                     "op:idt-cotan": Err(OrientationError, faces=(6,), text="orientation"),
-                     "cli:study-robustness": Err(OrientationError, text="orientation")},
-    "isolated_vertices": {"mesh": OK, "pointcloud": OK, "clean": OK, "read": OK,
-                          "validate": Err(UnreferencedVertexError, vertices=(42, 43), text="used by no face"),
-                          **_mass((42, 43))},
-    "two_components": {"mesh": OK, **_CONSTRUCTED_ONLY,
-                       "cli:study-robustness": Err(MeshError, text="connected components")},
-    "open_boundary": {"mesh": OK, "pointcloud": OK, "clean": OK, "read": OK,
-                      "validate": Err(UnreferencedVertexError, vertices=(0,), text="used by no face"),
-                      **_mass((0,))},
+    "duplicate_faces": {
+        "mesh": OK,
+        **_CONSTRUCTED_ONLY,
+        "validate": Err(DuplicateFaceError, faces=(80,), text="repeat the vertices"),
+        "op:idt-cotan": Err(NonManifoldEdgeError, text="use method='tufted'"),
+        # the robustness study validates its meshes: a repeated face doubles three edges
+        "cli:study-robustness": Err(NonManifoldEdgeError, text="more than two faces"),
+    },
+    "non_manifold_edge": {
+        "mesh": OK,
+        **_CONSTRUCTED_ONLY,
+        "validate": Err(NonManifoldEdgeError, faces=(0, 80), text="more than two faces"),
+        "op:idt-cotan": Err(NonManifoldEdgeError, text="use method='tufted'"),
+        "cli:study-robustness": Err(NonManifoldEdgeError, text="more than two faces"),
+    },
+    "bow_tie": {
+        "mesh": OK,
+        **_CONSTRUCTED_ONLY,
+        "validate": Err(NonManifoldVertexError, vertices=(0,), text="bow-ties"),
+        "cli:study-robustness": Err(NonManifoldVertexError, text="bow-ties"),
+    },
+    "flipped_face": {
+        "mesh": OK,
+        **_CONSTRUCTED_ONLY,
+        "validate": Err(OrientationError, faces=(6,), text="orientation"),
+        "op:idt-cotan": Err(OrientationError, faces=(6,), text="orientation"),
+        "cli:study-robustness": Err(OrientationError, text="orientation"),
+    },
+    "isolated_vertices": {
+        "mesh": OK,
+        "pointcloud": OK,
+        "clean": OK,
+        "read": OK,
+        "validate": Err(UnreferencedVertexError, vertices=(42, 43), text="used by no face"),
+        **_mass((42, 43)),
+    },
+    "two_components": {
+        "mesh": OK,
+        **_CONSTRUCTED_ONLY,
+        "cli:study-robustness": Err(MeshError, text="connected components"),
+    },
+    "open_boundary": {
+        "mesh": OK,
+        "pointcloud": OK,
+        "clean": OK,
+        "read": OK,
+        "validate": Err(UnreferencedVertexError, vertices=(0,), text="used by no face"),
+        **_mass((0,)),
+    },
     "open_disk": {"mesh": OK, **_CONSTRUCTED_ONLY, "cloud:tufted": Err(OptionError, text="n_neighbors")},
     "huge_coordinates": dict(mesh=OK, **_CONSTRUCTED_ONLY),
     "tiny_coordinates": dict(mesh=OK, **_CONSTRUCTED_ONLY),
-    "no_faces": {"mesh": OK, "pointcloud": OK, "clean": OK,
-                 "validate": Err(UnreferencedVertexError, vertices=(0, 1, 2), text="used by no face"),
-                 **{k: v for k, v in _mass((0, 1, 2)).items() if not k.startswith("cli")},
-                 "op:heat": Err(OptionError, text="needs a mesh with edges and area"),
-                 "op:heat-voronoi": Err(OptionError, text="needs a mesh with edges and area"),
-                 # no edges: the graph Laplacians and M = I would be zero (every eigenvalue 0)
-                 "op:kirchhoff": Err(MeshError, text="all-zero stiffness"),
-                 "op:pinkall": Err(MeshError, text="all-zero stiffness"),
-                 "op:tufted": Err(MeshError, text="no faces"),
-                 "cloud": Err(OptionError, text="at least 4 points"),
-                 "cloud:tufted": Err(OptionError, text="n_neighbors"),
-                 "read": Err(FormatError, text="no faces"),
-                 "cli": Err(FormatError, text="no faces (a point cloud? 'spmorph spectrum', 'shapedna' and 'batch' "
-                                              "read them with --points)"),
-                 **{f"cli:{c}": Err(FormatError, text="no faces (a point cloud? pass --points")
-                    for c in ("spectrum", "shapedna")}},
-    "one_face": {"mesh": OK, **_CONSTRUCTED_ONLY, "cloud": Err(OptionError, text="at least 4 points"),
-                 "cloud:tufted": Err(OptionError, text="n_neighbors"),
-                 # three points 1 apart and the default radius 0.375: no neighbours, the operator would be zero
-                 "op:burago": Err(OptionError, text="couples no two points"),
-                 "op:belkin-niyogi": Err(OptionError, text="couples no two points"),
-                 # three unknowns: eigs(k=2) works; the commands' default k (3 and more) is refused
-                 # the message says the k the user typed (view computes k + 1, shapedna k + the zero mode)
-                 "cli:spectrum": Err(OptionError, text="one_face.ply has 3 unknowns (vertices), so -k can be at most 2"),
-                 "cli:shapedna": Err(OptionError, text="one_face.ply has 3 unknowns (vertices), so -k can be at most 1"),
-                 "cli:view": Err(OptionError, text="one_face.ply has 3 unknowns (vertices), so -k can be at most 1"),
-                 "cli:symmetry": Err(OptionError, text="non-zero eigenpairs"),
-                 "cli:study-robustness": Err(OptionError, text="needs more than"),
-                 "cli:study-symmetry": Err(OptionError, text="non-zero eigenpairs")},
-    "planar_2d": _unbuildable(Err(ArrayShapeError, text="shape (n, 3)"),
-                              read=Err(FormatError, text="no x, y, z properties"),
-                              pointcloud=Err(ArrayShapeError, text="shape (n, 3)"),
-                              **{"read:obj": Err(FormatError, text="needs 3 coordinates"),
-                                 "read:off": Err(FormatError, text="needs 3 values")},
-                              # the corpus writes these formats' points with z = 0 (they store 3 coordinates)
-                              **{"read:stl-ascii": OK, "read:stl-binary": OK, "read:vtk": OK, "read:vtu": OK}),
-    "mixed_polygons": _unbuildable(Err(ArrayShapeError, faces=(0,), text="fan-triangulate"),
-                                   read=OK, pointcloud=OK,  # the readers fan-triangulate the quad
-                                   # five coplanar points: the local Voronoi areas are unbounded
-                                   cloud=Err(OptionError, text="no bounded cell"),
-                                   **{"cloud:tufted": Err(OptionError, text="n_neighbors")},
-                                   **{"cli:study-robustness": Err(OptionError, text="needs more than")}),
+    "no_faces": {
+        "mesh": OK,
+        "pointcloud": OK,
+        "clean": OK,
+        "validate": Err(UnreferencedVertexError, vertices=(0, 1, 2), text="used by no face"),
+        **{k: v for k, v in _mass((0, 1, 2)).items() if not k.startswith("cli")},
+        "op:heat": Err(OptionError, text="needs a mesh with edges and area"),
+        "op:heat-voronoi": Err(OptionError, text="needs a mesh with edges and area"),
+        # no edges: the graph Laplacians and M = I would be zero (every eigenvalue 0)
+        "op:kirchhoff": Err(MeshError, text="all-zero stiffness"),
+        "op:pinkall": Err(MeshError, text="all-zero stiffness"),
+        "op:tufted": Err(MeshError, text="no faces"),
+        "cloud": Err(OptionError, text="at least 4 points"),
+        "cloud:tufted": Err(OptionError, text="n_neighbors"),
+        "read": Err(FormatError, text="no faces"),
+        "cli": Err(
+            FormatError,
+            text="no faces (a point cloud? 'spmorph spectrum', 'shapedna' and 'batch' "
+            "read them with --points)",
+        ),
+        **{
+            f"cli:{c}": Err(FormatError, text="no faces (a point cloud? pass --points")
+            for c in ("spectrum", "shapedna")
+        },
+    },
+    "one_face": {
+        "mesh": OK,
+        **_CONSTRUCTED_ONLY,
+        "cloud": Err(OptionError, text="at least 4 points"),
+        "cloud:tufted": Err(OptionError, text="n_neighbors"),
+        # three points 1 apart and the default radius 0.375: no neighbours, the operator would be zero
+        "op:burago": Err(OptionError, text="couples no two points"),
+        "op:belkin-niyogi": Err(OptionError, text="couples no two points"),
+        # three unknowns: eigs(k=2) works; the commands' default k (3 and more) is refused
+        # the message says the k the user typed (view computes k + 1, shapedna k + the zero mode)
+        "cli:spectrum": Err(
+            OptionError, text="one_face.ply has 3 unknowns (vertices), so -k can be at most 2"
+        ),
+        "cli:shapedna": Err(
+            OptionError, text="one_face.ply has 3 unknowns (vertices), so -k can be at most 1"
+        ),
+        "cli:view": Err(OptionError, text="one_face.ply has 3 unknowns (vertices), so -k can be at most 1"),
+        "cli:symmetry": Err(OptionError, text="non-zero eigenpairs"),
+        "cli:study-robustness": Err(OptionError, text="needs more than"),
+        "cli:study-symmetry": Err(OptionError, text="non-zero eigenpairs"),
+    },
+    "planar_2d": _unbuildable(
+        Err(ArrayShapeError, text="shape (n, 3)"),
+        read=Err(FormatError, text="no x, y, z properties"),
+        pointcloud=Err(ArrayShapeError, text="shape (n, 3)"),
+        **{
+            "read:obj": Err(FormatError, text="needs 3 coordinates"),
+            "read:off": Err(FormatError, text="needs 3 values"),
+        },
+        # the corpus writes these formats' points with z = 0 (they store 3 coordinates)
+        **{"read:stl-ascii": OK, "read:stl-binary": OK, "read:vtk": OK, "read:vtu": OK},
+    ),
+    "mixed_polygons": _unbuildable(
+        Err(ArrayShapeError, faces=(0,), text="fan-triangulate"),
+        read=OK,
+        pointcloud=OK,  # the readers fan-triangulate the quad
+        # five coplanar points: the local Voronoi areas are unbounded
+        cloud=Err(OptionError, text="no bounded cell"),
+        **{"cloud:tufted": Err(OptionError, text="n_neighbors")},
+        **{"cli:study-robustness": Err(OptionError, text="needs more than")},
+    ),
     "colored": dict(mesh=OK, **_CONSTRUCTED_ONLY),
 }
 
@@ -275,7 +409,8 @@ def markdown_table(entries: tuple[str, ...], *, cases: tuple[str, ...] | None = 
 
 #: malformed files that parse into a valid mesh anyway (the format cannot tell): name -> why
 MALFORMED_OK = {
-    "text-in-binary-stl.stl": "84 + 50 x 80 bytes is a well-formed binary STL of 80 (odd but finite) triangles",
+    "text-in-binary-stl.stl": "84 + 50 x 80 bytes is a well-formed binary STL of 80 (odd but finite) "
+                              "triangles",
     "missing-endloop-stl-ascii.stl": "meshio reads ASCII STL by its 'vertex' lines; endloop is not needed",
 }
 
@@ -292,12 +427,16 @@ def malformed_table() -> str:
 
 
 def doc_tables() -> list[str]:
-    """The tables of docs/hardening.md: in memory (constructors, checks, operators), files, commands, malformed."""
+    """The tables of docs/hardening.md: in memory (constructors, checks, operators), files, commands."""
     base = ("mesh", "pointcloud", "validate", "clean", "eigs")
-    return [markdown_table(base + tuple(f"op:{m}" for m in OPERATORS) + tuple(f"cloud:{m}" for m in CLOUD_OPERATORS)),
-            markdown_table(tuple(e for e in ENTRY_POINTS if e.startswith("read:"))),
-            markdown_table(tuple(f"cli:{c}" for c in CLI_COMMANDS)),
-            malformed_table()]
+    return [
+        markdown_table(
+            base + tuple(f"op:{m}" for m in OPERATORS) + tuple(f"cloud:{m}" for m in CLOUD_OPERATORS)
+        ),
+        markdown_table(tuple(e for e in ENTRY_POINTS if e.startswith("read:"))),
+        markdown_table(tuple(f"cli:{c}" for c in CLI_COMMANDS)),
+        malformed_table(),
+    ]
 
 
 def update_docs(path: str) -> None:
@@ -308,7 +447,9 @@ def update_docs(path: str) -> None:
     doc = Path(path)
     text = doc.read_text()
     for n, table in enumerate(doc_tables()):
-        pattern = re.compile(rf"(<!-- generated table {n}: [^\n]*-->\n).*?(\n<!-- end of table {n} -->)", re.DOTALL)
+        pattern = re.compile(
+            rf"(<!-- generated table {n}: [^\n]*-->\n).*?(\n<!-- end of table {n} -->)", re.DOTALL
+        )
         text, count = pattern.subn(lambda m, t=table: m.group(1) + t + m.group(2), text)
         if count != 1:
             raise SystemExit(f"{path}: no marked table {n}")

@@ -122,8 +122,11 @@ def test_validate_and_clean(name: str) -> None:
 
 
 def _laplacian(geometry: TriMesh | PointCloud, method: str, /, **options: object) -> object:
-    """``spmorph.laplacian``, asserting its NonManifoldWarning: issued exactly when a manifold-only method is built
-    on a mesh with edges of more than two faces (and never when the build fails)."""
+    """``spmorph.laplacian``, asserting its NonManifoldWarning.
+
+    The warning is issued exactly when a manifold-only method is built on a
+    mesh with edges of more than two faces (and never when the build fails).
+    """
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always", NonManifoldWarning)
         op = spmorph.laplacian(geometry, method, **options)
@@ -137,7 +140,8 @@ def _operator_ok(geometry: TriMesh | PointCloud):  # noqa: ANN202
     n = geometry.n_vertices if isinstance(geometry, TriMesh) else geometry.n_points
 
     def check(op) -> None:  # noqa: ANN001
-        assert_operator(op, n)  # the contract of tests/laplace_contract.py: symmetric, PSD, L·1 = 0, M > 0, ...
+        # the contract of tests/laplace_contract.py: symmetric, PSD, L·1 = 0, M > 0, ...
+        assert_operator(op, n)
         x = np.asarray(geometry.vertices if isinstance(geometry, TriMesh) else geometry.points)
         if op.n != n:  # higher-order elements: vertices first, then edge and face nodes
             x = np.ones((op.n, 3))
@@ -157,7 +161,7 @@ _UNLISTED = tuple(m for m in METHODS if m not in OPERATORS and TriMesh in operat
 
 
 def _typed_one_line(run) -> None:  # noqa: ANN001
-    """``run()`` gives an operator that keeps the contract, or raises a SpmorphError with a one-line message."""
+    """``run()`` gives an operator that keeps the contract, or raises a one-line SpmorphError."""
     try:
         op = run()
     except SpmorphError as exc:
@@ -169,8 +173,10 @@ def _typed_one_line(run) -> None:  # noqa: ANN001
 @pytest.mark.parametrize("method", OPERATORS + _UNLISTED)
 @pytest.mark.parametrize("name", _buildable())
 def test_operators(name: str, method: str) -> None:
-    """Every method at its default options on every case: the written outcome (or, for a method without one,
-    a correct result or a typed one-line error)."""
+    """Every method at its default options on every case: the written outcome.
+
+    For a method without one: a correct result or a typed one-line error.
+    """
     mesh = _mesh(name)
     if method in _UNLISTED:
         op = _typed_one_line(lambda: _laplacian(mesh, method))
@@ -181,16 +187,23 @@ def test_operators(name: str, method: str) -> None:
 
 
 def _option_values(method: str) -> list[tuple[str, object]]:
-    """Every non-default value of every option of ``method`` (choices enumerated, numbers at the record's
-    representative values): the registry's own list, so a new option is covered without an edit."""
+    """Every non-default value of every option of ``method``, from the registry's own list.
+
+    Choices are enumerated, numbers taken at the record's representative
+    values, so a new option is covered without an edit.
+    """
     return [(o.name, v) for o in operator_info(method).options for v in o.values()[1:]]
 
 
 @pytest.mark.parametrize("method", [m for m in METHODS if TriMesh in operator_info(m).geometry])
 @pytest.mark.parametrize("name", _buildable())
 def test_operator_option_values(name: str, method: str) -> None:
-    """Every other option value on every case: its written outcome (OPTION_OUTCOMES) where there is one, else a
-    correct result (the full contract) or a typed one-line error, never a wrong result or an untyped error."""
+    """Every other option value on every case: its written outcome, else a right result or a typed error.
+
+    The written outcome is in OPTION_OUTCOMES; without one, a correct result
+    (the full contract) or a typed one-line error, never a wrong result or an
+    untyped error.
+    """
     mesh = _mesh(name)
     for option, value in _option_values(method):
         want = OPTION_OUTCOMES.get((name, method, option, value))
@@ -229,8 +242,11 @@ def test_eigs(name: str) -> None:
 @pytest.mark.parametrize("method", CLOUD_OPERATORS)
 @pytest.mark.parametrize("name", CASE_NAMES)
 def test_point_cloud_operators(name: str, method: str) -> None:
-    """The point-cloud methods on the case's vertices as a PointCloud: at the defaults (the written outcome, with
-    eigs) and at every other option value (a correct result or a typed one-line error)."""
+    """The point-cloud methods on the case's vertices as a PointCloud.
+
+    At the defaults: the written outcome, with eigs; at every other option
+    value: a correct result or a typed one-line error.
+    """
     want = expected(name, f"cloud:{method}")
     if want == NA:
         return
@@ -298,7 +314,7 @@ def test_malformed_files(bad: Malformed, tmp_path: Path) -> None:
 
 
 def test_huge_declared_counts_are_refused_before_allocation(tmp_path: Path) -> None:
-    """Declared counts of 1e12 (and 2**32 - 1 STL triangles) come back as FormatError at once, naming the element."""
+    """Declared counts of 1e12 (and 2**32 - 1 STL triangles) fail at once, naming the element."""
     for bad in (m for m in _MALFORMED if m.name.startswith("huge-count") or m.name.startswith("huge-cells")):
         with pytest.raises(FormatError, match=r"declares|more than") as info:
             spmorph.read(bad.write(tmp_path))
@@ -326,9 +342,14 @@ _COUNT_FIELD = {"ply-ascii": b"element vertex 42", "ply-binary": b"element verte
 
 
 @pytest.mark.parametrize("fmt", list(_COUNT_FIELD))
-def test_memory_limit_refuses_declared_counts(fmt: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    """Counts that fit in the file (one byte each) but whose arrays would pass the limit are refused from the
-    header alone, naming the element and the memory it would need."""
+def test_memory_limit_refuses_declared_counts(
+    fmt: str, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Counts whose arrays would pass the limit are refused from the header, naming the memory needed.
+
+    The counts fit in the file (one byte each); the message names the element
+    and the memory it would need.
+    """
     data = FILE_FORMATS[fmt][1](case("clean"))
     field = _COUNT_FIELD[fmt]
     if field is not None:
@@ -337,7 +358,9 @@ def test_memory_limit_refuses_declared_counts(fmt: str, tmp_path: Path, monkeypa
     path = tmp_path / f"counts{FILE_FORMATS[fmt][0]}"
     path.write_bytes(data)
     monkeypatch.setenv("SPMORPH_MAX_BYTES", str(len(data)))  # the file itself is within the limit
-    with pytest.raises(FormatError, match=r"declares \d+ .*which would need .* of memory, more than the limit") as info:
+    with pytest.raises(
+        FormatError, match=r"declares \d+ .*which would need .* of memory, more than the limit"
+    ) as info:
         spmorph.read(path)
     assert path.name in str(info.value) and "SPMORPH_MAX_BYTES" in str(info.value)
 
@@ -373,10 +396,31 @@ def _argv(command: str, mesh: Path, out: Path, clean_mesh: Path) -> tuple[list[o
     if command == "symmetry":
         return ["symmetry", mesh, "-k", 3, "--out", out / "sym.csv"], [out / "sym.csv"]
     if command == "study-robustness":
-        return (["study", "robustness", mesh, "--quick", "--no-sphere", "--no-ellipsoids", "--families", "flips",
-                 "--operators", "kirchhoff", "--flips", "0.05", "-k", 3, "--out", out / "robust"], [out / "robust"])
+        return (
+            [
+                "study",
+                "robustness",
+                mesh,
+                "--quick",
+                "--no-sphere",
+                "--no-ellipsoids",
+                "--families",
+                "flips",
+                "--operators",
+                "kirchhoff",
+                "--flips",
+                "0.05",
+                "-k",
+                3,
+                "--out",
+                out / "robust",
+            ],
+            [out / "robust"],
+        )
     if command == "study-symmetry":
-        return ["study", "symmetry", mesh, "--quick", "--levels", "0,10", "-k", 3, "--out", out / "sym"], [out / "sym"]
+        return ["study", "symmetry", mesh, "--quick", "--levels", "0,10", "-k", 3, "--out", out / "sym"], [
+            out / "sym"
+        ]
     raise AssertionError(command)
 
 
@@ -391,9 +435,13 @@ def _cli_params() -> list[tuple[str, str]]:
 @pytest.mark.parametrize(("name", "command"), _cli_params())
 def test_cli(name: str, command: str, tmp_path: Path) -> None:
     c = case(name)
-    if command == "sharpen" and c.colors is None and np.asarray(c.vertices).ndim == 2:  # sharpening needs colours
+    if (
+        command == "sharpen" and c.colors is None and np.asarray(c.vertices).ndim == 2
+    ):  # sharpening needs colours
         n = np.asarray(c.vertices).shape[0]
-        c = type(c)(c.name, c.description, c.vertices, c.faces, np.random.default_rng(1).integers(0, 256, (n, 3)))
+        c = type(c)(
+            c.name, c.description, c.vertices, c.faces, np.random.default_rng(1).integers(0, 256, (n, 3))
+        )
     files = tmp_path / "in"
     files.mkdir()
     mesh = files / f"{name}.ply"
@@ -419,7 +467,9 @@ def test_cli(name: str, command: str, tmp_path: Path) -> None:
     assert "Traceback" not in stderr
     assert want.text in lines[0], lines[0]
     for p in outputs:  # nothing (partial) written: no file, or an output folder without files
-        assert not p.exists() or (p.is_dir() and not [f for f in p.rglob("*") if f.is_file()]), sorted(p.rglob("*"))
+        assert not p.exists() or (p.is_dir() and not [f for f in p.rglob("*") if f.is_file()]), sorted(
+            p.rglob("*")
+        )
     # the same command with --debug raises the error itself: check its class
     with pytest.raises(SpmorphError) as info, contextlib.redirect_stderr(io.StringIO()), \
             contextlib.redirect_stdout(io.StringIO()), warnings.catch_warnings():
@@ -429,7 +479,7 @@ def test_cli(name: str, command: str, tmp_path: Path) -> None:
 
 
 def test_batch_with_a_corrupt_file(tmp_path: Path) -> None:
-    """``spmorph batch`` computes the good meshes, names the corrupt one, exits 1, leaves no temporary files."""
+    """``spmorph batch`` computes the good meshes, names the bad one, exits 1, leaves no temporary file."""
     pytest.importorskip("dask.distributed")
     pytest.importorskip("pyarrow")
     inputs = tmp_path / "in"
@@ -448,7 +498,9 @@ def test_batch_with_a_corrupt_file(tmp_path: Path) -> None:
 
 
 def test_docs_table_is_current() -> None:
-    """docs/hardening.md holds the tables generated from the expectations (regenerate: python -m expectations)."""
+    """docs/hardening.md holds the tables generated from the expectations (python -m expectations)."""
     text = DOCS.read_text()
     for block in doc_tables():
-        assert block in text, "docs/hardening.md is out of date: run python tests/hardening/expectations.py docs/hardening.md"
+        assert block in text, (
+            "docs/hardening.md is out of date: run python tests/hardening/expectations.py docs/hardening.md"
+        )

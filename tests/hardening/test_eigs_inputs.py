@@ -1,4 +1,4 @@
-"""The bad-input corpus against every eigensolver and factorization of :func:`spmorph.eigs`, and bad arguments.
+"""The bad-input corpus against every solver and factorization of :func:`spmorph.eigs`; bad arguments.
 
 Each case that :mod:`expectations` lets reach ``eigs`` runs through every
 solver × factorization (and a sphere large enough for every solver to
@@ -99,16 +99,47 @@ def test_every_solver_and_factorization_where_all_apply(boundary: str) -> None:
 
 
 BAD_ARGUMENTS = [
-    ("k", 0), ("k", -2), ("k", 2.5), ("k", True), ("k", "3"), ("k", None),
-    ("sigma", float("nan")), ("sigma", float("inf")), ("sigma", -float("inf")), ("sigma", "0"), ("sigma", True),
-    ("tol", -1e-9), ("tol", float("nan")), ("tol", float("inf")), ("tol", 2.0), ("tol", "1e-9"), ("tol", None),
-    ("maxiter", 0), ("maxiter", -5), ("maxiter", 1.5), ("maxiter", "10"), ("maxiter", True),
-    ("rng", "x"), ("rng", -1), ("rng", 1.5), ("rng", [1, 2]),
-    ("time_limit", "abc"), ("time_limit", float("nan")), ("time_limit", 0), ("time_limit", -1.0),
-    ("time_limit", float("inf")), ("time_limit", True),
-    ("blas_threads", 0), ("blas_threads", "2"), ("blas_threads", 1.5),
-    ("fallback", "yes"), ("fallback", 1),
-    ("solver", "lanczos"), ("solver", None), ("factorization", "mumps"), ("factorization", None),
+    ("k", 0),
+    ("k", -2),
+    ("k", 2.5),
+    ("k", True),
+    ("k", "3"),
+    ("k", None),
+    ("sigma", float("nan")),
+    ("sigma", float("inf")),
+    ("sigma", -float("inf")),
+    ("sigma", "0"),
+    ("sigma", True),
+    ("tol", -1e-9),
+    ("tol", float("nan")),
+    ("tol", float("inf")),
+    ("tol", 2.0),
+    ("tol", "1e-9"),
+    ("tol", None),
+    ("maxiter", 0),
+    ("maxiter", -5),
+    ("maxiter", 1.5),
+    ("maxiter", "10"),
+    ("maxiter", True),
+    ("rng", "x"),
+    ("rng", -1),
+    ("rng", 1.5),
+    ("rng", [1, 2]),
+    ("time_limit", "abc"),
+    ("time_limit", float("nan")),
+    ("time_limit", 0),
+    ("time_limit", -1.0),
+    ("time_limit", float("inf")),
+    ("time_limit", True),
+    ("blas_threads", 0),
+    ("blas_threads", "2"),
+    ("blas_threads", 1.5),
+    ("fallback", "yes"),
+    ("fallback", 1),
+    ("solver", "lanczos"),
+    ("solver", None),
+    ("factorization", "mumps"),
+    ("factorization", None),
 ]
 
 

@@ -1,4 +1,4 @@
-"""Readers that cannot be made to hang or blow up memory: special files, declared sizes, parse memory, textures.
+"""Readers that cannot be made to hang or exhaust memory: special files, sizes, parse memory, textures.
 
 The special files (FIFO, a symbolic link to /dev/zero, a symbolic link loop)
 are read in a child process under a timeout, so that a regression fails the
@@ -77,7 +77,9 @@ def test_texture_fifo_is_refused(tmp_path: Path) -> None:
     assert message.startswith("FormatError") and "a FIFO" in message and "tex.png" in message
 
 
-def test_missing_and_unreadable_files_are_os_errors_too(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_missing_and_unreadable_files_are_os_errors_too(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
     with pytest.raises(FileNotFoundError) as info:
         spmorph.read(tmp_path / "absent.ply")
     assert isinstance(info.value, MissingFileError) and isinstance(info.value, SpmorphError)
@@ -108,7 +110,9 @@ def _bomb_vtu(path: Path, points: int) -> None:
     raw = bytes(24 * points)
     block = 1 << 20
     blocks = [zlib.compress(raw[i:i + block], 9) for i in range(0, len(raw), block)]
-    header = np.array([len(blocks), block, len(raw) % block] + [len(b) for b in blocks], dtype="<u8").tobytes()
+    header = np.array(
+        [len(blocks), block, len(raw) % block] + [len(b) for b in blocks], dtype="<u8"
+    ).tobytes()
     conn = np.array([0, 1, 2], dtype="<i8").tobytes()
     plain = lambda b: (np.array([len(b)], dtype="<u8").tobytes() + b)  # noqa: E731
     payload = header + b"".join(blocks)
@@ -202,7 +206,9 @@ def test_parse_memory_stays_within_each_readers_estimate(tmp_path: Path) -> None
     for path in _text_meshes(tmp_path):
         data = path.read_bytes()
         mesh = spmorph.read(path)  # warm: imports and caches are not the parser's
-        arrays = mesh.vertices.nbytes + mesh.faces.nbytes * 2 + (0 if mesh.colors is None else mesh.colors.nbytes)
+        arrays = (
+            mesh.vertices.nbytes + mesh.faces.nbytes * 2 + (0 if mesh.colors is None else mesh.colors.nbytes)
+        )
         tracemalloc.start()
         spmorph.read(path)
         peak = tracemalloc.get_traced_memory()[1]

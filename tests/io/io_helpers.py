@@ -35,7 +35,9 @@ coordinates = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_su
 
 
 @st.composite
-def meshes(draw, *, colors: bool | None = None, uvs: bool | None = None, alpha: bool | None = None) -> TriMesh:
+def meshes(
+    draw, *, colors: bool | None = None, uvs: bool | None = None, alpha: bool | None = None
+) -> TriMesh:
     """A random small TriMesh: 3..20 vertices, 1..30 triangles of distinct indices.
 
     Colours (when drawn) are integers k in 0..255, i.e. k/255 after the

@@ -43,7 +43,12 @@ def test_documented_counts_and_topology(name: str) -> None:
 
 def test_the_readme_examples() -> None:
     face = spmorph.io.read(sample("ict_face"))
-    assert (face.n_vertices, face.n_faces, face.n_boundary_loops, face.euler_characteristic) == (9409, 18460, 4, -2)
+    assert (face.n_vertices, face.n_faces, face.n_boundary_loops, face.euler_characteristic) == (
+        9409,
+        18460,
+        4,
+        -2,
+    )
     assert face.area == pytest.approx(836.8, abs=0.05)
     assert spmorph.io.read(sample("spot")).genus == 0 and spmorph.io.read(sample("spot")).is_closed
     assert spmorph.io.read(sample("bob")).genus == 1
@@ -65,7 +70,9 @@ def test_ict_rig_face_region_matches_the_face_ply() -> None:
     np.testing.assert_array_equal(rig.faces[1 : face.n_faces : 2], face.faces[quads:])
 
 
-@pytest.mark.parametrize(("obj", "ply"), [("spot", "spot_colors"), ("bob", "bob_colors"), ("ogre", "ogre_colors")])
+@pytest.mark.parametrize(
+    ("obj", "ply"), [("spot", "spot_colors"), ("bob", "bob_colors"), ("ogre", "ogre_colors")]
+)
 def test_texture_baking_reproduces_the_shipped_colours(obj: str, ply: str) -> None:
     sample(obj), sample(ply)
     baked = datasets.load(obj, texture_colors=True)
@@ -129,7 +136,9 @@ def test_env_var_wins(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
 
 def test_no_folder_anywhere(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.delenv("SPMORPH_DATA", raising=False)
-    monkeypatch.setattr(datasets, "_candidates", lambda: [("<here>", tmp_path / "a"), ("<there>", tmp_path / "b")])
+    monkeypatch.setattr(
+        datasets, "_candidates", lambda: [("<here>", tmp_path / "a"), ("<there>", tmp_path / "b")]
+    )
     with pytest.raises(datasets.DataNotFoundError) as info:
         datasets.data_dir()
     message = str(info.value)

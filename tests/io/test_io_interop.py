@@ -14,7 +14,9 @@ from spmorph.errors import ArrayShapeError, MissingDependencyError, OptionError
 def coloured() -> spmorph.TriMesh:
     mesh = spmorph.shapes.icosphere(2)
     rng = np.random.default_rng(5)
-    return mesh.replace(colors=rng.integers(0, 256, (mesh.n_vertices, 3)), uvs=rng.random((mesh.n_vertices, 2)))
+    return mesh.replace(
+        colors=rng.integers(0, 256, (mesh.n_vertices, 3)), uvs=rng.random((mesh.n_vertices, 2))
+    )
 
 
 def _same(a: spmorph.TriMesh, b: spmorph.TriMesh, *, colors: bool = True) -> None:
@@ -130,6 +132,8 @@ def test_datasets_error_points_to_spmorph_data(monkeypatch: pytest.MonkeyPatch, 
 
     monkeypatch.delenv("SPMORPH_DATA", raising=False)
     monkeypatch.setattr(datasets, "_candidates", lambda: [("<repository>/../shared/data", tmp_path / "none")])
-    monkeypatch.setattr(datasets, "__file__", str(tmp_path / "site-packages" / "spmorph" / "io" / "datasets.py"))
+    monkeypatch.setattr(
+        datasets, "__file__", str(tmp_path / "site-packages" / "spmorph" / "io" / "datasets.py")
+    )
     with pytest.raises(datasets.DataNotFoundError, match="only works from a source checkout.*SPMORPH_DATA="):
         datasets.data_dir()

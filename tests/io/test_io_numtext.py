@@ -22,8 +22,12 @@ from spmorph.io._numtext import format_numbers
 
 
 def _doubles(seed: int, n: int = 60_000) -> np.ndarray:
-    """Every kind of double: random bit patterns (all exponents, subnormals, NaN, infinities), decimal-looking
-    values, powers of two and of ten and their neighbours, and the extremes."""
+    """Every kind of double.
+
+    Random bit patterns (all exponents, subnormals, NaN, infinities),
+    decimal-looking values, powers of two and of ten and their neighbours,
+    and the extremes.
+    """
     rng = np.random.default_rng(seed)
     bits = rng.integers(-(2**63), 2**63, n, dtype=np.int64).view(np.float64)
     decimal = np.round(rng.standard_normal(n) * 10.0 ** rng.integers(-6, 7, n) * 1e6) / 1e6
@@ -47,7 +51,9 @@ def test_doubles_read_back_bit_for_bit_with_the_digits_of_repr(seed: int) -> Non
     assert len(tokens) == x.size
     back = np.array([float(t) for t in tokens])
     same = (back.view(np.int64) == x.view(np.int64)) | (np.isnan(back) & np.isnan(x))
-    assert same.all(), [(repr(v), tokens[i]) for i, v in zip(np.flatnonzero(~same)[:5], x[~same][:5], strict=True)]
+    assert same.all(), [
+        (repr(v), tokens[i]) for i, v in zip(np.flatnonzero(~same)[:5], x[~same][:5], strict=True)
+    ]
     parsed = np.fromstring(text, sep=" ")  # numpy's parser (VTK's readers use C's strtod likewise)
     assert ((parsed.view(np.int64) == x.view(np.int64)) | (np.isnan(parsed) & np.isnan(x))).all()
     for value, token in zip(x.tolist(), tokens, strict=True):
@@ -60,7 +66,9 @@ def test_doubles_read_back_bit_for_bit_with_the_digits_of_repr(seed: int) -> Non
                 assert token == expected
             else:
                 assert re.fullmatch(r"-?\d(\.\d+)?e[+-]\d{2,3}", token), token
-        elif _significant(token) != _significant(expected):  # repr's decimal is exactly halfway to a neighbour
+        elif _significant(token) != _significant(
+            expected
+        ):  # repr's decimal is exactly halfway to a neighbour
             exact, decimal = Fraction(value), Fraction(expected)
             neighbour = Fraction(float(np.nextafter(value, np.inf if decimal > exact else -np.inf)))
             assert 2 * decimal == exact + neighbour, (expected, token)
@@ -101,7 +109,9 @@ def test_ascii_vtk_keeps_every_double(tmp_path: Path) -> None:
     """A mesh with coordinates of every magnitude through the ASCII writers and back, bit for bit."""
     rng = np.random.default_rng(3)
     mesh = spmorph.shapes.icosphere(2)
-    V = mesh.vertices * 10.0 ** rng.integers(-12, 12, (mesh.n_vertices, 1)) + rng.standard_normal((mesh.n_vertices, 3))
+    V = mesh.vertices * 10.0 ** rng.integers(-12, 12, (mesh.n_vertices, 1)) + rng.standard_normal(
+        (mesh.n_vertices, 3)
+    )
     mesh = mesh.replace(vertices=V, uvs=rng.random((mesh.n_vertices, 2)))
     for suffix in (".vtk", ".vtp", ".vtu"):
         spmorph.write(tmp_path / f"m{suffix}", mesh, binary=False)

@@ -124,7 +124,9 @@ def test_quads_and_polygons_are_triangulated(tmp_path: Path, fmt: str) -> None:
     path = tmp_path / f"m.{fmt}"
     meshio.Mesh(PTS, cells).write(str(path))
     mesh = spmorph.io.read(path)
-    np.testing.assert_array_equal(mesh.faces, [[0, 1, 2], [0, 2, 3], [1, 4, 6], [1, 6, 5], [1, 5, 2], [4, 6, 5]])
+    np.testing.assert_array_equal(
+        mesh.faces, [[0, 1, 2], [0, 2, 3], [1, 4, 6], [1, 6, 5], [1, 5, 2], [4, 6, 5]]
+    )
 
 
 @pytest.mark.parametrize("fmt", ["vtk", "vtu"])
@@ -135,7 +137,9 @@ def test_volume_cells_are_rejected(tmp_path: Path, fmt: str) -> None:
         spmorph.io.read(path)
 
 
-def test_lines_and_vertices_are_ignored_with_a_warning(tmp_path: Path, caplog: pytest.LogCaptureFixture) -> None:
+def test_lines_and_vertices_are_ignored_with_a_warning(
+    tmp_path: Path, caplog: pytest.LogCaptureFixture
+) -> None:
     path = tmp_path / "m.vtk"
     meshio.Mesh(PTS, [("triangle", np.array([[0, 1, 2]])), ("line", np.array([[0, 4]])),
                       ("vertex", np.array([[6]]))]).write(str(path))

@@ -61,8 +61,12 @@ def test_index_types(tmp_path: Path, index_type: str) -> None:
 def test_vertex_index_spelling(tmp_path: Path) -> None:
     fd = np.empty(len(F), dtype=[("vertex_index", "u4", (3,))])
     fd["vertex_index"] = F
-    plyfile.PlyData([plyfile.PlyElement.describe(_vertex(), "vertex"),
-                     plyfile.PlyElement.describe(fd, "face", len_types={"vertex_index": "i4"})]).write(str(tmp_path / "m.ply"))
+    plyfile.PlyData(
+        [
+            plyfile.PlyElement.describe(_vertex(), "vertex"),
+            plyfile.PlyElement.describe(fd, "face", len_types={"vertex_index": "i4"}),
+        ]
+    ).write(str(tmp_path / "m.ply"))
     np.testing.assert_array_equal(spmorph.io.read(tmp_path / "m.ply").faces, F)
 
 
@@ -88,7 +92,9 @@ def test_float_and_ushort_colours(tmp_path: Path) -> None:
 @pytest.mark.parametrize(("u", "v"), [("s", "t"), ("u", "v"), ("texture_u", "texture_v")])
 def test_texture_coordinate_spellings(tmp_path: Path, u: str, v: str) -> None:
     uv = np.linspace(0, 1, 10).reshape(5, 2)
-    mesh = spmorph.io.read(_write(tmp_path / "m.ply", _vertex(**{u: ("f8", uv[:, 0]), v: ("f8", uv[:, 1])}), F))
+    mesh = spmorph.io.read(
+        _write(tmp_path / "m.ply", _vertex(**{u: ("f8", uv[:, 0]), v: ("f8", uv[:, 1])}), F)
+    )
     np.testing.assert_array_equal(mesh.uvs, uv)
 
 

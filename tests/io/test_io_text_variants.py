@@ -1,5 +1,8 @@
-"""Every text format read with a UTF-8 byte-order mark, CRLF line ends and blank lines gives the same mesh
-as the clean file; Python-only number syntax (``1_0``) is refused; awkward files of other tools read."""
+"""Text formats with a byte-order mark, CRLF line ends and blank lines read as the clean file.
+
+Python-only number syntax (``1_0``) is refused; awkward files of other tools
+are read.
+"""
 
 from __future__ import annotations
 
@@ -63,17 +66,30 @@ def test_obj_with_bom_keeps_its_first_vertex(tmp_path: Path) -> None:
     np.testing.assert_array_equal(mesh.faces, [[0, 1, 2]])
 
 
-@pytest.mark.parametrize(("name", "text"), [
-    ("u.obj", "v 0 0 0\nv 1_0 0 0\nv 0 1 0\nf 1 2 3\n"),
-    ("u.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 1_0\n"),
-    ("u.off", "OFF\n3 1 0\n0 0 0\n1_0 0 0\n0 1 0\n3 0 1 2\n"),
-    ("u.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-              "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1_0 0 0\n0 1 0\n3 0 1 2\n"),
-    ("u.stl", "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1_0 0 0\nvertex 0 1 0\nendloop\n"
-              "endfacet\nendsolid\n"),
-    ("u.vtk", "# vtk DataFile Version 4.2\nt\nASCII\nDATASET POLYDATA\nPOINTS 3 double\n0 0 0 1_0 0 0 0 1 0\n"
-              "POLYGONS 1 4\n3 0 1 2\n"),
-])
+@pytest.mark.parametrize(
+    ("name", "text"),
+    [
+        ("u.obj", "v 0 0 0\nv 1_0 0 0\nv 0 1 0\nf 1 2 3\n"),
+        ("u.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 1_0\n"),
+        ("u.off", "OFF\n3 1 0\n0 0 0\n1_0 0 0\n0 1 0\n3 0 1 2\n"),
+        (
+            "u.ply",
+            "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+            "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1_0 0 0\n0 1 0\n3 0 "
+            "1 2\n",
+        ),
+        (
+            "u.stl",
+            "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1_0 0 0\nvertex 0 1 0\nendloop\n"
+            "endfacet\nendsolid\n",
+        ),
+        (
+            "u.vtk",
+            "# vtk DataFile Version 4.2\nt\nASCII\nDATASET POLYDATA\nPOINTS 3 double\n0 0 0 1_0 0 0 0 1 0\n"
+            "POLYGONS 1 4\n3 0 1 2\n",
+        ),
+    ],
+)
 def test_digit_separators_are_refused(tmp_path: Path, name: str, text: str) -> None:
     """Python's float('1_0') is 10.0; no mesh format allows it (nor does C's strtod)."""
     path = tmp_path / name
@@ -87,15 +103,19 @@ def test_vtp_digit_separators_are_refused(tmp_path: Path) -> None:
     spmorph.write(tmp_path / "a.vtp", spmorph.shapes.icosphere(0), binary=False)
     text = (tmp_path / "a.vtp").read_text()
     first = text.split('Name="Points" NumberOfComponents="3" format="ascii">\n', 1)
-    (tmp_path / "b.vtp").write_text(first[0] + 'Name="Points" NumberOfComponents="3" format="ascii">\n1_0 ' + first[1])
+    (tmp_path / "b.vtp").write_text(
+        first[0] + 'Name="Points" NumberOfComponents="3" format="ascii">\n1_0 ' + first[1]
+    )
     with pytest.raises(FormatError, match="1_0"):
         spmorph.read(tmp_path / "b.vtp")
 
 
 def test_ply_vertex_element_with_list_properties(tmp_path: Path, caplog: pytest.LogCaptureFixture) -> None:
-    header = ("ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-              "property list uchar int neighbours\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
-              "element face 1\nproperty list uchar int vertex_indices\nend_header\n")
+    header = (
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "property list uchar int neighbours\nproperty uchar red\nproperty uchar green\nproperty uchar blue\n"
+        "element face 1\nproperty list uchar int vertex_indices\nend_header\n"
+    )
     body = "0 0 0 2 1 2 255 0 0\n1 0 0 0 0 255 0\n0 1 0 1 0 0 0 255\n3 0 1 2\n"
     (tmp_path / "l.ply").write_text(header + body)
     with caplog.at_level(logging.INFO, logger="spmorph.io"):

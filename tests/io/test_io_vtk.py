@@ -54,7 +54,9 @@ def _xml(data: pv.DataSet, path: Path, *, mode: str, compressor: str, header: in
     w = vtk.vtkXMLPolyDataWriter() if path.suffix == ".vtp" else vtk.vtkXMLUnstructuredGridWriter()
     w.SetFileName(str(path))
     w.SetInputData(data)
-    {"ascii": w.SetDataModeToAscii, "binary": w.SetDataModeToBinary, "appended": w.SetDataModeToAppended}[mode]()
+    {"ascii": w.SetDataModeToAscii, "binary": w.SetDataModeToBinary, "appended": w.SetDataModeToAppended}[
+        mode
+    ]()
     w.SetEncodeAppendedData(base64)
     {"none": w.SetCompressorTypeToNone, "zlib": w.SetCompressorTypeToZLib,
      "lzma": w.SetCompressorTypeToLZMA}[compressor]()
@@ -87,7 +89,9 @@ def _check_same_as_vtk(path: Path, *, colors: bool) -> spmorph.TriMesh:
 @pytest.mark.parametrize("binary", [False, True])
 @pytest.mark.parametrize("version", [42, 51])
 @pytest.mark.parametrize(("colors", "scalars"), [(False, False), (True, False), (True, True), (False, True)])
-def test_legacy_vtk_written_by_vtk(tmp_path: Path, binary: bool, version: int, colors: bool, scalars: bool) -> None:
+def test_legacy_vtk_written_by_vtk(
+    tmp_path: Path, binary: bool, version: int, colors: bool, scalars: bool
+) -> None:
     path = _legacy(_sphere(colors, scalars), tmp_path / "s.vtk", binary=binary, version=version)
     _check_same_as_vtk(path, colors=colors)
 
@@ -118,14 +122,18 @@ def test_quads_and_pyvista_save(tmp_path: Path) -> None:
 @pytest.mark.parametrize("compressor", ["none", "zlib", "lzma"])
 @pytest.mark.parametrize(("header", "big"), [(32, False), (64, False), (64, True)])
 def test_vtp_written_by_vtk(tmp_path: Path, mode: str, compressor: str, header: int, big: bool) -> None:
-    path = _xml(_sphere(True, True), tmp_path / "s.vtp", mode=mode, compressor=compressor, header=header, big=big)
+    path = _xml(
+        _sphere(True, True), tmp_path / "s.vtp", mode=mode, compressor=compressor, header=header, big=big
+    )
     _check_same_as_vtk(path, colors=True)
 
 
 @pytest.mark.parametrize("base64", [True, False])
 def test_vtu_written_by_vtk(tmp_path: Path, base64: bool) -> None:
     grid = _sphere(True, False).cast_to_unstructured_grid()
-    path = _xml(grid, tmp_path / "s.vtu", mode="appended", compressor="zlib", header=64, big=False, base64=base64)
+    path = _xml(
+        grid, tmp_path / "s.vtu", mode="appended", compressor="zlib", header=64, big=False, base64=base64
+    )
     _check_same_as_vtk(path, colors=True)
 
 
@@ -164,8 +172,18 @@ def coloured() -> spmorph.TriMesh:
     return mesh.replace(colors=rgb)
 
 
-@pytest.mark.parametrize(("name", "binary"), [("m.vtk", False), ("m.vtk", True), ("m.vtp", True), ("m.vtp", False),
-                                              ("m.vtu", True), ("m.ply", True), ("m.ply", False)])
+@pytest.mark.parametrize(
+    ("name", "binary"),
+    [
+        ("m.vtk", False),
+        ("m.vtk", True),
+        ("m.vtp", True),
+        ("m.vtp", False),
+        ("m.vtu", True),
+        ("m.ply", True),
+        ("m.ply", False),
+    ],
+)
 def test_pyvista_reads_what_spmorph_writes(tmp_path: Path, coloured: spmorph.TriMesh, name: str,
                                            binary: bool) -> None:
     path = tmp_path / name
@@ -233,7 +251,9 @@ def test_trimesh_both_ways(tmp_path: Path, coloured: spmorph.TriMesh) -> None:
         t.export(tmp_path / name)
         back = spmorph.read(tmp_path / name)
         if name == "t.stl":  # trimesh's STL: a blank line before endsolid; positions as float32
-            np.testing.assert_allclose(back.vertices[back.faces], coloured.vertices[coloured.faces], atol=1e-6)
+            np.testing.assert_allclose(
+                back.vertices[back.faces], coloured.vertices[coloured.faces], atol=1e-6
+            )
             continue
         np.testing.assert_array_equal(back.faces, coloured.faces)
         np.testing.assert_allclose(back.vertices, coloured.vertices, rtol=1e-7)
@@ -246,6 +266,9 @@ def test_trimesh_ascii_stl(tmp_path: Path) -> None:
     trimesh = pytest.importorskip("trimesh")
     t = spmorph.shapes.icosphere(1).to_trimesh()
     (tmp_path / "t.stl").write_bytes(trimesh.exchange.stl.export_stl_ascii(t).encode())
-    assert "\n\nendsolid" in (tmp_path / "t.stl").read_text() or "\n endsolid" in (tmp_path / "t.stl").read_text()
+    assert (
+        "\n\nendsolid" in (tmp_path / "t.stl").read_text()
+        or "\n endsolid" in (tmp_path / "t.stl").read_text()
+    )
     back = spmorph.read(tmp_path / "t.stl")
     assert back.n_faces == 80 and back.n_vertices == 42

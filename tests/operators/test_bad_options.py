@@ -56,7 +56,8 @@ def test_a_few_lonely_vertices_are_named():
 
 
 def test_point_clouds_may_have_isolated_points_but_not_only_those():
-    # an outlier is its own component (eigenvalue 0), which is what the epsilon-graph means; no pair at all is not
+    # an outlier is its own component (eigenvalue 0), which is what the epsilon-graph means; no pair at all is
+    # not
     X = np.vstack([np.asarray(ICO.vertices), [[50.0, 0, 0]]])
     op = laplacian(PointCloud(X), "burago", measure="uniform", area=4 * np.pi)
     assert_laplace_pair(op)
@@ -131,7 +132,8 @@ def test_area_and_quality_at_the_ends_of_the_range(scale):
     assert q.n_degenerate == 0
 
 
-# -- faces that repeat a vertex under clamp and mollify -------------------------------------------------------
+# -- faces that repeat a vertex under clamp and mollify
+# -------------------------------------------------------
 
 
 def _repeated() -> tuple[TriMesh, TriMesh]:
@@ -154,7 +156,8 @@ def test_repeated_vertex_faces_under_clamp_and_mollify(method, policy):
         op = laplacian(mesh, method, degenerate=policy)
     assert_operator(op)
     if method == "cotan" and policy == "clamp":
-        # the face's cotangents are 0, 0 (at the two corners a) and huge (at b, opposite the loop (a, a), whose
+        # the face's cotangents are 0, 0 (at the two corners a) and huge (at b, opposite the loop (a, a),
+        # whose
         # weight multiplies f_a - f_a = 0): the stiffness is that of the mesh without the face
         ref = laplacian(without, "cotan", mass="barycentric").stiffness
         assert abs(op.stiffness - ref).max() <= 1e-12 * abs(ref).max()
@@ -163,7 +166,9 @@ def test_repeated_vertex_faces_under_clamp_and_mollify(method, policy):
 def test_idt_cotan_names_repeated_vertex_faces():
     mesh, _ = _repeated()
     for policy in ("clamp", "mollify"):
-        with pytest.raises(errors.RepeatedVertexFaceError, match=r"1 \(2\) faces repeat a vertex.*clean") as exc:
+        with pytest.raises(
+            errors.RepeatedVertexFaceError, match=r"1 \(2\) faces repeat a vertex.*clean"
+        ) as exc:
             laplacian(mesh, "idt-cotan", degenerate=policy)
         assert exc.value.faces.tolist() == [2]
 
@@ -194,13 +199,16 @@ def test_every_pattern_is_canonical_with_loops():
     assert p.loops.size == 1 and p.upper[p.loops[0]] == p.diagonal[p.loop_vertices[0]]
 
 
-# -- untyped errors that are typed now --------------------------------------------------------------------------
+# -- untyped errors that are typed now
+# --------------------------------------------------------------------------
 
 
 def test_dimension_beyond_the_ambient_one():
     cloud = PointCloud(np.asarray(ICO.vertices))
     for method in ("burago", "belkin-niyogi"):
-        with pytest.raises(errors.OptionError, match=r"dimension .* in \[1, 3\] for points in R\^3; got 1000"):
+        with pytest.raises(
+            errors.OptionError, match=r"dimension .* in \[1, 3\] for points in R\^3; got 1000"
+        ):
             laplacian(cloud, method, dimension=1000)
     # points in R^6 on a 5-sphere: dimension 5 works (the constants are taken in logarithms)
     X = np.random.default_rng(0).normal(size=(400, 6))

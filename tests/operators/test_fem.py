@@ -82,7 +82,9 @@ def _basis(order: int) -> list[Poly]:
         edges = [_mul(_const(Fraction(4)), _mul(_lam((c + 1) % 3), _lam((c + 2) % 3))) for c in range(3)]
         return corners + edges
     assert order == 3
-    corners = [_mul(_const(Fraction(1, 2)), _mul(_lam(c), _mul(_lam(c, 3, -1), _lam(c, 3, -2)))) for c in range(3)]
+    corners = [
+        _mul(_const(Fraction(1, 2)), _mul(_lam(c), _mul(_lam(c, 3, -1), _lam(c, 3, -2)))) for c in range(3)
+    ]
     edges = []
     for c in range(3):
         a, b = (c + 1) % 3, (c + 2) % 3  # nodes at λ_a = 2/3, then λ_a = 1/3
@@ -98,7 +100,10 @@ def _exact_matrices(order: int, corners: list[tuple[Fraction, Fraction]]) -> tup
     area = abs(det) / 2
     # ∇λ_i = (y_{i+1} − y_{i+2}, x_{i+2} − x_{i+1}) / det
     xs, ys = (x0, x1, x2), (y0, y1, y2)
-    grads = [((ys[(i + 1) % 3] - ys[(i + 2) % 3]) / det, (xs[(i + 2) % 3] - xs[(i + 1) % 3]) / det) for i in range(3)]
+    grads = [
+        ((ys[(i + 1) % 3] - ys[(i + 2) % 3]) / det, (xs[(i + 2) % 3] - xs[(i + 1) % 3]) / det)
+        for i in range(3)
+    ]
     G = [[grads[i][0] * grads[j][0] + grads[i][1] * grads[j][1] for j in range(3)] for i in range(3)]
     basis = _basis(order)
     n = len(basis)
@@ -130,7 +135,9 @@ def test_element_matrices_equal_exact_rational_integration(order, name):
         space = fem.lagrange_space(mesh, order, geometry=geometry)
         K, M = np.array(K_exact, dtype=float), np.array(M_exact, dtype=float)
         # to round-off: 1e-13 of the largest entry
-        np.testing.assert_allclose(_local(op.stiffness.toarray(), space), K, rtol=0, atol=1e-13 * np.abs(K).max())
+        np.testing.assert_allclose(
+            _local(op.stiffness.toarray(), space), K, rtol=0, atol=1e-13 * np.abs(K).max()
+        )
         np.testing.assert_allclose(_local(op.mass.toarray(), space), M, rtol=0, atol=1e-13 * np.abs(M).max())
 
 
@@ -265,7 +272,9 @@ def _sphere_rate(order, geometry, levels, project=SPHERE, k=15):
     h: list[float] = []
     for level in levels:
         mesh = shapes.icosphere(level)
-        lam = spmorph.eigs(laplacian(mesh, "fem", order=order, geometry=geometry, project=project), k + 1).eigenvalues
+        lam = spmorph.eigs(
+            laplacian(mesh, "fem", order=order, geometry=geometry, project=project), k + 1
+        ).eigenvalues
         errs.append(np.max(np.abs(lam[1:] - exact) / exact))
         h.append(float(np.mean(mesh.unique_edge_lengths)))
     return (float(np.polyfit(np.log(h), np.log(errs), 1)[0]) if len(h) > 1 else float("nan")), errs
@@ -418,7 +427,8 @@ def test_inputs_are_not_modified_and_the_operator_records_its_options():
 
 def test_cubic_element_maps_would_cap_p3_at_h4():
     # isoparametric P3 (cubic maps): the surface's interpolation error, O(h⁴) in the integrals (Demlow 2009),
-    # dominates; the quartic maps that geometry="curved" uses for P3 keep h⁶ (icosphere levels 2 -> 3, λ_1..λ_8)
+    # dominates; the quartic maps that geometry="curved" uses for P3 keep h⁶ (icosphere levels 2 -> 3,
+    # λ_1..λ_8)
     exact = shapes.sphere_spectrum(9)[1:]
     rates = {}
     for degree in (3, 4):
@@ -459,7 +469,9 @@ def test_repeated_faces_fall_back_to_the_sorted_pattern():
     assert structured_pattern(space) is None
     with pytest.warns(errors.NonManifoldWarning, match="more than two faces"):  # edge (1, 2) has three
         L, M = laplacian(mesh, "fem", order=2, geometry="flat")  # still assembles, on the sorted pattern
-    assert abs(L @ np.ones(L.shape[0])).max() < 1e-12 and M.sum() == pytest.approx(2 * 0.5 + mesh.face_areas[2])
+    assert abs(L @ np.ones(L.shape[0])).max() < 1e-12 and M.sum() == pytest.approx(
+        2 * 0.5 + mesh.face_areas[2]
+    )
 
 
 def test_pn_edge_nodes_lie_on_both_faces_patches():
@@ -492,7 +504,9 @@ def test_faces_the_pn_estimate_would_fold_are_kept_flat():
     # the kept-flat faces' edge nodes are the straight edges' midpoints
     e = np.unique(mesh.edge_topology.face_edges[space.flat_faces])
     P = np.asarray(mesh.vertices)
-    np.testing.assert_allclose(space.dof_positions[mesh.n_vertices + e], P[mesh.edges[e]].mean(axis=1), atol=1e-15)
+    np.testing.assert_allclose(
+        space.dof_positions[mesh.n_vertices + e], P[mesh.edges[e]].mean(axis=1), atol=1e-15
+    )
     assert np.abs(L @ np.ones(L.shape[0])).max() < 1e-12 * abs(L).max()
     op = laplacian(mesh, "fem", order=2)  # the default does the same
     assert abs(op.stiffness - L).max() == 0.0

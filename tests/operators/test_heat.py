@@ -1,4 +1,4 @@
-"""The heat-kernel Laplacians of Belkin, Sun & Wang (2008): properties, the paper's formula, truncation, accuracy."""
+"""Heat-kernel Laplacians of Belkin, Sun & Wang (2008): properties, the paper's formula, truncation."""
 
 from __future__ import annotations
 
@@ -83,14 +83,19 @@ def dense_case():
 
 @pytest.mark.parametrize("cutoff", [4.0, 5.0, 6.0, DEFAULT_CUTOFF])
 def test_kdtree_cutoff_matches_dense_to_the_stated_truncation(cutoff, dense_case):
-    """‖(L_dense − L_cut) f‖ / ‖L_dense f‖ is within the stated (1 + c²/4) e^{−c²/4} (planar Gaussian tail)."""
+    """‖(L_dense − L_cut) f‖ / ‖L_dense f‖ is within (1 + c²/4) e^{−c²/4} (the planar Gaussian tail)."""
     mesh, h, dense = dense_case
     op = spmorph.laplacian(mesh, "heat", h=h, cutoff=cutoff)
     bound = truncation_error(cutoff)[1]
     for f in (mesh.vertices[:, 0] ** 2, shapes.real_spherical_harmonic(3, 1, mesh.vertices)):
         err = _rel(op.stiffness @ f, dense @ f)
         assert err <= 1.5 * bound, (cutoff, err, bound)
-        assert err >= 0.3 * bound, (cutoff, err, bound)   # the formula is the size of the effect, not a loose bound
+        # the formula is the size of the effect, not a loose bound
+        assert err >= 0.3 * bound, (
+            cutoff,
+            err,
+            bound,
+        )
     assert op.stiffness.nnz < 0.6 * mesh.n_vertices**2   # truncated, not dense
 
 
@@ -101,7 +106,7 @@ def test_truncation_error_formula():
 
 
 def test_heat_converges_under_refinement_with_the_default_h():
-    """Relative error of Δx² against 2 − 6x² falls by ≥ 1.5× per halving of the edge length (observed ≈ 2×)."""
+    """Relative error of Δx² against 2 − 6x² falls ≥ 1.5× per halving of the edge length (observed ≈ 2×)."""
     errs = []
     for level in (2, 3, 4):
         mesh = shapes.icosphere(level)
@@ -118,9 +123,11 @@ def test_heat_converges_on_random_points_with_the_default_h():
     assert errs[0] / errs[1] > 1.5, errs
 
 
-@pytest.mark.parametrize("mesh", [shapes.icosphere(4), shapes.fibonacci_sphere(2000)], ids=["icosphere", "fibonacci"])
+@pytest.mark.parametrize(
+    "mesh", [shapes.icosphere(4), shapes.fibonacci_sphere(2000)], ids=["icosphere", "fibonacci"]
+)
 def test_cotan_beats_heat_on_near_uniform_spheres(mesh):
-    """The SP-MORPH conclusion: on near-uniform meshes cotan is more accurate than heat at any h of a wide range."""
+    """The SP-MORPH report's conclusion: on near-uniform meshes cotan beats heat at any h of a wide range."""
     cot = _x2_error(spmorph.laplacian(mesh, "cotan", mass="mixed"), mesh)
     e2 = mesh.unique_edge_lengths.mean() ** 2
     x2 = mesh.vertices[:, 0] ** 2
@@ -135,10 +142,14 @@ def test_cotan_beats_heat_on_near_uniform_spheres(mesh):
 def test_voronoi_weighting_improves_heat_on_the_latlon_sphere():
     """The SP-MORPH conclusion: on the (non-uniform) latitude–longitude sphere heat-voronoi beats heat."""
     mesh = shapes.latlon_sphere(30, 60)
-    assert _x2_error(spmorph.laplacian(mesh, "heat-voronoi"), mesh) < _x2_error(spmorph.laplacian(mesh, "heat"), mesh)
+    assert _x2_error(spmorph.laplacian(mesh, "heat-voronoi"), mesh) < _x2_error(
+        spmorph.laplacian(mesh, "heat"), mesh
+    )
     e2 = mesh.unique_edge_lengths.mean() ** 2
     hs = e2 * np.array([0.25, 0.5, 1, 2, 4])
-    areas = np.stack([spmorph.laplacian(mesh, m, h=hs[0]).mass.diagonal() for m in ("heat", "heat-voronoi")], 1)
+    areas = np.stack(
+        [spmorph.laplacian(mesh, m, h=hs[0]).mass.diagonal() for m in ("heat", "heat-voronoi")], 1
+    )
     out = heat_apply(mesh, mesh.vertices[:, 0] ** 2, hs, areas=areas)
     exact = shapes.sphere_laplacian_of_x_squared(mesh.vertices)
     heat = [_rel(o[0, :, 0], exact) for o in out]

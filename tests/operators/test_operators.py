@@ -1,5 +1,7 @@
-"""Operators: exact tiny cases, convergence, libigl/lapy agreement on real meshes (the contract of every operator
-at every option value is in test_registry.py)."""
+"""Operators: exact tiny cases, convergence, libigl/lapy agreement on real meshes.
+
+The contract of every operator at every option value is in test_registry.py.
+"""
 
 from __future__ import annotations
 
@@ -45,7 +47,9 @@ def test_right_triangle_by_hand(right_triangle):
     np.testing.assert_allclose(mass_matrix(V, F, "voronoi").diagonal(), [3.0, 1.5, 1.5], rtol=1e-14)
     np.testing.assert_allclose(mass_matrix(V, F, "barycentric").diagonal(), [2.0, 2.0, 2.0], rtol=1e-14)
     # consistent FEM mass: A/6 = 1 on the diagonal, A/12 = 0.5 off it
-    np.testing.assert_allclose(mass_matrix(V, F, "fem").toarray(), [[1, 0.5, 0.5], [0.5, 1, 0.5], [0.5, 0.5, 1]])
+    np.testing.assert_allclose(
+        mass_matrix(V, F, "fem").toarray(), [[1, 0.5, 0.5], [0.5, 1, 0.5], [0.5, 0.5, 1]]
+    )
 
 
 def test_obtuse_triangle_mixed_and_voronoi_areas():
@@ -165,7 +169,10 @@ def test_dirichlet_marks_boundary_vertices():
 
 
 def _real_meshes(shared_data):
-    return [spmorph.read(shared_data / name) for name in ("spot_triangulated.obj", "ict_face_generic_neutral_mesh.ply")]
+    return [
+        spmorph.read(shared_data / name)
+        for name in ("spot_triangulated.obj", "ict_face_generic_neutral_mesh.ply")
+    ]
 
 
 def test_matches_libigl(shared_data):
@@ -175,7 +182,10 @@ def test_matches_libigl(shared_data):
         L = laplacian(mesh).stiffness
         ref = -sp.csr_array(igl.cotmatrix(V, F))
         assert abs(L - ref).max() <= 1e-10 * abs(ref).max()
-        for ours, theirs in (("barycentric", igl.MASSMATRIX_TYPE_BARYCENTRIC), ("mixed", igl.MASSMATRIX_TYPE_VORONOI)):
+        for ours, theirs in (
+            ("barycentric", igl.MASSMATRIX_TYPE_BARYCENTRIC),
+            ("mixed", igl.MASSMATRIX_TYPE_VORONOI),
+        ):
             # libigl's "Voronoi" mass is Meyer's mixed area (obtuse triangles handled)
             M = mass_matrix(V, F, ours).diagonal()
             Mref = sp.csr_array(igl.massmatrix(V, F, theirs)).diagonal()

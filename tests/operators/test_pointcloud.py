@@ -26,12 +26,18 @@ def test_kdtree_graph_equals_brute_force():
     rho, n = 0.35, 2
     op = spmorph.laplacian(PointCloud(X), "burago", rho=rho, measure=mu)
     c = 2 * (n + 2) / (math.pi * rho ** (n + 2))
-    np.testing.assert_allclose(op.stiffness.toarray(), _brute_force(X, mu, rho, lambda D: c + 0 * D), rtol=1e-12,
-                               atol=1e-12 * c * mu.max() ** 2)
+    np.testing.assert_allclose(
+        op.stiffness.toarray(),
+        _brute_force(X, mu, rho, lambda D: c + 0 * D),
+        rtol=1e-12,
+        atol=1e-12 * c * mu.max() ** 2,
+    )
     np.testing.assert_allclose(op.mass.diagonal(), mu)
     t, cut = 0.01, 4.0
     op = spmorph.laplacian(PointCloud(X), "belkin-niyogi", t=t, cutoff=cut, measure=mu)
-    ref = _brute_force(X, mu, cut * math.sqrt(2 * t), lambda D: np.exp(-D**2 / (4 * t)) / (t * 4 * math.pi * t))
+    ref = _brute_force(
+        X, mu, cut * math.sqrt(2 * t), lambda D: np.exp(-(D**2) / (4 * t)) / (t * 4 * math.pi * t)
+    )
     np.testing.assert_allclose(op.stiffness.toarray(), ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
     # the geodesic option on the sphere: pairs with 2 arcsin(d/2) < rho
     op = spmorph.laplacian(PointCloud(X), "burago", rho=rho, measure=mu, distance="sphere")

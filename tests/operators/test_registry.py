@@ -64,7 +64,7 @@ SHAPES = {"closed": CLOSED, "cap": CAP, "cloud": CLOUD}
 
 
 def _cases() -> list[tuple[str, str, object]]:
-    """(method, option, value) for every non-default value of every option, and (method, "", None) for defaults."""
+    """(method, option, value) for each non-default value of each option; (method, "", None) for defaults."""
     out: list[tuple[str, str, object]] = []
     for info in operators():
         out.append((info.method, "", None))
@@ -77,7 +77,7 @@ CASES = _cases()
 
 
 def _build(geometry: object, method: str, options: dict) -> object:
-    """``laplacian`` with the NonManifoldWarning allowed only where it belongs (none of these shapes has one)."""
+    """``laplacian`` with the NonManifoldWarning allowed only where it belongs (none of these shapes)."""
     return laplacian(geometry, method, **options)  # type: ignore[arg-type]
 
 
@@ -86,7 +86,9 @@ def _refusal_names_it(exc: errors.OptionError, name: str, value: object) -> bool
     return name in text or (isinstance(value, str) and value in text)
 
 
-@pytest.mark.parametrize(("method", "name", "value"), CASES, ids=[f"{m}-{n or 'defaults'}-{v}" for m, n, v in CASES])
+@pytest.mark.parametrize(
+    ("method", "name", "value"), CASES, ids=[f"{m}-{n or 'defaults'}-{v}" for m, n, v in CASES]
+)
 def test_contract_over_every_option_value(method: str, name: str, value: object) -> None:
     info = operator_info(method)
     options = {name: value} if name else {}
@@ -100,8 +102,10 @@ def test_contract_over_every_option_value(method: str, name: str, value: object)
         try:
             op = _build(geometry, method, options)
         except errors.OptionError as exc:
-            # an option that does not apply to this shape (dirichlet on a closed mesh, a mesh measure on points,
-            # n_neighbors on a mesh) is refused naming the option or the value; a uniform measure needs the area
+            # an option that does not apply to this shape (dirichlet on a closed mesh, a mesh measure on
+            # points,
+            # n_neighbors on a mesh) is refused naming the option or the value; a uniform measure needs the
+            # area
             if "area=" in str(exc):
                 op = _build(geometry, method, {**options, "area": 4 * math.pi})
             else:
@@ -111,7 +115,8 @@ def test_contract_over_every_option_value(method: str, name: str, value: object)
         assert_operator(op, n)
         assert op.name == method
         if isinstance(op, LaplaceOperator) and name == "boundary" and value == "dirichlet":
-            # the boundary vertices (and, for higher-order elements, the nodes of the boundary edges after them)
+            # the boundary vertices (and, for higher-order elements, the nodes of the boundary edges after
+            # them)
             held = np.asarray(op.dirichlet)
             np.testing.assert_array_equal(held[held < n], np.unique(geometry.boundary_edges))
             assert held.size == np.unique(geometry.boundary_edges).size or op.n > n
@@ -120,7 +125,7 @@ def test_contract_over_every_option_value(method: str, name: str, value: object)
 
 
 def test_solvable_flag_matches_what_is_built() -> None:
-    """solvable methods give a LaplaceOperator at their defaults; the others never do, at any option value."""
+    """Solvable methods give a LaplaceOperator at their defaults; the others never do, at any option value."""
     for method, name, value in CASES:
         info = operator_info(method)
         geometry = CLOSED if isinstance(CLOSED, info.geometry) else CLOUD
@@ -133,7 +138,10 @@ def test_solvable_flag_matches_what_is_built() -> None:
             assert isinstance(op, ApplyOnlyOperator), (method, options)
         elif not name:
             assert isinstance(op, LaplaceOperator), method
-    assert set(SOLVABLE_METHODS) == {i.method for i in operators() if i.solvable} and "mayer" not in SOLVABLE_METHODS
+    assert (
+        set(SOLVABLE_METHODS) == {i.method for i in operators() if i.solvable}
+        and "mayer" not in SOLVABLE_METHODS
+    )
 
 
 # -- libigl: the sign and the values, where it has the operator ------------------------------------
@@ -162,9 +170,12 @@ def test_sign_and_values_against_libigl(method: str) -> None:
 
 
 def _apply(op: object, f: np.ndarray) -> np.ndarray:
-    """``Δf`` for a function at the vertices; for higher-order elements, whose edge and face nodes have no
-    vertex function to apply to (and are renumbered with the vertices), the 12 smallest eigenvalues instead,
-    which are just as invariant."""
+    """``Δf`` for a function at the vertices, or the 12 smallest eigenvalues.
+
+    The eigenvalues are for higher-order elements, whose edge and face nodes
+    have no vertex function to apply to (and are renumbered with the
+    vertices); they are just as invariant.
+    """
     if getattr(op, "n", f.shape[0]) != f.shape[0]:
         return spmorph.eigs(op, k=12, solver="dense").eigenvalues  # type: ignore[arg-type]
     return op.apply(f)  # type: ignore[attr-defined]
@@ -182,7 +193,9 @@ def _invariance_cases() -> list[object]:
                         "(its union of local triangulations does); a fix upstream makes this pass")),)
                 out.append(pytest.param(info.method, label, "permutation", marks=marks,
                                         id=f"{info.method}-{label}-permutation"))
-                out.append(pytest.param(info.method, label, "rigid motion", id=f"{info.method}-{label}-rigid"))
+                out.append(
+                    pytest.param(info.method, label, "rigid motion", id=f"{info.method}-{label}-rigid")
+                )
     return out
 
 
@@ -201,17 +214,25 @@ def test_invariant_under_rigid_motion_and_permutation(method: str, label: str, c
     else:
         perm = rng.permutation(X.shape[0])
         inverse = np.argsort(perm)
-        moved = TriMesh(X[perm], inverse[geometry.faces]) if isinstance(geometry, TriMesh) else PointCloud(X[perm])
+        moved = (
+            TriMesh(X[perm], inverse[geometry.faces])
+            if isinstance(geometry, TriMesh)
+            else PointCloud(X[perm])
+        )
         got = _apply(laplacian(moved, method), f[perm])
-        want = ref[perm] if ref.shape == f.shape else ref  # values per vertex move with them; eigenvalues do not
+        # values per vertex move with them; eigenvalues do not
+        want = ref[perm] if ref.shape == f.shape else ref
     np.testing.assert_allclose(got, want, rtol=0, atol=1e-9 * np.abs(ref).max())
 
 
 @pytest.mark.parametrize("method", METHODS)
 def test_scaling_is_a_power_of_the_scale(method: str) -> None:
-    """``Δ`` of a shape scaled by ``s`` is ``s^p Δ`` with ``p = -2`` (geometric) or 0 (graph, ``M = I``, normalized),
-    the same ``p`` for every function; checked at 2.5 and at the ends of the coordinate range spmorph accepts
-    (3e74 and 1e-74, where squared areas approach float64's limits: no overflow, underflow or NaN)."""
+    """``Δ`` of a shape scaled by ``s`` is ``s^p Δ``, the same ``p`` for every function.
+
+    ``p = -2`` (geometric) or 0 (graph, ``M = I``, normalized); checked at 2.5
+    and at the ends of the coordinate range spmorph accepts (3e74 and 1e-74,
+    where squared areas approach float64's limits: no overflow, underflow or NaN).
+    """
     info = operator_info(method)
     for geometry in (CLOSED, CLOUD):
         if not isinstance(geometry, info.geometry):
@@ -245,8 +266,9 @@ def test_defaults_live_in_the_option_records() -> None:
                    for p in params), method
     # and the registry refuses a builder that disagrees, at import time (nothing is registered)
     with pytest.raises(TypeError, match="give the defaults"):
-        register_operator("x-default", summary="", reference="", options=(Option.flag("f", False, "a flag"),))(
-            lambda mesh, *, f=False: None)
+        register_operator(
+            "x-default", summary="", reference="", options=(Option.flag("f", False, "a flag"),)
+        )(lambda mesh, *, f=False: None)
     with pytest.raises(TypeError, match="must be fn"):
         register_operator("x-names", summary="", reference="", options=(Option.flag("f", False, "a flag"),))(
             lambda mesh, *, g: None)
@@ -302,7 +324,13 @@ def test_parse_option_gives_typed_values(method: str) -> None:
         for value in o.values():
             if value is None or isinstance(value, np.ndarray):
                 continue
-            text = str(value).lower() if isinstance(value, bool) else repr(value) if isinstance(value, float) else str(value)
+            text = (
+                str(value).lower()
+                if isinstance(value, bool)
+                else repr(value)
+                if isinstance(value, float)
+                else str(value)
+            )
             parsed = parse_option(method, o.name, text)
             assert parsed == value and type(parsed) is type(value), (o.name, text, parsed)
         with pytest.raises(errors.OptionError, match=o.name):
@@ -351,7 +379,9 @@ def test_manifold_methods_warn_on_non_manifold_edges_and_not_otherwise(method: s
         try:
             laplacian(_book(), method)
             refused = None
-        except errors.NonManifoldEdgeError as exc:  # idt-cotan refuses outright: no intrinsic flips exist there
+        except (
+            errors.NonManifoldEdgeError
+        ) as exc:  # idt-cotan refuses outright: no intrinsic flips exist there
             refused = exc
     if refused is not None:
         assert "tufted" in str(refused) and not caught

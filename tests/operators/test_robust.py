@@ -35,7 +35,9 @@ def _weights(L):
 def _thin_sphere(level=3, fraction=0.2, rng=0):
     """A sphere with many thin triangles, made as the robustness study makes them."""
     clean = shapes.icosphere(level)
-    flipped = random_edge_flips(clean, int(fraction * clean.n_edges), rng=rng, normal_threshold=0.95, min_angle=2.0)
+    flipped = random_edge_flips(
+        clean, int(fraction * clean.n_edges), rng=rng, normal_threshold=0.95, min_angle=2.0
+    )
     return clean, flipped
 
 
@@ -119,7 +121,9 @@ def test_flat_mesh_recovers_scipy_delaunay():
     P = rng.random((300, 2))
     F = Delaunay(P).simplices.astype(np.int64)
     d1, d2 = P[F[:, 1]] - P[F[:, 0]], P[F[:, 2]] - P[F[:, 0]]
-    F[d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0] < 0] = F[d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0] < 0][:, [0, 2, 1]]
+    F[d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0] < 0] = F[d1[:, 0] * d2[:, 1] - d1[:, 1] * d2[:, 0] < 0][
+        :, [0, 2, 1]
+    ]
     delaunay = TriMesh(np.column_stack([P, np.zeros(len(P))]), F)
     bad = random_edge_flips(delaunay, 250, rng=1, normal_threshold=0.99, min_angle=0.5)
     tri = intrinsic_delaunay(bad.faces, bad.edge_lengths, bad.n_vertices)
@@ -128,7 +132,9 @@ def test_flat_mesh_recovers_scipy_delaunay():
     assert {tuple(sorted(f)) for f in tri.faces.tolist()} == key
     for mass in ("mixed", "fem"):
         a, b = laplacian(bad, "idt-cotan", mass=mass), laplacian(delaunay, "cotan", mass=mass)
-        np.testing.assert_allclose(a.stiffness.toarray(), b.stiffness.toarray(), atol=1e-9 * abs(b.stiffness).max())
+        np.testing.assert_allclose(
+            a.stiffness.toarray(), b.stiffness.toarray(), atol=1e-9 * abs(b.stiffness).max()
+        )
         np.testing.assert_allclose(a.mass.toarray(), b.mass.toarray(), atol=1e-12 * abs(b.mass).max())
 
 
@@ -139,7 +145,8 @@ def test_boundary_edges_are_never_flipped_and_dirichlet_works(make_grid):
     assert tri.n_flips > 0 and not (tri.flipped & tri.is_boundary).any()
     np.testing.assert_array_equal(np.sort(np.sort(tri.edge_vertices[tri.is_boundary], axis=1), axis=0),
                                   np.sort(np.sort(grid.boundary_edges, axis=1), axis=0))
-    # the clean grid is Delaunay (every square co-circular: diagonals get weight 0), so idt == cotan of the grid
+    # the clean grid is Delaunay (every square co-circular: diagonals get weight 0), so idt == cotan of the
+    # grid
     a, b = laplacian(bad, "idt-cotan", mass="mixed"), laplacian(grid, "cotan", mass="mixed")
     np.testing.assert_allclose(a.stiffness.toarray(), b.stiffness.toarray(), atol=1e-12)
     np.testing.assert_allclose(a.mass.diagonal(), b.mass.diagonal(), rtol=1e-12)
@@ -236,7 +243,9 @@ def test_tufted_is_robust_laplacian_output(thin_sphere):
     # mesh, so it is the intrinsic Delaunay Laplacian (lumped barycentric mass): two implementations agree
     assert mesh.is_closed
     t, i = laplacian(mesh, "tufted", mollify_factor=0.0), laplacian(mesh, "idt-cotan", mass="barycentric")
-    np.testing.assert_allclose(t.stiffness.toarray(), i.stiffness.toarray(), atol=1e-12 * abs(i.stiffness).max())
+    np.testing.assert_allclose(
+        t.stiffness.toarray(), i.stiffness.toarray(), atol=1e-12 * abs(i.stiffness).max()
+    )
     np.testing.assert_allclose(t.mass.diagonal(), i.mass.diagonal(), rtol=1e-12)
     # a point cloud: spmorph centres it first (robust-laplacian's result depends on where the cloud sits)
     P = np.array(shapes.fibonacci_sphere(500).vertices) + [0.5, 0.0, 0.0]
@@ -258,7 +267,7 @@ def _jittered_cap(level=3, z0=0.3, jitter=0.2, rng=3):
 
 
 def _folded_double_cover(mesh, igl):
-    """libigl's intrinsic Delaunay Laplacian of the explicit double cover of ``mesh``, folded back onto its vertices.
+    """Libigl's intrinsic Delaunay Laplacian of the double cover of ``mesh``, folded back onto its vertices.
 
     The double cover glues a reversed copy of the mesh (interior vertices duplicated) to the mesh along its
     boundary: a closed surface of twice the area, in which a former boundary edge has the same face on both
@@ -277,8 +286,11 @@ def _folded_double_cover(mesh, igl):
     L2, lengths, F_intrinsic = igl.intrinsic_delaunay_cotmatrix(V2, F2)
     P = sp.csr_array((np.ones(V2.shape[0]), (np.arange(V2.shape[0]), np.r_[np.arange(n), inner])),
                      shape=(V2.shape[0], n))
-    M2 = np.bincount(np.asarray(F_intrinsic).ravel(),
-                     weights=np.repeat(face_areas_from_lengths(np.asarray(lengths)) / 3, 3), minlength=V2.shape[0])
+    M2 = np.bincount(
+        np.asarray(F_intrinsic).ravel(),
+        weights=np.repeat(face_areas_from_lengths(np.asarray(lengths)) / 3, 3),
+        minlength=V2.shape[0],
+    )
     return 0.5 * (P.T @ -sp.csr_array(L2) @ P), 0.5 * (P.T @ M2)
 
 
@@ -292,7 +304,9 @@ def test_tufted_differs_from_idt_cotan_on_a_bounded_mesh_and_equals_the_folded_d
     # the explicit cover below needs no interior edge between two boundary vertices (it would get four faces)
     assert not ((mesh.edge_face_counts == 2) & on_boundary[E[:, 0]] & on_boundary[E[:, 1]]).any()
     tri = intrinsic_delaunay(mesh.faces, mesh.edge_lengths, mesh.n_vertices, topology=mesh.edge_topology)
-    assert (tri.cotan_weights()[tri.is_boundary] < 0).any()  # idt-cotan keeps boundary edges facing obtuse angles
+    assert (
+        tri.cotan_weights()[tri.is_boundary] < 0
+    ).any()  # idt-cotan keeps boundary edges facing obtuse angles
     t, i = laplacian(mesh, "tufted", mollify_factor=0.0), laplacian(mesh, "idt-cotan", mass="barycentric")
     # measured: 0.076 of max |L| and 0.117 of max M (the issue's face scans: 0.07-0.17 and 0.005-0.11)
     assert abs(t.stiffness - i.stiffness).max() > 0.05 * abs(i.stiffness).max()
@@ -300,7 +314,8 @@ def test_tufted_differs_from_idt_cotan_on_a_bounded_mesh_and_equals_the_folded_d
     L, M = _folded_double_cover(mesh, igl)
     assert abs(t.stiffness - L).max() <= 1e-12 * abs(L).max()
     np.testing.assert_allclose(t.mass.diagonal(), M, rtol=1e-12)
-    # without obtuse angles opposite the boundary (the unjittered cap) the cover flips no former boundary edge,
+    # without obtuse angles opposite the boundary (the unjittered cap) the cover flips no former boundary
+    # edge,
     # and the two agree on a bounded mesh too
     plain = _jittered_cap(level=2, z0=-0.2, jitter=0.0)
     tri = intrinsic_delaunay(plain.faces, plain.edge_lengths, plain.n_vertices)

@@ -50,7 +50,8 @@ def reference(mesh, method, f, absolute=False):
         for j, k in _ring(mesh, i):
             vj, vk = V[j], V[k]
             ring_area += _area(vi, vj, vk)
-            # edge ij is opposite corner k, edge ik opposite corner j (each face adds one of the two cotangents)
+            # edge ij is opposite corner k, edge ik opposite corner j (each face adds one of the two
+            # cotangents)
             for q, w in ((j, _cot(vi, vj, vk)), (k, _cot(vi, vk, vj))):
                 d = abs(f[q] - f[i]) if absolute else f[q] - f[i]
                 weighted += w * d
@@ -58,7 +59,9 @@ def reference(mesh, method, f, absolute=False):
             # Meyer's mixed area (Meyer et al. 2002, fig. 4)
             ai, aj, ak = _angle(vj, vk, vi), _angle(vi, vk, vj), _angle(vi, vj, vk)
             if max(ai, aj, ak) <= np.pi / 2:
-                mixed += (np.sum((vi - vj) ** 2) * _cot(vi, vj, vk) + np.sum((vi - vk) ** 2) * _cot(vi, vk, vj)) / 8
+                mixed += (
+                    np.sum((vi - vj) ** 2) * _cot(vi, vj, vk) + np.sum((vi - vk) ** 2) * _cot(vi, vk, vj)
+                ) / 8
             else:
                 mixed += _area(vi, vj, vk) / (2 if ai > np.pi / 2 else 4)
             # Mayer: half the link edge |vj - vk| at each of its ends, over the spoke length
@@ -77,7 +80,7 @@ def reference(mesh, method, f, absolute=False):
 
 @pytest.fixture(scope="module")
 def irregular():
-    """Small irregular meshes: a closed random sphere (obtuse triangles) and a jittered grid with a boundary."""
+    """Small irregular meshes: a closed random sphere (obtuse triangles), a jittered grid with a boundary."""
     sphere = shapes.random_sphere(60, rng=4)
     rng = np.random.default_rng(5)
     x, y = np.meshgrid(np.linspace(0, 1, 7), np.linspace(0, 1.3, 6), indexing="ij")
@@ -143,9 +146,12 @@ def test_relations_to_cotan(irregular):
     # meyer = cotan with the mixed mass; desbrun2 = cotan with the barycentric mass (A1/3); pinkall M = I
     mesh = irregular[0]
     f = mesh.vertices[:, 0] ** 2
-    np.testing.assert_allclose(laplacian(mesh, "meyer").apply(f), laplacian(mesh, mass="mixed").apply(f), rtol=1e-13)
-    np.testing.assert_allclose(laplacian(mesh, "desbrun2").apply(f), laplacian(mesh, mass="barycentric").apply(f),
-                               rtol=1e-13)
+    np.testing.assert_allclose(
+        laplacian(mesh, "meyer").apply(f), laplacian(mesh, mass="mixed").apply(f), rtol=1e-13
+    )
+    np.testing.assert_allclose(
+        laplacian(mesh, "desbrun2").apply(f), laplacian(mesh, mass="barycentric").apply(f), rtol=1e-13
+    )
     np.testing.assert_allclose(laplacian(mesh, "pinkall").apply(f), laplacian(mesh, mass="identity").apply(f),
                                rtol=1e-13)
 
@@ -195,14 +201,22 @@ def test_registered_with_references():
 #: The equation of Afrose & Shen (2016) each method is printed in, and the sign of its differences:
 #: Eq. 6 (with Pinkall's weights, Eq. 7, and Meyer's, Eq. 10) is (1/d_i) Σ w_ij [f(v_i) − f(v_j)]; Mayer's
 #: Eq. 13 and Desbrun's Eqs. 14–15 are Σ w (f(v_j) − f(v_i)).
-PAPER_EQUATION = {"pinkall": ("6, 7", -1), "meyer": ("6, 10", -1), "mayer": ("13", +1), "desbrun1": ("14", +1),
-                  "desbrun2": ("15", +1)}
+PAPER_EQUATION = {
+    "pinkall": ("6, 7", -1),
+    "meyer": ("6, 10", -1),
+    "mayer": ("13", +1),
+    "desbrun1": ("14", +1),
+    "desbrun2": ("15", +1),
+}
 
 
 @pytest.mark.parametrize("method", SHARPENING_METHODS)
 def test_the_papers_sharpening_constant_per_equation(irregular, method):
-    """``g = f + c ∇²f`` with the paper's own ∇² of each equation: spmorph's ``c ← c − s κ Δc`` is it with
-    ``c = +s κ`` for Eq. 6 (``f_i − f_j``) and ``c = −s κ`` for Eqs. 13–15 (``f_j − f_i``)."""
+    """``g = f + c ∇²f`` with the paper's own ∇² of each equation.
+
+    spmorph's ``c ← c − s κ Δc`` is it with ``c = +s κ`` for Eq. 6
+    (``f_i − f_j``) and ``c = −s κ`` for Eqs. 13–15 (``f_j − f_i``).
+    """
     from spmorph.applications.sharpening import sharpen_colors, strength_scale
 
     _, sign = PAPER_EQUATION[method]

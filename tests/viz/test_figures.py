@@ -1,4 +1,4 @@
-"""Figure specifications drawn: styles tell series apart, ticks do not collide, titles and captions are on the PNG."""
+"""Figure specifications drawn: styles tell series apart, ticks do not collide, titles and captions show."""
 
 from __future__ import annotations
 
@@ -56,7 +56,9 @@ def test_series_sharing_a_label_share_a_style_and_one_legend_entry():
 
 def test_panels_draw_small_multiples_with_shared_axes_and_one_legend():
     x = np.geomspace(0.01, 1.0, 6)
-    series = tuple(Series(op, x, x**a, panel=f"n = {n}") for n in (100, 200, 400, 800) for a, op in ((1, "a"), (2, "b")))
+    series = tuple(
+        Series(op, x, x**a, panel=f"n = {n}") for n in (100, 200, 400, 800) for a, op in ((1, "a"), (2, "b"))
+    )
     fig = plot_figure(LineFigure("f", "t", "h", "error", series, logx=True, logy=True, caption=CAPTION))
     shown = [ax for ax in fig.axes if ax.get_visible()]
     assert [ax.get_title() for ax in shown] == ["n = 100", "n = 200", "n = 400", "n = 800"]
@@ -67,7 +69,9 @@ def test_panels_draw_small_multiples_with_shared_axes_and_one_legend():
 @pytest.mark.parametrize(("lo", "hi"), [(0.1, 0.6), (0.095, 0.13), (1e-6, 3e2), (2.0, 9.0)])
 def test_log_tick_labels_do_not_collide(lo, hi):
     x = np.geomspace(lo, hi, 7)
-    fig = plot_figure(LineFigure("f", "t", "x", "y", (Series("a", x, x),), logx=True, logy=True, caption=CAPTION))
+    fig = plot_figure(
+        LineFigure("f", "t", "x", "y", (Series("a", x, x),), logx=True, logy=True, caption=CAPTION)
+    )
     ax = fig.axes[0]
     for axis in (ax.xaxis, ax.yaxis):
         boxes = _tick_boxes(fig, axis)
@@ -100,16 +104,29 @@ def test_equal_aspect_and_point_names():
 
 def test_reference_slopes_take_the_axis_variable():
     e = np.array([0.4, 0.2, 0.1, 0.05])
-    fig = plot_figure(LineFigure("c", "t", "mean edge length ē", "error", (Series("cotan", e, e**2),), logx=True,
-                                 logy=True, reference_slopes=(1.0, 2.0), reference_labels=("O(ē)", "O(ē²)"),
-                                 caption=CAPTION))
+    fig = plot_figure(
+        LineFigure(
+            "c",
+            "t",
+            "mean edge length ē",
+            "error",
+            (Series("cotan", e, e**2),),
+            logx=True,
+            logy=True,
+            reference_slopes=(1.0, 2.0),
+            reference_labels=("O(ē)", "O(ē²)"),
+            caption=CAPTION,
+        )
+    )
     assert _legend_texts(fig) == ["cotan", "O(ē)", "O(ē²)"]
 
 
 def test_the_png_carries_title_and_caption_and_wraps_a_long_title(tmp_path):
     x = np.arange(1.0, 6.0)
     short = draw(LineFigure("short", "Short", "x", "y", (Series("a", x, x),)), tmp_path)
-    long_title = "A title long enough that it would run off the edge of the figure if it were not wrapped " * 2
+    long_title = (
+        "A title long enough that it would run off the edge of the figure if it were not wrapped " * 2
+    )
     long = draw(LineFigure("long", long_title, "x", "y", (Series("a", x, x),), caption=CAPTION * 3), tmp_path)
     a, b = np.asarray(Image.open(short)), np.asarray(Image.open(long))
     assert a.shape[1] == b.shape[1]  # same width: the title wrapped instead of widening or clipping

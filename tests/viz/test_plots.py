@@ -30,7 +30,7 @@ K = 16
 
 @pytest.fixture(scope="module")
 def spectra():
-    """cotan spectra (k = 16) of icospheres with 42, 162 and 642 vertices."""
+    """Cotan spectra (k = 16) of icospheres with 42, 162 and 642 vertices."""
     return [spmorph.eigs(spmorph.laplacian(shapes.icosphere(level)), k=K) for level in (1, 2, 3)]
 
 
@@ -226,7 +226,12 @@ def test_error_plot_fractional_and_negative_slope_labels():
         ((-H, H), {}, errors.OptionError, "parameter must be positive on log axes"),
         ((H, [1, 2, np.inf, 3]), {}, errors.OptionError, "errors has NaN or infinite values at 1 \\(2\\)"),
         ((H, [H, H]), {"labels": ["one"]}, errors.ArrayShapeError, "labels has 1 entries for 2"),
-        ((H, H), {"reference_slopes": (1, "x")}, errors.OptionError, "reference_slopes must be a finite number"),
+        (
+            (H, H),
+            {"reference_slopes": (1, "x")},
+            errors.OptionError,
+            "reference_slopes must be a finite number",
+        ),
         ((H, H), {"reference_labels": ["a"]}, errors.ArrayShapeError, "reference_labels has 1 entries for 2"),
     ],
 )
@@ -253,10 +258,14 @@ def test_error_contour_uses_the_fixed_log_levels(spectra, exact):
     assert isinstance(cs.norm, LogNorm) and (cs.norm.vmin, cs.norm.vmax) == (1e-4, 1.0)
     assert cs.extend == "both"
     assert bar.get_ylabel() == "error"
-    assert ax.get_yscale() == "log" and ax.get_xlabel() == "eigenvalue index" and ax.get_ylabel() == "vertices"
+    assert (
+        ax.get_yscale() == "log" and ax.get_xlabel() == "eigenvalue index" and ax.get_ylabel() == "vertices"
+    )
     np.testing.assert_allclose(ax.get_yticks(), n)  # the resolutions label the axis
     # the same levels whatever the data: a tenfold smaller error keeps the scale
-    np.testing.assert_allclose(_filled(error_contour(rel / 10, x=idx, y=n).axes[0]).levels, DEFAULT_ERROR_LEVELS)
+    np.testing.assert_allclose(
+        _filled(error_contour(rel / 10, x=idx, y=n).axes[0]).levels, DEFAULT_ERROR_LEVELS
+    )
 
 
 def test_error_contour_custom_levels_and_zero_errors_draw_without_warnings():
@@ -275,7 +284,9 @@ def test_error_contour_colour_is_logarithmic_in_the_error(tmp_path):
 
     # a constant error of 2e-2 lies in the band [1e-2, 10^-1.5): one colour over the whole axes
     path = tmp_path / "c.png"
-    fig = error_contour(np.full((3, 4), 2e-2), x=np.arange(4), y=[1, 10, 100], path=path, figsize=(4, 3), dpi=60)
+    fig = error_contour(
+        np.full((3, 4), 2e-2), x=np.arange(4), y=[1, 10, 100], path=path, figsize=(4, 3), dpi=60
+    )
     size, pixels = _png_size(path)
     assert size == (240, 180)
     box = fig.axes[0].get_window_extent()
@@ -290,7 +301,11 @@ def test_error_contour_colour_is_logarithmic_in_the_error(tmp_path):
     ("kwargs", "error", "match"),
     [
         ({"errors": np.ones((3, 2))}, errors.ArrayShapeError, r"shape \(len\(y\), len\(x\)\) = \(2, 3\)"),
-        ({"errors": np.ones((1, 3)), "y": [1]}, errors.ArrayShapeError, r"at least 2 × 2 values; got .* \(1, 3\)"),
+        (
+            {"errors": np.ones((1, 3)), "y": [1]},
+            errors.ArrayShapeError,
+            r"at least 2 × 2 values; got .* \(1, 3\)",
+        ),
         ({"errors": -np.ones((2, 3))}, errors.OptionError, "errors must be >= 0"),
         ({"errors": np.full((2, 3), np.nan)}, errors.OptionError, "errors has NaN"),
         ({"x": [0, 2, 1]}, errors.OptionError, "x must be strictly increasing"),
@@ -370,12 +385,15 @@ def test_matplotlib_is_imported_lazily_and_pyplot_never(tmp_path):
         "import sys\n"
         "import spmorph.viz.plots as p\n"
         "assert 'matplotlib' not in sys.modules, 'imported at module level'\n"
-        f"p.error_contour([[1e-3, 1e-2], [1e-2, 1e-1]], x=[0, 1], y=[1, 2], path={str(tmp_path / 'x.png')!r})\n"
+        "p.error_contour([[1e-3, 1e-2], [1e-2, 1e-1]], x=[0, 1], y=[1, 2], "
+        f"path={str(tmp_path / 'x.png')!r})\n"
         "p.staircase_plot([[0.0, 2.0]], resolutions=[1])\n"
         "assert 'matplotlib' in sys.modules\n"
         "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot was imported'\n"
     )
-    proc = subprocess.run([sys.executable, "-W", "error", "-c", code], capture_output=True, text=True, timeout=60)
+    proc = subprocess.run(
+        [sys.executable, "-W", "error", "-c", code], capture_output=True, text=True, timeout=60
+    )
     assert proc.returncode == 0, proc.stderr
 
 

@@ -86,8 +86,14 @@ def test_vertex_colours_are_drawn(sphere):
 
 def test_grid_tiles_cells_with_titles(sphere):
     fields = [[sphere.vertices[:, 0], sphere.vertices[:, 1], None], [sphere.vertices[:, 2], None, None]]
-    image = grid([sphere, sphere], fields, row_titles=["a", "b"], col_titles=["1", "2", "3"], cell_size=(80, 80),
-                 colorbar="none")
+    image = grid(
+        [sphere, sphere],
+        fields,
+        row_titles=["a", "b"],
+        col_titles=["1", "2", "3"],
+        cell_size=(80, 80),
+        colorbar="none",
+    )
     assert image.shape[0] > 2 * 80 and image.shape[1] > 3 * 80
     # blank cells stay white, drawn cells do not, and each cell shows its own field
     assert np.all(image[-80:, -80:] == 255) and not np.all(image[-80:, -3 * 80 : -2 * 80] == 255)
@@ -166,7 +172,12 @@ def test_greek_letters_are_drawn_not_left_blank(sphere):
         image = grid(sphere, [[x]], cell_titles=[[text]], cell_size=(160, 160), colorbar="none")
         return image[: image.shape[0] - 160].astype(int)  # the band above the cell
 
-    blank, lam, box = label_band(" "), label_band("λ"), label_band("\ue000")  # a private-use code point: no glyph
+    # a private-use code point: no glyph
+    blank, lam, box = (
+        label_band(" "),
+        label_band("λ"),
+        label_band("\ue000"),
+    )
     assert lam.shape == blank.shape
     ink = np.all(lam < 128, axis=2)
     assert ink.sum() > 15  # the letter is drawn ...
@@ -185,7 +196,8 @@ def test_grid_shares_one_labelled_colour_bar_and_wraps_its_title(sphere):
     wide = grid(sphere, [[x, y], [y, x]], cell_size=(120, 120), colorbar_label="coordinate")
     assert wide.shape[0] == 2 * 120 and wide.shape[1] > 2 * 120  # the bar sits right of the cells ...
     assert _strip_columns(wide[:, 2 * 120 :]).size  # ... as one strip of the shared scale
-    assert image.shape[1] == wide.shape[1] and image.shape[0] > wide.shape[0] + 60  # title and caption wrapped
+    # title and caption wrapped
+    assert image.shape[1] == wide.shape[1] and image.shape[0] > wide.shape[0] + 60
 
 
 def test_grid_bars_per_row_and_column(sphere):
@@ -234,7 +246,8 @@ def test_open_meshes_are_seen_from_the_side_they_bulge_towards(direction):
     d = np.asarray(direction, float) / np.linalg.norm(direction)
     view, up = _view(_cap(d))
     horizontal = d - d[1] * np.array([0, 1, 0])
-    np.testing.assert_allclose(view, horizontal / np.linalg.norm(horizontal), atol=0.02)  # level, facing the bulge
+    # level, facing the bulge
+    np.testing.assert_allclose(view, horizontal / np.linalg.norm(horizontal), atol=0.02)
     np.testing.assert_allclose(up, [0, 1, 0], atol=1e-9)  # upright
 
 
@@ -288,8 +301,14 @@ def test_every_cell_of_a_grid_is_the_picture_of_its_own_field(sphere, display):
     # a grid keeps one surface and changes only its values from cell to cell: each cell must still be
     # exactly what a grid of that field alone draws, nodal curves and all
     x, y, z = sphere.vertices.T
-    options = {"cell_size": (100, 100), "colorbar": "none", "camera": "front", "nodal": True, "clim": (-1.0, 1.0),
-               "display": display}
+    options = {
+        "cell_size": (100, 100),
+        "colorbar": "none",
+        "camera": "front",
+        "nodal": True,
+        "clim": (-1.0, 1.0),
+        "display": display,
+    }
     together = grid(sphere, [[x, y, z]], **options)
     for c, f in enumerate((x, y, z)):
         alone = grid(sphere, [[f]], **options)

@@ -51,9 +51,16 @@ def written(tmp_path_factory: pytest.TempPathFactory) -> tuple[StudyResult, Path
     claims = (judge_all("A paper", "Fig. 1", "a beats b everywhere", "error(a) < error(b) at every h",
                         {"h=1": True, "h=2": False}),
               not_testable("A paper", "Sec. 2", "the method is fast", "none", "no timing in the source"))
-    report = "# Toy study\n\nSome text with a figure ![](lines.png) and a table:\n\n| a | b |\n|---|---|\n| 1 | 2 |\n"
-    result = StudyResult("toy", (Table("errors", {"h": list(x), "error": list(x**2)}, "one row per h"),), figures,
-                         report, {"k": 3}, claims)
+    report = ("# Toy study\n\nSome text with a figure ![](lines.png) and a table:\n\n| a | b |\n|---|---|\n| "
+              "1 | 2 |\n")
+    result = StudyResult(
+        "toy",
+        (Table("errors", {"h": list(x), "error": list(x**2)}, "one row per h"),),
+        figures,
+        report,
+        {"k": 3},
+        claims,
+    )
     return result, out, write_study(result, out)
 
 
@@ -96,7 +103,9 @@ def test_ledger_opens_the_page_and_nothing_is_loaded_from_elsewhere(written) -> 
 def browser(tmp_path_factory: pytest.TempPathFactory):
     if not CHROMIUM.exists() or shutil.which(str(CHROMIUM)) is None:
         pytest.skip(f"{CHROMIUM} is absent; install it with: apt-get install chromium")
-    sync_api = pytest.importorskip("playwright.sync_api", reason="playwright is not installed (pip install playwright)")
+    sync_api = pytest.importorskip(
+        "playwright.sync_api", reason="playwright is not installed (pip install playwright)"
+    )
     with sync_api.sync_playwright() as pw:
         context = pw.chromium.launch_persistent_context(
             str(tmp_path_factory.mktemp("chromium-profile")), executable_path=str(CHROMIUM), headless=True,

@@ -50,7 +50,12 @@ RESULT_VERSION = 2
 #: Heat kernel signature times per vertex.
 HKS_TIMES = 16
 #: The symmetry columns, stored as one array in descriptors.npz.
-SYMMETRY_COLUMNS = ("symmetry_index", "asymmetry_baseline_rms", "asymmetry_baseline_max", "symmetry_plane_residual")
+SYMMETRY_COLUMNS = (
+    "symmetry_index",
+    "asymmetry_baseline_rms",
+    "asymmetry_baseline_max",
+    "symmetry_plane_residual",
+)
 #: A result.json larger than this is not one spmorph wrote.
 MAX_RESULT_BYTES = 1 << 20
 
@@ -102,9 +107,16 @@ class BatchConfig:
 
     def to_dict(self) -> dict[str, object]:
         """The configuration as plain JSON values (what ``batch.json`` records)."""
-        return {"operator": self.operator, "options": {k: _plain(v) for k, v in self.options}, "k": self.k,
-                "descriptors": list(self.descriptors), "points": self.points, "input_format": self.input_format,
-                "time_limit": self.time_limit, "result_version": self._version}
+        return {
+            "operator": self.operator,
+            "options": {k: _plain(v) for k, v in self.options},
+            "k": self.k,
+            "descriptors": list(self.descriptors),
+            "points": self.points,
+            "input_format": self.input_format,
+            "time_limit": self.time_limit,
+            "result_version": self._version,
+        }
 
     def to_json(self) -> str:
         """The configuration that determines the results, as canonical JSON (hashed into every cache key)."""
@@ -156,8 +168,15 @@ def _read(path: Path, config: BatchConfig):  # noqa: ANN202
 
 def _summary(geometry) -> dict[str, object]:  # noqa: ANN001
     if isinstance(geometry, PointCloud):
-        return {"n_vertices": geometry.n_points, "n_faces": 0, "area": None, "components": None, "genus": None,
-                "boundary_loops": None, "validation_findings": ""}
+        return {
+            "n_vertices": geometry.n_points,
+            "n_faces": 0,
+            "area": None,
+            "components": None,
+            "genus": None,
+            "boundary_loops": None,
+            "validation_findings": "",
+        }
     s = summarize(geometry)
     return {"n_vertices": s.n_vertices, "n_faces": s.n_faces, "area": s.area, "components": s.n_components,
             "genus": s.genus, "boundary_loops": s.n_boundary_loops,
@@ -193,7 +212,9 @@ def _compute(path: Path, folder: Path, config: BatchConfig, key: str) -> dict[st
         # the face's own mid-sagittal plane and mirrored correspondence (spmorph.applications.symmetry)
         a = analyze_symmetry(geometry, operator=config.operator, operator_options=dict(config.options),
                              time_limit=config.time_limit)
-        arrays["symmetry"] = np.array([a.index, a.baseline.rms, a.baseline.max, a.plane.residual], dtype=np.float64)
+        arrays["symmetry"] = np.array(
+            [a.index, a.baseline.rms, a.baseline.max, a.plane.residual], dtype=np.float64
+        )
     spec.save(folder / "spectrum.npz")
     files = {"spectrum.npz": _file_digest(folder / "spectrum.npz")}
     if arrays:
@@ -216,8 +237,13 @@ def _record_digest(record: dict[str, object]) -> str:
 
 #: The summary fields of a row and the types a stored value must have (None where a point cloud has none).
 _SUMMARY_TYPES: dict[str, tuple[type, ...]] = {
-    "n_vertices": (int,), "n_faces": (int,), "area": (float, int, type(None)), "components": (int, type(None)),
-    "genus": (int, type(None)), "boundary_loops": (int, type(None)), "validation_findings": (str,),
+    "n_vertices": (int,),
+    "n_faces": (int,),
+    "area": (float, int, type(None)),
+    "components": (int, type(None)),
+    "genus": (int, type(None)),
+    "boundary_loops": (int, type(None)),
+    "validation_findings": (str,),
 }
 
 
@@ -245,12 +271,22 @@ class _Stale(Exception):
 
 
 def _check_spectrum(path: Path, n: int, k: int) -> Spectrum:
-    """Load ``spectrum.npz`` after checking its arrays' shapes and index ranges (a bad CSR index can crash SciPy)."""
+    """Load ``spectrum.npz`` after checking its arrays' shapes and index ranges.
+
+    A bad CSR index could crash SciPy, so nothing is handed to it unchecked.
+    """
     try:
         with np.load(path, allow_pickle=False) as z:
             lam, phi = z["eigenvalues"], z["eigenvectors"]
-            if lam.shape != (k,) or phi.shape != (n, k) or not np.isfinite(lam).all() or np.any(np.diff(lam) < 0):
-                raise _Stale(f"spectrum arrays of shapes {lam.shape}, {phi.shape} (expected ({k},), ({n}, {k}))")
+            if (
+                lam.shape != (k,)
+                or phi.shape != (n, k)
+                or not np.isfinite(lam).all()
+                or np.any(np.diff(lam) < 0)
+            ):
+                raise _Stale(
+                    f"spectrum arrays of shapes {lam.shape}, {phi.shape} (expected ({k},), ({n}, {k}))"
+                )
             if "mass_data" in z:
                 data, indices, indptr = z["mass_data"], z["mass_indices"], z["mass_indptr"]
                 if (indptr.shape != (n + 1,) or indices.shape != data.shape or indptr[0] != 0
@@ -271,7 +307,11 @@ def _check_descriptors(path: Path, spec: Spectrum, n: int, config: BatchConfig) 
             arrays = {name: np.asarray(z[name]) for name in z.files}
     except (OSError, ValueError, KeyError) as exc:
         raise _Stale(f"unreadable descriptors ({exc})") from None
-    wanted = {"shapedna": (int(spec.nonzero.sum()),), "hks": (n, HKS_TIMES), "symmetry": (len(SYMMETRY_COLUMNS),)}
+    wanted = {
+        "shapedna": (int(spec.nonzero.sum()),),
+        "hks": (n, HKS_TIMES),
+        "symmetry": (len(SYMMETRY_COLUMNS),),
+    }
     for name in config.descriptors:
         a = arrays.get(name)
         if a is None or a.shape != wanted[name] or a.dtype.kind != "f" or not np.isfinite(a).all():
@@ -338,7 +378,14 @@ def process_mesh(path: str, out: str, config: BatchConfig) -> dict[str, object]:
         folder.parent.mkdir(parents=True, exist_ok=True)
         with atomic_folder(folder, overwrite=True) as staging:
             row = _compute(p, staging, config, key)
-        return {**base, **row, "key": key, "status": "done", "error": "", "seconds": time.perf_counter() - start}
+        return {
+            **base,
+            **row,
+            "key": key,
+            "status": "done",
+            "error": "",
+            "seconds": time.perf_counter() - start,
+        }
     except Exception as exc:  # noqa: BLE001 - one bad mesh must not stop a cohort: it becomes a failure row
         log.info("%s failed: %s", path, exc)
         return failure_row(p, Path(out), f"{type(exc).__name__}: {exc}", seconds=time.perf_counter() - start)

@@ -33,8 +33,17 @@ from .job import BatchConfig, failure_row, process_mesh
 if TYPE_CHECKING:
     from ..studies import LineFigure
 
-__all__ = ["find_inputs", "run_batch", "BatchResult", "classical_mds", "embedding_figure", "local_cluster", "batch_lock",
-           "WORKER_DEATHS", "LOCK_NAME"]
+__all__ = [
+    "find_inputs",
+    "run_batch",
+    "BatchResult",
+    "classical_mds",
+    "embedding_figure",
+    "local_cluster",
+    "batch_lock",
+    "WORKER_DEATHS",
+    "LOCK_NAME",
+]
 
 log = logging.getLogger(__name__)
 
@@ -65,7 +74,9 @@ def find_inputs(inputs: Sequence[str | os.PathLike[str]], *, points: bool = Fals
                 raise DataNotFoundError(f"{text}: no such file or folder, and no file matches it as a glob")
         found.update(q.resolve() for q in matches)
     if not found:
-        raise DataNotFoundError(f"no mesh files (.{', .'.join(sorted(suffixes))}) in {', '.join(map(str, inputs))}")
+        raise DataNotFoundError(
+            f"no mesh files (.{', .'.join(sorted(suffixes))}) in {', '.join(map(str, inputs))}"
+        )
     return sorted(found)
 
 
@@ -81,6 +92,7 @@ class BatchResult:
 
     @property
     def failed(self) -> tuple[dict[str, object], ...]:
+        """The rows of the meshes that failed (status ``"failed"``), in input order."""
         return tuple(r for r in self.rows if r["status"] == "failed")
 
 
@@ -132,13 +144,17 @@ def embedding_figure(names: Sequence[str], labels: Sequence[str], coordinates: F
                           point_labels=tuple(n for n, x in zip(names, labels, strict=True) if x == lab))
                    for lab in groups)
     return LineFigure(
-        "embedding", f"Shape-DNA embedding (classical MDS, {len(names)} meshes)",
-        "MDS coordinate 1 (Shape-DNA distance)", "MDS coordinate 2 (Shape-DNA distance)", series, aspect="equal",
+        "embedding",
+        f"Shape-DNA embedding (classical MDS, {len(names)} meshes)",
+        "MDS coordinate 1 (Shape-DNA distance)",
+        "MDS coordinate 2 (Shape-DNA distance)",
+        series,
+        aspect="equal",
         caption="Each mesh is a point, placed so that the distances between points approximate the Shape-DNA "
-                "distances between the meshes (classical multidimensional scaling; both axes on one scale): "
-                "meshes close together have similar spectra."
-                + (" One colour per label." if len(groups) > 1 else ""),
-        tables=("embedding", "shapedna_distances"))
+        "distances between the meshes (classical multidimensional scaling; both axes on one scale): "
+        "meshes close together have similar spectra." + (" One colour per label." if len(groups) > 1 else ""),
+        tables=("embedding", "shapedna_distances"),
+    )
 
 
 def _cpus() -> int:
@@ -188,8 +204,10 @@ def batch_lock(out: Path) -> Iterator[None]:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             holder = os.pread(fd, 200, 0).decode("utf-8", "replace").strip() or "another process"
-            raise OutputExistsError(f"{out}: another spmorph batch ({holder}) is using this folder; wait for it "
-                                    "to finish, or choose another --out") from None
+            raise OutputExistsError(
+                f"{out}: another spmorph batch ({holder}) is using this folder; wait for it "
+                "to finish, or choose another --out"
+            ) from None
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"pid {os.getpid()} on {os.uname().nodename}\n".encode(), 0)
         yield
@@ -245,8 +263,10 @@ def _connect(scheduler: str, security: object, timeout: float):  # noqa: ANN202
 
 
 def _worker_death(exc: BaseException) -> str:
-    return ("WorkerDied: the worker processing this mesh died each time it was tried (out of memory, or a crash "
-            f"in a C extension); given up after the cluster's allowed retries ({type(exc).__name__})")
+    return (
+        "WorkerDied: the worker processing this mesh died each time it was tried (out of memory, or a crash "
+        f"in a C extension); given up after the cluster's allowed retries ({type(exc).__name__})"
+    )
 
 
 def run_batch(
@@ -331,10 +351,14 @@ def run_batch(
             if scratch is not None:
                 shutil.rmtree(scratch, ignore_errors=True)
             _remove_leftovers(out)
-    final = tuple(r if r is not None else failure_row(p, out, "NotRun: the batch stopped before this mesh ran")
-                  for r, p in zip(rows, paths, strict=True))
+    final = tuple(
+        r if r is not None else failure_row(p, out, "NotRun: the batch stopped before this mesh ran")
+        for r, p in zip(rows, paths, strict=True)
+    )
     ok = [r for r in final if r["status"] != "failed" and "dna_1" in r]
-    dnas = [np.array([r[f"dna_{i}"] for i in range(1, 1 + sum(1 for c in r if c.startswith("dna_")))]) for r in ok]
+    dnas = [
+        np.array([r[f"dna_{i}"] for i in range(1, 1 + sum(1 for c in r if c.startswith("dna_")))]) for r in ok
+    ]
     D = distance_matrix(dnas) if dnas else np.zeros((0, 0))
     return BatchResult(final, tuple(str(r["name"]) for r in ok), D)
 
@@ -355,7 +379,9 @@ def _gather(client, paths: Sequence[Path], out: Path, config: BatchConfig,  # no
             except distributed.KilledWorker as exc:
                 row = failure_row(paths[i], out, _worker_death(exc))
             except Exception as exc:  # noqa: BLE001 - the cluster lost the task: this mesh fails, the batch goes on
-                row = failure_row(paths[i], out, f"{type(exc).__name__}: the cluster lost this mesh's task ({exc})")
+                row = failure_row(
+                    paths[i], out, f"{type(exc).__name__}: the cluster lost this mesh's task ({exc})"
+                )
             rows[i] = row
             if progress is not None:
                 progress(done, len(paths), f"{row['name']}: {row['status']}")

@@ -34,13 +34,43 @@ from .._optional import check_available
 from ..errors import OptionError, OutputExistsError, check_positive
 
 __all__ = [
-    "HelpFormatter", "help_formatter", "comma_list", "positive_int", "positive_float",
-    "check_file_output", "check_folder_output", "make_parents",
-    "write_csv", "write_json", "csv_cell", "provenance", "write_table", "write_texts", "sidecar",
-    "add_input_format", "add_operator_options", "add_time_limit", "operator_kwargs", "check_operator_extras",
-    "read_mesh", "read_input", "size_of", "FORMAT_ATTRIBUTES", "add_output_format", "output_format", "holding",
-    "attributes_of", "without_unheld", "write_mesh", "check_pairs", "zero_modes", "describe_spectrum", "solver_summary", "cli_advice",
-    "Progress", "ProgressBar",
+    "HelpFormatter",
+    "help_formatter",
+    "comma_list",
+    "positive_int",
+    "positive_float",
+    "check_file_output",
+    "check_folder_output",
+    "make_parents",
+    "write_csv",
+    "write_json",
+    "csv_cell",
+    "provenance",
+    "write_table",
+    "write_texts",
+    "sidecar",
+    "add_input_format",
+    "add_operator_options",
+    "add_time_limit",
+    "operator_kwargs",
+    "check_operator_extras",
+    "read_mesh",
+    "read_input",
+    "size_of",
+    "FORMAT_ATTRIBUTES",
+    "add_output_format",
+    "output_format",
+    "holding",
+    "attributes_of",
+    "without_unheld",
+    "write_mesh",
+    "check_pairs",
+    "zero_modes",
+    "describe_spectrum",
+    "solver_summary",
+    "cli_advice",
+    "Progress",
+    "ProgressBar",
 ]
 
 
@@ -53,7 +83,12 @@ class HelpFormatter(argparse.RawDescriptionHelpFormatter):
 
     def _get_help_string(self, action: argparse.Action) -> str | None:
         text = action.help or ""
-        if "default" in text or not action.option_strings or action.nargs == 0 or action.help == argparse.SUPPRESS:
+        if (
+            "default" in text
+            or not action.option_strings
+            or action.nargs == 0
+            or action.help == argparse.SUPPRESS
+        ):
             return text
         if action.default is None or action.default is argparse.SUPPRESS:
             return text
@@ -79,12 +114,16 @@ def comma_list(item: Callable[[str], object] = str, *, choices: Sequence[str] | 
         out = []
         for part in parts:
             if choices is not None and part not in choices:
-                raise argparse.ArgumentTypeError(f"unknown {what[:-1] if what.endswith('s') else what} {part!r}; "
-                                                 f"choose from {','.join(choices)}")
+                raise argparse.ArgumentTypeError(
+                    f"unknown {what[:-1] if what.endswith('s') else what} {part!r}; "
+                    f"choose from {','.join(choices)}"
+                )
             try:
                 out.append(item(part))
             except (ValueError, TypeError):
-                raise argparse.ArgumentTypeError(f"expected comma-separated {what}; {part!r} is not one") from None
+                raise argparse.ArgumentTypeError(
+                    f"expected comma-separated {what}; {part!r} is not one"
+                ) from None
         return tuple(out)
 
     parse.__name__ = what  # argparse names the type in its own messages
@@ -149,7 +188,7 @@ def _listing(folder: Path, first: int = 3) -> str:
 
 
 def check_file_output(path: Path, *, inputs: Iterable[Path] = (), force: bool = False) -> Path:
-    """Refuse, before any work, to write ``path`` over an input (ever) or an existing file (without ``force``)."""
+    """Refuse, before any work, to write over an input (ever) or an existing file (without ``force``)."""
     path = Path(path)
     for source in inputs:
         if Path(source).exists() and path.exists() and _same(path, Path(source)):
@@ -163,7 +202,10 @@ def check_file_output(path: Path, *, inputs: Iterable[Path] = (), force: bool = 
 
 
 def check_folder_output(path: Path, *, inputs: Iterable[Path] = (), force: bool = False) -> Path:
-    """Refuse, before any work, an output folder that is a file, holds an input, or is not empty (without ``force``)."""
+    """Refuse, before any work, an output folder that is a file or holds an input, or a non-empty one.
+
+    A non-empty folder is replaced as a whole with ``force``.
+    """
     path = Path(path)
     if path.is_symlink():
         raise OutputExistsError(f"{path}: is a symbolic link; name the folder it points to, or another --out")
@@ -171,8 +213,10 @@ def check_folder_output(path: Path, *, inputs: Iterable[Path] = (), force: bool 
         raise OutputExistsError(f"{path}: is a file, not a folder; choose another --out")
     if path.is_dir() and any(path.iterdir()):
         if not force:
-            raise OutputExistsError(f"{path} is not empty (it holds {_listing(path)}); pass --force to replace "
-                                    "the folder as a whole, or choose another --out")
+            raise OutputExistsError(
+                f"{path} is not empty (it holds {_listing(path)}); pass --force to replace "
+                "the folder as a whole, or choose another --out"
+            )
         here = Path.cwd().resolve()
         if here == path.resolve() or path.resolve() in here.parents:
             raise OutputExistsError(f"{path}: --force would replace the folder you are working in; "
@@ -197,8 +241,11 @@ _FORMULA_STARTS = ("=", "+", "-", "@", "\t", "\r")
 
 
 def csv_cell(value: object) -> object:
-    """A table value as written: floats in full precision; text that a spreadsheet would run as a
-    formula (starting with ``= + - @``, a tab or a carriage return) prefixed with ``'``."""
+    """A table value as written: floats in full precision, formula-like text made inert.
+
+    Text that a spreadsheet would run as a formula (starting with ``= + - @``,
+    a tab or a carriage return) is prefixed with ``'``.
+    """
     if isinstance(value, float):
         return repr(value)
     if isinstance(value, str) and value.startswith(_FORMULA_STARTS):
@@ -215,8 +262,11 @@ def _csv_text(header: Sequence[str], rows: Iterable[Sequence[object]]) -> str:
 
 
 def write_texts(texts: Mapping[Path, str], *, overwrite: bool = True) -> list[Path]:
-    """Write several text files as one: each to a temporary file first, then all moved into place
-    (parents created), so that a failure or an interrupt leaves none of them half-written or alone."""
+    """Write several text files as one: each to a temporary file first, then all moved into place.
+
+    Parents are created; a failure or an interrupt leaves none of them
+    half-written or alone.
+    """
     with contextlib.ExitStack() as stack:
         for path, text in texts.items():
             tmp = stack.enter_context(atomic_output(make_parents(Path(path)), overwrite=overwrite))
@@ -224,7 +274,9 @@ def write_texts(texts: Mapping[Path, str], *, overwrite: bool = True) -> list[Pa
     return [Path(p) for p in texts]
 
 
-def write_csv(path: Path, header: Sequence[str], rows: Iterable[Sequence[object]], *, overwrite: bool = True) -> Path:
+def write_csv(
+    path: Path, header: Sequence[str], rows: Iterable[Sequence[object]], *, overwrite: bool = True
+) -> Path:
     """Write a CSV table atomically (parents created; floats in full precision; formula-like text escaped)."""
     write_texts({Path(path): _csv_text(header, rows)}, overwrite=overwrite)
     return Path(path)
@@ -256,8 +308,11 @@ def write_json(path: Path, data: object, *, overwrite: bool = True) -> Path:
 
 
 def provenance(args: argparse.Namespace, **fields: object) -> dict[str, object]:
-    """What produced a table: the spmorph version, the command line, the time, and ``fields``
-    (operator, options, k, correspondence, inputs: what the command computed with)."""
+    """What produced a table: the spmorph version, the command line, the time, and ``fields``.
+
+    ``fields`` says what the command computed with (operator, options, k,
+    correspondence, inputs).
+    """
     argv = getattr(args, "argv", None)
     command = "spmorph " + shlex.join(argv) if argv is not None else "spmorph"
     return {"spmorph_version": __version__, "command": command,
@@ -269,12 +324,24 @@ def sidecar(table: Path) -> Path:
     return table.with_name(table.name + ".json")
 
 
-def write_table(path: Path, header: Sequence[str], rows: Iterable[Sequence[object]], args: argparse.Namespace, *,
-                overwrite: bool = True, **fields: object) -> Path:
-    """A single table file and its provenance sidecar ``TABLE.json``, written together (see :func:`write_texts`)."""
+def write_table(
+    path: Path,
+    header: Sequence[str],
+    rows: Iterable[Sequence[object]],
+    args: argparse.Namespace,
+    *,
+    overwrite: bool = True,
+    **fields: object,
+) -> Path:
+    """A table file and its provenance sidecar ``TABLE.json``, written together (:func:`write_texts`)."""
     path = Path(path)
-    write_texts({path: _csv_text(header, rows),
-                 sidecar(path): _json_text({"table": path.name, **provenance(args, **fields)})}, overwrite=overwrite)
+    write_texts(
+        {
+            path: _csv_text(header, rows),
+            sidecar(path): _json_text({"table": path.name, **provenance(args, **fields)}),
+        },
+        overwrite=overwrite,
+    )
     return path
 
 
@@ -313,8 +380,10 @@ def read_input(path: str | Path, args: argparse.Namespace):  # noqa: ANN201
     fmt = getattr(args, "format", None)
     if getattr(args, "points", False) or _is_point_set(path, fmt):
         if args.operator not in point_cloud_methods():
-            raise OptionError(f"{path}: a point cloud needs a point-cloud operator "
-                              f"(--operator {' | '.join(point_cloud_methods())}); {args.operator!r} needs a mesh")
+            raise OptionError(
+                f"{path}: a point cloud needs a point-cloud operator "
+                f"(--operator {' | '.join(point_cloud_methods())}); {args.operator!r} needs a mesh"
+            )
         return io.read_point_cloud(path, format=fmt)  # type: ignore[arg-type]
     return io.read(path, format=fmt)  # type: ignore[arg-type]
 
@@ -342,7 +411,7 @@ def add_output_format(p: argparse.ArgumentParser) -> None:
 
 
 def output_format(path: str | Path, args: argparse.Namespace) -> str:
-    """The output's format: ``--output-format``, else its suffix; an unknown suffix is refused before any work."""
+    """The output's format: ``--output-format``, else its suffix (an unknown one is refused at once)."""
     from ..io import FORMATS
 
     chosen = getattr(args, "output_format", None)
@@ -350,13 +419,15 @@ def output_format(path: str | Path, args: argparse.Namespace) -> str:
         return str(chosen)
     suffix = Path(path).suffix.lower().lstrip(".")
     if suffix not in FORMATS:
-        raise OptionError(f"{path}: cannot tell the output format from its suffix; name the file .{', .'.join(FORMATS)} "
-                          "or pass --output-format")
+        raise OptionError(
+            f"{path}: cannot tell the output format from its suffix; name the file .{', .'.join(FORMATS)} "
+            "or pass --output-format"
+        )
     return suffix
 
 
 def holding(fmt: str, needs: Sequence[str], path: str | Path, *, what: str) -> None:
-    """Refuse, before any work, an output format that cannot hold ``needs`` (colours, UVs) of what is written."""
+    """Refuse, before any work, an output format that cannot hold the ``needs`` (colours, UVs)."""
     missing = [n for n in needs if n not in FORMAT_ATTRIBUTES[fmt]]
     if missing:
         keep = ", ".join("." + f for f, held in FORMAT_ATTRIBUTES.items() if set(needs) <= set(held))
@@ -365,14 +436,17 @@ def holding(fmt: str, needs: Sequence[str], path: str | Path, *, what: str) -> N
 
 
 def attributes_of(mesh) -> tuple[str, ...]:  # noqa: ANN001
-    """The attributes a mesh carries besides positions and faces, by the names :data:`FORMAT_ATTRIBUTES` uses."""
+    """The attributes a mesh carries besides positions and faces (the names of :data:`FORMAT_ATTRIBUTES`)."""
     return tuple(name for name, value in (("colours", mesh.colors), ("UVs", mesh.uvs)) if value is not None)
 
 
 def without_unheld(mesh, fmt: str, path: str | Path, *, drop: bool, colors: bool = False):  # noqa: ANN001, ANN201
-    """``(mesh, dropped)``: the mesh as ``fmt`` can hold it.  Attributes it cannot hold are an error
-    naming them, unless ``drop`` (``--drop-attributes``) says to leave them out.  OFF holds colours only
-    as COFF, which is written when ``colors`` (``--colors``) asks for it."""
+    """``(mesh, dropped)``: the mesh as ``fmt`` can hold it.
+
+    Attributes it cannot hold are an error naming them, unless ``drop``
+    (``--drop-attributes``) says to leave them out.  OFF holds colours only
+    as COFF, which is written when ``colors`` (``--colors``) asks for it.
+    """
     from ..geometry import TriMesh
 
     held = FORMAT_ATTRIBUTES[fmt]
@@ -383,7 +457,11 @@ def without_unheld(mesh, fmt: str, path: str | Path, *, drop: bool, colors: bool
         return mesh, ()
     if not drop:
         colours_in_off = fmt == "off" and "colours" in dropped and "colours" in FORMAT_ATTRIBUTES[fmt]
-        how = ("pass --colors to write them as COFF (which lapy and VTK do not read), " if colours_in_off else "pass ")
+        how = (
+            "pass --colors to write them as COFF (which lapy and VTK do not read), "
+            if colours_in_off
+            else "pass "
+        )
         raise OptionError(f"{path}: {fmt.upper()} cannot hold the input's {' and '.join(dropped)}; {how}"
                           "--drop-attributes to write it without them, or choose another format")
     return TriMesh(mesh.vertices, mesh.faces, colors=None if "colours" in dropped else mesh.colors,
@@ -392,9 +470,11 @@ def without_unheld(mesh, fmt: str, path: str | Path, *, drop: bool, colors: bool
 
 def write_mesh(out: Path, mesh, fmt: str, args: argparse.Namespace, *, drop: bool = False,  # noqa: ANN001
                colors: bool | None = None) -> tuple[str, ...]:
-    """Write a command's mesh output in ``fmt`` (parents created, ``--ascii``, ``--colors``, ``--force``);
-    return the attributes left out (only with ``drop``: otherwise one the format cannot hold is an error).
-    ``colors=True`` writes colours even where the format needs asking (OFF as COFF)."""
+    """Write a command's mesh output in ``fmt`` (parents created, ``--ascii``, ``--colors``, ``--force``).
+
+    Returns the attributes left out (only with ``drop``: otherwise one the format cannot hold is an error).
+    ``colors=True`` writes colours even where the format needs asking (OFF as COFF).
+    """
     from .. import io
 
     colors = bool(getattr(args, "colors", False)) if colors is None else colors
@@ -415,8 +495,11 @@ def point_cloud_methods() -> tuple[str, ...]:
 
 def add_operator_options(p: argparse.ArgumentParser, *, default: str = "cotan", points: bool = False,
                          mass: str = "mixed") -> None:
-    """``--operator`` (the solvable methods only), ``--mass`` (default ``mass``), ``--boundary``, ``--option``,
-    ``--format``."""
+    """Add the operator options to a command.
+
+    ``--operator`` (the solvable methods only), ``--mass`` (default ``mass``),
+    ``--boundary``, ``--option`` and ``--format``.
+    """
     from ..operators import MASS_KINDS, SOLVABLE_METHODS
 
     p.add_argument("--operator", default=default, choices=SOLVABLE_METHODS,
@@ -499,12 +582,17 @@ def check_pairs(k: int, pairs: int, op, source: object, *, given: str | None = N
         most = unknowns - 1 - (pairs - k)
         room = f"can be at most {most}" if most >= 1 else "cannot be satisfied: it is too small"
         where = " off the boundary" if op.dirichlet is not None else ""
-        raise OptionError(f"{given or f'-k {k}'}: {source} has {unknowns} unknowns (vertices{where}), so {bound} {room}")
+        raise OptionError(
+            f"{given or f'-k {k}'}: {source} has {unknowns} unknowns (vertices{where}), so {bound} {room}"
+        )
 
 
 def zero_modes(op) -> int:  # noqa: ANN001
-    """How many zero eigenvalues ``op`` has: one per connected part of its stiffness graph that no
-    Dirichlet vertex holds (the constants on that part)."""
+    """How many zero eigenvalues ``op`` has.
+
+    One per connected part of its stiffness graph that no Dirichlet vertex
+    holds (the constants on that part).
+    """
     from scipy.sparse.csgraph import connected_components
 
     _, part = connected_components(op.stiffness, directed=False)
@@ -548,8 +636,11 @@ def cli_advice(message: str, *, points: bool = False) -> str:
         message = re.sub(cloud, "(a point cloud? pass --points with a point-cloud operator: --operator "
                          + " | ".join(point_cloud_methods()) + ")", message)
     else:
-        message = re.sub(cloud, "(a point cloud? 'spmorph spectrum', 'shapedna' and 'batch' read them with --points)",
-                         message)
+        message = re.sub(
+            cloud,
+            "(a point cloud? 'spmorph spectrum', 'shapedna' and 'batch' read them with --points)",
+            message,
+        )
     return " ".join(message.split())
 
 
@@ -588,4 +679,8 @@ class ProgressBar:
         elapsed = now - self.start
         rate = f", {done / elapsed:.2f}/s" if done and elapsed > 0 else ""
         left = f", ~{elapsed * (total - done) / done:.0f}s left" if 0 < done < total else ""
-        print(f"{self.label} [{done}/{total} {elapsed:6.1f}s{rate}{left}] {message}", file=sys.stderr, flush=True)
+        print(
+            f"{self.label} [{done}/{total} {elapsed:6.1f}s{rate}{left}] {message}",
+            file=sys.stderr,
+            flush=True,
+        )

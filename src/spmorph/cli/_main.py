@@ -32,7 +32,21 @@ from ._common import HelpFormatter, cli_advice
 
 __all__ = ["main", "build_parser", "Terminated", "COMMANDS"]
 
-COMMANDS = (demo, info, convert, clean, spectrum, shapedna, operators, render, view, study, batch, symmetry, sharpen)
+COMMANDS = (
+    demo,
+    info,
+    convert,
+    clean,
+    spectrum,
+    shapedna,
+    operators,
+    render,
+    view,
+    study,
+    batch,
+    symmetry,
+    sharpen,
+)
 
 EPILOG = """examples:
   spmorph demo --out spmorph-demo
@@ -53,7 +67,9 @@ exit status: 0 done; 1 failed (one line on stderr; --debug for the traceback); 2
 """
 
 #: The signals that stop a command the way Ctrl-C does: temporary files removed, nothing half-written left.
-STOP_SIGNALS = tuple(s for s in (getattr(signal, "SIGTERM", None), getattr(signal, "SIGHUP", None)) if s is not None)
+STOP_SIGNALS = tuple(
+    s for s in (getattr(signal, "SIGTERM", None), getattr(signal, "SIGHUP", None)) if s is not None
+)
 
 
 class Terminated(KeyboardInterrupt):
@@ -93,7 +109,10 @@ def _all_parsers(parser: argparse.ArgumentParser) -> Iterator[argparse.ArgumentP
 
 @contextlib.contextmanager
 def _stop_signals_raise() -> Iterator[None]:
-    """SIGTERM and SIGHUP raise :class:`Terminated` (once; a second one kills at once), then the old handlers return."""
+    """SIGTERM and SIGHUP raise :class:`Terminated` while in the block; then the old handlers return.
+
+    Only the first signal raises; a second one kills the process at once.
+    """
     import threading
 
     if threading.current_thread() is not threading.main_thread():
@@ -150,7 +169,7 @@ def _named_stdout() -> Iterator[None]:
 
 
 def _silence_stdout() -> None:
-    """After stdout failed (a closed pipe, a full disk), send what is left to /dev/null, so exiting prints nothing."""
+    """After stdout failed (a closed pipe, a full disk), send the rest to /dev/null: exit quietly."""
     if sys.stdout is not sys.__stdout__ or sys.stdout is None:
         return  # a replaced stdout (a test's capture): leave the real one alone
     try:
@@ -177,8 +196,11 @@ def _message(exc: BaseException, points: bool) -> str:
             text += " (the disk is full; nothing was replaced)"
         return " ".join(text.split())
     if isinstance(exc, MemoryError):
-        return ("out of memory" + (f" ({exc})" if str(exc) else "")
-                + "; try a smaller input or -k, or set SPMORPH_MAX_BYTES to have large structures refused early")
+        return (
+            "out of memory"
+            + (f" ({exc})" if str(exc) else "")
+            + "; try a smaller input or -k, or set SPMORPH_MAX_BYTES to have large structures refused early"
+        )
     if isinstance(exc, UnicodeDecodeError):
         return f"a file is not UTF-8 text ({exc})"
     text = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__

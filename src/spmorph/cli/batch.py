@@ -61,7 +61,9 @@ from ._common import (
     write_json,
 )
 
-HELP = "spectra and descriptors for a cohort of meshes on Dask (resumable; a table, distances and an embedding)"
+HELP = (
+    "spectra and descriptors for a cohort of meshes on Dask (resumable; a table, distances and an embedding)"
+)
 EXAMPLE = """examples:
   spmorph batch scans/ --out cohort -k 50 --descriptors shapedna,hks --workers 2
   spmorph batch 'scans/**/*.ply' --out cohort --labels groups.csv --label-column diagnosis --csv
@@ -81,6 +83,7 @@ def _k(text: str) -> int:
 
 
 def register(sub) -> None:  # noqa: ANN001
+    """Add the ``spmorph batch`` parser (its options and help) to the subparsers ``sub``."""
     p = sub.add_parser("batch", help=HELP, description=HELP + ".\n\n" + (__doc__ or "").split("\n\n", 1)[1],
                        epilog=EXAMPLE, formatter_class=help_formatter)
     p.add_argument("inputs", nargs="+", help="mesh files, folders (searched recursively) or globs")
@@ -88,8 +91,13 @@ def register(sub) -> None:  # noqa: ANN001
     p.add_argument("-k", type=_k, default=50, help="eigenpairs per mesh (default 50)")
     add_operator_options(p, points=True)
     add_time_limit(p)
-    p.add_argument("--descriptors", type=comma_list(choices=DESCRIPTORS, what="descriptors"), default="shapedna",
-                   metavar="D,D,...", help=f"comma-separated, of {', '.join(DESCRIPTORS)} (default shapedna)")
+    p.add_argument(
+        "--descriptors",
+        type=comma_list(choices=DESCRIPTORS, what="descriptors"),
+        default="shapedna",
+        metavar="D,D,...",
+        help=f"comma-separated, of {', '.join(DESCRIPTORS)} (default shapedna)",
+    )
     where = p.add_mutually_exclusive_group()
     where.add_argument("--workers", type=positive_int,
                        help="local Dask worker processes (default: one per CPU)")
@@ -97,8 +105,12 @@ def register(sub) -> None:  # noqa: ANN001
                        help="a running Dask scheduler, e.g. tls://host:8786 (default: a local cluster)")
     p.add_argument("--tls-ca-file", type=Path, metavar="PEM",
                    help="TLS: the certificate authority of the scheduler (default: Dask's configuration)")
-    p.add_argument("--tls-cert", type=Path, metavar="PEM", help="TLS: this client's certificate (default: none)")
-    p.add_argument("--tls-key", type=Path, metavar="PEM", help="TLS: this client's private key (default: none)")
+    p.add_argument(
+        "--tls-cert", type=Path, metavar="PEM", help="TLS: this client's certificate (default: none)"
+    )
+    p.add_argument(
+        "--tls-key", type=Path, metavar="PEM", help="TLS: this client's private key (default: none)"
+    )
     p.add_argument("--dashboard", action="store_true",
                    help="serve the local cluster's Dask dashboard on 127.0.0.1 (a free port; needs bokeh)")
     p.add_argument("--csv", action="store_true", help="also write the cohort table as cohort.csv")
@@ -129,7 +141,9 @@ def _labels(path: Path | None, column: str | None) -> dict[str, str] | None:
         raise OptionError(f"{path}: not a CSV file ({exc})") from None
 
 
-def _write_table(path: Path, rows: list[dict[str, object]], also_csv: bool, meta: dict[str, object]) -> list[Path]:
+def _write_table(
+    path: Path, rows: list[dict[str, object]], also_csv: bool, meta: dict[str, object]
+) -> list[Path]:
     from .._files import atomic_output
     from .._optional import require
 
@@ -149,7 +163,9 @@ def _write_table(path: Path, rows: list[dict[str, object]], also_csv: bool, meta
         pq.write_table(table, tmp)
     written = [path]
     if also_csv:
-        written.append(write_csv(path.with_suffix(".csv"), list(columns), [[r.get(c) for c in columns] for r in rows]))
+        written.append(
+            write_csv(path.with_suffix(".csv"), list(columns), [[r.get(c) for c in columns] for r in rows])
+        )
     return written
 
 
@@ -158,8 +174,11 @@ def _is_batch_folder(out: Path) -> bool:
 
 
 def _prepare(out: Path, inputs: list[Path], force: bool) -> None:
-    """The output policy of a batch folder: a new or empty folder, or an earlier batch's (reused);
-    anything else only with --force, which empties the folder first (under the batch lock)."""
+    """The output policy of a batch folder: a new or empty folder, or an earlier batch's (reused).
+
+    Anything else only with --force, which empties the folder first (under
+    the batch lock).
+    """
     if out.is_dir() and any(out.iterdir()) and not force and _is_batch_folder(out):
         return  # a rerun: resume
     check_folder_output(out, inputs=inputs, force=force)
@@ -192,6 +211,7 @@ def _security(args):  # noqa: ANN001, ANN202
 
 
 def run(args) -> int:  # noqa: ANN001
+    """Run ``spmorph batch`` with the parsed ``args``; return the exit status (0 on success)."""
     check_available("distributed", "batch", purpose="running a batch on Dask")
     check_available("pyarrow", "batch", purpose="writing the cohort table as Parquet")
     if args.dashboard:
@@ -214,8 +234,17 @@ def run(args) -> int:  # noqa: ANN001
         print('spmorph batch: embedding.png is skipped: it needs matplotlib; install it with: '
               'pip install "spmorph[viz]"', file=sys.stderr)
     out.mkdir(parents=True, exist_ok=True)
-    result = run_batch(paths, out, config, workers=args.workers, scheduler=args.scheduler, security=security,
-                       dashboard=args.dashboard, verbose=args.debug, progress=ProgressBar("batch", interval=1.0))
+    result = run_batch(
+        paths,
+        out,
+        config,
+        workers=args.workers,
+        scheduler=args.scheduler,
+        security=security,
+        dashboard=args.dashboard,
+        verbose=args.debug,
+        progress=ProgressBar("batch", interval=1.0),
+    )
     rows = list(result.rows)
     counts = {s: sum(r["status"] == s for r in rows) for s in ("done", "cached", "failed")}
     meta = {"config": config.to_dict(), "inputs": len(paths), **counts,
@@ -232,8 +261,16 @@ def run(args) -> int:  # noqa: ANN001
     if len(result.names) >= 3:
         Y = classical_mds(result.distances)
         labels = [label_of.get(n, "unlabelled") if label_of is not None else "meshes" for n in result.names]
-        written.append(write_csv(out / "embedding.csv", ["name", "label", "x", "y"],
-                                 [[n, lab, float(x), float(y)] for n, lab, (x, y) in zip(result.names, labels, Y, strict=True)]))
+        written.append(
+            write_csv(
+                out / "embedding.csv",
+                ["name", "label", "x", "y"],
+                [
+                    [n, lab, float(x), float(y)]
+                    for n, lab, (x, y) in zip(result.names, labels, Y, strict=True)
+                ],
+            )
+        )
         if pictures:
             from ..viz import draw
 

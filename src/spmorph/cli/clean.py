@@ -1,4 +1,7 @@
-"""``spmorph clean IN -o OUT``: repair a mesh (merge, drop degenerate and unused elements, orient) and say what changed."""
+"""``spmorph clean IN -o OUT``: repair a mesh and say what changed.
+
+Merges duplicate vertices, drops degenerate and unused elements and orients the faces.
+"""
 
 from __future__ import annotations
 
@@ -46,20 +49,29 @@ def _distance(text: str) -> float:
 
 
 def register(sub) -> None:  # noqa: ANN001
-    p = sub.add_parser("clean", help=HELP, description=HELP + ".", epilog=EXAMPLE, formatter_class=help_formatter)
+    """Add the ``spmorph clean`` parser (its options and help) to the subparsers ``sub``."""
+    p = sub.add_parser(
+        "clean", help=HELP, description=HELP + ".", epilog=EXAMPLE, formatter_class=help_formatter
+    )
     p.add_argument("input", help="mesh file to read")
     p.add_argument("-o", "--output", required=True, help="mesh file to write")
     p.add_argument("--merge-tolerance", type=_distance, default=0.0, metavar="DISTANCE",
                    help="merge vertices closer than this (default 0: exact duplicates only)")
     p.add_argument("--no-merge", action="store_true", help="merge no vertices, not even exact duplicates")
-    p.add_argument("--keep-degenerate", action="store_true", help="keep faces that repeat a vertex or have zero area")
-    p.add_argument("--keep-duplicates", action="store_true", help="keep faces that use the same three vertices")
+    p.add_argument(
+        "--keep-degenerate", action="store_true", help="keep faces that repeat a vertex or have zero area"
+    )
+    p.add_argument(
+        "--keep-duplicates", action="store_true", help="keep faces that use the same three vertices"
+    )
     p.add_argument("--keep-unreferenced", action="store_true", help="keep vertices that no face uses")
     p.add_argument("--no-orient", action="store_true", help="leave the faces' orientation as it is")
     p.add_argument("--json", action="store_true", help="print the report as JSON instead of text")
     p.add_argument("--drop-attributes", action="store_true",
                    help="write without the colours or UVs that the output format cannot hold")
-    p.add_argument("--ascii", action="store_true", help="write text instead of binary where the format has both")
+    p.add_argument(
+        "--ascii", action="store_true", help="write text instead of binary where the format has both"
+    )
     add_input_format(p)
     add_output_format(p)
     p.add_argument("--force", action="store_true", help="replace OUTPUT if it exists")
@@ -67,8 +79,10 @@ def register(sub) -> None:  # noqa: ANN001
 
 
 def orient(mesh: TriMesh) -> tuple[TriMesh, int, int]:
-    """``(mesh, flipped, inconsistent)``: faces flipped so that neighbours across each manifold edge
-    traverse it in opposite directions, each closed part with positive signed volume (outward).
+    """``(mesh, flipped, inconsistent)``: the faces oriented consistently, closed parts outward.
+
+    Faces are flipped so that neighbours across each manifold edge traverse
+    it in opposite directions, each closed part with positive signed volume.
 
     A breadth-first search over the faces' edge adjacency (one tree per
     connected part, from a virtual root) gives each face the parity of the
@@ -98,9 +112,18 @@ def orient(mesh: TriMesh) -> tuple[TriMesh, int, int]:
                               (np.concatenate([f1, f2]), np.concatenate([f2, f1]))), shape=(m, m)).tocsr()
     n_parts, part = connected_components(adjacency, directed=False)
     roots = np.unique(part, return_index=True)[1]
-    forest = sp.bmat([[adjacency, sp.csr_array((np.ones(roots.size, np.int8), (roots, np.zeros(roots.size, int))),
-                                               shape=(m, 1))],
-                      [None, sp.csr_array((1, 1), dtype=np.int8)]], format="csr")
+    forest = sp.bmat(
+        [
+            [
+                adjacency,
+                sp.csr_array(
+                    (np.ones(roots.size, np.int8), (roots, np.zeros(roots.size, int))), shape=(m, 1)
+                ),
+            ],
+            [None, sp.csr_array((1, 1), dtype=np.int8)],
+        ],
+        format="csr",
+    )
     forest = (forest + forest.T).tocsr()
     _, parent = breadth_first_order(forest, m, directed=False, return_predecessors=True)
     parent = parent[:m]
@@ -113,7 +136,9 @@ def orient(mesh: TriMesh) -> tuple[TriMesh, int, int]:
         relation[child] = needs[np.searchsorted(keys, child * m + parent[child])]
     up = np.where(parent == m, np.arange(m), parent)
     parity = relation.copy()
-    for _ in range(max(1, int(np.ceil(np.log2(m + 1))) + 1)):  # pointer jumping: XOR of the flips up to the root
+    for _ in range(
+        max(1, int(np.ceil(np.log2(m + 1))) + 1)
+    ):  # pointer jumping: XOR of the flips up to the root
         parity ^= np.where(up != np.arange(m), parity[up], 0).astype(np.int8)
         up = up[up]
     flip = parity.astype(bool)
@@ -131,6 +156,7 @@ def orient(mesh: TriMesh) -> tuple[TriMesh, int, int]:
 
 
 def run(args) -> int:  # noqa: ANN001
+    """Run ``spmorph clean`` with the parsed ``args``; return the exit status (0 on success)."""
     out = Path(args.output)
     fmt = output_format(out, args)
     check_file_output(out, inputs=[Path(args.input)], force=args.force)
@@ -145,11 +171,16 @@ def run(args) -> int:  # noqa: ANN001
         fixed, flipped, inconsistent = orient(fixed)
     dropped = write_mesh(out, fixed, fmt, args, drop=args.drop_attributes)
     summary = {
-        "input": str(args.input), "output": str(out),
-        "vertices": [mesh.n_vertices, fixed.n_vertices], "faces": [mesh.n_faces, fixed.n_faces],
-        "merged_vertices": report.merged_vertices, "dropped_unreferenced_vertices": report.dropped_vertices,
-        "dropped_degenerate_faces": report.dropped_degenerate, "dropped_duplicate_faces": report.dropped_duplicates,
-        "flipped_faces": flipped, "faces_still_inconsistently_oriented": inconsistent,
+        "input": str(args.input),
+        "output": str(out),
+        "vertices": [mesh.n_vertices, fixed.n_vertices],
+        "faces": [mesh.n_faces, fixed.n_faces],
+        "merged_vertices": report.merged_vertices,
+        "dropped_unreferenced_vertices": report.dropped_vertices,
+        "dropped_degenerate_faces": report.dropped_degenerate,
+        "dropped_duplicate_faces": report.dropped_duplicates,
+        "flipped_faces": flipped,
+        "faces_still_inconsistently_oriented": inconsistent,
         "dropped_attributes": list(dropped),
     }
     if args.json:

@@ -25,6 +25,7 @@ that has them to STL is refused unless --drop-attributes says to leave them out.
 
 
 def register(sub) -> None:  # noqa: ANN001
+    """Add the ``spmorph convert`` parser (its options and help) to the subparsers ``sub``."""
     p = sub.add_parser("convert", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter)
     p.add_argument("input", help="mesh file to read")
     p.add_argument("output", help="mesh file to write")
@@ -32,8 +33,11 @@ def register(sub) -> None:  # noqa: ANN001
                    help="OBJ input: bake the texture image into per-vertex colours")
     p.add_argument("--allow-external-textures", action="store_true",
                    help="let the OBJ's mtllib/map_Kd paths lead outside its folder (refused by default)")
-    p.add_argument("--colors", action="store_true",
-                   help="OFF output: write vertex colours (COFF, which lapy and VTK do not read; plain OFF otherwise)")
+    p.add_argument(
+        "--colors",
+        action="store_true",
+        help="OFF output: write vertex colours (COFF, which lapy and VTK do not read; plain OFF otherwise)",
+    )
     p.add_argument("--drop-attributes", action="store_true",
                    help="write without the colours or UVs that the output format cannot hold")
     p.add_argument("--ascii", action="store_true",
@@ -45,6 +49,7 @@ def register(sub) -> None:  # noqa: ANN001
 
 
 def run(args) -> int:  # noqa: ANN001
+    """Run ``spmorph convert`` with the parsed ``args``; return the exit status (0 on success)."""
     out = Path(args.output)
     fmt = output_format(out, args)
     check_file_output(out, inputs=[Path(args.input)], force=args.force)

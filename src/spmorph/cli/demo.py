@@ -57,16 +57,23 @@ PICTURES = ("sphere_spectrum.png", "sphere_eigenfunctions.png", "torus_eigenfunc
 
 
 def register(sub) -> None:  # noqa: ANN001
+    """Add the ``spmorph demo`` parser (its options and help) to the subparsers ``sub``."""
     p = sub.add_parser("demo", help=HELP, description=HELP + ".\n\n" + (__doc__ or "").split("\n\n", 1)[1],
                        epilog=EXAMPLE, formatter_class=help_formatter)
-    p.add_argument("--out", type=Path, default=Path("spmorph-demo"), help="output folder (default spmorph-demo)")
-    p.add_argument("--quick", action="store_true",
-                   help="smaller surfaces (a 642-vertex icosphere, 16 eigenpairs): seconds, for trying it out")
+    p.add_argument(
+        "--out", type=Path, default=Path("spmorph-demo"), help="output folder (default spmorph-demo)"
+    )
+    p.add_argument(
+        "--quick",
+        action="store_true",
+        help="smaller surfaces (a 642-vertex icosphere, 16 eigenpairs): seconds, for trying it out",
+    )
     p.add_argument("--force", action="store_true", help="replace the folder of an earlier demo as a whole")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:  # noqa: ANN001
+    """Run ``spmorph demo`` with the parsed ``args``; return the exit status (0 on success)."""
     out: Path = args.out
     check_folder_output(out, force=args.force)
     pictures = available("pyvista") and available("matplotlib") and available("markdown_it")
@@ -81,12 +88,23 @@ def run(args) -> int:  # noqa: ANN001
         rows = []
         for lv in range(levels):
             mesh = shapes.icosphere(lv)
-            rows.append((lv, mesh.n_vertices, mesh.n_faces, mesh.area, abs(mesh.area - 4 * np.pi) / (4 * np.pi),
-                         mesh.euler_characteristic, mesh.genus))
+            rows.append(
+                (
+                    lv,
+                    mesh.n_vertices,
+                    mesh.n_faces,
+                    mesh.area,
+                    abs(mesh.area - 4 * np.pi) / (4 * np.pi),
+                    mesh.euler_characteristic,
+                    mesh.genus,
+                )
+            )
         refinement = Table.from_rows(
-            "sphere_refinement", ("level", "vertices", "faces", "area", "relative_area_error", "euler_characteristic",
-                                  "genus"), rows,
-            "one icosphere per row: its size, area and topology against the unit sphere's")
+            "sphere_refinement",
+            ("level", "vertices", "faces", "area", "relative_area_error", "euler_characteristic", "genus"),
+            rows,
+            "one icosphere per row: its size, area and topology against the unit sphere's",
+        )
         write_csv(staging / "sphere_refinement.csv", refinement.header, refinement.rows())
 
         sphere = shapes.icosphere(level)
@@ -95,10 +113,15 @@ def run(args) -> int:  # noqa: ANN001
         exact = shapes.sphere_spectrum(k)
         rel = np.abs(spec.eigenvalues - exact) / np.where(exact > 0, exact, 1.0)
         spectrum = Table.from_rows(
-            "sphere_spectrum", ("index", "eigenvalue", "exact", "relative_error"),
-            [(i, float(a), float(b), float(c)) for i, (a, b, c) in enumerate(zip(spec.eigenvalues, exact, rel,
-                                                                                 strict=True))],
-            f"one eigenvalue of the {sphere.n_vertices:,}-vertex icosphere's cotan Laplacian per row, beside l(l+1)")
+            "sphere_spectrum",
+            ("index", "eigenvalue", "exact", "relative_error"),
+            [
+                (i, float(a), float(b), float(c))
+                for i, (a, b, c) in enumerate(zip(spec.eigenvalues, exact, rel, strict=True))
+            ],
+            f"one eigenvalue of the {sphere.n_vertices:,}-vertex icosphere's cotan Laplacian per row, beside "
+            "l(l+1)",
+        )
         write_csv(staging / "sphere_spectrum.csv", spectrum.header, spectrum.rows())
         spec.save(staging / "sphere_spectrum.npz")
 
@@ -117,7 +140,9 @@ def run(args) -> int:  # noqa: ANN001
         torus = surfaces["torus"]
         torus_spec = eigs(laplacian(torus, "cotan", mass="mixed"), k=21)
         figures = _figures(sphere, spec, exact, torus, torus_spec, quick=args.quick)
-        result = StudyResult("demo", (refinement, spectrum), figures, _report(rows, spec, rel, pictures=pictures))
+        result = StudyResult(
+            "demo", (refinement, spectrum), figures, _report(rows, spec, rel, pictures=pictures)
+        )
         written: list[Path] = []
         if pictures:
             from ..viz import draw_figures, write_report_html
@@ -136,19 +161,36 @@ def run(args) -> int:  # noqa: ANN001
             write_report_html(result, staging, files)
         with atomic_output(staging / "report.md", overwrite=False) as tmp:
             tmp.write_text(result.full_report(), encoding="utf-8")
-        write_json(staging / "provenance.json", provenance(
-            args, operator=spec.operator, options=dict(spec.parameters), k=k, quick=bool(args.quick),
-            pictures=pictures, tables={"sphere_refinement.csv": "icosphere area and Euler characteristic by level",
-                                       "sphere_spectrum.csv": "eigenvalues beside l(l+1)"}))
+        write_json(
+            staging / "provenance.json",
+            provenance(
+                args,
+                operator=spec.operator,
+                options=dict(spec.parameters),
+                k=k,
+                quick=bool(args.quick),
+                pictures=pictures,
+                tables={
+                    "sphere_refinement.csv": "icosphere area and Euler characteristic by level",
+                    "sphere_spectrum.csv": "eigenvalues beside l(l+1)",
+                },
+            ),
+        )
     progress(f"done: results in {out}")
-    print(f"spmorph demo: icosphere area error {rows[-1][4]:.2e} at level {levels - 1} (Euler characteristic "
-          f"{rows[-1][5]}); sphere eigenvalues 1..{k - 1} of {describe_spectrum(spec)} within {rel[1:].max():.2%} "
-          f"of l(l+1) ({solver_summary(spec)}); wrote {out}/" + ("" if pictures else " (no pictures)"))
+    print(
+        f"spmorph demo: icosphere area error {rows[-1][4]:.2e} at level {levels - 1} (Euler characteristic "
+        f"{rows[-1][5]}); sphere eigenvalues 1..{k - 1} of {describe_spectrum(spec)} within "
+        f"{rel[1:].max():.2%} "
+        f"of l(l+1) ({solver_summary(spec)}); wrote {out}/" + ("" if pictures else " (no pictures)")
+    )
     return 0
 
 
-_HARMONICS = {1: ("y", "z", "x"), 2: ("xy", "yz", "3z² − 1", "xz", "x² − y²"),
-              3: ("y(3x² − y²)", "xyz", "y(5z² − 1)", "z(5z² − 3)", "x(5z² − 1)", "z(x² − y²)", "x(x² − 3y²)")}
+_HARMONICS = {
+    1: ("y", "z", "x"),
+    2: ("xy", "yz", "3z² − 1", "xz", "x² − y²"),
+    3: ("y(3x² − y²)", "xyz", "y(5z² − 1)", "z(5z² − 3)", "x(5z² − 1)", "z(x² − y²)", "x(x² − 3y²)"),
+}
 
 
 def _figures(sphere: TriMesh, spec: Spectrum, exact: np.ndarray, torus: TriMesh, torus_spec: Spectrum,
@@ -158,57 +200,96 @@ def _figures(sphere: TriMesh, spec: Spectrum, exact: np.ndarray, torus: TriMesh,
 
     index = np.arange(spec.eigenvalues.size, dtype=float)
     spectrum = LineFigure(
-        "sphere_spectrum", "Cotan Laplacian spectrum of the unit sphere against l(l+1)", "eigenvalue index i",
+        "sphere_spectrum",
+        "Cotan Laplacian spectrum of the unit sphere against l(l+1)",
+        "eigenvalue index i",
         "eigenvalue λᵢ (unit sphere, dimensionless)",
-        (Series(f"cotan, mixed mass ({sphere.n_vertices:,} vertices)", index, spec.eigenvalues, marker="o",
-                linestyle=""),
-         Series("exact l(l+1)", index, exact, marker="", linestyle="--", drawstyle="steps-mid", color="black")),
+        (
+            Series(
+                f"cotan, mixed mass ({sphere.n_vertices:,} vertices)",
+                index,
+                spec.eigenvalues,
+                marker="o",
+                linestyle="",
+            ),
+            Series(
+                "exact l(l+1)", index, exact, marker="", linestyle="--", drawstyle="steps-mid", color="black"
+            ),
+        ),
         caption=f"The {spec.eigenvalues.size} smallest eigenvalues of the cotan Laplacian (mixed mass) of a "
-                f"{sphere.n_vertices:,}-vertex icosphere "
-                "(dots) on the exact spectrum of the unit sphere (dashed staircase: l(l+1), 2l + 1 times, so each "
-                "degenerate eigenvalue is a flat tread as wide as its multiplicity).",
-        tables=("sphere_spectrum",))
+        f"{sphere.n_vertices:,}-vertex icosphere "
+        "(dots) on the exact spectrum of the unit sphere (dashed staircase: l(l+1), 2l + 1 times, so each "
+        "degenerate eigenvalue is a flat tread as wide as its multiplicity).",
+        tables=("sphere_spectrum",),
+    )
     rows, titles, worst = [], [], 1.0
     for l in (1, 2, 3):  # noqa: E741 - the degree's usual name
         block = spec.eigenvectors[:, l * l : (l + 1) ** 2]
         rotated, match = harmonic_basis(block, sphere.vertices, l, mass=spec.mass)
         worst = min(worst, float(match.min()))
         rows.append(tuple(rotated.T))
-        titles.append(tuple(f"Y{subscript(l)},{subscript(m)} ∝ {poly}" for m, poly in zip(range(-l, l + 1),
-                                                                                      _HARMONICS[l], strict=True)))
-    row_titles = tuple(f"l = {l}\nλ ≈ {spec.eigenvalues[l * l : (l + 1) ** 2].mean():.4g}\n(exact {l * (l + 1)})"
-                       for l in (1, 2, 3))  # noqa: E741
+        titles.append(
+            tuple(
+                f"Y{subscript(l)},{subscript(m)} ∝ {poly}"
+                for m, poly in zip(range(-l, l + 1), _HARMONICS[l], strict=True)
+            )
+        )
+    row_titles = tuple(
+        f"l = {l}\nλ ≈ {spec.eigenvalues[l * l : (l + 1) ** 2].mean():.4g}\n(exact {l * (l + 1)})"
+        for l in (1, 2, 3)  # noqa: E741 - the degree's usual name
+    )
     sphere_modes = MeshFigure(
-        "sphere_eigenfunctions", "Sphere eigenfunctions l = 1, 2, 3 in the real spherical harmonics' basis",
-        (sphere,), tuple(rows), row_titles=row_titles, cell_titles=tuple(titles),
+        "sphere_eigenfunctions",
+        "Sphere eigenfunctions l = 1, 2, 3 in the real spherical harmonics' basis",
+        (sphere,),
+        tuple(rows),
+        row_titles=row_titles,
+        cell_titles=tuple(titles),
         cell_size=(120, 120) if quick else (200, 200),
-        normalize=True, colorbar_label="φ / max|φ| in each panel",
+        normalize=True,
+        colorbar_label="φ / max|φ| in each panel",
         render_options={"nodal": True, "camera": {"direction": (1.0, 0.7, 0.45), "view_up": (0.0, 0.0, 1.0)}},
-        caption="One row per eigenspace l (2l + 1 eigenfunctions of the eigenvalue l(l+1)), with the nodal curves "
-                "in black, seen from above the first octant with z up. The solver's basis of a degenerate "
-                "eigenspace is an arbitrary mixture; each eigenspace here is rotated (an orthogonal Procrustes fit "
-                "in the mass inner product) to best match the real spherical harmonics Y_lm, so each panel is "
-                f"the computed eigenfunction closest to the named polynomial (match ≥ {worst:.4f}, 1 = exact). "
-                "Each panel is scaled to its own largest |φ|.",
-        tables=("sphere_spectrum",))
+        caption="One row per eigenspace l (2l + 1 eigenfunctions of the eigenvalue l(l+1)), with the nodal "
+                "curves "
+        "in black, seen from above the first octant with z up. The solver's basis of a degenerate "
+        "eigenspace is an arbitrary mixture; each eigenspace here is rotated (an orthogonal Procrustes fit "
+        "in the mass inner product) to best match the real spherical harmonics Y_lm, so each panel is "
+        f"the computed eigenfunction closest to the named polynomial (match ≥ {worst:.4f}, 1 = exact). "
+        "Each panel is scaled to its own largest |φ|.",
+        tables=("sphere_spectrum",),
+    )
     torus_rows = (tuple(range(1, 6)), tuple(range(6, 11)))
     torus_modes = MeshFigure(
-        "torus_eigenfunctions", "Eigenfunctions 1–10 of the torus (R = 1, r = 0.4)", (torus,),
+        "torus_eigenfunctions",
+        "Eigenfunctions 1–10 of the torus (R = 1, r = 0.4)",
+        (torus,),
         tuple(tuple(torus_spec.eigenvectors[:, i] for i in row) for row in torus_rows),
-        cell_titles=tuple(tuple(mode_label(i, float(torus_spec.eigenvalues[i]), digits=4) for i in row)
-                          for row in torus_rows),
-        cell_size=(140, 140) if quick else (240, 240), normalize=True, colorbar_label="φ / max|φ| in each panel",
+        cell_titles=tuple(
+            tuple(mode_label(i, float(torus_spec.eigenvalues[i]), digits=4) for i in row)
+            for row in torus_rows
+        ),
+        cell_size=(140, 140) if quick else (240, 240),
+        normalize=True,
+        colorbar_label="φ / max|φ| in each panel",
         render_options={"nodal": True},
-        caption="The first ten non-constant eigenfunctions of the cotan Laplacian (mixed mass) of a torus with "
-                "radii 1 and 0.4, with their nodal curves in black and their eigenvalues above; pairs of equal "
-                "eigenvalues are rotations of one pattern round the torus's axis. Each panel is scaled to its "
-                "own largest |φ|.")
+        caption="The first ten non-constant eigenfunctions of the cotan Laplacian (mixed mass) of a torus "
+                "with "
+        "radii 1 and 0.4, with their nodal curves in black and their eigenvalues above; pairs of equal "
+        "eigenvalues are rotations of one pattern round the torus's axis. Each panel is scaled to its "
+        "own largest |φ|.",
+    )
     viewer = ViewerSpec(
-        "viewer", "spmorph demo: torus eigenfunctions", torus,
-        {f"eigenfunction {i} (λ = {torus_spec.eigenvalues[i]:.4g})": torus_spec.eigenvectors[:, i]
-         for i in range(1, 21)},
-        caption="The torus's first 20 non-constant eigenfunctions in 3-D: pick one in the list; blue is negative, "
-                "red positive, and the colour bar gives the range.")
+        "viewer",
+        "spmorph demo: torus eigenfunctions",
+        torus,
+        {
+            f"eigenfunction {i} (λ = {torus_spec.eigenvalues[i]:.4g})": torus_spec.eigenvectors[:, i]
+            for i in range(1, 21)
+        },
+        caption="The torus's first 20 non-constant eigenfunctions in 3-D: pick one in the list; blue is "
+                "negative, "
+        "red positive, and the colour bar gives the range.",
+    )
     return spectrum, sphere_modes, torus_modes, viewer
 
 
@@ -217,11 +298,13 @@ def _report(rows: list[tuple], spec: Spectrum, rel: np.ndarray, *, pictures: boo
     lines = [
         "# spmorph demo: Laplace–Beltrami spectra of built-in surfaces",
         "",
-        f"Icospheres of levels 0 to {rows[-1][0]} approach the unit sphere: at level {rows[-1][0]} the area is "
+        f"Icospheres of levels 0 to {rows[-1][0]} approach the unit sphere: at level {rows[-1][0]} the area "
+        "is "
         f"within {rows[-1][4]:.2e} of "
         f"4π and the Euler characteristic is {rows[-1][5]} (`sphere_refinement.csv`).",
         "",
-        f"The cotan Laplacian (mixed mass) of the {n:,}-vertex icosphere has its eigenvalues 1 to {k - 1} within "
+        f"The cotan Laplacian (mixed mass) of the {n:,}-vertex icosphere has its eigenvalues 1 to {k - 1} "
+        "within "
         f"{rel[1:].max():.2%} of l(l+1) (`sphere_spectrum.csv`, `sphere_spectrum.npz`; "
         f"{solver_summary(spec)}).",
         "",
@@ -230,7 +313,8 @@ def _report(rows: list[tuple], spec: Spectrum, rel: np.ndarray, *, pictures: boo
         lines += [
             "![](sphere_spectrum.png)",
             "",
-            "The eigenfunctions of the sphere and of a torus, and a viewer of the torus's first 20 (`viewer.html`):",
+            "The eigenfunctions of the sphere and of a torus, and a viewer of the torus's first 20 "
+            "(`viewer.html`):",
             "",
             "![](sphere_eigenfunctions.png)",
             "",
@@ -238,6 +322,9 @@ def _report(rows: list[tuple], spec: Spectrum, rel: np.ndarray, *, pictures: boo
             "",
         ]
     else:
-        lines += ['The pictures were left out: they need PyVista and matplotlib (`pip install "spmorph[viz]"`).', ""]
+        lines += [
+            'The pictures were left out: they need PyVista and matplotlib (`pip install "spmorph[viz]"`).',
+            "",
+        ]
     lines += ["The meshes are in `meshes/`, their summaries in `summary.json`.", ""]
     return "\n".join(lines)

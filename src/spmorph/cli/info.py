@@ -15,6 +15,7 @@ EXAMPLE = """example:
 
 
 def register(sub) -> None:  # noqa: ANN001 - argparse private type
+    """Add the ``spmorph info`` parser (its options and help) to the subparsers ``sub``."""
     p = sub.add_parser("info", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter)
     p.add_argument("mesh", help="mesh file (.ply, .obj, .off, .stl, .vtk, .vtu)")
     p.add_argument("--json", action="store_true", help="print JSON instead of text")
@@ -23,6 +24,7 @@ def register(sub) -> None:  # noqa: ANN001 - argparse private type
 
 
 def format_summary(path: str, s) -> str:  # noqa: ANN001
+    """The human-readable ``spmorph info`` report of the summary ``s`` of the mesh read from ``path``."""
     q = s.quality
     lines = [
         f"{path}",
@@ -47,6 +49,7 @@ def format_summary(path: str, s) -> str:  # noqa: ANN001
 
 
 def run(args) -> int:  # noqa: ANN001
+    """Run ``spmorph info`` with the parsed ``args``; return the exit status (0 on success)."""
     summary = summarize(read_mesh(args.mesh, args))
     if args.json:
         print(json.dumps({"path": args.mesh, **summary.to_dict()}, indent=2))

@@ -9,12 +9,14 @@ HELP = "list every Laplace-Beltrami discretization with its options and referenc
 
 
 def register(sub) -> None:  # noqa: ANN001
+    """Add the ``spmorph operators`` parser (its options and help) to the subparsers ``sub``."""
     p = sub.add_parser("operators", help=HELP, description=HELP, formatter_class=help_formatter,
                        epilog="example:\n  spmorph operators\n")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:  # noqa: ANN001, ARG001
+    """Run ``spmorph operators`` with the parsed ``args``; return the exit status (0 on success)."""
     clouds = point_cloud_methods()
     for info in operators():
         notes = []

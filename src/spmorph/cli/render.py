@@ -60,15 +60,25 @@ def _size(text: str) -> tuple[int, int]:
 
 
 def register(sub) -> None:  # noqa: ANN001
+    """Add the ``spmorph render`` parser (its options and help) to the subparsers ``sub``."""
     p = sub.add_parser("render", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter)
     p.add_argument("mesh", help="mesh file")
     p.add_argument("--field", default="none", help="what to draw (see below; default: none, the mesh alone)")
     add_operator_options(p)
     add_time_limit(p)
-    p.add_argument("--camera", default="auto", choices=CAMERAS,
-                   help="view (default auto: an open mesh such as a face from the front, upright; a closed one "
-                        "from a three-quarter view)")
-    p.add_argument("--display", default="linear", choices=DISPLAYS, help="how values map to colours; quarter-root draws |u|^(1/4)")
+    p.add_argument(
+        "--camera",
+        default="auto",
+        choices=CAMERAS,
+        help="view (default auto: an open mesh such as a face from the front, upright; a closed one "
+        "from a three-quarter view)",
+    )
+    p.add_argument(
+        "--display",
+        default="linear",
+        choices=DISPLAYS,
+        help="how values map to colours; quarter-root draws |u|^(1/4)",
+    )
     p.add_argument("--nodal", action="store_true", help="draw the zero level set as a curve")
     p.add_argument("--wireframe", action="store_true", help="draw the edges")
     p.add_argument("--flat", action="store_true", help="flat shading")
@@ -80,6 +90,7 @@ def register(sub) -> None:  # noqa: ANN001
 
 
 def run(args) -> int:  # noqa: ANN001
+    """Run ``spmorph render`` with the parsed ``args``; return the exit status (0 on success)."""
     kind, indices = parse_field(args.field)
     size = _size(args.size) if args.size is not None else None
     check_file_output(args.out, inputs=[Path(args.mesh)], force=args.force)
@@ -114,17 +125,28 @@ def run(args) -> int:  # noqa: ANN001
         else:
             cols = min(len(indices), 7)
             rows = [indices[r : r + cols] for r in range(0, len(indices), cols)]
-            grid(mesh, [[values[:, i] for i in row] for row in rows],
-                 cell_titles=[[mode_label(i, float(spec.eigenvalues[i]), digits=3) for i in row] for row in rows],
-                 title=f"Eigenfunctions {indices[0]}–{indices[-1]} of {name} ({describe_spectrum(spec)})",
-                 caption="Each panel is one eigenfunction φᵢ with its eigenvalue λᵢ, scaled to its own largest "
-                         + ("|φ| and drawn as |φ|^(1/4), which flattens it away from zero (bright: far from zero)"
-                            if args.display == "quarter-root" else
-                            "|φ| (red positive, blue negative; the sign of an eigenfunction is arbitrary)")
-                         + (", with its nodal curve (φ = 0) in black." if args.nodal else "."),
-                 normalize=True, colorbar_label=f"{'|φ / max|φ||^(1/4)' if args.display == 'quarter-root' else 'φ / max|φ|'}"
-                                                " in each panel",
-                 cell_size=size or (320, 320), path=make_parents(args.out), **style)
+            grid(
+                mesh,
+                [[values[:, i] for i in row] for row in rows],
+                cell_titles=[
+                    [mode_label(i, float(spec.eigenvalues[i]), digits=3) for i in row] for row in rows
+                ],
+                title=f"Eigenfunctions {indices[0]}–{indices[-1]} of {name} ({describe_spectrum(spec)})",
+                caption="Each panel is one eigenfunction φᵢ with its eigenvalue λᵢ, scaled to its own "
+                        "largest "
+                + (
+                    "|φ| and drawn as |φ|^(1/4), which flattens it away from zero (bright: far from zero)"
+                    if args.display == "quarter-root"
+                    else "|φ| (red positive, blue negative; the sign of an eigenfunction is arbitrary)"
+                )
+                + (", with its nodal curve (φ = 0) in black." if args.nodal else "."),
+                normalize=True,
+                colorbar_label=f"{'|φ / max|φ||^(1/4)' if args.display == 'quarter-root' else 'φ / max|φ|'}"
+                " in each panel",
+                cell_size=size or (320, 320),
+                path=make_parents(args.out),
+                **style,
+            )
     else:
         progress("rendering")
         if kind == "colors" and mesh.colors is None:

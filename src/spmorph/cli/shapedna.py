@@ -24,8 +24,10 @@ from ._common import (
     zero_modes,
 )
 
-HELP = ("pairwise Shape-DNA distances (Reuter et al. 2006; cotan with their linear FEM mass by default) between "
-        "meshes or point clouds, as a CSV table")
+HELP = (
+    "pairwise Shape-DNA distances (Reuter et al. 2006; cotan with their linear FEM mass by default) between "
+    "meshes or point clouds, as a CSV table"
+)
 EXAMPLE = """examples:
   spmorph shapedna a.ply b.ply c.obj -k 30 --out distances.csv
   spmorph shapedna a.xyz b.xyz -k 20 --operator burago --out cloud-distances.csv
@@ -34,7 +36,10 @@ writes the table and, beside it, TABLE.json (operator, options, k, inputs, versi
 
 
 def register(sub) -> None:  # noqa: ANN001
-    p = sub.add_parser("shapedna", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter)
+    """Add the ``spmorph shapedna`` parser (its options and help) to the subparsers ``sub``."""
+    p = sub.add_parser(
+        "shapedna", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter
+    )
     p.add_argument("meshes", nargs="+", help="two or more mesh files (or point clouds: .xyz, .npy, --points)")
     p.add_argument("-k", type=positive_int, default=30, help="non-zero eigenvalues per mesh (default 30)")
     add_operator_options(p, points=True, mass=SHAPE_DNA_MASS)  # Reuter's Shape-DNA (and lapy's): linear FEM
@@ -46,6 +51,7 @@ def register(sub) -> None:  # noqa: ANN001
 
 
 def run(args) -> int:  # noqa: ANN001
+    """Run ``spmorph shapedna`` with the parsed ``args``; return the exit status (0 on success)."""
     if len(args.meshes) < 2:
         from ..errors import OptionError
 
@@ -67,9 +73,19 @@ def run(args) -> int:  # noqa: ANN001
         used = describe_spectrum(spec)
     D = distance_matrix(dnas, metric=args.metric)
     names = [Path(m).name for m in args.meshes]
-    write_table(args.out, ["mesh", *names], ([name, *map(float, row)] for name, row in zip(names, D, strict=True)),
-                args, overwrite=args.force, operator=args.operator, options=options, k=args.k, metric=args.metric,
-                normalization="area", inputs=[str(m) for m in args.meshes])
+    write_table(
+        args.out,
+        ["mesh", *names],
+        ([name, *map(float, row)] for name, row in zip(names, D, strict=True)),
+        args,
+        overwrite=args.force,
+        operator=args.operator,
+        options=options,
+        k=args.k,
+        metric=args.metric,
+        normalization="area",
+        inputs=[str(m) for m in args.meshes],
+    )
     print(f"wrote {args.out}: {len(names)} x {len(names)} {args.metric} Shape-DNA distances "
           f"(k = {args.k}, {used})")
     return 0

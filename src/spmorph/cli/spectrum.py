@@ -36,7 +36,10 @@ writes DIR/eigenvalues.csv, DIR/spectrum.npz and DIR/provenance.json (operator, 
 
 
 def register(sub) -> None:  # noqa: ANN001
-    p = sub.add_parser("spectrum", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter)
+    """Add the ``spmorph spectrum`` parser (its options and help) to the subparsers ``sub``."""
+    p = sub.add_parser(
+        "spectrum", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter
+    )
     p.add_argument("mesh", help="mesh file, or a point cloud (.xyz, .npy, or any with --points)")
     p.add_argument("-k", type=positive_int, default=50, help="number of eigenpairs (default 50)")
     add_operator_options(p, points=True)
@@ -49,6 +52,7 @@ def register(sub) -> None:  # noqa: ANN001
 
 
 def run(args) -> int:  # noqa: ANN001
+    """Run ``spmorph spectrum`` with the parsed ``args``; return the exit status (0 on success)."""
     out: Path = args.out
     check_folder_output(out, inputs=[Path(args.mesh)], force=args.force)
     options = operator_kwargs(args)
@@ -63,8 +67,14 @@ def run(args) -> int:  # noqa: ANN001
     spec = eigs(op, k=args.k, time_limit=args.time_limit)
     normalized = spec.normalized(args.normalize)
     with atomic_folder(make_parents(out), overwrite=args.force) as staging:
-        write_csv(staging / "eigenvalues.csv", ["index", "eigenvalue", f"normalized_{args.normalize}"],
-                  ((i, float(a), float(b)) for i, (a, b) in enumerate(zip(spec.eigenvalues, normalized, strict=True))))
+        write_csv(
+            staging / "eigenvalues.csv",
+            ["index", "eigenvalue", f"normalized_{args.normalize}"],
+            (
+                (i, float(a), float(b))
+                for i, (a, b) in enumerate(zip(spec.eigenvalues, normalized, strict=True))
+            ),
+        )
         spec.save(staging / "spectrum.npz")
         write_json(staging / "provenance.json", provenance(
             args, operator=spec.operator, options=dict(spec.parameters), k=args.k, normalize=args.normalize,

@@ -31,6 +31,7 @@ EXAMPLE = """example:
 
 
 def register(sub) -> None:  # noqa: ANN001
+    """Add the ``spmorph view`` parser (its options and help) to the subparsers ``sub``."""
     p = sub.add_parser("view", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter)
     p.add_argument("mesh", help="mesh file")
     p.add_argument("-k", type=positive_int, default=20, help="eigenfunctions 1..k (default 20)")
@@ -42,6 +43,7 @@ def register(sub) -> None:  # noqa: ANN001
 
 
 def run(args) -> int:  # noqa: ANN001
+    """Run ``spmorph view`` with the parsed ``args``; return the exit status (0 on success)."""
     check_file_output(args.out, inputs=[Path(args.mesh)], force=args.force)
     options = operator_kwargs(args)
     check_operator_extras(args.operator, options)
@@ -58,9 +60,14 @@ def run(args) -> int:  # noqa: ANN001
     for i in range(1, args.k + 1):
         fields[f"eigenfunction {i} (λ = {spec.eigenvalues[i]:.4g})"] = spec.vertex_values()[:, i]
     progress(f"writing {args.out}")
-    write_viewer(make_parents(args.out), mesh, fields, title=f"{Path(args.mesh).name}: {describe_spectrum(spec)}",
-                 caption=f"Eigenfunctions 1 to {args.k} of {describe_spectrum(spec)} (pick one in the list; blue "
-                         "negative, red positive, the colour bar gives its range), and the mesh's own colours if it "
-                         "has them.")
+    write_viewer(
+        make_parents(args.out),
+        mesh,
+        fields,
+        title=f"{Path(args.mesh).name}: {describe_spectrum(spec)}",
+        caption=f"Eigenfunctions 1 to {args.k} of {describe_spectrum(spec)} (pick one in the list; blue "
+        "negative, red positive, the colour bar gives its range), and the mesh's own colours if it "
+        "has them.",
+    )
     print(f"wrote {args.out}: {len(fields)} fields, eigenfunctions 1..{args.k} of {describe_spectrum(spec)}")
     return 0

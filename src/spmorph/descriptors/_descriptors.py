@@ -104,8 +104,15 @@ def compute_shape_dna(
     op = laplacian(mesh, operator, **options)  # type: ignore[arg-type]
     zeros = mesh.n_components if op.dirichlet is None else 0
     if zeros > 1:
-        log.info("Shape-DNA: the mesh has %d connected components, so its first %d eigenvalues are zero; "
-                 "asking for k + %d = %d eigenpairs to get %d non-zero ones", zeros, zeros, zeros, k + zeros, k)
+        log.info(
+            "Shape-DNA: the mesh has %d connected components, so its first %d eigenvalues are zero; "
+            "asking for k + %d = %d eigenpairs to get %d non-zero ones",
+            zeros,
+            zeros,
+            zeros,
+            k + zeros,
+            k,
+        )
     spectrum = eigs(op, k=min(k + zeros, op.n - 1), **dict(eigs_options or {}))  # type: ignore[arg-type]
     return shape_dna(spectrum, k, normalization=normalization)
 
@@ -150,7 +157,9 @@ def _nonzero(spectrum: Spectrum) -> tuple[FloatArray, FloatArray]:
     return spectrum.eigenvalues[keep], spectrum.vertex_values()[:, keep]
 
 
-def heat_kernel_signature(spectrum: Spectrum, times: FloatArray | None = None, *, n_times: int = 100) -> FloatArray:
+def heat_kernel_signature(
+    spectrum: Spectrum, times: FloatArray | None = None, *, n_times: int = 100
+) -> FloatArray:
     """Heat kernel signature ``HKS(x, t) = Σ_i exp(−λ_i t) φ_i(x)²`` at the mesh vertices, ``(n, T)``.
 
     The constant mode is included (it adds ``1/area`` at every point).
@@ -171,9 +180,15 @@ def heat_kernel_signature(spectrum: Spectrum, times: FloatArray | None = None, *
 
 
 def wave_kernel_signature(
-    spectrum: Spectrum, energies: FloatArray | None = None, *, n_energies: int = 100, sigma: float | None = None
+    spectrum: Spectrum,
+    energies: FloatArray | None = None,
+    *,
+    n_energies: int = 100,
+    sigma: float | None = None,
 ) -> FloatArray:
-    """Wave kernel signature at the mesh vertices, ``(n, E)``: ``WKS(x, e) = Σ_i φ_i(x)² w_e(λ_i) / Σ_i w_e(λ_i)``.
+    """Wave kernel signature at the mesh vertices, ``(n, E)``.
+
+    ``WKS(x, e) = Σ_i φ_i(x)² w_e(λ_i) / Σ_i w_e(λ_i)``.
 
     The weight of eigenvalue ``λ`` at log-energy ``e`` is
     ``w_e(λ) = exp(−(e − log λ)² / (2σ²))``: a Gaussian of standard

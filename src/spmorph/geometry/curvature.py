@@ -159,8 +159,17 @@ def vertex_normals(mesh: TriMesh, weighting: NormalWeighting = "area") -> FloatA
     if weighting == "angle":
         w = np.asarray(mesh.corner_angles)[:, :, None] * np.asarray(mesh.face_normals)[:, None, :]
         return _unit(_scatter_vectors(F, w, n))
-    area_normals = _unit(_scatter_vectors(F, np.repeat(np.asarray(mesh.face_normals)[:, None, :]
-                                                       * np.asarray(mesh.face_areas)[:, None, None], 3, axis=1), n))
+    area_normals = _unit(
+        _scatter_vectors(
+            F,
+            np.repeat(
+                np.asarray(mesh.face_normals)[:, None, :] * np.asarray(mesh.face_areas)[:, None, None],
+                3,
+                axis=1,
+            ),
+            n,
+        )
+    )
     if weighting == "area":
         return area_normals
     Hn = mean_curvature_vectors(mesh)
@@ -186,7 +195,9 @@ def _extrapolate(values: FloatArray, known: np.ndarray, mesh: TriMesh) -> FloatA
     known = known.copy()
     E = np.asarray(mesh.edges)
     n = mesh.n_vertices
-    adj = sp.csr_array((np.ones(2 * E.shape[0]), (np.r_[E[:, 0], E[:, 1]], np.r_[E[:, 1], E[:, 0]])), shape=(n, n))
+    adj = sp.csr_array(
+        (np.ones(2 * E.shape[0]), (np.r_[E[:, 0], E[:, 1]], np.r_[E[:, 1], E[:, 0]])), shape=(n, n)
+    )
     while not known.all():
         k = known.astype(np.float64)
         count = adj @ k
@@ -309,7 +320,9 @@ def gaussian_curvature(mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapol
     return curvatures(mesh, boundary=boundary).gaussian
 
 
-def principal_curvatures(mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapolate") -> tuple[FloatArray, FloatArray]:
+def principal_curvatures(
+    mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapolate"
+) -> tuple[FloatArray, FloatArray]:
     """``(κ₁, κ₂) = H ± √max(H² − K, 0)``, each ``(n,)`` (see :func:`curvatures`).
 
     Examples

@@ -102,10 +102,12 @@ class IntrinsicTriangulation:
 
     @property
     def n_faces(self) -> int:
+        """Number of faces."""
         return int(self.faces.shape[0])
 
     @property
     def n_edges(self) -> int:
+        """Number of edges."""
         return int(self.edge_lengths.shape[0])
 
     @cached_property

@@ -31,7 +31,7 @@ COORDINATE_LIMIT = 1e75
 
 
 def _check_coordinate_range(name: str, a: FloatArray) -> None:
-    """Refuse positions beyond :data:`COORDINATE_LIMIT`, or spanning less than its inverse (but not nothing)."""
+    """Refuse points beyond :data:`COORDINATE_LIMIT`, or spanning less than its inverse (but not nothing)."""
     if a.size == 0:
         return
     big = np.abs(a).max(axis=1)
@@ -45,7 +45,8 @@ def _check_coordinate_range(name: str, a: FloatArray) -> None:
     extent = float((a.max(axis=0) - a.min(axis=0)).max())
     if 0.0 < extent < 1.0 / COORDINATE_LIMIT:
         raise NonFiniteVertexError(
-            f"{name} span only {extent:.3g} (less than {1.0 / COORDINATE_LIMIT:.0e}), so the fourth powers of their "
+            f"{name} span only {extent:.3g} (less than {1.0 / COORDINATE_LIMIT:.0e}), so the fourth powers "
+            "of their "
             "distances (squared areas) underflow float64; rescale them"
         )
 
@@ -78,7 +79,8 @@ def _as_faces(values: object, n_vertices: int) -> Faces:
     return readonly(a)
 
 
-#: how far float colours may stray outside [0, 1] and be clipped (averages of colours in [0, 1] do, by rounding)
+# : how far float colours may stray outside [0, 1] and be clipped (averages of colours in [0, 1] do, by
+# rounding)
 _COLOR_TOLERANCE = 1e-9
 
 
@@ -95,7 +97,8 @@ def _as_colors(values: object, n: int) -> FloatArray:
     bad = np.flatnonzero(~(np.isfinite(a) & (a >= -tol) & (a <= 1.0 + tol)).all(axis=1))
     if bad.size:
         raise ArrayShapeError(
-            f"float colors must be finite and lie in [0, 1] (within {tol:g}); {describe_indices(bad)} vertices "
+            f"float colors must be finite and lie in [0, 1] (within {tol:g}); {describe_indices(bad)} "
+            "vertices "
             "do not",
             vertices=bad,
         )
@@ -254,7 +257,9 @@ class TriMesh:
         lapy = require("lapy", "interop", purpose="TriMesh.to_lapy")
         return lapy.TriaMesh(np.array(self.vertices), np.array(self.faces))
 
-    def transformed(self, matrix: np.ndarray | None = None, *, translate: object = 0.0, scale: float = 1.0) -> TriMesh:
+    def transformed(
+        self, matrix: np.ndarray | None = None, *, translate: object = 0.0, scale: float = 1.0
+    ) -> TriMesh:
         """A new mesh with vertices ``scale * vertices @ matrix.T + translate``."""
         V = np.asarray(self.vertices)
         if matrix is not None:
@@ -264,14 +269,17 @@ class TriMesh:
     # -- counts ---------------------------------------------------------------
     @property
     def n_vertices(self) -> int:
+        """Number of vertices."""
         return int(self.vertices.shape[0])
 
     @property
     def n_faces(self) -> int:
+        """Number of faces."""
         return int(self.faces.shape[0])
 
     @property
     def n_edges(self) -> int:
+        """Number of edges."""
         return int(self.edges.shape[0])
 
     # -- measures -------------------------------------------------------------
@@ -419,7 +427,9 @@ class TriMesh:
             min_angle=float(ang.min()),
             max_angle=float(ang.max()),
             min_aspect_ratio=float(aspect.min()),
-            mean_aspect_ratio=float(np.mean(aspect[np.isfinite(aspect)])) if np.isfinite(aspect).any() else float("inf"),
+            mean_aspect_ratio=float(np.mean(aspect[np.isfinite(aspect)]))
+            if np.isfinite(aspect).any()
+            else float("inf"),
             max_aspect_ratio=float(aspect.max()),
             min_edge_length=float(edge_len.min()),
             mean_edge_length=float(edge_len.mean()),
@@ -483,6 +493,7 @@ class PointCloud:
 
     @property
     def n_points(self) -> int:
+        """Number of points."""
         return int(self.points.shape[0])
 
     @cached_property

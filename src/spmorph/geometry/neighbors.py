@@ -45,7 +45,11 @@ def estimate_pair_count(tree: object, points: FloatArray, radius: float) -> floa
 
 
 def radius_pairs(
-    points: FloatArray, radius: float, *, what: str = "the neighbour pairs", hint: str = "pass a smaller radius",
+    points: FloatArray,
+    radius: float,
+    *,
+    what: str = "the neighbour pairs",
+    hint: str = "pass a smaller radius",
 ) -> tuple[IntArray, IntArray, FloatArray]:
     """Every pair ``i < j`` with ``|x_i − x_j| < radius``, and its distance.
 
@@ -94,7 +98,9 @@ def radius_pairs(
     r = check_number("radius", radius, minimum=0, strict=True)
     tree = cKDTree(X)
     estimate = estimate_pair_count(tree, X, r)
-    check_allocation(f"{what} (radius {r:.3g}, about {estimate:.2g} pairs)", estimate * BYTES_PER_PAIR, hint=hint)
+    check_allocation(
+        f"{what} (radius {r:.3g}, about {estimate:.2g} pairs)", estimate * BYTES_PER_PAIR, hint=hint
+    )
     pairs = tree.query_pairs(np.nextafter(r, 0.0), output_type="ndarray").astype(np.int64, copy=False)
     i, j = pairs[:, 0].copy(), pairs[:, 1].copy()
     # one coordinate at a time: 1-D gathers, no (p, d) temporaries (7x faster than norm(X[i] - X[j]))

@@ -32,6 +32,7 @@ class MeshSummary:
 
     @property
     def valid(self) -> bool:
+        """True when no check found anything."""
         return not self.findings
 
     def to_dict(self) -> dict[str, object]:

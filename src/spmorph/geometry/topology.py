@@ -151,8 +151,10 @@ def edge_topology(faces: Faces, n_vertices: int) -> EdgeTopology:
 
 
 def laplacian_pattern(edges: IntArray, n: int) -> LaplacianPattern:
-    """CSR pattern for unique sorted edges ``(i, j)``, ``i <= j`` (see :class:`LaplacianPattern`; loops ``i = j``
-    share the diagonal slot)."""
+    """The CSR pattern of unique sorted edges ``(i, j)``, ``i <= j`` (see :class:`LaplacianPattern`).
+
+    Loops ``i = j`` share the diagonal slot.
+    """
     loop_mask = edges[:, 0] == edges[:, 1]
     loops = np.flatnonzero(loop_mask)
     proper = np.flatnonzero(~loop_mask)

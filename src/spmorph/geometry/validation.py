@@ -146,7 +146,9 @@ def vertex_fan_counts(mesh: TriMesh) -> IntArray:
     nb[a1, 1], nb[b1, 0] = p2, q2
     slot_p2 = np.where(same, 1, 0)
     nb[p2, slot_p2], nb[q2, 1 - slot_p2] = a1, b1
-    G = sp.csr_array((np.ones(6 * m), nb.ravel(), np.arange(0, 6 * m + 1, 2, dtype=np.int64)), shape=(3 * m, 3 * m))
+    G = sp.csr_array(
+        (np.ones(6 * m), nb.ravel(), np.arange(0, 6 * m + 1, 2, dtype=np.int64)), shape=(3 * m, 3 * m)
+    )
     k, labels = connected_components(G, directed=False)
     component_vertex = np.empty(k, dtype=np.int64)
     component_vertex[labels] = V
@@ -203,6 +205,7 @@ class Finding:
     vertices: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     def exception(self) -> MeshError:
+        """The finding as the :class:`~spmorph.errors.MeshError` subclass that :func:`validate` raises."""
         return self.error(self.message, faces=self.faces, vertices=self.vertices)
 
 
@@ -308,10 +311,12 @@ class CleanReport:
 
     @property
     def changed(self) -> bool:
+        """True when cleaning changed anything."""
         return bool(self.merged_vertices or self.dropped_vertices or self.dropped_degenerate
                     or self.dropped_duplicates)
 
     def summary(self) -> str:
+        """One line saying what cleaning changed (the counts of each repair)."""
         return (f"merged {self.merged_vertices} vertices, dropped {self.dropped_vertices} "
                 f"unreferenced vertices, {self.dropped_degenerate} degenerate and "
                 f"{self.dropped_duplicates} duplicate faces")

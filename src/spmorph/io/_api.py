@@ -16,7 +16,17 @@ from ._common import DEFAULT_MAX_BYTES, MeshData, max_bytes
 from ._obj import ObjData
 from ._points import POINT_SET_FORMATS, read_npy, read_xyz
 
-__all__ = ["FORMATS", "POINT_FORMATS", "MeshFormat", "format_of", "read", "read_point_cloud", "write", "DEFAULT_MAX_BYTES", "max_bytes"]
+__all__ = [
+    "FORMATS",
+    "POINT_FORMATS",
+    "MeshFormat",
+    "format_of",
+    "read",
+    "read_point_cloud",
+    "write",
+    "DEFAULT_MAX_BYTES",
+    "max_bytes",
+]
 
 logger = logging.getLogger("spmorph.io")
 
@@ -91,7 +101,7 @@ def read(
     texture: str | os.PathLike[str] | None = None,
     allow_external_textures: bool = False,
 ) -> TriMesh:
-    """Read a triangle mesh from a PLY, OBJ, OFF, STL, legacy VTK, VTP or VTU file.
+    r"""Read a triangle mesh from a PLY, OBJ, OFF, STL, legacy VTK, VTP or VTU file.
 
     Parameters
     ----------
@@ -193,7 +203,9 @@ def read(
 def read_point_cloud(path: str | os.PathLike[str], *,
                      format: Literal["ply", "obj", "off", "vtk", "vtp", "vtu", "xyz", "npy"] | None = None
                      ) -> PointCloud:
-    """Read the vertices of a PLY, OBJ, OFF, VTK, VTP or VTU file, or a point set, as a point cloud (faces are ignored).
+    r"""Read the vertices of a mesh file, or a point set, as a point cloud (faces are ignored).
+
+    Mesh files: PLY, OBJ, OFF, VTK, VTP or VTU.
 
     Parameters
     ----------
@@ -317,7 +329,9 @@ def write(
     UV = None if mesh.uvs is None else np.asarray(mesh.uvs)
     if colors is None:
         if fmt == "off" and C is not None:
-            logger.info("%s: written as plain OFF without its vertex colours; pass colors=True for COFF", path)
+            logger.info(
+                "%s: written as plain OFF without its vertex colours; pass colors=True for COFF", path
+            )
         keep = fmt != "off"
     else:
         keep = bool(colors)

@@ -40,8 +40,10 @@ __all__ = [
 
 logger = logging.getLogger("spmorph.io")
 
-def check_memory(path: Path, element: str, count: int, bytes_each: int, *, file_size: int | None = None) -> None:
-    """Refuse (with :class:`FormatError`) a declared ``count`` of ``element`` that would exceed :func:`max_bytes`.
+def check_memory(
+    path: Path, element: str, count: int, bytes_each: int, *, file_size: int | None = None
+) -> None:
+    """Refuse a declared ``count`` of ``element`` that would exceed :func:`max_bytes` (a FormatError).
 
     ``bytes_each`` is what one element takes in memory once read (e.g. 24 for
     a vertex of three float64).  Called with the counts of a file's header,
@@ -105,8 +107,11 @@ def open_input(path: Path, *, what: str = "mesh file") -> BinaryIO:
             raise FormatError(path, f"is {kind}, not a regular file; spmorph reads regular files only")
         limit = max_bytes()
         if info.st_size > limit:
-            raise FormatError(path, f"the file is {format_bytes(info.st_size)}, more than the memory limit of "
-                              f"{format_bytes(limit)} (set SPMORPH_MAX_BYTES to raise it)")
+            raise FormatError(
+                path,
+                f"the file is {format_bytes(info.st_size)}, more than the memory limit of "
+                f"{format_bytes(limit)} (set SPMORPH_MAX_BYTES to raise it)",
+            )
         fcntl.fcntl(fd, fcntl.F_SETFL, fcntl.fcntl(fd, fcntl.F_GETFL) & ~os.O_NONBLOCK)
         return os.fdopen(fd, "rb")
     except BaseException:
@@ -212,7 +217,7 @@ class MeshData:
 
 
 def refuse_digit_separators(path: Path, rows: Sequence[bytes], lines: Sequence[int], what: str) -> None:
-    """Refuse a ``_`` in numeric statements: Python's ``float`` and ``int`` accept ``1_0``, no mesh format does."""
+    """Refuse a ``_`` in numbers: Python's ``float`` and ``int`` accept ``1_0``, no mesh format does."""
     if not rows or not any(b"_" in r for r in rows):
         return
     i = next(k for k, r in enumerate(rows) if b"_" in r)
@@ -228,7 +233,9 @@ def check_text(path: Path, data: bytes, what: str) -> None:
         raise FormatError(path, f"not a text {what} file (binary data: a NUL byte at offset {nul})")
 
 
-def _first_bad(tokens: Sequence[Sequence[bytes]], lines: Sequence[int], convert: Callable) -> tuple[int, bytes]:
+def _first_bad(
+    tokens: Sequence[Sequence[bytes]], lines: Sequence[int], convert: Callable
+) -> tuple[int, bytes]:
     for toks, line in zip(tokens, lines, strict=True):
         for t in toks:
             try:
@@ -250,11 +257,15 @@ def parse_floats(
         flat = np.fromiter(map(float, chain.from_iterable(rows)), dtype=np.float64, count=count)
     except (ValueError, OverflowError):
         line, tok = _first_bad(rows, lines, float)
-        raise FormatError(path, f"{what}: {tok.decode('ascii', 'replace')!r} is not a number", line=line) from None
+        raise FormatError(
+            path, f"{what}: {tok.decode('ascii', 'replace')!r} is not a number", line=line
+        ) from None
     return flat.reshape(len(rows), width)
 
 
-def parse_ints(path: Path, rows: Sequence[Sequence[bytes]], lines: Sequence[int], count: int, what: str) -> np.ndarray:
+def parse_ints(
+    path: Path, rows: Sequence[Sequence[bytes]], lines: Sequence[int], count: int, what: str
+) -> np.ndarray:
     """Parse the concatenated tokens of ``rows`` (``count`` in all) into a flat int64 array."""
     try:
         return np.fromiter(map(int, chain.from_iterable(rows)), dtype=np.int64, count=count)

@@ -25,7 +25,9 @@ def _library(obj: object) -> str:
     return type(obj).__module__.split(".", 1)[0]
 
 
-def _named_point_array(arrays: object, keys: tuple[str, ...], widths: tuple[int, ...], n: int) -> np.ndarray | None:
+def _named_point_array(
+    arrays: object, keys: tuple[str, ...], widths: tuple[int, ...], n: int
+) -> np.ndarray | None:
     """The first array of a name in ``keys`` (any case) with ``n`` rows of one of ``widths`` columns."""
     try:
         names = list(arrays.keys())  # type: ignore[attr-defined]
@@ -126,10 +128,15 @@ def as_mesh(obj: object) -> TriMesh:
         return TriMesh(np.asarray(obj.vertices), np.asarray(obj.triangles), colors=colors)
     if isinstance(obj, str | Path):
         raise OptionError(f"as_mesh takes a mesh object, not a path; use spmorph.read({str(obj)!r})")
-    raise OptionError(f"as_mesh cannot convert a {lib}.{name}: it takes a TriMesh, (vertices, faces), "
-                      "trimesh.Trimesh, pyvista.PolyData, meshio.Mesh, lapy.TriaMesh or an Open3D TriangleMesh"
-                      + ("; a point cloud? use spmorph.as_point_cloud" if "cloud" in name.lower()
-                         or isinstance(obj, np.ndarray) else ""))
+    raise OptionError(
+        f"as_mesh cannot convert a {lib}.{name}: it takes a TriMesh, (vertices, faces), "
+        "trimesh.Trimesh, pyvista.PolyData, meshio.Mesh, lapy.TriaMesh or an Open3D TriangleMesh"
+        + (
+            "; a point cloud? use spmorph.as_point_cloud"
+            if "cloud" in name.lower() or isinstance(obj, np.ndarray)
+            else ""
+        )
+    )
 
 
 def _from_meshio(obj: object) -> TriMesh:
@@ -143,7 +150,9 @@ def _from_meshio(obj: object) -> TriMesh:
             sizes = np.full(data.shape[0], data.shape[1], dtype=np.int64)
             blocks.append(fan_triangulate(data.astype(np.int64).ravel(), sizes)[0])
         elif block.type not in ("vertex", "line"):
-            raise MeshError(f"meshio cells of type {block.type!r}: as_mesh takes triangles, quads and polygons")
+            raise MeshError(
+                f"meshio cells of type {block.type!r}: as_mesh takes triangles, quads and polygons"
+            )
     faces = np.concatenate(blocks) if blocks else np.zeros((0, 3), dtype=np.int64)
     n = points.shape[0]
     colors = _colors(_named_point_array(obj.point_data, COLOR_KEYS, (3, 4), n))  # type: ignore[attr-defined]
@@ -188,7 +197,9 @@ def as_point_cloud(obj: object) -> PointCloud:
     if lib == "meshio" and name == "Mesh":
         return PointCloud(np.asarray(obj.points, dtype=np.float64))
     if isinstance(obj, str | Path):
-        raise OptionError(f"as_point_cloud takes points, not a path; use spmorph.io.read_point_cloud({str(obj)!r})")
+        raise OptionError(
+            f"as_point_cloud takes points, not a path; use spmorph.io.read_point_cloud({str(obj)!r})"
+        )
     if isinstance(obj, np.ndarray) or isinstance(obj, list | tuple):
         return PointCloud(obj)
     raise OptionError(f"as_point_cloud cannot convert a {lib}.{name}: it takes a PointCloud, TriMesh, (n, 3) "

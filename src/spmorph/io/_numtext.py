@@ -106,7 +106,9 @@ def _kinds(start: int, stop: int, per_line: int) -> np.ndarray:
 
 def _by_repr(items: list, kind: np.ndarray) -> bytes:
     """Python's own text of ``items`` with their separators (values outside the vectorized paths)."""
-    return b"".join(_SEPARATORS[k] + repr(item).encode("ascii") for k, item in zip(kind.tolist(), items, strict=True))
+    return b"".join(
+        _SEPARATORS[k] + repr(item).encode("ascii") for k, item in zip(kind.tolist(), items, strict=True)
+    )
 
 
 def _joined(rows: np.ndarray) -> bytes:
@@ -157,8 +159,11 @@ def _powers_of_ten() -> np.ndarray:
 
 @cache
 def _int_masks(words: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
-    """For rows of ``words`` 8-byte words, word by word: the mask that keeps the last ``d`` bytes,
-    ``[d]``, and the separator and sign before them, ``[(kind * 2 + negative) * (8 * words + 1) + d]``."""
+    """Lookup tables for rows of ``words`` 8-byte words, word by word.
+
+    The mask that keeps the last ``d`` bytes, ``[d]``, and the separator and
+    sign before them, ``[(kind * 2 + negative) * (8 * words + 1) + d]``.
+    """
     width = 8 * words
     keep = np.zeros((width + 1, width), dtype=np.uint8)
     before = np.zeros((3, 2, width + 1, width), dtype=np.uint8)
@@ -171,7 +176,10 @@ def _int_masks(words: int) -> tuple[list[np.ndarray], list[np.ndarray]]:
                     before[kind, negative, d, width - d - len(text):width - d] = np.frombuffer(text, np.uint8)
     keep_words = keep.view(np.uint64)
     before_words = before.reshape(-1, width).view(np.uint64)
-    return ([keep_words[:, j].copy() for j in range(words)], [before_words[:, j].copy() for j in range(words)])
+    return (
+        [keep_words[:, j].copy() for j in range(words)],
+        [before_words[:, j].copy() for j in range(words)],
+    )
 
 
 # -- floats ------------------------------------------------------------------------------------------
@@ -234,7 +242,7 @@ def _float_chunk(x: np.ndarray, kind: np.ndarray) -> bytes:
 
 
 def _scaled(a: np.ndarray, E: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """``a * 10**(16 - E)`` as ``hi + lo`` (``|lo| <= ulp(hi) / 2``), to about 1e-31 relative; and ``10**(16 - E)``."""
+    """``a·10**(16 − E)`` as ``hi + lo`` (``|lo| <= ulp(hi)/2``, 1e-31 relative) and ``10**(16 − E)``."""
     k = 16 - E - _K_MIN
     ph, pl, ph_hi, ph_lo = (t[k] for t in _tens())
     c = _SPLIT * a
@@ -259,8 +267,10 @@ def _tens() -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
 
 
 def _float_rows(negative: np.ndarray, D: np.ndarray, E: np.ndarray, kind: np.ndarray) -> np.ndarray:
-    """The rows (see the layout above; four 8-byte words each) of 17-digit integers ``D`` (0 for zero)
-    and exponents ``E``."""
+    """The rows of 17-digit integers ``D`` (0 for zero) and exponents ``E``.
+
+    Four 8-byte words each, in the layout described above.
+    """
     lead = D // 10**16
     rest = D - lead * 10**16
     high = rest // 10**8
@@ -308,8 +318,11 @@ def _strip_trailing_zeros(chars: np.ndarray) -> np.ndarray:
 
 @cache
 def _group_word_tables() -> tuple[np.ndarray, np.ndarray]:
-    """4-digit groups in the first and in the last 4 bytes of a native 8-byte word,
-    ``[mode * 10**4 + group]``: mode 0 all digits, 1 without trailing zeros, 2 none."""
+    """4-digit groups in the first and in the last 4 bytes of a native 8-byte word.
+
+    Indexed ``[mode * 10**4 + group]``: mode 0 all digits, 1 without trailing
+    zeros, 2 none.
+    """
     digits = _digit_matrix(4)
     modes = np.zeros((3, 10**4, 4), dtype=np.uint8)
     modes[0] = digits
@@ -319,8 +332,10 @@ def _group_word_tables() -> tuple[np.ndarray, np.ndarray]:
 
 @cache
 def _word_tables() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """4-digit groups with their leading zeros in the first and last 4 bytes of a native 8-byte word,
-    and the number of digits of 0 .. 9999 (1 for 0)."""
+    """4-digit groups with leading zeros in the first and last 4 bytes of an 8-byte word; digit counts.
+
+    The counts are the number of digits of 0 .. 9999 (1 for 0).
+    """
     digits = _digit_matrix(4)
     lengths = np.maximum(4 - np.argmax(digits != _ZERO, axis=1), 1)
     lengths[0] = 1
@@ -372,5 +387,8 @@ def _float_tables() -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     exponents = np.zeros((200, 4), dtype=np.uint8)  # [E + 99], and NUL at 199 (positional)
     for e in range(-99, 100):
         exponents[e + 99] = np.frombuffer(b"e%+03d" % e, dtype=np.uint8)
-    return (heads.reshape(-1, 8).view(np.uint64)[:, 0].copy(), firsts.reshape(-1, 8).view(np.uint64)[:, 0].copy(),
-            _in_word(exponents, 4))
+    return (
+        heads.reshape(-1, 8).view(np.uint64)[:, 0].copy(),
+        firsts.reshape(-1, 8).view(np.uint64)[:, 0].copy(),
+        _in_word(exponents, 4),
+    )

@@ -111,7 +111,9 @@ class ObjData:
         group = np.cumsum(starts) - 1  # which vertex group each sorted corner is in
         seams = np.unique(Fs[Ts != Ts[first][group]])
         if seams.size:
-            logger.debug("%d vertices have more than one vt (UV seams); keeping their first corner's", seams.size)
+            logger.debug(
+                "%d vertices have more than one vt (UV seams); keeping their first corner's", seams.size
+            )
         return uv
 
 
@@ -208,7 +210,9 @@ def _parse_uvs(path: Path, raw: list[bytes], lines: list[int]) -> np.ndarray:
     if fast is not None and fast[1] in (2, 3):
         toks, w = fast
         try:
-            return np.fromiter(map(float, toks), dtype=np.float64, count=len(toks)).reshape(-1, w)[:, :2].copy()
+            return (
+                np.fromiter(map(float, toks), dtype=np.float64, count=len(toks)).reshape(-1, w)[:, :2].copy()
+            )
         except ValueError:
             pass
     vt_tok = _tokens(raw)
@@ -223,7 +227,7 @@ def _parse_uvs(path: Path, raw: list[bytes], lines: list[int]) -> np.ndarray:
 
 def _resolve(path: Path, raw: np.ndarray, defined_before: np.ndarray, total: int, corner_line: np.ndarray,
              what: str) -> np.ndarray:
-    """1-based and negative (relative) OBJ indices to 0-based; FormatError naming the line when out of range."""
+    """1-based and negative (relative) OBJ indices to 0-based, or a FormatError naming the line."""
     idx = np.where(raw > 0, raw - 1, defined_before + raw)
     bad = np.flatnonzero((raw == 0) | (idx < 0) | (idx >= total))
     if bad.size:
@@ -274,7 +278,9 @@ def _corners_fast(corners: list[bytes]) -> tuple[np.ndarray, np.ndarray] | None:
     return flat[:, 0], (flat[:, 1] if style in (1, 3) else np.zeros(nc, dtype=np.int64))
 
 
-def _corners_careful(path: Path, corners: list[bytes], corner_line: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+def _corners_careful(
+    path: Path, corners: list[bytes], corner_line: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """One corner at a time (mixed styles, or an error to locate); vt 0 = none."""
     nc = len(corners)
     lines_of = corner_line.tolist()
@@ -294,8 +300,11 @@ def _corners_careful(path: Path, corners: list[bytes], corner_line: np.ndarray) 
             raise FormatError(path, f"malformed face corner {c.decode('ascii', 'replace')!r}",
                               line=lines_of[i]) from None
         except OverflowError:
-            raise FormatError(path, f"face corner {c.decode('ascii', 'replace')[:40]!r}: the index is too large "
-                              "(past 2**63)", line=lines_of[i]) from None
+            raise FormatError(
+                path,
+                f"face corner {c.decode('ascii', 'replace')[:40]!r}: the index is too large (past 2**63)",
+                line=lines_of[i],
+            ) from None
     return v, vt
 
 
@@ -353,8 +362,12 @@ def _check_first_statement(path: Path, data: bytes) -> None:
         tok = line.split(b"#", 1)[0].split()
         if tok:
             if _KEYWORD.fullmatch(tok[0]) is None:
-                raise FormatError(path, f"not an OBJ file: the first statement starts with "
-                                  f"{tok[0][:40].decode('ascii', 'replace')!r}, not an OBJ keyword", line=number)
+                raise FormatError(
+                    path,
+                    f"not an OBJ file: the first statement starts with "
+                    f"{tok[0][:40].decode('ascii', 'replace')!r}, not an OBJ keyword",
+                    line=number,
+                )
             return
 
 
@@ -406,7 +419,9 @@ def parse_obj(path: Path, data: bytes) -> ObjData:
         else:
             unknown.setdefault(key, int(numbers[i]) if numbers is not None else i + 1)
     if unknown:
-        shown = ", ".join(f"{k.decode('ascii', 'replace')!r} (line {n})" for k, n in list(unknown.items())[:5])
+        shown = ", ".join(
+            f"{k.decode('ascii', 'replace')!r} (line {n})" for k, n in list(unknown.items())[:5]
+        )
         logger.warning("%s: ignored unknown OBJ statements: %s", path, shown)
 
     def select(mask: np.ndarray) -> tuple[np.ndarray, list[bytes], list[int]]:
@@ -452,8 +467,15 @@ def parse_obj(path: Path, data: bytes) -> ObjData:
         ids = np.asarray(usemtl_id, dtype=np.int64)
         face_mtl = np.where(k >= 0, ids[np.maximum(k, 0)], -1)
     return ObjData(
-        vertices=vertices, faces=tri_v, corner_uv=tri_vt, uv_table=uv_table, colors=colors,
-        face_material=face_mtl[polygon], materials=list(materials), mtllibs=mtllibs, n_polygons=int(sizes.size),
+        vertices=vertices,
+        faces=tri_v,
+        corner_uv=tri_vt,
+        uv_table=uv_table,
+        colors=colors,
+        face_material=face_mtl[polygon],
+        materials=list(materials),
+        mtllibs=mtllibs,
+        n_polygons=int(sizes.size),
     )
 
 
@@ -496,8 +518,11 @@ def _confined(path: Path, name: str, what: str, allow: bool) -> Path:
         except (OSError, RuntimeError):  # a symlink loop: reported when the file is read
             inside = True
     if not inside:
-        raise FormatError(path, f"{what} {name!r} points outside the model's folder {folder}; pass "
-                          "allow_external_textures=True (CLI: --allow-external-textures) to read it, or texture=PATH")
+        raise FormatError(
+            path,
+            f"{what} {name!r} points outside the model's folder {folder}; pass "
+            "allow_external_textures=True (CLI: --allow-external-textures) to read it, or texture=PATH",
+        )
     return target
 
 
@@ -516,7 +541,11 @@ def find_texture(path: Path, obj: ObjData, *, allow_external: bool = False) -> P
     folder = path.parent
     tried: list[str] = []
     images: set[Path] = set()
-    libs = [n for lib in obj.mtllibs for n in ([lib] if (folder / lib).is_file() or " " not in lib else lib.split())]
+    libs = [
+        n
+        for lib in obj.mtllibs
+        for n in ([lib] if (folder / lib).is_file() or " " not in lib else lib.split())
+    ]
     for lib in libs:  # "mtllib a.mtl b.mtl" names two files, unless "a.mtl b.mtl" is one
         mtl = _confined(path, lib, "mtllib", allow_external)
         if not os.path.lexists(mtl):
@@ -527,7 +556,9 @@ def find_texture(path: Path, obj: ObjData, *, allow_external: bool = False) -> P
         for name in used:
             if name in maps:
                 images.add(_confined(path, maps[name], f"map_Kd of material {name!r}", allow_external))
-        tried.append(f"mtllib {lib!r} (map_Kd of the used materials: {sorted(str(p.name) for p in images) or 'none'})")
+        tried.append(
+            f"mtllib {lib!r} (map_Kd of the used materials: {sorted(str(p.name) for p in images) or 'none'})"
+        )
     if len(images) == 1:
         return images.pop()
     if len(images) > 1:
@@ -560,7 +591,7 @@ def read_obj(path: Path) -> tuple[ObjData, MeshData]:
 
 def write_obj(path: Path, vertices: np.ndarray, faces: np.ndarray, colors: np.ndarray | None,
               uvs: np.ndarray | None, *, comment: str) -> None:
-    """``v x y z [r g b [a]]``, one ``vt`` per vertex when ``uvs``, ``f a/a b/b c/c``; shortest exact reprs."""
+    """``v x y z [r g b [a]]``, a ``vt`` per vertex with ``uvs``, ``f a/a b/b c/c``; shortest exact reprs."""
     rows = vertices.tolist() if colors is None else np.hstack([vertices, colors]).tolist()
     F = (faces + 1).tolist()
     with path.open("wb") as fh:

@@ -55,8 +55,10 @@ def _widths(rows: list[bytes]) -> np.ndarray:
     return np.fromiter(map(len, map(bytes.split, rows)), dtype=np.int64, count=len(rows))
 
 
-def _floats(path: Path, rows: list[bytes], numbers: list[int], width: int, what: str) -> tuple[np.ndarray, list[bytes]]:
-    """Parse ``rows`` (each ``width`` numbers, already checked) into ``(len(rows), width)`` float64, and the tokens."""
+def _floats(
+    path: Path, rows: list[bytes], numbers: list[int], width: int, what: str
+) -> tuple[np.ndarray, list[bytes]]:
+    """Parse ``rows`` (``width`` numbers each) into ``(len(rows), width)`` float64, and the tokens."""
     toks = b" ".join(rows).split()
     try:
         flat = np.fromiter(map(float, toks), dtype=np.float64, count=len(toks))
@@ -169,8 +171,12 @@ def read_off(path: Path, *, faces: bool = True) -> MeshData:
     head = rows[0].split()
     m = _HEADER_RE.match(head[0])
     if m is None:
-        raise FormatError(path, f"not an OFF file: the first line is {head[0][:20].decode('ascii', 'replace')!r}, "
-                          "not an OFF header", line=line0)
+        raise FormatError(
+            path,
+            f"not an OFF file: the first line is {head[0][:20].decode('ascii', 'replace')!r}, "
+            "not an OFF header",
+            line=line0,
+        )
     st, color, normals, four, ndim = (g is not None for g in m.groups())
     if four or ndim:
         raise FormatError(path, f"{head[0].decode()} (4-D or n-D vertices) is not supported", line=line0)
@@ -206,7 +212,9 @@ def read_off(path: Path, *, faces: bool = True) -> MeshData:
         raise FormatError(path, f"more data than the header's {n_v} vertices and {n_f} faces announce "
                           "(wrong counts?)", line=numbers[body + n_v + n_f])
     refuse_digit_separators(path, rows[body:], numbers[body:], "vertex" if n_v else "face")
-    out = _vertices(path, rows[body:body + n_v], numbers[body:body + n_v], normals=normals, color=color, st=st)
+    out = _vertices(
+        path, rows[body : body + n_v], numbers[body : body + n_v], normals=normals, color=color, st=st
+    )
     if faces and n_f:
         out.faces = _faces(path, rows[body + n_v:], numbers[body + n_v:], n_v)
     return out

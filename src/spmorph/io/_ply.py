@@ -182,7 +182,9 @@ def _parse(path: Path, stream: BinaryIO, head: bytes, size: int) -> plyfile.PlyD
         try:
             ply = _plyfile_read(path, stream, known)
         except plyfile.PlyElementParseError as exc:
-            if "unexpected list length" not in str(exc) and not ("'vertex'" in str(exc) and "list" in str(exc)):
+            if "unexpected list length" not in str(exc) and not (
+                "'vertex'" in str(exc) and "list" in str(exc)
+            ):
                 raise
             logger.debug("%s: faces are not all triangles (or the vertex element has lists); "
                          "reading them one by one", path)
@@ -205,8 +207,11 @@ def _parse(path: Path, stream: BinaryIO, head: bytes, size: int) -> plyfile.PlyD
 
 
 def _columns(data: np.ndarray, names: tuple[str, ...]) -> np.ndarray:
-    """``(n, k)`` array of the named fields: a view into plyfile's (memory-mapped) records when they share
-    one type, so that the TriMesh constructor's copy is the only one."""
+    """``(n, k)`` array of the named fields.
+
+    A view into plyfile's (memory-mapped) records when they share one type,
+    so that the TriMesh constructor's copy is the only one.
+    """
     fields = data[list(names)]
     kinds = {fields.dtype.fields[n][0] for n in names}
     if len(kinds) == 1 and not data.dtype.hasobject:  # no view through records that hold lists

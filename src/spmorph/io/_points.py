@@ -33,7 +33,7 @@ _XYZ_PER_BYTE, _XYZ_PER_WORD = 2.0, 100.0
 
 
 def read_xyz(path: Path) -> MeshData:
-    """``x y z`` per line (spaces, tabs or commas); ``#`` starts a comment; columns after the third are ignored."""
+    """``x y z`` per line (spaces, tabs or commas); ``#`` starts a comment; later columns are ignored."""
     data = read_bytes(path, what="point file")
     check_text(path, data, "point")
     data = normalize_text(data)
@@ -63,7 +63,11 @@ def read_npy(path: Path) -> MeshData:
     with open_input(path, what="point file") as fh:
         try:
             version = np.lib.format.read_magic(fh)
-            header = np.lib.format.read_array_header_1_0 if version == (1, 0) else np.lib.format.read_array_header_2_0
+            header = (
+                np.lib.format.read_array_header_1_0
+                if version == (1, 0)
+                else np.lib.format.read_array_header_2_0
+            )
             shape, fortran, dtype = header(fh)
         except (ValueError, OSError, SyntaxError, EOFError) as exc:
             raise FormatError(path, f"not a NumPy .npy file ({exc})") from None
@@ -73,7 +77,9 @@ def read_npy(path: Path) -> MeshData:
         body = read_open(path, fh, what="point file")
     need = int(shape[0]) * 3 * dtype.itemsize
     if len(body) < need:
-        raise FormatError(path, f"truncated: {shape[0]} points need {need} bytes of data, the file has {len(body)}")
+        raise FormatError(
+            path, f"truncated: {shape[0]} points need {need} bytes of data, the file has {len(body)}"
+        )
     values = np.frombuffer(body, dtype=dtype, count=int(shape[0]) * 3)
     order = "F" if fortran else "C"
     return MeshData(np.asarray(values.reshape(shape, order=order), dtype=np.float64))

@@ -42,9 +42,12 @@ def read_stl(path: Path) -> MeshData:
     text = normalize_text(data)
     if not text.lstrip().lower().startswith(b"solid"):
         n = int.from_bytes(data[80:84], "little") if size >= 84 else 0
-        raise FormatError(path, "not an ASCII STL (it does not start with 'solid') and not a binary STL: "
-                          f"its header declares {n} triangles, which take 84 + 50 x {n} = {84 + 50 * n} bytes, "
-                          f"but the file has {size} (truncated, or wrong count)")
+        raise FormatError(
+            path,
+            "not an ASCII STL (it does not start with 'solid') and not a binary STL: "
+            f"its header declares {n} triangles, which take 84 + 50 x {n} = {84 + 50 * n} bytes, "
+            f"but the file has {size} (truncated, or wrong count)",
+        )
     nul = text.find(b"\0")
     if nul >= 0:
         raise FormatError(path, f"not a text STL file (binary data: a NUL byte at offset {nul}), and "

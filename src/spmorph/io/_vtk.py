@@ -37,11 +37,26 @@ ASCII_PARSE_COST = (3.0, 0.0)
 __all__ = ["read_vtk", "write_vtk", "as_declared"]
 
 _TYPES = {
-    "unsigned_char": "u1", "char": "i1", "unsigned_short": "u2", "short": "i2", "unsigned_int": "u4", "int": "i4",
-    "unsigned_long": "u8", "long": "i8", "float": "f4", "double": "f8",
+    "unsigned_char": "u1",
+    "char": "i1",
+    "unsigned_short": "u2",
+    "short": "i2",
+    "unsigned_int": "u4",
+    "int": "i4",
+    "unsigned_long": "u8",
+    "long": "i8",
+    "float": "f4",
+    "double": "f8",
     "vtkidtype": "i4",  # VTK writes vtkIdType arrays of legacy files as 32-bit integers
-    "vtktypeint8": "i1", "vtktypeuint8": "u1", "vtktypeint16": "i2", "vtktypeuint16": "u2", "vtktypeint32": "i4",
-    "vtktypeuint32": "u4", "vtktypeint64": "i8", "vtktypeuint64": "u8", "vtktypefloat32": "f4",
+    "vtktypeint8": "i1",
+    "vtktypeuint8": "u1",
+    "vtktypeint16": "i2",
+    "vtktypeuint16": "u2",
+    "vtktypeint32": "i4",
+    "vtktypeuint32": "u4",
+    "vtktypeint64": "i8",
+    "vtktypeuint64": "u8",
+    "vtktypefloat32": "f4",
     "vtktypefloat64": "f8",
 }
 _SURFACES = ("POLYDATA", "UNSTRUCTURED_GRID")
@@ -51,7 +66,9 @@ _CELL_SECTIONS = ("VERTICES", "LINES", "POLYGONS", "TRIANGLE_STRIPS")
 _KEYWORD = rb"[ \t]*(?!(?:nan|inf)(?![A-Za-z_]))[A-Za-z_]"
 _KEYWORD_HERE = re.compile(_KEYWORD, re.IGNORECASE)
 _KEYWORD_NEXT = re.compile(rb"\n" + _KEYWORD, re.IGNORECASE)
-_NUMBER = re.compile(rb"[+-]?(?:\d+\.?\d*(?:[eE][+-]?\d+)?|\.\d+(?:[eE][+-]?\d+)?|nan|inf|infinity)", re.IGNORECASE)
+_NUMBER = re.compile(
+    rb"[+-]?(?:\d+\.?\d*(?:[eE][+-]?\d+)?|\.\d+(?:[eE][+-]?\d+)?|nan|inf|infinity)", re.IGNORECASE
+)
 _INTEGER = re.compile(rb"[+-]?\d+")
 
 
@@ -92,7 +109,9 @@ class _Reader:
                 try:
                     return raw.decode("ascii").split()
                 except UnicodeDecodeError:
-                    raise self.error("binary data where a VTK keyword line was expected", self.start) from None
+                    raise self.error(
+                        "binary data where a VTK keyword line was expected", self.start
+                    ) from None
 
     def peek(self) -> list[str] | None:
         """The next line's words without moving on; None at the end or before binary data."""
@@ -178,7 +197,9 @@ class _Reader:
         found = len(re.findall(rb"\S+", block))
         if found == count:  # every token looks right: a value out of the type's range
             raise self.error(f"{what}: a value does not fit the declared type {dtype.name}", self.pos)
-        raise self.error(f"{what}: {count} values declared, {found} found (truncated, or wrong counts)", self.pos)
+        raise self.error(
+            f"{what}: {count} values declared, {found} found (truncated, or wrong counts)", self.pos
+        )
 
 
 def _block_end(data: bytes, pos: int) -> int:
@@ -209,8 +230,12 @@ def read_vtk(path: Path, *, faces: bool = True) -> MeshData:
     r = _Reader(path, data)
     first = r.raw_line() or b""
     if not re.match(rb"\s*#\s*vtk\s+DataFile\s+Version\s+\d", first, re.IGNORECASE):
-        raise FormatError(path, f"not a legacy VTK file: the first line is {first[:40].decode('ascii', 'replace')!r}, "
-                          "not '# vtk DataFile Version x.x'", line=1)
+        raise FormatError(
+            path,
+            f"not a legacy VTK file: the first line is {first[:40].decode('ascii', 'replace')!r}, "
+            "not '# vtk DataFile Version x.x'",
+            line=1,
+        )
     version = re.search(rb"Version\s+(\d+)(?:\.(\d+))?", first, re.IGNORECASE)
     major = int(version.group(1)) if version else 0
     r.raw_line()  # the title
@@ -223,7 +248,9 @@ def read_vtk(path: Path, *, faces: bool = True) -> MeshData:
         _skip_field(r, words)
         words = r.line()
     if not words or words[0].upper() != "DATASET" or len(words) < 2:
-        raise r.error("expected 'DATASET POLYDATA' or 'DATASET UNSTRUCTURED_GRID'", r.start if words else None)
+        raise r.error(
+            "expected 'DATASET POLYDATA' or 'DATASET UNSTRUCTURED_GRID'", r.start if words else None
+        )
     kind = words[1].upper()
     if kind not in _SURFACES:
         raise r.error(f"DATASET {words[1][:40]}: spmorph reads surface meshes (POLYDATA, UNSTRUCTURED_GRID), "
@@ -361,7 +388,9 @@ def _data_section(r: _Reader, n: int, where: str) -> list[tuple[str, str, np.nda
             if nxt and nxt[0].upper() == "LOOKUP_TABLE":
                 r.line()
             values = r.numbers(n * comps, dt, f"{where} SCALARS {words[1]}").reshape(n, comps)
-            role = "color" if words[2].lower() in ("unsigned_char", "vtktypeuint8") and comps in (3, 4) else ""
+            role = (
+                "color" if words[2].lower() in ("unsigned_char", "vtktypeuint8") and comps in (3, 4) else ""
+            )
             arrays.append((words[1], role, values))
         elif key == "COLOR_SCALARS":
             if len(words) < 3:
@@ -411,7 +440,9 @@ def _skip_field(r: _Reader, words: list[str], keep: int | None = None) -> list[t
         if head is None or len(head) < 4:
             raise r.error("FIELD array needs 'name components tuples type'", r.start if head else None)
         comps, tuples = r.count(head[1], "FIELD array"), r.count(head[2], "FIELD array")
-        values = r.numbers(comps * tuples, r.dtype(head[3], f"FIELD array {head[0]}"), f"FIELD array {head[0]}")
+        values = r.numbers(
+            comps * tuples, r.dtype(head[3], f"FIELD array {head[0]}"), f"FIELD array {head[0]}"
+        )
         nxt = r.peek()
         if nxt and nxt[0].upper() == "METADATA":
             r.line()
@@ -439,7 +470,9 @@ def write_vtk(path: Path, vertices: np.ndarray, faces: np.ndarray, colors: np.nd
     with path.open("wb") as fh:
         fh.write(head)
         if faces.size and faces.max() > np.iinfo(np.int32).max:
-            raise FormatError(path, "legacy VTK cells store 32-bit indices; use .vtp for more than 2**31 points")
+            raise FormatError(
+                path, "legacy VTK cells store 32-bit indices; use .vtp for more than 2**31 points"
+            )
         _section(fh, vertices, ">f8", 3, binary)
         fh.write(f"POLYGONS {m} {4 * m}\n".encode("ascii"))
         _section(fh, cells, ">i4", 4, binary)
@@ -448,7 +481,9 @@ def write_vtk(path: Path, vertices: np.ndarray, faces: np.ndarray, colors: np.nd
         fh.write(f"POINT_DATA {n}\n".encode("ascii"))
         if colors is not None:
             k = colors.shape[1]
-            fh.write(f"SCALARS {'RGB' if k == 3 else 'RGBA'} unsigned_char {k}\nLOOKUP_TABLE default\n".encode())
+            fh.write(
+                f"SCALARS {'RGB' if k == 3 else 'RGBA'} unsigned_char {k}\nLOOKUP_TABLE default\n".encode()
+            )
             _section(fh, np.rint(colors * 255.0).astype(np.uint8), "u1", k, binary)
         if uvs is not None:
             fh.write(b"TEXTURE_COORDINATES uvs 2 double\n")

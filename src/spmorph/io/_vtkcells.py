@@ -30,21 +30,29 @@ _VOLUME = {10: "tetra", 11: "voxel", 12: "hexahedron", 13: "wedge", 14: "pyramid
            16: "hexagonal prism", 24: "quadratic tetra", 25: "quadratic hexahedron", 26: "quadratic wedge",
            27: "quadratic pyramid", 29: "triquadratic hexahedron", 42: "polyhedron", 71: "Lagrange tetra",
            72: "Lagrange hexahedron", 73: "Lagrange wedge", 74: "Lagrange pyramid"}
-_OTHER = {0: "empty cell", 22: "quadratic triangle", 23: "quadratic quad", 28: "biquadratic quad",
-          30: "quadratic polygon", 34: "biquadratic triangle", 36: "quadratic linear quad", 69: "Lagrange triangle",
-          70: "Lagrange quadrilateral", 76: "Bezier triangle", 77: "Bezier quadrilateral"}
+_OTHER = {
+    0: "empty cell",
+    22: "quadratic triangle",
+    23: "quadratic quad",
+    28: "biquadratic quad",
+    30: "quadratic polygon",
+    34: "biquadratic triangle",
+    36: "quadratic linear quad",
+    69: "Lagrange triangle",
+    70: "Lagrange quadrilateral",
+    76: "Bezier triangle",
+    77: "Bezier quadrilateral",
+}
 
 
 class CellBlocks:
     """Triangles gathered from a file's cell sections, and the cells without area it skipped.
 
-    A section's cells come as flat ``connectivity`` with ``offsets`` (``n +
-    1`` starting at 0, or ``n`` end offsets), or, when all have the same
-    number ``k`` of points, as ``(n, k)`` rows with ``offsets`` None.
-    Arrays may be read-only views of a file's bytes in its byte order:
-    triangles that need no splitting are kept as such views (the
-    conversion to native int64 is the copy :class:`~spmorph.geometry.TriMesh`
-    makes anyway).
+    A section's cells come as flat ``connectivity`` with ``offsets`` (``n + 1`` starting at 0, or ``n`` end
+    offsets), or, when all have the same number ``k`` of points, as ``(n, k)`` rows with ``offsets`` None.
+    Arrays may be read-only views of a file's bytes in its byte order: triangles that need no splitting are
+    kept as such views (the conversion to native int64 is the copy :class:`~spmorph.geometry.TriMesh` makes
+    anyway).
     """
 
     def __init__(self, path: Path) -> None:
@@ -57,7 +65,9 @@ class CellBlocks:
         if count:
             self.skipped[kind] = self.skipped.get(kind, 0) + int(count)
 
-    def add_polygons(self, connectivity: np.ndarray, offsets: np.ndarray | None, what: str = "polygon") -> None:
+    def add_polygons(
+        self, connectivity: np.ndarray, offsets: np.ndarray | None, what: str = "polygon"
+    ) -> None:
         """Polygons; fan-triangulated."""
         rows = _rows(connectivity, offsets)
         if rows is not None and rows.shape[1] == 3:
@@ -78,7 +88,9 @@ class CellBlocks:
         connectivity, offsets = _flat(connectivity, offsets)
         sizes = _sizes(self.path, connectivity, offsets, "triangle strip")
         if sizes.size:
-            self.triangles.append(strips_to_triangles(self.path, connectivity.astype(np.int64, copy=False), sizes))
+            self.triangles.append(
+                strips_to_triangles(self.path, connectivity.astype(np.int64, copy=False), sizes)
+            )
 
     def add_cells(self, connectivity: np.ndarray, offsets: np.ndarray | None, types: np.ndarray) -> None:
         """Unstructured-grid cells: triangles, quads, pixels, polygons and strips; no-area cells skipped."""
@@ -97,8 +109,11 @@ class CellBlocks:
         if not known.all():
             t = int(types[~known][0])
             name = _OTHER.get(t, f"type {t}")
-            raise FormatError(self.path, f"unsupported cell type {name!r} (VTK {t}): spmorph reads linear surface "
-                              "cells (triangles, quads, pixels, polygons, triangle strips)")
+            raise FormatError(
+                self.path,
+                f"unsupported cell type {name!r} (VTK {t}): spmorph reads linear surface "
+                "cells (triangles, quads, pixels, polygons, triangle strips)",
+            )
         conn = connectivity.astype(np.int64, copy=False)
         starts = np.cumsum(sizes) - sizes
         for t in np.unique(types[np.isin(types, tuple(_NO_AREA))]).tolist():
@@ -113,7 +128,9 @@ class CellBlocks:
             cells = np.flatnonzero(flat)
             if np.any(sizes[cells] < 3):
                 bad = int(cells[sizes[cells] < 3][0])
-                raise FormatError(self.path, f"cell {bad} has {sizes[bad]} points; a surface cell needs at least 3")
+                raise FormatError(
+                    self.path, f"cell {bad} has {sizes[bad]} points; a surface cell needs at least 3"
+                )
             wrong = cells[((types[cells] == _TRIANGLE) & (sizes[cells] != 3))
                           | (np.isin(types[cells], (_QUAD, _PIXEL)) & (sizes[cells] != 4))]
             if wrong.size:
@@ -179,7 +196,7 @@ def _rows(connectivity: np.ndarray, offsets: np.ndarray | None) -> np.ndarray | 
 
 
 def _sizes(path: Path, connectivity: np.ndarray, offsets: np.ndarray, what: str) -> np.ndarray:
-    """Cell sizes from offsets: ``n + 1`` offsets starting at 0 (VTK ≥ 9), or ``n`` end offsets (older XML)."""
+    """Cell sizes from offsets: ``n + 1`` offsets from 0 (VTK ≥ 9), or ``n`` end offsets (older XML)."""
     offsets = np.asarray(offsets, dtype=np.int64)
     total = connectivity.size
     if offsets.size == 0:
@@ -195,8 +212,10 @@ def _sizes(path: Path, connectivity: np.ndarray, offsets: np.ndarray, what: str)
 
 
 def strips_to_triangles(path: Path, corners: np.ndarray, sizes: np.ndarray) -> np.ndarray:
-    """Triangles of triangle strips: strip ``s`` gives ``(s_j, s_j+1, s_j+2)`` for even ``j`` and
-    ``(s_j+1, s_j, s_j+2)`` for odd ``j`` (so that all keep the first triangle's orientation).
+    """Triangles of triangle strips, all with the first triangle's orientation.
+
+    Strip ``s`` gives ``(s_j, s_j+1, s_j+2)`` for even ``j`` and
+    ``(s_j+1, s_j, s_j+2)`` for odd ``j``.
 
     Triangles that repeat a point (the degenerate joints of stitched strips)
     are dropped.
@@ -238,8 +257,11 @@ def point_attributes(path: Path, arrays: list[tuple[str, str, np.ndarray]], n: i
     def fits(values: np.ndarray, widths: tuple[int, ...]) -> bool:
         return values.ndim == 2 and values.shape[0] == n and values.shape[1] in widths
 
-    for role, keys, widths, key in (("color", COLOR_KEYS, (3, 4), "colors"), ("tcoords", UV_KEYS, (2, 3), "uvs"),
-                                    ("normals", ("normals",), (3,), "normals")):
+    for role, keys, widths, key in (
+        ("color", COLOR_KEYS, (3, 4), "colors"),
+        ("tcoords", UV_KEYS, (2, 3), "uvs"),
+        ("normals", ("normals",), (3,), "normals"),
+    ):
         chosen = next((a for a in arrays if a[1] == role and fits(a[2], widths)), None)
         if chosen is None:
             chosen = next((a for a in arrays if a[0].lower() in keys and fits(a[2], widths)), None)

@@ -65,7 +65,9 @@ _PARALLEL_BLOCKS = 64  # arrays of this many compressed blocks (2 MiB at VTK's s
 class _Arrays:
     """Decodes the DataArray elements of one file."""
 
-    def __init__(self, path: Path, root: ET.Element, appended: memoryview | None, appended_encoding: str) -> None:
+    def __init__(
+        self, path: Path, root: ET.Element, appended: memoryview | None, appended_encoding: str
+    ) -> None:
         self.path = path
         order = root.get("byte_order", "LittleEndian")
         if order not in ("LittleEndian", "BigEndian"):
@@ -110,7 +112,9 @@ class _Arrays:
             raise FormatError(self.path, f"{where}: unknown format {fmt[:40]!r}")
         return values if values.dtype.isnative else values.astype(dtype.newbyteorder("="))
 
-    def _binary(self, data: bytes | memoryview, dtype: np.dtype, count: int, where: str, *, encoded: bool) -> np.ndarray:
+    def _binary(
+        self, data: bytes | memoryview, dtype: np.dtype, count: int, where: str, *, encoded: bool
+    ) -> np.ndarray:
         """Decode one array's header and data (raw bytes, or base64 text), checking sizes before decoding."""
         h = self.header.itemsize
         need = count * dtype.itemsize
@@ -133,8 +137,11 @@ class _Arrays:
         sizes = head[3:].astype(np.int64)
         total = (n_blocks - 1) * block + (last or block) if n_blocks else 0
         if total != need:
-            raise FormatError(self.path, f"{where}: the compression header declares {total} bytes, but {count} "
-                              f"values of {dtype.itemsize} bytes take {need}")
+            raise FormatError(
+                self.path,
+                f"{where}: the compression header declares {total} bytes, but {count} "
+                f"values of {dtype.itemsize} bytes take {need}",
+            )
         body = memoryview(take.bytes(int(sizes.sum())))
         out = bytearray(need)
         starts = (np.cumsum(sizes) - sizes).tolist()
@@ -222,7 +229,9 @@ class _Take:
         size = _chars(n) if self.encoded else n
         piece = self.data[self.pos:self.pos + size]
         if len(piece) < size:
-            raise FormatError(self.path, f"{self.where}: {n} bytes declared, but the data end before (truncated)")
+            raise FormatError(
+                self.path, f"{self.where}: {n} bytes declared, but the data end before (truncated)"
+            )
         if move:
             self.pos += size
         if not self.encoded:
@@ -255,9 +264,20 @@ def _ascii(path: Path, text: bytes, dtype: np.dtype, count: int, where: str) -> 
             values = (np.fromstring(text, dtype=wide, sep=" ") if text and not text.isspace()
                       else np.zeros(0, wide))  # (numpy reads a blank string as [-1])
     except (ValueError, DeprecationWarning):
-        bad = next((t for t in text.split() if not re.fullmatch(
-            rb"[+-]?\d+" if dtype.kind in "iu" else rb"[+-]?(\d+\.?\d*([eE][+-]?\d+)?|\.\d+([eE][+-]?\d+)?|nan|inf)",
-            t, re.IGNORECASE)), b"?")
+        bad = next(
+            (
+                t
+                for t in text.split()
+                if not re.fullmatch(
+                    rb"[+-]?\d+"
+                    if dtype.kind in "iu"
+                    else rb"[+-]?(\d+\.?\d*([eE][+-]?\d+)?|\.\d+([eE][+-]?\d+)?|nan|inf)",
+                    t,
+                    re.IGNORECASE,
+                )
+            ),
+            b"?",
+        )
         raise FormatError(path, f"{where}: {bad.decode('ascii', 'replace')[:40]!r} is not "
                           f"{'an integer' if dtype.kind in 'iu' else 'a number'}") from None
     if values.size != count:
@@ -266,7 +286,7 @@ def _ascii(path: Path, text: bytes, dtype: np.dtype, count: int, where: str) -> 
 
 
 def _split(path: Path, data: bytes) -> tuple[bytes, memoryview | None, str]:
-    """The XML before ``<AppendedData>`` (closed again), the appended bytes after its ``_``, their encoding."""
+    """The XML before ``<AppendedData>`` (closed again), the bytes after its ``_``, their encoding."""
     at = data.find(b"<AppendedData")
     if at < 0:
         return data, None, ""
@@ -309,7 +329,9 @@ def read_vtk_xml(path: Path, fmt: str, *, faces: bool = True) -> MeshData:
         root = ET.fromstring(xml)
     except ET.ParseError as exc:
         line = exc.position[0] if getattr(exc, "position", None) else None
-        raise FormatError(path, f"malformed XML ({exc.msg if hasattr(exc, 'msg') else exc})", line=line) from None
+        raise FormatError(
+            path, f"malformed XML ({exc.msg if hasattr(exc, 'msg') else exc})", line=line
+        ) from None
     if root.tag != "VTKFile":
         raise FormatError(path, f"not a VTK XML file: the root element is <{root.tag[:40]}>, not <VTKFile>")
     kind = root.get("type", "")
@@ -382,7 +404,9 @@ def _named(piece: ET.Element, section: str, name: str) -> ET.Element | None:
     return None
 
 
-def _cells(path: Path, arrays: _Arrays, piece: ET.Element, section: str, count: int) -> tuple[np.ndarray, np.ndarray]:
+def _cells(
+    path: Path, arrays: _Arrays, piece: ET.Element, section: str, count: int
+) -> tuple[np.ndarray, np.ndarray]:
     offsets_el = _named(piece, section, "offsets")
     conn_el = _named(piece, section, "connectivity")
     if offsets_el is None or conn_el is None:
@@ -458,8 +482,11 @@ def write_vtk_xml(path: Path, fmt: str, vertices: np.ndarray, faces: np.ndarray,
             rows = format_numbers(values, 12).decode("ascii")
             text = f'<DataArray {attrs} format="ascii">\n{rows}</DataArray>'
         elements.setdefault(section, []).append(text)
-    counts = (f'NumberOfPoints="{n}" NumberOfVerts="0" NumberOfLines="0" NumberOfStrips="0" NumberOfPolys="{m}"'
-              if fmt == "vtp" else f'NumberOfPoints="{n}" NumberOfCells="{m}"')
+    counts = (
+        f'NumberOfPoints="{n}" NumberOfVerts="0" NumberOfLines="0" NumberOfStrips="0" NumberOfPolys="{m}"'
+        if fmt == "vtp"
+        else f'NumberOfPoints="{n}" NumberOfCells="{m}"'
+    )
     scalars = "".join(f' {role}="{name}"' for role, name in (("Scalars", "RGB" if colors is not None and
                                                                colors.shape[1] == 3 else "RGBA"),
                                                               ("TCoords", "uvs"))

@@ -70,7 +70,8 @@ def load_texture(path: str | os.PathLike[str]) -> np.ndarray:
             width, height = im.size
             has_alpha = "A" in im.getbands() or "transparency" in im.info
             channels = 4 if has_alpha else 3
-            # the file's decoded pixels and Pillow's RGB(A) copy (4 bytes a pixel each), then the float64 result
+            # the file's decoded pixels and Pillow's RGB(A) copy (4 bytes a pixel each), then the float64
+            # result
             need = width * height * (8 + 8 * channels)
             if need > max_bytes():
                 raise FormatError(path, f"texture image of {width} x {height} pixels would need "

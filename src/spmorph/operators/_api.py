@@ -1,4 +1,4 @@
-"""The one entry point :func:`laplacian` and the lists of methods (re-exported by :mod:`spmorph.operators`)."""
+""":func:`laplacian` and the lists of methods, re-exported by :mod:`spmorph.operators`."""
 
 from __future__ import annotations
 
@@ -47,7 +47,7 @@ def laplacian(
         Every method's options (generated from the registry's
         :class:`Option` records; ``spmorph operators`` prints the same):
 
-{options}
+    {options}
 
     Returns
     -------

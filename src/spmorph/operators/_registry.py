@@ -166,7 +166,9 @@ class Option:
                    **more)
 
     @classmethod
-    def weights(cls, name: str, choices: Sequence[str], doc: str, *, default_doc: str, **more: object) -> Option:
+    def weights(
+        cls, name: str, choices: Sequence[str], doc: str, *, default_doc: str, **more: object
+    ) -> Option:
         """A named weighting (one of ``choices``) or an explicit ``(n,)`` array of positive weights."""
         return cls(name, "weights", None, doc, choices=tuple(choices), default_doc=default_doc,  # type: ignore[arg-type]
                    **more)
@@ -220,7 +222,9 @@ class Option:
             raise OptionError(f"{wanted}, one per point ({n}); got shape {w.shape}")
         bad = np.flatnonzero(~(np.isfinite(w) & (w > 0)))
         if bad.size:
-            raise OptionError(f"{self.name}: points {describe_indices(bad)} have a weight that is not finite and > 0")
+            raise OptionError(
+                f"{self.name}: points {describe_indices(bad)} have a weight that is not finite and > 0"
+            )
         w.flags.writeable = False
         return w
 
@@ -229,8 +233,8 @@ class Option:
 
         Examples
         --------
-        >>> Option.number("h", None, "diffusion parameter", minimum=0, strict=True, default_doc="from the mesh").parse("2e-3")
-        0.002
+        >>> Option.number("h", None, "diffusion parameter", minimum=0, strict=True, default_doc="from the
+        mesh").parse("2e-3") 0.002
         """
         t = str(text).strip()
         if self.kind == "callable":
@@ -252,9 +256,13 @@ class Option:
         return self.check(value)
 
     def values(self) -> tuple[object, ...]:
-        """Every value worth building with: the default first, then each choice (or example) not equal to it."""
+        """Every value worth building with: the default first, then each choice (or example) besides it."""
         others: tuple[object, ...] = (
-            self.choices if self.kind in ("choice", "weights") else (False, True) if self.kind == "bool" else self.examples
+            self.choices
+            if self.kind in ("choice", "weights")
+            else (False, True)
+            if self.kind == "bool"
+            else self.examples
         )
         return (self.default, *(v for v in others if v != self.default))
 
@@ -313,12 +321,20 @@ def _point_count(geometry: object) -> int | None:
 
 
 #: ``boundary``: the boundary condition of the eigenproblem.
-BOUNDARY = Option.choice("boundary", ("neumann", "dirichlet"), "neumann",
-                         "dirichlet holds the boundary vertices at zero (the eigenproblem is solved on the interior)")
+BOUNDARY = Option.choice(
+    "boundary",
+    ("neumann", "dirichlet"),
+    "neumann",
+    "dirichlet holds the boundary vertices at zero (the eigenproblem is solved on the interior)",
+)
 #: ``degenerate``: what to do with zero-area faces (see :func:`spmorph.operators.cotan.prepare_lengths`).
-DEGENERATE = Option.choice("degenerate", DEGENERATE_POLICIES, "raise",
-                           "zero-area faces: raise names them, clamp bounds their area below, mollify lengthens "
-                           "every edge by the smallest constant that makes each triangle inequality strict")
+DEGENERATE = Option.choice(
+    "degenerate",
+    DEGENERATE_POLICIES,
+    "raise",
+    "zero-area faces: raise names them, clamp bounds their area below, mollify lengthens "
+    "every edge by the smallest constant that makes each triangle inequality strict",
+)
 
 
 @dataclass(frozen=True)
@@ -347,7 +363,7 @@ class OperatorInfo:
         return tuple(o.name for o in self.options)
 
     def option(self, name: str) -> Option:
-        """The :class:`Option` called ``name`` (:class:`~spmorph.errors.OptionError` listing them otherwise)."""
+        """The :class:`Option` called ``name``, or an :class:`~spmorph.errors.OptionError` listing them."""
         for o in self.options:
             if o.name == name:
                 return o
@@ -369,8 +385,14 @@ class OperatorInfo:
 
 
 def _wrap(text: str, first: str, width: int, rest: str | None = None) -> list[str]:
-    return textwrap.wrap(text, width, initial_indent=first, subsequent_indent=rest if rest is not None else first,
-                         break_long_words=False, break_on_hyphens=False)
+    return textwrap.wrap(
+        text,
+        width,
+        initial_indent=first,
+        subsequent_indent=rest if rest is not None else first,
+        break_long_words=False,
+        break_on_hyphens=False,
+    )
 
 
 @dataclass(frozen=True)
@@ -388,12 +410,17 @@ def _check_builder(method: str, fn: Callable[..., object], options: tuple[Option
     keywords = [p for p in params[1:] if p.kind is inspect.Parameter.KEYWORD_ONLY]
     names = tuple(p.name for p in keywords)
     if not params or len(keywords) != len(params) - 1 or set(names) != {o.name for o in options}:
-        raise TypeError(f"operator {method!r}: the builder must be fn(geometry, *, {', '.join(o.name for o in options)}); "
-                        f"it takes {', '.join(p.name for p in params)}")
+        raise TypeError(
+            f"operator {method!r}: the builder must be fn(geometry, *, "
+            f"{', '.join(o.name for o in options)}); "
+            f"it takes {', '.join(p.name for p in params)}"
+        )
     with_default = [p.name for p in keywords if p.default is not inspect.Parameter.empty]
     if with_default:
-        raise TypeError(f"operator {method!r}: give the defaults of {', '.join(with_default)} in their Option records "
-                        "only (the registry passes every option)")
+        raise TypeError(
+            f"operator {method!r}: give the defaults of {', '.join(with_default)} in their Option records "
+            "only (the registry passes every option)"
+        )
 
 
 def register_operator(
@@ -480,7 +507,7 @@ def option(method: str, name: str) -> Option:
 
 
 def parse_option(method: str, name: str, text: str) -> object:
-    """The typed value of ``method``'s option ``name`` written as text (the command line's ``--option NAME=VALUE``).
+    """The typed value of ``method``'s option ``name`` written as text (``--option NAME=VALUE``).
 
     Raises
     ------
@@ -550,11 +577,18 @@ def _warn_non_manifold(mesh: TriMesh, method: str) -> None:
     bad = np.flatnonzero(np.asarray(mesh.edge_face_counts) > 2)
     if bad.size:
         first = tuple(int(v) for v in mesh.edges[bad[0]])
+        # the caller of spmorph.laplacian
         warnings.warn(
-            f"method {method!r} is defined on edge-manifold meshes, but {describe_indices(bad)} edges have more than "
-            f"two faces (first: edge {first}); there it adds up the weights of every face on the edge as if they "
-            "were the edge's two sides; use method='tufted' (Sharp & Crane 2020), which is made for non-manifold "
-            "meshes", NonManifoldWarning, stacklevel=4)  # the caller of spmorph.laplacian
+            f"method {method!r} is defined on edge-manifold meshes, but {describe_indices(bad)} edges have "
+            "more than "
+            f"two faces (first: edge {first}); there it adds up the weights of every face on the edge as if "
+            "they "
+            "were the edge's two sides; use method='tufted' (Sharp & Crane 2020), which is made for "
+            "non-manifold "
+            "meshes",
+            NonManifoldWarning,
+            stacklevel=4,
+        )
 
 
 def _check_result(method: str, op: DiscreteLaplacian) -> None:
@@ -562,8 +596,11 @@ def _check_result(method: str, op: DiscreteLaplacian) -> None:
     if isinstance(op, LaplaceOperator):
         parts = {"stiffness": op.stiffness, "mass": op.mass}
     else:
-        parts = {k: v for k, v in (("weights", getattr(op, "weights", None)), ("scale", getattr(op, "scale", None)))
-                 if v is not None}
+        parts = {
+            k: v
+            for k, v in (("weights", getattr(op, "weights", None)), ("scale", getattr(op, "scale", None)))
+            if v is not None
+        }
     for name, A in parts.items():
         data = A.data if sp.issparse(A) else np.asarray(A)
         if not np.isfinite(data).all():
@@ -571,9 +608,11 @@ def _check_result(method: str, op: DiscreteLaplacian) -> None:
                             "(coordinates or options out of floating-point range); rescale the geometry or "
                             "change the options")
     if isinstance(op, LaplaceOperator) and op.n > 1 and not np.any(op.stiffness.data):
-        raise MeshError(f"method {method!r} gave an all-zero stiffness matrix: no two of the {op.n} vertices are "
-                        "coupled (no edges, or no neighbours within the operator's radius), so every eigenvalue "
-                        "would be 0")
+        raise MeshError(
+            f"method {method!r} gave an all-zero stiffness matrix: no two of the {op.n} vertices are "
+            "coupled (no edges, or no neighbours within the operator's radius), so every eigenvalue "
+            "would be 0"
+        )
 
 
 def dirichlet_vertices(mesh: TriMesh | PointCloud, boundary: str) -> IntArray | None:
@@ -587,14 +626,18 @@ def dirichlet_vertices(mesh: TriMesh | PointCloud, boundary: str) -> IntArray | 
     if d.size == 0:
         raise OptionError("boundary='dirichlet' needs a mesh with a boundary; this one is closed")
     if d.size == mesh.n_vertices:
-        raise OptionError("boundary='dirichlet' leaves no interior vertex (every vertex is on the boundary), so "
-                          "there is nothing to solve for; use boundary='neumann' or a finer mesh")
+        raise OptionError(
+            "boundary='dirichlet' leaves no interior vertex (every vertex is on the boundary), so "
+            "there is nothing to solve for; use boundary='neumann' or a finer mesh"
+        )
     labels = np.asarray(mesh.component_labels)
     free = np.setdiff1d(np.arange(labels.max(initial=-1) + 1), labels[d])
     if free.size:  # a component that touches no boundary keeps the constants: eigenvalue 0 under "Dirichlet"
         stuck = np.flatnonzero(np.isin(labels, free))
-        raise OptionError(f"boundary='dirichlet': {describe_indices(stuck)} vertices lie in connected components "
-                          "without a boundary (closed parts, or vertices in no face), where no value is held, so "
-                          "the problem keeps an eigenvalue 0; drop them (spmorph.geometry.clean) or use "
-                          "boundary='neumann'")
+        raise OptionError(
+            f"boundary='dirichlet': {describe_indices(stuck)} vertices lie in connected components "
+            "without a boundary (closed parts, or vertices in no face), where no value is held, so "
+            "the problem keeps an eigenvalue 0; drop them (spmorph.geometry.clean) or use "
+            "boundary='neumann'"
+        )
     return d

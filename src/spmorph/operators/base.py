@@ -1,4 +1,4 @@
-"""The :class:`LaplaceOperator` every symmetric discretization returns, and the protocol all operators follow."""
+"""The :class:`LaplaceOperator` of every symmetric discretization, and the protocol all operators follow."""
 
 from __future__ import annotations
 
@@ -196,7 +196,9 @@ class LaplaceOperator:
 
         return -splu(M.tocsc()).solve(Lf)
 
-    def matrices(self, kind: str = "array") -> tuple[sp.csr_array, sp.csr_array] | tuple[sp.csr_matrix, sp.csr_matrix]:
+    def matrices(
+        self, kind: str = "array"
+    ) -> tuple[sp.csr_array, sp.csr_array] | tuple[sp.csr_matrix, sp.csr_matrix]:
         """``(L, M)`` as :class:`scipy.sparse.csr_array` (``kind="array"``) or ``csr_matrix`` (``"matrix"``).
 
         With sparse *arrays* ``*`` is element-wise: use ``L @ f``.  The
@@ -218,7 +220,7 @@ class LaplaceOperator:
         return self.stiffness, self.mass
 
     def to_libigl_sign(self) -> sp.csr_array:
-        """libigl's ``cotmatrix`` convention: ``−L`` (negative semi-definite)."""
+        """Libigl's ``cotmatrix`` convention: ``−L`` (negative semi-definite)."""
         return -self.stiffness
 
     def restricted(self) -> tuple[sp.csr_array, sp.csr_array, IntArray]:

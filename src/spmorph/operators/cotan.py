@@ -46,13 +46,19 @@ MassKind = Literal["identity", "barycentric", "voronoi", "mixed", "fem", "lumped
 MASS_KINDS: tuple[str, ...] = get_args(MassKind)
 
 #: ``mass``: the mass matrix of the cotangent operators (see :func:`mass_matrix_from_lengths`).
-MASS = Option.choice("mass", MASS_KINDS, "mixed",
-                     "the mass matrix: M = I, a third of each face's area, circumcentric cells, Meyer's mixed area, "
-                     "the consistent linear-FEM mass, or its row sums")
+MASS = Option.choice(
+    "mass",
+    MASS_KINDS,
+    "mixed",
+    "the mass matrix: M = I, a third of each face's area, circumcentric cells, Meyer's mixed area, "
+    "the consistent linear-FEM mass, or its row sums",
+)
 
 
 
-def prepare_lengths(lengths: FloatArray, degenerate: DegeneratePolicy = "raise", *, delta: float = 1e-4) -> FloatArray:
+def prepare_lengths(
+    lengths: FloatArray, degenerate: DegeneratePolicy = "raise", *, delta: float = 1e-4
+) -> FloatArray:
     """Edge lengths for a degenerate-face policy: mollified for ``"mollify"``, unchanged otherwise.
 
     ``"mollify"`` adds the smallest constant ``ε`` to every length such that
@@ -88,7 +94,9 @@ class FaceTerms:
     """(m, 3) cotangent of each corner angle."""
 
 
-def face_terms(lengths: FloatArray, *, degenerate: DegeneratePolicy = "clamp", faces: Faces | None = None) -> FaceTerms:
+def face_terms(
+    lengths: FloatArray, *, degenerate: DegeneratePolicy = "clamp", faces: Faces | None = None
+) -> FaceTerms:
     """Areas and cotangents from edge lengths: ``cot αᵢ = (lⱼ² + lₖ² − lᵢ²) / (4A)``.
 
     A face with ``A <= DEGENERATE_RTOL · l_max²`` is degenerate: ``"raise"``
@@ -151,7 +159,9 @@ def cotan_stiffness_from_lengths(
 
 def _stiffness(faces: Faces, terms: FaceTerms, n: int, topo: EdgeTopology) -> sp.csr_array:
     w = edge_sums(topo.face_edges, 0.5 * terms.cot, topo.edges.shape[0])
-    w[topo.laplacian_pattern.loops] = 0.0  # a loop (i, i) adds w (f_i - f_i)² = 0 to the energy, whatever w is
+    w[topo.laplacian_pattern.loops] = (
+        0.0  # a loop (i, i) adds w (f_i - f_i)² = 0 to the energy, whatever w is
+    )
     diag = np.bincount(topo.edges.ravel(), weights=np.repeat(w, 2), minlength=n)
     return symmetric_from_edges(topo.laplacian_pattern, -w, diag)
 
@@ -170,7 +180,9 @@ def cotan_stiffness(
            [-0.5,  0. ,  0.5]])
     """
     n = vertices.shape[0]
-    terms = face_terms(prepare_lengths(edge_lengths(vertices, faces), degenerate), degenerate=degenerate, faces=faces)
+    terms = face_terms(
+        prepare_lengths(edge_lengths(vertices, faces), degenerate), degenerate=degenerate, faces=faces
+    )
     return _stiffness(faces, terms, n, edge_topology(faces, n))
 
 
@@ -185,7 +197,9 @@ def _mass(faces: Faces, terms: FaceTerms, n: int, kind: str, topo: EdgeTopology 
         return diagonal(np.ones(n))
     if kind == "fem":
         topo = topo if topo is not None else edge_topology(faces, n)
-        off = edge_sums(topo.face_edges, np.repeat(terms.areas[:, None] / 12.0, 3, axis=1), topo.edges.shape[0])
+        off = edge_sums(
+            topo.face_edges, np.repeat(terms.areas[:, None] / 12.0, 3, axis=1), topo.edges.shape[0]
+        )
         diag = np.bincount(faces.ravel(), weights=np.repeat(terms.areas / 6.0, 3), minlength=n)
         _refuse_arealess(diag, kind)  # a vertex in no face has a zero row: M would be singular
         return symmetric_from_edges(topo.laplacian_pattern, off, diag)
@@ -206,7 +220,12 @@ def _refuse_arealess(vertex_area: FloatArray, kind: str) -> None:
 
 
 def mass_matrix_from_lengths(
-    faces: Faces, lengths: FloatArray, n: int, kind: MassKind = "mixed", *, topology: EdgeTopology | None = None
+    faces: Faces,
+    lengths: FloatArray,
+    n: int,
+    kind: MassKind = "mixed",
+    *,
+    topology: EdgeTopology | None = None,
 ) -> sp.csr_array:
     """A mass matrix from edge lengths.
 

@@ -53,10 +53,12 @@ def kirchhoff_stiffness(edges: IntArray, n: int, *, pattern: LaplacianPattern | 
 
 
 def _checked_edges(edges: IntArray, n: int) -> IntArray:
-    """``edges`` as ``TriMesh.edges`` has them (``(i, j)``, ``i <= j``, unique, sorted, in ``0..n-1``), or an error."""
+    """``edges`` as ``TriMesh.edges`` has them (``i <= j``, unique, sorted, in ``0..n-1``), or an error."""
     E = np.asarray(edges)
     if E.ndim != 2 or E.shape[1] != 2 or not (E.size == 0 or np.issubdtype(E.dtype, np.integer)):
-        raise ArrayShapeError(f"edges must be an (e, 2) array of vertex indices; got shape {E.shape}, dtype {E.dtype}")
+        raise ArrayShapeError(
+            f"edges must be an (e, 2) array of vertex indices; got shape {E.shape}, dtype {E.dtype}"
+        )
     E = E.astype(np.int64, copy=False)
     if E.size == 0:
         return E.reshape(0, 2)
@@ -65,7 +67,9 @@ def _checked_edges(edges: IntArray, n: int) -> IntArray:
         raise ArrayShapeError(f"edges {describe_indices(outside)} refer to vertices outside 0..{n - 1}")
     keys = E[:, 0] * np.int64(n) + E[:, 1]
     if np.any(E[:, 0] > E[:, 1]) or np.any(np.diff(keys) <= 0):
-        raise ArrayShapeError("edges must be unique pairs (i, j) with i <= j, sorted (as TriMesh.edges gives them)")
+        raise ArrayShapeError(
+            "edges must be unique pairs (i, j) with i <= j, sorted (as TriMesh.edges gives them)"
+        )
     return E
 
 

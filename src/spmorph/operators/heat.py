@@ -79,7 +79,9 @@ DEFAULT_H_FACTOR = 0.2
 DEFAULT_H_EXPONENT = 1.0
 
 
-def default_h(mesh: TriMesh, *, factor: float = DEFAULT_H_FACTOR, exponent: float = DEFAULT_H_EXPONENT) -> float:
+def default_h(
+    mesh: TriMesh, *, factor: float = DEFAULT_H_FACTOR, exponent: float = DEFAULT_H_EXPONENT
+) -> float:
     """The default diffusion parameter ``h = factor · ē^exponent · ℓ^(2 − exponent)``.
 
     ``ē`` is the mean edge length and ``ℓ = √(A / 4π)`` the radius of the
@@ -92,14 +94,16 @@ def default_h(mesh: TriMesh, *, factor: float = DEFAULT_H_FACTOR, exponent: floa
     >>> mesh = spmorph.shapes.icosphere(3)
     >>> e = mesh.unique_edge_lengths.mean()
     >>> ell = np.sqrt(mesh.area / (4 * np.pi))
-    >>> bool(np.isclose(default_h(mesh), DEFAULT_H_FACTOR * e**DEFAULT_H_EXPONENT * ell ** (2 - DEFAULT_H_EXPONENT)))
-    True
+    >>> bool(np.isclose(default_h(mesh), DEFAULT_H_FACTOR * e**DEFAULT_H_EXPONENT * ell ** (2 -
+    DEFAULT_H_EXPONENT))) True
     >>> bool(np.isclose(default_h(mesh.transformed(scale=3.0)), 9 * default_h(mesh)))
     True
     """
     e = np.asarray(mesh.unique_edge_lengths)
     if e.size == 0 or mesh.area <= 0:
-        raise OptionError("the heat Laplacian needs a mesh with edges and area (to set h from the mean edge length)")
+        raise OptionError(
+            "the heat Laplacian needs a mesh with edges and area (to set h from the mean edge length)"
+        )
     ell = math.sqrt(mesh.area / (4.0 * math.pi))
     return float(factor) * float(e.mean()) ** float(exponent) * ell ** (2.0 - float(exponent))
 
@@ -163,8 +167,12 @@ def heat_pairs(
     """
     check_choice("distance", distance, HEAT_DISTANCES)
     radius = cutoff * math.sqrt(h)
-    i, j, d = radius_pairs(np.asarray(mesh.vertices), radius, what=f"the neighbour pairs of the heat Laplacian with "
-                           f"h={h:.3g} and cutoff={cutoff:g}", hint="pass a smaller h or cutoff")
+    i, j, d = radius_pairs(
+        np.asarray(mesh.vertices),
+        radius,
+        what=f"the neighbour pairs of the heat Laplacian with h={h:.3g} and cutoff={cutoff:g}",
+        hint="pass a smaller h or cutoff",
+    )
     if distance == "geodesic":
         d = _geodesic_pairs(mesh, i, j)
         keep = d < radius
@@ -272,16 +280,27 @@ def heat_laplacian(
     M = mass_matrix_from_lengths(np.asarray(mesh.faces), np.asarray(mesh.edge_lengths), n, areas,
                                  topology=mesh.edge_topology)
     i, j, d = heat_pairs(mesh, h_value, cutoff=c, distance=distance)  # type: ignore[arg-type]
-    log.debug("heat Laplacian: n=%d, h=%.3g, radius=%.3g, %d pairs", n, h_value, c * math.sqrt(h_value), i.size)
-    op = heat_operator_from_pairs(M, i, j, d, h_value, cutoff=c, areas=areas,
-                                  parameters={"distance": distance, "boundary": boundary}, dirichlet=dirichlet)
+    log.debug(
+        "heat Laplacian: n=%d, h=%.3g, radius=%.3g, %d pairs", n, h_value, c * math.sqrt(h_value), i.size
+    )
+    op = heat_operator_from_pairs(
+        M,
+        i,
+        j,
+        d,
+        h_value,
+        cutoff=c,
+        areas=areas,
+        parameters={"distance": distance, "boundary": boundary},
+        dirichlet=dirichlet,
+    )
     _refuse_uncoupled(mesh, op, i, j, h_value, c, h is None)
     return op
 
 
 def _refuse_uncoupled(mesh: TriMesh, op: LaplaceOperator, i: IntArray, j: IntArray, h: float, cutoff: float,
                       default: bool) -> None:
-    """Refuse a heat operator that couples some vertex to no other: it would be zero there (a false eigenvalue 0).
+    """Refuse a heat operator that couples a vertex to no other: zero there, it has a false eigenvalue 0.
 
     That happens when ``cutoff · √h`` is below the mesh spacing at a vertex
     (no neighbour in range), or when ``h`` is so large that every weight
@@ -296,13 +315,19 @@ def _refuse_uncoupled(mesh: TriMesh, op: LaplaceOperator, i: IntArray, j: IntArr
     suggestion = f"the default h for this mesh is {default_h(mesh):.3g}" if not default else "pass a larger h"
     if no_pair.size:
         raise OptionError(
-            f"the heat Laplacian with {where} couples {describe_indices(no_pair)} vertices to no other vertex: "
+            f"the heat Laplacian with {where} couples {describe_indices(no_pair)} vertices to no other "
+            "vertex: "
             f"none lies within cutoff*sqrt(h) = {cutoff * math.sqrt(h):.3g} of them (the mean edge length is "
-            f"{float(np.mean(mesh.unique_edge_lengths)):.3g}), so the operator is zero there; pass a larger h or "
-            f"cutoff ({suggestion})")
+            f"{float(np.mean(mesh.unique_edge_lengths)):.3g}), so the operator is zero there; pass a larger "
+            "h or "
+            f"cutoff ({suggestion})"
+        )
     raise OptionError(
-        f"the heat Laplacian with {where} gives {describe_indices(lonely)} vertices weights that underflow to zero "
-        f"(A_p A_q / h^2 below floating-point range), so the operator is zero there; pass a smaller h ({suggestion})")
+        f"the heat Laplacian with {where} gives {describe_indices(lonely)} vertices weights that underflow "
+        "to zero "
+        "(A_p A_q / h^2 below floating-point range), so the operator is zero there; pass a smaller h "
+        f"({suggestion})"
+    )
 
 
 def heat_operator_from_pairs(
@@ -310,7 +335,7 @@ def heat_operator_from_pairs(
     cutoff: float = DEFAULT_CUTOFF, areas: str = "barycentric", parameters: dict[str, object] | None = None,
     dirichlet: IntArray | None = None,
 ) -> LaplaceOperator:
-    """The heat Laplacian from precomputed pairs ``i < j`` and their distances (those ``>= cutoff·√h`` dropped).
+    """The heat Laplacian from precomputed pairs ``i < j`` and distances (those ``>= cutoff·√h`` dropped).
 
     Lets one neighbour search at the largest radius serve several ``h``
     (the accuracy study does this); ``mass`` is the diagonal ``diag(A_p)``.
@@ -328,14 +353,31 @@ def heat_operator_from_pairs(
 
 
 _OPTIONS = (
-    Option.number("h", None, "the diffusion parameter: the kernel is exp(-d^2/4h), of width sqrt(2h)",
-                  minimum=0.0, strict=True, examples=(0.005, 0.05),
-                  default_doc=f"default_h: {DEFAULT_H_FACTOR:g} * e^{DEFAULT_H_EXPONENT:g} * l^{2 - DEFAULT_H_EXPONENT:g} "
-                              "with e the mean edge length and l = sqrt(area/4 pi)"),
-    Option.number("cutoff", DEFAULT_CUTOFF, "neighbour radius in units of sqrt(h); the kernel there is "
-                  "exp(-cutoff^2/4) of its peak", minimum=0.0, strict=True, examples=(3.0, 10.0)),
-    Option.choice("distance", HEAT_DISTANCES, "euclidean",
-                  "d(p, q) in the kernel; geodesic: the heat method through potpourri3d (one solve per vertex)"),
+    Option.number(
+        "h",
+        None,
+        "the diffusion parameter: the kernel is exp(-d^2/4h), of width sqrt(2h)",
+        minimum=0.0,
+        strict=True,
+        examples=(0.005, 0.05),
+        default_doc=f"default_h: {DEFAULT_H_FACTOR:g} * e^{DEFAULT_H_EXPONENT:g} * "
+                    f"l^{2 - DEFAULT_H_EXPONENT:g} "
+        "with e the mean edge length and l = sqrt(area/4 pi)",
+    ),
+    Option.number(
+        "cutoff",
+        DEFAULT_CUTOFF,
+        "neighbour radius in units of sqrt(h); the kernel there is exp(-cutoff^2/4) of its peak",
+        minimum=0.0,
+        strict=True,
+        examples=(3.0, 10.0),
+    ),
+    Option.choice(
+        "distance",
+        HEAT_DISTANCES,
+        "euclidean",
+        "d(p, q) in the kernel; geodesic: the heat method through potpourri3d (one solve per vertex)",
+    ),
     BOUNDARY,
 )
 
@@ -346,7 +388,9 @@ _OPTIONS = (
     reference="Belkin, Sun & Wang 2008, Discrete Laplace operator on meshed surfaces",
     options=_OPTIONS,
 )
-def _heat(mesh: TriMesh, *, h: float | None, cutoff: float, distance: HeatDistance, boundary: str) -> LaplaceOperator:
+def _heat(
+    mesh: TriMesh, *, h: float | None, cutoff: float, distance: HeatDistance, boundary: str
+) -> LaplaceOperator:
     return heat_laplacian(mesh, h=h, cutoff=cutoff, distance=distance, areas="barycentric", boundary=boundary)
 
 
@@ -420,7 +464,9 @@ def heat_apply(
     step = max(1, int(chunk_pairs / per_row))
     for start in range(0, n, step):
         stop = min(n, start + step)
-        recs = cKDTree(V[start:stop]).sparse_distance_matrix(tree, np.nextafter(radius, 0.0), output_type="ndarray")
+        recs = cKDTree(V[start:stop]).sparse_distance_matrix(
+            tree, np.nextafter(radius, 0.0), output_type="ndarray"
+        )
         p = recs["i"].astype(np.int64)
         q = recs["j"].astype(np.int64)
         d2 = recs["v"] ** 2

@@ -81,7 +81,9 @@ def _fem_mass(faces: np.ndarray, areas: np.ndarray, n: int) -> sp.csr_array:
     return sp.csr_array(sp.coo_array((data, (r, c)), shape=(n, n)))
 
 
-def intrinsic_operator_matrices(tri: IntrinsicTriangulation, mass: str = "mixed") -> tuple[sp.csr_array, sp.csr_array]:
+def intrinsic_operator_matrices(
+    tri: IntrinsicTriangulation, mass: str = "mixed"
+) -> tuple[sp.csr_array, sp.csr_array]:
     """Cotangent stiffness and a mass matrix on an intrinsic triangulation.
 
     Parameters
@@ -128,7 +130,9 @@ def intrinsic_operator_matrices(tri: IntrinsicTriangulation, mass: str = "mixed"
     ),
     manifold=True,
 )
-def _idt_cotan(mesh: TriMesh, *, mass: MassKind, boundary: str, degenerate: DegeneratePolicy) -> LaplaceOperator:
+def _idt_cotan(
+    mesh: TriMesh, *, mass: MassKind, boundary: str, degenerate: DegeneratePolicy
+) -> LaplaceOperator:
     """The intrinsic Delaunay cotangent Laplacian (see the module docstring).
 
     Zero-area faces follow ``degenerate``: ``"raise"`` names them, ``"clamp"``
@@ -171,15 +175,20 @@ def _idt_cotan(mesh: TriMesh, *, mass: MassKind, boundary: str, degenerate: Dege
     repeated = repeated_vertex_faces(mesh)
     if repeated.size:  # such a face uses one of its edges twice: no intrinsic flip is defined across it
         raise RepeatedVertexFaceError(
-            f"{describe_indices(repeated)} faces repeat a vertex (first: face {repeated[0]} = {F[repeated[0]].tolist()}), "
+            f"{describe_indices(repeated)} faces repeat a vertex (first: face {repeated[0]} = "
+            f"{F[repeated[0]].tolist()}), "
             "which intrinsic edge flips cannot handle; drop them with spmorph.geometry.clean(mesh, "
             "degenerate='drop'), or use method='cotan' or 'tufted'",
-            faces=repeated, vertices=np.unique(F[repeated]))
+            faces=repeated,
+            vertices=np.unique(F[repeated]),
+        )
     tri = intrinsic_delaunay(F, lengths, n, topology=mesh.edge_topology)
     log.debug("idt-cotan: %d intrinsic flips on %d edges", tri.n_flips, tri.n_edges)
     params["flips"] = tri.n_flips
     if tri.n_flips == 0:
-        L, M = cotan_operator_matrices(F, np.asarray(mesh.edge_lengths), n, mass, mesh.edge_topology, degenerate)
+        L, M = cotan_operator_matrices(
+            F, np.asarray(mesh.edge_lengths), n, mass, mesh.edge_topology, degenerate
+        )
     else:
         L, M = intrinsic_operator_matrices(tri, mass)
     return LaplaceOperator(L, M, "idt-cotan", params, dirichlet=dirichlet)
@@ -190,15 +199,30 @@ def _idt_cotan(mesh: TriMesh, *, mass: MassKind, boundary: str, degenerate: Dege
     summary="tufted-cover Laplacian for non-manifold meshes and point clouds (robust-laplacian library)",
     reference="Sharp & Crane 2020, 'A Laplacian for nonmanifold triangle meshes'",
     options=(
-        Option.number("mollify_factor", TUFTED_MOLLIFY_FACTOR, "intrinsic mollification: every edge is lengthened "
-                      "by up to this fraction of the mean edge length", minimum=0.0, maximum=1.0,
-                      examples=(0.0, 1e-3)),
-        Option.integer("n_neighbors", None, "neighbours of each point's local triangulation", minimum=3,
-                       geometry=(PointCloud,), examples=(8, 20), default_doc=f"{_TUFTED_NEIGHBORS}"),
+        Option.number(
+            "mollify_factor",
+            TUFTED_MOLLIFY_FACTOR,
+            "intrinsic mollification: every edge is lengthened "
+            "by up to this fraction of the mean edge length",
+            minimum=0.0,
+            maximum=1.0,
+            examples=(0.0, 1e-3),
+        ),
+        Option.integer(
+            "n_neighbors",
+            None,
+            "neighbours of each point's local triangulation",
+            minimum=3,
+            geometry=(PointCloud,),
+            examples=(8, 20),
+            default_doc=f"{_TUFTED_NEIGHBORS}",
+        ),
     ),
     geometry=(TriMesh, PointCloud),
 )
-def _tufted(geometry: TriMesh | PointCloud, *, mollify_factor: float, n_neighbors: int | None) -> LaplaceOperator:
+def _tufted(
+    geometry: TriMesh | PointCloud, *, mollify_factor: float, n_neighbors: int | None
+) -> LaplaceOperator:
     """Sharp & Crane's tufted-cover Laplacian, built by the ``robust-laplacian`` library.
 
     For a mesh, the intrinsic Delaunay cotangent Laplacian of its tufted
@@ -236,21 +260,28 @@ def _tufted(geometry: TriMesh | PointCloud, *, mollify_factor: float, n_neighbor
         k = _TUFTED_NEIGHBORS if n_neighbors is None else n_neighbors
         if not k < geometry.n_points:
             given = "" if n_neighbors is not None else " (the default)"
-            raise OptionError(f"n_neighbors must be fewer than the {geometry.n_points} points; got {k}{given}: "
-                              f"pass n_neighbors between 3 and {geometry.n_points - 1}")
+            raise OptionError(
+                f"n_neighbors must be fewer than the {geometry.n_points} points; got {k}{given}: "
+                f"pass n_neighbors between 3 and {geometry.n_points - 1}"
+            )
         if geometry.dimension != 3:
-            raise OptionError(f"the tufted Laplacian needs points in R^3; these are in R^{geometry.dimension}")
+            raise OptionError(
+                f"the tufted Laplacian needs points in R^3; these are in R^{geometry.dimension}"
+            )
         with _library_errors("the points' local triangulations", "points (coincident, collinear or coplanar "
                              "neighbourhoods); drop duplicate points, or use method='burago'"):
             # centred: robust-laplacian's local triangulations depend on where the cloud sits (1.1.0: a shift
-            # by (3, -1, 2) changed Δf by up to 69 % of its largest value on 2,000 random points of the unit sphere)
+            # by (3, -1, 2) changed Δf by up to 69 % of its largest value on 2,000 random points of the unit
+            # sphere)
             P = np.array(geometry.points, dtype=np.float64)
             L, M = rl.point_cloud_laplacian(P - P.mean(axis=0), factor, int(k))
         params: dict[str, object] = {"mollify_factor": factor, "n_neighbors": int(k)}
     else:
         if geometry.n_faces == 0:
             raise MeshError("the mesh has no faces, so the tufted Laplacian has nothing to integrate over")
-        unused = np.flatnonzero(np.bincount(np.asarray(geometry.faces).ravel(), minlength=geometry.n_vertices) == 0)
+        unused = np.flatnonzero(
+            np.bincount(np.asarray(geometry.faces).ravel(), minlength=geometry.n_vertices) == 0
+        )
         if unused.size:  # robust-laplacian would give them L_ii = 1 and a tiny mass: a spurious eigenvalue
             raise UnreferencedVertexError(
                 f"{describe_indices(unused)} vertices are used by no face, so they get no area in the tufted "
@@ -263,11 +294,16 @@ def _tufted(geometry: TriMesh | PointCloud, *, mollify_factor: float, n_neighbor
     mass = np.asarray(sp.csr_array(M).diagonal())
     bad = np.flatnonzero(~(mass > 0))
     if bad.size:
-        raise MeshError(f"{describe_indices(bad)} vertices get no positive area in the tufted Laplacian, so its "
-                        "mass matrix is singular (degenerate input): raise mollify_factor", vertices=bad)
+        raise MeshError(
+            f"{describe_indices(bad)} vertices get no positive area in the tufted Laplacian, so its "
+            "mass matrix is singular (degenerate input): raise mollify_factor",
+            vertices=bad,
+        )
     stiffness = sp.csr_array(L)
     if not np.all(np.isfinite(stiffness.data)):
-        raise MeshError("the tufted Laplacian has non-finite entries (degenerate input): raise mollify_factor")
+        raise MeshError(
+            "the tufted Laplacian has non-finite entries (degenerate input): raise mollify_factor"
+        )
     return LaplaceOperator(stiffness, diagonal(mass), "tufted", params)
 
 

@@ -68,7 +68,9 @@ def harmonic_basis(vectors: FloatArray, points: FloatArray, l: int, *,  # noqa: 
     if U.ndim != 2 or U.shape[1] != m:
         raise ArrayShapeError(f"vectors must have shape (n, {m}) for degree {l}; got {U.shape}")
     if P.shape != (U.shape[0], 3):
-        raise ArrayShapeError(f"points must have shape ({U.shape[0]}, 3), one per row of vectors; got {P.shape}")
+        raise ArrayShapeError(
+            f"points must have shape ({U.shape[0]}, 3), one per row of vectors; got {P.shape}"
+        )
     T = np.column_stack([real_spherical_harmonic(l, order, P) for order in range(-l, l + 1)])
     if mass is None:
         MT = T

@@ -46,7 +46,16 @@ if TYPE_CHECKING:
 __all__ = ["draw", "draw_figures", "plot_figure", "PALETTE", "series_styles"]
 
 #: Okabe & Ito's colour-blind-safe colours (yellow replaced by olive, which reads on white)
-PALETTE: tuple[str, ...] = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#E69F00", "#56B4E9", "#000000", "#999933")
+PALETTE: tuple[str, ...] = (
+    "#0072B2",
+    "#D55E00",
+    "#009E73",
+    "#CC79A7",
+    "#E69F00",
+    "#56B4E9",
+    "#000000",
+    "#999933",
+)
 _LINESTYLES: tuple[object, ...] = ("-", "--", "-.", ":", (0, (5, 1)), (0, (3, 1, 1, 1, 1, 1)), (0, (1, 1)),
                                    (0, (8, 2, 2, 2)))
 _MARKERS: tuple[str, ...] = ("o", "s", "^", "D", "v", "P", "X", "*")
@@ -54,12 +63,16 @@ _DPI = 150
 
 
 def series_styles(labels: Sequence[str]) -> dict[str, tuple[str, object, str]]:
-    """``label -> (colour, line style, marker)``: the i-th label gets the i-th of each, so none repeat up to 8."""
+    """``label -> (colour, line style, marker)``: the i-th label gets the i-th of each (8 distinct)."""
     n = len(PALETTE)
     out: dict[str, tuple[str, object, str]] = {}
     for i, label in enumerate(dict.fromkeys(labels)):
         # past eight labels, shift the line style against the colour so pairs stay distinct
-        out[label] = (PALETTE[i % n], _LINESTYLES[(i + i // n) % len(_LINESTYLES)], _MARKERS[(i + 2 * (i // n)) % n])
+        out[label] = (
+            PALETTE[i % n],
+            _LINESTYLES[(i + i // n) % len(_LINESTYLES)],
+            _MARKERS[(i + 2 * (i // n)) % n],
+        )
     return out
 
 
@@ -132,7 +145,11 @@ def _save(fig: Figure, path: Path, title: str, caption: str) -> None:
 
 def _integral(series: Sequence[Series]) -> bool:
     values = np.concatenate([s.x for s in series]) if series else np.zeros(0)
-    return bool(values.size) and bool(np.all(np.isfinite(values))) and bool(np.allclose(values, np.round(values)))
+    return (
+        bool(values.size)
+        and bool(np.all(np.isfinite(values)))
+        and bool(np.allclose(values, np.round(values)))
+    )
 
 
 def _legend(fig: Figure, ax: Axes, handles: dict[str, object], panels: int) -> None:
@@ -161,13 +178,22 @@ def _line(spec: LineFigure) -> Figure:
         for s in series:
             colour, linestyle, marker = styles[s.label]
             (line,) = ax.plot(
-                s.x, s.y, color=s.color or colour, linestyle=linestyle if s.linestyle is None else s.linestyle,
-                marker=marker if s.marker is None else s.marker, markersize=4, linewidth=1.3,
-                drawstyle=s.drawstyle, label=s.label or "_nolegend_")
+                s.x,
+                s.y,
+                color=s.color or colour,
+                linestyle=linestyle if s.linestyle is None else s.linestyle,
+                marker=marker if s.marker is None else s.marker,
+                markersize=4,
+                linewidth=1.3,
+                drawstyle=s.drawstyle,
+                label=s.label or "_nolegend_",
+            )
             if s.label and s.label not in handles:
                 handles[s.label] = line
             for x, y, text in zip(s.x, s.y, s.point_labels, strict=False):
-                ax.annotate(text, (x, y), xytext=(3, 3), textcoords="offset points", fontsize=6.5, color="0.25")
+                ax.annotate(
+                    text, (x, y), xytext=(3, 3), textcoords="offset points", fontsize=6.5, color="0.25"
+                )
         if spec.reference_slopes and spec.logx and spec.logy:
             names = spec.reference_labels or tuple(slope_label(p) for p in spec.reference_slopes)
             reference_lines(ax, [s.x for s in series], [s.y for s in series], spec.reference_slopes, names)
@@ -212,8 +238,13 @@ def _bars(spec: BarFigure) -> Figure:
     x = np.arange(len(spec.categories))
     width = 0.8 / max(1, len(spec.groups))
     for j, (label, values) in enumerate(spec.groups.items()):
-        ax.bar(x + (j - (len(spec.groups) - 1) / 2) * width, np.asarray(values, dtype=float), width, label=label,
-               color=PALETTE[j % len(PALETTE)])
+        ax.bar(
+            x + (j - (len(spec.groups) - 1) / 2) * width,
+            np.asarray(values, dtype=float),
+            width,
+            label=label,
+            color=PALETTE[j % len(PALETTE)],
+        )
     ax.set_xticks(x, list(spec.categories), rotation=20 if len(spec.categories) > 4 else 0)
     ax.set_xlabel(spec.xlabel)
     ax.set_ylabel(spec.ylabel)
@@ -227,9 +258,18 @@ def _bars(spec: BarFigure) -> Figure:
 
 
 def _contour(spec: ContourFigure) -> Figure:
-    return error_contour(spec.z, x=spec.x, y=spec.y, levels=spec.levels, xlabel=spec.xlabel, ylabel=spec.ylabel,
-                         colorbar_label=spec.colorbar_label, yscale=spec.yscale, scale=spec.scale,  # type: ignore[arg-type]
-                         dpi=_DPI)
+    return error_contour(
+        spec.z,
+        x=spec.x,
+        y=spec.y,
+        levels=spec.levels,
+        xlabel=spec.xlabel,
+        ylabel=spec.ylabel,
+        colorbar_label=spec.colorbar_label,
+        yscale=spec.yscale,
+        scale=spec.scale,  # type: ignore[arg-type]
+        dpi=_DPI,
+    )
 
 
 def plot_figure(spec: LineFigure | BarFigure | ContourFigure) -> Figure:
@@ -238,7 +278,8 @@ def plot_figure(spec: LineFigure | BarFigure | ContourFigure) -> Figure:
     Examples
     --------
     >>> from spmorph.studies import LineFigure, Series
-    >>> fig = plot_figure(LineFigure("f", "t", "x", "y", (Series("a", [1, 2], [3, 4]), Series("b", [1, 2], [4, 3]))))
+    >>> fig = plot_figure(LineFigure("f", "t", "x", "y", (Series("a", [1, 2], [3, 4]), Series("b", [1, 2], [4,
+    3]))))
     >>> [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     ['a', 'b']
     """
@@ -254,11 +295,23 @@ def plot_figure(spec: LineFigure | BarFigure | ContourFigure) -> Figure:
 def _mesh(spec: MeshFigure, path: Path) -> None:
     meshes = spec.meshes[0] if len(spec.meshes) == 1 else list(spec.meshes)
     options = {k: v for k, v in spec.render_options.items() if k != "colorbar"}  # the spec's colorbar decides
-    grid(meshes, [list(r) for r in spec.fields], row_titles=spec.row_titles, col_titles=spec.col_titles,
-         cell_titles=spec.cell_titles, title=spec.title, caption=spec.caption,
-         colorbar=spec.colorbar, colorbar_label=spec.colorbar_label, normalize=spec.normalize,
-         cell_size=spec.cell_size, row_options=spec.row_options or None, column_options=spec.column_options or None,
-         path=path, **options)
+    grid(
+        meshes,
+        [list(r) for r in spec.fields],
+        row_titles=spec.row_titles,
+        col_titles=spec.col_titles,
+        cell_titles=spec.cell_titles,
+        title=spec.title,
+        caption=spec.caption,
+        colorbar=spec.colorbar,
+        colorbar_label=spec.colorbar_label,
+        normalize=spec.normalize,
+        cell_size=spec.cell_size,
+        row_options=spec.row_options or None,
+        column_options=spec.column_options or None,
+        path=path,
+        **options,
+    )
 
 
 def draw(spec: FigureSpec, folder: str | Path) -> Path:
@@ -282,7 +335,9 @@ def draw(spec: FigureSpec, folder: str | Path) -> Path:
     elif isinstance(spec, MeshFigure):
         _mesh(spec, path)
     else:
-        raise OptionError(f"cannot draw {type(spec).__name__}; expected one of the spmorph.studies figure specs")
+        raise OptionError(
+            f"cannot draw {type(spec).__name__}; expected one of the spmorph.studies figure specs"
+        )
     return path
 
 

@@ -92,7 +92,9 @@ def _items(name: str, obj: object) -> list[object]:
             if obj.shape[0] == 0:
                 raise ArrayShapeError(f"{name} is empty")
             return list(obj)
-        raise ArrayShapeError(f"{name} must be 1-D (one series) or 2-D (one series per row); got shape {obj.shape}")
+        raise ArrayShapeError(
+            f"{name} must be 1-D (one series) or 2-D (one series per row); got shape {obj.shape}"
+        )
     if isinstance(obj, (str, bytes)) or not isinstance(obj, Iterable):
         raise ArrayShapeError(f"{name} must be an array or a sequence of arrays; got {type(obj).__name__}")
     items = list(obj)
@@ -145,7 +147,9 @@ def _labels(name: str, labels: object, defaults: Sequence[str]) -> list[str]:
         raise OptionError(f"{name} must be a sequence of strings; got {type(labels).__name__}")
     out = [str(s) for s in labels]
     if len(out) != len(defaults):
-        raise ArrayShapeError(f"{name} has {len(out)} entries for {len(defaults)} series; give one label per series")
+        raise ArrayShapeError(
+            f"{name} has {len(out)} entries for {len(defaults)} series; give one label per series"
+        )
     return out
 
 
@@ -189,7 +193,9 @@ def _colormap(name: str) -> Colormap:
     try:
         return matplotlib.colormaps[name]
     except KeyError:
-        raise OptionError(f"unknown colormap {name!r}; use a matplotlib colormap name such as 'viridis'") from None
+        raise OptionError(
+            f"unknown colormap {name!r}; use a matplotlib colormap name such as 'viridis'"
+        ) from None
 
 
 def _finish(fig: Figure, ax: Axes, title: str | None, path: str | os.PathLike[str] | None) -> Figure:
@@ -313,7 +319,7 @@ def spectrum_plot(
 
 
 def slope_label(slope: float, variable: str = "h") -> str:
-    """``O(h)``, ``O(h²)``, ``O(h⁻¹)``, ``O(1)``; mathtext ``O(h^{1.5})`` for a fraction (``variable`` replaces h)."""
+    """``O(h)``, ``O(h²)``, ``O(h⁻¹)``, ``O(1)``; mathtext ``O(h^{1.5})`` for fractions (h: ``variable``)."""
     if slope == int(slope):
         s = int(slope)
         if s == 0:
@@ -405,12 +411,17 @@ def error_plot(
     for i, (x, e) in enumerate(zip(xs, curves, strict=True)):
         if x.size != e.size:
             raise ArrayShapeError(
-                f"{_one_or_many('errors', i, len(curves))} has {e.size} values but its parameter has {x.size}; "
+                f"{_one_or_many('errors', i, len(curves))} has {e.size} values but its parameter has "
+                f"{x.size}; "
                 "each curve (a row of errors) needs one value per parameter value"
             )
         if loglog:
             _positive(_one_or_many("parameter", i, len(curves)), x, "on log axes (loglog=True)")
-            _positive(_one_or_many("errors", i, len(curves)), e, "on log axes (loglog=True); pass loglog=False to draw zeros")
+            _positive(
+                _one_or_many("errors", i, len(curves)),
+                e,
+                "on log axes (loglog=True); pass loglog=False to draw zeros",
+            )
     defaults = [f"curve {i}" for i in range(len(curves))] if len(curves) > 1 else ["_curve 0"]
     names = _labels("labels", labels, defaults)
     slopes: list[float] = []
@@ -529,7 +540,8 @@ def error_contour(
         raise ArrayShapeError(f"errors must be a 2-D array of numbers; got {type(errors).__name__}") from None
     if Z.shape != (yv.size, xv.size):
         raise ArrayShapeError(
-            f"errors must have shape (len(y), len(x)) = ({yv.size}, {xv.size}), one row per resolution; got {Z.shape}"
+            f"errors must have shape (len(y), len(x)) = ({yv.size}, {xv.size}), one row per resolution; got "
+            f"{Z.shape}"
         )
     if xv.size < 2 or yv.size < 2:
         raise ArrayShapeError(f"a contour plot needs at least 2 × 2 values; got errors of shape {Z.shape}")
@@ -540,7 +552,9 @@ def error_contour(
         raise OptionError(f"errors has NaN or infinite values, first at [{rows[0]}, {cols[0]}]")
     if np.any(Z < 0):
         rows, cols = np.nonzero(Z < 0)
-        raise OptionError(f"errors must be >= 0 (magnitudes); got {Z[rows[0], cols[0]]:g} at [{rows[0]}, {cols[0]}]")
+        raise OptionError(
+            f"errors must be >= 0 (magnitudes); got {Z[rows[0], cols[0]]:g} at [{rows[0]}, {cols[0]}]"
+        )
     lv = DEFAULT_ERROR_LEVELS.copy() if levels is None else _vector("levels", levels)
     if lv.size < 2:
         raise OptionError(f"levels needs at least 2 values; got {lv.tolist()}")
@@ -658,7 +672,9 @@ def staircase_plot(
     series = _eigenvalue_series("eigenvalue_sets", eigenvalue_sets, normalize)
     res = _vector("resolutions", resolutions)
     if res.size != len(series):
-        raise ArrayShapeError(f"resolutions has {res.size} values for {len(series)} eigenvalue sets; give one per set")
+        raise ArrayShapeError(
+            f"resolutions has {res.size} values for {len(series)} eigenvalue sets; give one per set"
+        )
     offset = check_number("offset", offset)
     reference = None if exact is None else _vector("exact", exact)
 

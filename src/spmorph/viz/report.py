@@ -47,15 +47,19 @@ def _cell(value: object) -> str:
 def _table_html(table: Table, rows: int | None = None, *, css: str = "") -> str:
     head = "".join(f"<th>{html.escape(h)}</th>" for h in table.header)
     body_rows = table.rows() if rows is None else table.rows()[:rows]
-    body = "".join("<tr>" + "".join(f"<td>{html.escape(_cell(v))}</td>" for v in r) + "</tr>" for r in body_rows)
+    body = "".join(
+        "<tr>" + "".join(f"<td>{html.escape(_cell(v))}</td>" for v in r) + "</tr>" for r in body_rows
+    )
     cls = f' class="{css}"' if css else ""
     return f"<table{cls}><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>"
 
 
 def _ledger_html(result: StudyResult) -> str:
     if not result.claims:
-        return ('<section id="claims"><h2>Claims ledger</h2><p class="note">No claims of a source document are '
-                "tested here.</p></section>")
+        return (
+            '<section id="claims"><h2>Claims ledger</h2><p class="note">No claims of a source document are '
+            "tested here.</p></section>"
+        )
     table = claims_table(result.claims)
     verdicts = table.column("verdict")
     counts: dict[str, int] = {}
@@ -66,10 +70,12 @@ def _ledger_html(result: StudyResult) -> str:
     body = "".join(
         f'<tr class="verdict-{html.escape(str(r[-1]).replace(" ", "-"))}">'
         + "".join(f"<td>{html.escape(_cell(v))}</td>" for v in r) + "</tr>" for r in table.rows())
-    return (f'<section id="claims"><h2>Claims ledger</h2><p>{len(table.rows())} claims: {summary}. Each verdict '
-            "is computed from this run's numbers with the literal test beside it; failures come first "
-            f'(<a href="claims.csv">claims.csv</a>).</p>'
-            f'<table class="ledger"><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table></section>')
+    return (
+        f'<section id="claims"><h2>Claims ledger</h2><p>{len(table.rows())} claims: {summary}. Each verdict '
+        "is computed from this run's numbers with the literal test beside it; failures come first "
+        f'(<a href="claims.csv">claims.csv</a>).</p>'
+        f'<table class="ledger"><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table></section>'
+    )
 
 
 def _png_uri(path: Path) -> str:
@@ -93,10 +99,12 @@ def _figure_html(spec: FigureSpec, folder: Path, tables: dict[str, Table]) -> st
         if t in tables:
             table = tables[t]
             shown = min(table.n_rows, TABLE_PREVIEW_ROWS)
-            sources.append(f'<details><summary>table <a href="{html.escape(csv)}">{html.escape(csv)}</a> '
-                           f"({table.n_rows} rows{'' if shown == table.n_rows else f', the first {shown} here'})"
-                           f"{': ' + html.escape(table.description) if table.description else ''}</summary>"
-                           f"{_table_html(table, TABLE_PREVIEW_ROWS)}</details>")
+            sources.append(
+                f'<details><summary>table <a href="{html.escape(csv)}">{html.escape(csv)}</a> '
+                f"({table.n_rows} rows{'' if shown == table.n_rows else f', the first {shown} here'})"
+                f"{': ' + html.escape(table.description) if table.description else ''}</summary>"
+                f"{_table_html(table, TABLE_PREVIEW_ROWS)}</details>"
+            )
         else:
             sources.append(f'<p class="source">table <a href="{html.escape(csv)}">{html.escape(csv)}</a></p>')
     return (f'<figure id="{_anchor(spec.name)}"><h3>{title}</h3>{picture}'
@@ -122,7 +130,9 @@ def _markdown(text: str, figures: dict[str, FigureSpec]) -> str:
     return md.render(text)
 
 
-def report_html(result: StudyResult, folder: str | os.PathLike[str], files: Sequence[str | os.PathLike[str]] = ()) -> str:
+def report_html(
+    result: StudyResult, folder: str | os.PathLike[str], files: Sequence[str | os.PathLike[str]] = ()
+) -> str:
     """The page for ``result``, whose figures and tables were written into ``folder``.
 
     Parameters
@@ -144,8 +154,11 @@ def report_html(result: StudyResult, folder: str | os.PathLike[str], files: Sequ
     head, _, body = result.report.partition("\n")
     title = head[2:].strip() if head.startswith("# ") else f"spmorph study {result.name}"
     text = body if head.startswith("# ") else result.report
-    contents = "".join(f'<li><a href="#{_anchor(s.name)}">{html.escape(s.title)}</a> '
-                       f"<span class=\"file\">({html.escape(_file_name(s))})</span></li>" for s in result.figures)
+    contents = "".join(
+        f'<li><a href="#{_anchor(s.name)}">{html.escape(s.title)}</a> '
+        f'<span class="file">({html.escape(_file_name(s))})</span></li>'
+        for s in result.figures
+    )
     listed = sorted({Path(f).name for f in files} | {"report.html"})
     file_list = "".join(f'<li><a href="{html.escape(n)}">{html.escape(n)}</a></li>' for n in listed)
     return _TEMPLATE.format(
@@ -167,37 +180,20 @@ def write_report_html(result: StudyResult, folder: str | os.PathLike[str],
 
 
 _TEMPLATE = PAGE_HEAD + """<style>
-body {{ font: 15px/1.5 system-ui, sans-serif; color: #222; max-width: 1200px; margin: 0 auto; padding: 0 16px 48px; }}
-h1 {{ font-size: 24px; margin: 20px 0 4px; }}
-h2 {{ font-size: 19px; margin-top: 32px; border-bottom: 1px solid #ddd; }}
-h3 {{ font-size: 16px; margin: 0 0 8px; }}
-table {{ border-collapse: collapse; font-size: 13px; margin: 8px 0; }}
-th, td {{ border: 1px solid #ccc; padding: 2px 6px; text-align: left; vertical-align: top; }}
-th {{ background: #f3f3f3; }}
-figure {{ margin: 24px 0; padding: 12px; border: 1px solid #ddd; border-radius: 4px; }}
-figure img {{ max-width: 100%; height: auto; display: block; }}
-figcaption {{ margin: 8px 0 4px; }}
-.file, .note, .source {{ color: #555; font-size: 13px; margin: 4px 0; }}
-details {{ font-size: 13px; margin: 4px 0; }}
-details table {{ display: block; overflow-x: auto; max-width: 100%; }}
-.ledger tr.verdict-not-reproduced td:last-child {{ background: #f8d7d3; }}
-.ledger tr.verdict-partly-reproduced td:last-child {{ background: #fbecc6; }}
-.ledger tr.verdict-not-testable td:last-child {{ background: #e8e8e8; }}
-.ledger tr.verdict-reproduced td:last-child {{ background: #d7efd9; }}
-.missing {{ color: #a00; }}
-</style>
-</head>
-<body>
-<header><h1>{title}</h1><p class="note">Written by spmorph (<code>{study}</code>): this page holds the report, its
-{count} figures and previews of their tables; the files it names lie beside it.</p></header>
-{ledger}
-<section id="figures"><h2>Figures</h2><ol>{contents}</ol>
-{figures}
-</section>
-<section id="report"><h2>Report</h2>
-{report}
-</section>
-<section id="files"><h2>Files</h2><ul>{files}</ul></section>
-</body>
-</html>
+body {{ font: 15px/1.5 system-ui, sans-serif; color: #222; max-width: 1200px; margin: 0 auto; padding: 0 16px
+48px; }} h1 {{ font-size: 24px; margin: 20px 0 4px; }} h2 {{ font-size: 19px; margin-top: 32px; border-bottom:
+1px solid #ddd; }} h3 {{ font-size: 16px; margin: 0 0 8px; }} table {{ border-collapse: collapse; font-size:
+13px; margin: 8px 0; }} th, td {{ border: 1px solid #ccc; padding: 2px 6px; text-align: left; vertical-align:
+top; }} th {{ background: #f3f3f3; }} figure {{ margin: 24px 0; padding: 12px; border: 1px solid #ddd;
+border-radius: 4px; }} figure img {{ max-width: 100%; height: auto; display: block; }} figcaption {{ margin:
+8px 0 4px; }} .file, .note, .source {{ color: #555; font-size: 13px; margin: 4px 0; }} details {{ font-size:
+13px; margin: 4px 0; }} details table {{ display: block; overflow-x: auto; max-width: 100%; }} .ledger
+tr.verdict-not-reproduced td:last-child {{ background: #f8d7d3; }} .ledger tr.verdict-partly-reproduced
+td:last-child {{ background: #fbecc6; }} .ledger tr.verdict-not-testable td:last-child {{ background: #e8e8e8;
+}} .ledger tr.verdict-reproduced td:last-child {{ background: #d7efd9; }} .missing {{ color: #a00; }} </style>
+</head> <body> <header><h1>{title}</h1><p class="note">Written by spmorph (<code>{study}</code>): this page
+holds the report, its {count} figures and previews of their tables; the files it names lie beside
+it.</p></header> {ledger} <section id="figures"><h2>Figures</h2><ol>{contents}</ol> {figures} </section>
+<section id="report"><h2>Report</h2> {report} </section> <section
+id="files"><h2>Files</h2><ul>{files}</ul></section> </body> </html>
 """

@@ -45,6 +45,20 @@ from .space import (
            pn_points,
 )
 
-__all__ = ["ORDERS", "GEOMETRIES", "fem_operator", "lagrange_space", "LagrangeSpace", "Projection",
-           "fem_matrices", "element_matrices", "quadrature_degree", "node_numbering", "pn_points", "fitted_normals",
-           "lagrange_element", "triangle_rule", "TriangleRule"]
+__all__ = [
+    "ORDERS",
+    "GEOMETRIES",
+    "fem_operator",
+    "lagrange_space",
+    "LagrangeSpace",
+    "Projection",
+    "fem_matrices",
+    "element_matrices",
+    "quadrature_degree",
+    "node_numbering",
+    "pn_points",
+    "fitted_normals",
+    "lagrange_element",
+    "triangle_rule",
+    "TriangleRule",
+]

@@ -1,4 +1,4 @@
-"""The ``fem`` operator: :func:`fem_operator` and its registry entry (re-exported by :mod:`spmorph.operators.fem`)."""
+""":func:`fem_operator` and its registry entry, re-exported by :mod:`spmorph.operators.fem`."""
 
 from __future__ import annotations
 
@@ -25,8 +25,14 @@ log = logging.getLogger(__name__)
 ORDERS: tuple[int, ...] = (1, 2, 3)
 
 
-def fem_operator(mesh: TriMesh, order: int = 2, *, geometry: str = "curved", project: Projection | None = None,
-                 boundary: str = "neumann") -> LaplaceOperator:
+def fem_operator(
+    mesh: TriMesh,
+    order: int = 2,
+    *,
+    geometry: str = "curved",
+    project: Projection | None = None,
+    boundary: str = "neumann",
+) -> LaplaceOperator:
     """The Lagrange finite-element Laplace–Beltrami operator of ``order`` on ``mesh``.
 
     Parameters
@@ -65,12 +71,16 @@ def fem_operator(mesh: TriMesh, order: int = 2, *, geometry: str = "curved", pro
     check_choice("boundary", boundary, ("neumann", "dirichlet"))
     lonely = np.flatnonzero(np.bincount(np.asarray(mesh.faces).ravel(), minlength=mesh.n_vertices) == 0)
     if lonely.size:
-        raise MeshError(f"{describe_indices(lonely)} vertices are in no face, so the mass matrix is singular; drop "
-                        "them with spmorph.geometry.clean(mesh)", vertices=lonely)
+        raise MeshError(
+            f"{describe_indices(lonely)} vertices are in no face, so the mass matrix is singular; drop "
+            "them with spmorph.geometry.clean(mesh)",
+            vertices=lonely,
+        )
     space = lagrange_space(mesh, int(order), geometry=geometry, project=project)
     dirichlet = None
     if boundary == "dirichlet":
-        dirichlet_vertices(mesh, boundary)  # the refusals every operator makes: closed, no interior, closed parts
+        # the refusals every operator makes: closed, no interior, closed parts
+        dirichlet_vertices(mesh, boundary)
         dirichlet = space.boundary_dofs
     if geometry == "curved" and project is None and order > 1:
         K, M, space = fem_matrices_flattening_folds(space)
@@ -85,18 +95,32 @@ def fem_operator(mesh: TriMesh, order: int = 2, *, geometry: str = "curved", pro
 
 @register_operator(
     "fem",
-    summary="Lagrange finite elements of order 1-3 on flat or curved triangles (P1 = cotan with the FEM mass)",
+    summary="Lagrange finite elements of order 1-3 on flat or curved triangles "
+    "(P1 = cotan with the FEM mass)",
     reference="Reuter, Wolter & Peinecke 2006 (Shape-DNA with higher-order FEM); Dziuk 1988 (surface FEM); "
     "Demlow 2009 (isoparametric surface elements); Vlachos et al. 2001 (PN triangles); "
     "Cazals & Pouget 2005 (fitted normals)",
     options=(
-        Option.integer("order", 2, "the polynomial degree of the Lagrange elements", minimum=1, maximum=3,
-                       examples=(1, 3)),
-        Option.choice("geometry", GEOMETRIES, "curved",
-                      "curved: edge and face nodes on the surface (isoparametric); flat: on the mesh's triangles"),
-        Option.function("project", "maps (m, 3) points in space to the closest points of the surface "
-                        "(spmorph.shapes gives one for each analytic surface)",
-                        default_doc="nodes on a smooth surface estimated from the mesh (PN triangles)"),
+        Option.integer(
+            "order",
+            2,
+            "the polynomial degree of the Lagrange elements",
+            minimum=1,
+            maximum=3,
+            examples=(1, 3),
+        ),
+        Option.choice(
+            "geometry",
+            GEOMETRIES,
+            "curved",
+            "curved: edge and face nodes on the surface (isoparametric); flat: on the mesh's triangles",
+        ),
+        Option.function(
+            "project",
+            "maps (m, 3) points in space to the closest points of the surface "
+            "(spmorph.shapes gives one for each analytic surface)",
+            default_doc="nodes on a smooth surface estimated from the mesh (PN triangles)",
+        ),
         BOUNDARY,
     ),
     manifold=True,

@@ -47,12 +47,14 @@ def quadrature_degree(space: LagrangeSpace) -> int:
 
 
 def local_pairs(n: int) -> tuple[IntArray, IntArray]:
-    """Rows and columns of all ``n²`` local pairs ``(a, b)``, row by row (the layout of the element matrices)."""
+    """Rows and columns of all ``n²`` local pairs ``(a, b)``, row by row, as in the element matrices."""
     a, b = np.divmod(np.arange(n * n, dtype=np.int64), n)
     return a, b
 
 
-def _products(p: int, points: FloatArray, weights: FloatArray, constant: bool) -> tuple[FloatArray, FloatArray, IntArray]:
+def _products(
+    p: int, points: FloatArray, weights: FloatArray, constant: bool
+) -> tuple[FloatArray, FloatArray, IntArray]:
     """Basis products at the quadrature points, weights folded in, on the pairs ``a <= b``.
 
     Returns ``(3Q, P)`` for the stiffness, ``(Q, P)`` for the mass and the
@@ -99,26 +101,34 @@ def element_matrices(space: LagrangeSpace) -> tuple[FloatArray, FloatArray]:
 
 def folded_error(space: LagrangeSpace, faces: IntArray) -> DegenerateFaceError:
     """The error for elements that fold over on the curved geometry."""
-    return degenerate_error(space.mesh, faces, "fold over on the curved geometry (the area element vanishes or "
-                            "turns against the face normal)", curved=True)
+    return degenerate_error(
+        space.mesh,
+        faces,
+        "fold over on the curved geometry (the area element vanishes or turns against the face normal)",
+        curved=True,
+    )
 
 
 def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatArray, IntArray]:
-    """As :func:`element_matrices`, with the faces that fold over returned instead of raised (their rows meaningless)."""
+    """As :func:`element_matrices`; folding faces are returned, not raised (their rows mean nothing)."""
     from threadpoolctl import threadpool_limits
 
     mesh = space.mesh
     n_loc = space.face_dofs.shape[1]
     # the element matrices, the pattern's positions and the assembled data: about four (m, n²) arrays
-    check_allocation(f"the P{space.order} element matrices of {mesh.n_faces} faces", 4.0 * mesh.n_faces * n_loc**2 * 8,
-                     hint="use a lower order or a coarser mesh")
+    check_allocation(
+        f"the P{space.order} element matrices of {mesh.n_faces} faces",
+        4.0 * mesh.n_faces * n_loc**2 * 8,
+        hint="use a lower order or a coarser mesh",
+    )
     check_areas(mesh)
     constant = space.geometry_order == 1
     rule = triangle_rule(quadrature_degree(space))
     stiff, mass, expand = _products(space.order, rule.points, rule.weights, constant)
     points = rule.points[:1] if constant else rule.points
     q = points.shape[0]
-    dg = np.ascontiguousarray(lagrange_element(space.geometry_order).gradients(points).transpose(2, 1, 0))  # (2, n_g, Q)
+    # (2, n_g, Q)
+    dg = np.ascontiguousarray(lagrange_element(space.geometry_order).gradients(points).transpose(2, 1, 0))
     m = mesh.n_faces
     K = np.empty((m, expand.size))
     M = np.empty((m, expand.size))

@@ -44,7 +44,9 @@ class Pattern:
 
 def pattern(space: LagrangeSpace) -> Pattern:
     """The pattern of ``space``'s order on its mesh, built once per mesh and kept while the mesh lives."""
-    return per_mesh(space.mesh, ("pattern", space.order), lambda: structured_pattern(space) or sorted_pattern(space))
+    return per_mesh(
+        space.mesh, ("pattern", space.order), lambda: structured_pattern(space) or sorted_pattern(space)
+    )
 
 
 def sorted_pattern(space: LagrangeSpace) -> Pattern:
@@ -74,7 +76,7 @@ def sorted_pattern(space: LagrangeSpace) -> Pattern:
 
 
 def _ranks(keys: IntArray, n_groups: int) -> tuple[IntArray, IntArray]:
-    """A distinct slot ``0 .. size−1`` for each entry within its group (the stable rank), and the group sizes."""
+    """A distinct slot ``0 .. size−1`` for each entry in its group (the stable rank), and the group sizes."""
     _, order = _sort_with_order(keys)
     counts = np.bincount(keys, minlength=n_groups)
     starts = np.cumsum(counts) - counts
@@ -121,7 +123,9 @@ def structured_pattern(space: LagrangeSpace) -> Pattern | None:
         for c2 in range(3):
             if c2 != c:
                 e = fe[:, 3 - c - c2]
-                vv_off[:, c, c2] = np.where(edges[e, 0] == F[:, c], vv.upper[e], vv.lower[e]) - vv.indptr[F[:, c]]
+                vv_off[:, c, c2] = (
+                    np.where(edges[e, 0] == F[:, c], vv.upper[e], vv.lower[e]) - vv.indptr[F[:, c]]
+                )
     # the local nodes: ("v", corner), ("e", local edge) with the node's index within its global edge, ("f", i)
     kind: list[tuple[str, int]] = [("v", c) for c in range(3)]
     kind += [("e", c) for c in range(3) for _ in range(k)]
@@ -158,7 +162,8 @@ def structured_pattern(space: LagrangeSpace) -> Pattern | None:
             np.add(row, off, out=positions[a, b])
     indices = np.empty(indptr[-1], dtype=np.int64)
     indices[positions] = np.broadcast_to(fd.T[None, :, :], (n, n, m))
-    indices[start[:V] + vv.diagonal - vv.indptr[:-1]] = np.arange(V)  # vertices in no face keep their diagonal
+    # vertices in no face keep their diagonal
+    indices[start[:V] + vv.diagonal - vv.indptr[:-1]] = np.arange(V)
     # sort each row in place, keeping track of where each entry went
     A = sp.csr_array((np.arange(indices.size, dtype=np.float64), indices, indptr), shape=(space.n_dofs,) * 2)
     A.has_sorted_indices = False

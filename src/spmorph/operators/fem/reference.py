@@ -20,7 +20,14 @@ import numpy as np
 from ..._typing import FloatArray
 from ...errors import OptionError
 
-__all__ = ["TriangleRule", "triangle_rule", "RULE_DEGREES", "LagrangeElement", "lagrange_element", "local_lattice"]
+__all__ = [
+    "TriangleRule",
+    "triangle_rule",
+    "RULE_DEGREES",
+    "LagrangeElement",
+    "lagrange_element",
+    "local_lattice",
+]
 
 
 @dataclass(frozen=True)
@@ -73,7 +80,9 @@ def triangle_rule(degree: int) -> TriangleRule:
     """
     usable = [d for d in RULE_DEGREES if d >= degree]
     if not usable:
-        raise OptionError(f"no triangle quadrature rule of degree {degree}; the highest is {RULE_DEGREES[-1]}")
+        raise OptionError(
+            f"no triangle quadrature rule of degree {degree}; the highest is {RULE_DEGREES[-1]}"
+        )
     d = usable[0]
     bary: list[tuple[float, float, float]] = []
     weights: list[float] = []
@@ -102,7 +111,8 @@ def local_lattice(p: int) -> tuple[tuple[int, int, int], ...]:
     Examples
     --------
     >>> local_lattice(3)
-    ((3, 0, 0), (0, 3, 0), (0, 0, 3), (0, 2, 1), (0, 1, 2), (1, 0, 2), (2, 0, 1), (2, 1, 0), (1, 2, 0), (1, 1, 1))
+    ((3, 0, 0), (0, 3, 0), (0, 0, 3), (0, 2, 1), (0, 1, 2), (1, 0, 2), (2, 0, 1), (2, 1, 0), (1, 2, 0), (1, 1,
+    1))
     """
     corners = [(p, 0, 0), (0, p, 0), (0, 0, p)]
     edges = []
@@ -130,6 +140,7 @@ class LagrangeElement:
 
     @property
     def size(self) -> int:
+        """Number of nodes (basis functions) of the element."""
         return int(self.nodes.shape[0])
 
     @property
@@ -159,7 +170,7 @@ class LagrangeElement:
 
 @cache
 def lagrange_element(order: int) -> LagrangeElement:
-    """The order-``order`` Lagrange element (``1 <= order <= 6``): nodes, and its basis from the Vandermonde matrix.
+    """The Lagrange element of ``order`` 1 to 6: nodes, and its basis from the Vandermonde matrix.
 
     Examples
     --------

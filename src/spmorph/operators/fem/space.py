@@ -50,9 +50,11 @@ __all__ = ["GEOMETRIES", "Projection", "LagrangeSpace", "lagrange_space", "node_
            "pn_points", "fitted_normals", "geometry_order", "per_mesh"]
 
 GEOMETRIES: tuple[str, ...] = ("curved", "flat")
-#: A map of ``(k, 3)`` points to ``(k, 3)`` points on the surface (``spmorph.shapes`` has one per analytic surface).
+# : A map of ``(k, 3)`` points to ``(k, 3)`` points on the surface (``spmorph.shapes`` has one per analytic
+# surface).
 Projection = Callable[[FloatArray], FloatArray]
-#: The quadric fit of :func:`fitted_normals` is not trusted where the determinant of its scaled normal matrix is
+# : The quadric fit of :func:`fitted_normals` is not trusted where the determinant of its scaled normal matrix
+# is
 #: below this fraction of ``(trace/5)⁵`` (which it reaches for a well-spread neighbourhood).
 FIT_DETERMINANT = 1e-6
 
@@ -124,7 +126,8 @@ def fitted_normals(mesh: TriMesh) -> FloatArray:
     np.hypot(x, y, out=terms[20])
     # sums over each vertex's row of the pattern (contiguous; every row has its diagonal, so none is empty)
     sums = np.add.reduceat(terms, pattern.indptr[:-1], axis=1).T
-    # in units of each vertex's mean neighbour distance s: monomial r scales as s^p_r, the slopes do not change
+    # in units of each vertex's mean neighbour distance s: monomial r scales as s^p_r, the slopes do not
+    # change
     s_v = np.maximum(sums[:, -1] / np.maximum(count - 1, 1), np.finfo(float).tiny)
     power = np.array([2, 2, 2, 1, 1])
     A = np.empty((n, 5, 5))
@@ -185,18 +188,20 @@ def node_numbering(mesh: TriMesh, q: int) -> tuple[IntArray, int]:
         for j in range(1, q):  # at j/q from corner c+1 towards corner c+2
             cols.append((base + np.where(forward, j - 1, q - 1 - j))[:, None])
     if n_int:
-        cols.append(V + k * E + n_int * np.arange(m, dtype=np.int64)[:, None] + np.arange(n_int, dtype=np.int64))
+        cols.append(
+            V + k * E + n_int * np.arange(m, dtype=np.int64)[:, None] + np.arange(n_int, dtype=np.int64)
+        )
     return np.ascontiguousarray(np.concatenate(cols, axis=1)), V + k * E + n_int * m
 
 
 def _edge_control_point(Pi: FloatArray, Pj: FloatArray, Ni: FloatArray) -> FloatArray:
-    """The PN edge control point near ``P_i`` towards ``P_j``: ``(2 P_i + P_j − ((P_j − P_i)·N_i) N_i) / 3``."""
+    """PN edge control point near ``P_i`` towards ``P_j``, ``(2 P_i + P_j − ((P_j − P_i)·N_i) N_i)/3``."""
     w = np.einsum("fd,fd->f", Pj - Pi, Ni)
     return (2.0 * Pi + Pj - w[:, None] * Ni) / 3.0
 
 
 def _bezier_control_points(P: FloatArray, N: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Edge control points ``b[:, i, j]`` (near corner i towards j) and the centre ``b111`` of PN triangles."""
+    """Edge control points ``b[:, i, j]`` (near corner i, towards j) and centre ``b111`` of PN triangles."""
     m = P.shape[0]
     b = np.zeros((m, 3, 3, 3))
     for i in range(3):
@@ -209,7 +214,7 @@ def _bezier_control_points(P: FloatArray, N: FloatArray) -> tuple[FloatArray, Fl
 
 
 def pn_points(P: FloatArray, N: FloatArray, bary: FloatArray) -> FloatArray:
-    """Points of the PN triangles of corners ``P (m, 3, 3)`` and unit normals ``N (m, 3, 3)`` at barycentrics ``(k, 3)``.
+    """Points of PN triangles at barycentrics ``(k, 3)``, from corners and unit normals ``(m, 3, 3)``.
 
     The surface estimate of curved elements without a projection uses the
     vertex normals of :func:`fitted_normals`.
@@ -255,13 +260,15 @@ def _checked_projection(project: Projection, points: FloatArray) -> FloatArray:
                           f"for {points.shape}")
     bad = np.flatnonzero(~np.isfinite(out).all(axis=1))
     if bad.size:
-        raise OptionError(f"project returned NaN or infinite coordinates for {describe_indices(bad)} node positions")
+        raise OptionError(
+            f"project returned NaN or infinite coordinates for {describe_indices(bad)} node positions"
+        )
     return out
 
 
 def node_positions(mesh: TriMesh, q: int, geometry: str = "flat", project: Projection | None = None, *,
                    flat_faces: IntArray | None = None) -> FloatArray:
-    """``(n_nodes, 3)``: the nodes of the degree-``q`` lattice (numbered as :func:`node_numbering`) on the geometry.
+    """``(n_nodes, 3)``: the nodes of the degree-``q`` lattice (as :func:`node_numbering`) on the geometry.
 
     Vertices stay where they are; edge and face nodes lie on the flat
     triangles (``"flat"``), or for ``"curved"`` are mapped onto the surface
@@ -329,6 +336,7 @@ class LagrangeSpace:
 
     @property
     def n_vertices(self) -> int:
+        """Number of mesh vertices (the first degrees of freedom)."""
         return self.mesh.n_vertices
 
     @cached_property
@@ -416,16 +424,21 @@ def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
     order = check_integer("order", order, minimum=1, maximum=3)
     check_choice("geometry", geometry, GEOMETRIES)
     if project is not None and not callable(project):
-        raise OptionError(f"project must be a callable mapping (k, 3) points to the surface; got {type(project).__name__}")
+        raise OptionError(
+            f"project must be a callable mapping (k, 3) points to the surface; got {type(project).__name__}"
+        )
     if mesh.n_faces == 0:
         raise ArrayShapeError("a finite-element space needs a mesh with at least one face")
     face_dofs, n = per_mesh(mesh, ("numbering", order), lambda: node_numbering(mesh, order))
     g = geometry_order(order, geometry)
     if map_degree is not None and geometry == "curved":
         g = check_integer("map_degree", map_degree, minimum=1, maximum=4)
-    geometry_nodes = face_dofs if g == order else per_mesh(mesh, ("numbering", g), lambda: node_numbering(mesh, g))[0]
+    geometry_nodes = (
+        face_dofs if g == order else per_mesh(mesh, ("numbering", g), lambda: node_numbering(mesh, g))[0]
+    )
     flat = np.empty(0, dtype=np.int64) if flat_faces is None else np.asarray(flat_faces, dtype=np.int64)
     check_areas(mesh)  # first: the curved geometry's normals are undefined on zero-area faces
     positions = node_positions(mesh, g, geometry, project, flat_faces=flat)
-    return LagrangeSpace(mesh, order, geometry, g, face_dofs, n, geometry_nodes, positions, project is not None and g > 1,
-                         flat)
+    return LagrangeSpace(
+        mesh, order, geometry, g, face_dofs, n, geometry_nodes, positions, project is not None and g > 1, flat
+    )
