@@ -1,9 +1,9 @@
-"""Reading a million-face binary PLY beside trimesh, meshio and plyfile; VTP and legacy VTK beside PyVista.
+r"""Reading a million-face binary PLY beside trimesh, meshio and plyfile; VTP and legacy VTK beside PyVista.
 
 Run from the repository root (spmorph need not be installed)::
 
-    python benchmarks/bench_io.py [--faces-major 1000] [--repeat 5] [--seconds 3] [--keep FILE] [--only
-    ply|vtk]
+    python benchmarks/bench_io.py [--faces-major 1000] [--repeat 5] [--seconds 3] \
+        [--keep FILE] [--only ply|vtk]
 
 Part two (``--only vtk``) writes and reads the same million-face mesh as
 ``.vtp`` (binary: spmorph's appended zlib blocks; PyVista's inline base64

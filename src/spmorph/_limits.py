@@ -76,11 +76,10 @@ def check_allocation(what: str, nbytes: float, *, hint: str = "") -> None:
     Examples
     --------
     >>> check_allocation("a small array", 1024)
-    >>> check_allocation("a huge array", 2.0**80)
+    >>> check_allocation("a huge array", 2.0**80)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    spmorph.errors.ResourceLimitError: a huge array would need 1073741824.0 PiB of memory, more than the limit
-    of 4.0 GiB (set SPMORPH_MAX_BYTES to raise it)
+    spmorph.errors.ResourceLimitError: a huge array would need 1073741824.0 PiB of memory, more than ...
     """
     limit = max_bytes()
     if nbytes <= limit:

@@ -10,6 +10,7 @@ for bad input, ``RuntimeError`` for a solver that did not converge,
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Iterable, Sequence
 from numbers import Integral, Real
 
@@ -80,15 +81,15 @@ class MeshError(SpmorphError, ValueError):
         *,
         faces: Sequence[int] | np.ndarray = (),
         vertices: Sequence[int] | np.ndarray = (),
-        path: str | None = None,
+        path: str | os.PathLike[str] | None = None,
     ) -> None:
         self.detail = message
         self.faces = np.asarray(faces, dtype=np.int64).ravel()
         self.vertices = np.asarray(vertices, dtype=np.int64).ravel()
-        self.path = path
+        self.path = None if path is None else str(path)
         super().__init__(f"{path}: {message}" if path else message)
 
-    def with_path(self, path: str) -> MeshError:
+    def with_path(self, path: str | os.PathLike[str]) -> MeshError:
         """The same error, its message prefixed with the file it came from."""
         err = type(self)(self.detail, faces=self.faces, vertices=self.vertices, path=str(path))
         err.__cause__ = self.__cause__
@@ -146,7 +147,7 @@ class FormatError(SpmorphError, ValueError):
         The 1-based line number for text formats, when known.
     """
 
-    def __init__(self, path: str, message: str, *, line: int | None = None) -> None:
+    def __init__(self, path: str | os.PathLike[str], message: str, *, line: int | None = None) -> None:
         self.path = str(path)
         self.line = line
         self.detail = message

@@ -24,6 +24,7 @@ import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -34,6 +35,7 @@ from ..errors import FormatError, OptionError, check_choice, check_integer
 from ..geometry import PointCloud, summarize
 from ..io import POINT_SET_FORMATS, read, read_point_cloud
 from ..operators import laplacian
+from ..operators.base import LaplaceOperator
 from ..spectral import Spectrum, eigs
 
 __all__ = ["BatchConfig", "DESCRIPTORS", "HEAT_TRACE_TIMES", "result_folder", "cache_key", "process_mesh",
@@ -199,7 +201,8 @@ def _columns(spec: Spectrum, arrays: dict[str, np.ndarray], config: BatchConfig)
 def _compute(path: Path, folder: Path, config: BatchConfig, key: str) -> dict[str, object]:
     geometry = _read(path, config)
     summary = _summary(geometry)
-    op = laplacian(geometry, config.operator, **dict(config.options))
+    # BatchConfig admits solvable methods only
+    op = cast(LaplaceOperator, laplacian(geometry, config.operator, **dict(config.options)))
     n = summary["n_vertices"]
     # one BLAS thread: each worker process is single-threaded, one per core
     spec = eigs(op, k=min(config.k, int(n) - 1), time_limit=config.time_limit, blas_threads=1)  # type: ignore[call-overload]
@@ -219,7 +222,8 @@ def _compute(path: Path, folder: Path, config: BatchConfig, key: str) -> dict[st
     files = {"spectrum.npz": _file_digest(folder / "spectrum.npz")}
     if arrays:
         with atomic_output(folder / "descriptors.npz", overwrite=True) as tmp, open(tmp, "wb") as f:
-            np.savez(f, **arrays)
+            # numpy's stub reads **kwds as its allow_pickle argument
+            np.savez(f, **arrays)  # type: ignore[arg-type]
         files["descriptors.npz"] = _file_digest(folder / "descriptors.npz")
     record = {"version": RESULT_VERSION, "key": key, "config_hash": config.digest, "files": files,
               "summary": summary, "eigensolver_seconds": _solver_seconds(spec)}

@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
@@ -32,8 +33,19 @@ from .._files import atomic_folder, atomic_output
 from .._optional import available
 from ..geometry import TriMesh, summarize
 from ..operators import laplacian
+from ..operators.base import LaplaceOperator
 from ..spectral import Spectrum, eigs
-from ..studies import LineFigure, MeshFigure, Series, StudyResult, Table, ViewerSpec, mode_label, subscript
+from ..studies import (
+    FigureSpec,
+    LineFigure,
+    MeshFigure,
+    Series,
+    StudyResult,
+    Table,
+    ViewerSpec,
+    mode_label,
+    subscript,
+)
 from ._common import (
     Progress,
     check_folder_output,
@@ -109,7 +121,7 @@ def run(args) -> int:  # noqa: ANN001
 
         sphere = shapes.icosphere(level)
         progress(f"cotan Laplacian (mixed mass) of a {sphere.n_vertices:,}-vertex icosphere: {k} eigenpairs")
-        spec = eigs(laplacian(sphere, "cotan", mass="mixed"), k=k)
+        spec = eigs(cast(LaplaceOperator, laplacian(sphere, "cotan", mass="mixed")), k=k)
         exact = shapes.sphere_spectrum(k)
         rel = np.abs(spec.eigenvalues - exact) / np.where(exact > 0, exact, 1.0)
         spectrum = Table.from_rows(
@@ -138,7 +150,7 @@ def run(args) -> int:  # noqa: ANN001
         }
         write_json(staging / "summary.json", summary)
         torus = surfaces["torus"]
-        torus_spec = eigs(laplacian(torus, "cotan", mass="mixed"), k=21)
+        torus_spec = eigs(cast(LaplaceOperator, laplacian(torus, "cotan", mass="mixed")), k=21)
         figures = _figures(sphere, spec, exact, torus, torus_spec, quick=args.quick)
         result = StudyResult(
             "demo", (refinement, spectrum), figures, _report(rows, spec, rel, pictures=pictures)
@@ -153,6 +165,7 @@ def run(args) -> int:  # noqa: ANN001
         from ..viz.html import write_viewer
 
         viewer = figures[-1]
+        assert isinstance(viewer, ViewerSpec)  # _figures puts the viewer last
         write_viewer(staging / "viewer.html", viewer.mesh, dict(viewer.fields), title=viewer.title,
                      caption=viewer.caption)
         files = [*TABLES, "sphere_spectrum.npz", "summary.json", *(p.name for p in written), "viewer.html",
@@ -194,7 +207,7 @@ _HARMONICS = {
 
 
 def _figures(sphere: TriMesh, spec: Spectrum, exact: np.ndarray, torus: TriMesh, torus_spec: Spectrum,
-             *, quick: bool) -> tuple[object, ...]:
+             *, quick: bool) -> tuple[FigureSpec, ...]:
     """The demo's pictures as figure specifications (drawn by spmorph.viz like a study's)."""
     from ..viz import harmonic_basis
 

@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import re
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
 from .._optional import check_available
 from ..errors import OptionError
 from ..operators import laplacian
+from ..operators.base import LaplaceOperator
 from ..spectral import eigs
 from ..studies import mode_label
 from ..viz.render import CAMERAS, DISPLAYS, grid, render
@@ -107,7 +109,8 @@ def run(args) -> int:  # noqa: ANN001
     what = args.field
     name = Path(args.mesh).name
     if kind == "eig":
-        op = laplacian(mesh, args.operator, **options)
+        # the parser offers solvable methods only
+        op = cast(LaplaceOperator, laplacian(mesh, args.operator, **options))
         check_pairs(max(indices), max(indices) + 1, op, args.mesh, given=f"--field {args.field}",
                     bound="the largest eigenfunction index")
         progress(f"{max(indices) + 1} eigenpairs ({args.operator})")

@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import cast
 
 from ..descriptors import DISTANCES, SHAPE_DNA_MASS, distance_matrix, shape_dna
 from ..operators import laplacian
+from ..operators.base import LaplaceOperator
 from ..spectral import eigs
 from ._common import (
     Progress,
@@ -65,7 +67,8 @@ def run(args) -> int:  # noqa: ANN001
     dnas, used = [], ""
     for path in args.meshes:
         progress(f"spectrum of {path}")
-        op = laplacian(read_input(path, args), args.operator, **options)
+        # the parser offers solvable methods only
+        op = cast(LaplaceOperator, laplacian(read_input(path, args), args.operator, **options))
         zeros = zero_modes(op)  # one zero eigenvalue per part is dropped from the Shape-DNA
         check_pairs(args.k, args.k + zeros, op, path)
         spec = eigs(op, k=args.k + zeros, time_limit=args.time_limit)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 from .. import io
 from ..applications import sharpen
@@ -102,7 +103,7 @@ def run(args) -> int:  # noqa: ANN001
     if args.absolute and args.method != "desbrun2":
         raise OptionError("--absolute applies to --method desbrun2 only")
     mesh = _read(args)
-    options = {"differences": "absolute"} if args.absolute else {}
+    options: dict[str, Any] = {"differences": "absolute"} if args.absolute else {}
     result = sharpen(mesh, args.method, strength=args.strength, iterations=args.iterations, space=args.space,
                      normalize=not args.raw_strength, **options)
     write_mesh(out, result, fmt, args, colors=True)  # the colours are what sharpen makes

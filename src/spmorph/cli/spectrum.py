@@ -3,9 +3,11 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import cast
 
 from .._files import atomic_folder
 from ..operators import laplacian
+from ..operators.base import LaplaceOperator
 from ..spectral import eigs
 from ._common import (
     Progress,
@@ -61,7 +63,8 @@ def run(args) -> int:  # noqa: ANN001
     progress(f"reading {args.mesh}")
     geometry = read_input(args.mesh, args)
     progress(f"{args.operator} operator on {size_of(geometry)}")
-    op = laplacian(geometry, args.operator, **options)
+    # the parser offers solvable methods only
+    op = cast(LaplaceOperator, laplacian(geometry, args.operator, **options))
     check_pairs(args.k, args.k, op, args.mesh)
     progress(f"{args.k} eigenpairs")
     spec = eigs(op, k=args.k, time_limit=args.time_limit)

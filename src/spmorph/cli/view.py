@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
 from ..operators import laplacian
+from ..operators.base import LaplaceOperator
 from ..spectral import eigs
 from ..viz.html import write_viewer
 from ._common import (
@@ -50,7 +52,8 @@ def run(args) -> int:  # noqa: ANN001
     progress = Progress(3)
     progress(f"reading {args.mesh}")
     mesh = read_mesh(args.mesh, args)
-    op = laplacian(mesh, args.operator, **options)
+    # the parser offers solvable methods only
+    op = cast(LaplaceOperator, laplacian(mesh, args.operator, **options))
     check_pairs(args.k, args.k + 1, op, args.mesh)  # the constant eigenfunction 0 is computed, not shown
     progress(f"eigenfunctions 1..{args.k} ({args.operator})")
     spec = eigs(op, k=args.k + 1, time_limit=args.time_limit)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Mapping, Sequence
+from typing import cast
 
 import numpy as np
 
@@ -11,6 +12,7 @@ from .._typing import FloatArray
 from ..errors import OptionError, check_choice, check_integer
 from ..geometry import TriMesh
 from ..operators import laplacian
+from ..operators.base import LaplaceOperator
 from ..spectral import Spectrum, eigs
 
 __all__ = [
@@ -101,7 +103,7 @@ def compute_shape_dna(
     options = dict(operator_options)
     if operator == "cotan":
         options.setdefault("mass", SHAPE_DNA_MASS)
-    op = laplacian(mesh, operator, **options)  # type: ignore[arg-type]
+    op = cast(LaplaceOperator, laplacian(mesh, operator, **options))  # eigs refuses an apply-only one
     zeros = mesh.n_components if op.dirichlet is None else 0
     if zeros > 1:
         log.info(

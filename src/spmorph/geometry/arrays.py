@@ -12,7 +12,7 @@ import numpy as np
 from .._typing import FloatArray
 from ..errors import ArrayShapeError, NonFiniteVertexError, describe_indices
 
-__all__ = ["as_points", "as_array", "readonly"]
+__all__ = ["as_points", "as_array", "readonly", "scatter_sum"]
 
 
 def readonly(a: np.ndarray) -> np.ndarray:
@@ -140,3 +140,29 @@ def as_points(
         f"{name}: {describe_indices(bad)} rows have NaN or infinite coordinates",
         vertices=bad,
     )
+
+
+def scatter_sum(indices: np.ndarray, weights: np.ndarray, size: int) -> FloatArray:
+    """Sums of ``weights`` grouped by ``indices``: ``out[k] = Σ_{indices[i] = k} weights[i]``.
+
+    Parameters
+    ----------
+    indices : array_like of int
+        Non-negative bin of each weight (flattened).
+    weights : array_like of float
+        One weight per index (flattened; the same number as ``indices``).
+    size : int
+        Length of the output (at least ``indices.max() + 1``).
+
+    Returns
+    -------
+    (size,) ndarray of float64
+        The sums; 0 for a bin without weights.
+
+    Examples
+    --------
+    >>> scatter_sum(np.array([0, 2, 2]), np.array([1.0, 2.0, 3.0]), 4).tolist()
+    [1.0, 0.0, 5.0, 0.0]
+    """
+    out = np.bincount(np.asarray(indices).ravel(), weights=np.asarray(weights).ravel(), minlength=size)
+    return out.astype(np.float64, copy=False)

@@ -37,6 +37,7 @@ import scipy.sparse as sp
 
 from .._typing import FloatArray
 from ..errors import check_choice
+from .arrays import scatter_sum
 from .measures import corner_areas
 from .mesh import TriMesh
 
@@ -80,7 +81,7 @@ def mixed_areas(mesh: TriMesh) -> FloatArray:
     with np.errstate(invalid="ignore"):
         corner = corner_areas(area, sq, cot, "mixed")
     corner = np.where(np.isfinite(corner) & (area[:, None] > 0), corner, 0.0)
-    return np.bincount(F.ravel(), weights=corner.ravel(), minlength=mesh.n_vertices)
+    return scatter_sum(F, corner, mesh.n_vertices)
 
 
 def _unit(v: FloatArray) -> FloatArray:
@@ -92,7 +93,7 @@ def _scatter_vectors(F: np.ndarray, per_corner: FloatArray, n: int) -> FloatArra
     """Sum ``(m, 3, 3)`` per-corner vectors onto the corner vertices, ``(n, 3)``."""
     idx = F.ravel()
     flat = per_corner.reshape(-1, 3)
-    return np.stack([np.bincount(idx, weights=flat[:, k], minlength=n) for k in range(3)], axis=1)
+    return np.stack([scatter_sum(idx, flat[:, k], n) for k in range(3)], axis=1)
 
 
 def mean_curvature_vectors(mesh: TriMesh) -> FloatArray:
@@ -210,8 +211,7 @@ def _extrapolate(values: FloatArray, known: np.ndarray, mesh: TriMesh) -> FloatA
 
 
 def _angle_sums(mesh: TriMesh) -> FloatArray:
-    return np.bincount(np.asarray(mesh.faces).ravel(), weights=np.asarray(mesh.corner_angles).ravel(),
-                       minlength=mesh.n_vertices)
+    return scatter_sum(mesh.faces, mesh.corner_angles, mesh.n_vertices)
 
 
 @dataclass(frozen=True)

@@ -33,6 +33,7 @@ from ..errors import (
     OrientationError,
     describe_indices,
 )
+from .arrays import scatter_sum
 from .measures import DEGENERATE_RTOL, areas_and_longest
 from .topology import EdgeTopology, edge_topology
 
@@ -145,7 +146,7 @@ class IntrinsicTriangulation:
         """
         h = np.arange(3 * self.n_faces, dtype=np.int64)
         cot = _corner_cot(h, self.face_edges.ravel(), self.edge_lengths)
-        return np.bincount(self.face_edges.ravel(), weights=0.5 * cot, minlength=self.n_edges)
+        return scatter_sum(self.face_edges, 0.5 * cot, self.n_edges)
 
     def is_delaunay(self, tol: float = DELAUNAY_TOL) -> np.ndarray:
         """(e,) whether each edge is locally Delaunay, ``cot α + cot β >= −tol`` (boundary edges: True)."""

@@ -190,9 +190,10 @@ class TriMesh:
         Vertex attributes that no longer fit (``colors``/``uvs`` when the
         vertex count changes) must be replaced too.
         """
-        fields = {"vertices": self.vertices, "faces": self.faces, "colors": self.colors, "uvs": self.uvs}
+        fields: dict[str, Any] = {"vertices": self.vertices, "faces": self.faces, "colors": self.colors,
+                                  "uvs": self.uvs}
         fields.update(changes)
-        return TriMesh(**fields)  # type: ignore[arg-type]
+        return TriMesh(**fields)
 
     # -- other libraries ---------------------------------------------------------
     def _colors_uint8(self) -> np.ndarray | None:

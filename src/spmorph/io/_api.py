@@ -167,7 +167,7 @@ def read(
     >>> import tempfile, pathlib
     >>> with tempfile.TemporaryDirectory() as tmp:
     ...     obj = pathlib.Path(tmp) / "tri.obj"
-    ...     _ = obj.write_text("v 0 0 0\\nv 1 0 0\\nv 0 1 0\\nf 1 2 3\\n")
+    ...     _ = obj.write_text("v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n")
     ...     mesh = read(obj)
     >>> mesh.n_vertices, mesh.faces.tolist()
     (3, [[0, 1, 2]])
@@ -231,7 +231,7 @@ def read_point_cloud(path: str | os.PathLike[str], *,
     >>> import tempfile, pathlib
     >>> with tempfile.TemporaryDirectory() as tmp:
     ...     off = pathlib.Path(tmp) / "pts.off"
-    ...     _ = off.write_text("OFF\\n2 0 0\\n0 0 0\\n1 2 3\\n")
+    ...     _ = off.write_text("OFF\n2 0 0\n0 0 0\n1 2 3\n")
     ...     cloud = read_point_cloud(off)
     >>> cloud.points.tolist()
     [[0.0, 0.0, 0.0], [1.0, 2.0, 3.0]]

@@ -10,6 +10,7 @@ costs nothing when those libraries are not installed.  The way back is
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -64,7 +65,7 @@ def _pyvista_colors(obj: object, n: int) -> np.ndarray | None:
     return _colors(colors)
 
 
-def as_mesh(obj: object) -> TriMesh:
+def as_mesh(obj: Any) -> TriMesh:  # Any: the other libraries' objects are duck-typed
     """A :class:`~spmorph.geometry.TriMesh` from another library's triangle mesh (or ``(V, F)``).
 
     Accepted: a ``TriMesh`` (returned as is); ``(vertices, faces)``; a
@@ -96,7 +97,7 @@ def as_mesh(obj: object) -> TriMesh:
     lib, name = _library(obj), type(obj).__name__
     if lib == "trimesh" and hasattr(obj, "faces") and hasattr(obj, "vertices"):
         V, F = np.asarray(obj.vertices), np.asarray(obj.faces)
-        visual = getattr(obj, "visual", None)
+        visual: Any = getattr(obj, "visual", None)
         colors = uvs = None
         kind = getattr(visual, "kind", None)
         if kind == "vertex":
@@ -160,7 +161,7 @@ def _from_meshio(obj: object) -> TriMesh:
     return TriMesh(points, faces, colors=colors, uvs=None if uvs is None else uvs[:, :2])
 
 
-def as_point_cloud(obj: object) -> PointCloud:
+def as_point_cloud(obj: Any) -> PointCloud:  # Any: as for as_mesh
     """A :class:`~spmorph.geometry.PointCloud` from points of another library (or a numpy array).
 
     Accepted: a ``PointCloud`` (returned as is); a ``TriMesh`` (its
@@ -201,6 +202,6 @@ def as_point_cloud(obj: object) -> PointCloud:
             f"as_point_cloud takes points, not a path; use spmorph.io.read_point_cloud({str(obj)!r})"
         )
     if isinstance(obj, np.ndarray) or isinstance(obj, list | tuple):
-        return PointCloud(obj)
+        return PointCloud(np.asarray(obj))
     raise OptionError(f"as_point_cloud cannot convert a {lib}.{name}: it takes a PointCloud, TriMesh, (n, 3) "
                       "array, pyvista data set, Open3D PointCloud, trimesh.PointCloud or meshio.Mesh")

@@ -285,13 +285,14 @@ def _float_rows(negative: np.ndarray, D: np.ndarray, E: np.ndarray, kind: np.nda
     positional = (E >= -4) & (E <= 4)
     heads, firsts, exponents = _float_tables()
     left, right = _group_word_tables()
+    exponent: np.ndarray | int
     if positional.all():  # (the usual case: the blends below, without their selections)
         form, point, exponent = E + 4, np.maximum(E, 0), 199
     else:
         form = np.where(positional, E + 4, 9)
         point = np.where(positional & (E > 0), E, 0)
         exponent = np.where(positional, 199, E + 99)
-    mode2, mode3, mode4 = ((last <= j).astype(np.int64) * 10**4 + (last < j) * 10**4 for j in (2, 3, 4))
+    mode2, mode3, mode4 = ((last <= q).astype(np.int64) * 10**4 + (last < q) * 10**4 for q in (2, 3, 4))
     # (mode 0: all four digits, 1: the last group, without trailing zeros, 2: none)
     return np.stack([heads[(((kind * 2 + negative) * 10 + form) * 10 + lead) * 2 + (last == 0)],
                      firsts[(point * 2 + (last <= 1)) * 10**4 + g1],

@@ -213,7 +213,7 @@ def _columns(data: np.ndarray, names: tuple[str, ...]) -> np.ndarray:
     so that the TriMesh constructor's copy is the only one.
     """
     fields = data[list(names)]
-    kinds = {fields.dtype.fields[n][0] for n in names}
+    kinds = {fields.dtype[n] for n in names}
     if len(kinds) == 1 and not data.dtype.hasobject:  # no view through records that hold lists
         return structured_to_unstructured(fields)
     return np.column_stack([np.asarray(data[n]) for n in names])
@@ -308,7 +308,7 @@ def write_ply(path: Path, vertices: np.ndarray, faces: np.ndarray, colors: np.nd
     """
     n = vertices.shape[0]
     fields = [("x", "<f8"), ("y", "<f8"), ("z", "<f8")]
-    channels = ()
+    channels: tuple[str, ...] = ()
     if colors is not None:
         channels = ("red", "green", "blue", "alpha")[: colors.shape[1]]
         fields += [(c, "u1") for c in channels]

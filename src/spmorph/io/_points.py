@@ -81,5 +81,5 @@ def read_npy(path: Path) -> MeshData:
             path, f"truncated: {shape[0]} points need {need} bytes of data, the file has {len(body)}"
         )
     values = np.frombuffer(body, dtype=dtype, count=int(shape[0]) * 3)
-    order = "F" if fortran else "C"
-    return MeshData(np.asarray(values.reshape(shape, order=order), dtype=np.float64))
+    points = values.reshape((int(shape[0]), 3), order="F" if fortran else "C")
+    return MeshData(np.asarray(points, dtype=np.float64))

@@ -60,6 +60,7 @@ def read_stl(path: Path) -> MeshData:
         raise FormatError(path, f"{facets} facets but {len(rows)} vertex lines; each facet needs 3 "
                           "(only triangles are STL facets)")
     joined = b" ".join(rows)
+    values: np.ndarray | None
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("error")
@@ -67,7 +68,8 @@ def read_stl(path: Path) -> MeshData:
     except (ValueError, DeprecationWarning):
         values = None
     if values is None or values.size != 3 * len(rows):
-        _explain(path, text, rows)
+        _explain(path, text, rows)  # raises, naming the first bad row
+    assert values is not None
     return _merge(path, values.reshape(-1, 3))
 
 

@@ -176,8 +176,11 @@ class _Reader:
                 values = (np.fromstring(block, dtype=dtype, sep=" ") if block and not block.isspace()
                           else np.zeros(0, dtype))
         except (ValueError, DeprecationWarning):
-            values = None
-        if values is None or values.size != count:
+            values = np.zeros(0, dtype)
+            count_ok = False
+        else:
+            count_ok = values.size == count
+        if not count_ok:
             self._explain(block, count, dtype, what)
         self.pos = end
         try:
@@ -301,7 +304,9 @@ def read_vtk(path: Path, *, faces: bool = True) -> MeshData:
     if ugrid:
         if "types" not in ugrid or "connectivity" not in ugrid:
             raise FormatError(path, "an UNSTRUCTURED_GRID needs both CELLS and CELL_TYPES")
-        cells.add_cells(ugrid["connectivity"], ugrid["offsets"], ugrid["types"])
+        connectivity, types = ugrid["connectivity"], ugrid["types"]
+        assert connectivity is not None and types is not None  # both sections were read
+        cells.add_cells(connectivity, ugrid["offsets"], types)
     out = MeshData(vertices=points)  # binary: the file's big-endian doubles, converted by TriMesh
     attrs = point_attributes(path, attributes, points.shape[0])
     out.colors, out.uvs, out.normals = attrs.get("colors"), attrs.get("uvs"), attrs.get("normals")
@@ -329,10 +334,10 @@ def _cell_section(r: _Reader, words: list[str], major: int) -> tuple[np.ndarray,
         r.line()
         dt = r.dtype(nxt[1] if len(nxt) > 1 else "", f"{key} OFFSETS")
         offsets = r.numbers(n, dt, f"{key} OFFSETS")
-        words = r.line()
-        if not words or words[0].upper() != "CONNECTIVITY":
-            raise r.error(f"{key}: CONNECTIVITY expected after OFFSETS", r.start if words else None)
-        dt = r.dtype(words[1] if len(words) > 1 else "", f"{key} CONNECTIVITY")
+        header = r.line()
+        if not header or header[0].upper() != "CONNECTIVITY":
+            raise r.error(f"{key}: CONNECTIVITY expected after OFFSETS", r.start if header else None)
+        dt = r.dtype(header[1] if len(header) > 1 else "", f"{key} CONNECTIVITY")
         return r.numbers(size, dt, f"{key} CONNECTIVITY"), offsets
     if major >= 5 and n and size:
         logger.debug("%s: a version-5 file with version-4 cells", r.path)

@@ -290,9 +290,9 @@ def _colors(path: Path, name: str, values: np.ndarray) -> np.ndarray:
                 return values / 65535.0
             raise FormatError(path, f"point-data colour array {name!r} has integers outside 0..255")
         return values.astype(np.uint8)
-    values = np.asarray(values, dtype=np.float64)
-    top = float(values[np.isfinite(values)].max(initial=0.0))
-    if 1.0 < top <= 255.0:
+    floats = np.asarray(values, dtype=np.float64)
+    largest = float(floats[np.isfinite(floats)].max(initial=0.0))
+    if 1.0 < largest <= 255.0:
         logger.info("%s: colour array %r exceeds 1; reading it as 0..255", path, name)
-        values = values / 255.0
-    return values
+        floats = floats / 255.0
+    return floats

@@ -168,12 +168,12 @@ class _Arrays:
             raise FormatError(self.path, f"{where}: the block header says {declared} bytes, but "
                               f"{count} values of {dtype.itemsize} bytes take {need}")
 
-    def _inflate(self, data: bytes, want: int, where: str, index: int) -> bytes:
+    def _inflate(self, data: bytes | memoryview, want: int, where: str, index: int) -> bytes:
         try:
             if self.compressor == "vtkZLibDataCompressor":
-                d = zlib.decompressobj()
-                out = d.decompress(data, want)
-                extra = bool(d.unconsumed_tail) or (len(out) == want and bool(d.decompress(b"", 1)))
+                z = zlib.decompressobj()
+                out = z.decompress(data, want)
+                extra = bool(z.unconsumed_tail) or (len(out) == want and bool(z.decompress(b"", 1)))
             elif self.compressor == "vtkLZMADataCompressor":
                 d = lzma.LZMADecompressor()
                 out = d.decompress(data, max_length=want)
@@ -389,8 +389,8 @@ def read_vtk_xml(path: Path, fmt: str, *, faces: bool = True) -> MeshData:
     V = np.concatenate(vertices) if len(vertices) > 1 else vertices[0]
     out = MeshData(vertices=np.asarray(V, dtype=np.float64))
     for key in ("colors", "uvs", "normals"):
-        parts = [a.get(key) for a in attrs_all]
-        if all(p is not None for p in parts):
+        parts = [part for a in attrs_all if (part := a.get(key)) is not None]
+        if len(parts) == len(attrs_all):
             setattr(out, key, np.concatenate(parts) if len(parts) > 1 else parts[0])
     if faces:
         out.faces = blocks.faces()
@@ -517,7 +517,8 @@ def _encode(values: np.ndarray, level: int) -> bytes:
     """A zlib-compressed array: the ``UInt64`` block header, then the blocks."""
     raw = np.ascontiguousarray(values).view(np.uint8).reshape(-1)
     size = raw.size
-    blocks = [zlib.compress(raw[i:i + _BLOCK], level) for i in range(0, size, _BLOCK)]
+    view = memoryview(raw)  # type: ignore[arg-type]  # slices without copies (numpy lacks Buffer in its stub)
+    blocks = [zlib.compress(view[i:i + _BLOCK], level) for i in range(0, size, _BLOCK)]
     last = size % _BLOCK
     header = np.array([len(blocks), _BLOCK, last] + [len(b) for b in blocks], dtype="<u8")
     return header.tobytes() + b"".join(blocks)

@@ -6,6 +6,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._typing import FloatArray, IntArray
+from ..geometry.arrays import scatter_sum
 from ..geometry.topology import LaplacianPattern
 
 __all__ = ["symmetric_from_edges", "edge_sums", "diagonal"]
@@ -13,7 +14,7 @@ __all__ = ["symmetric_from_edges", "edge_sums", "diagonal"]
 
 def edge_sums(face_edges: IntArray, corner_values: FloatArray, n_edges: int) -> FloatArray:
     """Sum per-corner values onto the edge opposite each corner, ``(e,)``."""
-    return np.bincount(face_edges.ravel(), weights=np.asarray(corner_values).ravel(), minlength=n_edges)
+    return scatter_sum(face_edges, corner_values, n_edges)
 
 
 def symmetric_from_edges(p: LaplacianPattern, off_diagonal: FloatArray, diag: FloatArray) -> sp.csr_array:
@@ -31,7 +32,7 @@ def symmetric_from_edges(p: LaplacianPattern, off_diagonal: FloatArray, diag: Fl
     data[p.lower] = off_diagonal
     if p.loops.size:
         off = np.asarray(off_diagonal, dtype=np.float64)
-        diag = diag + np.bincount(p.loop_vertices, weights=2.0 * off[p.loops], minlength=diag.shape[0])
+        diag = diag + scatter_sum(p.loop_vertices, 2.0 * off[p.loops], diag.shape[0])
     data[p.diagonal] = diag
     n = p.indptr.size - 1
     A = sp.csr_array((data, p.indices, p.indptr), shape=(n, n))

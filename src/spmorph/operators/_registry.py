@@ -162,16 +162,16 @@ class Option:
     def number(cls, name: str, default: float | None, doc: str, *, minimum: float | None = None,
                maximum: float | None = None, strict: bool = False, **more: object) -> Option:
         """A finite real option in ``[minimum, maximum]`` (``(minimum, maximum)`` with ``strict``)."""
-        return cls(name, "float", default, doc, minimum=minimum, maximum=maximum, strict=strict,  # type: ignore[arg-type]
-                   **more)
+        return cls(name, "float", default, doc, minimum=minimum, maximum=maximum, strict=strict,
+                   **more)  # type: ignore[arg-type]
 
     @classmethod
     def weights(
         cls, name: str, choices: Sequence[str], doc: str, *, default_doc: str, **more: object
     ) -> Option:
         """A named weighting (one of ``choices``) or an explicit ``(n,)`` array of positive weights."""
-        return cls(name, "weights", None, doc, choices=tuple(choices), default_doc=default_doc,  # type: ignore[arg-type]
-                   **more)
+        return cls(name, "weights", None, doc, choices=tuple(choices), default_doc=default_doc,
+                   **more)  # type: ignore[arg-type]
 
     @classmethod
     def function(cls, name: str, doc: str, *, default_doc: str, **more: object) -> Option:
@@ -233,8 +233,9 @@ class Option:
 
         Examples
         --------
-        >>> Option.number("h", None, "diffusion parameter", minimum=0, strict=True, default_doc="from the
-        mesh").parse("2e-3") 0.002
+        >>> Option.number("h", None, "diffusion parameter", minimum=0, strict=True,
+        ...               default_doc="from the mesh").parse("2e-3")
+        0.002
         """
         t = str(text).strip()
         if self.kind == "callable":

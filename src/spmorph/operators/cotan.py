@@ -17,6 +17,7 @@ import scipy.sparse as sp
 from .._typing import DEGENERATE_POLICIES, DegeneratePolicy, Faces, FloatArray
 from ..errors import DegenerateFaceError, MeshError, check_choice, describe_indices
 from ..geometry import TriMesh
+from ..geometry.arrays import scatter_sum
 from ..geometry.measures import (
     DEGENERATE_RTOL,
     areas_and_longest,
@@ -162,7 +163,7 @@ def _stiffness(faces: Faces, terms: FaceTerms, n: int, topo: EdgeTopology) -> sp
     w[topo.laplacian_pattern.loops] = (
         0.0  # a loop (i, i) adds w (f_i - f_i)² = 0 to the energy, whatever w is
     )
-    diag = np.bincount(topo.edges.ravel(), weights=np.repeat(w, 2), minlength=n)
+    diag = scatter_sum(topo.edges, np.repeat(w, 2), n)
     return symmetric_from_edges(topo.laplacian_pattern, -w, diag)
 
 
@@ -200,10 +201,10 @@ def _mass(faces: Faces, terms: FaceTerms, n: int, kind: str, topo: EdgeTopology 
         off = edge_sums(
             topo.face_edges, np.repeat(terms.areas[:, None] / 12.0, 3, axis=1), topo.edges.shape[0]
         )
-        diag = np.bincount(faces.ravel(), weights=np.repeat(terms.areas / 6.0, 3), minlength=n)
+        diag = scatter_sum(faces, np.repeat(terms.areas / 6.0, 3), n)
         _refuse_arealess(diag, kind)  # a vertex in no face has a zero row: M would be singular
         return symmetric_from_edges(topo.laplacian_pattern, off, diag)
-    vertex_area = np.bincount(faces.ravel(), weights=_corner_areas(terms, kind).ravel(), minlength=n)
+    vertex_area = scatter_sum(faces, _corner_areas(terms, kind), n)
     _refuse_arealess(vertex_area, kind)
     return diagonal(vertex_area)
 

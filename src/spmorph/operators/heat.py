@@ -94,8 +94,9 @@ def default_h(
     >>> mesh = spmorph.shapes.icosphere(3)
     >>> e = mesh.unique_edge_lengths.mean()
     >>> ell = np.sqrt(mesh.area / (4 * np.pi))
-    >>> bool(np.isclose(default_h(mesh), DEFAULT_H_FACTOR * e**DEFAULT_H_EXPONENT * ell ** (2 -
-    DEFAULT_H_EXPONENT))) True
+    >>> bool(np.isclose(default_h(mesh),
+    ...                 DEFAULT_H_FACTOR * e**DEFAULT_H_EXPONENT * ell ** (2 - DEFAULT_H_EXPONENT)))
+    True
     >>> bool(np.isclose(default_h(mesh.transformed(scale=3.0)), 9 * default_h(mesh)))
     True
     """

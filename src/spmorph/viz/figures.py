@@ -18,7 +18,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -152,7 +152,7 @@ def _integral(series: Sequence[Series]) -> bool:
     )
 
 
-def _legend(fig: Figure, ax: Axes, handles: dict[str, object], panels: int) -> None:
+def _legend(fig: Figure, ax: Axes, handles: dict[str, Any], panels: int) -> None:
     if not handles:
         return
     if panels > 1:
@@ -266,7 +266,7 @@ def _contour(spec: ContourFigure) -> Figure:
         xlabel=spec.xlabel,
         ylabel=spec.ylabel,
         colorbar_label=spec.colorbar_label,
-        yscale=spec.yscale,
+        yscale=spec.yscale,  # type: ignore[arg-type]
         scale=spec.scale,  # type: ignore[arg-type]
         dpi=_DPI,
     )
@@ -278,8 +278,8 @@ def plot_figure(spec: LineFigure | BarFigure | ContourFigure) -> Figure:
     Examples
     --------
     >>> from spmorph.studies import LineFigure, Series
-    >>> fig = plot_figure(LineFigure("f", "t", "x", "y", (Series("a", [1, 2], [3, 4]), Series("b", [1, 2], [4,
-    3]))))
+    >>> fig = plot_figure(LineFigure("f", "t", "x", "y",
+    ...                              (Series("a", [1, 2], [3, 4]), Series("b", [1, 2], [4, 3]))))
     >>> [t.get_text() for t in fig.axes[0].get_legend().get_texts()]
     ['a', 'b']
     """

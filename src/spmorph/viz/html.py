@@ -357,23 +357,41 @@ PAGE_HEAD = """<!DOCTYPE html>
 """
 
 _TEMPLATE = PAGE_HEAD + """<style>
-html, body {{ margin: 0; height: 100%; font: 14px system-ui, sans-serif; color: #222; background:
-{background}; }} body {{ display: flex; flex-direction: column; }} #bar {{ display: flex; flex-wrap: wrap;
-align-items: center; gap: 6px 16px; padding: 8px 12px;
+html, body {{ margin: 0; height: 100%; font: 14px system-ui, sans-serif; color: #222;
+  background: {background}; }}
+body {{ display: flex; flex-direction: column; }}
+#bar {{ display: flex; flex-wrap: wrap; align-items: center; gap: 6px 16px; padding: 8px 12px;
   background: #fff; border-bottom: 1px solid #ddd; }}
 #title {{ font-size: 16px; margin: 0; font-weight: 600; }}
 #field-name {{ font-weight: 600; }}
 #colorbar {{ display: flex; flex-direction: column; width: 220px; }}
 #colorbar[hidden] {{ display: flex; visibility: hidden; }}
 #cb {{ width: 100%; height: 14px; border: 1px solid #999; box-sizing: border-box; }}
-#cb-labels {{ display: flex; justify-content: space-between; font-size: 12px; font-variant-numeric:
-tabular-nums; }} #info {{ color: #666; font-size: 12px; margin-left: auto; }} #view {{ flex: 1 1 0; width:
-100%; min-height: 0; display: block; touch-action: none; cursor: grab; }} #message {{ padding: 16px; color:
-#a00; }} #caption {{ margin: 0; padding: 4px 12px 6px; background: #fff; border-bottom: 1px solid #ddd;
-font-size: 13px; }} </style> </head> <body> <div id="bar"> <h1 id="title">{title}</h1> <label>field <select
-id="field">{options}</select></label> <span id="field-name"></span> <div id="colorbar" hidden><canvas id="cb"
-width="256" height="1"></canvas> <div id="cb-labels"><span id="cb-min"></span><span id="cb-mid"></span><span
-id="cb-max"></span></div></div> <span id="info">{info} &middot; drag to rotate, scroll to zoom, double-click
-to reset</span> </div> {caption} <div id="message" hidden></div> <canvas id="view"></canvas> <script
-type="application/json" id="spmorph-data">{payload}</script> <script> {script} </script> </body> </html>
+#cb-labels {{ display: flex; justify-content: space-between; font-size: 12px;
+  font-variant-numeric: tabular-nums; }}
+#info {{ color: #666; font-size: 12px; margin-left: auto; }}
+#view {{ flex: 1 1 0; width: 100%; min-height: 0; display: block; touch-action: none; cursor: grab; }}
+#message {{ padding: 16px; color: #a00; }}
+#caption {{ margin: 0; padding: 4px 12px 6px; background: #fff; border-bottom: 1px solid #ddd;
+  font-size: 13px; }}
+</style>
+</head>
+<body>
+<div id="bar">
+<h1 id="title">{title}</h1>
+<label>field <select id="field">{options}</select></label>
+<span id="field-name"></span>
+<div id="colorbar" hidden><canvas id="cb" width="256" height="1"></canvas>
+<div id="cb-labels"><span id="cb-min"></span><span id="cb-mid"></span><span id="cb-max"></span></div></div>
+<span id="info">{info} &middot; drag to rotate, scroll to zoom, double-click to reset</span>
+</div>
+{caption}
+<div id="message" hidden></div>
+<canvas id="view"></canvas>
+<script type="application/json" id="spmorph-data">{payload}</script>
+<script>
+{script}
+</script>
+</body>
+</html>
 """

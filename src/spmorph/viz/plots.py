@@ -20,7 +20,7 @@ from __future__ import annotations
 import os
 from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Literal, get_args
+from typing import TYPE_CHECKING, Literal, cast, get_args
 
 import numpy as np
 
@@ -155,7 +155,7 @@ def _labels(name: str, labels: object, defaults: Sequence[str]) -> list[str]:
 
 def _figsize(figsize: object) -> tuple[float, float]:
     try:
-        w, h = figsize  # type: ignore[misc]
+        w, h = cast("Sequence[object]", figsize)
     except (TypeError, ValueError):
         raise OptionError(f"figsize must be (width, height) in inches; got {figsize!r}") from None
     return (check_number("figsize width", w, minimum=0, strict=True),
@@ -446,7 +446,7 @@ def error_plot(
     ax.set_xlabel(str(xlabel))
     ax.set_ylabel(str(ylabel))
     ax.grid(True, which="major", alpha=0.3)
-    if any(not line.get_label().startswith("_") for line in ax.lines):
+    if any(not str(line.get_label()).startswith("_") for line in ax.lines):
         ax.legend()
     return _finish(fig, ax, title, path)
 

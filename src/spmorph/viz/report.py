@@ -180,20 +180,39 @@ def write_report_html(result: StudyResult, folder: str | os.PathLike[str],
 
 
 _TEMPLATE = PAGE_HEAD + """<style>
-body {{ font: 15px/1.5 system-ui, sans-serif; color: #222; max-width: 1200px; margin: 0 auto; padding: 0 16px
-48px; }} h1 {{ font-size: 24px; margin: 20px 0 4px; }} h2 {{ font-size: 19px; margin-top: 32px; border-bottom:
-1px solid #ddd; }} h3 {{ font-size: 16px; margin: 0 0 8px; }} table {{ border-collapse: collapse; font-size:
-13px; margin: 8px 0; }} th, td {{ border: 1px solid #ccc; padding: 2px 6px; text-align: left; vertical-align:
-top; }} th {{ background: #f3f3f3; }} figure {{ margin: 24px 0; padding: 12px; border: 1px solid #ddd;
-border-radius: 4px; }} figure img {{ max-width: 100%; height: auto; display: block; }} figcaption {{ margin:
-8px 0 4px; }} .file, .note, .source {{ color: #555; font-size: 13px; margin: 4px 0; }} details {{ font-size:
-13px; margin: 4px 0; }} details table {{ display: block; overflow-x: auto; max-width: 100%; }} .ledger
-tr.verdict-not-reproduced td:last-child {{ background: #f8d7d3; }} .ledger tr.verdict-partly-reproduced
-td:last-child {{ background: #fbecc6; }} .ledger tr.verdict-not-testable td:last-child {{ background: #e8e8e8;
-}} .ledger tr.verdict-reproduced td:last-child {{ background: #d7efd9; }} .missing {{ color: #a00; }} </style>
-</head> <body> <header><h1>{title}</h1><p class="note">Written by spmorph (<code>{study}</code>): this page
-holds the report, its {count} figures and previews of their tables; the files it names lie beside
-it.</p></header> {ledger} <section id="figures"><h2>Figures</h2><ol>{contents}</ol> {figures} </section>
-<section id="report"><h2>Report</h2> {report} </section> <section
-id="files"><h2>Files</h2><ul>{files}</ul></section> </body> </html>
+body {{ font: 15px/1.5 system-ui, sans-serif; color: #222; max-width: 1200px; margin: 0 auto;
+  padding: 0 16px 48px; }}
+h1 {{ font-size: 24px; margin: 20px 0 4px; }}
+h2 {{ font-size: 19px; margin-top: 32px; border-bottom: 1px solid #ddd; }}
+h3 {{ font-size: 16px; margin: 0 0 8px; }}
+table {{ border-collapse: collapse; font-size: 13px; margin: 8px 0; }}
+th, td {{ border: 1px solid #ccc; padding: 2px 6px; text-align: left; vertical-align: top; }}
+th {{ background: #f3f3f3; }}
+figure {{ margin: 24px 0; padding: 12px; border: 1px solid #ddd; border-radius: 4px; }}
+figure img {{ max-width: 100%; height: auto; display: block; }}
+figcaption {{ margin: 8px 0 4px; }}
+.file, .note, .source {{ color: #555; font-size: 13px; margin: 4px 0; }}
+details {{ font-size: 13px; margin: 4px 0; }}
+details table {{ display: block; overflow-x: auto; max-width: 100%; }}
+.ledger tr.verdict-not-reproduced td:last-child {{ background: #f8d7d3; }}
+.ledger tr.verdict-partly-reproduced td:last-child {{ background: #fbecc6; }}
+.ledger tr.verdict-not-testable td:last-child {{ background: #e8e8e8; }}
+.ledger tr.verdict-reproduced td:last-child {{ background: #d7efd9; }}
+.missing {{ color: #a00; }}
+</style>
+</head>
+<body>
+<header><h1>{title}</h1>
+<p class="note">Written by spmorph (<code>{study}</code>): this page holds the report, its
+{count} figures and previews of their tables; the files it names lie beside it.</p></header>
+{ledger}
+<section id="figures"><h2>Figures</h2><ol>{contents}</ol>
+{figures}
+</section>
+<section id="report"><h2>Report</h2>
+{report}
+</section>
+<section id="files"><h2>Files</h2><ul>{files}</ul></section>
+</body>
+</html>
 """

@@ -130,8 +130,11 @@ def structured_pattern(space: LagrangeSpace) -> Pattern | None:
     kind: list[tuple[str, int]] = [("v", c) for c in range(3)]
     kind += [("e", c) for c in range(3) for _ in range(k)]
     kind += [("f", i) for i in range(t)]
-    within = [fd[:, b] - V - k * fe[:, c] if kb == "e" else None for b, (kb, c) in enumerate(kind)]
+    # only an edge node has an index within its edge; the others get an empty placeholder
+    none = np.zeros(0, dtype=np.int64)
+    within = [fd[:, b] - V - k * fe[:, c] if kb == "e" else none for b, (kb, c) in enumerate(kind)]
     positions = np.empty((n, n, m), dtype=np.int64)  # pair-major while built: contiguous writes
+    off: np.ndarray | int
     for a, (ka, ca) in enumerate(kind):
         row = start[fd[:, a]]
         for b, (kb, cb) in enumerate(kind):
@@ -158,7 +161,7 @@ def structured_pattern(space: LagrangeSpace) -> Pattern | None:
                 else:
                     off = e_ev[:, ca] + k * (1 + 2 * e_ef[:, ca]) + t * ef_rank[:, ca] + cb
             else:
-                off = cb if kb == "v" else 3 + k * cb + node if kb == "e" else 3 + 3 * k + cb  # type: ignore[operator]
+                off = cb if kb == "v" else 3 + k * cb + node if kb == "e" else 3 + 3 * k + cb
             np.add(row, off, out=positions[a, b])
     indices = np.empty(indptr[-1], dtype=np.int64)
     indices[positions] = np.broadcast_to(fd.T[None, :, :], (n, n, m))

@@ -110,9 +110,9 @@ def local_lattice(p: int) -> tuple[tuple[int, int, int], ...]:
 
     Examples
     --------
-    >>> local_lattice(3)
-    ((3, 0, 0), (0, 3, 0), (0, 0, 3), (0, 2, 1), (0, 1, 2), (1, 0, 2), (2, 0, 1), (2, 1, 0), (1, 2, 0), (1, 1,
-    1))
+    >>> local_lattice(3)  # doctest: +NORMALIZE_WHITESPACE
+    ((3, 0, 0), (0, 3, 0), (0, 0, 3), (0, 2, 1), (0, 1, 2), (1, 0, 2), (2, 0, 1), (2, 1, 0), (1, 2, 0),
+     (1, 1, 1))
     """
     corners = [(p, 0, 0), (0, p, 0), (0, 0, p)]
     edges = []
@@ -186,5 +186,5 @@ def lagrange_element(order: int) -> LagrangeElement:
     exponents = tuple((e, f) for total in range(order + 1) for e in range(total, -1, -1) for f in [total - e])
     x, y = lattice[:, 1], lattice[:, 2]
     vandermonde = np.stack([x**e * y**f for e, f in exponents], axis=1)
-    coefficients = np.linalg.solve(vandermonde, np.eye(len(exponents)))
+    coefficients = np.linalg.solve(vandermonde, np.eye(len(exponents))).astype(np.float64, copy=False)
     return LagrangeElement(order, lattice, coefficients, exponents)

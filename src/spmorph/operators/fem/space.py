@@ -121,8 +121,8 @@ def fitted_normals(mesh: TriMesh) -> FloatArray:
     terms = np.empty((21, x.size))
     for row, (r, c) in enumerate(zip(*upper, strict=True)):
         np.multiply(phi[r], phi[c], out=terms[row])
-    for r in range(5):
-        np.multiply(phi[r], z, out=terms[15 + r])
+    for i in range(5):
+        np.multiply(phi[i], z, out=terms[15 + i])
     np.hypot(x, y, out=terms[20])
     # sums over each vertex's row of the pattern (contiguous; every row has its diagonal, so none is empty)
     sums = np.add.reduceat(terms, pattern.indptr[:-1], axis=1).T
