@@ -1,6 +1,6 @@
 """Higher-order finite elements: accuracy per time against P1, and assembly cost against P1.
 
-Targets (issue: higher-order FEM):
+Targets:
 
 * P2 curved on the 10,242-vertex icosphere (40,962 degrees of freedom): the
   first 49 non-zero eigenvalues at least as accurate as P1 (cotan +

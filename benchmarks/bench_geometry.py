@@ -1,6 +1,8 @@
-"""Building a TriMesh with all derived quantities (issue: under 2 s and 1.5 GB at 655,362 vertices).
+"""Building a TriMesh with all derived quantities (the target: under 2 s and 1.5 GB at 655,362 vertices).
 
-python benchmarks/bench_geometry.py [--size 8]
+Run from the repository root::
+
+    python benchmarks/bench_geometry.py [--size 8]
 """
 
 from __future__ import annotations

@@ -1,6 +1,6 @@
 """The heat-kernel Laplacian (Belkin, Sun & Wang 2008) on 100,000 vertices with about 100 neighbours each.
 
-Target (issue 5): under 5 s and under 2 GB.  Beside it: the same neighbour
+Target: under 5 s and under 2 GB.  Beside it: the same neighbour
 search and kernel weights written directly with scipy (cKDTree pairs, COO to
 CSR), and, for scale, a one-ring operator (libigl's cotmatrix) and
 robust-laplacian's point-cloud Laplacian (30-nearest-neighbour local

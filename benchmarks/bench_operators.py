@@ -1,6 +1,6 @@
 """Assembly of the cotan stiffness L and a lumped mass M, spmorph beside the usual libraries.
 
-Target (issue 3): spmorph's cotan + mixed mass at most 0.5x libigl's time on the
+Target: spmorph's cotan + mixed mass at most 0.5x libigl's time on the
 655,362-vertex icosphere, peak memory at most libigl's.
 
     python benchmarks/bench_operators.py [--size 8]

@@ -1,6 +1,6 @@
 """The intrinsic Delaunay cotan Laplacian (idt-cotan) beside libigl's and robust-laplacian's.
 
-Target (issue 11): idt-cotan of a 100,000-vertex mesh in under 3 s.  Sizes
+Target: idt-cotan of a 100,000-vertex mesh in under 3 s.  Sizes
 are ``KIND-N``: an ``N``-vertex Fibonacci sphere (the convex hull, nearly
 Delaunay: few flips), the same stretched 8x along z (long thin triangles,
 many flips), or with 20 % of its edges flipped at random as the robustness

@@ -1,4 +1,4 @@
-"""Colour sharpening (issue 7): spmorph.sharpen per method, operator assembly included.
+"""Colour sharpening: spmorph.sharpen per method, operator assembly included.
 
 Targets: a 30,000-vertex mesh (all three channels, one iteration, assembly
 from positions included) in under 50 ms; a 1,000,000-vertex mesh in under

@@ -1,4 +1,4 @@
-"""Rendering a 100,000-face mesh with a field to a 1024x1024 PNG (issue 4 target: under 2 s).
+"""Rendering a 100,000-face mesh with a field to a 1024x1024 PNG (target: under 2 s).
 
 spmorph.viz.render beside plain PyVista (the same VTK pipeline without spmorph's
 field handling, colour bar, level sets and atomic PNG write).

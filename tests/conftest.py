@@ -19,7 +19,7 @@ def data_dir() -> Path:
 
 @pytest.fixture
 def shared_data() -> Path:
-    """The real meshes of ../shared/data (or $SPMORPH_DATA); skips when absent."""
+    """The folder of the sample meshes (spmorph.datasets' default, or $SPMORPH_DATA); skips when absent."""
     d = data_dir()
     if not d.is_dir():
         pytest.skip(f"sample data folder {d} is absent (set SPMORPH_DATA to run this test)")

@@ -1,4 +1,4 @@
-"""The corpus of bad inputs of issue 11, generated (nothing is stored).
+"""The corpus of bad inputs of docs/hardening.md, generated (nothing is stored).
 
 Two halves:
 

@@ -1,4 +1,4 @@
-"""What each corpus case must give at each entry point (issue 11), written down once.
+"""What each corpus case must give at each entry point (docs/hardening.md), written down once.
 
 :data:`EXPECTED` maps a case of :mod:`bad_inputs` to its outcomes.  Keys are
 entry points (``"mesh"``: the ``TriMesh`` constructor, ``"pointcloud"``,

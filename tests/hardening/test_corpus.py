@@ -1,4 +1,4 @@
-"""The bad-input corpus (issue 11) against every entry point, with each case's outcome written down.
+"""The bad-input corpus against every entry point, with each case's outcome written down.
 
 Every case of :mod:`bad_inputs` goes through the ``TriMesh`` and
 ``PointCloud`` constructors, :func:`~spmorph.geometry.validate`,

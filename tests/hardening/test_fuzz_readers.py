@@ -1,4 +1,4 @@
-"""Property-based fuzzing of every reader (issue 11), with a bounded budget.
+"""Property-based fuzzing of every reader, with a bounded budget (docs/hardening.md).
 
 For each file format (PLY ASCII and binary, OBJ, OFF, STL ASCII and binary,
 VTK, VTU) :func:`spmorph.io.read` gets random bytes and mutations of a small

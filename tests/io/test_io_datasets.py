@@ -1,4 +1,4 @@
-"""The sample meshes of ../shared/data load with their documented counts and topology.
+"""The sample meshes of spmorph.datasets load with their documented counts and topology.
 
 Each test skips (with the reason) when the data folder or the file is
 absent.  Baked texture colours are compared with the shipped

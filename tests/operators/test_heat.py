@@ -140,7 +140,7 @@ def test_cotan_beats_heat_on_near_uniform_spheres(mesh):
 
 
 def test_voronoi_weighting_improves_heat_on_the_latlon_sphere():
-    """The SP-MORPH conclusion: on the (non-uniform) latitude–longitude sphere heat-voronoi beats heat."""
+    """The SP-MORPH report's conclusion: on the (non-uniform) latitude–longitude sphere heat-voronoi wins."""
     mesh = shapes.latlon_sphere(30, 60)
     assert _x2_error(spmorph.laplacian(mesh, "heat-voronoi"), mesh) < _x2_error(
         spmorph.laplacian(mesh, "heat"), mesh

@@ -68,7 +68,7 @@ def test_properties(method):
 
 
 def test_burago_unit_sphere_20000_points_within_5_percent():
-    # the test: 20,000 uniform random points, default options (local Voronoi measure,
+    # the target: 20,000 uniform random points, default options (local Voronoi measure,
     # rho ≈ 0.1): the first 15 non-zero eigenvalues within 5 % of 2 (×3), 6 (×5), 12 (×7),
     # and the worst error shrinks with N (measured: 5,000 points beside 20,000)
     exact = shapes.sphere_spectrum(16)[1:]
@@ -83,7 +83,7 @@ def test_burago_unit_sphere_20000_points_within_5_percent():
 
 
 def test_uniform_measure_is_much_worse_than_local():
-    # the observation: area/N ignores the sample's density fluctuations
+    # why the local measure is the default: area/N ignores the sample's density fluctuations
     X = sphere_points(8000, rng=3)
     exact = shapes.sphere_spectrum(16)[1:]
     err = {}

@@ -158,7 +158,7 @@ def test_boundary_edges_are_never_flipped_and_dirichlet_works(make_grid):
 
 
 def test_eigenvalues_match_the_clean_mesh_better_than_cotan(thin_sphere):
-    # the test: on the needle-rich sphere, idt-cotan's eigenvalues are closer to those of the
+    # the promise of idt-cotan: on the needle-rich sphere, idt-cotan's eigenvalues are closer to those of the
     # cotan operator on the clean icosphere (same vertices, same surface) than plain cotan's are.
     # Measured (icosphere(3), 20 % of the edges flipped): mean relative error 0.13 % vs 0.56 %.
     clean, thin = thin_sphere
@@ -308,7 +308,7 @@ def test_tufted_differs_from_idt_cotan_on_a_bounded_mesh_and_equals_the_folded_d
         tri.cotan_weights()[tri.is_boundary] < 0
     ).any()  # idt-cotan keeps boundary edges facing obtuse angles
     t, i = laplacian(mesh, "tufted", mollify_factor=0.0), laplacian(mesh, "idt-cotan", mass="barycentric")
-    # measured: 0.076 of max |L| and 0.117 of max M (the face scans: 0.07-0.17 and 0.005-0.11)
+    # measured: 0.076 of max |L| and 0.117 of max M (measured on face scans: 0.07-0.17 and 0.005-0.11)
     assert abs(t.stiffness - i.stiffness).max() > 0.05 * abs(i.stiffness).max()
     assert abs(t.mass.diagonal() - i.mass.diagonal()).max() > 0.05 * i.mass.diagonal().max()
     L, M = _folded_double_cover(mesh, igl)

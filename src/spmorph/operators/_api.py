@@ -82,4 +82,4 @@ def laplacian(
     return build(geometry, method, options)  # type: ignore[return-value]
 
 
-laplacian.__doc__ = (laplacian.__doc__ or "").replace("{options}", options_doc(indent=" " * 8))
+laplacian.__doc__ = (laplacian.__doc__ or "").replace("    {options}", options_doc(indent=" " * 8))
