@@ -30,6 +30,7 @@ size), at which the registry-driven tests build the operator.
 from __future__ import annotations
 
 import inspect
+import re
 import textwrap
 import warnings
 from collections.abc import Callable, Mapping, Sequence
@@ -528,13 +529,20 @@ def parse_option(method: str, name: str, text: str) -> object:
     return option(method, name).parse(text)
 
 
+_ABSOLUTE_VALUE = re.compile(r"(?<![\w|])\|[^|\s][^|]*(?<=\S)\|(?![\w|])")
+
+
 def options_doc(indent: str = "", width: int = 100) -> str:
     """Every method's options as text (the option list of :func:`spmorph.laplacian`'s docstring)."""
     lines: list[str] = []
     for info in registered():
         lines.append(f"{indent}``{info.method}``")
         for o in info.options:
-            lines += _wrap(o.describe(), indent + "    - ", width, indent + "      ")
+            # |x| in prose is a substitution reference in reStructuredText (the docs site renders this
+            # docstring): quote it as a literal, kept on one line
+            text = _ABSOLUTE_VALUE.sub(lambda m: "``" + m.group(0).replace(" ", "\0") + "``", o.describe())
+            lines += [line.replace("\0", " ")
+                      for line in _wrap(text, indent + "    - ", width, indent + "      ")]
         if not info.options:
             lines.append(f"{indent}    (no options)")
     return "\n".join(lines)
