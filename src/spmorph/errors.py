@@ -51,7 +51,25 @@ __all__ = [
 
 
 def describe_indices(indices: Iterable[int] | np.ndarray, *, first: int = 5) -> str:
-    """Format indices as ``"3 (0, 4, 9)"``: the count, then the first few."""
+    """Format indices as ``"3 (0, 4, 9)"``: the count, then the first few.
+
+    Parameters
+    ----------
+    indices : iterable of int or ndarray
+        The offending faces, vertices or rows (any shape; flattened).
+    first : int, optional
+        How many to show before ``...``.
+
+    Returns
+    -------
+    str
+        For an error message.
+
+    Examples
+    --------
+    >>> describe_indices([0, 4, 9, 10, 11, 12], first=3)
+    '6 (0, 4, 9, ...)'
+    """
     idx = np.asarray(list(indices) if not isinstance(indices, np.ndarray) else indices).ravel()
     shown = ", ".join(str(int(i)) for i in idx[:first])
     more = ", ..." if idx.size > first else ""
@@ -64,6 +82,15 @@ class SpmorphError(Exception):
 
 class MeshError(SpmorphError, ValueError):
     """A mesh (or point cloud) is not what the operation needs.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong, in one line.
+    faces, vertices : sequence of int, optional
+        The offending elements.
+    path : str or path-like, optional
+        The file the mesh came from; it prefixes the message.
 
     Attributes
     ----------
@@ -90,7 +117,18 @@ class MeshError(SpmorphError, ValueError):
         super().__init__(f"{path}: {message}" if path else message)
 
     def with_path(self, path: str | os.PathLike[str]) -> MeshError:
-        """The same error, its message prefixed with the file it came from."""
+        """The same error, its message prefixed with the file it came from.
+
+        Parameters
+        ----------
+        path : str or path-like
+            The file the mesh was read from.
+
+        Returns
+        -------
+        MeshError
+            A new error of the same class with the same indices and cause.
+        """
         err = type(self)(self.detail, faces=self.faces, vertices=self.vertices, path=str(path))
         err.__cause__ = self.__cause__
         return err
@@ -139,6 +177,15 @@ class UnreferencedVertexError(MeshError):
 class FormatError(SpmorphError, ValueError):
     """A file is malformed, truncated, or not in the format its name says.
 
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    message : str
+        What is wrong, in one line.
+    line : int, optional
+        The 1-based line of a text format.
+
     Attributes
     ----------
     path : str
@@ -183,6 +230,12 @@ class OutputExistsError(SpmorphError, FileExistsError):
 class ConvergenceError(SpmorphError, RuntimeError):
     """An iterative solver stopped before it converged.
 
+    Parameters
+    ----------
+    message : str
+    converged : int, optional
+        How many of the requested quantities did converge.
+
     Attributes
     ----------
     converged : int
@@ -215,7 +268,29 @@ class NonManifoldWarning(SpmorphWarning):
 
 
 def check_positive(option: str, value: object) -> float:
-    """Return ``value`` as a float if it is a finite number > 0, else raise :class:`OptionError`."""
+    """Return ``value`` as a float if it is a finite number > 0, else raise :class:`OptionError`.
+
+    Unlike :func:`check_number` this accepts what ``float`` converts (a
+    numeric string such as ``"0.5"``), for values typed on a command line.
+
+    Parameters
+    ----------
+    option : str
+        The option's name, for the message.
+    value : object
+        The value given.
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
+    Raises
+    ------
+    OptionError
+        For a bool, a value ``float`` cannot convert, NaN, an infinity or a
+        number <= 0.
+    """
     if isinstance(value, bool):
         raise OptionError(f"{option} must be a positive number; got {value!r}")
     try:
@@ -228,7 +303,32 @@ def check_positive(option: str, value: object) -> float:
 
 
 def check_choice(option: str, value: object, valid: Iterable[str]) -> str:
-    """Return ``value`` if it is one of ``valid``, else raise :class:`OptionError` listing them."""
+    """Return ``value`` if it is one of ``valid``, else raise :class:`OptionError` listing them.
+
+    Parameters
+    ----------
+    option : str
+        The option's name, for the message.
+    value : object
+        The value given.
+    valid : iterable of str
+        The vocabulary.
+
+    Returns
+    -------
+    str
+        ``value``.
+
+    Raises
+    ------
+    OptionError
+        Naming the value and every valid one.
+
+    Examples
+    --------
+    >>> check_choice("mass", "fem", ("fem", "lumped"))
+    'fem'
+    """
     valid = tuple(valid)
     if value not in valid:
         listed = ", ".join(repr(v) for v in valid)
@@ -252,6 +352,20 @@ def check_integer(
     option: str, value: object, *, minimum: int | None = None, maximum: int | None = None
 ) -> int:
     """Return ``value`` as an ``int`` if it is an integer (not a bool) within ``[minimum, maximum]``.
+
+    Parameters
+    ----------
+    option : str
+        The option's name, for the message.
+    value : object
+        The value given: a Python or numpy integer.
+    minimum, maximum : int or None, optional
+        Inclusive bounds; None for none.
+
+    Returns
+    -------
+    int
+        ``int(value)``.
 
     Raises
     ------
@@ -288,6 +402,22 @@ def check_number(
 
     Booleans, strings, NaN and infinities are refused.
 
+    Parameters
+    ----------
+    option : str
+        The option's name, for the message.
+    value : object
+        The value given: a Python or numpy real number.
+    minimum, maximum : float or None, optional
+        Bounds; None for none.
+    strict : bool, optional
+        Exclude the bounds themselves.
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
     Raises
     ------
     OptionError
@@ -317,6 +447,17 @@ def check_number(
 
 def check_rng(option: str, value: object) -> np.random.Generator:
     """A :class:`numpy.random.Generator` from a seed (a non-negative integer), a Generator, or None.
+
+    Parameters
+    ----------
+    option : str
+        The option's name, for the message.
+    value : int, numpy.random.Generator, SeedSequence, BitGenerator or None
+        A seed, a generator (returned as it is) or None (fresh entropy).
+
+    Returns
+    -------
+    numpy.random.Generator
 
     Raises
     ------

@@ -108,7 +108,12 @@ class BatchConfig:
         object.__setattr__(self, "options", tuple(sorted((str(k), v) for k, v in dict(self.options).items())))
 
     def to_dict(self) -> dict[str, object]:
-        """The configuration as plain JSON values (what ``batch.json`` records)."""
+        """The configuration as plain JSON values (what ``batch.json`` records).
+
+        Returns
+        -------
+        dict
+        """
         return {
             "operator": self.operator,
             "options": {k: _plain(v) for k, v in self.options},
@@ -121,7 +126,12 @@ class BatchConfig:
         }
 
     def to_json(self) -> str:
-        """The configuration that determines the results, as canonical JSON (hashed into every cache key)."""
+        """The configuration that determines the results, as canonical JSON (hashed into every cache key).
+
+        Returns
+        -------
+        str
+        """
         d = self.to_dict()
         del d["time_limit"]
         return json.dumps(d, sort_keys=True)
@@ -149,14 +159,37 @@ def _file_digest(path: Path) -> str:
 
 
 def cache_key(path: Path, config: BatchConfig) -> str:
-    """SHA-256 of the input file's bytes and the configuration."""
+    """SHA-256 of the input file's bytes and the configuration.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    config : BatchConfig
+
+    Returns
+    -------
+    str
+        Hexadecimal digest.
+    """
     h = hashlib.sha256(_file_digest(Path(path)).encode())
     h.update(config.to_json().encode())
     return h.hexdigest()
 
 
 def result_folder(out: Path, path: Path) -> Path:
-    """``out/meshes/<stem>-<hash of the absolute path>``: unique even for equal names in different folders."""
+    """``out/meshes/<stem>-<hash of the absolute path>``: unique even for equal names in different folders.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The batch's output folder.
+    path : pathlib.Path
+        The input mesh.
+
+    Returns
+    -------
+    pathlib.Path
+    """
     stem = re.sub(r"[^A-Za-z0-9._-]+", "_", path.stem)[:80].lstrip(".") or "mesh"
     tag = hashlib.sha256(str(path.resolve()).encode()).hexdigest()[:10]
     return out / "meshes" / f"{stem}-{tag}"
@@ -327,7 +360,20 @@ def _check_descriptors(path: Path, spec: Spectrum, n: int, config: BatchConfig) 
 
 
 def reuse(folder: Path, config: BatchConfig, key: str) -> dict[str, object] | None:
-    """The row of a stored result if every check passes (see the module docstring), else None (recompute)."""
+    """The row of a stored result if every check passes (see the module docstring), else None (recompute).
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        The mesh's result folder.
+    config : BatchConfig
+    key : str
+        The input's current :func:`cache_key`.
+
+    Returns
+    -------
+    dict or None
+    """
     done = folder / "result.json"
     if not done.is_file():
         return None
@@ -368,6 +414,18 @@ def process_mesh(path: str, out: str, config: BatchConfig) -> dict[str, object]:
     The row has ``name``, ``path``, ``folder``, ``status`` (``"done"``,
     ``"cached"`` or ``"failed"``), ``error`` (the message of a failure),
     ``seconds``, ``key`` and the mesh's figures.
+
+    Parameters
+    ----------
+    path : str
+        The input file.
+    out : str
+        The batch's output folder.
+    config : BatchConfig
+
+    Returns
+    -------
+    dict
     """
     start = time.perf_counter()
     p = Path(path)
@@ -402,5 +460,22 @@ def failure_row(path: Path, out: Path, error: str, *, seconds: float = 0.0) -> d
 
 
 def load_spectrum(out: Path, path: Path) -> Spectrum:
-    """The spectrum a batch wrote for ``path``."""
+    """The spectrum a batch wrote for ``path``.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The batch's output folder.
+    path : pathlib.Path
+        The input mesh.
+
+    Returns
+    -------
+    Spectrum
+
+    Raises
+    ------
+    FormatError
+        The stored arrays fail their checks.
+    """
     return Spectrum.load(result_folder(out, path) / "spectrum.npz")

@@ -58,6 +58,20 @@ def find_inputs(inputs: Sequence[str | os.PathLike[str]], *, points: bool = Fals
     """Mesh files from folders (searched recursively), globs and file names; sorted, without repeats.
 
     With ``points``, folders are searched for point sets (``.xyz``, ``.npy``) too.
+
+    Parameters
+    ----------
+    inputs : sequence of str or path-like
+    points : bool, optional
+
+    Returns
+    -------
+    list of pathlib.Path
+
+    Raises
+    ------
+    DataNotFoundError
+        An input matches nothing.
     """
     suffixes = set(FORMATS) | (set(POINT_SET_FORMATS) if points else set())
     found: set[Path] = set()
@@ -103,6 +117,16 @@ def classical_mds(distances: FloatArray, dims: int = 2) -> FloatArray:
     top eigenvectors scaled by the square roots of their (non-negative)
     eigenvalues (Torgerson 1952; Gower 1966).
 
+    Parameters
+    ----------
+    distances : (n, n) array of float
+        Symmetric, zero diagonal.
+    dims : int, optional
+
+    Returns
+    -------
+    (n, dims) ndarray of float64
+
     Examples
     --------
     >>> x = np.array([[0.0, 0.0], [3.0, 0.0], [0.0, 4.0]])
@@ -131,6 +155,18 @@ def embedding_figure(names: Sequence[str], labels: Sequence[str], coordinates: F
     The axes have one scale (``aspect="equal"``): the distance between two
     points is their Shape-DNA distance as well as two dimensions can show
     it, so a figure that stretched one axis would mislead.
+
+    Parameters
+    ----------
+    names : sequence of str
+        One per mesh.
+    labels : sequence of str
+        A group per mesh (the colour).
+    coordinates : (n, 2) array of float
+
+    Returns
+    -------
+    LineFigure
     """
     from ..studies import LineFigure, Series
 
@@ -171,6 +207,24 @@ def local_cluster(workers: int | None = None, *, dashboard: bool = False, local_
     per worker at a time, so a mesh that kills its worker takes no other
     mesh with it, and such a mesh is given up after :data:`WORKER_DEATHS`
     deaths.
+
+    Parameters
+    ----------
+    workers : int, optional
+    dashboard : bool, optional
+    local_directory : str, optional
+        The workers' scratch folder.
+
+    Returns
+    -------
+    distributed.LocalCluster
+
+    Raises
+    ------
+    MissingDependencyError
+        Without the batch extra (or bokeh, for the dashboard).
+    OptionError
+        ``workers`` is not an integer >= 1.
     """
     distributed = require("distributed", "batch", purpose="running a batch on Dask")
     import dask
@@ -191,7 +245,18 @@ def local_cluster(workers: int | None = None, *, dashboard: bool = False, local_
 
 @contextlib.contextmanager
 def batch_lock(out: Path) -> Iterator[None]:
-    """Hold the batch folder's lock for the duration; another run on the same folder is refused, naming it."""
+    """Hold the batch folder's lock for the duration; another run on the same folder is refused, naming it.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The batch's output folder.
+
+    Raises
+    ------
+    OutputExistsError
+        Another run holds the lock.
+    """
     try:
         import fcntl
     except ImportError:  # pragma: no cover - no POSIX locks on this system

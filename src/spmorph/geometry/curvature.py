@@ -68,6 +68,14 @@ def mixed_areas(mesh: TriMesh) -> FloatArray:
     and a quarter to each other one.  The shares sum to the mesh area.
     Degenerate (zero-area) faces contribute nothing.
 
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (n,) ndarray of float64
+
     Examples
     --------
     >>> mesh = TriMesh([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
@@ -103,6 +111,14 @@ def mean_curvature_vectors(mesh: TriMesh) -> FloatArray:
     ``Σ_j (cot α_ij + cot β_ij)/2 (x_i − x_j)``, assembled here from
     :attr:`TriMesh.cotangents` (so the geometry layer needs no operator), and
     ``A_i`` the :func:`mixed_areas`.  Vertices of zero area get zero.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (n, 3) ndarray of float64
     """
     F = np.asarray(mesh.faces)
     V = np.asarray(mesh.vertices)
@@ -125,6 +141,7 @@ def vertex_normals(mesh: TriMesh, weighting: NormalWeighting = "area") -> FloatA
 
     Parameters
     ----------
+    mesh : TriMesh
     weighting : {"area", "angle", "mean-curvature"}
         ``"area"``: the sum of the incident face normals weighted by face
         area; ``"angle"``: weighted by the corner angle at the vertex (Thürmer
@@ -297,6 +314,19 @@ def curvatures(mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapolate") ->
 def mean_curvature(mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapolate") -> FloatArray:
     """``H = ½|Δx|`` with the sign from the normal, ``(n,)`` (see :func:`curvatures`).
 
+    Parameters
+    ----------
+    mesh : TriMesh
+    boundary : {"extrapolate", "deficit"}, optional
+        At boundary vertices: copy from the interior neighbours, or use the
+        boundary angle deficit (see :func:`curvatures`).
+
+    Returns
+    -------
+    (n,) ndarray of float64
+        Positive where the surface curves away from its normal (a sphere with
+        outward normals has ``H = 1/r``).
+
     Examples
     --------
     >>> from spmorph.geometry import shapes
@@ -309,6 +339,17 @@ def mean_curvature(mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapolate"
 
 def gaussian_curvature(mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapolate") -> FloatArray:
     """``K = (2π − Σθ) / A_mixed``, ``(n,)`` (see :func:`curvatures` for the boundary).
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    boundary : {"extrapolate", "deficit"}, optional
+        At boundary vertices: copy from the interior neighbours, or use the
+        boundary angle deficit (see :func:`curvatures`).
+
+    Returns
+    -------
+    (n,) ndarray of float64
 
     Examples
     --------
@@ -324,6 +365,18 @@ def principal_curvatures(
     mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapolate"
 ) -> tuple[FloatArray, FloatArray]:
     """``(κ₁, κ₂) = H ± √max(H² − K, 0)``, each ``(n,)`` (see :func:`curvatures`).
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    boundary : {"extrapolate", "deficit"}, optional
+        At boundary vertices: copy from the interior neighbours, or use the
+        boundary angle deficit (see :func:`curvatures`).
+
+    Returns
+    -------
+    k1, k2 : (n,) ndarray of float64
+        ``k1 >= k2``.
 
     Examples
     --------

@@ -134,7 +134,12 @@ class IntrinsicTriangulation:
         return b
 
     def face_areas(self) -> FloatArray:
-        """(m,) areas by Kahan's Heron formula (zero-area faces floored at ``1e-12 · l_max²``)."""
+        """(m,) areas by Kahan's Heron formula (zero-area faces floored at ``1e-12 · l_max²``).
+
+        Returns
+        -------
+        (m,) ndarray of float64
+        """
         L = self.lengths
         return _area(L[:, 0], L[:, 1], L[:, 2])[0]
 
@@ -143,13 +148,27 @@ class IntrinsicTriangulation:
 
         Non-negative up to ``DELAUNAY_TOL / 2`` on interior edges after
         :func:`intrinsic_delaunay`.
+
+        Returns
+        -------
+        (e,) ndarray of float64
         """
         h = np.arange(3 * self.n_faces, dtype=np.int64)
         cot = _corner_cot(h, self.face_edges.ravel(), self.edge_lengths)
         return scatter_sum(self.face_edges, 0.5 * cot, self.n_edges)
 
     def is_delaunay(self, tol: float = DELAUNAY_TOL) -> np.ndarray:
-        """(e,) whether each edge is locally Delaunay, ``cot α + cot β >= −tol`` (boundary edges: True)."""
+        """(e,) whether each edge is locally Delaunay, ``cot α + cot β >= −tol`` (boundary edges: True).
+
+        Parameters
+        ----------
+        tol : float, optional
+            The margin against round-off.
+
+        Returns
+        -------
+        (e,) ndarray of bool
+        """
         return self.is_boundary | (self.cotan_weights() >= -0.5 * tol)
 
 

@@ -70,13 +70,36 @@ def edge_vectors(vertices: Vertices, faces: Faces) -> FloatArray:
     """Vectors of the edges opposite each corner, ``(m, 3, 3)``.
 
     ``edge_vectors[f, i]`` points from ``faces[f, i+1]`` to ``faces[f, i+2]``.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+        Vertex positions.
+    faces : (m, 3) array of int
+        Vertex indices per face.
+
+    Returns
+    -------
+    (m, 3, 3) ndarray of float64
     """
     p0, p1, p2 = _corners(vertices, faces)
     return np.stack([p2 - p1, p0 - p2, p1 - p0], axis=1)
 
 
 def edge_lengths(vertices: Vertices, faces: Faces) -> FloatArray:
-    """Length of the edge opposite each corner, ``(m, 3)``."""
+    """Length of the edge opposite each corner, ``(m, 3)``.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+        Vertex positions.
+    faces : (m, 3) array of int
+        Vertex indices per face.
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
+    """
     p0, p1, p2 = _corners(vertices, faces)
     out = np.empty((faces.shape[0], 3))
     for c, e in enumerate((p2 - p1, p0 - p2, p1 - p0)):
@@ -85,13 +108,37 @@ def edge_lengths(vertices: Vertices, faces: Faces) -> FloatArray:
 
 
 def face_normals_unnormalized(vertices: Vertices, faces: Faces) -> FloatArray:
-    """Cross products ``(p1 - p0) × (p2 - p0)``, ``(m, 3)``; their norm is twice the area."""
+    """Cross products ``(p1 - p0) × (p2 - p0)``, ``(m, 3)``; their norm is twice the area.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+        Vertex positions.
+    faces : (m, 3) array of int
+        Vertex indices per face.
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
+    """
     p0, p1, p2 = _corners(vertices, faces)
     return np.cross(p1 - p0, p2 - p0)
 
 
 def face_areas(vertices: Vertices, faces: Faces) -> FloatArray:
-    """Triangle areas from positions, ``(m,)``."""
+    """Triangle areas from positions, ``(m,)``.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+        Vertex positions.
+    faces : (m, 3) array of int
+        Vertex indices per face.
+
+    Returns
+    -------
+    (m,) ndarray of float64
+    """
     N = face_normals_unnormalized(vertices, faces)
     return 0.5 * np.sqrt(_dot(N, N))
 
@@ -113,6 +160,15 @@ def face_areas_from_lengths(lengths: FloatArray) -> FloatArray:
 
     Lengths that violate the triangle inequality give area 0 (not NaN).
 
+    Parameters
+    ----------
+    lengths : (m, 3) array of float
+        The length of the edge opposite each corner.
+
+    Returns
+    -------
+    (m,) ndarray of float64
+
     Notes
     -----
     With ``a >= b >= c``,
@@ -128,7 +184,18 @@ def face_areas_from_lengths(lengths: FloatArray) -> FloatArray:
 
 
 def areas_and_longest(lengths: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Kahan areas (see :func:`face_areas_from_lengths`) and the longest edge of each face."""
+    """Kahan areas (see :func:`face_areas_from_lengths`) and the longest edge of each face.
+
+    Parameters
+    ----------
+    lengths : (m, 3) array of float
+        The length of the edge opposite each corner.
+
+    Returns
+    -------
+    areas : (m,) ndarray of float64
+    longest : (m,) ndarray of float64
+    """
     a, b, c = _sorted_columns(lengths)
     q = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c))
     return 0.25 * np.sqrt(np.maximum(q, 0.0)), a
@@ -139,6 +206,18 @@ def corner_angles(vertices: Vertices, faces: Faces) -> FloatArray:
 
     Uses ``atan2(|u × v|, u · v)`` (accurate for needles and near-flat
     angles); ``|u × v|`` is twice the face area at every corner.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+        Vertex positions.
+    faces : (m, 3) array of int
+        Vertex indices per face.
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
+        Radians; the three of a face sum to π.
     """
     p0, p1, p2 = _corners(vertices, faces)
     e = (p2 - p1, p0 - p2, p1 - p0)
@@ -151,7 +230,18 @@ def corner_angles(vertices: Vertices, faces: Faces) -> FloatArray:
 
 
 def corner_angles_from_lengths(lengths: FloatArray) -> FloatArray:
-    """Interior angles from edge lengths by the law of cosines, ``(m, 3)``."""
+    """Interior angles from edge lengths by the law of cosines, ``(m, 3)``.
+
+    Parameters
+    ----------
+    lengths : (m, 3) array of float
+        The length of the edge opposite each corner.
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
+        Radians.
+    """
     L = np.asarray(lengths, dtype=np.float64)
     sq = L * L
     four_area = 4.0 * face_areas_from_lengths(L)
@@ -164,6 +254,17 @@ def cotangents(vertices: Vertices, faces: Faces) -> FloatArray:
 
     ``cot = (u · v) / |u × v|``; a degenerate corner gives ``±inf`` (or NaN
     for a zero-length edge): operators apply their ``degenerate`` policy first.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+        Vertex positions.
+    faces : (m, 3) array of int
+        Vertex indices per face.
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
     """
     p0, p1, p2 = _corners(vertices, faces)
     e = (p2 - p1, p0 - p2, p1 - p0)
@@ -177,7 +278,18 @@ def cotangents(vertices: Vertices, faces: Faces) -> FloatArray:
 
 
 def cotangents_from_lengths(lengths: FloatArray) -> FloatArray:
-    """Cotangents from edge lengths: ``cot αᵢ = (lⱼ² + lₖ² − lᵢ²) / (4A)``, ``(m, 3)``."""
+    """Cotangents from edge lengths: ``cot αᵢ = (lⱼ² + lₖ² − lᵢ²) / (4A)``, ``(m, 3)``.
+
+    Parameters
+    ----------
+    lengths : (m, 3) array of float
+        The length of the edge opposite each corner.
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
+        ``±inf`` or NaN where the area is 0.
+    """
     L = np.asarray(lengths, dtype=np.float64)
     sq = L * L
     area = face_areas_from_lengths(L)
@@ -202,6 +314,12 @@ def corner_areas(areas: FloatArray, squared: FloatArray, cot: FloatArray, kind: 
         Squared edge lengths, ``squared[f, c]`` opposite corner ``c``.
     cot : (m, 3) ndarray
         Cotangents of the corner angles.
+    kind : {"barycentric", "voronoi", "mixed"}, optional
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
+        The three shares of a face sum to its area.
 
     Examples
     --------

@@ -189,6 +189,20 @@ class TriMesh:
 
         Vertex attributes that no longer fit (``colors``/``uvs`` when the
         vertex count changes) must be replaced too.
+
+        Parameters
+        ----------
+        **changes
+            New values for ``vertices``, ``faces``, ``colors`` or ``uvs``.
+
+        Returns
+        -------
+        TriMesh
+
+        Raises
+        ------
+        MeshError
+            As the constructor, for the new values.
         """
         fields: dict[str, Any] = {"vertices": self.vertices, "faces": self.faces, "colors": self.colors,
                                   "uvs": self.uvs}
@@ -205,6 +219,10 @@ class TriMesh:
         Colours become its vertex colours (uint8); texture coordinates, when
         there are no colours, its ``TextureVisuals`` UVs.  Needs trimesh
         (``pip install "spmorph[interop]"``).
+
+        Returns
+        -------
+        trimesh.Trimesh
         """
         from .._optional import require
 
@@ -224,6 +242,10 @@ class TriMesh:
         fields : mapping of str to (n,) or (n, k) arrays, optional
             Vertex functions (eigenvectors, curvatures, ...) stored as point
             data under their names.
+
+        Returns
+        -------
+        pyvista.PolyData
 
         Notes
         -----
@@ -252,6 +274,10 @@ class TriMesh:
         """A :class:`lapy.TriaMesh` of the same vertices and faces (lapy keeps no colours).
 
         Needs lapy (``pip install "spmorph[interop]"``).
+
+        Returns
+        -------
+        lapy.TriaMesh
         """
         from .._optional import require
 
@@ -261,7 +287,22 @@ class TriMesh:
     def transformed(
         self, matrix: np.ndarray | None = None, *, translate: object = 0.0, scale: float = 1.0
     ) -> TriMesh:
-        """A new mesh with vertices ``scale * vertices @ matrix.T + translate``."""
+        """A new mesh with vertices ``scale * vertices @ matrix.T + translate``.
+
+        Parameters
+        ----------
+        matrix : (3, 3) array of float, optional
+            A linear map (a rotation, a reflection); the identity by default.
+        translate : (3,) array of float or float, optional
+            Added after the map and the scale.
+        scale : float, optional
+            A uniform factor.
+
+        Returns
+        -------
+        TriMesh
+            The same faces, colours and UVs.
+        """
         V = np.asarray(self.vertices)
         if matrix is not None:
             V = V @ np.asarray(matrix, dtype=np.float64).T
@@ -506,5 +547,15 @@ class PointCloud:
 
     @classmethod
     def from_mesh(cls, mesh: TriMesh) -> PointCloud:
-        """The vertices of a mesh as a point cloud (colours kept)."""
+        """The vertices of a mesh as a point cloud (colours kept).
+
+        Parameters
+        ----------
+        mesh : TriMesh
+
+        Returns
+        -------
+        PointCloud
+            ``(n, 3)`` points, with the mesh's colours.
+        """
         return cls(mesh.vertices, colors=mesh.colors)

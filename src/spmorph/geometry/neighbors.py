@@ -28,6 +28,19 @@ def estimate_pair_count(tree: object, points: FloatArray, radius: float) -> floa
     inside the radius, so the cost does not grow with the answer) and scales
     to ``n (mean count) / 2``.  Exact when ``n <= 256``.
 
+    Parameters
+    ----------
+    tree : scipy.spatial.cKDTree
+        The tree of ``points``.
+    points : (n, d) ndarray of float64
+    radius : float
+        The strict distance bound.
+
+    Returns
+    -------
+    float
+        The estimated number of pairs.
+
     Examples
     --------
     >>> from scipy.spatial import cKDTree

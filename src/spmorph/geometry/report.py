@@ -36,7 +36,13 @@ class MeshSummary:
         return not self.findings
 
     def to_dict(self) -> dict[str, object]:
-        """A JSON-ready dictionary (floats that are not finite become ``None``)."""
+        """A JSON-ready dictionary (floats that are not finite become ``None``).
+
+        Returns
+        -------
+        dict
+            Field names to numbers, strings and lists of findings.
+        """
 
         def clean(value: object) -> object:
             if isinstance(value, float) and not (value == value and abs(value) != float("inf")):
@@ -55,6 +61,14 @@ class MeshSummary:
 
 def summarize(mesh: TriMesh) -> MeshSummary:
     """Counts, topology, quality statistics and validation findings of ``mesh``.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    MeshSummary
 
     Examples
     --------

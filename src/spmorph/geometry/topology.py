@@ -57,6 +57,14 @@ def half_edges(faces: Faces) -> tuple[IntArray, IntArray]:
     """Tails and heads of the half-edge opposite each corner, each ``(m, 3)``.
 
     The half-edge opposite corner ``i`` runs from ``faces[:, i+1]`` to ``faces[:, i+2]``.
+
+    Parameters
+    ----------
+    faces : (m, 3) array of int
+
+    Returns
+    -------
+    tails, heads : (m, 3) ndarray of int64
     """
     return faces[:, [1, 2, 0]], faces[:, [2, 0, 1]]
 
@@ -132,7 +140,19 @@ def _sort_with_order(keys: IntArray) -> tuple[IntArray, IntArray]:
 
 
 def edge_topology(faces: Faces, n_vertices: int) -> EdgeTopology:
-    """Unique edges of a triangle list, the per-corner edge index and the face counts."""
+    """Unique edges of a triangle list, the per-corner edge index and the face counts.
+
+    Parameters
+    ----------
+    faces : (m, 3) array of int
+    n_vertices : int
+
+    Returns
+    -------
+    EdgeTopology
+        ``edges`` (e, 2) sorted with ``i < j``, ``face_edges`` (m, 3) (the edge
+        opposite each corner) and ``edge_face_counts`` (e,).
+    """
     tails, heads = half_edges(faces)
     n = np.int64(max(n_vertices, 1))
     keys = (np.minimum(tails, heads) * n + np.maximum(tails, heads)).ravel()
@@ -154,6 +174,17 @@ def laplacian_pattern(edges: IntArray, n: int) -> LaplacianPattern:
     """The CSR pattern of unique sorted edges ``(i, j)``, ``i <= j`` (see :class:`LaplacianPattern`).
 
     Loops ``i = j`` share the diagonal slot.
+
+    Parameters
+    ----------
+    edges : (e, 2) array of int
+        Unique sorted edges, ``i <= j``.
+    n : int
+        Number of vertices.
+
+    Returns
+    -------
+    LaplacianPattern
     """
     loop_mask = edges[:, 0] == edges[:, 1]
     loops = np.flatnonzero(loop_mask)
@@ -188,7 +219,17 @@ def laplacian_pattern(edges: IntArray, n: int) -> LaplacianPattern:
 
 
 def vertex_face_adjacency(faces: Faces, n_vertices: int) -> sp.csr_array:
-    """Sparse ``(n, m)`` incidence: entry ``(v, f)`` is 1 when face ``f`` uses vertex ``v``."""
+    """Sparse ``(n, m)`` incidence: entry ``(v, f)`` is 1 when face ``f`` uses vertex ``v``.
+
+    Parameters
+    ----------
+    faces : (m, 3) array of int
+    n_vertices : int
+
+    Returns
+    -------
+    (n, m) scipy.sparse.csr_array
+    """
     m = faces.shape[0]
     rows = faces.ravel()
     cols = np.repeat(np.arange(m, dtype=np.int64), 3)
@@ -199,7 +240,17 @@ def vertex_face_adjacency(faces: Faces, n_vertices: int) -> sp.csr_array:
 
 
 def vertex_adjacency(edges: IntArray, n_vertices: int) -> sp.csr_array:
-    """Symmetric ``(n, n)`` 0/1 adjacency of the edge graph."""
+    """Symmetric ``(n, n)`` 0/1 adjacency of the edge graph.
+
+    Parameters
+    ----------
+    edges : (e, 2) array of int
+    n_vertices : int
+
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_array
+    """
     i, j = edges[:, 0], edges[:, 1]
     data = np.ones(2 * i.size, dtype=np.int8)
     return sp.csr_array(
@@ -211,6 +262,17 @@ def connected_component_labels(edges: IntArray, n_vertices: int) -> tuple[int, I
     """Number of connected components of the edge graph and a label per vertex.
 
     A vertex used by no face is a component of its own.
+
+    Parameters
+    ----------
+    edges : (e, 2) array of int
+    n_vertices : int
+
+    Returns
+    -------
+    count : int
+    labels : (n,) ndarray of int64
+        ``0 .. count − 1``.
     """
     count, labels = connected_components(vertex_adjacency(edges, n_vertices), directed=False)
     return int(count), labels.astype(np.int64)
@@ -223,6 +285,17 @@ def boundary_loops(faces: Faces, topo: EdgeTopology) -> list[IntArray]:
     outgoing boundary half-edges, or a mesh with inconsistent orientation) the
     walk still visits every boundary edge once; such loops are split where the
     walk cannot continue.
+
+    Parameters
+    ----------
+    faces : (m, 3) array of int
+    topo : EdgeTopology
+        The mesh's edges (:func:`edge_topology`).
+
+    Returns
+    -------
+    list of (k,) ndarray of int64
+        One vertex sequence per loop (the last vertex joins the first).
     """
     tails, heads = half_edges(faces)
     on_boundary = topo.edge_face_counts[topo.face_edges] == 1

@@ -64,12 +64,34 @@ CHECKS: tuple[Check, ...] = get_args(Check)
 
 
 def repeated_vertex_faces(mesh: TriMesh) -> IntArray:
-    """Faces that use one vertex twice or three times."""
+    """Faces that use one vertex twice or three times.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (k,) ndarray of int64
+        Face indices, ascending.
+    """
     return np.flatnonzero(topology.repeats_vertex(mesh.faces))
 
 
 def degenerate_faces(mesh: TriMesh, *, rtol: float = DEGENERATE_RTOL) -> IntArray:
-    """Faces of (numerically) zero area: ``A <= rtol * l_max²`` (faces repeating a vertex included)."""
+    """Faces of (numerically) zero area: ``A <= rtol * l_max²`` (faces repeating a vertex included).
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    rtol : float, optional
+        The relative threshold (:data:`~spmorph.geometry.measures.DEGENERATE_RTOL`).
+
+    Returns
+    -------
+    (k,) ndarray of int64
+        Face indices, ascending.
+    """
     lmax = mesh.edge_lengths.max(axis=1) if mesh.n_faces else np.zeros(0)
     return np.flatnonzero(degenerate_mask(mesh.face_areas, lmax, rtol=rtol))
 
@@ -92,7 +114,17 @@ def _first_occurrences(faces: np.ndarray, n_vertices: int) -> np.ndarray:
 
 
 def duplicate_faces(mesh: TriMesh) -> IntArray:
-    """Faces whose vertex set equals that of an earlier face (the first copy is not listed)."""
+    """Faces whose vertex set equals that of an earlier face (the first copy is not listed).
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (k,) ndarray of int64
+        Face indices, ascending.
+    """
     if mesh.n_faces == 0:
         return np.zeros(0, dtype=np.int64)
     first = _first_occurrences(mesh.faces, mesh.n_vertices)
@@ -102,7 +134,17 @@ def duplicate_faces(mesh: TriMesh) -> IntArray:
 
 
 def non_manifold_edges(mesh: TriMesh) -> IntArray:
-    """Indices into ``mesh.edges`` of edges with more than two faces."""
+    """Indices into ``mesh.edges`` of edges with more than two faces.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (k,) ndarray of int64
+        Edge indices, ascending.
+    """
     return np.flatnonzero(mesh.edge_face_counts > 2)
 
 
@@ -160,6 +202,15 @@ def non_manifold_vertices(mesh: TriMesh) -> IntArray:
 
     Vertices on non-manifold edges are reported by :func:`non_manifold_edges`
     and are excluded here.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (k,) ndarray of int64
+        Vertex indices, ascending.
     """
     fans = vertex_fan_counts(mesh)
     bad = fans > 1
@@ -174,6 +225,15 @@ def inconsistent_orientation_faces(mesh: TriMesh) -> IntArray:
 
     Both faces of each such edge are reported.  A non-orientable surface
     (a Möbius strip) always has at least one such edge.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (k,) ndarray of int64
+        Face indices, ascending.
     """
     tails, heads = topology.half_edges(mesh.faces)
     fe = mesh.face_edges.ravel()
@@ -188,7 +248,17 @@ def inconsistent_orientation_faces(mesh: TriMesh) -> IntArray:
 
 
 def unreferenced_vertices(mesh: TriMesh) -> IntArray:
-    """Vertices used by no face."""
+    """Vertices used by no face.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (k,) ndarray of int64
+        Vertex indices, ascending.
+    """
     used = np.zeros(mesh.n_vertices, dtype=bool)
     used[mesh.faces.ravel()] = True
     return np.flatnonzero(~used)
@@ -205,7 +275,12 @@ class Finding:
     vertices: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     def exception(self) -> MeshError:
-        """The finding as the :class:`~spmorph.errors.MeshError` subclass that :func:`validate` raises."""
+        """The finding as the :class:`~spmorph.errors.MeshError` subclass that :func:`validate` raises.
+
+        Returns
+        -------
+        MeshError
+        """
         return self.error(self.message, faces=self.faces, vertices=self.vertices)
 
 
@@ -261,6 +336,22 @@ def _checks(checks: Iterable[str] | None) -> tuple[Check, ...]:
 def inspect(mesh: TriMesh, *, checks: Iterable[str] | None = None) -> list[Finding]:
     """Run the checks (all by default) and return the failing ones, in :data:`CHECKS` order.
 
+    Parameters
+    ----------
+    mesh : TriMesh
+    checks : iterable of str, optional
+        Names from :data:`CHECKS`; all by default.
+
+    Returns
+    -------
+    list of Finding
+        Empty for a mesh that passes.
+
+    Raises
+    ------
+    OptionError
+        An unknown check name.
+
     Examples
     --------
     >>> from spmorph.geometry import TriMesh
@@ -274,6 +365,17 @@ def inspect(mesh: TriMesh, *, checks: Iterable[str] | None = None) -> list[Findi
 
 def validate(mesh: TriMesh, *, checks: Iterable[str] | None = None) -> TriMesh:
     """Return ``mesh`` unchanged if it passes the checks, else raise the first failure.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    checks : iterable of str, optional
+        Names from :data:`CHECKS`; all by default.
+
+    Returns
+    -------
+    TriMesh
+        ``mesh`` itself.
 
     Raises
     ------
@@ -316,7 +418,12 @@ class CleanReport:
                     or self.dropped_duplicates)
 
     def summary(self) -> str:
-        """One line saying what cleaning changed (the counts of each repair)."""
+        """One line saying what cleaning changed (the counts of each repair).
+
+        Returns
+        -------
+        str
+        """
         return (f"merged {self.merged_vertices} vertices, dropped {self.dropped_vertices} "
                 f"unreferenced vertices, {self.dropped_degenerate} degenerate and "
                 f"{self.dropped_duplicates} duplicate faces")
@@ -345,6 +452,13 @@ def clean(
         Merge vertices within this Euclidean distance (``0`` merges exact
         duplicates only; ``None`` merges nothing).
     degenerate, duplicate_faces, unreferenced : {"keep", "drop"}
+
+    Returns
+    -------
+    mesh : TriMesh
+        The repaired mesh (``mesh`` itself when nothing changed).
+    report : CleanReport
+        The counts of each repair and the vertex map.
 
     Examples
     --------

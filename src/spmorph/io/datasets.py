@@ -277,6 +277,10 @@ def data_dir() -> Path:
     after ``pip install spmorph`` the package lives in ``site-packages``,
     beside no data folder, so set ``SPMORPH_DATA``.
 
+    Returns
+    -------
+    pathlib.Path
+
     Raises
     ------
     DataNotFoundError
@@ -316,6 +320,10 @@ def data_dir() -> Path:
 def names() -> list[str]:
     """All registered sample mesh names, present or not.
 
+    Returns
+    -------
+    list of str
+
     Examples
     --------
     >>> names()[:3]
@@ -326,6 +334,10 @@ def names() -> list[str]:
 
 def available() -> list[str]:
     """The registered names whose files are present (empty when the data folder is absent).
+
+    Returns
+    -------
+    list of str
 
     Examples
     --------
@@ -341,6 +353,14 @@ def available() -> list[str]:
 
 def info(name: str) -> Dataset:
     """The registry record of ``name`` (a registered name or its file name).
+
+    Parameters
+    ----------
+    name : str
+
+    Returns
+    -------
+    Dataset
 
     Raises
     ------
@@ -363,6 +383,15 @@ def info(name: str) -> Dataset:
 
 def path(name: str) -> Path:
     """The file of sample mesh ``name``.
+
+    Parameters
+    ----------
+    name : str
+        A registered name (:func:`names`) or its file name.
+
+    Returns
+    -------
+    pathlib.Path
 
     Raises
     ------

@@ -82,7 +82,16 @@ class DiscreteLaplacian(Protocol):
         ...
 
     def apply(self, f: FloatArray) -> FloatArray:
-        """``Δf`` for ``f`` of shape ``(n,)`` or ``(n, k)`` (analytic sign: negative at a maximum)."""
+        """``Δf`` for ``f`` of shape ``(n,)`` or ``(n, k)`` (analytic sign: negative at a maximum).
+
+        Parameters
+        ----------
+        f : (n,) or (n, k) array of float
+
+        Returns
+        -------
+        (n,) or (n, k) ndarray of float64
+        """
         ...
 
 
@@ -183,6 +192,20 @@ class LaplaceOperator:
         """``Δf = −M⁻¹ L f`` for ``f`` of shape ``(n,)`` or ``(n, k)``.
 
         With a non-diagonal mass matrix this solves a sparse linear system.
+
+        Parameters
+        ----------
+        f : (n,) or (n, k) array of float
+            A function (or ``k`` functions) at the vertices.
+
+        Returns
+        -------
+        (n,) or (n, k) ndarray of float64
+
+        Raises
+        ------
+        ArrayShapeError
+            ``f`` does not have ``n`` rows.
         """
         f = np.asarray(f, dtype=np.float64)
         if f.shape[0] != self.n:
@@ -205,6 +228,14 @@ class LaplaceOperator:
         ``"matrix"`` kind is for code written for igl, lapy or
         robust-laplacian, whose ``L * f`` is a matrix product.
 
+        Parameters
+        ----------
+        kind : {"array", "matrix"}, optional
+
+        Returns
+        -------
+        L, M : (n, n) scipy.sparse.csr_array or csr_matrix
+
         Examples
         --------
         >>> import spmorph
@@ -220,11 +251,22 @@ class LaplaceOperator:
         return self.stiffness, self.mass
 
     def to_libigl_sign(self) -> sp.csr_array:
-        """Libigl's ``cotmatrix`` convention: ``−L`` (negative semi-definite)."""
+        """Libigl's ``cotmatrix`` convention: ``−L`` (negative semi-definite).
+
+        Returns
+        -------
+        (n, n) scipy.sparse.csr_array
+        """
         return -self.stiffness
 
     def restricted(self) -> tuple[sp.csr_array, sp.csr_array, IntArray]:
-        """``(L_II, M_II, interior)``: the matrices on the non-Dirichlet vertices."""
+        """``(L_II, M_II, interior)``: the matrices on the non-Dirichlet vertices.
+
+        Returns
+        -------
+        L_II, M_II : (i, i) scipy.sparse.csr_array
+        interior : (i,) ndarray of int64
+        """
         idx = self.interior
         if idx.size == self.n:
             return self.stiffness, self.mass, idx

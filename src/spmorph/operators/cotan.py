@@ -67,6 +67,22 @@ def prepare_lengths(
     (intrinsic mollification, Sharp & Crane 2020); ``"raise"`` and
     ``"clamp"`` act in :func:`face_terms`.
 
+    Parameters
+    ----------
+    lengths : (m, 3) array of float
+    degenerate : {"raise", "clamp", "mollify"}, optional
+    delta : float, optional
+        The margin as a fraction of the mean edge length.
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
+
+    Raises
+    ------
+    OptionError
+        An unknown policy.
+
     References
     ----------
     N. Sharp and K. Crane, "A Laplacian for nonmanifold triangle meshes",
@@ -104,6 +120,24 @@ def face_terms(
     raises :class:`~spmorph.errors.DegenerateFaceError` naming it (and its
     vertices when ``faces`` is given); otherwise its area is bounded below
     by that value, which keeps the cotangents finite.
+
+    Parameters
+    ----------
+    lengths : (m, 3) array of float
+        The length of the edge opposite each corner.
+    degenerate : {"raise", "clamp", "mollify"}, optional
+        ``"mollify"`` acts in :func:`prepare_lengths`; here it floors like ``"clamp"``.
+    faces : (m, 3) array of int, optional
+        For the vertices named in the error.
+
+    Returns
+    -------
+    FaceTerms
+
+    Raises
+    ------
+    DegenerateFaceError
+        With ``degenerate="raise"``, naming the zero-area faces.
     """
     L = np.asarray(lengths, dtype=np.float64)
     area, longest = areas_and_longest(L)
@@ -172,6 +206,18 @@ def cotan_stiffness(
 ) -> sp.csr_array:
     """Cotangent stiffness from positions (see :func:`cotan_stiffness_from_lengths`).
 
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+    faces : (m, 3) array of int
+    degenerate : {"raise", "clamp", "mollify"}, optional
+        What to do with zero-area faces (see :func:`face_terms`).
+
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_array
+        ``L``, symmetric positive semi-definite.
+
     Examples
     --------
     >>> V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
@@ -232,6 +278,11 @@ def mass_matrix_from_lengths(
 
     Parameters
     ----------
+    faces : (m, 3) array of int
+    lengths : (m, 3) array of float
+        The length of the edge opposite each corner.
+    n : int
+        Number of vertices.
     kind : {"identity", "barycentric", "voronoi", "mixed", "fem", "lumped"}
         ``identity``: ``M = I`` (the "sym-cot" operator of Dyer et al.).
         ``barycentric``: a third of each incident triangle's area ("bary-cot").
@@ -244,6 +295,17 @@ def mass_matrix_from_lengths(
         ``fem``: the consistent linear-FEM mass, ``A/6`` on the diagonal and
         ``A/12`` off it per triangle (not diagonal).
         ``lumped``: the row sums of ``fem``, which equal ``barycentric``.
+    topology : EdgeTopology, optional
+        The mesh's edges (needed by ``fem``; built when not given).
+
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_array
+
+    Raises
+    ------
+    MeshError
+        A vertex without area (``voronoi`` on obtuse triangles, a vertex in no face).
 
     References
     ----------
@@ -258,6 +320,16 @@ def mass_matrix_from_lengths(
 
 def mass_matrix(vertices: FloatArray, faces: Faces, kind: MassKind = "mixed") -> sp.csr_array:
     """A mass matrix from positions (see :func:`mass_matrix_from_lengths`).
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+    faces : (m, 3) array of int
+    kind : {"identity", "barycentric", "voronoi", "mixed", "fem", "lumped"}, optional
+
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_array
 
     Examples
     --------

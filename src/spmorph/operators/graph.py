@@ -18,7 +18,17 @@ __all__ = ["kirchhoff_stiffness", "tutte_mass", "degrees"]
 
 
 def degrees(edges: IntArray, n: int) -> np.ndarray:
-    """Vertex degrees of an undirected edge list, float64."""
+    """Vertex degrees of an undirected edge list, float64.
+
+    Parameters
+    ----------
+    edges : (e, 2) array of int
+    n : int
+
+    Returns
+    -------
+    (n,) ndarray of float64
+    """
     return np.bincount(edges.ravel(), minlength=n).astype(np.float64)
 
 
@@ -33,6 +43,10 @@ def kirchhoff_stiffness(edges: IntArray, n: int, *, pattern: LaplacianPattern | 
         Number of vertices.
     pattern : LaplacianPattern, optional
         The CSR pattern of ``edges`` (``TriMesh.edge_topology.laplacian_pattern``), built if not given.
+
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_array
 
     References
     ----------
@@ -75,6 +89,16 @@ def _checked_edges(edges: IntArray, n: int) -> IntArray:
 
 def tutte_mass(edges: IntArray, n: int) -> sp.csr_array:
     """``M = D`` (vertex degrees), which makes ``L φ = λ M φ`` the Tutte Laplacian ``D⁻¹(D − A)``.
+
+    Parameters
+    ----------
+    edges : (e, 2) array of int
+    n : int
+
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_array
+        Diagonal.
 
     References
     ----------

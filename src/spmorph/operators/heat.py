@@ -88,6 +88,15 @@ def default_h(
     sphere with the mesh's area ``A`` (1 for a unit sphere), which makes
     ``h`` scale as a squared length.
 
+    Parameters
+    ----------
+    mesh : TriMesh
+    factor, exponent : float, optional
+
+    Returns
+    -------
+    float
+
     Examples
     --------
     >>> import spmorph
@@ -117,6 +126,15 @@ def truncation_error(cutoff: float) -> tuple[float, float]:
     ``∫_{|y| > c√h} |y|² k dy / ∫ |y|² k dy``: the relative error the cutoff
     adds to ``L_h f`` for a smooth ``f`` (whose second-order term is what the
     operator measures; the odd first-order term cancels by symmetry).
+
+    Parameters
+    ----------
+    cutoff : float
+        The cutoff radius in units of ``√h``.
+
+    Returns
+    -------
+    kernel, share : float
 
     Examples
     --------
@@ -165,6 +183,18 @@ def heat_pairs(
     per vertex, so ``O(n²)`` time; meant for meshes up to some 10⁴ vertices).
     Geodesic pairs are searched among the Euclidean ones (a geodesic is never
     shorter than the chord).
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    h : float
+    cutoff : float, optional
+    distance : {"euclidean", "geodesic"}, optional
+
+    Returns
+    -------
+    p, q : (k,) ndarray of int64
+    distance : (k,) ndarray of float64
     """
     check_choice("distance", distance, HEAT_DISTANCES)
     radius = cutoff * math.sqrt(h)
@@ -183,6 +213,18 @@ def heat_pairs(
 
 def heat_stiffness(i: IntArray, j: IntArray, w: FloatArray, n: int) -> sp.csr_array:
     """``L = D − W`` from the upper-triangle pairs ``(i, j)`` and weights ``w``: symmetric, rows sum to 0.
+
+    Parameters
+    ----------
+    i, j : (p,) array of int
+        The pairs, ``i < j``.
+    w : (p,) array of float
+        Their weights.
+    n : int
+
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_array
 
     Examples
     --------
@@ -340,6 +382,28 @@ def heat_operator_from_pairs(
 
     Lets one neighbour search at the largest radius serve several ``h``
     (the accuracy study does this); ``mass`` is the diagonal ``diag(A_p)``.
+
+    Parameters
+    ----------
+    mass : (n, n) scipy.sparse.csr_array
+        The diagonal vertex areas ``A_p``.
+    i, j : (p,) array of int
+        The pairs, ``i < j``.
+    distances : (p,) array of float
+    h : float
+        The diffusion parameter, > 0.
+    cutoff : float, optional
+        Pairs at or beyond ``cutoff · √h`` are dropped.
+    areas : {"barycentric", "mixed"}, optional
+        Which areas ``mass`` holds, for the operator's parameters.
+    parameters : dict, optional
+        More entries for the operator's parameters.
+    dirichlet : (b,) array of int, optional
+        Vertices held at zero.
+
+    Returns
+    -------
+    LaplaceOperator
     """
     keep = distances < cutoff * math.sqrt(h)
     if not keep.all():
@@ -431,6 +495,8 @@ def heat_apply(
         areas; several as columns.
     cutoff : float
         Neighbourhood radius in units of ``√h``, as in :func:`heat_laplacian`.
+    chunk_pairs : int, optional
+        About how many pairs each block of rows holds.
 
     Returns
     -------

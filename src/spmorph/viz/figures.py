@@ -63,7 +63,18 @@ _DPI = 150
 
 
 def series_styles(labels: Sequence[str]) -> dict[str, tuple[str, object, str]]:
-    """``label -> (colour, line style, marker)``: the i-th label gets the i-th of each (8 distinct)."""
+    """``label -> (colour, line style, marker)``: the i-th label gets the i-th of each (8 distinct).
+
+    Parameters
+    ----------
+    labels : sequence of str
+        Series labels (repeats share a style).
+
+    Returns
+    -------
+    dict
+        Label to ``(colour, line style, marker)``.
+    """
     n = len(PALETTE)
     out: dict[str, tuple[str, object, str]] = {}
     for i, label in enumerate(dict.fromkeys(labels)):
@@ -275,6 +286,14 @@ def _contour(spec: ContourFigure) -> Figure:
 def plot_figure(spec: LineFigure | BarFigure | ContourFigure) -> Figure:
     """The matplotlib figure of a plot specification, without its title and caption (:func:`draw` adds them).
 
+    Parameters
+    ----------
+    spec : LineFigure, BarFigure or ContourFigure
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
     Examples
     --------
     >>> from spmorph.studies import LineFigure, Series
@@ -317,6 +336,22 @@ def _mesh(spec: MeshFigure, path: Path) -> None:
 def draw(spec: FigureSpec, folder: str | Path) -> Path:
     """Draw one figure specification into ``folder``; return the file written.
 
+    Parameters
+    ----------
+    spec : LineFigure, MeshFigure, ContourFigure, BarFigure or ViewerSpec
+        The specification (title, caption and labels included).
+    folder : str or path-like
+        Where to write ``<spec.name>.png`` (``.html`` for a viewer).
+
+    Returns
+    -------
+    pathlib.Path
+
+    Raises
+    ------
+    MissingDependencyError
+        Without matplotlib (plots) or PyVista (mesh pictures).
+
     Examples
     --------
     >>> import tempfile
@@ -343,7 +378,19 @@ def draw(spec: FigureSpec, folder: str | Path) -> Path:
 
 def draw_figures(specs: Sequence[FigureSpec], folder: str | Path, *,
                  progress: Callable[[int, int, str], None] | None = None) -> list[Path]:
-    """Draw every specification into ``folder`` in order; ``progress(done, total, file name)`` after each."""
+    """Draw every specification into ``folder`` in order; ``progress(done, total, file name)`` after each.
+
+    Parameters
+    ----------
+    specs : sequence of figure specifications
+    folder : str or path-like
+    progress : callable, optional
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, in order.
+    """
     paths = []
     for i, spec in enumerate(specs, start=1):
         paths.append(draw(spec, folder))

@@ -339,7 +339,18 @@ def write_viewer(path: str | Path, mesh: TriMesh, fields: Mapping[str, npt.Array
 
 
 def write_page(path: str | Path, page: str) -> Path:
-    """Write an HTML page as UTF-8, atomically (a reader never sees half a page); return its path."""
+    """Write an HTML page as UTF-8, atomically (a reader never sees half a page); return its path.
+
+    Parameters
+    ----------
+    path : str or path-like
+    page : str
+        The whole document.
+
+    Returns
+    -------
+    pathlib.Path
+    """
     path = Path(path)
     with atomic_output(path, overwrite=True) as tmp:
         tmp.write_text(page, encoding="utf-8")

@@ -220,6 +220,16 @@ def reference_lines(ax: Axes, xs: Sequence[FloatArray], curves: Sequence[FloatAr
     The finer end is the end where that curve's error is smaller, so the
     asymptotic rate is compared where it matters.  Each line has
     ``gid="reference-slope"``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    xs, curves : sequence of (k,) arrays of float
+        The parameter values and errors of each plotted curve.
+    slopes : sequence of float
+        The exponents ``s``.
+    labels : sequence of str
+        One legend label per slope.
     """
     lo = min(float(x.min()) for x in xs)
     hi = max(float(x.max()) for x in xs)
@@ -319,7 +329,17 @@ def spectrum_plot(
 
 
 def slope_label(slope: float, variable: str = "h") -> str:
-    """``O(h)``, ``O(h²)``, ``O(h⁻¹)``, ``O(1)``; mathtext ``O(h^{1.5})`` for fractions (h: ``variable``)."""
+    """``O(h)``, ``O(h²)``, ``O(h⁻¹)``, ``O(1)``; mathtext ``O(h^{1.5})`` for fractions (h: ``variable``).
+
+    Parameters
+    ----------
+    slope : float
+    variable : str, optional
+
+    Returns
+    -------
+    str
+    """
     if slope == int(slope):
         s = int(slope)
         if s == 0:

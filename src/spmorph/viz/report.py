@@ -175,7 +175,20 @@ def report_html(
 
 def write_report_html(result: StudyResult, folder: str | os.PathLike[str],
                       files: Sequence[str | os.PathLike[str]] = ()) -> Path:
-    """Write :func:`report_html` as ``folder/report.html`` (UTF-8, atomically) and return its path."""
+    """Write :func:`report_html` as ``folder/report.html`` (UTF-8, atomically) and return its path.
+
+    Parameters
+    ----------
+    result : StudyResult
+    folder : str or path-like
+        The study's output folder (the figures' files are read from it).
+    files : sequence of str or path-like, optional
+        The files of the folder the page lists.
+
+    Returns
+    -------
+    pathlib.Path
+    """
     return write_page(Path(folder) / "report.html", report_html(result, folder, files))
 
 

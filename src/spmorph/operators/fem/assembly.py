@@ -42,12 +42,31 @@ BLOCK = 4096
 
 
 def quadrature_degree(space: LagrangeSpace) -> int:
-    """``2p`` (the mass of flat elements exactly), plus :data:`CURVED_RULE_EXTRA` on curved ones."""
+    """``2p`` (the mass of flat elements exactly), plus :data:`CURVED_RULE_EXTRA` on curved ones.
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    int
+    """
     return 2 * space.order + (CURVED_RULE_EXTRA if space.geometry_order > 1 else 0)
 
 
 def local_pairs(n: int) -> tuple[IntArray, IntArray]:
-    """Rows and columns of all ``n²`` local pairs ``(a, b)``, row by row, as in the element matrices."""
+    """Rows and columns of all ``n²`` local pairs ``(a, b)``, row by row, as in the element matrices.
+
+    Parameters
+    ----------
+    n : int
+        Nodes per element.
+
+    Returns
+    -------
+    rows, cols : (n²,) ndarray of int64
+    """
     a, b = np.divmod(np.arange(n * n, dtype=np.int64), n)
     return a, b
 
@@ -85,6 +104,14 @@ def _products(
 def element_matrices(space: LagrangeSpace) -> tuple[FloatArray, FloatArray]:
     """``(K, M)``, each ``(m, n²)``: every face's element matrices, row by row (see :func:`local_pairs`).
 
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    K, M : (m, n²) ndarray of float64
+
     Raises
     ------
     DegenerateFaceError
@@ -100,7 +127,18 @@ def element_matrices(space: LagrangeSpace) -> tuple[FloatArray, FloatArray]:
 
 
 def folded_error(space: LagrangeSpace, faces: IntArray) -> DegenerateFaceError:
-    """The error for elements that fold over on the curved geometry."""
+    """The error for elements that fold over on the curved geometry.
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+    faces : (k,) array of int
+        The folded faces.
+
+    Returns
+    -------
+    DegenerateFaceError
+    """
     return degenerate_error(
         space.mesh,
         faces,
@@ -110,7 +148,18 @@ def folded_error(space: LagrangeSpace, faces: IntArray) -> DegenerateFaceError:
 
 
 def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatArray, IntArray]:
-    """As :func:`element_matrices`; folding faces are returned, not raised (their rows mean nothing)."""
+    """As :func:`element_matrices`; folding faces are returned, not raised (their rows mean nothing).
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    K, M : (m, n²) ndarray of float64
+    folds : (k,) ndarray of int64
+        The faces that fold over.
+    """
     from threadpoolctl import threadpool_limits
 
     mesh = space.mesh
@@ -175,6 +224,17 @@ def assemble(space: LagrangeSpace, local: FloatArray) -> sp.csr_array:
     One scatter-add of every face's matrix into the data of the shared CSR
     pattern (:func:`spmorph.operators.fem.pattern.pattern`), face by face so
     that each face's entries land close together.
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+    local : (m, n²) array of float
+        Element matrices, row by row.
+
+    Returns
+    -------
+    (N, N) scipy.sparse.csr_array
+        ``N = space.n_dofs``.
     """
     p = pattern(space)
     data = np.bincount(p.positions.ravel(), weights=local.ravel(), minlength=p.indices.size)
@@ -186,7 +246,22 @@ def assemble(space: LagrangeSpace, local: FloatArray) -> sp.csr_array:
 
 
 def fem_matrices(space: LagrangeSpace) -> tuple[sp.csr_array, sp.csr_array]:
-    """The stiffness and mass matrices of ``space``."""
+    """The stiffness and mass matrices of ``space``.
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    K, M : (N, N) scipy.sparse.csr_array
+        ``N = space.n_dofs``.
+
+    Raises
+    ------
+    DegenerateFaceError
+        As :func:`element_matrices`.
+    """
     K, M = element_matrices(space)
     return assemble(space, K), assemble(space, M)
 

@@ -43,14 +43,32 @@ class Pattern:
 
 
 def pattern(space: LagrangeSpace) -> Pattern:
-    """The pattern of ``space``'s order on its mesh, built once per mesh and kept while the mesh lives."""
+    """The pattern of ``space``'s order on its mesh, built once per mesh and kept while the mesh lives.
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    Pattern
+    """
     return per_mesh(
         space.mesh, ("pattern", space.order), lambda: structured_pattern(space) or sorted_pattern(space)
     )
 
 
 def sorted_pattern(space: LagrangeSpace) -> Pattern:
-    """The pattern by a sort of all face-local pairs (any mesh)."""
+    """The pattern by a sort of all face-local pairs (any mesh).
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    Pattern
+    """
     fd = space.face_dofs
     m, n = fd.shape
     a, b = np.triu_indices(n, 1)
@@ -86,7 +104,16 @@ def _ranks(keys: IntArray, n_groups: int) -> tuple[IntArray, IntArray]:
 
 
 def structured_pattern(space: LagrangeSpace) -> Pattern | None:
-    """The pattern from the mesh's structure (see the module docstring); ``None`` when faces repeat."""
+    """The pattern from the mesh's structure (see the module docstring); ``None`` when faces repeat.
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    Pattern or None
+    """
     if space.order == 1:
         return None  # sorted_pattern reuses the mesh's own pattern: nothing to gain
     mesh = space.mesh

@@ -108,6 +108,16 @@ def local_lattice(p: int) -> tuple[tuple[int, int, int], ...]:
 
     Interior nodes come in decreasing lexicographic order of ``(i, j, k)``.
 
+    Parameters
+    ----------
+    p : int
+        The degree.
+
+    Returns
+    -------
+    tuple of (int, int, int)
+        ``(p + 1)(p + 2)/2`` indices.
+
     Examples
     --------
     >>> local_lattice(3)  # doctest: +NORMALIZE_WHITESPACE
@@ -154,13 +164,33 @@ class LagrangeElement:
         return (self.order - 1) * (self.order - 2) // 2
 
     def values(self, points: FloatArray) -> FloatArray:
-        """(Q, n) basis values at reference points ``(Q, 2)``."""
+        """(Q, n) basis values at reference points ``(Q, 2)``.
+
+        Parameters
+        ----------
+        points : (Q, 2) array of float
+            Reference coordinates ``(ξ, η)``.
+
+        Returns
+        -------
+        (Q, n) ndarray of float64
+        """
         P = np.asarray(points, dtype=np.float64)
         mono = np.stack([P[:, 0] ** e * P[:, 1] ** f for e, f in self.exponents], axis=1)
         return mono @ self.coefficients
 
     def gradients(self, points: FloatArray) -> FloatArray:
-        """(Q, n, 2) reference gradients ``(∂/∂ξ, ∂/∂η)`` of the basis at ``(Q, 2)`` points."""
+        """(Q, n, 2) reference gradients ``(∂/∂ξ, ∂/∂η)`` of the basis at ``(Q, 2)`` points.
+
+        Parameters
+        ----------
+        points : (Q, 2) array of float
+            Reference coordinates ``(ξ, η)``.
+
+        Returns
+        -------
+        (Q, n, 2) ndarray of float64
+        """
         P = np.asarray(points, dtype=np.float64)
         x, y = P[:, 0], P[:, 1]
         dx = np.stack([e * x ** max(e - 1, 0) * y**f for e, f in self.exponents], axis=1)

@@ -67,6 +67,18 @@ def per_mesh(mesh: TriMesh, key: object, build: Callable[[], Any]) -> Any:
 
     What depends only on the connectivity (numberings, sparse patterns) or
     on the mesh alone (vertex normals), as a ``TriMesh`` keeps its edges.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    key : hashable
+    build : callable
+        Makes the value.
+
+    Returns
+    -------
+    object
+        ``build()``, or the value kept from an earlier call.
     """
     cache = _PER_MESH.setdefault(mesh, {})
     if key not in cache:
@@ -86,6 +98,14 @@ def fitted_normals(mesh: TriMesh) -> FloatArray:
     estimate from ``h^2.3`` to ``h^3.8`` (docs/fem.md).  Vertices with fewer
     than five neighbours, or whose scaled fit is close to singular (see
     :data:`FIT_DETERMINANT`), keep ``n₀``.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (n, 3) ndarray of float64
 
     References
     ----------
@@ -155,6 +175,16 @@ def geometry_order(order: int, geometry: str) -> int:
     does), so quartic maps restore ``O(h⁶)``.  Measured on the unit sphere
     (first 8 non-zero eigenvalues, icosphere levels 2 to 3): P3 with cubic
     maps converges as ``h^3.98``, with quartic maps as ``h^5.98`` (docs/fem.md).
+
+    Parameters
+    ----------
+    order : int
+        The element order.
+    geometry : {"flat", "curved"}
+
+    Returns
+    -------
+    int
     """
     if geometry == "flat":
         return 1
@@ -166,6 +196,17 @@ def node_numbering(mesh: TriMesh, q: int) -> tuple[IntArray, int]:
 
     The numbering is the one of the module docstring; ``face_nodes[f]``
     follows the local node order of :func:`~spmorph.operators.fem.reference.local_lattice`.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    q : int
+        The lattice degree.
+
+    Returns
+    -------
+    face_nodes : (m, (q + 1)(q + 2)/2) ndarray of int64
+    n_nodes : int
 
     Examples
     --------
@@ -225,6 +266,17 @@ def pn_points(P: FloatArray, N: FloatArray, bary: FloatArray) -> FloatArray:
     tangent plane at ``P_i``), and the centre ``E + (E − V)/2`` from the mean
     ``E`` of the six edge points and ``V`` of the corners.  Returns ``(m, k, 3)``.
 
+    Parameters
+    ----------
+    P, N : (m, 3, 3) array of float
+        Corner positions and unit normals of each triangle.
+    bary : (k, 3) array of float
+        Barycentric coordinates.
+
+    Returns
+    -------
+    (m, k, 3) ndarray of float64
+
     References
     ----------
     A. Vlachos, J. Peters, C. Boyd and J. L. Mitchell, "Curved PN
@@ -276,6 +328,21 @@ def node_positions(mesh: TriMesh, q: int, geometry: str = "flat", project: Proje
     (:func:`pn_points`, whose edge curves depend on the edge alone, so each
     edge node is computed once for both of its faces).  ``flat_faces`` keep
     the PN estimate's nodes on their edges and inside them flat.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    q : int
+        The lattice degree.
+    geometry : {"flat", "curved"}, optional
+    project : callable, optional
+        Maps ``(k, 3)`` points to the closest points of the surface.
+    flat_faces : (f,) array of int, optional
+        Faces kept flat on curved geometry.
+
+    Returns
+    -------
+    (n_nodes, 3) ndarray of float64
     """
     V = np.asarray(mesh.vertices)
     F = np.asarray(mesh.faces)
@@ -411,6 +478,10 @@ def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
         Faces whose edges and interior keep flat nodes on the PN estimate
         (where it would fold an element over; see
         :func:`spmorph.operators.fem.fem_operator`).
+
+    Returns
+    -------
+    LagrangeSpace
 
     Examples
     --------
