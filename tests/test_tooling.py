@@ -45,10 +45,11 @@ def test_ruff_finds_nothing():
 
 
 @pytest.mark.slow
-def test_mypy_finds_nothing(tmp_path):
+def test_mypy_finds_nothing():
     _module("mypy")
-    # a fresh cache: what CI sees, and no files written into the checkout
-    proc = _run([sys.executable, "-m", "mypy", "--cache-dir", str(tmp_path / "mypy-cache")], timeout=600)
+    # mypy's own incremental cache (.mypy_cache, ignored by git) reports the same errors as a cold run:
+    # about 25 s cold on two idle cores, a few seconds warm
+    proc = _run([sys.executable, "-m", "mypy"], timeout=600)
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
 

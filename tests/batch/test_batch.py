@@ -42,6 +42,7 @@ def client():
         yield c
 
 
+@pytest.mark.slow
 def test_cli_batch_records_a_corrupt_file_and_keeps_going(tmp_path, capsys):
     _cohort(tmp_path / "scans", 4)
     (tmp_path / "scans" / "corrupt.ply").write_bytes(
@@ -85,6 +86,7 @@ def test_cli_batch_records_a_corrupt_file_and_keeps_going(tmp_path, capsys):
     assert (tmp_path / "out" / "embedding.csv").read_text().count(",a,") == 2
 
 
+@pytest.mark.slow
 def test_symmetry_descriptor(tmp_path, client):
     # an ellipsoid is mirror-symmetric, its icosphere triangulation too: index 0, as for an exactly
     # symmetric face (tests/applications/test_symmetry_measures.py)
@@ -106,6 +108,7 @@ def test_results_equal_the_spectrum_command(tmp_path, client, capsys):
     assert batch.parameters == single.parameters
 
 
+@pytest.mark.slow
 def test_a_killed_worker_does_not_lose_meshes(tmp_path, client):
     paths = _cohort(tmp_path / "scans", 10, level=4)
     killed = []
@@ -125,6 +128,7 @@ def test_a_killed_worker_does_not_lose_meshes(tmp_path, client):
     client.wait_for_workers(2, timeout=60)
 
 
+@pytest.mark.slow
 def test_an_interrupted_batch_resumes_without_recomputing(tmp_path, client):
     paths = _cohort(tmp_path / "scans", 10, level=4)
     out = tmp_path / "out"
@@ -173,6 +177,7 @@ sys.addaudithook(_kill_on_poison)
 '''
 
 
+@pytest.mark.slow
 def test_a_mesh_that_kills_its_worker_becomes_a_failure_row(tmp_path, capsys):
     """A mesh that takes its worker down dies twice, then is a failure row; the run ends with its table.
 
@@ -370,6 +375,7 @@ def _certificates(folder: Path) -> dict[str, Path]:
     return {"ca": ca, "cert": cert, "key": key}
 
 
+@pytest.mark.slow
 def test_a_tls_scheduler_with_certificates(tmp_path, capsys):
     """The documented secure setup: TLS only, with certificates signed by one authority.
 

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 import spmorph
+from extras import require
 from spmorph import shapes
 from spmorph.cli import main
 from spmorph.spectral import Spectrum
@@ -70,7 +71,10 @@ def test_help_shows_an_example(capsys):
     assert "spmorph study eigenspaces" in capsys.readouterr().out
 
 
+@pytest.mark.slow
 def test_demo_writes_results_and_refuses_to_clobber(tmp_path, capsys):
+    for module in ("pyvista", "matplotlib", "markdown_it"):  # its pictures and report.html
+        require(module, "viz")
     out = tmp_path / "demo"
     code, stdout, err = run(capsys, "demo", "--out", str(out))
     assert code == 0 and "[6/6" in err  # progress on stderr

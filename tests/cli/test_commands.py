@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 import spmorph
+from extras import require
 from spmorph import shapes
 from spmorph.cli import build_parser, main
 from spmorph.errors import MissingDependencyError
@@ -394,6 +395,7 @@ def test_a_missing_extra_is_named_before_any_work(sphere_file, tmp_path, monkeyp
 
 
 def test_the_dashboard_is_an_extra(sphere_file, tmp_path, monkeypatch, capsys):
+    require("distributed", "batch")  # without the batch extra the command stops before the dashboard
     _without(monkeypatch, "bokeh")
     code, _, err = run(capsys, "batch", sphere_file, "--out", tmp_path / "b", "--dashboard")
     assert (

@@ -237,6 +237,7 @@ def test_an_existing_target_is_refused_without_force(
 
 
 @pytest.mark.parametrize("command", WRITERS, ids=repr)
+@pytest.mark.slow
 def test_force_replaces_an_existing_target_as_a_whole(
     request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path
 ) -> None:
@@ -433,6 +434,7 @@ class _ClosedPipe(io.TextIOBase):
 
 
 @pytest.mark.parametrize("command", COMMANDS, ids=repr)
+@pytest.mark.slow
 def test_a_closed_pipe_is_quiet(
     request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path
 ) -> None:

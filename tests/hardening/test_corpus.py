@@ -40,6 +40,7 @@ from expectations import (
 )
 
 import spmorph
+from extras import require_command, require_method
 from laplace_contract import assert_operator
 from spmorph.cli import main
 from spmorph.errors import FormatError, MeshError, NonManifoldWarning, SpmorphError
@@ -177,6 +178,7 @@ def test_operators(name: str, method: str) -> None:
 
     For a method without one: a correct result or a typed one-line error.
     """
+    require_method(method)
     mesh = _mesh(name)
     if method in _UNLISTED:
         op = _typed_one_line(lambda: _laplacian(mesh, method))
@@ -250,6 +252,7 @@ def test_point_cloud_operators(name: str, method: str) -> None:
     want = expected(name, f"cloud:{method}")
     if want == NA:
         return
+    require_method(method)
     cloud = PointCloud(case(name).vertices)
 
     def run():  # noqa: ANN202
@@ -433,7 +436,9 @@ def _cli_params() -> list[tuple[str, str]]:
 
 
 @pytest.mark.parametrize(("name", "command"), _cli_params())
+@pytest.mark.slow
 def test_cli(name: str, command: str, tmp_path: Path) -> None:
+    require_command(command)
     c = case(name)
     if (
         command == "sharpen" and c.colors is None and np.asarray(c.vertices).ndim == 2
@@ -478,6 +483,7 @@ def test_cli(name: str, command: str, tmp_path: Path) -> None:
     assert type(info.value) is want.error, f"{type(info.value).__name__}: {info.value}"
 
 
+@pytest.mark.slow
 def test_batch_with_a_corrupt_file(tmp_path: Path) -> None:
     """``spmorph batch`` computes the good meshes, names the bad one, exits 1, leaves no temporary file."""
     pytest.importorskip("dask.distributed")

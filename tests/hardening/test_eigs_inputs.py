@@ -19,6 +19,7 @@ import pytest
 import scipy.linalg as sla
 from bad_inputs import CASE_NAMES, case
 from expectations import OK, expected
+from scipy.sparse.csgraph import connected_components
 
 import spmorph
 from spmorph import errors, shapes
@@ -29,17 +30,21 @@ from spmorph.spectral.solvers import FACTORIZATIONS, SOLVERS
 LIMIT = 60.0
 
 
-def _expected_failure(solver: str, factorization: str, n: int, k: int) -> type[errors.SpmorphError] | None:
+def _expected_failure(
+    solver: str, factorization: str, n: int, k: int, parts: int
+) -> type[errors.SpmorphError] | None:
     """The error a combination must give (None: a correct result)."""
     import importlib.util
 
     if factorization == "scikit-sparse" and importlib.util.find_spec("sksparse") is None:
         return errors.MissingDependencyError  # an optional CHOLMOD backend, not installed
-    if solver == "lobpcg" and importlib.util.find_spec("pyamg") is None:
-        return errors.MissingDependencyError
     backend = spmorph.spectral.solvers.SOLVER_BACKENDS.get(solver)
     if backend is not None and backend.cannot_solve(n, k) is not None:
         return errors.OptionError  # e.g. the block solver on 42 unknowns: its basis does not fit
+    # LOBPCG needs pyamg (the amg extra) where it runs: on a connected problem (with several connected
+    # parts eigs solves each part, the small ones densely)
+    if solver == "lobpcg" and parts == 1 and importlib.util.find_spec("pyamg") is None:
+        return errors.MissingDependencyError
     return None
 
 
@@ -58,12 +63,14 @@ def _check_spectrum(op: spmorph.LaplaceOperator, spec: spmorph.Spectrum, k: int,
 
 
 def _run_every_combination(op: spmorph.LaplaceOperator, k: int) -> None:
-    n = op.restricted()[0].shape[0]
+    L = op.restricted()[0]
+    n = L.shape[0]
+    parts = connected_components(L, directed=False)[0]
     for solver in SOLVERS:
         # the factorization matters to the shift-invert solvers only: the others check the name, and run once
         shift_invert = solver in ("auto", "block", "arpack")
         for factorization in FACTORIZATIONS if shift_invert else ("auto", "scikit-sparse"):
-            want = _expected_failure(solver, factorization, n, k)
+            want = _expected_failure(solver, factorization, n, k, parts)
             start = time.perf_counter()
             try:
                 spec = spmorph.eigs(op, k=k, solver=solver, factorization=factorization, time_limit=LIMIT)
@@ -92,6 +99,7 @@ def test_every_solver_and_factorization_on_the_corpus(name: str) -> None:
 
 
 @pytest.mark.parametrize("boundary", ["neumann", "dirichlet"])
+@pytest.mark.slow
 def test_every_solver_and_factorization_where_all_apply(boundary: str) -> None:
     # 642 vertices (a hemisphere's worth held at zero with Dirichlet): every solver applies
     mesh = shapes.icosphere(3) if boundary == "neumann" else shapes.unit_square(26)

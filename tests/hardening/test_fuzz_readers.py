@@ -111,6 +111,7 @@ def test_random_bytes(fmt: str, folder: Path) -> None:
 
 
 @pytest.mark.parametrize("fmt", list(FILE_FORMATS))
+@pytest.mark.slow
 def test_mutated_valid_files(fmt: str, folder: Path) -> None:
     suffix = FILE_FORMATS[fmt][0]
     path = folder / f"mutated-{fmt}{suffix}"
@@ -128,6 +129,7 @@ def test_mutated_valid_files(fmt: str, folder: Path) -> None:
 
 
 @pytest.mark.parametrize("fmt", POINT_FORMATS)
+@pytest.mark.slow
 def test_point_cloud_reader(fmt: str, folder: Path) -> None:
     suffix = FILE_FORMATS[fmt][0]
     path = folder / f"cloud-{fmt}{suffix}"

@@ -46,6 +46,7 @@ def _read_in_child(paths: list[Path], timeout: float = 60.0) -> dict[str, str]:
 
 
 @pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs on this platform")
+@pytest.mark.slow
 def test_special_files_are_refused_without_blocking(tmp_path: Path) -> None:
     paths = []
     for suffix in spmorph.io.FORMATS:
@@ -68,6 +69,7 @@ def test_special_files_are_refused_without_blocking(tmp_path: Path) -> None:
 
 
 @pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs on this platform")
+@pytest.mark.slow
 def test_texture_fifo_is_refused(tmp_path: Path) -> None:
     (tmp_path / "tex.obj").write_text("mtllib tex.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\n"
                                       "usemtl m\nf 1/1 2/2 3/3\n")
@@ -126,6 +128,7 @@ def _bomb_vtu(path: Path, points: int) -> None:
     path.write_bytes(xml.encode() + payload + cells + b"</AppendedData></VTKFile>")
 
 
+@pytest.mark.slow
 def test_compressed_bomb_is_refused_before_inflating(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     path = tmp_path / "bomb.vtu"
     _bomb_vtu(path, 10_000_000)  # 240 MB of points from ~240 KB
@@ -195,6 +198,7 @@ def _text_meshes(folder: Path) -> list[Path]:
     return paths
 
 
+@pytest.mark.slow
 def test_parse_memory_stays_within_each_readers_estimate(tmp_path: Path) -> None:
     """The constants each text reader checks before parsing bound its measured peak (tracemalloc)."""
     from spmorph.io import _obj, _off, _ply, _stl, _vtk, _vtkxml

@@ -44,6 +44,7 @@ def _significant(text: str) -> str:
 
 
 @pytest.mark.parametrize("seed", [0, 1])
+@pytest.mark.slow
 def test_doubles_read_back_bit_for_bit_with_the_digits_of_repr(seed: int) -> None:
     x = _doubles(seed)
     text = format_numbers(x, 1)

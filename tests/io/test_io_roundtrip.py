@@ -48,6 +48,7 @@ def roundtrip(mesh: TriMesh, fmt: str, binary: bool, folder: Path) -> TriMesh:
 @pytest.mark.parametrize(("fmt", "binary"), CASES)
 @settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(mesh=meshes())
+@pytest.mark.slow
 def test_roundtrip(fmt: str, binary: bool, mesh: TriMesh) -> None:
     with tempfile.TemporaryDirectory() as tmp:
         back = roundtrip(mesh, fmt, binary, Path(tmp))

@@ -91,6 +91,7 @@ def test_pair_memory_is_refused_before_allocation(method, options, named, monkey
     assert named in str(exc.value) and "SPMORPH_MAX_BYTES" in str(exc.value) and "smaller" in str(exc.value)
 
 
+@pytest.mark.slow
 def test_pair_estimate_is_close():
     from scipy.spatial import cKDTree
 

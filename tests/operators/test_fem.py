@@ -286,6 +286,7 @@ def _sphere_rate(order, geometry, levels, project=SPHERE, k=15):
     (2, "curved", (1, 2, 3), 4.0, 0.2),
     (3, "curved", (1, 2, 3), 6.0, 0.3),
 ], ids=["P1", "P2-flat", "P2-curved", "P3-curved"])
+@pytest.mark.slow
 def test_sphere_eigenvalues_converge_at_the_expected_rate(order, geometry, levels, rate, tolerance):
     # the first 15 non-zero eigenvalues (l = 1, 2, 3) on icospheres, three refinements
     measured, _ = _sphere_rate(order, geometry, levels)
@@ -425,6 +426,7 @@ def test_inputs_are_not_modified_and_the_operator_records_its_options():
     assert "fem" in spmorph.operators.METHODS and "fem" in spmorph.operators.SOLVABLE_METHODS
 
 
+@pytest.mark.slow
 def test_cubic_element_maps_would_cap_p3_at_h4():
     # isoparametric P3 (cubic maps): the surface's interpolation error, O(h⁴) in the integrals (Demlow 2009),
     # dominates; the quartic maps that geometry="curved" uses for P3 keep h⁶ (icosphere levels 2 -> 3,
@@ -515,6 +517,7 @@ def test_faces_the_pn_estimate_would_fold_are_kept_flat():
         laplacian(mesh, "fem", order=2, project=lambda p: p + np.array([0, 0, 1.0]) * (p[:, :1] * 40))
 
 
+@pytest.mark.slow
 def test_scan_spectrum_on_the_estimated_surface(shared_data):
     # the ICT face (9,409 vertices, creases and slivers): P2 on the PN estimate builds (with a few faces
     # kept flat) and its first area-normalized eigenvalues are within 1 % of the linear FEM's

@@ -82,6 +82,7 @@ def dense_case():
 
 
 @pytest.mark.parametrize("cutoff", [4.0, 5.0, 6.0, DEFAULT_CUTOFF])
+@pytest.mark.slow
 def test_kdtree_cutoff_matches_dense_to_the_stated_truncation(cutoff, dense_case):
     """‖(L_dense − L_cut) f‖ / ‖L_dense f‖ is within (1 + c²/4) e^{−c²/4} (the planar Gaussian tail)."""
     mesh, h, dense = dense_case
@@ -126,6 +127,7 @@ def test_heat_converges_on_random_points_with_the_default_h():
 @pytest.mark.parametrize(
     "mesh", [shapes.icosphere(4), shapes.fibonacci_sphere(2000)], ids=["icosphere", "fibonacci"]
 )
+@pytest.mark.slow
 def test_cotan_beats_heat_on_near_uniform_spheres(mesh):
     """The SP-MORPH report's conclusion: on near-uniform meshes cotan beats heat at any h of a wide range."""
     cot = _x2_error(spmorph.laplacian(mesh, "cotan", mass="mixed"), mesh)
@@ -139,6 +141,7 @@ def test_cotan_beats_heat_on_near_uniform_spheres(mesh):
     assert cot < _x2_error(spmorph.laplacian(mesh, "heat"), mesh)
 
 
+@pytest.mark.slow
 def test_voronoi_weighting_improves_heat_on_the_latlon_sphere():
     """The SP-MORPH report's conclusion: on the (non-uniform) latitude–longitude sphere heat-voronoi wins."""
     mesh = shapes.latlon_sphere(30, 60)

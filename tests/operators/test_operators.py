@@ -192,6 +192,7 @@ def test_matches_libigl(shared_data):
             np.testing.assert_allclose(M, Mref, rtol=1e-10)
 
 
+@pytest.mark.slow
 def test_matches_lapy(shared_data):
     lapy = pytest.importorskip("lapy", reason="lapy is not installed")
     for mesh in _real_meshes(shared_data):

@@ -67,6 +67,7 @@ def test_properties(method):
     np.testing.assert_allclose(a, b, rtol=1e-8, atol=1e-8)
 
 
+@pytest.mark.slow
 def test_burago_unit_sphere_20000_points_within_5_percent():
     # the target: 20,000 uniform random points, default options (local Voronoi measure,
     # rho ≈ 0.1): the first 15 non-zero eigenvalues within 5 % of 2 (×3), 6 (×5), 12 (×7),
@@ -82,6 +83,7 @@ def test_burago_unit_sphere_20000_points_within_5_percent():
     assert worst[20000] < 0.75 * worst[5000]
 
 
+@pytest.mark.slow
 def test_uniform_measure_is_much_worse_than_local():
     # why the local measure is the default: area/N ignores the sample's density fluctuations
     X = sphere_points(8000, rng=3)
@@ -93,12 +95,14 @@ def test_uniform_measure_is_much_worse_than_local():
     assert err["local"] < 0.05 < err["uniform"]
 
 
+@pytest.mark.slow
 def test_belkin_niyogi_unit_sphere():
     exact = shapes.sphere_spectrum(16)[1:]
     op = spmorph.laplacian(PointCloud(sphere_points(5000, rng=4)), "belkin-niyogi")
     assert np.abs(spmorph.eigs(op, 16).eigenvalues[1:] / exact - 1).max() < 0.06
 
 
+@pytest.mark.slow
 def test_three_sphere_in_r4():
     # S³ ⊂ R⁴: eigenvalues l(l+2) = 3 (×4), 8 (×9); intrinsic dimension n = 3, ν_3 = 4π/3.
     # Burago's setting: an ε-net (here ε = 0.12 from 40,000 random points, about 5,200 kept) with
@@ -120,6 +124,7 @@ def test_three_sphere_in_r4():
     assert unit_ball_volume(3) == pytest.approx(4 * math.pi / 3)
 
 
+@pytest.mark.slow
 def test_on_a_triangle_mesh_uses_vertices_and_mixed_areas():
     # default rho (0.125 here).  On a regular lattice the error depends irregularly on rho / spacing
     # (measured: level 4 with rho 0.2 is 15 % low, level 5 with rho 0.125 within 3 %)

@@ -26,6 +26,7 @@ import pytest
 import scipy.sparse as sp
 
 import spmorph
+from extras import missing_extra_skips
 from laplace_contract import assert_laplace_pair, assert_operator
 from spmorph import errors, shapes
 from spmorph.geometry import PointCloud, TriMesh
@@ -36,12 +37,19 @@ from spmorph.operators import (
     ApplyOnlyOperator,
     LaplaceOperator,
     Option,
-    laplacian,
     operator_info,
     operators,
     parse_option,
 )
+from spmorph.operators import laplacian as spmorph_laplacian
 from spmorph.operators._registry import _REGISTRY, register_operator
+
+
+def laplacian(geometry: object, method: str = "cotan", /, **options: object) -> object:
+    """``spmorph.laplacian``; a method whose optional extra is not installed skips the test (install line)."""
+    with missing_extra_skips():
+        return spmorph_laplacian(geometry, method, **options)
+
 
 # -- shapes -----------------------------------------------------------------------
 
@@ -131,9 +139,9 @@ def test_solvable_flag_matches_what_is_built() -> None:
         geometry = CLOSED if isinstance(CLOSED, info.geometry) else CLOUD
         options = {name: value} if name else {}
         try:
-            op = laplacian(geometry, method, **options)
-        except errors.OptionError:
-            continue
+            op = spmorph_laplacian(geometry, method, **options)
+        except (errors.OptionError, errors.MissingDependencyError):
+            continue  # an option that does not apply here, or an extra that is not installed
         if not info.solvable:
             assert isinstance(op, ApplyOnlyOperator), (method, options)
         elif not name:
@@ -342,7 +350,9 @@ def test_parse_option_gives_typed_values(method: str) -> None:
 def test_the_docs_and_the_listing_are_generated_from_the_records() -> None:
     from spmorph.cli import main
 
-    doc = " ".join((laplacian.__doc__ or "").split())
+    doc = " ".join((spmorph_laplacian.__doc__ or "").split())
+    # the docstring quotes an absolute value |x| as a literal (reStructuredText reads |x| as a substitution)
+    doc = doc.replace("``|", "|").replace("|``", "|")
     out = io.StringIO()
     with contextlib.redirect_stdout(out):
         assert main(["operators"]) == 0

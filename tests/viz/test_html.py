@@ -258,6 +258,7 @@ def _changed_fraction(a: np.ndarray, b: np.ndarray) -> float:
     return float(np.mean(np.abs(a - b).max(axis=2) > 8))
 
 
+@pytest.mark.slow
 def test_browser_draws_and_switches_fields(browser, tmp_path: Path, sphere: TriMesh) -> None:  # noqa: ANN001
     mesh = shapes.icosphere(4)
     V = mesh.vertices

@@ -380,6 +380,7 @@ def test_staircase_plot_rejects_unsorted_arrays():
 
 
 # -- imports ----------------------------------------------------------------------------
+@pytest.mark.slow
 def test_matplotlib_is_imported_lazily_and_pyplot_never(tmp_path):
     code = (
         "import sys\n"

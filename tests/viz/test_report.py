@@ -118,6 +118,7 @@ def browser(tmp_path_factory: pytest.TempPathFactory):
             context.close()
 
 
+@pytest.mark.slow
 def test_the_page_shows_every_figure_with_its_caption_in_a_browser(browser, written) -> None:  # noqa: ANN001
     result, out, _ = written
     page = browser.new_page()
