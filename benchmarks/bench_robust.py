@@ -105,8 +105,8 @@ def accuracy(meshes: list[tuple[str, object]], k: int = 50) -> None:
     print(f"# idt-cotan vs cotan on thin-triangle meshes\n# machine: {machine()}\n"
           f"# versions: {versions('spmorph', 'numpy', 'scipy', 'cholespy')}")
     # the flip test these numbers were measured with (every new angle at least 2 degrees)
-    cfg = RobustnessConfig(operators=("mixed-cot", "idt-cotan"), families=("flips",), k=k, flip_criterion="min-angle",
-                           spheres=(), ellipsoid_axes=(), render=False, seed=0)
+    cfg = RobustnessConfig(operators=("mixed-cot", "idt-cotan"), families=("flips",), k=k,
+                           flip_criterion="min-angle", spheres=(), ellipsoid_axes=(), render=False, seed=0)
     result = robustness_study(meshes, cfg)
     errors = result.table("errors").columns
     timings = result.table("timings").columns

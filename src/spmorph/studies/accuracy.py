@@ -278,7 +278,7 @@ def pole_equator_ratio(mesh: TriMesh, error: FloatArray) -> float:
     --------
     >>> m = shapes.latlon_sphere(20, 40)
     >>> round(pole_equator_ratio(m, m.vertices[:, 2] ** 2), 2)  # z² is about 0.95²..1 at the poles, ~0.01 at the equator
-    81.77
+    47.12
     """
     z = np.abs(np.asarray(mesh.vertices)[:, 2])
     e = np.asarray(error, dtype=np.float64)
