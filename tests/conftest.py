@@ -91,26 +91,19 @@ def one_blas_thread():
         yield
 
 
-#: phase 2: slow tests in files that other branches are rewriting (each took seconds on two cores);
-#: they get ``@pytest.mark.slow`` in their own files when those branches have merged, and this goes.
+#: phase 2: slow tests of tests/spectral, whose files are being rewritten (each took seconds on two cores);
+#: they get ``@pytest.mark.slow`` in their own files once that rewrite is in, and this goes.
 _SLOW_ELSEWHERE = (
     "tests/spectral/test_eigs.py::test_lobpcg_with_amg_agrees_with_dense",
     "tests/spectral/test_eigs.py::test_sphere_eigenvalues_converge_at_second_order",
     "tests/spectral/test_eigs_safety.py::test_thousands_of_debris_components_are_solved_per_component",
     "tests/spectral/test_eigs_safety.py::test_a_dirichlet_operator_takes_a_positive_shift_below_its_first_eigenvalue",
     "tests/spectral/test_spectrum_files.py::test_a_compressed_bomb_is_refused_from_the_zip_directory",
-    "tests/studies/test_accuracy.py::test_cli_quick_end_to_end",
-    "tests/studies/test_eigenspaces.py::test_burago_splitting_matches_first_order_perturbation",
-    "tests/studies/test_eigenspaces.py::test_quick_study_through_the_cli",
-    "tests/studies/test_eigenspaces.py::test_study_tables_are_consistent",
-    "tests/studies/test_figure_lint.py::test_every_figure_of_every_study_passes_the_lint",
-    "tests/studies/test_robustness.py::test_cli_quick_run",
-    "tests/studies/test_sharpening_study.py::test_study_command_quick",
 )
 
 
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
-    """Mark the phase-2 slow tests of :data:`_SLOW_ELSEWHERE` (see there)."""
+    """Mark the slow tests of :data:`_SLOW_ELSEWHERE` (see there)."""
     for item in items:
         if item.nodeid.split("[")[0] in _SLOW_ELSEWHERE:
             item.add_marker(pytest.mark.slow)

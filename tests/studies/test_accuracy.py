@@ -227,6 +227,7 @@ def test_bad_configuration():
         accuracy_study(AccuracyConfig(h_factors=(0.0, 1.0)))
 
 
+@pytest.mark.slow
 def test_cli_quick_end_to_end(tmp_path, capsys):
     out = tmp_path / "acc"
     assert main(["study", "accuracy", "--quick", "--out", str(out)]) == 0

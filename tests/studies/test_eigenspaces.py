@@ -62,6 +62,7 @@ def test_cotan_splitting_matches_first_order_perturbation():
     assert disc[0.025] < 0.6 * disc[0.05]
 
 
+@pytest.mark.slow
 def test_burago_splitting_matches_first_order_perturbation():
     # 20,000 random directions mapped onto r = 1 + 0.1 Y_20 and onto the sphere (the same directions,
     # so that the sampling noise mostly cancels in the shifts); measured: l = 1 shifts -0.108 and
@@ -77,6 +78,7 @@ def test_burago_splitting_matches_first_order_perturbation():
     assert abs(meas[1] - meas[2]) < 0.2 * (meas[1] - meas[0])  # the ±1 pair stays together
 
 
+@pytest.mark.slow
 def test_quick_study_through_the_cli(tmp_path, capsys):
     out = tmp_path / "eig"
     assert main(["study", "eigenspaces", "--quick", "--coeffs", "2,1:0.1;3,-2:0.05", "--out", str(out)]) == 0
@@ -101,6 +103,7 @@ def quick_result():
     return eigenspaces_study(EigenspacesConfig.quick_config())
 
 
+@pytest.mark.slow
 def test_study_tables_are_consistent(quick_result):
     result = quick_result
     # the cotan reference and first order agree at small ε (here ε c ≤ 0.1): within 2 %
@@ -156,6 +159,7 @@ def test_stretched_s3_samples_are_uniform_in_volume():
     assert abs(float(np.mean(stretched_s3_samples(100_000, 1.0, rng=1)[:, 3] ** 2)) - 0.25) < 0.005
 
 
+@pytest.mark.slow
 def test_s3_clusters_and_their_splitting(quick_result):
     """The round S³ has l(l+2) with multiplicity (l+1)²; stretched along x₄ (keeping the rotations of the first
     three axes) a cluster can split only into the S² multiplicities 1, 3, ..., 2l+1 (representation theory)."""

@@ -73,6 +73,7 @@ def test_the_lint_finds_what_is_missing() -> None:
 
 
 @pytest.mark.parametrize("study", NAMES)
+@pytest.mark.slow
 def test_every_figure_of_every_study_passes_the_lint(quick_results: dict[str, StudyResult], study: str) -> None:
     result = quick_results[study]
     assert result.figures, f"{study} has no figures"
@@ -88,6 +89,7 @@ def test_every_figure_of_every_study_passes_the_lint(quick_results: dict[str, St
                 assert len({s.label for s in series}) <= MAX_SERIES_PER_AXES
 
 
+@pytest.mark.slow
 def test_the_studies_key_comparisons_are_drawn(quick_results: dict[str, StudyResult]) -> None:
     accuracy = {s.name: s for s in quick_results["accuracy"].figures}
     for name in (n for n in accuracy if n.startswith("density_")):
@@ -104,6 +106,7 @@ def test_the_studies_key_comparisons_are_drawn(quick_results: dict[str, StudyRes
     assert renders and all(min(s.cell_size) >= 160 for s in renders)
 
 
+@pytest.mark.slow
 def test_a_representative_subset_is_drawn(quick_results: dict[str, StudyResult], tmp_path: Path) -> None:
     from PIL import Image
 
@@ -124,6 +127,7 @@ def test_a_representative_subset_is_drawn(quick_results: dict[str, StudyResult],
                 assert png.format == "PNG" and min(png.size) > 100
 
 
+@pytest.mark.slow
 def test_a_written_study_shows_every_png_in_report_html(quick_results: dict[str, StudyResult], tmp_path: Path) -> None:
     result = quick_results["symmetry"]
     write_study(result, tmp_path)

@@ -176,6 +176,7 @@ def test_operator_names_and_bad_input():
         robustness_study([("pair", pair)], replace(SMALL, k=5))
 
 
+@pytest.mark.slow
 def test_cli_quick_run(tmp_path):
     out = tmp_path / "study"
     code = main(["study", "robustness", "--quick", "--operators", "bary-cot,kirchhoff", "--no-ellipsoids",

@@ -110,6 +110,7 @@ def _rows(path):
         return list(csv.DictReader(f))
 
 
+@pytest.mark.slow
 def test_study_command_quick(tmp_path, capsys):
     out = tmp_path / "study"
     assert main(["study", "sharpening", "--quick", "--out", str(out)]) == 0

@@ -125,6 +125,7 @@ def test_exactness_claims():
     assert sc.quarter_root_symmetric({"t": 1.0 - 1e-15, "u": 0.9}).verdict == "partly reproduced"
 
 
+@pytest.mark.slow
 def test_study_command_quick(tmp_path, capsys):
     out = tmp_path / "study"
     assert main(["study", "symmetry", "--quick", "--out", str(out)]) == 0
