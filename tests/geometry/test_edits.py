@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from extras import require
 from spmorph.errors import ConvergenceError, MeshError, OptionError
 from spmorph.geometry import TriMesh, decimate, inspect, random_edge_flips, shapes
 from spmorph.geometry.edits import DECIMATION_RTOL
@@ -144,6 +145,8 @@ def test_flip_errors():
 @pytest.mark.parametrize("method", ["quadric", "random"])
 @pytest.mark.parametrize("fraction", [0.6, 0.25])
 def test_decimation_hits_the_vertex_count_and_stays_manifold(method, fraction):
+    if method == "quadric":
+        require("pyvista", "viz")  # VTK's quadric decimation
     sphere = shapes.icosphere(4)
     target = int(fraction * sphere.n_vertices)
     coarse = decimate(sphere, target, method=method, rng=0)
@@ -162,7 +165,9 @@ def test_decimation_of_a_real_mesh(shared_data):
     from spmorph.io import datasets
 
     bob = datasets.load("bob")  # genus 1
-    for method in ("quadric", "random"):
+    for method in ("random", "quadric"):
+        if method == "quadric":
+            require("pyvista", "viz")  # VTK's quadric decimation: the random one has run by now
         coarse = decimate(bob, 1500, method=method, rng=0)
         assert abs(coarse.n_vertices - 1500) <= DECIMATION_RTOL * 1500
         assert coarse.genus == 1 and coarse.is_closed

@@ -14,6 +14,8 @@ from functools import lru_cache
 
 import numpy as np
 
+from .._optional import require
+
 __all__ = ["font", "text_width", "wrap", "text_block", "colorbar_image", "colorbar_ticks", "Scale"]
 
 INK = (20, 20, 20)
@@ -89,14 +91,14 @@ class Scale:
 
     def colors(self, t: np.ndarray) -> np.ndarray:
         """RGB uint8 of the colormap at ``t`` in [0, 1]."""
-        import matplotlib
-
+        matplotlib = require("matplotlib", "viz", purpose="colour maps")
         rgba = matplotlib.colormaps[self.colormap](np.clip(t, 0.0, 1.0))
         return np.round(np.asarray(rgba)[..., :3] * 255).astype(np.uint8)
 
 
 def colorbar_ticks(low: float, high: float, count: int = 5) -> list[tuple[float, str]]:
     """About ``count`` round values inside ``[low, high]`` with labels just precise enough to differ."""
+    require("matplotlib", "viz", purpose="colour-bar ticks")
     from matplotlib.ticker import MaxNLocator
 
     ticks = [float(t) for t in MaxNLocator(nbins=count - 1, steps=[1, 2, 2.5, 5, 10]).tick_values(low, high)]
