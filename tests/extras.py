@@ -16,11 +16,12 @@ from spmorph.errors import MissingDependencyError
 
 #: what a method of spmorph.laplacian needs beyond the core install: (module, extra)
 METHOD_EXTRAS = {"tufted": ("robust_laplacian", "pointcloud")}
-#: what a command needs beyond the core install (its first word, or "study NAME")
+#: what a command needs beyond the core install, by its first word: (module, extra) pairs; the commands
+#: check these before any work (spmorph.cli)
 COMMAND_EXTRAS = {
-    "render": ("pyvista", "viz"),
-    "batch": ("distributed", "batch"),
-    "study": ("matplotlib", "viz"),
+    "render": (("pyvista", "viz"),),
+    "batch": (("distributed", "batch"), ("pyarrow", "batch")),
+    "study": (("matplotlib", "viz"), ("pyvista", "viz")),
 }
 
 
@@ -38,9 +39,8 @@ def require_method(method: str) -> None:
 
 def require_command(command: str) -> None:
     """Skip the calling test unless the extra of ``spmorph COMMAND`` is installed."""
-    word = command.split()[0].split("-")[0]
-    if word in COMMAND_EXTRAS:
-        require(*COMMAND_EXTRAS[word])
+    for module, extra in COMMAND_EXTRAS.get(command.split()[0].split("-")[0], ()):
+        require(module, extra)
 
 
 @contextlib.contextmanager

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import spmorph
+from extras import require_command
 from spmorph import errors, shapes
 from spmorph.cli import main
 from spmorph.studies import accuracy_claims as ac
@@ -229,6 +230,7 @@ def test_bad_configuration():
 
 @pytest.mark.slow
 def test_cli_quick_end_to_end(tmp_path, capsys):
+    require_command("study")
     out = tmp_path / "acc"
     assert main(["study", "accuracy", "--quick", "--out", str(out)]) == 0
     assert "wrote" in capsys.readouterr().out

@@ -9,6 +9,7 @@ import numpy as np
 import pytest
 
 import spmorph
+from extras import require_command
 from spmorph import shapes
 from spmorph.cli import main
 from spmorph.geometry import DeformedSphere, PointCloud, sphere_points
@@ -80,6 +81,7 @@ def test_burago_splitting_matches_first_order_perturbation():
 
 @pytest.mark.slow
 def test_quick_study_through_the_cli(tmp_path, capsys):
+    require_command("study")
     out = tmp_path / "eig"
     assert main(["study", "eigenspaces", "--quick", "--coeffs", "2,1:0.1;3,-2:0.05", "--out", str(out)]) == 0
     for name in ("report.md", "parameters.json", "claims.csv", "nets.csv", "graphs.csv", "uniformity.csv",

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from extras import missing_extra_skips
 from spmorph import shapes
 from spmorph.cli import build_parser
 from spmorph.cli.study import STUDIES, write_study
@@ -42,7 +43,8 @@ def quick_results(tmp_path_factory: pytest.TempPathFactory) -> dict[str, StudyRe
     results = {}
     for module in STUDIES:
         args = build_parser().parse_args(["study", module.NAME, "--quick", "--out", str(out / module.NAME)])
-        results[module.NAME] = module.run(args, lambda done, total, message: None)
+        with missing_extra_skips():  # the robustness study decimates with VTK (the viz extra)
+            results[module.NAME] = module.run(args, lambda done, total, message: None)
     return results
 
 

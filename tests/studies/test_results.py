@@ -7,6 +7,7 @@ import json
 import numpy as np
 import pytest
 
+from extras import require
 from spmorph import errors, shapes
 from spmorph.cli.study import write_study
 from spmorph.studies import (
@@ -39,6 +40,7 @@ def test_markdown_table_formats_floats():
 
 
 def test_write_study_draws_every_kind_of_figure(tmp_path):
+    require("matplotlib", "viz")
     sphere = shapes.icosphere(2)
     x = np.array([1.0, 2.0, 4.0])
     figures = (

@@ -8,6 +8,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
+from extras import missing_extra_skips, require_command
 from spmorph.cli import main
 from spmorph.errors import MeshError, OptionError
 from spmorph.geometry import TriMesh, shapes
@@ -91,7 +92,8 @@ def small_study():
                                                                       ("fibonacci", 600)),
                            sphere_reference=("icosphere", 2562), ellipsoid_axes=(1.59, 1.65), ellipsoid_level=3,
                            render=False, seed=1)
-    return robustness_study([("ico", shapes.icosphere(3))], cfg)
+    with missing_extra_skips():  # its decimations are VTK's (the viz extra)
+        return robustness_study([("ico", shapes.icosphere(3))], cfg)
 
 
 def test_study_tables_and_figures(small_study):
@@ -178,6 +180,7 @@ def test_operator_names_and_bad_input():
 
 @pytest.mark.slow
 def test_cli_quick_run(tmp_path):
+    require_command("study")
     out = tmp_path / "study"
     code = main(["study", "robustness", "--quick", "--operators", "bary-cot,kirchhoff", "--no-ellipsoids",
                  "--no-sphere-family", "--families", "quadric,flips", "--flip-criterion", "min-angle",

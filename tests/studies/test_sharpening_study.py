@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import spmorph
+from extras import require_command
 from spmorph.cli import main
 from spmorph.geometry import TriMesh
 from spmorph.operators.sharpening import SHARPENING_METHODS
@@ -112,6 +113,7 @@ def _rows(path):
 
 @pytest.mark.slow
 def test_study_command_quick(tmp_path, capsys):
+    require_command("study")
     out = tmp_path / "study"
     assert main(["study", "sharpening", "--quick", "--out", str(out)]) == 0
     names = {p.name for p in out.iterdir()}

@@ -8,6 +8,7 @@ import numpy as np
 import pytest
 
 import spmorph
+from extras import require_command
 from spmorph.cli import main
 from spmorph.errors import SpmorphWarning
 from spmorph.geometry import Plane, controlled_asymmetry, shapes, synthetic_face
@@ -127,6 +128,7 @@ def test_exactness_claims():
 
 @pytest.mark.slow
 def test_study_command_quick(tmp_path, capsys):
+    require_command("study")
     out = tmp_path / "study"
     assert main(["study", "symmetry", "--quick", "--out", str(out)]) == 0
     capsys.readouterr()
