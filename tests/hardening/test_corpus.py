@@ -43,7 +43,7 @@ import spmorph
 from extras import require_command, require_method
 from laplace_contract import assert_operator
 from spmorph.cli import main
-from spmorph.errors import FormatError, MeshError, NonManifoldWarning, SpmorphError
+from spmorph.errors import FormatError, MeshError, NonManifoldWarning, SpmorphError, SpmorphWarning
 from spmorph.geometry import PointCloud, TriMesh, clean, validate
 from spmorph.geometry.validation import unreferenced_vertices
 from spmorph.operators import METHODS, operator_info, operators
@@ -369,11 +369,19 @@ def test_memory_limit_refuses_declared_counts(
 
 
 # --------------------------------------------------------------------------- command line
+def _ignore_the_documented_warnings() -> None:
+    """Inside ``warnings.catch_warnings()``: ignore the warnings the corpus's cases are known to raise."""
+    # the cotangent operators warn on the cases with non-manifold edges (checked in test_operators)
+    warnings.simplefilter("ignore", NonManifoldWarning)
+    # the symmetry commands warn on meshes that are not one open surface, most of the corpus (checked in
+    # tests/studies/test_symmetry_study.py)
+    warnings.filterwarnings("ignore", ".*the symmetry analysis is meant for open face scans", SpmorphWarning)
+
+
 def _cli(argv: list[str]) -> tuple[int, str]:
     err, out = io.StringIO(), io.StringIO()
     with contextlib.redirect_stderr(err), contextlib.redirect_stdout(out), warnings.catch_warnings():
-        # the cotangent operators warn on the cases with non-manifold edges (checked in test_operators)
-        warnings.simplefilter("ignore", NonManifoldWarning)
+        _ignore_the_documented_warnings()
         rc = main([str(a) for a in argv])
     return rc, err.getvalue()
 
@@ -478,7 +486,7 @@ def test_cli(name: str, command: str, tmp_path: Path) -> None:
     # the same command with --debug raises the error itself: check its class
     with pytest.raises(SpmorphError) as info, contextlib.redirect_stderr(io.StringIO()), \
             contextlib.redirect_stdout(io.StringIO()), warnings.catch_warnings():
-        warnings.simplefilter("ignore", NonManifoldWarning)
+        _ignore_the_documented_warnings()
         main(["--debug", *map(str, argv)])
     assert type(info.value) is want.error, f"{type(info.value).__name__}: {info.value}"
 
