@@ -18,7 +18,7 @@ import scipy.special
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from spmorph.errors import ArrayShapeError, OptionError, SpmorphError
+from spmorph.errors import ArrayShapeError, NonFiniteVertexError, OptionError, SpmorphError
 from spmorph.geometry import TriMesh, shapes
 from spmorph.geometry.validation import validate
 
@@ -707,7 +707,6 @@ BAD = {
     "sh-m<-l": lambda: shapes.real_spherical_harmonic(2, -3, P3),
     "sh-l<0": lambda: shapes.real_spherical_harmonic(-1, 0, P3),
     "sh-origin": lambda: shapes.real_spherical_harmonic(1, 0, [[0.0, 0.0, 0.0]]),
-    "sh-nan": lambda: shapes.real_spherical_harmonic(1, 0, [[np.nan, 0.0, 1.0]]),
     "x2-origin": lambda: shapes.sphere_laplacian_of_x_squared([[0.0, 0.0, 0.0]]),
     "sphere-k": lambda: shapes.sphere_spectrum(-1),
     "sphere-radius": lambda: shapes.sphere_spectrum(3, radius=0.0),
@@ -738,6 +737,14 @@ def test_points_of_wrong_shape_raise(points):
         shapes.real_spherical_harmonic(1, 0, points)
     with pytest.raises(ArrayShapeError):
         shapes.ellipsoid_curvature(1.0, 1.0, 1.0, points)
+
+
+def test_points_with_nan_raise_the_one_non_finite_error():
+    # every function that takes points coerces them with geometry.arrays.as_points
+    for fn in (lambda P: shapes.real_spherical_harmonic(1, 0, P), shapes.sphere_laplacian_of_x_squared,
+               lambda P: shapes.ellipsoid_curvature(1.0, 1.0, 1.0, P), shapes.sphere_projection(1.0)):
+        with pytest.raises(NonFiniteVertexError, match=r"points: 1 \(0\) rows have NaN"):
+            fn([[np.nan, 0.0, 1.0]])
 
 
 def test_public_names():

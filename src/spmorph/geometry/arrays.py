@@ -10,9 +10,9 @@ from __future__ import annotations
 import numpy as np
 
 from .._typing import FloatArray
-from ..errors import ArrayShapeError, NonFiniteVertexError, describe_indices
+from ..errors import ArrayShapeError, NonFiniteVertexError, OptionError, describe_indices
 
-__all__ = ["as_points", "as_array", "readonly", "scatter_sum"]
+__all__ = ["as_points", "unit_directions", "as_array", "readonly", "scatter_sum"]
 
 
 def readonly(a: np.ndarray) -> np.ndarray:
@@ -140,6 +140,41 @@ def as_points(
         f"{name}: {describe_indices(bad)} rows have NaN or infinite coordinates",
         vertices=bad,
     )
+
+
+def unit_directions(values: object, name: str = "points") -> FloatArray:
+    """The directions ``p / |p|`` of points, or a clear error (the origin has none).
+
+    Parameters
+    ----------
+    values : (n, 3) array_like of numbers
+        The points.
+    name : str, optional
+        What they are, for the messages.
+
+    Returns
+    -------
+    (n, 3) ndarray of float64
+        Unit vectors, a new array.
+
+    Raises
+    ------
+    ArrayShapeError, NonFiniteVertexError
+        As :func:`as_points`.
+    OptionError
+        Some rows are the origin; the message names them.
+
+    Examples
+    --------
+    >>> unit_directions([[0.0, 3.0, 4.0]]).tolist()
+    [[0.0, 0.6, 0.8]]
+    """
+    P = as_points(values, name)
+    norm = np.linalg.norm(P, axis=1)
+    bad = np.flatnonzero(norm == 0.0)
+    if bad.size:
+        raise OptionError(f"{name}: {describe_indices(bad)} rows are the origin, which has no direction")
+    return P / norm[:, None]
 
 
 def scatter_sum(indices: np.ndarray, weights: np.ndarray, size: int) -> FloatArray:

@@ -15,6 +15,7 @@ import numpy as np
 from .._typing import Faces, FloatArray, Vertices
 
 __all__ = [
+    "orient_faces_along",
     "DEGENERATE_RTOL",
     "degenerate_mask",
     "edge_vectors",
@@ -341,3 +342,35 @@ def corner_areas(areas: FloatArray, squared: FloatArray, cot: FloatArray, kind: 
         obtuse = np.flatnonzero(obtuse_corner.any(axis=1))
         corner[obtuse] = np.where(obtuse_corner[obtuse], 0.5, 0.25) * areas[obtuse, None]
     return corner
+
+
+def orient_faces_along(vertices: Vertices, faces: Faces, normals: FloatArray) -> Faces:
+    """Faces reordered so that each one's normal ``(p1 − p0) × (p2 − p0)`` agrees with a given direction.
+
+    Parameters
+    ----------
+    vertices : (n, 3) ndarray of float
+        Vertex positions.
+    faces : (m, 3) ndarray of int
+        Triangles.
+    normals : (m, 3) ndarray of float
+        A direction per face (an outward normal, a hull facet's normal).
+
+    Returns
+    -------
+    (m, 3) ndarray of int
+        A copy of ``faces`` with columns 1 and 2 swapped where the face's
+        normal points against ``normals``.
+
+    Examples
+    --------
+    >>> V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> orient_faces_along(V, np.array([[0, 1, 2]]), np.array([[0.0, 0, -1]])).tolist()
+    [[0, 2, 1]]
+    """
+    p0 = vertices[faces[:, 0]]
+    cross = np.cross(vertices[faces[:, 1]] - p0, vertices[faces[:, 2]] - p0)
+    flip = np.einsum("ij,ij->i", cross, normals) < 0.0
+    out = faces.copy()
+    out[flip, 1], out[flip, 2] = faces[flip, 2], faces[flip, 1]
+    return out

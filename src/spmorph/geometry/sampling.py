@@ -33,9 +33,12 @@ from typing import Literal
 import numpy as np
 
 from .._typing import FloatArray, IntArray, RngLike
-from ..errors import ArrayShapeError, OptionError, check_choice, check_positive
+from ..errors import ArrayShapeError, OptionError, check_choice, check_integer, check_positive
 from . import shapes
+from .arrays import unit_directions
 from .curvature import mixed_areas
+from .exact import check_degree_order, real_spherical_harmonic
+from .measures import orient_faces_along
 from .mesh import TriMesh
 
 __all__ = [
@@ -81,7 +84,7 @@ def unit_ball_volume(n: int) -> float:
     >>> round(unit_ball_volume(2) / math.pi, 12), round(unit_ball_volume(3) / math.pi, 12)
     (1.0, 1.333333333333)
     """
-    n = shapes._int_option("n", n, 1)
+    n = check_integer("n", n, minimum=1)
     return math.pi ** (n / 2) / math.gamma(n / 2 + 1)
 
 
@@ -93,7 +96,7 @@ def sphere_volume(n: int) -> float:
     >>> round(sphere_volume(2) / math.pi, 12), round(sphere_volume(3) / math.pi**2, 12)
     (4.0, 2.0)
     """
-    n = shapes._int_option("n", n, 1)
+    n = check_integer("n", n, minimum=1)
     return (n + 1) * unit_ball_volume(n + 1)
 
 
@@ -116,7 +119,7 @@ def parse_coefficients(text: str) -> dict[tuple[int, int], float]:
             value = float(c)
         except ValueError:
             raise OptionError(f"coefficient {item!r} is not of the form 'l,m:c' (e.g. '2,1:0.1')") from None
-        shapes._degree_order(l, m)
+        check_degree_order(l, m)
         if (l, m) in out:
             raise OptionError(f"coefficient ({l}, {m}) is given twice")
         out[(l, m)] = value
@@ -181,7 +184,7 @@ class DeformedSphere:
         for key, value in self.coefficients.items():
             if not (isinstance(key, tuple) and len(key) == 2):
                 raise OptionError(f"coefficient keys must be (l, m) pairs; got {key!r}")
-            l, m = shapes._degree_order(*key)
+            l, m = check_degree_order(*key)
             try:
                 c = float(value)
             except (TypeError, ValueError):
@@ -226,21 +229,21 @@ class DeformedSphere:
         r = np.ones(U.shape[0])
         for (l, m), c in self.coefficients.items():
             if c != 0.0 and self.epsilon != 0.0:
-                r += self.epsilon * c * shapes._real_sh_unit(l, m, U)
+                r += self.epsilon * c * real_spherical_harmonic(l, m, U)
         return r
 
     def radius(self, directions: object) -> FloatArray:
         """``r(u)`` at the directions of ``directions`` ((k, 3); only directions matter)."""
-        return self._radius_unit(shapes._directions(directions))
+        return self._radius_unit(unit_directions(directions))
 
     def point(self, directions: object) -> FloatArray:
         """The surface points ``r(u) u``, (k, 3)."""
-        U = shapes._directions(directions)
+        U = unit_directions(directions)
         return U * self._radius_unit(U)[:, None]
 
     def radius_gradient(self, directions: object) -> FloatArray:
         """``∇_S r`` on the unit sphere at each direction, (k, 3), tangent to it."""
-        U = shapes._directions(directions)
+        U = unit_directions(directions)
         t1, t2 = _tangent_frame(U)
         h = _DIFF_STEP
         g = np.zeros_like(U)
@@ -252,7 +255,7 @@ class DeformedSphere:
 
     def area_element(self, directions: object) -> FloatArray:
         """``dA/dΩ = r √(r² + |∇_S r|²)`` at each direction, (k,)."""
-        U = shapes._directions(directions)
+        U = unit_directions(directions)
         r = self._radius_unit(U)
         g = self.radius_gradient(U)
         return r * np.sqrt(r * r + (g * g).sum(axis=1))
@@ -290,7 +293,7 @@ class DeformedSphere:
         equal entries for ``±m``: the cluster splits into ``l + 1`` levels
         by ``|m|``; for odd ``L`` it is zero (no first-order splitting).
         """
-        l = shapes._int_option("l", l, 0)
+        l = check_integer("l", l, minimum=0)
         nz = (3 * max(l, self.degree)) // 2 + 8
         z, wz = np.polynomial.legendre.leggauss(nz)
         nphi = 3 * max(l, self.degree) + 8
@@ -301,8 +304,8 @@ class DeformedSphere:
         w = np.repeat(wz, nphi) * (2 * np.pi / nphi)
         f = np.zeros(U.shape[0])
         for (L, M), c in self.coefficients.items():
-            f += c * shapes._real_sh_unit(L, M, U)
-        Y = np.stack([shapes._real_sh_unit(l, m, U) for m in range(-l, l + 1)], axis=1)
+            f += c * real_spherical_harmonic(L, M, U)
+        Y = np.stack([real_spherical_harmonic(l, m, U) for m in range(-l, l + 1)], axis=1)
         return (Y * (w * f)[:, None]).T @ Y
 
 
@@ -317,8 +320,8 @@ def sphere_points(n: int, dimension: int = 3, *, rng: RngLike = None) -> FloatAr
     >>> X.shape, bool(np.allclose(np.linalg.norm(X, axis=1), 1.0))
     ((5, 4), True)
     """
-    n = shapes._int_option("n", n, 1)
-    d = shapes._int_option("dimension", dimension, 1)
+    n = check_integer("n", n, minimum=1)
+    d = check_integer("dimension", dimension, minimum=1)
     X = np.random.default_rng(rng).standard_normal((n, d))
     return X / np.linalg.norm(X, axis=1, keepdims=True)
 
@@ -442,7 +445,7 @@ def sample_surface(
     """
     if not isinstance(surface, DeformedSphere):
         raise OptionError(f"surface must be a DeformedSphere; got {type(surface).__name__} (use sample_mesh for a TriMesh)")
-    n = shapes._int_option("n", n, 1)
+    n = check_integer("n", n, minimum=1)
     check_choice("method", method, SURFACE_SAMPLERS)
     gen = _as_generator(rng)
     return _rejection(surface, n, gen) if method == "rejection" else _stratified(surface, n, gen)
@@ -479,7 +482,7 @@ def sample_mesh(mesh: TriMesh, n: int, *, rng: RngLike = None,
     """
     if not isinstance(mesh, TriMesh):
         raise OptionError(f"mesh must be a TriMesh; got {type(mesh).__name__}")
-    n = shapes._int_option("n", n, 1)
+    n = check_integer("n", n, minimum=1)
     areas = np.asarray(mesh.face_areas)
     if mesh.n_faces == 0 or not areas.sum() > 0:
         raise OptionError("the mesh has no area to sample from")
@@ -641,7 +644,7 @@ def epsilon_net_of_size(points: object, size: int, *, rng: RngLike = None) -> Ep
 
     X = _points_array(points)
     n = X.shape[0]
-    size = shapes._int_option("size", size, 1, n)
+    size = check_integer("size", size, minimum=1, maximum=n)
     gen = _as_generator(rng)
     start = 0 if rng is None else int(gen.integers(n))
     tree = cKDTree(X)
@@ -730,7 +733,7 @@ def point_measure(
         rl = require("robust_laplacian", "pointcloud", purpose="the 'tufted' point measure")
         _, M = rl.point_cloud_laplacian(X)
         return np.asarray(M.diagonal(), dtype=np.float64)
-    U = shapes._directions(X)
+    U = unit_directions(X)
     if kind == "spherical-voronoi":
         from scipy.spatial import SphericalVoronoi
 
@@ -744,7 +747,7 @@ def point_measure(
     from scipy.spatial import ConvexHull
 
     hull = ConvexHull(U)
-    F = shapes._outward(U, hull.simplices.astype(np.int64), hull.equations[:, :3])
+    F = orient_faces_along(U, hull.simplices.astype(np.int64), hull.equations[:, :3])
     mu = mixed_areas(TriMesh(X, F))
     if (mu <= 0).any():
         raise OptionError("some points are not vertices of the directions' hull (duplicates?); cannot use 'hull'")
@@ -800,7 +803,7 @@ def local_voronoi_areas(points: object, *, neighbors: int = 16) -> FloatArray:
     n, d = X.shape
     if d < 2:
         raise OptionError("local Voronoi areas need points in at least two dimensions")
-    k = shapes._int_option("neighbors", neighbors, 3)
+    k = check_integer("neighbors", neighbors, minimum=3)
     if n < 4:
         raise OptionError(f"local Voronoi areas need at least 4 points; got {n}")
     tree = cKDTree(X)
