@@ -104,13 +104,16 @@ def angle_at(V: np.ndarray, apex: int, b: int, c: int) -> float:
 
 
 def test_the_subtended_angle_criterion_of_dyer_zhang_and_moller():
-    """criterion="subtended": the new edge cd subtends at most the given angle at a and at b (the test of the
-    robustness paper, Sec. 4), and that alone decides the angles; the minimum-angle test is not applied."""
+    """criterion="subtended": the new edge cd subtends at most the given angle at a and at b.
+
+    The test of the robustness paper (Sec. 4), and that alone decides the angles; the minimum-angle test is
+    not applied.
+    """
     sphere = shapes.icosphere(3)
     V = sphere.vertices
     # on an icosphere a flip's new edge subtends about 2 x 60°, so 125° admits flips (and 100° none)
     _, flips = random_edge_flips(sphere, 400, rng=2, criterion="subtended", max_subtended_angle=125.0,
-                                 min_angle=59.0, return_flips=True)  # min_angle=59° would allow almost no flip
+                                 min_angle=59.0, return_flips=True)  # 59° alone would allow almost no flip
     assert flips.shape == (400, 4)
     worst = max(max(angle_at(V, a, c, d), angle_at(V, b, c, d)) for a, b, c, d in flips.tolist())
     assert 100.0 < worst <= 125.0 + 1e-9

@@ -47,7 +47,8 @@ def _cell_fractions(surface: DeformedSphere, nz: int = 6, nphi: int = 8) -> np.n
 def _cell_counts(X: np.ndarray, nz: int = 6, nphi: int = 8) -> np.ndarray:
     U = X / np.linalg.norm(X, axis=1, keepdims=True)
     iz = np.minimum(((U[:, 2] + 1) / 2 * nz).astype(int), nz - 1)
-    ip = np.minimum((np.mod(np.arctan2(U[:, 1], U[:, 0]), 2 * np.pi) / (2 * np.pi) * nphi).astype(int), nphi - 1)
+    phi = np.mod(np.arctan2(U[:, 1], U[:, 0]), 2 * np.pi)
+    ip = np.minimum((phi / (2 * np.pi) * nphi).astype(int), nphi - 1)
     return np.bincount(iz * nphi + ip, minlength=nz * nphi)
 
 
@@ -64,7 +65,8 @@ def test_deformed_sphere_geometry():
     X = SURFACE.point(U)
     np.testing.assert_allclose(np.linalg.norm(X, axis=1), SURFACE.radius(U), rtol=1e-14)
     errs = [abs(SURFACE.triangulate(level).area - SURFACE.area) for level in (3, 4, 5)]
-    assert errs[1] / errs[0] == pytest.approx(0.25, abs=0.05) and errs[2] / errs[1] == pytest.approx(0.25, abs=0.05)
+    assert errs[1] / errs[0] == pytest.approx(0.25, abs=0.05)
+    assert errs[2] / errs[1] == pytest.approx(0.25, abs=0.05)
     # the area element against the first-order formula r ≈ 1 + εf ⇒ dA/dΩ ≈ 1 + 2εf (ε = 1e-4)
     tiny = DeformedSphere({(2, 1): 1.0}, epsilon=1e-4)
     f = shapes.real_spherical_harmonic(2, 1, U)

@@ -248,7 +248,8 @@ def test_delaunay_latlon_sphere_is_a_spherical_delaunay_triangulation_of_the_lat
     hull = shapes.latlon_sphere(8, 16, triangulation="delaunay")
     np.testing.assert_array_equal(hull.vertices, grid.vertices)  # exactly the lat-long points, in order
     assert hull.n_faces == grid.n_faces and hull.is_closed
-    # empty circumcircles: no vertex beyond the plane of any face (cocircular quads sit on it, up to round-off)
+    # empty circumcircles: no vertex beyond the plane of any face (cocircular quads sit on it, up to
+    # round-off)
     assert shapes.spherical_delaunay_violation(hull) < 1e-12
     # the check can fail: an icosphere with flipped edges is not Delaunay
     from spmorph.geometry.edits import random_edge_flips

@@ -115,7 +115,8 @@ def test_spectral_lscm_on_a_flat_disk_is_a_similarity():
     p = lscm(flat.transformed(Rotation.random(random_state=5).as_matrix()), variant="spectral")
     assert p.is_bijective and p.pins.size == 0
     assert p.angle_distortion < 1e-8 and p.conformal_energy < 1e-16
-    assert abs(np.abs(_uv_area(p.uv, flat.faces)) - flat.area) < 1e-9 * flat.area  # rescaled to the mesh's area
+    # rescaled to the mesh's area
+    assert abs(np.abs(_uv_area(p.uv, flat.faces)) - flat.area) < 1e-9 * flat.area
 
 
 def _uv_area(uv, faces):
@@ -233,12 +234,14 @@ def test_plain_scaling_moves_the_left_side_by_exactly_p_percent_of_its_plane_dis
     assert left.sum() > 0.3 * face.n_vertices and (~left).sum() > 0.3 * face.n_vertices
     assert np.array_equal(out.vertices[~left], face.vertices[~left])  # the right side does not move
     moved = out.vertices[left] - face.vertices[left]
-    # the displacement is p % of the plane distance, along the normal (tolerance: a few ulps of the coordinates)
+    # the displacement is p % of the plane distance, along the normal (tolerance: a few ulps of the
+    # coordinates)
     assert np.allclose(moved, (p / 100) * s0[left, None] * plane.normal[None], rtol=0, atol=1e-15)
     assert np.allclose(s1[left], 1.2 * s0[left], rtol=1e-13, atol=0)
     other = controlled_asymmetry(face, X_PLANE, 12.0, side=-1)
     m = mirror_correspondence(face, X_PLANE)
-    assert np.allclose(other.vertices[m.partner] * [-1, 1, 1], controlled_asymmetry(face, X_PLANE, 12.0).vertices)
+    assert np.allclose(other.vertices[m.partner] * [-1, 1, 1],
+                       controlled_asymmetry(face, X_PLANE, 12.0).vertices)
     with pytest.raises(OptionError, match="above -100"):
         controlled_asymmetry(face, X_PLANE, -100)
     with pytest.raises(OptionError, match="transition"):
@@ -274,7 +277,8 @@ def test_face_variants_are_in_correspondence_and_asymmetric(face):
     again = face_variants(face, 4, amplitude=0.02, rng=3)
     assert all(np.array_equal(a.vertices, b.vertices) for a, b in zip(faces, again, strict=True))
     t = symmetric_template(faces, m, X_PLANE)
-    assert np.allclose(X_PLANE.reflect(t.vertices), t.vertices[m.partner], atol=1e-15)  # the average is symmetric
+    # the average is symmetric
+    assert np.allclose(X_PLANE.reflect(t.vertices), t.vertices[m.partner], atol=1e-15)
     with pytest.raises(OptionError):
         face_variants(face, 0)
     with pytest.raises(OptionError):

@@ -78,7 +78,8 @@ def _min_angle(p: list[float], q: list[float], r: list[float]) -> float:
         u = (b[0] - a[0], b[1] - a[1], b[2] - a[2])
         v = (c[0] - a[0], c[1] - a[1], c[2] - a[2])
         cr = _cross(u, v)
-        return math.atan2(math.sqrt(cr[0] ** 2 + cr[1] ** 2 + cr[2] ** 2), u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
+        return math.atan2(math.sqrt(cr[0] ** 2 + cr[1] ** 2 + cr[2] ** 2),
+                          u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
 
     return min(ang(p, q, r), ang(q, r, p), ang(r, p, q))
 
@@ -88,7 +89,8 @@ def _angle_at(a: list[float], b: list[float], c: list[float]) -> float:
     u = (b[0] - a[0], b[1] - a[1], b[2] - a[2])
     v = (c[0] - a[0], c[1] - a[1], c[2] - a[2])
     cr = _cross(u, v)
-    return math.atan2(math.sqrt(cr[0] ** 2 + cr[1] ** 2 + cr[2] ** 2), u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
+    return math.atan2(math.sqrt(cr[0] ** 2 + cr[1] ** 2 + cr[2] ** 2),
+                      u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
 
 
 def _dot(u: tuple[float, float, float], v: tuple[float, float, float]) -> float:
@@ -299,7 +301,8 @@ def random_edge_flips(
             break
     if done < n_flips:
         raise ConvergenceError(
-            f"only {done} of {n_flips} edge flips satisfy the constraints (normal_threshold={normal_threshold}, "
+            f"only {done} of {n_flips} edge flips satisfy the constraints "
+            f"(normal_threshold={normal_threshold}, "
             + (f"max_subtended_angle={max_subtended_angle}°" if subtended else f"min_angle={min_angle}°")
             + ", each vertex pair once); ask for fewer flips or relax the thresholds",
             converged=done,
@@ -319,7 +322,8 @@ def _target_count(mesh: TriMesh, target_vertices: int) -> int:
         raise OptionError(f"target_vertices must be an integer; got {target_vertices!r}")
     target = int(target_vertices)
     if not 4 <= target <= mesh.n_vertices:
-        raise OptionError(f"target_vertices must lie in 4..{mesh.n_vertices} (the mesh's vertex count); got {target}")
+        raise OptionError(f"target_vertices must lie in 4..{mesh.n_vertices} (the mesh's vertex count); "
+                          f"got {target}")
     return target
 
 
@@ -426,7 +430,9 @@ def _random_removal(mesh: TriMesh, target: int, rng: RngLike, curvature_threshol
         Nn = np.cross(P1 - P0, P2 - P0)
         area2 = np.linalg.norm(Nn, axis=1)
         good_normal = np.einsum("ij,ij->i", Nn, fn[face_idx]) > 0.5 * area2
-        e0, e1, e2 = np.linalg.norm(P2 - P1, axis=1), np.linalg.norm(P0 - P2, axis=1), np.linalg.norm(P1 - P0, axis=1)
+        e0 = np.linalg.norm(P2 - P1, axis=1)
+        e1 = np.linalg.norm(P0 - P2, axis=1)
+        e2 = np.linalg.norm(P1 - P0, axis=1)
         # sin of the smallest angle = 2A / (product of the two longest edges)
         lengths = np.sort(np.stack([e0, e1, e2], axis=1), axis=1)
         sin_small = area2 / np.maximum(lengths[:, 1] * lengths[:, 2], 1e-300)
@@ -457,7 +463,8 @@ def _random_removal(mesh: TriMesh, target: int, rng: RngLike, curvature_threshol
     if n_alive > target * (1.0 + DECIMATION_RTOL):
         raise ConvergenceError(
             f"random decimation stopped at {n_alive} vertices (asked for {target}): no more vertices are "
-            f"flatter than curvature_threshold={curvature_threshold}° with a valid collapse; raise the threshold",
+            f"flatter than curvature_threshold={curvature_threshold}° with a valid collapse; "
+            "raise the threshold",
             converged=n - n_alive,
         )
     out = _finish(mesh, V, F, "random")

@@ -179,7 +179,8 @@ class DeformedSphere:
 
     def __post_init__(self) -> None:
         if not isinstance(self.coefficients, Mapping):
-            raise OptionError(f"coefficients must be a mapping {{(l, m): c}}; got {type(self.coefficients).__name__}")
+            raise OptionError("coefficients must be a mapping {(l, m): c}; "
+                              f"got {type(self.coefficients).__name__}")
         terms: dict[tuple[int, int], float] = {}
         for key, value in self.coefficients.items():
             if not (isinstance(key, tuple) and len(key) == 2):
@@ -207,7 +208,8 @@ class DeformedSphere:
                 worst = int(np.argmin(r))
                 raise OptionError(
                     f"the radius 1 + ε Σ c_lm Y_lm is {r[worst]:.3g} <= 0 at direction "
-                    f"{np.round(U[worst], 4).tolist()}, so the surface is not star-shaped; use a smaller epsilon"
+                    f"{np.round(U[worst], 4).tolist()}, so the surface is not star-shaped; "
+                    "use a smaller epsilon"
                 )
 
     @property
@@ -271,12 +273,13 @@ class DeformedSphere:
         z, wz = np.polynomial.legendre.leggauss(nz)
         phi = 2 * np.pi * np.arange(2 * nz) / (2 * nz)
         s = np.sqrt(1 - z * z)
-        U = np.stack([np.outer(s, np.cos(phi)), np.outer(s, np.sin(phi)), np.repeat(z[:, None], phi.size, 1)], -1)
+        U = np.stack([np.outer(s, np.cos(phi)), np.outer(s, np.sin(phi)),
+                      np.repeat(z[:, None], phi.size, 1)], -1)
         g = self.area_element(U.reshape(-1, 3)).reshape(nz, phi.size)
         return float((wz[:, None] * g).sum() * (2 * np.pi / phi.size))
 
     def triangulate(self, level: int = 4) -> TriMesh:
-        """An icosphere of ``level`` displaced to the surface (:func:`~spmorph.geometry.shapes.harmonic_sphere`)."""
+        """An icosphere of ``level`` displaced to the surface (see ``shapes.harmonic_sphere``)."""
         return shapes.harmonic_sphere(self.scaled_coefficients, level=level)
 
     def perturbation_matrix(self, l: int) -> FloatArray:
@@ -444,15 +447,17 @@ def sample_surface(
     (100, 3)
     """
     if not isinstance(surface, DeformedSphere):
-        raise OptionError(f"surface must be a DeformedSphere; got {type(surface).__name__} (use sample_mesh for a TriMesh)")
+        raise OptionError(f"surface must be a DeformedSphere; got {type(surface).__name__} "
+                          "(use sample_mesh for a TriMesh)")
     n = check_integer("n", n, minimum=1)
     check_choice("method", method, SURFACE_SAMPLERS)
     gen = _as_generator(rng)
     return _rejection(surface, n, gen) if method == "rejection" else _stratified(surface, n, gen)
 
 
-def sample_mesh(mesh: TriMesh, n: int, *, rng: RngLike = None,
-                barycentric: bool = False) -> tuple[FloatArray, IntArray] | tuple[FloatArray, IntArray, FloatArray]:
+def sample_mesh(
+    mesh: TriMesh, n: int, *, rng: RngLike = None, barycentric: bool = False
+) -> tuple[FloatArray, IntArray] | tuple[FloatArray, IntArray, FloatArray]:
     """``n`` points uniform with respect to area on a triangle mesh.
 
     Triangles are drawn with probability proportional to their area, and a
@@ -488,7 +493,8 @@ def sample_mesh(mesh: TriMesh, n: int, *, rng: RngLike = None,
         raise OptionError("the mesh has no area to sample from")
     gen = _as_generator(rng)
     cdf = np.cumsum(areas)
-    f = np.minimum(np.searchsorted(cdf, gen.random(n) * cdf[-1], side="right"), mesh.n_faces - 1).astype(np.int64)
+    f = np.minimum(np.searchsorted(cdf, gen.random(n) * cdf[-1], side="right"), mesh.n_faces - 1)
+    f = f.astype(np.int64)
     s = np.sqrt(gen.random(n))
     t = gen.random(n)
     V, F = np.asarray(mesh.vertices), np.asarray(mesh.faces)
@@ -520,7 +526,9 @@ def _points_array(points: object) -> FloatArray:
     return np.ascontiguousarray(X)
 
 
-def epsilon_net(points: object, epsilon: float, *, method: NetMethod = "farthest", rng: RngLike = None) -> EpsilonNet:
+def epsilon_net(
+    points: object, epsilon: float, *, method: NetMethod = "farthest", rng: RngLike = None
+) -> EpsilonNet:
     """An ε-separated subset of ``points`` that covers them within ε.
 
     Parameters
@@ -726,7 +734,8 @@ def point_measure(
     if kind == "local":
         return local_voronoi_areas(X)
     if d != 3:
-        raise OptionError(f"measure {kind!r} needs points in R³; these are in R^{d} (use 'uniform' or 'local')")
+        raise OptionError(f"measure {kind!r} needs points in R³; these are in R^{d} "
+                          "(use 'uniform' or 'local')")
     if kind == "tufted":
         from .._optional import require
 
@@ -750,7 +759,8 @@ def point_measure(
     F = orient_faces_along(U, hull.simplices.astype(np.int64), hull.equations[:, :3])
     mu = mixed_areas(TriMesh(X, F))
     if (mu <= 0).any():
-        raise OptionError("some points are not vertices of the directions' hull (duplicates?); cannot use 'hull'")
+        raise OptionError("some points are not vertices of the directions' hull (duplicates?); "
+                          "cannot use 'hull'")
     return mu
 
 
@@ -825,12 +835,13 @@ def local_voronoi_areas(points: object, *, neighbors: int = 16) -> FloatArray:
         fallback[good.sum(axis=1) == 0] = np.nan
         area[todo] = fallback
         if not (np.isfinite(area).all() and (area > 0).all()):
-            raise OptionError("local Voronoi areas: some points have no bounded cell and no neighbour with one")
+            raise OptionError("local Voronoi areas: some points have no bounded cell "
+                              "and no neighbour with one")
     return area
 
 
 def _voronoi_cells(X: FloatArray, tree: object, which: IntArray, k: int) -> tuple[FloatArray, np.ndarray]:
-    """Tangent-plane Voronoi cell areas of points ``which`` among their ``k`` neighbours, and which are certified."""
+    """Tangent-plane Voronoi areas of the points ``which`` among ``k`` neighbours, and which are certified."""
     n = which.size
     d = X.shape[1]
     _, nb = tree.query(X[which], k=k + 1)  # type: ignore[attr-defined]
@@ -877,7 +888,8 @@ def _voronoi_cells(X: FloatArray, tree: object, which: IntArray, k: int) -> tupl
     v = np.stack([(an[..., 1] - aj[..., 1]) / safe, (aj[..., 0] - an[..., 0]) / safe], axis=-1)
     area = 0.5 * np.where(alive, cross(v, v[rows, nxt]), 0.0).sum(axis=1)
     # certified: every cell vertex v within half the distance R to the farthest neighbour, so that no
-    # point beyond the neighbours (|y| >= R) can lie closer to v than the point itself (|y − v| >= R − |v| >= |v|)
+    # point beyond the neighbours (|y| >= R) can lie closer to v than the point itself
+    # (|y − v| >= R − |v| >= |v|)
     reach = np.sqrt(np.where(alive, (v * v).sum(axis=2), 0.0).max(axis=1))
     ok &= np.isfinite(area) & (area > 0) & (reach <= 0.5 * np.sqrt(r2.max(axis=1)))
     return area, ok

@@ -290,7 +290,9 @@ def geodesic_sphere(frequency: int, *, radius: float = 1.0) -> TriMesh:
 LATLON_TRIANGULATIONS: tuple[str, ...] = ("grid", "delaunay")
 
 
-def latlon_sphere(n_lat: int = 32, n_lon: int = 64, *, radius: float = 1.0, triangulation: str = "grid") -> TriMesh:
+def latlon_sphere(
+    n_lat: int = 32, n_lon: int = 64, *, radius: float = 1.0, triangulation: str = "grid"
+) -> TriMesh:
     """A latitude–longitude ("UV") sphere with one vertex at each pole.
 
     Parameters
