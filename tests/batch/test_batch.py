@@ -288,6 +288,7 @@ def test_runs_with_other_parameters_never_leave_a_mixed_folder(tmp_path, client)
     assert not [p for p in out.rglob("*") if p.name.endswith((".tmp", ".old"))]
 
 
+@pytest.mark.slow
 def test_batch_passes_with_port_8787_taken(tmp_path):
     """The cluster spmorph starts uses ports the OS picks, so a dashboard elsewhere on 8787 is no matter."""
     import socket

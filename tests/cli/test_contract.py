@@ -22,6 +22,7 @@ import stat
 import subprocess
 import sys
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -108,6 +109,20 @@ COMMANDS = (
 #: The address of the module's Dask cluster (one for every batch case; tests/batch starts its own clusters).
 _CLUSTER: dict[str, str] = {}
 WRITERS = tuple(c for c in COMMANDS if c.target != "stdout")
+
+
+def _slow_studies(cases: Sequence[object]) -> list[object]:
+    """``cases`` (commands, or tuples starting with one) with the study's marked slow.
+
+    A quick study runs for seconds where every other command takes a fraction of one; the fast lane
+    (``pytest -m "not slow"``) keeps the other commands' cases and the full suite runs all.
+    """
+    marked: list[object] = []
+    for case in cases:
+        values = case if isinstance(case, tuple) else (case,)
+        study = isinstance(values[0], Command) and values[0].name == "study"
+        marked.append(pytest.param(*values, marks=pytest.mark.slow) if study else case)
+    return marked
 
 
 def _skip_missing(command: Command, request: pytest.FixtureRequest) -> None:
@@ -204,7 +219,7 @@ def _make_earlier(command: Command, target: Path) -> None:
 
 
 # --------------------------------------------------------------------------- missing parent, existing target
-@pytest.mark.parametrize("command", WRITERS, ids=repr)
+@pytest.mark.parametrize("command", _slow_studies(WRITERS), ids=repr)
 def test_missing_parent_folders_are_created(request: pytest.FixtureRequest, command: Command, inputs: Path,
                                             tmp_path: Path) -> None:
     _skip_missing(command, request)
@@ -305,7 +320,7 @@ def test_a_read_only_target_is_one_line(
         assert _snapshot(mnt) == before and _snapshot(inputs) == inputs_before
 
 
-@pytest.mark.parametrize("command", COMMANDS, ids=repr)
+@pytest.mark.parametrize("command", _slow_studies(COMMANDS), ids=repr)
 def test_a_full_disk_is_one_line_and_leaves_nothing(
     request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path
 ) -> None:
@@ -367,7 +382,7 @@ SIGNAL_CASES = [(c, signal.SIGTERM) for c in WRITERS] + [(c, signal.SIGHUP) for 
                                                          if c.name in ("spectrum", "convert")]
 
 
-@pytest.mark.parametrize(("command", "signum"), SIGNAL_CASES,
+@pytest.mark.parametrize(("command", "signum"), _slow_studies(SIGNAL_CASES),
                          ids=[f"{c.name}-{signal.Signals(s).name}" for c, s in SIGNAL_CASES])
 def test_a_signal_mid_write_removes_the_temporary_files(
     request: pytest.FixtureRequest, command: Command, signum: int, inputs: Path, tmp_path: Path

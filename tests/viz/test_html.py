@@ -311,6 +311,7 @@ def test_browser_draws_and_switches_fields(browser, tmp_path: Path, sphere: TriM
         v.close()
 
 
+@pytest.mark.slow
 def test_browser_loads_100k_faces_20_fields(
     browser,  # noqa: ANN001
     tmp_path: Path,
