@@ -77,9 +77,6 @@ _PHASE_2 = (
     "spmorph/operators/sharpening.py",
     "spmorph/operators/pointcloud.py",
     "spmorph/geometry/symmetry.py",
-    "spmorph/geometry/edits.py",
-    "spmorph/geometry/sampling.py",
-    "spmorph/geometry/shapes.py",
     "spmorph/viz/render.py",
 )
 

@@ -29,9 +29,7 @@ PHASE_2 = (
     "spmorph.operators.sharpening",
     "spmorph.operators.pointcloud",
     "spmorph.geometry.symmetry",
-    "spmorph.geometry.edits",
     "spmorph.geometry.sampling",
-    "spmorph.geometry.shapes",
     "spmorph.viz.render",
     "spmorph.cli",
 )

@@ -393,6 +393,18 @@ def spherical_delaunay_violation(mesh: TriMesh) -> float:
     makes it ``~1e-16`` for a Delaunay triangulation with cocircular
     vertices.  Brute force, ``O(faces · vertices)``: for small meshes (tests).
 
+    Parameters
+    ----------
+    mesh : TriMesh
+        A closed triangulation of points on a sphere about the origin, faces
+        outward.
+
+    Returns
+    -------
+    float
+        The largest distance of a vertex beyond a face's circumcircle plane,
+        over the sphere's radius.
+
     Examples
     --------
     >>> spherical_delaunay_violation(icosphere(1)) < 1e-12
@@ -414,6 +426,16 @@ def star_triangulation(points: object) -> TriMesh:
     sphere; carried back to the points it triangulates any star-shaped
     surface (a deformed sphere, an ellipsoid), faces outward.  Every point is
     kept, in order, so fields on the points are fields on the mesh.
+
+    Parameters
+    ----------
+    points : (n, 3) array_like of float
+        Points of the surface, none at the origin.
+
+    Returns
+    -------
+    TriMesh
+        The points, in order, with the hull's faces oriented outward.
 
     Examples
     --------
