@@ -29,7 +29,6 @@ PHASE_2 = (
     "spmorph.operators.sharpening",
     "spmorph.operators.pointcloud",
     "spmorph.geometry.symmetry",
-    "spmorph.geometry.sampling",
     "spmorph.viz.render",
     "spmorph.cli",
 )

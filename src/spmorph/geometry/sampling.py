@@ -79,6 +79,16 @@ _CHECK_LEVEL = 6
 def unit_ball_volume(n: int) -> float:
     """``ν_n = π^(n/2) / Γ(n/2 + 1)``, the volume of the unit ball in ``R^n``.
 
+    Parameters
+    ----------
+    n : int
+        The dimension, >= 1.
+
+    Returns
+    -------
+    float
+        ``ν_n``.
+
     Examples
     --------
     >>> round(unit_ball_volume(2) / math.pi, 12), round(unit_ball_volume(3) / math.pi, 12)
@@ -91,6 +101,16 @@ def unit_ball_volume(n: int) -> float:
 def sphere_volume(n: int) -> float:
     """The ``n``-volume of the unit sphere ``S^n ⊂ R^(n+1)``: ``(n+1) ν_(n+1)``.
 
+    Parameters
+    ----------
+    n : int
+        The sphere's dimension, >= 1.
+
+    Returns
+    -------
+    float
+        ``(n+1) ν_(n+1)``.
+
     Examples
     --------
     >>> round(sphere_volume(2) / math.pi, 12), round(sphere_volume(3) / math.pi**2, 12)
@@ -102,6 +122,22 @@ def sphere_volume(n: int) -> float:
 
 def parse_coefficients(text: str) -> dict[tuple[int, int], float]:
     """Coefficients ``{(l, m): c}`` from text such as ``"2,1:0.1;3,-2:0.05"``.
+
+    Parameters
+    ----------
+    text : str
+        ``l,m:c`` terms separated by semicolons.
+
+    Returns
+    -------
+    dict of (int, int) to float
+        The coefficient of each ``(l, m)``.
+
+    Raises
+    ------
+    OptionError
+        A term that is not ``l,m:c``, or a degree and order that are not
+        integers with ``|m| <= l``.
 
     Examples
     --------
@@ -235,16 +271,46 @@ class DeformedSphere:
         return r
 
     def radius(self, directions: object) -> FloatArray:
-        """``r(u)`` at the directions of ``directions`` ((k, 3); only directions matter)."""
+        """``r(u)`` at the directions of ``directions``.
+
+        Parameters
+        ----------
+        directions : (k, 3) array_like of float
+            Points; only their directions matter (the origin is an error).
+
+        Returns
+        -------
+        (k,) ndarray of float64
+        """
         return self._radius_unit(unit_directions(directions))
 
     def point(self, directions: object) -> FloatArray:
-        """The surface points ``r(u) u``, (k, 3)."""
+        """The surface points ``r(u) u``.
+
+        Parameters
+        ----------
+        directions : (k, 3) array_like of float
+            Points; only their directions matter (the origin is an error).
+
+        Returns
+        -------
+        (k, 3) ndarray of float64
+        """
         U = unit_directions(directions)
         return U * self._radius_unit(U)[:, None]
 
     def radius_gradient(self, directions: object) -> FloatArray:
-        """``∇_S r`` on the unit sphere at each direction, (k, 3), tangent to it."""
+        """``∇_S r`` on the unit sphere at each direction, tangent to it.
+
+        Parameters
+        ----------
+        directions : (k, 3) array_like of float
+            Points; only their directions matter (the origin is an error).
+
+        Returns
+        -------
+        (k, 3) ndarray of float64
+        """
         U = unit_directions(directions)
         t1, t2 = _tangent_frame(U)
         h = _DIFF_STEP
@@ -256,7 +322,17 @@ class DeformedSphere:
         return g
 
     def area_element(self, directions: object) -> FloatArray:
-        """``dA/dΩ = r √(r² + |∇_S r|²)`` at each direction, (k,)."""
+        """``dA/dΩ = r √(r² + |∇_S r|²)`` at each direction.
+
+        Parameters
+        ----------
+        directions : (k, 3) array_like of float
+            Points; only their directions matter (the origin is an error).
+
+        Returns
+        -------
+        (k,) ndarray of float64
+        """
         U = unit_directions(directions)
         r = self._radius_unit(U)
         g = self.radius_gradient(U)
@@ -279,7 +355,17 @@ class DeformedSphere:
         return float((wz[:, None] * g).sum() * (2 * np.pi / phi.size))
 
     def triangulate(self, level: int = 4) -> TriMesh:
-        """An icosphere of ``level`` displaced to the surface (see ``shapes.harmonic_sphere``)."""
+        """An icosphere of ``level`` displaced to the surface (see ``shapes.harmonic_sphere``).
+
+        Parameters
+        ----------
+        level : int, default 4
+            The icosphere's subdivision level.
+
+        Returns
+        -------
+        TriMesh
+        """
         return shapes.harmonic_sphere(self.scaled_coefficients, level=level)
 
     def perturbation_matrix(self, l: int) -> FloatArray:
@@ -295,6 +381,16 @@ class DeformedSphere:
         by its eigenvectors.  For ``f = Y_L0`` the matrix is diagonal, with
         equal entries for ``±m``: the cluster splits into ``l + 1`` levels
         by ``|m|``; for odd ``L`` it is zero (no first-order splitting).
+
+        Parameters
+        ----------
+        l : int
+            The degree of the eigenvalue cluster, >= 0.
+
+        Returns
+        -------
+        (2l+1, 2l+1) ndarray of float64
+            Symmetric; rows and columns ordered ``m = −l..l``.
         """
         l = check_integer("l", l, minimum=0)
         nz = (3 * max(l, self.degree)) // 2 + 8
@@ -315,7 +411,21 @@ class DeformedSphere:
 def sphere_points(n: int, dimension: int = 3, *, rng: RngLike = None) -> FloatArray:
     """``n`` independent uniform random points on the unit sphere ``S^(d−1) ⊂ R^d``.
 
-    Normalized standard Gaussian vectors (Muller 1959), ``(n, d)``.
+    Normalized standard Gaussian vectors (Muller 1959).
+
+    Parameters
+    ----------
+    n : int
+        How many, >= 1.
+    dimension : int, default 3
+        The ambient dimension ``d``, >= 1.
+    rng : int, numpy.random.Generator or None, optional
+        The random source.
+
+    Returns
+    -------
+    (n, d) ndarray of float64
+        Unit vectors.
 
     Examples
     --------
@@ -463,6 +573,17 @@ def sample_mesh(
     Triangles are drawn with probability proportional to their area, and a
     point in the triangle by uniform barycentric coordinates
     ``(1 − √s, √s (1 − t), √s t)`` with ``s, t`` uniform on ``[0, 1]``.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+        The surface.
+    n : int
+        How many points, >= 1.
+    rng : int, numpy.random.Generator or None, optional
+        The random source.
+    barycentric : bool, default False
+        Also return each point's barycentric coordinates.
 
     Returns
     -------
@@ -775,6 +896,13 @@ def local_voronoi_areas(points: object, *, neighbors: int = 16) -> FloatArray:
     the plane.  The cell is the polar polygon of the convex hull of the points
     ``a_j = 2 q_j / |q_j|²``: its vertices are the intersections of the
     bisectors of consecutive hull points, computed for all points at once.
+
+    Parameters
+    ----------
+    points : (n, d) array_like of float
+        The sample, ``d >= 2``.
+    neighbors : int, default 16
+        How many nearest points bound each cell, >= 3.
 
     Returns
     -------
