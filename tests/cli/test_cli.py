@@ -185,6 +185,7 @@ def test_operators_lists_every_method(capsys):
     assert "Pinkall" in out and "Meyer" in out
 
 
+@pytest.mark.slow
 def test_python_dash_m(sphere_file):
     proc = subprocess.run([sys.executable, "-m", "spmorph", "info", str(sphere_file), "--json"],
                           capture_output=True, text=True, timeout=120)

@@ -112,15 +112,15 @@ WRITERS = tuple(c for c in COMMANDS if c.target != "stdout")
 
 
 def _slow_studies(cases: Sequence[object]) -> list[object]:
-    """``cases`` (commands, or tuples starting with one) with the study's marked slow.
+    """``cases`` (commands, or tuples starting with one) with the study's and the demo's marked slow.
 
-    A quick study runs for seconds where every other command takes a fraction of one; the fast lane
-    (``pytest -m "not slow"``) keeps the other commands' cases and the full suite runs all.
+    A quick study (the demo runs one) takes seconds where every other command takes a fraction of one;
+    the fast lane (``pytest -m "not slow"``) keeps the other commands' cases and the full suite runs all.
     """
     marked: list[object] = []
     for case in cases:
         values = case if isinstance(case, tuple) else (case,)
-        study = isinstance(values[0], Command) and values[0].name == "study"
+        study = isinstance(values[0], Command) and values[0].name in ("study", "demo")
         marked.append(pytest.param(*values, marks=pytest.mark.slow) if study else case)
     return marked
 
@@ -422,6 +422,7 @@ def _spmorph(*argv: object, **kw: object) -> subprocess.Popen:
 
 
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP], ids=["SIGTERM", "SIGHUP"])
+@pytest.mark.slow
 def test_a_real_signal_stops_a_command_cleanly(signum: int, tmp_path: Path) -> None:
     """A real signal from outside, during the eigensolve of a larger mesh: exit 128 + N, nothing written."""
     mesh = tmp_path / "big.ply"
