@@ -67,9 +67,9 @@ def _write_toplevel_names() -> None:
 _write_toplevel_names()
 
 
-# phase 2: the docstrings of these files are being rewritten on other branches; their reST problems
-# (a table cell wider than its column, |...| read as a substitution) are fixed when those branches
-# have merged, and then this filter goes.  Everything else builds with warnings as errors.
+# phase 2: files whose docstrings are not yet brought to the site's reST (a table cell wider than its
+# column, |...| read as a substitution; they were being rewritten when the site came in); each leaves
+# this list once it builds clean, and then the filter goes.  Everything else builds with warnings as errors.
 _PHASE_2 = (
     "spmorph/studies/",
     "spmorph/spectral/",

@@ -21,7 +21,8 @@ validate = pytest.importorskip(
     "numpydoc.validate", reason="numpydoc is not installed (pip install -e '.[test]')"
 )
 
-#: phase 2: modules rewritten by other branches at the time of this check; they join when those merge.
+#: phase 2: modules not yet brought to this check (they were being rewritten when it came in); each
+#: leaves this list once it passes.
 PHASE_2 = (
     "spmorph.studies",
     "spmorph.spectral",
