@@ -19,7 +19,7 @@ import scipy.sparse as sp
 
 from .._optional import require
 from .._typing import IntArray, RngLike
-from ..errors import ConvergenceError, MeshError, OptionError, check_choice
+from ..errors import ConvergenceError, MeshError, OptionError, check_choice, check_integer
 from .mesh import TriMesh
 
 __all__ = ["random_edge_flips", "decimate", "DECIMATION_METHODS", "DECIMATION_RTOL", "FLIP_CRITERIA"]
@@ -200,9 +200,7 @@ def random_edge_flips(
     >>> int((np.sort(flipped.faces, axis=1)[:, None] != np.sort(sphere.faces, axis=1)).any(-1).all(-1).sum())
     100
     """
-    if isinstance(n_flips, bool) or not isinstance(n_flips, int | np.integer) or n_flips < 0:
-        raise OptionError(f"n_flips must be an integer >= 0; got {n_flips!r}")
-    n_flips = int(n_flips)
+    n_flips = check_integer("n_flips", n_flips, minimum=0)
     if not -1.0 <= float(normal_threshold) < 1.0:
         raise OptionError(f"normal_threshold must lie in [-1, 1); got {normal_threshold}")
     if not 0.0 <= float(min_angle) < 60.0:
@@ -318,9 +316,7 @@ def random_edge_flips(
 
 
 def _target_count(mesh: TriMesh, target_vertices: int) -> int:
-    if isinstance(target_vertices, bool) or not isinstance(target_vertices, int | np.integer):
-        raise OptionError(f"target_vertices must be an integer; got {target_vertices!r}")
-    target = int(target_vertices)
+    target = check_integer("target_vertices", target_vertices)
     if not 4 <= target <= mesh.n_vertices:
         raise OptionError(f"target_vertices must lie in 4..{mesh.n_vertices} (the mesh's vertex count); "
                           f"got {target}")

@@ -39,6 +39,7 @@ from ..errors import (
     check_rng,
     describe_indices,
 )
+from .arrays import as_points
 from .mesh import PointCloud, TriMesh
 
 __all__ = [
@@ -119,16 +120,16 @@ class Plane:
 
     def signed_distance(self, points: FloatArray) -> FloatArray:
         """``n · x − offset`` for each row of ``(k, 3)`` points (positive on the normal's side)."""
-        return _points(points) @ self.normal - self.offset
+        return as_points(points) @ self.normal - self.offset
 
     def reflect(self, points: FloatArray) -> FloatArray:
         """Mirror images ``x − 2 (n · x − offset) n`` of ``(k, 3)`` points."""
-        P = _points(points)
+        P = as_points(points)
         return P - 2.0 * np.outer(P @ self.normal - self.offset, self.normal)
 
     def reflect_vectors(self, vectors: FloatArray) -> FloatArray:
         """Mirror images of direction vectors (the linear part of :meth:`reflect`)."""
-        X = _points(vectors)
+        X = as_points(vectors, "vectors")
         return X - 2.0 * np.outer(X @ self.normal, self.normal)
 
     def angle_to(self, other: Plane) -> float:
@@ -136,19 +137,12 @@ class Plane:
         return float(np.arccos(min(1.0, abs(float(self.normal @ other.normal)))))
 
 
-def _points(points: object) -> FloatArray:
-    P = np.asarray(points, dtype=np.float64)
-    if P.ndim != 2 or P.shape[1] != 3:
-        raise ArrayShapeError(f"points must have shape (k, 3); got {P.shape}")
-    return P
-
-
 def _coords(geometry: TriMesh | PointCloud | FloatArray) -> FloatArray:
     if isinstance(geometry, TriMesh):
         return np.asarray(geometry.vertices)
     if isinstance(geometry, PointCloud):
         return np.asarray(geometry.points)
-    return _points(geometry)
+    return as_points(geometry)
 
 
 def fit_reflection(a: FloatArray, b: FloatArray, weights: FloatArray | None = None) -> tuple[FloatArray, float]:
@@ -333,7 +327,7 @@ def midsagittal_plane(
 
 
 def _landmark_pairs(X: FloatArray, landmarks: object, midline: object) -> tuple[FloatArray, FloatArray]:
-    def as_points(values: object, what: str) -> FloatArray:
+    def landmark_coordinates(values: object, what: str) -> FloatArray:
         a = np.asarray(values)
         if np.issubdtype(a.dtype, np.integer):
             if a.size and (a.min() < 0 or a.max() >= X.shape[0]):
@@ -343,14 +337,14 @@ def _landmark_pairs(X: FloatArray, landmarks: object, midline: object) -> tuple[
 
     a_list, b_list = [], []
     if landmarks is not None:
-        P = as_points(landmarks, "landmarks")
+        P = landmark_coordinates(landmarks, "landmarks")
         if P.ndim != 3 or P.shape[1:] != (2, 3):
             raise ArrayShapeError(f"landmarks must be (k, 2) indices or (k, 2, 3) coordinates; got shape {np.shape(landmarks)}")
         # each pair both ways, so that the fit does not depend on which is called left
         a_list += [P[:, 0], P[:, 1]]
         b_list += [P[:, 1], P[:, 0]]
     if midline is not None:
-        Q = as_points(midline, "midline landmarks").reshape(-1, 3)
+        Q = landmark_coordinates(midline, "midline landmarks").reshape(-1, 3)
         a_list.append(Q)
         b_list.append(Q)
     a, b = np.concatenate(a_list), np.concatenate(b_list)
