@@ -12,6 +12,7 @@ from .results import (
     LineFigure,
     MeshFigure,
     Series,
+    StepReporter,
     StudyResult,
     Table,
     ViewerSpec,
@@ -24,6 +25,7 @@ from .results import (
 
 __all__ = [
     "StudyResult",
+    "StepReporter",
     "Table",
     "Series",
     "LineFigure",

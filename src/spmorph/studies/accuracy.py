@@ -76,7 +76,16 @@ from ..spectral import eigs
 from . import accuracy_claims as ac
 from .claims import Claim
 from .eigen_convergence import ConvergenceConfig, eigen_convergence
-from .results import BarFigure, LineFigure, MeshFigure, Series, StudyResult, Table, markdown_table
+from .results import (
+    BarFigure,
+    LineFigure,
+    MeshFigure,
+    Series,
+    StepReporter,
+    StudyResult,
+    Table,
+    markdown_table,
+)
 
 __all__ = ["AccuracyConfig", "accuracy_study", "sphere_discretization", "DISCRETIZATIONS", "OPERATORS",
            "FUNCTIONS", "REPORT_SPHERES", "NEAR_UNIFORM", "UNEVEN", "relative_error", "continuous_heat_eigenvalue",
@@ -558,13 +567,7 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
     geo_kinds = ("icosphere", "latlon") if cfg.geodesic_points > 0 else ()
     total = (len(DISCRETIZATIONS) + len(cfg.density_kinds) * len(sizes) + len(eig_kinds) + len(geo_kinds) + 3
              + (1 if cfg.valence_points else 0) + (1 if cfg.cost_points else 0) + (6 if cfg.fem_max_dofs > 0 else 0))
-    done = 0
-
-    def step(message: str) -> None:
-        nonlocal done
-        done += 1
-        if progress is not None:
-            progress(done, total, message)
+    step = StepReporter(total, progress)
 
     # 1. the main discretizations
     main: dict[str, _MeshErrors] = {}

@@ -58,6 +58,7 @@ from .results import (
     LineFigure,
     MeshFigure,
     Series,
+    StepReporter,
     StudyResult,
     Table,
     markdown_table,
@@ -404,13 +405,7 @@ def eigenspaces_study(config: EigenspacesConfig | None = None, *, progress: Prog
     st = _State(cfg, k, shapes.sphere_spectrum(k)[1:],
                 np.repeat(np.arange(1, cfg.lmax + 1), [2 * l + 1 for l in range(1, cfg.lmax + 1)]))
     total = 2 * len(cfg.points) + len(cfg.sizes) + len(cfg.rho_factors) + len(cfg.epsilons) + len(cfg.s3_stretches) + 1
-    step = 0
-
-    def tick(message: str) -> None:
-        nonlocal step
-        step += 1
-        if progress is not None:
-            progress(step, total, message)
+    tick = StepReporter(total, progress)
 
     gen = np.random.default_rng(cfg.seed)
     graphs = _pipeline(st, gen, tick)

@@ -13,7 +13,7 @@ from typing import TYPE_CHECKING, TypeAlias
 
 import numpy as np
 
-from .._typing import FloatArray
+from .._typing import FloatArray, ProgressCallback
 from ..errors import ArrayShapeError
 from ..geometry import TriMesh
 
@@ -21,6 +21,7 @@ if TYPE_CHECKING:
     from .claims import Claim
 
 __all__ = [
+    "StepReporter",
     "Table",
     "Series",
     "LineFigure",
@@ -63,6 +64,42 @@ def mode_label(index: int, eigenvalue: float | None = None, *, digits: int = 4) 
     """
     i = subscript(index)
     return f"φ{i}" if eigenvalue is None else f"φ{i}, λ{i} = {eigenvalue:.{digits}g}"
+
+
+class StepReporter:
+    """Counts a study's steps and reports each one to ``progress(done, total, message)``.
+
+    Every study calls it once per step, with what the step did; the command
+    line shows that as a progress bar (``spmorph study``), a library call may
+    pass no ``progress`` at all.
+
+    Parameters
+    ----------
+    total : int
+        How many steps the study will report.
+    progress : callable or None
+        ``progress(done, total, message)``, called after each step; None
+        reports nothing.
+
+    Examples
+    --------
+    >>> seen = []
+    >>> step = StepReporter(2, lambda done, total, message: seen.append((done, total, message)))
+    >>> step("first"); step("second")
+    >>> seen
+    [(1, 2, 'first'), (2, 2, 'second')]
+    """
+
+    def __init__(self, total: int, progress: ProgressCallback | None) -> None:
+        self.total = total
+        self.done = 0
+        self._progress = progress
+
+    def __call__(self, message: str) -> None:
+        """Count one step, and report it with ``message``."""
+        self.done += 1
+        if self._progress is not None:
+            self._progress(self.done, self.total, message)
 
 
 @dataclass(frozen=True)

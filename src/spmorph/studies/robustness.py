@@ -57,6 +57,7 @@ from .results import (
     LineFigure,
     MeshFigure,
     Series,
+    StepReporter,
     StudyResult,
     Table,
     markdown_table,
@@ -558,13 +559,7 @@ def robustness_study(
 
     n_ellipsoids = len(cfg.ellipsoid_axes)
     total = len(items) * len(ops) + len(variants) * len(ops) + n_ellipsoids
-    done = 0
-
-    def tick(message: str) -> None:
-        nonlocal done
-        done += 1
-        if progress is not None:
-            progress(done, total, message)
+    tick = StepReporter(total, progress)
 
     run = _solve_all(items, variants, ops, k, gen, tick)
     ellipsoid = _ellipsoids(cfg, k, gen, tick)

@@ -51,7 +51,7 @@ from ..geometry.sampling import sample_mesh
 from ..operators import laplacian
 from ..operators.sharpening import SHARPENING_METHODS
 from .claims import SIMILAR_FACTOR, Claim, judge_all, judge_groups, not_testable
-from .results import LineFigure, MeshFigure, Series, StudyResult, Table, markdown_table
+from .results import LineFigure, MeshFigure, Series, StepReporter, StudyResult, Table, markdown_table
 
 __all__ = ["checkered_cube", "SharpeningConfig", "sharpening_study", "VARIANTS", "strength_sweep",
            "StrengthSweep", "subdivide_textured"]
@@ -564,13 +564,7 @@ def sharpening_study(
             st.skipped.append(f"{model} (texture experiment) skipped: {exc}")
     total = (len(synthetic) * len(VARIANTS) + sum(len(t) for t in textured) * len(SHARPENING_METHODS)
              + len(real) + 1 + len(VARIANTS))
-    done = 0
-
-    def tick(message: str) -> None:
-        nonlocal done
-        done += 1
-        if progress is not None:
-            progress(done, total, message)
+    tick = StepReporter(total, progress)
 
     for mesh_name, mesh in synthetic:
         _blurred_experiment(st, mesh_name, mesh, tick)

@@ -60,6 +60,7 @@ from .results import (
     LineFigure,
     MeshFigure,
     Series,
+    StepReporter,
     StudyResult,
     Table,
     markdown_table,
@@ -284,13 +285,7 @@ def symmetry_study(
         if i == 0 or not variants:  # the generated face is exactly symmetric already: its family is the test
             sources.append((name, (base,), known))
     total = len(sources) + (1 if compare_operator else 0) + 1
-    done = 0
-
-    def tick(message: str) -> None:
-        nonlocal done
-        done += 1
-        if progress is not None:
-            progress(done, total, message)
+    tick = StepReporter(total, progress)
 
     runs: list[TemplateRun] = []
     for name, faces, known in sources:
