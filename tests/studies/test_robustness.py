@@ -96,6 +96,7 @@ def small_study():
         return robustness_study([("ico", shapes.icosphere(3))], cfg)
 
 
+@pytest.mark.slow
 def test_study_tables_and_figures(small_study):
     r = small_study
     names = [t.name for t in r.tables]
@@ -129,6 +130,7 @@ def test_study_tables_and_figures(small_study):
     assert contour_levels() == (0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.06, 0.07, 0.08, 0.09, 0.1)
 
 
+@pytest.mark.slow
 def test_the_ledger_judges_fem_above_and_bary_cot_below_per_group(small_study):
     """fem eigenvalues of coarser meshes lie above the fine ones (a Rayleigh-Ritz bound, and the paper's finding);
     the verdict is computed from the signed errors of the eigenvalues table, group by group."""
@@ -149,6 +151,7 @@ def test_the_ledger_judges_fem_above_and_bary_cot_below_per_group(small_study):
     assert verdicts <= {"reproduced", "partly reproduced", "not reproduced", "not testable"}
 
 
+@pytest.mark.slow
 def test_the_ellipsoids_swap_two_eigenfunctions(small_study):
     """Dyer et al., figure 1: between a = 1.59 and 1.65 (b = 0.5, c = 0.7) two eigenfunctions change order."""
     match = small_study.table("ellipsoid_matching")
