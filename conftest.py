@@ -1,5 +1,8 @@
 """Doctests of code that needs an optional extra skip, with the install line, where it is not installed.
 
+A docstring example that runs a whole study (``*_study``) takes seconds: it is a slow test, left out of
+the fast lane (``pytest -m "not slow"``) like the study tests themselves.
+
 The docstring examples of src/spmorph run with ``--doctest-modules`` (pyproject.toml).  An example of
 a function that needs PyVista, matplotlib or robust-laplacian raises
 :class:`~spmorph.errors.MissingDependencyError` in the core install (``pip install -e .``); that one
@@ -29,3 +32,10 @@ def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo[None]):  
         if isinstance(exc, MissingDependencyError):
             report.outcome = "skipped"
             report.longrepr = (str(item.path), item.reportinfo()[1] or 0, f"Skipped: {exc}")
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Mark the docstring examples of the study functions slow (see the module docstring)."""
+    for item in items:
+        if isinstance(item, DoctestItem) and item.name.endswith("_study"):
+            item.add_marker(pytest.mark.slow)
