@@ -121,6 +121,7 @@ def test_icosphere_counts(level):
     assert mesh.genus == 0
 
 
+@pytest.mark.slow
 def test_icosphere_levels_7_and_8_counts_and_speed():
     # Counts as above; the time bound is a generous guard against a Python loop
     # over vertices or faces creeping in (a vectorized build takes ~0.3 s).

@@ -131,6 +131,7 @@ def test_lscm_on_a_face_is_bijective(face):
     assert 0 < p.angle_distortion < 0.5
 
 
+@pytest.mark.slow
 def test_lscm_on_the_sample_faces(shared_data):
     # LSCM is not guaranteed bijective: on these scans a handful of triangles flip (6 of 18460 and
     # 2 of 898 here), each at an interior saddle vertex whose angle sum is far above 360° (398-416°,
@@ -190,6 +191,7 @@ def _symmetric_faces(mesh, partner):
     return np.mean([tuple(sorted(f)) in faces for f in partner[mesh.faces].tolist()])
 
 
+@pytest.mark.slow
 def test_symmetric_resample_of_the_sample_faces(shared_data):
     for name in ("ict_face", "mediapipe_face"):
         mesh = datasets.load(name)
@@ -210,6 +212,7 @@ def test_template_is_exactly_symmetric(face):
     assert all(tuple(sorted(f)) in faces for f in m.partner[t.faces].tolist())
 
 
+@pytest.mark.slow
 def test_template_of_the_sample_faces(shared_data):
     for name in ("ict_face", "mediapipe_face"):
         mesh = datasets.load(name)

@@ -17,6 +17,7 @@ def small():
     return eigen_convergence(SMALL, surfaces=(surface("sphere"), surface("torus")))
 
 
+@pytest.mark.slow
 def test_rows_are_the_operators_own_errors(small):
     tables, _, _ = small
     data = tables[0]
@@ -34,6 +35,7 @@ def test_rows_are_the_operators_own_errors(small):
     assert tables[2].where(surface="sphere").column("source")[0] == "exact l(l+1)"
 
 
+@pytest.mark.slow
 def test_rates_order_the_variants_as_the_theory_does(small):
     tables, _, _ = small
     # small meshes (up to 700 dofs): the rates are pre-asymptotic, but curved P2 beats h² clearly
@@ -42,6 +44,7 @@ def test_rates_order_the_variants_as_the_theory_does(small):
     assert rate_of(tables, "sphere", "P2 flat") < 3.0
 
 
+@pytest.mark.slow
 def test_figures_have_titles_captions_axes_and_distinct_series(small, tmp_path):
     pytest.importorskip("matplotlib", reason="the viz extra (matplotlib) is not installed")
     from spmorph.viz import draw

@@ -93,6 +93,7 @@ def test_midpoint_subdivision_keeps_the_surface_and_its_texture_coordinates():
     np.testing.assert_allclose(UV, V[F][:, :, :2], atol=1e-14)
 
 
+@pytest.mark.slow
 def test_texture_experiment_on_spot(shared_data):
     cfg = SharpeningConfig(strengths=(0.01, 0.1, 1.0), max_extensions=2, texture_models=(("spot", 1),),
                            texture_samples=20_000, image="synthetic", image_size=24, timing_repeats=1, quick=True)
