@@ -74,7 +74,6 @@ _PHASE_2 = (
     "spmorph/studies/",
     "spmorph/spectral/",
     "spmorph/applications/",
-    "spmorph/operators/sharpening.py",
     "spmorph/operators/pointcloud.py",
     "spmorph/geometry/symmetry.py",
     "spmorph/viz/render.py",

@@ -27,7 +27,6 @@ PHASE_2 = (
     "spmorph.studies",
     "spmorph.spectral",
     "spmorph.applications",
-    "spmorph.operators.sharpening",
     "spmorph.operators.pointcloud",
     "spmorph.geometry.symmetry",
     "spmorph.viz.render",

@@ -7,15 +7,15 @@ written here on the ``(m, 3)`` per-face quantities of
 :mod:`spmorph.geometry.measures`: ``lengths[f, c]`` is the edge opposite
 corner ``c``) and assembled without any Python loop over vertices or faces.
 
-======== ============================================================ =====================
-method   ``Δf(vᵢ)`` (analytic sign: negative at a local maximum)       returns
-======== ============================================================ =====================
-pinkall  ``½ Σⱼ (cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ)``                         ``LaplaceOperator``, ``M = I``
-meyer    ``1/(2 A_mixed(i)) Σⱼ (cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ)``          ``LaplaceOperator``, ``M`` mixed
-mayer    ``1/A₁(i) Σⱼ (|v_a − vⱼ| + |v_b − vⱼ|)/(2|vᵢ − vⱼ|) (fⱼ − fᵢ)`` :class:`ApplyOnlyOperator`
-desbrun1 ``Σⱼ (cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ) / Σⱼ (cot αᵢⱼ + cot βᵢⱼ)``  ``LaplaceOperator``, ``M = diag L``
-desbrun2 ``3/A₁(i) Σⱼ ½(cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ)``                  ``LaplaceOperator``, ``M`` barycentric
-======== ============================================================ =====================
+======== ============================================================== ======================================
+method   ``Δf(vᵢ)`` (analytic sign: negative at a local maximum)        returns
+======== ============================================================== ======================================
+pinkall  ``½ Σⱼ (cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ)``                          ``LaplaceOperator``, ``M = I``
+meyer    ``1/(2 A_mixed(i)) Σⱼ (cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ)``           ``LaplaceOperator``, ``M`` mixed
+mayer    ``1/A₁(i) Σⱼ (|v_a − vⱼ| + |v_b − vⱼ|)/(2|vᵢ − vⱼ|)(fⱼ − fᵢ)`` :class:`ApplyOnlyOperator`
+desbrun1 ``Σⱼ (cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ) / Σⱼ (cot αᵢⱼ + cot βᵢⱼ)``   ``LaplaceOperator``, ``M = diag L``
+desbrun2 ``3/A₁(i) Σⱼ ½(cot αᵢⱼ + cot βᵢⱼ)(fⱼ − fᵢ)``                   ``LaplaceOperator``, ``M`` barycentric
+======== ============================================================== ======================================
 
 ``αᵢⱼ, βᵢⱼ`` are the angles opposite edge ``ij``; ``v_a, v_b`` the vertices
 opposite it (one of them on a boundary edge); ``A₁(i)`` is the area of the
@@ -122,7 +122,8 @@ class ApplyOnlyOperator:
 
     def __repr__(self) -> str:
         params = ", ".join(f"{k}={v!r}" for k, v in self.parameters.items())
-        return f"ApplyOnlyOperator({self.name!r}, n={self.n}{', ' + params if params else ''}, linear={self.linear})"
+        extra = ", " + params if params else ""
+        return f"ApplyOnlyOperator({self.name!r}, n={self.n}{extra}, linear={self.linear})"
 
     @property
     def n(self) -> int:
@@ -138,7 +139,23 @@ class ApplyOnlyOperator:
         return np.asarray(self.weights.sum(axis=1)).ravel()
 
     def apply(self, f: FloatArray) -> FloatArray:
-        """``Δf`` for ``f`` of shape ``(n,)`` or ``(n, k)`` (each column separately)."""
+        """``Δf`` for ``f`` of shape ``(n,)`` or ``(n, k)`` (each column separately).
+
+        Parameters
+        ----------
+        f : (n,) or (n, k) array_like of float
+            Values at the vertices, one column per field.
+
+        Returns
+        -------
+        (n,) or (n, k) ndarray of float64
+            The operator applied to each column.
+
+        Raises
+        ------
+        ArrayShapeError
+            ``f`` does not have one row per vertex.
+        """
         f = np.asarray(f, dtype=np.float64)
         if f.ndim not in (1, 2) or f.shape[0] != self.n:
             raise ArrayShapeError(f"f must have {self.n} rows (one per vertex); got shape {f.shape}")
@@ -168,8 +185,22 @@ def _terms(mesh: TriMesh, degenerate: DegeneratePolicy) -> tuple[Faces, FaceTerm
 
 
 def one_ring_areas(faces: Faces, areas: FloatArray, n: int) -> FloatArray:
-    """``A₁(i)``: the summed area of the faces around each vertex, ``(n,)`` (three times the barycentric area)."""
-    return np.bincount(faces.ravel(), weights=np.repeat(areas, 3), minlength=n)
+    """``A₁(i)``: the summed area of the faces around each vertex (three times the barycentric area).
+
+    Parameters
+    ----------
+    faces : (m, 3) ndarray of int
+        Triangles.
+    areas : (m,) ndarray of float
+        Their areas.
+    n : int
+        The number of vertices.
+
+    Returns
+    -------
+    (n,) ndarray of float64
+    """
+    return np.bincount(faces.ravel(), weights=np.repeat(areas, 3), minlength=n).astype(np.float64, copy=False)
 
 
 def _positive_scale(area: FloatArray, what: str) -> FloatArray:
@@ -199,6 +230,11 @@ def mayer_weights(faces: Faces, lengths: FloatArray, topology: EdgeTopology) -> 
     topology : EdgeTopology
         The mesh's edges (``TriMesh.edge_topology``).
 
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_array
+        ``wᵢⱼ`` in row ``i``, a zero diagonal.
+
     References
     ----------
     U. F. Mayer, "Numerical solutions for the surface diffusion flow in three
@@ -220,9 +256,9 @@ def mayer_weights(faces: Faces, lengths: FloatArray, topology: EdgeTopology) -> 
     bad = np.flatnonzero((L <= 0).any(axis=1))
     if bad.size:
         raise MeshError(
-            f"{describe_indices(bad)} faces have a zero-length edge, so Mayer's weights (which divide by the "
-            "edge length) are infinite; merge the duplicate vertices with spmorph.geometry.clean(mesh) or pass "
-            "degenerate='mollify'",
+            f"{describe_indices(bad)} faces have a zero-length edge, so Mayer's weights (which divide by "
+            "the edge length) are infinite; merge the duplicate vertices with spmorph.geometry.clean(mesh) "
+            "or pass degenerate='mollify'",
             faces=bad,
             vertices=np.unique(faces[bad]),
         )
@@ -253,7 +289,7 @@ def mayer_weights(faces: Faces, lengths: FloatArray, topology: EdgeTopology) -> 
 
 
 def _cot_weights(mesh: TriMesh, terms: FaceTerms) -> sp.csr_array:
-    """The symmetric weights ``½(cot α + cot β)`` as a CSR array with zero diagonal (for the absolute form)."""
+    """The symmetric weights ``½(cot α + cot β)`` as a CSR array with zero diagonal (the absolute form)."""
     L = _stiffness(np.asarray(mesh.faces), terms, mesh.n_vertices, mesh.edge_topology)
     W = -L
     W.data[mesh.edge_topology.laplacian_pattern.diagonal] = 0.0
@@ -299,8 +335,8 @@ def _pinkall(mesh: TriMesh, *, degenerate: DegeneratePolicy) -> LaplaceOperator:
     "paper's printed pure Voronoi area",
     reference="Meyer, Desbrun, Schröder & Barr 2002; Afrose & Shen 2016",
     options=(Option.choice("area", MEYER_AREAS, "mixed", "voronoi: the pure circumcentric area "
-                           "(1/8) Σ (cot α + cot β)|vᵢ − vⱼ|² as Afrose & Shen print it (Eq. 9); it fails where "
-                           "obtuse triangles leave a vertex no positive area"), DEGENERATE),
+                           "(1/8) Σ (cot α + cot β)|vᵢ − vⱼ|² as Afrose & Shen print it (Eq. 9); it fails "
+                           "where obtuse triangles leave a vertex no positive area"), DEGENERATE),
     manifold=True,
 )
 def _meyer(mesh: TriMesh, *, area: MeyerArea, degenerate: DegeneratePolicy) -> LaplaceOperator:
@@ -338,7 +374,8 @@ def _meyer(mesh: TriMesh, *, area: MeyerArea, degenerate: DegeneratePolicy) -> L
     faces, terms = _terms(mesh, degenerate)
     n, topo = mesh.n_vertices, mesh.edge_topology
     L = _stiffness(faces, terms, n, topo)
-    return LaplaceOperator(L, _mass(faces, terms, n, area, topo), "meyer", {"area": area, "degenerate": degenerate})
+    return LaplaceOperator(L, _mass(faces, terms, n, area, topo), "meyer",
+                           {"area": area, "degenerate": degenerate})
 
 
 @register_operator(
@@ -378,8 +415,8 @@ def _desbrun1(mesh: TriMesh, *, degenerate: DegeneratePolicy) -> LaplaceOperator
     bad = np.flatnonzero(d <= 0)
     if bad.size:
         raise MeshError(
-            f"{describe_indices(bad)} vertices have no positive cotangent weight sum (they are in no face), so "
-            "the normalized weights divide by zero; drop them with spmorph.geometry.clean(mesh)",
+            f"{describe_indices(bad)} vertices have no positive cotangent weight sum (they are in no face), "
+            "so the normalized weights divide by zero; drop them with spmorph.geometry.clean(mesh)",
             vertices=bad,
         )
     return LaplaceOperator(L, diagonal(d), "desbrun1", {"degenerate": degenerate})
@@ -390,8 +427,8 @@ def _desbrun1(mesh: TriMesh, *, degenerate: DegeneratePolicy) -> LaplaceOperator
     summary="cotangent weights times 3 over the 1-ring area (barycentric mass); differences=absolute "
     "gives the paper's printed |f_j - f_i| form (apply only)",
     reference="Desbrun, Meyer, Schröder & Barr 1999, as written by Xu 2004; Afrose & Shen 2016",
-    options=(Option.choice("differences", DIFFERENCES, "signed", "absolute: the paper's printed |f_j - f_i| form "
-                           "(not linear; apply only)"), DEGENERATE),
+    options=(Option.choice("differences", DIFFERENCES, "signed", "absolute: the paper's printed "
+                           "|f_j - f_i| form (not linear; apply only)"), DEGENERATE),
     manifold=True,
 )
 def _desbrun2(
@@ -444,7 +481,8 @@ def _desbrun2(
 
 @register_operator(
     "mayer",
-    summary="Green's formula on the 1-ring with edge-length weights over the 1-ring area (not symmetric; apply only)",
+    summary="Green's formula on the 1-ring with edge-length weights over the 1-ring area "
+    "(not symmetric; apply only)",
     reference="Mayer 2001, as written by Xu 2004; Afrose & Shen 2016",
     options=(DEGENERATE,),
     manifold=True,
@@ -481,6 +519,7 @@ def _mayer(mesh: TriMesh, *, degenerate: DegeneratePolicy) -> ApplyOnlyOperator:
     scale = _positive_scale(one_ring_areas(faces, terms.areas, n), "1-ring area")
     return ApplyOnlyOperator(
         W, scale, "mayer", {"degenerate": degenerate}, linear=True,
-        reason="Mayer's weights w_ij use the link edges at v_j, so w_ij != w_ji: no symmetric stiffness exists",
+        reason="Mayer's weights w_ij use the link edges at v_j, so w_ij != w_ji: "
+        "no symmetric stiffness exists",
         area=float(terms.areas.sum()),
     )
