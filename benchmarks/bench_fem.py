@@ -1,6 +1,6 @@
 """Higher-order finite elements: accuracy per time against P1, and assembly cost against P1.
 
-Targets (issue: higher-order FEM):
+Targets:
 
 * P2 curved on the 10,242-vertex icosphere (40,962 degrees of freedom): the
   first 49 non-zero eigenvalues at least as accurate as P1 (cotan +
@@ -62,7 +62,8 @@ def _assemble(level: int, method: str, options: dict, *, cached: bool):
         options = {**options, "project": spmorph.shapes.sphere_projection()}
     mesh = spmorph.TriMesh(V, F)
     if cached:
-        spmorph.laplacian(mesh, method, **options)  # edges, lengths, normals and the CSR pattern stay on the mesh
+        # edges, lengths, normals and the CSR pattern stay on the mesh
+        spmorph.laplacian(mesh, method, **options)
 
     def run():
         op = spmorph.laplacian(mesh if cached else spmorph.TriMesh(V, F), method, **options)
@@ -80,19 +81,28 @@ EIGS = {
 ASSEMBLY = {}
 for _cached in (True, False):
     _tag = "mesh built" if _cached else "new mesh"
-    ASSEMBLY.update({
-        f"P1 cotan + FEM mass, {_tag}": lambda c=_cached: _assemble(7, "cotan", {"mass": "fem"}, cached=c),
-        f"P1 fem order=1, {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 1}, cached=c),
-        f"P2 flat, {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 2, "geometry": "flat"}, cached=c),
-        f"P2 curved (exact sphere), {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 2, "project": "sphere"},
-                                                                          cached=c),
-        f"P2 curved (PN estimate), {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 2}, cached=c),
-        f"P3 curved (exact sphere), {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 3, "project": "sphere"},
-                                                                          cached=c),
-        # the same number of unknowns as P1 on the 163,842-vertex mesh
-        f"P2 curved (exact sphere) on 40,962 vertices, {_tag}":
-            lambda c=_cached: _assemble(6, "fem", {"order": 2, "project": "sphere"}, cached=c),
-    })
+    ASSEMBLY.update(
+        {
+            f"P1 cotan + FEM mass, {_tag}": lambda c=_cached: _assemble(
+                7, "cotan", {"mass": "fem"}, cached=c
+            ),
+            f"P1 fem order=1, {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 1}, cached=c),
+            f"P2 flat, {_tag}": lambda c=_cached: _assemble(
+                7, "fem", {"order": 2, "geometry": "flat"}, cached=c
+            ),
+            f"P2 curved (exact sphere), {_tag}": lambda c=_cached: _assemble(
+                7, "fem", {"order": 2, "project": "sphere"}, cached=c
+            ),
+            f"P2 curved (PN estimate), {_tag}": lambda c=_cached: _assemble(7, "fem", {"order": 2}, cached=c),
+            f"P3 curved (exact sphere), {_tag}": lambda c=_cached: _assemble(
+                7, "fem", {"order": 3, "project": "sphere"}, cached=c
+            ),
+            # the same number of unknowns as P1 on the 163,842-vertex mesh
+            f"P2 curved (exact sphere) on 40,962 vertices, {_tag}": lambda c=_cached: _assemble(
+                6, "fem", {"order": 2, "project": "sphere"}, cached=c
+            ),
+        }
+    )
 GROUPS = {"eigenvalues (assembly + eigs, k = 50)": EIGS,
           "assembly on the 163,842-vertex icosphere (and P2 with as many unknowns)": ASSEMBLY}
 CASES = {name: (lambda size, f=f: f()) for group in GROUPS.values() for name, f in group.items()}
@@ -150,13 +160,14 @@ def main() -> None:
 
 
 def _target_ratios(results: dict) -> None:
-    """The assembly target: P2 with the default geometry (curved; the PN estimate without a projection) within 3x P1."""
+    """Print the P2 (default curved geometry, the PN estimate) over P1 assembly ratios: the target is 3x."""
     for tag in ("mesh built", "new mesh"):
         p2 = results.get(f"P2 curved (PN estimate), {tag}")
         for p1_name in (f"P1 fem order=1, {tag}", f"P1 cotan + FEM mass, {tag}"):
             p1 = results.get(p1_name)
             if p2 and p1:
-                print(f"target (within 3x): P2 default / {p1_name}: {p2['seconds'] / p1['seconds']:.2f}x wall, "
+                ratio = p2['seconds'] / p1['seconds']
+                print(f"target (within 3x): P2 default / {p1_name}: {ratio:.2f}x wall, "
                       f"{p2['cpu'] / p1['cpu']:.2f}x CPU")
 
 

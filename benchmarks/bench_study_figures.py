@@ -44,7 +44,8 @@ def _time(parser: argparse.ArgumentParser, argv: list[str], out: Path) -> None:
     compute, figures = (wall1 - wall0, cpu1 - cpu0), (wall2 - wall1, cpu2 - cpu1)
     print(f"{module.NAME}: computation {compute[0]:.1f} s wall / {compute[1]:.1f} s CPU, "
           f"{len(result.figures)} figures {figures[0]:.1f} s / {figures[1]:.1f} s: "
-          f"{100 * figures[0] / compute[0]:.0f} % / {100 * figures[1] / compute[1]:.0f} % of the computation, "
+          f"{100 * figures[0] / compute[0]:.0f} % / {100 * figures[1] / compute[1]:.0f} % "
+          "of the computation, "
           f"{100 * figures[0] / (wall2 - START):.0f} % of the run; load average {os.getloadavg()[0]:.2f}")
 
 

@@ -19,7 +19,7 @@ def data_dir() -> Path:
 
 @pytest.fixture
 def shared_data() -> Path:
-    """The real meshes of ../shared/data (or $SPMORPH_DATA); skips when absent."""
+    """The folder of the sample meshes (spmorph.datasets' default, or $SPMORPH_DATA); skips when absent."""
     d = data_dir()
     if not d.is_dir():
         pytest.skip(f"sample data folder {d} is absent (set SPMORPH_DATA to run this test)")
@@ -80,9 +80,30 @@ def make_grid():
 
 @pytest.fixture(autouse=True, scope="session")
 def one_blas_thread():
-    """One BLAS thread for the run, as the batch workers have: ``eigs`` leaves BLAS threads to the
-    environment, and on a shared two-core machine two per process made solves up to 10x slower."""
+    """One BLAS thread for the run, as the batch workers have.
+
+    ``eigs`` leaves BLAS threads to the environment, and on a shared two-core
+    machine two per process made solves up to 10x slower.
+    """
     from threadpoolctl import threadpool_limits
 
     with threadpool_limits(1, user_api="blas"):
         yield
+
+
+#: phase 2: slow tests of tests/spectral, whose files are being rewritten (each took seconds on two cores);
+#: they get ``@pytest.mark.slow`` in their own files once that rewrite is in, and this goes.
+_SLOW_ELSEWHERE = (
+    "tests/spectral/test_eigs.py::test_lobpcg_with_amg_agrees_with_dense",
+    "tests/spectral/test_eigs.py::test_sphere_eigenvalues_converge_at_second_order",
+    "tests/spectral/test_eigs_safety.py::test_thousands_of_debris_components_are_solved_per_component",
+    "tests/spectral/test_eigs_safety.py::test_a_dirichlet_operator_takes_a_positive_shift_below_its_first_eigenvalue",
+    "tests/spectral/test_spectrum_files.py::test_a_compressed_bomb_is_refused_from_the_zip_directory",
+)
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Mark the slow tests of :data:`_SLOW_ELSEWHERE` (see there)."""
+    for item in items:
+        if item.nodeid.split("[")[0] in _SLOW_ELSEWHERE:
+            item.add_marker(pytest.mark.slow)

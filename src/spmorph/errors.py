@@ -10,6 +10,7 @@ for bad input, ``RuntimeError`` for a solver that did not converge,
 from __future__ import annotations
 
 import math
+import os
 from collections.abc import Iterable, Sequence
 from numbers import Integral, Real
 
@@ -51,7 +52,25 @@ __all__ = [
 
 
 def describe_indices(indices: Iterable[int] | np.ndarray, *, first: int = 5) -> str:
-    """Format indices as ``"3 (0, 4, 9)"``: the count, then the first few."""
+    """Format indices as ``"3 (0, 4, 9)"``: the count, then the first few.
+
+    Parameters
+    ----------
+    indices : iterable of int or ndarray
+        The offending faces, vertices or rows (any shape; flattened).
+    first : int, optional
+        How many to show before ``...``.
+
+    Returns
+    -------
+    str
+        For an error message.
+
+    Examples
+    --------
+    >>> describe_indices([0, 4, 9, 10, 11, 12], first=3)
+    '6 (0, 4, 9, ...)'
+    """
     idx = np.asarray(list(indices) if not isinstance(indices, np.ndarray) else indices).ravel()
     shown = ", ".join(str(int(i)) for i in idx[:first])
     more = ", ..." if idx.size > first else ""
@@ -64,6 +83,15 @@ class SpmorphError(Exception):
 
 class MeshError(SpmorphError, ValueError):
     """A mesh (or point cloud) is not what the operation needs.
+
+    Parameters
+    ----------
+    message : str
+        What is wrong, in one line.
+    faces, vertices : sequence of int, optional
+        The offending elements.
+    path : str or path-like, optional
+        The file the mesh came from; it prefixes the message.
 
     Attributes
     ----------
@@ -81,16 +109,27 @@ class MeshError(SpmorphError, ValueError):
         *,
         faces: Sequence[int] | np.ndarray = (),
         vertices: Sequence[int] | np.ndarray = (),
-        path: str | None = None,
+        path: str | os.PathLike[str] | None = None,
     ) -> None:
         self.detail = message
         self.faces = np.asarray(faces, dtype=np.int64).ravel()
         self.vertices = np.asarray(vertices, dtype=np.int64).ravel()
-        self.path = path
+        self.path = None if path is None else str(path)
         super().__init__(f"{path}: {message}" if path else message)
 
-    def with_path(self, path: str) -> MeshError:
-        """The same error, its message prefixed with the file it came from."""
+    def with_path(self, path: str | os.PathLike[str]) -> MeshError:
+        """The same error, its message prefixed with the file it came from.
+
+        Parameters
+        ----------
+        path : str or path-like
+            The file the mesh was read from.
+
+        Returns
+        -------
+        MeshError
+            A new error of the same class with the same indices and cause.
+        """
         err = type(self)(self.detail, faces=self.faces, vertices=self.vertices, path=str(path))
         err.__cause__ = self.__cause__
         return err
@@ -101,7 +140,7 @@ class ArrayShapeError(MeshError):
 
 
 class NonFiniteVertexError(MeshError):
-    """Vertex coordinates contain NaN or infinity, or are too large (or span too little) to compute with in float64."""
+    """Vertex coordinates contain NaN or infinity, or are too large (or span too little) for float64."""
 
 
 class FaceIndexError(MeshError):
@@ -139,6 +178,15 @@ class UnreferencedVertexError(MeshError):
 class FormatError(SpmorphError, ValueError):
     """A file is malformed, truncated, or not in the format its name says.
 
+    Parameters
+    ----------
+    path : str or path-like
+        The file.
+    message : str
+        What is wrong, in one line.
+    line : int, optional
+        The 1-based line of a text format.
+
     Attributes
     ----------
     path : str
@@ -147,7 +195,7 @@ class FormatError(SpmorphError, ValueError):
         The 1-based line number for text formats, when known.
     """
 
-    def __init__(self, path: str, message: str, *, line: int | None = None) -> None:
+    def __init__(self, path: str | os.PathLike[str], message: str, *, line: int | None = None) -> None:
         self.path = str(path)
         self.line = line
         self.detail = message
@@ -183,6 +231,12 @@ class OutputExistsError(SpmorphError, FileExistsError):
 class ConvergenceError(SpmorphError, RuntimeError):
     """An iterative solver stopped before it converged.
 
+    Parameters
+    ----------
+    message : str
+    converged : int, optional
+        How many of the requested quantities did converge.
+
     Attributes
     ----------
     converged : int
@@ -207,7 +261,7 @@ class MissingDependencyError(SpmorphError, ImportError):
 
 
 class SpmorphWarning(UserWarning):
-    """Root of the warnings spmorph issues: a result was computed, but may not mean what the caller expects."""
+    """Root of spmorph's warnings: a result was computed, but may not mean what the caller expects."""
 
 
 class NonManifoldWarning(SpmorphWarning):
@@ -215,11 +269,33 @@ class NonManifoldWarning(SpmorphWarning):
 
 
 class NotAFaceScanWarning(SpmorphWarning):
-    """A symmetry analysis ran on a mesh that is not an open face scan (closed, several components, genus > 0)."""
+    """A symmetry analysis ran on a mesh that is not an open face scan (closed, components, genus > 0)."""
 
 
 def check_positive(option: str, value: object) -> float:
-    """Return ``value`` as a float if it is a finite number > 0, else raise :class:`OptionError`."""
+    """Return ``value`` as a float if it is a finite number > 0, else raise :class:`OptionError`.
+
+    Unlike :func:`check_number` this accepts what ``float`` converts (a
+    numeric string such as ``"0.5"``), for values typed on a command line.
+
+    Parameters
+    ----------
+    option : str
+        The option's name, for the message.
+    value : object
+        The value given.
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
+    Raises
+    ------
+    OptionError
+        For a bool, a value ``float`` cannot convert, NaN, an infinity or a
+        number <= 0.
+    """
     if isinstance(value, bool):
         raise OptionError(f"{option} must be a positive number; got {value!r}")
     try:
@@ -232,7 +308,32 @@ def check_positive(option: str, value: object) -> float:
 
 
 def check_choice(option: str, value: object, valid: Iterable[str]) -> str:
-    """Return ``value`` if it is one of ``valid``, else raise :class:`OptionError` listing them."""
+    """Return ``value`` if it is one of ``valid``, else raise :class:`OptionError` listing them.
+
+    Parameters
+    ----------
+    option : str
+        The option's name, for the message.
+    value : object
+        The value given.
+    valid : iterable of str
+        The vocabulary.
+
+    Returns
+    -------
+    str
+        ``value``.
+
+    Raises
+    ------
+    OptionError
+        Naming the value and every valid one.
+
+    Examples
+    --------
+    >>> check_choice("mass", "fem", ("fem", "lumped"))
+    'fem'
+    """
     valid = tuple(valid)
     if value not in valid:
         listed = ", ".join(repr(v) for v in valid)
@@ -252,8 +353,24 @@ def _wanted(what: str, minimum: float | None, maximum: float | None, *, strict: 
     return what
 
 
-def check_integer(option: str, value: object, *, minimum: int | None = None, maximum: int | None = None) -> int:
+def check_integer(
+    option: str, value: object, *, minimum: int | None = None, maximum: int | None = None
+) -> int:
     """Return ``value`` as an ``int`` if it is an integer (not a bool) within ``[minimum, maximum]``.
+
+    Parameters
+    ----------
+    option : str
+        The option's name, for the message.
+    value : object
+        The value given: a Python or numpy integer.
+    minimum, maximum : int or None, optional
+        Inclusive bounds; None for none.
+
+    Returns
+    -------
+    int
+        ``int(value)``.
 
     Raises
     ------
@@ -290,6 +407,22 @@ def check_number(
 
     Booleans, strings, NaN and infinities are refused.
 
+    Parameters
+    ----------
+    option : str
+        The option's name, for the message.
+    value : object
+        The value given: a Python or numpy real number.
+    minimum, maximum : float or None, optional
+        Bounds; None for none.
+    strict : bool, optional
+        Exclude the bounds themselves.
+
+    Returns
+    -------
+    float
+        ``float(value)``.
+
     Raises
     ------
     OptionError
@@ -320,6 +453,17 @@ def check_number(
 def check_rng(option: str, value: object) -> np.random.Generator:
     """A :class:`numpy.random.Generator` from a seed (a non-negative integer), a Generator, or None.
 
+    Parameters
+    ----------
+    option : str
+        The option's name, for the message.
+    value : int, numpy.random.Generator, SeedSequence, BitGenerator or None
+        A seed, a generator (returned as it is) or None (fresh entropy).
+
+    Returns
+    -------
+    numpy.random.Generator
+
     Raises
     ------
     OptionError
@@ -336,4 +480,6 @@ def check_rng(option: str, value: object) -> np.random.Generator:
         return np.random.default_rng(value)  # type: ignore[arg-type]
     if isinstance(value, np.random.SeedSequence | np.random.BitGenerator):
         return np.random.default_rng(value)
-    raise OptionError(f"{option} must be a non-negative integer seed, a numpy Generator or None; got {value!r}")
+    raise OptionError(
+        f"{option} must be a non-negative integer seed, a numpy Generator or None; got {value!r}"
+    )

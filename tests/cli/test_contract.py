@@ -22,6 +22,7 @@ import stat
 import subprocess
 import sys
 import time
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -57,22 +58,71 @@ COMMANDS = (
     Command("convert", lambda i, t: ["convert", i / "sphere.ply", t], "file", ".obj"),
     Command("clean", lambda i, t: ["clean", i / "sphere.ply", "-o", t], "file", ".ply"),
     Command("spectrum", lambda i, t: ["spectrum", i / "sphere.ply", "-k", "3", "--out", t], "folder"),
-    Command("shapedna", lambda i, t: ["shapedna", i / "sphere.ply", i / "big.ply", "-k", "3", "--out", t],
-            "file", ".csv", sidecar=True),
-    Command("render", lambda i, t: ["render", i / "sphere.ply", "--size", "160x160", "--out", t], "file", ".png",
-            needs=("viz",)),
+    Command(
+        "shapedna",
+        lambda i, t: ["shapedna", i / "sphere.ply", i / "big.ply", "-k", "3", "--out", t],
+        "file",
+        ".csv",
+        sidecar=True,
+    ),
+    Command(
+        "render",
+        lambda i, t: ["render", i / "sphere.ply", "--size", "160x160", "--out", t],
+        "file",
+        ".png",
+        needs=("viz",),
+    ),
     Command("view", lambda i, t: ["view", i / "sphere.ply", "-k", "3", "--out", t], "file", ".html"),
     Command("sharpen", lambda i, t: ["sharpen", i / "coloured.ply", "-o", t], "file", ".ply"),
-    Command("symmetry", lambda i, t: ["symmetry", i / "face.ply", "-k", "3", "--out", t], "file", ".csv",
-            sidecar=True),
-    Command("study", lambda i, t: ["study", "sharpening", "--quick", "--cube-n", "6", "--strengths", "0.1",
-                                   "--repeats", "1", "--out", t], "folder", needs=("viz",)),
-    Command("batch", lambda i, t: ["batch", i / "scans", "--out", t, "-k", "3", "--scheduler", _CLUSTER["address"]],
-            "folder", needs=("dask",)),
+    Command(
+        "symmetry",
+        lambda i, t: ["symmetry", i / "face.ply", "-k", "3", "--out", t],
+        "file",
+        ".csv",
+        sidecar=True,
+    ),
+    Command(
+        "study",
+        lambda i, t: [
+            "study",
+            "sharpening",
+            "--quick",
+            "--cube-n",
+            "6",
+            "--strengths",
+            "0.1",
+            "--repeats",
+            "1",
+            "--out",
+            t,
+        ],
+        "folder",
+        needs=("viz",),
+    ),
+    Command(
+        "batch",
+        lambda i, t: ["batch", i / "scans", "--out", t, "-k", "3", "--scheduler", _CLUSTER["address"]],
+        "folder",
+        needs=("dask",),
+    ),
 )
 #: The address of the module's Dask cluster (one for every batch case; tests/batch starts its own clusters).
 _CLUSTER: dict[str, str] = {}
 WRITERS = tuple(c for c in COMMANDS if c.target != "stdout")
+
+
+def _slow_studies(cases: Sequence[object]) -> list[object]:
+    """``cases`` (commands, or tuples starting with one) with the study's and the demo's marked slow.
+
+    A quick study (the demo runs one) takes seconds where every other command takes a fraction of one;
+    the fast lane (``pytest -m "not slow"``) keeps the other commands' cases and the full suite runs all.
+    """
+    marked: list[object] = []
+    for case in cases:
+        values = case if isinstance(case, tuple) else (case,)
+        study = isinstance(values[0], Command) and values[0].name in ("study", "demo")
+        marked.append(pytest.param(*values, marks=pytest.mark.slow) if study else case)
+    return marked
 
 
 def _skip_missing(command: Command, request: pytest.FixtureRequest) -> None:
@@ -103,8 +153,10 @@ def inputs(tmp_path_factory) -> Path:
     spmorph.write(folder / "sphere.ply", sphere)
     spmorph.write(folder / "big.ply", shapes.icosphere(2, radius=2.0))
     rng = np.random.default_rng(0)
-    spmorph.write(folder / "coloured.ply", spmorph.TriMesh(sphere.vertices, sphere.faces,
-                                                           colors=rng.integers(0, 256, (sphere.n_vertices, 3))))
+    spmorph.write(
+        folder / "coloured.ply",
+        spmorph.TriMesh(sphere.vertices, sphere.faces, colors=rng.integers(0, 256, (sphere.n_vertices, 3))),
+    )
     spmorph.write(folder / "face.ply", spmorph.geometry.synthetic_face(8))
     (folder / "scans").mkdir()
     spmorph.write(folder / "scans" / "a.ply", sphere)
@@ -117,8 +169,11 @@ def _snapshot(folder: Path) -> dict[str, tuple[str, int, int]]:
     for p in sorted(folder.rglob("*")):
         if p.is_file():
             st = p.stat()
-            out[str(p.relative_to(folder))] = (hashlib.sha256(p.read_bytes()).hexdigest(), stat.S_IMODE(st.st_mode),
-                                               st.st_mtime_ns)
+            out[str(p.relative_to(folder))] = (
+                hashlib.sha256(p.read_bytes()).hexdigest(),
+                stat.S_IMODE(st.st_mode),
+                st.st_mtime_ns,
+            )
     return out
 
 
@@ -164,7 +219,7 @@ def _make_earlier(command: Command, target: Path) -> None:
 
 
 # --------------------------------------------------------------------------- missing parent, existing target
-@pytest.mark.parametrize("command", WRITERS, ids=repr)
+@pytest.mark.parametrize("command", _slow_studies(WRITERS), ids=repr)
 def test_missing_parent_folders_are_created(request: pytest.FixtureRequest, command: Command, inputs: Path,
                                             tmp_path: Path) -> None:
     _skip_missing(command, request)
@@ -179,8 +234,9 @@ def test_missing_parent_folders_are_created(request: pytest.FixtureRequest, comm
 
 
 @pytest.mark.parametrize("command", WRITERS, ids=repr)
-def test_an_existing_target_is_refused_without_force(request: pytest.FixtureRequest, command: Command, inputs: Path,
-                                                     tmp_path: Path) -> None:
+def test_an_existing_target_is_refused_without_force(
+    request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path
+) -> None:
     _skip_missing(command, request)
     target = _target(tmp_path, command)
     _make_earlier(command, target)
@@ -196,8 +252,10 @@ def test_an_existing_target_is_refused_without_force(request: pytest.FixtureRequ
 
 
 @pytest.mark.parametrize("command", WRITERS, ids=repr)
-def test_force_replaces_an_existing_target_as_a_whole(request: pytest.FixtureRequest, command: Command, inputs: Path,
-                                                      tmp_path: Path) -> None:
+@pytest.mark.slow
+def test_force_replaces_an_existing_target_as_a_whole(
+    request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path
+) -> None:
     _skip_missing(command, request)
     target = _target(tmp_path, command)
     _make_earlier(command, target)
@@ -221,7 +279,9 @@ def _tmpfs(where: Path, *, size: str) -> Path:
         subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size},mode=0777", "tmpfs", str(where)],
                        check=True, capture_output=True, timeout=30)
     except (OSError, subprocess.SubprocessError) as exc:
-        pytest.skip(f"cannot mount a tmpfs here ({type(exc).__name__}); the read-only and full-disk cases need one")
+        pytest.skip(
+            f"cannot mount a tmpfs here ({type(exc).__name__}); the read-only and full-disk cases need one"
+        )
     try:
         yield where
     finally:
@@ -241,8 +301,9 @@ def _fill(where: Path) -> None:
 
 @pytest.mark.parametrize("existing", [False, True], ids=["new", "existing+force"])
 @pytest.mark.parametrize("command", WRITERS, ids=repr)
-def test_a_read_only_target_is_one_line(request: pytest.FixtureRequest, command: Command, existing: bool, inputs: Path,
-                                        tmp_path: Path) -> None:
+def test_a_read_only_target_is_one_line(
+    request: pytest.FixtureRequest, command: Command, existing: bool, inputs: Path, tmp_path: Path
+) -> None:
     _skip_missing(command, request)
     with _tmpfs(tmp_path / "ro", size="1m") as mnt:
         target = _target(mnt, command)
@@ -259,9 +320,10 @@ def test_a_read_only_target_is_one_line(request: pytest.FixtureRequest, command:
         assert _snapshot(mnt) == before and _snapshot(inputs) == inputs_before
 
 
-@pytest.mark.parametrize("command", COMMANDS, ids=repr)
-def test_a_full_disk_is_one_line_and_leaves_nothing(request: pytest.FixtureRequest, command: Command, inputs: Path,
-                                                    tmp_path: Path) -> None:
+@pytest.mark.parametrize("command", _slow_studies(COMMANDS), ids=repr)
+def test_a_full_disk_is_one_line_and_leaves_nothing(
+    request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path
+) -> None:
     _skip_missing(command, request)
     with _tmpfs(tmp_path / "full", size="256k") as mnt:
         if command.target != "stdout":
@@ -285,7 +347,11 @@ def test_a_full_disk_is_one_line_and_leaves_nothing(request: pytest.FixtureReque
         assert code == 1 and "No space left on device" in line, line
         assert not _leftovers(mnt)
         after = _snapshot(mnt)
-        mine = ("target/", "stdout.txt")  # the command's own output: checked below, or the stdout it could not write
+        # the command's own output: checked below, or the stdout it could not write
+        mine = (
+            "target/",
+            "stdout.txt",
+        )
         assert {k: v for k, v in after.items() if not k.startswith(mine)} == \
             {k: v for k, v in before.items() if not k.startswith(mine)}
         if command.target == "folder":  # the output folder holds no data (a batch keeps its lock file)
@@ -298,7 +364,7 @@ _SIGNAL: dict[str, int | None] = {"signum": None}
 
 
 def _signal_inside_a_write(event: str, args: tuple) -> None:
-    """While armed: send the signal the moment a temporary file that already exists is opened (a write under way)."""
+    """While armed: send the signal the moment an existing temporary file is opened (a write under way)."""
     signum = _SIGNAL["signum"]
     if signum is None or event != "open" or not args:
         return
@@ -316,20 +382,25 @@ SIGNAL_CASES = [(c, signal.SIGTERM) for c in WRITERS] + [(c, signal.SIGHUP) for 
                                                          if c.name in ("spectrum", "convert")]
 
 
-@pytest.mark.parametrize(("command", "signum"), SIGNAL_CASES,
+@pytest.mark.parametrize(("command", "signum"), _slow_studies(SIGNAL_CASES),
                          ids=[f"{c.name}-{signal.Signals(s).name}" for c, s in SIGNAL_CASES])
-def test_a_signal_mid_write_removes_the_temporary_files(request: pytest.FixtureRequest, command: Command, signum: int,
-                                                        inputs: Path, tmp_path: Path) -> None:
+def test_a_signal_mid_write_removes_the_temporary_files(
+    request: pytest.FixtureRequest, command: Command, signum: int, inputs: Path, tmp_path: Path
+) -> None:
     _skip_missing(command, request)
     target = _target(tmp_path, command)
-    if command.name == "batch":  # an earlier batch's folder: the run resumes it, then is stopped writing its table
+    if (
+        command.name == "batch"
+    ):  # an earlier batch's folder: the run resumes it, then is stopped writing its table
         assert _run(command.argv(inputs, target))[0] == 0
     else:
         _make_earlier(command, target)
     before, inputs_before = _snapshot(tmp_path), _snapshot(inputs)
     _SIGNAL["signum"] = signum
     try:
-        code, _, err = _run([*command.argv(inputs, target), *([] if command.name == "batch" else ["--force"])])
+        code, _, err = _run(
+            [*command.argv(inputs, target), *([] if command.name == "batch" else ["--force"])]
+        )
     finally:
         fired = _SIGNAL["signum"] is None
         _SIGNAL["signum"] = None
@@ -351,6 +422,7 @@ def _spmorph(*argv: object, **kw: object) -> subprocess.Popen:
 
 
 @pytest.mark.parametrize("signum", [signal.SIGTERM, signal.SIGHUP], ids=["SIGTERM", "SIGHUP"])
+@pytest.mark.slow
 def test_a_real_signal_stops_a_command_cleanly(signum: int, tmp_path: Path) -> None:
     """A real signal from outside, during the eigensolve of a larger mesh: exit 128 + N, nothing written."""
     mesh = tmp_path / "big.ply"
@@ -378,7 +450,10 @@ class _ClosedPipe(io.TextIOBase):
 
 
 @pytest.mark.parametrize("command", COMMANDS, ids=repr)
-def test_a_closed_pipe_is_quiet(request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path) -> None:
+@pytest.mark.slow
+def test_a_closed_pipe_is_quiet(
+    request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path
+) -> None:
     _skip_missing(command, request)
     target = _target(tmp_path, command)
     err = io.StringIO()
@@ -401,7 +476,9 @@ def test_a_real_closed_pipe_is_quiet(tmp_path: Path) -> None:
 
 # --------------------------------------------------------------------------- the batch folder's own rules
 @pytest.mark.skipif(not HAS_DASK, reason="the batch extra (dask.distributed, pyarrow) is not installed")
-def test_a_batch_reruns_in_its_own_folder_and_force_starts_afresh(inputs: Path, tmp_path: Path, cluster) -> None:
+def test_a_batch_reruns_in_its_own_folder_and_force_starts_afresh(
+    inputs: Path, tmp_path: Path, cluster
+) -> None:
     out = tmp_path / "cohort"
     argv = ["batch", inputs / "scans", "--out", out, "-k", "3", "--scheduler", cluster.scheduler_address]
     assert _run(argv)[0] == 0

@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
+from extras import require
 from spmorph.errors import ConvergenceError, MeshError, OptionError
 from spmorph.geometry import TriMesh, decimate, inspect, random_edge_flips, shapes
 from spmorph.geometry.edits import DECIMATION_RTOL
@@ -103,13 +104,16 @@ def angle_at(V: np.ndarray, apex: int, b: int, c: int) -> float:
 
 
 def test_the_subtended_angle_criterion_of_dyer_zhang_and_moller():
-    """criterion="subtended": the new edge cd subtends at most the given angle at a and at b (the test of the
-    robustness paper, Sec. 4), and that alone decides the angles; the minimum-angle test is not applied."""
+    """criterion="subtended": the new edge cd subtends at most the given angle at a and at b.
+
+    The test of the robustness paper (Sec. 4), and that alone decides the angles; the minimum-angle test is
+    not applied.
+    """
     sphere = shapes.icosphere(3)
     V = sphere.vertices
     # on an icosphere a flip's new edge subtends about 2 x 60°, so 125° admits flips (and 100° none)
     _, flips = random_edge_flips(sphere, 400, rng=2, criterion="subtended", max_subtended_angle=125.0,
-                                 min_angle=59.0, return_flips=True)  # min_angle=59° would allow almost no flip
+                                 min_angle=59.0, return_flips=True)  # 59° alone would allow almost no flip
     assert flips.shape == (400, 4)
     worst = max(max(angle_at(V, a, c, d), angle_at(V, b, c, d)) for a, b, c, d in flips.tolist())
     assert 100.0 < worst <= 125.0 + 1e-9
@@ -144,6 +148,8 @@ def test_flip_errors():
 @pytest.mark.parametrize("method", ["quadric", "random"])
 @pytest.mark.parametrize("fraction", [0.6, 0.25])
 def test_decimation_hits_the_vertex_count_and_stays_manifold(method, fraction):
+    if method == "quadric":
+        require("pyvista", "viz")  # VTK's quadric decimation
     sphere = shapes.icosphere(4)
     target = int(fraction * sphere.n_vertices)
     coarse = decimate(sphere, target, method=method, rng=0)
@@ -162,7 +168,9 @@ def test_decimation_of_a_real_mesh(shared_data):
     from spmorph.io import datasets
 
     bob = datasets.load("bob")  # genus 1
-    for method in ("quadric", "random"):
+    for method in ("random", "quadric"):
+        if method == "quadric":
+            require("pyvista", "viz")  # VTK's quadric decimation: the random one has run by now
         coarse = decimate(bob, 1500, method=method, rng=0)
         assert abs(coarse.n_vertices - 1500) <= DECIMATION_RTOL * 1500
         assert coarse.genus == 1 and coarse.is_closed

@@ -1,4 +1,4 @@
-"""Property-based fuzzing of every reader (issue 11), with a bounded budget.
+"""Property-based fuzzing of every reader, with a bounded budget (docs/hardening.md).
 
 For each file format (PLY ASCII and binary, OBJ, OFF, STL ASCII and binary,
 VTK, VTU) :func:`spmorph.io.read` gets random bytes and mutations of a small
@@ -111,6 +111,7 @@ def test_random_bytes(fmt: str, folder: Path) -> None:
 
 
 @pytest.mark.parametrize("fmt", list(FILE_FORMATS))
+@pytest.mark.slow
 def test_mutated_valid_files(fmt: str, folder: Path) -> None:
     suffix = FILE_FORMATS[fmt][0]
     path = folder / f"mutated-{fmt}{suffix}"
@@ -128,6 +129,7 @@ def test_mutated_valid_files(fmt: str, folder: Path) -> None:
 
 
 @pytest.mark.parametrize("fmt", POINT_FORMATS)
+@pytest.mark.slow
 def test_point_cloud_reader(fmt: str, folder: Path) -> None:
     suffix = FILE_FORMATS[fmt][0]
     path = folder / f"cloud-{fmt}{suffix}"

@@ -26,12 +26,18 @@ def test_kdtree_graph_equals_brute_force():
     rho, n = 0.35, 2
     op = spmorph.laplacian(PointCloud(X), "burago", rho=rho, measure=mu)
     c = 2 * (n + 2) / (math.pi * rho ** (n + 2))
-    np.testing.assert_allclose(op.stiffness.toarray(), _brute_force(X, mu, rho, lambda D: c + 0 * D), rtol=1e-12,
-                               atol=1e-12 * c * mu.max() ** 2)
+    np.testing.assert_allclose(
+        op.stiffness.toarray(),
+        _brute_force(X, mu, rho, lambda D: c + 0 * D),
+        rtol=1e-12,
+        atol=1e-12 * c * mu.max() ** 2,
+    )
     np.testing.assert_allclose(op.mass.diagonal(), mu)
     t, cut = 0.01, 4.0
     op = spmorph.laplacian(PointCloud(X), "belkin-niyogi", t=t, cutoff=cut, measure=mu)
-    ref = _brute_force(X, mu, cut * math.sqrt(2 * t), lambda D: np.exp(-D**2 / (4 * t)) / (t * 4 * math.pi * t))
+    ref = _brute_force(
+        X, mu, cut * math.sqrt(2 * t), lambda D: np.exp(-(D**2) / (4 * t)) / (t * 4 * math.pi * t)
+    )
     np.testing.assert_allclose(op.stiffness.toarray(), ref, rtol=1e-12, atol=1e-12 * np.abs(ref).max())
     # the geodesic option on the sphere: pairs with 2 arcsin(d/2) < rho
     op = spmorph.laplacian(PointCloud(X), "burago", rho=rho, measure=mu, distance="sphere")
@@ -61,8 +67,9 @@ def test_properties(method):
     np.testing.assert_allclose(a, b, rtol=1e-8, atol=1e-8)
 
 
+@pytest.mark.slow
 def test_burago_unit_sphere_20000_points_within_5_percent():
-    # the test: 20,000 uniform random points, default options (local Voronoi measure,
+    # the target: 20,000 uniform random points, default options (local Voronoi measure,
     # rho ≈ 0.1): the first 15 non-zero eigenvalues within 5 % of 2 (×3), 6 (×5), 12 (×7),
     # and the worst error shrinks with N (measured: 5,000 points beside 20,000)
     exact = shapes.sphere_spectrum(16)[1:]
@@ -76,8 +83,9 @@ def test_burago_unit_sphere_20000_points_within_5_percent():
     assert worst[20000] < 0.75 * worst[5000]
 
 
+@pytest.mark.slow
 def test_uniform_measure_is_much_worse_than_local():
-    # the observation: area/N ignores the sample's density fluctuations
+    # why the local measure is the default: area/N ignores the sample's density fluctuations
     X = sphere_points(8000, rng=3)
     exact = shapes.sphere_spectrum(16)[1:]
     err = {}
@@ -87,12 +95,14 @@ def test_uniform_measure_is_much_worse_than_local():
     assert err["local"] < 0.05 < err["uniform"]
 
 
+@pytest.mark.slow
 def test_belkin_niyogi_unit_sphere():
     exact = shapes.sphere_spectrum(16)[1:]
     op = spmorph.laplacian(PointCloud(sphere_points(5000, rng=4)), "belkin-niyogi")
     assert np.abs(spmorph.eigs(op, 16).eigenvalues[1:] / exact - 1).max() < 0.06
 
 
+@pytest.mark.slow
 def test_three_sphere_in_r4():
     # S³ ⊂ R⁴: eigenvalues l(l+2) = 3 (×4), 8 (×9); intrinsic dimension n = 3, ν_3 = 4π/3.
     # Burago's setting: an ε-net (here ε = 0.12 from 40,000 random points, about 5,200 kept) with
@@ -114,6 +124,7 @@ def test_three_sphere_in_r4():
     assert unit_ball_volume(3) == pytest.approx(4 * math.pi / 3)
 
 
+@pytest.mark.slow
 def test_on_a_triangle_mesh_uses_vertices_and_mixed_areas():
     # default rho (0.125 here).  On a regular lattice the error depends irregularly on rho / spacing
     # (measured: level 4 with rho 0.2 is 15 % low, level 5 with rho 0.125 within 3 %)

@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from extras import missing_extra_skips
 from spmorph import shapes
 from spmorph.cli import build_parser
 from spmorph.cli._common import ProgressBar
@@ -43,7 +44,8 @@ def quick_results(tmp_path_factory: pytest.TempPathFactory) -> dict[str, StudyRe
     results = {}
     for module in STUDIES:
         args = build_parser().parse_args(["study", module.NAME, "--quick", "--out", str(out / module.NAME)])
-        results[module.NAME] = module.run(args, lambda done, total, message: None)
+        with missing_extra_skips():  # the robustness study decimates with VTK (the viz extra)
+            results[module.NAME] = module.run(args, lambda done, total, message: None)
     return results
 
 
@@ -74,6 +76,7 @@ def test_the_lint_finds_what_is_missing() -> None:
 
 
 @pytest.mark.parametrize("study", NAMES)
+@pytest.mark.slow
 def test_every_figure_of_every_study_passes_the_lint(quick_results: dict[str, StudyResult], study: str) -> None:
     result = quick_results[study]
     assert result.figures, f"{study} has no figures"
@@ -89,6 +92,7 @@ def test_every_figure_of_every_study_passes_the_lint(quick_results: dict[str, St
                 assert len({s.label for s in series}) <= MAX_SERIES_PER_AXES
 
 
+@pytest.mark.slow
 def test_the_studies_key_comparisons_are_drawn(quick_results: dict[str, StudyResult]) -> None:
     accuracy = {s.name: s for s in quick_results["accuracy"].figures}
     for name in (n for n in accuracy if n.startswith("density_")):
@@ -105,6 +109,7 @@ def test_the_studies_key_comparisons_are_drawn(quick_results: dict[str, StudyRes
     assert renders and all(min(s.cell_size) >= 160 for s in renders)
 
 
+@pytest.mark.slow
 def test_a_representative_subset_is_drawn(quick_results: dict[str, StudyResult], tmp_path: Path) -> None:
     from PIL import Image
 
@@ -125,6 +130,7 @@ def test_a_representative_subset_is_drawn(quick_results: dict[str, StudyResult],
                 assert png.format == "PNG" and min(png.size) > 100
 
 
+@pytest.mark.slow
 def test_a_written_study_shows_every_png_in_report_html(quick_results: dict[str, StudyResult], tmp_path: Path,
                                                        capsys: pytest.CaptureFixture[str]) -> None:
     result = quick_results["symmetry"]

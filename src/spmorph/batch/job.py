@@ -24,16 +24,18 @@ import re
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
 from .._files import atomic_folder, atomic_output
 from ..applications.symmetry import analyze_symmetry
 from ..descriptors import heat_kernel_signature, shape_dna
-from ..errors import FormatError, OptionError, check_choice
+from ..errors import FormatError, OptionError, check_choice, check_integer
 from ..geometry import PointCloud, summarize
 from ..io import POINT_SET_FORMATS, read, read_point_cloud
 from ..operators import laplacian
+from ..operators.base import LaplaceOperator
 from ..spectral import Spectrum, eigs
 
 __all__ = ["BatchConfig", "DESCRIPTORS", "HEAT_TRACE_TIMES", "result_folder", "cache_key", "process_mesh",
@@ -50,7 +52,12 @@ RESULT_VERSION = 2
 #: Heat kernel signature times per vertex.
 HKS_TIMES = 16
 #: The symmetry columns, stored as one array in descriptors.npz.
-SYMMETRY_COLUMNS = ("symmetry_index", "asymmetry_baseline_rms", "asymmetry_baseline_max", "symmetry_plane_residual")
+SYMMETRY_COLUMNS = (
+    "symmetry_index",
+    "asymmetry_baseline_rms",
+    "asymmetry_baseline_max",
+    "symmetry_plane_residual",
+)
 #: A result.json larger than this is not one spmorph wrote.
 MAX_RESULT_BYTES = 1 << 20
 
@@ -93,8 +100,7 @@ class BatchConfig:
     def __post_init__(self) -> None:
         for d in self.descriptors:
             check_choice("descriptor", d, DESCRIPTORS)
-        if isinstance(self.k, bool) or not isinstance(self.k, int | np.integer) or int(self.k) < 2:
-            raise OptionError(f"k must be an integer >= 2; got {self.k!r}")
+        check_integer("k", self.k, minimum=2)
         if self.time_limit is not None and not (isinstance(self.time_limit, int | float)
                                                 and math.isfinite(self.time_limit) and self.time_limit > 0):
             raise OptionError(f"time_limit must be a finite number of seconds > 0; got {self.time_limit!r}")
@@ -102,13 +108,30 @@ class BatchConfig:
         object.__setattr__(self, "options", tuple(sorted((str(k), v) for k, v in dict(self.options).items())))
 
     def to_dict(self) -> dict[str, object]:
-        """The configuration as plain JSON values (what ``batch.json`` records)."""
-        return {"operator": self.operator, "options": {k: _plain(v) for k, v in self.options}, "k": self.k,
-                "descriptors": list(self.descriptors), "points": self.points, "input_format": self.input_format,
-                "time_limit": self.time_limit, "result_version": self._version}
+        """The configuration as plain JSON values (what ``batch.json`` records).
+
+        Returns
+        -------
+        dict
+        """
+        return {
+            "operator": self.operator,
+            "options": {k: _plain(v) for k, v in self.options},
+            "k": self.k,
+            "descriptors": list(self.descriptors),
+            "points": self.points,
+            "input_format": self.input_format,
+            "time_limit": self.time_limit,
+            "result_version": self._version,
+        }
 
     def to_json(self) -> str:
-        """The configuration that determines the results, as canonical JSON (hashed into every cache key)."""
+        """The configuration that determines the results, as canonical JSON (hashed into every cache key).
+
+        Returns
+        -------
+        str
+        """
         d = self.to_dict()
         del d["time_limit"]
         return json.dumps(d, sort_keys=True)
@@ -136,14 +159,37 @@ def _file_digest(path: Path) -> str:
 
 
 def cache_key(path: Path, config: BatchConfig) -> str:
-    """SHA-256 of the input file's bytes and the configuration."""
+    """SHA-256 of the input file's bytes and the configuration.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+    config : BatchConfig
+
+    Returns
+    -------
+    str
+        Hexadecimal digest.
+    """
     h = hashlib.sha256(_file_digest(Path(path)).encode())
     h.update(config.to_json().encode())
     return h.hexdigest()
 
 
 def result_folder(out: Path, path: Path) -> Path:
-    """``out/meshes/<stem>-<hash of the absolute path>``: unique even for equal names in different folders."""
+    """``out/meshes/<stem>-<hash of the absolute path>``: unique even for equal names in different folders.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The batch's output folder.
+    path : pathlib.Path
+        The input mesh.
+
+    Returns
+    -------
+    pathlib.Path
+    """
     stem = re.sub(r"[^A-Za-z0-9._-]+", "_", path.stem)[:80].lstrip(".") or "mesh"
     tag = hashlib.sha256(str(path.resolve()).encode()).hexdigest()[:10]
     return out / "meshes" / f"{stem}-{tag}"
@@ -157,8 +203,15 @@ def _read(path: Path, config: BatchConfig):  # noqa: ANN202
 
 def _summary(geometry) -> dict[str, object]:  # noqa: ANN001
     if isinstance(geometry, PointCloud):
-        return {"n_vertices": geometry.n_points, "n_faces": 0, "area": None, "components": None, "genus": None,
-                "boundary_loops": None, "validation_findings": ""}
+        return {
+            "n_vertices": geometry.n_points,
+            "n_faces": 0,
+            "area": None,
+            "components": None,
+            "genus": None,
+            "boundary_loops": None,
+            "validation_findings": "",
+        }
     s = summarize(geometry)
     return {"n_vertices": s.n_vertices, "n_faces": s.n_faces, "area": s.area, "components": s.n_components,
             "genus": s.genus, "boundary_loops": s.n_boundary_loops,
@@ -181,7 +234,8 @@ def _columns(spec: Spectrum, arrays: dict[str, np.ndarray], config: BatchConfig)
 def _compute(path: Path, folder: Path, config: BatchConfig, key: str) -> dict[str, object]:
     geometry = _read(path, config)
     summary = _summary(geometry)
-    op = laplacian(geometry, config.operator, **dict(config.options))
+    # BatchConfig admits solvable methods only
+    op = cast(LaplaceOperator, laplacian(geometry, config.operator, **dict(config.options)))
     n = summary["n_vertices"]
     # one BLAS thread: each worker process is single-threaded, one per core
     spec = eigs(op, k=min(config.k, int(n) - 1), time_limit=config.time_limit, blas_threads=1)  # type: ignore[call-overload]
@@ -194,12 +248,15 @@ def _compute(path: Path, folder: Path, config: BatchConfig, key: str) -> dict[st
         # the face's own mid-sagittal plane and mirrored correspondence (spmorph.applications.symmetry)
         a = analyze_symmetry(geometry, operator=config.operator, operator_options=dict(config.options),
                              time_limit=config.time_limit)
-        arrays["symmetry"] = np.array([a.index, a.baseline.rms, a.baseline.max, a.plane.residual], dtype=np.float64)
+        arrays["symmetry"] = np.array(
+            [a.index, a.baseline.rms, a.baseline.max, a.plane.residual], dtype=np.float64
+        )
     spec.save(folder / "spectrum.npz")
     files = {"spectrum.npz": _file_digest(folder / "spectrum.npz")}
     if arrays:
         with atomic_output(folder / "descriptors.npz", overwrite=True) as tmp, open(tmp, "wb") as f:
-            np.savez(f, **arrays)
+            # numpy's stub reads **kwds as its allow_pickle argument
+            np.savez(f, **arrays)  # type: ignore[arg-type]
         files["descriptors.npz"] = _file_digest(folder / "descriptors.npz")
     record = {"version": RESULT_VERSION, "key": key, "config_hash": config.digest, "files": files,
               "summary": summary, "eigensolver_seconds": _solver_seconds(spec)}
@@ -217,8 +274,13 @@ def _record_digest(record: dict[str, object]) -> str:
 
 #: The summary fields of a row and the types a stored value must have (None where a point cloud has none).
 _SUMMARY_TYPES: dict[str, tuple[type, ...]] = {
-    "n_vertices": (int,), "n_faces": (int,), "area": (float, int, type(None)), "components": (int, type(None)),
-    "genus": (int, type(None)), "boundary_loops": (int, type(None)), "validation_findings": (str,),
+    "n_vertices": (int,),
+    "n_faces": (int,),
+    "area": (float, int, type(None)),
+    "components": (int, type(None)),
+    "genus": (int, type(None)),
+    "boundary_loops": (int, type(None)),
+    "validation_findings": (str,),
 }
 
 
@@ -246,12 +308,22 @@ class _Stale(Exception):
 
 
 def _check_spectrum(path: Path, n: int, k: int) -> Spectrum:
-    """Load ``spectrum.npz`` after checking its arrays' shapes and index ranges (a bad CSR index can crash SciPy)."""
+    """Load ``spectrum.npz`` after checking its arrays' shapes and index ranges.
+
+    A bad CSR index could crash SciPy, so nothing is handed to it unchecked.
+    """
     try:
         with np.load(path, allow_pickle=False) as z:
             lam, phi = z["eigenvalues"], z["eigenvectors"]
-            if lam.shape != (k,) or phi.shape != (n, k) or not np.isfinite(lam).all() or np.any(np.diff(lam) < 0):
-                raise _Stale(f"spectrum arrays of shapes {lam.shape}, {phi.shape} (expected ({k},), ({n}, {k}))")
+            if (
+                lam.shape != (k,)
+                or phi.shape != (n, k)
+                or not np.isfinite(lam).all()
+                or np.any(np.diff(lam) < 0)
+            ):
+                raise _Stale(
+                    f"spectrum arrays of shapes {lam.shape}, {phi.shape} (expected ({k},), ({n}, {k}))"
+                )
             if "mass_data" in z:
                 data, indices, indptr = z["mass_data"], z["mass_indices"], z["mass_indptr"]
                 if (indptr.shape != (n + 1,) or indices.shape != data.shape or indptr[0] != 0
@@ -272,7 +344,11 @@ def _check_descriptors(path: Path, spec: Spectrum, n: int, config: BatchConfig) 
             arrays = {name: np.asarray(z[name]) for name in z.files}
     except (OSError, ValueError, KeyError) as exc:
         raise _Stale(f"unreadable descriptors ({exc})") from None
-    wanted = {"shapedna": (int(spec.nonzero.sum()),), "hks": (n, HKS_TIMES), "symmetry": (len(SYMMETRY_COLUMNS),)}
+    wanted = {
+        "shapedna": (int(spec.nonzero.sum()),),
+        "hks": (n, HKS_TIMES),
+        "symmetry": (len(SYMMETRY_COLUMNS),),
+    }
     for name in config.descriptors:
         a = arrays.get(name)
         if a is None or a.shape != wanted[name] or a.dtype.kind != "f" or not np.isfinite(a).all():
@@ -284,7 +360,20 @@ def _check_descriptors(path: Path, spec: Spectrum, n: int, config: BatchConfig) 
 
 
 def reuse(folder: Path, config: BatchConfig, key: str) -> dict[str, object] | None:
-    """The row of a stored result if every check passes (see the module docstring), else None (recompute)."""
+    """The row of a stored result if every check passes (see the module docstring), else None (recompute).
+
+    Parameters
+    ----------
+    folder : pathlib.Path
+        The mesh's result folder.
+    config : BatchConfig
+    key : str
+        The input's current :func:`cache_key`.
+
+    Returns
+    -------
+    dict or None
+    """
     done = folder / "result.json"
     if not done.is_file():
         return None
@@ -325,6 +414,18 @@ def process_mesh(path: str, out: str, config: BatchConfig) -> dict[str, object]:
     The row has ``name``, ``path``, ``folder``, ``status`` (``"done"``,
     ``"cached"`` or ``"failed"``), ``error`` (the message of a failure),
     ``seconds``, ``key`` and the mesh's figures.
+
+    Parameters
+    ----------
+    path : str
+        The input file.
+    out : str
+        The batch's output folder.
+    config : BatchConfig
+
+    Returns
+    -------
+    dict
     """
     start = time.perf_counter()
     p = Path(path)
@@ -339,7 +440,14 @@ def process_mesh(path: str, out: str, config: BatchConfig) -> dict[str, object]:
         folder.parent.mkdir(parents=True, exist_ok=True)
         with atomic_folder(folder, overwrite=True) as staging:
             row = _compute(p, staging, config, key)
-        return {**base, **row, "key": key, "status": "done", "error": "", "seconds": time.perf_counter() - start}
+        return {
+            **base,
+            **row,
+            "key": key,
+            "status": "done",
+            "error": "",
+            "seconds": time.perf_counter() - start,
+        }
     except Exception as exc:  # noqa: BLE001 - one bad mesh must not stop a cohort: it becomes a failure row
         log.info("%s failed: %s", path, exc)
         return failure_row(p, Path(out), f"{type(exc).__name__}: {exc}", seconds=time.perf_counter() - start)
@@ -352,5 +460,22 @@ def failure_row(path: Path, out: Path, error: str, *, seconds: float = 0.0) -> d
 
 
 def load_spectrum(out: Path, path: Path) -> Spectrum:
-    """The spectrum a batch wrote for ``path``."""
+    """The spectrum a batch wrote for ``path``.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The batch's output folder.
+    path : pathlib.Path
+        The input mesh.
+
+    Returns
+    -------
+    Spectrum
+
+    Raises
+    ------
+    FormatError
+        The stored arrays fail their checks.
+    """
     return Spectrum.load(result_folder(out, path) / "spectrum.npz")

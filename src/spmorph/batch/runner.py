@@ -26,15 +26,24 @@ from .._files import is_temporary
 from .._optional import require
 from .._typing import FloatArray, ProgressCallback
 from ..descriptors import distance_matrix
-from ..errors import DataNotFoundError, OptionError, OutputExistsError
+from ..errors import DataNotFoundError, OptionError, OutputExistsError, check_integer
 from ..io import FORMATS, POINT_SET_FORMATS
 from .job import BatchConfig, failure_row, process_mesh
 
 if TYPE_CHECKING:
     from ..studies import LineFigure
 
-__all__ = ["find_inputs", "run_batch", "BatchResult", "classical_mds", "embedding_figure", "local_cluster", "batch_lock",
-           "WORKER_DEATHS", "LOCK_NAME"]
+__all__ = [
+    "find_inputs",
+    "run_batch",
+    "BatchResult",
+    "classical_mds",
+    "embedding_figure",
+    "local_cluster",
+    "batch_lock",
+    "WORKER_DEATHS",
+    "LOCK_NAME",
+]
 
 log = logging.getLogger(__name__)
 
@@ -49,6 +58,20 @@ def find_inputs(inputs: Sequence[str | os.PathLike[str]], *, points: bool = Fals
     """Mesh files from folders (searched recursively), globs and file names; sorted, without repeats.
 
     With ``points``, folders are searched for point sets (``.xyz``, ``.npy``) too.
+
+    Parameters
+    ----------
+    inputs : sequence of str or path-like
+    points : bool, optional
+
+    Returns
+    -------
+    list of pathlib.Path
+
+    Raises
+    ------
+    DataNotFoundError
+        An input matches nothing.
     """
     suffixes = set(FORMATS) | (set(POINT_SET_FORMATS) if points else set())
     found: set[Path] = set()
@@ -65,7 +88,9 @@ def find_inputs(inputs: Sequence[str | os.PathLike[str]], *, points: bool = Fals
                 raise DataNotFoundError(f"{text}: no such file or folder, and no file matches it as a glob")
         found.update(q.resolve() for q in matches)
     if not found:
-        raise DataNotFoundError(f"no mesh files (.{', .'.join(sorted(suffixes))}) in {', '.join(map(str, inputs))}")
+        raise DataNotFoundError(
+            f"no mesh files (.{', .'.join(sorted(suffixes))}) in {', '.join(map(str, inputs))}"
+        )
     return sorted(found)
 
 
@@ -81,6 +106,7 @@ class BatchResult:
 
     @property
     def failed(self) -> tuple[dict[str, object], ...]:
+        """The rows of the meshes that failed (status ``"failed"``), in input order."""
         return tuple(r for r in self.rows if r["status"] == "failed")
 
 
@@ -90,6 +116,16 @@ def classical_mds(distances: FloatArray, dims: int = 2) -> FloatArray:
     Double-centres the squared distances, ``B = −½ J D² J``, and takes the
     top eigenvectors scaled by the square roots of their (non-negative)
     eigenvalues (Torgerson 1952; Gower 1966).
+
+    Parameters
+    ----------
+    distances : (n, n) array of float
+        Symmetric, zero diagonal.
+    dims : int, optional
+
+    Returns
+    -------
+    (n, dims) ndarray of float64
 
     Examples
     --------
@@ -119,6 +155,18 @@ def embedding_figure(names: Sequence[str], labels: Sequence[str], coordinates: F
     The axes have one scale (``aspect="equal"``): the distance between two
     points is their Shape-DNA distance as well as two dimensions can show
     it, so a figure that stretched one axis would mislead.
+
+    Parameters
+    ----------
+    names : sequence of str
+        One per mesh.
+    labels : sequence of str
+        A group per mesh (the colour).
+    coordinates : (n, 2) array of float
+
+    Returns
+    -------
+    LineFigure
     """
     from ..studies import LineFigure, Series
 
@@ -132,13 +180,17 @@ def embedding_figure(names: Sequence[str], labels: Sequence[str], coordinates: F
                           point_labels=tuple(n for n, x in zip(names, labels, strict=True) if x == lab))
                    for lab in groups)
     return LineFigure(
-        "embedding", f"Shape-DNA embedding (classical MDS, {len(names)} meshes)",
-        "MDS coordinate 1 (Shape-DNA distance)", "MDS coordinate 2 (Shape-DNA distance)", series, aspect="equal",
+        "embedding",
+        f"Shape-DNA embedding (classical MDS, {len(names)} meshes)",
+        "MDS coordinate 1 (Shape-DNA distance)",
+        "MDS coordinate 2 (Shape-DNA distance)",
+        series,
+        aspect="equal",
         caption="Each mesh is a point, placed so that the distances between points approximate the Shape-DNA "
-                "distances between the meshes (classical multidimensional scaling; both axes on one scale): "
-                "meshes close together have similar spectra."
-                + (" One colour per label." if len(groups) > 1 else ""),
-        tables=("embedding", "shapedna_distances"))
+        "distances between the meshes (classical multidimensional scaling; both axes on one scale): "
+        "meshes close together have similar spectra." + (" One colour per label." if len(groups) > 1 else ""),
+        tables=("embedding", "shapedna_distances"),
+    )
 
 
 def _cpus() -> int:
@@ -155,13 +207,30 @@ def local_cluster(workers: int | None = None, *, dashboard: bool = False, local_
     per worker at a time, so a mesh that kills its worker takes no other
     mesh with it, and such a mesh is given up after :data:`WORKER_DEATHS`
     deaths.
+
+    Parameters
+    ----------
+    workers : int, optional
+    dashboard : bool, optional
+    local_directory : str, optional
+        The workers' scratch folder.
+
+    Returns
+    -------
+    distributed.LocalCluster
+
+    Raises
+    ------
+    MissingDependencyError
+        Without the batch extra (or bokeh, for the dashboard).
+    OptionError
+        ``workers`` is not an integer >= 1.
     """
     distributed = require("distributed", "batch", purpose="running a batch on Dask")
     import dask
 
     n = _cpus() if workers is None else workers
-    if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-        raise OptionError(f"workers must be an integer >= 1; got {n!r}")
+    n = check_integer("workers", n, minimum=1)
     if dashboard:
         require("bokeh", "dashboard", purpose="the Dask dashboard")
     settings = {"distributed.scheduler.allowed-failures": WORKER_DEATHS - 1,
@@ -176,7 +245,18 @@ def local_cluster(workers: int | None = None, *, dashboard: bool = False, local_
 
 @contextlib.contextmanager
 def batch_lock(out: Path) -> Iterator[None]:
-    """Hold the batch folder's lock for the duration; another run on the same folder is refused, naming it."""
+    """Hold the batch folder's lock for the duration; another run on the same folder is refused, naming it.
+
+    Parameters
+    ----------
+    out : pathlib.Path
+        The batch's output folder.
+
+    Raises
+    ------
+    OutputExistsError
+        Another run holds the lock.
+    """
     try:
         import fcntl
     except ImportError:  # pragma: no cover - no POSIX locks on this system
@@ -189,8 +269,10 @@ def batch_lock(out: Path) -> Iterator[None]:
             fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except BlockingIOError:
             holder = os.pread(fd, 200, 0).decode("utf-8", "replace").strip() or "another process"
-            raise OutputExistsError(f"{out}: another spmorph batch ({holder}) is using this folder; wait for it "
-                                    "to finish, or choose another --out") from None
+            raise OutputExistsError(
+                f"{out}: another spmorph batch ({holder}) is using this folder; wait for it "
+                "to finish, or choose another --out"
+            ) from None
         os.ftruncate(fd, 0)
         os.pwrite(fd, f"pid {os.getpid()} on {os.uname().nodename}\n".encode(), 0)
         yield
@@ -246,8 +328,10 @@ def _connect(scheduler: str, security: object, timeout: float):  # noqa: ANN202
 
 
 def _worker_death(exc: BaseException) -> str:
-    return ("WorkerDied: the worker processing this mesh died each time it was tried (out of memory, or a crash "
-            f"in a C extension); given up after the cluster's allowed retries ({type(exc).__name__})")
+    return (
+        "WorkerDied: the worker processing this mesh died each time it was tried (out of memory, or a crash "
+        f"in a C extension); given up after the cluster's allowed retries ({type(exc).__name__})"
+    )
 
 
 def run_batch(
@@ -332,10 +416,14 @@ def run_batch(
             if scratch is not None:
                 shutil.rmtree(scratch, ignore_errors=True)
             _remove_leftovers(out)
-    final = tuple(r if r is not None else failure_row(p, out, "NotRun: the batch stopped before this mesh ran")
-                  for r, p in zip(rows, paths, strict=True))
+    final = tuple(
+        r if r is not None else failure_row(p, out, "NotRun: the batch stopped before this mesh ran")
+        for r, p in zip(rows, paths, strict=True)
+    )
     ok = [r for r in final if r["status"] != "failed" and "dna_1" in r]
-    dnas = [np.array([r[f"dna_{i}"] for i in range(1, 1 + sum(1 for c in r if c.startswith("dna_")))]) for r in ok]
+    dnas = [
+        np.array([r[f"dna_{i}"] for i in range(1, 1 + sum(1 for c in r if c.startswith("dna_")))]) for r in ok
+    ]
     D = distance_matrix(dnas) if dnas else np.zeros((0, 0))
     return BatchResult(final, tuple(str(r["name"]) for r in ok), D)
 
@@ -356,7 +444,9 @@ def _gather(client, paths: Sequence[Path], out: Path, config: BatchConfig,  # no
             except distributed.KilledWorker as exc:
                 row = failure_row(paths[i], out, _worker_death(exc))
             except Exception as exc:  # noqa: BLE001 - the cluster lost the task: this mesh fails, the batch goes on
-                row = failure_row(paths[i], out, f"{type(exc).__name__}: the cluster lost this mesh's task ({exc})")
+                row = failure_row(
+                    paths[i], out, f"{type(exc).__name__}: the cluster lost this mesh's task ({exc})"
+                )
             rows[i] = row
             if progress is not None:
                 progress(done, len(paths), f"{row['name']}: {row['status']}")

@@ -3,10 +3,12 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import cast
 
 import numpy as np
 
 from ..operators import laplacian
+from ..operators.base import LaplaceOperator
 from ..spectral import eigs
 from ..viz.html import write_viewer
 from ._common import (
@@ -31,6 +33,7 @@ EXAMPLE = """example:
 
 
 def register(sub) -> None:  # noqa: ANN001
+    """Add the ``spmorph view`` parser (its options and help) to the subparsers ``sub``."""
     p = sub.add_parser("view", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter)
     p.add_argument("mesh", help="mesh file")
     p.add_argument("-k", type=positive_int, default=20, help="eigenfunctions 1..k (default 20)")
@@ -42,13 +45,15 @@ def register(sub) -> None:  # noqa: ANN001
 
 
 def run(args) -> int:  # noqa: ANN001
+    """Run ``spmorph view`` with the parsed ``args``; return the exit status (0 on success)."""
     check_file_output(args.out, inputs=[Path(args.mesh)], force=args.force)
     options = operator_kwargs(args)
     check_operator_extras(args.operator, options)
     progress = Progress(3)
     progress(f"reading {args.mesh}")
     mesh = read_mesh(args.mesh, args)
-    op = laplacian(mesh, args.operator, **options)
+    # the parser offers solvable methods only
+    op = cast(LaplaceOperator, laplacian(mesh, args.operator, **options))
     check_pairs(args.k, args.k + 1, op, args.mesh)  # the constant eigenfunction 0 is computed, not shown
     progress(f"eigenfunctions 1..{args.k} ({args.operator})")
     spec = eigs(op, k=args.k + 1, time_limit=args.time_limit)
@@ -58,9 +63,14 @@ def run(args) -> int:  # noqa: ANN001
     for i in range(1, args.k + 1):
         fields[f"eigenfunction {i} (λ = {spec.eigenvalues[i]:.4g})"] = spec.vertex_values()[:, i]
     progress(f"writing {args.out}")
-    write_viewer(make_parents(args.out), mesh, fields, title=f"{Path(args.mesh).name}: {describe_spectrum(spec)}",
-                 caption=f"Eigenfunctions 1 to {args.k} of {describe_spectrum(spec)} (pick one in the list; blue "
-                         "negative, red positive, the colour bar gives its range), and the mesh's own colours if it "
-                         "has them.")
+    write_viewer(
+        make_parents(args.out),
+        mesh,
+        fields,
+        title=f"{Path(args.mesh).name}: {describe_spectrum(spec)}",
+        caption=f"Eigenfunctions 1 to {args.k} of {describe_spectrum(spec)} (pick one in the list; blue "
+        "negative, red positive, the colour bar gives its range), and the mesh's own colours if it "
+        "has them.",
+    )
     print(f"wrote {args.out}: {len(fields)} fields, eigenfunctions 1..{args.k} of {describe_spectrum(spec)}")
     return 0

@@ -30,13 +30,14 @@ the ``boundary`` argument decides, explicitly:
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 import scipy.sparse as sp
 
 from .._typing import FloatArray
 from ..errors import check_choice
+from .arrays import scatter_sum
 from .measures import corner_areas
 from .mesh import TriMesh
 
@@ -55,8 +56,8 @@ __all__ = [
 
 CurvatureBoundary = Literal["extrapolate", "deficit"]
 NormalWeighting = Literal["area", "angle", "mean-curvature"]
-_BOUNDARY = ("extrapolate", "deficit")
-_WEIGHTINGS = ("area", "angle", "mean-curvature")
+_BOUNDARY: tuple[str, ...] = get_args(CurvatureBoundary)
+_WEIGHTINGS: tuple[str, ...] = get_args(NormalWeighting)
 
 
 def mixed_areas(mesh: TriMesh) -> FloatArray:
@@ -66,6 +67,14 @@ def mixed_areas(mesh: TriMesh) -> FloatArray:
     non-obtuse triangle; in an obtuse one, half its area to the obtuse corner
     and a quarter to each other one.  The shares sum to the mesh area.
     Degenerate (zero-area) faces contribute nothing.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (n,) ndarray of float64
 
     Examples
     --------
@@ -80,7 +89,7 @@ def mixed_areas(mesh: TriMesh) -> FloatArray:
     with np.errstate(invalid="ignore"):
         corner = corner_areas(area, sq, cot, "mixed")
     corner = np.where(np.isfinite(corner) & (area[:, None] > 0), corner, 0.0)
-    return np.bincount(F.ravel(), weights=corner.ravel(), minlength=mesh.n_vertices)
+    return scatter_sum(F, corner, mesh.n_vertices)
 
 
 def _unit(v: FloatArray) -> FloatArray:
@@ -92,7 +101,7 @@ def _scatter_vectors(F: np.ndarray, per_corner: FloatArray, n: int) -> FloatArra
     """Sum ``(m, 3, 3)`` per-corner vectors onto the corner vertices, ``(n, 3)``."""
     idx = F.ravel()
     flat = per_corner.reshape(-1, 3)
-    return np.stack([np.bincount(idx, weights=flat[:, k], minlength=n) for k in range(3)], axis=1)
+    return np.stack([scatter_sum(idx, flat[:, k], n) for k in range(3)], axis=1)
 
 
 def mean_curvature_vectors(mesh: TriMesh) -> FloatArray:
@@ -102,6 +111,14 @@ def mean_curvature_vectors(mesh: TriMesh) -> FloatArray:
     ``Σ_j (cot α_ij + cot β_ij)/2 (x_i − x_j)``, assembled here from
     :attr:`TriMesh.cotangents` (so the geometry layer needs no operator), and
     ``A_i`` the :func:`mixed_areas`.  Vertices of zero area get zero.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (n, 3) ndarray of float64
     """
     F = np.asarray(mesh.faces)
     V = np.asarray(mesh.vertices)
@@ -124,6 +141,7 @@ def vertex_normals(mesh: TriMesh, weighting: NormalWeighting = "area") -> FloatA
 
     Parameters
     ----------
+    mesh : TriMesh
     weighting : {"area", "angle", "mean-curvature"}
         ``"area"``: the sum of the incident face normals weighted by face
         area; ``"angle"``: weighted by the corner angle at the vertex (Thürmer
@@ -159,8 +177,17 @@ def vertex_normals(mesh: TriMesh, weighting: NormalWeighting = "area") -> FloatA
     if weighting == "angle":
         w = np.asarray(mesh.corner_angles)[:, :, None] * np.asarray(mesh.face_normals)[:, None, :]
         return _unit(_scatter_vectors(F, w, n))
-    area_normals = _unit(_scatter_vectors(F, np.repeat(np.asarray(mesh.face_normals)[:, None, :]
-                                                       * np.asarray(mesh.face_areas)[:, None, None], 3, axis=1), n))
+    area_normals = _unit(
+        _scatter_vectors(
+            F,
+            np.repeat(
+                np.asarray(mesh.face_normals)[:, None, :] * np.asarray(mesh.face_areas)[:, None, None],
+                3,
+                axis=1,
+            ),
+            n,
+        )
+    )
     if weighting == "area":
         return area_normals
     Hn = mean_curvature_vectors(mesh)
@@ -186,7 +213,9 @@ def _extrapolate(values: FloatArray, known: np.ndarray, mesh: TriMesh) -> FloatA
     known = known.copy()
     E = np.asarray(mesh.edges)
     n = mesh.n_vertices
-    adj = sp.csr_array((np.ones(2 * E.shape[0]), (np.r_[E[:, 0], E[:, 1]], np.r_[E[:, 1], E[:, 0]])), shape=(n, n))
+    adj = sp.csr_array(
+        (np.ones(2 * E.shape[0]), (np.r_[E[:, 0], E[:, 1]], np.r_[E[:, 1], E[:, 0]])), shape=(n, n)
+    )
     while not known.all():
         k = known.astype(np.float64)
         count = adj @ k
@@ -199,8 +228,7 @@ def _extrapolate(values: FloatArray, known: np.ndarray, mesh: TriMesh) -> FloatA
 
 
 def _angle_sums(mesh: TriMesh) -> FloatArray:
-    return np.bincount(np.asarray(mesh.faces).ravel(), weights=np.asarray(mesh.corner_angles).ravel(),
-                       minlength=mesh.n_vertices)
+    return scatter_sum(mesh.faces, mesh.corner_angles, mesh.n_vertices)
 
 
 @dataclass(frozen=True)
@@ -286,6 +314,19 @@ def curvatures(mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapolate") ->
 def mean_curvature(mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapolate") -> FloatArray:
     """``H = ½|Δx|`` with the sign from the normal, ``(n,)`` (see :func:`curvatures`).
 
+    Parameters
+    ----------
+    mesh : TriMesh
+    boundary : {"extrapolate", "deficit"}, optional
+        At boundary vertices: copy from the interior neighbours, or use the
+        boundary angle deficit (see :func:`curvatures`).
+
+    Returns
+    -------
+    (n,) ndarray of float64
+        Positive where the surface curves away from its normal (a sphere with
+        outward normals has ``H = 1/r``).
+
     Examples
     --------
     >>> from spmorph.geometry import shapes
@@ -299,6 +340,17 @@ def mean_curvature(mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapolate"
 def gaussian_curvature(mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapolate") -> FloatArray:
     """``K = (2π − Σθ) / A_mixed``, ``(n,)`` (see :func:`curvatures` for the boundary).
 
+    Parameters
+    ----------
+    mesh : TriMesh
+    boundary : {"extrapolate", "deficit"}, optional
+        At boundary vertices: copy from the interior neighbours, or use the
+        boundary angle deficit (see :func:`curvatures`).
+
+    Returns
+    -------
+    (n,) ndarray of float64
+
     Examples
     --------
     >>> from spmorph.geometry import shapes
@@ -309,8 +361,22 @@ def gaussian_curvature(mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapol
     return curvatures(mesh, boundary=boundary).gaussian
 
 
-def principal_curvatures(mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapolate") -> tuple[FloatArray, FloatArray]:
+def principal_curvatures(
+    mesh: TriMesh, *, boundary: CurvatureBoundary = "extrapolate"
+) -> tuple[FloatArray, FloatArray]:
     """``(κ₁, κ₂) = H ± √max(H² − K, 0)``, each ``(n,)`` (see :func:`curvatures`).
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    boundary : {"extrapolate", "deficit"}, optional
+        At boundary vertices: copy from the interior neighbours, or use the
+        boundary angle deficit (see :func:`curvatures`).
+
+    Returns
+    -------
+    k1, k2 : (n,) ndarray of float64
+        ``k1 >= k2``.
 
     Examples
     --------

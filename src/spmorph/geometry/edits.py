@@ -19,7 +19,7 @@ import scipy.sparse as sp
 
 from .._optional import require
 from .._typing import IntArray, RngLike
-from ..errors import ConvergenceError, MeshError, OptionError, check_choice
+from ..errors import ConvergenceError, MeshError, OptionError, check_choice, check_integer
 from .mesh import TriMesh
 
 __all__ = ["random_edge_flips", "decimate", "DECIMATION_METHODS", "DECIMATION_RTOL", "FLIP_CRITERIA"]
@@ -78,7 +78,8 @@ def _min_angle(p: list[float], q: list[float], r: list[float]) -> float:
         u = (b[0] - a[0], b[1] - a[1], b[2] - a[2])
         v = (c[0] - a[0], c[1] - a[1], c[2] - a[2])
         cr = _cross(u, v)
-        return math.atan2(math.sqrt(cr[0] ** 2 + cr[1] ** 2 + cr[2] ** 2), u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
+        return math.atan2(math.sqrt(cr[0] ** 2 + cr[1] ** 2 + cr[2] ** 2),
+                          u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
 
     return min(ang(p, q, r), ang(q, r, p), ang(r, p, q))
 
@@ -88,7 +89,8 @@ def _angle_at(a: list[float], b: list[float], c: list[float]) -> float:
     u = (b[0] - a[0], b[1] - a[1], b[2] - a[2])
     v = (c[0] - a[0], c[1] - a[1], c[2] - a[2])
     cr = _cross(u, v)
-    return math.atan2(math.sqrt(cr[0] ** 2 + cr[1] ** 2 + cr[2] ** 2), u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
+    return math.atan2(math.sqrt(cr[0] ** 2 + cr[1] ** 2 + cr[2] ** 2),
+                      u[0] * v[0] + u[1] * v[1] + u[2] * v[2])
 
 
 def _dot(u: tuple[float, float, float], v: tuple[float, float, float]) -> float:
@@ -198,9 +200,7 @@ def random_edge_flips(
     >>> int((np.sort(flipped.faces, axis=1)[:, None] != np.sort(sphere.faces, axis=1)).any(-1).all(-1).sum())
     100
     """
-    if isinstance(n_flips, bool) or not isinstance(n_flips, int | np.integer) or n_flips < 0:
-        raise OptionError(f"n_flips must be an integer >= 0; got {n_flips!r}")
-    n_flips = int(n_flips)
+    n_flips = check_integer("n_flips", n_flips, minimum=0)
     if not -1.0 <= float(normal_threshold) < 1.0:
         raise OptionError(f"normal_threshold must lie in [-1, 1); got {normal_threshold}")
     if not 0.0 <= float(min_angle) < 60.0:
@@ -299,7 +299,8 @@ def random_edge_flips(
             break
     if done < n_flips:
         raise ConvergenceError(
-            f"only {done} of {n_flips} edge flips satisfy the constraints (normal_threshold={normal_threshold}, "
+            f"only {done} of {n_flips} edge flips satisfy the constraints "
+            f"(normal_threshold={normal_threshold}, "
             + (f"max_subtended_angle={max_subtended_angle}°" if subtended else f"min_angle={min_angle}°")
             + ", each vertex pair once); ask for fewer flips or relax the thresholds",
             converged=done,
@@ -315,11 +316,10 @@ def random_edge_flips(
 
 
 def _target_count(mesh: TriMesh, target_vertices: int) -> int:
-    if isinstance(target_vertices, bool) or not isinstance(target_vertices, int | np.integer):
-        raise OptionError(f"target_vertices must be an integer; got {target_vertices!r}")
-    target = int(target_vertices)
+    target = check_integer("target_vertices", target_vertices)
     if not 4 <= target <= mesh.n_vertices:
-        raise OptionError(f"target_vertices must lie in 4..{mesh.n_vertices} (the mesh's vertex count); got {target}")
+        raise OptionError(f"target_vertices must lie in 4..{mesh.n_vertices} (the mesh's vertex count); "
+                          f"got {target}")
     return target
 
 
@@ -426,7 +426,9 @@ def _random_removal(mesh: TriMesh, target: int, rng: RngLike, curvature_threshol
         Nn = np.cross(P1 - P0, P2 - P0)
         area2 = np.linalg.norm(Nn, axis=1)
         good_normal = np.einsum("ij,ij->i", Nn, fn[face_idx]) > 0.5 * area2
-        e0, e1, e2 = np.linalg.norm(P2 - P1, axis=1), np.linalg.norm(P0 - P2, axis=1), np.linalg.norm(P1 - P0, axis=1)
+        e0 = np.linalg.norm(P2 - P1, axis=1)
+        e1 = np.linalg.norm(P0 - P2, axis=1)
+        e2 = np.linalg.norm(P1 - P0, axis=1)
         # sin of the smallest angle = 2A / (product of the two longest edges)
         lengths = np.sort(np.stack([e0, e1, e2], axis=1), axis=1)
         sin_small = area2 / np.maximum(lengths[:, 1] * lengths[:, 2], 1e-300)
@@ -457,7 +459,8 @@ def _random_removal(mesh: TriMesh, target: int, rng: RngLike, curvature_threshol
     if n_alive > target * (1.0 + DECIMATION_RTOL):
         raise ConvergenceError(
             f"random decimation stopped at {n_alive} vertices (asked for {target}): no more vertices are "
-            f"flatter than curvature_threshold={curvature_threshold}° with a valid collapse; raise the threshold",
+            f"flatter than curvature_threshold={curvature_threshold}° with a valid collapse; "
+            "raise the threshold",
             converged=n - n_alive,
         )
     out = _finish(mesh, V, F, "random")

@@ -33,7 +33,8 @@ from ..errors import (
     OrientationError,
     describe_indices,
 )
-from .measures import areas_and_longest
+from .arrays import scatter_sum
+from .measures import DEGENERATE_RTOL, areas_and_longest
 from .topology import EdgeTopology, edge_topology
 
 __all__ = ["IntrinsicTriangulation", "intrinsic_delaunay", "DELAUNAY_TOL"]
@@ -42,8 +43,6 @@ log = logging.getLogger(__name__)
 
 #: An edge is flipped while ``cot α + cot β < −DELAUNAY_TOL`` (a dimensionless margin against round-off).
 DELAUNAY_TOL = 1e-10
-#: As in :mod:`spmorph.geometry.validation`: a face with ``A <= rtol · l_max²`` counts as degenerate.
-_DEGENERATE_RTOL = 1e-12
 _TINY = np.finfo(np.float64).tiny
 
 
@@ -59,7 +58,7 @@ def _prev(h: IntArray) -> IntArray:
 def _area(a: FloatArray, b: FloatArray, c: FloatArray) -> tuple[FloatArray, FloatArray]:
     """Kahan's Heron area of triangles with sides a, b, c, floored as for a degenerate face."""
     area, longest = areas_and_longest(np.stack([a, b, c], axis=1))
-    return np.maximum(np.maximum(area, _DEGENERATE_RTOL * longest * longest), _TINY), longest
+    return np.maximum(np.maximum(area, DEGENERATE_RTOL * longest * longest), _TINY), longest
 
 
 def _corner_cot(h: IntArray, he_edge: IntArray, elen: FloatArray) -> FloatArray:
@@ -104,10 +103,12 @@ class IntrinsicTriangulation:
 
     @property
     def n_faces(self) -> int:
+        """Number of faces."""
         return int(self.faces.shape[0])
 
     @property
     def n_edges(self) -> int:
+        """Number of edges."""
         return int(self.edge_lengths.shape[0])
 
     @cached_property
@@ -133,7 +134,12 @@ class IntrinsicTriangulation:
         return b
 
     def face_areas(self) -> FloatArray:
-        """(m,) areas by Kahan's Heron formula (zero-area faces floored at ``1e-12 · l_max²``)."""
+        """(m,) areas by Kahan's Heron formula (zero-area faces floored at ``1e-12 · l_max²``).
+
+        Returns
+        -------
+        (m,) ndarray of float64
+        """
         L = self.lengths
         return _area(L[:, 0], L[:, 1], L[:, 2])[0]
 
@@ -142,13 +148,27 @@ class IntrinsicTriangulation:
 
         Non-negative up to ``DELAUNAY_TOL / 2`` on interior edges after
         :func:`intrinsic_delaunay`.
+
+        Returns
+        -------
+        (e,) ndarray of float64
         """
         h = np.arange(3 * self.n_faces, dtype=np.int64)
         cot = _corner_cot(h, self.face_edges.ravel(), self.edge_lengths)
-        return np.bincount(self.face_edges.ravel(), weights=0.5 * cot, minlength=self.n_edges)
+        return scatter_sum(self.face_edges, 0.5 * cot, self.n_edges)
 
     def is_delaunay(self, tol: float = DELAUNAY_TOL) -> np.ndarray:
-        """(e,) whether each edge is locally Delaunay, ``cot α + cot β >= −tol`` (boundary edges: True)."""
+        """(e,) whether each edge is locally Delaunay, ``cot α + cot β >= −tol`` (boundary edges: True).
+
+        Parameters
+        ----------
+        tol : float, optional
+            The margin against round-off.
+
+        Returns
+        -------
+        (e,) ndarray of bool
+        """
         return self.is_boundary | (self.cotan_weights() >= -0.5 * tol)
 
 

@@ -15,6 +15,9 @@ import numpy as np
 from .._typing import Faces, FloatArray, Vertices
 
 __all__ = [
+    "orient_faces_along",
+    "DEGENERATE_RTOL",
+    "degenerate_mask",
     "edge_vectors",
     "edge_lengths",
     "face_normals_unnormalized",
@@ -27,6 +30,32 @@ __all__ = [
     "cotangents",
     "cotangents_from_lengths",
 ]
+
+
+#: Relative area at or below which a triangle counts as degenerate: ``A <= DEGENERATE_RTOL · l_max²``.
+#: Validation, mesh quality, the cotangent operators, finite elements and intrinsic triangulations all
+#: use this one threshold, so that a face one of them calls degenerate is degenerate for all.
+DEGENERATE_RTOL = 1e-12
+
+
+def degenerate_mask(areas: FloatArray, longest: FloatArray, *, rtol: float = DEGENERATE_RTOL) -> np.ndarray:
+    """Which faces are (numerically) of zero area: ``A <= rtol · l_max²``.
+
+    Parameters
+    ----------
+    areas : (m,) array of float
+        Face areas.
+    longest : (m,) array of float
+        The longest edge length of each face.
+    rtol : float, optional
+        The relative threshold; :data:`DEGENERATE_RTOL` by default.
+
+    Returns
+    -------
+    (m,) ndarray of bool
+        True for a degenerate face (a face repeating a vertex included: its area is 0).
+    """
+    return np.asarray(areas) <= rtol * np.asarray(longest) ** 2
 
 
 def _corners(vertices: Vertices, faces: Faces) -> tuple[FloatArray, FloatArray, FloatArray]:
@@ -42,13 +71,36 @@ def edge_vectors(vertices: Vertices, faces: Faces) -> FloatArray:
     """Vectors of the edges opposite each corner, ``(m, 3, 3)``.
 
     ``edge_vectors[f, i]`` points from ``faces[f, i+1]`` to ``faces[f, i+2]``.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+        Vertex positions.
+    faces : (m, 3) array of int
+        Vertex indices per face.
+
+    Returns
+    -------
+    (m, 3, 3) ndarray of float64
     """
     p0, p1, p2 = _corners(vertices, faces)
     return np.stack([p2 - p1, p0 - p2, p1 - p0], axis=1)
 
 
 def edge_lengths(vertices: Vertices, faces: Faces) -> FloatArray:
-    """Length of the edge opposite each corner, ``(m, 3)``."""
+    """Length of the edge opposite each corner, ``(m, 3)``.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+        Vertex positions.
+    faces : (m, 3) array of int
+        Vertex indices per face.
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
+    """
     p0, p1, p2 = _corners(vertices, faces)
     out = np.empty((faces.shape[0], 3))
     for c, e in enumerate((p2 - p1, p0 - p2, p1 - p0)):
@@ -57,13 +109,37 @@ def edge_lengths(vertices: Vertices, faces: Faces) -> FloatArray:
 
 
 def face_normals_unnormalized(vertices: Vertices, faces: Faces) -> FloatArray:
-    """Cross products ``(p1 - p0) × (p2 - p0)``, ``(m, 3)``; their norm is twice the area."""
+    """Cross products ``(p1 - p0) × (p2 - p0)``, ``(m, 3)``; their norm is twice the area.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+        Vertex positions.
+    faces : (m, 3) array of int
+        Vertex indices per face.
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
+    """
     p0, p1, p2 = _corners(vertices, faces)
     return np.cross(p1 - p0, p2 - p0)
 
 
 def face_areas(vertices: Vertices, faces: Faces) -> FloatArray:
-    """Triangle areas from positions, ``(m,)``."""
+    """Triangle areas from positions, ``(m,)``.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+        Vertex positions.
+    faces : (m, 3) array of int
+        Vertex indices per face.
+
+    Returns
+    -------
+    (m,) ndarray of float64
+    """
     N = face_normals_unnormalized(vertices, faces)
     return 0.5 * np.sqrt(_dot(N, N))
 
@@ -85,6 +161,15 @@ def face_areas_from_lengths(lengths: FloatArray) -> FloatArray:
 
     Lengths that violate the triangle inequality give area 0 (not NaN).
 
+    Parameters
+    ----------
+    lengths : (m, 3) array of float
+        The length of the edge opposite each corner.
+
+    Returns
+    -------
+    (m,) ndarray of float64
+
     Notes
     -----
     With ``a >= b >= c``,
@@ -100,7 +185,18 @@ def face_areas_from_lengths(lengths: FloatArray) -> FloatArray:
 
 
 def areas_and_longest(lengths: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Kahan areas (see :func:`face_areas_from_lengths`) and the longest edge of each face."""
+    """Kahan areas (see :func:`face_areas_from_lengths`) and the longest edge of each face.
+
+    Parameters
+    ----------
+    lengths : (m, 3) array of float
+        The length of the edge opposite each corner.
+
+    Returns
+    -------
+    areas : (m,) ndarray of float64
+    longest : (m,) ndarray of float64
+    """
     a, b, c = _sorted_columns(lengths)
     q = (a + (b + c)) * (c - (a - b)) * (c + (a - b)) * (a + (b - c))
     return 0.25 * np.sqrt(np.maximum(q, 0.0)), a
@@ -111,6 +207,18 @@ def corner_angles(vertices: Vertices, faces: Faces) -> FloatArray:
 
     Uses ``atan2(|u × v|, u · v)`` (accurate for needles and near-flat
     angles); ``|u × v|`` is twice the face area at every corner.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+        Vertex positions.
+    faces : (m, 3) array of int
+        Vertex indices per face.
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
+        Radians; the three of a face sum to π.
     """
     p0, p1, p2 = _corners(vertices, faces)
     e = (p2 - p1, p0 - p2, p1 - p0)
@@ -123,7 +231,18 @@ def corner_angles(vertices: Vertices, faces: Faces) -> FloatArray:
 
 
 def corner_angles_from_lengths(lengths: FloatArray) -> FloatArray:
-    """Interior angles from edge lengths by the law of cosines, ``(m, 3)``."""
+    """Interior angles from edge lengths by the law of cosines, ``(m, 3)``.
+
+    Parameters
+    ----------
+    lengths : (m, 3) array of float
+        The length of the edge opposite each corner.
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
+        Radians.
+    """
     L = np.asarray(lengths, dtype=np.float64)
     sq = L * L
     four_area = 4.0 * face_areas_from_lengths(L)
@@ -136,6 +255,17 @@ def cotangents(vertices: Vertices, faces: Faces) -> FloatArray:
 
     ``cot = (u · v) / |u × v|``; a degenerate corner gives ``±inf`` (or NaN
     for a zero-length edge): operators apply their ``degenerate`` policy first.
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+        Vertex positions.
+    faces : (m, 3) array of int
+        Vertex indices per face.
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
     """
     p0, p1, p2 = _corners(vertices, faces)
     e = (p2 - p1, p0 - p2, p1 - p0)
@@ -149,7 +279,18 @@ def cotangents(vertices: Vertices, faces: Faces) -> FloatArray:
 
 
 def cotangents_from_lengths(lengths: FloatArray) -> FloatArray:
-    """Cotangents from edge lengths: ``cot αᵢ = (lⱼ² + lₖ² − lᵢ²) / (4A)``, ``(m, 3)``."""
+    """Cotangents from edge lengths: ``cot αᵢ = (lⱼ² + lₖ² − lᵢ²) / (4A)``, ``(m, 3)``.
+
+    Parameters
+    ----------
+    lengths : (m, 3) array of float
+        The length of the edge opposite each corner.
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
+        ``±inf`` or NaN where the area is 0.
+    """
     L = np.asarray(lengths, dtype=np.float64)
     sq = L * L
     area = face_areas_from_lengths(L)
@@ -174,6 +315,12 @@ def corner_areas(areas: FloatArray, squared: FloatArray, cot: FloatArray, kind: 
         Squared edge lengths, ``squared[f, c]`` opposite corner ``c``.
     cot : (m, 3) ndarray
         Cotangents of the corner angles.
+    kind : {"barycentric", "voronoi", "mixed"}, optional
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
+        The three shares of a face sum to its area.
 
     Examples
     --------
@@ -195,3 +342,35 @@ def corner_areas(areas: FloatArray, squared: FloatArray, cot: FloatArray, kind: 
         obtuse = np.flatnonzero(obtuse_corner.any(axis=1))
         corner[obtuse] = np.where(obtuse_corner[obtuse], 0.5, 0.25) * areas[obtuse, None]
     return corner
+
+
+def orient_faces_along(vertices: Vertices, faces: Faces, normals: FloatArray) -> Faces:
+    """Faces reordered so that each one's normal ``(p1 − p0) × (p2 − p0)`` agrees with a given direction.
+
+    Parameters
+    ----------
+    vertices : (n, 3) ndarray of float
+        Vertex positions.
+    faces : (m, 3) ndarray of int
+        Triangles.
+    normals : (m, 3) ndarray of float
+        A direction per face (an outward normal, a hull facet's normal).
+
+    Returns
+    -------
+    (m, 3) ndarray of int
+        A copy of ``faces`` with columns 1 and 2 swapped where the face's
+        normal points against ``normals``.
+
+    Examples
+    --------
+    >>> V = np.array([[0.0, 0, 0], [1, 0, 0], [0, 1, 0]])
+    >>> orient_faces_along(V, np.array([[0, 1, 2]]), np.array([[0.0, 0, -1]])).tolist()
+    [[0, 2, 1]]
+    """
+    p0 = vertices[faces[:, 0]]
+    cross = np.cross(vertices[faces[:, 1]] - p0, vertices[faces[:, 2]] - p0)
+    flip = np.einsum("ij,ij->i", cross, normals) < 0.0
+    out = faces.copy()
+    out[flip, 1], out[flip, 2] = faces[flip, 2], faces[flip, 1]
+    return out

@@ -11,8 +11,16 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._typing import Faces, FloatArray, IntArray, Vertices
-from ..errors import ArrayShapeError, FaceIndexError, NonFiniteVertexError, describe_indices
+from ..errors import (
+    ArrayShapeError,
+    FaceIndexError,
+    NonFiniteVertexError,
+    OptionError,
+    check_integer,
+    describe_indices,
+)
 from . import measures, topology
+from .arrays import as_array, as_points, readonly
 
 __all__ = ["TriMesh", "PointCloud", "MeshQuality", "COORDINATE_LIMIT"]
 
@@ -22,37 +30,8 @@ __all__ = ["TriMesh", "PointCloud", "MeshQuality", "COORDINATE_LIMIT"]
 COORDINATE_LIMIT = 1e75
 
 
-def _readonly(a: np.ndarray) -> np.ndarray:
-    a = np.ascontiguousarray(a)
-    a.flags.writeable = False
-    return a
-
-
-def _as_points(name: str, values: object, columns: int) -> FloatArray:
-    """Coerce to a read-only C-contiguous ``(n, columns)`` float64 array, or raise."""
-    a = _asarray(name, values)
-    if a.ndim != 2 or a.shape[1] != columns:
-        raise ArrayShapeError(
-            f"{name} must have shape (n, {columns}); got {a.shape}"
-            + (" (transposed?)" if a.ndim == 2 and a.shape[0] == columns else "")
-        )
-    if not (np.issubdtype(a.dtype, np.floating) or np.issubdtype(a.dtype, np.integer)):
-        raise ArrayShapeError(f"{name} must be numeric; got dtype {a.dtype}")
-    with np.errstate(invalid="ignore"):  # a signalling NaN (float32 file data) casts quietly, reported below
-        a = np.array(a, dtype=np.float64, order="C", copy=True)
-    if np.isfinite(a).all():  # the common case, without a per-row pass
-        return _readonly(a)
-    bad = np.flatnonzero(~np.isfinite(a).all(axis=1))
-    if bad.size:
-        raise NonFiniteVertexError(
-            f"{name}: {describe_indices(bad)} rows have NaN or infinite coordinates",
-            vertices=bad,
-        )
-    return _readonly(a)
-
-
 def _check_coordinate_range(name: str, a: FloatArray) -> None:
-    """Refuse positions beyond :data:`COORDINATE_LIMIT`, or spanning less than its inverse (but not nothing)."""
+    """Refuse points beyond :data:`COORDINATE_LIMIT`, or spanning less than its inverse (but not nothing)."""
     if a.size == 0:
         return
     big = np.abs(a).max(axis=1)
@@ -66,40 +45,14 @@ def _check_coordinate_range(name: str, a: FloatArray) -> None:
     extent = float((a.max(axis=0) - a.min(axis=0)).max())
     if 0.0 < extent < 1.0 / COORDINATE_LIMIT:
         raise NonFiniteVertexError(
-            f"{name} span only {extent:.3g} (less than {1.0 / COORDINATE_LIMIT:.0e}), so the fourth powers of their "
+            f"{name} span only {extent:.3g} (less than {1.0 / COORDINATE_LIMIT:.0e}), so the fourth powers "
+            "of their "
             "distances (squared areas) underflow float64; rescale them"
         )
 
 
-def _ragged_rows(values: object) -> np.ndarray | None:
-    """Row lengths of a sequence of sequences (None when ``values`` is not one)."""
-    try:
-        return np.fromiter((len(r) for r in values), dtype=np.int64)  # type: ignore[union-attr]
-    except TypeError:
-        return None
-
-
-def _asarray(name: str, values: object) -> np.ndarray:
-    """``np.asarray(values)``, or :class:`ArrayShapeError` for ragged or unconvertible input."""
-    try:
-        return np.asarray(values)
-    except (ValueError, TypeError) as exc:
-        lengths = _ragged_rows(values)
-        if lengths is not None and lengths.size and np.unique(lengths).size > 1:
-            usual = int(np.bincount(lengths).argmax())
-            odd = np.flatnonzero(lengths != usual)
-            raise ArrayShapeError(
-                f"{name} must be a rectangular array; its rows have lengths {sorted(set(lengths.tolist()))} "
-                f"({describe_indices(odd)} rows differ from the usual {usual})"
-                + ("; fan-triangulate polygons first (the readers do)" if name == "faces" else ""),
-                faces=odd if name == "faces" else (),
-                vertices=odd if name != "faces" else (),
-            ) from None
-        raise ArrayShapeError(f"{name} cannot be converted to a numeric array ({exc})") from None
-
-
 def _as_faces(values: object, n_vertices: int) -> Faces:
-    a = _asarray("faces", values)
+    a = as_array("faces", values)
     if a.size == 0 and a.ndim <= 2:
         a = a.reshape(0, 3)
     if a.ndim != 2 or a.shape[1] != 3:
@@ -115,7 +68,7 @@ def _as_faces(values: object, n_vertices: int) -> Faces:
             raise ArrayShapeError(f"faces must hold integer vertex indices; got dtype {a.dtype}")
     a = np.array(a, dtype=np.int64, order="C", copy=True)
     if a.size == 0 or (a.min() >= 0 and a.max() < n_vertices):
-        return _readonly(a)
+        return readonly(a)
     bad = np.flatnonzero(((a < 0) | (a >= n_vertices)).any(axis=1))
     if bad.size:
         raise FaceIndexError(
@@ -123,15 +76,16 @@ def _as_faces(values: object, n_vertices: int) -> Faces:
             f" (first: face {bad[0]} = {a[bad[0]].tolist()})",
             faces=bad,
         )
-    return _readonly(a)
+    return readonly(a)
 
 
-#: how far float colours may stray outside [0, 1] and be clipped (averages of colours in [0, 1] do, by rounding)
+# : how far float colours may stray outside [0, 1] and be clipped (averages of colours in [0, 1] do, by
+# rounding)
 _COLOR_TOLERANCE = 1e-9
 
 
 def _as_colors(values: object, n: int) -> FloatArray:
-    a = _asarray("colors", values)
+    a = as_array("colors", values)
     if a.ndim != 2 or a.shape[0] != n or a.shape[1] not in (3, 4):
         raise ArrayShapeError(f"colors must have shape ({n}, 3) or ({n}, 4); got {a.shape}")
     if np.issubdtype(a.dtype, np.integer):
@@ -143,12 +97,13 @@ def _as_colors(values: object, n: int) -> FloatArray:
     bad = np.flatnonzero(~(np.isfinite(a) & (a >= -tol) & (a <= 1.0 + tol)).all(axis=1))
     if bad.size:
         raise ArrayShapeError(
-            f"float colors must be finite and lie in [0, 1] (within {tol:g}); {describe_indices(bad)} vertices "
+            f"float colors must be finite and lie in [0, 1] (within {tol:g}); {describe_indices(bad)} "
+            "vertices "
             "do not",
             vertices=bad,
         )
     np.clip(a, 0.0, 1.0, out=a)
-    return _readonly(a)
+    return readonly(a)
 
 
 @dataclass(frozen=True)
@@ -212,14 +167,14 @@ class TriMesh:
     uvs: FloatArray | None = None
 
     def __post_init__(self) -> None:
-        V = _as_points("vertices", self.vertices, 3)
+        V = as_points(self.vertices, "vertices")
         _check_coordinate_range("vertices", V)
         object.__setattr__(self, "vertices", V)
         object.__setattr__(self, "faces", _as_faces(self.faces, V.shape[0]))
         if self.colors is not None:
             object.__setattr__(self, "colors", _as_colors(self.colors, V.shape[0]))
         if self.uvs is not None:
-            uv = _as_points("uvs", self.uvs, 2)
+            uv = as_points(self.uvs, "uvs", columns=2)
             if uv.shape[0] != V.shape[0]:
                 raise ArrayShapeError(f"uvs must have shape ({V.shape[0]}, 2); got {uv.shape}")
             object.__setattr__(self, "uvs", uv)
@@ -234,10 +189,25 @@ class TriMesh:
 
         Vertex attributes that no longer fit (``colors``/``uvs`` when the
         vertex count changes) must be replaced too.
+
+        Parameters
+        ----------
+        **changes
+            New values for ``vertices``, ``faces``, ``colors`` or ``uvs``.
+
+        Returns
+        -------
+        TriMesh
+
+        Raises
+        ------
+        MeshError
+            As the constructor, for the new values.
         """
-        fields = {"vertices": self.vertices, "faces": self.faces, "colors": self.colors, "uvs": self.uvs}
+        fields: dict[str, Any] = {"vertices": self.vertices, "faces": self.faces, "colors": self.colors,
+                                  "uvs": self.uvs}
         fields.update(changes)
-        return TriMesh(**fields)  # type: ignore[arg-type]
+        return TriMesh(**fields)
 
     # -- other libraries ---------------------------------------------------------
     def _colors_uint8(self) -> np.ndarray | None:
@@ -249,6 +219,10 @@ class TriMesh:
         Colours become its vertex colours (uint8); texture coordinates, when
         there are no colours, its ``TextureVisuals`` UVs.  Needs trimesh
         (``pip install "spmorph[interop]"``).
+
+        Returns
+        -------
+        trimesh.Trimesh
         """
         from .._optional import require
 
@@ -268,6 +242,10 @@ class TriMesh:
         fields : mapping of str to (n,) or (n, k) arrays, optional
             Vertex functions (eigenvectors, curvatures, ...) stored as point
             data under their names.
+
+        Returns
+        -------
+        pyvista.PolyData
 
         Notes
         -----
@@ -296,14 +274,35 @@ class TriMesh:
         """A :class:`lapy.TriaMesh` of the same vertices and faces (lapy keeps no colours).
 
         Needs lapy (``pip install "spmorph[interop]"``).
+
+        Returns
+        -------
+        lapy.TriaMesh
         """
         from .._optional import require
 
         lapy = require("lapy", "interop", purpose="TriMesh.to_lapy")
         return lapy.TriaMesh(np.array(self.vertices), np.array(self.faces))
 
-    def transformed(self, matrix: np.ndarray | None = None, *, translate: object = 0.0, scale: float = 1.0) -> TriMesh:
-        """A new mesh with vertices ``scale * vertices @ matrix.T + translate``."""
+    def transformed(
+        self, matrix: np.ndarray | None = None, *, translate: object = 0.0, scale: float = 1.0
+    ) -> TriMesh:
+        """A new mesh with vertices ``scale * vertices @ matrix.T + translate``.
+
+        Parameters
+        ----------
+        matrix : (3, 3) array of float, optional
+            A linear map (a rotation, a reflection); the identity by default.
+        translate : (3,) array of float or float, optional
+            Added after the map and the scale.
+        scale : float, optional
+            A uniform factor.
+
+        Returns
+        -------
+        TriMesh
+            The same faces, colours and UVs.
+        """
         V = np.asarray(self.vertices)
         if matrix is not None:
             V = V @ np.asarray(matrix, dtype=np.float64).T
@@ -312,40 +311,43 @@ class TriMesh:
     # -- counts ---------------------------------------------------------------
     @property
     def n_vertices(self) -> int:
+        """Number of vertices."""
         return int(self.vertices.shape[0])
 
     @property
     def n_faces(self) -> int:
+        """Number of faces."""
         return int(self.faces.shape[0])
 
     @property
     def n_edges(self) -> int:
+        """Number of edges."""
         return int(self.edges.shape[0])
 
     # -- measures -------------------------------------------------------------
     @cached_property
     def edge_lengths(self) -> FloatArray:
         """(m, 3) length of the edge opposite each corner (gathered from :attr:`unique_edge_lengths`)."""
-        return _readonly(self.unique_edge_lengths[self.face_edges])
+        return readonly(self.unique_edge_lengths[self.face_edges])
 
     @cached_property
     def unique_edge_lengths(self) -> FloatArray:
         """(e,) length of each edge of :attr:`edges`."""
         E, V = self.edges, self.vertices
         d = V[E[:, 1]] - V[E[:, 0]]
-        return _readonly(np.sqrt(np.einsum("ij,ij->i", d, d)))
+        return readonly(np.sqrt(np.einsum("ij,ij->i", d, d)))
 
     @cached_property
     def face_normals(self) -> FloatArray:
         """(m, 3) unit normals (zero for degenerate faces)."""
         N = measures.face_normals_unnormalized(self.vertices, self.faces)
         norm = np.linalg.norm(N, axis=1, keepdims=True)
-        return _readonly(np.divide(N, norm, out=np.zeros_like(N), where=norm > 0))
+        return readonly(np.divide(N, norm, out=np.zeros_like(N), where=norm > 0))
 
     @cached_property
     def face_areas(self) -> FloatArray:
         """(m,) triangle areas."""
-        return _readonly(measures.face_areas(self.vertices, self.faces))
+        return readonly(measures.face_areas(self.vertices, self.faces))
 
     @cached_property
     def area(self) -> float:
@@ -355,19 +357,19 @@ class TriMesh:
     @cached_property
     def corner_angles(self) -> FloatArray:
         """(m, 3) interior angle at each corner, radians."""
-        return _readonly(measures.corner_angles(self.vertices, self.faces))
+        return readonly(measures.corner_angles(self.vertices, self.faces))
 
     @cached_property
     def cotangents(self) -> FloatArray:
         """(m, 3) cotangent of each corner angle (±inf at degenerate corners)."""
-        return _readonly(measures.cotangents(self.vertices, self.faces))
+        return readonly(measures.cotangents(self.vertices, self.faces))
 
     @cached_property
     def bounding_box(self) -> FloatArray:
         """(2, 3) minimum and maximum corner of the axis-aligned bounding box."""
         if self.n_vertices == 0:
-            return _readonly(np.zeros((2, 3)))
-        return _readonly(np.stack([self.vertices.min(axis=0), self.vertices.max(axis=0)]))
+            return readonly(np.zeros((2, 3)))
+        return readonly(np.stack([self.vertices.min(axis=0), self.vertices.max(axis=0)]))
 
     # -- topology -------------------------------------------------------------
     @cached_property
@@ -401,7 +403,7 @@ class TriMesh:
     @cached_property
     def boundary_edges(self) -> IntArray:
         """(b, 2) edges used by exactly one face."""
-        return _readonly(self.edges[self.edge_face_counts == 1])
+        return readonly(self.edges[self.edge_face_counts == 1])
 
     @cached_property
     def boundary_loops(self) -> list[IntArray]:
@@ -430,7 +432,7 @@ class TriMesh:
     @property
     def component_labels(self) -> IntArray:
         """(n,) component index of each vertex."""
-        return _readonly(self._components[1])
+        return readonly(self._components[1])
 
     @cached_property
     def euler_characteristic(self) -> int:
@@ -453,8 +455,6 @@ class TriMesh:
     @cached_property
     def quality(self) -> MeshQuality:
         """Angle, aspect-ratio and edge-length statistics, counts of obtuse and degenerate faces."""
-        from .validation import degenerate_faces
-
         L = self.edge_lengths
         if self.n_faces == 0:
             nan = float("nan")
@@ -469,13 +469,15 @@ class TriMesh:
             min_angle=float(ang.min()),
             max_angle=float(ang.max()),
             min_aspect_ratio=float(aspect.min()),
-            mean_aspect_ratio=float(np.mean(aspect[np.isfinite(aspect)])) if np.isfinite(aspect).any() else float("inf"),
+            mean_aspect_ratio=float(np.mean(aspect[np.isfinite(aspect)]))
+            if np.isfinite(aspect).any()
+            else float("inf"),
             max_aspect_ratio=float(aspect.max()),
             min_edge_length=float(edge_len.min()),
             mean_edge_length=float(edge_len.mean()),
             max_edge_length=float(edge_len.max()),
             n_obtuse=int(np.count_nonzero(ang.max(axis=1) > 90.0)),
-            n_degenerate=int(degenerate_faces(self).size),
+            n_degenerate=int(np.count_nonzero(measures.degenerate_mask(A, L.max(axis=1)))),
         )
 
 
@@ -511,15 +513,16 @@ class PointCloud:
     dimension: int = 3
 
     def __post_init__(self) -> None:
-        d = self.dimension
-        if isinstance(d, bool) or not isinstance(d, int | np.integer) or d < 1:
-            raise ArrayShapeError(f"dimension must be an integer >= 1; got {d!r}")
-        object.__setattr__(self, "dimension", int(d))
-        P = _as_points("points", self.points, int(d))
+        try:  # the dimension is the points' shape, so a bad one is a shape error
+            d = check_integer("dimension", self.dimension, minimum=1)
+        except OptionError as exc:
+            raise ArrayShapeError(str(exc)) from None
+        object.__setattr__(self, "dimension", d)
+        P = as_points(self.points, "points", columns=d)
         _check_coordinate_range("points", P)
         object.__setattr__(self, "points", P)
         if self.normals is not None:
-            N = _as_points("normals", self.normals, int(d))
+            N = as_points(self.normals, "normals", columns=d)
             if N.shape[0] != P.shape[0]:
                 raise ArrayShapeError(f"normals must have shape ({P.shape[0]}, {d}); got {N.shape}")
             object.__setattr__(self, "normals", N)
@@ -532,6 +535,7 @@ class PointCloud:
 
     @property
     def n_points(self) -> int:
+        """Number of points."""
         return int(self.points.shape[0])
 
     @cached_property
@@ -543,5 +547,15 @@ class PointCloud:
 
     @classmethod
     def from_mesh(cls, mesh: TriMesh) -> PointCloud:
-        """The vertices of a mesh as a point cloud (colours kept)."""
+        """The vertices of a mesh as a point cloud (colours kept).
+
+        Parameters
+        ----------
+        mesh : TriMesh
+
+        Returns
+        -------
+        PointCloud
+            ``(n, 3)`` points, with the mesh's colours.
+        """
         return cls(mesh.vertices, colors=mesh.colors)

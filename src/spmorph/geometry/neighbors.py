@@ -6,7 +6,8 @@ import numpy as np
 
 from .._limits import check_allocation
 from .._typing import FloatArray, IntArray
-from ..errors import ArrayShapeError, OptionError
+from ..errors import check_number
+from .arrays import as_points
 
 __all__ = ["radius_pairs", "estimate_pair_count", "BYTES_PER_PAIR"]
 
@@ -27,6 +28,19 @@ def estimate_pair_count(tree: object, points: FloatArray, radius: float) -> floa
     inside the radius, so the cost does not grow with the answer) and scales
     to ``n (mean count) / 2``.  Exact when ``n <= 256``.
 
+    Parameters
+    ----------
+    tree : scipy.spatial.cKDTree
+        The tree of ``points``.
+    points : (n, d) ndarray of float64
+    radius : float
+        The strict distance bound.
+
+    Returns
+    -------
+    float
+        The estimated number of pairs.
+
     Examples
     --------
     >>> from scipy.spatial import cKDTree
@@ -44,7 +58,11 @@ def estimate_pair_count(tree: object, points: FloatArray, radius: float) -> floa
 
 
 def radius_pairs(
-    points: FloatArray, radius: float, *, what: str = "the neighbour pairs", hint: str = "pass a smaller radius",
+    points: FloatArray,
+    radius: float,
+    *,
+    what: str = "the neighbour pairs",
+    hint: str = "pass a smaller radius",
 ) -> tuple[IntArray, IntArray, FloatArray]:
     """Every pair ``i < j`` with ``|x_i − x_j| < radius``, and its distance.
 
@@ -74,6 +92,11 @@ def radius_pairs(
     ------
     ResourceLimitError
         When the pairs would pass the memory limit.
+    ArrayShapeError, NonFiniteVertexError
+        ``points`` is not a non-empty ``(n, d)`` numeric array, or has NaN or
+        infinite coordinates (see :func:`spmorph.geometry.arrays.as_points`).
+    OptionError
+        ``radius`` is not a finite number > 0.
 
     Examples
     --------
@@ -84,18 +107,13 @@ def radius_pairs(
     """
     from scipy.spatial import cKDTree
 
-    X = np.ascontiguousarray(points, dtype=np.float64)
-    if X.ndim != 2 or X.shape[0] == 0:
-        raise ArrayShapeError(f"points must be a non-empty (n, d) array; got shape {X.shape}")
-    if not np.isfinite(X).all():
-        bad = np.flatnonzero(~np.isfinite(X).all(axis=1))
-        raise ArrayShapeError(f"points {bad[:5].tolist()} have non-finite coordinates")
-    r = float(radius)
-    if not (np.isfinite(r) and r > 0):
-        raise OptionError(f"radius must be positive and finite; got {radius!r}")
+    X = as_points(points, columns=None, nonempty=True)
+    r = check_number("radius", radius, minimum=0, strict=True)
     tree = cKDTree(X)
     estimate = estimate_pair_count(tree, X, r)
-    check_allocation(f"{what} (radius {r:.3g}, about {estimate:.2g} pairs)", estimate * BYTES_PER_PAIR, hint=hint)
+    check_allocation(
+        f"{what} (radius {r:.3g}, about {estimate:.2g} pairs)", estimate * BYTES_PER_PAIR, hint=hint
+    )
     pairs = tree.query_pairs(np.nextafter(r, 0.0), output_type="ndarray").astype(np.int64, copy=False)
     i, j = pairs[:, 0].copy(), pairs[:, 1].copy()
     # one coordinate at a time: 1-D gathers, no (p, d) temporaries (7x faster than norm(X[i] - X[j]))

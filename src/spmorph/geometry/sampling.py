@@ -33,9 +33,12 @@ from typing import Literal
 import numpy as np
 
 from .._typing import FloatArray, IntArray, RngLike
-from ..errors import ArrayShapeError, OptionError, check_choice, check_positive
+from ..errors import ArrayShapeError, OptionError, check_choice, check_integer, check_positive
 from . import shapes
+from .arrays import unit_directions
 from .curvature import mixed_areas
+from .exact import check_degree_order, real_spherical_harmonic
+from .measures import orient_faces_along
 from .mesh import TriMesh
 
 __all__ = [
@@ -76,29 +79,65 @@ _CHECK_LEVEL = 6
 def unit_ball_volume(n: int) -> float:
     """``ν_n = π^(n/2) / Γ(n/2 + 1)``, the volume of the unit ball in ``R^n``.
 
+    Parameters
+    ----------
+    n : int
+        The dimension, >= 1.
+
+    Returns
+    -------
+    float
+        ``ν_n``.
+
     Examples
     --------
     >>> round(unit_ball_volume(2) / math.pi, 12), round(unit_ball_volume(3) / math.pi, 12)
     (1.0, 1.333333333333)
     """
-    n = shapes._int_option("n", n, 1)
+    n = check_integer("n", n, minimum=1)
     return math.pi ** (n / 2) / math.gamma(n / 2 + 1)
 
 
 def sphere_volume(n: int) -> float:
     """The ``n``-volume of the unit sphere ``S^n ⊂ R^(n+1)``: ``(n+1) ν_(n+1)``.
 
+    Parameters
+    ----------
+    n : int
+        The sphere's dimension, >= 1.
+
+    Returns
+    -------
+    float
+        ``(n+1) ν_(n+1)``.
+
     Examples
     --------
     >>> round(sphere_volume(2) / math.pi, 12), round(sphere_volume(3) / math.pi**2, 12)
     (4.0, 2.0)
     """
-    n = shapes._int_option("n", n, 1)
+    n = check_integer("n", n, minimum=1)
     return (n + 1) * unit_ball_volume(n + 1)
 
 
 def parse_coefficients(text: str) -> dict[tuple[int, int], float]:
     """Coefficients ``{(l, m): c}`` from text such as ``"2,1:0.1;3,-2:0.05"``.
+
+    Parameters
+    ----------
+    text : str
+        ``l,m:c`` terms separated by semicolons.
+
+    Returns
+    -------
+    dict of (int, int) to float
+        The coefficient of each ``(l, m)``.
+
+    Raises
+    ------
+    OptionError
+        A term that is not ``l,m:c``, or a degree and order that are not
+        integers with ``|m| <= l``.
 
     Examples
     --------
@@ -116,7 +155,7 @@ def parse_coefficients(text: str) -> dict[tuple[int, int], float]:
             value = float(c)
         except ValueError:
             raise OptionError(f"coefficient {item!r} is not of the form 'l,m:c' (e.g. '2,1:0.1')") from None
-        shapes._degree_order(l, m)
+        check_degree_order(l, m)
         if (l, m) in out:
             raise OptionError(f"coefficient ({l}, {m}) is given twice")
         out[(l, m)] = value
@@ -176,12 +215,13 @@ class DeformedSphere:
 
     def __post_init__(self) -> None:
         if not isinstance(self.coefficients, Mapping):
-            raise OptionError(f"coefficients must be a mapping {{(l, m): c}}; got {type(self.coefficients).__name__}")
+            raise OptionError("coefficients must be a mapping {(l, m): c}; "
+                              f"got {type(self.coefficients).__name__}")
         terms: dict[tuple[int, int], float] = {}
         for key, value in self.coefficients.items():
             if not (isinstance(key, tuple) and len(key) == 2):
                 raise OptionError(f"coefficient keys must be (l, m) pairs; got {key!r}")
-            l, m = shapes._degree_order(*key)
+            l, m = check_degree_order(*key)
             try:
                 c = float(value)
             except (TypeError, ValueError):
@@ -204,7 +244,8 @@ class DeformedSphere:
                 worst = int(np.argmin(r))
                 raise OptionError(
                     f"the radius 1 + ε Σ c_lm Y_lm is {r[worst]:.3g} <= 0 at direction "
-                    f"{np.round(U[worst], 4).tolist()}, so the surface is not star-shaped; use a smaller epsilon"
+                    f"{np.round(U[worst], 4).tolist()}, so the surface is not star-shaped; "
+                    "use a smaller epsilon"
                 )
 
     @property
@@ -226,21 +267,51 @@ class DeformedSphere:
         r = np.ones(U.shape[0])
         for (l, m), c in self.coefficients.items():
             if c != 0.0 and self.epsilon != 0.0:
-                r += self.epsilon * c * shapes._real_sh_unit(l, m, U)
+                r += self.epsilon * c * real_spherical_harmonic(l, m, U)
         return r
 
     def radius(self, directions: object) -> FloatArray:
-        """``r(u)`` at the directions of ``directions`` ((k, 3); only directions matter)."""
-        return self._radius_unit(shapes._directions(directions))
+        """``r(u)`` at the directions of ``directions``.
+
+        Parameters
+        ----------
+        directions : (k, 3) array_like of float
+            Points; only their directions matter (the origin is an error).
+
+        Returns
+        -------
+        (k,) ndarray of float64
+        """
+        return self._radius_unit(unit_directions(directions))
 
     def point(self, directions: object) -> FloatArray:
-        """The surface points ``r(u) u``, (k, 3)."""
-        U = shapes._directions(directions)
+        """The surface points ``r(u) u``.
+
+        Parameters
+        ----------
+        directions : (k, 3) array_like of float
+            Points; only their directions matter (the origin is an error).
+
+        Returns
+        -------
+        (k, 3) ndarray of float64
+        """
+        U = unit_directions(directions)
         return U * self._radius_unit(U)[:, None]
 
     def radius_gradient(self, directions: object) -> FloatArray:
-        """``∇_S r`` on the unit sphere at each direction, (k, 3), tangent to it."""
-        U = shapes._directions(directions)
+        """``∇_S r`` on the unit sphere at each direction, tangent to it.
+
+        Parameters
+        ----------
+        directions : (k, 3) array_like of float
+            Points; only their directions matter (the origin is an error).
+
+        Returns
+        -------
+        (k, 3) ndarray of float64
+        """
+        U = unit_directions(directions)
         t1, t2 = _tangent_frame(U)
         h = _DIFF_STEP
         g = np.zeros_like(U)
@@ -251,8 +322,18 @@ class DeformedSphere:
         return g
 
     def area_element(self, directions: object) -> FloatArray:
-        """``dA/dΩ = r √(r² + |∇_S r|²)`` at each direction, (k,)."""
-        U = shapes._directions(directions)
+        """``dA/dΩ = r √(r² + |∇_S r|²)`` at each direction.
+
+        Parameters
+        ----------
+        directions : (k, 3) array_like of float
+            Points; only their directions matter (the origin is an error).
+
+        Returns
+        -------
+        (k,) ndarray of float64
+        """
+        U = unit_directions(directions)
         r = self._radius_unit(U)
         g = self.radius_gradient(U)
         return r * np.sqrt(r * r + (g * g).sum(axis=1))
@@ -268,12 +349,23 @@ class DeformedSphere:
         z, wz = np.polynomial.legendre.leggauss(nz)
         phi = 2 * np.pi * np.arange(2 * nz) / (2 * nz)
         s = np.sqrt(1 - z * z)
-        U = np.stack([np.outer(s, np.cos(phi)), np.outer(s, np.sin(phi)), np.repeat(z[:, None], phi.size, 1)], -1)
+        U = np.stack([np.outer(s, np.cos(phi)), np.outer(s, np.sin(phi)),
+                      np.repeat(z[:, None], phi.size, 1)], -1)
         g = self.area_element(U.reshape(-1, 3)).reshape(nz, phi.size)
         return float((wz[:, None] * g).sum() * (2 * np.pi / phi.size))
 
     def triangulate(self, level: int = 4) -> TriMesh:
-        """An icosphere of ``level`` displaced to the surface (:func:`~spmorph.geometry.shapes.harmonic_sphere`)."""
+        """An icosphere of ``level`` displaced to the surface (see ``shapes.harmonic_sphere``).
+
+        Parameters
+        ----------
+        level : int, default 4
+            The icosphere's subdivision level.
+
+        Returns
+        -------
+        TriMesh
+        """
         return shapes.harmonic_sphere(self.scaled_coefficients, level=level)
 
     def perturbation_matrix(self, l: int) -> FloatArray:
@@ -289,8 +381,18 @@ class DeformedSphere:
         by its eigenvectors.  For ``f = Y_L0`` the matrix is diagonal, with
         equal entries for ``±m``: the cluster splits into ``l + 1`` levels
         by ``|m|``; for odd ``L`` it is zero (no first-order splitting).
+
+        Parameters
+        ----------
+        l : int
+            The degree of the eigenvalue cluster, >= 0.
+
+        Returns
+        -------
+        (2l+1, 2l+1) ndarray of float64
+            Symmetric; rows and columns ordered ``m = −l..l``.
         """
-        l = shapes._int_option("l", l, 0)
+        l = check_integer("l", l, minimum=0)
         nz = (3 * max(l, self.degree)) // 2 + 8
         z, wz = np.polynomial.legendre.leggauss(nz)
         nphi = 3 * max(l, self.degree) + 8
@@ -301,15 +403,29 @@ class DeformedSphere:
         w = np.repeat(wz, nphi) * (2 * np.pi / nphi)
         f = np.zeros(U.shape[0])
         for (L, M), c in self.coefficients.items():
-            f += c * shapes._real_sh_unit(L, M, U)
-        Y = np.stack([shapes._real_sh_unit(l, m, U) for m in range(-l, l + 1)], axis=1)
+            f += c * real_spherical_harmonic(L, M, U)
+        Y = np.stack([real_spherical_harmonic(l, m, U) for m in range(-l, l + 1)], axis=1)
         return (Y * (w * f)[:, None]).T @ Y
 
 
 def sphere_points(n: int, dimension: int = 3, *, rng: RngLike = None) -> FloatArray:
     """``n`` independent uniform random points on the unit sphere ``S^(d−1) ⊂ R^d``.
 
-    Normalized standard Gaussian vectors (Muller 1959), ``(n, d)``.
+    Normalized standard Gaussian vectors (Muller 1959).
+
+    Parameters
+    ----------
+    n : int
+        How many, >= 1.
+    dimension : int, default 3
+        The ambient dimension ``d``, >= 1.
+    rng : int, numpy.random.Generator or None, optional
+        The random source.
+
+    Returns
+    -------
+    (n, d) ndarray of float64
+        Unit vectors.
 
     Examples
     --------
@@ -317,8 +433,8 @@ def sphere_points(n: int, dimension: int = 3, *, rng: RngLike = None) -> FloatAr
     >>> X.shape, bool(np.allclose(np.linalg.norm(X, axis=1), 1.0))
     ((5, 4), True)
     """
-    n = shapes._int_option("n", n, 1)
-    d = shapes._int_option("dimension", dimension, 1)
+    n = check_integer("n", n, minimum=1)
+    d = check_integer("dimension", dimension, minimum=1)
     X = np.random.default_rng(rng).standard_normal((n, d))
     return X / np.linalg.norm(X, axis=1, keepdims=True)
 
@@ -441,20 +557,33 @@ def sample_surface(
     (100, 3)
     """
     if not isinstance(surface, DeformedSphere):
-        raise OptionError(f"surface must be a DeformedSphere; got {type(surface).__name__} (use sample_mesh for a TriMesh)")
-    n = shapes._int_option("n", n, 1)
+        raise OptionError(f"surface must be a DeformedSphere; got {type(surface).__name__} "
+                          "(use sample_mesh for a TriMesh)")
+    n = check_integer("n", n, minimum=1)
     check_choice("method", method, SURFACE_SAMPLERS)
     gen = _as_generator(rng)
     return _rejection(surface, n, gen) if method == "rejection" else _stratified(surface, n, gen)
 
 
-def sample_mesh(mesh: TriMesh, n: int, *, rng: RngLike = None,
-                barycentric: bool = False) -> tuple[FloatArray, IntArray] | tuple[FloatArray, IntArray, FloatArray]:
+def sample_mesh(
+    mesh: TriMesh, n: int, *, rng: RngLike = None, barycentric: bool = False
+) -> tuple[FloatArray, IntArray] | tuple[FloatArray, IntArray, FloatArray]:
     """``n`` points uniform with respect to area on a triangle mesh.
 
     Triangles are drawn with probability proportional to their area, and a
     point in the triangle by uniform barycentric coordinates
     ``(1 − √s, √s (1 − t), √s t)`` with ``s, t`` uniform on ``[0, 1]``.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+        The surface.
+    n : int
+        How many points, >= 1.
+    rng : int, numpy.random.Generator or None, optional
+        The random source.
+    barycentric : bool, default False
+        Also return each point's barycentric coordinates.
 
     Returns
     -------
@@ -479,13 +608,14 @@ def sample_mesh(mesh: TriMesh, n: int, *, rng: RngLike = None,
     """
     if not isinstance(mesh, TriMesh):
         raise OptionError(f"mesh must be a TriMesh; got {type(mesh).__name__}")
-    n = shapes._int_option("n", n, 1)
+    n = check_integer("n", n, minimum=1)
     areas = np.asarray(mesh.face_areas)
     if mesh.n_faces == 0 or not areas.sum() > 0:
         raise OptionError("the mesh has no area to sample from")
     gen = _as_generator(rng)
     cdf = np.cumsum(areas)
-    f = np.minimum(np.searchsorted(cdf, gen.random(n) * cdf[-1], side="right"), mesh.n_faces - 1).astype(np.int64)
+    f = np.minimum(np.searchsorted(cdf, gen.random(n) * cdf[-1], side="right"), mesh.n_faces - 1)
+    f = f.astype(np.int64)
     s = np.sqrt(gen.random(n))
     t = gen.random(n)
     V, F = np.asarray(mesh.vertices), np.asarray(mesh.faces)
@@ -517,7 +647,9 @@ def _points_array(points: object) -> FloatArray:
     return np.ascontiguousarray(X)
 
 
-def epsilon_net(points: object, epsilon: float, *, method: NetMethod = "farthest", rng: RngLike = None) -> EpsilonNet:
+def epsilon_net(
+    points: object, epsilon: float, *, method: NetMethod = "farthest", rng: RngLike = None
+) -> EpsilonNet:
     """An ε-separated subset of ``points`` that covers them within ε.
 
     Parameters
@@ -641,7 +773,7 @@ def epsilon_net_of_size(points: object, size: int, *, rng: RngLike = None) -> Ep
 
     X = _points_array(points)
     n = X.shape[0]
-    size = shapes._int_option("size", size, 1, n)
+    size = check_integer("size", size, minimum=1, maximum=n)
     gen = _as_generator(rng)
     start = 0 if rng is None else int(gen.integers(n))
     tree = cKDTree(X)
@@ -723,14 +855,15 @@ def point_measure(
     if kind == "local":
         return local_voronoi_areas(X)
     if d != 3:
-        raise OptionError(f"measure {kind!r} needs points in R³; these are in R^{d} (use 'uniform' or 'local')")
+        raise OptionError(f"measure {kind!r} needs points in R³; these are in R^{d} "
+                          "(use 'uniform' or 'local')")
     if kind == "tufted":
         from .._optional import require
 
         rl = require("robust_laplacian", "pointcloud", purpose="the 'tufted' point measure")
         _, M = rl.point_cloud_laplacian(X)
         return np.asarray(M.diagonal(), dtype=np.float64)
-    U = shapes._directions(X)
+    U = unit_directions(X)
     if kind == "spherical-voronoi":
         from scipy.spatial import SphericalVoronoi
 
@@ -744,10 +877,11 @@ def point_measure(
     from scipy.spatial import ConvexHull
 
     hull = ConvexHull(U)
-    F = shapes._outward(U, hull.simplices.astype(np.int64), hull.equations[:, :3])
+    F = orient_faces_along(U, hull.simplices.astype(np.int64), hull.equations[:, :3])
     mu = mixed_areas(TriMesh(X, F))
     if (mu <= 0).any():
-        raise OptionError("some points are not vertices of the directions' hull (duplicates?); cannot use 'hull'")
+        raise OptionError("some points are not vertices of the directions' hull (duplicates?); "
+                          "cannot use 'hull'")
     return mu
 
 
@@ -762,6 +896,13 @@ def local_voronoi_areas(points: object, *, neighbors: int = 16) -> FloatArray:
     the plane.  The cell is the polar polygon of the convex hull of the points
     ``a_j = 2 q_j / |q_j|²``: its vertices are the intersections of the
     bisectors of consecutive hull points, computed for all points at once.
+
+    Parameters
+    ----------
+    points : (n, d) array_like of float
+        The sample, ``d >= 2``.
+    neighbors : int, default 16
+        How many nearest points bound each cell, >= 3.
 
     Returns
     -------
@@ -800,7 +941,7 @@ def local_voronoi_areas(points: object, *, neighbors: int = 16) -> FloatArray:
     n, d = X.shape
     if d < 2:
         raise OptionError("local Voronoi areas need points in at least two dimensions")
-    k = shapes._int_option("neighbors", neighbors, 3)
+    k = check_integer("neighbors", neighbors, minimum=3)
     if n < 4:
         raise OptionError(f"local Voronoi areas need at least 4 points; got {n}")
     tree = cKDTree(X)
@@ -822,12 +963,13 @@ def local_voronoi_areas(points: object, *, neighbors: int = 16) -> FloatArray:
         fallback[good.sum(axis=1) == 0] = np.nan
         area[todo] = fallback
         if not (np.isfinite(area).all() and (area > 0).all()):
-            raise OptionError("local Voronoi areas: some points have no bounded cell and no neighbour with one")
+            raise OptionError("local Voronoi areas: some points have no bounded cell "
+                              "and no neighbour with one")
     return area
 
 
 def _voronoi_cells(X: FloatArray, tree: object, which: IntArray, k: int) -> tuple[FloatArray, np.ndarray]:
-    """Tangent-plane Voronoi cell areas of points ``which`` among their ``k`` neighbours, and which are certified."""
+    """Tangent-plane Voronoi areas of the points ``which`` among ``k`` neighbours, and which are certified."""
     n = which.size
     d = X.shape[1]
     _, nb = tree.query(X[which], k=k + 1)  # type: ignore[attr-defined]
@@ -874,7 +1016,8 @@ def _voronoi_cells(X: FloatArray, tree: object, which: IntArray, k: int) -> tupl
     v = np.stack([(an[..., 1] - aj[..., 1]) / safe, (aj[..., 0] - an[..., 0]) / safe], axis=-1)
     area = 0.5 * np.where(alive, cross(v, v[rows, nxt]), 0.0).sum(axis=1)
     # certified: every cell vertex v within half the distance R to the farthest neighbour, so that no
-    # point beyond the neighbours (|y| >= R) can lie closer to v than the point itself (|y − v| >= R − |v| >= |v|)
+    # point beyond the neighbours (|y| >= R) can lie closer to v than the point itself
+    # (|y − v| >= R − |v| >= |v|)
     reach = np.sqrt(np.where(alive, (v * v).sum(axis=2), 0.0).max(axis=1))
     ok &= np.isfinite(area) & (area > 0) & (reach <= 0.5 * np.sqrt(r2.max(axis=1)))
     return area, ok

@@ -11,6 +11,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 import numpy as np
+import numpy.typing as npt
 import scipy.sparse as sp
 from scipy.sparse.csgraph import connected_components
 
@@ -26,14 +27,44 @@ __all__ = [
     "vertex_adjacency",
     "connected_component_labels",
     "boundary_loops",
-    "vertex_fan_counts",
+    "repeats_vertex",
 ]
+
+
+def repeats_vertex(faces: Faces) -> npt.NDArray[np.bool_]:
+    """Which faces use one vertex twice or three times.
+
+    Parameters
+    ----------
+    faces : (m, 3) array of int
+        Vertex indices per face.
+
+    Returns
+    -------
+    (m,) ndarray of bool
+        True where two corners of the face are the same vertex.
+
+    Examples
+    --------
+    >>> repeats_vertex(np.array([[0, 1, 2], [3, 3, 4]])).tolist()
+    [False, True]
+    """
+    F = np.asarray(faces)
+    return (F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 2] == F[:, 0])
 
 
 def half_edges(faces: Faces) -> tuple[IntArray, IntArray]:
     """Tails and heads of the half-edge opposite each corner, each ``(m, 3)``.
 
     The half-edge opposite corner ``i`` runs from ``faces[:, i+1]`` to ``faces[:, i+2]``.
+
+    Parameters
+    ----------
+    faces : (m, 3) array of int
+
+    Returns
+    -------
+    tails, heads : (m, 3) ndarray of int64
     """
     return faces[:, [1, 2, 0]], faces[:, [2, 0, 1]]
 
@@ -109,7 +140,19 @@ def _sort_with_order(keys: IntArray) -> tuple[IntArray, IntArray]:
 
 
 def edge_topology(faces: Faces, n_vertices: int) -> EdgeTopology:
-    """Unique edges of a triangle list, the per-corner edge index and the face counts."""
+    """Unique edges of a triangle list, the per-corner edge index and the face counts.
+
+    Parameters
+    ----------
+    faces : (m, 3) array of int
+    n_vertices : int
+
+    Returns
+    -------
+    EdgeTopology
+        ``edges`` (e, 2) sorted with ``i < j``, ``face_edges`` (m, 3) (the edge
+        opposite each corner) and ``edge_face_counts`` (e,).
+    """
     tails, heads = half_edges(faces)
     n = np.int64(max(n_vertices, 1))
     keys = (np.minimum(tails, heads) * n + np.maximum(tails, heads)).ravel()
@@ -128,8 +171,21 @@ def edge_topology(faces: Faces, n_vertices: int) -> EdgeTopology:
 
 
 def laplacian_pattern(edges: IntArray, n: int) -> LaplacianPattern:
-    """CSR pattern for unique sorted edges ``(i, j)``, ``i <= j`` (see :class:`LaplacianPattern`; loops ``i = j``
-    share the diagonal slot)."""
+    """The CSR pattern of unique sorted edges ``(i, j)``, ``i <= j`` (see :class:`LaplacianPattern`).
+
+    Loops ``i = j`` share the diagonal slot.
+
+    Parameters
+    ----------
+    edges : (e, 2) array of int
+        Unique sorted edges, ``i <= j``.
+    n : int
+        Number of vertices.
+
+    Returns
+    -------
+    LaplacianPattern
+    """
     loop_mask = edges[:, 0] == edges[:, 1]
     loops = np.flatnonzero(loop_mask)
     proper = np.flatnonzero(~loop_mask)
@@ -163,7 +219,17 @@ def laplacian_pattern(edges: IntArray, n: int) -> LaplacianPattern:
 
 
 def vertex_face_adjacency(faces: Faces, n_vertices: int) -> sp.csr_array:
-    """Sparse ``(n, m)`` incidence: entry ``(v, f)`` is 1 when face ``f`` uses vertex ``v``."""
+    """Sparse ``(n, m)`` incidence: entry ``(v, f)`` is 1 when face ``f`` uses vertex ``v``.
+
+    Parameters
+    ----------
+    faces : (m, 3) array of int
+    n_vertices : int
+
+    Returns
+    -------
+    (n, m) scipy.sparse.csr_array
+    """
     m = faces.shape[0]
     rows = faces.ravel()
     cols = np.repeat(np.arange(m, dtype=np.int64), 3)
@@ -174,7 +240,17 @@ def vertex_face_adjacency(faces: Faces, n_vertices: int) -> sp.csr_array:
 
 
 def vertex_adjacency(edges: IntArray, n_vertices: int) -> sp.csr_array:
-    """Symmetric ``(n, n)`` 0/1 adjacency of the edge graph."""
+    """Symmetric ``(n, n)`` 0/1 adjacency of the edge graph.
+
+    Parameters
+    ----------
+    edges : (e, 2) array of int
+    n_vertices : int
+
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_array
+    """
     i, j = edges[:, 0], edges[:, 1]
     data = np.ones(2 * i.size, dtype=np.int8)
     return sp.csr_array(
@@ -186,6 +262,17 @@ def connected_component_labels(edges: IntArray, n_vertices: int) -> tuple[int, I
     """Number of connected components of the edge graph and a label per vertex.
 
     A vertex used by no face is a component of its own.
+
+    Parameters
+    ----------
+    edges : (e, 2) array of int
+    n_vertices : int
+
+    Returns
+    -------
+    count : int
+    labels : (n,) ndarray of int64
+        ``0 .. count − 1``.
     """
     count, labels = connected_components(vertex_adjacency(edges, n_vertices), directed=False)
     return int(count), labels.astype(np.int64)
@@ -198,6 +285,17 @@ def boundary_loops(faces: Faces, topo: EdgeTopology) -> list[IntArray]:
     outgoing boundary half-edges, or a mesh with inconsistent orientation) the
     walk still visits every boundary edge once; such loops are split where the
     walk cannot continue.
+
+    Parameters
+    ----------
+    faces : (m, 3) array of int
+    topo : EdgeTopology
+        The mesh's edges (:func:`edge_topology`).
+
+    Returns
+    -------
+    list of (k,) ndarray of int64
+        One vertex sequence per loop (the last vertex joins the first).
     """
     tails, heads = half_edges(faces)
     on_boundary = topo.edge_face_counts[topo.face_edges] == 1
@@ -228,39 +326,3 @@ def boundary_loops(faces: Faces, topo: EdgeTopology) -> list[IntArray]:
                 break
             k = candidates[0]
         loops.append(np.asarray(loop, dtype=np.int64))
-
-
-def vertex_fan_counts(faces: Faces, topo: EdgeTopology, n_vertices: int) -> IntArray:
-    """Number of face fans around each vertex (1 for a manifold vertex, 0 if unused).
-
-    Two corners at the same vertex are in one fan when their faces share a
-    manifold edge (used by exactly two faces) through that vertex; the fans
-    are the connected components of that relation.
-    """
-    m = faces.shape[0]
-    if m == 0:
-        return np.zeros(n_vertices, dtype=np.int64)
-    corner_vertex = faces.ravel()  # corner id = 3 f + c
-    # Each face's half-edge opposite corner c joins corners (c+1) and (c+2).
-    fe = topo.face_edges.ravel()
-    manifold = topo.edge_face_counts[fe] == 2
-    corner_ids = np.arange(3 * m, dtype=np.int64).reshape(m, 3)
-    a_corner = corner_ids[:, [1, 2, 0]].ravel()[manifold]
-    b_corner = corner_ids[:, [2, 0, 1]].ravel()[manifold]
-    edge_of = fe[manifold]
-    # Pair the two face-uses of each manifold edge.
-    order = np.argsort(edge_of, kind="stable")
-    a_corner, b_corner = a_corner[order], b_corner[order]
-    a1, a2 = a_corner[0::2], a_corner[1::2]
-    b1, b2 = b_corner[0::2], b_corner[1::2]
-    # Join corners at the same vertex: (a1 with whichever of a2/b2 shares its vertex).
-    same = corner_vertex[a1] == corner_vertex[a2]
-    src = np.concatenate([a1, b1])
-    dst = np.concatenate([np.where(same, a2, b2), np.where(same, b2, a2)])
-    G = sp.coo_array(
-        (np.ones(src.size, dtype=np.int8), (src, dst)), shape=(3 * m, 3 * m)
-    ).tocsr()
-    _, labels = connected_components(G, directed=False)
-    # Count distinct fan labels per vertex.
-    pairs = np.unique(corner_vertex * np.int64(3 * m) + labels)
-    return np.bincount(pairs // np.int64(3 * m), minlength=n_vertices).astype(np.int64)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Iterable
 from dataclasses import dataclass, field
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 import scipy.sparse as sp
@@ -31,6 +31,7 @@ from ..errors import (
     describe_indices,
 )
 from . import topology
+from .measures import DEGENERATE_RTOL, degenerate_mask
 from .mesh import TriMesh
 
 __all__ = [
@@ -59,30 +60,40 @@ Check = Literal[
     "orientation",
     "unreferenced",
 ]
-CHECKS: tuple[Check, ...] = (
-    "repeated_vertex",
-    "degenerate",
-    "duplicate_faces",
-    "non_manifold_edges",
-    "non_manifold_vertices",
-    "orientation",
-    "unreferenced",
-)
-
-#: Relative area below which a triangle counts as degenerate: ``A <= rtol * l_max²``.
-DEGENERATE_RTOL = 1e-12
+CHECKS: tuple[Check, ...] = get_args(Check)
 
 
 def repeated_vertex_faces(mesh: TriMesh) -> IntArray:
-    """Faces that use one vertex twice or three times."""
-    F = mesh.faces
-    return np.flatnonzero((F[:, 0] == F[:, 1]) | (F[:, 1] == F[:, 2]) | (F[:, 2] == F[:, 0]))
+    """Faces that use one vertex twice or three times.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (k,) ndarray of int64
+        Face indices, ascending.
+    """
+    return np.flatnonzero(topology.repeats_vertex(mesh.faces))
 
 
 def degenerate_faces(mesh: TriMesh, *, rtol: float = DEGENERATE_RTOL) -> IntArray:
-    """Faces of (numerically) zero area: ``A <= rtol * l_max²`` (faces repeating a vertex included)."""
+    """Faces of (numerically) zero area: ``A <= rtol * l_max²`` (faces repeating a vertex included).
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    rtol : float, optional
+        The relative threshold (:data:`~spmorph.geometry.measures.DEGENERATE_RTOL`).
+
+    Returns
+    -------
+    (k,) ndarray of int64
+        Face indices, ascending.
+    """
     lmax = mesh.edge_lengths.max(axis=1) if mesh.n_faces else np.zeros(0)
-    return np.flatnonzero(mesh.face_areas <= rtol * lmax * lmax)
+    return np.flatnonzero(degenerate_mask(mesh.face_areas, lmax, rtol=rtol))
 
 
 def _first_occurrences(faces: np.ndarray, n_vertices: int) -> np.ndarray:
@@ -103,7 +114,17 @@ def _first_occurrences(faces: np.ndarray, n_vertices: int) -> np.ndarray:
 
 
 def duplicate_faces(mesh: TriMesh) -> IntArray:
-    """Faces whose vertex set equals that of an earlier face (the first copy is not listed)."""
+    """Faces whose vertex set equals that of an earlier face (the first copy is not listed).
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (k,) ndarray of int64
+        Face indices, ascending.
+    """
     if mesh.n_faces == 0:
         return np.zeros(0, dtype=np.int64)
     first = _first_occurrences(mesh.faces, mesh.n_vertices)
@@ -113,16 +134,24 @@ def duplicate_faces(mesh: TriMesh) -> IntArray:
 
 
 def non_manifold_edges(mesh: TriMesh) -> IntArray:
-    """Indices into ``mesh.edges`` of edges with more than two faces."""
+    """Indices into ``mesh.edges`` of edges with more than two faces.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (k,) ndarray of int64
+        Edge indices, ascending.
+    """
     return np.flatnonzero(mesh.edge_face_counts > 2)
 
 
 def vertex_fan_counts(mesh: TriMesh) -> IntArray:
     """Number of face fans around each vertex (1 for a manifold vertex, 0 if unused).
 
-    The same answer as :func:`spmorph.geometry.topology.vertex_fan_counts`,
-    faster (see ``docs/hardening.md`` for the timing on 1.3 million faces):
-    each corner is linked to the corner of the neighbouring face across each
+    Each corner is linked to the corner of the neighbouring face across each
     of its two edges that is used by exactly two faces, so every corner has at
     most two links, stored in two slots (a missing link points to the corner
     itself).  That gives the corner graph directly in CSR form (no COO
@@ -159,7 +188,9 @@ def vertex_fan_counts(mesh: TriMesh) -> IntArray:
     nb[a1, 1], nb[b1, 0] = p2, q2
     slot_p2 = np.where(same, 1, 0)
     nb[p2, slot_p2], nb[q2, 1 - slot_p2] = a1, b1
-    G = sp.csr_array((np.ones(6 * m), nb.ravel(), np.arange(0, 6 * m + 1, 2, dtype=np.int64)), shape=(3 * m, 3 * m))
+    G = sp.csr_array(
+        (np.ones(6 * m), nb.ravel(), np.arange(0, 6 * m + 1, 2, dtype=np.int64)), shape=(3 * m, 3 * m)
+    )
     k, labels = connected_components(G, directed=False)
     component_vertex = np.empty(k, dtype=np.int64)
     component_vertex[labels] = V
@@ -171,6 +202,15 @@ def non_manifold_vertices(mesh: TriMesh) -> IntArray:
 
     Vertices on non-manifold edges are reported by :func:`non_manifold_edges`
     and are excluded here.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (k,) ndarray of int64
+        Vertex indices, ascending.
     """
     fans = vertex_fan_counts(mesh)
     bad = fans > 1
@@ -185,6 +225,15 @@ def inconsistent_orientation_faces(mesh: TriMesh) -> IntArray:
 
     Both faces of each such edge are reported.  A non-orientable surface
     (a Möbius strip) always has at least one such edge.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (k,) ndarray of int64
+        Face indices, ascending.
     """
     tails, heads = topology.half_edges(mesh.faces)
     fe = mesh.face_edges.ravel()
@@ -199,7 +248,17 @@ def inconsistent_orientation_faces(mesh: TriMesh) -> IntArray:
 
 
 def unreferenced_vertices(mesh: TriMesh) -> IntArray:
-    """Vertices used by no face."""
+    """Vertices used by no face.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (k,) ndarray of int64
+        Vertex indices, ascending.
+    """
     used = np.zeros(mesh.n_vertices, dtype=bool)
     used[mesh.faces.ravel()] = True
     return np.flatnonzero(~used)
@@ -216,6 +275,12 @@ class Finding:
     vertices: IntArray = field(default_factory=lambda: np.zeros(0, dtype=np.int64))
 
     def exception(self) -> MeshError:
+        """The finding as the :class:`~spmorph.errors.MeshError` subclass that :func:`validate` raises.
+
+        Returns
+        -------
+        MeshError
+        """
         return self.error(self.message, faces=self.faces, vertices=self.vertices)
 
 
@@ -271,6 +336,22 @@ def _checks(checks: Iterable[str] | None) -> tuple[Check, ...]:
 def inspect(mesh: TriMesh, *, checks: Iterable[str] | None = None) -> list[Finding]:
     """Run the checks (all by default) and return the failing ones, in :data:`CHECKS` order.
 
+    Parameters
+    ----------
+    mesh : TriMesh
+    checks : iterable of str, optional
+        Names from :data:`CHECKS`; all by default.
+
+    Returns
+    -------
+    list of Finding
+        Empty for a mesh that passes.
+
+    Raises
+    ------
+    OptionError
+        An unknown check name.
+
     Examples
     --------
     >>> from spmorph.geometry import TriMesh
@@ -284,6 +365,17 @@ def inspect(mesh: TriMesh, *, checks: Iterable[str] | None = None) -> list[Findi
 
 def validate(mesh: TriMesh, *, checks: Iterable[str] | None = None) -> TriMesh:
     """Return ``mesh`` unchanged if it passes the checks, else raise the first failure.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    checks : iterable of str, optional
+        Names from :data:`CHECKS`; all by default.
+
+    Returns
+    -------
+    TriMesh
+        ``mesh`` itself.
 
     Raises
     ------
@@ -321,10 +413,17 @@ class CleanReport:
 
     @property
     def changed(self) -> bool:
+        """True when cleaning changed anything."""
         return bool(self.merged_vertices or self.dropped_vertices or self.dropped_degenerate
                     or self.dropped_duplicates)
 
     def summary(self) -> str:
+        """One line saying what cleaning changed (the counts of each repair).
+
+        Returns
+        -------
+        str
+        """
         return (f"merged {self.merged_vertices} vertices, dropped {self.dropped_vertices} "
                 f"unreferenced vertices, {self.dropped_degenerate} degenerate and "
                 f"{self.dropped_duplicates} duplicate faces")
@@ -353,6 +452,13 @@ def clean(
         Merge vertices within this Euclidean distance (``0`` merges exact
         duplicates only; ``None`` merges nothing).
     degenerate, duplicate_faces, unreferenced : {"keep", "drop"}
+
+    Returns
+    -------
+    mesh : TriMesh
+        The repaired mesh (``mesh`` itself when nothing changed).
+    report : CleanReport
+        The counts of each repair and the vertex map.
 
     Examples
     --------

@@ -182,7 +182,9 @@ def _parse(path: Path, stream: BinaryIO, head: bytes, size: int) -> plyfile.PlyD
         try:
             ply = _plyfile_read(path, stream, known)
         except plyfile.PlyElementParseError as exc:
-            if "unexpected list length" not in str(exc) and not ("'vertex'" in str(exc) and "list" in str(exc)):
+            if "unexpected list length" not in str(exc) and not (
+                "'vertex'" in str(exc) and "list" in str(exc)
+            ):
                 raise
             logger.debug("%s: faces are not all triangles (or the vertex element has lists); "
                          "reading them one by one", path)
@@ -205,10 +207,13 @@ def _parse(path: Path, stream: BinaryIO, head: bytes, size: int) -> plyfile.PlyD
 
 
 def _columns(data: np.ndarray, names: tuple[str, ...]) -> np.ndarray:
-    """``(n, k)`` array of the named fields: a view into plyfile's (memory-mapped) records when they share
-    one type, so that the TriMesh constructor's copy is the only one."""
+    """``(n, k)`` array of the named fields.
+
+    A view into plyfile's (memory-mapped) records when they share one type,
+    so that the TriMesh constructor's copy is the only one.
+    """
     fields = data[list(names)]
-    kinds = {fields.dtype.fields[n][0] for n in names}
+    kinds = {fields.dtype[n] for n in names}
     if len(kinds) == 1 and not data.dtype.hasobject:  # no view through records that hold lists
         return structured_to_unstructured(fields)
     return np.column_stack([np.asarray(data[n]) for n in names])
@@ -303,7 +308,7 @@ def write_ply(path: Path, vertices: np.ndarray, faces: np.ndarray, colors: np.nd
     """
     n = vertices.shape[0]
     fields = [("x", "<f8"), ("y", "<f8"), ("z", "<f8")]
-    channels = ()
+    channels: tuple[str, ...] = ()
     if colors is not None:
         channels = ("red", "green", "blue", "alpha")[: colors.shape[1]]
         fields += [(c, "u1") for c in channels]

@@ -98,42 +98,161 @@ _CRANE = "Keenan Crane's 3D model repository (cs.cmu.edu/~kmcrane/Projects/Model
 _LAPY = "Deep-MI/LaPy data/"
 
 _ENTRIES = (
-    Dataset("mediapipe_face", "mediapipe_canonical_face_model.obj", "MediaPipe canonical face model (about cm)",
-            "Apache-2.0", "google-ai-edge/mediapipe mediapipe/modules/face_geometry/data/", 468, 898,
-            genus=0, n_boundary_loops=1, euler_characteristic=1, closed=False, color="uv",
-            sha256_prefix="8bac8044"),
-    Dataset("ict_head", "ict_generic_neutral_mesh.obj",
-            "ICT-FaceKit neutral head rig, 56 parts; the face is vertices 0..9408, polygons 0..9229",
-            "MIT, (c) 2020 USC ICT", "ICT-VGL/ICT-FaceKit FaceXModel/", 26719, 52220, n_polygons=26384,
-            color="uv", sha256_prefix="eedbc257"),
-    Dataset("ict_face", "ict_face_generic_neutral_mesh.ply",
-            "face region of the ICT neutral mesh, quads split (0,1,2),(0,2,3); disk with 3 holes "
-            "(eyes, mouth); area 836.8", "MIT, (c) 2020 USC ICT", "ICT-VGL/ICT-FaceKit FaceXModel/",
-            9409, 18460, genus=0, n_boundary_loops=4, euler_characteristic=-2, closed=False,
-            sha256_prefix="2c255563"),
-    Dataset("ogre", "ogre_bs_rest.obj", "Jerry the Ogre head, rest pose (ogre_README.txt)", "public domain",
-            _CRANE, 19985, 39856, genus=0, n_boundary_loops=1, euler_characteristic=1, closed=False,
-            texture="ogre_diffuse.png", color="uv+texture", sha256_prefix="856b7146"),
-    Dataset("ogre_colors", "ogre_rest_vertex_colors.ply",
-            "the ogre with its texture baked to per-vertex RGB (smooth skin tones)", "public domain", _CRANE,
-            19985, 39856, color="rgb", sha256_prefix="4e07950a"),
-    Dataset("spot", "spot_triangulated.obj", "Spot the cow (spot_README.txt)", "public domain (CC0)", _CRANE,
-            2930, 5856, genus=0, n_boundary_loops=0, euler_characteristic=2, closed=True,
-            texture="spot_texture.png", color="uv+texture", sha256_prefix="0738b5e8"),
-    Dataset("spot_colors", "spot_vertex_colors.ply",
-            "Spot with the texture baked to per-vertex RGB (piecewise-constant patches, sharp borders)",
-            "public domain (CC0)", _CRANE, 2930, 5856, color="rgb", sha256_prefix="9b8e0d44"),
-    Dataset("bob", "bob_tri.obj", "Bob (bob_README.txt)", "CC0 1.0", _CRANE, 5344, 10688, genus=1,
-            n_boundary_loops=0, euler_characteristic=0, closed=True, texture="bob_diffuse.png",
-            color="uv+texture", sha256_prefix="2b15031b"),
-    Dataset("bob_colors", "bob_vertex_colors.ply", "Bob with the texture baked to per-vertex RGB", "CC0 1.0",
-            _CRANE, 5344, 10688, color="rgb", sha256_prefix="56f223c8"),
-    Dataset("lapy_torus", "lapy_torus.off", "torus", "MIT", _LAPY, 576, 1152, euler_characteristic=0,
-            sha256_prefix="384d121c"),
-    Dataset("lapy_square", "lapy_square-mesh.off", "unit square [0,1]^2", "MIT", _LAPY, 415, 768,
-            n_boundary_loops=1, sha256_prefix="4f5c4d1a"),
-    Dataset("lapy_icosahedron", "lapy_icosahedron.off", "icosahedron", "MIT", _LAPY, 12, 20,
-            sha256_prefix="f22eab7c"),
+    Dataset(
+        "mediapipe_face",
+        "mediapipe_canonical_face_model.obj",
+        "MediaPipe canonical face model (about cm)",
+        "Apache-2.0",
+        "google-ai-edge/mediapipe mediapipe/modules/face_geometry/data/",
+        468,
+        898,
+        genus=0,
+        n_boundary_loops=1,
+        euler_characteristic=1,
+        closed=False,
+        color="uv",
+        sha256_prefix="8bac8044",
+    ),
+    Dataset(
+        "ict_head",
+        "ict_generic_neutral_mesh.obj",
+        "ICT-FaceKit neutral head rig, 56 parts; the face is vertices 0..9408, polygons 0..9229",
+        "MIT, (c) 2020 USC ICT",
+        "ICT-VGL/ICT-FaceKit FaceXModel/",
+        26719,
+        52220,
+        n_polygons=26384,
+        color="uv",
+        sha256_prefix="eedbc257",
+    ),
+    Dataset(
+        "ict_face",
+        "ict_face_generic_neutral_mesh.ply",
+        "face region of the ICT neutral mesh, quads split (0,1,2),(0,2,3); disk with 3 holes "
+        "(eyes, mouth); area 836.8",
+        "MIT, (c) 2020 USC ICT",
+        "ICT-VGL/ICT-FaceKit FaceXModel/",
+        9409,
+        18460,
+        genus=0,
+        n_boundary_loops=4,
+        euler_characteristic=-2,
+        closed=False,
+        sha256_prefix="2c255563",
+    ),
+    Dataset(
+        "ogre",
+        "ogre_bs_rest.obj",
+        "Jerry the Ogre head, rest pose (ogre_README.txt)",
+        "public domain",
+        _CRANE,
+        19985,
+        39856,
+        genus=0,
+        n_boundary_loops=1,
+        euler_characteristic=1,
+        closed=False,
+        texture="ogre_diffuse.png",
+        color="uv+texture",
+        sha256_prefix="856b7146",
+    ),
+    Dataset(
+        "ogre_colors",
+        "ogre_rest_vertex_colors.ply",
+        "the ogre with its texture baked to per-vertex RGB (smooth skin tones)",
+        "public domain",
+        _CRANE,
+        19985,
+        39856,
+        color="rgb",
+        sha256_prefix="4e07950a",
+    ),
+    Dataset(
+        "spot",
+        "spot_triangulated.obj",
+        "Spot the cow (spot_README.txt)",
+        "public domain (CC0)",
+        _CRANE,
+        2930,
+        5856,
+        genus=0,
+        n_boundary_loops=0,
+        euler_characteristic=2,
+        closed=True,
+        texture="spot_texture.png",
+        color="uv+texture",
+        sha256_prefix="0738b5e8",
+    ),
+    Dataset(
+        "spot_colors",
+        "spot_vertex_colors.ply",
+        "Spot with the texture baked to per-vertex RGB (piecewise-constant patches, sharp borders)",
+        "public domain (CC0)",
+        _CRANE,
+        2930,
+        5856,
+        color="rgb",
+        sha256_prefix="9b8e0d44",
+    ),
+    Dataset(
+        "bob",
+        "bob_tri.obj",
+        "Bob (bob_README.txt)",
+        "CC0 1.0",
+        _CRANE,
+        5344,
+        10688,
+        genus=1,
+        n_boundary_loops=0,
+        euler_characteristic=0,
+        closed=True,
+        texture="bob_diffuse.png",
+        color="uv+texture",
+        sha256_prefix="2b15031b",
+    ),
+    Dataset(
+        "bob_colors",
+        "bob_vertex_colors.ply",
+        "Bob with the texture baked to per-vertex RGB",
+        "CC0 1.0",
+        _CRANE,
+        5344,
+        10688,
+        color="rgb",
+        sha256_prefix="56f223c8",
+    ),
+    Dataset(
+        "lapy_torus",
+        "lapy_torus.off",
+        "torus",
+        "MIT",
+        _LAPY,
+        576,
+        1152,
+        euler_characteristic=0,
+        sha256_prefix="384d121c",
+    ),
+    Dataset(
+        "lapy_square",
+        "lapy_square-mesh.off",
+        "unit square [0,1]^2",
+        "MIT",
+        _LAPY,
+        415,
+        768,
+        n_boundary_loops=1,
+        sha256_prefix="4f5c4d1a",
+    ),
+    Dataset(
+        "lapy_icosahedron",
+        "lapy_icosahedron.off",
+        "icosahedron",
+        "MIT",
+        _LAPY,
+        12,
+        20,
+        sha256_prefix="f22eab7c",
+    ),
 )
 
 #: Every known sample mesh by name (read-only).
@@ -157,6 +276,10 @@ def data_dir() -> Path:
     first default only exists for a source checkout (an editable install):
     after ``pip install spmorph`` the package lives in ``site-packages``,
     beside no data folder, so set ``SPMORPH_DATA``.
+
+    Returns
+    -------
+    pathlib.Path
 
     Raises
     ------
@@ -197,6 +320,10 @@ def data_dir() -> Path:
 def names() -> list[str]:
     """All registered sample mesh names, present or not.
 
+    Returns
+    -------
+    list of str
+
     Examples
     --------
     >>> names()[:3]
@@ -207,6 +334,10 @@ def names() -> list[str]:
 
 def available() -> list[str]:
     """The registered names whose files are present (empty when the data folder is absent).
+
+    Returns
+    -------
+    list of str
 
     Examples
     --------
@@ -222,6 +353,14 @@ def available() -> list[str]:
 
 def info(name: str) -> Dataset:
     """The registry record of ``name`` (a registered name or its file name).
+
+    Parameters
+    ----------
+    name : str
+
+    Returns
+    -------
+    Dataset
 
     Raises
     ------
@@ -244,6 +383,15 @@ def info(name: str) -> Dataset:
 
 def path(name: str) -> Path:
     """The file of sample mesh ``name``.
+
+    Parameters
+    ----------
+    name : str
+        A registered name (:func:`names`) or its file name.
+
+    Returns
+    -------
+    pathlib.Path
 
     Raises
     ------

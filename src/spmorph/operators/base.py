@@ -1,9 +1,10 @@
-"""The :class:`LaplaceOperator` every symmetric discretization returns, and the protocol all operators follow."""
+"""The :class:`LaplaceOperator` of every symmetric discretization, and the protocol all operators follow."""
 
 from __future__ import annotations
 
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field
+from functools import cached_property
 from types import MappingProxyType
 from typing import Protocol, runtime_checkable
 
@@ -13,12 +14,44 @@ import scipy.sparse as sp
 from .._typing import FloatArray, IntArray
 from ..errors import ArrayShapeError
 
-__all__ = ["LaplaceOperator", "DiscreteLaplacian"]
+__all__ = ["LaplaceOperator", "DiscreteLaplacian", "is_diagonal"]
+
+
+def is_diagonal(matrix: sp.sparray | sp.spmatrix) -> bool:
+    """Whether a square sparse matrix has non-zero entries on its diagonal only.
+
+    The one test for a lumped (diagonal) mass matrix: explicitly stored
+    zeros off the diagonal do not count, so the answer depends on the
+    values, not on how the matrix was assembled.
+
+    Parameters
+    ----------
+    matrix : (n, n) scipy.sparse array or matrix
+        The matrix to test.
+
+    Returns
+    -------
+    bool
+        True when every off-diagonal entry is zero (and the matrix is square).
+
+    Examples
+    --------
+    >>> import scipy.sparse as sp
+    >>> is_diagonal(sp.diags_array([1.0, 2.0])), is_diagonal(sp.csr_array([[1.0, 1.0], [0.0, 1.0]]))
+    (True, False)
+    """
+    A = sp.csr_array(matrix)
+    if A.shape[0] != A.shape[1]:
+        return False
+    rows = np.repeat(np.arange(A.shape[0]), np.diff(A.indptr))
+    return not np.any(A.data[rows != A.indices])
 
 
 def _csr(name: str, A: sp.sparray | sp.spmatrix, n: int | None = None) -> sp.csr_array:
-    # a CSR input already known to be canonical (as the assemblies mark theirs) skips another pass over its indices
-    canonical = isinstance(A, sp.csr_array | sp.csr_matrix) and A.dtype == np.float64 and A.has_canonical_format
+    # a CSR input already known to be canonical (as the assemblies mark theirs) skips another pass over
+    # its indices
+    canonical = (isinstance(A, sp.csr_array | sp.csr_matrix) and A.dtype == np.float64
+                 and A.has_canonical_format)
     A = sp.csr_array(A, dtype=np.float64)
     if A.shape[0] != A.shape[1] or (n is not None and A.shape[0] != n):
         raise ArrayShapeError(f"{name} must be square ({n} x {n}); got {A.shape}")
@@ -55,7 +88,16 @@ class DiscreteLaplacian(Protocol):
         ...
 
     def apply(self, f: FloatArray) -> FloatArray:
-        """``Δf`` for ``f`` of shape ``(n,)`` or ``(n, k)`` (analytic sign: negative at a maximum)."""
+        """``Δf`` for ``f`` of shape ``(n,)`` or ``(n, k)`` (analytic sign: negative at a maximum).
+
+        Parameters
+        ----------
+        f : (n,) or (n, k) array of float
+
+        Returns
+        -------
+        (n,) or (n, k) ndarray of float64
+        """
         ...
 
 
@@ -142,6 +184,11 @@ class LaplaceOperator:
         keep[self.dirichlet] = False
         return np.flatnonzero(keep)
 
+    @cached_property
+    def has_diagonal_mass(self) -> bool:
+        """Whether ``M`` is diagonal (lumped), so that ``M⁻¹`` is a division (see :func:`is_diagonal`)."""
+        return is_diagonal(self.mass)
+
     @property
     def total_mass(self) -> float:
         """``1ᵀ M 1``: the surface area for geometric operators, ``n`` for ``M = I``."""
@@ -151,25 +198,49 @@ class LaplaceOperator:
         """``Δf = −M⁻¹ L f`` for ``f`` of shape ``(n,)`` or ``(n, k)``.
 
         With a non-diagonal mass matrix this solves a sparse linear system.
+
+        Parameters
+        ----------
+        f : (n,) or (n, k) array of float
+            A function (or ``k`` functions) at the vertices.
+
+        Returns
+        -------
+        (n,) or (n, k) ndarray of float64
+
+        Raises
+        ------
+        ArrayShapeError
+            ``f`` does not have ``n`` rows.
         """
         f = np.asarray(f, dtype=np.float64)
         if f.shape[0] != self.n:
             raise ArrayShapeError(f"f must have {self.n} rows (one per vertex); got shape {f.shape}")
         Lf = self.stiffness @ f
         M = self.mass
-        if M.nnz == self.n and np.all(M.indices == np.arange(self.n)):
+        if self.has_diagonal_mass:
             d = M.diagonal()
             return -(Lf / (d if Lf.ndim == 1 else d[:, None]))
         from scipy.sparse.linalg import splu
 
         return -splu(M.tocsc()).solve(Lf)
 
-    def matrices(self, kind: str = "array") -> tuple[sp.csr_array, sp.csr_array] | tuple[sp.csr_matrix, sp.csr_matrix]:
+    def matrices(
+        self, kind: str = "array"
+    ) -> tuple[sp.csr_array, sp.csr_array] | tuple[sp.csr_matrix, sp.csr_matrix]:
         """``(L, M)`` as :class:`scipy.sparse.csr_array` (``kind="array"``) or ``csr_matrix`` (``"matrix"``).
 
         With sparse *arrays* ``*`` is element-wise: use ``L @ f``.  The
         ``"matrix"`` kind is for code written for igl, lapy or
         robust-laplacian, whose ``L * f`` is a matrix product.
+
+        Parameters
+        ----------
+        kind : {"array", "matrix"}, optional
+
+        Returns
+        -------
+        L, M : (n, n) scipy.sparse.csr_array or csr_matrix
 
         Examples
         --------
@@ -186,11 +257,22 @@ class LaplaceOperator:
         return self.stiffness, self.mass
 
     def to_libigl_sign(self) -> sp.csr_array:
-        """libigl's ``cotmatrix`` convention: ``−L`` (negative semi-definite)."""
+        """Libigl's ``cotmatrix`` convention: ``−L`` (negative semi-definite).
+
+        Returns
+        -------
+        (n, n) scipy.sparse.csr_array
+        """
         return -self.stiffness
 
     def restricted(self) -> tuple[sp.csr_array, sp.csr_array, IntArray]:
-        """``(L_II, M_II, interior)``: the matrices on the non-Dirichlet vertices."""
+        """``(L_II, M_II, interior)``: the matrices on the non-Dirichlet vertices.
+
+        Returns
+        -------
+        L_II, M_II : (i, i) scipy.sparse.csr_array
+        interior : (i,) ndarray of int64
+        """
         idx = self.interior
         if idx.size == self.n:
             return self.stiffness, self.mass, idx

@@ -9,15 +9,22 @@ mollified meshes) reuse them.  Corner convention as in
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 import scipy.sparse as sp
 
-from .._typing import DegeneratePolicy, Faces, FloatArray
+from .._typing import DEGENERATE_POLICIES, DegeneratePolicy, Faces, FloatArray
 from ..errors import DegenerateFaceError, MeshError, check_choice, describe_indices
 from ..geometry import TriMesh
-from ..geometry.measures import areas_and_longest, corner_areas, edge_lengths
+from ..geometry.arrays import scatter_sum
+from ..geometry.measures import (
+    DEGENERATE_RTOL,
+    areas_and_longest,
+    corner_areas,
+    degenerate_mask,
+    edge_lengths,
+)
 from ..geometry.topology import EdgeTopology, edge_topology
 from ._assembly import diagonal, edge_sums, symmetric_from_edges
 from ._registry import BOUNDARY, DEGENERATE, Option, dirichlet_vertices, register_operator
@@ -37,18 +44,22 @@ __all__ = [
 ]
 
 MassKind = Literal["identity", "barycentric", "voronoi", "mixed", "fem", "lumped"]
-MASS_KINDS: tuple[str, ...] = ("identity", "barycentric", "voronoi", "mixed", "fem", "lumped")
+MASS_KINDS: tuple[str, ...] = get_args(MassKind)
 
 #: ``mass``: the mass matrix of the cotangent operators (see :func:`mass_matrix_from_lengths`).
-MASS = Option.choice("mass", MASS_KINDS, "mixed",
-                     "the mass matrix: M = I, a third of each face's area, circumcentric cells, Meyer's mixed area, "
-                     "the consistent linear-FEM mass, or its row sums")
+MASS = Option.choice(
+    "mass",
+    MASS_KINDS,
+    "mixed",
+    "the mass matrix: M = I, a third of each face's area, circumcentric cells, Meyer's mixed area, "
+    "the consistent linear-FEM mass, or its row sums",
+)
 
-#: A face is degenerate when ``A <= DEGENERATE_RTOL * l_max²`` (as in spmorph.geometry.validate).
-DEGENERATE_RTOL = 1e-12
 
 
-def prepare_lengths(lengths: FloatArray, degenerate: DegeneratePolicy = "raise", *, delta: float = 1e-4) -> FloatArray:
+def prepare_lengths(
+    lengths: FloatArray, degenerate: DegeneratePolicy = "raise", *, delta: float = 1e-4
+) -> FloatArray:
     """Edge lengths for a degenerate-face policy: mollified for ``"mollify"``, unchanged otherwise.
 
     ``"mollify"`` adds the smallest constant ``ε`` to every length such that
@@ -56,12 +67,28 @@ def prepare_lengths(lengths: FloatArray, degenerate: DegeneratePolicy = "raise",
     (intrinsic mollification, Sharp & Crane 2020); ``"raise"`` and
     ``"clamp"`` act in :func:`face_terms`.
 
+    Parameters
+    ----------
+    lengths : (m, 3) array of float
+    degenerate : {"raise", "clamp", "mollify"}, optional
+    delta : float, optional
+        The margin as a fraction of the mean edge length.
+
+    Returns
+    -------
+    (m, 3) ndarray of float64
+
+    Raises
+    ------
+    OptionError
+        An unknown policy.
+
     References
     ----------
     N. Sharp and K. Crane, "A Laplacian for nonmanifold triangle meshes",
     Computer Graphics Forum 39(5), 2020 (§4.5, intrinsic mollification).
     """
-    check_choice("degenerate policy", degenerate, ("raise", "clamp", "mollify"))
+    check_choice("degenerate policy", degenerate, DEGENERATE_POLICIES)
     L = np.asarray(lengths, dtype=np.float64)
     if L.shape[0] == 0 or degenerate != "mollify":
         return L
@@ -84,19 +111,39 @@ class FaceTerms:
     """(m, 3) cotangent of each corner angle."""
 
 
-def face_terms(lengths: FloatArray, *, degenerate: DegeneratePolicy = "clamp", faces: Faces | None = None) -> FaceTerms:
+def face_terms(
+    lengths: FloatArray, *, degenerate: DegeneratePolicy = "clamp", faces: Faces | None = None
+) -> FaceTerms:
     """Areas and cotangents from edge lengths: ``cot αᵢ = (lⱼ² + lₖ² − lᵢ²) / (4A)``.
 
     A face with ``A <= DEGENERATE_RTOL · l_max²`` is degenerate: ``"raise"``
     raises :class:`~spmorph.errors.DegenerateFaceError` naming it (and its
     vertices when ``faces`` is given); otherwise its area is bounded below
     by that value, which keeps the cotangents finite.
+
+    Parameters
+    ----------
+    lengths : (m, 3) array of float
+        The length of the edge opposite each corner.
+    degenerate : {"raise", "clamp", "mollify"}, optional
+        ``"mollify"`` acts in :func:`prepare_lengths`; here it floors like ``"clamp"``.
+    faces : (m, 3) array of int, optional
+        For the vertices named in the error.
+
+    Returns
+    -------
+    FaceTerms
+
+    Raises
+    ------
+    DegenerateFaceError
+        With ``degenerate="raise"``, naming the zero-area faces.
     """
     L = np.asarray(lengths, dtype=np.float64)
     area, longest = areas_and_longest(L)
     floor = DEGENERATE_RTOL * longest * longest
     if degenerate == "raise":
-        bad = np.flatnonzero(area <= floor)
+        bad = np.flatnonzero(degenerate_mask(area, longest))
         if bad.size:
             raise DegenerateFaceError(
                 f"{describe_indices(bad)} faces have zero area, so their cotangents are infinite; "
@@ -147,8 +194,10 @@ def cotan_stiffness_from_lengths(
 
 def _stiffness(faces: Faces, terms: FaceTerms, n: int, topo: EdgeTopology) -> sp.csr_array:
     w = edge_sums(topo.face_edges, 0.5 * terms.cot, topo.edges.shape[0])
-    w[topo.laplacian_pattern.loops] = 0.0  # a loop (i, i) adds w (f_i - f_i)² = 0 to the energy, whatever w is
-    diag = np.bincount(topo.edges.ravel(), weights=np.repeat(w, 2), minlength=n)
+    w[topo.laplacian_pattern.loops] = (
+        0.0  # a loop (i, i) adds w (f_i - f_i)² = 0 to the energy, whatever w is
+    )
+    diag = scatter_sum(topo.edges, np.repeat(w, 2), n)
     return symmetric_from_edges(topo.laplacian_pattern, -w, diag)
 
 
@@ -156,6 +205,18 @@ def cotan_stiffness(
     vertices: FloatArray, faces: Faces, *, degenerate: DegeneratePolicy = "raise"
 ) -> sp.csr_array:
     """Cotangent stiffness from positions (see :func:`cotan_stiffness_from_lengths`).
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+    faces : (m, 3) array of int
+    degenerate : {"raise", "clamp", "mollify"}, optional
+        What to do with zero-area faces (see :func:`face_terms`).
+
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_array
+        ``L``, symmetric positive semi-definite.
 
     Examples
     --------
@@ -166,7 +227,9 @@ def cotan_stiffness(
            [-0.5,  0. ,  0.5]])
     """
     n = vertices.shape[0]
-    terms = face_terms(prepare_lengths(edge_lengths(vertices, faces), degenerate), degenerate=degenerate, faces=faces)
+    terms = face_terms(
+        prepare_lengths(edge_lengths(vertices, faces), degenerate), degenerate=degenerate, faces=faces
+    )
     return _stiffness(faces, terms, n, edge_topology(faces, n))
 
 
@@ -181,11 +244,13 @@ def _mass(faces: Faces, terms: FaceTerms, n: int, kind: str, topo: EdgeTopology 
         return diagonal(np.ones(n))
     if kind == "fem":
         topo = topo if topo is not None else edge_topology(faces, n)
-        off = edge_sums(topo.face_edges, np.repeat(terms.areas[:, None] / 12.0, 3, axis=1), topo.edges.shape[0])
-        diag = np.bincount(faces.ravel(), weights=np.repeat(terms.areas / 6.0, 3), minlength=n)
+        off = edge_sums(
+            topo.face_edges, np.repeat(terms.areas[:, None] / 12.0, 3, axis=1), topo.edges.shape[0]
+        )
+        diag = scatter_sum(faces, np.repeat(terms.areas / 6.0, 3), n)
         _refuse_arealess(diag, kind)  # a vertex in no face has a zero row: M would be singular
         return symmetric_from_edges(topo.laplacian_pattern, off, diag)
-    vertex_area = np.bincount(faces.ravel(), weights=_corner_areas(terms, kind).ravel(), minlength=n)
+    vertex_area = scatter_sum(faces, _corner_areas(terms, kind), n)
     _refuse_arealess(vertex_area, kind)
     return diagonal(vertex_area)
 
@@ -202,12 +267,22 @@ def _refuse_arealess(vertex_area: FloatArray, kind: str) -> None:
 
 
 def mass_matrix_from_lengths(
-    faces: Faces, lengths: FloatArray, n: int, kind: MassKind = "mixed", *, topology: EdgeTopology | None = None
+    faces: Faces,
+    lengths: FloatArray,
+    n: int,
+    kind: MassKind = "mixed",
+    *,
+    topology: EdgeTopology | None = None,
 ) -> sp.csr_array:
     """A mass matrix from edge lengths.
 
     Parameters
     ----------
+    faces : (m, 3) array of int
+    lengths : (m, 3) array of float
+        The length of the edge opposite each corner.
+    n : int
+        Number of vertices.
     kind : {"identity", "barycentric", "voronoi", "mixed", "fem", "lumped"}
         ``identity``: ``M = I`` (the "sym-cot" operator of Dyer et al.).
         ``barycentric``: a third of each incident triangle's area ("bary-cot").
@@ -220,6 +295,17 @@ def mass_matrix_from_lengths(
         ``fem``: the consistent linear-FEM mass, ``A/6`` on the diagonal and
         ``A/12`` off it per triangle (not diagonal).
         ``lumped``: the row sums of ``fem``, which equal ``barycentric``.
+    topology : EdgeTopology, optional
+        The mesh's edges (needed by ``fem``; built when not given).
+
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_array
+
+    Raises
+    ------
+    MeshError
+        A vertex without area (``voronoi`` on obtuse triangles, a vertex in no face).
 
     References
     ----------
@@ -234,6 +320,16 @@ def mass_matrix_from_lengths(
 
 def mass_matrix(vertices: FloatArray, faces: Faces, kind: MassKind = "mixed") -> sp.csr_array:
     """A mass matrix from positions (see :func:`mass_matrix_from_lengths`).
+
+    Parameters
+    ----------
+    vertices : (n, 3) array of float
+    faces : (m, 3) array of int
+    kind : {"identity", "barycentric", "voronoi", "mixed", "fem", "lumped"}, optional
+
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_array
 
     Examples
     --------

@@ -29,7 +29,7 @@ from __future__ import annotations
 
 import logging
 import math
-from typing import Literal
+from typing import Literal, get_args
 
 import numpy as np
 import scipy.sparse as sp
@@ -60,7 +60,7 @@ __all__ = [
 log = logging.getLogger(__name__)
 
 HeatDistance = Literal["euclidean", "geodesic"]
-HEAT_DISTANCES: tuple[str, ...] = ("euclidean", "geodesic")
+HEAT_DISTANCES: tuple[str, ...] = get_args(HeatDistance)
 
 #: Default neighbourhood radius in units of ``√h``: the kernel there is
 #: ``exp(−c²/4) = 7.8e-7`` of its peak and the dropped share of the Laplacian,
@@ -79,12 +79,23 @@ DEFAULT_H_FACTOR = 0.2
 DEFAULT_H_EXPONENT = 1.0
 
 
-def default_h(mesh: TriMesh, *, factor: float = DEFAULT_H_FACTOR, exponent: float = DEFAULT_H_EXPONENT) -> float:
+def default_h(
+    mesh: TriMesh, *, factor: float = DEFAULT_H_FACTOR, exponent: float = DEFAULT_H_EXPONENT
+) -> float:
     """The default diffusion parameter ``h = factor · ē^exponent · ℓ^(2 − exponent)``.
 
     ``ē`` is the mean edge length and ``ℓ = √(A / 4π)`` the radius of the
     sphere with the mesh's area ``A`` (1 for a unit sphere), which makes
     ``h`` scale as a squared length.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    factor, exponent : float, optional
+
+    Returns
+    -------
+    float
 
     Examples
     --------
@@ -92,14 +103,17 @@ def default_h(mesh: TriMesh, *, factor: float = DEFAULT_H_FACTOR, exponent: floa
     >>> mesh = spmorph.shapes.icosphere(3)
     >>> e = mesh.unique_edge_lengths.mean()
     >>> ell = np.sqrt(mesh.area / (4 * np.pi))
-    >>> bool(np.isclose(default_h(mesh), DEFAULT_H_FACTOR * e**DEFAULT_H_EXPONENT * ell ** (2 - DEFAULT_H_EXPONENT)))
+    >>> bool(np.isclose(default_h(mesh),
+    ...                 DEFAULT_H_FACTOR * e**DEFAULT_H_EXPONENT * ell ** (2 - DEFAULT_H_EXPONENT)))
     True
     >>> bool(np.isclose(default_h(mesh.transformed(scale=3.0)), 9 * default_h(mesh)))
     True
     """
     e = np.asarray(mesh.unique_edge_lengths)
     if e.size == 0 or mesh.area <= 0:
-        raise OptionError("the heat Laplacian needs a mesh with edges and area (to set h from the mean edge length)")
+        raise OptionError(
+            "the heat Laplacian needs a mesh with edges and area (to set h from the mean edge length)"
+        )
     ell = math.sqrt(mesh.area / (4.0 * math.pi))
     return float(factor) * float(e.mean()) ** float(exponent) * ell ** (2.0 - float(exponent))
 
@@ -112,6 +126,15 @@ def truncation_error(cutoff: float) -> tuple[float, float]:
     ``∫_{|y| > c√h} |y|² k dy / ∫ |y|² k dy``: the relative error the cutoff
     adds to ``L_h f`` for a smooth ``f`` (whose second-order term is what the
     operator measures; the odd first-order term cancels by symmetry).
+
+    Parameters
+    ----------
+    cutoff : float
+        The cutoff radius in units of ``√h``.
+
+    Returns
+    -------
+    kernel, share : float
 
     Examples
     --------
@@ -160,11 +183,27 @@ def heat_pairs(
     per vertex, so ``O(n²)`` time; meant for meshes up to some 10⁴ vertices).
     Geodesic pairs are searched among the Euclidean ones (a geodesic is never
     shorter than the chord).
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    h : float
+    cutoff : float, optional
+    distance : {"euclidean", "geodesic"}, optional
+
+    Returns
+    -------
+    p, q : (k,) ndarray of int64
+    distance : (k,) ndarray of float64
     """
     check_choice("distance", distance, HEAT_DISTANCES)
     radius = cutoff * math.sqrt(h)
-    i, j, d = radius_pairs(np.asarray(mesh.vertices), radius, what=f"the neighbour pairs of the heat Laplacian with "
-                           f"h={h:.3g} and cutoff={cutoff:g}", hint="pass a smaller h or cutoff")
+    i, j, d = radius_pairs(
+        np.asarray(mesh.vertices),
+        radius,
+        what=f"the neighbour pairs of the heat Laplacian with h={h:.3g} and cutoff={cutoff:g}",
+        hint="pass a smaller h or cutoff",
+    )
     if distance == "geodesic":
         d = _geodesic_pairs(mesh, i, j)
         keep = d < radius
@@ -174,6 +213,18 @@ def heat_pairs(
 
 def heat_stiffness(i: IntArray, j: IntArray, w: FloatArray, n: int) -> sp.csr_array:
     """``L = D − W`` from the upper-triangle pairs ``(i, j)`` and weights ``w``: symmetric, rows sum to 0.
+
+    Parameters
+    ----------
+    i, j : (p,) array of int
+        The pairs, ``i < j``.
+    w : (p,) array of float
+        Their weights.
+    n : int
+
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_array
 
     Examples
     --------
@@ -272,16 +323,27 @@ def heat_laplacian(
     M = mass_matrix_from_lengths(np.asarray(mesh.faces), np.asarray(mesh.edge_lengths), n, areas,
                                  topology=mesh.edge_topology)
     i, j, d = heat_pairs(mesh, h_value, cutoff=c, distance=distance)  # type: ignore[arg-type]
-    log.debug("heat Laplacian: n=%d, h=%.3g, radius=%.3g, %d pairs", n, h_value, c * math.sqrt(h_value), i.size)
-    op = heat_operator_from_pairs(M, i, j, d, h_value, cutoff=c, areas=areas,
-                                  parameters={"distance": distance, "boundary": boundary}, dirichlet=dirichlet)
+    log.debug(
+        "heat Laplacian: n=%d, h=%.3g, radius=%.3g, %d pairs", n, h_value, c * math.sqrt(h_value), i.size
+    )
+    op = heat_operator_from_pairs(
+        M,
+        i,
+        j,
+        d,
+        h_value,
+        cutoff=c,
+        areas=areas,
+        parameters={"distance": distance, "boundary": boundary},
+        dirichlet=dirichlet,
+    )
     _refuse_uncoupled(mesh, op, i, j, h_value, c, h is None)
     return op
 
 
 def _refuse_uncoupled(mesh: TriMesh, op: LaplaceOperator, i: IntArray, j: IntArray, h: float, cutoff: float,
                       default: bool) -> None:
-    """Refuse a heat operator that couples some vertex to no other: it would be zero there (a false eigenvalue 0).
+    """Refuse a heat operator that couples a vertex to no other: zero there, it has a false eigenvalue 0.
 
     That happens when ``cutoff · √h`` is below the mesh spacing at a vertex
     (no neighbour in range), or when ``h`` is so large that every weight
@@ -296,13 +358,19 @@ def _refuse_uncoupled(mesh: TriMesh, op: LaplaceOperator, i: IntArray, j: IntArr
     suggestion = f"the default h for this mesh is {default_h(mesh):.3g}" if not default else "pass a larger h"
     if no_pair.size:
         raise OptionError(
-            f"the heat Laplacian with {where} couples {describe_indices(no_pair)} vertices to no other vertex: "
+            f"the heat Laplacian with {where} couples {describe_indices(no_pair)} vertices to no other "
+            "vertex: "
             f"none lies within cutoff*sqrt(h) = {cutoff * math.sqrt(h):.3g} of them (the mean edge length is "
-            f"{float(np.mean(mesh.unique_edge_lengths)):.3g}), so the operator is zero there; pass a larger h or "
-            f"cutoff ({suggestion})")
+            f"{float(np.mean(mesh.unique_edge_lengths)):.3g}), so the operator is zero there; pass a larger "
+            "h or "
+            f"cutoff ({suggestion})"
+        )
     raise OptionError(
-        f"the heat Laplacian with {where} gives {describe_indices(lonely)} vertices weights that underflow to zero "
-        f"(A_p A_q / h^2 below floating-point range), so the operator is zero there; pass a smaller h ({suggestion})")
+        f"the heat Laplacian with {where} gives {describe_indices(lonely)} vertices weights that underflow "
+        "to zero "
+        "(A_p A_q / h^2 below floating-point range), so the operator is zero there; pass a smaller h "
+        f"({suggestion})"
+    )
 
 
 def heat_operator_from_pairs(
@@ -310,10 +378,32 @@ def heat_operator_from_pairs(
     cutoff: float = DEFAULT_CUTOFF, areas: str = "barycentric", parameters: dict[str, object] | None = None,
     dirichlet: IntArray | None = None,
 ) -> LaplaceOperator:
-    """The heat Laplacian from precomputed pairs ``i < j`` and their distances (those ``>= cutoff·√h`` dropped).
+    """The heat Laplacian from precomputed pairs ``i < j`` and distances (those ``>= cutoff·√h`` dropped).
 
     Lets one neighbour search at the largest radius serve several ``h``
     (the accuracy study does this); ``mass`` is the diagonal ``diag(A_p)``.
+
+    Parameters
+    ----------
+    mass : (n, n) scipy.sparse.csr_array
+        The diagonal vertex areas ``A_p``.
+    i, j : (p,) array of int
+        The pairs, ``i < j``.
+    distances : (p,) array of float
+    h : float
+        The diffusion parameter, > 0.
+    cutoff : float, optional
+        Pairs at or beyond ``cutoff · √h`` are dropped.
+    areas : {"barycentric", "mixed"}, optional
+        Which areas ``mass`` holds, for the operator's parameters.
+    parameters : dict, optional
+        More entries for the operator's parameters.
+    dirichlet : (b,) array of int, optional
+        Vertices held at zero.
+
+    Returns
+    -------
+    LaplaceOperator
     """
     keep = distances < cutoff * math.sqrt(h)
     if not keep.all():
@@ -328,14 +418,31 @@ def heat_operator_from_pairs(
 
 
 _OPTIONS = (
-    Option.number("h", None, "the diffusion parameter: the kernel is exp(-d^2/4h), of width sqrt(2h)",
-                  minimum=0.0, strict=True, examples=(0.005, 0.05),
-                  default_doc=f"default_h: {DEFAULT_H_FACTOR:g} * e^{DEFAULT_H_EXPONENT:g} * l^{2 - DEFAULT_H_EXPONENT:g} "
-                              "with e the mean edge length and l = sqrt(area/4 pi)"),
-    Option.number("cutoff", DEFAULT_CUTOFF, "neighbour radius in units of sqrt(h); the kernel there is "
-                  "exp(-cutoff^2/4) of its peak", minimum=0.0, strict=True, examples=(3.0, 10.0)),
-    Option.choice("distance", HEAT_DISTANCES, "euclidean",
-                  "d(p, q) in the kernel; geodesic: the heat method through potpourri3d (one solve per vertex)"),
+    Option.number(
+        "h",
+        None,
+        "the diffusion parameter: the kernel is exp(-d^2/4h), of width sqrt(2h)",
+        minimum=0.0,
+        strict=True,
+        examples=(0.005, 0.05),
+        default_doc=f"default_h: {DEFAULT_H_FACTOR:g} * e^{DEFAULT_H_EXPONENT:g} * "
+                    f"l^{2 - DEFAULT_H_EXPONENT:g} "
+        "with e the mean edge length and l = sqrt(area/4 pi)",
+    ),
+    Option.number(
+        "cutoff",
+        DEFAULT_CUTOFF,
+        "neighbour radius in units of sqrt(h); the kernel there is exp(-cutoff^2/4) of its peak",
+        minimum=0.0,
+        strict=True,
+        examples=(3.0, 10.0),
+    ),
+    Option.choice(
+        "distance",
+        HEAT_DISTANCES,
+        "euclidean",
+        "d(p, q) in the kernel; geodesic: the heat method through potpourri3d (one solve per vertex)",
+    ),
     BOUNDARY,
 )
 
@@ -346,7 +453,9 @@ _OPTIONS = (
     reference="Belkin, Sun & Wang 2008, Discrete Laplace operator on meshed surfaces",
     options=_OPTIONS,
 )
-def _heat(mesh: TriMesh, *, h: float | None, cutoff: float, distance: HeatDistance, boundary: str) -> LaplaceOperator:
+def _heat(
+    mesh: TriMesh, *, h: float | None, cutoff: float, distance: HeatDistance, boundary: str
+) -> LaplaceOperator:
     return heat_laplacian(mesh, h=h, cutoff=cutoff, distance=distance, areas="barycentric", boundary=boundary)
 
 
@@ -386,6 +495,8 @@ def heat_apply(
         areas; several as columns.
     cutoff : float
         Neighbourhood radius in units of ``√h``, as in :func:`heat_laplacian`.
+    chunk_pairs : int, optional
+        About how many pairs each block of rows holds.
 
     Returns
     -------
@@ -420,7 +531,9 @@ def heat_apply(
     step = max(1, int(chunk_pairs / per_row))
     for start in range(0, n, step):
         stop = min(n, start + step)
-        recs = cKDTree(V[start:stop]).sparse_distance_matrix(tree, np.nextafter(radius, 0.0), output_type="ndarray")
+        recs = cKDTree(V[start:stop]).sparse_distance_matrix(
+            tree, np.nextafter(radius, 0.0), output_type="ndarray"
+        )
         p = recs["i"].astype(np.int64)
         q = recs["j"].astype(np.int64)
         d2 = recs["v"] ** 2

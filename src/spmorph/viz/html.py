@@ -17,13 +17,13 @@ from collections.abc import Mapping
 from functools import lru_cache
 from importlib import resources
 from pathlib import Path
-from typing import Any, Literal
+from typing import Any, Literal, get_args
 
 import numpy as np
 import numpy.typing as npt
 
 from .._files import atomic_output
-from ..errors import ArrayShapeError, MeshError, OptionError, check_choice, describe_indices
+from ..errors import ArrayShapeError, MeshError, OptionError, check_choice, check_integer, describe_indices
 from ..geometry import TriMesh
 
 __all__ = ["viewer_html", "write_viewer", "write_page", "PAGE_HEAD", "COLORMAPS", "ViewerColormap"]
@@ -33,7 +33,7 @@ logger = logging.getLogger(__name__)
 ViewerColormap = Literal["auto", "sequential", "diverging"]
 #: colormap choices: ``"auto"`` picks ``"diverging"`` (centred at zero) for a
 #: field with both signs and ``"sequential"`` otherwise
-COLORMAPS: tuple[str, ...] = ("auto", "sequential", "diverging")
+COLORMAPS: tuple[str, ...] = get_args(ViewerColormap)
 
 #: control points (position, RGB in [0, 1]) of the two colour ramps, linearly
 #: interpolated into 256-entry tables: a dark-violet to yellow ramp of
@@ -125,7 +125,8 @@ def _color_field(name: str, a: np.ndarray) -> dict[str, Any]:
     bad = np.flatnonzero(~(np.isfinite(c) & (c >= 0.0) & (c <= 1.0)).all(axis=1))
     if bad.size:
         raise ArrayShapeError(
-            f"field {name!r}: colours must be finite and lie in [0, 1]; {describe_indices(bad)} vertices do not",
+            f"field {name!r}: colours must be finite and lie in [0, 1]; {describe_indices(bad)} vertices do "
+            "not",
             vertices=bad,
         )
     rgb = np.round(c[:, :3] * 255).astype(np.uint8)
@@ -245,7 +246,8 @@ def viewer_html(
         raise MeshError("the mesh has no faces to draw")
     if not isinstance(fields, Mapping):
         raise OptionError(
-            f"fields must be a mapping of names to per-vertex arrays, e.g. {{'height': z}}; got {type(fields).__name__}"
+            f"fields must be a mapping of names to per-vertex arrays, e.g. {{'height': z}}; got "
+            f"{type(fields).__name__}"
         )
     if not isinstance(title, str):
         raise OptionError(f"title must be a string; got {type(title).__name__}")
@@ -253,8 +255,7 @@ def viewer_html(
         raise OptionError(f"caption must be a string; got {type(caption).__name__}")
     check_choice("colormap", colormap, COLORMAPS)
     if max_faces is not None:
-        if isinstance(max_faces, bool) or not isinstance(max_faces, int | np.integer) or max_faces < 1:
-            raise OptionError(f"max_faces must be a positive integer or None; got {max_faces!r}")
+        max_faces = check_integer("max_faces", max_faces, minimum=1)
         if mesh.n_faces > max_faces:
             raise OptionError(
                 f"the mesh has {mesh.n_faces} faces, more than max_faces={max_faces}; "
@@ -338,7 +339,18 @@ def write_viewer(path: str | Path, mesh: TriMesh, fields: Mapping[str, npt.Array
 
 
 def write_page(path: str | Path, page: str) -> Path:
-    """Write an HTML page as UTF-8, atomically (a reader never sees half a page); return its path."""
+    """Write an HTML page as UTF-8, atomically (a reader never sees half a page); return its path.
+
+    Parameters
+    ----------
+    path : str or path-like
+    page : str
+        The whole document.
+
+    Returns
+    -------
+    pathlib.Path
+    """
     path = Path(path)
     with atomic_output(path, overwrite=True) as tmp:
         tmp.write_text(page, encoding="utf-8")
@@ -356,7 +368,8 @@ PAGE_HEAD = """<!DOCTYPE html>
 """
 
 _TEMPLATE = PAGE_HEAD + """<style>
-html, body {{ margin: 0; height: 100%; font: 14px system-ui, sans-serif; color: #222; background: {background}; }}
+html, body {{ margin: 0; height: 100%; font: 14px system-ui, sans-serif; color: #222;
+  background: {background}; }}
 body {{ display: flex; flex-direction: column; }}
 #bar {{ display: flex; flex-wrap: wrap; align-items: center; gap: 6px 16px; padding: 8px 12px;
   background: #fff; border-bottom: 1px solid #ddd; }}
@@ -365,11 +378,13 @@ body {{ display: flex; flex-direction: column; }}
 #colorbar {{ display: flex; flex-direction: column; width: 220px; }}
 #colorbar[hidden] {{ display: flex; visibility: hidden; }}
 #cb {{ width: 100%; height: 14px; border: 1px solid #999; box-sizing: border-box; }}
-#cb-labels {{ display: flex; justify-content: space-between; font-size: 12px; font-variant-numeric: tabular-nums; }}
+#cb-labels {{ display: flex; justify-content: space-between; font-size: 12px;
+  font-variant-numeric: tabular-nums; }}
 #info {{ color: #666; font-size: 12px; margin-left: auto; }}
 #view {{ flex: 1 1 0; width: 100%; min-height: 0; display: block; touch-action: none; cursor: grab; }}
 #message {{ padding: 16px; color: #a00; }}
-#caption {{ margin: 0; padding: 4px 12px 6px; background: #fff; border-bottom: 1px solid #ddd; font-size: 13px; }}
+#caption {{ margin: 0; padding: 4px 12px 6px; background: #fff; border-bottom: 1px solid #ddd;
+  font-size: 13px; }}
 </style>
 </head>
 <body>

@@ -19,16 +19,15 @@ from __future__ import annotations
 
 import os
 from collections.abc import Iterable, Sequence
-from numbers import Real
 from pathlib import Path
-from typing import TYPE_CHECKING, Literal
+from typing import TYPE_CHECKING, Literal, cast, get_args
 
 import numpy as np
 
 from .._files import atomic_output
 from .._optional import require
 from .._typing import FloatArray
-from ..errors import ArrayShapeError, OptionError, check_choice, describe_indices
+from ..errors import ArrayShapeError, OptionError, check_choice, check_number, describe_indices
 from ..spectral.spectrum import Spectrum
 
 if TYPE_CHECKING:
@@ -48,7 +47,7 @@ __all__ = [
 ]
 
 Normalization = Literal["none", "mass", "area", "first"]
-NORMALIZATIONS: tuple[str, ...] = ("none", "mass", "area", "first")
+NORMALIZATIONS: tuple[str, ...] = get_args(Normalization)
 """The ``normalize=`` choices (see :meth:`spmorph.Spectrum.normalized`)."""
 
 DEFAULT_ERROR_LEVELS: FloatArray = np.logspace(-4.0, 0.0, 9)
@@ -93,7 +92,9 @@ def _items(name: str, obj: object) -> list[object]:
             if obj.shape[0] == 0:
                 raise ArrayShapeError(f"{name} is empty")
             return list(obj)
-        raise ArrayShapeError(f"{name} must be 1-D (one series) or 2-D (one series per row); got shape {obj.shape}")
+        raise ArrayShapeError(
+            f"{name} must be 1-D (one series) or 2-D (one series per row); got shape {obj.shape}"
+        )
     if isinstance(obj, (str, bytes)) or not isinstance(obj, Iterable):
         raise ArrayShapeError(f"{name} must be an array or a sequence of arrays; got {type(obj).__name__}")
     items = list(obj)
@@ -146,22 +147,19 @@ def _labels(name: str, labels: object, defaults: Sequence[str]) -> list[str]:
         raise OptionError(f"{name} must be a sequence of strings; got {type(labels).__name__}")
     out = [str(s) for s in labels]
     if len(out) != len(defaults):
-        raise ArrayShapeError(f"{name} has {len(out)} entries for {len(defaults)} series; give one label per series")
+        raise ArrayShapeError(
+            f"{name} has {len(out)} entries for {len(defaults)} series; give one label per series"
+        )
     return out
-
-
-def _positive_number(name: str, value: object) -> float:
-    if isinstance(value, bool) or not isinstance(value, Real) or not np.isfinite(value) or value <= 0:
-        raise OptionError(f"{name} must be a positive number; got {value!r}")
-    return float(value)
 
 
 def _figsize(figsize: object) -> tuple[float, float]:
     try:
-        w, h = figsize  # type: ignore[misc]
+        w, h = cast("Sequence[object]", figsize)
     except (TypeError, ValueError):
         raise OptionError(f"figsize must be (width, height) in inches; got {figsize!r}") from None
-    return _positive_number("figsize width", w), _positive_number("figsize height", h)
+    return (check_number("figsize width", w, minimum=0, strict=True),
+            check_number("figsize height", h, minimum=0, strict=True))
 
 
 def _positive(name: str, a: FloatArray, why: str) -> None:
@@ -179,7 +177,7 @@ def _increasing(name: str, a: FloatArray) -> None:
 def _figure(figsize: object, dpi: object) -> Figure:
     """A new Figure on its own Agg canvas (no pyplot, no backend switch)."""
     size = _figsize(figsize)
-    dpi = _positive_number("dpi", dpi)
+    dpi = check_number("dpi", dpi, minimum=0, strict=True)
     require("matplotlib", "viz", purpose="plots")
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -195,7 +193,9 @@ def _colormap(name: str) -> Colormap:
     try:
         return matplotlib.colormaps[name]
     except KeyError:
-        raise OptionError(f"unknown colormap {name!r}; use a matplotlib colormap name such as 'viridis'") from None
+        raise OptionError(
+            f"unknown colormap {name!r}; use a matplotlib colormap name such as 'viridis'"
+        ) from None
 
 
 def _finish(fig: Figure, ax: Axes, title: str | None, path: str | os.PathLike[str] | None) -> Figure:
@@ -220,6 +220,16 @@ def reference_lines(ax: Axes, xs: Sequence[FloatArray], curves: Sequence[FloatAr
     The finer end is the end where that curve's error is smaller, so the
     asymptotic rate is compared where it matters.  Each line has
     ``gid="reference-slope"``.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+    xs, curves : sequence of (k,) arrays of float
+        The parameter values and errors of each plotted curve.
+    slopes : sequence of float
+        The exponents ``s``.
+    labels : sequence of str
+        One legend label per slope.
     """
     lo = min(float(x.min()) for x in xs)
     hi = max(float(x.max()) for x in xs)
@@ -319,7 +329,17 @@ def spectrum_plot(
 
 
 def slope_label(slope: float, variable: str = "h") -> str:
-    """``O(h)``, ``O(h²)``, ``O(h⁻¹)``, ``O(1)``; mathtext ``O(h^{1.5})`` for a fraction (``variable`` replaces h)."""
+    """``O(h)``, ``O(h²)``, ``O(h⁻¹)``, ``O(1)``; mathtext ``O(h^{1.5})`` for fractions (h: ``variable``).
+
+    Parameters
+    ----------
+    slope : float
+    variable : str, optional
+
+    Returns
+    -------
+    str
+    """
     if slope == int(slope):
         s = int(slope)
         if s == 0:
@@ -411,19 +431,22 @@ def error_plot(
     for i, (x, e) in enumerate(zip(xs, curves, strict=True)):
         if x.size != e.size:
             raise ArrayShapeError(
-                f"{_one_or_many('errors', i, len(curves))} has {e.size} values but its parameter has {x.size}; "
+                f"{_one_or_many('errors', i, len(curves))} has {e.size} values but its parameter has "
+                f"{x.size}; "
                 "each curve (a row of errors) needs one value per parameter value"
             )
         if loglog:
             _positive(_one_or_many("parameter", i, len(curves)), x, "on log axes (loglog=True)")
-            _positive(_one_or_many("errors", i, len(curves)), e, "on log axes (loglog=True); pass loglog=False to draw zeros")
+            _positive(
+                _one_or_many("errors", i, len(curves)),
+                e,
+                "on log axes (loglog=True); pass loglog=False to draw zeros",
+            )
     defaults = [f"curve {i}" for i in range(len(curves))] if len(curves) > 1 else ["_curve 0"]
     names = _labels("labels", labels, defaults)
     slopes: list[float] = []
     for s in () if reference_slopes is None else reference_slopes:
-        if isinstance(s, bool) or not isinstance(s, Real) or not np.isfinite(s):
-            raise OptionError(f"reference_slopes must be finite numbers; got {s!r}")
-        slopes.append(float(s))
+        slopes.append(check_number("reference_slopes", s))
     ref_names = _labels("reference_labels", reference_labels, [slope_label(s) for s in slopes])
 
     fig = _figure(figsize, dpi)
@@ -443,7 +466,7 @@ def error_plot(
     ax.set_xlabel(str(xlabel))
     ax.set_ylabel(str(ylabel))
     ax.grid(True, which="major", alpha=0.3)
-    if any(not line.get_label().startswith("_") for line in ax.lines):
+    if any(not str(line.get_label()).startswith("_") for line in ax.lines):
         ax.legend()
     return _finish(fig, ax, title, path)
 
@@ -537,7 +560,8 @@ def error_contour(
         raise ArrayShapeError(f"errors must be a 2-D array of numbers; got {type(errors).__name__}") from None
     if Z.shape != (yv.size, xv.size):
         raise ArrayShapeError(
-            f"errors must have shape (len(y), len(x)) = ({yv.size}, {xv.size}), one row per resolution; got {Z.shape}"
+            f"errors must have shape (len(y), len(x)) = ({yv.size}, {xv.size}), one row per resolution; got "
+            f"{Z.shape}"
         )
     if xv.size < 2 or yv.size < 2:
         raise ArrayShapeError(f"a contour plot needs at least 2 × 2 values; got errors of shape {Z.shape}")
@@ -548,7 +572,9 @@ def error_contour(
         raise OptionError(f"errors has NaN or infinite values, first at [{rows[0]}, {cols[0]}]")
     if np.any(Z < 0):
         rows, cols = np.nonzero(Z < 0)
-        raise OptionError(f"errors must be >= 0 (magnitudes); got {Z[rows[0], cols[0]]:g} at [{rows[0]}, {cols[0]}]")
+        raise OptionError(
+            f"errors must be >= 0 (magnitudes); got {Z[rows[0], cols[0]]:g} at [{rows[0]}, {cols[0]}]"
+        )
     lv = DEFAULT_ERROR_LEVELS.copy() if levels is None else _vector("levels", levels)
     if lv.size < 2:
         raise OptionError(f"levels needs at least 2 values; got {lv.tolist()}")
@@ -666,9 +692,10 @@ def staircase_plot(
     series = _eigenvalue_series("eigenvalue_sets", eigenvalue_sets, normalize)
     res = _vector("resolutions", resolutions)
     if res.size != len(series):
-        raise ArrayShapeError(f"resolutions has {res.size} values for {len(series)} eigenvalue sets; give one per set")
-    if isinstance(offset, bool) or not isinstance(offset, Real) or not np.isfinite(offset):
-        raise OptionError(f"offset must be a finite number; got {offset!r}")
+        raise ArrayShapeError(
+            f"resolutions has {res.size} values for {len(series)} eigenvalue sets; give one per set"
+        )
+    offset = check_number("offset", offset)
     reference = None if exact is None else _vector("exact", exact)
 
     fig = _figure(figsize, dpi)

@@ -29,7 +29,7 @@ import scipy.sparse as sp
 from ..._limits import check_allocation
 from ..._typing import FloatArray, IntArray
 from ...errors import DegenerateFaceError, MeshError
-from ..cotan import DEGENERATE_RTOL
+from ...geometry.measures import DEGENERATE_RTOL
 from .pattern import Pattern, build_pattern, pattern
 from .reference import lagrange_element, triangle_rule
 from .space import LagrangeSpace, check_areas, degenerate_error, per_mesh
@@ -44,12 +44,31 @@ BLOCK = 4096
 
 
 def quadrature_degree(space: LagrangeSpace) -> int:
-    """``2p`` (the mass of flat elements exactly), plus :data:`CURVED_RULE_EXTRA` on curved ones."""
+    """``2p`` (the mass of flat elements exactly), plus :data:`CURVED_RULE_EXTRA` on curved ones.
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    int
+    """
     return 2 * space.order + (CURVED_RULE_EXTRA if space.geometry_order > 1 else 0)
 
 
 def local_pairs(n: int) -> tuple[IntArray, IntArray]:
-    """Rows and columns of all ``n²`` local pairs ``(a, b)``, row by row (the layout of the element matrices)."""
+    """Rows and columns of all ``n²`` local pairs ``(a, b)``, row by row, as in the element matrices.
+
+    Parameters
+    ----------
+    n : int
+        Nodes per element.
+
+    Returns
+    -------
+    rows, cols : (n²,) ndarray of int64
+    """
     a, b = np.divmod(np.arange(n * n, dtype=np.int64), n)
     return a, b
 
@@ -62,13 +81,24 @@ def block_order(n: int) -> IntArray:
     products of :func:`_products` give the first ``n(n+1)/2`` columns; the
     last ``n(n−1)/2`` are copies of the strictly upper ones (so both
     triangles of an element matrix take one value: exactly symmetric).
+
+    Parameters
+    ----------
+    n : int
+        Degrees of freedom per element.
+
+    Returns
+    -------
+    (n², ) ndarray of int64
     """
     d = np.arange(n, dtype=np.int64)
     a, b = np.triu_indices(n, 1)
     return np.concatenate([d * (n + 1), a * n + b, b * n + a])
 
 
-def _products(p: int, points: FloatArray, weights: FloatArray, constant: bool) -> tuple[FloatArray, FloatArray]:
+def _products(
+    p: int, points: FloatArray, weights: FloatArray, constant: bool
+) -> tuple[FloatArray, FloatArray]:
     """Basis products at the quadrature points, weights folded in, on the pairs ``a <= b``.
 
     Returns ``(3Q, P)`` for the stiffness and ``(Q, P)`` for the mass, on
@@ -96,6 +126,14 @@ def _products(p: int, points: FloatArray, weights: FloatArray, constant: bool) -
 def element_matrices(space: LagrangeSpace) -> tuple[FloatArray, FloatArray]:
     """``(K, M)``, each ``(m, n²)``: every face's element matrices, row by row (see :func:`local_pairs`).
 
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    K, M : (m, n²) ndarray of float64
+
     Raises
     ------
     DegenerateFaceError
@@ -111,13 +149,39 @@ def element_matrices(space: LagrangeSpace) -> tuple[FloatArray, FloatArray]:
 
 
 def folded_error(space: LagrangeSpace, faces: IntArray) -> DegenerateFaceError:
-    """The error for elements that fold over on the curved geometry."""
-    return degenerate_error(space.mesh, faces, "fold over on the curved geometry (the area element vanishes or "
-                            "turns against the face normal)", curved=True)
+    """The error for elements that fold over on the curved geometry.
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+    faces : (k,) array of int
+        The folded faces.
+
+    Returns
+    -------
+    DegenerateFaceError
+    """
+    return degenerate_error(
+        space.mesh,
+        faces,
+        "fold over on the curved geometry (the area element vanishes or turns against the face normal)",
+        curved=True,
+    )
 
 
 def element_matrices_and_folds(space: LagrangeSpace) -> tuple[FloatArray, FloatArray, IntArray]:
-    """As :func:`element_matrices`, with the faces that fold over returned instead of raised (their rows meaningless)."""
+    """As :func:`element_matrices`; folding faces are returned, not raised (their rows mean nothing).
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    K, M : (m, n²) ndarray of float64
+    folds : (k,) ndarray of int64
+        The faces that fold over.
+    """
     m = space.mesh.n_faces
     n = space.face_dofs.shape[1]
     K = np.empty((m, n * n))
@@ -134,7 +198,10 @@ def _faces(parts: list[IntArray]) -> IntArray:
     return np.concatenate(parts) if parts else np.empty(0, dtype=np.int64)
 
 
-def _element_blocks(space: LagrangeSpace) -> tuple[Iterator[tuple[int, int, FloatArray, FloatArray]], list[IntArray]]:
+Block = tuple[int, int, FloatArray, FloatArray]
+
+
+def _element_blocks(space: LagrangeSpace) -> tuple[Iterator[Block], list[IntArray]]:
     """The element matrices block by block, and the list the folded faces go into.
 
     The blocks are ``(lo, hi, K, M)`` with ``K`` and ``M`` of shape
@@ -145,14 +212,17 @@ def _element_blocks(space: LagrangeSpace) -> tuple[Iterator[tuple[int, int, Floa
     mesh = space.mesh
     n_loc = space.face_dofs.shape[1]
     # the element matrices, the pattern's positions and the assembled data: about four (m, n²) arrays
-    check_allocation(f"the P{space.order} element matrices of {mesh.n_faces} faces", 4.0 * mesh.n_faces * n_loc**2 * 8,
-                     hint="use a lower order or a coarser mesh")
+    check_allocation(
+        f"the P{space.order} element matrices of {mesh.n_faces} faces",
+        4.0 * mesh.n_faces * n_loc**2 * 8,
+        hint="use a lower order or a coarser mesh",
+    )
     check_areas(mesh)
     folded: list[IntArray] = []
     return _blocks(space, folded), folded
 
 
-def _blocks(space: LagrangeSpace, folded: list[IntArray]) -> Iterator[tuple[int, int, FloatArray, FloatArray]]:
+def _blocks(space: LagrangeSpace, folded: list[IntArray]) -> Iterator[Block]:
     from threadpoolctl import threadpool_limits
 
     mesh = space.mesh
@@ -161,7 +231,8 @@ def _blocks(space: LagrangeSpace, folded: list[IntArray]) -> Iterator[tuple[int,
     stiff, mass = _products(space.order, rule.points, rule.weights, constant)
     points = rule.points[:1] if constant else rule.points
     q = points.shape[0]
-    dg = np.ascontiguousarray(lagrange_element(space.geometry_order).gradients(points).transpose(2, 1, 0))  # (2, n_g, Q)
+    # (2, n_g, Q)
+    dg = np.ascontiguousarray(lagrange_element(space.geometry_order).gradients(points).transpose(2, 1, 0))
     m = mesh.n_faces
     n = space.face_dofs.shape[1]
     pairs = stiff.shape[1]
@@ -209,21 +280,33 @@ def _blocks(space: LagrangeSpace, folded: list[IntArray]) -> Iterator[tuple[int,
 
 
 def _scatter_positions(space: LagrangeSpace) -> Pattern:
-    """The CSR pattern with each face's positions in the order of :func:`block_order`, kept while the mesh lives."""
+    """The CSR pattern with each face's positions in the order of :func:`block_order`, kept with the mesh."""
     def build() -> Pattern:
         p = build_pattern(space)
-        return Pattern(p.indptr, p.indices, np.ascontiguousarray(p.positions[:, block_order(space.face_dofs.shape[1])]))
+        order = block_order(space.face_dofs.shape[1])
+        return Pattern(p.indptr, p.indices, np.ascontiguousarray(p.positions[:, order]))
 
     return per_mesh(space.mesh, ("pattern in block order", space.order), build)
 
 
 def assembled_matrices_and_folds(space: LagrangeSpace) -> tuple[sp.csr_array, sp.csr_array, IntArray]:
-    """The stiffness and mass of ``space`` and the faces that fold over (where they do, the matrices are meaningless).
+    """The stiffness and mass of ``space`` and the faces that fold over (there the matrices mean nothing).
 
     Each block of element matrices is scatter-added into the data of the
     shared CSR pattern while it is in cache, face by face: the same sums,
     in the same order, as :func:`assemble` of :func:`element_matrices_and_folds`,
     without the ``(m, n²)`` arrays.
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    K, M : (N, N) scipy.sparse.csr_array
+        ``N = space.n_dofs``.
+    folds : (k,) ndarray of int64
+        The faces that fold over.
     """
     p = _scatter_positions(space)
     blocks, folded = _element_blocks(space)
@@ -241,9 +324,21 @@ def assemble(space: LagrangeSpace, local: FloatArray) -> sp.csr_array:
     One scatter-add of every face's matrix into the data of the shared CSR
     pattern (:func:`spmorph.operators.fem.pattern.pattern`), face by face so
     that each face's entries land close together.
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+    local : (m, n²) array of float
+        Element matrices, row by row.
+
+    Returns
+    -------
+    (N, N) scipy.sparse.csr_array
+        ``N = space.n_dofs``.
     """
     p = pattern(space)
-    return _csr(p, np.bincount(p.positions.ravel(), weights=local.ravel(), minlength=p.indices.size))
+    sums = np.bincount(p.positions.ravel(), weights=local.ravel(), minlength=p.indices.size)
+    return _csr(p, sums.astype(np.float64, copy=False))  # float64 already (weighted): no copy
 
 
 def _csr(p: Pattern, data: FloatArray) -> sp.csr_array:
@@ -255,7 +350,22 @@ def _csr(p: Pattern, data: FloatArray) -> sp.csr_array:
 
 
 def fem_matrices(space: LagrangeSpace) -> tuple[sp.csr_array, sp.csr_array]:
-    """The stiffness and mass matrices of ``space``."""
+    """The stiffness and mass matrices of ``space``.
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    K, M : (N, N) scipy.sparse.csr_array
+        ``N = space.n_dofs``.
+
+    Raises
+    ------
+    DegenerateFaceError
+        As :func:`element_matrices`.
+    """
     K, M, folded = assembled_matrices_and_folds(space)
     if folded.size:
         raise folded_error(space, folded)

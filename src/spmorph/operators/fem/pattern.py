@@ -43,17 +43,44 @@ class Pattern:
 
 
 def pattern(space: LagrangeSpace) -> Pattern:
-    """The pattern of ``space``'s order on its mesh, built once per mesh and kept while the mesh lives."""
+    """The pattern of ``space``'s order on its mesh, built once per mesh and kept while the mesh lives.
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    Pattern
+    """
     return per_mesh(space.mesh, ("pattern", space.order), lambda: build_pattern(space))
 
 
 def build_pattern(space: LagrangeSpace) -> Pattern:
-    """The pattern of ``space``'s order on its mesh, built afresh: from the mesh's structure, or by a sort."""
+    """The pattern of ``space``'s order on its mesh, built afresh: from the mesh's structure, or by a sort.
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    Pattern
+    """
     return structured_pattern(space) or sorted_pattern(space)
 
 
 def sorted_pattern(space: LagrangeSpace) -> Pattern:
-    """The pattern by a sort of all face-local pairs (any mesh)."""
+    """The pattern by a sort of all face-local pairs (any mesh).
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    Pattern
+    """
     fd = space.face_dofs
     m, n = fd.shape
     a, b = np.triu_indices(n, 1)
@@ -79,7 +106,7 @@ def sorted_pattern(space: LagrangeSpace) -> Pattern:
 
 
 def _ranks(keys: IntArray, n_groups: int) -> tuple[IntArray, IntArray]:
-    """A distinct slot ``0 .. size−1`` for each entry within its group (the stable rank), and the group sizes."""
+    """A distinct slot ``0 .. size−1`` for each entry in its group (the stable rank), and the group sizes."""
     _, order = _sort_with_order(keys)
     counts = np.bincount(keys, minlength=n_groups)
     starts = np.cumsum(counts) - counts
@@ -89,7 +116,16 @@ def _ranks(keys: IntArray, n_groups: int) -> tuple[IntArray, IntArray]:
 
 
 def structured_pattern(space: LagrangeSpace) -> Pattern | None:
-    """The pattern from the mesh's structure (see the module docstring); ``None`` when faces repeat."""
+    """The pattern from the mesh's structure (see the module docstring); ``None`` when faces repeat.
+
+    Parameters
+    ----------
+    space : LagrangeSpace
+
+    Returns
+    -------
+    Pattern or None
+    """
     if space.order == 1:
         return None  # sorted_pattern reuses the mesh's own pattern: nothing to gain
     mesh = space.mesh
@@ -126,13 +162,18 @@ def structured_pattern(space: LagrangeSpace) -> Pattern | None:
         for c2 in range(3):
             if c2 != c:
                 e = fe[:, 3 - c - c2]
-                vv_off[:, c, c2] = np.where(edges[e, 0] == F[:, c], vv.upper[e], vv.lower[e]) - vv.indptr[F[:, c]]
+                vv_off[:, c, c2] = (
+                    np.where(edges[e, 0] == F[:, c], vv.upper[e], vv.lower[e]) - vv.indptr[F[:, c]]
+                )
     # the local nodes: ("v", corner), ("e", local edge) with the node's index within its global edge, ("f", i)
     kind: list[tuple[str, int]] = [("v", c) for c in range(3)]
     kind += [("e", c) for c in range(3) for _ in range(k)]
     kind += [("f", i) for i in range(t)]
-    within = [fd[:, b] - V - k * fe[:, c] if kb == "e" else None for b, (kb, c) in enumerate(kind)]
+    # only an edge node has an index within its edge; the others get an empty placeholder
+    none = np.zeros(0, dtype=np.int64)
+    within = [fd[:, b] - V - k * fe[:, c] if kb == "e" else none for b, (kb, c) in enumerate(kind)]
     positions = np.empty((n, n, m), dtype=np.int64)  # pair-major while built: contiguous writes
+    off: np.ndarray | int
     for a, (ka, ca) in enumerate(kind):
         row = start[fd[:, a]]
         for b, (kb, cb) in enumerate(kind):
@@ -159,11 +200,12 @@ def structured_pattern(space: LagrangeSpace) -> Pattern | None:
                 else:
                     off = e_ev[:, ca] + k * (1 + 2 * e_ef[:, ca]) + t * ef_rank[:, ca] + cb
             else:
-                off = cb if kb == "v" else 3 + k * cb + node if kb == "e" else 3 + 3 * k + cb  # type: ignore[operator]
+                off = cb if kb == "v" else 3 + k * cb + node if kb == "e" else 3 + 3 * k + cb
             np.add(row, off, out=positions[a, b])
     indices = np.empty(indptr[-1], dtype=np.int64)
     indices[positions] = np.broadcast_to(fd.T[None, :, :], (n, n, m))
-    indices[start[:V] + vv.diagonal - vv.indptr[:-1]] = np.arange(V)  # vertices in no face keep their diagonal
+    # vertices in no face keep their diagonal
+    indices[start[:V] + vv.diagonal - vv.indptr[:-1]] = np.arange(V)
     # sort each row in place, keeping track of where each entry went
     A = sp.csr_array((np.arange(indices.size, dtype=np.float64), indices, indptr), shape=(space.n_dofs,) * 2)
     A.has_sorted_indices = False

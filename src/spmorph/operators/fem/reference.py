@@ -20,7 +20,14 @@ import numpy as np
 from ..._typing import FloatArray
 from ...errors import OptionError
 
-__all__ = ["TriangleRule", "triangle_rule", "RULE_DEGREES", "LagrangeElement", "lagrange_element", "local_lattice"]
+__all__ = [
+    "TriangleRule",
+    "triangle_rule",
+    "RULE_DEGREES",
+    "LagrangeElement",
+    "lagrange_element",
+    "local_lattice",
+]
 
 
 @dataclass(frozen=True)
@@ -73,7 +80,9 @@ def triangle_rule(degree: int) -> TriangleRule:
     """
     usable = [d for d in RULE_DEGREES if d >= degree]
     if not usable:
-        raise OptionError(f"no triangle quadrature rule of degree {degree}; the highest is {RULE_DEGREES[-1]}")
+        raise OptionError(
+            f"no triangle quadrature rule of degree {degree}; the highest is {RULE_DEGREES[-1]}"
+        )
     d = usable[0]
     bary: list[tuple[float, float, float]] = []
     weights: list[float] = []
@@ -99,10 +108,21 @@ def local_lattice(p: int) -> tuple[tuple[int, int, int], ...]:
 
     Interior nodes come in decreasing lexicographic order of ``(i, j, k)``.
 
+    Parameters
+    ----------
+    p : int
+        The degree.
+
+    Returns
+    -------
+    tuple of (int, int, int)
+        ``(p + 1)(p + 2)/2`` indices.
+
     Examples
     --------
-    >>> local_lattice(3)
-    ((3, 0, 0), (0, 3, 0), (0, 0, 3), (0, 2, 1), (0, 1, 2), (1, 0, 2), (2, 0, 1), (2, 1, 0), (1, 2, 0), (1, 1, 1))
+    >>> local_lattice(3)  # doctest: +NORMALIZE_WHITESPACE
+    ((3, 0, 0), (0, 3, 0), (0, 0, 3), (0, 2, 1), (0, 1, 2), (1, 0, 2), (2, 0, 1), (2, 1, 0), (1, 2, 0),
+     (1, 1, 1))
     """
     corners = [(p, 0, 0), (0, p, 0), (0, 0, p)]
     edges = []
@@ -130,6 +150,7 @@ class LagrangeElement:
 
     @property
     def size(self) -> int:
+        """Number of nodes (basis functions) of the element."""
         return int(self.nodes.shape[0])
 
     @property
@@ -143,13 +164,33 @@ class LagrangeElement:
         return (self.order - 1) * (self.order - 2) // 2
 
     def values(self, points: FloatArray) -> FloatArray:
-        """(Q, n) basis values at reference points ``(Q, 2)``."""
+        """(Q, n) basis values at reference points ``(Q, 2)``.
+
+        Parameters
+        ----------
+        points : (Q, 2) array of float
+            Reference coordinates ``(ξ, η)``.
+
+        Returns
+        -------
+        (Q, n) ndarray of float64
+        """
         P = np.asarray(points, dtype=np.float64)
         mono = np.stack([P[:, 0] ** e * P[:, 1] ** f for e, f in self.exponents], axis=1)
         return mono @ self.coefficients
 
     def gradients(self, points: FloatArray) -> FloatArray:
-        """(Q, n, 2) reference gradients ``(∂/∂ξ, ∂/∂η)`` of the basis at ``(Q, 2)`` points."""
+        """(Q, n, 2) reference gradients ``(∂/∂ξ, ∂/∂η)`` of the basis at ``(Q, 2)`` points.
+
+        Parameters
+        ----------
+        points : (Q, 2) array of float
+            Reference coordinates ``(ξ, η)``.
+
+        Returns
+        -------
+        (Q, n, 2) ndarray of float64
+        """
         P = np.asarray(points, dtype=np.float64)
         x, y = P[:, 0], P[:, 1]
         dx = np.stack([e * x ** max(e - 1, 0) * y**f for e, f in self.exponents], axis=1)
@@ -159,7 +200,7 @@ class LagrangeElement:
 
 @cache
 def lagrange_element(order: int) -> LagrangeElement:
-    """The order-``order`` Lagrange element (``1 <= order <= 6``): nodes, and its basis from the Vandermonde matrix.
+    """The Lagrange element of ``order`` 1 to 6: nodes, and its basis from the Vandermonde matrix.
 
     Examples
     --------
@@ -175,5 +216,5 @@ def lagrange_element(order: int) -> LagrangeElement:
     exponents = tuple((e, f) for total in range(order + 1) for e in range(total, -1, -1) for f in [total - e])
     x, y = lattice[:, 1], lattice[:, 2]
     vandermonde = np.stack([x**e * y**f for e, f in exponents], axis=1)
-    coefficients = np.linalg.solve(vandermonde, np.eye(len(exponents)))
+    coefficients = np.linalg.solve(vandermonde, np.eye(len(exponents))).astype(np.float64, copy=False)
     return LagrangeElement(order, lattice, coefficients, exponents)

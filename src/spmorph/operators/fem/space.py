@@ -33,20 +33,28 @@ from typing import Any
 import numpy as np
 
 from ..._typing import FloatArray, IntArray
-from ...errors import ArrayShapeError, DegenerateFaceError, OptionError, check_choice, describe_indices
+from ...errors import (
+    ArrayShapeError,
+    DegenerateFaceError,
+    OptionError,
+    check_choice,
+    check_integer,
+    describe_indices,
+)
 from ...geometry import TriMesh
 from ...geometry.curvature import vertex_normals
 from ...geometry.validation import degenerate_faces
-from ..cotan import DEGENERATE_RTOL
 from .reference import lagrange_element
 
 __all__ = ["GEOMETRIES", "Projection", "LagrangeSpace", "lagrange_space", "node_numbering", "node_positions",
            "pn_points", "fitted_normals", "geometry_order", "per_mesh"]
 
 GEOMETRIES: tuple[str, ...] = ("curved", "flat")
-#: A map of ``(k, 3)`` points to ``(k, 3)`` points on the surface (``spmorph.shapes`` has one per analytic surface).
+# : A map of ``(k, 3)`` points to ``(k, 3)`` points on the surface (``spmorph.shapes`` has one per analytic
+# surface).
 Projection = Callable[[FloatArray], FloatArray]
-#: The quadric fit of :func:`fitted_normals` is not trusted where the determinant of its scaled normal matrix is
+# : The quadric fit of :func:`fitted_normals` is not trusted where the determinant of its scaled normal matrix
+# is
 #: below this fraction of ``(trace/5)⁵`` (which it reaches for a well-spread neighbourhood).
 FIT_DETERMINANT = 1e-6
 #: Vertices per block of the quadric fit's sums.
@@ -61,6 +69,18 @@ def per_mesh(mesh: TriMesh, key: object, build: Callable[[], Any]) -> Any:
 
     What depends only on the connectivity (numberings, sparse patterns) or
     on the mesh alone (vertex normals), as a ``TriMesh`` keeps its edges.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    key : hashable
+    build : callable
+        Makes the value.
+
+    Returns
+    -------
+    object
+        ``build()``, or the value kept from an earlier call.
     """
     cache = _PER_MESH.setdefault(mesh, {})
     if key not in cache:
@@ -80,6 +100,14 @@ def fitted_normals(mesh: TriMesh) -> FloatArray:
     estimate from ``h^2.3`` to ``h^3.8`` (docs/fem.md).  Vertices with fewer
     than five neighbours, or whose scaled fit is close to singular (see
     :data:`FIT_DETERMINANT`), keep ``n₀``.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+
+    Returns
+    -------
+    (n, 3) ndarray of float64
 
     References
     ----------
@@ -112,8 +140,8 @@ def fitted_normals(mesh: TriMesh) -> FloatArray:
     x, y, z = (np.einsum("ed,ed->e", d, t[rows]) for t in (t1, t2, n0))
     phi = (x * x, x * y, y * y, x, y)
     upper = np.triu_indices(5)
-    # sums over each vertex's row of the pattern (contiguous; every row has its diagonal, so none is empty), a few
-    # thousand rows at a time so that the 21 products stay in cache
+    # sums over each vertex's row of the pattern (contiguous; every row has its diagonal, so none is empty),
+    # a few thousand rows at a time so that the 21 products stay in cache
     sums = np.empty((n, 21))
     indptr = pattern.indptr
     for lo in range(0, n, FIT_ROWS):
@@ -122,11 +150,12 @@ def fitted_normals(mesh: TriMesh) -> FloatArray:
         terms = np.empty((21, part.stop - part.start))
         for row, (r, c) in enumerate(zip(*upper, strict=True)):
             np.multiply(phi[r][part], phi[c][part], out=terms[row])
-        for r in range(5):
-            np.multiply(phi[r][part], z[part], out=terms[15 + r])
+        for i in range(5):
+            np.multiply(phi[i][part], z[part], out=terms[15 + i])
         np.hypot(x[part], y[part], out=terms[20])
         sums[lo:hi] = np.add.reduceat(terms, indptr[lo:hi] - part.start, axis=1).T
-    # in units of each vertex's mean neighbour distance s: monomial r scales as s^p_r, the slopes do not change
+    # in units of each vertex's mean neighbour distance s: monomial r scales as s^p_r, the slopes do not
+    # change
     s_v = np.maximum(sums[:, -1] / np.maximum(count - 1, 1), np.finfo(float).tiny)
     power = np.array([2, 2, 2, 1, 1])
     scale = s_v[:, None] ** np.arange(5)  # s^k for the degrees k = 0..4 that occur
@@ -155,6 +184,16 @@ def geometry_order(order: int, geometry: str) -> int:
     does), so quartic maps restore ``O(h⁶)``.  Measured on the unit sphere
     (first 8 non-zero eigenvalues, icosphere levels 2 to 3): P3 with cubic
     maps converges as ``h^3.98``, with quartic maps as ``h^5.98`` (docs/fem.md).
+
+    Parameters
+    ----------
+    order : int
+        The element order.
+    geometry : {"flat", "curved"}
+
+    Returns
+    -------
+    int
     """
     if geometry == "flat":
         return 1
@@ -166,6 +205,17 @@ def node_numbering(mesh: TriMesh, q: int) -> tuple[IntArray, int]:
 
     The numbering is the one of the module docstring; ``face_nodes[f]``
     follows the local node order of :func:`~spmorph.operators.fem.reference.local_lattice`.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    q : int
+        The lattice degree.
+
+    Returns
+    -------
+    face_nodes : (m, (q + 1)(q + 2)/2) ndarray of int64
+    n_nodes : int
 
     Examples
     --------
@@ -188,18 +238,20 @@ def node_numbering(mesh: TriMesh, q: int) -> tuple[IntArray, int]:
         for j in range(1, q):  # at j/q from corner c+1 towards corner c+2
             cols.append((base + np.where(forward, j - 1, q - 1 - j))[:, None])
     if n_int:
-        cols.append(V + k * E + n_int * np.arange(m, dtype=np.int64)[:, None] + np.arange(n_int, dtype=np.int64))
+        cols.append(
+            V + k * E + n_int * np.arange(m, dtype=np.int64)[:, None] + np.arange(n_int, dtype=np.int64)
+        )
     return np.ascontiguousarray(np.concatenate(cols, axis=1)), V + k * E + n_int * m
 
 
 def _edge_control_point(Pi: FloatArray, Pj: FloatArray, Ni: FloatArray) -> FloatArray:
-    """The PN edge control point near ``P_i`` towards ``P_j``: ``(2 P_i + P_j − ((P_j − P_i)·N_i) N_i) / 3``."""
+    """PN edge control point near ``P_i`` towards ``P_j``, ``(2 P_i + P_j − ((P_j − P_i)·N_i) N_i)/3``."""
     w = np.einsum("fd,fd->f", Pj - Pi, Ni)
     return (2.0 * Pi + Pj - w[:, None] * Ni) / 3.0
 
 
 def _bezier_control_points(P: FloatArray, N: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Edge control points ``b[:, i, j]`` (near corner i towards j) and the centre ``b111`` of PN triangles."""
+    """Edge control points ``b[:, i, j]`` (near corner i, towards j) and centre ``b111`` of PN triangles."""
     m = P.shape[0]
     b = np.zeros((m, 3, 3, 3))
     for i in range(3):
@@ -212,7 +264,7 @@ def _bezier_control_points(P: FloatArray, N: FloatArray) -> tuple[FloatArray, Fl
 
 
 def pn_points(P: FloatArray, N: FloatArray, bary: FloatArray) -> FloatArray:
-    """Points of the PN triangles of corners ``P (m, 3, 3)`` and unit normals ``N (m, 3, 3)`` at barycentrics ``(k, 3)``.
+    """Points of PN triangles at barycentrics ``(k, 3)``, from corners and unit normals ``(m, 3, 3)``.
 
     The surface estimate of curved elements without a projection uses the
     vertex normals of :func:`fitted_normals`.
@@ -222,6 +274,17 @@ def pn_points(P: FloatArray, N: FloatArray, bary: FloatArray) -> FloatArray:
     with ``w_ij = (P_j − P_i)·N_i`` (a third of the edge, projected on the
     tangent plane at ``P_i``), and the centre ``E + (E − V)/2`` from the mean
     ``E`` of the six edge points and ``V`` of the corners.  Returns ``(m, k, 3)``.
+
+    Parameters
+    ----------
+    P, N : (m, 3, 3) array of float
+        Corner positions and unit normals of each triangle.
+    bary : (k, 3) array of float
+        Barycentric coordinates.
+
+    Returns
+    -------
+    (m, k, 3) ndarray of float64
 
     References
     ----------
@@ -258,13 +321,15 @@ def _checked_projection(project: Projection, points: FloatArray) -> FloatArray:
                           f"for {points.shape}")
     bad = np.flatnonzero(~np.isfinite(out).all(axis=1))
     if bad.size:
-        raise OptionError(f"project returned NaN or infinite coordinates for {describe_indices(bad)} node positions")
+        raise OptionError(
+            f"project returned NaN or infinite coordinates for {describe_indices(bad)} node positions"
+        )
     return out
 
 
 def node_positions(mesh: TriMesh, q: int, geometry: str = "flat", project: Projection | None = None, *,
                    flat_faces: IntArray | None = None) -> FloatArray:
-    """``(n_nodes, 3)``: the nodes of the degree-``q`` lattice (numbered as :func:`node_numbering`) on the geometry.
+    """``(n_nodes, 3)``: the nodes of the degree-``q`` lattice (as :func:`node_numbering`) on the geometry.
 
     Vertices stay where they are; edge and face nodes lie on the flat
     triangles (``"flat"``), or for ``"curved"`` are mapped onto the surface
@@ -272,6 +337,21 @@ def node_positions(mesh: TriMesh, q: int, geometry: str = "flat", project: Proje
     (:func:`pn_points`, whose edge curves depend on the edge alone, so each
     edge node is computed once for both of its faces).  ``flat_faces`` keep
     the PN estimate's nodes on their edges and inside them flat.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+    q : int
+        The lattice degree.
+    geometry : {"flat", "curved"}, optional
+    project : callable, optional
+        Maps ``(k, 3)`` points to the closest points of the surface.
+    flat_faces : (f,) array of int, optional
+        Faces kept flat on curved geometry.
+
+    Returns
+    -------
+    (n_nodes, 3) ndarray of float64
     """
     V = np.asarray(mesh.vertices)
     F = np.asarray(mesh.faces)
@@ -332,6 +412,7 @@ class LagrangeSpace:
 
     @property
     def n_vertices(self) -> int:
+        """Number of mesh vertices (the first degrees of freedom)."""
         return self.mesh.n_vertices
 
     @cached_property
@@ -361,7 +442,7 @@ class LagrangeSpace:
 
 def _zero_area_faces(mesh: TriMesh) -> IntArray:
     """Faces with ``A <= DEGENERATE_RTOL · l_max²``, as validation and the cotangent operator count them."""
-    return degenerate_faces(mesh, rtol=DEGENERATE_RTOL)
+    return degenerate_faces(mesh)
 
 
 def degenerate_error(mesh: TriMesh, bad: IntArray, what: str, *, curved: bool) -> DegenerateFaceError:
@@ -412,6 +493,10 @@ def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
         (where it would fold an element over; see
         :func:`spmorph.operators.fem.fem_operator`).
 
+    Returns
+    -------
+    LagrangeSpace
+
     Examples
     --------
     >>> from spmorph.geometry import shapes
@@ -421,26 +506,28 @@ def lagrange_space(mesh: TriMesh, order: int = 2, *, geometry: str = "curved",
     >>> bool(np.allclose(np.linalg.norm(space.dof_positions, axis=1), 1.0))
     True
     """
-    if isinstance(order, bool) or not isinstance(order, int | np.integer) or not 1 <= int(order) <= 3:
-        raise OptionError(f"order must be 1, 2 or 3; got {order!r}")
-    order = int(order)
+    order = check_integer("order", order, minimum=1, maximum=3)
     check_choice("geometry", geometry, GEOMETRIES)
     if project is not None and not callable(project):
-        raise OptionError(f"project must be a callable mapping (k, 3) points to the surface; got {type(project).__name__}")
+        raise OptionError(
+            f"project must be a callable mapping (k, 3) points to the surface; got {type(project).__name__}"
+        )
     if mesh.n_faces == 0:
         raise ArrayShapeError("a finite-element space needs a mesh with at least one face")
     face_dofs, n = per_mesh(mesh, ("numbering", order), lambda: node_numbering(mesh, order))
     g = geometry_order(order, geometry)
     if map_degree is not None and geometry == "curved":
-        if isinstance(map_degree, bool) or not isinstance(map_degree, int | np.integer) or not 1 <= map_degree <= 4:
-            raise OptionError(f"map_degree must be an integer in 1..4; got {map_degree!r}")
-        g = int(map_degree)
-    geometry_nodes = face_dofs if g == order else per_mesh(mesh, ("numbering", g), lambda: node_numbering(mesh, g))[0]
+        g = check_integer("map_degree", map_degree, minimum=1, maximum=4)
+    geometry_nodes = (
+        face_dofs if g == order else per_mesh(mesh, ("numbering", g), lambda: node_numbering(mesh, g))[0]
+    )
     flat = np.empty(0, dtype=np.int64) if flat_faces is None else np.asarray(flat_faces, dtype=np.int64)
     check_areas(mesh)  # first: the curved geometry's normals are undefined on zero-area faces
     if project is None and not flat.size:  # the mesh alone decides them: kept with the mesh, read-only
-        positions = per_mesh(mesh, ("nodes", g, geometry), lambda: _read_only(node_positions(mesh, g, geometry)))
+        positions = per_mesh(mesh, ("nodes", g, geometry),
+                             lambda: _read_only(node_positions(mesh, g, geometry)))
     else:
         positions = node_positions(mesh, g, geometry, project, flat_faces=flat)
-    return LagrangeSpace(mesh, order, geometry, g, face_dofs, n, geometry_nodes, positions, project is not None and g > 1,
-                         flat)
+    return LagrangeSpace(
+        mesh, order, geometry, g, face_dofs, n, geometry_nodes, positions, project is not None and g > 1, flat
+    )
