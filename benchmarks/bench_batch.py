@@ -1,6 +1,6 @@
 """Cohort throughput on Dask: 1 vs 2 workers, scheduler overhead per mesh, and a 10,000-mesh estimate.
 
-Targets (issue 10): 2 workers at least 1.7x the throughput of 1 on 200 meshes
+Targets: 2 workers at least 1.7x the throughput of 1 on 200 meshes
 of 5,000 vertices (k = 50); scheduler overhead under 50 ms per mesh; a
 written estimate for 10,000 meshes of 50,000 vertices on 32 workers from
 measured per-mesh figures.

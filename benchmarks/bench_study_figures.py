@@ -1,4 +1,4 @@
-"""What a default study's figures cost against its computation (issue 17 target: figures within 30 %).
+"""What a default study's figures cost against its computation (the target: figures within 30 % of it).
 
 Runs one study as ``spmorph study NAME`` does, in this process: the
 computation, then ``write_study`` (figures, report.html, tables), and prints
