@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import re
 import time
 
 import numpy as np
@@ -14,7 +15,7 @@ import spmorph
 from spmorph import errors, shapes
 from spmorph.geometry import TriMesh
 from spmorph.spectral import solvers
-from spmorph.spectral.factorizations import NotPositiveDefiniteError
+from spmorph.spectral.factorizations import NotPositiveDefiniteError, resolve
 from spmorph.spectral.solvers import SOLVER_BACKENDS, SolverBackend, factorize
 
 
@@ -177,7 +178,8 @@ def test_a_refused_factorization_ends_the_call(monkeypatch, sigma):
     # no lower shift after it) nor as a shift that is not below the spectrum
     monkeypatch.setattr(solvers, "_estimate", lambda A, build, growth: (1e3, "a test's estimate"))
     op = spmorph.laplacian(shapes.unit_square(40), boundary="dirichlet")
-    with pytest.raises(errors.TimeLimitError, match=r"^the cholmod \(cholespy\) factorization .* about 1e\+03 s") as exc:
+    first = re.escape(resolve("auto").label)  # the first factorization of the auto chain (PARDISO or CHOLMOD)
+    with pytest.raises(errors.TimeLimitError, match=rf"^the {first} factorization .* about 1e\+03 s") as exc:
         spmorph.eigs(op, k=8, sigma=sigma, time_limit=30)
     assert "superlu" not in str(exc.value) and "AMG" not in str(exc.value)
 

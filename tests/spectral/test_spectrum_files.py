@@ -14,6 +14,7 @@ import pytest
 import spmorph
 from spmorph import errors, shapes
 from spmorph.spectral import SolverInfo, Spectrum
+from spmorph.spectral.factorizations import resolve
 
 
 @pytest.fixture(scope="module")
@@ -26,12 +27,12 @@ def test_solver_info_records_the_solve(spectrum):
     info = spectrum.solver
     assert isinstance(info, SolverInfo)
     assert (info.solver, info.k, info.components, info.block) == ("block", 8, 1, 6)
-    assert info.factorization == "cholmod (cholespy)" and info.sigma < 0 and info.tol == 1e-12
+    assert info.factorization == resolve("auto").label and info.sigma < 0 and info.tol == 1e-12
     assert info.max_backward_error < 1e-12 and info.seconds > 0 and info.fallbacks == ()
     assert info.solves > 0 and info.restarts >= 0
     with pytest.raises(dataclasses.FrozenInstanceError):
         info.solver = "arpack"  # type: ignore[misc]
-    assert "block, cholmod (cholespy)" in info.summary()
+    assert f"block, {resolve('auto').label}" in info.summary()
 
 
 def test_solver_info_is_json_and_round_trips(spectrum):

@@ -124,8 +124,12 @@ def block_lanczos(
     tol: float,
     maxiter: int,
     rng: np.random.Generator,
+    nearest: bool = False,
 ) -> tuple[np.ndarray, np.ndarray, dict[str, int]]:
     """The ``k`` largest eigenpairs ``θ`` of ``T x = (L − σM)⁻¹ M x`` (M-self-adjoint).
+
+    With ``nearest`` the ``k`` of largest ``|θ|``: the eigenvalues nearest a shift
+    ``σ`` inside the spectrum, on both sides (``L − σM`` indefinite).
 
     Parameters
     ----------
@@ -143,7 +147,7 @@ def block_lanczos(
 
     Returns
     -------
-    theta : (k,) descending
+    theta : (k,) descending (with ``nearest``: descending ``|θ|``)
     X : (k, n) M-orthonormal rows
     stats : solves, restarts
 
@@ -196,7 +200,8 @@ def block_lanczos(
             H[a : a + b, a + b : a + 2 * b] = R.T
             a += b
         theta, Y = np.linalg.eigh(_symmetric(H[:m, :m]))
-        theta, Y = theta[::-1], Y[:, ::-1]
+        order = np.argsort(-np.abs(theta), kind="stable") if nearest else np.arange(m)[::-1]
+        theta, Y = theta[order], Y[:, order]
         coupling = H[m : m + b, m - b : m] @ Y[m - b : m]  # the residual block of each Ritz pair
         residual = np.linalg.norm(coupling, axis=0)
         converged = residual[:k] <= tol * np.abs(theta[:k])

@@ -1,10 +1,13 @@
-"""Sparse factorizations of symmetric positive definite matrices, as a table: CHOLMOD or SuperLU.
+"""Sparse factorizations of symmetric matrices, as a table: PARDISO, CHOLMOD or SuperLU.
 
 :data:`FACTORIZATION_BACKENDS` holds one entry per backend (the module it
 needs, how to build it, how its time grows, what to try next);
 :func:`factorize` builds one.  Every backend certifies definiteness: CHOLMOD
-fails on a matrix that is not positive definite, and SuperLU (which needs no
-definiteness) has its pivots checked.  :func:`estimate_seconds` times a
+fails on a matrix that is not positive definite, and PARDISO's symmetric
+indefinite ``LDLᵀ`` and SuperLU (which need no definiteness) have their
+inertia checked.  :func:`inertia` counts the negative eigenvalues of a
+symmetric matrix from such an ``LDLᵀ`` (Sylvester's law of inertia), which
+is how the band-by-band eigensolver proves that no eigenvalue was missed.  :func:`estimate_seconds` times a
 backend on a small patch of a large matrix, for time limits: CHOLMOD holds
 the GIL and cannot be interrupted.
 """
@@ -12,7 +15,9 @@ the GIL and cannot be interrupted.
 from __future__ import annotations
 
 import importlib
+import os
 import time
+import weakref
 from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Literal
@@ -21,12 +26,12 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
-from ..errors import MissingDependencyError, SpmorphError, check_choice
+from ..errors import MissingDependencyError, OptionError, SpmorphError, check_choice
 
 __all__ = ["FactorizationBackend", "FACTORIZATION_BACKENDS", "FACTORIZATIONS", "factorize", "estimate_seconds",
-           "NotPositiveDefiniteError", "PROBE_SIZE"]
+           "inertia", "Inertia", "NotPositiveDefiniteError", "PROBE_SIZE"]
 
-Factorization = Literal["auto", "cholmod", "cholespy", "scikit-sparse", "superlu"]
+Factorization = Literal["auto", "pardiso", "cholmod", "cholespy", "scikit-sparse", "superlu"]
 Solve = Callable[[np.ndarray], np.ndarray]
 
 #: Unknowns of the probe whose timing estimates a large factorization's (only under a ``time_limit``).
@@ -76,16 +81,92 @@ def _scikit_sparse(A: sp.csr_array) -> Solve:
         raise NotPositiveDefiniteError(str(exc)) from None
 
 
-def _superlu(A: sp.csr_array) -> Solve:
+@dataclass(frozen=True)
+class Inertia:
+    """A factorization of a symmetric ``A`` with its inertia: ``solve(B) = A⁻¹ B``, ``negative`` eigenvalues."""
+
+    solve: Solve
+    negative: int
+    label: str
+
+
+def _superlu_ldl(A: sp.csr_array) -> Inertia:
     lu = spla.splu(sp.csc_matrix(A), permc_spec="COLAMD", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
-    # with symmetric pivoting P A Pᵀ = L U = L D Lᵀ, D = diag U: by Sylvester's law of inertia A is positive
-    # definite exactly when every pivot is positive; a row interchange leaves it uncertified
+    # with symmetric pivoting P A Pᵀ = L U = L D Lᵀ, D = diag U: by Sylvester's law of inertia A has as many
+    # negative eigenvalues as D has negative entries; a row interchange leaves the count uncertified
     if not np.array_equal(lu.perm_r, lu.perm_c):
-        raise NotPositiveDefiniteError("SuperLU pivoted off the diagonal, so definiteness is not certified")
+        raise NotPositiveDefiniteError("SuperLU pivoted off the diagonal, so the inertia is not certified")
     pivots = lu.U.diagonal()
-    if not np.all(pivots > 0):
-        raise NotPositiveDefiniteError(f"{int(np.sum(~(pivots > 0)))} of SuperLU's pivots are not positive")
-    return lu.solve
+    if not np.all(np.isfinite(pivots)) or np.any(pivots == 0):
+        raise NotPositiveDefiniteError("SuperLU met a zero pivot: the matrix is singular")
+    return Inertia(lu.solve, int(np.sum(pivots < 0)), "superlu (COLAMD)")
+
+
+def _superlu(A: sp.csr_array) -> Solve:
+    factored = _superlu_ldl(A)
+    if factored.negative:
+        raise NotPositiveDefiniteError(f"{factored.negative} of SuperLU's pivots are not positive")
+    return factored.solve
+
+
+def _pardiso_solver(pypardiso):  # noqa: ANN001, ANN202
+    """A new real symmetric indefinite PARDISO handle.
+
+    pypardiso searches the environment's folders for MKL's library at every
+    handle it makes (4 s for seven handles, measured) unless
+    ``PYPARDISO_MKL_RT`` names it: the first handle's library is named there
+    for the later ones.
+    """
+    solver = pypardiso.PyPardisoSolver(mtype=-2)
+    path = getattr(solver.libmkl, "_name", None)
+    if path and "PYPARDISO_MKL_RT" not in os.environ:
+        os.environ["PYPARDISO_MKL_RT"] = path
+    return solver
+
+
+def _pardiso_ldl(A: sp.csr_array) -> Inertia:
+    """MKL PARDISO's symmetric indefinite ``LDLᵀ`` (supernodal, METIS ordering) through pypardiso.
+
+    Bunch–Kaufman pivoting inside supernodes keeps it stable on indefinite
+    matrices; a pivot it had to perturb (a numerically singular ``A``) leaves
+    the inertia uncertified, and the factorization is refused.  Iterative
+    refinement is off: the eigensolvers need ``A⁻¹ B`` to the factor's own
+    accuracy, and each refinement step costs another solve.
+    """
+    import pypardiso
+
+    n = A.shape[0]
+    upper = sp.csr_matrix(sp.triu(sp.csr_array(A), format="csr"))
+    upper.sort_indices()
+    missing = np.flatnonzero(np.diff(upper.indptr) == 0)
+    if missing.size:  # PARDISO needs every diagonal entry stored (an empty row crashes it)
+        upper = sp.csr_matrix(upper + sp.diags_array(np.zeros(n)).tocsr())
+        upper.sort_indices()
+    solver = _pardiso_solver(pypardiso)
+    for parameter, value in ((1, 1), (2, 2), (8, 0), (10, 8), (21, 1)):  # user values, METIS, no refinement,
+        solver.set_iparm(parameter, value)                               # 1e-8 perturbation, Bunch-Kaufman
+    try:
+        solver.factorize(upper)
+    except pypardiso.pardiso_wrapper.PyPardisoError as exc:
+        raise NotPositiveDefiniteError(f"PARDISO failed: {exc}") from None
+    perturbed, negative = int(solver.get_iparm(14)), int(solver.get_iparm(23))
+    if perturbed:
+        raise NotPositiveDefiniteError(f"PARDISO perturbed {perturbed} pivots (a numerically singular matrix), "
+                                       "so the inertia is not certified")
+
+    def solve(b: np.ndarray) -> np.ndarray:
+        return solver.solve(upper, np.asarray(b, dtype=np.float64))
+
+    # MKL keeps the factor until told to release it: do so when the last reference to the solve goes
+    weakref.finalize(solve, solver.free_memory, True)
+    return Inertia(solve, negative, "pardiso (MKL)")
+
+
+def _pardiso(A: sp.csr_array) -> Solve:
+    factored = _pardiso_ldl(A)
+    if factored.negative:
+        raise NotPositiveDefiniteError(f"PARDISO's LDLᵀ has {factored.negative} negative pivots")
+    return factored.solve
 
 
 @dataclass(frozen=True)
@@ -104,6 +185,10 @@ class FactorizationBackend:
         The module it needs; ``install`` says how to get it.
     build : callable
         ``build(A) -> solve`` with ``solve(B) = A⁻¹ B``; raises when ``A`` is not positive definite.
+    indefinite : callable or None
+        ``indefinite(A) -> Inertia`` for a symmetric indefinite ``A`` (an ``LDLᵀ`` whose negative
+        pivots count its negative eigenvalues), or None when the backend has no such mode (CHOLMOD's
+        ``LLᵀ`` through cholespy).
     growth : float
         Its time grows about as ``n ** growth`` on surface meshes, from a probe of
         :data:`PROBE_SIZE` unknowns to the whole (measured 1.35–1.38 for CHOLMOD and 1.66–1.88 for
@@ -121,25 +206,58 @@ class FactorizationBackend:
     build: Callable[[sp.csr_array], Solve]
     growth: float
     next: str | None
+    indefinite: Callable[[sp.csr_array], Inertia] | None = None
 
     @property
     def available(self) -> bool:
         return _importable(self.module)
 
 
-#: The sparse factorizations, in order of preference for ``factorization="auto"``.
+#: The sparse factorizations, in order of preference for ``factorization="auto"``: PARDISO's supernodal
+#: ``LDLᵀ`` factorized 163,842- and 655,362-vertex meshes in a third to a fifth of the CPU time of
+#: cholespy's simplicial CHOLMOD, and a 100,000-point ε-graph (86 neighbours) in a seventh.
 FACTORIZATION_BACKENDS: dict[str, FactorizationBackend] = {
     b.name: b
     for b in (
+        FactorizationBackend("pardiso", "pardiso (MKL)", "pardiso", "pypardiso", 'pip install "spmorph[pardiso]"',
+                             _pardiso, 1.3, "cholespy", _pardiso_ldl),
         FactorizationBackend("cholespy", "cholmod (cholespy)", "cholmod", "cholespy", "pip install cholespy",
                              _cholespy, 1.4, "superlu"),
         FactorizationBackend("scikit-sparse", "cholmod (scikit-sparse)", "cholmod", "sksparse.cholmod",
                              "pip install scikit-sparse (with SuiteSparse)", _scikit_sparse, 1.4, "superlu"),
         FactorizationBackend("superlu", "superlu (COLAMD)", "superlu", "scipy.sparse.linalg", "pip install scipy",
-                             _superlu, 1.9, None),
+                             _superlu, 1.9, None, _superlu_ldl),
     )
 }
 FACTORIZATIONS: tuple[str, ...] = ("auto", "cholmod", *FACTORIZATION_BACKENDS)
+
+
+def inertia(A: sp.csr_array, method: Factorization = "auto") -> Inertia:
+    """An ``LDLᵀ`` of a sparse symmetric (indefinite) ``A`` with its count of negative eigenvalues.
+
+    By Sylvester's law of inertia the number of negative pivots of
+    ``P A Pᵀ = L D Lᵀ`` is the number of negative eigenvalues of ``A``; for
+    ``A = L − τM`` (``M`` positive definite) it is the number of eigenvalues
+    of ``L φ = λ M φ`` below ``τ``.  ``"auto"`` takes the first backend of
+    :data:`FACTORIZATION_BACKENDS` that has an indefinite mode and is
+    installed (PARDISO, else SuperLU).
+
+    Raises
+    ------
+    NotPositiveDefiniteError
+        When the count is not certified (a perturbed or zero pivot: ``A`` is
+        numerically singular, ``τ`` on an eigenvalue; SuperLU pivoting off
+        the diagonal).
+    """
+    if method == "auto":
+        backend = next(b for b in FACTORIZATION_BACKENDS.values() if b.indefinite is not None and b.available)
+    else:
+        backend = resolve(method)
+        if backend.indefinite is None:
+            raise OptionError(f"factorization={method!r} has no symmetric indefinite mode; "
+                              f"use one of {[b.name for b in FACTORIZATION_BACKENDS.values() if b.indefinite]}")
+    assert backend.indefinite is not None
+    return backend.indefinite(sp.csr_array(A))
 
 
 def resolve(method: str) -> FactorizationBackend:
@@ -182,10 +300,13 @@ def chain(method: str, fallback: bool) -> tuple[FactorizationBackend, ...]:
 def factorize(A: sp.csr_array, method: Factorization = "auto") -> tuple[Solve, str]:
     """A solver ``b -> A⁻¹ b`` for a sparse symmetric positive definite ``A``, and its name.
 
-    ``"cholespy"`` and ``"scikit-sparse"`` are CHOLMOD (with its own
+    ``"pardiso"`` is Intel MKL PARDISO's supernodal symmetric ``LDLᵀ``
+    (through pypardiso: ``pip install "spmorph[pardiso]"``), positive
+    definiteness certified by its inertia; ``"cholespy"`` and ``"scikit-sparse"`` are CHOLMOD (with its own
     fill-reducing ordering) through either package; ``"cholmod"`` takes the
     first of them that is installed; ``"superlu"`` is SciPy's SuperLU with
-    COLAMD ordering; ``"auto"`` is CHOLMOD when installed, SuperLU otherwise.
+    COLAMD ordering; ``"auto"`` is the first installed of PARDISO, CHOLMOD
+    and SuperLU.
     cholespy installs from a wheel with no system library and is a
     dependency of spmorph; scikit-sparse below 0.5 builds against Debian's
     ``libsuitesparse-dev``.

@@ -58,6 +58,7 @@ from .factorizations import (
     FACTORIZATIONS,
     Factorization,
     FactorizationBackend,
+    Inertia,
     NotPositiveDefiniteError,
     Solve,
     factorize,
@@ -82,7 +83,7 @@ __all__ = [
 
 log = logging.getLogger(__name__)
 
-Solver = Literal["auto", "block", "arpack", "lobpcg", "dense"]
+Solver = Literal["auto", "bands", "block", "arpack", "lobpcg", "dense"]
 
 #: Below this many unknowns (or when k is more than n/2) ``solver="auto"`` uses the dense solver.
 DENSE_LIMIT = 600
@@ -104,6 +105,18 @@ DEFAULT_SHIFT = 1e-5
 #: A shift above ``−SHIFT_MARGIN · s`` must be certified: ``L − (σ + SHIFT_MARGIN · s) M`` positive definite.
 #: Closer to an eigenvalue than this, the block solver loses accuracy (backward error 1e-8 at 1e-9 · s).
 SHIFT_MARGIN = 1e-7
+#: ``solver="auto"`` computes this many pairs or more band by band (see :func:`_run_bands`).
+BANDS_FROM = 300
+#: Pairs each band keeps (about); it computes :data:`BAND_MARGIN` more, so that the next cut falls in it.
+BAND = 100
+BAND_MARGIN = 0.3
+#: A cut between bands needs a gap wider than this (relative to the eigenvalue, or the operator's scale).
+BAND_GAP = 1e-6
+#: The band solver's residual tolerance never goes below this: with 100 or more pairs per band the
+#: largest and smallest |θ| of a band differ by 10³–10⁴, and round-off in the largest bounds the rest.
+BAND_TOL_FLOOR = 1e-12
+#: Shifts tried near a planned one that falls on an eigenvalue (its LDLᵀ has a perturbed pivot).
+BAND_TRIES = 3
 #: Components of at most this many unknowns are solved together, by batched dense LAPACK.
 SMALL_COMPONENT = 64
 #: A step that cannot be interrupted starts only if this many times its estimate fits in the time left:
@@ -414,6 +427,191 @@ def _run_block(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
     return _Pairs(lam, phi, {"deflation_rounds": rounds, "block": b, **stats})
 
 
+def _bands_fits(n: int, k: int) -> str | None:
+    kb = _band_size(k)
+    m = basis_size(kb, BLOCK)
+    return None if m + 2 * BLOCK < n and k < n // 2 else f"needs n > {max(m + 2 * BLOCK, 2 * k)} for k = {k}; n = {n}"
+
+
+def _band_size(k: int) -> int:
+    """Pairs one band computes: :data:`BAND` and a margin, or all ``k`` and a margin when that is fewer."""
+    wanted = min(k, BAND)
+    return wanted + max(BLOCK, math.ceil(BAND_MARGIN * wanted))
+
+
+def _indefinite_backend(p: _Problem) -> FactorizationBackend:
+    """The factorization with an ``LDLᵀ`` mode (inertia) to use: the first of the call's chain that has one."""
+    for backend in (*p.factorizations, *FACTORIZATION_BACKENDS.values()):
+        if backend.indefinite is not None and backend.available:
+            return backend
+    raise MissingDependencyError("no symmetric indefinite factorization is importable")  # pragma: no cover
+
+
+def _inertia_in_time(p: _Problem, backend: FactorizationBackend, sigma: float) -> Inertia:
+    """``backend``'s ``LDLᵀ`` of ``L − σM`` with its inertia, started only when it fits in the time left."""
+    assert backend.indefinite is not None
+    A = sp.csr_array(p.L - sigma * p.M)
+    p.clock.check("before factorizing L − σM")
+    if p.clock.limited:
+        seconds, how = _estimate(A, backend.indefinite, backend.growth)
+        p.clock.afford(seconds, f"the {backend.label} LDLᵀ factorization of L − σM (n = {p.n:,})", how)
+    return backend.indefinite(A)
+
+
+def _band(p: _Problem, solve: Solve, sigma: float, kb: int, nearest: bool) -> tuple[np.ndarray, np.ndarray, dict]:
+    """The ``kb`` eigenpairs nearest ``sigma`` (above it when not ``nearest``), ascending, by block Lanczos + Rayleigh–Ritz."""
+    b, m = BLOCK, basis_size(kb, BLOCK)
+    check_allocation(f"the band's block Lanczos basis ({m + b} vectors of {p.n:,} unknowns)", 8.0 * (m + b) * p.n,
+                     hint="ask for fewer pairs")
+    theta, X, stats = block_lanczos(p.M, kb, p.clock.timed(solve, "during the eigensolver's iterations"), block=b,
+                                    basis=m, tol=max(p.tol, BAND_TOL_FLOOR), maxiter=p.iterations, rng=p.rng,
+                                    nearest=nearest)
+    lam, Y = np.linalg.eigh(_symmetric(X @ (p.L @ X.T)))  # Rayleigh-Ritz on L (see _run_block)
+    return lam, np.ascontiguousarray(X.T @ Y), stats
+
+
+def _cut(lam: np.ndarray, above: float, floor: float, scale: float) -> float | None:
+    """A value between two computed eigenvalues, at the widest gap of the band's top half (above ``above``).
+
+    Cutting in a gap keeps every cluster of (near-)degenerate eigenvalues in
+    one band.  When the top half is one tight cluster, the band above
+    ``floor`` (the last cut) is searched; None when no gap there is wider than
+    :data:`BAND_GAP` (relative to the eigenvalue).
+    """
+    for values in (lam[lam > above][lam[lam > above].size // 2:], lam[lam > floor]):
+        if values.size < 2:
+            continue
+        gaps = np.diff(values)
+        j = int(np.argmax(gaps))
+        if gaps[j] > BAND_GAP * max(abs(float(values[j])), 1e-12 * scale):
+            return 0.5 * float(values[j] + values[j + 1])
+    return None
+
+
+def _missed_below(p: _Problem, solve: Solve, sigma: float, found: np.ndarray,
+                  missing: int) -> tuple[np.ndarray, np.ndarray, dict]:
+    """The ``missing`` eigenpairs below ``sigma`` that are M-orthogonal to ``found`` (n × c, M-orthonormal).
+
+    On the M-orthogonal complement of the pairs found, the eigenvalues
+    below ``σ`` are exactly the missed ones, and ``−(L − σM)⁻¹ M`` has them
+    as its only positive eigenvalues ``1/(σ − λ)``: block Lanczos for its
+    largest finds them.
+    """
+    MfoundT = np.ascontiguousarray((p.M @ found).T)
+    foundT = np.ascontiguousarray(found.T)
+
+    def deflated(B: np.ndarray) -> np.ndarray:
+        Y = -solve(B)
+        return Y - foundT.T @ (MfoundT @ Y)
+
+    kb = missing  # the only positive eigenvalues: the rest are 0 (the deflated pairs) or negative (above σ)
+    b, m = BLOCK, basis_size(kb, BLOCK)
+    check_allocation(f"the complement search's basis ({m + b} vectors of {p.n:,} unknowns)", 8.0 * (m + b) * p.n)
+    theta, X, stats = block_lanczos(p.M, kb, p.clock.timed(deflated, "during the eigensolver's iterations"), block=b,
+                                    basis=m, tol=max(p.tol, BAND_TOL_FLOOR), maxiter=p.iterations, rng=p.rng)
+    X = X[theta > 0]
+    X -= (X @ MfoundT.T) @ foundT  # the start block's components along the found pairs
+    G = _symmetric(X @ (p.M @ X.T))
+    w, U = np.linalg.eigh(G)
+    X = (U[:, w > 0.5] / np.sqrt(w[w > 0.5])).T @ X
+    lam, Y = np.linalg.eigh(_symmetric(X @ (p.L @ X.T)))
+    below = lam < sigma
+    return lam[below][:missing], np.ascontiguousarray(X.T @ Y[:, below][:, :missing]), stats
+
+
+def _run_bands(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
+    """Band-by-band shift-invert, each band certified by an inertia count (Sylvester's law of inertia).
+
+    The first band is the block solver's, at the certified shift below every
+    eigenvalue.  Each next band is centred at a shift ``σ`` about half a band
+    above the last cut (from the eigenvalue density of the band before), where
+    an ``LDLᵀ`` factorization of ``L − σM`` serves both as the shift-invert
+    operator for the pairs nearest ``σ`` (block Lanczos on largest ``|θ|``) and
+    as the proof: its negative pivots count the eigenvalues below ``σ``, which
+    must equal the pairs kept below ``σ`` — none missed, none twice.  Bands are
+    cut in gaps of the spectrum, so a degenerate cluster lies in one band.
+    When the count exceeds the pairs found (Lanczos with a block of ``b``
+    vectors can miss copies of an eigenvalue of more than ``b`` copies), the
+    missed ones are the only eigenvalues below ``σ`` on the complement of
+    those found, and a deflated search there finds them.  Memory is that of
+    one band's basis, whatever ``k``.
+
+    References
+    ----------
+    B. Vallet and B. Lévy, "Spectral geometry processing with manifold
+    harmonics", Computer Graphics Forum 27(2), 251–260, 2008 (the bands).
+    B. N. Parlett, "The Symmetric Eigenvalue Problem", SIAM, 1998, §3.3
+    (counting eigenvalues by the inertia of ``L − σM``).
+    """
+    assert shifted is not None
+    k, scale = p.k, p.scale
+    backend = _indefinite_backend(p)
+    kept_lam: list[np.ndarray] = []
+    kept_vec: list[np.ndarray] = []
+    count = 0  # pairs kept: every eigenvalue below `cut`, certified
+    cut = -math.inf
+    sigma, solve, below, nearest = shifted.sigma, shifted.solve, 0, False  # the Cholesky at sigma: none below it
+    totals = {"solves": 0, "restarts": 0, "bands": 0}
+    kb = _band_size(k)
+    while True:
+        p.clock.check("between bands")
+        lam, phi, stats = _band(p, solve, sigma, kb, nearest)
+        totals["solves"] += stats["solves"]
+        totals["restarts"] += stats["restarts"]
+        inside = (lam >= cut) & (lam < sigma)
+        missing = below - count - int(inside.sum())
+        if missing > 0:  # Lanczos missed copies of a degenerate eigenvalue (more than a block of them)
+            log.info("eigs: L − σM at sigma=%.6g has %d negative eigenvalues, %d fewer than the pairs found "
+                     "below it: searching the complement", sigma, below, missing)
+            found = np.concatenate([*kept_vec, phi[:, inside]], axis=1)
+            extra_lam, extra_phi, extra = _missed_below(p, solve, sigma, found, missing)
+            totals["solves"] += extra["solves"]
+            kept_lam.append(extra_lam)
+            kept_vec.append(extra_phi)
+            count += extra_lam.size
+            missing -= extra_lam.size
+        if missing != 0:
+            raise ConvergenceError(
+                f"the band at sigma={sigma:.6g} found {below - missing} eigenvalues below it, but the inertia of "
+                f"L − σM counts {below}; try solver='block'", converged=count)
+        totals["bands"] += 1
+        if below >= k:  # every eigenvalue below sigma is known, and the k smallest are among them
+            kept_lam.append(lam[inside])
+            kept_vec.append(phi[:, inside])
+            lam_all = np.concatenate(kept_lam)
+            order = np.argsort(lam_all, kind="stable")[:k]  # pairs found by a complement search come last
+            phi_all = np.concatenate(kept_vec, axis=1)[:, order]
+            return _Pairs(lam_all[order], phi_all, {"block": BLOCK, **totals})
+        nxt = _cut(lam, max(sigma, cut), cut, scale)
+        if nxt is None:
+            raise ConvergenceError(f"the band at sigma={sigma:.6g} has no gap in its upper half to cut at (a cluster "
+                                   f"of {lam.size} near-equal eigenvalues?); try solver='block'", converged=count)
+        take = (lam >= cut) & (lam < nxt)
+        kept_lam.append(lam[take])
+        kept_vec.append(phi[:, take])
+        count += int(take.sum())
+        cut = nxt
+        # the next shift, at the eigenvalue density of this band: half a band above the cut, or (for the last
+        # band) just above where the k-th eigenvalue should be, with twice the pairs so that it reaches the cut
+        width = float(lam[-1] - lam[0]) / max(lam.size - 1, 1)
+        remaining = max(k - count, 0)
+        if remaining > BAND // 2:
+            wanted = min(remaining, BAND)
+            sigma, kb = cut + 0.5 * wanted * width, _band_size(wanted)
+        else:
+            sigma, kb = cut + (remaining + BLOCK) * width, _band_size(2 * (remaining + BLOCK))
+        for _ in range(BAND_TRIES):
+            try:
+                factored = _inertia_in_time(p, backend, sigma)
+                break
+            except NotPositiveDefiniteError:  # sigma on an eigenvalue (a perturbed pivot): move it a little
+                sigma += 0.01 * width
+        else:
+            raise ConvergenceError(f"no shift near {sigma:.6g} could be factorized with a certified inertia",
+                                   converged=count)
+        solve, below, nearest = factored.solve, factored.negative, True
+
+
 def _arpack_fits(n: int, k: int) -> str | None:
     return None if k < n - 1 else f"needs k < n - 1; n = {n}, k = {k}"
 
@@ -538,6 +736,8 @@ SOLVER_BACKENDS: dict[str, SolverBackend] = {
     for b in (
         SolverBackend("dense", "LAPACK on dense matrices", False, _dense_fits,
                       lambda n, k: n <= DENSE_LIMIT or k > n // 2, _run_dense, 1e-8, None),
+        SolverBackend("bands", "band-by-band block Lanczos, shift-invert, certified by inertia counts", True,
+                      _bands_fits, lambda n, k: k >= BANDS_FROM, _run_bands, 1e-8, "block"),
         SolverBackend("block", "thick-restart block Lanczos, shift-invert", True, _block_fits,
                       lambda n, k: True, _run_block, 1e-8, "arpack"),
         SolverBackend("arpack", "ARPACK (scipy eigsh), shift-invert", True, _arpack_fits,
@@ -987,7 +1187,8 @@ def _eigs(op: LaplaceOperator, p: _Problem, solver: str, interior: np.ndarray) -
         tol=None if solved.solver == "dense" else p.tol, max_backward_error=solved.max_backward_error,
         seconds=time.perf_counter() - p.clock.start, deflation_rounds=solved.details.get("deflation_rounds", 0),
         solves=solved.details.get("solves"), restarts=solved.details.get("restarts"),
-        block=solved.details.get("block"), components=comps.count, fallbacks=tuple(solved.fallbacks),
+        block=solved.details.get("block"), bands=solved.details.get("bands"), components=comps.count,
+        fallbacks=tuple(solved.fallbacks),
     )
     log.debug("eigs: %s", info)
     if interior.size != op.n:

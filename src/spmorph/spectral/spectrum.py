@@ -107,8 +107,10 @@ class SolverInfo:
     deflation_rounds : int
         Deflated checks for missed copies of degenerate eigenvalues.
     solves, restarts, block : int or None
-        The block solver's solves with the factor, thick restarts and block
-        size (None for the other solvers).
+        The block and band solvers' solves with the factor, thick restarts
+        and block size (None for the other solvers).
+    bands : int or None
+        The band solver's bands, one certified shift each (None for the others).
     components : int
         Connected components of the operator's graph; each was solved on its own.
     fallbacks : tuple of str
@@ -132,6 +134,7 @@ class SolverInfo:
     solves: int | None = None
     restarts: int | None = None
     block: int | None = None
+    bands: int | None = None
     components: int = 1
     fallbacks: tuple[str, ...] = ()
 
@@ -188,7 +191,8 @@ def _checked_solver_fields(values: dict[str, object]) -> dict[str, object]:
         if not isinstance(values[name], str):
             raise bad(name, "a string")
     for name, minimum, optional in (("k", 0, False), ("deflation_rounds", 0, False), ("components", 1, False),
-                                    ("solves", 0, True), ("restarts", 0, True), ("block", 1, True)):
+                                    ("solves", 0, True), ("restarts", 0, True), ("block", 1, True),
+                                    ("bands", 1, True)):
         v = values[name]
         if v is None and optional:
             continue

@@ -1,0 +1,165 @@
+"""Spectra at scale: the PARDISO factorization and the band-by-band solver against the established paths.
+
+References are the dense LAPACK solver, the CHOLMOD (cholespy) shift-invert
+path that was the only one before, and closed forms: the periodic grid's
+eigenvalues are sums of two cycle eigenvalues ``2 − 2 cos(2πa/m)``; an
+icosphere's exact degeneracies (3-, 4- and 5-fold, the icosahedral group's
+irreducible representations) come out of the dense solver.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+
+import spmorph
+import spmorph.spectral.solvers as solvers
+from spmorph import shapes
+from spmorph.errors import OptionError
+from spmorph.geometry import PointCloud, TriMesh
+from spmorph.spectral import principal_angles
+from spmorph.spectral.factorizations import NotPositiveDefiniteError, inertia
+from spmorph.spectral.solvers import backward_errors
+
+pardiso = pytest.mark.skipif(not solvers.FACTORIZATION_BACKENDS["pardiso"].available,
+                             reason='pypardiso is not installed (pip install "spmorph[pardiso]")')
+
+
+def _eigenspace_angles(a: spmorph.Spectrum, b: spmorph.Spectrum, rtol: float = 1e-6) -> float:
+    """The largest principal angle between matching eigenspaces (groups of equal eigenvalues) of two spectra."""
+    worst = 0.0
+    for group in a.eigenspaces(rtol=rtol):
+        idx = np.asarray(group)
+        if idx[-1] == a.k - 1:  # the last group may be cut by k differently in the two results
+            continue
+        worst = max(worst, float(principal_angles(a.eigenvectors[:, idx], b.eigenvectors[:, idx], mass=a.mass).max()))
+    return worst
+
+
+def _torus_grid(m: int) -> spmorph.LaplaceOperator:
+    cycle = sp.lil_array(sp.diags_array([2.0 * np.ones(m), -np.ones(m - 1), -np.ones(m - 1)], offsets=[0, 1, -1]))
+    cycle[0, m - 1] = cycle[m - 1, 0] = -1.0
+    eye = sp.eye_array(m)
+    return spmorph.LaplaceOperator(sp.kron(cycle, eye) + sp.kron(eye, cycle), sp.eye_array(m * m), "torus grid")
+
+
+def _torus_grid_spectrum(m: int, k: int) -> np.ndarray:
+    mu = 2 - 2 * np.cos(2 * np.pi * np.arange(m) / m)
+    return np.sort((mu[:, None] + mu[None, :]).ravel())[:k]
+
+
+# --------------------------------------------------------------------------- PARDISO beside CHOLMOD
+@pardiso
+@pytest.mark.parametrize("method", ["burago", "belkin-niyogi"])
+def test_pardiso_agrees_with_cholmod_on_point_clouds(method):
+    # the point-cloud operators' dense ε-graphs are what PARDISO's supernodal factorization is for
+    op = spmorph.laplacian(PointCloud(spmorph.geometry.sphere_points(3000, rng=1)), method)
+    ref = spmorph.eigs(op, k=30, factorization="cholespy")
+    new = spmorph.eigs(op, k=30, factorization="pardiso")
+    assert new.solver.factorization == "pardiso (MKL)"
+    np.testing.assert_allclose(new.eigenvalues[1:], ref.eigenvalues[1:], rtol=1e-10)
+    assert abs(new.eigenvalues[0]) < 1e-10
+    assert _eigenspace_angles(new, ref) < 1e-6
+    assert backward_errors(*op, new.eigenvalues, new.eigenvectors).max() < 1e-12
+
+
+@pardiso
+def test_pardiso_agrees_with_dense_on_a_degenerate_mesh():
+    # icosphere(3): eigenvalues with 3, 4 and 5 exact copies; every copy found, eigenspaces equal the dense ones
+    op = spmorph.laplacian(shapes.icosphere(3), mass="barycentric")
+    dense = spmorph.eigs(op, k=40, solver="dense")
+    spec = spmorph.eigs(op, k=40, factorization="pardiso")
+    np.testing.assert_allclose(spec.eigenvalues, dense.eigenvalues, rtol=1e-9, atol=1e-10)
+    assert _eigenspace_angles(spec, dense) < 1e-6
+
+
+@pardiso
+def test_pardiso_on_a_disconnected_point_cloud():
+    # two separate clouds: two zero eigenvalues, then each cloud's spectrum (solved per component)
+    X = spmorph.geometry.sphere_points(1500, rng=2)
+    op = spmorph.laplacian(PointCloud(np.concatenate([X, X + [4.0, 0, 0]])), "burago", rho=0.25)
+    ref = spmorph.eigs(op, k=20, factorization="cholespy")
+    spec = spmorph.eigs(op, k=20, factorization="pardiso")
+    assert spec.solver.components == 2
+    np.testing.assert_allclose(spec.eigenvalues[:2], 0.0, atol=1e-10)
+    np.testing.assert_allclose(spec.eigenvalues[2:], ref.eigenvalues[2:], rtol=1e-10)
+    assert _eigenspace_angles(spec, ref) < 1e-6
+
+
+@pardiso
+def test_pardiso_refuses_an_indefinite_matrix_for_cholesky():
+    L, M = spmorph.laplacian(shapes.icosphere(2))
+    with pytest.raises(NotPositiveDefiniteError, match="negative pivots"):
+        solvers.factorize(sp.csr_array(L - 3.0 * M), "pardiso")
+
+
+@pytest.mark.parametrize("method", ["superlu", pytest.param("pardiso", marks=pardiso)])
+def test_inertia_counts_the_eigenvalues_below_a_shift(method):
+    # Sylvester: the negative pivots of LDLᵀ(L − τM) are the eigenvalues below τ (dense solver as reference)
+    op = spmorph.laplacian(shapes.icosphere(2), mass="barycentric")
+    lam = spmorph.eigs(op, k=100, solver="dense").eigenvalues
+    L, M = op
+    for tau in (0.5 * (lam[0] + lam[1]), 0.5 * (lam[8] + lam[9]), 0.5 * (lam[60] + lam[61])):
+        assert inertia(sp.csr_array(L - tau * M), method).negative == int(np.sum(lam < tau))
+
+
+def test_inertia_refuses_cholesky_only_backends():
+    L, M = spmorph.laplacian(shapes.icosphere(1))
+    with pytest.raises(OptionError, match="no symmetric indefinite mode"):
+        inertia(sp.csr_array(L - M), "cholespy")
+
+
+# --------------------------------------------------------------------------- the band-by-band solver
+@pytest.fixture
+def small_bands(monkeypatch):
+    """Bands of 20 pairs, so that small problems cross many band boundaries."""
+    monkeypatch.setattr(solvers, "BAND", 20)
+
+
+@pytest.mark.parametrize("k", [40, 100, 250])
+def test_bands_find_every_copy_on_an_icosphere(small_bands, k):
+    op = spmorph.laplacian(shapes.icosphere(3), mass="barycentric")
+    dense = spmorph.eigs(op, k=k, solver="dense")
+    spec = spmorph.eigs(op, k=k, solver="bands")
+    assert spec.solver.solver == "bands" and spec.solver.bands >= k // 20
+    np.testing.assert_allclose(spec.eigenvalues, dense.eigenvalues, rtol=1e-9, atol=1e-10)
+    # no pair twice: the eigenvectors are M-orthonormal, and each eigenspace is the dense one
+    gram = spec.eigenvectors.T @ (op.mass @ spec.eigenvectors)
+    np.testing.assert_allclose(gram, np.eye(k), atol=1e-8)
+    assert _eigenspace_angles(spec, dense) < 1e-6
+    assert spec.solver.max_backward_error < 1e-10
+
+
+@pytest.mark.parametrize("factorization", ["superlu", pytest.param("pardiso", marks=pardiso)])
+def test_bands_recover_clusters_larger_than_the_block(small_bands, factorization):
+    # the periodic grid has eigenvalues of 8 exact copies, more than a block of 6 finds: the inertia count
+    # at a band's shift reveals the missed ones and the complement search finds them (exact values)
+    spec = spmorph.eigs(_torus_grid(30), k=120, solver="bands", factorization=factorization)
+    np.testing.assert_allclose(spec.eigenvalues, _torus_grid_spectrum(30, 120), atol=1e-12)
+    np.testing.assert_allclose(spec.eigenvectors.T @ spec.eigenvectors, np.eye(120), atol=1e-8)
+
+
+def test_bands_on_a_mesh_with_eight_components(small_bands):
+    # eight unit icospheres: every eigenvalue of one sphere eight times (each component solved band by band)
+    a = shapes.icosphere(3)
+    V = np.concatenate([a.vertices + [3.0 * i, 0, 0] for i in range(8)])
+    F = np.concatenate([a.faces + i * a.n_vertices for i in range(8)])
+    op = spmorph.laplacian(TriMesh(V, F), mass="barycentric")
+    one = spmorph.eigs(spmorph.laplacian(a, mass="barycentric"), k=60, solver="dense").eigenvalues
+    spec = spmorph.eigs(op, k=240, solver="bands")  # 233 pairs of each 642-vertex component
+    assert spec.solver.components == 8 and spec.solver.solver == "bands"
+    np.testing.assert_allclose(spec.eigenvalues, np.repeat(one, 8)[:240], rtol=1e-9, atol=1e-10)
+    gram = spec.eigenvectors.T @ (op.mass @ spec.eigenvectors)
+    np.testing.assert_allclose(gram, np.eye(240), atol=1e-8)
+
+
+def test_auto_takes_bands_for_many_pairs():
+    assert solvers._chosen("auto", 100_000, solvers.BANDS_FROM) == "bands"
+    assert solvers._chosen("auto", 100_000, solvers.BANDS_FROM - 1) == "block"
+
+
+def test_bands_respect_the_time_limit():
+    op = spmorph.laplacian(shapes.icosphere(5), mass="barycentric")
+    with pytest.raises(spmorph.errors.TimeLimitError):
+        spmorph.eigs(op, k=300, solver="bands", time_limit=0.05)
