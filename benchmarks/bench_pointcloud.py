@@ -8,6 +8,12 @@ Voronoi measure) and solves; the note gives the worst relative error of the
 ``point_cloud_laplacian`` (tufted intrinsic Delaunay of local triangulations,
 Sharp & Crane 2020) gets the same points and the same eigensolver.
 
+Target (spectra at scale): the default-ρ case at most 2.5x the time of the
+163,842-vertex icosphere's cotan Laplacian (barycentric mass) + 50 pairs,
+assembly included, in the same run (the icosphere case ignores the size), and
+at least 3x faster than the CHOLMOD (cholespy) path; ``eigs`` takes PARDISO
+first when pypardiso is installed.  One BLAS (and MKL) thread.
+
     python benchmarks/bench_pointcloud.py [--size 20000 --size 100000]
 """
 
@@ -34,14 +40,14 @@ def _note(spec, extra: str = "") -> str:
     return f"{extra}worst error of 49 {100 * err:.1f} %, {s.solver}, {s.factorization}"
 
 
-def _burago(size: str, **options):
+def _burago(size: str, factorization: str = "auto", **options):
     import spmorph
 
     X = _points(size)
 
     def run():
         op = spmorph.laplacian(spmorph.PointCloud(X), "burago", **options)
-        spec = spmorph.eigs(op, K, blas_threads=1)
+        spec = spmorph.eigs(op, K, factorization=factorization, blas_threads=1)
         return _note(spec, f"rho {op.parameters['rho']:.3f}, mean degree {2 * op.parameters['pairs'] / len(X):.0f}, ")
 
     return run
@@ -49,6 +55,23 @@ def _burago(size: str, **options):
 
 def burago_default(size: str):
     return _burago(size)
+
+
+def burago_default_cholespy(size: str):
+    return _burago(size, "cholespy")
+
+
+def icosphere_reference(size: str):  # noqa: ARG001 - the same mesh at every size, for the ratio
+    import spmorph
+
+    mesh = spmorph.shapes.icosphere(7)
+
+    def run():
+        op = spmorph.laplacian(mesh, mass="barycentric")
+        spec = spmorph.eigs(op, K, blas_threads=1)
+        return f"163,842 vertices, cotan + barycentric assembly included, {spec.solver.solver}, {spec.solver.factorization}"
+
+    return run
 
 
 def burago_rho_003(size: str):
@@ -85,8 +108,10 @@ def robust_laplacian_eigs(size: str):
 
 if __name__ == "__main__":
     main({"spmorph burago (default rho) + 50 eigs": burago_default,
+          "spmorph burago (default rho) + 50 eigs, cholespy": burago_default_cholespy,
+          "icosphere(7) cotan + 50 eigs": icosphere_reference,
           "spmorph burago (rho 0.03) + 50 eigs": burago_rho_003,
           "spmorph burago operator only": burago_graph_only,
           "robust-laplacian + spmorph eigs": robust_laplacian_eigs},
-         ["20000", "100000"], packages=("spmorph", "numpy", "scipy", "cholespy", "robust-laplacian"), repeat=1,
+         ["20000", "100000"], packages=("spmorph", "numpy", "scipy", "cholespy", "pypardiso", "mkl", "robust-laplacian"), repeat=1,
          title=f"point-cloud Laplacian + {K} smallest eigenpairs, uniform random points on the unit sphere")

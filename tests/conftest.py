@@ -81,8 +81,13 @@ def make_grid():
 @pytest.fixture(autouse=True, scope="session")
 def one_blas_thread():
     """One BLAS thread for the run, as the batch workers have: ``eigs`` leaves BLAS threads to the
-    environment, and on a shared two-core machine two per process made solves up to 10x slower."""
+    environment, and on a shared two-core machine two per process made solves up to 10x slower.
+    threadpoolctl limits only the libraries loaded when the limit is set, so PARDISO's MKL is loaded first."""
     from threadpoolctl import threadpool_limits
+
+    from spmorph.spectral.factorizations import FACTORIZATION_BACKENDS
+
+    FACTORIZATION_BACKENDS["pardiso"].available  # noqa: B018 - imports pypardiso (and MKL) where installed
 
     with threadpool_limits(1, user_api="blas"):
         yield

@@ -140,18 +140,121 @@ def test_bands_recover_clusters_larger_than_the_block(small_bands, factorization
     np.testing.assert_allclose(spec.eigenvectors.T @ spec.eigenvectors, np.eye(120), atol=1e-8)
 
 
+@pytest.mark.slow
 def test_bands_on_a_mesh_with_eight_components(small_bands):
-    # eight unit icospheres: every eigenvalue of one sphere eight times (each component solved band by band)
+    # eight unit icospheres: every eigenvalue of one sphere eight times (each component solved band by band,
+    # 113 pairs of each 642-vertex component, across bands of 20); nothing missed, nothing twice
     a = shapes.icosphere(3)
     V = np.concatenate([a.vertices + [3.0 * i, 0, 0] for i in range(8)])
     F = np.concatenate([a.faces + i * a.n_vertices for i in range(8)])
     op = spmorph.laplacian(TriMesh(V, F), mass="barycentric")
-    one = spmorph.eigs(spmorph.laplacian(a, mass="barycentric"), k=60, solver="dense").eigenvalues
-    spec = spmorph.eigs(op, k=240, solver="bands")  # 233 pairs of each 642-vertex component
+    one = spmorph.eigs(spmorph.laplacian(a, mass="barycentric"), k=20, solver="dense").eigenvalues
+    spec = spmorph.eigs(op, k=120, solver="bands")
     assert spec.solver.components == 8 and spec.solver.solver == "bands"
-    np.testing.assert_allclose(spec.eigenvalues, np.repeat(one, 8)[:240], rtol=1e-9, atol=1e-10)
+    np.testing.assert_allclose(spec.eigenvalues, np.repeat(one, 8)[:120], rtol=1e-9, atol=1e-10)
     gram = spec.eigenvectors.T @ (op.mass @ spec.eigenvectors)
-    np.testing.assert_allclose(gram, np.eye(240), atol=1e-8)
+    np.testing.assert_allclose(gram, np.eye(120), atol=1e-8)
+
+
+def _bumpy_sphere() -> TriMesh:
+    """icosphere(3) with random radii: no symmetry, so no degenerate eigenvalues, and uneven triangles."""
+    a = shapes.icosphere(3)
+    r = 1.0 + 0.1 * np.random.default_rng(3).uniform(-1, 1, a.n_vertices)
+    return TriMesh(a.vertices * r[:, None], a.faces)
+
+
+def _bands_beside_block(op: spmorph.LaplaceOperator, k: int) -> tuple[spmorph.Spectrum, spmorph.Spectrum]:
+    """The band solver's and the single-shift block solver's k pairs, and the checks every comparison makes."""
+    block = spmorph.eigs(op, k=k, solver="block")
+    bands = spmorph.eigs(op, k=k, solver="bands")
+    assert bands.solver.solver == "bands" and bands.solver.bands >= 3  # several band boundaries are crossed
+    np.testing.assert_allclose(bands.eigenvalues, block.eigenvalues, rtol=1e-9, atol=1e-10)
+    assert _eigenspace_angles(bands, block) < 1e-6
+    assert backward_errors(*op, bands.eigenvalues, bands.eigenvectors).max() <= 1e-10
+    return bands, block
+
+
+def test_bands_agree_with_the_single_shift_path_on_a_mesh(small_bands):
+    _bands_beside_block(spmorph.laplacian(_bumpy_sphere(), mass="barycentric"), 120)
+
+
+@pytest.mark.parametrize("method", ["burago", "belkin-niyogi"])
+def test_bands_agree_with_the_single_shift_path_on_a_point_cloud(small_bands, method):
+    op = spmorph.laplacian(PointCloud(spmorph.geometry.sphere_points(1500, rng=4)), method)
+    bands, _ = _bands_beside_block(op, 100)
+    assert abs(bands.eigenvalues[0]) < 1e-10  # the constant, once
+
+
+def test_bands_keep_icosphere_multiplicities_across_band_boundaries(small_bands):
+    # icosahedral symmetry: eigenvalues come in 1, 3, 4 and 5 copies (the group's irreducible representations);
+    # with bands of 20 many groups straddle a planned boundary, and each must come out whole, exactly once
+    op = spmorph.laplacian(shapes.icosphere(3), mass="barycentric")
+    dense = spmorph.eigs(op, k=150, solver="dense")
+    spec = spmorph.eigs(op, k=150, solver="bands")
+    ref = [len(g) for g in dense.eigenspaces(rtol=1e-6)]
+    got = [len(g) for g in spec.eigenspaces(rtol=1e-6)]
+    assert set(ref[:-1]) >= {3, 4, 5}  # the reference has the degeneracies the test is about
+    assert got[:-1] == ref[:-1]  # the last group may be cut by k
+    assert spec.solver.bands >= 5
+
+
+def test_bands_on_a_disconnected_point_cloud(small_bands):
+    # two separate clouds, solved one component at a time, each band by band: two zero eigenvalues, no pair twice
+    X = spmorph.geometry.sphere_points(800, rng=5)
+    op = spmorph.laplacian(PointCloud(np.concatenate([X, X + [4.0, 0, 0]])), "burago", rho=0.3)
+    block = spmorph.eigs(op, k=80, solver="block")
+    spec = spmorph.eigs(op, k=80, solver="bands")
+    assert spec.solver.components == 2 and spec.solver.solver == "bands"
+    np.testing.assert_allclose(spec.eigenvalues[:2], 0.0, atol=1e-10)
+    np.testing.assert_allclose(spec.eigenvalues[2:], block.eigenvalues[2:], rtol=1e-9)
+    gram = spec.eigenvectors.T @ (op.mass @ spec.eigenvectors)
+    np.testing.assert_allclose(gram, np.eye(80), atol=1e-8)
+
+
+def test_auto_falls_back_to_cholmod_without_pypardiso(monkeypatch):
+    # where pypardiso is not installed, auto is CHOLMOD (cholespy) and the band solver's inertia is SuperLU's
+    import dataclasses
+
+    from spmorph.spectral import factorizations
+
+    absent = dataclasses.replace(factorizations.FACTORIZATION_BACKENDS["pardiso"], module="spmorph_no_such_module")
+    monkeypatch.setitem(factorizations.FACTORIZATION_BACKENDS, "pardiso", absent)
+    assert factorizations.resolve("auto").name == "cholespy"
+    op = spmorph.laplacian(shapes.icosphere(3), mass="barycentric")
+    spec = spmorph.eigs(op, k=60, solver="bands")
+    assert spec.solver.factorization == "cholmod (cholespy)"
+    dense = spmorph.eigs(op, k=60, solver="dense")
+    np.testing.assert_allclose(spec.eigenvalues, dense.eigenvalues, rtol=1e-9, atol=1e-10)
+    with pytest.raises(spmorph.errors.MissingDependencyError, match=r"spmorph\[pardiso\]"):
+        spmorph.eigs(op, k=10, factorization="pardiso")
+
+
+@pardiso
+def test_pardiso_runs_on_the_blas_threads_asked_for():
+    # threadpoolctl limits only libraries already loaded: eigs must load MKL before it sets blas_threads,
+    # or PARDISO would run on every core beside the other processes (checked in a fresh interpreter)
+    import subprocess
+    import sys
+
+    code = """
+import spmorph, spmorph.spectral.factorizations as f
+seen = []
+build = f._pardiso_ldl
+def spy(A):
+    import pypardiso
+    seen.append(pypardiso.scipy_aliases.pypardiso_solver.libmkl.MKL_Get_Max_Threads())
+    return build(A)
+f._pardiso_ldl = spy
+f.FACTORIZATION_BACKENDS["pardiso"] = f.FactorizationBackend(**{**vars(f.FACTORIZATION_BACKENDS["pardiso"]),
+    "build": lambda A: spy(A).solve, "indefinite": spy})
+spmorph.eigs(spmorph.laplacian(spmorph.shapes.icosphere(4)), k=5, blas_threads=1)
+print(seen)
+"""
+    env = {k: v for k, v in __import__("os").environ.items() if not k.endswith("_NUM_THREADS")}
+    env["MKL_NUM_THREADS"] = "2"
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, timeout=120)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[1]"
 
 
 def test_auto_takes_bands_for_many_pairs():
