@@ -113,15 +113,16 @@ def _pardiso_solver(pypardiso):  # noqa: ANN001, ANN202
     """A new real symmetric indefinite PARDISO handle.
 
     pypardiso searches the environment's folders for MKL's library at every
-    handle it makes (4 s for seven handles, measured) unless
-    ``PYPARDISO_MKL_RT`` names it: the first handle's library is named there
-    for the later ones.
+    handle it makes (0.6 s each, measured; its import makes one) unless
+    ``PYPARDISO_MKL_RT`` names it: the library its import found is named
+    there for the handles after it.
     """
-    solver = pypardiso.PyPardisoSolver(mtype=-2)
-    path = getattr(solver.libmkl, "_name", None)
-    if path and "PYPARDISO_MKL_RT" not in os.environ:
-        os.environ["PYPARDISO_MKL_RT"] = path
-    return solver
+    if "PYPARDISO_MKL_RT" not in os.environ:
+        imported = getattr(getattr(pypardiso, "scipy_aliases", None), "pypardiso_solver", None)
+        path = getattr(getattr(imported, "libmkl", None), "_name", None)
+        if path:
+            os.environ["PYPARDISO_MKL_RT"] = path
+    return pypardiso.PyPardisoSolver(mtype=-2)
 
 
 def _pardiso_ldl(A: sp.csr_array) -> Inertia:
