@@ -10,7 +10,8 @@ note gives the process's CPU seconds of the timed call and the load average
 (the machine is shared: compare the ratios within one run).
 
 A size is ``level`` or ``level:k`` (icosphere level 5 = 10,242, 6 = 40,962,
-7 = 163,842, 8 = 655,362 vertices; k = 50 by default).  spmorph runs at its
+7 = 163,842, 8 = 655,362 vertices; k = 50 by default), or ``gF[:k]``, the
+geodesic sphere of frequency F (10 F² + 2 vertices: g317 = 1,004,892).  spmorph runs at its
 default tol=1e-12; the notes give every case's largest backward error.
 
     python benchmarks/bench_eigs.py [--size 7 --size 8 --size 6:500 --size 7:1000]
@@ -27,15 +28,18 @@ from _harness import main
 TOL = 1e-12  # spmorph's default; lapy's ARPACK call always uses tol=0
 
 
-def _parse(size: str) -> tuple[int, int]:
-    level, _, k = size.partition(":")
-    return int(level), int(k or 50)
+def _parse(size: str) -> tuple[str, int]:
+    mesh, _, k = size.partition(":")
+    return mesh, int(k or 50)
 
 
 def _mesh(size: str):
     import spmorph
 
-    return spmorph.shapes.icosphere(_parse(size)[0])
+    mesh = _parse(size)[0]
+    if mesh.startswith("g"):
+        return spmorph.shapes.geodesic_sphere(int(mesh[1:]))
+    return spmorph.shapes.icosphere(int(mesh))
 
 
 def _one_blas_thread():
