@@ -192,8 +192,8 @@ class FactorizationBackend:
         ``LLᵀ`` through cholespy).
     growth : float
         Its time grows about as ``n ** growth`` on surface meshes, from a probe of
-        :data:`PROBE_SIZE` unknowns to the whole (measured 1.35–1.38 for CHOLMOD and 1.66–1.88 for
-        SuperLU, icospheres of 41k–655k vertices): a ``time_limit`` refuses a factorization whose
+        :data:`PROBE_SIZE` unknowns to the whole (measured 1.35–1.38 for CHOLMOD, 0.86–1.10 for
+        PARDISO and 1.66–1.88 for SuperLU, icospheres of 41k–655k vertices): a ``time_limit`` refuses a factorization whose
         estimate does not fit.
     next : str or None
         Tried next when it fails (with ``fallback``).
@@ -215,13 +215,16 @@ class FactorizationBackend:
 
 
 #: The sparse factorizations, in order of preference for ``factorization="auto"``: PARDISO's supernodal
-#: ``LDLᵀ`` factorized 163,842- and 655,362-vertex meshes in a third to a fifth of the CPU time of
-#: cholespy's simplicial CHOLMOD, and a 100,000-point ε-graph (86 neighbours) in a seventh.
+#: ``LDLᵀ`` factorized icospheres of 163,842 and 655,362 vertices in 0.39× and 0.23× the time of
+#: cholespy's simplicial CHOLMOD (one thread each, measured), and with it 50 pairs of a 100,000-point
+#: Burago operator (85 neighbours a point) took a fifth of the time.  Its growth 1.1 (measured 0.86–1.10
+#: from the probe to icospheres of 41k–655k vertices) put its time-limit estimates at 1.0–1.07× the
+#: measured factorization at 163,842 and 655,362 vertices, 1.7× at 40,962.
 FACTORIZATION_BACKENDS: dict[str, FactorizationBackend] = {
     b.name: b
     for b in (
         FactorizationBackend("pardiso", "pardiso (MKL)", "pardiso", "pypardiso", 'pip install "spmorph[pardiso]"',
-                             _pardiso, 1.3, "cholespy", _pardiso_ldl),
+                             _pardiso, 1.1, "cholespy", _pardiso_ldl),
         FactorizationBackend("cholespy", "cholmod (cholespy)", "cholmod", "cholespy", "pip install cholespy",
                              _cholespy, 1.4, "superlu"),
         FactorizationBackend("scikit-sparse", "cholmod (scikit-sparse)", "cholmod", "sksparse.cholmod",

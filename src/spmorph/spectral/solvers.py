@@ -24,7 +24,7 @@ import logging
 import math
 import time
 import warnings
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Literal
@@ -117,6 +117,8 @@ BAND_GAP = 1e-6
 BAND_TOL_FLOOR = 1e-12
 #: Shifts tried near a planned one that falls on an eigenvalue (its LDLᵀ has a perturbed pivot).
 BAND_TRIES = 3
+#: Eigenvectors are checked and normalized this many at a time (see :func:`_column_chunks`).
+COLUMN_CHUNK = 64
 #: Components of at most this many unknowns are solved together, by batched dense LAPACK.
 SMALL_COMPONENT = 64
 #: A step that cannot be interrupted starts only if this many times its estimate fits in the time left:
@@ -319,9 +321,19 @@ def backward_errors(L: sp.csr_array, M: sp.csr_array, lam: np.ndarray, phi: np.n
     gives ``(‖L‖₁, ‖M‖₁)`` of the whole problem when ``L, M`` are a block of it
     (a connected component, whose eigenvectors are zero elsewhere).
     """
-    r = L @ phi - (M @ phi) * lam
+    lam = np.asarray(lam, dtype=np.float64)
+    residual = np.empty(lam.shape)
+    for cols in _column_chunks(lam.size):
+        x = phi[:, cols]
+        residual[cols] = np.abs(L @ x - (M @ x) * lam[cols]).sum(axis=0)
     normL, normM = (_norm1(L), _norm1(M)) if norms is None else norms
-    return _relative(np.abs(r).sum(axis=0), normL, normM, lam, np.abs(phi).sum(axis=0))
+    return _relative(residual, normL, normM, lam, np.abs(phi).sum(axis=0))
+
+
+def _column_chunks(k: int) -> Iterator[slice]:
+    """Column slices of :data:`COLUMN_CHUNK`: work arrays of ``n × k`` (4 GB at 163,842 × 1,000 for the
+    residuals) stay that many columns wide."""
+    return (slice(j, min(j + COLUMN_CHUNK, k)) for j in range(0, k, COLUMN_CHUNK))
 
 
 def _relative(residual: np.ndarray, normL: float, normM: float, lam: np.ndarray, size: np.ndarray) -> np.ndarray:
@@ -336,7 +348,10 @@ def _finished(lam: np.ndarray, phi: np.ndarray, M: sp.csr_array) -> tuple[np.nda
     order = np.argsort(lam, kind="stable")
     if np.any(order != np.arange(order.size)):
         lam, phi = lam[order], phi[:, order]
-    phi /= np.sqrt(np.einsum("ij,ij->j", phi, M @ phi))
+    norms = np.empty(lam.shape)
+    for cols in _column_chunks(lam.size):
+        norms[cols] = np.einsum("ij,ij->j", phi[:, cols], M @ phi[:, cols])
+    phi /= np.sqrt(norms)
     return lam, fix_signs(phi, in_place=True)
 
 
@@ -519,6 +534,28 @@ def _missed_below(p: _Problem, solve: Solve, sigma: float, found: np.ndarray,
     return lam[below][:missing], np.ascontiguousarray(X.T @ Y[:, below][:, :missing]), stats
 
 
+def _gathered(values: list[np.ndarray], vectors: list[np.ndarray], k: int) -> tuple[np.ndarray, np.ndarray]:
+    """The ``k`` smallest of the bands' pairs, ascending, in one new array; each band's is freed once copied.
+
+    Pairs found by a complement search come after their band, so the order is
+    sorted here; copying band by band keeps the peak at the bands' vectors and
+    one ``n × k`` array (a concatenation and a reordering would make two more).
+    """
+    lam = np.concatenate(values)
+    order = np.argsort(lam, kind="stable")[:k]
+    where = np.full(lam.size, -1, dtype=np.intp)  # each pair's column in the result (-1: beyond k)
+    where[order] = np.arange(order.size)
+    out = np.empty((vectors[0].shape[0], order.size))
+    start = 0
+    for i in range(len(vectors)):
+        width = vectors[i].shape[1]
+        dest = where[start : start + width]
+        out[:, dest[dest >= 0]] = vectors[i][:, dest >= 0]
+        vectors[i] = None  # type: ignore[call-overload]
+        start += width
+    return lam[order], out
+
+
 def _run_bands(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
     """Band-by-band shift-invert, each band certified by an inertia count (Sylvester's law of inertia).
 
@@ -565,6 +602,7 @@ def _run_bands(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
                      "below it: searching the complement", sigma, below, missing)
             found = np.concatenate([*kept_vec, phi[:, inside]], axis=1)
             extra_lam, extra_phi, extra = _missed_below(p, solve, sigma, found, missing)
+            del found  # a copy of every pair kept so far
             totals["solves"] += extra["solves"]
             kept_lam.append(extra_lam)
             kept_vec.append(extra_phi)
@@ -578,10 +616,9 @@ def _run_bands(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
         if below >= k:  # every eigenvalue below sigma is known, and the k smallest are among them
             kept_lam.append(lam[inside])
             kept_vec.append(phi[:, inside])
-            lam_all = np.concatenate(kept_lam)
-            order = np.argsort(lam_all, kind="stable")[:k]  # pairs found by a complement search come last
-            phi_all = np.concatenate(kept_vec, axis=1)[:, order]
-            return _Pairs(lam_all[order], phi_all, {"block": BLOCK, **totals})
+            del phi
+            lam_all, phi_all = _gathered(kept_lam, kept_vec, k)
+            return _Pairs(lam_all, phi_all, {"block": BLOCK, **totals})
         nxt = _cut(lam, max(sigma, cut), cut, scale)
         if nxt is None:
             raise ConvergenceError(f"the band at sigma={sigma:.6g} has no gap in its upper half to cut at (a cluster "
