@@ -24,7 +24,7 @@ import logging
 import math
 import time
 import warnings
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from dataclasses import dataclass, field, replace
 from functools import cached_property
 from typing import Literal
@@ -65,7 +65,7 @@ from .factorizations import (
 )
 from .factorizations import chain as _factorization_chain
 from .factorizations import estimate_seconds as _estimate
-from .spectrum import SolverInfo, Spectrum, fix_signs, group_eigenvalues
+from .spectrum import SolverInfo, Spectrum, column_chunks, fix_signs, group_eigenvalues
 
 __all__ = [
     "eigs",
@@ -117,8 +117,6 @@ BAND_GAP = 1e-6
 BAND_TOL_FLOOR = 1e-12
 #: Shifts tried near a planned one that falls on an eigenvalue (its LDLᵀ has a perturbed pivot).
 BAND_TRIES = 3
-#: Eigenvectors are checked and normalized this many at a time (see :func:`_column_chunks`).
-COLUMN_CHUNK = 64
 #: Components of at most this many unknowns are solved together, by batched dense LAPACK.
 SMALL_COMPONENT = 64
 #: A step that cannot be interrupted starts only if this many times its estimate fits in the time left:
@@ -322,18 +320,14 @@ def backward_errors(L: sp.csr_array, M: sp.csr_array, lam: np.ndarray, phi: np.n
     (a connected component, whose eigenvectors are zero elsewhere).
     """
     lam = np.asarray(lam, dtype=np.float64)
-    residual = np.empty(lam.shape)
-    for cols in _column_chunks(lam.size):
+    residual, size = np.empty(lam.shape), np.empty(lam.shape)
+    for cols in column_chunks(lam.size):
         x = phi[:, cols]
         residual[cols] = np.abs(L @ x - (M @ x) * lam[cols]).sum(axis=0)
+        size[cols] = np.abs(x).sum(axis=0)
     normL, normM = (_norm1(L), _norm1(M)) if norms is None else norms
-    return _relative(residual, normL, normM, lam, np.abs(phi).sum(axis=0))
+    return _relative(residual, normL, normM, lam, size)
 
-
-def _column_chunks(k: int) -> Iterator[slice]:
-    """Column slices of :data:`COLUMN_CHUNK`: work arrays of ``n × k`` (4 GB at 163,842 × 1,000 for the
-    residuals) stay that many columns wide."""
-    return (slice(j, min(j + COLUMN_CHUNK, k)) for j in range(0, k, COLUMN_CHUNK))
 
 
 def _relative(residual: np.ndarray, normL: float, normM: float, lam: np.ndarray, size: np.ndarray) -> np.ndarray:
@@ -349,7 +343,7 @@ def _finished(lam: np.ndarray, phi: np.ndarray, M: sp.csr_array) -> tuple[np.nda
     if np.any(order != np.arange(order.size)):
         lam, phi = lam[order], phi[:, order]
     norms = np.empty(lam.shape)
-    for cols in _column_chunks(lam.size):
+    for cols in column_chunks(lam.size):
         norms[cols] = np.einsum("ij,ij->j", phi[:, cols], M @ phi[:, cols])
     phi /= np.sqrt(norms)
     return lam, fix_signs(phi, in_place=True)

@@ -6,7 +6,7 @@ import json
 import math
 import os
 import zipfile
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, fields
 from functools import cached_property
 from numbers import Integral, Real
@@ -49,6 +49,17 @@ def group_eigenvalues(eigenvalues: FloatArray, *, rtol: float = 1e-3, atol: floa
     return [np.flatnonzero(labels == g) for g in range(labels[-1] + 1)]
 
 
+#: Eigenvectors are checked, normalized and sign-fixed this many columns at a time (see :func:`column_chunks`).
+COLUMN_CHUNK = 64
+
+
+def column_chunks(k: int) -> Iterator[slice]:
+    """Column slices of :data:`COLUMN_CHUNK`, so that work arrays beside ``n × k`` eigenvectors stay that
+    narrow (whole-width residuals took 4 copies of 1.3 GB at 163,842 × 1,000; a reduction along axis 0
+    copies its input)."""
+    return (slice(j, min(j + COLUMN_CHUNK, k)) for j in range(0, k, COLUMN_CHUNK))
+
+
 def fix_signs(vectors: FloatArray, *, in_place: bool = False) -> FloatArray:
     """Flip each column so that its entry of largest magnitude is positive (first one on ties).
 
@@ -64,13 +75,15 @@ def fix_signs(vectors: FloatArray, *, in_place: bool = False) -> FloatArray:
     if V.size == 0:
         return V
     # the largest magnitude is the largest entry or minus the smallest (no |V| temporary: V may be large)
-    cols = np.arange(V.shape[1])
-    hi, lo = V.argmax(axis=0), V.argmin(axis=0)
-    top, bottom = V[hi, cols], V[lo, cols]
-    negative = (-bottom > top) | ((-bottom == top) & (lo < hi))
-    signs = np.where(negative, np.sign(bottom), np.sign(top))
-    signs[signs == 0] = 1.0
-    V *= signs
+    for chunk in column_chunks(V.shape[1]):
+        W = V[:, chunk]
+        cols = np.arange(W.shape[1])
+        hi, lo = W.argmax(axis=0), W.argmin(axis=0)
+        top, bottom = W[hi, cols], W[lo, cols]
+        negative = (-bottom > top) | ((-bottom == top) & (lo < hi))
+        signs = np.where(negative, np.sign(bottom), np.sign(top))
+        signs[signs == 0] = 1.0
+        W *= signs
     return V
 
 
