@@ -497,29 +497,34 @@ def _cut(lam: np.ndarray, above: float, floor: float, scale: float) -> float | N
     return None
 
 
-def _missed_below(p: _Problem, solve: Solve, sigma: float, found: np.ndarray,
+def _missed_below(p: _Problem, solve: Solve, sigma: float, found: list[np.ndarray],
                   missing: int) -> tuple[np.ndarray, np.ndarray, dict]:
-    """The ``missing`` eigenpairs below ``sigma`` that are M-orthogonal to ``found`` (n × c, M-orthonormal).
+    """The ``missing`` eigenpairs below ``sigma`` that are M-orthogonal to ``found`` (n × c blocks, together
+    M-orthonormal).
 
     On the M-orthogonal complement of the pairs found, the eigenvalues
     below ``σ`` are exactly the missed ones, and ``−(L − σM)⁻¹ M`` has them
     as its only positive eigenvalues ``1/(σ − λ)``: block Lanczos for its
-    largest finds them.
+    largest finds them.  The projection ``Y − F Fᵀ M Y`` is applied block by
+    block of ``F``, from ``M Y``: no copy of the pairs found (at k = 1,000 they
+    are the largest arrays of the solve, and copies of them were its peak).
     """
-    MfoundT = np.ascontiguousarray((p.M @ found).T)
-    foundT = np.ascontiguousarray(found.T)
+
+    def project_out(Y: np.ndarray) -> np.ndarray:
+        MY = p.M @ Y
+        for F in found:
+            Y -= F @ (F.T @ MY)
+        return Y
 
     def deflated(B: np.ndarray) -> np.ndarray:
-        Y = -solve(B)
-        return Y - foundT.T @ (MfoundT @ Y)
+        return project_out(-solve(B))
 
     kb = missing  # the only positive eigenvalues: the rest are 0 (the deflated pairs) or negative (above σ)
     b, m = BLOCK, basis_size(kb, BLOCK)
     check_allocation(f"the complement search's basis ({m + b} vectors of {p.n:,} unknowns)", 8.0 * (m + b) * p.n)
     theta, X, stats = block_lanczos(p.M, kb, p.clock.timed(deflated, "during the eigensolver's iterations"), block=b,
                                     basis=m, tol=max(p.tol, BAND_TOL_FLOOR), maxiter=p.iterations, rng=p.rng)
-    X = X[theta > 0]
-    X -= (X @ MfoundT.T) @ foundT  # the start block's components along the found pairs
+    X = np.ascontiguousarray(project_out(np.ascontiguousarray(X[theta > 0].T)).T)  # the start block's part
     G = _symmetric(X @ (p.M @ X.T))
     w, U = np.linalg.eigh(G)
     X = (U[:, w > 0.5] / np.sqrt(w[w > 0.5])).T @ X
@@ -594,9 +599,9 @@ def _run_bands(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
         if missing > 0:  # Lanczos missed copies of a degenerate eigenvalue (more than a block of them)
             log.info("eigs: L − σM at sigma=%.6g has %d negative eigenvalues, %d fewer than the pairs found "
                      "below it: searching the complement", sigma, below, missing)
-            found = np.concatenate([*kept_vec, phi[:, inside]], axis=1)
+            found = [*kept_vec, phi[:, inside]]
             extra_lam, extra_phi, extra = _missed_below(p, solve, sigma, found, missing)
-            del found  # a copy of every pair kept so far
+            del found
             totals["solves"] += extra["solves"]
             kept_lam.append(extra_lam)
             kept_vec.append(extra_phi)
