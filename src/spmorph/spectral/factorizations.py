@@ -133,6 +133,14 @@ def _pardiso_ldl(A: sp.csr_array) -> Inertia:
     the inertia uncertified, and the factorization is refused.  Iterative
     refinement is off: the eigensolvers need ``A⁻¹ B`` to the factor's own
     accuracy, and each refinement step costs another solve.
+
+    References
+    ----------
+    O. Schenk and K. Gärtner, "Solving unsymmetric sparse systems of linear
+    equations with PARDISO", Future Generation Computer Systems 20(3),
+    475–487, 2004.  J. R. Bunch and L. Kaufman, "Some stable methods for
+    calculating inertia and solving symmetric linear systems", Mathematics of
+    Computation 31(137), 163–179, 1977.
     """
     import pypardiso
 
