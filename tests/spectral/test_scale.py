@@ -140,7 +140,6 @@ def test_bands_recover_clusters_larger_than_the_block(small_bands, factorization
     np.testing.assert_allclose(spec.eigenvectors.T @ spec.eigenvectors, np.eye(120), atol=1e-8)
 
 
-@pytest.mark.slow
 def test_bands_on_a_mesh_with_eight_components(small_bands):
     # eight unit icospheres: every eigenvalue of one sphere eight times (each component solved band by band,
     # 113 pairs of each 642-vertex component, across bands of 20); nothing missed, nothing twice
