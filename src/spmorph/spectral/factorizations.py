@@ -225,7 +225,7 @@ class FactorizationBackend:
 #: The sparse factorizations, in order of preference for ``factorization="auto"``: PARDISO's supernodal
 #: ``LDLᵀ`` factorized icospheres of 163,842 and 655,362 vertices in 0.39× and 0.23× the time of
 #: cholespy's simplicial CHOLMOD (one thread each, measured), and with it 50 pairs of a 100,000-point
-#: Burago operator (85 neighbours a point) took a fifth of the time.  Its growth 1.1 (measured 0.86–1.10
+#: Burago operator (85 neighbours a point) took 0.43× the time (37 s, 86 s).  Its growth 1.1 (measured 0.86–1.10
 #: from the probe to icospheres of 41k–655k vertices) put its time-limit estimates at 1.0–1.07× the
 #: measured factorization at 163,842 and 655,362 vertices, 1.7× at 40,962.
 FACTORIZATION_BACKENDS: dict[str, FactorizationBackend] = {
