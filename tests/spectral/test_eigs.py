@@ -18,6 +18,7 @@ def sphere_spectra():
     return {level: spmorph.eigs(spmorph.laplacian(shapes.icosphere(level)), k=50) for level in (2, 3, 4, 5)}
 
 
+@pytest.mark.slow
 def test_sphere_eigenvalues_converge_at_second_order(sphere_spectra):
     exact = shapes.sphere_spectrum(50)  # l(l+1), multiplicity 2l+1
     errs = [np.max(np.abs(s.eigenvalues[1:] - exact[1:]) / exact[1:]) for s in sphere_spectra.values()]
@@ -241,6 +242,7 @@ def test_operators_without_a_stiffness_matrix_have_no_spectrum():
         spmorph.eigs(op, k=5)
 
 
+@pytest.mark.slow
 def test_lobpcg_with_amg_agrees_with_dense():
     pytest.importorskip("pyamg", reason="the amg extra (pyamg) is not installed")
     op = spmorph.laplacian(shapes.harmonic_sphere({(2, 1): 0.2}, level=3))

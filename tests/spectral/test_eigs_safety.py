@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import logging
+import re
 import time
 
 import numpy as np
@@ -14,7 +15,7 @@ import spmorph
 from spmorph import errors, shapes
 from spmorph.geometry import TriMesh
 from spmorph.spectral import solvers
-from spmorph.spectral.factorizations import NotPositiveDefiniteError
+from spmorph.spectral.factorizations import NotPositiveDefiniteError, resolve
 from spmorph.spectral.solvers import SOLVER_BACKENDS, SolverBackend, factorize
 
 
@@ -54,6 +55,7 @@ def test_a_negative_shift_gives_the_smallest_eigenvalues():
         assert spec.solver.sigma == sigma
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("solver", ["block", "arpack"])
 def test_a_dirichlet_operator_takes_a_positive_shift_below_its_first_eigenvalue(solver):
     # the Dirichlet problem's eigenvalues are all > 0 (about 2π² first): σ = 0 and σ = λ₁/2 are below
@@ -104,6 +106,7 @@ def _sphere_with_debris(n_debris: int, size: float = 0.01, level: int = 3) -> Tr
     return TriMesh(V, F)
 
 
+@pytest.mark.slow
 def test_thousands_of_debris_components_are_solved_per_component(caplog):
     # Shape-DNA and symmetry ask for k + n_components pairs: 2,011 here, which ran for minutes before
     mesh = _sphere_with_debris(2000)
@@ -177,7 +180,8 @@ def test_a_refused_factorization_ends_the_call(monkeypatch, sigma):
     # no lower shift after it) nor as a shift that is not below the spectrum
     monkeypatch.setattr(solvers, "_estimate", lambda A, build, growth: (1e3, "a test's estimate"))
     op = spmorph.laplacian(shapes.unit_square(40), boundary="dirichlet")
-    with pytest.raises(errors.TimeLimitError, match=r"^the cholmod \(cholespy\) factorization .* about 1e\+03 s") as exc:
+    first = re.escape(resolve("auto").label)  # the first factorization of the auto chain (PARDISO or CHOLMOD)
+    with pytest.raises(errors.TimeLimitError, match=rf"^the {first} factorization .* about 1e\+03 s") as exc:
         spmorph.eigs(op, k=8, sigma=sigma, time_limit=30)
     assert "superlu" not in str(exc.value) and "AMG" not in str(exc.value)
 
