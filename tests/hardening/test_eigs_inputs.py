@@ -36,8 +36,9 @@ def _expected_failure(
     """The error a combination must give (None: a correct result)."""
     import importlib.util
 
-    if factorization == "scikit-sparse" and importlib.util.find_spec("sksparse") is None:
-        return errors.MissingDependencyError  # an optional CHOLMOD backend, not installed
+    backends = spmorph.spectral.factorizations.FACTORIZATION_BACKENDS
+    if factorization in backends and not backends[factorization].available:
+        return errors.MissingDependencyError  # an optional backend, not installed
     backend = spmorph.spectral.solvers.SOLVER_BACKENDS.get(solver)
     if backend is not None and backend.cannot_solve(n, k) is not None:
         return errors.OptionError  # e.g. the block solver on 42 unknowns: its basis does not fit
