@@ -81,3 +81,31 @@ def test_all_names_only_what_exists(name):
 def test_version_is_a_string_not_the_metadata_function():
     assert isinstance(spmorph.__version__, str) and spmorph.__version__
     assert not hasattr(spmorph, "version")  # importlib.metadata.version used to leak here
+
+
+#: the plain modules that ``spmorph`` itself exports as namespaces (``spmorph.errors.X``,
+#: ``spmorph.datasets.X``, ``spmorph.shapes.X``): tab completion there should show what they offer,
+#: not their imports
+TOP_LEVEL_MODULES = [
+    "errors",
+    "datasets",
+    pytest.param("shapes", marks=pytest.mark.xfail(
+        strict=True, reason="spmorph.shapes still shows its imports (np, math, TriMesh, its checks)")),
+]
+
+
+@pytest.mark.parametrize("attr", TOP_LEVEL_MODULES)
+def test_a_module_exported_by_spmorph_shows_only_its_all(attr):
+    module = getattr(spmorph, attr)
+    assert isinstance(module, types.ModuleType) and not hasattr(module, "__path__")
+    leaked = [name for name in dir(module)
+              if not name.startswith("_") and name not in module.__all__ and name not in EXEMPT]
+    assert not leaked, f"spmorph.{attr} shows {leaked} in dir() but not in __all__"
+
+
+def test_every_plain_module_spmorph_exports_is_checked():
+    exported = {name for name in spmorph.__all__
+                if isinstance(getattr(spmorph, name), types.ModuleType)
+                and not hasattr(getattr(spmorph, name), "__path__")}
+    listed = {p if isinstance(p, str) else p.values[0] for p in TOP_LEVEL_MODULES}
+    assert exported == listed

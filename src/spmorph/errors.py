@@ -9,12 +9,14 @@ for bad input, ``RuntimeError`` for a solver that did not converge,
 
 from __future__ import annotations
 
-import math
-import os
-from collections.abc import Iterable, Sequence
-from numbers import Integral, Real
+import math as _math
+import os as _os
+from collections.abc import Iterable as _Iterable
+from collections.abc import Sequence as _Sequence
+from numbers import Integral as _Integral
+from numbers import Real as _Real
 
-import numpy as np
+import numpy as _np
 
 __all__ = [
     "SpmorphError",
@@ -51,7 +53,7 @@ __all__ = [
 ]
 
 
-def describe_indices(indices: Iterable[int] | np.ndarray, *, first: int = 5) -> str:
+def describe_indices(indices: _Iterable[int] | _np.ndarray, *, first: int = 5) -> str:
     """Format indices as ``"3 (0, 4, 9)"``: the count, then the first few.
 
     Parameters
@@ -71,7 +73,7 @@ def describe_indices(indices: Iterable[int] | np.ndarray, *, first: int = 5) -> 
     >>> describe_indices([0, 4, 9, 10, 11, 12], first=3)
     '6 (0, 4, 9, ...)'
     """
-    idx = np.asarray(list(indices) if not isinstance(indices, np.ndarray) else indices).ravel()
+    idx = _np.asarray(list(indices) if not isinstance(indices, _np.ndarray) else indices).ravel()
     shown = ", ".join(str(int(i)) for i in idx[:first])
     more = ", ..." if idx.size > first else ""
     return f"{idx.size} ({shown}{more})"
@@ -107,17 +109,17 @@ class MeshError(SpmorphError, ValueError):
         self,
         message: str,
         *,
-        faces: Sequence[int] | np.ndarray = (),
-        vertices: Sequence[int] | np.ndarray = (),
-        path: str | os.PathLike[str] | None = None,
+        faces: _Sequence[int] | _np.ndarray = (),
+        vertices: _Sequence[int] | _np.ndarray = (),
+        path: str | _os.PathLike[str] | None = None,
     ) -> None:
         self.detail = message
-        self.faces = np.asarray(faces, dtype=np.int64).ravel()
-        self.vertices = np.asarray(vertices, dtype=np.int64).ravel()
+        self.faces = _np.asarray(faces, dtype=_np.int64).ravel()
+        self.vertices = _np.asarray(vertices, dtype=_np.int64).ravel()
         self.path = None if path is None else str(path)
         super().__init__(f"{path}: {message}" if path else message)
 
-    def with_path(self, path: str | os.PathLike[str]) -> MeshError:
+    def with_path(self, path: str | _os.PathLike[str]) -> MeshError:
         """The same error, its message prefixed with the file it came from.
 
         Parameters
@@ -195,7 +197,7 @@ class FormatError(SpmorphError, ValueError):
         The 1-based line number for text formats, when known.
     """
 
-    def __init__(self, path: str | os.PathLike[str], message: str, *, line: int | None = None) -> None:
+    def __init__(self, path: str | _os.PathLike[str], message: str, *, line: int | None = None) -> None:
         self.path = str(path)
         self.line = line
         self.detail = message
@@ -302,12 +304,12 @@ def check_positive(option: str, value: object) -> float:
         v = float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError):
         raise OptionError(f"{option} must be a positive number; got {value!r}") from None
-    if not (math.isfinite(v) and v > 0.0):
+    if not (_math.isfinite(v) and v > 0.0):
         raise OptionError(f"{option} must be a finite number > 0; got {value!r}")
     return v
 
 
-def check_choice(option: str, value: object, valid: Iterable[str]) -> str:
+def check_choice(option: str, value: object, valid: _Iterable[str]) -> str:
     """Return ``value`` if it is one of ``valid``, else raise :class:`OptionError` listing them.
 
     Parameters
@@ -387,7 +389,7 @@ def check_integer(
     spmorph.errors.OptionError: k must be an integer >= 1; got 0
     """
     wanted = _wanted("an integer", minimum, maximum, strict=False)
-    if isinstance(value, bool) or not isinstance(value, Integral):
+    if isinstance(value, bool) or not isinstance(value, _Integral):
         raise OptionError(f"{option} must be {wanted}; got {value!r}")
     v = int(value)
     if (minimum is not None and v < minimum) or (maximum is not None and v > maximum):
@@ -438,10 +440,10 @@ def check_number(
     spmorph.errors.OptionError: sigma must be a finite number; got nan
     """
     wanted = _wanted("a finite number", minimum, maximum, strict=strict)
-    if isinstance(value, bool) or not isinstance(value, Real):
+    if isinstance(value, bool) or not isinstance(value, _Real):
         raise OptionError(f"{option} must be {wanted}; got {value!r}")
     v = float(value)
-    if not math.isfinite(v):
+    if not _math.isfinite(v):
         raise OptionError(f"{option} must be {wanted}; got {v}")
     if minimum is not None and (v < minimum or (strict and v == minimum)):
         raise OptionError(f"{option} must be {wanted}; got {v}")
@@ -450,7 +452,7 @@ def check_number(
     return v
 
 
-def check_rng(option: str, value: object) -> np.random.Generator:
+def check_rng(option: str, value: object) -> _np.random.Generator:
     """A :class:`numpy.random.Generator` from a seed (a non-negative integer), a Generator, or None.
 
     Parameters
@@ -474,12 +476,12 @@ def check_rng(option: str, value: object) -> np.random.Generator:
     >>> bool(check_rng("rng", 0).integers(10) == check_rng("rng", 0).integers(10))
     True
     """
-    if isinstance(value, np.random.Generator):
+    if isinstance(value, _np.random.Generator):
         return value
-    if value is None or (isinstance(value, Integral) and not isinstance(value, bool) and int(value) >= 0):
-        return np.random.default_rng(value)  # type: ignore[arg-type]
-    if isinstance(value, np.random.SeedSequence | np.random.BitGenerator):
-        return np.random.default_rng(value)
+    if value is None or (isinstance(value, _Integral) and not isinstance(value, bool) and int(value) >= 0):
+        return _np.random.default_rng(value)  # type: ignore[arg-type]
+    if isinstance(value, _np.random.SeedSequence | _np.random.BitGenerator):
+        return _np.random.default_rng(value)
     raise OptionError(
         f"{option} must be a non-negative integer seed, a numpy Generator or None; got {value!r}"
     )

@@ -17,16 +17,18 @@ True
 
 from __future__ import annotations
 
-import os
-import types
-from collections.abc import Mapping
-from dataclasses import dataclass
-from pathlib import Path
-from typing import TYPE_CHECKING, Any
+import os as _os
+import types as _types
+from collections.abc import Mapping as _Mapping
+from dataclasses import dataclass as _dataclass
+from pathlib import Path as _Path
+from typing import TYPE_CHECKING as _TYPE_CHECKING
+from typing import Any as _Any
 
-from ..errors import DataNotFoundError, OptionError
+from ..errors import DataNotFoundError
+from ..errors import OptionError as _OptionError
 
-if TYPE_CHECKING:
+if _TYPE_CHECKING:
     from ..geometry.mesh import TriMesh
 
 __all__ = [
@@ -46,7 +48,7 @@ __all__ = [
 ENV_VAR = "SPMORPH_DATA"
 
 
-@dataclass(frozen=True)
+@_dataclass(frozen=True)
 class Dataset:
     """A sample mesh and what its README documents about it.
 
@@ -256,19 +258,19 @@ _ENTRIES = (
 )
 
 #: Every known sample mesh by name (read-only).
-REGISTRY: Mapping[str, Dataset] = types.MappingProxyType({d.name: d for d in _ENTRIES})
+REGISTRY: _Mapping[str, Dataset] = _types.MappingProxyType({d.name: d for d in _ENTRIES})
 _BY_FILENAME = {d.filename: d for d in _ENTRIES}
 
 
-def _candidates() -> list[tuple[str, Path]]:
-    repo = Path(__file__).resolve().parents[3]  # src/spmorph/io/datasets.py -> the repository root
+def _candidates() -> list[tuple[str, _Path]]:
+    repo = _Path(__file__).resolve().parents[3]  # src/spmorph/io/datasets.py -> the repository root
     return [
         ("<repository>/../shared/data", repo.parent / "shared" / "data"),
-        ("<cwd>/../shared/data", Path.cwd().parent / "shared" / "data"),
+        ("<cwd>/../shared/data", _Path.cwd().parent / "shared" / "data"),
     ]
 
 
-def data_dir() -> Path:
+def data_dir() -> _Path:
     """The sample data folder.
 
     ``$SPMORPH_DATA`` if set, else the first existing of
@@ -291,13 +293,15 @@ def data_dir() -> Path:
     --------
     >>> import tempfile
     >>> from unittest import mock
+    >>> import os
+    >>> from pathlib import Path
     >>> with tempfile.TemporaryDirectory() as tmp, mock.patch.dict(os.environ, {"SPMORPH_DATA": tmp}):
     ...     print(data_dir() == Path(tmp), available())
     True []
     """
-    env = os.environ.get(ENV_VAR)
+    env = _os.environ.get(ENV_VAR)
     if env:
-        d = Path(env).expanduser()
+        d = _Path(env).expanduser()
         if not d.is_dir():
             raise DataNotFoundError(
                 f"the sample data folder {d} (from ${ENV_VAR}) does not exist; "
@@ -309,7 +313,7 @@ def data_dir() -> Path:
         if d.is_dir():
             return d
         looked.append(f"{d} ({label})")
-    checkout = "" if (Path(__file__).resolve().parents[3] / "pyproject.toml").is_file() else (
+    checkout = "" if (_Path(__file__).resolve().parents[3] / "pyproject.toml").is_file() else (
         " (the default location only works from a source checkout; this spmorph is installed without one)")
     raise DataNotFoundError(
         "the sample data folder was not found; looked in " + " and ".join(looked) + checkout
@@ -378,10 +382,10 @@ def info(name: str) -> Dataset:
     if name in _BY_FILENAME:
         return _BY_FILENAME[name]
     listed = ", ".join(repr(n) for n in REGISTRY)
-    raise OptionError(f"unknown sample mesh {name!r}; known ones are {listed}")
+    raise _OptionError(f"unknown sample mesh {name!r}; known ones are {listed}")
 
 
-def path(name: str) -> Path:
+def path(name: str) -> _Path:
     """The file of sample mesh ``name``.
 
     Parameters
@@ -413,7 +417,7 @@ def path(name: str) -> Path:
     return p
 
 
-def load(name: str, **read_kwargs: Any) -> TriMesh:
+def load(name: str, **read_kwargs: _Any) -> TriMesh:
     """Read sample mesh ``name`` with :func:`spmorph.io.read`.
 
     With ``texture_colors=True`` and no ``texture=``, the registered texture
