@@ -89,8 +89,7 @@ def test_version_is_a_string_not_the_metadata_function():
 TOP_LEVEL_MODULES = [
     "errors",
     "datasets",
-    pytest.param("shapes", marks=pytest.mark.xfail(
-        strict=True, reason="spmorph.shapes still shows its imports (np, math, TriMesh, its checks)")),
+    "shapes",
 ]
 
 
@@ -107,5 +106,4 @@ def test_every_plain_module_spmorph_exports_is_checked():
     exported = {name for name in spmorph.__all__
                 if isinstance(getattr(spmorph, name), types.ModuleType)
                 and not hasattr(getattr(spmorph, name), "__path__")}
-    listed = {p if isinstance(p, str) else p.values[0] for p in TOP_LEVEL_MODULES}
-    assert exported == listed
+    assert exported == set(TOP_LEVEL_MODULES)

@@ -17,17 +17,23 @@ polar angle ``θ`` from +z) and re-exported here, so that
 
 from __future__ import annotations
 
-import math
-from collections.abc import Mapping
+import math as _math
+from collections.abc import Mapping as _Mapping
 
-import numpy as np
+import numpy as _np
 
-from .._typing import Faces, RngLike, Vertices
-from ..errors import MeshError, OptionError, check_choice, check_integer, check_positive, describe_indices
-from .arrays import as_points
+from .._typing import Faces as _Faces
+from .._typing import RngLike as _RngLike
+from .._typing import Vertices as _Vertices
+from ..errors import MeshError as _MeshError
+from ..errors import OptionError as _OptionError
+from ..errors import check_choice as _check_choice
+from ..errors import check_integer as _check_integer
+from ..errors import check_positive as _check_positive
+from ..errors import describe_indices as _describe_indices
+from .arrays import as_points as _as_points
 from .exact import (
     DistinctEigenvalues,
-    check_degree_order,
     ellipsoid_area,
     ellipsoid_curvature,
     ellipsoid_projection,
@@ -42,10 +48,13 @@ from .exact import (
     torus_curvature,
     torus_projection,
 )
-from .measures import orient_faces_along
-from .mesh import TriMesh
+from .exact import check_degree_order as _check_degree_order
+from .measures import orient_faces_along as _orient_faces_along
+from .mesh import TriMesh as _TriMesh
 
 __all__ = [
+    "MAX_ICOSPHERE_LEVEL",
+    "MAX_GEODESIC_FREQUENCY",
     "icosphere",
     "geodesic_sphere",
     "latlon_sphere",
@@ -84,30 +93,30 @@ _HARMONIC_CHECK_LEVEL = 6
 
 # -- spheres ------------------------------------------------------------------
 
-_GOLDEN = (1.0 + math.sqrt(5.0)) / 2.0
+_GOLDEN = (1.0 + _math.sqrt(5.0)) / 2.0
 
 # The regular icosahedron: vertices at the cyclic permutations of (0, ±1, ±t),
 # t the golden ratio; faces counter-clockwise seen from outside.
-_ICOSAHEDRON_VERTICES = np.array(
+_ICOSAHEDRON_VERTICES = _np.array(
     [
         [-1, _GOLDEN, 0], [1, _GOLDEN, 0], [-1, -_GOLDEN, 0], [1, -_GOLDEN, 0],
         [0, -1, _GOLDEN], [0, 1, _GOLDEN], [0, -1, -_GOLDEN], [0, 1, -_GOLDEN],
         [_GOLDEN, 0, -1], [_GOLDEN, 0, 1], [-_GOLDEN, 0, -1], [-_GOLDEN, 0, 1],
     ],
-    dtype=np.float64,
+    dtype=_np.float64,
 )  # fmt: skip
-_ICOSAHEDRON_FACES = np.array(
+_ICOSAHEDRON_FACES = _np.array(
     [
         [0, 11, 5], [0, 5, 1], [0, 1, 7], [0, 7, 10], [0, 10, 11],
         [1, 5, 9], [5, 11, 4], [11, 10, 2], [10, 7, 6], [7, 1, 8],
         [3, 9, 4], [3, 4, 2], [3, 2, 6], [3, 6, 8], [3, 8, 9],
         [4, 9, 5], [2, 4, 11], [6, 2, 10], [8, 6, 7], [9, 8, 1],
     ],
-    dtype=np.int64,
+    dtype=_np.int64,
 )  # fmt: skip
 
 
-def _icosphere_arrays(level: int) -> tuple[Vertices, Faces]:
+def _icosphere_arrays(level: int) -> tuple[_Vertices, _Faces]:
     """Unit icosphere vertices and faces after ``level`` subdivisions.
 
     Each step adds one vertex per edge (its midpoint pushed to the sphere)
@@ -117,53 +126,53 @@ def _icosphere_arrays(level: int) -> tuple[Vertices, Faces]:
     subdivision (each edge splits in two, each face adds three), so no step
     has to sort or search for shared edges.
     """
-    V = _ICOSAHEDRON_VERTICES / np.linalg.norm(_ICOSAHEDRON_VERTICES, axis=1, keepdims=True)
+    V = _ICOSAHEDRON_VERTICES / _np.linalg.norm(_ICOSAHEDRON_VERTICES, axis=1, keepdims=True)
     F = _ICOSAHEDRON_FACES
     # side k of a face runs from corner k to corner k+1: (a, b), (b, c), (c, a)
-    sides = np.sort(np.stack([F, np.roll(F, -1, axis=1)], axis=-1), axis=-1).reshape(-1, 2)
-    E, FE = np.unique(sides, axis=0, return_inverse=True)  # (30, 2) edges, side -> edge
-    FE = FE.reshape(-1, 3).astype(np.int64)
+    sides = _np.sort(_np.stack([F, _np.roll(F, -1, axis=1)], axis=-1), axis=-1).reshape(-1, 2)
+    E, FE = _np.unique(sides, axis=0, return_inverse=True)  # (30, 2) edges, side -> edge
+    FE = FE.reshape(-1, 3).astype(_np.int64)
     for _ in range(level):
         n, m, e = V.shape[0], F.shape[0], E.shape[0]
         mid = V[E[:, 0]] + V[E[:, 1]]
-        mid /= np.linalg.norm(mid, axis=1, keepdims=True)
-        V = np.concatenate([V, mid])
+        mid /= _np.linalg.norm(mid, axis=1, keepdims=True)
+        V = _np.concatenate([V, mid])
         a, b, c = F[:, 0], F[:, 1], F[:, 2]
         e_ab, e_bc, e_ca = FE[:, 0], FE[:, 1], FE[:, 2]
         ab, bc, ca = n + e_ab, n + e_bc, n + e_ca
 
-        def half(edge: np.ndarray, vertex: np.ndarray, E: np.ndarray = E) -> np.ndarray:
+        def half(edge: _np.ndarray, vertex: _np.ndarray, E: _np.ndarray = E) -> _np.ndarray:
             # edge k splits into 2k (first end .. midpoint) and 2k+1 (midpoint .. second end)
             return 2 * edge + (E[edge, 0] != vertex)
 
-        inner = 2 * e + 3 * np.arange(m, dtype=np.int64)  # edges ab-bc, bc-ca, ca-ab
-        F = np.stack(
+        inner = 2 * e + 3 * _np.arange(m, dtype=_np.int64)  # edges ab-bc, bc-ca, ca-ab
+        F = _np.stack(
             [
-                np.stack([a, ab, ca], axis=1),
-                np.stack([b, bc, ab], axis=1),
-                np.stack([c, ca, bc], axis=1),
-                np.stack([ab, bc, ca], axis=1),
+                _np.stack([a, ab, ca], axis=1),
+                _np.stack([b, bc, ab], axis=1),
+                _np.stack([c, ca, bc], axis=1),
+                _np.stack([ab, bc, ca], axis=1),
             ],
             axis=1,
         ).reshape(4 * m, 3)
-        FE = np.stack(
+        FE = _np.stack(
             [
-                np.stack([half(e_ab, a), inner + 2, half(e_ca, a)], axis=1),
-                np.stack([half(e_bc, b), inner, half(e_ab, b)], axis=1),
-                np.stack([half(e_ca, c), inner + 1, half(e_bc, c)], axis=1),
-                np.stack([inner, inner + 1, inner + 2], axis=1),
+                _np.stack([half(e_ab, a), inner + 2, half(e_ca, a)], axis=1),
+                _np.stack([half(e_bc, b), inner, half(e_ab, b)], axis=1),
+                _np.stack([half(e_ca, c), inner + 1, half(e_bc, c)], axis=1),
+                _np.stack([inner, inner + 1, inner + 2], axis=1),
             ],
             axis=1,
         ).reshape(4 * m, 3)
-        k = np.arange(e, dtype=np.int64)
-        split = np.stack([np.stack([E[:, 0], n + k], axis=1), np.stack([n + k, E[:, 1]], axis=1)], axis=1)
-        E = np.concatenate(
-            [split.reshape(2 * e, 2), np.stack([ab, bc, bc, ca, ca, ab], axis=1).reshape(3 * m, 2)]
+        k = _np.arange(e, dtype=_np.int64)
+        split = _np.stack([_np.stack([E[:, 0], n + k], axis=1), _np.stack([n + k, E[:, 1]], axis=1)], axis=1)
+        E = _np.concatenate(
+            [split.reshape(2 * e, 2), _np.stack([ab, bc, bc, ca, ca, ab], axis=1).reshape(3 * m, 2)]
         )
     return V, F
 
 
-def icosphere(level: int = 3, *, radius: float = 1.0) -> TriMesh:
+def icosphere(level: int = 3, *, radius: float = 1.0) -> _TriMesh:
     """A sphere from a regular icosahedron subdivided ``level`` times.
 
     Every subdivision splits each triangle into four at its edge midpoints,
@@ -204,19 +213,19 @@ def icosphere(level: int = 3, *, radius: float = 1.0) -> TriMesh:
     >>> round(mesh.area, 3)
     12.33
     """
-    level = check_integer("level", level, minimum=0, maximum=MAX_ICOSPHERE_LEVEL)
-    radius = check_positive("radius", radius)
+    level = _check_integer("level", level, minimum=0, maximum=MAX_ICOSPHERE_LEVEL)
+    radius = _check_positive("radius", radius)
     V, F = _icosphere_arrays(level)
     if radius != 1.0:
         V = V * radius
-    return TriMesh(V, F)
+    return _TriMesh(V, F)
 
 
 #: Highest frequency :func:`geodesic_sphere` accepts (10,240,002 vertices, as icosphere level 10).
 MAX_GEODESIC_FREQUENCY = 1024
 
 
-def geodesic_sphere(frequency: int, *, radius: float = 1.0) -> TriMesh:
+def geodesic_sphere(frequency: int, *, radius: float = 1.0) -> _TriMesh:
     """A class-I icosahedral geodesic sphere of any frequency: ``10ν² + 2`` vertices.
 
     Each face of the regular icosahedron is cut into ``ν²`` triangles by the
@@ -253,37 +262,37 @@ def geodesic_sphere(frequency: int, *, radius: float = 1.0) -> TriMesh:
     >>> mesh.n_vertices, mesh.n_faces, mesh.euler_characteristic
     (7842, 15680, 2)
     """
-    nu = check_integer("frequency", frequency, minimum=1, maximum=MAX_GEODESIC_FREQUENCY)
-    radius = check_positive("radius", radius)
-    corners = _ICOSAHEDRON_VERTICES / np.linalg.norm(_ICOSAHEDRON_VERTICES, axis=1, keepdims=True)
-    i, j = (g.ravel() for g in np.meshgrid(np.arange(nu + 1), np.arange(nu + 1), indexing="ij"))
+    nu = _check_integer("frequency", frequency, minimum=1, maximum=MAX_GEODESIC_FREQUENCY)
+    radius = _check_positive("radius", radius)
+    corners = _ICOSAHEDRON_VERTICES / _np.linalg.norm(_ICOSAHEDRON_VERTICES, axis=1, keepdims=True)
+    i, j = (g.ravel() for g in _np.meshgrid(_np.arange(nu + 1), _np.arange(nu + 1), indexing="ij"))
     keep = i + j <= nu
     i, j = i[keep], j[keep]
-    local = -np.ones((nu + 1, nu + 1), dtype=np.int64)
-    local[i, j] = np.arange(i.size)
+    local = -_np.ones((nu + 1, nu + 1), dtype=_np.int64)
+    local[i, j] = _np.arange(i.size)
     F0 = _ICOSAHEDRON_FACES
     m = F0.shape[0]
     # a point is its (vertex, weight) pairs on the icosahedron's corners, weights (ν − i − j, i, j) on the
     # corners (a, b, c) of a face; as one sorted key per point, a point shared by faces has one key, and its
     # coordinates are computed from the key alone (so in one floating-point order)
-    verts = np.repeat(F0[:, None, :], i.size, axis=1)                        # (m, p, 3)
-    weights = np.broadcast_to(np.stack([nu - i - j, i, j], axis=1), (m, i.size, 3))
-    keys = -np.sort(-np.where(weights > 0, verts * (nu + 1) + weights, -1).reshape(-1, 3), axis=1)
-    unique, inverse = np.unique(keys, axis=0, return_inverse=True)
+    verts = _np.repeat(F0[:, None, :], i.size, axis=1)                        # (m, p, 3)
+    weights = _np.broadcast_to(_np.stack([nu - i - j, i, j], axis=1), (m, i.size, 3))
+    keys = -_np.sort(-_np.where(weights > 0, verts * (nu + 1) + weights, -1).reshape(-1, 3), axis=1)
+    unique, inverse = _np.unique(keys, axis=0, return_inverse=True)
     inverse = inverse.reshape(m, i.size)
     used = unique >= 0
-    Vi, W = np.where(used, unique // (nu + 1), 0), np.where(used, unique % (nu + 1), 0).astype(np.float64)
+    Vi, W = _np.where(used, unique // (nu + 1), 0), _np.where(used, unique % (nu + 1), 0).astype(_np.float64)
     P = (W[:, 0, None] * corners[Vi[:, 0]] + W[:, 1, None] * corners[Vi[:, 1]]
          + W[:, 2, None] * corners[Vi[:, 2]])
-    P /= np.linalg.norm(P, axis=1, keepdims=True)
-    up_i, up_j = np.nonzero(np.add.outer(np.arange(nu), np.arange(nu)) <= nu - 1)
-    dn_i, dn_j = np.nonzero(np.add.outer(np.arange(nu), np.arange(nu)) <= nu - 2)
-    up = np.stack([local[up_i, up_j], local[up_i + 1, up_j], local[up_i, up_j + 1]], axis=1)
-    down = np.stack([local[dn_i + 1, dn_j], local[dn_i + 1, dn_j + 1], local[dn_i, dn_j + 1]], axis=1)
-    small = np.concatenate([up, down])                                       # (ν², 3) local indices
+    P /= _np.linalg.norm(P, axis=1, keepdims=True)
+    up_i, up_j = _np.nonzero(_np.add.outer(_np.arange(nu), _np.arange(nu)) <= nu - 1)
+    dn_i, dn_j = _np.nonzero(_np.add.outer(_np.arange(nu), _np.arange(nu)) <= nu - 2)
+    up = _np.stack([local[up_i, up_j], local[up_i + 1, up_j], local[up_i, up_j + 1]], axis=1)
+    down = _np.stack([local[dn_i + 1, dn_j], local[dn_i + 1, dn_j + 1], local[dn_i, dn_j + 1]], axis=1)
+    small = _np.concatenate([up, down])                                       # (ν², 3) local indices
     F = inverse[:, small].reshape(-1, 3)
     centroids = P[F].mean(axis=1)
-    return TriMesh(radius * P, orient_faces_along(P, F, centroids))
+    return _TriMesh(radius * P, _orient_faces_along(P, F, centroids))
 
 
 #: How :func:`latlon_sphere` triangulates its points.
@@ -292,7 +301,7 @@ LATLON_TRIANGULATIONS: tuple[str, ...] = ("grid", "delaunay")
 
 def latlon_sphere(
     n_lat: int = 32, n_lon: int = 64, *, radius: float = 1.0, triangulation: str = "grid"
-) -> TriMesh:
+) -> _TriMesh:
     """A latitude–longitude ("UV") sphere with one vertex at each pole.
 
     Parameters
@@ -350,38 +359,38 @@ def latlon_sphere(
     >>> bool((hull.vertices == mesh.vertices).all()), hull.n_faces
     (True, 224)
     """
-    n_lat = check_integer("n_lat", n_lat, minimum=2)
-    n_lon = check_integer("n_lon", n_lon, minimum=3)
-    radius = check_positive("radius", radius)
-    check_choice("triangulation", triangulation, LATLON_TRIANGULATIONS)
-    theta = np.pi * np.arange(1, n_lat) / n_lat
-    phi = 2.0 * np.pi * np.arange(n_lon) / n_lon
-    st, ct = np.sin(theta)[:, None], np.cos(theta)[:, None]
-    ring = np.stack(
-        [st * np.cos(phi), st * np.sin(phi), np.broadcast_to(ct, (n_lat - 1, n_lon))], axis=-1
+    n_lat = _check_integer("n_lat", n_lat, minimum=2)
+    n_lon = _check_integer("n_lon", n_lon, minimum=3)
+    radius = _check_positive("radius", radius)
+    _check_choice("triangulation", triangulation, LATLON_TRIANGULATIONS)
+    theta = _np.pi * _np.arange(1, n_lat) / n_lat
+    phi = 2.0 * _np.pi * _np.arange(n_lon) / n_lon
+    st, ct = _np.sin(theta)[:, None], _np.cos(theta)[:, None]
+    ring = _np.stack(
+        [st * _np.cos(phi), st * _np.sin(phi), _np.broadcast_to(ct, (n_lat - 1, n_lon))], axis=-1
     ).reshape(-1, 3)
-    V = radius * np.concatenate([[[0.0, 0.0, 1.0]], ring, [[0.0, 0.0, -1.0]]])
+    V = radius * _np.concatenate([[[0.0, 0.0, 1.0]], ring, [[0.0, 0.0, -1.0]]])
     north, south = 0, V.shape[0] - 1
-    idx = 1 + np.arange((n_lat - 1) * n_lon, dtype=np.int64).reshape(n_lat - 1, n_lon)
-    nxt = np.roll(idx, -1, axis=1)  # next vertex east on the same ring
+    idx = 1 + _np.arange((n_lat - 1) * n_lon, dtype=_np.int64).reshape(n_lat - 1, n_lon)
+    nxt = _np.roll(idx, -1, axis=1)  # next vertex east on the same ring
     # quad (i, j), (i+1, j), (i+1, j+1), (i, j+1): θ grows south, φ east; e_θ × e_φ = e_r
     p00, p10, p11, p01 = idx[:-1], idx[1:], nxt[1:], nxt[:-1]
-    quads = np.stack(
-        [np.stack([p00, p10, p11], axis=-1), np.stack([p00, p11, p01], axis=-1)], axis=-2
+    quads = _np.stack(
+        [_np.stack([p00, p10, p11], axis=-1), _np.stack([p00, p11, p01], axis=-1)], axis=-2
     ).reshape(-1, 3)
-    top = np.stack([np.full(n_lon, north), idx[0], nxt[0]], axis=1)
-    bottom = np.stack([idx[-1], np.full(n_lon, south), nxt[-1]], axis=1)
+    top = _np.stack([_np.full(n_lon, north), idx[0], nxt[0]], axis=1)
+    bottom = _np.stack([idx[-1], _np.full(n_lon, south), nxt[-1]], axis=1)
     if triangulation == "delaunay":
         hull = star_triangulation(V)
-        missing = np.setdiff1d(np.arange(V.shape[0]), np.asarray(hull.faces).ravel())
+        missing = _np.setdiff1d(_np.arange(V.shape[0]), _np.asarray(hull.faces).ravel())
         if missing.size:  # pragma: no cover - Qhull kept every point of these lattices up to 300 x 600
-            raise MeshError(f"the convex hull left out {describe_indices(missing)} lat-long points")
+            raise _MeshError(f"the convex hull left out {_describe_indices(missing)} lat-long points")
         return hull
-    F = np.concatenate([top, quads, bottom]).astype(np.int64)
-    return TriMesh(V, F)
+    F = _np.concatenate([top, quads, bottom]).astype(_np.int64)
+    return _TriMesh(V, F)
 
 
-def spherical_delaunay_violation(mesh: TriMesh) -> float:
+def spherical_delaunay_violation(mesh: _TriMesh) -> float:
     """How far a triangulation of points on a sphere is from being Delaunay (0 or less: it is).
 
     On a sphere the circumcircle of a triangle is the sphere's intersection
@@ -410,16 +419,16 @@ def spherical_delaunay_violation(mesh: TriMesh) -> float:
     >>> spherical_delaunay_violation(icosphere(1)) < 1e-12
     True
     """
-    V = np.asarray(mesh.vertices)
-    P = V[np.asarray(mesh.faces)]
-    n = np.cross(P[:, 1] - P[:, 0], P[:, 2] - P[:, 0])
-    n /= np.linalg.norm(n, axis=1, keepdims=True)
-    radius = float(np.linalg.norm(V, axis=1).max())
-    offsets = np.einsum("ij,ij->i", n, P[:, 0])
+    V = _np.asarray(mesh.vertices)
+    P = V[_np.asarray(mesh.faces)]
+    n = _np.cross(P[:, 1] - P[:, 0], P[:, 2] - P[:, 0])
+    n /= _np.linalg.norm(n, axis=1, keepdims=True)
+    radius = float(_np.linalg.norm(V, axis=1).max())
+    offsets = _np.einsum("ij,ij->i", n, P[:, 0])
     return float((V @ n.T - offsets[None, :]).max()) / radius
 
 
-def star_triangulation(points: object) -> TriMesh:
+def star_triangulation(points: object) -> _TriMesh:
     """Triangulate points of a surface star-shaped about the origin by the convex hull of their directions.
 
     The hull of the unit directions ``x / |x|`` is a triangulation of the
@@ -439,30 +448,31 @@ def star_triangulation(points: object) -> TriMesh:
 
     Examples
     --------
+    >>> import numpy as np
     >>> X = np.array([[1.0, 0, 0], [-1, 0, 0], [0, 2, 0], [0, -2, 0], [0, 0, 3], [0, 0, -3]])
     >>> star_triangulation(X).n_faces
     8
     """
     from scipy.spatial import ConvexHull
 
-    X = as_points(points)
-    U = X / np.linalg.norm(X, axis=1, keepdims=True)
+    X = _as_points(points)
+    U = X / _np.linalg.norm(X, axis=1, keepdims=True)
     hull = ConvexHull(U)
-    return TriMesh(X, orient_faces_along(U, hull.simplices.astype(np.int64), hull.equations[:, :3]))
+    return _TriMesh(X, _orient_faces_along(U, hull.simplices.astype(_np.int64), hull.equations[:, :3]))
 
 
-def _hull_mesh(points: np.ndarray) -> TriMesh:
+def _hull_mesh(points: _np.ndarray) -> _TriMesh:
     """The convex hull of points on the unit sphere, faces outward, unused points dropped."""
     mesh = star_triangulation(points)
-    used = np.zeros(mesh.n_vertices, dtype=bool)
-    used[np.asarray(mesh.faces).ravel()] = True
+    used = _np.zeros(mesh.n_vertices, dtype=bool)
+    used[_np.asarray(mesh.faces).ravel()] = True
     if used.all():
         return mesh
-    remap = np.cumsum(used) - 1  # points Qhull judged coplanar within its round-off
-    return TriMesh(np.asarray(mesh.vertices)[used], remap[np.asarray(mesh.faces)])
+    remap = _np.cumsum(used) - 1  # points Qhull judged coplanar within its round-off
+    return _TriMesh(_np.asarray(mesh.vertices)[used], remap[_np.asarray(mesh.faces)])
 
 
-def random_sphere(n: int, *, rng: RngLike = None) -> TriMesh:
+def random_sphere(n: int, *, rng: _RngLike = None) -> _TriMesh:
     """The convex hull of ``n`` independent uniform random points on the unit sphere.
 
     Parameters
@@ -493,13 +503,13 @@ def random_sphere(n: int, *, rng: RngLike = None) -> TriMesh:
     >>> mesh.n_vertices, mesh.n_faces, mesh.euler_characteristic
     (100, 196, 2)
     """
-    n = check_integer("n", n, minimum=4)
-    X = np.random.default_rng(rng).standard_normal((n, 3))
-    norm = np.linalg.norm(X, axis=1, keepdims=True)
+    n = _check_integer("n", n, minimum=4)
+    X = _np.random.default_rng(rng).standard_normal((n, 3))
+    norm = _np.linalg.norm(X, axis=1, keepdims=True)
     return _hull_mesh(X / norm)
 
 
-def fibonacci_sphere(n: int) -> TriMesh:
+def fibonacci_sphere(n: int) -> _TriMesh:
     """The convex hull of ``n`` near-uniform points on a Fibonacci (golden-angle) spiral.
 
     Parameters
@@ -531,16 +541,16 @@ def fibonacci_sphere(n: int) -> TriMesh:
     >>> mesh.n_vertices, mesh.n_faces, mesh.is_closed
     (200, 396, True)
     """
-    n = check_integer("n", n, minimum=4)
-    i = np.arange(n, dtype=np.float64)
+    n = _check_integer("n", n, minimum=4)
+    i = _np.arange(n, dtype=_np.float64)
     z = 1.0 - (2.0 * i + 1.0) / n
-    rho = np.sqrt(np.maximum(1.0 - z * z, 0.0))
-    phi = i * (np.pi * (3.0 - math.sqrt(5.0)))
-    X = np.stack([rho * np.cos(phi), rho * np.sin(phi), z], axis=1)
+    rho = _np.sqrt(_np.maximum(1.0 - z * z, 0.0))
+    phi = i * (_np.pi * (3.0 - _math.sqrt(5.0)))
+    X = _np.stack([rho * _np.cos(phi), rho * _np.sin(phi), z], axis=1)
     return _hull_mesh(X)
 
 
-def ellipsoid(a: float, b: float, c: float, *, level: int = 4) -> TriMesh:
+def ellipsoid(a: float, b: float, c: float, *, level: int = 4) -> _TriMesh:
     """The ellipsoid ``x²/a² + y²/b² + z²/c² = 1``: an :func:`icosphere` scaled per axis.
 
     Parameters
@@ -562,13 +572,13 @@ def ellipsoid(a: float, b: float, c: float, *, level: int = 4) -> TriMesh:
     >>> mesh.n_vertices, mesh.bounding_box[1].tolist()
     (642, [2.0, 1.0, 0.5])
     """
-    scale = np.array([check_positive("a", a), check_positive("b", b), check_positive("c", c)])
-    level = check_integer("level", level, minimum=0, maximum=MAX_ICOSPHERE_LEVEL)
+    scale = _np.array([_check_positive("a", a), _check_positive("b", b), _check_positive("c", c)])
+    level = _check_integer("level", level, minimum=0, maximum=MAX_ICOSPHERE_LEVEL)
     V, F = _icosphere_arrays(level)
-    return TriMesh(V * scale, F)
+    return _TriMesh(V * scale, F)
 
 
-def torus(R: float = 1.0, r: float = 0.4, *, n_major: int = 64, n_minor: int = 32) -> TriMesh:
+def torus(R: float = 1.0, r: float = 0.4, *, n_major: int = 64, n_minor: int = 32) -> _TriMesh:
     """A closed ring torus about the z axis, triangulated on its (u, v) grid.
 
     The surface is ``((R + r cos v) cos u, (R + r cos v) sin u, r sin v)``
@@ -604,35 +614,35 @@ def torus(R: float = 1.0, r: float = 0.4, *, n_major: int = 64, n_minor: int = 3
     >>> mesh.n_vertices, mesh.euler_characteristic, mesh.genus
     (288, 0, 1)
     """
-    R = check_positive("R", R)
-    r = check_positive("r", r)
+    R = _check_positive("R", R)
+    r = _check_positive("r", r)
     if not R > r:
-        raise OptionError(f"a ring torus needs R > r; got R={R}, r={r}")
-    n_major = check_integer("n_major", n_major, minimum=3)
-    n_minor = check_integer("n_minor", n_minor, minimum=3)
-    u = 2.0 * np.pi * np.arange(n_major) / n_major
-    v = 2.0 * np.pi * np.arange(n_minor) / n_minor
-    w = R + r * np.cos(v)
-    V = np.stack(
+        raise _OptionError(f"a ring torus needs R > r; got R={R}, r={r}")
+    n_major = _check_integer("n_major", n_major, minimum=3)
+    n_minor = _check_integer("n_minor", n_minor, minimum=3)
+    u = 2.0 * _np.pi * _np.arange(n_major) / n_major
+    v = 2.0 * _np.pi * _np.arange(n_minor) / n_minor
+    w = R + r * _np.cos(v)
+    V = _np.stack(
         [
-            np.cos(u)[:, None] * w,
-            np.sin(u)[:, None] * w,
-            np.broadcast_to(r * np.sin(v), (n_major, n_minor)),
+            _np.cos(u)[:, None] * w,
+            _np.sin(u)[:, None] * w,
+            _np.broadcast_to(r * _np.sin(v), (n_major, n_minor)),
         ],
         axis=-1,
     ).reshape(-1, 3)
-    idx = np.arange(n_major * n_minor, dtype=np.int64).reshape(n_major, n_minor)
-    iu = np.roll(idx, -1, axis=0)  # next in u
-    iv = np.roll(idx, -1, axis=1)  # next in v
-    iuv = np.roll(iu, -1, axis=1)
+    idx = _np.arange(n_major * n_minor, dtype=_np.int64).reshape(n_major, n_minor)
+    iu = _np.roll(idx, -1, axis=0)  # next in u
+    iv = _np.roll(idx, -1, axis=1)  # next in v
+    iuv = _np.roll(iu, -1, axis=1)
     # ∂u × ∂v is the outward normal, so (i,j), (i+1,j), (i+1,j+1) is outward
-    F = np.stack([np.stack([idx, iu, iuv], axis=-1), np.stack([idx, iuv, iv], axis=-1)], axis=-2).reshape(
+    F = _np.stack([_np.stack([idx, iu, iuv], axis=-1), _np.stack([idx, iuv, iv], axis=-1)], axis=-2).reshape(
         -1, 3
     )
-    return TriMesh(V, F)
+    return _TriMesh(V, F)
 
 
-def harmonic_sphere(coefficients: Mapping[tuple[int, int], float], *, level: int = 4) -> TriMesh:
+def harmonic_sphere(coefficients: _Mapping[tuple[int, int], float], *, level: int = 4) -> _TriMesh:
     """A star-shaped surface: the unit icosphere displaced radially by spherical harmonics.
 
     Each vertex direction ``u`` becomes ``r(u) u`` with
@@ -673,39 +683,39 @@ def harmonic_sphere(coefficients: Mapping[tuple[int, int], float], *, level: int
     >>> mesh.n_vertices, mesh.euler_characteristic
     (642, 2)
     """
-    if not isinstance(coefficients, Mapping):
-        raise OptionError(f"coefficients must be a mapping {{(l, m): c}}; got {type(coefficients).__name__}")
-    level = check_integer("level", level, minimum=0, maximum=MAX_ICOSPHERE_LEVEL)
+    if not isinstance(coefficients, _Mapping):
+        raise _OptionError(f"coefficients must be a mapping {{(l, m): c}}; got {type(coefficients).__name__}")
+    level = _check_integer("level", level, minimum=0, maximum=MAX_ICOSPHERE_LEVEL)
     terms: list[tuple[int, int, float]] = []
     for key, value in coefficients.items():
         if not (isinstance(key, tuple) and len(key) == 2):
-            raise OptionError(f"coefficient keys must be (l, m) pairs; got {key!r}")
-        l, m = check_degree_order(*key)
+            raise _OptionError(f"coefficient keys must be (l, m) pairs; got {key!r}")
+        l, m = _check_degree_order(*key)
         try:
             c = float(value)
         except (TypeError, ValueError):
-            raise OptionError(f"coefficient {key} must be a real number; got {value!r}") from None
-        if not math.isfinite(c):
-            raise OptionError(f"coefficient {key} must be finite; got {value!r}")
+            raise _OptionError(f"coefficient {key} must be a real number; got {value!r}") from None
+        if not _math.isfinite(c):
+            raise _OptionError(f"coefficient {key} must be finite; got {value!r}")
         terms.append((l, m, c))
     V, F = _icosphere_arrays(level)
-    bound = sum(abs(c) * math.sqrt((2 * l + 1) / (4.0 * math.pi)) for l, _, c in terms)
+    bound = sum(abs(c) * _math.sqrt((2 * l + 1) / (4.0 * _math.pi)) for l, _, c in terms)
     checked = V
     if bound >= 1.0 and level < _HARMONIC_CHECK_LEVEL:
         checked, _ = _icosphere_arrays(_HARMONIC_CHECK_LEVEL)  # V is a prefix of it
-    r = np.ones(checked.shape[0])
+    r = _np.ones(checked.shape[0])
     for l, m, c in terms:
         r += c * real_spherical_harmonic(l, m, checked)
     if r.min() <= 0.0:
-        worst = int(np.argmin(r))
-        raise OptionError(
+        worst = int(_np.argmin(r))
+        raise _OptionError(
             f"the radius 1 + Σ c_lm Y_lm is {r[worst]:.3g} <= 0 at direction "
-            f"{np.round(checked[worst], 4).tolist()}; use smaller coefficients"
+            f"{_np.round(checked[worst], 4).tolist()}; use smaller coefficients"
         )
-    return TriMesh(V * r[: V.shape[0], None], F)
+    return _TriMesh(V * r[: V.shape[0], None], F)
 
 
-def grid(nx: int, ny: int, *, width: float = 1.0, height: float = 1.0) -> TriMesh:
+def grid(nx: int, ny: int, *, width: float = 1.0, height: float = 1.0) -> _TriMesh:
     """A flat triangulated rectangle ``[0, width] × [0, height]`` in the plane z = 0.
 
     Parameters
@@ -730,24 +740,23 @@ def grid(nx: int, ny: int, *, width: float = 1.0, height: float = 1.0) -> TriMes
     >>> mesh.n_vertices, mesh.n_faces, mesh.area, mesh.n_boundary_loops
     (15, 16, 2.0, 1)
     """
-    nx = check_integer("nx", nx, minimum=1)
-    ny = check_integer("ny", ny, minimum=1)
-    width = check_positive("width", width)
-    height = check_positive("height", height)
-    s = np.arange(nx + 1) / nx
-    t = np.arange(ny + 1) / ny
-    S, T = np.meshgrid(s, t)  # (ny+1, nx+1), row j is y = t_j
-    uv = np.stack([S.ravel(), T.ravel()], axis=1)
-    V = np.column_stack([uv[:, 0] * width, uv[:, 1] * height, np.zeros(uv.shape[0])])
-    idx = np.arange((nx + 1) * (ny + 1), dtype=np.int64).reshape(ny + 1, nx + 1)
+    nx = _check_integer("nx", nx, minimum=1)
+    ny = _check_integer("ny", ny, minimum=1)
+    width = _check_positive("width", width)
+    height = _check_positive("height", height)
+    s = _np.arange(nx + 1) / nx
+    t = _np.arange(ny + 1) / ny
+    S, T = _np.meshgrid(s, t)  # (ny+1, nx+1), row j is y = t_j
+    uv = _np.stack([S.ravel(), T.ravel()], axis=1)
+    V = _np.column_stack([uv[:, 0] * width, uv[:, 1] * height, _np.zeros(uv.shape[0])])
+    idx = _np.arange((nx + 1) * (ny + 1), dtype=_np.int64).reshape(ny + 1, nx + 1)
     p00, p10, p11, p01 = idx[:-1, :-1], idx[:-1, 1:], idx[1:, 1:], idx[1:, :-1]
-    F = np.stack([np.stack([p00, p10, p11], axis=-1), np.stack([p00, p11, p01], axis=-1)], axis=-2).reshape(
-        -1, 3
-    )
-    return TriMesh(V, F, uvs=uv)
+    lower, upper = _np.stack([p00, p10, p11], axis=-1), _np.stack([p00, p11, p01], axis=-1)
+    F = _np.stack([lower, upper], axis=-2).reshape(-1, 3)
+    return _TriMesh(V, F, uvs=uv)
 
 
-def unit_square(n: int = 16) -> TriMesh:
+def unit_square(n: int = 16) -> _TriMesh:
     """The unit square ``[0, 1]²`` as an ``n × n`` :func:`grid`.
 
     Parameters
