@@ -31,7 +31,11 @@ def sample(name: str) -> Path:
     except datasets.DataNotFoundError as exc:
         pytest.skip(f"sample mesh {name!r} absent: {exc}")
 
-coordinates = st.floats(min_value=-1e6, max_value=1e6, allow_nan=False, allow_subnormal=False, width=64)
+#: Any double of magnitude 1e-30 to 1e6, or zero: two distinct ones differ by at least 1e-46, so a mesh of
+#: them never spans less than TriMesh's smallest extent (1e-75; below it squared areas underflow) and is
+#: never refused for it.
+_magnitudes = st.floats(min_value=1e-30, max_value=1e6, allow_nan=False, width=64)
+coordinates = st.one_of(st.just(0.0), _magnitudes, _magnitudes.map(lambda x: -x))
 
 
 @st.composite
