@@ -24,7 +24,7 @@ from scipy.sparse.csgraph import connected_components
 import spmorph
 from spmorph import errors, shapes
 from spmorph.geometry import TriMesh
-from spmorph.spectral.solvers import FACTORIZATIONS, SOLVERS
+from spmorph.spectral.solvers import FACTORIZATIONS, SOLVER_BACKENDS, SOLVERS
 
 #: every combination must end within this (seconds): a solve here takes milliseconds
 LIMIT = 60.0
@@ -39,7 +39,7 @@ def _expected_failure(
     backends = spmorph.spectral.factorizations.FACTORIZATION_BACKENDS
     if factorization in backends and not backends[factorization].available:
         return errors.MissingDependencyError  # an optional backend, not installed
-    backend = spmorph.spectral.solvers.SOLVER_BACKENDS.get(solver)
+    backend = SOLVER_BACKENDS.get(solver)
     if backend is not None and backend.cannot_solve(n, k) is not None:
         return errors.OptionError  # e.g. the block solver on 42 unknowns: its basis does not fit
     # LOBPCG needs pyamg (the amg extra) where it runs: on a connected problem (with several connected
@@ -69,7 +69,7 @@ def _run_every_combination(op: spmorph.LaplaceOperator, k: int) -> None:
     parts = connected_components(L, directed=False)[0]
     for solver in SOLVERS:
         # the factorization matters to the shift-invert solvers only: the others check the name, and run once
-        shift_invert = solver in ("auto", "block", "arpack")
+        shift_invert = solver == "auto" or SOLVER_BACKENDS[solver].shift_invert
         for factorization in FACTORIZATIONS if shift_invert else ("auto", "scikit-sparse"):
             want = _expected_failure(solver, factorization, n, k, parts)
             start = time.perf_counter()

@@ -261,14 +261,13 @@ def inertia(A: sp.csr_array, method: Factorization = "auto") -> Inertia:
         numerically singular, ``τ`` on an eigenvalue; SuperLU pivoting off
         the diagonal).
     """
-    if method == "auto":
+    if method == "auto":  # SuperLU's mode comes with scipy, so one is always installed
         backend = next(b for b in FACTORIZATION_BACKENDS.values() if b.indefinite is not None and b.available)
     else:
         backend = resolve(method)
-        if backend.indefinite is None:
-            raise OptionError(f"factorization={method!r} has no symmetric indefinite mode; "
-                              f"use one of {[b.name for b in FACTORIZATION_BACKENDS.values() if b.indefinite]}")
-    assert backend.indefinite is not None
+    if backend.indefinite is None:
+        raise OptionError(f"factorization={method!r} has no symmetric indefinite mode; "
+                          f"use one of {[b.name for b in FACTORIZATION_BACKENDS.values() if b.indefinite]}")
     return backend.indefinite(sp.csr_array(A))
 
 
