@@ -14,7 +14,7 @@ from .solvers import FACTORIZATIONS, SOLVERS, eigs, factorize
 from .spectrum import SolverInfo, Spectrum, fix_signs, group_eigenvalues
 from .subspaces import principal_angles
 
-__all__ = ["Spectrum", "SolverInfo", "eigs", "factorize", "group_eigenvalues", "fix_signs", "SOLVERS", "FACTORIZATIONS",
-           "NodalDomains", "nodal_domains", "nodal_set", "courant_violations", "principal_angles",
-           "ClosestPoints", "closest_points", "transfer_matrix", "EigenspaceComparison", "compare_eigenspaces",
-           "EigenMatching", "match_eigenvectors"]
+__all__ = ["Spectrum", "SolverInfo", "eigs", "factorize", "group_eigenvalues", "fix_signs", "SOLVERS",
+           "FACTORIZATIONS", "NodalDomains", "nodal_domains", "nodal_set", "courant_violations",
+           "principal_angles", "ClosestPoints", "closest_points", "transfer_matrix", "EigenspaceComparison",
+           "compare_eigenspaces", "EigenMatching", "match_eigenvectors"]

@@ -31,7 +31,9 @@ RESTART_CHUNK = 16384
 DROP = 1e-13
 
 
-def _morth(W: np.ndarray, M, rng: np.random.Generator, against: np.ndarray, drop: float) -> tuple[np.ndarray, np.ndarray]:  # noqa: ANN001
+def _morth(  # noqa: ANN001
+    W: np.ndarray, M, rng: np.random.Generator, against: np.ndarray, drop: float
+) -> tuple[np.ndarray, np.ndarray]:
     """M-orthonormalize the rows of ``W`` (b × n); returns (Q, R) with ``W ≈ Rᵀ Q``.
 
     Cholesky QR when the block's condition number is below 10⁸ (where two
@@ -82,7 +84,8 @@ class _Mass:
     def __init__(self, M) -> None:  # noqa: ANN001
         self.M = M
         d = M.diagonal()
-        self.diag = d[None, :] if M.nnz == M.shape[0] and (M - sp.diags_array(d)).count_nonzero() == 0 else None
+        is_diagonal = M.nnz == M.shape[0] and (M - sp.diags_array(d)).count_nonzero() == 0
+        self.diag = d[None, :] if is_diagonal else None
 
     def rows(self, X: np.ndarray) -> np.ndarray:
         return X * self.diag if self.diag is not None else np.ascontiguousarray((self.M @ X.T).T)
@@ -93,7 +96,7 @@ def _symmetric(A: np.ndarray) -> np.ndarray:
 
 
 def restart_size(k: int, block: int, basis: int) -> int:
-    """Ritz vectors a thick restart keeps: a multiple of ``block``, at least ``k + block``, about half the basis.
+    """Ritz vectors a thick restart keeps: a multiple of ``block``, ``>= k + block``, about half the basis.
 
     The basis grows a whole block at a time from there, so the kept size
     must be a multiple of the block: otherwise the basis never refills to
@@ -219,7 +222,8 @@ def block_lanczos(
             )
         # thick restart: keep the best Ritz vectors and the next block
         Yk = np.ascontiguousarray(Y[:, :keep].T)
-        for c in range(0, n, RESTART_CHUNK):  # in place, a slab of columns at a time: no second basis in memory
+        # in place, a slab of columns at a time: no second basis in memory
+        for c in range(0, n, RESTART_CHUNK):
             Vt[:keep, c : c + RESTART_CHUNK] = Yk @ Vt[:m, c : c + RESTART_CHUNK]
         Vt[keep : keep + b] = Vt[m : m + b]
         H[:] = 0.0

@@ -104,13 +104,20 @@ def closest_points(source: TriMesh, points: FloatArray) -> ClosestPoints:
     Parameters
     ----------
     source : TriMesh
+        The surface projected onto (it needs at least one face).
     points : (p, 3) array_like
+        The query points, in the mesh's coordinates.
 
     Returns
     -------
     ClosestPoints
         ``faces`` (p,), ``barycentric`` (p, 3) (weights of the face's corners,
         in its vertex order), ``distances`` (p,) and ``points`` (p, 3).
+
+    Raises
+    ------
+    ArrayShapeError
+        When ``points`` is not ``(p, 3)`` or ``source`` has no faces.
 
     Examples
     --------
@@ -162,6 +169,24 @@ def transfer_matrix(source: TriMesh, target: TriMesh | FloatArray) -> sp.csr_arr
     target has the very vertices of the source (edge flips), ``W`` is the
     identity.
 
+    Parameters
+    ----------
+    source : TriMesh
+        The mesh whose vertex functions are carried over.
+    target : TriMesh or (p, 3) array_like
+        The mesh (its vertices) or the points the functions are evaluated at.
+
+    Returns
+    -------
+    (p, n_source) scipy.sparse.csr_array
+        Row ``i`` holds the barycentric weights (summing to 1) of the source
+        vertices of the face closest to target point ``i``.
+
+    Raises
+    ------
+    ArrayShapeError
+        As :func:`closest_points`.
+
     Examples
     --------
     >>> from spmorph.geometry import shapes
@@ -172,7 +197,8 @@ def transfer_matrix(source: TriMesh, target: TriMesh | FloatArray) -> sp.csr_arr
     """
     points = target.vertices if isinstance(target, TriMesh) else np.asarray(target, dtype=np.float64)
     n = source.n_vertices
-    if isinstance(target, TriMesh) and target.n_vertices == n and np.array_equal(target.vertices, source.vertices):
+    if (isinstance(target, TriMesh) and target.n_vertices == n
+            and np.array_equal(target.vertices, source.vertices)):
         return sp.eye_array(n, format="csr")
     cp = closest_points(source, points)
     F = np.asarray(source.faces)[cp.faces]
@@ -216,7 +242,8 @@ def _check_pair(reference: FloatArray, target: FloatArray) -> tuple[FloatArray, 
     A = np.asarray(reference, dtype=np.float64)
     B = np.asarray(target, dtype=np.float64)
     if A.ndim != 2 or B.ndim != 2 or A.shape[0] != B.shape[0]:
-        raise ArrayShapeError(f"reference and target must be (n, k) arrays on one mesh; got {A.shape} and {B.shape}")
+        raise ArrayShapeError(f"reference and target must be (n, k) arrays on one mesh; got {A.shape} "
+                              f"and {B.shape}")
     return A, B
 
 
@@ -238,10 +265,23 @@ def compare_eigenspaces(
         Eigenfunctions of this mesh, in ascending eigenvalue order.
     eigenvalues : (k,) ndarray
         The reference eigenvalues, grouped by :func:`group_eigenvalues` with
-        ``rtol`` (default 1 %: a mesh splits an exact degeneracy by about its
-        discretization error).
+        ``rtol``.
     mass : (n, n) sparse, optional
-        The inner product (this mesh's mass matrix).
+        The inner product (this mesh's mass matrix); Euclidean if omitted.
+    rtol : float, default 1e-2
+        The relative eigenvalue gap that still joins one eigenspace (1 %: a
+        mesh splits an exact degeneracy by about its discretization error).
+
+    Returns
+    -------
+    EigenspaceComparison
+        The groups, each group's principal angles and whether it is complete.
+
+    Raises
+    ------
+    ArrayShapeError
+        When the arrays are not on one mesh, ``eigenvalues`` does not have one
+        entry per reference column, or ``target`` has fewer columns.
 
     Examples
     --------
@@ -301,18 +341,38 @@ class EigenMatching:
 
     @property
     def n_swaps(self) -> int:
+        """Reference eigenfunctions matched outside their eigenspace."""
         return int(np.count_nonzero(self.swapped))
 
     @property
     def n_sign_flips(self) -> int:
+        """Eigenfunctions of one-dimensional eigenspaces matched with a negative sign."""
         return int(np.count_nonzero(self.sign_flipped))
 
     def swaps(self) -> list[tuple[int, int]]:
-        """The swapped pairs ``(reference index, target index)``."""
+        """The swapped pairs ``(reference index, target index)``.
+
+        Returns
+        -------
+        list of (int, int)
+            One pair per swapped reference index, ascending.
+        """
         return [(int(i), int(self.permutation[i])) for i in np.flatnonzero(self.swapped)]
 
     def apply(self, target: FloatArray) -> FloatArray:
-        """Target columns reordered and re-signed to line up with the reference."""
+        """Target columns reordered and re-signed to line up with the reference.
+
+        Parameters
+        ----------
+        target : (n, k') array of float
+            The target eigenfunctions that were matched (or values in their
+            column order).
+
+        Returns
+        -------
+        (n, k) ndarray
+            Column ``i`` is ``signs[i] * target[:, permutation[i]]``.
+        """
         return np.asarray(target)[:, self.permutation] * self.signs
 
 
@@ -340,18 +400,29 @@ def match_eigenvectors(
     Parameters
     ----------
     reference : (n, k) ndarray
+        The reference eigenfunctions, one per column.
     target : (n, k') ndarray, k' >= k
-        Both on one mesh (transfer one first with :func:`transfer_matrix`).
+        The eigenfunctions matched to them, on the same mesh (transfer one
+        first with :func:`transfer_matrix`).
     mass : (n, n) sparse, optional
         The inner product; Euclidean if omitted.
     eigenvalues : (k,) ndarray, optional
         Reference eigenvalues, to tell order swaps from changes of basis in a
         degenerate eigenspace (grouped with ``rtol``); without them every
         eigenvalue is its own group.
+    rtol : float, default 1e-2
+        The relative eigenvalue gap that still joins one eigenspace.
 
     Returns
     -------
     EigenMatching
+        The permutation, signs, overlaps and the swaps and sign flips found.
+
+    Raises
+    ------
+    ArrayShapeError
+        When the arrays are not on one mesh, ``target`` has fewer than ``k``
+        columns or ``eigenvalues`` does not have ``k`` entries.
 
     References
     ----------
@@ -370,7 +441,8 @@ def match_eigenvectors(
     A, B = _check_pair(reference, target)
     k = A.shape[1]
     if B.shape[1] < k:
-        raise ArrayShapeError(f"target needs at least {k} columns to match {k} reference ones; got {B.shape[1]}")
+        raise ArrayShapeError(f"target needs at least {k} columns to match {k} reference ones; "
+                              f"got {B.shape[1]}")
     An, Bn = _m_normalized(A, mass), _m_normalized(B, mass)
     C = An.T @ (Bn if mass is None else mass @ Bn)
     rows, cols = linear_sum_assignment(-np.abs(C))
@@ -381,7 +453,8 @@ def match_eigenvectors(
     if eigenvalues is not None:
         lam = np.asarray(eigenvalues, dtype=np.float64).ravel()
         if lam.size != k:
-            raise ArrayShapeError(f"eigenvalues must have one entry per reference column ({k}); got {lam.size}")
+            raise ArrayShapeError(f"eigenvalues must have one entry per reference column ({k}); "
+                                  f"got {lam.size}")
         groups = group_eigenvalues(lam, rtol=rtol)
     else:
         groups = [np.array([i]) for i in range(k)]

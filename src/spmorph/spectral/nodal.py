@@ -49,6 +49,26 @@ def nodal_domains(mesh: TriMesh, f: FloatArray, *, rtol: float = 1e-10) -> Nodal
     same sign joined by an edge are in one domain (the piecewise-linear
     function keeps its sign along that edge).
 
+    Parameters
+    ----------
+    mesh : TriMesh
+        The mesh the function lives on.
+    f : (n_vertices,) array of float
+        The function's value at each vertex.
+    rtol : float, default 1e-10
+        Values up to ``rtol · max|f|`` in magnitude are zero (on the nodal set).
+
+    Returns
+    -------
+    NodalDomains
+        The domain count, each vertex's domain (``-1`` on the nodal set;
+        domains numbered in order of their first vertex) and each domain's sign.
+
+    Raises
+    ------
+    ArrayShapeError
+        When ``f`` does not have one value per vertex.
+
     Examples
     --------
     >>> from spmorph import shapes
@@ -80,6 +100,24 @@ def nodal_set(mesh: TriMesh, f: FloatArray) -> FloatArray:
 
     Each face whose vertex values change sign contributes one segment
     joining the two points on its edges where the linear interpolant is zero.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+        The mesh the function lives on.
+    f : (n_vertices,) array of float
+        The function's value at each vertex; a face crosses zero when some of
+        its values are positive and some are not.
+
+    Returns
+    -------
+    (s, 2, 3) ndarray of float64
+        The two end points of each segment, one segment per crossing face.
+
+    Raises
+    ------
+    ArrayShapeError
+        When ``f`` does not have one value per vertex.
     """
     f = _values(mesh, f)
     F = np.asarray(mesh.faces)
@@ -109,6 +147,22 @@ def courant_violations(mesh: TriMesh, eigenvectors: FloatArray, eigenvalues: Flo
     ascending order) has at most ``i`` nodal domains; with a degenerate
     eigenvalue the bound uses the first index of its eigenspace.  Discrete
     eigenfunctions obey it approximately; this returns the exceptions.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+        The mesh the eigenfunctions live on.
+    eigenvectors : (n_vertices, k) array of float
+        The eigenfunctions, one per column, in ascending eigenvalue order.
+    eigenvalues : (k,) array of float
+        Their eigenvalues, ascending (to find the first index of each
+        eigenspace).
+
+    Returns
+    -------
+    (v,) ndarray of int64
+        The 0-based indices of the eigenfunctions with too many nodal domains
+        (counted by :func:`nodal_domains`), ascending.
 
     References
     ----------

@@ -26,12 +26,31 @@ __all__ = ["Spectrum", "SolverInfo", "group_eigenvalues", "fix_signs"]
 FORMAT_VERSION = 1
 
 
-def group_eigenvalues(eigenvalues: FloatArray, *, rtol: float = 1e-3, atol: float | None = None) -> list[IntArray]:
+def group_eigenvalues(
+    eigenvalues: FloatArray, *, rtol: float = 1e-3, atol: float | None = None
+) -> list[IntArray]:
     """Cluster ascending eigenvalues into (near-)degenerate groups.
 
     Consecutive eigenvalues ``a < b`` belong to one group when
     ``b − a <= max(rtol · max(|a|, |b|), atol)``; ``atol`` (by default
     ``1e-6 · rtol · max |λ|``) keeps eigenvalues near zero together.
+
+    Parameters
+    ----------
+    eigenvalues : (k,) array of float
+        Eigenvalues in ascending order.
+    rtol : float, default 1e-3
+        The largest gap between neighbours of one group, relative to the
+        larger magnitude of the two.
+    atol : float, optional
+        The absolute gap below which neighbours always share a group; None:
+        ``1e-6 · rtol · max |λ|``.
+
+    Returns
+    -------
+    list of (g,) ndarray of int
+        The index groups, in ascending order; together they cover ``0..k-1``
+        once each (an empty list for no eigenvalues).
 
     Examples
     --------
@@ -49,14 +68,17 @@ def group_eigenvalues(eigenvalues: FloatArray, *, rtol: float = 1e-3, atol: floa
     return [np.flatnonzero(labels == g) for g in range(labels[-1] + 1)]
 
 
-#: Eigenvectors are checked, normalized and sign-fixed this many columns at a time (see :func:`column_chunks`).
+#: Eigenvectors are checked, normalized and sign-fixed this many columns at a time (see
+#: :func:`column_chunks`).
 COLUMN_CHUNK = 64
 
 
 def column_chunks(k: int) -> Iterator[slice]:
-    """Column slices of :data:`COLUMN_CHUNK`, so that work arrays beside ``n × k`` eigenvectors stay that
-    narrow (whole-width residuals took 4 copies of 1.3 GB at 163,842 × 1,000; a reduction along axis 0
-    copies its input)."""
+    """Column slices of :data:`COLUMN_CHUNK` columns covering ``0..k-1``.
+
+    Work arrays beside ``n × k`` eigenvectors stay that narrow (whole-width residuals took 4 copies of
+    1.3 GB at 163,842 × 1,000; a reduction along axis 0 copies its input).
+    """
     return (slice(j, min(j + COLUMN_CHUNK, k)) for j in range(0, k, COLUMN_CHUNK))
 
 
@@ -64,6 +86,20 @@ def fix_signs(vectors: FloatArray, *, in_place: bool = False) -> FloatArray:
     """Flip each column so that its entry of largest magnitude is positive (first one on ties).
 
     With ``in_place`` the float64 array given is flipped and returned (no copy of it).
+
+    Parameters
+    ----------
+    vectors : (n, k) array of float
+        The vectors, one per column.
+    in_place : bool, default False
+        Flip the columns of ``vectors`` itself (which must then be a writeable
+        float64 ndarray) instead of a copy.
+
+    Returns
+    -------
+    (n, k) ndarray of float64
+        The sign-fixed vectors: ``vectors`` itself with ``in_place``, else a
+        new array.  A zero column is left as it is.
 
     Examples
     --------
@@ -157,7 +193,13 @@ class SolverInfo:
             object.__setattr__(self, name, value)
 
     def to_dict(self) -> dict[str, object]:
-        """The record as JSON-serializable values (NaN and infinities as None, fallbacks as a list)."""
+        """The record as JSON-serializable values (NaN and infinities as None, fallbacks as a list).
+
+        Returns
+        -------
+        dict of str to object
+            One entry per field, keyed by the field's name.
+        """
         d: dict[str, object] = {f.name: getattr(self, f.name) for f in fields(self)}
         for name in ("sigma", "tol", "max_backward_error", "seconds"):
             d[name] = _json_float(d[name])  # type: ignore[arg-type]
@@ -168,8 +210,23 @@ class SolverInfo:
     def from_dict(cls, data: Mapping[str, object]) -> SolverInfo:
         """The record from :meth:`to_dict`'s output (older files' ``max_residual`` is read too).
 
-        Keys it does not know are ignored; a known key with a wrong type is an
-        :class:`~spmorph.errors.OptionError` naming it.
+        Keys it does not know are ignored; a missing key takes the field's default.
+
+        Parameters
+        ----------
+        data : mapping of str to object
+            Field names to values, as :meth:`to_dict` writes them (None for a
+            NaN float).
+
+        Returns
+        -------
+        SolverInfo
+
+        Raises
+        ------
+        OptionError
+            When ``data`` is not a mapping or a known key has a value of the
+            wrong type or range (the message names it).
         """
         if not isinstance(data, Mapping):
             raise OptionError(f"solver information must be a mapping; got {type(data).__name__}")
@@ -182,7 +239,14 @@ class SolverInfo:
         return cls(**values)  # type: ignore[arg-type]
 
     def summary(self) -> str:
-        """One line: solver, factorization, time and backward error."""
+        """One line: solver, factorization, time and backward error.
+
+        Returns
+        -------
+        str
+            For example ``"block, cholmod (cholespy), 0.12 s, backward error 3.1e-15"``; the time and
+            backward error are left out when unknown, the component count when there is one.
+        """
         parts = [self.solver or "unknown solver", self.factorization or "unknown factorization"]
         if math.isfinite(self.seconds):
             parts.append(f"{self.seconds:.2f} s")
@@ -310,10 +374,12 @@ class Spectrum:
 
     @property
     def n(self) -> int:
+        """Rows of the eigenvectors: the operator's unknowns (vertices, or FEM nodes)."""
         return int(self.eigenvectors.shape[0])
 
     @property
     def k(self) -> int:
+        """Eigenpairs held."""
         return len(self)
 
     def vertex_values(self) -> FloatArray:
@@ -323,6 +389,11 @@ class Spectrum:
         for higher-order finite elements it drops the edge and face nodes
         (their values interpolate between the vertices).  Renders,
         viewers and per-vertex descriptors use it.
+
+        Returns
+        -------
+        (n_vertices, k) ndarray of float64
+            A read-only view of the leading rows of :attr:`eigenvectors`.
         """
         return self.eigenvectors if self.n_vertices is None else self.eigenvectors[: self.n_vertices]
 
@@ -342,7 +413,19 @@ class Spectrum:
         return float(self.mass.sum())
 
     def eigenspaces(self, *, rtol: float = 1e-3) -> list[IntArray]:
-        """Index groups of (near-)degenerate eigenvalues (see :func:`group_eigenvalues`)."""
+        """Index groups of (near-)degenerate eigenvalues (see :func:`group_eigenvalues`).
+
+        Parameters
+        ----------
+        rtol : float, default 1e-3
+            The largest gap between neighbours of one group, relative to the
+            larger magnitude of the two.
+
+        Returns
+        -------
+        list of (g,) ndarray of int
+            The index groups, ascending, covering ``0..k-1`` once each.
+        """
         return group_eigenvalues(self.eigenvalues, rtol=rtol)
 
     def normalized(self, how: str = "mass") -> FloatArray:
@@ -352,6 +435,23 @@ class Spectrum:
         geometric operators — Reuter's Shape-DNA normalization — and the
         vertex count for Kirchhoff); ``"first"``: ``λ / λ_1`` with the first
         non-zero eigenvalue; ``"none"``: unchanged.
+
+        Parameters
+        ----------
+        how : {"mass", "area", "first", "none"}, default "mass"
+            The normalization.
+
+        Returns
+        -------
+        (k,) ndarray of float64
+            The scaled eigenvalues (a new array).
+
+        Raises
+        ------
+        OptionError
+            When ``how`` is not one of the choices, when ``"mass"`` is asked of
+            a spectrum without a mass matrix, or when ``"first"`` finds no
+            non-zero eigenvalue.
         """
         check_choice("normalization", how, ("mass", "area", "first", "none"))
         if how in ("mass", "area"):
@@ -367,6 +467,23 @@ class Spectrum:
     def coefficients(self, signal: FloatArray) -> FloatArray:
         """Spectral coefficients ``X̂ = Φᵀ M X`` of a vertex signal ``(n,)`` or ``(n, d)``.
 
+        Parameters
+        ----------
+        signal : (n,) or (n, d) array of float
+            Values at the operator's unknowns (``d`` channels).
+
+        Returns
+        -------
+        (k,) or (k, d) ndarray of float64
+            One coefficient per eigenpair (and channel).
+
+        Raises
+        ------
+        ArrayShapeError
+            When ``signal`` does not have ``n`` rows.
+        OptionError
+            When the spectrum has no mass matrix.
+
         References
         ----------
         G. Taubin, "A signal processing approach to fair surface design", 1995;
@@ -381,7 +498,26 @@ class Spectrum:
         return self.eigenvectors.T @ (self.mass @ X)
 
     def reconstruct(self, coefficients: FloatArray, k: int | None = None) -> FloatArray:
-        """``Σ_{i<k} X̂_i φ_i``: the signal from its first ``k`` modes (all by default)."""
+        """``Σ_{i<k} X̂_i φ_i``: the signal from its first ``k`` modes (all by default).
+
+        Parameters
+        ----------
+        coefficients : (k', ) or (k', d) array of float
+            Spectral coefficients, as :meth:`coefficients` returns them (at
+            least ``k`` rows).
+        k : int, optional
+            Modes to sum; None: all of the spectrum's.
+
+        Returns
+        -------
+        (n,) or (n, d) ndarray of float64
+            The reconstructed signal.
+
+        Raises
+        ------
+        OptionError
+            When ``k`` is outside ``0..min(self.k, len(coefficients))``.
+        """
         C = np.asarray(coefficients, dtype=np.float64)
         k = self.k if k is None else int(k)
         if not 0 <= k <= self.k or C.shape[0] < k:
@@ -389,12 +525,45 @@ class Spectrum:
         return self.eigenvectors[:, :k] @ C[:k]
 
     def filter(self, signal: FloatArray, k: int) -> FloatArray:
-        """Low-pass: project a signal onto the first ``k`` modes."""
+        """Low-pass: project a signal onto the first ``k`` modes.
+
+        Parameters
+        ----------
+        signal : (n,) or (n, d) array of float
+            Values at the operator's unknowns.
+        k : int
+            Modes kept, ``0..self.k``.
+
+        Returns
+        -------
+        (n,) or (n, d) ndarray of float64
+            The M-orthogonal projection of ``signal`` onto the span of the
+            first ``k`` eigenvectors.
+
+        Raises
+        ------
+        ArrayShapeError, OptionError
+            As :meth:`coefficients` and :meth:`reconstruct`.
+        """
         return self.reconstruct(self.coefficients(signal), k)
 
     # -- files ----------------------------------------------------------------
     def save(self, path: str | os.PathLike[str], *, overwrite: bool = True) -> Path:
-        """Write to ``.npz`` (atomically; metadata as JSON, no pickles); returns the path written."""
+        """Write to ``.npz`` (atomically; metadata as JSON, no pickles).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file; ``.npz`` is appended when it has another suffix (or none).
+        overwrite : bool, default True
+            Replace an existing file; False raises instead (see
+            :func:`spmorph._files.atomic_output`).
+
+        Returns
+        -------
+        pathlib.Path
+            The path written.
+        """
         path = Path(path)
         if path.suffix != ".npz":
             path = path.with_suffix(path.suffix + ".npz") if path.suffix else path.with_suffix(".npz")
@@ -411,9 +580,11 @@ class Spectrum:
             "meta": np.array(json.dumps(meta, default=str)),
         }
         if self.mass is not None:
-            arrays.update(mass_data=self.mass.data, mass_indices=self.mass.indices, mass_indptr=self.mass.indptr)
+            arrays.update(mass_data=self.mass.data, mass_indices=self.mass.indices,
+                          mass_indptr=self.mass.indptr)
         with atomic_output(path, overwrite=overwrite) as tmp, open(tmp, "wb") as f:
-            np.savez(f, **arrays)
+            # mypy matches a **dict against every keyword of savez, its allow_pickle: bool too
+            np.savez(f, **arrays)  # type: ignore[arg-type]
         return path
 
     @classmethod
@@ -423,6 +594,15 @@ class Spectrum:
         Every array's dtype, shape and size (from the archive's directory and
         each array's header, before anything is decompressed), every index of
         the mass matrix and every metadata field is checked first.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The ``.npz`` file.
+
+        Returns
+        -------
+        Spectrum
 
         Raises
         ------
@@ -440,8 +620,8 @@ class Spectrum:
         meta = _read_meta(path, arrays.pop("meta"))
         lam, phi = arrays["eigenvalues"], arrays["eigenvectors"]
         if lam.ndim != 1 or phi.ndim != 2 or phi.shape[1] != lam.size:
-            raise FormatError(str(path), f"eigenvalues {lam.shape} and eigenvectors {phi.shape} do not match: "
-                                         "want (k,) and (n, k)")
+            raise FormatError(str(path), f"eigenvalues {lam.shape} and eigenvectors {phi.shape} do not "
+                                         "match: want (k,) and (n, k)")
         for name in ("eigenvalues", "eigenvectors"):
             if not np.isfinite(arrays[name]).all():
                 raise FormatError(str(path), f"{name} contain NaN or infinity")
@@ -473,11 +653,13 @@ def _read_spectrum_arrays(path: Path) -> dict[str, np.ndarray]:
                 raise FormatError(str(path), "the mass matrix needs mass_data, mass_indices and mass_indptr")
             total = sum(members[f"{name}.npy"].file_size for name in present)
             if total > max_bytes():
-                raise FormatError(str(path), f"its arrays would need {format_bytes(total)} of memory, more than the "
-                                             f"limit of {format_bytes(max_bytes())} (set SPMORPH_MAX_BYTES to raise it)")
+                raise FormatError(str(path), f"its arrays would need {format_bytes(total)} of memory, more "
+                                             f"than the limit of {format_bytes(max_bytes())} (set "
+                                             "SPMORPH_MAX_BYTES to raise it)")
             return {name: _read_member(path, z, members[f"{name}.npy"], _MEMBERS[name]) for name in present}
     except zipfile.BadZipFile as exc:
-        raise FormatError(str(path), f"not a spmorph spectrum file (not a valid .npz archive: {exc})") from None
+        raise FormatError(str(path),
+                          f"not a spmorph spectrum file (not a valid .npz archive: {exc})") from None
     except (OSError, EOFError, ValueError) as exc:
         if isinstance(exc, FormatError):
             raise
@@ -501,7 +683,8 @@ def _read_member(path: Path, z: zipfile.ZipFile, info: zipfile.ZipInfo, kinds: s
         nbytes = math.prod(shape) * dtype.itemsize
         if f.tell() + nbytes != info.file_size:
             raise FormatError(str(path), f"{name}: its header declares {format_bytes(nbytes)} of data "
-                                         f"({shape} {dtype}) but the archive holds {format_bytes(info.file_size - f.tell())}")
+                                         f"({shape} {dtype}) but the archive holds "
+                                         f"{format_bytes(info.file_size - f.tell())}")
         data = f.read(nbytes)
     array = np.frombuffer(data, dtype=dtype).reshape(shape, order="F" if fortran else "C")
     return array.astype(np.float64) if kinds == "f" else array

@@ -28,8 +28,10 @@ def principal_angles(A: FloatArray, B: FloatArray, *, mass: sp.sparray | None = 
     Parameters
     ----------
     A : (n, p) ndarray
+        A basis of the first subspace (any basis: it is orthonormalized); a
+        1-d array is one column.
     B : (n, q) ndarray
-        Bases of the two subspaces (any basis: they are orthonormalized).
+        A basis of the second subspace, likewise.
     mass : (n, n) sparse, optional
         The inner product ``⟨u, v⟩ = uᵀ M v`` (the mass matrix, for functions
         on a mesh); Euclidean if omitted.
@@ -42,6 +44,12 @@ def principal_angles(A: FloatArray, B: FloatArray, *, mass: sp.sparray | None = 
         (Björck & Golub 1973; Knyazev & Argentati 2002) so that they are
         accurate to round-off rather than to its square root.
 
+    Raises
+    ------
+    ArrayShapeError
+        When ``A`` and ``B`` do not have the same rows, or either has linearly
+        dependent columns.
+
     Examples
     --------
     >>> e = np.eye(3)
@@ -53,7 +61,8 @@ def principal_angles(A: FloatArray, B: FloatArray, *, mass: sp.sparray | None = 
     A = A[:, None] if A.ndim == 1 else A
     B = B[:, None] if B.ndim == 1 else B
     if A.ndim != 2 or B.ndim != 2 or A.shape[0] != B.shape[0]:
-        raise ArrayShapeError(f"A and B must be (n, p) and (n, q) with the same n; got {A.shape} and {B.shape}")
+        raise ArrayShapeError(f"A and B must be (n, p) and (n, q) with the same n; got {A.shape} "
+                              f"and {B.shape}")
     QA, QB = _orthonormal("A", A, mass), _orthonormal("B", B, mass)
     if QA.shape[1] < QB.shape[1]:
         QA, QB = QB, QA
