@@ -49,6 +49,16 @@ COLOR_SPACES: tuple[str, ...] = ("srgb", "linear")
 def srgb_to_linear(c: FloatArray) -> FloatArray:
     """sRGB-encoded values in [0, 1] to linear light (IEC 61966-2-1).
 
+    Parameters
+    ----------
+    c : array of float
+        sRGB-encoded values in [0, 1], any shape.
+
+    Returns
+    -------
+    ndarray of float64
+        Linear-light values in [0, 1], of the same shape.
+
     Examples
     --------
     >>> srgb_to_linear(np.array([0.0, 0.5, 1.0])).round(4)
@@ -61,6 +71,16 @@ def srgb_to_linear(c: FloatArray) -> FloatArray:
 def linear_to_srgb(x: FloatArray) -> FloatArray:
     """Linear light to sRGB encoding (the inverse of :func:`srgb_to_linear`; linear below 0.0031308).
 
+    Parameters
+    ----------
+    x : array of float
+        Linear-light values in [0, 1], any shape.
+
+    Returns
+    -------
+    ndarray of float64
+        sRGB-encoded values in [0, 1], of the same shape.
+
     Examples
     --------
     >>> bool(np.allclose(linear_to_srgb(srgb_to_linear(np.linspace(0, 1, 11))), np.linspace(0, 1, 11)))
@@ -71,7 +91,7 @@ def linear_to_srgb(x: FloatArray) -> FloatArray:
 
 
 def self_weight(operator: DiscreteLaplacian) -> FloatArray:
-    """The diagonal of the matrix of ``−Δ``: how much each vertex's own value moves its Laplacian, ``(n,)``.
+    """The diagonal of the matrix of ``−Δ``: how much a vertex's own value moves its Laplacian, ``(n,)``.
 
     ``L_ii / M_ii`` for a :class:`~spmorph.operators.LaplaceOperator` (with
     the lumped row sums of ``M`` when it is not diagonal), ``s_i Σ_j w_ij``
@@ -79,10 +99,28 @@ def self_weight(operator: DiscreteLaplacian) -> FloatArray:
     absolute form too: the weights its signed form would have).  Its mean
     is ``trace(−Δ) / n``, the operator's mean eigenvalue.
 
+    Parameters
+    ----------
+    operator : LaplaceOperator or ApplyOnlyOperator
+        A built operator on ``n`` vertices.
+
+    Returns
+    -------
+    (n,) ndarray of float64
+        The self-weight of each vertex (in the operator's units: inverse
+        squared length for the methods that divide by an area).
+
+    Raises
+    ------
+    OptionError
+        When the operator has neither a stiffness and mass nor weights and
+        scales.
+
     Examples
     --------
     >>> from spmorph import laplacian, shapes
-    >>> bool(np.allclose(self_weight(laplacian(shapes.icosphere(2), "desbrun1")), 1.0))   # normalized weights
+    >>> op = laplacian(shapes.icosphere(2), "desbrun1")
+    >>> bool(np.allclose(self_weight(op), 1.0))   # normalized weights
     True
     """
     if isinstance(operator, LaplaceOperator):
@@ -92,14 +130,14 @@ def self_weight(operator: DiscreteLaplacian) -> FloatArray:
     weights = getattr(operator, "weights", None)
     scale = getattr(operator, "scale", None)
     if weights is None or scale is None:
-        raise OptionError(f"the sharpening strength needs an operator with a stiffness and mass, or weights and "
-                          f"scales; got {type(operator).__name__}")
+        raise OptionError(f"the sharpening strength needs an operator with a stiffness and mass, or weights "
+                          f"and scales; got {type(operator).__name__}")
     return np.asarray(scale) * np.asarray(weights.sum(axis=1)).ravel()
 
 
 def strength_scale(mesh: TriMesh, method: str, *, operator: DiscreteLaplacian | None = None,
                    **options: object) -> float:
-    """The factor ``κ = 1 / d̄`` that makes one unit of sharpening strength the same amount of change for every method.
+    """The factor ``κ = 1 / d̄`` that makes a unit of sharpening strength the same change for every method.
 
     ``d̄`` is the mean over the vertices of :func:`self_weight`, the
     diagonal of ``−Δ``: how much a vertex's own value moves its Laplacian.
@@ -117,6 +155,7 @@ def strength_scale(mesh: TriMesh, method: str, *, operator: DiscreteLaplacian | 
     Parameters
     ----------
     mesh : TriMesh
+        The surface.
     method : str
         One of :data:`SHARPENING_METHODS`.
     operator : optional
@@ -125,21 +164,36 @@ def strength_scale(mesh: TriMesh, method: str, *, operator: DiscreteLaplacian | 
     **options
         Options of the operator.
 
+    Returns
+    -------
+    float
+        ``κ``, in the units of a squared length for the methods that divide
+        by an area (dimensionless for the others).
+
+    Raises
+    ------
+    OptionError
+        When ``method`` is not a sharpening method.
+    MeshError
+        When the mean self-weight is not a positive finite number (a
+        degenerate mesh).
+
     Examples
     --------
     >>> from spmorph import shapes
     >>> m = shapes.icosphere(3)
     >>> round(strength_scale(m, "desbrun1"), 6)
     1.0
-    >>> bool(np.isclose(strength_scale(m.transformed(scale=10.0), "meyer"), 100 * strength_scale(m, "meyer")))
+    >>> big = m.transformed(scale=10.0)
+    >>> bool(np.isclose(strength_scale(big, "meyer"), 100 * strength_scale(m, "meyer")))
     True
     """
     check_choice("sharpening method", method, SHARPENING_METHODS)
     op = operator if operator is not None else laplacian(mesh, method, **options)
     mean = float(np.mean(self_weight(op)))
     if not (np.isfinite(mean) and mean > 0):
-        raise MeshError(f"{method}: the operator's mean self-weight is {mean!r}, so the strength cannot be scaled; "
-                        "the mesh is degenerate (see spmorph.geometry.inspect)")
+        raise MeshError(f"{method}: the operator's mean self-weight is {mean!r}, so the strength cannot be "
+                        "scaled; the mesh is degenerate (see spmorph.geometry.inspect)")
     return 1.0 / mean
 
 
@@ -148,8 +202,9 @@ def _mesh_colors(mesh: TriMesh) -> FloatArray:
         raise TypeError(f"sharpen() needs a TriMesh; got {type(mesh).__name__}")
     if mesh.colors is None:
         raise MeshError(
-            "the mesh has no per-vertex colours to sharpen; read a PLY with red/green/blue vertex properties, "
-            "an OBJ with spmorph.read(path, texture_colors=True) (texture baked into vertex colours), or "
+            "the mesh has no per-vertex colours to sharpen; read a PLY with red/green/blue vertex "
+            "properties, an OBJ with spmorph.read(path, texture_colors=True) (texture baked into vertex "
+            "colours), or "
             "build it with TriMesh(vertices, faces, colors=...)"
         )
     return np.asarray(mesh.colors)
@@ -178,18 +233,31 @@ def sharpen_colors(
         uint8 in 0..255 gives uint8 out (rounded, always clipped to
         0..255); floats in [0, 1] give float64 out.  A fourth (alpha)
         channel is passed through unchanged.
-    method, strength, iterations, clamp, space, normalize, options
+    method, strength, iterations, clamp, space, normalize
         As for :func:`sharpen`; with ``clamp=False`` float results may
         leave [0, 1].
     operator : optional
         An operator built already for ``mesh`` with ``method`` and
         ``options`` (anything with ``apply``), to sweep strengths without
         rebuilding it.
+    **options
+        Options of the operator, as for :func:`sharpen`.
 
     Returns
     -------
     (n, 3) or (n, 4) ndarray
         Same shape and kind (uint8 or float) as the input colours.
+
+    Raises
+    ------
+    ArrayShapeError
+        When the colours have the wrong shape or dtype, or float colours are
+        not finite or leave [0, 1].
+    OptionError
+        An unknown method, space or option, a strength that is not finite or
+        an iteration count that is not a non-negative integer.
+    MeshError
+        When ``colors`` is None and the mesh has none.
 
     Examples
     --------
@@ -341,14 +409,15 @@ def sharpen(
     bad = np.flatnonzero(~((out >= 0.0) & (out <= 1.0)).all(axis=1))
     if bad.size:
         raise OptionError(
-            f"clamp=False left the colours of {describe_indices(bad)} vertices outside [0, 1], which a TriMesh "
-            "cannot hold; pass clamp=True, or use spmorph.applications.sharpen_colors for the unclamped values"
+            f"clamp=False left the colours of {describe_indices(bad)} vertices outside [0, 1], which a "
+            "TriMesh cannot hold; pass clamp=True, or use spmorph.applications.sharpen_colors for the "
+            "unclamped values"
         )
     return _with_colors(mesh, out)
 
 
 def _with_colors(mesh: TriMesh, colors: np.ndarray) -> TriMesh:
-    """``mesh`` with other colours, sharing its arrays and cached geometry (colours are checked by the caller).
+    """``mesh`` with other colours, sharing its arrays and cached geometry (the caller checks the colours).
 
     ``TriMesh.replace`` would copy and re-check the vertices and faces, and
     drop the cached edges, lengths and areas; the geometry is the same.
@@ -378,14 +447,23 @@ def blur_colors(mesh: TriMesh, colors: FloatArray | None = None, *, iterations: 
     Parameters
     ----------
     mesh : TriMesh
+        The mesh whose edges say who is a neighbour.
     colors : (n, k) ndarray of float, optional
         The mesh's own colours by default.
-    iterations : int
+    iterations : int, default 1
         Number of averaging passes.
 
     Returns
     -------
     (n, k) ndarray of float64
+        The blurred values, clipped to the range of the input values.
+
+    Raises
+    ------
+    ArrayShapeError
+        When ``colors`` is not ``(n, k)``.
+    MeshError
+        When ``colors`` is None and the mesh has none.
 
     Examples
     --------
@@ -406,6 +484,21 @@ def blur_colors(mesh: TriMesh, colors: FloatArray | None = None, *, iterations: 
 def color_rmse(a: FloatArray, b: FloatArray) -> float:
     """Root-mean-square difference over all vertices and channels (colours in [0, 1]).
 
+    Parameters
+    ----------
+    a, b : (n, c) array of float
+        The two colourings, of one shape.
+
+    Returns
+    -------
+    float
+        The RMSE, in the units of the colours (0 when equal).
+
+    Raises
+    ------
+    ArrayShapeError
+        When the shapes differ.
+
     Examples
     --------
     >>> color_rmse(np.zeros((2, 3)), np.full((2, 3), 0.5))
@@ -420,6 +513,21 @@ def color_rmse(a: FloatArray, b: FloatArray) -> float:
 def psnr(a: FloatArray, b: FloatArray) -> float:
     """Peak signal-to-noise ratio in dB for colours in [0, 1]: ``20 log10(1 / RMSE)`` (inf when equal).
 
+    Parameters
+    ----------
+    a, b : (n, c) array of float
+        The two colourings, of one shape, in [0, 1] (peak 1).
+
+    Returns
+    -------
+    float
+        The PSNR in decibels; ``inf`` when the colourings are equal.
+
+    Raises
+    ------
+    ArrayShapeError
+        When the shapes differ.
+
     Examples
     --------
     >>> round(psnr(np.zeros((2, 3)), np.full((2, 3), 0.1)), 6)
@@ -432,10 +540,24 @@ def psnr(a: FloatArray, b: FloatArray) -> float:
 def border_edges(mesh: TriMesh, colors: FloatArray, threshold: float = 0.25) -> IntArray:
     """The edges across a colour border: ``‖cᵢ − cⱼ‖ > threshold`` (RGB distance), as edge indices.
 
+    Parameters
+    ----------
+    mesh : TriMesh
+        The mesh whose edges (:attr:`TriMesh.edges`) are tested.
+    colors : (n, 3) or (n, 4) array of float
+        Colours in [0, 1] per vertex; alpha is ignored.
+    threshold : float, default 0.25
+        The Euclidean RGB distance an edge must exceed.
+
+    Returns
+    -------
+    (b,) ndarray of int
+        Indices into ``mesh.edges``, ascending.
+
     Examples
     --------
     >>> m = TriMesh([[0, 0, 0], [1, 0, 0], [0, 1, 0]], [[0, 1, 2]])
-    >>> border_edges(m, np.array([[1.0, 0, 0], [1, 0, 0], [0, 0, 1]])).tolist()   # edges (0,2), (1,2)
+    >>> border_edges(m, np.array([[1.0, 0, 0], [1, 0, 0], [0, 0, 1]])).tolist()  # edges (0,2), (1,2)
     [1, 2]
     """
     e = np.asarray(mesh.edges)
@@ -445,6 +567,20 @@ def border_edges(mesh: TriMesh, colors: FloatArray, threshold: float = 0.25) -> 
 
 def edge_contrast(mesh: TriMesh, colors: FloatArray, edges: IntArray) -> float:
     """The mean RGB distance ``‖cᵢ − cⱼ‖`` over the given edges (e.g. :func:`border_edges` of the original).
+
+    Parameters
+    ----------
+    mesh : TriMesh
+        The mesh whose edges are indexed.
+    colors : (n, 3) or (n, 4) array of float
+        Colours per vertex; alpha is ignored.
+    edges : (e,) array of int
+        Indices into ``mesh.edges``.
+
+    Returns
+    -------
+    float
+        The mean distance, in the units of the colours; NaN for no edges.
 
     Examples
     --------
@@ -460,7 +596,7 @@ def edge_contrast(mesh: TriMesh, colors: FloatArray, edges: IntArray) -> float:
 
 
 def _image_array(image: object) -> tuple[np.ndarray, bool]:
-    """``(H, W, C)`` pixels (C = 3 or 4; grey images as three equal channels) and whether the input was grey."""
+    """``(H, W, C)`` pixels (C = 3 or 4; grey as three equal channels) and whether the input was grey."""
     a = np.asarray(image)
     if a.ndim == 2:
         return np.repeat(a[:, :, None], 3, axis=2), True
@@ -491,10 +627,16 @@ def image_mesh(image: object) -> TriMesh:
     TriMesh
         ``H W`` vertices with colours in [0, 1] (grey repeated in three channels).
 
+    Raises
+    ------
+    ArrayShapeError
+        When the image has the wrong shape or dtype, is smaller than 2 × 2,
+        or has float values that are not finite or leave [0, 1].
+
     Examples
     --------
     >>> m = image_mesh(np.array([[0, 255], [255, 0]], dtype=np.uint8))
-    >>> m.n_vertices, m.colors[:, 0].tolist()      # bottom row first: pixels (1, 0), (1, 1), (0, 0), (0, 1)
+    >>> m.n_vertices, m.colors[:, 0].tolist()  # bottom row first: pixels (1, 0), (1, 1), (0, 0), (0, 1)
     (4, [1.0, 0.0, 0.0, 1.0])
     """
     from ..geometry import shapes
@@ -510,7 +652,8 @@ def image_mesh(image: object) -> TriMesh:
         if not (np.isfinite(colours).all() and colours.min() >= 0.0 and colours.max() <= 1.0):
             raise ArrayShapeError("float images must be finite and lie in [0, 1]")
     else:
-        raise ArrayShapeError(f"images must be uint8 (0..255) or float in [0, 1]; got dtype {pixels.dtype}")
+        raise ArrayShapeError(f"images must be uint8 (0..255) or float in [0, 1]; got dtype "
+                              f"{pixels.dtype}")
     grid = shapes.grid(w - 1, h - 1, width=float(w - 1), height=float(h - 1))
     return TriMesh(grid.vertices, grid.faces, colors=colours[::-1].reshape(h * w, -1))
 
@@ -526,7 +669,7 @@ def sharpen_image(
     normalize: bool = True,
     **options: Any,
 ) -> np.ndarray:
-    """Sharpen an image with a mesh Laplace–Beltrami operator, the image seen as a grid mesh (:func:`image_mesh`).
+    """Sharpen an image with a mesh Laplace–Beltrami operator, on the image as a grid (:func:`image_mesh`).
 
     The image is sharpened exactly as a mesh's vertex colours are
     (:func:`sharpen_colors`: ``c ← c − s κ Δc``); on this grid the
@@ -541,25 +684,32 @@ def sharpen_image(
     ----------
     image : (H, W) or (H, W, 3|4) array_like
         uint8 or floats in [0, 1].
-    method, strength, iterations, clamp, space, normalize, options
+    method, strength, iterations, clamp, space, normalize
         As for :func:`sharpen`.
+    **options
+        Options of the operator, as for :func:`sharpen`.
 
     Returns
     -------
     ndarray
         Same shape and kind (uint8 or float64) as ``image``.
 
+    Raises
+    ------
+    ArrayShapeError, OptionError
+        As :func:`image_mesh` and :func:`sharpen_colors`.
+
     Examples
     --------
     >>> step = np.where(np.arange(8) < 4, 0.25, 0.75)[None, :].repeat(6, axis=0)
     >>> out = sharpen_image(step, "meyer", strength=0.5)
-    >>> bool(out[:, 3].max() < 0.25 and out[:, 4].min() > 0.75)   # the dark side darker, the bright brighter
+    >>> bool(out[:, 3].max() < 0.25 and out[:, 4].min() > 0.75)  # the dark side darker, the bright brighter
     True
     """
     pixels, grey = _image_array(image)
     mesh = image_mesh(pixels)
     raw = pixels[::-1].reshape(mesh.n_vertices, -1)
-    out = sharpen_colors(mesh, raw, method, strength=strength, iterations=iterations, clamp=clamp, space=space,
-                         normalize=normalize, **options)
+    out = sharpen_colors(mesh, raw, method, strength=strength, iterations=iterations, clamp=clamp,
+                         space=space, normalize=normalize, **options)
     result = out.reshape(pixels.shape)[::-1]
     return np.ascontiguousarray(result[:, :, 0] if grey else result)

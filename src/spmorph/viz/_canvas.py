@@ -11,10 +11,14 @@ from __future__ import annotations
 from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from .._optional import require
+
+if TYPE_CHECKING:
+    from PIL import Image
 
 __all__ = ["font", "text_width", "wrap", "text_block", "colorbar_image", "colorbar_ticks", "Scale"]
 
@@ -40,7 +44,7 @@ def text_width(text: str, size: int) -> float:
 
 
 def wrap(text: str, size: int, width: float) -> list[str]:
-    """``text`` broken into lines no wider than ``width`` pixels (at word boundaries; explicit newlines kept)."""
+    """``text`` broken into lines no wider than ``width`` pixels (at word boundaries; newlines kept)."""
     lines: list[str] = []
     for paragraph in str(text).split("\n"):
         words = paragraph.split(" ")
@@ -183,8 +187,8 @@ def colorbar_image(scale: Scale, label: str, *, length: int, size: int, vertical
     return image
 
 
-def stack(images: Sequence[object], *, align: str = "left"):  # noqa: ANN201 - a PIL Image
-    """Images one under another on white (left-aligned or centred)."""
+def stack(images: Sequence[Image.Image | None], *, align: str = "left") -> Image.Image:
+    """Images one under another on white (left-aligned or centred); None entries are left out."""
     from PIL import Image
 
     parts = [im for im in images if im is not None]

@@ -11,6 +11,7 @@ from __future__ import annotations
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -24,7 +25,8 @@ from . import _canvas
 
 __all__ = ["render", "grid", "CAMERAS", "DISPLAYS", "display_transform", "level_set_segments", "save_png"]
 
-CAMERAS: tuple[str, ...] = ("auto", "three-quarter", "fitted", "front", "back", "left", "right", "top", "bottom")
+CAMERAS: tuple[str, ...] = ("auto", "three-quarter", "fitted", "front", "back", "left", "right", "top",
+                            "bottom")
 DISPLAYS: tuple[str, ...] = ("linear", "quarter-root")
 
 #: camera presets: direction from the centre to the camera, and the view-up vector
@@ -55,6 +57,24 @@ def display_transform(values: FloatArray, display: str = "linear") -> FloatArray
     away from zero and sharpens it near zero, so nodal lines stand out and a
     symmetric and an antisymmetric mode look alike.
 
+    Parameters
+    ----------
+    values : array of float
+        The field, any shape.
+    display : {"linear", "quarter-root"}, default "linear"
+        The transform.
+
+    Returns
+    -------
+    ndarray of float64
+        The transformed values, of the same shape (non-negative for
+        ``"quarter-root"``).
+
+    Raises
+    ------
+    OptionError
+        When ``display`` is not one of :data:`DISPLAYS`.
+
     Examples
     --------
     >>> display_transform(np.array([-16.0, 0.0, 1.0]), "quarter-root")
@@ -66,7 +86,28 @@ def display_transform(values: FloatArray, display: str = "linear") -> FloatArray
 
 
 def level_set_segments(mesh: TriMesh, values: FloatArray, level: float) -> FloatArray:
-    """Segments ``(s, 2, 3)`` of the level set ``values == level`` of the piecewise-linear field."""
+    """Segments ``(s, 2, 3)`` of the level set ``values == level`` of the piecewise-linear field.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+        The mesh the field lives on.
+    values : (n_vertices,) array of float
+        The field's value at each vertex.
+    level : float
+        The value whose level set is drawn.
+
+    Returns
+    -------
+    (s, 2, 3) ndarray of float64
+        The two end points of each segment, one per face the level crosses
+        (see :func:`spmorph.spectral.nodal_set`).
+
+    Raises
+    ------
+    ArrayShapeError
+        When ``values`` does not have one value per vertex.
+    """
     from ..spectral.nodal import nodal_set
 
     return nodal_set(mesh, np.asarray(values, dtype=np.float64) - level)
@@ -88,7 +129,8 @@ def _field(mesh: TriMesh, field: object) -> tuple[FloatArray | None, bool]:
         if not (np.all(np.isfinite(a)) and a.min() >= 0 and a.max() <= 1):
             raise ArrayShapeError("colour fields must be floats in [0, 1]")
         return a[:, :3], True
-    raise ArrayShapeError(f"field must have shape ({n},) or ({n}, 3|4) (one value or colour per vertex); got {a.shape}")
+    raise ArrayShapeError(f"field must have shape ({n},) or ({n}, 3|4) (one value or colour per vertex); "
+                          f"got {a.shape}")
 
 
 def _segments(segments: object) -> FloatArray:
@@ -120,7 +162,8 @@ def _open_view(mesh: TriMesh) -> tuple[np.ndarray, np.ndarray]:
     B = V[loop]
     centre_b = B.mean(axis=0)
     spread, axes = np.linalg.svd(B - centre_b, full_matrices=True)[1:]
-    if len(B) < 3 or spread[1] <= 1e-9 * max(float(spread[0]), 1e-300):  # no plane to speak of: a slit, an edge
+    # no plane to speak of: a slit, an edge
+    if len(B) < 3 or spread[1] <= 1e-9 * max(float(spread[0]), 1e-300):
         return _three_quarter(mesh), _UP
     normal = axes[2]
     F = np.asarray(mesh.faces)
@@ -147,7 +190,8 @@ def _three_quarter(mesh: TriMesh) -> np.ndarray:
     V = np.asarray(mesh.vertices)
     top = V[V[:, 1] >= np.quantile(V[:, 1], 0.97)].mean(axis=0) - V.mean(axis=0)
     lean = top - (top @ _UP) * _UP
-    front = _unit(lean) if np.linalg.norm(lean) > 0.1 * float(np.ptp(V, axis=0).max()) else np.array([0.0, 0.0, 1.0])
+    leans = np.linalg.norm(lean) > 0.1 * float(np.ptp(V, axis=0).max())
+    front = _unit(lean) if leans else np.array([0.0, 0.0, 1.0])
     side = np.cross(_UP, front)
     turned = np.cos(np.radians(35)) * front + np.sin(np.radians(35)) * side
     return _unit(np.cos(np.radians(20)) * turned + np.sin(np.radians(20)) * _UP)
@@ -194,8 +238,8 @@ def _camera(mesh: TriMesh, camera: str | Mapping[str, Sequence[float]],
             focal = np.asarray(camera.get("focal_point", centre), dtype=float)
             up = np.asarray(camera.get("view_up", (0, 1, 0)), dtype=float)
         except KeyError:
-            raise OptionError("an explicit camera needs 'position' (and optionally 'focal_point', 'view_up'), "
-                              "or 'direction' (and optionally 'view_up')") from None
+            raise OptionError("an explicit camera needs 'position' (and optionally 'focal_point', "
+                              "'view_up'), or 'direction' (and optionally 'view_up')") from None
         return pos, focal, up
     else:
         check_choice("camera", camera, CAMERAS)
@@ -227,7 +271,7 @@ def _polydata(pv, mesh: TriMesh):  # noqa: ANN001, ANN202
 
 def _scale(shown: FloatArray, colormap: str | None, clim: tuple[float, float] | None,
            display: str) -> _canvas.Scale:
-    """The colour scale of display values: diverging and centred at zero for signed fields, else sequential."""
+    """The colour scale of display values: diverging, centred at zero, for signed fields, else sequential."""
     signed = display == "linear" and shown.min() < 0 < shown.max()
     if clim is None:
         top = float(np.max(np.abs(shown))) if shown.size else 1.0
@@ -259,12 +303,13 @@ class _Views:
         self.background = background
         self.plotter = self.pv.Plotter(off_screen=True, window_size=self.size)
         self.plotter.set_background(background)
-        self._surfaces: dict[tuple[int, str], object] = {}
+        # PyVista ships no types: its PolyData and actors are Any
+        self._surfaces: dict[tuple[int, str], Any] = {}
         self._cameras: dict[tuple[int, str], tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
         self._meshes: list[TriMesh] = []  # keeps the meshes alive, so their ids stay theirs
         self._key: tuple[object, ...] | None = None  # what the surface actor shows, but for its values
-        self._actor: object = None
-        self._lines: object = None
+        self._actor: Any = None
+        self._lines: Any = None
 
     def _surface(self, mesh: TriMesh, shading: str):  # noqa: ANN202 - a PyVista PolyData
         key = (id(mesh), shading)
@@ -330,15 +375,16 @@ class _Views:
             # times as fast as a new actor
             from vtkmodules.util.numpy_support import vtk_to_numpy
 
-            name, new = (("rgb", np.clip(np.round(values * 255), 0, 255).astype(np.uint8)) if kind == "rgb" else  # type: ignore[operator]
-                         ("field", display_transform(values, display)) if kind == "scalar" else (None, None))  # type: ignore[arg-type]
-            if name is not None:
-                array = self._actor.mapper.GetInput().GetPointData().GetArray(name)  # type: ignore[union-attr]
-                vtk_to_numpy(array)[...] = new.reshape(vtk_to_numpy(array).shape)  # in place: the mapper's own array
+            if values is not None:
+                name, new = (("rgb", np.clip(np.round(values * 255), 0, 255).astype(np.uint8))
+                             if kind == "rgb" else ("field", display_transform(values, display)))
+                array = self._actor.mapper.GetInput().GetPointData().GetArray(name)
+                # in place: the mapper's own array
+                vtk_to_numpy(array)[...] = new.reshape(vtk_to_numpy(array).shape)
                 array.Modified()
             if kind == "scalar":
                 assert scale is not None
-                self._actor.mapper.scalar_range = (scale.low, scale.high)  # type: ignore[union-attr]
+                self._actor.mapper.scalar_range = (scale.low, scale.high)
         else:
             plotter.clear_actors()
             poly = self._surface(mesh, shading)
@@ -352,8 +398,8 @@ class _Views:
             else:
                 assert scale is not None
                 poly.point_data["field"] = display_transform(values, display)
-                surface = plotter.add_mesh(poly, scalars="field", cmap=scale.colormap, clim=(scale.low, scale.high),
-                                           show_scalar_bar=False, **options)
+                surface = plotter.add_mesh(poly, scalars="field", cmap=scale.colormap,
+                                           clim=(scale.low, scale.high), show_scalar_bar=False, **options)
             # push the surface back in depth so curves lying on it are not half hidden
             surface.mapper.SetResolveCoincidentTopologyToPolygonOffset()
             surface.mapper.SetRelativeCoincidentTopologyPolygonOffsetParameters(2.0, 4.0)
@@ -387,8 +433,9 @@ class _Views:
         return np.asarray(plotter.screenshot(return_img=True))[:, :, :3].copy()
 
 
-#: plotters kept for reuse, by size and background: making one and its first frame (the OpenGL context and
-#: its shaders) costs 0.2-0.5 s, far more than a view (10-40 ms), and a study draws many grids of one size
+#: plotters kept for reuse, by size and background: making one and its first frame (the OpenGL context
+#: and its shaders) costs 0.2-0.5 s, far more than a view (10-40 ms), and a study draws many grids of one
+#: size
 _POOL: dict[tuple[int, int, str], _Views] = {}
 _POOL_SIZE = 3
 
@@ -444,6 +491,7 @@ def render(
     Parameters
     ----------
     mesh : TriMesh
+        The surface drawn.
     field : (n,) or (n, 3|4) ndarray, optional
         Scalar values (drawn with a colormap and a labelled colour bar) or
         colours in [0, 1]; by default the mesh's own colours, if any.
@@ -459,8 +507,8 @@ def render(
         its surface bulges towards, away from the boundary, level and upright
         (+y up); a closed mesh from a three-quarter view (``"three-quarter"``:
         35° round +y from its front, 20° above the horizon, where the front
-        is the side its highest part leans to, a figure's head, else +z).  ``"fitted"``
-        looks along the axis of least extent; ``"front"`` looks down −z with
+        is the side its highest part leans to, a figure's head, else +z).
+        ``"fitted"`` looks along the axis of least extent; ``"front"`` looks down −z with
         +y up; ``"back"``, ``"left"``, ``"right"``, ``"top"``, ``"bottom"``.
         Presets frame the mesh as large as fits, and so does
         ``{"direction", "view_up"}``: a view from the centre towards
@@ -474,6 +522,7 @@ def render(
     display : {"linear", "quarter-root"}
         ``"quarter-root"`` draws ``|u|^(1/4)`` (see :func:`display_transform`).
     shading : {"smooth", "flat"}
+        Gouraud shading with vertex normals, or one normal per face.
     wireframe : bool
         Draw the edges on top.
     levels : sequence of float
@@ -483,9 +532,14 @@ def render(
     colorbar : bool
         Draw a colour bar for a scalar field, labelled ``colorbar_label``
         (default ``"value"``, or ``"|value|^(1/4)"`` for the quarter root).
+    colorbar_label : str, optional
+        The quantity on the colour bar; None: the default above.
     title : str, optional
         Written above the view (wrapped to its width), in a font with Greek
         letters: ``"φ₃, λ₃ = 0.0376"``.
+    background : str, default "white"
+        The colour behind the mesh (a name VTK and Pillow both know, or
+        ``"#rrggbb"``).
     line_color : str
         The colour of level sets, nodal lines and ``segments``.
     segments : (s, 2, 3) array_like, optional
@@ -500,6 +554,16 @@ def render(
     Returns
     -------
     (height, width, 3) ndarray of uint8
+        The picture, rows from the top.
+
+    Raises
+    ------
+    ArrayShapeError
+        When ``field`` or ``segments`` has the wrong shape or non-finite
+        values, or colours leave [0, 1].
+    OptionError
+        An unknown camera, display or shading, bad colour limits, or a size
+        outside 16..8192 pixels or too small for the title and colour bar.
 
     Examples
     --------
@@ -519,7 +583,8 @@ def render(
     values, is_colour = _field(mesh, field)
     width, height = _check_size(size)
     fs = _font_size(width, height)
-    scale = None if values is None or is_colour else _scale(display_transform(values, display), colormap, clim, display)
+    scale = (None if values is None or is_colour
+             else _scale(display_transform(values, display), colormap, clim, display))
     head = _canvas.text_block(title, int(fs * 1.15), width) if title else None
     view_h = height - (head.height if head else 0)
     bar = None
@@ -530,9 +595,10 @@ def render(
     if view_w < 16 or view_h < 16:
         raise OptionError(f"size {size} leaves no room for the view beside its title and colour bar")
     with _views((view_w, view_h), background) as views:
-        view = views.draw(mesh, values, is_colour, scale=scale, display=display, camera=camera, shading=shading,
-                          wireframe=wireframe, levels=levels, nodal=nodal, line_color=line_color,
-                          segments=None if segments is None else _segments(segments), line_width=line_width)
+        view = views.draw(mesh, values, is_colour, scale=scale, display=display, camera=camera,
+                          shading=shading, wireframe=wireframe, levels=levels, nodal=nodal,
+                          line_color=line_color, segments=None if segments is None else _segments(segments),
+                          line_width=line_width)
     canvas = Image.new("RGB", (width, height), background)
     canvas.paste(Image.fromarray(view), (0, height - view_h))
     if head is not None:
@@ -546,16 +612,31 @@ def render(
 
 
 def save_png(path: str | os.PathLike[str], image: np.ndarray) -> Path:
-    """Write an ``(h, w, 3|4)`` uint8 image as PNG, atomically."""
+    """Write an ``(h, w, 3|4)`` uint8 image as PNG, atomically.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file written (replaced if it exists).
+    image : (h, w, 3) or (h, w, 4) array of uint8
+        RGB or RGBA pixels, rows from the top.
+
+    Returns
+    -------
+    pathlib.Path
+        The path written.
+    """
     from PIL import Image
 
     path = Path(path)
     with atomic_output(path, overwrite=True) as tmp:
-        Image.fromarray(np.asarray(image, dtype=np.uint8)).save(tmp, format="PNG", compress_level=3)  # 2x faster than 6, 5-10 % larger
+        # compression level 3: twice as fast as the default 6, for files 5-10 % larger
+        Image.fromarray(np.asarray(image, dtype=np.uint8)).save(tmp, format="PNG", compress_level=3)
     return path
 
 
-def _per_cell(options: Sequence[Mapping[str, object]] | None, count: int, what: str) -> list[dict[str, object]]:
+def _per_cell(options: Sequence[Mapping[str, object]] | None, count: int,
+              what: str) -> list[dict[str, object]]:
     if not options:
         return [{} for _ in range(count)]
     if len(options) != count:
@@ -605,17 +686,39 @@ def grid(
     colorbar_label : str or sequence of str
         The quantity on the bar (one string, or one per row or column);
         its meaning belongs here (``"error / the row's 99th percentile"``).
-    normalize : bool
+    normalize : bool, default False
         Divide each scalar cell by its largest ``|value|`` first, so every
         cell uses the whole colour range and the bar reads −1 to 1 (say so
         in its label): for eigenfunctions, whose scale and sign are arbitrary.
         Level sets (``levels``) are then levels of the divided field.
+    cell_size : (width, height), default (320, 320)
+        Pixels of each cell's view (16..8192 a side); titles and bars come on
+        top of it.
     row_options, column_options : sequences of mappings, optional
         Render options for one row or column, over ``render_options`` (a
         second camera for the same fields, a row's own ``clim``).
-    render_options
+    path : str or os.PathLike, optional
+        Write the image as PNG here (atomically).
+    **render_options
         Passed to :func:`render` for every cell (``camera``, ``display``,
         ``nodal``, ``colormap``, ``clim``, ...).
+
+    Returns
+    -------
+    (height, width, 3) ndarray of uint8
+        The composed picture, rows from the top.
+
+    Raises
+    ------
+    ArrayShapeError
+        When ``fields`` is empty or has an empty row, the meshes, per-row or
+        per-column options, colour-bar labels or cell titles do not match
+        the rows and columns, or a field has the wrong shape.
+    OptionError
+        An unknown render option, colour-bar mode, display or camera, or a
+        bad cell size.
+    ResourceLimitError
+        When the picture would need more memory than the limit.
 
     Examples
     --------
@@ -637,16 +740,16 @@ def grid(
     n_rows, n_cols = len(rows), max(len(r) for r in rows)
     w, h = _check_size(cell_size, "cell_size")
     # the canvas (RGB), with the cells' own frames while they are composed: about twice the picture
-    check_allocation(f"a grid of {n_rows} × {n_cols} cells of {w} × {h} pixels", 2.0 * n_rows * n_cols * w * h * 3,
-                     hint="draw fewer or smaller cells")
+    check_allocation(f"a grid of {n_rows} × {n_cols} cells of {w} × {h} pixels",
+                     2.0 * n_rows * n_cols * w * h * 3, hint="draw fewer or smaller cells")
     legacy = render_options.pop("colorbar", None)  # render's per-picture switch: here one bar for the grid
     if colorbar is None:
         colorbar = "none" if legacy is False else "shared"
     check_choice("colorbar", colorbar, ("shared", "rows", "columns", "none"))
     by_row = _per_cell(row_options, n_rows, "row_options")
     by_col = _per_cell(column_options, n_cols, "column_options")
-    allowed = {"camera", "colormap", "clim", "display", "shading", "wireframe", "levels", "nodal", "background",
-               "line_color", "segments", "line_width"}
+    allowed = {"camera", "colormap", "clim", "display", "shading", "wireframe", "levels", "nodal",
+               "background", "line_color", "segments", "line_width"}
     unknown = sorted({k for o in (render_options, *by_row, *by_col) for k in o} - allowed)
     if unknown:
         raise OptionError(f"unknown render options {unknown}; use {sorted(allowed)}")
@@ -672,15 +775,19 @@ def grid(
     scales: dict[int, _canvas.Scale] = {}
     for g in sorted({group(k) for k in scalar}):
         members = [v for k, v in scalar.items() if group(k) == g]
-        shown = np.concatenate([display_transform(v[0], str(v[2]["display"])) for v in members])  # type: ignore[arg-type]
+        shown = np.concatenate([display_transform(v[0], str(v[2]["display"]))  # type: ignore[arg-type]
+                                for v in members])
         first = members[0][2]
-        scales[g] = _scale(shown, first.get("colormap"), first.get("clim"), str(first["display"]))  # type: ignore[arg-type]
+        scales[g] = _scale(shown, first.get("colormap"), first.get("clim"),  # type: ignore[arg-type]
+                           str(first["display"]))
 
     n_bars = {"shared": 1, "rows": n_rows, "columns": n_cols}.get(str(colorbar), 0)
     if n_bars:
-        labels = [colorbar_label] * n_bars if isinstance(colorbar_label, str) else [str(t) for t in colorbar_label]
+        labels = ([colorbar_label] * n_bars if isinstance(colorbar_label, str)
+                  else [str(t) for t in colorbar_label])
         if len(labels) != n_bars:
-            raise ArrayShapeError(f"colorbar_label has {len(labels)} labels for {n_bars} colour bars ({colorbar})")
+            raise ArrayShapeError(f"colorbar_label has {len(labels)} labels for {n_bars} colour bars "
+                                  f"({colorbar})")
     if cell_titles is not None and (len(cell_titles) != n_rows or any(len(t) > n_cols for t in cell_titles)):
         raise ArrayShapeError(f"cell_titles must have {n_rows} rows of at most {n_cols} labels")
 
@@ -704,7 +811,8 @@ def grid(
     elif colorbar == "rows":
         bars = {g: _canvas.colorbar_image(scales[g], labels[g], length=row_h, size=fs) for g in scales}
     elif colorbar == "columns":
-        bars = {g: _canvas.colorbar_image(scales[g], labels[g], length=w, size=fs, vertical=False) for g in scales}
+        bars = {g: _canvas.colorbar_image(scales[g], labels[g], length=w, size=fs, vertical=False)
+                for g in scales}
     bar_w = max((b.width for b in bars.values()), default=0) if colorbar in ("shared", "rows") else 0
     bar_h = max((b.height for b in bars.values()), default=0) if colorbar == "columns" else 0
     body_w = pad_left + n_cols * w + bar_w
@@ -722,14 +830,15 @@ def grid(
             view = views.draw(
                 mesh_list[r], values, is_colour, scale=scales.get(g), display=str(options["display"]),
                 camera=options["camera"], shading=str(options.get("shading", "smooth")),  # type: ignore[arg-type]
-                wireframe=bool(options.get("wireframe", False)), levels=tuple(options.get("levels", ())),  # type: ignore[arg-type]
+                wireframe=bool(options.get("wireframe", False)),
+                levels=tuple(options.get("levels", ())),  # type: ignore[arg-type]
                 nodal=bool(options.get("nodal", False)), line_color=str(options.get("line_color", "black")),
                 segments=None if options.get("segments") is None else _segments(options["segments"]),
                 line_width=None if options.get("line_width") is None else float(options["line_width"]))  # type: ignore[arg-type]
             canvas.paste(Image.fromarray(view), (pad_left + c * w, top + r * row_h + cell_head_h))
     if cell_titles is not None:
-        for r, row in enumerate(cell_titles):
-            for c, t in enumerate(row):
+        for r, titles in enumerate(cell_titles):
+            for c, t in enumerate(titles):
                 if t:
                     im = _canvas.text_block(str(t), fs, w, max_lines=2)
                     canvas.paste(im, (pad_left + c * w, top + r * row_h + (cell_head_h - im.height)))
