@@ -42,7 +42,8 @@ def cohort(folder: Path, n: int, vertices: int) -> list[Path]:
     rng = np.random.default_rng(0)
     for i in range(n):
         scale = rng.uniform(0.6, 1.4, 3)
-        spmorph.write(folder / f"scan{i:04d}.ply", spmorph.TriMesh(np.asarray(base.vertices) * scale, base.faces))
+        spmorph.write(folder / f"scan{i:04d}.ply",
+                      spmorph.TriMesh(np.asarray(base.vertices) * scale, base.faces))
     return find_inputs([folder])
 
 
@@ -50,7 +51,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--meshes", type=int, default=200)
     parser.add_argument("--vertices", type=int, default=5000)
-    parser.add_argument("--large", type=int, default=50000, help="vertices of the per-mesh figure for the estimate")
+    parser.add_argument("--large", type=int, default=50000,
+                        help="vertices of the per-mesh figure for the estimate")
     args = parser.parse_args()
     print(f"# {__doc__.splitlines()[0]}\n# machine: {machine()}\n# versions: "
           f"{versions('spmorph', 'dask', 'distributed', 'numpy', 'scipy', 'cholespy')}")
@@ -73,8 +75,9 @@ def main() -> None:
                 seconds = time.perf_counter() - t
                 assert not result.failed, result.failed[:1]
                 rates[workers] = len(paths) / seconds
-                print(f"{workers} worker(s): {len(paths)} meshes of {args.vertices} vertices in {seconds:.1f} s "
-                      f"({rates[workers]:.2f} meshes/s; the cluster started in {start:.1f} s before)")
+                print(f"{workers} worker(s): {len(paths)} meshes of {args.vertices} vertices in "
+                      f"{seconds:.1f} s ({rates[workers]:.2f} meshes/s; the cluster started in {start:.1f} s "
+                      "before)")
                 if workers == 2:
                     t = time.perf_counter()
                     rerun = run_batch(paths, root / "out2", config, client=client)
@@ -86,11 +89,12 @@ def main() -> None:
         big = root / "big"
         big.mkdir()
         (path,) = cohort(big, 1, args.large)
-        proc = subprocess.run([sys.executable, "-c", CHILD, str(path), str(root / "bigout")], capture_output=True,
-                              text=True, check=True)
+        proc = subprocess.run([sys.executable, "-c", CHILD, str(path), str(root / "bigout")],
+                              capture_output=True, text=True, check=True)
         one = json.loads(proc.stdout.strip().splitlines()[-1])
         hours = 10_000 * one["seconds"] / 32 / 3600
-        print(f"one mesh of {args.large} vertices: {one['seconds']:.1f} s, peak {one['peak_mb']:.0f} MB ({one['status']})")
+        print(f"one mesh of {args.large} vertices: {one['seconds']:.1f} s, peak {one['peak_mb']:.0f} MB "
+              f"({one['status']})")
         print(f"estimate, 10,000 such meshes on 32 workers (one thread each): {hours:.1f} h of wall time and "
               f"{one['peak_mb'] / 1024:.1f} GB per worker ({32 * one['peak_mb'] / 1024:.0f} GB in all), "
               "if each worker runs as fast as this one")

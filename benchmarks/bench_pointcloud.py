@@ -48,7 +48,8 @@ def _burago(size: str, factorization: str = "auto", **options):
     def run():
         op = spmorph.laplacian(spmorph.PointCloud(X), "burago", **options)
         spec = spmorph.eigs(op, K, factorization=factorization, blas_threads=1)
-        return _note(spec, f"rho {op.parameters['rho']:.3f}, mean degree {2 * op.parameters['pairs'] / len(X):.0f}, ")
+        degree = 2 * op.parameters["pairs"] / len(X)
+        return _note(spec, f"rho {op.parameters['rho']:.3f}, mean degree {degree:.0f}, ")
 
     return run
 
@@ -69,7 +70,8 @@ def icosphere_reference(size: str):  # noqa: ARG001 - the same mesh at every siz
     def run():
         op = spmorph.laplacian(mesh, mass="barycentric")
         spec = spmorph.eigs(op, K, blas_threads=1)
-        return f"163,842 vertices, cotan + barycentric assembly included, {spec.solver.solver}, {spec.solver.factorization}"
+        return (f"163,842 vertices, cotan + barycentric assembly included, {spec.solver.solver}, "
+                f"{spec.solver.factorization}")
 
     return run
 
@@ -113,5 +115,6 @@ if __name__ == "__main__":
           "spmorph burago (rho 0.03) + 50 eigs": burago_rho_003,
           "spmorph burago operator only": burago_graph_only,
           "robust-laplacian + spmorph eigs": robust_laplacian_eigs},
-         ["20000", "100000"], packages=("spmorph", "numpy", "scipy", "cholespy", "pypardiso", "mkl", "robust-laplacian"), repeat=1,
+         ["20000", "100000"],
+         packages=("spmorph", "numpy", "scipy", "cholespy", "pypardiso", "mkl", "robust-laplacian"), repeat=1,
          title=f"point-cloud Laplacian + {K} smallest eigenpairs, uniform random points on the unit sphere")

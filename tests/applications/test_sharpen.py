@@ -35,8 +35,9 @@ def _best_rmse(mesh):
     best = {}
     for method in SHARPENING_METHODS:
         op = laplacian(blurred_mesh, method)
-        best[method] = min(color_rmse(sharpen_colors(blurred_mesh, None, method, strength=s, operator=op), original)
-                           for s in STRENGTHS)
+        best[method] = min(
+            color_rmse(sharpen_colors(blurred_mesh, None, method, strength=s, operator=op), original)
+            for s in STRENGTHS)
     return color_rmse(blurred, original), best
 
 
@@ -84,14 +85,15 @@ def test_constant_colours_are_unchanged(method):
 
 
 def _kappa(mesh, method):
-    """1 / trace(-Δ) * n from the dense matrix of Δ, built column by column from apply (independent of the code)."""
+    """1 / trace(-Δ) * n from the dense matrix of Δ, built column by column from apply (independent code)."""
     op = laplacian(mesh, method)
     minus_delta = -op.apply(np.eye(mesh.n_vertices))
     return mesh.n_vertices / np.trace(minus_delta)
 
 
 def test_update_is_c_minus_s_kappa_delta_c():
-    # one step, no clamping needed: c_out = c - s κ Δc exactly, κ = n / trace(-Δ) (the mean eigenvalue of -Δ is 1/κ)
+    # one step, no clamping needed: c_out = c - s κ Δc exactly, κ = n / trace(-Δ) (the mean eigenvalue of -Δ
+    # is 1/κ)
     mesh = shapes.icosphere(3)
     c = 0.5 + 0.1 * mesh.vertices
     for method in ("meyer", "pinkall", "mayer"):
@@ -105,7 +107,8 @@ def test_update_is_c_minus_s_kappa_delta_c():
     # desbrun1's weights are normalized (each row of -Δ has diagonal 1), so κ = 1: plain unsharp masking
     assert strength_scale(mesh, "desbrun1") == pytest.approx(1.0, rel=1e-13)
     # the printed absolute form of desbrun2 takes the κ of its signed form
-    assert strength_scale(mesh, "desbrun2", differences="absolute") == pytest.approx(_kappa(mesh, "desbrun2"), rel=1e-12)
+    assert strength_scale(mesh, "desbrun2", differences="absolute") == pytest.approx(
+        _kappa(mesh, "desbrun2"), rel=1e-12)
     # a peak goes up: Δ is negative at a maximum, so c - sΔc sharpens
     peak = np.where(np.arange(mesh.n_vertices) == 0, 0.6, 0.5)[:, None].repeat(3, 1)
     assert sharpen_colors(mesh, peak, "meyer", strength=0.1)[0, 0] > 0.6
@@ -166,7 +169,8 @@ def test_clamping_alpha_uint8_and_linear_space():
     assert u8.dtype == np.uint8 and np.array_equal(u8, np.rint(fl * 255).astype(np.uint8))
     x = np.linspace(0, 1, 101)
     np.testing.assert_allclose(linear_to_srgb(srgb_to_linear(x)), x, atol=1e-12)
-    soft = mesh.replace(colors=blur_colors(mesh))  # not at the ends of the range, where clamping would hide it
+    # not at the ends of the range, where clamping would hide it
+    soft = mesh.replace(colors=blur_colors(mesh))
     lin = spmorph.sharpen(soft, "meyer", strength=0.5, space="linear").colors
     assert np.abs(lin - spmorph.sharpen(soft, "meyer", strength=0.5).colors).max() > 0.01
 
@@ -248,8 +252,11 @@ def test_a_step_edge_gains_contrast(method):
 
 @pytest.mark.parametrize("method", SHARPENING_METHODS)
 def test_the_change_has_the_direction_of_pillows_unsharp_mask(method):
-    """Pillow's ImageFilter.UnsharpMask (radius 1, threshold 0) is the reference: at every pixel where both change
-    by more than one 8-bit level, the mesh operator changes it the same way (a step and a bright square)."""
+    """Pillow's ImageFilter.UnsharpMask (radius 1, threshold 0) is the reference.
+
+    At every pixel where both change by more than one 8-bit level, the mesh operator changes it the same way
+    (a step and a bright square).
+    """
     from PIL import Image, ImageFilter
 
     image = np.full((24, 24), 0.3)
@@ -257,7 +264,8 @@ def test_the_change_has_the_direction_of_pillows_unsharp_mask(method):
     image[5:10, 4:9] = 0.9
     out = sharpen_image(image, method, strength=1.0)
     im = Image.fromarray(np.rint(image * 255).astype(np.uint8))
-    usm = np.asarray(im.filter(ImageFilter.UnsharpMask(radius=1, percent=100, threshold=0)), dtype=float) / 255
+    usm = np.asarray(im.filter(ImageFilter.UnsharpMask(radius=1, percent=100, threshold=0)),
+                     dtype=float) / 255
     a, b = out - image, usm - image
     both = (np.abs(a) > 1 / 255) & (np.abs(b) > 1 / 255)
     assert both.sum() > 40  # the edges of both shapes
@@ -265,8 +273,11 @@ def test_the_change_has_the_direction_of_pillows_unsharp_mask(method):
 
 
 def test_on_a_grid_pinkall_is_the_image_laplacian_of_the_paper():
-    """Afrose & Shen, Eq. 3 with the mask of Fig. 1(a): g = f − ∇²f.  The grid's right triangles give the
-    diagonal edges cotangent weight 0 and the others 1, so Pinkall with c = −1 is that mask at interior pixels."""
+    """Afrose & Shen, Eq. 3 with the mask of Fig. 1(a): g = f − ∇²f.
+
+    The grid's right triangles give the diagonal edges cotangent weight 0 and the others 1, so Pinkall with
+    c = −1 is that mask at interior pixels.
+    """
     from scipy.ndimage import convolve
 
     rng = np.random.default_rng(0)
@@ -296,8 +307,11 @@ def test_image_mesh_layout_and_errors():
 
 
 def test_meyer_with_the_printed_voronoi_area():
-    """area="voronoi" is Afrose & Shen's Eq. 9; without obtuse triangles it is the mixed area, and where obtuse
-    triangles leave a vertex no positive circumcentric area it is refused with a one-line error."""
+    """area="voronoi" is Afrose & Shen's Eq. 9.
+
+    Without obtuse triangles it is the mixed area, and where obtuse triangles leave a vertex no positive
+    circumcentric area it is refused with a one-line error.
+    """
     cube = checkered_cube(6, 2)  # right triangles only: no obtuse angle
     a = laplacian(cube, "meyer", area="voronoi").mass.diagonal()
     np.testing.assert_allclose(a, laplacian(cube, "meyer").mass.diagonal(), rtol=1e-12)
@@ -306,7 +320,8 @@ def test_meyer_with_the_printed_voronoi_area():
     ring = np.c_[np.cos(angles), np.sin(angles), np.zeros(6)]
     V = np.vstack([[0, 0, 0.0], ring, 3 * ring])
     F = [[0, 1 + i, 1 + (i + 1) % 6] for i in range(6)] + \
-        [[1 + i, 7 + i, 1 + (i + 1) % 6] for i in range(6)] + [[1 + (i + 1) % 6, 7 + i, 7 + (i + 1) % 6] for i in range(6)]
+        [[1 + i, 7 + i, 1 + (i + 1) % 6] for i in range(6)] + \
+        [[1 + (i + 1) % 6, 7 + i, 7 + (i + 1) % 6] for i in range(6)]
     flat = TriMesh(V, np.asarray(F))
     lengths = flat.edge_lengths  # triangles (ring_i, outer_i, ring_i+1) are obtuse at the ring vertices
     assert np.isfinite(lengths).all()

@@ -68,7 +68,8 @@ def test_sparse_dense_and_factorizations_agree(solver):
     assert "superlu" in lam.solver.factorization
 
 
-@pytest.mark.parametrize(("factorization", "module"), [("cholespy", "cholespy"), ("scikit-sparse", "sksparse.cholmod")])
+@pytest.mark.parametrize(("factorization", "module"),
+                         [("cholespy", "cholespy"), ("scikit-sparse", "sksparse.cholmod")])
 def test_cholmod_backends_agree_with_dense(factorization, module):
     pytest.importorskip(module, reason=f"{factorization} is not installed (optional CHOLMOD backend)")
     op = spmorph.laplacian(shapes.harmonic_sphere({(2, 1): 0.2}, level=3), mass="fem")
@@ -124,10 +125,12 @@ def test_missed_degenerate_copies_are_recovered(solver):
 
 def _torus_grid(m: int) -> spmorph.LaplaceOperator:
     """The graph Laplacian of the m × m periodic grid (a connected Kronecker sum of two cycles), M = I."""
-    cycle = sp.lil_array(sp.diags_array([2.0 * np.ones(m), -np.ones(m - 1), -np.ones(m - 1)], offsets=[0, 1, -1]))
+    cycle = sp.lil_array(sp.diags_array([2.0 * np.ones(m), -np.ones(m - 1), -np.ones(m - 1)],
+                                        offsets=[0, 1, -1]))
     cycle[0, m - 1] = cycle[m - 1, 0] = -1.0
     eye = sp.eye_array(m)
-    return spmorph.LaplaceOperator(sp.kron(cycle, eye) + sp.kron(eye, cycle), sp.eye_array(m * m), "torus grid")
+    return spmorph.LaplaceOperator(sp.kron(cycle, eye) + sp.kron(eye, cycle), sp.eye_array(m * m),
+                                   "torus grid")
 
 
 def _torus_grid_spectrum(m: int, k: int) -> np.ndarray:
@@ -149,7 +152,8 @@ def test_clusters_larger_than_the_block_are_recovered(solver):
 
 @pytest.mark.parametrize("k", range(1, 15))
 def test_block_solver_converges_for_every_k(k):
-    # the thick restart must keep a multiple of the block: with 8 kept vectors (k = 2 before) it never converged
+    # the thick restart must keep a multiple of the block: with 8 kept vectors (k = 2 before) it never
+    # converged
     op = spmorph.laplacian(shapes.icosphere(3))
     dense = spmorph.eigs(op, k=k, solver="dense").eigenvalues
     spec = spmorph.eigs(op, k=k, solver="block", fallback=False)
@@ -257,7 +261,8 @@ def test_failed_factorization_falls_back_to_a_lower_shift():
     # a stiffness with a slightly negative direction (as round-off can leave one): L - σM is not
     # definite at the default shift, CHOLMOD refuses it, and the shift 100x further down works
     base = spmorph.laplacian(shapes.icosphere(3))
-    L = base.stiffness - 1e-3 * float(np.mean(base.stiffness.diagonal() / base.mass.diagonal())) * 1e-1 * base.mass
+    mean_ratio = float(np.mean(base.stiffness.diagonal() / base.mass.diagonal()))
+    L = base.stiffness - 1e-3 * mean_ratio * 1e-1 * base.mass
     op = spmorph.LaplaceOperator(L, base.mass, "shifted cotan")
     spec = spmorph.eigs(op, k=10)
     dense = spmorph.eigs(op, k=10, solver="dense").eigenvalues

@@ -84,8 +84,10 @@ def test_closest_points_agree_with_libigl():
     rng = np.random.default_rng(1)
     points = rng.normal(size=(200, 3)) * rng.uniform(0.5, 1.5, size=(200, 1))
     cp = closest_points(mesh, points)
-    sq, _, closest = igl.point_mesh_squared_distance(points, np.asarray(mesh.vertices), np.asarray(mesh.faces))
-    assert np.allclose(cp.distances, np.sqrt(sq), atol=1e-10)  # libigl's AABB-tree projection, independent code
+    sq, _, closest = igl.point_mesh_squared_distance(points, np.asarray(mesh.vertices),
+                                                     np.asarray(mesh.faces))
+    # libigl's AABB-tree projection, independent code
+    assert np.allclose(cp.distances, np.sqrt(sq), atol=1e-10)
     assert np.allclose(cp.points, closest, atol=1e-9)
     assert np.allclose(cp.barycentric.sum(axis=1), 1.0) and cp.barycentric.min() >= -1e-12
     recon = np.einsum("ij,ijk->ik", cp.barycentric, mesh.vertices[mesh.faces[cp.faces]])

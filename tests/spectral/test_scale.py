@@ -27,21 +27,24 @@ pardiso = pytest.mark.skipif(not solvers.FACTORIZATION_BACKENDS["pardiso"].avail
 
 
 def _eigenspace_angles(a: spmorph.Spectrum, b: spmorph.Spectrum, rtol: float = 1e-6) -> float:
-    """The largest principal angle between matching eigenspaces (groups of equal eigenvalues) of two spectra."""
+    """The largest principal angle between matching eigenspaces (groups of equal eigenvalues) of 2 spectra."""
     worst = 0.0
     for group in a.eigenspaces(rtol=rtol):
         idx = np.asarray(group)
         if idx[-1] == a.k - 1:  # the last group may be cut by k differently in the two results
             continue
-        worst = max(worst, float(principal_angles(a.eigenvectors[:, idx], b.eigenvectors[:, idx], mass=a.mass).max()))
+        angles = principal_angles(a.eigenvectors[:, idx], b.eigenvectors[:, idx], mass=a.mass)
+        worst = max(worst, float(angles.max()))
     return worst
 
 
 def _torus_grid(m: int) -> spmorph.LaplaceOperator:
-    cycle = sp.lil_array(sp.diags_array([2.0 * np.ones(m), -np.ones(m - 1), -np.ones(m - 1)], offsets=[0, 1, -1]))
+    cycle = sp.lil_array(sp.diags_array([2.0 * np.ones(m), -np.ones(m - 1), -np.ones(m - 1)],
+                                        offsets=[0, 1, -1]))
     cycle[0, m - 1] = cycle[m - 1, 0] = -1.0
     eye = sp.eye_array(m)
-    return spmorph.LaplaceOperator(sp.kron(cycle, eye) + sp.kron(eye, cycle), sp.eye_array(m * m), "torus grid")
+    return spmorph.LaplaceOperator(sp.kron(cycle, eye) + sp.kron(eye, cycle), sp.eye_array(m * m),
+                                   "torus grid")
 
 
 def _torus_grid_spectrum(m: int, k: int) -> np.ndarray:
@@ -66,7 +69,8 @@ def test_pardiso_agrees_with_cholmod_on_point_clouds(method):
 
 @pardiso
 def test_pardiso_agrees_with_dense_on_a_degenerate_mesh():
-    # icosphere(3): eigenvalues with 3, 4 and 5 exact copies; every copy found, eigenspaces equal the dense ones
+    # icosphere(3): eigenvalues with 3, 4 and 5 exact copies; every copy found, eigenspaces equal the dense
+    # ones
     op = spmorph.laplacian(shapes.icosphere(3), mass="barycentric")
     dense = spmorph.eigs(op, k=40, solver="dense")
     spec = spmorph.eigs(op, k=40, factorization="pardiso")
@@ -163,7 +167,7 @@ def _bumpy_sphere() -> TriMesh:
 
 
 def _bands_beside_block(op: spmorph.LaplaceOperator, k: int) -> tuple[spmorph.Spectrum, spmorph.Spectrum]:
-    """The band solver's and the single-shift block solver's k pairs, and the checks every comparison makes."""
+    """The band and the single-shift block solvers' k pairs, after the checks every comparison makes."""
     block = spmorph.eigs(op, k=k, solver="block")
     bands = spmorph.eigs(op, k=k, solver="bands")
     assert bands.solver.solver == "bands" and bands.solver.bands >= 3  # several band boundaries are crossed
@@ -185,8 +189,9 @@ def test_bands_agree_with_the_single_shift_path_on_a_point_cloud(small_bands, me
 
 
 def test_bands_keep_icosphere_multiplicities_across_band_boundaries(small_bands):
-    # icosahedral symmetry: eigenvalues come in 1, 3, 4 and 5 copies (the group's irreducible representations);
-    # with bands of 20 many groups straddle a planned boundary, and each must come out whole, exactly once
+    # icosahedral symmetry: eigenvalues come in 1, 3, 4 and 5 copies (the group's irreducible
+    # representations); with bands of 20 many groups straddle a planned boundary, and each must come out
+    # whole, exactly once
     op = spmorph.laplacian(shapes.icosphere(3), mass="barycentric")
     dense = spmorph.eigs(op, k=150, solver="dense")
     spec = spmorph.eigs(op, k=150, solver="bands")
@@ -198,7 +203,8 @@ def test_bands_keep_icosphere_multiplicities_across_band_boundaries(small_bands)
 
 
 def test_bands_on_a_disconnected_point_cloud(small_bands):
-    # two separate clouds, solved one component at a time, each band by band: two zero eigenvalues, no pair twice
+    # two separate clouds, solved one component at a time, each band by band: two zero eigenvalues, no pair
+    # twice
     X = spmorph.geometry.sphere_points(800, rng=5)
     op = spmorph.laplacian(PointCloud(np.concatenate([X, X + [4.0, 0, 0]])), "burago", rho=0.3)
     block = spmorph.eigs(op, k=80, solver="block")
@@ -216,7 +222,8 @@ def test_auto_falls_back_to_cholmod_without_pypardiso(monkeypatch):
 
     from spmorph.spectral import factorizations
 
-    absent = dataclasses.replace(factorizations.FACTORIZATION_BACKENDS["pardiso"], module="spmorph_no_such_module")
+    absent = dataclasses.replace(factorizations.FACTORIZATION_BACKENDS["pardiso"],
+                                 module="spmorph_no_such_module")
     monkeypatch.setitem(factorizations.FACTORIZATION_BACKENDS, "pardiso", absent)
     assert factorizations.resolve("auto").name == "cholespy"
     op = spmorph.laplacian(shapes.icosphere(3), mass="barycentric")

@@ -158,7 +158,8 @@ def _damaged(spectrum: Spectrum, name: str):  # noqa: ANN202
 DAMAGE = {
     "index_out_of_range": "mass_indices: 1 entries outside 0..641", "negative_index": "outside 0..641",
     "indptr_too_short": "n + 1 = 643 entries", "indptr_not_rising": "must rise from 0",
-    "indptr_past_the_end": "must rise from 0", "mass_partly_missing": "needs mass_data, mass_indices and mass_indptr",
+    "indptr_past_the_end": "must rise from 0",
+    "mass_partly_missing": "needs mass_data, mass_indices and mass_indptr",
     "nan_mass": "mass_data contains NaN", "float_indices": "mass_indices: dtype float64 is not allowed",
     "object_eigenvalues": "eigenvalues: dtype object is not allowed",
     "text_eigenvectors": "eigenvectors: dtype <U1 is not allowed",
@@ -166,9 +167,11 @@ DAMAGE = {
     "unsorted": "sorted ascending", "no_eigenvectors": "no eigenvectors",
     "meta_not_json": "meta is not valid JSON", "meta_a_list": "meta must be a JSON object",
     "meta_array": "meta must be one string", "meta_number": "meta: dtype float64 is not allowed",
-    "wrong_version": "unsupported spectrum format version 99", "operator_not_text": "operator must be a string",
+    "wrong_version": "unsupported spectrum format version 99",
+    "operator_not_text": "operator must be a string",
     "parameters_not_object": "parameters must be a JSON object",
-    "solver_field_wrong": "solver information: k must be", "solver_not_object": "solver must be a JSON object",
+    "solver_field_wrong": "solver information: k must be",
+    "solver_not_object": "solver must be a JSON object",
 }
 
 
@@ -220,7 +223,8 @@ def test_a_compressed_bomb_is_refused_from_the_zip_directory(tmp_path, spectrum,
     assert path.stat().st_size < 2 * 10**6
     monkeypatch.setenv("SPMORPH_MAX_BYTES", str(32 * 10**6))
     # 64e6 B of eigenvectors + 8e6 B of indptr + ~40 KB of the rest = 68.7 MiB; the limit 32e6 B = 30.5 MiB
-    with pytest.raises(errors.FormatError, match=r"would need 68.7 MiB of memory, more than the limit of 30.5 MiB"):
+    with pytest.raises(errors.FormatError,
+                       match=r"would need 68.7 MiB of memory, more than the limit of 30.5 MiB"):
         Spectrum.load(path)
 
 

@@ -14,7 +14,8 @@ from spmorph.spectral import principal_angles
 def test_identical_and_orthogonal_spaces():
     rng = np.random.default_rng(0)
     A = rng.standard_normal((40, 3))
-    assert np.abs(principal_angles(A, A @ rng.standard_normal((3, 3)))).max() < 1e-14  # same span, another basis
+    # same span, another basis
+    assert np.abs(principal_angles(A, A @ rng.standard_normal((3, 3)))).max() < 1e-14
     e = np.eye(4)
     np.testing.assert_allclose(principal_angles(e[:, :2], e[:, 2:]), [np.pi / 2] * 2, atol=1e-15)
 
