@@ -73,6 +73,22 @@ def default_radius(points: FloatArray, dimension: int = 2, *, area: float | None
     Poisson points when not given.  On the unit sphere with 20,000 points,
     ``ρ ≈ 0.1``.
 
+    Parameters
+    ----------
+    points : (N, d) array of float
+        The points, ``N >= 2`` (the nearest-neighbour estimate needs two).
+    dimension : int, default 2
+        The intrinsic dimension ``n`` of the sampled manifold.
+    area : float, optional
+        The manifold's volume ``A`` (area for surfaces), in the points' units
+        to the power ``n``; None: estimated from the mean nearest-neighbour
+        distance.
+
+    Returns
+    -------
+    float
+        ``ρ``, in the units of the points.
+
     References
     ----------
     .. [1] A. Singer, "From graph to manifold Laplacian: the convergence
@@ -104,7 +120,10 @@ def default_radius(points: FloatArray, dimension: int = 2, *, area: float | None
 
 def _distances(points: FloatArray, radius: float, distance: str, *, what: str,
                hint: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Pairs closer than ``radius`` in the chosen distance, with that distance (``what``, ``hint``: as for radius_pairs)."""
+    """Pairs closer than ``radius`` in the chosen distance, with that distance.
+
+    ``what`` and ``hint`` are as for :func:`~spmorph.geometry.neighbors.radius_pairs`.
+    """
     check_choice("distance", distance, DISTANCES)
     if distance == "euclidean":
         return radius_pairs(points, radius, what=what, hint=hint)
@@ -122,7 +141,24 @@ def _distances(points: FloatArray, radius: float, distance: str, *, what: str,
 
 
 def pair_laplacian(i: np.ndarray, j: np.ndarray, w: np.ndarray, n: int) -> sp.csr_array:
-    """The symmetric graph Laplacian with ``L_ij = L_ji = −w`` on each pair and zero row sums."""
+    """The symmetric graph Laplacian with ``L_ij = L_ji = −w`` on each pair and zero row sums.
+
+    Parameters
+    ----------
+    i, j : (p,) array of int
+        The two points of each pair, in ``0..n-1``; each unordered pair once,
+        ``i != j``.
+    w : (p,) array of float
+        The weight of each pair.
+    n : int
+        The number of points.
+
+    Returns
+    -------
+    (n, n) scipy.sparse.csr_array
+        ``L`` with ``−w`` off the diagonal at ``(i, j)`` and ``(j, i)`` and the
+        weighted degrees on it.
+    """
     deg = np.bincount(i, weights=w, minlength=n) + np.bincount(j, weights=w, minlength=n)
     rows = np.concatenate([i, j, np.arange(n)])
     cols = np.concatenate([j, i, np.arange(n)])
@@ -139,6 +175,35 @@ def resolve_measure(
     :class:`TriMesh` (``"mesh"``); on a point cloud ``"local"`` (tangent-plane
     Voronoi cells, :func:`~spmorph.geometry.local_voronoi_areas`) when the
     intrinsic dimension is 2, ``"uniform"`` (which needs ``area``) otherwise.
+
+    Parameters
+    ----------
+    geometry : TriMesh or PointCloud
+        The points (a mesh's vertices) the measure is for.
+    measure : str or (n,) array of float or None
+        A name in :data:`POINT_MEASURES`, one positive weight per point, or
+        None for the default.
+    area : float, optional
+        The total area, for ``"uniform"`` (which spreads it evenly).
+    dimension : int, default 2
+        The intrinsic dimension, which picks the default on a point cloud.
+
+    Returns
+    -------
+    mu : (n,) ndarray of float64
+        The weight of each point, finite and positive.
+    name : str
+        The measure's name, or ``"given"`` for an array.
+
+    Raises
+    ------
+    OptionError
+        An unknown name, ``"mesh"`` on a point cloud, or a weight that is not
+        finite and positive.
+    ArrayShapeError
+        When an array of weights does not have one entry per point.
+    MeshError
+        When the named measure cannot be computed on these points.
     """
     X = _points_of(geometry)
     n = X.shape[0]
@@ -159,7 +224,8 @@ def resolve_measure(
     else:
         mu = np.asarray(measure, dtype=np.float64)
         if mu.shape != (n,):
-            raise ArrayShapeError(f"measure must be a name in {POINT_MEASURES} or an ({n},) array; got shape {mu.shape}")
+            raise ArrayShapeError(f"measure must be a name in {POINT_MEASURES} or an ({n},) array; got shape "
+                                  f"{mu.shape}")
         name = "given"
     bad = np.flatnonzero(~(np.isfinite(mu) & (mu > 0)))
     if bad.size:
@@ -170,13 +236,16 @@ def resolve_measure(
 
 
 def _log_unit_ball_volume(n: int) -> float:
-    """``log ν_n`` (``ν_n = π^(n/2) / Γ(n/2 + 1)``), finite for every ``n`` where ``ν_n`` itself over- or underflows."""
+    """``log ν_n`` (``ν_n = π^(n/2) / Γ(n/2 + 1)``), finite also where ``ν_n`` itself over- or underflows."""
     return 0.5 * n * math.log(math.pi) - math.lgamma(0.5 * n + 1.0)
 
 
 def _point_measure(X: FloatArray, measure: str, area: float | None) -> FloatArray:
-    """:func:`~spmorph.geometry.sampling.point_measure`, with the libraries' own errors (Qhull, robust-laplacian)
-    on too few or degenerate points as one-line :class:`~spmorph.errors.MeshError`."""
+    """:func:`~spmorph.geometry.sampling.point_measure`, with the libraries' errors as a one-line MeshError.
+
+    Qhull's and robust-laplacian's own errors on too few or degenerate points become one-line
+    :class:`~spmorph.errors.MeshError`.
+    """
     try:
         return point_measure(X, measure, area=area)  # type: ignore[arg-type]
     except SpmorphError:
@@ -191,8 +260,8 @@ def _dimension(geometry: TriMesh | PointCloud, dimension: int) -> int:
     """The intrinsic dimension, at most the ambient one (3 for a mesh, ``PointCloud.dimension`` otherwise)."""
     ambient = geometry.dimension if isinstance(geometry, PointCloud) else 3
     if not 1 <= dimension <= ambient:
-        raise OptionError(f"dimension (the intrinsic dimension n of the sampled manifold) must be an integer in "
-                          f"[1, {ambient}] for points in R^{ambient}; got {dimension!r}")
+        raise OptionError(f"dimension (the intrinsic dimension n of the sampled manifold) must be an integer "
+                          f"in [1, {ambient}] for points in R^{ambient}; got {dimension!r}")
     return int(dimension)
 
 
@@ -206,13 +275,36 @@ def _pair_scale(mu: np.ndarray, log_constant: float, what: str, option: str) -> 
     mean = float(np.mean(mu))
     log_k = log_constant + 2.0 * math.log(mean)
     if not -700.0 < log_k < 700.0:
-        raise OptionError(f"the weights of {what} are outside floating-point range (about 1e{log_k / math.log(10):.0f}) "
-                          f"at this scale and dimension; choose {option} near its default (leave it out)")
+        raise OptionError(f"the weights of {what} are outside floating-point range (about "
+                          f"1e{log_k / math.log(10):.0f}) at this scale and dimension; choose {option} near "
+                          "its default (leave it out)")
     return math.exp(log_k), mu / mean
 
 
-def burago_weights(d: np.ndarray, mu_i: np.ndarray, mu_j: np.ndarray, rho: float, dimension: int) -> np.ndarray:
+def burago_weights(d: np.ndarray, mu_i: np.ndarray, mu_j: np.ndarray, rho: float,
+                   dimension: int) -> np.ndarray:
     """``w = 2(n+2) / (ν_n ρ^(n+2)) μ_i μ_j`` for pairs closer than ``ρ`` (``d`` unused but for its shape).
+
+    Parameters
+    ----------
+    d : (p,) array of float
+        The pairs' distances (all below ``rho``); only their shape is used.
+    mu_i, mu_j : (p,) array of float
+        The measures of the two points of each pair.
+    rho : float
+        The neighbourhood radius ``ρ > 0``, in the points' units.
+    dimension : int
+        The intrinsic dimension ``n``.
+
+    Returns
+    -------
+    (p,) ndarray of float64
+        The weight of each pair.
+
+    References
+    ----------
+    D. Burago, S. Ivanov and Y. Kurylev, "A graph discretization of the
+    Laplace–Beltrami operator", Journal of Spectral Theory 4(4), 2014.
 
     Examples
     --------
@@ -225,11 +317,36 @@ def burago_weights(d: np.ndarray, mu_i: np.ndarray, mu_j: np.ndarray, rho: float
 
 def _burago_log_constant(rho: float, dimension: int) -> float:
     """``log(2(n+2) / (ν_n ρ^(n+2)))``, the constant of :func:`burago_weights`."""
-    return math.log(2.0 * (dimension + 2)) - _log_unit_ball_volume(dimension) - (dimension + 2) * math.log(rho)
+    return (math.log(2.0 * (dimension + 2)) - _log_unit_ball_volume(dimension)
+            - (dimension + 2) * math.log(rho))
 
 
-def gaussian_weights(d: np.ndarray, mu_i: np.ndarray, mu_j: np.ndarray, t: float, dimension: int) -> np.ndarray:
-    """``w = μ_i μ_j exp(−d² / 4t) / (t (4πt)^(n/2))`` (Belkin & Niyogi's heat-kernel weights)."""
+def gaussian_weights(d: np.ndarray, mu_i: np.ndarray, mu_j: np.ndarray, t: float,
+                     dimension: int) -> np.ndarray:
+    """``w = μ_i μ_j exp(−d² / 4t) / (t (4πt)^(n/2))`` (Belkin & Niyogi's heat-kernel weights).
+
+    Parameters
+    ----------
+    d : (p,) array of float
+        The pairs' distances, in the points' units.
+    mu_i, mu_j : (p,) array of float
+        The measures of the two points of each pair.
+    t : float
+        The heat-kernel time ``t > 0`` (a squared length).
+    dimension : int
+        The intrinsic dimension ``n``.
+
+    Returns
+    -------
+    (p,) ndarray of float64
+        The weight of each pair.
+
+    References
+    ----------
+    M. Belkin and P. Niyogi, "Convergence of Laplacian eigenmaps", NIPS 2006
+    (2007); "Towards a theoretical foundation for Laplacian-based manifold
+    methods", Journal of Computer and System Sciences 74(8), 2008.
+    """
     return mu_i * mu_j * np.exp(-(d * d) / (4.0 * t)) / (t * (4.0 * math.pi * t) ** (dimension / 2))
 
 
@@ -239,15 +356,17 @@ def _refuse_no_pairs(i: np.ndarray, X: np.ndarray, what: str, option: str, value
     from scipy.spatial import cKDTree
 
     gap = float(np.min(cKDTree(X).query(X, k=2)[0][:, 1])) if X.shape[0] > 1 else float("nan")
-    raise OptionError(f"{what} with {option}={value:.3g} couples no two points (the closest two are {gap:.3g} "
-                      f"apart), so the operator would be zero; pass a larger {option}{' or cutoff' if option == 't' else ''} "
+    also = " or cutoff" if option == "t" else ""
+    raise OptionError(f"{what} with {option}={value:.3g} couples no two points (the closest two are "
+                      f"{gap:.3g} apart), so the operator would be zero; pass a larger {option}{also} "
                       "(or leave it out for the default)")
 
 
 _MEASURE = Option.weights(
     "measure", POINT_MEASURES, "the area each point stands for (a name, or one weight per point)",
     default_doc="mesh on a TriMesh; local for dimension 2, else uniform")
-_DIMENSION = Option.integer("dimension", 2, "intrinsic dimension n of the sampled manifold (at most the ambient one)",
+_DIMENSION = Option.integer("dimension", 2,
+                            "intrinsic dimension n of the sampled manifold (at most the ambient one)",
                             minimum=1, examples=(1, 3))
 _DISTANCE = Option.choice("distance", DISTANCES, "euclidean",
                           "sphere: the geodesic distance 2R arcsin(d/2R) on a sphere about the origin")
@@ -255,7 +374,8 @@ _DISTANCE = Option.choice("distance", DISTANCES, "euclidean",
 
 @register_operator(
     "burago",
-    summary="ε-graph Laplacian of points: edges closer than rho, weights 2(n+2)/(ν_n ρ^(n+2)) μ_i μ_j, mass μ",
+    summary="ε-graph Laplacian of points: edges closer than rho, weights 2(n+2)/(ν_n ρ^(n+2)) μ_i μ_j, "
+            "mass μ",
     reference="Burago, Ivanov & Kurylev 2014, A graph discretization of the Laplace–Beltrami operator",
     options=(
         Option.number("rho", None, "neighbourhood radius", minimum=0.0, strict=True, examples=(0.4, 0.8),
@@ -296,7 +416,8 @@ def _burago(geometry: TriMesh | PointCloud, *, rho: float | None, dimension: int
 @register_operator(
     "belkin-niyogi",
     summary="Gaussian-kernel point-cloud Laplacian, weights μ_i μ_j exp(-d²/4t)/(t (4πt)^(n/2)), mass μ",
-    reference="Belkin & Niyogi 2007 (NIPS 2006), Convergence of Laplacian eigenmaps; Belkin & Niyogi 2008, JCSS 74",
+    reference="Belkin & Niyogi 2007 (NIPS 2006), Convergence of Laplacian eigenmaps; "
+              "Belkin & Niyogi 2008, JCSS 74",
     options=(
         Option.number("t", None, "heat-kernel time t, bandwidth sqrt(2t)", minimum=0.0, strict=True,
                       examples=(0.005, 0.02),
@@ -331,5 +452,6 @@ def _belkin_niyogi(geometry: TriMesh | PointCloud, *, t: float | None, cutoff: f
     K, nu = _pair_scale(mu, -math.log(t) - 0.5 * n * math.log(4.0 * math.pi * t), what, "t")
     z = d / (2.0 * math.sqrt(t))
     L = pair_laplacian(i, j, K * nu[i] * nu[j] * np.exp(-(z * z)), X.shape[0])
-    params = {"t": t, "cutoff": cutoff, "dimension": n, "measure": mname, "distance": distance, "pairs": int(i.size)}
+    params = {"t": t, "cutoff": cutoff, "dimension": n, "measure": mname, "distance": distance,
+              "pairs": int(i.size)}
     return LaplaceOperator(L, sp.diags_array(mu).tocsr(), "belkin-niyogi", params)
