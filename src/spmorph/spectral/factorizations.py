@@ -7,9 +7,9 @@ fails on a matrix that is not positive definite, and PARDISO's symmetric
 indefinite ``LDLᵀ`` and SuperLU (which need no definiteness) have their
 inertia checked.  :func:`inertia` counts the negative eigenvalues of a
 symmetric matrix from such an ``LDLᵀ`` (Sylvester's law of inertia), which
-is how the band-by-band eigensolver proves that no eigenvalue was missed.  :func:`estimate_seconds` times a
-backend on a small patch of a large matrix, for time limits: CHOLMOD holds
-the GIL and cannot be interrupted.
+is how the band-by-band eigensolver proves that no eigenvalue was missed.
+:func:`estimate_seconds` times a backend on a small patch of a large matrix,
+for time limits: CHOLMOD holds the GIL and cannot be interrupted.
 """
 
 from __future__ import annotations
@@ -28,8 +28,8 @@ import scipy.sparse.linalg as spla
 
 from ..errors import MissingDependencyError, OptionError, SpmorphError, check_choice
 
-__all__ = ["FactorizationBackend", "FACTORIZATION_BACKENDS", "FACTORIZATIONS", "factorize", "estimate_seconds",
-           "inertia", "Inertia", "NotPositiveDefiniteError", "PROBE_SIZE"]
+__all__ = ["FactorizationBackend", "FACTORIZATION_BACKENDS", "FACTORIZATIONS", "factorize",
+           "estimate_seconds", "inertia", "Inertia", "NotPositiveDefiniteError", "PROBE_SIZE"]
 
 Factorization = Literal["auto", "pardiso", "cholmod", "cholespy", "scikit-sparse", "superlu"]
 Solve = Callable[[np.ndarray], np.ndarray]
@@ -83,7 +83,17 @@ def _scikit_sparse(A: sp.csr_array) -> Solve:
 
 @dataclass(frozen=True)
 class Inertia:
-    """A factorization of a symmetric ``A`` with its inertia: ``solve(B) = A⁻¹ B``, ``negative`` eigenvalues."""
+    """A factorization of a symmetric ``A`` with its inertia: ``solve(B) = A⁻¹ B``, ``negative`` eigenvalues.
+
+    Attributes
+    ----------
+    solve : callable
+        ``solve(B) -> A⁻¹ B`` for an ``(n,)`` or ``(n, c)`` array ``B``.
+    negative : int
+        The number of negative eigenvalues of ``A`` (negative pivots of its ``LDLᵀ``).
+    label : str
+        The factorization's name, as :class:`SolverInfo` records it.
+    """
 
     solve: Solve
     negative: int
@@ -91,7 +101,8 @@ class Inertia:
 
 
 def _superlu_ldl(A: sp.csr_array) -> Inertia:
-    lu = spla.splu(sp.csc_matrix(A), permc_spec="COLAMD", diag_pivot_thresh=0.0, options={"SymmetricMode": True})
+    lu = spla.splu(sp.csc_matrix(A), permc_spec="COLAMD", diag_pivot_thresh=0.0,
+                   options={"SymmetricMode": True})
     # with symmetric pivoting P A Pᵀ = L U = L D Lᵀ, D = diag U: by Sylvester's law of inertia A has as many
     # negative eigenvalues as D has negative entries; a row interchange leaves the count uncertified
     if not np.array_equal(lu.perm_r, lu.perm_c):
@@ -160,8 +171,8 @@ def _pardiso_ldl(A: sp.csr_array) -> Inertia:
         raise NotPositiveDefiniteError(f"PARDISO failed: {exc}") from None
     perturbed, negative = int(solver.get_iparm(14)), int(solver.get_iparm(23))
     if perturbed:
-        raise NotPositiveDefiniteError(f"PARDISO perturbed {perturbed} pivots (a numerically singular matrix), "
-                                       "so the inertia is not certified")
+        raise NotPositiveDefiniteError(f"PARDISO perturbed {perturbed} pivots (a numerically singular "
+                                       "matrix), so the inertia is not certified")
 
     def solve(b: np.ndarray) -> np.ndarray:
         return solver.solve(upper, np.asarray(b, dtype=np.float64))
@@ -180,7 +191,7 @@ def _pardiso(A: sp.csr_array) -> Solve:
 
 @dataclass(frozen=True)
 class FactorizationBackend:
-    """A sparse factorization of a symmetric positive definite matrix: one entry of :data:`FACTORIZATION_BACKENDS`.
+    """A factorization of symmetric positive definite matrices: one entry of :data:`FACTORIZATION_BACKENDS`.
 
     Attributes
     ----------
@@ -189,7 +200,8 @@ class FactorizationBackend:
     label : str
         How :class:`SolverInfo` names it.
     family : str
-        ``"cholmod"`` for the CHOLMOD packages (``factorization="cholmod"`` takes the first installed).
+        ``"cholmod"`` for the CHOLMOD packages (``factorization="cholmod"`` takes the first
+        installed).
     module : str
         The module it needs; ``install`` says how to get it.
     build : callable
@@ -201,8 +213,8 @@ class FactorizationBackend:
     growth : float
         Its time grows about as ``n ** growth`` on surface meshes, from a probe of
         :data:`PROBE_SIZE` unknowns to the whole (measured 1.35–1.38 for CHOLMOD, 0.86–1.10 for
-        PARDISO and 1.66–1.88 for SuperLU, icospheres of 41k–655k vertices): a ``time_limit`` refuses a factorization whose
-        estimate does not fit.
+        PARDISO and 1.66–1.88 for SuperLU, icospheres of 41k–655k vertices): a ``time_limit``
+        refuses a factorization whose estimate does not fit.
     next : str or None
         Tried next when it fails (with ``fallback``).
     """
@@ -219,26 +231,27 @@ class FactorizationBackend:
 
     @property
     def available(self) -> bool:
+        """Whether :attr:`module` can be imported here."""
         return _importable(self.module)
 
 
 #: The sparse factorizations, in order of preference for ``factorization="auto"``: PARDISO's supernodal
 #: ``LDLᵀ`` factorized icospheres of 163,842 and 655,362 vertices in 0.39× and 0.23× the time of
 #: cholespy's simplicial CHOLMOD (one thread each, measured), and with it 50 pairs of a 100,000-point
-#: Burago operator (85 neighbours a point) took 0.43× the time (37 s, 86 s).  Its growth 1.1 (measured 0.86–1.10
-#: from the probe to icospheres of 41k–655k vertices) put its time-limit estimates at 1.0–1.07× the
-#: measured factorization at 163,842 and 655,362 vertices, 1.7× at 40,962.
+#: Burago operator (85 neighbours a point) took 0.43× the time (37 s, 86 s).  Its growth 1.1 (measured
+#: 0.86–1.10 from the probe to icospheres of 41k–655k vertices) put its time-limit estimates at 1.0–1.07×
+#: the measured factorization at 163,842 and 655,362 vertices, 1.7× at 40,962.
 FACTORIZATION_BACKENDS: dict[str, FactorizationBackend] = {
     b.name: b
     for b in (
-        FactorizationBackend("pardiso", "pardiso (MKL)", "pardiso", "pypardiso", 'pip install "spmorph[pardiso]"',
-                             _pardiso, 1.1, "cholespy", _pardiso_ldl),
+        FactorizationBackend("pardiso", "pardiso (MKL)", "pardiso", "pypardiso",
+                             'pip install "spmorph[pardiso]"', _pardiso, 1.1, "cholespy", _pardiso_ldl),
         FactorizationBackend("cholespy", "cholmod (cholespy)", "cholmod", "cholespy", "pip install cholespy",
                              _cholespy, 1.4, "superlu"),
         FactorizationBackend("scikit-sparse", "cholmod (scikit-sparse)", "cholmod", "sksparse.cholmod",
                              "pip install scikit-sparse (with SuiteSparse)", _scikit_sparse, 1.4, "superlu"),
-        FactorizationBackend("superlu", "superlu (COLAMD)", "superlu", "scipy.sparse.linalg", "pip install scipy",
-                             _superlu, 1.9, None, _superlu_ldl),
+        FactorizationBackend("superlu", "superlu (COLAMD)", "superlu", "scipy.sparse.linalg",
+                             "pip install scipy", _superlu, 1.9, None, _superlu_ldl),
     )
 }
 FACTORIZATIONS: tuple[str, ...] = ("auto", "cholmod", *FACTORIZATION_BACKENDS)
@@ -254,8 +267,26 @@ def inertia(A: sp.csr_array, method: Factorization = "auto") -> Inertia:
     :data:`FACTORIZATION_BACKENDS` that has an indefinite mode and is
     installed (PARDISO, else SuperLU).
 
+    Parameters
+    ----------
+    A : (n, n) sparse array of float
+        Symmetric; only its values matter, not which triangle is stored.
+    method : {"auto", "pardiso", "superlu"}, default "auto"
+        The backend; one without an indefinite mode (CHOLMOD) is refused.
+
+    Returns
+    -------
+    Inertia
+        The solve with the factor, the count of negative eigenvalues and the
+        backend's label.
+
     Raises
     ------
+    OptionError
+        When ``method`` is unknown or names a backend without an indefinite
+        mode.
+    MissingDependencyError
+        When the backend named is not installed.
     NotPositiveDefiniteError
         When the count is not certified (a perturbed or zero pivot: ``A`` is
         numerically singular, ``τ`` on an eigenvalue; SuperLU pivoting off
@@ -313,8 +344,9 @@ def factorize(A: sp.csr_array, method: Factorization = "auto") -> tuple[Solve, s
 
     ``"pardiso"`` is Intel MKL PARDISO's supernodal symmetric ``LDLᵀ``
     (through pypardiso: ``pip install "spmorph[pardiso]"``), positive
-    definiteness certified by its inertia; ``"cholespy"`` and ``"scikit-sparse"`` are CHOLMOD (with its own
-    fill-reducing ordering) through either package; ``"cholmod"`` takes the
+    definiteness certified by its inertia; ``"cholespy"`` and
+    ``"scikit-sparse"`` are CHOLMOD (with its own fill-reducing ordering)
+    through either package; ``"cholmod"`` takes the
     first of them that is installed; ``"superlu"`` is SciPy's SuperLU with
     COLAMD ordering; ``"auto"`` is the first installed of PARDISO, CHOLMOD
     and SuperLU.
@@ -322,8 +354,24 @@ def factorize(A: sp.csr_array, method: Factorization = "auto") -> tuple[Solve, s
     dependency of spmorph; scikit-sparse below 0.5 builds against Debian's
     ``libsuitesparse-dev``.
 
+    Parameters
+    ----------
+    A : (n, n) sparse array of float
+        Symmetric positive definite.
+    method : {"auto", "pardiso", "cholmod", "cholespy", "scikit-sparse", "superlu"}, default "auto"
+        The backend (see above).
+
+    Returns
+    -------
+    solve : callable
+        ``solve(b) -> A⁻¹ b`` for an ``(n,)`` or ``(n, c)`` array ``b``.
+    label : str
+        The backend's name, e.g. ``"cholmod (cholespy)"``.
+
     Raises
     ------
+    OptionError
+        For an unknown ``method``.
     NotPositiveDefiniteError
         (a ``ValueError``) When ``A`` is not positive definite (for SuperLU:
         when a pivot is not positive, or it pivoted off the diagonal).
@@ -347,8 +395,33 @@ def _neighbourhood(A: sp.csr_array, size: int) -> np.ndarray:
     return np.flatnonzero(seen)[:size]
 
 
-def estimate_seconds(A: sp.csr_array, build: Callable[[sp.csr_array], object], growth: float) -> tuple[float, str]:
-    """Seconds ``build(A)`` should take, from timing it on a patch of :data:`PROBE_SIZE` unknowns."""
+def estimate_seconds(A: sp.csr_array, build: Callable[[sp.csr_array], object],
+                     growth: float) -> tuple[float, str]:
+    """Seconds ``build(A)`` should take, from timing it on a patch of :data:`PROBE_SIZE` unknowns.
+
+    The patch is a principal submatrix of about :data:`PROBE_SIZE` unknowns
+    grown ring by ring around unknown 0 along the matrix graph; its time is
+    scaled by ``(n / patch) ** growth``.
+
+    Parameters
+    ----------
+    A : (n, n) sparse array of float
+        The matrix to be factorized (symmetric positive definite, so the
+        patch is too).
+    build : callable
+        ``build(A)``: the factorization timed (a backend's ``build``).
+    growth : float
+        The exponent of the backend's time in ``n`` (its
+        :attr:`FactorizationBackend.growth`).
+
+    Returns
+    -------
+    seconds : float
+        The estimate; 0 for a matrix of at most ``4 · PROBE_SIZE`` unknowns,
+        which is not probed.
+    how : str
+        How it was found, for messages (the patch size and its time).
+    """
     n = A.shape[0]
     if n <= 4 * PROBE_SIZE:
         return 0.0, "small enough not to estimate"
