@@ -295,9 +295,10 @@ def _shift(problem: _Problem) -> float:
     except (ValueError, RuntimeError, np.linalg.LinAlgError) as exc:
         why = "" if isinstance(exc, NotPositiveDefiniteError) else f" ({backend.label}: {exc})"
         raise OptionError(
-            f"sigma={sigma:g} is not safely below the smallest eigenvalue: L − (σ + {SHIFT_MARGIN:g}·s) M is not "
-            f"positive definite{why}, so an eigenvalue lies below σ + {margin:.3g} (s = mean(diag L / diag M) = "
-            f"{s:.3g}), and shift-invert would return the eigenvalues nearest σ instead of the smallest; pass "
+            f"sigma={sigma:g} is not safely below the smallest eigenvalue: L − (σ + {SHIFT_MARGIN:g}·s) M is "
+            f"not positive definite{why}, so an eigenvalue lies below σ + {margin:.3g} (s = mean(diag L / "
+            f"diag M) = {s:.3g}), and shift-invert would return the eigenvalues nearest σ instead of the "
+            "smallest; pass "
             f"sigma <= {-margin:.3g} or leave it None (the default, {-DEFAULT_SHIFT * s:.3g})"
         ) from None
     log.info("eigs: sigma=%g is below the smallest eigenvalue (L − σM is positive definite)", sigma)
@@ -318,6 +319,23 @@ def backward_errors(L: sp.csr_array, M: sp.csr_array, lam: np.ndarray, phi: np.n
     eigenvalue problems", SIAM J. Matrix Anal. Appl. 20(2), 1998).  ``norms``
     gives ``(‖L‖₁, ‖M‖₁)`` of the whole problem when ``L, M`` are a block of it
     (a connected component, whose eigenvectors are zero elsewhere).
+
+    Parameters
+    ----------
+    L, M : (n, n) sparse array of float
+        The stiffness and mass matrices of ``L φ = λ M φ``.
+    lam : (k,) array of float
+        The eigenvalues.
+    phi : (n, k) array of float
+        The eigenvectors, one per column (any scaling: the error is
+        scale-free).
+    norms : (float, float), optional
+        ``(‖L‖₁, ‖M‖₁)`` to use instead of those of ``L`` and ``M``.
+
+    Returns
+    -------
+    (k,) ndarray of float64
+        The backward error of each pair (dimensionless; 0 for an exact pair).
     """
     lam = np.asarray(lam, dtype=np.float64)
     residual, size = np.empty(lam.shape), np.empty(lam.shape)
@@ -330,7 +348,8 @@ def backward_errors(L: sp.csr_array, M: sp.csr_array, lam: np.ndarray, phi: np.n
 
 
 
-def _relative(residual: np.ndarray, normL: float, normM: float, lam: np.ndarray, size: np.ndarray) -> np.ndarray:
+def _relative(residual: np.ndarray, normL: float, normM: float, lam: np.ndarray,
+              size: np.ndarray) -> np.ndarray:
     return residual / np.maximum((normL + np.abs(lam) * normM) * size, np.finfo(float).tiny)
 
 
@@ -395,7 +414,8 @@ def _recover_missed(p: _Problem, shifted: _ShiftInvert, lam: np.ndarray, phi: np
         ncv = min(n - k - 1, 4 * GUARD + 8)
         top = np.max(lam)
         # detect with a loose tolerance (cheap); recompute accurately only when something was missed
-        extra_lam, extra_phi = _arpack(p, shifted, GUARD, v0, tol=max(p.tol, CHECK_TOL), solve=deflated, ncv=ncv)
+        extra_lam, extra_phi = _arpack(p, shifted, GUARD, v0, tol=max(p.tol, CHECK_TOL), solve=deflated,
+                                       ncv=ncv)
         rounds += 1
         if not np.any(extra_lam < top - 1e-6 * max(abs(top), 1.0)):
             break
@@ -423,8 +443,8 @@ def _run_block(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
     b, m = BLOCK, basis_size(p.k, BLOCK)
     check_allocation(f"the block Lanczos basis ({m + b} vectors of {p.n:,} unknowns)", 8.0 * (m + b) * p.n,
                      hint="ask for fewer pairs")
-    theta, X, stats = block_lanczos(p.M, p.k, shifted.solve, block=b, basis=m, tol=max(p.tol, BLOCK_TOL_FLOOR),
-                                    maxiter=p.iterations, rng=p.rng)
+    theta, X, stats = block_lanczos(p.M, p.k, shifted.solve, block=b, basis=m,
+                                    tol=max(p.tol, BLOCK_TOL_FLOOR), maxiter=p.iterations, rng=p.rng)
     # a final Rayleigh-Ritz step on L itself: Ritz values θ carry an absolute error of ε·θ_max = ε/|σ|,
     # which is a large relative error in λ = σ + 1/θ for the larger λ; Rayleigh quotients do not
     lam, Y = np.linalg.eigh(_symmetric(X @ (p.L @ X.T)))
@@ -439,7 +459,9 @@ def _run_block(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
 def _bands_fits(n: int, k: int) -> str | None:
     kb = _band_size(k)
     m = basis_size(kb, BLOCK)
-    return None if m + 2 * BLOCK < n and k < n // 2 else f"needs n > {max(m + 2 * BLOCK, 2 * k)} for k = {k}; n = {n}"
+    if m + 2 * BLOCK < n and k < n // 2:
+        return None
+    return f"needs n > {max(m + 2 * BLOCK, 2 * k)} for k = {k}; n = {n}"
 
 
 def _band_size(k: int) -> int:
@@ -449,7 +471,7 @@ def _band_size(k: int) -> int:
 
 
 def _indefinite_backend(p: _Problem) -> FactorizationBackend:
-    """The factorization with an ``LDLᵀ`` mode (inertia) to use: the first of the call's chain that has one."""
+    """The factorization with an ``LDLᵀ`` mode (inertia) to use: the first of the call's chain with one."""
     for backend in (*p.factorizations, *FACTORIZATION_BACKENDS.values()):
         if backend.indefinite is not None and backend.available:
             return backend
@@ -467,14 +489,18 @@ def _inertia_in_time(p: _Problem, backend: FactorizationBackend, sigma: float) -
     return backend.indefinite(A)
 
 
-def _band(p: _Problem, solve: Solve, sigma: float, kb: int, nearest: bool) -> tuple[np.ndarray, np.ndarray, dict]:
-    """The ``kb`` eigenpairs nearest ``sigma`` (above it when not ``nearest``), ascending, by block Lanczos + Rayleigh–Ritz."""
+def _band(p: _Problem, solve: Solve, sigma: float, kb: int,
+          nearest: bool) -> tuple[np.ndarray, np.ndarray, dict]:
+    """The ``kb`` eigenpairs nearest ``sigma`` (above it unless ``nearest``), ascending.
+
+    By block Lanczos and a Rayleigh–Ritz step.
+    """
     b, m = BLOCK, basis_size(kb, BLOCK)
-    check_allocation(f"the band's block Lanczos basis ({m + b} vectors of {p.n:,} unknowns)", 8.0 * (m + b) * p.n,
-                     hint="ask for fewer pairs")
-    theta, X, stats = block_lanczos(p.M, kb, p.clock.timed(solve, "during the eigensolver's iterations"), block=b,
-                                    basis=m, tol=max(p.tol, BAND_TOL_FLOOR), maxiter=p.iterations, rng=p.rng,
-                                    nearest=nearest)
+    check_allocation(f"the band's block Lanczos basis ({m + b} vectors of {p.n:,} unknowns)",
+                     8.0 * (m + b) * p.n, hint="ask for fewer pairs")
+    theta, X, stats = block_lanczos(p.M, kb, p.clock.timed(solve, "during the eigensolver's iterations"),
+                                    block=b, basis=m, tol=max(p.tol, BAND_TOL_FLOOR), maxiter=p.iterations,
+                                    rng=p.rng, nearest=nearest)
     lam, Y = np.linalg.eigh(_symmetric(X @ (p.L @ X.T)))  # Rayleigh-Ritz on L (see _run_block)
     return lam, np.ascontiguousarray(X.T @ Y), stats
 
@@ -499,9 +525,9 @@ def _cut(lam: np.ndarray, above: float, floor: float, scale: float) -> float | N
 
 def _missed_below(p: _Problem, solve: Solve, sigma: float, found: list[np.ndarray],
                   missing: int) -> tuple[np.ndarray, np.ndarray, dict]:
-    """The ``missing`` eigenpairs below ``sigma`` that are M-orthogonal to ``found`` (n × c blocks, together
-    M-orthonormal).
+    """The ``missing`` eigenpairs below ``sigma`` that are M-orthogonal to ``found``.
 
+    ``found`` holds ``n × c`` blocks of eigenvectors, together M-orthonormal.
     On the M-orthogonal complement of the pairs found, the eigenvalues
     below ``σ`` are exactly the missed ones, and ``−(L − σM)⁻¹ M`` has them
     as its only positive eigenvalues ``1/(σ − λ)``: block Lanczos for its
@@ -521,9 +547,11 @@ def _missed_below(p: _Problem, solve: Solve, sigma: float, found: list[np.ndarra
 
     kb = missing  # the only positive eigenvalues: the rest are 0 (the deflated pairs) or negative (above σ)
     b, m = BLOCK, basis_size(kb, BLOCK)
-    check_allocation(f"the complement search's basis ({m + b} vectors of {p.n:,} unknowns)", 8.0 * (m + b) * p.n)
-    theta, X, stats = block_lanczos(p.M, kb, p.clock.timed(deflated, "during the eigensolver's iterations"), block=b,
-                                    basis=m, tol=max(p.tol, BAND_TOL_FLOOR), maxiter=p.iterations, rng=p.rng)
+    check_allocation(f"the complement search's basis ({m + b} vectors of {p.n:,} unknowns)",
+                     8.0 * (m + b) * p.n)
+    theta, X, stats = block_lanczos(p.M, kb, p.clock.timed(deflated, "during the eigensolver's iterations"),
+                                    block=b, basis=m, tol=max(p.tol, BAND_TOL_FLOOR), maxiter=p.iterations,
+                                    rng=p.rng)
     X = np.ascontiguousarray(project_out(np.ascontiguousarray(X[theta > 0].T)).T)  # the start block's part
     G = _symmetric(X @ (p.M @ X.T))
     w, U = np.linalg.eigh(G)
@@ -586,7 +614,8 @@ def _run_bands(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
     kept_vec: list[np.ndarray] = []
     count = 0  # pairs kept: every eigenvalue below `cut`, certified
     cut = -math.inf
-    sigma, solve, below, nearest = shifted.sigma, shifted.solve, 0, False  # the Cholesky at sigma: none below it
+    # the Cholesky at sigma: no eigenvalue below it
+    sigma, solve, below, nearest = shifted.sigma, shifted.solve, 0, False
     totals = {"solves": 0, "restarts": 0, "bands": 0}
     kb = _band_size(k)
     while True:
@@ -609,8 +638,8 @@ def _run_bands(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
             missing -= extra_lam.size
         if missing != 0:
             raise ConvergenceError(
-                f"the band at sigma={sigma:.6g} found {below - missing} eigenvalues below it, but the inertia of "
-                f"L − σM counts {below}; try solver='block'", converged=count)
+                f"the band at sigma={sigma:.6g} found {below - missing} eigenvalues below it, but the "
+                f"inertia of L − σM counts {below}; try solver='block'", converged=count)
         totals["bands"] += 1
         if below >= k:  # every eigenvalue below sigma is known, and the k smallest are among them
             kept_lam.append(lam[inside])
@@ -620,15 +649,17 @@ def _run_bands(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
             return _Pairs(lam_all, phi_all, {"block": BLOCK, **totals})
         nxt = _cut(lam, max(sigma, cut), cut, scale)
         if nxt is None:
-            raise ConvergenceError(f"the band at sigma={sigma:.6g} has no gap in its upper half to cut at (a cluster "
-                                   f"of {lam.size} near-equal eigenvalues?); try solver='block'", converged=count)
+            raise ConvergenceError(f"the band at sigma={sigma:.6g} has no gap in its upper half to cut at (a "
+                                   f"cluster of {lam.size} near-equal eigenvalues?); try solver='block'",
+                                   converged=count)
         take = (lam >= cut) & (lam < nxt)
         kept_lam.append(lam[take])
         kept_vec.append(phi[:, take])
         count += int(take.sum())
         cut = nxt
-        # the next shift, at the eigenvalue density of this band: half a band above the cut, or (for the last
-        # band) just above where the k-th eigenvalue should be, with twice the pairs so that it reaches the cut
+        # the next shift, at the eigenvalue density of this band: half a band above the cut, or (for the
+        # last band) just above where the k-th eigenvalue should be, with twice the pairs so that it reaches
+        # the cut
         width = float(lam[-1] - lam[0]) / max(lam.size - 1, 1)
         remaining = max(k - count, 0)
         if remaining > BAND // 2:
@@ -665,7 +696,9 @@ def _run_arpack(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
 def _lobpcg_fits(n: int, k: int) -> str | None:
     # below five times its block SciPy's lobpcg hands the problem to a dense solver (with a warning)
     blocksize = k + max(10, k // 3)
-    return None if 5 * blocksize < n else f"needs n > {5 * blocksize} for k = {k} (5 times its block); n = {n}"
+    if 5 * blocksize < n:
+        return None
+    return f"needs n > {5 * blocksize} for k = {k} (5 times its block); n = {n}"
 
 
 def _run_lobpcg(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
@@ -792,7 +825,8 @@ def _chosen(solver: str, n: int, k: int, *, parts: bool = False) -> str:
     it gives way to the dense solver, which takes any small problem.
     """
     if solver == "auto":
-        return next(b.name for b in SOLVER_BACKENDS.values() if b.chosen_by_auto(n, k) and not b.cannot_solve(n, k))
+        return next(b.name for b in SOLVER_BACKENDS.values()
+                    if b.chosen_by_auto(n, k) and not b.cannot_solve(n, k))
     why = SOLVER_BACKENDS[solver].cannot_solve(n, k)
     if why is None:
         return solver
@@ -851,7 +885,8 @@ def _solve_connected(p: _Problem, solver: str) -> _Solved:
         worst = float(np.max(backward_errors(p.L, p.M, pairs.eigenvalues, pairs.eigenvectors), initial=0.0))
         trusted = max(backend.max_backward_error, TRUST_FACTOR * p.tol)
         if not worst <= trusted:  # NaN too
-            attempts.append(f"{name}{where}: a backward error of {worst:.1e}, above {trusted:.0e}: not trusted")
+            attempts.append(f"{name}{where}: a backward error of {worst:.1e}, above {trusted:.0e}: "
+                            "not trusted")
             failures.append(ConvergenceError(attempts[-1].split(": ", 1)[1]))
             name = nxt
             continue
@@ -909,7 +944,8 @@ def _pairs_wanted(comps: _Components, k: int) -> np.ndarray:
     sizes = np.array([m.size for m in comps.members])
     zeros = int(comps.zero_mode.sum())
     bound = k - zeros + comps.zero_mode.astype(int)
-    return np.where(comps.zero_mode, np.maximum(np.minimum(sizes, bound), 1), np.clip(np.minimum(sizes, bound), 0, None))
+    capped = np.minimum(sizes, bound)
+    return np.where(comps.zero_mode, np.maximum(capped, 1), np.clip(capped, 0, None))
 
 
 def _batched_dense(L: sp.csr_array, M: sp.csr_array, members: list[np.ndarray]):  # noqa: ANN202
@@ -997,7 +1033,8 @@ def _solve_components(p: _Problem, solver: str, comps: _Components) -> _Solved:
             for j, c in enumerate(chunk):
                 kc = wanted[c]
                 values.append(w[j, :kc])
-                errors.append(_relative(residual[j, :kc], *norms, w[j, :kc], np.abs(Y[j, :, :kc]).sum(axis=0)))
+                errors.append(_relative(residual[j, :kc], *norms, w[j, :kc],
+                                        np.abs(Y[j, :, :kc]).sum(axis=0)))
                 vectors.append((comps.members[c], Y[j, :, :kc]))
     lam_all = np.concatenate(values)
     owner = np.repeat(np.arange(len(values)), [v.size for v in values])
@@ -1010,28 +1047,30 @@ def _solve_components(p: _Problem, solver: str, comps: _Components) -> _Solved:
     worst = float(np.max(np.concatenate(errors)[chosen], initial=0.0))
     if largest is None:  # every component was a constant or small
         return _Solved(lam_all[chosen], phi, "dense", "none (LAPACK)", None, {}, fallbacks, worst)
-    return _Solved(lam_all[chosen], phi, largest.solver, largest.factorization, largest.sigma, largest.details,
-                   largest.fallbacks + fallbacks, worst)
+    return _Solved(lam_all[chosen], phi, largest.solver, largest.factorization, largest.sigma,
+                   largest.details, largest.fallbacks + fallbacks, worst)
 
 
 # --------------------------------------------------------------------------- eigs
 def _checked_operator(op: object) -> tuple[sp.csr_array, sp.csr_array, np.ndarray]:
     if not isinstance(op, LaplaceOperator):
         raise OptionError(
-            f"eigs needs a LaplaceOperator (a stiffness and a mass matrix); {getattr(op, 'name', type(op).__name__)!r} "
-            f"is a {type(op).__name__}, which has apply() only" + (f": {op.reason}" if hasattr(op, "reason") else "")
+            f"eigs needs a LaplaceOperator (a stiffness and a mass matrix); "
+            f"{getattr(op, 'name', type(op).__name__)!r} is a {type(op).__name__}, which has apply() only"
+            + (f": {op.reason}" if hasattr(op, "reason") else "")
         )
     L, M, interior = op.restricted()
     for name, A in (("stiffness", L), ("mass", M)):
         bad = ~np.isfinite(A.data)
         if bad.any():
-            raise OptionError(f"the operator's {name} matrix has {int(bad.sum())} entries that are NaN or infinite")
+            raise OptionError(f"the operator's {name} matrix has {int(bad.sum())} entries that are NaN or "
+                              "infinite")
     d = M.diagonal()
     if not np.all(d > 0):  # a vertex in no face has no area: the generalized problem is singular there
         where = interior[np.flatnonzero(~(d > 0))]
-        raise MeshError(f"the operator's mass matrix is not positive definite: vertices {describe_indices(where)} "
-                        "have no positive mass (used by no face?); drop them with spmorph.geometry.clean(mesh)",
-                        vertices=where)
+        raise MeshError(f"the operator's mass matrix is not positive definite: vertices "
+                        f"{describe_indices(where)} have no positive mass (used by no face?); drop them with "
+                        "spmorph.geometry.clean(mesh)", vertices=where)
     return L, M, interior
 
 
@@ -1124,6 +1163,22 @@ def eigs(
         the shift, the time and the largest backward error, see
         :func:`backward_errors`).
 
+    Raises
+    ------
+    OptionError
+        For an argument of the wrong type or out of range (an operator with
+        NaN entries too), or a shift not below the smallest eigenvalue.
+    MeshError
+        When vertices have no mass (used by no face), naming them.
+    ConvergenceError
+        When the solver (and every fallback) stops early; says what was
+        tried, how many pairs converged and what to try next.
+    TimeLimitError
+        When ``time_limit`` is spent, or a step would not fit in what is left.
+    ResourceLimitError
+        When the eigenvectors (or the dense solver's matrices) would need
+        more memory than ``SPMORPH_MAX_BYTES``.
+
     Notes
     -----
     Every result is checked: a pair whose backward error exceeds ``1e-8``
@@ -1145,22 +1200,6 @@ def eigs(
     can be among the ``k`` smallest, components of up to
     :data:`SMALL_COMPONENT` unknowns are solved together by batched LAPACK,
     and a note is logged (at INFO level) that the first of them are zero.
-
-    Raises
-    ------
-    OptionError
-        For an argument of the wrong type or out of range (an operator with
-        NaN entries too), or a shift not below the smallest eigenvalue.
-    MeshError
-        When vertices have no mass (used by no face), naming them.
-    ConvergenceError
-        When the solver (and every fallback) stops early; says what was
-        tried, how many pairs converged and what to try next.
-    TimeLimitError
-        When ``time_limit`` is spent, or a step would not fit in what is left.
-    ResourceLimitError
-        When the eigenvectors (or the dense solver's matrices) would need
-        more memory than ``SPMORPH_MAX_BYTES``.
 
     Examples
     --------
@@ -1208,11 +1247,12 @@ def _eigs(op: LaplaceOperator, p: _Problem, solver: str, interior: np.ndarray) -
         log.info("eigs: the operator has %d connected components, so its first %d eigenvalues are zero (one "
                  "constant mode per component): of the k = %d pairs asked for, %d are non-zero",
                  comps.count, zeros, k, max(k - zeros, 0))
-        hint = (f"the operator has {comps.count:,} connected components, one zero eigenvalue each: remove the "
-                "small ones first (keep the faces of the largest component, by mesh.component_labels; "
+        hint = (f"the operator has {comps.count:,} connected components, one zero eigenvalue each: remove "
+                "the small ones first (keep the faces of the largest component, by mesh.component_labels; "
                 "spmorph.geometry.clean then drops the unused vertices)")
     # the eigenvectors and the Spectrum's copy (each solver checks its own workspace)
-    check_allocation(f"{k:,} eigenvectors of {n:,} unknowns", 16.0 * n * k, hint=hint or "ask for fewer pairs")
+    check_allocation(f"{k:,} eigenvectors of {n:,} unknowns", 16.0 * n * k,
+                     hint=hint or "ask for fewer pairs")
     if comps.count == 1:
         solved = _solve_connected(p, _chosen(solver, n, k))
     else:
@@ -1221,7 +1261,8 @@ def _eigs(op: LaplaceOperator, p: _Problem, solver: str, interior: np.ndarray) -
     info = SolverInfo(
         solver=solved.solver, factorization=solved.factorization, k=k, sigma=solved.sigma,
         tol=None if solved.solver == "dense" else p.tol, max_backward_error=solved.max_backward_error,
-        seconds=time.perf_counter() - p.clock.start, deflation_rounds=solved.details.get("deflation_rounds", 0),
+        seconds=time.perf_counter() - p.clock.start,
+        deflation_rounds=solved.details.get("deflation_rounds", 0),
         solves=solved.details.get("solves"), restarts=solved.details.get("restarts"),
         block=solved.details.get("block"), bands=solved.details.get("bands"), components=comps.count,
         fallbacks=tuple(solved.fallbacks),
