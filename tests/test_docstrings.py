@@ -25,11 +25,8 @@ validate = pytest.importorskip(
 #: leaves this list once it passes.
 PHASE_2 = (
     "spmorph.studies",
-    "spmorph.spectral",
-    "spmorph.applications",
-    "spmorph.operators.pointcloud",
+    "spmorph.applications.symmetry",
     "spmorph.geometry.symmetry",
-    "spmorph.viz.render",
     "spmorph.cli",
 )
 
