@@ -72,11 +72,8 @@ _write_toplevel_names()
 # this list once it builds clean, and then the filter goes.  Everything else builds with warnings as errors.
 _PHASE_2 = (
     "spmorph/studies/",
-    "spmorph/spectral/",
-    "spmorph/applications/",
-    "spmorph/operators/pointcloud.py",
+    "spmorph/applications/symmetry.py",
     "spmorph/geometry/symmetry.py",
-    "spmorph/viz/render.py",
 )
 
 
