@@ -28,7 +28,6 @@ PHASE_2 = (
     "spmorph.spectral",
     "spmorph.applications",
     "spmorph.operators.pointcloud",
-    "spmorph.geometry.symmetry",
     "spmorph.viz.render",
     "spmorph.cli",
 )

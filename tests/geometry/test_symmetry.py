@@ -21,7 +21,7 @@ from spmorph.geometry import (
     synthetic_face,
 )
 from spmorph.geometry.edits import random_edge_flips
-from spmorph.geometry.symmetry import asymmetry_profile, fit_reflection
+from spmorph.geometry.symmetry import asymmetry_profile, fit_reflection, midline_pins
 from spmorph.io import datasets
 from spmorph.spectral.matching import closest_points
 
@@ -152,6 +152,24 @@ def test_lscm_errors(tetrahedron):
         lscm(tetrahedron)  # closed
     with pytest.raises(OptionError):
         lscm(shapes.grid(2, 2), pins=(0, 0))
+
+
+def test_midline_pins_are_where_the_midline_meets_the_outer_boundary(face):
+    # the generated face's outer rim crosses its mirror plane x = 0 twice, at the chin and at the brow:
+    # the lowest and the highest rim vertex of the middle grid column
+    a, b = midline_pins(face, X_PLANE)
+    outer = max(face.boundary_loops, key=len)
+    on_line = [v for v in outer if face.vertices[v, 0] == 0.0]
+    y = face.vertices[:, 1]
+    assert a != b and {a, b} <= set(on_line)
+    assert {float(y[a]), float(y[b])} == {float(y[on_line].min()), float(y[on_line].max())}
+    # a plane that misses the face: the two farthest-apart vertices of the loop
+    far = midline_pins(face, Plane([1.0, 0.0, 0.0], 5.0))
+    V = face.vertices[outer]
+    assert np.linalg.norm(face.vertices[far[0]] - face.vertices[far[1]]) == pytest.approx(
+        np.linalg.norm(V[:, None] - V[None], axis=-1).max())
+    with pytest.raises(MeshError, match="closed"):
+        midline_pins(shapes.icosphere(1), X_PLANE)
 
 
 def test_correspondences(face):
