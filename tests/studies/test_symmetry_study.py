@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -10,11 +11,14 @@ import pytest
 import spmorph
 from extras import require_command
 from spmorph.cli import main
-from spmorph.errors import NotAFaceScanWarning
+from spmorph.errors import NotAFaceScanWarning, OptionError
 from spmorph.geometry import Plane, controlled_asymmetry, shapes, synthetic_face
 from spmorph.studies import symmetry_claims as sc
 from spmorph.studies.claims import VERDICTS
-from spmorph.studies.symmetry import symmetry_study
+from spmorph.studies.symmetry import SymmetryConfig, symmetry_study
+
+
+SMALL = SymmetryConfig(levels=(0, 10), k=4, variants=0, synthetic=False, compare_operator=None)
 
 
 def _rows(path):
@@ -25,8 +29,8 @@ def _rows(path):
 @pytest.fixture(scope="module")
 def study():
     """A small face with its variants, the generated face's family and heat beside cotan: every part runs."""
-    return symmetry_study(synthetic_face(10, holes=True), face_name="synthetic", levels=(0, 6, 20), k=6, variants=2,
-                          synthetic_resolution=8)
+    cfg = SymmetryConfig(levels=(0, 6, 20), k=6, variants=2, synthetic_resolution=8)
+    return symmetry_study(synthetic_face(10, holes=True), cfg, face_name="synthetic")
 
 
 def test_study_tables_and_figures(study):
@@ -65,25 +69,67 @@ def test_the_ledger_judges_every_claim_it_makes(study):
     assert verdicts["Averaging the faces with their mirrored copies gives a perfectly symmetric template."] == "reproduced"
     plain = next(c for c in study.claims if c.location == "Fig. 8 text")
     assert plain.verdict == "reproduced"  # the default is the report's plain scaling
-    banded = symmetry_study(synthetic_face(10, holes=True), levels=(0, 20), k=4, variants=0, synthetic=False,
-                            compare_operator=None, band=0.2)
+    banded = symmetry_study(synthetic_face(10, holes=True), SymmetryConfig(
+        levels=(0, 20), k=4, variants=0, synthetic=False, compare_operator=None, band=0.2))
     assert next(c for c in banded.claims if c.location == "Fig. 8 text").verdict == "not reproduced"
 
 
 def test_closed_meshes_get_a_warning_and_faces_do_not():
     with pytest.warns(NotAFaceScanWarning, match="open face scans.*closed"):
-        symmetry_study(shapes.random_sphere(300, rng=1), levels=(0, 10), k=4, variants=0, synthetic=False,
-                       compare_operator=None)
+        symmetry_study(shapes.random_sphere(300, rng=1), SMALL)
     # a face raises nothing (pytest turns any warning into an error here)
-    symmetry_study(synthetic_face(8, holes=True), levels=(0, 10), k=4, variants=0, synthetic=False,
-                   compare_operator=None)
+    symmetry_study(synthetic_face(8, holes=True), SMALL)
 
 
 def test_study_on_a_resampled_face():
-    r = symmetry_study(synthetic_face(10, holes=True), levels=(0, 20), k=4, correspondence="resample", variants=0,
-                       synthetic=False, compare_operator=None)
-    idx = r.table("summary").column("spectral_asymmetry_index")
-    assert idx[0] < 1e-14 < idx[1] and "resampled" in r.parameters["face"]
+    cfg = SymmetryConfig(levels=(0, 20), k=4, correspondence="resample", variants=0, synthetic_resolution=8,
+                         compare_operator=None)
+    r = symmetry_study(synthetic_face(10, holes=True), cfg)
+    # the resampled face and the generated one beside it (paired by its mirrored closest points, which its
+    # mirror-symmetric triangulation makes an exact involution): both templates exactly symmetric
+    templates = r.table("templates")
+    assert "resampled" in r.parameters["face"] and templates.n_rows == 2
+    assert templates.column("connectivity").tolist() == ["mirrored", "mirrored"]
+    for name in templates.column("template"):
+        idx = r.table("summary").where(template=name).column("spectral_asymmetry_index")
+        assert idx[0] < 1e-14 < idx[1], name
+
+
+def test_the_config_checks_every_field():
+    assert SymmetryConfig(levels=[0, 2.5]).levels == (0.0, 2.5)
+    assert SymmetryConfig().cell_size == (220, 220) and SymmetryConfig.quick_config(seed=3).seed == 3
+    bad = [
+        ({"levels": ()}, "at least one"),
+        ({"levels": (2, 6)}, "first must be 0"),
+        ({"levels": (0, float("nan"))}, "levels"),
+        ({"levels": (0, -100)}, "levels"),
+        ({"k": 0}, "k must be"),
+        ({"operator": "nope"}, "operator"),
+        ({"compare_operator": "nope"}, "compare_operator"),
+        ({"correspondence": "dense"}, "correspondence"),
+        ({"side": 0}, "side"),
+        ({"side": True}, "side"),
+        ({"band": 0.0}, "band"),
+        ({"band": 1.5}, "band"),
+        ({"variants": -1}, "variants"),
+        ({"variants": 1.5}, "variants"),
+        ({"synthetic": "yes"}, "synthetic"),
+        ({"synthetic_resolution": 1}, "synthetic_resolution"),
+        ({"seed": -1}, "seed"),
+        ({"cell_size": (0, 10)}, "cell_size"),
+        ({"cell_size": (10,)}, "cell_size"),
+    ]
+    for change, message in bad:
+        with pytest.raises(OptionError, match=message):
+            SymmetryConfig(**change)
+    with pytest.raises(OptionError, match="band"):  # replace() checks too
+        replace(SymmetryConfig(), band=-0.1)
+    options = {"mass": "barycentric"}
+    cfg = SymmetryConfig(operator_options=options)
+    options["mass"] = "mixed"
+    assert cfg.operator_options["mass"] == "barycentric"  # a copy, read-only
+    with pytest.raises(TypeError):
+        cfg.operator_options["mass"] = "mixed"  # type: ignore[index]
 
 
 # -- the claim tests, fed numbers where they must pass, fail and partly pass ---------------------------------------

@@ -1,10 +1,10 @@
-"""``spmorph symmetry FACE... --out table.csv``: the spectral asymmetry index and the classical baseline per scan."""
+"""``spmorph symmetry FACE... --out table.csv``: spectral asymmetry index and classical baseline per scan."""
 
 from __future__ import annotations
 
 from pathlib import Path
 
-from ..applications.symmetry import analyze_symmetry
+from ..applications.symmetry import DEFAULT_K, analyze_symmetry
 from ._common import (
     Progress,
     add_operator_options,
@@ -31,10 +31,14 @@ HEADER = ["mesh", "n_vertices", "spectral_asymmetry_index", "baseline_rms", "bas
 
 
 def register(sub) -> None:  # noqa: ANN001
-    p = sub.add_parser("symmetry", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter)
-    p.add_argument("meshes", nargs="+", help="face meshes (open scans, disk-like with holes allowed, roughly "
-                   "bilaterally symmetric; a closed or non-disk mesh gets a warning)")
-    p.add_argument("-k", type=positive_int, default=14, help="non-zero eigenfunctions in the index (default 14)")
+    """Add the ``spmorph symmetry`` parser (its options and help) to the subparsers ``sub``."""
+    p = sub.add_parser(
+        "symmetry", help=HELP, description=HELP, epilog=EXAMPLE, formatter_class=help_formatter
+    )
+    p.add_argument("meshes", nargs="+", help="face meshes (open scans, disk-like with holes allowed, "
+                   "roughly bilaterally symmetric; a closed or non-disk mesh gets a warning)")
+    p.add_argument("-k", type=positive_int, default=DEFAULT_K,
+                   help=f"non-zero eigenfunctions in the index (default {DEFAULT_K})")
     add_operator_options(p)
     add_time_limit(p)
     p.add_argument("--correspondence", default="closest", choices=("closest", "lscm"),
@@ -45,6 +49,7 @@ def register(sub) -> None:  # noqa: ANN001
 
 
 def run(args) -> int:  # noqa: ANN001
+    """Run ``spmorph symmetry`` with the parsed ``args``; return the exit status (0 on success)."""
     inputs = [Path(m) for m in args.meshes]
     for target in (args.out, sidecar(args.out)):
         check_file_output(target, inputs=inputs, force=args.force)
@@ -58,10 +63,12 @@ def run(args) -> int:  # noqa: ANN001
         a = analyze_symmetry(mesh, correspondence=args.correspondence, operator=args.operator, k=args.k,
                              operator_options=options, time_limit=args.time_limit, name=str(path))
         used = describe_spectrum(a.spectrum)
-        rows.append([Path(path).name, mesh.n_vertices, a.index, a.baseline.rms, a.baseline.mean, a.baseline.max,
-                     *map(float, a.plane.normal), a.plane.offset, a.plane.residual, a.seconds])
-    write_table(args.out, HEADER, rows, args, overwrite=args.force, operator=args.operator, options=options,
-                k=args.k, correspondence=args.correspondence, inputs=[str(m) for m in args.meshes])
+        rows.append([Path(path).name, mesh.n_vertices, a.index, a.baseline.rms, a.baseline.mean,
+                     a.baseline.max, *map(float, a.plane.normal), a.plane.offset, a.plane.residual,
+                     a.seconds])
+    write_table(args.out, HEADER, rows, args, overwrite=args.force, operator=args.operator,
+                options=options, k=args.k, correspondence=args.correspondence,
+                inputs=[str(m) for m in args.meshes])
     print(f"wrote {args.out}: spectral asymmetry index and baseline of {len(rows)} scan(s) "
           f"(k = {args.k}, {used}, {args.correspondence} correspondence)")
     return 0

@@ -22,8 +22,10 @@ main template.  The report's claims are judged on every template
 from __future__ import annotations
 
 import time
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Literal, cast
 
 import numpy as np
 
@@ -31,6 +33,7 @@ from .._typing import FloatArray, ProgressCallback
 from ..applications.symmetry import (
     DEFAULT_K,
     GUARD,
+    AsymmetryBaseline,
     ModeTracking,
     asymmetry_baseline,
     spectral_asymmetry_index,
@@ -38,7 +41,7 @@ from ..applications.symmetry import (
     track_eigenfunctions,
     warn_unless_face_scan,
 )
-from ..errors import MeshError, OptionError, check_integer
+from ..errors import MeshError, OptionError, check_choice, check_integer, check_number
 from ..geometry import TriMesh
 from ..geometry.symmetry import (
     MirrorMap,
@@ -51,7 +54,7 @@ from ..geometry.symmetry import (
     symmetric_template,
     synthetic_face,
 )
-from ..operators import laplacian
+from ..operators import SOLVABLE_METHODS, LaplaceOperator, laplacian
 from ..spectral import Spectrum, eigs, match_eigenvectors, principal_angles
 from . import symmetry_claims as sc
 from .claims import Claim
@@ -68,7 +71,15 @@ from .results import (
     subscript,
 )
 
-__all__ = ["symmetry_study", "DEFAULT_LEVELS", "DEFAULT_VARIANTS", "SYNTHETIC_RESOLUTION", "TemplateRun"]
+__all__ = [
+    "symmetry_study",
+    "SymmetryConfig",
+    "DEFAULT_LEVELS",
+    "DEFAULT_VARIANTS",
+    "SYNTHETIC_RESOLUTION",
+    "STUDY_CORRESPONDENCES",
+    "TemplateRun",
+]
 
 #: The report's asymmetry levels, percent.
 DEFAULT_LEVELS: tuple[float, ...] = (0.0, 2.0, 6.0, 12.0, 20.0)
@@ -76,6 +87,9 @@ DEFAULT_LEVELS: tuple[float, ...] = (0.0, 2.0, 6.0, 12.0, 20.0)
 DEFAULT_VARIANTS = 8
 #: Resolution of spmorph's generated face among the templates (3,101 vertices with the eye holes).
 SYNTHETIC_RESOLUTION = 32
+#: How the study pairs a face's vertices with their mirror images: two methods of
+#: :func:`~spmorph.geometry.mirror_correspondence`, or ``"resample"`` (a symmetric LSCM grid first).
+STUDY_CORRESPONDENCES: tuple[str, ...] = ("closest", "lscm", "resample")
 
 
 def _pct(p: float) -> str:
@@ -84,7 +98,39 @@ def _pct(p: float) -> str:
 
 @dataclass(frozen=True, eq=False)
 class TemplateRun:
-    """One symmetric template and its analysis at every asymmetry level (one operator)."""
+    """One symmetric template and its analysis at every asymmetry level (one operator).
+
+    Attributes
+    ----------
+    name : str
+        The template's name in the tables (the face, and how many variants).
+    n_faces : int
+        Faces averaged (each with its mirror image).
+    template : TriMesh
+        The symmetric template.
+    plane : Plane
+        Its mid-sagittal plane, the normal towards +x.
+    mirror : MirrorMap
+        The template's left–right correspondence.
+    meshes : tuple of TriMesh
+        The template made asymmetric at each level.
+    spectra : tuple of Spectrum
+        Of each of ``meshes``.
+    scores : tuple of (k,) ndarray
+        Symmetry score of each eigenfunction at each level.
+    indices : (levels,) ndarray
+        Spectral asymmetry index at each level.
+    subspace : (levels,) ndarray
+        Distance of the first k eigenfunctions from the template's (mean sin² of the principal angles).
+    baselines : tuple of AsymmetryBaseline
+        Classical per-vertex asymmetry at each level.
+    tracking : ModeTracking
+        The eigenfunctions followed across the levels.
+    seconds : (levels,) ndarray
+        Time of each level.
+    connectivity : str
+        Whether the faces were mirrored or kept.
+    """
 
     name: str
     n_faces: int
@@ -96,26 +142,36 @@ class TemplateRun:
     scores: tuple[FloatArray, ...]
     indices: FloatArray
     subspace: FloatArray
-    baselines: tuple[object, ...]
+    baselines: tuple[AsymmetryBaseline, ...]
     tracking: ModeTracking
     seconds: FloatArray
     connectivity: str
 
     def eigenvalues(self, k: int) -> FloatArray:
-        """``(levels, k)``: the first ``k`` non-zero eigenvalues at each level."""
+        """The first ``k`` non-zero eigenvalues at each level.
+
+        Parameters
+        ----------
+        k : int
+            How many.
+
+        Returns
+        -------
+        (levels, k) ndarray of float64
+        """
         return np.array([s.eigenvalues[np.flatnonzero(s.nonzero)[:k]] for s in self.spectra])
 
 
 def _oriented(plane: Plane) -> Plane:
-    """The plane with its normal towards +x: side 1 is the subject's left for a face looking along +z, +y up."""
+    """The plane with its normal towards +x: side 1 is the subject's left (a face looking along +z, +y up)."""
     if plane.normal[0] >= 0:
         return plane
     return Plane(-plane.normal, -plane.offset, residual=plane.residual, iterations=plane.iterations)
 
 
-def _template(name: str, faces: Sequence[TriMesh], correspondence: str,
+def _template(faces: Sequence[TriMesh], correspondence: Literal["closest", "lscm"],
               given: tuple[Plane, MirrorMap] | None = None) -> tuple[TriMesh, Plane, MirrorMap, str]:
-    """The symmetric template of faces in correspondence (the first one's labelling), its plane and mirror map.
+    """The symmetric template of faces in correspondence (the first one's labelling), its plane, its mirror map.
 
     ``given``: the plane and mirror map of the first face when they are known (a symmetric resampling).
     """
@@ -123,7 +179,7 @@ def _template(name: str, faces: Sequence[TriMesh], correspondence: str,
         plane, mirror = given
     else:
         plane = _oriented(midsagittal_plane(faces[0]))
-        mirror = mirror_correspondence(faces[0], plane, method=correspondence)  # type: ignore[arg-type]
+        mirror = mirror_correspondence(faces[0], plane, method=correspondence)
     try:
         template = symmetric_template(list(faces), mirror, plane, connectivity="mirror")
         connectivity = "mirrored"
@@ -138,23 +194,33 @@ def _template(name: str, faces: Sequence[TriMesh], correspondence: str,
 
 
 def _eigenspace_distance(spec: Spectrum, reference: Spectrum, k: int) -> float:
-    """Mean sin² of the principal angles between the first k non-zero eigenfunctions of two shapes in correspondence."""
+    """Mean sin² of the principal angles between the first k non-zero eigenfunctions of two shapes.
+
+    The shapes are in correspondence (one vertex labelling), so the eigenfunctions compare vertex by vertex.
+    """
     a = spec.eigenvectors[:, np.flatnonzero(spec.nonzero)[:k]]
     b = reference.eigenvectors[:, np.flatnonzero(reference.nonzero)[:k]]
     return float(np.mean(np.sin(principal_angles(a, b, mass=spec.mass)) ** 2))
 
 
 def _analyse(name: str, n_faces: int, template: TriMesh, plane: Plane, mirror: MirrorMap, connectivity: str,
-             levels: Sequence[float], k: int, operator: str, options: dict[str, object], side: int,
+             levels: Sequence[float], k: int, operator: str, options: Mapping[str, object], side: Literal[1, -1],
              band: float | None) -> TemplateRun:
     s = side * plane.signed_distance(template.vertices)
     transition = None if band is None else band * float(s.max(initial=0.0))
     n_eigs = min(template.n_vertices - 1, k + template.n_components + GUARD)
-    meshes, spectra, scores, indices, baselines, seconds, subspace = [], [], [], [], [], [], []
+    meshes: list[TriMesh] = []
+    spectra: list[Spectrum] = []
+    scores: list[FloatArray] = []
+    baselines: list[AsymmetryBaseline] = []
+    indices: list[float] = []
+    seconds: list[float] = []
+    subspace: list[float] = []
     for p in levels:
         t0 = time.perf_counter()
-        mesh = controlled_asymmetry(template, plane, p, side=side, transition=transition)  # type: ignore[arg-type]
-        spec = eigs(laplacian(mesh, operator, **options), k=n_eigs)
+        mesh = controlled_asymmetry(template, plane, p, side=side, transition=transition)
+        # SymmetryConfig admits solvable methods only, whose operators are LaplaceOperators
+        spec = eigs(cast(LaplaceOperator, laplacian(mesh, operator, **options)), k=n_eigs)
         scores.append(symmetry_scores(spec, mirror, k=k))
         indices.append(spectral_asymmetry_index(spec, mirror, k=k))
         baselines.append(asymmetry_baseline(mesh, mirror, plane))
@@ -167,24 +233,102 @@ def _analyse(name: str, n_faces: int, template: TriMesh, plane: Plane, mirror: M
                        np.array(seconds), connectivity)
 
 
+@dataclass(frozen=True)
+class SymmetryConfig:
+    """What :func:`symmetry_study` computes; :meth:`quick_config` runs in seconds.
+
+    Every field is checked on construction (and by :func:`dataclasses.replace`),
+    with an :class:`~spmorph.errors.OptionError` naming the field.
+    """
+
+    levels: tuple[float, ...] = DEFAULT_LEVELS
+    """Asymmetry levels ``p`` in percent; the first must be 0 (the template itself), and shifts are
+    relative to it; each above −100."""
+    k: int = DEFAULT_K
+    """Non-zero eigenfunctions shown, scored and in the index."""
+    operator: str = "cotan"
+    """The Laplace–Beltrami discretization of the study (one of
+    :data:`~spmorph.operators.SOLVABLE_METHODS`); cotan gets the mixed mass unless
+    ``operator_options`` says otherwise."""
+    operator_options: Mapping[str, object] = field(default_factory=dict)
+    """Options of ``operator`` (as for :func:`~spmorph.operators.laplacian`)."""
+    compare_operator: str | None = "heat"
+    """A second operator run on the smallest template, at the first and the last level, for the
+    report's "diffusion is not too different" (default ``"heat"``, its default h); ``None`` skips it."""
+    correspondence: str = "closest"
+    """How the face's vertices are paired with their mirror images (:data:`STUDY_CORRESPONDENCES`);
+    ``"resample"`` first resamples the face on a grid that is symmetric in its LSCM parameter domain
+    (:func:`~spmorph.geometry.symmetric_resample`)."""
+    side: Literal[1, -1] = 1
+    """Which side grows: 1 is the side the mid-sagittal plane's normal points to, oriented towards +x
+    (the subject's left)."""
+    band: float | None = None
+    """Width of a smooth transition band across the midline as a fraction in (0, 1] of the largest
+    distance to the plane on the growing side; ``None``: plain scaling, as the report."""
+    variants: int = DEFAULT_VARIANTS
+    """Generated variants of the face (and of the generated face) averaged into the main templates;
+    0 uses the faces alone."""
+    synthetic: bool = True
+    """Also analyse spmorph's generated face (:func:`~spmorph.geometry.synthetic_face` with eye holes,
+    at ``synthetic_resolution``) and its variants."""
+    synthetic_resolution: int = SYNTHETIC_RESOLUTION
+    seed: int = 0
+    """Seeds the variants."""
+    camera: str = "front"
+    """Camera of the eigenfunction grids."""
+    cell_size: tuple[int, int] = (220, 220)
+    """Pixel size of each cell of the eigenfunction grids."""
+    quick: bool = False
+
+    def __post_init__(self) -> None:
+        levels = tuple(check_number("levels", p, minimum=-100.0, strict=True) for p in self.levels)
+        if not levels:
+            raise OptionError("levels: give at least one asymmetry level")
+        if levels[0] != 0.0:
+            raise OptionError(f"levels: the first must be 0 (the symmetric template); got {list(levels)}")
+        object.__setattr__(self, "levels", levels)
+        check_integer("k", self.k, minimum=1)
+        check_choice("operator", self.operator, SOLVABLE_METHODS)
+        object.__setattr__(self, "operator_options", MappingProxyType(dict(self.operator_options)))
+        if self.compare_operator is not None:
+            check_choice("compare_operator", self.compare_operator, SOLVABLE_METHODS)
+        check_choice("correspondence", self.correspondence, STUDY_CORRESPONDENCES)
+        if isinstance(self.side, bool) or self.side not in (1, -1):
+            raise OptionError(f"side must be 1 or -1; got {self.side!r}")
+        if self.band is not None and check_number("band", self.band, minimum=0.0, maximum=1.0) == 0.0:
+            raise OptionError("band must be a fraction in (0, 1] of the largest plane distance, or None; got 0")
+        check_integer("variants", self.variants, minimum=0)
+        if not isinstance(self.synthetic, bool):
+            raise OptionError(f"synthetic must be True or False; got {self.synthetic!r}")
+        check_integer("synthetic_resolution", self.synthetic_resolution, minimum=2)
+        check_integer("seed", self.seed, minimum=0)
+        if len(self.cell_size) != 2:
+            raise OptionError(f"cell_size must be (width, height) in pixels; got {self.cell_size!r}")
+        object.__setattr__(self, "cell_size", tuple(check_integer("cell_size", v, minimum=1)
+                                                    for v in self.cell_size))
+
+    @classmethod
+    def quick_config(cls, seed: int = 0) -> SymmetryConfig:
+        """Three levels (0, 6, 20 %), k = 6, two variants, a small generated face, small cells: seconds.
+
+        Parameters
+        ----------
+        seed : int
+            Seeds the variants.
+
+        Returns
+        -------
+        SymmetryConfig
+        """
+        return cls(levels=(0.0, 6.0, 20.0), k=6, variants=2, synthetic_resolution=10, seed=seed,
+                   cell_size=(120, 120), quick=True)
+
+
 def symmetry_study(
     face: TriMesh,
+    config: SymmetryConfig | None = None,
     *,
     face_name: str = "face",
-    levels: Sequence[float] = DEFAULT_LEVELS,
-    k: int = DEFAULT_K,
-    operator: str = "cotan",
-    operator_options: dict[str, object] | None = None,
-    compare_operator: str | None = "heat",
-    correspondence: str = "closest",
-    side: int = 1,
-    band: float | None = None,
-    variants: int = DEFAULT_VARIANTS,
-    synthetic: bool = True,
-    synthetic_resolution: int = SYNTHETIC_RESOLUTION,
-    seed: int = 0,
-    camera: str = "front",
-    cell_size: tuple[int, int] = (220, 220),
     progress: ProgressCallback | None = None,
 ) -> StudyResult:
     """Run the symmetry study on a face and the templates built around it.
@@ -195,41 +339,12 @@ def symmetry_study(
         A face (an open surface, roughly symmetric, looking along +z with +y
         up, as the sample faces); a closed or non-disk mesh gets a warning
         (:func:`~spmorph.applications.symmetry.warn_unless_face_scan`).
+    config : SymmetryConfig, optional
+        Default :class:`SymmetryConfig` (the report's levels, k = 14, eight
+        variants, heat beside cotan); ``SymmetryConfig.quick_config()`` runs
+        in seconds.
     face_name : str
         For the report.
-    levels : sequence of float
-        Asymmetry levels ``p`` in percent; the first must be 0 (the template
-        itself), and shifts are relative to it.
-    k : int
-        Non-zero eigenfunctions shown, scored and in the index.
-    operator, operator_options
-        The Laplace–Beltrami discretization of the study (default cotangent
-        with the mixed mass).
-    compare_operator : str or None
-        A second operator run on the smallest template, at the first and
-        the last level, for the report's "diffusion is not too different"
-        (default ``"heat"``, its default h); ``None`` skips it.
-    correspondence : {"closest", "lscm", "resample"}
-        How the face's vertices are paired with their mirror images;
-        ``"resample"`` first resamples the face on a grid that is symmetric
-        in its LSCM parameter domain (:func:`~spmorph.geometry.symmetric_resample`).
-    side : {1, -1}
-        Which side grows: 1 is the side the mid-sagittal plane's normal
-        points to, oriented towards +x (the subject's left).
-    band : float, optional
-        Width of a smooth transition band across the midline as a fraction
-        of the largest distance to the plane on the growing side; default
-        none: plain scaling, as the report.
-    variants : int
-        Generated variants of the face (and of the generated face) averaged
-        into the main templates; 0 uses the faces alone.
-    synthetic : bool
-        Also analyse spmorph's generated face (:func:`~spmorph.geometry.synthetic_face` with eye holes, at
-        ``synthetic_resolution``) and its variants.
-    seed : int
-        Seeds the variants.
-    camera, cell_size
-        Of the eigenfunction grids.
     progress : callable, optional
         ``progress(done, total, message)``.
 
@@ -247,22 +362,17 @@ def symmetry_study(
     Examples
     --------
     >>> from spmorph.geometry import synthetic_face
-    >>> r = symmetry_study(synthetic_face(8), levels=(0, 10), k=4, variants=0, synthetic=False,
-    ...                    compare_operator=None)
+    >>> cfg = SymmetryConfig(levels=(0, 10), k=4, variants=0, synthetic=False, compare_operator=None)
+    >>> r = symmetry_study(synthetic_face(8), cfg)
     >>> bool(r.table("summary").column("spectral_asymmetry_index")[0] < 1e-12)
     True
     """
-    levels = [float(p) for p in levels]
-    if not levels:
-        raise OptionError("give at least one asymmetry level")
-    if levels[0] != 0.0:
-        raise OptionError(f"the first level must be 0 (the symmetric template); got {levels}")
-    if band is not None and not 0.0 < band <= 1.0:
-        raise OptionError(f"band must be a fraction in (0, 1] of the largest plane distance, or None; got {band}")
-    variants = check_integer("variants", variants, minimum=0)
+    cfg = config if config is not None else SymmetryConfig()
+    levels, k, operator, side, band = list(cfg.levels), cfg.k, cfg.operator, cfg.side, cfg.band
+    compare_operator, correspondence, variants = cfg.compare_operator, cfg.correspondence, cfg.variants
     warn_unless_face_scan(face, face_name, stacklevel=2)
     start = time.perf_counter()
-    options = dict(operator_options or {})
+    options = dict(cfg.operator_options)
     if operator == "cotan":
         options.setdefault("mass", "mixed")
 
@@ -275,24 +385,26 @@ def symmetry_study(
         face_name = f"{face_name}, resampled on a symmetric LSCM grid ({face.n_vertices} vertices)"
     sources: list[tuple[str, tuple[TriMesh, ...], tuple[Plane, MirrorMap] | None]] = []
     bases = [(face_name, face, given)]
-    if synthetic:
-        bases.append((f"synthetic_face({synthetic_resolution}, holes=True)",
-                      synthetic_face(synthetic_resolution, holes=True), None))
+    if cfg.synthetic:
+        resolution = cfg.synthetic_resolution
+        bases.append((f"synthetic_face({resolution}, holes=True)", synthetic_face(resolution, holes=True), None))
     for i, (name, base, known) in enumerate(bases):
         if variants:
-            sources.append((f"{name} + {variants} variants", (base, *face_variants(base, variants, rng=seed)),
-                            known))
+            family = (base, *face_variants(base, variants, rng=cfg.seed))
+            sources.append((f"{name} + {variants} variants", family, known))
         if i == 0 or not variants:  # the generated face is exactly symmetric already: its family is the test
             sources.append((name, (base,), known))
     total = len(sources) + (1 if compare_operator else 0) + 1
     tick = StepReporter(total, progress)
 
+    # "resample" applies to the given face (its plane and grid involution come in `known`); spmorph's
+    # generated face is symmetric as a mesh already, so its mirrored closest points are its exact involution
+    method: Literal["closest", "lscm"] = "lscm" if correspondence == "lscm" else "closest"
     runs: list[TemplateRun] = []
     for name, faces, known in sources:
-        template, plane, mirror, connectivity = _template(name, faces, "closest" if known else correspondence,
-                                                          known)
-        runs.append(_analyse(name, len(faces), template, plane, mirror, connectivity, levels, k, operator, options,
-                             side, band))
+        template, plane, mirror, connectivity = _template(faces, method, known)
+        runs.append(_analyse(name, len(faces), template, plane, mirror, connectivity, levels, k, operator,
+                             options, side, band))
         tick(f"{name}: {template.n_vertices} vertices, {len(levels)} levels, index at {_pct(levels[-1])} "
              f"{runs[-1].indices[-1]:.3e}")
     main = runs[0]
@@ -300,21 +412,21 @@ def symmetry_study(
     if compare_operator:
         # on the smallest template: the heat operator's neighbourhoods make it the expensive solve
         # at the symmetric template and the largest asymmetry only (its solves cost several of cotan's)
-        base = min(runs, key=lambda r: r.template.n_vertices)
-        compare = _analyse(base.name, base.n_faces, base.template, base.plane, base.mirror, base.connectivity,
-                           _ends(levels), k, compare_operator, {}, side, band)
-        tick(f"{base.name}: {compare_operator} beside {operator}")
+        smallest = min(runs, key=lambda r: r.template.n_vertices)
+        compare = _analyse(smallest.name, smallest.n_faces, smallest.template, smallest.plane, smallest.mirror,
+                           smallest.connectivity, _ends(levels), k, compare_operator, {}, side, band)
+        tick(f"{smallest.name}: {compare_operator} beside {operator}")
 
     tables = _tables(runs, compare, levels, k, operator, compare_operator)
-    figures = _figures(runs, compare, levels, k, operator, compare_operator, camera, cell_size)
+    figures = _figures(runs, compare, levels, k, operator, compare_operator, cfg.camera, cfg.cell_size)
     claims = _claims(runs, compare, levels, k, side)
     tick("claims ledger")
     report = _report(runs, compare, levels, k, operator, options, compare_operator, correspondence, side, band,
-                     figures, tables, time.perf_counter() - start)
+                     tables, time.perf_counter() - start)
     params = {"face": face_name, "n_vertices": main.template.n_vertices, "levels": levels, "k": k,
               "operator": operator, "operator_options": options, "compare_operator": compare_operator,
               "correspondence": correspondence, "side": side, "band": band, "variants": variants,
-              "synthetic": synthetic, "synthetic_resolution": synthetic_resolution, "seed": seed,
+              "synthetic": cfg.synthetic, "synthetic_resolution": cfg.synthetic_resolution, "seed": cfg.seed,
               "templates": [r.name for r in runs]}
     return StudyResult("symmetry", tables, figures, report, params, claims)
 
@@ -581,7 +693,7 @@ def _figures(runs: list[TemplateRun], compare: TemplateRun | None, levels: Seque
 
 def _report(runs: list[TemplateRun], compare: TemplateRun | None, levels: Sequence[float], k: int, operator: str,
             options: dict[str, object], compare_operator: str | None, correspondence: str, side: int,
-            band: float | None, figures: Sequence[object], tables: Sequence[Table], seconds: float) -> str:
+            band: float | None, tables: Sequence[Table], seconds: float) -> str:
     main = runs[0]
     swaps_text = ", ".join(f"φ{a}↔φ{b} at {p:g} %" for p, a, b in _swaps(main, levels)) or "none"
     deformation = ("plain scaling of the left side's distances to the plane (the report's Fig. 8)" if band is None
