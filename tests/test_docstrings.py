@@ -24,12 +24,18 @@ validate = pytest.importorskip(
 #: phase 2: modules not yet brought to this check (they were being rewritten when it came in); each
 #: leaves this list once it passes.
 PHASE_2 = (
-    "spmorph.studies",
+    "spmorph.studies.accuracy",
+    "spmorph.studies.accuracy_claims",
+    "spmorph.studies.claims",
+    "spmorph.studies.eigen_convergence",
+    "spmorph.studies.eigenspaces",
+    "spmorph.studies.results",
+    "spmorph.studies.robustness",
+    "spmorph.studies.sharpening",
     "spmorph.spectral",
-    "spmorph.applications",
+    "spmorph.applications.sharpening",
     "spmorph.operators.pointcloud",
     "spmorph.viz.render",
-    "spmorph.cli",
 )
 
 

@@ -41,8 +41,8 @@ def _spectrum(mesh, k=14):
 
 
 def _indices(template, plane, mirror, k=14):
-    return np.array([spectral_asymmetry_index(_spectrum(controlled_asymmetry(template, plane, p), k), mirror, k=k)
-                     for p in LEVELS])
+    meshes = [controlled_asymmetry(template, plane, p) for p in LEVELS]
+    return np.array([spectral_asymmetry_index(_spectrum(mesh, k), mirror, k=k) for mesh in meshes])
 
 
 def test_exactly_symmetric_mesh_scores_and_index(face):
@@ -81,7 +81,8 @@ def test_mirror_image_has_the_same_measures(face):
     a, b = (controlled_asymmetry(face, X_PLANE, 12, side=s) for s in (1, -1))
     ia, ib = (spectral_asymmetry_index(_spectrum(m), mirror) for m in (a, b))
     assert abs(ia - ib) < 1e-8 * ia
-    assert abs(asymmetry_baseline(a, mirror, X_PLANE).rms - asymmetry_baseline(b, mirror, X_PLANE).rms) < 1e-12
+    rms_a, rms_b = (asymmetry_baseline(mesh, mirror, X_PLANE).rms for mesh in (a, b))
+    assert abs(rms_a - rms_b) < 1e-12
 
 
 def test_baseline_is_rigid_invariant_and_linear_in_p(face):

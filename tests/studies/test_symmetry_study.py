@@ -17,7 +17,6 @@ from spmorph.studies import symmetry_claims as sc
 from spmorph.studies.claims import VERDICTS
 from spmorph.studies.symmetry import SymmetryConfig, symmetry_study
 
-
 SMALL = SymmetryConfig(levels=(0, 10), k=4, variants=0, synthetic=False, compare_operator=None)
 
 
@@ -51,7 +50,8 @@ def test_study_tables_and_figures(study):
     figs = {f.name: f for f in r.figures}
     grid, deformed = figs["eigenfunctions"], figs["eigenfunctions_deformed"]
     assert len(grid.fields) == 6 and all(len(row) == 3 for row in grid.fields)  # rows φ1..φ6, columns levels
-    assert len(deformed.meshes) == 3 and all(len(row) == 6 for row in deformed.fields)  # rows levels, on their face
+    # rows levels, each on its face
+    assert len(deformed.meshes) == 3 and all(len(row) == 6 for row in deformed.fields)
     assert not np.allclose(deformed.meshes[2].vertices, deformed.meshes[0].vertices)
     assert grid.render_options["display"] == "quarter-root" and grid.render_options["nodal"] is True
     moved = figs["displacement"].fields[0][0]
@@ -66,7 +66,8 @@ def test_the_ledger_judges_every_claim_it_makes(study):
     assert all(v in VERDICTS for v in verdicts.values())
     swaps = [c for c in study.claims if "change places" in c.claim]
     assert [c.verdict for c in swaps] == ["not testable", "not testable"]  # k = 6 does not reach φ10
-    assert verdicts["Averaging the faces with their mirrored copies gives a perfectly symmetric template."] == "reproduced"
+    template = "Averaging the faces with their mirrored copies gives a perfectly symmetric template."
+    assert verdicts[template] == "reproduced"
     plain = next(c for c in study.claims if c.location == "Fig. 8 text")
     assert plain.verdict == "reproduced"  # the default is the report's plain scaling
     banded = symmetry_study(synthetic_face(10, holes=True), SymmetryConfig(
@@ -132,7 +133,7 @@ def test_the_config_checks_every_field():
         cfg.operator_options["mass"] = "mixed"  # type: ignore[index]
 
 
-# -- the claim tests, fed numbers where they must pass, fail and partly pass ---------------------------------------
+# -- the claim tests, fed numbers where they must pass, fail and partly pass ------------------------------
 def test_swap_claims():
     swaps = {"a": [(6.0, 9, 10), (20.0, 11, 12)], "b": [(20.0, 3, 4)]}
     assert sc.swap_found(9, 10, {"a": swaps["a"]}).verdict == "reproduced"
@@ -151,7 +152,8 @@ def test_progressive_change_claim():
     assert sc.progressive_change(rising, rising, levels).verdict == "reproduced"
     falls = {"t": [0.0, 1e-3, 1e-4]}
     assert sc.progressive_change(rising, falls, levels).verdict == "partly reproduced"
-    assert sc.progressive_change({"t": [0.0, 0.0, 0.0]}, {"t": [0.0, 0.0, 0.0]}, levels).verdict == "not reproduced"
+    flat = {"t": [0.0, 0.0, 0.0]}
+    assert sc.progressive_change(flat, flat, levels).verdict == "not reproduced"
 
 
 def test_not_too_different_means_within_a_factor_of_one_and_a_half():
@@ -179,9 +181,9 @@ def test_study_command_quick(tmp_path, capsys):
     assert main(["study", "symmetry", "--quick", "--out", str(out)]) == 0
     capsys.readouterr()
     for name in ("claims.csv", "templates.csv", "summary.csv", "eigenvalues.csv", "scores.csv", "swaps.csv",
-                 "tracking.csv", "operators.csv", "report.md", "eigenfunctions.png", "eigenfunctions_deformed.png",
-                 "displacement.png", "eigenvalue_shifts.png", "asymmetry_index.png", "baseline.png", "scores.png",
-                 "operators.png"):
+                 "tracking.csv", "operators.csv", "report.md", "eigenfunctions.png",
+                 "eigenfunctions_deformed.png", "displacement.png", "eigenvalue_shifts.png",
+                 "asymmetry_index.png", "baseline.png", "scores.png", "operators.png"):
         assert (out / name).is_file(), name
     rows = _rows(out / "summary.csv")
     first = rows[0]["template"]
@@ -214,7 +216,8 @@ def test_symmetry_command(tmp_path, capsys):
 def test_symmetry_command_warns_on_a_closed_mesh(tmp_path, capsys):
     sphere = tmp_path / "sphere.ply"
     spmorph.write(sphere, shapes.random_sphere(300, rng=1))
-    with pytest.warns(NotAFaceScanWarning, match="sphere.ply: the symmetry analysis is meant for open face scans"):
+    meant = "sphere.ply: the symmetry analysis is meant for open face scans"
+    with pytest.warns(NotAFaceScanWarning, match=meant):
         assert main(["symmetry", str(sphere), "-k", "4", "--out", str(tmp_path / "s.csv")]) == 0
     capsys.readouterr()
 

@@ -26,16 +26,16 @@ from __future__ import annotations
 import time
 import warnings
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, Literal, cast
 
 import numpy as np
 import scipy.sparse as sp
 
 from .._typing import FloatArray, IntArray
-from ..errors import ArrayShapeError, NotAFaceScanWarning, OptionError
+from ..errors import ArrayShapeError, NotAFaceScanWarning, OptionError, check_choice
 from ..geometry import TriMesh
 from ..geometry.symmetry import MirrorMap, Plane, midsagittal_plane, mirror_correspondence
-from ..operators import laplacian
+from ..operators import LaplaceOperator, laplacian
 from ..spectral import Spectrum, eigs, match_eigenvectors, principal_angles
 
 __all__ = [
@@ -65,6 +65,16 @@ def face_scan_problem(mesh: TriMesh) -> str | None:
     A face scan is one connected surface of genus 0 with at least one
     boundary loop (a disk, possibly with holes for the eyes and the mouth).
 
+    Parameters
+    ----------
+    mesh : TriMesh
+        The mesh to look at.
+
+    Returns
+    -------
+    str or None
+        What is wrong ("it is closed ...", "it has 3 components"), or None.
+
     Examples
     --------
     >>> from spmorph.geometry import shapes, synthetic_face
@@ -77,24 +87,45 @@ def face_scan_problem(mesh: TriMesh) -> str | None:
     if mesh.n_components != 1:
         parts.append(f"it has {mesh.n_components} components")
     if mesh.n_boundary_loops == 0:
-        parts.append("it is closed (no boundary" + (f", genus {mesh.genus})" if mesh.n_components == 1 else ")"))
+        genus = f", genus {mesh.genus}" if mesh.n_components == 1 else ""
+        parts.append(f"it is closed (no boundary{genus})")
     elif mesh.n_components == 1 and mesh.genus != 0:
         parts.append(f"it has genus {mesh.genus}")
     return ", ".join(parts) if parts else None
 
 
 def warn_unless_face_scan(mesh: TriMesh, name: str = "the mesh", *, stacklevel: int = 2) -> bool:
-    """Warn (:class:`~spmorph.errors.NotAFaceScanWarning`) when ``mesh`` is not an open face scan; return whether it is.
+    """Warn when ``mesh`` is not an open face scan (:func:`face_scan_problem`); return whether it is.
 
     The symmetry measures need a bilateral surface with a boundary, such as
     a face; on a closed or non-disk mesh (a sphere, Spot the cow) they are
     still computed, but the method was not meant for them.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+        The mesh to look at.
+    name : str
+        How the warning names it (a file name).
+    stacklevel : int
+        Of the warning, counted from the caller of this function.
+
+    Returns
+    -------
+    bool
+        Whether the mesh is shaped like an open face scan.
+
+    Warns
+    -----
+    NotAFaceScanWarning
+        When it is not.
     """
     problem = face_scan_problem(mesh)
     if problem is None:
         return True
-    warnings.warn(f"{name}: the symmetry analysis is meant for open face scans (one connected surface of genus 0 "
-                  f"with a boundary); {problem}, so its scores and index may not mean what they mean on a face",
+    warnings.warn(f"{name}: the symmetry analysis is meant for open face scans (one connected surface of "
+                  f"genus 0 with a boundary); {problem}, so its scores and index may not mean what they mean "
+                  "on a face",
                   NotAFaceScanWarning, stacklevel=stacklevel + 1)
     return False
 
@@ -105,7 +136,8 @@ def _nonzero_modes(spectrum: Spectrum, k: int | None) -> tuple[IntArray, FloatAr
         if k < 1:
             raise OptionError(f"k must be at least 1; got {k}")
         if idx.size < k:
-            raise OptionError(f"the spectrum has {idx.size} non-zero eigenpairs; k = {k} needs more (compute more eigenpairs)")
+            raise OptionError(f"the spectrum has {idx.size} non-zero eigenpairs; k = {k} needs more "
+                              "(compute more eigenpairs)")
         idx = idx[:k]
     return idx, spectrum.eigenvectors[:, idx]
 
@@ -135,6 +167,7 @@ def symmetry_scores(spectrum: Spectrum, mirror: MirrorMap, *, k: int | None = DE
     spectrum : Spectrum
         With its mass matrix.
     mirror : MirrorMap
+        The left–right correspondence of the spectrum's vertices.
     k : int or None
         The first ``k`` non-zero eigenfunctions (all of them if None).
 
@@ -178,6 +211,7 @@ def spectral_asymmetry_index(
         At least ``K`` non-zero eigenpairs (a few more when the ``K``-th
         eigenvalue is degenerate), with the mass matrix.
     mirror : MirrorMap
+        The left–right correspondence of the spectrum's vertices.
     k : int
         ``K`` (default 14, the report's figure).
     degenerate_rtol : float
@@ -200,9 +234,9 @@ def spectral_asymmetry_index(
     nearly invariant.  What the index measures is the leakage of the
     low-frequency eigenspace to higher modes under the mirror, which grows
     smoothly with the size ``p`` of the asymmetry (about as ``p²`` for small
-    ``p`` on the sample faces; ``docs/symmetry.md`` has the numbers).  Eigenvalue shifts alone cannot serve: a face and its mirror
-    image have identical spectra, so the spectrum of one scan carries no
-    reference.
+    ``p`` on the sample faces; ``docs/symmetry.md`` has the numbers).
+    Eigenvalue shifts alone cannot serve: a face and its mirror image have
+    identical spectra, so the spectrum of one scan carries no reference.
 
     Examples
     --------
@@ -225,7 +259,8 @@ def spectral_asymmetry_index(
     while K < idx.size and abs(lam[K] - lam[K - 1]) <= degenerate_rtol * abs(lam[K - 1]):
         K += 1
     if K == idx.size and K > k:
-        raise OptionError(f"the {k}-th eigenvalue is degenerate up to the last computed pair; compute more eigenpairs")
+        raise OptionError(f"the {k}-th eigenvalue is degenerate up to the last computed pair; "
+                          "compute more eigenpairs")
     U = spectrum.eigenvectors[:, idx[:K]]
     theta = principal_angles(U, mirror.matrix @ U, mass=M)
     return float(np.mean(np.sin(theta) ** 2))
@@ -263,7 +298,9 @@ def _kabsch(X: FloatArray, Y: FloatArray, w: FloatArray) -> FloatArray:
     return (Y - cy) @ R.T + cx
 
 
-def asymmetry_baseline(mesh: TriMesh, mirror: MirrorMap, plane: Plane, *, align: bool = True) -> AsymmetryBaseline:
+def asymmetry_baseline(
+    mesh: TriMesh, mirror: MirrorMap, plane: Plane, *, align: bool = True
+) -> AsymmetryBaseline:
     """The classical per-vertex asymmetry magnitude (Claes et al. 2011).
 
     The face is reflected in ``plane``, relabelled through the mirror
@@ -273,6 +310,27 @@ def asymmetry_baseline(mesh: TriMesh, mirror: MirrorMap, plane: Plane, *, align:
     trusts the plane).  The symmetric component is ``(x + y)/2`` and the
     asymmetric one ``(x − y)/2``; its magnitude per vertex is returned with
     area-weighted summaries.
+
+    Parameters
+    ----------
+    mesh : TriMesh
+        The face.
+    mirror : MirrorMap
+        Its left–right correspondence.
+    plane : Plane
+        Its mid-sagittal plane.
+    align : bool
+        Fit the mirrored copy to the face by a rigid motion first.
+
+    Returns
+    -------
+    AsymmetryBaseline
+        The per-vertex magnitudes and their RMS, mean and largest value.
+
+    Raises
+    ------
+    ArrayShapeError
+        When the mirror map and the mesh differ in vertex count.
 
     References
     ----------
@@ -292,7 +350,8 @@ def asymmetry_baseline(mesh: TriMesh, mirror: MirrorMap, plane: Plane, *, align:
         raise ArrayShapeError(f"the mirror map has {mirror.n} vertices but the mesh {mesh.n_vertices}")
     X = np.asarray(mesh.vertices)
     Y = plane.reflect(mirror.apply(X))
-    area = np.bincount(np.asarray(mesh.faces).ravel(), np.repeat(mesh.face_areas / 3.0, 3), mesh.n_vertices)
+    corner_areas = np.repeat(mesh.face_areas / 3.0, 3)
+    area = np.bincount(np.asarray(mesh.faces).ravel(), corner_areas, mesh.n_vertices).astype(np.float64)
     if align:
         Y = _kabsch(X, Y, area + 1e-300)
     a = 0.5 * np.linalg.norm(X - Y, axis=1)
@@ -345,6 +404,27 @@ def track_eigenfunctions(spectra: list[Spectrum], *, k: int = DEFAULT_K) -> Mode
     shapes must share their vertices (e.g. the asymmetry levels of one
     template).
 
+    Parameters
+    ----------
+    spectra : list of Spectrum
+        One per shape, each with at least ``k`` non-zero eigenpairs and its
+        mass matrix.
+    k : int
+        How many eigenfunctions of the first shape are followed.
+
+    Returns
+    -------
+    ModeTracking
+        Where each mode went at each shape, its sign, the overlaps and the
+        order swaps.
+
+    Raises
+    ------
+    OptionError
+        For no spectra, or too few eigenpairs.
+    ArrayShapeError
+        For spectra of different vertex counts.
+
     Examples
     --------
     >>> import spmorph
@@ -379,8 +459,8 @@ def track_eigenfunctions(spectra: list[Spectrum], *, k: int = DEFAULT_K) -> Mode
                 swaps.append(OrderSwap(lvl, a, b))
         prev = B[:, o] * sg
         prev_pos = o
-    for a in (order, signs, overlaps):
-        a.flags.writeable = False
+    for array in (order, signs, overlaps):
+        array.flags.writeable = False
     return ModeTracking(order, signs, overlaps, tuple(swaps))
 
 
@@ -432,12 +512,14 @@ def analyze_symmetry(
     Parameters
     ----------
     mesh : TriMesh
+        The face.
     plane : Plane, optional
         Default :func:`~spmorph.geometry.midsagittal_plane`.
     mirror : MirrorMap, optional
         Default :func:`~spmorph.geometry.mirror_correspondence` with ``correspondence``.
     correspondence : {"closest", "lscm"}
-        When ``mirror`` is not given (``"dense"`` needs the partner array: build the map yourself).
+        When ``mirror`` is not given (``"dense"`` needs the partner array:
+        build the map yourself).
     operator : str
         A method of :func:`spmorph.laplacian`: ``"cotan"`` (mixed mass by
         default) or ``"heat"`` where registered, or any other.
@@ -452,6 +534,17 @@ def analyze_symmetry(
     name : str
         How the warning for a mesh that is not an open face scan names it
         (:func:`warn_unless_face_scan`).
+
+    Returns
+    -------
+    SymmetryAnalysis
+        The plane, the correspondence, the spectrum and every measure.
+
+    Raises
+    ------
+    OptionError
+        For ``"dense"`` without ``mirror``, an unknown correspondence, or an
+        operator without a spectrum (apply-only).
 
     Warns
     -----
@@ -470,13 +563,16 @@ def analyze_symmetry(
     plane = plane if plane is not None else midsagittal_plane(mesh)
     if mirror is None:
         if correspondence == "dense":
-            raise OptionError("correspondence 'dense' needs the partner array; pass mirror=mirror_correspondence(..., "
-                              "method='dense', partner=...)")
-        mirror = mirror_correspondence(mesh, plane, method=correspondence)  # type: ignore[arg-type]
+            raise OptionError("correspondence 'dense' needs the partner array; pass "
+                              "mirror=mirror_correspondence(..., method='dense', partner=...)")
+        method = cast(Literal["closest", "lscm"], check_choice("correspondence", correspondence,
+                                                                ("closest", "lscm")))
+        mirror = mirror_correspondence(mesh, plane, method=method)
     options = dict(operator_options or {})
     if operator == "cotan":
         options.setdefault("mass", "mixed")
-    op = laplacian(mesh, operator, **options)
+    # an apply-only operator has no spectrum: eigs refuses it with a one-line OptionError
+    op = cast(LaplaceOperator, laplacian(mesh, operator, **options))
     spectrum = eigs(op, k=min(mesh.n_vertices - 1, k + mesh.n_components + GUARD), rng=rng,
                     time_limit=time_limit)
     scores = symmetry_scores(spectrum, mirror, k=k)

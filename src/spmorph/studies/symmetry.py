@@ -60,6 +60,7 @@ from . import symmetry_claims as sc
 from .claims import Claim
 from .results import (
     BarFigure,
+    FigureSpec,
     LineFigure,
     MeshFigure,
     Series,
@@ -171,7 +172,7 @@ def _oriented(plane: Plane) -> Plane:
 
 def _template(faces: Sequence[TriMesh], correspondence: Literal["closest", "lscm"],
               given: tuple[Plane, MirrorMap] | None = None) -> tuple[TriMesh, Plane, MirrorMap, str]:
-    """The symmetric template of faces in correspondence (the first one's labelling), its plane, its mirror map.
+    """The symmetric template of faces in correspondence (the first one's labelling), plane and mirror map.
 
     ``given``: the plane and mirror map of the first face when they are known (a symmetric resampling).
     """
@@ -204,8 +205,8 @@ def _eigenspace_distance(spec: Spectrum, reference: Spectrum, k: int) -> float:
 
 
 def _analyse(name: str, n_faces: int, template: TriMesh, plane: Plane, mirror: MirrorMap, connectivity: str,
-             levels: Sequence[float], k: int, operator: str, options: Mapping[str, object], side: Literal[1, -1],
-             band: float | None) -> TemplateRun:
+             levels: Sequence[float], k: int, operator: str, options: Mapping[str, object],
+             side: Literal[1, -1], band: float | None) -> TemplateRun:
     s = side * plane.signed_distance(template.vertices)
     transition = None if band is None else band * float(s.max(initial=0.0))
     n_eigs = min(template.n_vertices - 1, k + template.n_components + GUARD)
@@ -229,8 +230,8 @@ def _analyse(name: str, n_faces: int, template: TriMesh, plane: Plane, mirror: M
         meshes.append(mesh)
         spectra.append(spec)
     return TemplateRun(name, n_faces, template, plane, mirror, tuple(meshes), tuple(spectra), tuple(scores),
-                       np.array(indices), np.array(subspace), tuple(baselines), track_eigenfunctions(spectra, k=k),
-                       np.array(seconds), connectivity)
+                       np.array(indices), np.array(subspace), tuple(baselines),
+                       track_eigenfunctions(spectra, k=k), np.array(seconds), connectivity)
 
 
 @dataclass(frozen=True)
@@ -296,7 +297,8 @@ class SymmetryConfig:
         if isinstance(self.side, bool) or self.side not in (1, -1):
             raise OptionError(f"side must be 1 or -1; got {self.side!r}")
         if self.band is not None and check_number("band", self.band, minimum=0.0, maximum=1.0) == 0.0:
-            raise OptionError("band must be a fraction in (0, 1] of the largest plane distance, or None; got 0")
+            raise OptionError("band must be a fraction in (0, 1] of the largest plane distance, "
+                              "or None; got 0")
         check_integer("variants", self.variants, minimum=0)
         if not isinstance(self.synthetic, bool):
             raise OptionError(f"synthetic must be True or False; got {self.synthetic!r}")
@@ -387,7 +389,8 @@ def symmetry_study(
     bases = [(face_name, face, given)]
     if cfg.synthetic:
         resolution = cfg.synthetic_resolution
-        bases.append((f"synthetic_face({resolution}, holes=True)", synthetic_face(resolution, holes=True), None))
+        generated = synthetic_face(resolution, holes=True)
+        bases.append((f"synthetic_face({resolution}, holes=True)", generated, None))
     for i, (name, base, known) in enumerate(bases):
         if variants:
             family = (base, *face_variants(base, variants, rng=cfg.seed))
@@ -413,16 +416,17 @@ def symmetry_study(
         # on the smallest template: the heat operator's neighbourhoods make it the expensive solve
         # at the symmetric template and the largest asymmetry only (its solves cost several of cotan's)
         smallest = min(runs, key=lambda r: r.template.n_vertices)
-        compare = _analyse(smallest.name, smallest.n_faces, smallest.template, smallest.plane, smallest.mirror,
-                           smallest.connectivity, _ends(levels), k, compare_operator, {}, side, band)
+        compare = _analyse(smallest.name, smallest.n_faces, smallest.template, smallest.plane,
+                           smallest.mirror, smallest.connectivity, _ends(levels), k, compare_operator, {},
+                           side, band)
         tick(f"{smallest.name}: {compare_operator} beside {operator}")
 
     tables = _tables(runs, compare, levels, k, operator, compare_operator)
     figures = _figures(runs, compare, levels, k, operator, compare_operator, cfg.camera, cfg.cell_size)
     claims = _claims(runs, compare, levels, k, side)
     tick("claims ledger")
-    report = _report(runs, compare, levels, k, operator, options, compare_operator, correspondence, side, band,
-                     tables, time.perf_counter() - start)
+    report = _report(runs, compare, levels, k, operator, options, compare_operator, correspondence, side,
+                     band, tables, time.perf_counter() - start)
     params = {"face": face_name, "n_vertices": main.template.n_vertices, "levels": levels, "k": k,
               "operator": operator, "operator_options": options, "compare_operator": compare_operator,
               "correspondence": correspondence, "side": side, "band": band, "variants": variants,
@@ -440,29 +444,30 @@ def _swaps(run: TemplateRun, levels: Sequence[float]) -> list[tuple[float, int, 
     return [(levels[s.level], s.first + 1, s.second + 1) for s in run.tracking.swaps]
 
 
-def _tables(runs: list[TemplateRun], compare: TemplateRun | None, levels: Sequence[float], k: int, operator: str,
-            compare_operator: str | None) -> tuple[Table, ...]:
+def _tables(runs: list[TemplateRun], compare: TemplateRun | None, levels: Sequence[float], k: int,
+            operator: str, compare_operator: str | None) -> tuple[Table, ...]:
     main = runs[0]
     templates = Table.from_rows(
-        "templates", ["template", "faces_averaged", "n_vertices", "connectivity", "plane_residual", "symmetry_residual",
-                      "index_at_0", f"index_at_{levels[-1]:g}", "swaps"],
+        "templates",
+        ["template", "faces_averaged", "n_vertices", "connectivity", "plane_residual", "symmetry_residual",
+         "index_at_0", f"index_at_{levels[-1]:g}", "swaps"],
         [(r.name, r.n_faces, r.template.n_vertices, r.connectivity, r.plane.residual, _symmetry_residual(r),
           float(r.indices[0]), float(r.indices[-1]),
           "; ".join(f"φ{a}↔φ{b} at {p:g} %" for p, a, b in _swaps(r, levels)) or "none") for r in runs],
-        "one row per symmetric template: how many faces were averaged (each with its mirror image), its size, how "
-        "symmetric it is (largest |S(P V) − V| over its bounding-box diagonal), its spectral asymmetry index at "
-        "the first and last level, and the order swaps detected",
+        "one row per symmetric template: how many faces were averaged (each with its mirror image), its "
+        "size, how symmetric it is (largest |S(P V) − V| over its bounding-box diagonal), its spectral "
+        "asymmetry index at the first and last level, and the order swaps detected",
     )
     summary = Table.from_rows(
         "summary",
         ["template", "level_percent", "spectral_asymmetry_index", "eigenspace_distance", "baseline_rms",
          "baseline_mean", "baseline_max", "seconds"],
-        [(r.name, p, float(r.indices[i]), float(r.subspace[i]), r.baselines[i].rms, r.baselines[i].mean,  # type: ignore[attr-defined]
-          r.baselines[i].max, float(r.seconds[i])) for r in runs for i, p in enumerate(levels)],  # type: ignore[attr-defined]
-        "one row per template and asymmetry level: the spectral asymmetry index (mean sin² of the principal angles "
-        "between the first K eigenfunctions and their mirror images), the distance of the first K eigenfunctions "
-        "from the template's (mean sin² of the principal angles), and the classical per-vertex asymmetry (Claes "
-        "et al. 2011), in mesh units",
+        [(r.name, p, float(r.indices[i]), float(r.subspace[i]), r.baselines[i].rms, r.baselines[i].mean,
+          r.baselines[i].max, float(r.seconds[i])) for r in runs for i, p in enumerate(levels)],
+        "one row per template and asymmetry level: the spectral asymmetry index (mean sin² of the principal "
+        "angles between the first K eigenfunctions and their mirror images), the distance of the first K "
+        "eigenfunctions from the template's (mean sin² of the principal angles), and the classical "
+        "per-vertex asymmetry (Claes et al. 2011), in mesh units",
     )
     lam = main.eigenvalues(k)
     lam_all = [s.eigenvalues[np.flatnonzero(s.nonzero)] for s in main.spectra]
@@ -476,21 +481,22 @@ def _tables(runs: list[TemplateRun], compare: TemplateRun | None, levels: Sequen
         "eigenvalues",
         ["level_percent", "index", "eigenvalue", "relative_shift", "matched_index", "matched_relative_shift"],
         eig_rows,
-        f"main template ({main.name}): eigenvalue `index` (1 = first non-zero) at each level; relative_shift against "
-        "the same index at level 0; matched_* follow the eigenfunction that is mode `index` at level 0",
+        f"main template ({main.name}): eigenvalue `index` (1 = first non-zero) at each level; "
+        "relative_shift against the same index at level 0; matched_* follow the eigenfunction that is mode "
+        "`index` at level 0",
     )
     score_table = Table.from_rows(
         "scores", ["level_percent", "index", "score"],
         [(p, i + 1, float(main.scores[li][i])) for li, p in enumerate(levels) for i in range(k)],
-        f"main template ({main.name}): symmetry score of eigenfunction `index`, the M-weighted correlation of u "
-        "with u ∘ mirror (+1 symmetric, −1 antisymmetric)",
+        f"main template ({main.name}): symmetry score of eigenfunction `index`, the M-weighted correlation "
+        "of u with u ∘ mirror (+1 symmetric, −1 antisymmetric)",
     )
     track_table = Table.from_rows(
         "tracking", ["template", "level_percent", "reference_index", "index", "sign", "overlap"],
         [(r.name, p, i + 1, int(r.tracking.order[li, i]) + 1, int(r.tracking.signs[li, i]),
           float(r.tracking.overlaps[li, i])) for r in runs for li, p in enumerate(levels) for i in range(k)],
-        "where mode `reference_index` of level 0 is at each level of each template (|M-overlap| with the previous "
-        "level's match)",
+        "where mode `reference_index` of level 0 is at each level of each template (|M-overlap| with the "
+        "previous level's match)",
     )
     swap_rows = []
     for r in runs:
@@ -500,25 +506,26 @@ def _tables(runs: list[TemplateRun], compare: TemplateRun | None, levels: Sequen
     swap_table = Table.from_rows(
         "swaps", ["template", "level_percent", "first", "second", "relative_gap_before", "median_gap_before"],
         swap_rows,
-        "pairs of eigenfunctions that changed places between the previous level and this one, with the relative "
-        "gap of their eigenvalues at the previous level and the median relative gap of consecutive eigenvalues "
-        "there",
+        "pairs of eigenfunctions that changed places between the previous level and this one, with the "
+        "relative gap of their eigenvalues at the previous level and the median relative gap of consecutive "
+        "eigenvalues there",
     )
     out = [templates, summary, eigenvalues, score_table, track_table, swap_table]
     if compare is not None:
         base = _compared(runs, compare)
         lc, lh = base.eigenvalues(k)[0], compare.eigenvalues(k)[0]
         ov = _best_overlaps(base.spectra[0], compare.spectra[0], k)
-        rows = [("eigenvalue", i + 1, "", float(lc[i]), float(lh[i])) for i in range(k)]
+        rows: list[tuple[str, int | str, float | str, float, float]] = []
+        rows += [("eigenvalue", i + 1, "", float(lc[i]), float(lh[i])) for i in range(k)]
         rows += [("eigenfunction overlap", i + 1, "", 1.0, float(ov[i])) for i in range(k)]
         ends = [0, len(levels) - 1] if len(levels) > 1 else [0]
-        rows += [("spectral asymmetry index", "", levels[li], float(base.indices[li]), float(compare.indices[j]))
-                 for j, li in enumerate(ends)]
+        rows += [("spectral asymmetry index", "", levels[li], float(base.indices[li]),
+                  float(compare.indices[j])) for j, li in enumerate(ends)]
         out.append(Table.from_rows(
-            "operators", ["quantity", "index", "level_percent", operator, compare_operator], rows,
-            f"template {base.name}: {operator} beside {compare_operator} (its default h): the first K non-zero "
-            f"eigenvalues, the largest |M-overlap| of each {operator} eigenfunction with a {compare_operator} one, "
-            "and the spectral asymmetry index at each level"))
+            "operators", ["quantity", "index", "level_percent", operator, str(compare_operator)], rows,
+            f"template {base.name}: {operator} beside {compare_operator} (its default h): the first K "
+            f"non-zero eigenvalues, the largest |M-overlap| of each {operator} eigenfunction with a "
+            f"{compare_operator} one, and the spectral asymmetry index at each level"))
     return tuple(out)
 
 
@@ -534,14 +541,14 @@ def _symmetry_residual(run: TemplateRun) -> float:
 
 
 def _gaps(run: TemplateRun, level: int, first: int, second: int, k: int) -> tuple[float, float]:
-    """Relative eigenvalue gap of a swapping pair at the level before the swap, and the median consecutive gap."""
+    """The relative eigenvalue gap of a swapping pair before the swap, and the median gap there."""
     lam = run.eigenvalues(k + 1)[level - 1]
     rel = np.diff(lam) / lam[:-1]
     return float((lam[second] - lam[first]) / lam[first]), float(np.median(rel[:k - 1]))
 
 
 def _best_overlaps(a: Spectrum, b: Spectrum, k: int) -> FloatArray:
-    """For each of the first k non-zero eigenfunctions of ``a``, its largest |M-overlap| with one of ``b``'s."""
+    """For each of the first k non-zero eigenfunctions of ``a``, its largest |M-overlap| with one of ``b``."""
     A = a.eigenvectors[:, np.flatnonzero(a.nonzero)[:k]]
     B = b.eigenvectors[:, np.flatnonzero(b.nonzero)]
     return np.asarray(match_eigenvectors(A, B, mass=a.mass).overlaps, dtype=float)
@@ -552,17 +559,23 @@ def _quarter_root_symmetry(run: TemplateRun, k: int) -> float:
     U = np.abs(spec.eigenvectors[:, np.flatnonzero(spec.nonzero)[:k]]) ** 0.25
     PU = run.mirror.apply(U)
     U, PU = U - U.mean(axis=0), PU - PU.mean(axis=0)
-    corr = np.einsum("ij,ij->j", U, PU) / np.sqrt(np.einsum("ij,ij->j", U, U) * np.einsum("ij,ij->j", PU, PU))
+    norms = np.sqrt(np.einsum("ij,ij->j", U, U) * np.einsum("ij,ij->j", PU, PU))
+    corr = np.einsum("ij,ij->j", U, PU) / norms
     return float(corr.min())
 
 
 def _scaling_error(run: TemplateRun, side: int, percent: float) -> tuple[float, float]:
-    """At the last level: largest relative deviation of the left plane distances from ``1 + p/100`` times the
-    template's, and the largest move of a vertex on the other side."""
+    """How exactly the last level scales the growing side.
+
+    The largest relative deviation of the left plane distances from ``1 + p/100`` times the template's,
+    and the largest move of a vertex on the other side.
+    """
     V0, V1 = np.asarray(run.template.vertices), np.asarray(run.meshes[-1].vertices)
     s0, s1 = (side * run.plane.signed_distance(V) for V in (V0, V1))
     left = s0 > 0
-    deviation = float(np.abs(s1[left] / s0[left] - (1.0 + percent / 100.0)).max()) if left.any() else float("nan")
+    deviation = float("nan")
+    if left.any():
+        deviation = float(np.abs(s1[left] / s0[left] - (1.0 + percent / 100.0)).max())
     right = float(np.abs(V1[~left] - V0[~left]).max()) if (~left).any() else 0.0
     return deviation, right
 
@@ -580,103 +593,122 @@ def _claims(runs: list[TemplateRun], compare: TemplateRun | None, levels: Sequen
                 r, s.level, s.first, s.second, k)
     claims.append(sc.swaps_between_close_eigenvalues(close))
     if len(levels) >= 2:
-        claims.append(sc.progressive_change({r.name: r.indices for r in runs}, {r.name: r.subspace for r in runs},
-                                            levels))
+        claims.append(sc.progressive_change({r.name: r.indices for r in runs},
+                                            {r.name: r.subspace for r in runs}, levels))
     if compare is not None:
         base = _compared(runs, compare)
+        at_last: dict[str, tuple[float, float]] = {}
+        if len(levels) > 1:
+            at_last[_pct(levels[-1])] = (float(base.indices[-1]), float(compare.indices[-1]))
         claims.append(sc.diffusion_close_to_cotan(
             {base.name: (base.eigenvalues(k)[0], compare.eigenvalues(k)[0])},
-            {base.name: ({_pct(levels[-1]): (float(base.indices[-1]), float(compare.indices[-1]))}
-                         if len(levels) > 1 else {})},
+            {base.name: at_last},
             {base.name: _best_overlaps(base.spectra[0], compare.spectra[0], k)}))
     claims.append(sc.quarter_root_symmetric({r.name: _quarter_root_symmetry(r, k) for r in runs}))
     claims.append(sc.template_symmetric({r.name: _symmetry_residual(r) for r in runs},
                                         {r.name: float(r.indices[0]) for r in runs}))
     if levels[-1] > 0:
-        claims.append(sc.plain_scaling_exact({r.name: _scaling_error(r, side, levels[-1]) for r in runs}, levels[-1]))
+        errors = {r.name: _scaling_error(r, side, levels[-1]) for r in runs}
+        claims.append(sc.plain_scaling_exact(errors, levels[-1]))
     return tuple(claims)
 
 
-def _figures(runs: list[TemplateRun], compare: TemplateRun | None, levels: Sequence[float], k: int, operator: str,
-             compare_operator: str | None, camera: str, cell_size: tuple[int, int]) -> tuple[object, ...]:
+def _figures(runs: list[TemplateRun], compare: TemplateRun | None, levels: Sequence[float], k: int,
+             operator: str, compare_operator: str | None, camera: str,
+             cell_size: tuple[int, int]) -> tuple[FigureSpec, ...]:
     main = runs[0]
     nz = [np.flatnonzero(s.nonzero) for s in main.spectra]
     display = {"display": "quarter-root", "nodal": True, "line_color": "darkblue", "camera": camera}
+    quarter_root = "|φ / max|φ||^(1/4) in each panel"
     grid = MeshFigure(
-        "eigenfunctions", f"First {k} non-zero eigenfunctions against asymmetry, on the template ({main.name})",
-        (main.template,), tuple(tuple(main.spectra[li].eigenvectors[:, nz[li][i]] for li in range(len(levels)))
-                                for i in range(k)),
+        "eigenfunctions",
+        f"First {k} non-zero eigenfunctions against asymmetry, on the template ({main.name})",
+        (main.template,),
+        tuple(tuple(main.spectra[li].eigenvectors[:, nz[li][i]] for li in range(len(levels)))
+              for i in range(k)),
         row_titles=tuple(mode_label(i + 1) for i in range(k)), col_titles=tuple(_pct(p) for p in levels),
-        cell_size=cell_size, normalize=True, colorbar_label="|φ / max|φ||^(1/4) in each panel", render_options=display,
-        caption="The report's Fig. 9: the display |u|^(1/4) (it flattens the field away from zero so the nodal "
-        "lines, in dark blue, stand out, and a mode and its negative look alike); rows are eigenfunction indices, "
-        "columns asymmetry levels. Every column is drawn on the symmetric template (the fields are per vertex, and "
-        "the vertices correspond), so a change along a row is the eigenfunction changing, not the shape.",
+        cell_size=cell_size, normalize=True, colorbar_label=quarter_root, render_options=display,
+        caption="The report's Fig. 9: the display |u|^(1/4) (it flattens the field away from zero so the "
+        "nodal lines, in dark blue, stand out, and a mode and its negative look alike); rows are "
+        "eigenfunction indices, columns asymmetry levels. Every column is drawn on the symmetric template "
+        "(the fields are per vertex, and the vertices correspond), so a change along a row is the "
+        "eigenfunction changing, not the shape.",
         tables=("tracking",))
     deformed = MeshFigure(
         "eigenfunctions_deformed", f"First {k} non-zero eigenfunctions on the deformed faces ({main.name})",
-        tuple(main.meshes), tuple(tuple(main.spectra[li].eigenvectors[:, nz[li][i]] for i in range(k))
-                                  for li in range(len(levels))),
+        tuple(main.meshes),
+        tuple(tuple(main.spectra[li].eigenvectors[:, nz[li][i]] for i in range(k))
+              for li in range(len(levels))),
         row_titles=tuple(_pct(p) for p in levels), col_titles=tuple(mode_label(i + 1) for i in range(k)),
         cell_size=(cell_size[0] * 3 // 4, cell_size[1] * 3 // 4), normalize=True,
-        colorbar_label="|φ / max|φ||^(1/4) in each panel", render_options=display,
-        caption="The same eigenfunctions as in eigenfunctions.png, each drawn on the face it belongs to: one row per "
-        "asymmetry level (the left side, on the right of the picture, widened by p %), one column per "
-        "eigenfunction index, |u|^(1/4) with the nodal lines in dark blue.",
+        colorbar_label=quarter_root, render_options=display,
+        caption="The same eigenfunctions as in eigenfunctions.png, each drawn on the face it belongs to: one "
+        "row per asymmetry level (the left side, on the right of the picture, widened by p %), one column "
+        "per eigenfunction index, |u|^(1/4) with the nodal lines in dark blue.",
         tables=("tracking",))
     moved = np.linalg.norm(np.asarray(main.meshes[-1].vertices) - np.asarray(main.template.vertices), axis=1)
     displacement = MeshFigure(
         "displacement", f"The template made asymmetric by {_pct(levels[-1])} (the report's Fig. 8)",
-        (main.meshes[-1],), ((moved,),), col_titles=(f"{main.name}, left side widened by {_pct(levels[-1])}",),
-        cell_size=(cell_size[0] * 2, cell_size[1] * 2), render_options={"camera": camera, "colormap": "viridis"},
+        (main.meshes[-1],), ((moved,),),
+        col_titles=(f"{main.name}, left side widened by {_pct(levels[-1])}",),
+        cell_size=(cell_size[0] * 2, cell_size[1] * 2),
+        render_options={"camera": camera, "colormap": "viridis"},
         colorbar_label="displacement from the template (mesh units)",
-        caption=f"The symmetric template with the distances of its left-side points (the subject's left, on the "
-        f"right of the picture) to the mid-sagittal plane scaled by {1 + levels[-1] / 100:g}; the colour is how far "
-        "each vertex moved, zero on the right side and growing linearly with the distance from the plane on the "
-        "left.", tables=("summary",))
+        caption="The symmetric template with the distances of its left-side points (the subject's left, on "
+        f"the right of the picture) to the mid-sagittal plane scaled by {1 + levels[-1] / 100:g}; the colour "
+        "is how far each vertex moved, zero on the right side and growing linearly with the distance from "
+        "the plane on the left.", tables=("summary",))
     x = np.array(levels)
     lam = main.eigenvalues(k)
     lam_all = [s.eigenvalues[i] for s, i in zip(main.spectra, nz, strict=True)]
     matched = np.array([lam_all[li][main.tracking.order[li]] for li in range(len(levels))])
     per_panel = 7
+
+    def panel(i: int) -> str:
+        """Seven curves a panel beyond eight: 'λ₁–λ₇', 'λ₈–λ₁₄', ..."""
+        if k <= 8:
+            return ""
+        first = per_panel * (i // per_panel) + 1
+        return f"λ{subscript(first)}–λ{subscript(min(k, first + per_panel - 1))}"
+
     shifts = LineFigure(
         "eigenvalue_shifts", f"Eigenvalue shifts against asymmetry ({main.name})", "asymmetry p (%)",
         "λᵢ(p) / λᵢ(0) − 1 (%)",
-        tuple(Series(f"λ{subscript(i + 1)}", x, 100.0 * (matched[:, i] / lam[0, i] - 1.0),
-                     panel="" if k <= 8 else f"λ{subscript(per_panel * (i // per_panel) + 1)}–"
-                                             f"λ{subscript(min(k, per_panel * (i // per_panel + 1)))}")
+        tuple(Series(f"λ{subscript(i + 1)}", x, 100.0 * (matched[:, i] / lam[0, i] - 1.0), panel=panel(i))
               for i in range(k)),
-        caption="How far each eigenvalue moves from its symmetric value as one side of the face grows by p %; "
-        "each curve follows one eigenfunction across levels (matched by M-overlap, so a swap of order does not "
-        "break a curve).", tables=("eigenvalues", "tracking"))
+        caption="How far each eigenvalue moves from its symmetric value as one side of the face grows by p "
+        "%; each curve follows one eigenfunction across levels (matched by M-overlap, so a swap of order "
+        "does not break a curve).", tables=("eigenvalues", "tracking"))
     series = [Series(f"{r.name}, {operator}", x, r.indices) for r in runs]
+    squares = "."
     if compare is not None:
         series.append(Series(f"{compare.name}, {compare_operator}", np.array(_ends(levels)), compare.indices,
                              linestyle="", marker="s"))
+        squares = f"; squares: {compare_operator} at the symmetric template and the largest asymmetry."
     index_fig = LineFigure(
         "asymmetry_index", "Spectral asymmetry index against asymmetry", "asymmetry p (%)",
         f"spectral asymmetry index, K = {k} (dimensionless)", tuple(series),
-        caption=f"The spectral asymmetry index over the first {k} eigenfunctions at each asymmetry level of every "
-                "template: 0 (to round-off) for the perfectly symmetric template, growing with the asymmetry"
-                + (f"; squares: {compare_operator} at the symmetric template and the largest asymmetry." if compare
-                   is not None else "."),
+        caption=f"The spectral asymmetry index over the first {k} eigenfunctions at each asymmetry level of "
+                "every template: 0 (to round-off) for the perfectly symmetric template, growing with the "
+                "asymmetry" + squares,
         tables=("summary",))
     base_fig = LineFigure(
         "baseline", "Classical per-vertex asymmetry (Claes et al. 2011)", "asymmetry p (%)",
         "distance to the mirrored face (mesh units)",
-        (Series("RMS", x, np.array([b.rms for b in main.baselines])),  # type: ignore[attr-defined]
-         Series("max", x, np.array([b.max for b in main.baselines]))),  # type: ignore[attr-defined]
-        caption="The classical measure beside the spectral one on the main template: the area-weighted RMS and the "
-                "largest distance between each vertex and its mirror image's partner, at each asymmetry level.",
+        (Series("RMS", x, np.array([b.rms for b in main.baselines])),
+         Series("max", x, np.array([b.max for b in main.baselines]))),
+        caption="The classical measure beside the spectral one on the main template: the area-weighted RMS "
+                "and the largest distance between each vertex and its mirror image's partner, at each "
+                "asymmetry level.",
         tables=("summary",))
     score_fig = BarFigure(
         "scores", "Symmetry score per eigenfunction", tuple(mode_label(i + 1) for i in range(k)),
         {_pct(p): [float(v) for v in main.scores[li]] for li, p in enumerate(levels)},
         ylabel="corr(u, u ∘ mirror) (dimensionless, −1 to 1)", xlabel="eigenfunction",
-        caption="How symmetric each eigenfunction of the main template is at each asymmetry level (one colour per "
-                "level): +1 symmetric, −1 antisymmetric about the mid-sagittal plane; bars shrinking towards 0 mean "
-                "the asymmetry mixes the two kinds.", tables=("scores",))
-    figs: list[object] = [grid, deformed, displacement, shifts, index_fig, base_fig, score_fig]
+        caption="How symmetric each eigenfunction of the main template is at each asymmetry level (one "
+                "colour per level): +1 symmetric, −1 antisymmetric about the mid-sagittal plane; bars "
+                "shrinking towards 0 mean the asymmetry mixes the two kinds.", tables=("scores",))
+    figs: list[FigureSpec] = [grid, deformed, displacement, shifts, index_fig, base_fig, score_fig]
     if compare is not None:
         i = np.arange(1, k + 1, dtype=float)
         base = _compared(runs, compare)
@@ -685,50 +717,58 @@ def _figures(runs: list[TemplateRun], compare: TemplateRun | None, levels: Seque
             "eigenvalue index i (non-zero modes)", "λᵢ (1 / mesh unit²)",
             (Series(operator, i, base.eigenvalues(k)[0]),
              Series(f"{compare_operator} (default h)", i, compare.eigenvalues(k)[0], linestyle="--")),
-            caption=f"The first {k} non-zero eigenvalues of the symmetric template with the cotangent and the "
-                    "heat-kernel (diffusion) Laplacian: the report found the two 'not too different'; the ledger's "
-                    "test is a factor 1.5.", tables=("operators",)))
+            caption=f"The first {k} non-zero eigenvalues of the symmetric template with the cotangent and "
+                    "the heat-kernel (diffusion) Laplacian: the report found the two 'not too different'; "
+                    "the ledger's test is a factor 1.5.", tables=("operators",)))
     return tuple(figs)
 
 
-def _report(runs: list[TemplateRun], compare: TemplateRun | None, levels: Sequence[float], k: int, operator: str,
-            options: dict[str, object], compare_operator: str | None, correspondence: str, side: int,
-            band: float | None, tables: Sequence[Table], seconds: float) -> str:
+def _report(runs: list[TemplateRun], compare: TemplateRun | None, levels: Sequence[float], k: int,
+            operator: str, options: Mapping[str, object], compare_operator: str | None, correspondence: str,
+            side: int, band: float | None, tables: Sequence[Table], seconds: float) -> str:
     main = runs[0]
     swaps_text = ", ".join(f"φ{a}↔φ{b} at {p:g} %" for p, a, b in _swaps(main, levels)) or "none"
-    deformation = ("plain scaling of the left side's distances to the plane (the report's Fig. 8)" if band is None
-                   else f"a smooth transition band {band:g} × the largest plane distance wide across the midline")
+    if band is None:
+        deformation = "plain scaling of the left side's distances to the plane (the report's Fig. 8)"
+    else:
+        deformation = (f"a smooth transition band {band:g} × the largest plane distance wide across the "
+                       "midline")
+    beside = f", and `{compare_operator}` (its default h) beside it on {compare.name}" if compare else ""
+    template_header = ["template", "faces averaged", "vertices", "triangulation", "symmetry residual",
+                       f"index at {_pct(levels[-1])}", "swaps"]
+    measures = [(_pct(p), float(main.indices[i]), float(main.subspace[i]), main.baselines[i].rms,
+                 main.baselines[i].max, float(main.seconds[i])) for i, p in enumerate(levels)]
+    scores = [(f"φ{i + 1}", *(float(main.scores[li][i]) for li in range(len(levels)))) for i in range(k)]
     lines = [
         f"# Symmetry study: {main.name}", "",
-        f"Templates: each face (or face family in dense correspondence) averaged with its mirror image across the "
-        f"estimated mid-sagittal plane; correspondence `{correspondence}`. Asymmetry: side {side} (the subject's left, "
-        f"+x) enlarged by p % with {deformation}. Operator `{operator}` {options}"
-        + (f", and `{compare_operator}` (its default h) beside it on {compare.name}" if compare is not None else "")
-        + f". K = {k} non-zero eigenfunctions. The data folder holds one real face (the ICT neutral face), so the "
-        "report's average of 100 scans is stood in for by the face averaged with generated variants of it "
-        "(`face_variants`: smooth random asymmetric deformations, in correspondence by construction).", "",
+        "Templates: each face (or face family in dense correspondence) averaged with its mirror image across "
+        f"the estimated mid-sagittal plane; correspondence `{correspondence}`. Asymmetry: side {side} (the "
+        f"subject's left, +x) enlarged by p % with {deformation}. Operator `{operator}` {dict(options)}"
+        + beside
+        + f". K = {k} non-zero eigenfunctions. The data folder holds one real face (the ICT neutral face), "
+        "so the report's average of 100 scans is stood in for by the face averaged with generated variants "
+        "of it (`face_variants`: smooth random asymmetric deformations, in correspondence by construction).",
+        "",
         "## Templates", "",
-        markdown_table(["template", "faces averaged", "vertices", "triangulation", "symmetry residual", f"index at {_pct(levels[-1])}",
-                        "swaps"],
-                       [(r[0], r[1], r[2], r[3], r[5], r[7], r[8]) for r in tables[0].rows()]), "",
+        markdown_table(template_header,
+                       [(r[0], r[1], r[2], r[3], r[5], r[7], r[8]) for r in tables[0].rows()]),
+        "",
         "## Asymmetry measures (main template)", "",
-        markdown_table(["p (%)", "spectral index", "eigenspace distance", "baseline RMS", "baseline max", "seconds"],
-                       [(_pct(p), float(main.indices[i]), float(main.subspace[i]), main.baselines[i].rms,  # type: ignore[attr-defined]
-                         main.baselines[i].max, float(main.seconds[i])) for i, p in enumerate(levels)]),  # type: ignore[attr-defined]
+        markdown_table(["p (%)", "spectral index", "eigenspace distance", "baseline RMS", "baseline max",
+                        "seconds"], measures),
         "", "![index](asymmetry_index.png) ![baseline](baseline.png)", "",
         "## The asymmetric face (the report's Fig. 8)\n\n![displacement](displacement.png)", "",
         "## Eigenfunctions (the report's Fig. 9)\n\n![eigenfunctions](eigenfunctions.png)\n\n"
         "![on the deformed faces](eigenfunctions_deformed.png)", "",
-        f"## Order swaps\n\nMain template: {swaps_text}. Every template: the table above and `swaps.csv` (with the "
-        "eigenvalue gaps before each swap), `tracking.csv`.", "",
-        "## Eigenvalues and scores (main template)\n\n![shifts](eigenvalue_shifts.png) ![scores](scores.png)\n\n"
-        + markdown_table(["index", *(_pct(p) for p in levels)],
-                         [(f"φ{i + 1}", *(float(main.scores[li][i]) for li in range(len(levels)))) for i in range(k)],
-                         floats=".3f"), ""]
+        f"## Order swaps\n\nMain template: {swaps_text}. Every template: the table above and `swaps.csv` "
+        "(with the eigenvalue gaps before each swap), `tracking.csv`.", "",
+        "## Eigenvalues and scores (main template)\n\n![shifts](eigenvalue_shifts.png) "
+        "![scores](scores.png)\n\n"
+        + markdown_table(["index", *(_pct(p) for p in levels)], scores, floats=".3f"), ""]
     if compare is not None:
         t = tables[-1]
         lines += [f"## {operator} and {compare_operator} ({compare.name})", "",
                   markdown_table(t.header, t.rows(), floats=".4g"), "", "![operators](operators.png)", ""]
-    lines += [f"Tables: {', '.join(f'`{t.name}.csv`' for t in tables)}. Total time {seconds:.1f} s (without the "
-              "figures).", ""]
+    lines += [f"Tables: {', '.join(f'`{t.name}.csv`' for t in tables)}. Total time {seconds:.1f} s "
+              "(without the figures).", ""]
     return "\n".join(lines)
