@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 from pathlib import Path
 
 from ..applications.symmetry import DEFAULT_K, analyze_symmetry
@@ -48,7 +49,7 @@ def register(sub) -> None:  # noqa: ANN001
     p.set_defaults(run=run)
 
 
-def run(args) -> int:  # noqa: ANN001
+def run(args: argparse.Namespace) -> int:
     """Run ``spmorph symmetry`` with the parsed ``args``; return the exit status (0 on success)."""
     inputs = [Path(m) for m in args.meshes]
     for target in (args.out, sidecar(args.out)):
