@@ -319,3 +319,19 @@ def test_synthetic_face_rejects_bad_resolution():
     with pytest.raises(OptionError):
         synthetic_face(1)
     assert isinstance(synthetic_face(2), TriMesh)
+
+
+def test_the_split_keeps_every_name_where_users_import_it():
+    # the names of the one-module geometry.symmetry of before, and the subset spmorph.geometry re-exports
+    import spmorph.geometry as geometry
+    import spmorph.geometry.symmetry as symmetry
+
+    before = ["Plane", "MirrorMap", "Parameterization", "fit_reflection", "midsagittal_plane",
+              "mirror_correspondence", "symmetric_resample", "lscm", "symmetric_template", "symmetrize_faces",
+              "controlled_asymmetry", "face_variants", "asymmetry_profile", "synthetic_face"]
+    assert {*before, "CORRESPONDENCES"} <= set(symmetry.__all__)
+    assert symmetry.CORRESPONDENCES == ("dense", "closest", "lscm")
+    for name in before:  # defined in one of the package's modules
+        assert getattr(symmetry, name).__module__.startswith("spmorph.geometry.symmetry."), name
+    for name in set(geometry.__all__) & set(before):
+        assert getattr(geometry, name) is getattr(symmetry, name), name
