@@ -72,8 +72,6 @@ _write_toplevel_names()
 # this list once it builds clean, and then the filter goes.  Everything else builds with warnings as errors.
 _PHASE_2 = (
     "spmorph/studies/",
-    "spmorph/applications/symmetry.py",
-    "spmorph/geometry/symmetry.py",
 )
 
 

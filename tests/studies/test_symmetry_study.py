@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -10,11 +11,13 @@ import pytest
 import spmorph
 from extras import require_command
 from spmorph.cli import main
-from spmorph.errors import NotAFaceScanWarning
+from spmorph.errors import NotAFaceScanWarning, OptionError
 from spmorph.geometry import Plane, controlled_asymmetry, shapes, synthetic_face
 from spmorph.studies import symmetry_claims as sc
 from spmorph.studies.claims import VERDICTS
-from spmorph.studies.symmetry import symmetry_study
+from spmorph.studies.symmetry import SymmetryConfig, symmetry_study
+
+SMALL = SymmetryConfig(levels=(0, 10), k=4, variants=0, synthetic=False, compare_operator=None)
 
 
 def _rows(path):
@@ -25,8 +28,8 @@ def _rows(path):
 @pytest.fixture(scope="module")
 def study():
     """A small face with its variants, the generated face's family and heat beside cotan: every part runs."""
-    return symmetry_study(synthetic_face(10, holes=True), face_name="synthetic", levels=(0, 6, 20), k=6, variants=2,
-                          synthetic_resolution=8)
+    cfg = SymmetryConfig(levels=(0, 6, 20), k=6, variants=2, synthetic_resolution=8)
+    return symmetry_study(synthetic_face(10, holes=True), cfg, face_name="synthetic")
 
 
 def test_study_tables_and_figures(study):
@@ -47,7 +50,8 @@ def test_study_tables_and_figures(study):
     figs = {f.name: f for f in r.figures}
     grid, deformed = figs["eigenfunctions"], figs["eigenfunctions_deformed"]
     assert len(grid.fields) == 6 and all(len(row) == 3 for row in grid.fields)  # rows φ1..φ6, columns levels
-    assert len(deformed.meshes) == 3 and all(len(row) == 6 for row in deformed.fields)  # rows levels, on their face
+    # rows levels, each on its face
+    assert len(deformed.meshes) == 3 and all(len(row) == 6 for row in deformed.fields)
     assert not np.allclose(deformed.meshes[2].vertices, deformed.meshes[0].vertices)
     assert grid.render_options["display"] == "quarter-root" and grid.render_options["nodal"] is True
     moved = figs["displacement"].fields[0][0]
@@ -62,31 +66,74 @@ def test_the_ledger_judges_every_claim_it_makes(study):
     assert all(v in VERDICTS for v in verdicts.values())
     swaps = [c for c in study.claims if "change places" in c.claim]
     assert [c.verdict for c in swaps] == ["not testable", "not testable"]  # k = 6 does not reach φ10
-    assert verdicts["Averaging the faces with their mirrored copies gives a perfectly symmetric template."] == "reproduced"
+    template = "Averaging the faces with their mirrored copies gives a perfectly symmetric template."
+    assert verdicts[template] == "reproduced"
     plain = next(c for c in study.claims if c.location == "Fig. 8 text")
     assert plain.verdict == "reproduced"  # the default is the report's plain scaling
-    banded = symmetry_study(synthetic_face(10, holes=True), levels=(0, 20), k=4, variants=0, synthetic=False,
-                            compare_operator=None, band=0.2)
+    banded = symmetry_study(synthetic_face(10, holes=True), SymmetryConfig(
+        levels=(0, 20), k=4, variants=0, synthetic=False, compare_operator=None, band=0.2))
     assert next(c for c in banded.claims if c.location == "Fig. 8 text").verdict == "not reproduced"
 
 
 def test_closed_meshes_get_a_warning_and_faces_do_not():
     with pytest.warns(NotAFaceScanWarning, match="open face scans.*closed"):
-        symmetry_study(shapes.random_sphere(300, rng=1), levels=(0, 10), k=4, variants=0, synthetic=False,
-                       compare_operator=None)
+        symmetry_study(shapes.random_sphere(300, rng=1), SMALL)
     # a face raises nothing (pytest turns any warning into an error here)
-    symmetry_study(synthetic_face(8, holes=True), levels=(0, 10), k=4, variants=0, synthetic=False,
-                   compare_operator=None)
+    symmetry_study(synthetic_face(8, holes=True), SMALL)
 
 
 def test_study_on_a_resampled_face():
-    r = symmetry_study(synthetic_face(10, holes=True), levels=(0, 20), k=4, correspondence="resample", variants=0,
-                       synthetic=False, compare_operator=None)
-    idx = r.table("summary").column("spectral_asymmetry_index")
-    assert idx[0] < 1e-14 < idx[1] and "resampled" in r.parameters["face"]
+    cfg = SymmetryConfig(levels=(0, 20), k=4, correspondence="resample", variants=0, synthetic_resolution=8,
+                         compare_operator=None)
+    r = symmetry_study(synthetic_face(10, holes=True), cfg)
+    # the resampled face and the generated one beside it (paired by its mirrored closest points, which its
+    # mirror-symmetric triangulation makes an exact involution): both templates exactly symmetric
+    templates = r.table("templates")
+    assert "resampled" in r.parameters["face"] and templates.n_rows == 2
+    assert templates.column("connectivity").tolist() == ["mirrored", "mirrored"]
+    for name in templates.column("template"):
+        idx = r.table("summary").where(template=name).column("spectral_asymmetry_index")
+        assert idx[0] < 1e-14 < idx[1], name
 
 
-# -- the claim tests, fed numbers where they must pass, fail and partly pass ---------------------------------------
+def test_the_config_checks_every_field():
+    assert SymmetryConfig(levels=[0, 2.5]).levels == (0.0, 2.5)
+    assert SymmetryConfig().cell_size == (220, 220) and SymmetryConfig.quick_config(seed=3).seed == 3
+    bad = [
+        ({"levels": ()}, "at least one"),
+        ({"levels": (2, 6)}, "first must be 0"),
+        ({"levels": (0, float("nan"))}, "levels"),
+        ({"levels": (0, -100)}, "levels"),
+        ({"k": 0}, "k must be"),
+        ({"operator": "nope"}, "operator"),
+        ({"compare_operator": "nope"}, "compare_operator"),
+        ({"correspondence": "dense"}, "correspondence"),
+        ({"side": 0}, "side"),
+        ({"side": True}, "side"),
+        ({"band": 0.0}, "band"),
+        ({"band": 1.5}, "band"),
+        ({"variants": -1}, "variants"),
+        ({"variants": 1.5}, "variants"),
+        ({"synthetic": "yes"}, "synthetic"),
+        ({"synthetic_resolution": 1}, "synthetic_resolution"),
+        ({"seed": -1}, "seed"),
+        ({"cell_size": (0, 10)}, "cell_size"),
+        ({"cell_size": (10,)}, "cell_size"),
+    ]
+    for change, message in bad:
+        with pytest.raises(OptionError, match=message):
+            SymmetryConfig(**change)
+    with pytest.raises(OptionError, match="band"):  # replace() checks too
+        replace(SymmetryConfig(), band=-0.1)
+    options = {"mass": "barycentric"}
+    cfg = SymmetryConfig(operator_options=options)
+    options["mass"] = "mixed"
+    assert cfg.operator_options["mass"] == "barycentric"  # a copy, read-only
+    with pytest.raises(TypeError):
+        cfg.operator_options["mass"] = "mixed"  # type: ignore[index]
+
+
+# -- the claim tests, fed numbers where they must pass, fail and partly pass ------------------------------
 def test_swap_claims():
     swaps = {"a": [(6.0, 9, 10), (20.0, 11, 12)], "b": [(20.0, 3, 4)]}
     assert sc.swap_found(9, 10, {"a": swaps["a"]}).verdict == "reproduced"
@@ -105,7 +152,8 @@ def test_progressive_change_claim():
     assert sc.progressive_change(rising, rising, levels).verdict == "reproduced"
     falls = {"t": [0.0, 1e-3, 1e-4]}
     assert sc.progressive_change(rising, falls, levels).verdict == "partly reproduced"
-    assert sc.progressive_change({"t": [0.0, 0.0, 0.0]}, {"t": [0.0, 0.0, 0.0]}, levels).verdict == "not reproduced"
+    flat = {"t": [0.0, 0.0, 0.0]}
+    assert sc.progressive_change(flat, flat, levels).verdict == "not reproduced"
 
 
 def test_not_too_different_means_within_a_factor_of_one_and_a_half():
@@ -133,9 +181,9 @@ def test_study_command_quick(tmp_path, capsys):
     assert main(["study", "symmetry", "--quick", "--out", str(out)]) == 0
     capsys.readouterr()
     for name in ("claims.csv", "templates.csv", "summary.csv", "eigenvalues.csv", "scores.csv", "swaps.csv",
-                 "tracking.csv", "operators.csv", "report.md", "eigenfunctions.png", "eigenfunctions_deformed.png",
-                 "displacement.png", "eigenvalue_shifts.png", "asymmetry_index.png", "baseline.png", "scores.png",
-                 "operators.png"):
+                 "tracking.csv", "operators.csv", "report.md", "eigenfunctions.png",
+                 "eigenfunctions_deformed.png", "displacement.png", "eigenvalue_shifts.png",
+                 "asymmetry_index.png", "baseline.png", "scores.png", "operators.png"):
         assert (out / name).is_file(), name
     rows = _rows(out / "summary.csv")
     first = rows[0]["template"]
@@ -168,7 +216,8 @@ def test_symmetry_command(tmp_path, capsys):
 def test_symmetry_command_warns_on_a_closed_mesh(tmp_path, capsys):
     sphere = tmp_path / "sphere.ply"
     spmorph.write(sphere, shapes.random_sphere(300, rng=1))
-    with pytest.warns(NotAFaceScanWarning, match="sphere.ply: the symmetry analysis is meant for open face scans"):
+    meant = "sphere.ply: the symmetry analysis is meant for open face scans"
+    with pytest.warns(NotAFaceScanWarning, match=meant):
         assert main(["symmetry", str(sphere), "-k", "4", "--out", str(tmp_path / "s.csv")]) == 0
     capsys.readouterr()
 
