@@ -31,7 +31,7 @@ import numpy as np
 from .._files import atomic_folder, atomic_output
 from ..applications.symmetry import analyze_symmetry
 from ..descriptors import heat_kernel_signature, shape_dna
-from ..errors import FormatError, OptionError, check_choice, check_integer
+from ..errors import FormatError, OptionError, check_choice, check_integer, check_number
 from ..geometry import PointCloud, summarize
 from ..io import POINT_SET_FORMATS, read, read_point_cloud
 from ..operators import laplacian
@@ -101,9 +101,9 @@ class BatchConfig:
         for d in self.descriptors:
             check_choice("descriptor", d, DESCRIPTORS)
         check_integer("k", self.k, minimum=2)
-        if self.time_limit is not None and not (isinstance(self.time_limit, int | float)
-                                                and math.isfinite(self.time_limit) and self.time_limit > 0):
-            raise OptionError(f"time_limit must be a finite number of seconds > 0; got {self.time_limit!r}")
+        if self.time_limit is not None:
+            object.__setattr__(self, "time_limit", check_number("time_limit (seconds)", self.time_limit,
+                                                                minimum=0, strict=True))
         object.__setattr__(self, "k", int(self.k))
         object.__setattr__(self, "options", tuple(sorted((str(k), v) for k, v in dict(self.options).items())))
 
@@ -399,8 +399,9 @@ def reuse(folder: Path, config: BatchConfig, key: str) -> dict[str, object] | No
         spec = _check_spectrum(folder / "spectrum.npz", n, min(config.k, n - 1))
         arrays = _check_descriptors(folder / "descriptors.npz", spec, n, config) if config.descriptors else {}
         seconds = record.get("eigensolver_seconds")
-        if not (isinstance(seconds, int | float) and not isinstance(seconds, bool) and math.isfinite(seconds)
-                and seconds >= 0):
+        try:
+            seconds = check_number("eigensolver_seconds", seconds, minimum=0)
+        except OptionError:  # a stored time that does not check out is dropped, not an error
             seconds = None
         return {**summary, "eigensolver_seconds": seconds, **_columns(spec, arrays, config)}
     except (_Stale, OSError, UnicodeDecodeError, ValueError, TypeError, FormatError) as exc:

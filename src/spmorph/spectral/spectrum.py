@@ -9,9 +9,10 @@ import zipfile
 from collections.abc import Iterator, Mapping
 from dataclasses import dataclass, field, fields
 from functools import cached_property
-from numbers import Integral, Real
+from numbers import Real
 from pathlib import Path
 from types import MappingProxyType
+from typing import Literal, get_args
 
 import numpy as np
 import scipy.sparse as sp
@@ -19,11 +20,15 @@ import scipy.sparse as sp
 from .._files import atomic_output
 from .._limits import format_bytes, max_bytes
 from .._typing import FloatArray, IntArray
-from ..errors import ArrayShapeError, FormatError, OptionError, check_choice
+from ..errors import ArrayShapeError, FormatError, OptionError, check_choice, check_integer
 
-__all__ = ["Spectrum", "SolverInfo", "group_eigenvalues", "fix_signs"]
+__all__ = ["Spectrum", "SolverInfo", "group_eigenvalues", "fix_signs", "NORMALIZATIONS", "Normalization"]
 
 FORMAT_VERSION = 1
+
+#: How eigenvalues are scaled to compare shapes (:meth:`Spectrum.normalized`, ``normalization=`` everywhere).
+Normalization = Literal["none", "mass", "area", "first"]
+NORMALIZATIONS: tuple[str, ...] = get_args(Normalization)
 
 
 def group_eigenvalues(eigenvalues: FloatArray, *, rtol: float = 1e-3, atol: float | None = None) -> list[IntArray]:
@@ -209,9 +214,10 @@ def _checked_solver_fields(values: dict[str, object]) -> dict[str, object]:
         v = values[name]
         if v is None and optional:
             continue
-        if isinstance(v, bool) or not isinstance(v, Integral) or int(v) < minimum:
-            raise bad(name, f"an integer >= {minimum}" + (" or None" if optional else ""))
-        out[name] = int(v)
+        try:
+            out[name] = check_integer(name, v, minimum=minimum)
+        except OptionError:
+            raise bad(name, f"an integer >= {minimum}" + (" or None" if optional else "")) from None
     for name, optional in (("sigma", True), ("tol", True), ("max_backward_error", False), ("seconds", False)):
         v = values[name]
         if v is None and optional:
@@ -295,11 +301,12 @@ class Spectrum:
         elif self.solver is not None and not isinstance(self.solver, SolverInfo):
             raise OptionError(f"solver must be a SolverInfo or None; got {type(self.solver).__name__}")
         if self.n_vertices is not None:
-            if isinstance(self.n_vertices, bool) or not isinstance(self.n_vertices, int | np.integer):
-                raise ArrayShapeError(f"n_vertices must be an integer or None; got {self.n_vertices!r}")
-            nv = int(self.n_vertices)
-            if not 0 < nv <= phi.shape[0]:
-                raise ArrayShapeError(f"n_vertices must lie in 1..{phi.shape[0]}; got {self.n_vertices}")
+            try:
+                nv = check_integer("n_vertices", self.n_vertices, minimum=1, maximum=phi.shape[0])
+            except OptionError:  # a count that does not fit the eigenvectors is a shape error
+                raise ArrayShapeError(
+                    f"n_vertices must lie in 1..{phi.shape[0]} (an integer, or None); got {self.n_vertices!r}"
+                ) from None
             object.__setattr__(self, "n_vertices", nv)
 
     def __len__(self) -> int:
@@ -345,18 +352,28 @@ class Spectrum:
         """Index groups of (near-)degenerate eigenvalues (see :func:`group_eigenvalues`)."""
         return group_eigenvalues(self.eigenvalues, rtol=rtol)
 
-    def normalized(self, how: str = "mass") -> FloatArray:
+    def normalized(self, normalization: Normalization = "mass") -> FloatArray:
         """Eigenvalues scaled for comparing shapes of different size or resolution.
 
-        ``"mass"`` (also ``"area"``): ``λ · 1ᵀM1`` (Dyer et al. 2007; the area for
-        geometric operators — Reuter's Shape-DNA normalization — and the
-        vertex count for Kirchhoff); ``"first"``: ``λ / λ_1`` with the first
-        non-zero eigenvalue; ``"none"``: unchanged.
+        Parameters
+        ----------
+        normalization : {"mass", "area", "first", "none"}
+            ``"mass"`` (also ``"area"``): ``λ · 1ᵀM1`` (Dyer et al. 2007; the
+            area for geometric operators — Reuter's Shape-DNA normalization —
+            and the vertex count for Kirchhoff); ``"first"``: ``λ / λ_1`` with
+            the first non-zero eigenvalue; ``"none"``: unchanged.  The same
+            word and values as ``shape_dna(normalization=...)``, the plots'
+            ``normalization=`` and ``spmorph spectrum --normalization``.
+
+        Returns
+        -------
+        (k,) ndarray
+            The scaled eigenvalues (a new array).
         """
-        check_choice("normalization", how, ("mass", "area", "first", "none"))
-        if how in ("mass", "area"):
+        check_choice("normalization", normalization, NORMALIZATIONS)
+        if normalization in ("mass", "area"):
             return self.eigenvalues * self.total_mass
-        if how == "first":
+        if normalization == "first":
             nz = self.eigenvalues[self.nonzero]
             if nz.size == 0:
                 raise OptionError("no non-zero eigenvalue to normalize by")
@@ -528,8 +545,11 @@ def _read_meta(path: Path, meta: np.ndarray) -> dict[str, object]:
     if out["solver"] is not None and not isinstance(out["solver"], dict):
         raise FormatError(str(path), f"meta: solver must be a JSON object; got {out['solver']!r}")
     nv = out["n_vertices"]
-    if nv is not None and (isinstance(nv, bool) or not isinstance(nv, int)):
-        raise FormatError(str(path), f"meta: n_vertices must be an integer or null; got {nv!r}")
+    if nv is not None:
+        try:
+            check_integer("n_vertices", nv)
+        except OptionError:
+            raise FormatError(str(path), f"meta: n_vertices must be an integer or null; got {nv!r}") from None
     return out
 
 

@@ -33,7 +33,7 @@ from dataclasses import asdict, dataclass
 import numpy as np
 
 from .._typing import FloatArray, ProgressCallback
-from ..errors import ConvergenceError, MeshError, OptionError, check_choice
+from ..errors import ConvergenceError, MeshError, OptionError, check_choice, check_integer, check_number
 from ..geometry import TriMesh, decimate, random_edge_flips, shapes
 from ..geometry.edits import FLIP_CRITERIA
 from ..operators import METHODS, laplacian
@@ -196,8 +196,7 @@ def sphere_mesh(kind: str, n: int, *, seed: int = 0) -> TriMesh:
     [2562, 2500, 2500]
     """
     check_choice("sphere kind", kind, SPHERE_KINDS)
-    if isinstance(n, bool) or not isinstance(n, int | np.integer) or n < 12:
-        raise OptionError(f"a sphere of the family needs an integer n >= 12 vertices; got {n!r}")
+    n = check_integer("the sphere's vertex count n", n, minimum=12)
     if kind == "icosphere":
         return shapes.icosphere(max(0, min(8, round(math.log(max(n - 2, 10) / 10) / math.log(4)))))
     if kind == "fibonacci":
@@ -331,11 +330,9 @@ def _check_config(cfg: RobustnessConfig) -> list[str]:
         raise OptionError("robustness_study needs at least one operator")
     for op in ops:
         operator_spec(op)
-    if int(cfg.k) != cfg.k or cfg.k < 1:
-        raise OptionError(f"k must be an integer >= 1; got {cfg.k}")
+    check_integer("k", cfg.k, minimum=1)
     for f in cfg.fractions:
-        if not 0.0 < float(f) < 1.0:
-            raise OptionError(f"decimation fractions must lie in (0, 1); got {f}")
+        check_number("decimation fraction", f, minimum=0.0, maximum=1.0, strict=True)
     check_choice("flip criterion", cfg.flip_criterion, FLIP_CRITERIA)
     for kind, n in (*cfg.spheres, *((cfg.sphere_reference,) if cfg.spheres else ())):
         check_choice("sphere kind", kind, SPHERE_KINDS)
