@@ -150,7 +150,7 @@ def test_convert_round_trip_and_output_safety(sphere_file, tmp_path, capsys):
 def test_spectrum_command(sphere_file, tmp_path, capsys):
     out = tmp_path / "spec"
     code, stdout, _ = run(
-        capsys, "spectrum", str(sphere_file), "-k", "9", "--normalize", "area", "--out", str(out)
+        capsys, "spectrum", str(sphere_file), "-k", "9", "--normalization", "area", "--out", str(out)
     )
     assert code == 0 and "9 eigenvalues" in stdout
     table = rows(out / "eigenvalues.csv")
@@ -159,6 +159,18 @@ def test_spectrum_command(sphere_file, tmp_path, capsys):
     np.testing.assert_allclose([float(r["normalized_area"]) for r in table][1:4], 4 * np.pi * 2, rtol=2e-2)
     assert spec.parameters["mass"] == "mixed"
     assert run(capsys, "spectrum", str(sphere_file), "-k", "9", "--out", str(out))[0] == 1  # exists
+
+
+def test_spectrum_old_normalize_flag_still_works_and_says_it_is_deprecated(sphere_file, tmp_path, capsys):
+    out = tmp_path / "old"
+    code, _, err = run(capsys, "spectrum", str(sphere_file), "-k", "5", "--normalize", "first",
+                       "--out", str(out))
+    assert code == 0 and "--normalize is deprecated" in err and "--normalization" in err
+    table = rows(out / "eigenvalues.csv")
+    np.testing.assert_allclose(float(table[1]["normalized_first"]), 1.0, rtol=1e-12)  # λ₁ / λ₁
+    with pytest.raises(SystemExit) as exc:  # the alias takes the same values
+        main(["spectrum", str(sphere_file), "--normalize", "log", "--out", str(tmp_path / "bad")])
+    assert exc.value.code == 2 and "invalid choice: 'log'" in capsys.readouterr().err
 
 
 def test_shapedna_command(tmp_path, capsys):

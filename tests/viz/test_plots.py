@@ -92,14 +92,14 @@ def test_spectrum_plot_accepts_plain_arrays_of_different_lengths():
 
 @pytest.mark.parametrize("how", ["mass", "area", "first", "none"])
 def test_spectrum_plot_normalizes_like_the_spectrum(spectra, how):
-    fig = spectrum_plot(spectra[:2], normalize=how)
+    fig = spectrum_plot(spectra[:2], normalization=how)
     for line, spec in zip(fig.axes[0].lines, spectra[:2], strict=True):
         np.testing.assert_allclose(line.get_ydata(), spec.normalized(how))
     assert "lambda" in fig.axes[0].get_ylabel()
 
 
 def test_spectrum_plot_first_normalization_of_arrays():
-    fig = spectrum_plot(np.array([0.0, 2.0, 2.0, 6.0]), normalize="first")
+    fig = spectrum_plot(np.array([0.0, 2.0, 2.0, 6.0]), normalization="first")
     np.testing.assert_allclose(fig.axes[0].lines[0].get_ydata(), [0, 1, 1, 3])
 
 
@@ -126,9 +126,10 @@ def test_spectrum_plot_png_has_the_asked_size(spectra, exact, tmp_path):
         ({"spectra": [0.0, np.nan]}, errors.OptionError, "NaN"),
         ({"spectra": "abc"}, errors.ArrayShapeError, "spectra must be an array"),
         ({"spectra": [0.0, 1.0], "labels": ["a", "b"]}, errors.ArrayShapeError, "labels has 2 entries for 1"),
-        ({"spectra": [0.0, 1.0], "normalize": "mass"}, errors.OptionError, "needs Spectrum objects"),
-        ({"spectra": [0.0, 0.0], "normalize": "first"}, errors.OptionError, "no non-zero eigenvalue"),
-        ({"spectra": [0.0, 1.0], "normalize": "log"}, errors.OptionError, "unknown normalize 'log'.*'first'"),
+        ({"spectra": [0.0, 1.0], "normalization": "mass"}, errors.OptionError, "needs Spectrum objects"),
+        ({"spectra": [0.0, 0.0], "normalization": "first"}, errors.OptionError, "no non-zero eigenvalue"),
+        ({"spectra": [0.0, 1.0], "normalization": "log"}, errors.OptionError,
+         "unknown normalization 'log'.*'first'"),
         ({"spectra": [0.0, 1.0], "exact": [[1.0]]}, errors.ArrayShapeError, "exact must be 1-D"),
         ({"spectra": [0.0, 1.0], "dpi": 0}, errors.OptionError, "dpi must be a finite number > 0"),
         ({"spectra": [0.0, 1.0], "figsize": (4,)}, errors.OptionError, "figsize must be"),
@@ -143,7 +144,7 @@ def test_spectrum_plot_rejects_bad_input(kwargs, error, match):
 def test_spectrum_plot_mass_normalization_needs_the_mass(spectra):
     bare = spmorph.Spectrum(spectra[0].eigenvalues, spectra[0].eigenvectors)
     with pytest.raises(errors.OptionError, match="mass"):
-        spectrum_plot(bare, normalize="mass")
+        spectrum_plot(bare, normalization="mass")
 
 
 # -- error_plot ----------------------------------------------------------------------
@@ -353,7 +354,7 @@ def test_staircase_plot_colours_follow_resolution_not_order(spectra):
 
 
 def test_staircase_plot_offset_shifts_each_set(spectra):
-    ax = staircase_plot(spectra, resolutions=[1, 2, 3], offset=5.0, normalize="first").axes[0]
+    ax = staircase_plot(spectra, resolutions=[1, 2, 3], offset=5.0, normalization="first").axes[0]
     for r, (line, spec) in enumerate(zip(ax.lines, spectra, strict=True)):
         np.testing.assert_allclose(line.get_ydata(), spec.normalized("first") + 5.0 * r)
     assert "shifted" in ax.get_ylabel()
@@ -365,7 +366,7 @@ def test_staircase_plot_offset_shifts_each_set(spectra):
         ({"resolutions": [1, 2]}, errors.ArrayShapeError, "resolutions has 2 values for 3 eigenvalue sets"),
         ({"resolutions": [1, 2, np.nan]}, errors.OptionError, "resolutions has NaN"),
         ({"offset": np.inf}, errors.OptionError, "offset must be a finite number"),
-        ({"normalize": "max"}, errors.OptionError, "unknown normalize"),
+        ({"normalization": "max"}, errors.OptionError, "unknown normalization"),
     ],
 )
 def test_staircase_plot_rejects_bad_input(spectra, kwargs, error, match):

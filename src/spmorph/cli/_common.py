@@ -52,6 +52,7 @@ __all__ = [
     "add_input_format",
     "add_operator_options",
     "add_time_limit",
+    "add_deprecated_alias",
     "operator_kwargs",
     "check_operator_extras",
     "read_mesh",
@@ -568,6 +569,32 @@ def check_operator_extras(method: str, options: Mapping[str, object]) -> None:
 def add_time_limit(p: argparse.ArgumentParser) -> None:
     p.add_argument("--time-limit", type=positive_float, default=None, metavar="SECONDS",
                    help="stop an eigensolve that takes longer than this, with an error (default: no limit)")
+
+
+class _DeprecatedAlias(argparse._StoreAction):
+    """An old spelling of an option: it still sets the option, and says on stderr what replaces it."""
+
+    def __call__(self, parser: argparse.ArgumentParser, namespace: argparse.Namespace, values: object,
+                 option_string: str | None = None) -> None:
+        print(f"{parser.prog}: {option_string} is deprecated and will be removed; use {self.metavar} instead",
+              file=sys.stderr)
+        setattr(namespace, self.dest, values)
+
+
+def add_deprecated_alias(p: argparse.ArgumentParser, old: str, new: str) -> None:
+    """Keep ``old`` (an earlier, documented spelling of the option ``new``) working, with a warning.
+
+    Parameters
+    ----------
+    p : argparse.ArgumentParser
+        The parser that already has the option ``new``.
+    old, new : str
+        The two spellings, e.g. ``"--normalize"`` and ``"--normalization"``.
+    """
+    action = next(a for a in p._actions if new in a.option_strings)
+    # the alias is left out of --help; metavar carries the new spelling to the warning
+    p.add_argument(old, dest=action.dest, choices=action.choices, type=action.type, default=argparse.SUPPRESS,
+                   action=_DeprecatedAlias, metavar=new, help=argparse.SUPPRESS)
 
 
 def check_pairs(k: int, pairs: int, op, source: object, *, given: str | None = None,  # noqa: ANN001

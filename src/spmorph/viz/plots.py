@@ -20,7 +20,7 @@ from __future__ import annotations
 import os
 from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Literal, cast, get_args
+from typing import TYPE_CHECKING, Literal, cast
 
 import numpy as np
 
@@ -28,7 +28,7 @@ from .._files import atomic_output
 from .._optional import require
 from .._typing import FloatArray
 from ..errors import ArrayShapeError, OptionError, check_choice, check_number, describe_indices
-from ..spectral.spectrum import Spectrum
+from ..spectral.spectrum import NORMALIZATIONS, Normalization, Spectrum
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -46,9 +46,6 @@ __all__ = [
     "slope_label",
 ]
 
-Normalization = Literal["none", "mass", "area", "first"]
-NORMALIZATIONS: tuple[str, ...] = get_args(Normalization)
-"""The ``normalize=`` choices (see :meth:`spmorph.Spectrum.normalized`)."""
 
 DEFAULT_ERROR_LEVELS: FloatArray = np.logspace(-4.0, 0.0, 9)
 """Fixed contour levels of :func:`error_contour`: ``1e-4, 10^-3.5, …, 1``, two per decade."""
@@ -109,30 +106,32 @@ def _one_or_many(name: str, i: int, n: int) -> str:
     return f"{name}[{i}]" if n > 1 else name
 
 
-def _eigenvalue_series(name: str, spectra: object, normalize: str) -> list[tuple[FloatArray, str]]:
+def _eigenvalue_series(name: str, spectra: object, normalization: str) -> list[tuple[FloatArray, str]]:
     """(eigenvalues, default label) for each spectrum, normalized as asked."""
-    check_choice("normalize", normalize, NORMALIZATIONS)
+    check_choice("normalization", normalization, NORMALIZATIONS)
     items = _items(name, spectra)
     out: list[tuple[FloatArray, str]] = []
     for i, item in enumerate(items):
         where = _one_or_many(name, i, len(items))
         if isinstance(item, Spectrum):
-            lam = item.normalized(normalize)
+            lam = item.normalized(normalization)
             label = f"{item.operator}, n = {item.n}" if item.operator else f"n = {item.n}"
             out.append((np.asarray(lam, dtype=np.float64), label))
             continue
         lam = _vector(where, item)
         if np.any(np.diff(lam) < 0):
             raise ArrayShapeError(f"{where} must be sorted ascending (as a Spectrum stores its eigenvalues)")
-        if normalize in ("mass", "area"):
+        if normalization in ("mass", "area"):
             raise OptionError(
-                f"normalize={normalize!r} needs Spectrum objects with a mass matrix, but {where} is a plain "
-                "array; scale it yourself, or pass normalize='none' or 'first'"
+                f"normalization={normalization!r} needs Spectrum objects with a mass matrix, but {where} is "
+                "a plain array; scale it yourself, or pass normalization='none' or 'first'"
             )
-        if normalize == "first":
+        if normalization == "first":
             nz = lam[lam > 1e-8 * max(1.0, float(lam[-1]))]
             if nz.size == 0:
-                raise OptionError(f"{where} has no non-zero eigenvalue to normalize by (normalize='first')")
+                raise OptionError(
+                    f"{where} has no non-zero eigenvalue to normalize by (normalization='first')"
+                )
             lam = lam / nz[0]
         out.append((lam, f"spectrum {i}"))
     return out
@@ -249,7 +248,7 @@ def spectrum_plot(
     spectra: object,
     *,
     labels: Sequence[str] | None = None,
-    normalize: Normalization = "none",
+    normalization: Normalization = "none",
     exact: FloatArray | Sequence[float] | None = None,
     exact_label: str = "exact",
     title: str | None = None,
@@ -267,7 +266,7 @@ def spectrum_plot(
     labels : sequence of str, optional
         One legend label per spectrum; default the operator and vertex count
         of a :class:`~spmorph.Spectrum`, ``"spectrum i"`` for an array.
-    normalize : {"none", "mass", "area", "first"}
+    normalization : {"none", "mass", "area", "first"}
         As :meth:`spmorph.Spectrum.normalized`: ``"mass"``/``"area"``
         multiplies by ``1ᵀ M 1`` (Spectrum objects with a mass matrix only),
         ``"first"`` divides by the first non-zero eigenvalue.
@@ -297,7 +296,7 @@ def spectrum_plot(
     ArrayShapeError
         A spectrum that is not 1-D, empty or not ascending; labels of the wrong length.
     OptionError
-        An unknown ``normalize``, NaN values, a mass normalization of a plain array.
+        An unknown ``normalization``, NaN values, a mass normalization of a plain array.
 
     Examples
     --------
@@ -307,7 +306,7 @@ def spectrum_plot(
     >>> [line.get_label() for line in fig.axes[0].lines]
     ['fine', 'coarse', 'exact']
     """
-    series = _eigenvalue_series("spectra", spectra, normalize)
+    series = _eigenvalue_series("spectra", spectra, normalization)
     names = _labels("labels", labels, [d for _, d in series])
     reference = None if exact is None else _vector("exact", exact)
     fig = _figure(figsize, dpi)
@@ -320,7 +319,7 @@ def spectrum_plot(
             drawstyle="steps-mid", label=str(exact_label), zorder=1.5,
         )
     ax.set_xlabel("eigenvalue index $i$")
-    ax.set_ylabel(_YLABELS[normalize])
+    ax.set_ylabel(_YLABELS[normalization])
     _integer_ticks(ax.xaxis)
     ax.grid(True, alpha=0.3)
     if len(series) > 1 or reference is not None or labels is not None:
@@ -618,7 +617,7 @@ def staircase_plot(
     *,
     resolutions: object,
     resolution_label: str = "vertices",
-    normalize: Normalization = "none",
+    normalization: Normalization = "none",
     exact: FloatArray | Sequence[float] | None = None,
     exact_label: str = "exact",
     offset: float = 0.0,
@@ -653,7 +652,7 @@ def staircase_plot(
         The resolution of each set (e.g. vertex count), for colours and legend.
     resolution_label : str, default "vertices"
         The legend title.
-    normalize : {"none", "mass", "area", "first"}
+    normalization : {"none", "mass", "area", "first"}
         As in :func:`spectrum_plot`.
     exact : (j,) array_like, optional
         Reference eigenvalues, drawn unshifted as a dashed black staircase.
@@ -679,7 +678,7 @@ def staircase_plot(
     ArrayShapeError
         ``resolutions`` not one per set; a set that is not 1-D, empty or not ascending.
     OptionError
-        An unknown ``normalize`` or colormap; NaN values; a non-finite offset.
+        An unknown ``normalization`` or colormap; NaN values; a non-finite offset.
 
     Examples
     --------
@@ -689,7 +688,7 @@ def staircase_plot(
     >>> [(line.get_label(), line.get_drawstyle()) for line in fig.axes[0].lines]
     [('42', 'steps-mid'), ('162', 'steps-mid'), ('exact', 'steps-mid')]
     """
-    series = _eigenvalue_series("eigenvalue_sets", eigenvalue_sets, normalize)
+    series = _eigenvalue_series("eigenvalue_sets", eigenvalue_sets, normalization)
     res = _vector("resolutions", resolutions)
     if res.size != len(series):
         raise ArrayShapeError(
@@ -715,7 +714,7 @@ def staircase_plot(
             drawstyle="steps-mid", label=str(exact_label),
         )
     ax.set_xlabel("eigenvalue index $i$")
-    ylabel = _YLABELS[normalize]
+    ylabel = _YLABELS[normalization]
     ax.set_ylabel(ylabel if offset == 0 else f"{ylabel} (set $r$ shifted by $r \\cdot {float(offset):g}$)")
     _integer_ticks(ax.xaxis)
     ax.grid(True, alpha=0.3)
