@@ -151,11 +151,12 @@ def test_a_written_study_shows_every_png_in_report_html(quick_results: dict[str,
 
 def test_the_demo_figures_pass_the_lint() -> None:
     from spmorph import eigs, laplacian
-    from spmorph.cli.demo import _figures
+    from spmorph.studies.demo import demo_figures
 
     sphere, torus = shapes.icosphere(3), shapes.torus(1.0, 0.4)
     spec = eigs(laplacian(sphere, "cotan", mass="mixed"), k=16)
-    figures = _figures(sphere, spec, shapes.sphere_spectrum(16), torus, eigs(laplacian(torus), k=21), quick=True)
+    figures = demo_figures(sphere, spec, shapes.sphere_spectrum(16), torus, eigs(laplacian(torus), k=21),
+                           cell=120, torus_cell=140)
     assert [p for f in figures for p in figure_problems(f)] == []
     modes = next(f for f in figures if f.name == "sphere_eigenfunctions")
     assert "real spherical harmonics" in modes.caption  # the canonical basis is said

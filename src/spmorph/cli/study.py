@@ -13,13 +13,15 @@ as a whole.
 from __future__ import annotations
 
 import argparse
+from collections.abc import Sequence
 from functools import partial
 from pathlib import Path
 from types import ModuleType
 
 from .._files import atomic_folder
 from .._optional import check_available
-from ..studies import StudyResult
+from .._typing import ProgressCallback
+from ..studies import StudyResult, ViewerSpec
 from . import _study_accuracy, _study_eigenspaces, _study_robustness, _study_sharpening, _study_symmetry
 from ._common import (
     ProgressBar,
@@ -51,17 +53,43 @@ def register(sub) -> None:  # noqa: ANN001
         q.set_defaults(run=partial(_run, module))
 
 
-def write_study(result: StudyResult, out: Path, progress=None) -> list[Path]:  # noqa: ANN001
-    """Write a study's tables, figures, report (``report.md``, ``report.html``) and parameters into ``out``."""
+def write_study(result: StudyResult, out: Path, progress: ProgressCallback | None = None, *,
+                pictures: bool = True, others: Sequence[Path] = ()) -> list[Path]:
+    """Write a study's tables, figures, report (``report.md``, ``report.html``) and parameters into ``out``.
+
+    Parameters
+    ----------
+    result : StudyResult
+        What the study computed.
+    out : pathlib.Path
+        The (staging) folder; created if missing.
+    progress : callable, optional
+        ``progress(done, total, file name)`` after each figure.
+    pictures : bool, optional
+        False where the ``viz`` extra is missing: the figures that need it (PNGs) and
+        ``report.html`` are left out; the HTML viewers, which need nothing, are written.
+    others : sequence of pathlib.Path, optional
+        Files the caller wrote into ``out`` besides, for the list in ``report.html``.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written, ``report.md`` last.
+    """
     from .._files import atomic_output
-    from ..viz import draw_figures, write_report_html
+    from ..viz import draw_figures
 
     out.mkdir(parents=True, exist_ok=True)
     written = [write_csv(out / f"{t.name}.csv", t.header, t.rows()) for t in result.output_tables()]
-    written += draw_figures(result.figures, out, progress=progress)
+    figures = result.figures if pictures else tuple(f for f in result.figures if isinstance(f, ViewerSpec))
+    written += draw_figures(figures, out, progress=progress)
     written.append(write_json(out / "parameters.json", {"study": result.name, **dict(result.parameters)}))
     report = out / "report.md"
-    written.append(write_report_html(result, out, [*written, report]))  # before report.md, which comes last
+    if pictures:
+        from ..viz import write_report_html
+
+        # before report.md, which comes last
+        written.append(write_report_html(result, out, [*written, *others, report]))
     with atomic_output(report, overwrite=True) as tmp:
         report_text = result.full_report()
         tmp.write_text(report_text if report_text.endswith("\n") else report_text + "\n", encoding="utf-8")

@@ -5,7 +5,7 @@ The only subpackage that imports plotting libraries; PyVista and matplotlib
 (``pip install "spmorph[viz]"``).
 """
 
-from .bases import harmonic_basis
+from ..spectral.bases import harmonic_basis
 from .figures import draw, draw_figures
 from .html import viewer_html, write_viewer
 from .plots import error_contour, error_plot, spectrum_plot, staircase_plot
