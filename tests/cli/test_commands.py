@@ -6,6 +6,7 @@ help texts, errors of every kind.
 
 from __future__ import annotations
 
+import argparse
 import csv
 import json
 
@@ -259,6 +260,8 @@ def test_every_default_is_in_the_help(capsys):
         formatter = HelpFormatter(parser.prog)
         for action in parser._actions:
             if not action.option_strings or action.nargs == 0 or action.required:
+                continue
+            if action.help == argparse.SUPPRESS:  # not in --help at all (a deprecated spelling)
                 continue
             text = formatter._get_help_string(action) or ""
             assert "default" in text, (parser.prog, action.option_strings)
