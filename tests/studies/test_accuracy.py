@@ -24,9 +24,9 @@ from spmorph.studies.accuracy import (
 )
 from spmorph.studies.claims import VERDICTS
 
-TINY = AccuracyConfig(n_points=300, sizes=(300, 600), h_factors=(0.5, 1.0, 2.0, 4.0), eig_points=0, geodesic_points=0,
-                      curvature_level=2, density_kinds=("fibonacci", "latlon", "random"), fem_max_dofs=0,
-                      valence_points=162, valence_flips=(0.0, 0.1), cost_points=2000)
+TINY = AccuracyConfig(n_points=300, sizes=(300, 600), h_factors=(0.5, 1.0, 2.0, 4.0), eig_points=0,
+                      geodesic_points=0, curvature_level=2, density_kinds=("fibonacci", "latlon", "random"),
+                      fem_max_dofs=0, valence_points=162, valence_flips=(0.0, 0.1), cost_points=2000)
 
 
 @pytest.fixture(scope="module")
@@ -38,8 +38,8 @@ def test_discretizations():
     sizes = {k: sphere_discretization(k, 2000, seed=1).n_vertices for k in DISCRETIZATIONS}
     k = round(math.sqrt(2000 / 2))   # latlon_sphere(k, 2k) has 2 + (k - 1) 2k vertices
     nu = round(math.sqrt(1998 / 10))  # the geodesic sphere of frequency ν has 10ν² + 2
-    assert sizes == {"latlon": 2 + (k - 1) * 2 * k, "latlon-grid": 2 + (k - 1) * 2 * k, "icosphere": 10 * nu * nu + 2,
-                     "fibonacci": 2000, "random": 2000}
+    assert sizes == {"latlon": 2 + (k - 1) * 2 * k, "latlon-grid": 2 + (k - 1) * 2 * k,
+                     "icosphere": 10 * nu * nu + 2, "fibonacci": 2000, "random": 2000}
     for k in DISCRETIZATIONS:
         m = sphere_discretization(k, 500)
         assert m.is_closed and np.allclose(np.linalg.norm(m.vertices, axis=1), 1.0)
@@ -53,7 +53,8 @@ def test_the_two_latlon_triangulations_share_points_and_cotan_stiffness_but_not_
     np.testing.assert_array_equal(hull.vertices, grid.vertices)
     a, b = (spmorph.laplacian(m, "cotan", mass="mixed") for m in (hull, grid))
     assert abs(a.stiffness - b.stiffness).max() < 1e-12
-    assert np.abs(a.mass.diagonal() - b.mass.diagonal()).max() > 1e-6  # the mixed areas depend on the triangles
+    # the mixed areas depend on the triangles
+    assert np.abs(a.mass.diagonal() - b.mass.diagonal()).max() > 1e-6
 
 
 def test_pole_equator_ratio():
@@ -68,13 +69,15 @@ def test_pole_equator_ratio():
 
 def test_relative_error_norms():
     assert relative_error(np.array([2.0, 1.0]), np.array([1.0, 1.0])) == pytest.approx(math.sqrt(0.5))
-    assert relative_error(np.array([2.0, 1.0]), np.array([1.0, 1.0]), np.array([3.0, 1.0])) == pytest.approx(math.sqrt(0.75))
+    assert relative_error(np.array([2.0, 1.0]), np.array([1.0, 1.0]),
+                          np.array([3.0, 1.0])) == pytest.approx(math.sqrt(0.75))
 
 
 def test_continuous_heat_eigenvalue_closed_form():
     """Degree 1 with chords has the closed form 2(1 − e^{−1/h}(1 + 1/h)) (Funk–Hecke integral done by hand)."""
     for h in (0.01, 0.3, 1.0):
-        assert continuous_heat_eigenvalue(1, h) == pytest.approx(2 * (1 - math.exp(-1 / h) * (1 + 1 / h)), rel=1e-9)
+        assert continuous_heat_eigenvalue(1, h) == pytest.approx(2 * (1 - math.exp(-1 / h) * (1 + 1 / h)),
+                                                                 rel=1e-9)
     # small h, chords: relative bias −(l−1)(l+2)h/2 (Taylor expansion of P_l at 1: P_l'(1) = l(l+1)/2,
     # P_l''(1) = (l−1)l(l+1)(l+2)/8, moments ∫ s^k e^{−s/2h} ds); arcs: about twice that at l = 2
     for deg in (2, 3, 4):
@@ -93,7 +96,8 @@ def test_tables_hold_the_operators_own_errors(tiny):
     for method in ("heat", "heat-voronoi"):
         row = t.where(discretization="latlon", operator=method, function="x^2", h_rule=False)
         h, err = float(row.column("h")[2]), float(row.column("error_vertex")[2])
-        assert err == pytest.approx(relative_error(spmorph.laplacian(mesh, method, h=h).apply(x2), exact), rel=1e-9)
+        assert err == pytest.approx(relative_error(spmorph.laplacian(mesh, method, h=h).apply(x2), exact),
+                                    rel=1e-9)
         rule = t.where(discretization="latlon", operator=method, function="x^2", h_rule=True)
         assert float(rule.column("error_vertex")[0]) == pytest.approx(
             relative_error(spmorph.laplacian(mesh, method).apply(x2), exact), rel=1e-9)
@@ -113,8 +117,8 @@ def test_study_contents(tiny):
     conv = tiny.table("convergence")
     assert set(conv.column("operator")) >= {"cotan", "heat (default rule)", "heat-voronoi (optimal h)"}
     figs = {f.name for f in tiny.figures}
-    assert {"laplacian_x2", "error_maps", "wireframes", "poles", "valence", "cost", "optimal_h", "density_random",
-            "convergence_random"} <= figs
+    assert {"laplacian_x2", "error_maps", "wireframes", "poles", "valence", "cost", "optimal_h",
+            "density_random", "convergence_random"} <= figs
     assert {f"error_vs_h_{k}" for k in DISCRETIZATIONS} <= figs
     assert "## The lat-long points: Delaunay or grid" in tiny.report
 
@@ -122,7 +126,8 @@ def test_study_contents(tiny):
 def test_valence_experiment_keeps_the_points_and_spreads_the_valences(tiny):
     t = tiny.table("valence")
     spread = [float(v) for v in t.where(operator="heat").column("valence_std")]
-    assert spread[0] < spread[1]  # flips spread the valences (the geodesic sphere has 12 of valence 5, the rest 6)
+    # flips spread the valences (the geodesic sphere has 12 of valence 5, the rest 6)
+    assert spread[0] < spread[1]
     assert set(t.column("operator")) == {"cotan", "heat", "heat-voronoi"}
 
 
@@ -135,9 +140,10 @@ def test_cost_rises_with_h(tiny):
 def test_the_ledger_covers_the_reports_claims_with_computed_verdicts(tiny):
     claims = tiny.claims
     where = {c.location for c in claims}
-    for place in ("Fig. 4 text", "Fig. 5 text, first bullet", "Fig. 5 text, second bullet", "Fig. 5 text, third bullet",
-                  "Fig. 5 text, fourth bullet", "Fig. 7 (left) text", "Fig. 7 (right) text",
-                  "Quantitative comparisons, second paragraph", "Summary after Fig. 7"):
+    for place in ("Fig. 4 text", "Fig. 5 text, first bullet", "Fig. 5 text, second bullet",
+                  "Fig. 5 text, third bullet", "Fig. 5 text, fourth bullet", "Fig. 7 (left) text",
+                  "Fig. 7 (right) text", "Quantitative comparisons, second paragraph",
+                  "Summary after Fig. 7"):
         assert place in where, place
     assert all(c.verdict in VERDICTS and c.test and c.measured for c in claims)
     assert len(claims) >= 25
@@ -145,14 +151,17 @@ def test_the_ledger_covers_the_reports_claims_with_computed_verdicts(tiny):
     assert ledger.index("## Claims ledger") < ledger.index("## The spheres")
 
 
-# -- the claim tests, fed numbers where they must pass, fail and partly pass ---------------------------------------
+# -- the claim tests, fed numbers where they must pass, fail and partly pass
+# ---------------------------------------
 def test_always_more_accurate_than_the_other_two():
     """The issue's numbers: heat-voronoi at its best h beat cotan on Fibonacci spheres at every density."""
     cot = {"1k": 0.02, "4k": 0.01}
     passes = ac.cotan_always_best(cot, {"1k": 0.04, "4k": 0.02}, {"1k": 0.03, "4k": 0.015})
     fails = ac.cotan_always_best(cot, {"1k": 0.01, "4k": 0.005}, {"1k": 0.01, "4k": 0.005})
-    partly = ac.cotan_always_best(cot, {"1k": 0.04, "4k": 0.02}, {"1k": 0.015, "4k": 0.007})  # only heat is beaten
-    assert (passes.verdict, fails.verdict, partly.verdict) == ("reproduced", "not reproduced", "partly reproduced")
+    # only heat is beaten
+    partly = ac.cotan_always_best(cot, {"1k": 0.04, "4k": 0.02}, {"1k": 0.015, "4k": 0.007})
+    assert (passes.verdict, fails.verdict, partly.verdict) == ("reproduced", "not reproduced",
+                                                               "partly reproduced")
     assert partly.counterexamples == ("1k vs heat-voronoi", "4k vs heat-voronoi")
 
 
@@ -180,8 +189,10 @@ def test_pole_claims_need_a_ratio_beyond_similar():
 def test_valley_and_density_dependent_optimum():
     h = [1.0, 2.0, 4.0, 8.0]
     valley = ac.valley_in_h({"1k": (h, [0.4, 0.2, 0.3, 0.5]), "4k": (h, [0.4, 0.2, 0.1, 0.05])})
-    assert valley.verdict == "partly reproduced" and valley.counterexamples == ("4k",)  # the minimum at an end
-    assert ac.valley_in_h({"1k": (h, [0.4, 0.2, 0.25, 0.2])}).verdict == "not reproduced"  # not monotone after it
+    # the minimum at an end
+    assert valley.verdict == "partly reproduced" and valley.counterexamples == ("4k",)
+    # not monotone after it
+    assert ac.valley_in_h({"1k": (h, [0.4, 0.2, 0.25, 0.2])}).verdict == "not reproduced"
     assert ac.optimum_depends_on_density({"1k": 0.01, "4k": 0.005, "16k": 0.002}).verdict == "reproduced"
     assert ac.optimum_depends_on_density({"1k": 0.01, "4k": 0.01}).verdict == "not reproduced"
 
@@ -236,11 +247,13 @@ def test_cli_quick_end_to_end(tmp_path, capsys):
     assert "wrote" in capsys.readouterr().out
     for name in ("report.md", "errors.csv", "density.csv", "curvature.csv", "eigenvalues.csv", "geodesic.csv",
                  "error_maps.png", "error_vs_h_random.png", "optimal_h.png", "parameters.json",
-                 "eigen_convergence.csv", "eigen_rates.csv", "eigen_reference.csv", "eigen_convergence_sphere.png",
-                 "eigen_convergence_torus.png", "eigen_convergence_ellipsoid.png"):
+                 "eigen_convergence.csv", "eigen_rates.csv", "eigen_reference.csv",
+                 "eigen_convergence_sphere.png", "eigen_convergence_torus.png",
+                 "eigen_convergence_ellipsoid.png"):
         assert (out / name).stat().st_size > 0, name
     with open(out / "errors.csv") as f:
         rows = list(csv.DictReader(f))
     assert {r["operator"] for r in rows} == {"cotan", "heat", "heat-voronoi"}
     assert all(0 < float(r["error_vertex"]) < 10 for r in rows)
-    assert main(["study", "accuracy", "--quick", "--out", str(out)]) == 1   # refuses to overwrite without --force
+    # refuses to overwrite without --force
+    assert main(["study", "accuracy", "--quick", "--out", str(out)]) == 1

@@ -26,7 +26,8 @@ def test_rows_are_the_operators_own_errors(small):
     op = spmorph.laplacian(mesh, "fem", order=2, project=shapes.sphere_projection())
     lam = spmorph.eigs(op, 9).eigenvalues[1:]
     exact = shapes.sphere_spectrum(9)[1:]
-    assert float(row.column("max_rel_error")[0]) == pytest.approx(np.max(np.abs(lam - exact) / exact), rel=1e-9)
+    assert float(row.column("max_rel_error")[0]) == pytest.approx(np.max(np.abs(lam - exact) / exact),
+                                                                  rel=1e-9)
     assert int(row.column("dofs")[0]) == op.n
     assert set(data.column("surface")) == {"sphere", "torus"}
     # the torus's reference is a P3 solve, stated as such, with an estimate of its own error

@@ -86,8 +86,9 @@ def test_quick_study_through_the_cli(tmp_path, capsys):
     assert main(["study", "eigenspaces", "--quick", "--coeffs", "2,1:0.1;3,-2:0.05", "--out", str(out)]) == 0
     for name in ("report.md", "parameters.json", "claims.csv", "nets.csv", "graphs.csv", "uniformity.csv",
                  "convergence_n.csv", "fujiwara.csv", "splitting.csv", "angles.csv", "resemblance.csv",
-                 "first_order.csv", "s3.csv", "s3_clusters.csv", "splitting.png", "graph.png", "graph_deformed.png",
-                 "eigenfunctions.png", "convergence_n.png", "s3_splitting.png", "s3_stereographic.png"):
+                 "first_order.csv", "s3.csv", "s3_clusters.csv", "splitting.png", "graph.png",
+                 "graph_deformed.png", "eigenfunctions.png", "convergence_n.png", "s3_splitting.png",
+                 "s3_stereographic.png"):
         assert (out / name).is_file(), name
     params = json.loads((out / "parameters.json").read_text())
     assert params["study"] == "eigenspaces" and params["coefficients"] == {"2,1": 0.1, "3,-2": 0.05}
@@ -129,7 +130,8 @@ def test_study_tables_are_consistent(quick_result):
 
 def test_the_epsilon_net_is_separated_and_covers_the_surface_at_the_reported_epsilon():
     """surface_net: every two net points at least δ apart; every sample of its pool within δ of the net; and a
-    fresh area-uniform sample of the surface (drawn here, independently) within δ + its distance to the pool."""
+    fresh area-uniform sample of the surface (drawn here, independently) within δ + its distance to the
+    pool."""
     from scipy.spatial import cKDTree
 
     from spmorph.geometry import sample_surface
@@ -143,7 +145,8 @@ def test_the_epsilon_net_is_separated_and_covers_the_surface_at_the_reported_eps
     fresh = sample_surface(surface, 50_000, rng=99)
     to_net, to_pool = tree.query(fresh)[0], cKDTree(net.pool).query(fresh)[0]
     assert (to_net <= net.delta + to_pool + 1e-12).all()  # the triangle inequality, point by point
-    assert np.allclose(np.linalg.norm(net.points - surface.point(net.points), axis=1), 0, atol=1e-12)  # on the surface
+    # on the surface
+    assert np.allclose(np.linalg.norm(net.points - surface.point(net.points), axis=1), 0, atol=1e-12)
 
 
 def test_stretched_s3_samples_are_uniform_in_volume():
@@ -164,7 +167,8 @@ def test_stretched_s3_samples_are_uniform_in_volume():
 @pytest.mark.slow
 def test_s3_clusters_and_their_splitting(quick_result):
     """The round S³ has l(l+2) with multiplicity (l+1)²; stretched along x₄ (keeping the rotations of the first
-    three axes) a cluster can split only into the S² multiplicities 1, 3, ..., 2l+1 (representation theory)."""
+    three axes) a cluster can split only into the S² multiplicities 1, 3, ..., 2l+1 (representation
+    theory)."""
     clusters = quick_result.table("s3_clusters")
     for row in clusters.where(stretch=1.0).rows():
         assert row[2] == (row[1] + 1) ** 2

@@ -55,13 +55,16 @@ def test_the_lint_finds_what_is_missing() -> None:
                          caption="nine curves on one axes cannot be told apart by colour and line style")
     assert figure_problems(crowded) == ["crowded: 9 series on one axes, more than 8; split them into panels "
                                         "(Series.panel)"]
-    split = LineFigure("split", "t", "x", "y", tuple(Series(f"s{i}", x, x + i, panel=f"p{i // 5}") for i in range(9)),
+    split = LineFigure("split", "t", "x", "y",
+                       tuple(Series(f"s{i}", x, x + i, panel=f"p{i // 5}") for i in range(9)),
                        caption="nine curves in two panels of at most five, which can be told apart")
     assert figure_problems(split) == []
     ico = shapes.icosphere(0)
-    unbarred = MeshFigure("maps", "t", (ico,), ((np.zeros(12),),), caption="a colour-mapped render without a bar label")
+    unbarred = MeshFigure("maps", "t", (ico,), ((np.zeros(12),),),
+                          caption="a colour-mapped render without a bar label")
     assert figure_problems(unbarred) == ["maps: the shared colour bar has no label (colorbar_label)"]
-    rows = MeshFigure("rows", "t", (ico,), ((np.zeros(12),), (np.ones(12),)), colorbar="rows", colorbar_label="one",
+    rows = MeshFigure("rows", "t", (ico,), ((np.zeros(12),), (np.ones(12),)), colorbar="rows",
+                      colorbar_label="one",
                       caption="one colour bar per row needs one label per row, here two")
     assert figure_problems(rows) == ["rows: one colour bar per row needs 2 labels; got 'one'"]
     colours = MeshFigure("colours", "t", (ico,), ((np.zeros((12, 3)),),),
@@ -77,7 +80,8 @@ def test_the_lint_finds_what_is_missing() -> None:
 
 @pytest.mark.parametrize("study", NAMES)
 @pytest.mark.slow
-def test_every_figure_of_every_study_passes_the_lint(quick_results: dict[str, StudyResult], study: str) -> None:
+def test_every_figure_of_every_study_passes_the_lint(quick_results: dict[str, StudyResult],
+                                                     study: str) -> None:
     result = quick_results[study]
     assert result.figures, f"{study} has no figures"
     problems = [p for spec in result.figures for p in figure_problems(spec)]

@@ -24,7 +24,8 @@ from spmorph.studies import (
 
 
 def test_table_is_tidy_and_checked():
-    t = Table.from_rows("errors", ["method", "h", "error"], [("cotan", 0.1, 0.5), ("heat", 0.1, 0.7), ("heat", 0.2, 0.9)])
+    t = Table.from_rows("errors", ["method", "h", "error"],
+                        [("cotan", 0.1, 0.5), ("heat", 0.1, 0.7), ("heat", 0.2, 0.9)])
     assert t.header == ("method", "h", "error") and t.n_rows == 3
     assert t.where(method="heat").column("error").tolist() == [0.7, 0.9]
     with pytest.raises(errors.ArrayShapeError, match="different lengths"):
@@ -36,7 +37,8 @@ def test_table_is_tidy_and_checked():
 
 
 def test_markdown_table_formats_floats():
-    assert markdown_table(["a", "b"], [("x", 0.123456)]).splitlines() == ["| a | b |", "|---|---|", "| x | 0.123 |"]
+    assert markdown_table(["a", "b"], [("x", 0.123456)]).splitlines() == ["| a | b |", "|---|---|",
+                                                                          "| x | 0.123 |"]
 
 
 def test_write_study_draws_every_kind_of_figure(tmp_path):
@@ -44,13 +46,14 @@ def test_write_study_draws_every_kind_of_figure(tmp_path):
     sphere = shapes.icosphere(2)
     x = np.array([1.0, 2.0, 4.0])
     figures = (
-        LineFigure("lines", "t", "h", "error", (Series("a", x, x**2), Series("b", x, x)), logx=True, logy=True,
-                   reference_slopes=(1.0,)),
+        LineFigure("lines", "t", "h", "error", (Series("a", x, x**2), Series("b", x, x)), logx=True,
+                   logy=True, reference_slopes=(1.0,)),
         LineFigure("linear", "t", "x", "y", (Series("a", x, -x),)),
         BarFigure("bars", "t", ("pinkall", "meyer"), {"rmse": [0.1, 0.2], "psnr": [30.0, 31.0]}),
         ContourFigure("contour", "t", np.arange(1, 4.0), np.array([100.0, 200.0]), np.full((2, 3), 0.05),
                       levels=(0.01, 0.1)),
-        MeshFigure("maps", "t", (sphere,), ((sphere.vertices[:, 0], sphere.vertices[:, 1]),), cell_size=(64, 64)),
+        MeshFigure("maps", "t", (sphere,), ((sphere.vertices[:, 0], sphere.vertices[:, 1]),),
+                   cell_size=(64, 64)),
         ViewerSpec("viewer", "t", sphere, {"x": sphere.vertices[:, 0]}),
     )
     result = StudyResult("toy", (Table("t", {"a": [1, 2]}),), figures, "# Toy\n", {"k": 3})

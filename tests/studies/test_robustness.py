@@ -23,13 +23,15 @@ from spmorph.studies.robustness import (
     sphere_mesh,
 )
 
-SMALL = RobustnessConfig(operators=("kirchhoff", "bary-cot"), families=("flips",), spheres=(), ellipsoid_axes=())
+SMALL = RobustnessConfig(operators=("kirchhoff", "bary-cot"), families=("flips",), spheres=(),
+                         ellipsoid_axes=())
 
 
 def test_bary_cot_is_more_robust_than_kirchhoff_under_edge_flips():
     """Dyer et al.: an order of magnitude between them; we assert bary-cot < Kirchhoff, measured here."""
     sphere = shapes.icosphere(4)  # 2,562 vertices
-    result = robustness_study([("sphere", sphere)], replace(SMALL, flip_fractions=(300 / sphere.n_edges,), k=50))
+    result = robustness_study([("sphere", sphere)],
+                              replace(SMALL, flip_fractions=(300 / sphere.n_edges,), k=50))
     errors = result.table("errors")
     assert errors.column("parameter").tolist() == [300.0, 300.0]
     mean = dict(zip(errors.column("operator"), errors.column("mean_error"), strict=True))
@@ -63,7 +65,8 @@ def test_one_mesh_contradicting_a_claim_makes_it_partly_reproduced_and_names_tha
     order = next(c for c in claims if "order of magnitude" in c.claim)
     assert order.verdict == "partly reproduced" and order.counterexamples == ("spot",)
     assert "spot: median 3.0" in order.measured
-    # the "consistently and significantly" claim (a ratio of at least 1.5 in 90 % of the cases) holds for all three
+    # the "consistently and significantly" claim (a ratio of at least 1.5 in 90 % of the cases) holds for all
+    # three
     significant = next(c for c in claims if "significantly" in c.claim)
     assert significant.verdict == "reproduced"
     none = next(c for c in _flip_claims(_fake_run({"spot": 2.0})) if "order of magnitude" in c.claim)
@@ -90,8 +93,8 @@ def small_study():
     cfg = RobustnessConfig(operators=("kirchhoff", "bary-cot", "fem"), fractions=(0.7, 0.45),
                            flip_fractions=(0.02, 0.05), k=12, spheres=(("icosphere", 162), ("fibonacci", 300),
                                                                       ("fibonacci", 600)),
-                           sphere_reference=("icosphere", 2562), ellipsoid_axes=(1.59, 1.65), ellipsoid_level=3,
-                           render=False, seed=1)
+                           sphere_reference=("icosphere", 2562), ellipsoid_axes=(1.59, 1.65),
+                           ellipsoid_level=3, render=False, seed=1)
     with missing_extra_skips():  # its decimations are VTK's (the viz extra)
         return robustness_study([("ico", shapes.icosphere(3))], cfg)
 
@@ -100,8 +103,8 @@ def small_study():
 def test_study_tables_and_figures(small_study):
     r = small_study
     names = [t.name for t in r.tables]
-    assert names == ["eigenvalues", "errors", "timings", "timing_table", "ridges", "eigenvectors", "ellipsoid",
-                     "ellipsoid_matching"]
+    assert names == ["eigenvalues", "errors", "timings", "timing_table", "ridges", "eigenvectors",
+                     "ellipsoid", "ellipsoid_matching"]
     assert [t.name for t in r.output_tables()][0] == "claims"  # the ledger first
     errors = r.table("errors")
     assert set(errors.column("family")) == {"quadric", "random", "flips", "icosphere", "fibonacci"}
@@ -122,7 +125,8 @@ def test_study_tables_and_figures(small_study):
     figure_names = [f.name for f in r.figures]
     assert len(figure_names) == len(set(figure_names))
     assert {"flip_errors", "timings", "ellipsoid_eigenvalues", "kirchhoff_ridges", "staircase_ico_quadric",
-            "staircase_sphere_fibonacci", "contour_ico_flips_kirchhoff", "contour_sphere_fibonacci_fem"} <= set(figure_names)
+            "staircase_sphere_fibonacci", "contour_ico_flips_kirchhoff",
+            "contour_sphere_fibonacci_fem"} <= set(figure_names)
     contours = [f for f in r.figures if f.name.startswith("contour_")]
     assert contours and all(f.levels == contour_levels() and f.scale == "linear" for f in contours)
     flips = next(f for f in contours if f.name == "contour_ico_flips_kirchhoff")
@@ -160,7 +164,8 @@ def test_the_ellipsoids_swap_two_eigenfunctions(small_study):
     assert swapped and all((j, i) in swapped for i, j in swapped)
     assert np.all(match.column("overlap") > 0.9)
     claim = next(c for c in small_study.claims if "ellipsoids" in c.claim)
-    assert claim.verdict == ("reproduced" if any(3 <= min(s) and max(s) <= 5 for s in swapped) else "not reproduced")
+    assert claim.verdict == ("reproduced" if any(3 <= min(s) and max(s) <= 5 for s in swapped) else "not "
+                             "reproduced")
 
 
 def test_operator_names_and_bad_input():
@@ -176,7 +181,8 @@ def test_operator_names_and_bad_input():
     with pytest.raises(OptionError, match="at least one mesh"):
         robustness_study([], SMALL)
     two = shapes.icosphere(2)
-    pair = TriMesh(np.vstack([two.vertices, two.vertices + 3.0]), np.vstack([two.faces, two.faces + two.n_vertices]))
+    pair = TriMesh(np.vstack([two.vertices, two.vertices + 3.0]),
+                   np.vstack([two.faces, two.faces + two.n_vertices]))
     with pytest.raises(MeshError, match="2 connected components"):
         robustness_study([("pair", pair)], replace(SMALL, k=5))
 

@@ -37,7 +37,8 @@ def test_checkered_cube():
 
 def test_study_on_the_cube_alone():
     cfg = SharpeningConfig(strengths=(0.02, 0.2, 1.0, 4.0), cube_n=10, cube_squares=2, timing_repeats=1,
-                           texture_models=(), image="synthetic", image_size=32, cell_size=(400, 400), quick=True)
+                           texture_models=(), image="synthetic", image_size=32, cell_size=(400, 400),
+                           quick=True)
     calls = []
     res = sharpening_study(cfg, synthetic=[("checkered cube", checkered_cube(10, 2))], real=[],
                            progress=lambda d, t, m: calls.append((d, t)))
@@ -57,7 +58,8 @@ def test_study_on_the_cube_alone():
     assert "## Claims ledger" in res.full_report() and "(the paper's Table 1)" in res.report
     cube = next(c for c in res.claims if c.claim.startswith("All five"))
     rows = {m: (b, a, cb, ca) for m, b, a, cb, ca in zip(best.column("method"), best.column("rmse_before"),
-                                                         best.column("rmse_after"), best.column("contrast_ratio_before"),
+                                                         best.column("rmse_after"),
+                                                         best.column("contrast_ratio_before"),
                                                          best.column("contrast_ratio_after"), strict=True)}
     expected = all(a < b and ca > cb for m, (b, a, cb, ca) in rows.items() if m in SHARPENING_METHODS)
     assert cube.verdict == ("reproduced" if expected else cube.verdict) and cube.verdict != "not testable"
@@ -96,7 +98,8 @@ def test_midpoint_subdivision_keeps_the_surface_and_its_texture_coordinates():
 @pytest.mark.slow
 def test_texture_experiment_on_spot(shared_data):
     cfg = SharpeningConfig(strengths=(0.01, 0.1, 1.0), max_extensions=2, texture_models=(("spot", 1),),
-                           texture_samples=20_000, image="synthetic", image_size=24, timing_repeats=1, quick=True)
+                           texture_samples=20_000, image="synthetic", image_size=24, timing_repeats=1,
+                           quick=True)
     res = sharpening_study(cfg, synthetic=[("checkered cube", checkered_cube(6, 2))], real=[])
     tex = res.table("texture")
     assert sorted(set(tex.column("n_vertices").tolist())) == [2930, 2930 + 8784]  # one subdivision: + edges
@@ -118,8 +121,8 @@ def test_study_command_quick(tmp_path, capsys):
     out = tmp_path / "study"
     assert main(["study", "sharpening", "--quick", "--out", str(out)]) == 0
     names = {p.name for p in out.iterdir()}
-    assert {"report.md", "best.csv", "sweep.csv", "timing.csv", "winners.csv", "parameters.json", "claims.csv",
-            "texture.csv", "image.csv", "image_sharpening.png", "renders_checkered_cube.png",
+    assert {"report.md", "best.csv", "sweep.csv", "timing.csv", "winners.csv", "parameters.json",
+            "claims.csv", "texture.csv", "image.csv", "image_sharpening.png", "renders_checkered_cube.png",
             "rmse_checkered_cube.png"} <= names
     best = _rows(out / "best.csv")
     assert {r["method"] for r in best} >= set(SHARPENING_METHODS)

@@ -33,13 +33,15 @@ EXAMPLE = """examples:
   spmorph study accuracy --sizes 1000,4000,16000,32000 --out accuracy-32k
   spmorph study accuracy --quick --out quick"""
 
-GEODESIC_SKIPPED = ('the comparison of Euclidean with heat-method geodesic and great-circle distances in the kernel '
-                    '(it needs potpourri3d: pip install "spmorph[geodesic]")')
+GEODESIC_SKIPPED = ('the comparison of Euclidean with heat-method geodesic and great-circle distances in the '
+                    'kernel (it needs potpourri3d: pip install "spmorph[geodesic]")')
 
 
 def configure(p: argparse.ArgumentParser) -> None:
-    p.add_argument("--points", type=positive_int, default=None, help="points of each main sphere (default 8000)")
-    p.add_argument("--sizes", type=comma_list(positive_int, what="point counts"), default=None, metavar="N,N,...",
+    p.add_argument("--points", type=positive_int, default=None,
+                   help="points of each main sphere (default 8000)")
+    p.add_argument("--sizes", type=comma_list(positive_int, what="point counts"), default=None,
+                   metavar="N,N,...",
                    help="point counts of the density sweep (default 500,1000,2000,4000,8000)")
     p.add_argument("--h-factors", type=comma_list(float, what="numbers"), default=None, metavar="F,F,...",
                    help="h as multiples of the squared mean edge length (default 0.25,0.5,1,2,4,8)")
@@ -48,7 +50,8 @@ def configure(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace, progress) -> StudyResult:  # noqa: ANN001
     cfg = AccuracyConfig.quick_config(args.seed) if args.quick else AccuracyConfig(seed=args.seed)
-    changes = {k: v for k, v in (("n_points", args.points), ("sizes", args.sizes), ("h_factors", args.h_factors))
+    changes = {k: v for k,
+               v in (("n_points", args.points), ("sizes", args.sizes), ("h_factors", args.h_factors))
                if v is not None}
     geodesic = available("potpourri3d")
     if not geodesic:

@@ -35,9 +35,11 @@ EXAMPLE = """examples:
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--coeffs", type=parse_coefficients, default=None, metavar='"l,m:c;..."',
                    help='coefficients c_lm of r = 1 + ε Σ c_lm Y_lm (default "2,1:0.1;3,-2:0.05")')
-    p.add_argument("--points", type=comma_list(positive_int, what="point counts"), default=None, metavar="N,N,...",
+    p.add_argument("--points", type=comma_list(positive_int, what="point counts"), default=None,
+                   metavar="N,N,...",
                    help="sizes of the epsilon-nets; the largest runs the splitting (default 1000,10000)")
-    p.add_argument("--sizes", type=comma_list(positive_int, what="point counts"), default=None, metavar="N,N,...",
+    p.add_argument("--sizes", type=comma_list(positive_int, what="point counts"), default=None,
+                   metavar="N,N,...",
                    help="net sizes of the round-sphere convergence sweep (default 1000,2000,5000,10000)")
     p.add_argument("--rho-factor", type=float, default=None,
                    help="ρ of Burago's weighted graph in multiples of the net's spacing δ (default 4)")
@@ -45,8 +47,10 @@ def configure(p: argparse.ArgumentParser) -> None:
                    help="ρ/δ of the radius sweep (default 2,3,4,5,6)")
     p.add_argument("--epsilons", type=comma_list(float, what="numbers"), default=None, metavar="E,E,...",
                    help="deformation amplitudes ε (default 0,0.25,0.5,0.75,1)")
-    p.add_argument("--lmax", type=positive_int, default=None, help="follow the clusters l = 1..lmax (default 3)")
-    p.add_argument("--s3-points", type=positive_int, default=None, help="points of the epsilon-net of S³ (default 5000)")
+    p.add_argument("--lmax", type=positive_int, default=None,
+                   help="follow the clusters l = 1..lmax (default 3)")
+    p.add_argument("--s3-points", type=positive_int, default=None,
+                   help="points of the epsilon-net of S³ (default 5000)")
     p.add_argument("--seed", type=int, default=0, help="seed of the random samples (default 0)")
 
 

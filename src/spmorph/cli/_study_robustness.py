@@ -48,10 +48,11 @@ def configure(p: argparse.ArgumentParser) -> None:
                    help="mesh files or sample dataset names (default: spot, bob and an icosphere)")
     p.add_argument("--operators", type=comma_list(choices=OPERATOR_CHOICES, what="operators"),
                    default=",".join(DEFAULT_OPERATORS), metavar="OP,OP,...",
-                   help="comma-separated: kirchhoff, tutte, sym-cot, bary-cot, fem, mixed-cot, or any method of "
-                        "'spmorph operators' that has a spectrum (default: the first six)")
-    p.add_argument("--families", type=comma_list(choices=FAMILIES, what="families"), default=",".join(FAMILIES),
-                   metavar="F,F,...", help=f"comma-separated mesh families of {', '.join(FAMILIES)} (default: all)")
+                   help="comma-separated: kirchhoff, tutte, sym-cot, bary-cot, fem, mixed-cot, or any method "
+                        "of 'spmorph operators' that has a spectrum (default: the first six)")
+    p.add_argument("--families", type=comma_list(choices=FAMILIES, what="families"),
+                   default=",".join(FAMILIES), metavar="F,F,...",
+                   help=f"comma-separated mesh families of {', '.join(FAMILIES)} (default: all)")
     p.add_argument("--fractions", type=comma_list(float, what="numbers"), default=None, metavar="F,F,...",
                    help="decimation targets as fractions of the vertex count (default 0.8,0.6,0.45,0.3,0.2)")
     p.add_argument("--flips", type=comma_list(float, what="numbers"), default=None, metavar="F,F,...",
@@ -61,14 +62,18 @@ def configure(p: argparse.ArgumentParser) -> None:
                    help="flip an edge only if its faces' normals have a dot product above this (default 0.95)")
     p.add_argument("--flip-criterion", choices=FLIP_CRITERIA, default="subtended",
                    help="the angle test of a flip: subtended (the paper's: the new edge subtends at most "
-                        "--max-subtended-angle) or min-angle (every new angle at least --min-angle); default subtended")
+                        "--max-subtended-angle) or min-angle (every new angle at least --min-angle); default "
+                        "subtended")
     p.add_argument("--max-subtended-angle", type=float, default=150.0,
-                   help="largest angle (degrees) the new edge may subtend, for --flip-criterion subtended (default 150)")
+                   help="largest angle (degrees) the new edge may subtend, for --flip-criterion subtended "
+                        "(default 150)")
     p.add_argument("--min-angle", type=float, default=2.0,
-                   help="smallest angle (degrees) a flip may create, for --flip-criterion min-angle (default 2)")
+                   help="smallest angle (degrees) a flip may create, for --flip-criterion min-angle (default "
+                        "2)")
     p.add_argument("--no-sphere", action="store_true", help="leave out the generated icosphere")
     p.add_argument("--no-sphere-family", action="store_true",
-                   help="leave out the family of independent spheres (icospheres, Fibonacci and random samplings)")
+                   help="leave out the family of independent spheres (icospheres, Fibonacci and random "
+                        "samplings)")
     p.add_argument("--no-ellipsoids", action="store_true", help="leave out the ellipsoid family")
     p.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
     add_input_format(p)

@@ -34,17 +34,20 @@ EXAMPLE = """examples:
 
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--strengths", type=comma_list(float, what="numbers"), default=None, metavar="S,S,...",
-                   help="initial strengths swept (default: 23 values from 0.005 to 10, log-spaced; extended past "
-                        "an end while the best strength sits there)")
-    p.add_argument("--cube-n", type=positive_int, default=None, help="cube subdivisions per edge (default 24)")
-    p.add_argument("--squares", type=positive_int, default=4, help="checker squares per cube edge (default 4)")
+                   help="initial strengths swept (default: 23 values from 0.005 to 10, log-spaced; extended "
+                        "past an end while the best strength sits there)")
+    p.add_argument("--cube-n", type=positive_int, default=None,
+                   help="cube subdivisions per edge (default 24)")
+    p.add_argument("--squares", type=positive_int, default=4,
+                   help="checker squares per cube edge (default 4)")
     p.add_argument("--blur-iterations", type=int, default=1, help="neighbour-averaging passes (default 1)")
     p.add_argument("--space", choices=("srgb", "linear"), default="srgb",
                    help="sharpen the stored sRGB values or linear light (default srgb)")
-    p.add_argument("--repeats", type=positive_int, default=None, help="timing repeats per method and mesh (default 5)")
+    p.add_argument("--repeats", type=positive_int, default=None,
+                   help="timing repeats per method and mesh (default 5)")
     p.add_argument("--image", default=None, metavar="NAME",
-                   help="image of the grid-mesh experiment: a textured sample mesh (spot, ogre, bob) or 'synthetic' "
-                        "(default ogre)")
+                   help="image of the grid-mesh experiment: a textured sample mesh (spot, ogre, bob) or "
+                        "'synthetic' (default ogre)")
     p.add_argument("--seed", type=int, default=0, help="seed of the surface samples (default 0)")
 
 
@@ -52,8 +55,8 @@ def run(args: argparse.Namespace, progress) -> StudyResult:  # noqa: ANN001
     cfg = SharpeningConfig.quick_config(args.seed) if args.quick else SharpeningConfig(seed=args.seed)
     changes: dict[str, object] = {"cube_squares": args.squares, "blur_iterations": args.blur_iterations,
                                   "space": args.space}
-    for key, value in (("strengths", args.strengths), ("cube_n", args.cube_n), ("timing_repeats", args.repeats),
-                       ("image", args.image)):
+    for key, value in (("strengths", args.strengths), ("cube_n", args.cube_n),
+                       ("timing_repeats", args.repeats), ("image", args.image)):
         if value is not None:
             changes[key] = tuple(value) if isinstance(value, list) else value
     return sharpening_study(replace(cfg, **changes), progress=progress)  # type: ignore[arg-type]

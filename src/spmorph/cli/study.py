@@ -36,7 +36,8 @@ from ._common import (
 HELP = "run a reproducible study (tables as CSV, figures as PNG/HTML, a Markdown report)"
 
 #: The study modules, in the order ``spmorph study --help`` lists them.
-STUDIES: tuple[ModuleType, ...] = (_study_accuracy, _study_robustness, _study_sharpening, _study_symmetry, _study_eigenspaces)
+STUDIES: tuple[ModuleType, ...] = (_study_accuracy, _study_robustness, _study_sharpening, _study_symmetry,
+                                   _study_eigenspaces)
 
 
 def register(sub) -> None:  # noqa: ANN001
@@ -46,9 +47,11 @@ def register(sub) -> None:  # noqa: ANN001
     for module in STUDIES:
         q = studies.add_parser(module.NAME, help=module.HELP, description=module.__doc__,
                                epilog=module.EXAMPLE, formatter_class=help_formatter)
-        q.add_argument("--out", type=Path, required=True, help="output folder (created; refused if not empty)")
+        q.add_argument("--out", type=Path, required=True,
+                       help="output folder (created; refused if not empty)")
         q.add_argument("--force", action="store_true", help="replace a non-empty output folder as a whole")
-        q.add_argument("--quick", action="store_true", help="a small configuration that runs in seconds, for trying it out")
+        q.add_argument("--quick", action="store_true",
+                       help="a small configuration that runs in seconds, for trying it out")
         module.configure(q)
         q.set_defaults(run=partial(_run, module))
 

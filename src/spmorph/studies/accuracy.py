@@ -88,10 +88,11 @@ from .results import (
 )
 
 __all__ = ["AccuracyConfig", "accuracy_study", "sphere_discretization", "DISCRETIZATIONS", "OPERATORS",
-           "FUNCTIONS", "REPORT_SPHERES", "NEAR_UNIFORM", "UNEVEN", "relative_error", "continuous_heat_eigenvalue",
-           "pole_equator_ratio", "POLE_Z", "EQUATOR_Z"]
+           "FUNCTIONS", "REPORT_SPHERES", "NEAR_UNIFORM", "UNEVEN", "relative_error",
+           "continuous_heat_eigenvalue", "pole_equator_ratio", "POLE_Z", "EQUATOR_Z"]
 
-#: The sphere discretizations: the report's lat-long points in two triangulations, two near-uniform ones, random.
+#: The sphere discretizations: the report's lat-long points in two triangulations, two near-uniform ones,
+#: random.
 DISCRETIZATIONS: tuple[str, ...] = ("latlon", "latlon-grid", "icosphere", "fibonacci", "random")
 #: The three spheres of the report's Fig. 3 and 4 (lat-long and the two near-uniform ones).
 REPORT_SPHERES: tuple[str, ...] = ("latlon", "icosphere", "fibonacci")
@@ -186,7 +187,8 @@ def sphere_discretization(kind: str, n: int, *, seed: int = 0) -> TriMesh:
         return shapes.fibonacci_sphere(n)
     if kind == "random":
         return shapes.random_sphere(n, rng=seed)
-    raise OptionError(f"unknown discretization {kind!r}; valid values are {', '.join(map(repr, DISCRETIZATIONS))}")
+    raise OptionError(f"unknown discretization {kind!r}; valid values are "
+                      f"{', '.join(map(repr, DISCRETIZATIONS))}")
 
 
 def relative_error(approx: FloatArray, exact: FloatArray, weights: FloatArray | None = None) -> float:
@@ -361,8 +363,8 @@ def _valence_runs(cfg: AccuracyConfig) -> list[_ValenceRun]:
         runs.append(_ValenceRun(f"{100 * f:g} % flipped", count, float(valence.std()),
                                 float(np.degrees(np.asarray(mesh.corner_angles).min())),
                                 float((L.max(axis=1) / L.min(axis=1)).max()),
-                                _mesh_errors(f"icosphere, {100 * f:g} % flipped", mesh, cfg.h_factors, cfg.cutoff,
-                                             ("x^2",))))
+                                _mesh_errors(f"icosphere, {100 * f:g} % flipped", mesh, cfg.h_factors,
+                                             cfg.cutoff, ("x^2",))))
     return runs
 
 
@@ -469,11 +471,13 @@ def _eigen_rows(kind: str, mesh: TriMesh, cutoff: float) -> list[tuple[object, .
         limit = {d: (continuous_heat_eigenvalue(d, h) if op_name != "cotan" else float("nan")) for d in range(1, 5)}
         for i in range(1, 25):
             rows.append((kind, mesh.n_vertices, op_name, h, i, int(l[i]), float(exact[i]), float(ev[i]),
-                         float((ev[i] - exact[i]) / exact[i]), float((limit[int(l[i])] - exact[i]) / exact[i])))
+                         float((ev[i] - exact[i]) / exact[i]),
+                         float((limit[int(l[i])] - exact[i]) / exact[i])))
     return rows
 
 
-def _geodesic_rows(kind: str, mesh: TriMesh, factors: Sequence[float], cutoff: float) -> list[tuple[object, ...]]:
+def _geodesic_rows(kind: str, mesh: TriMesh, factors: Sequence[float],
+                   cutoff: float) -> list[tuple[object, ...]]:
     F, exact = _functions(mesh)
     ebar = float(np.mean(mesh.unique_edge_lengths))
     hs = [f * ebar * ebar for f in factors]
@@ -485,8 +489,8 @@ def _geodesic_rows(kind: str, mesh: TriMesh, factors: Sequence[float], cutoff: f
         else:
             i, j, d = heat_pairs(mesh, max(hs), cutoff=cutoff, distance=distance)  # type: ignore[arg-type]
         for areas, op_name in (("barycentric", "heat"), ("mixed", "heat-voronoi")):
-            M = mass_matrix_from_lengths(np.asarray(mesh.faces), np.asarray(mesh.edge_lengths), mesh.n_vertices,
-                                         areas)  # type: ignore[arg-type]
+            M = mass_matrix_from_lengths(np.asarray(mesh.faces), np.asarray(mesh.edge_lengths),
+                                         mesh.n_vertices, areas)  # type: ignore[arg-type]
             for f, h in zip(factors, hs, strict=True):
                 op = heat_operator_from_pairs(M, i, j, d, h, cutoff=cutoff, areas=areas)
                 rows.append((kind, mesh.n_vertices, op_name, distance, h, f,
@@ -513,7 +517,8 @@ def _error_rows(r: _MeshErrors) -> list[tuple[object, ...]]:
     return out
 
 
-def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCallback | None = None) -> StudyResult:
+def accuracy_study(config: AccuracyConfig | None = None, *,
+                   progress: ProgressCallback | None = None) -> StudyResult:
     """Run the accuracy study (see the module docstring) and return its tables, figures, ledger and report.
 
     Parameters
@@ -558,7 +563,8 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
     cfg = config or AccuracyConfig()
     for kind in cfg.density_kinds:
         if kind not in DISCRETIZATIONS:
-            raise OptionError(f"unknown density kind {kind!r}; valid values are {', '.join(map(repr, DISCRETIZATIONS))}")
+            raise OptionError(f"unknown density kind {kind!r}; valid values are "
+                              f"{', '.join(map(repr, DISCRETIZATIONS))}")
     if not cfg.h_factors or min(cfg.h_factors) <= 0:
         raise OptionError(f"h_factors must be positive numbers; got {cfg.h_factors}")
     if cfg.valence_points and (not cfg.valence_flips or cfg.valence_flips[0] != 0.0
@@ -603,33 +609,37 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
     # 4. valence, neighbourhood cost
     valence_runs = _valence_runs(cfg) if cfg.valence_points else []
     if valence_runs:
-        step(f"valence: {len(valence_runs)} flip levels of a {valence_runs[0].errors.mesh.n_vertices}-vertex sphere")
+        step(f"valence: {len(valence_runs)} flip levels of a {valence_runs[0].errors.mesh.n_vertices}-vertex "
+             "sphere")
     valence = Table.from_rows(
-        "valence", ("flipped_share", "flips", "valence_std", "min_angle_deg", "max_edge_ratio", "operator", "h_opt",
-                    "error_vertex"),
+        "valence", ("flipped_share", "flips", "valence_std", "min_angle_deg", "max_edge_ratio", "operator",
+                    "h_opt", "error_vertex"),
         [(cfg.valence_flips[i], v.flips, v.valence_std, v.min_angle, v.max_edge_ratio, op,
           float("nan") if op == "cotan" else v.errors.optimal_h(op), v.errors.best_error(op))
          for i, v in enumerate(valence_runs) for op in OPERATORS],
-        "the same points (a geodesic sphere) with a share of its edges flipped: valence spread, triangle quality and "
-        "each operator's x² error (heat operators at their best h of the grid)")
+        "the same points (a geodesic sphere) with a share of its edges flipped: valence spread, triangle "
+        "quality and each operator's x² error (heat operators at their best h of the grid)")
     cost_rows = (_cost_rows(sphere_discretization("fibonacci", cfg.cost_points), cfg.h_factors, cfg.cutoff)
                  if cfg.cost_points else [])
     if cost_rows:
         step("cost of the assembled heat operator against h")
-    cost = Table.from_rows("cost", ("discretization", "n", "h_over_e2", "h", "nonzeros", "nonzeros_per_row", "bytes",
-                                    "build_seconds"), cost_rows,
-                           "the assembled heat operator (stiffness) at each h: non-zeros, bytes of its CSR arrays and "
-                           "build time (wall clock, machine-dependent)")
+    cost = Table.from_rows("cost",
+                           ("discretization", "n", "h_over_e2", "h", "nonzeros", "nonzeros_per_row", "bytes",
+                            "build_seconds"), cost_rows,
+                           "the assembled heat operator (stiffness) at each h: non-zeros, bytes of its CSR "
+                           "arrays and build time (wall clock, machine-dependent)")
 
     # 5. eigenvalues
     eig_rows: list[tuple[object, ...]] = []
     for kind in eig_kinds:
         eig_rows += _eigen_rows(kind, sphere_discretization(kind, cfg.eig_points, seed=cfg.seed), cfg.cutoff)
         step(f"eigenvalues on the {kind} sphere")
-    eigen = Table.from_rows("eigenvalues", ("discretization", "n", "operator", "h", "index", "l", "exact", "computed",
-                                            "relative_error", "continuous_limit_error"), eig_rows,
-                            "eigenvalue i (1..24) of L phi = lambda M phi beside l(l+1); heat operators at the default h, "
-                            "with the relative error of the continuous heat operator at that h (Funk-Hecke)")
+    eigen = Table.from_rows("eigenvalues",
+                            ("discretization", "n", "operator", "h", "index", "l", "exact", "computed",
+                             "relative_error", "continuous_limit_error"), eig_rows,
+                            "eigenvalue i (1..24) of L phi = lambda M phi beside l(l+1); heat operators at "
+                            "the default h, with the relative error of the continuous heat operator at that "
+                            "h (Funk-Hecke)")
 
     # 6. geodesic distances
     geo_rows: list[tuple[object, ...]] = []
@@ -639,14 +649,16 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
         step(f"geodesic distances on the {kind} sphere")
     geodesic = Table.from_rows("geodesic", ("discretization", "n", "operator", "distance", "h", "h_over_e2",
                                             "error_vertex"), geo_rows,
-                               "x^2 error with Euclidean, heat-method geodesic (potpourri3d) and exact great-circle "
-                               "distances in the kernel")
+                               "x^2 error with Euclidean, heat-method geodesic (potpourri3d) and exact "
+                               "great-circle distances in the kernel")
 
     # 7. curvature
-    curv = Table.from_rows("curvature", ("shape", "discretization", "n", "quantity", "rel_l2_error", "rel_max_error",
-                                         "gauss_bonnet_residual"), _curvature_rows(cfg.curvature_level),
-                           "curvature estimates against the exact H and K (area-weighted L2 and max, relative to "
-                           "the RMS of the exact value); Gauss-Bonnet residual sum(K A) - 2 pi chi")
+    curv = Table.from_rows("curvature",
+                           ("shape", "discretization", "n", "quantity", "rel_l2_error", "rel_max_error",
+                            "gauss_bonnet_residual"), _curvature_rows(cfg.curvature_level),
+                           "curvature estimates against the exact H and K (area-weighted L2 and max, "
+                           "relative to the RMS of the exact value); Gauss-Bonnet residual sum(K A) - 2 pi "
+                           "chi")
     step("curvature")
 
     # 8. finite elements of order 1-3: eigenvalue convergence
@@ -661,15 +673,17 @@ def accuracy_study(config: AccuracyConfig | None = None, *, progress: ProgressCa
     claims = _claims(main, sweep, sizes, cfg, valence_runs, cost, geodesic)
     step("claims ledger")
     figures = _figures(main, sweep, sizes, cfg, optimal, valence_runs, cost) + fem_figures
-    tables = (errors, regions, density, optimal, h_fit, convergence, valence, cost, eigen, geodesic, curv) + fem_tables
+    tables = (errors, regions, density, optimal, h_fit, convergence, valence, cost, eigen, geodesic,
+              curv) + fem_tables
     report = _report(main, sweep, sizes, cfg, tables, valence_runs, fem_report)
     params = {"n_points": cfg.n_points, "sizes": list(sizes), "h_factors": list(cfg.h_factors),
               "eig_points": cfg.eig_points, "geodesic_points": cfg.geodesic_points,
-              "curvature_level": cfg.curvature_level, "cutoff": cfg.cutoff, "seed": cfg.seed, "quick": cfg.quick,
-              "density_kinds": list(cfg.density_kinds), "default_h_rule": [DEFAULT_H_FACTOR, DEFAULT_H_EXPONENT],
-              "valence_points": cfg.valence_points, "valence_flips": list(cfg.valence_flips),
-              "cost_points": cfg.cost_points, "fem_eigenvalues": cfg.fem_eigenvalues,
-              "fem_max_dofs": cfg.fem_max_dofs, "fem_coarser_reference": cfg.fem_coarser_reference}
+              "curvature_level": cfg.curvature_level, "cutoff": cfg.cutoff, "seed": cfg.seed,
+              "quick": cfg.quick, "density_kinds": list(cfg.density_kinds),
+              "default_h_rule": [DEFAULT_H_FACTOR, DEFAULT_H_EXPONENT], "valence_points": cfg.valence_points,
+              "valence_flips": list(cfg.valence_flips), "cost_points": cfg.cost_points,
+              "fem_eigenvalues": cfg.fem_eigenvalues, "fem_max_dofs": cfg.fem_max_dofs,
+              "fem_coarser_reference": cfg.fem_coarser_reference}
     return StudyResult("accuracy", tables, figures, report, params, claims)
 
 
@@ -681,12 +695,13 @@ def _region_table(main: dict[str, _MeshErrors]) -> Table:
             quart, lo, hi = _aspect_quartile_ratio(r.mesh, field)
             rows.append((kind, r.mesh.n_vertices, op, pole_equator_ratio(r.mesh, field), quart, lo, hi,
                          float(np.quantile(np.abs(field), ac.VISIBLE_QUANTILE)), float(np.abs(field).max())))
-    return Table.from_rows("regions", ("discretization", "n", "operator", "pole_over_equator", "aspect_top_over_bottom",
-                                       "edge_ratio_q25", "edge_ratio_q75", "abs_error_p99", "abs_error_max"), rows,
-                           f"where each operator errs on x² (heat operators at their best h): RMS error over |z| > "
-                           f"{POLE_Z:g} over RMS error over |z| < {EQUATOR_Z:g}; RMS error at the vertices in the top "
-                           "quarter of worst-triangle edge ratio over the bottom quarter; 99th percentile and maximum "
-                           "of |error|")
+    return Table.from_rows("regions",
+                           ("discretization", "n", "operator", "pole_over_equator", "aspect_top_over_bottom",
+                            "edge_ratio_q25", "edge_ratio_q75", "abs_error_p99", "abs_error_max"), rows,
+                           "where each operator errs on x² (heat operators at their best h): RMS error over "
+                           f"|z| > {POLE_Z:g} over RMS error over |z| < {EQUATOR_Z:g}; RMS error at the "
+                           "vertices in the top quarter of worst-triangle edge ratio over the bottom "
+                           "quarter; 99th percentile and maximum of |error|")
 
 
 def _optimum_tables(sweep: dict[tuple[str, int], _MeshErrors], sizes: Sequence[int],
@@ -715,20 +730,23 @@ def _optimum_tables(sweep: dict[tuple[str, int], _MeshErrors], sizes: Sequence[i
         if len(runs) >= 2:
             conv_rows.append((kind, "cotan", "x^2", _slope(ebars, [r.cotan[0, 0] for r in runs]),
                               _slope(ebars, [r.cotan[0, 1] for r in runs])))
-    optimal = Table.from_rows("optimal_h", ("kind", "n", "mean_edge", "operator", "function", "h_opt", "h_opt_over_e2",
-                                            "error_at_opt", "inside_grid"), opt_rows,
-                              "the h minimizing the vertex-sum error (parabola through the grid minimum, log-log); "
-                              "inside_grid is false when the minimum sits at an end of the h range")
+    optimal = Table.from_rows("optimal_h",
+                              ("kind", "n", "mean_edge", "operator", "function", "h_opt", "h_opt_over_e2",
+                               "error_at_opt", "inside_grid"), opt_rows,
+                              "the h minimizing the vertex-sum error (parabola through the grid minimum, "
+                              "log-log); inside_grid is false when the minimum sits at an end of the h range")
     h_fit = Table.from_rows("h_fit", ("kind", "operator", "function", "C", "p", "sizes_used"), fit_rows,
-                            "least-squares fit h_opt = C * mean_edge^p over the sweep sizes whose optimum is inside "
-                            "the h range (unit spheres)")
-    convergence = Table.from_rows("convergence", ("kind", "operator", "function", "rate_vertex", "rate_mass"), conv_rows,
+                            "least-squares fit h_opt = C * mean_edge^p over the sweep sizes whose optimum is "
+                            "inside the h range (unit spheres)")
+    convergence = Table.from_rows("convergence", ("kind", "operator", "function", "rate_vertex", "rate_mass"),
+                                  conv_rows,
                                   "slope of log error against log mean edge length over the density sweep")
     return optimal, h_fit, convergence
 
 
 def _claims(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErrors], sizes: Sequence[int],
-            cfg: AccuracyConfig, valence_runs: list[_ValenceRun], cost: Table, geodesic: Table) -> tuple[Claim, ...]:
+            cfg: AccuracyConfig, valence_runs: list[_ValenceRun], cost: Table,
+            geodesic: Table) -> tuple[Claim, ...]:
     """The ledger: the numbers of this run handed to the claim tests of :mod:`spmorph.studies.accuracy_claims`."""
     claims: list[Claim] = []
     report = [k for k in REPORT_SPHERES if k in main]
@@ -781,9 +799,11 @@ def _claims(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
                                                for d, r in other.items())) if other else ""
         note_best = ("latlon-grid, heat-voronoi lowest at "
                      + (", ".join(d for d, r in other.items() if r.best_error("heat-voronoi")
-                                  < min(r.best_error("cotan"), r.best_error("heat"))) or "no density")) if other else ""
+                                  < min(r.best_error("cotan"),
+                                        r.best_error("heat"))) or "no density")) if other else ""
         claims.append(ac.latlon_cotan_similar_to_heat({d: r.best_error("cotan") for d, r in runs.items()},
-                                                      {d: r.best_error("heat") for d, r in runs.items()}, note_sim))
+                                                      {d: r.best_error("heat") for d, r in runs.items()},
+                                                      note_sim))
         claims.append(ac.latlon_voronoi_best(*({d: r.best_error(op) for d, r in runs.items()} for op in OPERATORS),
                                              note_best))
     if "random" in cfg.density_kinds:
@@ -797,10 +817,12 @@ def _claims(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
     everything = {f"{k} n={r.mesh.n_vertices}": r for (k, _), r in sweep.items()}
     everything.update({f"{k} n={r.mesh.n_vertices}": r for k, r in main.items()})
     claims.append(ac.voronoi_helps_somewhere({c: (r.best_error("heat"), r.best_error("heat-voronoi"), r.optimal_h("heat"),
-                                                  r.optimal_h("heat-voronoi")) for c, r in everything.items()}))
+                                                  r.optimal_h("heat-voronoi")) for c,
+                                              r in everything.items()}))
     # neighbourhoods
     claims.append(ac.heat_needs_large_neighbourhoods(
-        {k: (_neighbours_within(r.mesh, r.optimal_h("heat")), _mean_valence(r.mesh)) for k, r in main.items()}))
+        {k: (_neighbours_within(r.mesh, r.optimal_h("heat")), _mean_valence(r.mesh)) for k,
+         r in main.items()}))
     if cost.n_rows >= 2:
         claims.append(ac.large_neighbourhoods_cost(cost.column("h").astype(float), cost.column("nonzeros_per_row"),
                                                    cost.column("bytes"), cost.column("build_seconds")))
@@ -815,8 +837,8 @@ def _claims(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
                 # the optimal h of this mesh's own grid (chords)
                 h_values, errs = e.column("h").astype(float), e.column("error_vertex").astype(float)
                 h_star = _optimum(h_values, errs)[0]
-                for h, f, ee, eg in zip(h_values, e.column("h_over_e2"), errs, g.column("error_vertex").astype(float),
-                                        strict=True):
+                for h, f, ee, eg in zip(h_values, e.column("h_over_e2"), errs,
+                                        g.column("error_vertex").astype(float), strict=True):
                     case = f"{kind} {op} h={float(f):g}ē²"
                     chord[case], arc[case] = float(ee), float(eg)
                     if h <= h_star * (1 + 1e-12):
@@ -847,12 +869,14 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
         "laplacian_x2", "Exact Δx² = 2 − 6x² on the unit sphere beside each operator's Δ_h x²",
         tuple(main[k].mesh for k in report), tuple(rows), row_titles=tuple(report),
         col_titles=("exact (Fig. 3)", "cotan", "heat (best h)", "heat-voronoi (best h)"),
-        cell_size=(cfg.map_cell, cfg.map_cell), render_options={"colormap": "viridis", "clim": _X2_RANGE, **_EQUATOR_VIEW},
+        cell_size=(cfg.map_cell, cfg.map_cell), render_options={"colormap": "viridis", "clim": _X2_RANGE,
+                                                                **_EQUATOR_VIEW},
         colorbar="shared", colorbar_label="Δx² and Δ_h x² (dimensionless)",
-        caption="The report's Fig. 3 (left column: the exact Laplacian of x², from −4 on the equator's x = ±1 "
-                "meridians to 2 on the circle x = 0) and each operator's discrete Laplacian of x² on the report's "
-                "three spheres, all on one colour scale, seen from the equator (z up). How close to the eye the "
-                "columns are is the ledger's visual-similarity row (99th percentile of the pointwise error).",
+        caption="The report's Fig. 3 (left column: the exact Laplacian of x², from −4 on the equator's x = "
+                "±1 meridians to 2 on the circle x = 0) and each operator's discrete Laplacian of x² on the "
+                "report's three spheres, all on one colour scale, seen from the equator (z up). How close to "
+                "the eye the columns are is the ledger's visual-similarity row (99th percentile of the "
+                "pointwise error).",
         tables=("regions",)))
     # the report's Fig. 4: error maps, each seen from the equator and from a pole
     rows, row_scales = [], []
@@ -868,12 +892,12 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
         row_options=tuple({"clim": (0.0, top)} for top in row_scales),
         column_options=(_EQUATOR_VIEW, _POLE_VIEW) * len(OPERATORS),
         colorbar="rows", colorbar_label=tuple(f"|Δf − Δ_h f|, {kind}" for kind in main),
-        caption="The report's Fig. 4 with the second lat-long triangulation and the random sphere added. Each row is "
-                "one discretization of the unit sphere, each pair of columns one operator (the heat operators at "
-                "the h of their smallest error), seen from the equator (z up) and from the north pole. Colour: the "
-                "absolute error of Δ_h x² against the exact 2 − 6x² at each vertex, on the row's scale (right), "
-                "which tops out at the 99th percentile of the row's heat-voronoi error: brighter is worse, and "
-                "values above it are drawn at the top colour.",
+        caption="The report's Fig. 4 with the second lat-long triangulation and the random sphere added. "
+                "Each row is one discretization of the unit sphere, each pair of columns one operator (the "
+                "heat operators at the h of their smallest error), seen from the equator (z up) and from the "
+                "north pole. Colour: the absolute error of Δ_h x² against the exact 2 − 6x² at each vertex, "
+                "on the row's scale (right), which tops out at the 99th percentile of the row's heat-voronoi "
+                "error: brighter is worse, and values above it are drawn at the top colour.",
         tables=("errors", "regions")))
     # the report's Fig. 6: the test spheres as wireframes, small enough to see the triangles
     small = {k: sphere_discretization(k, 800 if not cfg.quick else 200, seed=cfg.seed) for k in main}
@@ -884,10 +908,11 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
         col_titles=("equator", "north pole"), cell_size=(cfg.map_cell, cfg.map_cell),
         render_options={"wireframe": True, "shading": "flat"}, column_options=(_EQUATOR_VIEW, _POLE_VIEW),
         colorbar="none",
-        caption="The report's Fig. 6 and its near-uniform counterparts: each discretization built as in the study "
-                "but with about 800 points so the edges can be seen, from the equator and from the north pole. "
-                "The lat-long points crowd at the poles in thin triangles (the two lat-long rows differ only in "
-                "which diagonal splits each quad); random points give triangles of every size and shape.",
+        caption="The report's Fig. 6 and its near-uniform counterparts: each discretization built as in the "
+                "study but with about 800 points so the edges can be seen, from the equator and from the "
+                "north pole. The lat-long points crowd at the poles in thin triangles (the two lat-long rows "
+                "differ only in which diagonal splits each quad); random points give triangles of every size "
+                "and shape.",
         tables=()))
     # error against h on each discretization (both norms)
     for kind, r in main.items():
@@ -899,11 +924,14 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
         series.append(Series("cotan (vertex sum)", flat, np.full(2, r.cotan[0, 0]), marker="", linestyle="-"))
         series.append(Series("cotan (area-weighted)", flat, np.full(2, r.cotan[0, 1]), marker="", linestyle="--"))
         figs.append(LineFigure(
-            f"error_vs_h_{kind}", f"Relative L2 error of Δx² against h, {kind} sphere ({r.mesh.n_vertices} vertices)",
+            f"error_vs_h_{kind}",
+                               f"Relative L2 error of Δx² against h, {kind} sphere ({r.mesh.n_vertices} "
+                               "vertices)",
             _H_LABEL, _ERROR_LABEL, tuple(series), logx=True, logy=True,
-            caption="Error of the heat operators (markers) against their time parameter h, in the vertex-sum norm "
-                    "(solid) and the area-weighted norm (dashed); the cotan Laplacian has no h and is the flat line "
-                    "of its colour. The minimum of a curve is that operator's best h on this mesh.",
+            caption="Error of the heat operators (markers) against their time parameter h, in the vertex-sum "
+                    "norm (solid) and the area-weighted norm (dashed); the cotan Laplacian has no h and is "
+                    "the flat line of its colour. The minimum of a curve is that operator's best h on this "
+                    "mesh.",
             tables=("errors",)))
     # per density (the report's Fig. 5 and 7): one panel per point count, cotan beside the heat operators
     for kind in cfg.density_kinds:
@@ -919,10 +947,10 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
         figs.append(LineFigure(
             f"density_{kind}", f"Error of Δx² against h at each density, {kind} spheres ({which})", _H_LABEL,
             _ERROR_LABEL + ", vertex sum", tuple(series), logx=True, logy=True,
-            caption=f"One panel per point count n of the {kind} unit sphere (shared axes): the heat operators' "
-                    "error against h beside the cotan Laplacian's (flat: it has no h). The minimum moves to "
-                    "smaller h as n grows; where a heat curve dips below the cotan line, that operator at that h "
-                    "beats cotan.",
+            caption=f"One panel per point count n of the {kind} unit sphere (shared axes): the heat "
+                    "operators' error against h beside the cotan Laplacian's (flat: it has no h). The "
+                    "minimum moves to smaller h as n grows; where a heat curve dips below the cotan line, "
+                    "that operator at that h beats cotan.",
             tables=("density",)))
     # convergence under refinement
     for kind in cfg.density_kinds:
@@ -934,12 +962,13 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
             series.append(Series(f"{op}, optimal h", e, np.array([_optimum(r.h_values, r.heat[a, :, 0, 0])[1]
                                                                     for r in runs]), linestyle="--"))
         figs.append(LineFigure(
-            f"convergence_{kind}", f"Error of Δx² under refinement, {kind} spheres", "mean edge length ē (unit sphere)",
+            f"convergence_{kind}", f"Error of Δx² under refinement, {kind} spheres",
+                               "mean edge length ē (unit sphere)",
             _ERROR_LABEL + ", vertex sum", tuple(series), logx=True, logy=True, reference_slopes=(1.0, 2.0),
             reference_labels=("O(ē)", "O(ē²)"),
-            caption="Error against the mean edge length ē (finer meshes to the left) for cotan and for the heat "
-                    "operators with the default h rule and with the best h of the sweep (dashed); the grey guides "
-                    "have slopes 1 and 2, so a curve parallel to O(ē²) converges quadratically.",
+            caption="Error against the mean edge length ē (finer meshes to the left) for cotan and for the "
+                    "heat operators with the default h rule and with the best h of the sweep (dashed); the "
+                    "grey guides have slopes 1 and 2, so a curve parallel to O(ē²) converges quadratically.",
             tables=("convergence", "density")))
     # optimal h against the mean edge length, one panel per heat operator
     series = []
@@ -951,15 +980,16 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
         e = np.array(sorted({float(v) for s in series for v in s.x}))
         for op in _HEAT:
             series.append(Series(f"default rule {DEFAULT_H_FACTOR:g} ē^{DEFAULT_H_EXPONENT:g}", e,
-                                 DEFAULT_H_FACTOR * e**DEFAULT_H_EXPONENT, marker="", linestyle=":", panel=op))
+                                 DEFAULT_H_FACTOR * e**DEFAULT_H_EXPONENT, marker="", linestyle=":",
+                                 panel=op))
             series.append(Series("ē²", e, e**2, marker="", linestyle="-.", panel=op))
         figs.append(LineFigure(
             "optimal_h", "Optimal h against the mean edge length (unit spheres, f = x²)",
             "mean edge length ē (unit sphere)", "optimal heat-kernel time h* (length²)", tuple(series),
             logx=True, logy=True,
-            caption="One panel per heat operator: the h of the smallest error of Δx² at each density of each sweep "
-                    "(markers) against the mean edge length, beside the default rule and ē² (lines without "
-                    "markers); a slope of 2 means h* ∝ ē².",
+            caption="One panel per heat operator: the h of the smallest error of Δx² at each density of each "
+                    "sweep (markers) against the mean edge length, beside the default rule and ē² (lines "
+                    "without markers); a slope of 2 means h* ∝ ē².",
             tables=("optimal_h", "h_fit")))
     # pole against equator on the two lat-long triangulations
     lat = [k for k in ("latlon", "latlon-grid") if k in main]
@@ -967,9 +997,10 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
         "poles", "Pole against equator error on the lat-long sphere, per operator", OPERATORS,
         {k: [pole_equator_ratio(main[k].mesh, main[k].error_field(op)) for op in OPERATORS] for k in lat},
         ylabel=f"RMS error |z| > {POLE_Z:g} / RMS error |z| < {EQUATOR_Z:g}", xlabel="operator", logy=True,
-        caption="How much larger each operator's error of Δx² is at the poles than on the equator (heat operators at "
-                "their best h), on the lat-long points triangulated as their convex hull (latlon) and by the grid "
-                "(latlon-grid). A bar at 1 means no difference; the ledger calls a ratio above 1.5 'bigger'.",
+        caption="How much larger each operator's error of Δx² is at the poles than on the equator (heat "
+                "operators at their best h), on the lat-long points triangulated as their convex hull "
+                "(latlon) and by the grid (latlon-grid). A bar at 1 means no difference; the ledger calls a "
+                "ratio above 1.5 'bigger'.",
         tables=("regions",)))
     if valence_runs:
         x = np.array([v.valence_std for v in valence_runs])
@@ -981,8 +1012,9 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
             logy=True,
             caption=f"A geodesic sphere of {valence_runs[0].errors.mesh.n_vertices} vertices with "
                     + ", ".join(f"{100 * f:g}" for f in cfg.valence_flips)
-                    + " % of its edges flipped at random (the points never move): each operator's error against "
-                      "the valence spread. Flips also make thinner triangles (valence.csv gives the smallest angle).",
+                    + " % of its edges flipped at random (the points never move): each operator's error "
+                      "against the valence spread. Flips also make thinner triangles (valence.csv gives the "
+                      "smallest angle).",
             tables=("valence",)))
     if cost.n_rows:
         figs.append(LineFigure(
@@ -990,9 +1022,9 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
             "stored non-zeros per row of the stiffness matrix", (Series(
                 f"heat, fibonacci {int(cost.column('n')[0])} points", cost.column("h_over_e2").astype(float),
                 cost.column("nonzeros_per_row").astype(float)),), logx=True, logy=True,
-            caption="Non-zeros per row of the heat operator's stiffness matrix (the vertices within the kernel's "
-                    "cutoff) against its time parameter: memory and build time grow with it (cost.csv has bytes and "
-                    "seconds).", tables=("cost",)))
+            caption="Non-zeros per row of the heat operator's stiffness matrix (the vertices within the "
+                    "kernel's cutoff) against its time parameter: memory and build time grow with it "
+                    "(cost.csv has bytes and seconds).", tables=("cost",)))
     return tuple(figs)
 
 
@@ -1016,18 +1048,20 @@ def _latlon_choice(main: dict[str, _MeshErrors]) -> list[str]:
             for k in ("latlon", "latlon-grid")]
     return ["## The lat-long points: Delaunay or grid", "",
             "The same points in two triangulations: their convex hull (`latlon`, the spherical Delaunay "
-            "triangulation a program computes from the points, as the report's would have been) and the grid split "
-            "(`latlon-grid`, every quad cut along the same diagonal). Both are spherical Delaunay triangulations (each "
-            "quad's corners are cocircular, so either diagonal passes the empty-circle test; the test suite checks "
-            "it on a small one), and their cotan stiffness matrices agree to "
-            f"{stiff:.1e}: the difference is in the vertex areas, whose triangles depend on the diagonal. The mixed "
-            f"(Voronoi) areas differ by up to {100 * float(rel[z > POLE_Z].max()):.3g} % at the poles "
-            f"(|z| > {POLE_Z:g}) and {100 * float(rel[z < EQUATOR_Z].max()):.3g} % on the equator.", "",
-            markdown_table(("triangulation", "cotan", "heat (best h)", "heat-voronoi (best h)", "cotan pole/equator",
+            "triangulation a program computes from the points, as the report's would have been) and the grid "
+            "split (`latlon-grid`, every quad cut along the same diagonal). Both are spherical Delaunay "
+            "triangulations (each quad's corners are cocircular, so either diagonal passes the empty-circle "
+            "test; the test suite checks it on a small one), and their cotan stiffness matrices agree to "
+            f"{stiff:.1e}: the difference is in the vertex areas, whose triangles depend on the diagonal. "
+            f"The mixed (Voronoi) areas differ by up to {100 * float(rel[z > POLE_Z].max()):.3g} % at the "
+            f"poles (|z| > {POLE_Z:g}) and {100 * float(rel[z < EQUATOR_Z].max()):.3g} % on the equator.", "",
+            markdown_table(("triangulation", "cotan", "heat (best h)", "heat-voronoi (best h)", "cotan "
+                            "pole/equator",
                             "heat pole/equator", "heat-voronoi pole/equator"), rows), "",
-            f"With the grid split cotan is {_fmt(hull.best_error('cotan') / grid.best_error('cotan'))} × more accurate "
-            f"than on the hull, and the lat-long claims of the report (Fig. 4 poles, Fig. 7 left) are judged on the "
-            "hull; the grid's numbers stand beside them in the ledger's measured column.", "",
+            f"With the grid split cotan is {_fmt(hull.best_error('cotan') / grid.best_error('cotan'))} × "
+            "more accurate than on the hull, and the lat-long claims of the report (Fig. 4 poles, Fig. 7 "
+            "left) are judged on the hull; the grid's numbers stand beside them in the ledger's measured "
+            "column.", "",
             "![poles](poles.png)", ""]
 
 
@@ -1037,15 +1071,16 @@ def _report(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
     errors, regions, density, optimal, h_fit, convergence, valence, cost, eigen, geodesic, curv = tables[:11]
     lines = ["# Accuracy of discrete Laplace–Beltrami operators on the sphere", ""]
     lines += [
-        "Operators: `cotan` (mixed mass, Pinkall & Polthier 1993; Meyer et al. 2002), `heat` and `heat-voronoi` "
-        "(Belkin, Sun & Wang 2008; barycentric and mixed Voronoi vertex areas), applied to f = x² on the unit "
-        "sphere (exact Δf = 2 − 6x², the report's test) and to Y₃¹ (exact ΔY = −12Y). Error: ‖Δf − Δ_h f‖ / ‖Δf‖ "
-        "in the vertex-sum norm (the report's) and area-weighted with the mixed areas. ē is the mean edge length; "
-        f"h is swept over {', '.join(f'{f:g}' for f in cfg.h_factors)} × ē² and each heat operator is judged at the "
-        "h of its smallest error (\"best h\"); the default rule "
-        f"h = {DEFAULT_H_FACTOR:g} ē^{DEFAULT_H_EXPONENT:g} ℓ^{2 - DEFAULT_H_EXPONENT:g} (ℓ = √(area/4π)) is marked "
-        f"`h_rule`. Kernel cutoff {cfg.cutoff:g}√h. The claims ledger above restates each claim of the SP-MORPH "
-        "report that these numbers touch, with its literal test; the sections below hold the numbers.", ""]
+        "Operators: `cotan` (mixed mass, Pinkall & Polthier 1993; Meyer et al. 2002), `heat` and "
+        "`heat-voronoi` (Belkin, Sun & Wang 2008; barycentric and mixed Voronoi vertex areas), applied to f "
+        "= x² on the unit sphere (exact Δf = 2 − 6x², the report's test) and to Y₃¹ (exact ΔY = −12Y). "
+        "Error: ‖Δf − Δ_h f‖ / ‖Δf‖ in the vertex-sum norm (the report's) and area-weighted with the mixed "
+        f"areas. ē is the mean edge length; h is swept over {', '.join(f'{f:g}' for f in cfg.h_factors)} × "
+        "ē² and each heat operator is judged at the h of its smallest error (\"best h\"); the default rule "
+        f"h = {DEFAULT_H_FACTOR:g} ē^{DEFAULT_H_EXPONENT:g} ℓ^{2 - DEFAULT_H_EXPONENT:g} (ℓ = √(area/4π)) is "
+        f"marked `h_rule`. Kernel cutoff {cfg.cutoff:g}√h. The claims ledger above restates each claim of "
+        "the SP-MORPH report that these numbers touch, with its literal test; the sections below hold the "
+        "numbers.", ""]
     if cfg.quick:
         lines += ["*Quick configuration: small meshes; the numbers and verdicts are indicative only.*", ""]
     rows = []
@@ -1053,8 +1088,8 @@ def _report(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
         degree = np.bincount(np.asarray(r.mesh.edges).ravel(), minlength=r.mesh.n_vertices)
         L = np.asarray(r.mesh.edge_lengths)
         rows.append((kind, _DESCRIPTION[kind], r.mesh.n_vertices, r.mean_edge,
-                     float(np.degrees(np.asarray(r.mesh.corner_angles).min())), float((L.max(1) / L.min(1)).max()),
-                     float(degree.std())))
+                     float(np.degrees(np.asarray(r.mesh.corner_angles).min())),
+                     float((L.max(1) / L.min(1)).max()), float(degree.std())))
     lines += ["## The spheres", "",
               markdown_table(("sphere", "construction", "n", "mean edge", "min angle (°)", "max edge ratio",
                               "valence std"), rows), "",
@@ -1071,34 +1106,39 @@ def _report(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
                               "heat (rule)", "heat-voronoi (rule)", "cotan (area)", "heat best (area)",
                               "heat-voronoi best (area)"), rows), "",
               "![exact and discrete](laplacian_x2.png)", "", "![error maps](error_maps.png)", "",
-              "Where the errors sit (pole against equator, worst triangles against the best, the pointwise size):", "",
-              markdown_table(("sphere", "operator", "pole/equator", "edge-ratio top/bottom quarter", "p99 |error|",
+              "Where the errors sit (pole against equator, worst triangles against the best, the pointwise "
+              "size):", "",
+              markdown_table(("sphere", "operator", "pole/equator", "edge-ratio top/bottom quarter", "p99 "
+                              "|error|",
                               "max |error|"),
                              [(r[0], r[2], r[3], r[4], r[7], r[8]) for r in regions.rows()]), ""]
     lines += [f"![error vs h {kind}](error_vs_h_{kind}.png)" for kind in main] + [""]
     lines += _latlon_choice(main)
     if valence_runs:
         lines += ["## Valence: the same points, more and more edges flipped", "",
-                  f"A geodesic sphere of {valence_runs[0].errors.mesh.n_vertices} vertices (valence 6 but for 12 "
-                  "vertices of valence 5) with a share of its edges flipped at random (`spmorph.geometry.edits."
-                  "random_edge_flips`: each flip keeps the points and needs nearly coplanar faces and angles of at "
-                  "least 2°). The valence spread grows; so does the triangles' irregularity, which the cotan column "
-                  "shows.", "",
+                  f"A geodesic sphere of {valence_runs[0].errors.mesh.n_vertices} vertices (valence 6 but "
+                  "for 12 vertices of valence 5) with a share of its edges flipped at random "
+                  "(`spmorph.geometry.edits.random_edge_flips`: each flip keeps the points and needs nearly "
+                  "coplanar faces and angles of at least 2°). The valence spread grows; so does the "
+                  "triangles' irregularity, which the cotan column shows.", "",
                   markdown_table(valence.header, valence.rows()), "", "![valence](valence.png)", ""]
     lines += ["## Density sweep, optimal h and convergence", "",
-              "Error against h per density (the report's Fig. 5 on the near-uniform points, Fig. 7 on the lat-long "
-              "and random ones): density_*.png; the error under refinement: convergence_*.png; the optimal h "
-              "against ē: optimal_h.png.", ""]
+              "Error against h per density (the report's Fig. 5 on the near-uniform points, Fig. 7 on the "
+              "lat-long and random ones): density_*.png; the error under refinement: convergence_*.png; the "
+              "optimal h against ē: optimal_h.png.", ""]
     if convergence.n_rows:
         lines += ["Fit of the optimal h (vertex-sum error) as h* = C ē^p over the sweep "
-                  f"({', '.join(map(str, sizes))} points), using the sizes whose optimum lies inside the h range:", "",
-                  markdown_table(h_fit.header, h_fit.rows()) if h_fit.n_rows else "(no optimum inside the h range)", ""]
-        lines += [f"The default rule of `spmorph.laplacian(..., 'heat')` is h = {DEFAULT_H_FACTOR:g} ē^{DEFAULT_H_EXPONENT:g} "
-                  "on a unit sphere.", ""]
+                  f"({', '.join(map(str, sizes))} points), using the sizes whose optimum lies inside the h "
+                  "range:", "",
+                  markdown_table(h_fit.header,
+                                 h_fit.rows()) if h_fit.n_rows else "(no optimum inside the h range)", ""]
+        lines += [f"The default rule of `spmorph.laplacian(..., 'heat')` is h = {DEFAULT_H_FACTOR:g} "
+                  f"ē^{DEFAULT_H_EXPONENT:g} on a unit sphere.", ""]
         lines += ["Observed convergence rates (slope of log error against log ē):", "",
                   markdown_table(convergence.header, convergence.rows()), ""]
         for kind in cfg.density_kinds:
-            lines += [f"![density {kind}](density_{kind}.png)", f"![convergence {kind}](convergence_{kind}.png)"]
+            lines += [f"![density {kind}](density_{kind}.png)",
+                      f"![convergence {kind}](convergence_{kind}.png)"]
         lines += ["![optimal h](optimal_h.png)", ""]
         rows = [(r[0], r[1], r[3], r[5], r[6], r[7], r[8]) for r in optimal.rows()]
         lines += [markdown_table(("kind", "n", "operator", "h*", "h*/ē²", "error at h*", "inside h range"), rows), ""]
@@ -1121,10 +1161,11 @@ def _report(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
                     lim = t.column("continuous_limit_error").astype(float)
                     rows.append((kind, "", f"{op}: continuous limit at h = {float(t.column('h')[0]):.3g}",
                                  *[float(lim[l == d][0]) for d in range(1, 5)]))
-        lines += [markdown_table(("sphere", "n", "operator", "l=1", "l=2", "l=3", "l=4"), rows, floats=".2e"), "",
-                  "The continuous-limit rows are the eigenvalues of the heat operator on the exact sphere at the same "
-                  "h (Funk–Hecke), so the difference between a heat row and its limit row is the mesh's share of the "
-                  "error, the limit row the kernel's own bias.", ""]
+        lines += [markdown_table(("sphere", "n", "operator", "l=1", "l=2", "l=3", "l=4"), rows, floats=".2e"),
+                  "",
+                  "The continuous-limit rows are the eigenvalues of the heat operator on the exact sphere at "
+                  "the same h (Funk–Hecke), so the difference between a heat row and its limit row is the "
+                  "mesh's share of the error, the limit row the kernel's own bias.", ""]
     if geodesic.n_rows:
         lines += ["## Geodesic distances in the kernel", "",
                   "Error of Δx² (vertex sum) with the kernel on Euclidean distances, heat-method geodesics "
@@ -1142,12 +1183,13 @@ def _report(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
         hs = sorted(set(geodesic.column("h").astype(float).tolist()))
         bias = [(f"{h:.3g}", continuous_heat_eigenvalue(2, h) / 6 - 1,
                  continuous_heat_eigenvalue(2, h, "great-circle") / 6 - 1) for h in hs]
-        lines += ["The kernel's own bias on the exact sphere (relative error of the degree-2 eigenvalue of the "
-                  "continuous operator, Funk–Hecke) with chord and with arc distances:", "",
+        lines += ["The kernel's own bias on the exact sphere (relative error of the degree-2 eigenvalue of "
+                  "the continuous operator, Funk–Hecke) with chord and with arc distances:", "",
                   markdown_table(("h", "chord (euclidean)", "arc (great-circle)"), bias), ""]
     lines += ["## Curvature (Meyer et al. 2002)", "",
               "H = ½|Δx| (cotan Laplacian of the positions over the mixed area, sign from the normal), "
-              "K = angle deficit over the mixed area; errors area-weighted and relative to the RMS of the exact value.",
+              "K = angle deficit over the mixed area; errors area-weighted and relative to the RMS of the "
+              "exact value.",
               "", markdown_table(curv.header, curv.rows(), floats=".3g"), ""]
     if fem_report:
         lines += [fem_report]

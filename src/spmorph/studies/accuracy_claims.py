@@ -98,11 +98,12 @@ def visual_similarity(p99: Mapping[str, Mapping[str, float]], colour_range: floa
     measured = "99th percentiles of |error|: " + "; ".join(f"{s}: {_pairs(ops)}" for s, ops in p99.items())
     return judge_all(SEED, "Fig. 4 text (visual comparison with Fig. 3)",
                      "On each of the three spheres of about 8,000 points (latitude-longitude, and the two "
-                     "near-uniform ones), the cotangent and the heat-diffusion Δx² look very much like the exact "
-                     "one drawn in Fig. 3.",
-                     f"at {100 * VISIBLE_QUANTILE:.0f} % of the vertices |Δ_h x² − Δx²| ≤ {VISIBLE_FRACTION:g} × the "
-                     f"range of Δx² (= {_g(limit)}: less than one step of a 20-step colour scale), for every "
-                     "operator on every sphere (heat operators at their best h)", cases, measured=measured)
+                     "near-uniform ones), the cotangent and the heat-diffusion Δx² look very much like the "
+                     "exact one drawn in Fig. 3.",
+                     f"at {100 * VISIBLE_QUANTILE:.0f} % of the vertices |Δ_h x² − Δx²| ≤ "
+                     f"{VISIBLE_FRACTION:g} × the range of Δx² (= {_g(limit)}: less than one step of a "
+                     "20-step colour scale), for every operator on every sphere (heat operators at their "
+                     "best h)", cases, measured=measured)
 
 
 def cotan_more_accurate(cotan: Mapping[str, float], heat: Mapping[str, float]) -> Claim:
@@ -110,9 +111,10 @@ def cotan_more_accurate(cotan: Mapping[str, float], heat: Mapping[str, float]) -
     cases = {s: cotan[s] < heat[s] for s in cotan}
     measured = "; ".join(f"{s}: cotan {_g(cotan[s])}, heat {_g(heat[s])}" for s in cotan)
     return judge_all(SEED, "Fig. 4 text (main conclusion)",
-                     "The cotangent operator is more accurate than the heat-diffusion one on the three spheres of "
-                     "Fig. 4.",
-                     "normalized L2 error of Δx²: cotan < heat (at its best h) on every one of the three spheres",
+                     "The cotangent operator is more accurate than the heat-diffusion one on the three "
+                     "spheres of Fig. 4.",
+                     "normalized L2 error of Δx²: cotan < heat (at its best h) on every one of the three "
+                     "spheres",
                      cases, measured=measured)
 
 
@@ -127,10 +129,10 @@ def cotan_more_consistent(errors: Mapping[str, Mapping[str, float]]) -> Claim:
     measured = ("spread max/min of the error over the near-uniform spheres: " + _pairs(spread)
                 + "; errors " + "; ".join(f"{op}: {_pairs(e)}" for op, e in errors.items()))
     return judge_all(SEED, "Fig. 4 text (main conclusion)",
-                     "The cotangent operator is, above all, more consistent than the heat-diffusion one: its error "
-                     "changes less from one near-uniform sphere to the other.",
-                     "spread (largest / smallest error over the near-uniform spheres) of cotan < that of heat "
-                     "(at its best h on each)", cases, measured=measured)
+                     "The cotangent operator is, above all, more consistent than the heat-diffusion one: its "
+                     "error changes less from one near-uniform sphere to the other.",
+                     "spread (largest / smallest error over the near-uniform spheres) of cotan < that of "
+                     "heat (at its best h on each)", cases, measured=measured)
 
 
 def heat_patterns_differ(correlation: Mapping[str, float]) -> Claim:
@@ -143,18 +145,18 @@ def heat_patterns_differ(correlation: Mapping[str, float]) -> Claim:
     cases = {f"heat correlation < {DIFFERENT_PATTERN:g}": correlation["heat"] < DIFFERENT_PATTERN,
              "heat correlation < cotan correlation": correlation["heat"] < correlation["cotan"]}
     return judge_all(SEED, "Fig. 4 text",
-                     "The heat-diffusion operator produces error patterns that differ strongly between the two "
-                     "near-uniform spheres, unlike the cotangent operator.",
-                     f"correlation of the |error| maps of the two near-uniform spheres (nearest vertex): heat's below "
-                     f"{DIFFERENT_PATTERN:g} ('quite different') and below cotan's", cases,
+                     "The heat-diffusion operator produces error patterns that differ strongly between the "
+                     "two near-uniform spheres, unlike the cotangent operator.",
+                     "correlation of the |error| maps of the two near-uniform spheres (nearest vertex): "
+                     f"heat's below {DIFFERENT_PATTERN:g} ('quite different') and below cotan's", cases,
                      measured="correlations: " + _pairs(correlation))
 
 
 def cotan_pole_errors(ratio: float, context: str = "") -> Claim:
     """Fig. 4 text: on the latitude-longitude sphere cotan's errors are bigger at the poles."""
     return judge_all(SEED, "Fig. 4 text",
-                     "On the latitude-longitude sphere the cotangent operator's errors are larger at the poles, where "
-                     "the points crowd and the triangles get long and thin.",
+                     "On the latitude-longitude sphere the cotangent operator's errors are larger at the "
+                     "poles, where the points crowd and the triangles get long and thin.",
                      f"RMS error of Δx² over |z| > 0.95 / RMS error over |z| < 0.2 > {SIMILAR_FACTOR:g} "
                      "(bigger: beyond 'similar')", {"latlon": ratio > SIMILAR_FACTOR},
                      measured=f"cotan pole/equator ratio {_g(ratio)}" + (f" ({context})" if context else ""))
@@ -163,10 +165,10 @@ def cotan_pole_errors(ratio: float, context: str = "") -> Claim:
 def heat_no_pole_errors(ratio: float, context: str = "") -> Claim:
     """Fig. 4 text: on the latitude-longitude sphere heat has no trouble at the poles."""
     return judge_all(SEED, "Fig. 4 text",
-                     "On the latitude-longitude sphere the heat-diffusion operator has no problem at the poles: the "
-                     "denser points there help its integral.",
-                     f"heat's (best h) RMS error over |z| > 0.95 / RMS error over |z| < 0.2 ≤ {SIMILAR_FACTOR:g} "
-                     "(no larger than 'similar')", {"latlon": ratio <= SIMILAR_FACTOR},
+                     "On the latitude-longitude sphere the heat-diffusion operator has no problem at the "
+                     "poles: the denser points there help its integral.",
+                     "heat's (best h) RMS error over |z| > 0.95 / RMS error over |z| < 0.2 ≤ "
+                     f"{SIMILAR_FACTOR:g} (no larger than 'similar')", {"latlon": ratio <= SIMILAR_FACTOR},
                      measured=f"heat pole/equator ratio {_g(ratio)}" + (f" ({context})" if context else ""))
 
 
@@ -179,10 +181,11 @@ def cotan_hurt_by_uneven_triangulations(ratio: Mapping[str, float], uneven: Sequ
     """
     cases = {f"{u} vs {v}": ratio[u] > ratio[v] for u in uneven for v in uniform}
     return judge_all(SEED, "Quantitative comparisons, first paragraph",
-                     "Cotan's advantage holds for idealized triangulations only: uneven triangulations hurt the "
-                     "cotangent operator more than the heat-diffusion one.",
-                     "cotan error / heat error (best h) on each uneven sphere (latitude-longitude, random) > the same "
-                     "ratio on each near-uniform sphere", cases, measured="cotan/heat ratios: " + _pairs(ratio))
+                     "Cotan's advantage holds for idealized triangulations only: uneven triangulations hurt "
+                     "the cotangent operator more than the heat-diffusion one.",
+                     "cotan error / heat error (best h) on each uneven sphere (latitude-longitude, random) > "
+                     "the same ratio on each near-uniform sphere", cases,
+                     measured="cotan/heat ratios: " + _pairs(ratio))
 
 
 def cotan_hurt_by_aspect_ratio(quartile_ratio: Mapping[str, float]) -> Claim:
@@ -194,10 +197,11 @@ def cotan_hurt_by_aspect_ratio(quartile_ratio: Mapping[str, float]) -> Claim:
     """
     cases = {s: r >= SIMILAR_FACTOR for s, r in quartile_ratio.items()}
     return judge_all(SEED, "Quantitative comparisons, second paragraph",
-                     "The cotangent operator has trouble with triangles whose edges differ much in length (large "
-                     "aspect ratios).",
-                     "RMS cotan error at vertices in the top quarter of worst-incident-triangle edge ratio (longest / "
-                     f"shortest edge) ≥ {SIMILAR_FACTOR:g} × that in the bottom quarter, on each uneven sphere",
+                     "The cotangent operator has trouble with triangles whose edges differ much in length "
+                     "(large aspect ratios).",
+                     "RMS cotan error at vertices in the top quarter of worst-incident-triangle edge ratio "
+                     f"(longest / shortest edge) ≥ {SIMILAR_FACTOR:g} × that in the bottom quarter, on each "
+                     "uneven sphere",
                      cases, measured="top/bottom quarter ratios: " + _pairs(quartile_ratio))
 
 
@@ -207,7 +211,8 @@ def _changes(errors: Mapping[str, Mapping[str, float]], op: str) -> dict[str, fl
     return {lab: abs(errors[lab][op] - base) / base for lab in labels[1:]}
 
 
-def heat_sensitive_to_valence(errors: Mapping[str, Mapping[str, float]], spread: Mapping[str, float]) -> Claim:
+def heat_sensitive_to_valence(errors: Mapping[str, Mapping[str, float]],
+                              spread: Mapping[str, float]) -> Claim:
     """Quantitative section, second paragraph: heat's error depends on the vertex valences.
 
     ``errors[level][operator]`` are best-h errors on one point set with a
@@ -216,27 +221,29 @@ def heat_sensitive_to_valence(errors: Mapping[str, Mapping[str, float]], spread:
     """
     change = _changes(errors, "heat")
     cases = {f"valence std {_g(spread[lab])}": c > LITTLE_IMPACT for lab, c in change.items()}
-    measured = ("heat error (best h) " + ", ".join(f"{_g(errors[lab]['heat'])} at valence std {_g(spread[lab])}"
+    measured = ("heat error (best h) " + ", ".join(f"{_g(errors[lab]['heat'])} at valence std "
+                                                   f"{_g(spread[lab])}"
                                                   for lab in errors)
                 + "; relative change " + ", ".join(f"{100 * c:.0f} %" for c in change.values()))
     return judge_all(SEED, "Quantitative comparisons, second paragraph",
                      "The heat-diffusion operator is sensitive to the valence of the vertices.",
-                     f"same points, edges flipped to spread the valences: heat's best-h error changes by more than "
-                     f"{100 * LITTLE_IMPACT:.0f} % (beyond 'little impact') from the unflipped sphere at every "
-                     "flipped level", cases, measured=measured)
+                     "same points, edges flipped to spread the valences: heat's best-h error changes by "
+                     f"more than {100 * LITTLE_IMPACT:.0f} % (beyond 'little impact') from the unflipped "
+                     "sphere at every flipped level", cases, measured=measured)
 
 
-def voronoi_attenuates_valence(errors: Mapping[str, Mapping[str, float]], spread: Mapping[str, float]) -> Claim:
+def voronoi_attenuates_valence(errors: Mapping[str, Mapping[str, float]],
+                               spread: Mapping[str, float]) -> Claim:
     """Quantitative section, third paragraph: the Voronoi areas remove or attenuate heat's valence dependence."""
     heat, voro = _changes(errors, "heat"), _changes(errors, "heat-voronoi")
     cases = {f"valence std {_g(spread[lab])}": voro[lab] < heat[lab] for lab in heat}
     measured = "; ".join(f"valence std {_g(spread[lab])}: heat {100 * heat[lab]:.0f} %, heat-voronoi "
                          f"{100 * voro[lab]:.0f} %" for lab in heat)
     return judge_all(SEED, "Quantitative comparisons, third paragraph",
-                     "Weighting the heat kernel with the Voronoi areas of Meyer et al. instead of a third of each "
-                     "triangle removes or at least weakens its dependence on the valences.",
-                     "relative change of the best-h error from the unflipped sphere: heat-voronoi's < heat's at "
-                     "every flipped level", cases, measured="relative changes " + measured)
+                     "Weighting the heat kernel with the Voronoi areas of Meyer et al. instead of a third of "
+                     "each triangle removes or at least weakens its dependence on the valences.",
+                     "relative change of the best-h error from the unflipped sphere: heat-voronoi's < heat's "
+                     "at every flipped level", cases, measured="relative changes " + measured)
 
 
 def _valley(h: Sequence[float], e: Sequence[float]) -> bool:
@@ -251,12 +258,14 @@ def valley_in_h(curves: Mapping[str, tuple[Sequence[float], Sequence[float]]]) -
     ``curves[density] = (h values, errors)`` of the heat operator.
     """
     cases = {d: _valley(h, e) for d, (h, e) in curves.items()}
-    measured = "; ".join(f"{d}: minimum at h/ē² index {int(np.argmin(e)) + 1} of {len(e)}" for d, (h, e) in curves.items())
+    measured = "; ".join(f"{d}: minimum at h/ē² index {int(np.argmin(e)) + 1} of {len(e)}" for d,
+                         (h, e) in curves.items())
     return judge_all(SEED, "Fig. 5 text, second bullet",
-                     "The heat-diffusion operator's error depends strongly on the neighbourhood size h, with a "
-                     "valley: one best h, worse on either side.",
-                     "at every density of the near-uniform sweep, heat's error strictly falls over the h grid up to its "
-                     "minimum and strictly rises after it, the minimum inside the grid", cases, measured=measured)
+                     "The heat-diffusion operator's error depends strongly on the neighbourhood size h, with "
+                     "a valley: one best h, worse on either side.",
+                     "at every density of the near-uniform sweep, heat's error strictly falls over the h "
+                     "grid up to its minimum and strictly rises after it, the minimum inside the grid", cases,
+                     measured=measured)
 
 
 def optimum_depends_on_density(h_opt: Mapping[str, float]) -> Claim:
@@ -265,11 +274,12 @@ def optimum_depends_on_density(h_opt: Mapping[str, float]) -> Claim:
     cases = {f"{a} → {b}": h_opt[b] < h_opt[a] for a, b in zip(keys, keys[1:], strict=False)}
     return judge_all(SEED, "Fig. 5 text, second bullet",
                      "The best neighbourhood size depends on the sampling density of the surface.",
-                     "heat's optimal h (parabola through the grid minimum) strictly decreases at every step of the "
-                     "near-uniform density sweep", cases, measured="optimal h: " + _pairs(h_opt))
+                     "heat's optimal h (parabola through the grid minimum) strictly decreases at every step "
+                     "of the near-uniform density sweep", cases, measured="optimal h: " + _pairs(h_opt))
 
 
-def cotan_always_best(cotan: Mapping[str, float], heat: Mapping[str, float], voronoi: Mapping[str, float]) -> Claim:
+def cotan_always_best(cotan: Mapping[str, float], heat: Mapping[str, float],
+                      voronoi: Mapping[str, float]) -> Claim:
     """Fig. 5, first bullet: cotan is always more accurate than both heat operators on near-uniform spheres."""
     cases: dict[str, bool] = {}
     for c in cotan:
@@ -279,8 +289,8 @@ def cotan_always_best(cotan: Mapping[str, float], heat: Mapping[str, float], vor
     return judge_all(SEED, "Fig. 5 text, first bullet",
                      "On near-uniform spheres the cotangent operator is always more accurate than both other "
                      "methods (heat diffusion, and heat diffusion with Voronoi areas).",
-                     "cotan error < best-h error of heat and < best-h error of heat-voronoi, in every case (every "
-                     "density of the sweep and every near-uniform sphere)", cases, measured=measured)
+                     "cotan error < best-h error of heat and < best-h error of heat-voronoi, in every case "
+                     "(every density of the sweep and every near-uniform sphere)", cases, measured=measured)
 
 
 def voronoi_lowers_error_and_h(heat: Mapping[str, float], voronoi: Mapping[str, float],
@@ -290,13 +300,14 @@ def voronoi_lowers_error_and_h(heat: Mapping[str, float], voronoi: Mapping[str, 
     for d in heat:
         cases[f"{d}: error"] = voronoi[d] < heat[d]
         cases[f"{d}: optimal h"] = voronoi_h[d] < heat_h[d]
-    measured = "; ".join(f"{d}: error {_g(heat[d])} → {_g(voronoi[d])}, h* {_g(heat_h[d])} → {_g(voronoi_h[d])}"
+    measured = "; ".join(f"{d}: error {_g(heat[d])} → {_g(voronoi[d])}, h* {_g(heat_h[d])} → "
+                         f"{_g(voronoi_h[d])}"
                          for d in heat)
     return judge_all(SEED, "Fig. 5 text, third bullet",
-                     "Voronoi areas improve the heat operator: both its smallest error and the neighbourhood size "
-                     "where it is reached go down.",
-                     "at every density of the near-uniform sweep: heat-voronoi's best error < heat's, and its optimal "
-                     "h < heat's", cases, measured="heat → heat-voronoi: " + measured)
+                     "Voronoi areas improve the heat operator: both its smallest error and the neighbourhood "
+                     "size where it is reached go down.",
+                     "at every density of the near-uniform sweep: heat-voronoi's best error < heat's, and "
+                     "its optimal h < heat's", cases, measured="heat → heat-voronoi: " + measured)
 
 
 def density_improves_all(errors: Mapping[str, Mapping[str, float]]) -> Claim:
@@ -312,19 +323,20 @@ def density_improves_all(errors: Mapping[str, Mapping[str, float]]) -> Claim:
     measured = "; ".join(f"{op}: " + " → ".join(_g(v) for v in e.values()) for op, e in errors.items())
     return judge_all(SEED, "Fig. 5 text, fourth bullet",
                      "Denser sampling gives better results for every method.",
-                     "each operator's error (heat operators at their best h) strictly decreases at every step of the "
-                     "near-uniform density sweep", cases, measured=measured)
+                     "each operator's error (heat operators at their best h) strictly decreases at every "
+                     "step of the near-uniform density sweep", cases, measured=measured)
 
 
-def latlon_cotan_similar_to_heat(cotan: Mapping[str, float], heat: Mapping[str, float], context: str = "") -> Claim:
+def latlon_cotan_similar_to_heat(cotan: Mapping[str, float], heat: Mapping[str, float],
+                                 context: str = "") -> Claim:
     """Fig. 7 (left) text: on lat-long spheres cotan's error becomes similar to heat's."""
     cases = {d: within_factor(cotan[d], heat[d]) for d in cotan}
     measured = "; ".join(f"{d}: cotan {_g(cotan[d])}, heat {_g(heat[d])} (×{_g(cotan[d] / heat[d])})" for d in cotan)
     return judge_all(SEED, "Fig. 7 (left) text",
-                     "With latitude-longitude sampling the cotangent operator's error is similar to the diffusion "
-                     "operator's.",
-                     f"cotan and heat (best h) errors within a factor {SIMILAR_FACTOR:g} of each other at every density "
-                     "of the latitude-longitude sweep", cases,
+                     "With latitude-longitude sampling the cotangent operator's error is similar to the "
+                     "diffusion operator's.",
+                     f"cotan and heat (best h) errors within a factor {SIMILAR_FACTOR:g} of each other at "
+                     "every density of the latitude-longitude sweep", cases,
                      measured=measured + (f" ({context})" if context else ""))
 
 
@@ -334,13 +346,15 @@ def latlon_voronoi_best(cotan: Mapping[str, float], heat: Mapping[str, float], v
     cases = {d: voronoi[d] < min(cotan[d], heat[d]) for d in cotan}
     measured = "; ".join(f"{d}: cotan {_g(cotan[d])}, heat {_g(heat[d])}, heat-voronoi {_g(voronoi[d])}" for d in cotan)
     return judge_all(SEED, "Fig. 7 (left) text",
-                     "With latitude-longitude sampling the heat operator with Voronoi areas gives the best results in "
-                     "all cases.",
-                     "heat-voronoi's best error is the lowest of the three at every density of the latitude-longitude "
-                     "sweep", cases, measured=measured + (f" ({context})" if context else ""))
+                     "With latitude-longitude sampling the heat operator with Voronoi areas gives the best "
+                     "results in all cases.",
+                     "heat-voronoi's best error is the lowest of the three at every density of the "
+                     "latitude-longitude sweep", cases,
+                     measured=measured + (f" ({context})" if context else ""))
 
 
-def random_cotan_worse(cotan: Mapping[str, float], heat: Mapping[str, float], voronoi: Mapping[str, float]) -> Claim:
+def random_cotan_worse(cotan: Mapping[str, float], heat: Mapping[str, float],
+                       voronoi: Mapping[str, float]) -> Claim:
     """Fig. 7 (right) text: on random points cotan is worse than the diffusion-based operators."""
     cases: dict[str, bool] = {}
     for d in cotan:
@@ -349,7 +363,8 @@ def random_cotan_worse(cotan: Mapping[str, float], heat: Mapping[str, float], vo
     measured = "; ".join(f"{d}: cotan {_g(cotan[d])}, heat {_g(heat[d])}, heat-voronoi {_g(voronoi[d])}" for d in cotan)
     return judge_all(SEED, "Fig. 7 (right) text",
                      "With random points the cotangent operator is worse than the diffusion-based ones.",
-                     "cotan error > best-h error of heat and of heat-voronoi at every density of the random sweep",
+                     "cotan error > best-h error of heat and of heat-voronoi at every density of the random "
+                     "sweep",
                      cases, measured=measured)
 
 
@@ -364,9 +379,10 @@ def random_needs_larger_neighbourhood(random_h: Mapping[str, Mapping[str, float]
     measured = "; ".join(f"{op} {d}: {_g(uniform_h[op][d])} → {_g(random_h[op][d])}"
                          for op in random_h for d in random_h[op])
     return judge_all(SEED, "Fig. 7 (right) text",
-                     "With random points the diffusion operators need a larger neighbourhood for their best result.",
-                     "optimal h on the random sphere > optimal h on the near-uniform (Fibonacci) sphere of the same "
-                     "point count, for heat and heat-voronoi at every density", cases,
+                     "With random points the diffusion operators need a larger neighbourhood for their best "
+                     "result.",
+                     "optimal h on the random sphere > optimal h on the near-uniform (Fibonacci) sphere of "
+                     "the same point count, for heat and heat-voronoi at every density", cases,
                      measured="optimal h near-uniform → random: " + measured)
 
 
@@ -375,9 +391,10 @@ def random_voronoi_little_impact(heat: Mapping[str, float], voronoi: Mapping[str
     cases = {d: within_relative(heat[d], voronoi[d]) for d in heat}
     measured = "; ".join(f"{d}: heat {_g(heat[d])}, heat-voronoi {_g(voronoi[d])}" for d in heat)
     return judge_all(SEED, "Fig. 7 (right) text",
-                     "With random points the Voronoi areas have little effect on the heat operator's performance.",
-                     f"best errors of heat and heat-voronoi within {100 * LITTLE_IMPACT:.0f} % of each other at every "
-                     "density of the random sweep", cases, measured=measured)
+                     "With random points the Voronoi areas have little effect on the heat operator's "
+                     "performance.",
+                     f"best errors of heat and heat-voronoi within {100 * LITTLE_IMPACT:.0f} % of each other "
+                     "at every density of the random sweep", cases, measured=measured)
 
 
 def voronoi_helps_somewhere(cases: Mapping[str, tuple[float, float, float, float]]) -> Claim:
@@ -388,11 +405,12 @@ def voronoi_helps_somewhere(cases: Mapping[str, tuple[float, float, float, float
     both = [c for c, (e, ev, h, hv) in cases.items() if ev < e and hv < h]
     shown = ", ".join(both[:6]) + (f" and {len(both) - 6} more" if len(both) > 6 else "")
     return judge_all(SEED, "Summary after Fig. 7",
-                     "The Voronoi-area correction of the heat operator is worth using: in some cases it is both more "
-                     "accurate and needs a smaller neighbourhood.",
-                     "at least one measured case where heat-voronoi has both the lower best error and the smaller "
-                     "optimal h", {"some case of this run": bool(both)},
-                     measured=(f"{len(both)} of {len(cases)} cases: {shown}" if both else f"none of {len(cases)} cases"))
+                     "The Voronoi-area correction of the heat operator is worth using: in some cases it is "
+                     "both more accurate and needs a smaller neighbourhood.",
+                     "at least one measured case where heat-voronoi has both the lower best error and the "
+                     "smaller optimal h", {"some case of this run": bool(both)},
+                     measured=(f"{len(both)} of {len(cases)} cases: {shown}" if both else "none of "
+                               f"{len(cases)} cases"))
 
 
 def heat_needs_large_neighbourhoods(neighbours: Mapping[str, tuple[float, float]]) -> Claim:
@@ -404,10 +422,10 @@ def heat_needs_large_neighbourhoods(neighbours: Mapping[str, tuple[float, float]
     cases = {s: n >= NEIGHBOURHOOD_FACTOR * ring for s, (n, ring) in neighbours.items()}
     measured = "; ".join(f"{s}: {n:.1f} vs 1-ring {ring:.1f}" for s, (n, ring) in neighbours.items())
     return judge_all(SEED, "Discrete operators using the heat kernel, last paragraph",
-                     "The heat operator reaches its accuracy only with neighbourhoods considerably larger than the "
-                     "1-ring of a vertex.",
-                     f"at heat's optimal h, the mean number of vertices within 2√h (the kernel's 1/e radius) ≥ "
-                     f"{NEIGHBOURHOOD_FACTOR:g} × the mean 1-ring size, on every main sphere", cases,
+                     "The heat operator reaches its accuracy only with neighbourhoods considerably larger "
+                     "than the 1-ring of a vertex.",
+                     "at heat's optimal h, the mean number of vertices within 2√h (the kernel's 1/e radius) "
+                     f"≥ {NEIGHBOURHOOD_FACTOR:g} × the mean 1-ring size, on every main sphere", cases,
                      measured="vertices within 2√h*: " + measured)
 
 
@@ -422,9 +440,9 @@ def large_neighbourhoods_cost(h: Sequence[float], nonzeros: Sequence[float], nby
                 f"{mem[0] / 2**20:.3g} → {mem[-1] / 2**20:.3g} MiB, build {t[0]:.3g} → {t[-1]:.3g} s")
     return judge_all(SEED, "Quantitative comparisons, second paragraph",
                      "Larger neighbourhoods are costly: they take longer to compute and need more memory.",
-                     "assembled heat operator over the h grid: non-zeros and bytes strictly rise with h, and the build "
-                     f"time at the largest h is at least {SIMILAR_FACTOR:g} × that at the smallest", cases,
-                     measured=measured)
+                     "assembled heat operator over the h grid: non-zeros and bytes strictly rise with h, and "
+                     f"the build time at the largest h is at least {SIMILAR_FACTOR:g} × that at the smallest",
+                     cases, measured=measured)
 
 
 def geodesic_distances_better(chord: Mapping[str, float], arc: Mapping[str, float]) -> Claim:
@@ -435,9 +453,10 @@ def geodesic_distances_better(chord: Mapping[str, float], arc: Mapping[str, floa
     """
     cases = {c: arc[c] <= chord[c] for c in chord}
     return judge_all(SEED, "Discrete operators using the heat kernel, point 1",
-                     "The distances in the heat kernel should be geodesic; Euclidean distances only approximate them.",
-                     "error of Δx² with exact great-circle (geodesic) distances ≤ error with chords, in every case "
-                     "(sphere, operator, h)", cases,
+                     "The distances in the heat kernel should be geodesic; Euclidean distances only "
+                     "approximate them.",
+                     "error of Δx² with exact great-circle (geodesic) distances ≤ error with chords, in "
+                     "every case (sphere, operator, h)", cases,
                      measured="; ".join(f"{c}: chord {_g(chord[c])}, arc {_g(arc[c])}" for c in chord))
 
 
@@ -453,10 +472,11 @@ def chords_fine_for_small_h(chord: Mapping[str, float], arc: Mapping[str, float]
                             "no h of the geodesic comparison is at or below the optimal h")
     cases = {c: within_relative(chord[c], arc[c]) for c in chord}
     return judge_all(SEED, "Discrete operators using the heat kernel, point 1",
-                     "Euclidean distances are an approximation meant for small enough neighbourhoods, where they do "
-                     "not change the result much.",
-                     f"for every h at or below the operator's optimal h: errors with chords and with great-circle "
-                     f"distances within {100 * LITTLE_IMPACT:.0f} % of each other ('little impact')", cases,
+                     "Euclidean distances are an approximation meant for small enough neighbourhoods, where "
+                     "they do not change the result much.",
+                     "for every h at or below the operator's optimal h: errors with chords and with "
+                     f"great-circle distances within {100 * LITTLE_IMPACT:.0f} % of each other ('little "
+                     "impact')", cases,
                      measured="; ".join(f"{c}: chord {_g(chord[c])}, arc {_g(arc[c])}" for c in chord))
 
 
@@ -465,10 +485,10 @@ def heat_converges_pointwise(max_error: Mapping[str, float]) -> Claim:
     keys = list(max_error)
     cases = {f"{a} → {b}": max_error[b] < max_error[a] for a, b in zip(keys, keys[1:], strict=False)}
     return judge_all(SEED, "Discrete operators using the heat kernel",
-                     "The heat-diffusion operator of Belkin et al. converges pointwise as the mesh is refined (with h "
-                     "shrinking with the mesh).",
-                     "largest pointwise error of Δx² with the default rule h = 0.2 ē ℓ strictly decreases at every step "
-                     "of the near-uniform density sweep", cases,
+                     "The heat-diffusion operator of Belkin et al. converges pointwise as the mesh is "
+                     "refined (with h shrinking with the mesh).",
+                     "largest pointwise error of Δx² with the default rule h = 0.2 ē ℓ strictly decreases at "
+                     "every step of the near-uniform density sweep", cases,
                      measured="max |error|: " + _pairs(max_error))
 
 
@@ -477,5 +497,5 @@ def noise_not_testable() -> Claim:
     return not_testable(SEED, "Quantitative comparisons, first paragraph",
                         "The cotangent operator could be more affected by noise than the heat operator.",
                         "error of both operators against the exact Δx² under point noise",
-                        "noisy points no longer lie on the unit sphere, so Δx² has no exact value to compare with; "
-                        "the study tests uneven triangulations of exact points instead")
+                        "noisy points no longer lie on the unit sphere, so Δx² has no exact value to compare "
+                        "with; the study tests uneven triangulations of exact points instead")

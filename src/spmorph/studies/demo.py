@@ -309,7 +309,8 @@ def demo_figures(sphere: TriMesh, spec: Spectrum, exact: FloatArray, torus: TriM
         torus,
         {f"eigenfunction {i} (λ = {torus_spec.eigenvalues[i]:.4g})": torus_spec.eigenvectors[:, i]
          for i in range(1, _VIEWER_MODES + 1)},
-        caption=f"The torus's first {_VIEWER_MODES} non-constant eigenfunctions in 3-D: pick one in the list; "
+        caption=f"The torus's first {_VIEWER_MODES} non-constant eigenfunctions in 3-D: pick one in the "
+                "list; "
         "blue is negative, red positive, and the colour bar gives the range.",
     )
     return spectrum, sphere_modes, torus_modes, viewer

@@ -87,11 +87,12 @@ def _ellipsoid(j: int) -> TriMesh:
 
 
 SURFACES: tuple[Surface, ...] = (
-    Surface("sphere", "unit sphere, icospheres of levels 0, 1, ...", shapes.icosphere, shapes.sphere_projection(),
-            shapes.sphere_spectrum),
+    Surface("sphere", "unit sphere, icospheres of levels 0, 1, ...", shapes.icosphere,
+            shapes.sphere_projection(), shapes.sphere_spectrum),
     Surface("torus", f"torus R = {_R:g}, r = {_r:g}, (u, v) grids 8·2^j × 4·2^j", _torus,
             shapes.torus_projection(_R, _r), reference_refinement=4),
-    Surface("ellipsoid", f"ellipsoid {', '.join(f'{a:g}' for a in _AXES)}, scaled icospheres of levels 0, 1, ...",
+    Surface("ellipsoid",
+            f"ellipsoid {', '.join(f'{a:g}' for a in _AXES)}, scaled icospheres of levels 0, 1, ...",
             _ellipsoid, shapes.ellipsoid_projection(*_AXES), reference_refinement=5),
 )
 
@@ -160,11 +161,12 @@ def eigen_convergence(config: ConvergenceConfig | None = None, *, step: Callable
             # its own error, estimated from the next coarser solve and the h⁶ rate (Richardson)
             coarser = _spectrum(surf.mesh(j_ref - 1), 3, "curved", surf.project, k)
             own = float(np.max(np.abs(coarser - reference) / reference)) / (2**6 - 1)
-            ref_note = (f"P3 curved (exact surface, quartic maps) at refinement {j_ref}, {mesh.n_vertices} vertices, "
-                        f"{_dofs(mesh, 3)} degrees of freedom; its own max relative error, estimated from refinement "
-                        f"{j_ref - 1} and the h⁶ rate: {own:.1g}")
+            ref_note = (f"P3 curved (exact surface, quartic maps) at refinement {j_ref}, {mesh.n_vertices} "
+                        f"vertices, {_dofs(mesh, 3)} degrees of freedom; its own max relative error, "
+                        f"estimated from refinement {j_ref - 1} and the h⁶ rate: {own:.1g}")
             if step is not None:
-                step(f"{surf.name}: reference P3 solve ({_dofs(mesh, 3)} dofs, {time.perf_counter() - t0:.0f} s)")
+                step(f"{surf.name}: reference P3 solve ({_dofs(mesh, 3)} dofs, "
+                     f"{time.perf_counter() - t0:.0f} s)")
         for i, lam in enumerate(reference, 1):
             ref_rows.append((surf.name, i, float(lam), ref_note))
         series: list[Series] = []
@@ -188,7 +190,8 @@ def eigen_convergence(config: ConvergenceConfig | None = None, *, step: Callable
                 h = float(np.mean(mesh.unique_edge_lengths))
                 nodes = "exact" if projected else "PN estimate" if geometry == "curved" and order > 1 else "flat"
                 rows.append((surf.name, label, order, geometry, nodes, j,
-                             mesh.n_vertices, n, h, float(rel.max()), float(rel.mean()), time.perf_counter() - t0))
+                             mesh.n_vertices, n, h, float(rel.max()), float(rel.mean()),
+                             time.perf_counter() - t0))
                 dofs.append(n)
                 errs.append(float(rel.max()))
                 edges.append(h)
@@ -208,22 +211,24 @@ def eigen_convergence(config: ConvergenceConfig | None = None, *, step: Callable
         figures.append(LineFigure(
             f"eigen_convergence_{surf.name}",
             f"Finite elements on the {surf.name}: first {k} non-zero eigenvalues",
-            "degrees of freedom", f"max relative error of λ₁ … λ{str(k).translate(_SUBSCRIPTS)}", tuple(series),
+            "degrees of freedom", f"max relative error of λ₁ … λ{str(k).translate(_SUBSCRIPTS)}",
+                                  tuple(series),
             logx=True, logy=True,
-            caption=(f"{surf.description}; reference: {ref_note}. Each curve is one element variant under uniform "
-                     "refinement; its label gives the rate in the mesh size h fitted over the three finest meshes "
-                     "(h ∝ dofs^(−1/2), so a slope of −2 in this plot is h⁴).")))
+            caption=(f"{surf.description}; reference: {ref_note}. Each curve is one element variant under "
+                     "uniform refinement; its label gives the rate in the mesh size h fitted over the three "
+                     "finest meshes (h ∝ dofs^(−1/2), so a slope of −2 in this plot is h⁴).")))
     tables = (
-        Table.from_rows("eigen_convergence", ("surface", "variant", "order", "geometry", "surface_nodes", "refinement",
-                                              "n_vertices", "dofs", "mean_edge", "max_rel_error", "mean_rel_error",
-                                              "seconds"), rows,
-                        f"relative error of the first {k} non-zero eigenvalues of one element variant on one mesh "
-                        "(surface_nodes: exact = projected onto the surface, PN estimate = on the PN triangles, "
-                        "flat = on the mesh's triangles)"),
+        Table.from_rows("eigen_convergence",
+                        ("surface", "variant", "order", "geometry", "surface_nodes", "refinement",
+                         "n_vertices", "dofs", "mean_edge", "max_rel_error", "mean_rel_error",
+                         "seconds"), rows,
+                        f"relative error of the first {k} non-zero eigenvalues of one element variant on one "
+                        "mesh (surface_nodes: exact = projected onto the surface, PN estimate = on the PN "
+                        "triangles, flat = on the mesh's triangles)"),
         Table.from_rows("eigen_rates", ("surface", "variant", "order", "geometry", "rate_h", "rate_dofs",
                                         "meshes_fitted", "finest_dofs", "finest_max_rel_error"), rate_rows,
-                        "least-squares slope of log(max relative error) against log(mean edge length) (rate_h) and "
-                        "against log(1/dofs) (rate_dofs) over the three finest meshes"),
+                        "least-squares slope of log(max relative error) against log(mean edge length) "
+                        "(rate_h) and against log(1/dofs) (rate_dofs) over the three finest meshes"),
         Table.from_rows("eigen_reference", ("surface", "index", "eigenvalue", "source"), ref_rows,
                         "the reference eigenvalues of each surface and where they come from"),
     )
@@ -233,10 +238,11 @@ def eigen_convergence(config: ConvergenceConfig | None = None, *, step: Callable
 def _report(tables: tuple[Table, ...], figures: Sequence[LineFigure], k: int) -> str:
     data, rates, reference = tables
     lines = ["## Higher-order finite elements: eigenvalue convergence", "",
-             f"Relative error of the first {k} non-zero eigenvalues of `spmorph.laplacian(mesh, \"fem\", order=p, "
-             "geometry=...)` under uniform refinement: P1 (cotan with the FEM mass), P2 and P3 on flat triangles, on "
-             "curved elements through the exact surface (`project=`) and through the PN-triangle estimate of the "
-             "surface from the vertex normals. Expected: h^(2p) on an accurate geometry, h² on flat triangles.", ""]
+             f"Relative error of the first {k} non-zero eigenvalues of `spmorph.laplacian(mesh, \"fem\", "
+             "order=p, geometry=...)` under uniform refinement: P1 (cotan with the FEM mass), P2 and P3 on "
+             "flat triangles, on curved elements through the exact surface (`project=`) and through the "
+             "PN-triangle estimate of the surface from the vertex normals. Expected: h^(2p) on an accurate "
+             "geometry, h² on flat triangles.", ""]
     for surf in dict.fromkeys(reference.column("surface").tolist()):
         source = reference.where(surface=surf).column("source")[0]
         lines.append(f"- {surf}: reference {source}.")
@@ -251,7 +257,8 @@ def _report(tables: tuple[Table, ...], figures: Sequence[LineFigure], k: int) ->
         p2 = t.where(variant=VARIANTS[3][0])
         if p1.n_rows and p2.n_rows:
             target = float(p1.column("max_rel_error")[-1])
-            ok = [(int(n), float(e)) for n, e in zip(p2.column("dofs"), p2.column("max_rel_error"), strict=True)
+            ok = [(int(n), float(e)) for n,
+                  e in zip(p2.column("dofs"), p2.column("max_rel_error"), strict=True)
                   if float(e) <= target]
             if ok:
                 best[surf] = (int(p1.column("dofs")[-1]), target, ok[0][0], ok[0][1])

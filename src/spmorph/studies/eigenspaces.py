@@ -74,7 +74,8 @@ DEFAULT_COEFFICIENTS: Mapping[tuple[int, int], float] = {(2, 1): 0.1, (3, -2): 0
 SEED = "EAFIT study"
 #: "very good approximations" of the Laplace-Beltrami eigenvalues: within this relative error.
 VERY_GOOD = 0.05
-#: Eigenvalues and eigenfunctions on the net points are interpolated onto a surface mesh from this many neighbours.
+#: Eigenvalues and eigenfunctions on the net points are interpolated onto a surface mesh from this many
+#: neighbours.
 _NEIGHBOURS = 4
 #: One BLAS thread per solve: the solves are small and memory-bound, and spinning BLAS threads beside other
 #: processes slowed them several times on the shared two-core machine.
@@ -117,7 +118,8 @@ class EigenspacesConfig:
     quick: bool = False
 
     @classmethod
-    def quick_config(cls, coefficients: Mapping[tuple[int, int], float] | None = None, seed: int = 0) -> EigenspacesConfig:
+    def quick_config(cls, coefficients: Mapping[tuple[int, int], float] | None = None,
+                     seed: int = 0) -> EigenspacesConfig:
         """Nets of 300 and 1,000 points, three ε, l ≤ 2, an S³ net of 1,000 points: seconds."""
         return cls(coefficients=dict(coefficients if coefficients is not None else DEFAULT_COEFFICIENTS),
                    points=(300, 1000), sizes=(300, 1000), rho_factors=(3.0, 4.0, 5.0), epsilons=(0.0, 0.5, 1.0),
@@ -148,8 +150,8 @@ class SurfaceNet:
     """The area-uniform samples the net was chosen from (each within δ of a net point)."""
 
 
-def surface_net(sampler: Callable[[int, np.random.Generator], FloatArray], size: int, *, pool_factor: int = 10,
-                rng: np.random.Generator | int | None = None) -> SurfaceNet:
+def surface_net(sampler: Callable[[int, np.random.Generator], FloatArray], size: int, *,
+                pool_factor: int = 10, rng: np.random.Generator | int | None = None) -> SurfaceNet:
     """The paper's pipeline up to the graph: ``pool_factor · size`` area-uniform samples, then an ε-net of ``size``.
 
     ``sampler(n, rng)`` draws ``n`` area-uniform points of the surface.  The
@@ -354,7 +356,8 @@ class _State:
     sections: list[str] = field(default_factory=list)
 
 
-def eigenspaces_study(config: EigenspacesConfig | None = None, *, progress: ProgressCallback | None = None) -> StudyResult:
+def eigenspaces_study(config: EigenspacesConfig | None = None, *,
+                      progress: ProgressCallback | None = None) -> StudyResult:
     """Run the eigenspaces study (see the module docstring).
 
     Parameters
@@ -419,20 +422,23 @@ def eigenspaces_study(config: EigenspacesConfig | None = None, *, progress: Prog
         "# Eigenspaces of deformed spheres on the EAFIT pipeline (ε-nets, Burago graph Laplacian)",
         f"Surface r = 1 + ε Σ c_lm Y_lm with c = {{{coeff_text}}}; ε ∈ {list(cfg.epsilons)}; ε-nets of "
         f"{', '.join(str(n) for n in cfg.points)} points, each chosen by farthest-point sampling from "
-        f"{cfg.pool_factor}× as many area-uniform samples of the surface; their spacing is written δ (the paper's "
-        f"ε). Burago's weighted graph at ρ = {cfg.rho_factor:g}δ with the local Voronoi measure; the paper's "
-        f"check configuration ρ = {cfg.fujiwara_factor:g}δ with unweighted edges; clusters l = 1..{cfg.lmax}; seed "
-        f"{cfg.seed}." + (" **Quick configuration** (small nets: expect errors of several per cent)." if cfg.quick else ""),
+        f"{cfg.pool_factor}× as many area-uniform samples of the surface; their spacing is written δ (the "
+        f"paper's ε). Burago's weighted graph at ρ = {cfg.rho_factor:g}δ with the local Voronoi measure; the "
+        f"paper's check configuration ρ = {cfg.fujiwara_factor:g}δ with unweighted edges; clusters l = "
+        f"1..{cfg.lmax}; seed {cfg.seed}." + (" **Quick configuration** (small nets: expect errors of "
+                                              "several per cent)." if cfg.quick else ""),
         *st.sections,
         "Tables: `claims.csv`, " + ", ".join(f"`{t.name}.csv`" for t in st.tables) + ".",
     ])
-    params = {"coefficients": {f"{l},{m}": c for (l, m), c in cfg.coefficients.items()}, "points": list(cfg.points),
-              "pool_factor": cfg.pool_factor, "rho_factor": cfg.rho_factor, "fujiwara_factor": cfg.fujiwara_factor,
-              "sizes": list(cfg.sizes), "rho_factors": list(cfg.rho_factors), "epsilons": list(cfg.epsilons),
-              "lmax": cfg.lmax, "reference_level": cfg.reference_level, "s3_points": cfg.s3_points,
-              "s3_stretches": list(cfg.s3_stretches), "s3_rho_factor": cfg.s3_rho_factor, "s3_lmax": cfg.s3_lmax,
-              "seed": cfg.seed, "quick": cfg.quick}
-    return StudyResult("eigenspaces", tuple(st.tables), tuple(st.figures), report, params, claims=tuple(st.claims))
+    params = {"coefficients": {f"{l},{m}": c for (l, m), c in cfg.coefficients.items()},
+              "points": list(cfg.points), "pool_factor": cfg.pool_factor, "rho_factor": cfg.rho_factor,
+              "fujiwara_factor": cfg.fujiwara_factor, "sizes": list(cfg.sizes),
+              "rho_factors": list(cfg.rho_factors), "epsilons": list(cfg.epsilons), "lmax": cfg.lmax,
+              "reference_level": cfg.reference_level, "s3_points": cfg.s3_points,
+              "s3_stretches": list(cfg.s3_stretches), "s3_rho_factor": cfg.s3_rho_factor,
+              "s3_lmax": cfg.s3_lmax, "seed": cfg.seed, "quick": cfg.quick}
+    return StudyResult("eigenspaces", tuple(st.tables), tuple(st.figures), report, params,
+                       claims=tuple(st.claims))
 
 
 def _pipeline(st: _State, gen: np.random.Generator, tick: Callable[[str], None]) -> list[MeshFigure]:
@@ -465,11 +471,13 @@ def _pipeline(st: _State, gen: np.random.Generator, tick: Callable[[str], None])
             tick(f"ε = {eps:g}: net and graph of {N} points")
         if eps == eps_max:
             pool = sample_surface(surface, cfg.pool_factor * max(cfg.points), rng=gen)
-            naive = surface.point(sphere_points(pool.shape[0], rng=gen))  # uniform directions: not area-uniform
+            # uniform directions: not area-uniform
+            naive = surface.point(sphere_points(pool.shape[0], rng=gen))
             terms = sorted(cfg.coefficients) or [(1, 0)]
             exact_means = _area_means(surface, terms)
             means: dict[str, FloatArray] = {"the surface's area (exact)": exact_means}
-            for name, X in (("area-uniform samples (rejection)", pool), ("uniform directions, carried radially", naive)):
+            for name, X in (("area-uniform samples (rejection)", pool),
+                            ("uniform directions, carried radially", naive)):
                 U = X / np.linalg.norm(X, axis=1, keepdims=True)
                 Y = np.stack([shapes.real_spherical_harmonic(l, m, U) for l, m in terms], axis=1)
                 means[name] = Y.mean(axis=0)
@@ -478,28 +486,34 @@ def _pipeline(st: _State, gen: np.random.Generator, tick: Callable[[str], None])
                               float(zscore[j])) for j, (l, m) in enumerate(terms)]
             uni_bars = BarFigure(
                 "sampling_uniformity", f"Area-uniform sampling of the deformed surface (ε = {eps_max:g})",
-                tuple(f"Y{_harmonic_label(l, m)}" for l, m in terms), {k: [float(v) for v in vals] for k, vals in means.items()},
+                tuple(f"Y{_harmonic_label(l, m)}" for l, m in terms), {k: [float(v) for v in vals] for k,
+                                                                       vals in means.items()},
                 ylabel="mean of Y_lm(x/|x|) over the samples (dimensionless)",
                 xlabel="the deformation's own harmonics",
-                caption="The mean of each harmonic of the deformation over the samples of the most deformed surface, "
-                        "beside its mean under the surface's area (quadrature): area-uniform samples (Arvo's "
-                        "rejection) have the area's means; uniform directions carried radially onto the surface "
-                        "have means near 0 (the sphere's). z-scores are in uniformity.csv.",
+                caption="The mean of each harmonic of the deformation over the samples of the most deformed "
+                        "surface, beside its mean under the surface's area (quadrature): area-uniform "
+                        "samples (Arvo's rejection) have the area's means; uniform directions carried "
+                        "radially onto the surface have means near 0 (the sphere's). z-scores are in "
+                        "uniformity.csv.",
                 tables=("uniformity",))
-    nets = Table.from_rows("nets", ("epsilon", "n_points", "delta", "separation", "surface_covering", "pool_covering",
-                                    "seconds"), net_rows,
-                           "one ε-net per deformation and size: its spacing δ (covering radius of its pool of samples), "
-                           "the smallest distance between its points, the largest distance from a fresh area-uniform "
-                           "sample to it and to the pool, and the seconds to sample and choose it")
-    graphs = Table.from_rows("graphs", ("epsilon", "n_points", "rho", "mean_degree", "min_degree", "max_degree",
-                                        "seconds"), graph_rows,
-                             f"the Burago proximity graph of each net (ρ = {cfg.rho_factor:g}δ): degrees and the seconds "
-                             "to find its pairs, weigh them and assemble the operator")
-    uniformity = Table.from_rows("uniformity", ("epsilon", "sample", "n", "harmonic", "sample_mean", "area_mean",
-                                                "z_score"), uni_rows,
-                                 "the mean of each of the deformation's harmonics Y_lm over the samples against its "
-                                 "mean under the surface's area, and the z-score of the difference (an area-uniform "
-                                 "sample has |z| below about 3)")
+    nets = Table.from_rows("nets",
+                           ("epsilon", "n_points", "delta", "separation", "surface_covering", "pool_covering",
+                            "seconds"), net_rows,
+                           "one ε-net per deformation and size: its spacing δ (covering radius of its pool "
+                           "of samples), the smallest distance between its points, the largest distance from "
+                           "a fresh area-uniform sample to it and to the pool, and the seconds to sample and "
+                           "choose it")
+    graphs = Table.from_rows("graphs",
+                             ("epsilon", "n_points", "rho", "mean_degree", "min_degree", "max_degree",
+                              "seconds"), graph_rows,
+                             f"the Burago proximity graph of each net (ρ = {cfg.rho_factor:g}δ): degrees and "
+                             "the seconds to find its pairs, weigh them and assemble the operator")
+    uniformity = Table.from_rows("uniformity",
+                                 ("epsilon", "sample", "n", "harmonic", "sample_mean", "area_mean",
+                                  "z_score"), uni_rows,
+                                 "the mean of each of the deformation's harmonics Y_lm over the samples "
+                                 "against its mean under the surface's area, and the z-score of the "
+                                 "difference (an area-uniform sample has |z| below about 3)")
     st.tables += [nets, graphs, uniformity]
     if degrees_big is not None:
         counts = np.bincount(degrees_big)
@@ -510,16 +524,17 @@ def _pipeline(st: _State, gen: np.random.Generator, tick: Callable[[str], None])
         st.figures.append(BarFigure(
             "degree_histogram", f"Burago graph degrees ({max(cfg.points)} points, ε = {eps_max:g})",
             tuple(f"{int(a)}–{int(b) - 1}" for a, b in zip(bins[:-1], bins[1:], strict=True)),
-            {"points": [float(c) for c in hist]}, ylabel="points", xlabel=f"degree (neighbours within ρ = {cfg.rho_factor:g}δ)",
+            {"points": [float(c) for c in hist]}, ylabel="points",
+                                    xlabel=f"degree (neighbours within ρ = {cfg.rho_factor:g}δ)",
             caption="How many net points have each number of neighbours within the graph radius, on the most "
-                    "deformed surface: every point has far fewer than N − 1 neighbours (the graph is not complete) "
-                    "and the degrees differ from point to point.",
+                    "deformed surface: every point has far fewer than N − 1 neighbours (the graph is not "
+                    "complete) and the degrees differ from point to point.",
             tables=("graphs",)))
     st.figures.append(uni_bars)
     # the paper's claims about its pipeline
     claim = "The sampling is uniform with respect to area on the deformed surface, whatever its deformation."
-    test = ("the mean of each of the deformation's harmonics over the samples equals its mean under the surface's "
-            "area within 3 standard errors (|z| < 3)")
+    test = ("the mean of each of the deformation's harmonics over the samples equals its mean under the "
+            "surface's area within 3 standard errors (|z| < 3)")
     good = [r for r in uni_rows if r[1].startswith("area-uniform")]
     bad = [r for r in uni_rows if r[1].startswith("uniform directions")]
     st.claims.append(judge_all(SEED, "Sec. 3.2 and Sec. 4 (Figs. 3, 6)", claim, test,
@@ -529,12 +544,12 @@ def _pipeline(st: _State, gen: np.random.Generator, tick: Callable[[str], None])
                                         + "; uniform directions carried radially: z = "
                                         + ", ".join(f"{r[6]:+.1f}" for r in bad)))
     claim = "The graph is built on an ε-net of the surface: ε-separated, and covering the surface within ε."
-    test = ("per net: the smallest distance between points is ≥ δ, and a fresh area-uniform sample lies within "
-            "δ + (the pool's own spacing) of the net")
+    test = ("per net: the smallest distance between points is ≥ δ, and a fresh area-uniform sample lies "
+            "within δ + (the pool's own spacing) of the net")
     st.claims.append(judge_all(SEED, "Sec. 3.3, the construction", claim, test, {
         f"{r[1]} points, ε = {r[0]:g}": r[3] >= r[2] and r[4] <= r[2] + r[5] for r in net_rows},
-        measured="; ".join(f"{r[1]} points, ε = {r[0]:g}: δ {r[2]:.4f}, separation {r[3]:.4f}, fresh sample within "
-                           f"{r[4]:.4f} (pool spacing {r[5]:.4f})" for r in net_rows)))
+        measured="; ".join(f"{r[1]} points, ε = {r[0]:g}: δ {r[2]:.4f}, separation {r[3]:.4f}, fresh sample "
+                           f"within {r[4]:.4f} (pool spacing {r[5]:.4f})" for r in net_rows)))
     claim = "The proximity graph is not complete: its nodes have different degrees."
     test = "per graph: the largest degree is below N − 1 and the degrees are not all equal"
     st.claims.append(judge_all(SEED, "Sec. 4, after Figs. 5 and 8", claim, test, {
@@ -547,33 +562,37 @@ def _pipeline(st: _State, gen: np.random.Generator, tick: Callable[[str], None])
         a, b = sizes[0], sizes[-1]
         ratio = graph_seconds[b] / max(graph_seconds[a], 1e-9)
         st.claims.append(judge_all(SEED, "Sec. 5, third paragraph", claim, test, {f"{a} → {b} points": ratio > 100},
-                                   measured=f"{graph_seconds[a]:.3g} s → {graph_seconds[b]:.3g} s ({ratio:.1f}x for "
-                                            f"{b / a:g}x the points; KD-tree neighbour search, not a distance matrix)"))
+                                   measured=f"{graph_seconds[a]:.3g} s → {graph_seconds[b]:.3g} s "
+                                            f"({ratio:.1f}x for {b / a:g}x the points; KD-tree neighbour "
+                                            "search, not a distance matrix)"))
     else:
         st.claims.append(not_testable(SEED, "Sec. 5, third paragraph", claim, test,
                                       "the run has no pair of net sizes ten times apart"))
     names = [f"{N} points" for N in cfg.points]
     st.sections += [
         "## The pipeline: samples, ε-nets, the proximity graph",
-        "Area-uniform samples by rejection (Arvo 2001); the ε-net chosen from them by farthest-point sampling "
-        "(its δ is the measured covering radius of the pool, and every two net points are at least δ apart); the "
-        f"graph joins net points closer than ρ = {cfg.rho_factor:g}δ, with Burago's weights 2(n+2)/(ν_n ρ^(n+2)) μ_i μ_j "
-        "and the local Voronoi measure μ.",
+        "Area-uniform samples by rejection (Arvo 2001); the ε-net chosen from them by farthest-point "
+        "sampling (its δ is the measured covering radius of the pool, and every two net points are at least "
+        f"δ apart); the graph joins net points closer than ρ = {cfg.rho_factor:g}δ, with Burago's weights "
+        "2(n+2)/(ν_n ρ^(n+2)) μ_i μ_j and the local Voronoi measure μ.",
         markdown_table(nets.header, nets.rows()), markdown_table(graphs.header, graphs.rows()),
         markdown_table(uniformity.header, uniformity.rows()),
-        "![](graph.png)", "![](graph_deformed.png)", "![](sampling_uniformity.png)", "![](degree_histogram.png)"]
+        "![](graph.png)", "![](graph_deformed.png)", "![](sampling_uniformity.png)",
+                    "![](degree_histogram.png)"]
     figures = []
     for eps, mesh, columns in drawings:
         plain = np.full((mesh.n_vertices, 3), 0.95)
         figures.append(MeshFigure(
             "graph" if eps == 0.0 else "graph_deformed",
-            f"The proximity graphs (ρ = {cfg.rho_factor:g}δ) of ε-nets of the {'round sphere' if eps == 0 else f'deformed sphere (ε = {eps:g})'}",
+            f"The proximity graphs (ρ = {cfg.rho_factor:g}δ) of ε-nets of the "
+            f"{'round sphere' if eps == 0 else f'deformed sphere (ε = {eps:g})'}",
             (mesh,), ((plain,) * len(columns),), col_titles=tuple(names), column_options=tuple(columns),
             cell_size=(2 * cfg.cell, 2 * cfg.cell),
-            caption=f"Each net's proximity graph drawn on the {'round' if eps == 0 else 'deformed'} surface: every "
-                    "edge joins two net points closer than ρ and is drawn as a line carried onto the surface (the "
-                    f"paper's figures 4-5 and 7-8, nets of {' and '.join(names)}). The surface is drawn plain: the "
-                    "lines are the graph itself, not a triangulation; every point has its own number of neighbours.",
+            caption=f"Each net's proximity graph drawn on the {'round' if eps == 0 else 'deformed'} surface: "
+                    "every edge joins two net points closer than ρ and is drawn as a line carried onto the "
+                    f"surface (the paper's figures 4-5 and 7-8, nets of {' and '.join(names)}). The surface "
+                    "is drawn plain: the lines are the graph itself, not a triangulation; every point has "
+                    "its own number of neighbours.",
             render_options={"line_color": "#1f3d7a"}, tables=("graphs", "nets")))
     return figures
 
@@ -591,7 +610,8 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
         net = surface_net(_deformed_sampler(sphere), N, pool_factor=cfg.pool_factor, rng=gen)
         nets[N] = net
         ops = {"burago": _burago(net.points, cfg.rho_factor * net.delta)[0],
-               "unweighted": _burago(net.points, cfg.fujiwara_factor * net.delta, measure="uniform", area=4 * np.pi)[0],
+               "unweighted": _burago(net.points, cfg.fujiwara_factor * net.delta, measure="uniform",
+                                     area=4 * np.pi)[0],
                "cotan (hull)": laplacian(star_triangulation(net.points), "cotan")}
         for name, op in ops.items():
             lam = _spectrum(op, k)[0][1:]
@@ -602,11 +622,12 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
                              float(lam[st.degree_of == l].mean()), float(l * (l + 1)), float(np.abs(e).max()),
                              float(e.mean())))
         tick(f"round sphere, net of {N} points")
-    conv_n = Table.from_rows("convergence_n", ("n_points", "operator", "delta", "rho", "l", "mean_eigenvalue", "exact",
-                                               "worst_rel_error", "mean_rel_error"), rows,
-                             f"one row per net size, operator and degree l on the round unit sphere: Burago (ρ = "
-                             f"{cfg.rho_factor:g}δ, local measure), unweighted edges (ρ = {cfg.fujiwara_factor:g}δ) and "
-                             "cotan on the hull of the same net")
+    conv_n = Table.from_rows("convergence_n",
+                             ("n_points", "operator", "delta", "rho", "l", "mean_eigenvalue", "exact",
+                              "worst_rel_error", "mean_rel_error"), rows,
+                             "one row per net size, operator and degree l on the round unit sphere: Burago "
+                             f"(ρ = {cfg.rho_factor:g}δ, local measure), unweighted edges (ρ = "
+                             f"{cfg.fujiwara_factor:g}δ) and cotan on the hull of the same net")
     big = nets[max(cfg.sizes)]
     rho_rows = []
     for f in cfg.rho_factors:
@@ -616,45 +637,53 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
             rho_rows.append((max(cfg.sizes), name, f, f * big.delta, int(op.parameters["pairs"]) * 2 / max(cfg.sizes),
                              _worst(lam, exact), float((lam / exact - 1).mean())))
         tick(f"round sphere, ρ = {f:g}δ")
-    conv_rho = Table.from_rows("convergence_rho", ("n_points", "operator", "rho_over_delta", "rho", "mean_degree",
-                                                   "worst_rel_error", "mean_rel_error"), rho_rows,
-                               f"one row per ρ/δ and weighting on the net of {max(cfg.sizes)} points (δ = {big.delta:.4g})")
+    conv_rho = Table.from_rows("convergence_rho",
+                               ("n_points", "operator", "rho_over_delta", "rho", "mean_degree",
+                                "worst_rel_error", "mean_rel_error"), rho_rows,
+                               f"one row per ρ/δ and weighting on the net of {max(cfg.sizes)} points (δ = "
+                               f"{big.delta:.4g})")
     fuji_rows = []
     for N in cfg.points:
         net = nets.get(N) or surface_net(_deformed_sampler(sphere), N, pool_factor=cfg.pool_factor, rng=gen)
         lam = _spectrum(_burago(net.points, cfg.fujiwara_factor * net.delta, measure="uniform", area=4 * np.pi)[0], k)[0][1:]
         fuji_rows += [(N, i + 1, int(st.degree_of[i]), float(lam[i]), float(exact[i]), float(lam[i] / exact[i]))
                       for i in range(k - 1)]
-    fujiwara = Table.from_rows("fujiwara", ("n_points", "index", "l", "eigenvalue", "exact", "ratio"), fuji_rows,
-                               f"the unweighted graph Laplacian of ε-nets at ρ = {cfg.fujiwara_factor:g}δ, normalized "
-                               "(the Burago constant with a uniform measure): eigenvalue over l(l+1)")
+    fujiwara = Table.from_rows("fujiwara", ("n_points", "index", "l", "eigenvalue", "exact", "ratio"),
+                               fuji_rows,
+                               f"the unweighted graph Laplacian of ε-nets at ρ = {cfg.fujiwara_factor:g}δ, "
+                               "normalized (the Burago constant with a uniform measure): eigenvalue over "
+                               "l(l+1)")
     st.tables += [conv_n, conv_rho, fujiwara]
     label = f"max over l ≤ {cfg.lmax} of |λ / l(l+1) − 1| (dimensionless)"
     st.figures += [
-        LineFigure("convergence_n", f"Round sphere: worst relative eigenvalue error for l ≤ {cfg.lmax}", "net points N",
-                   label, tuple(Series(n, np.asarray(cfg.sizes, float), np.asarray(v)) for n, v in worst.items()),
+        LineFigure("convergence_n", f"Round sphere: worst relative eigenvalue error for l ≤ {cfg.lmax}",
+                   "net points N", label, tuple(Series(n, np.asarray(cfg.sizes, float), np.asarray(v)) for n,
+                                                v in worst.items()),
                    logx=True, logy=True,
-                   caption="The largest relative error of the first clusters' eigenvalues against l(l+1) on ε-nets "
-                           f"of the round unit sphere, against the net's size: Burago's weighted graph (ρ = "
-                           f"{cfg.rho_factor:g}δ), the unweighted graph of the paper's check (ρ = "
-                           f"{cfg.fujiwara_factor:g}δ) and the cotan Laplacian of the hull of the same points.",
+                   caption="The largest relative error of the first clusters' eigenvalues against l(l+1) on "
+                           "ε-nets of the round unit sphere, against the net's size: Burago's weighted "
+                           f"graph (ρ = {cfg.rho_factor:g}δ), the unweighted graph of the paper's check (ρ = "
+                           f"{cfg.fujiwara_factor:g}δ) and the cotan Laplacian of the hull of the same "
+                           "points.",
                    tables=("convergence_n",)),
-        LineFigure("convergence_rho", f"Round sphere, {max(cfg.sizes)} points: error against ρ/δ", "ρ / δ (dimensionless)",
-                   label, tuple(Series(name, np.array([r[2] for r in rho_rows if r[1] == name]),
-                                       np.array([r[5] for r in rho_rows if r[1] == name])) for name in ("burago", "unweighted")),
+        LineFigure("convergence_rho", f"Round sphere, {max(cfg.sizes)} points: error against ρ/δ",
+                   "ρ / δ (dimensionless)", label,
+                   tuple(Series(name, np.array([r[2] for r in rho_rows if r[1] == name]),
+       np.array([r[5] for r in rho_rows if r[1] == name])) for name in ("burago", "unweighted")),
                    logy=True,
-                   caption="The same worst error on one net as the graph radius ρ changes in multiples of the net's "
-                           "spacing δ: too small a ρ leaves each point a few neighbours in a lattice-like net (their "
-                           "shells make the sums uneven), too large a ρ smooths the spectrum (an O(ρ²) bias).",
+                   caption="The same worst error on one net as the graph radius ρ changes in multiples of "
+                           "the net's spacing δ: too small a ρ leaves each point a few neighbours in a "
+                           "lattice-like net (their shells make the sums uneven), too large a ρ smooths the "
+                           "spectrum (an O(ρ²) bias).",
                    tables=("convergence_rho",)),
         LineFigure("fujiwara", f"Unweighted ε-net graphs (ρ = {cfg.fujiwara_factor:g}δ): eigenvalue ratios",
                    "eigenvalue index", "λ_k(graph) / λ_k(sphere) (dimensionless)",
                    tuple(Series(f"{N} points", np.arange(1, k), np.array([r[5] for r in fuji_rows if r[0] == N]))
                          for N in cfg.points),
-                   caption="Fujiwara's theorem, which the paper cites: on an ε-separated ε-net with ρ = 5ε the "
-                           "normalized unweighted graph Laplacian's eigenvalues lie within a constant factor C of the "
-                           "manifold's, C depending only on the dimension. One curve per net size: bounded ratios "
-                           "whose band does not widen as the net grows.",
+                   caption="Fujiwara's theorem, which the paper cites: on an ε-separated ε-net with ρ = 5ε "
+                           "the normalized unweighted graph Laplacian's eigenvalues lie within a constant "
+                           "factor C of the manifold's, C depending only on the dimension. One curve per net "
+                           "size: bounded ratios whose band does not widen as the net grows.",
                    tables=("fujiwara",)),
     ]
     # claims
@@ -675,10 +704,11 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
     st.claims.append(judge_all(SEED, "Sec. 3.3, the motivation of the weights", claim, test,
                                {f"ρ = {b[0][2]:g}δ": b[0][5] > lowest[5]},
                                measured=", ".join(f"ρ = {r[2]:g}δ: {r[5]:.2%}" for r in b)))
-    claim = ("On an ε-separated ε-net with ρ = 5ε, the normalized unweighted graph Laplacian's eigenvalues lie within "
-             "a constant factor C of the manifold's, C depending only on the dimension (Fujiwara).")
-    test = (f"the largest factor max(r, 1/r) of the ratios r = λ_k(graph)/l(l+1) at {max(cfg.points)} points is "
-            f"within the factor {SIMILAR_FACTOR:g} of that at {min(cfg.points)} points (bounded as the net grows)")
+    claim = ("On an ε-separated ε-net with ρ = 5ε, the normalized unweighted graph Laplacian's eigenvalues "
+             "lie within a constant factor C of the manifold's, C depending only on the dimension (Fujiwara).")
+    test = (f"the largest factor max(r, 1/r) of the ratios r = λ_k(graph)/l(l+1) at {max(cfg.points)} points "
+            f"is within the factor {SIMILAR_FACTOR:g} of that at {min(cfg.points)} points (bounded as the "
+            "net grows)")
     C = {N: max(max(r[5], 1 / r[5]) for r in fuji_rows if r[0] == N) for N in cfg.points}
     st.claims.append(judge_all(SEED, "Sec. 3.3 (Fujiwara 1995) and Sec. 5", claim, test,
                                {"C bounded": C[max(cfg.points)] <= SIMILAR_FACTOR * C[min(cfg.points)]},
@@ -695,9 +725,11 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
                                                            worst["cotan (hull)"], strict=True)]),
         "![](convergence_n.png)",
         f"Against ρ/δ at N = {large} (δ = {big.delta:.4g}):",
-        markdown_table(("operator", "ρ/δ", "mean degree", "worst"), [(r[1], r[2], r[4], r[5]) for r in rho_rows]),
+        markdown_table(("operator", "ρ/δ", "mean degree", "worst"),
+                       [(r[1], r[2], r[4], r[5]) for r in rho_rows]),
         "![](convergence_rho.png)",
-        "Fujiwara's bound (unweighted edges, ρ = 5δ): " + ", ".join(f"C = {c:.3f} at {N} points" for N, c in C.items()) + ".",
+        "Fujiwara's bound (unweighted edges, ρ = 5δ): " + ", ".join(f"C = {c:.3f} at {N} points" for N,
+                                                                    c in C.items()) + ".",
         "![](fujiwara.png)",
     ]
 
@@ -751,58 +783,69 @@ def _splitting(st: _State, gen: np.random.Generator, tick: Callable[[str], None]
             eigen_titles.append(tuple(mode_label(i, float(values[i]), digits=3) for i in show))
         tick(f"deformation ε = {eps:g}")
     splitting = Table.from_rows("splitting", ("epsilon", "operator", "l", "index", "eigenvalue"), split_rows,
-                                "one row per ε, operator and eigenvalue index (1 = first non-zero); each ε has its own "
-                                f"samples and net of {N} points")
-    first_order = Table.from_rows("first_order", ("epsilon", "l", "level", "first_order", "cotan_reference", "burago",
-                                                  "dominant_m"), fo_rows,
+                                "one row per ε, operator and eigenvalue index (1 = first non-zero); each ε "
+                                f"has its own samples and net of {N} points")
+    first_order = Table.from_rows("first_order",
+                                  ("epsilon", "l", "level", "first_order", "cotan_reference", "burago",
+                                   "dominant_m"), fo_rows,
                                   "first-order prediction l(l+1)(1 − 2εγ) beside the computed eigenvalues; "
                                   "dominant_m: the Y_lm with the largest share of the predicted eigenvector")
     angles = Table.from_rows("angles", ("epsilon", "l", "max_angle_deg", "mean_angle_deg"), angle_rows,
-                             "principal angles between each Burago cluster and span{Y_lm : m = −l..l} at the net "
-                             "points' directions (M inner product)")
-    resemblance = Table.from_rows("resemblance", ("epsilon", "l", "index", "eigenvalue", "best_m", "best_share",
-                                                  "in_span", "shares_m_from_-l"), res_rows,
-                                  "which Y_lm each split Burago eigenvector resembles: squared projections on the "
-                                  "M-orthonormalized Y_l,-l..Y_l,l")
+                             "principal angles between each Burago cluster and span{Y_lm : m = −l..l} at the "
+                             "net points' directions (M inner product)")
+    resemblance = Table.from_rows("resemblance",
+                                  ("epsilon", "l", "index", "eigenvalue", "best_m", "best_share",
+                                   "in_span", "shares_m_from_-l"), res_rows,
+                                  "which Y_lm each split Burago eigenvector resembles: squared projections "
+                                  "on the M-orthonormalized Y_l,-l..Y_l,l")
     st.tables += [splitting, first_order, angles, resemblance]
     eps_axis = np.asarray(cfg.epsilons, float)
     methods = (("burago", "Burago graph Laplacian (ε-net)", "o"),
-               (f"cotan (icosphere {cfg.reference_level})", f"cotan reference (icosphere {cfg.reference_level})", ""),
+               (f"cotan (icosphere {cfg.reference_level})",
+                f"cotan reference (icosphere {cfg.reference_level})", ""),
                ("first order", "first-order perturbation theory", ""))
     series = [Series(label, eps_axis, splitting.where(operator=operator, index=idx + 1).column("eigenvalue")
                      - st.degree_of[idx] * (st.degree_of[idx] + 1), marker=marker,
                      panel=f"l = {st.degree_of[idx]}: λ − {st.degree_of[idx] * (st.degree_of[idx] + 1)}")
               for operator, label, marker in methods for idx in range(k - 1)]
     st.figures.append(LineFigure(
-        "splitting", "Eigenvalue clusters split as the deformation ε grows: λ − l(l+1), one panel per cluster",
+        "splitting",
+                                 "Eigenvalue clusters split as the deformation ε grows: λ − l(l+1), one "
+                                 "panel per cluster",
         "deformation amplitude ε (dimensionless)", "λ − l(l+1) (unit sphere: 0 at ε = 0)", tuple(series),
-        caption=f"Each curve follows one eigenvalue of the cluster l(l+1) (2l + 1 of them per panel) as ε grows, "
-                f"shifted by l(l+1) so that the splitting shows: the Burago graph Laplacian of an ε-net of {N} points "
-                "of each surface (markers; new samples for every ε), the cotan Laplacian of a fine icosphere mesh "
-                "of the same surface, and first-order perturbation theory, one colour each.",
+        caption="Each curve follows one eigenvalue of the cluster l(l+1) (2l + 1 of them per panel) as ε "
+                "grows, shifted by l(l+1) so that the splitting shows: the Burago graph Laplacian of an "
+                f"ε-net of {N} points of each surface (markers; new samples for every ε), the cotan "
+                "Laplacian of a fine icosphere mesh of the same surface, and first-order perturbation "
+                "theory, one colour each.",
         tables=("splitting", "first_order")))
     st.figures.append(LineFigure(
         "angles", "Largest principal angle between each cluster and span{Y_lm}",
         "deformation amplitude ε (dimensionless)", "largest principal angle (degrees)",
         tuple(Series(f"l = {l}", eps_axis, angles.where(l=l).column("max_angle_deg")) for l in range(1, cfg.lmax + 1)),
-        caption="How far the eigenvectors of each Burago cluster turn away from the span of the degree-l spherical "
-                "harmonics as ε grows (0° = inside the span; M inner product; a fresh net for every ε).",
+        caption="How far the eigenvectors of each Burago cluster turn away from the span of the degree-l "
+                "spherical harmonics as ε grows (0° = inside the span; M inner product; a fresh net for "
+                "every ε).",
         tables=("angles",)))
     st.figures.append(MeshFigure(
-        "eigenfunctions", "Burago eigenfunctions on the round and the most deformed surface", tuple(eigen_meshes),
+        "eigenfunctions", "Burago eigenfunctions on the round and the most deformed surface",
+                                 tuple(eigen_meshes),
         tuple(eigen_fields), row_titles=tuple(eigen_rows), cell_titles=tuple(eigen_titles),
         cell_size=(cfg.cell, cfg.cell), normalize=True, colorbar_label="φ / max|φ| in each panel",
-        caption=f"Eigenfunctions of the Burago graph Laplacian of the {N}-point net, carried from the net's points "
-                f"onto a triangulation of the surface by inverse-distance weights of the {_NEIGHBOURS} nearest points, "
-                "one row per ε (each panel scaled to its own largest |φ|). Within a degenerate cluster the solver's "
-                "basis is arbitrary, so compare spans (the angles figure) rather than single panels.",
+        caption=f"Eigenfunctions of the Burago graph Laplacian of the {N}-point net, carried from the net's "
+                "points onto a triangulation of the surface by inverse-distance weights of the "
+                f"{_NEIGHBOURS} nearest points, one row per ε (each panel scaled to its own largest |φ|). "
+                "Within a degenerate cluster the solver's basis is arbitrary, so compare spans (the angles "
+                "figure) rather than single panels.",
         tables=("resemblance",)))
     eps_max = max(cfg.epsilons, key=abs)
     claim = "Small harmonic deformations of the sphere split the eigenspaces of its Laplacian (what the study sets out to analyze)."
-    test = ("per cluster l: on the Burago graph the cluster's spread at the largest ε is at least twice its spread on "
-            "the round sphere (the sampling noise), and its shifts correlate with first-order theory's (r ≥ 0.9)")
+    test = ("per cluster l: on the Burago graph the cluster's spread at the largest ε is at least twice its "
+            "spread on the round sphere (the sampling noise), and its shifts correlate with first-order "
+            "theory's (r ≥ 0.9)")
     if eps_max == 0 or 0.0 not in cfg.epsilons:
-        st.claims.append(not_testable(SEED, "Sec. 1 and Sec. 3.2", claim, test, "the run has no round and deformed pair"))
+        st.claims.append(not_testable(SEED, "Sec. 1 and Sec. 3.2", claim, test, "the run has no round and "
+                                      "deformed pair"))
     else:
         st.claims.append(judge_all(SEED, "Sec. 1 and Sec. 3.2", claim, test, {
             f"l = {l}": spreads[(eps_max, l)] >= 2 * spreads[(0.0, l)] and correlations.get(l, float("nan")) >= 0.9
@@ -812,18 +855,22 @@ def _splitting(st: _State, gen: np.random.Generator, tick: Callable[[str], None]
     fo_last = [r for r in fo_rows if r[0] == eps_max]
     st.sections += [
         "## Splitting",
-        "First order: a normal displacement εf of the unit sphere changes the metric conformally, g ↦ (1 + 2εf) g, "
-        "and Δ_{e^{2φ}g} = e^{−2φ}Δ_g in two dimensions, so the cluster l(l+1) splits into l(l+1)(1 − 2εγ_k), "
-        "γ_k the eigenvalues of G_mm' = Σ c_LM ∫ Y_LM Y_lm Y_lm' dΩ. Every ε has its own samples and net, as the "
-        "paper's pipeline does, so the Burago curves carry the sampling noise of one net each.",
+        "First order: a normal displacement εf of the unit sphere changes the metric conformally, g ↦ (1 + "
+        "2εf) g, and Δ_{e^{2φ}g} = e^{−2φ}Δ_g in two dimensions, so the cluster l(l+1) splits into l(l+1)(1 "
+        "− 2εγ_k), γ_k the eigenvalues of G_mm' = Σ c_LM ∫ Y_LM Y_lm Y_lm' dΩ. Every ε has its own samples "
+        "and net, as the paper's pipeline does, so the Burago curves carry the sampling noise of one net "
+        "each.",
         "![](splitting.png)",
         f"At ε = {eps_max:g}:",
-        markdown_table(("l", "level", "first order", "cotan reference", "burago", "dominant m"), [r[1:] for r in fo_last]),
+        markdown_table(("l", "level", "first order", "cotan reference", "burago", "dominant m"),
+                       [r[1:] for r in fo_last]),
         "## Eigenspaces",
         "Largest principal angle (degrees) between each Burago cluster and span{Y_lm}:",
         markdown_table(("ε", "l", "max angle", "mean angle"), angle_rows),
-        "Which Y_lm each split eigenvector resembles (largest share of its projection; `resemblance.csv` has all):",
-        markdown_table(("ε", "l", "index", "λ", "best m", "share", "in span"), [r[:7] for r in res_rows if r[0] == eps_max]),
+        "Which Y_lm each split eigenvector resembles (largest share of its projection; `resemblance.csv` has "
+        "all):",
+        markdown_table(("ε", "l", "index", "λ", "best m", "share", "in span"),
+                       [r[:7] for r in res_rows if r[0] == eps_max]),
         "![](angles.png)", "![](eigenfunctions.png)",
     ]
 
@@ -857,8 +904,9 @@ def _s3(st: _State, gen: np.random.Generator, tick: Callable[[str], None]) -> No
         rows += [(a, i + 1, int(degree_of[i]), float(lam[i]), float(exact[i])) for i in range(k3 - 1)]
         tick(f"S³ stretched by {a:g}: net of {cfg.s3_points} points")
     s3 = Table.from_rows("s3", ("stretch", "index", "l", "eigenvalue", "s3_eigenvalue"), rows,
-                         f"Burago (n = 3, ρ = {cfg.s3_rho_factor:g}δ, uniform measure) on an ε-net of {cfg.s3_points} "
-                         "points of S³ stretched along x₄ by a: eigenvalue beside l(l+2) of the round S³")
+                         f"Burago (n = 3, ρ = {cfg.s3_rho_factor:g}δ, uniform measure) on an ε-net of "
+                         f"{cfg.s3_points} points of S³ stretched along x₄ by a: eigenvalue beside l(l+2) of "
+                         "the round S³")
     # the round S³: (l+1)²-fold clusters
     round_a = min(cfg.s3_stretches)
     lam0 = spectra[round_a][1][1:]
@@ -871,25 +919,28 @@ def _s3(st: _State, gen: np.random.Generator, tick: Callable[[str], None]) -> No
             expected = str((l + 1) ** 2) if a == 1.0 else " ".join(str(2 * j + 1) for j in range(l + 1))
             cluster_rows.append((a, l, (l + 1) ** 2, " ".join(str(s) for s in _cut_sizes(sel, l + 1)), expected,
                                  float(sel.min()), float(sel.max())))
-    clusters = Table.from_rows("s3_clusters", ("stretch", "l", "multiplicity", "level_sizes", "expected_sizes",
-                                               "lowest", "highest"), cluster_rows,
-                               "each S³ cluster l (multiplicity (l+1)²) cut at its l largest gaps: the sizes of the "
-                               "levels it split into, beside what is expected: one level on the round S³ (a = 1, "
-                               "where the cuts only show noise), the multiplicities 1, 3, ..., 2l+1 that a "
-                               "deformation keeping the symmetry of S² allows otherwise")
+    clusters = Table.from_rows("s3_clusters",
+                               ("stretch", "l", "multiplicity", "level_sizes", "expected_sizes",
+                                "lowest", "highest"), cluster_rows,
+                               "each S³ cluster l (multiplicity (l+1)²) cut at its l largest gaps: the sizes "
+                               "of the levels it split into, beside what is expected: one level on the round "
+                               "S³ (a = 1, where the cuts only show noise), the multiplicities 1, 3, ..., "
+                               "2l+1 that a deformation keeping the symmetry of S² allows otherwise")
     st.tables += [s3, clusters]
     st.figures.append(LineFigure(
-        "s3_splitting", "S³ stretched along x₄: λ − l(l+2), one panel per cluster", "stretch a (semi-axis along x₄)",
+        "s3_splitting", "S³ stretched along x₄: λ − l(l+2), one panel per cluster",
+                                 "stretch a (semi-axis along x₄)",
         "λ − l(l+2) (round S³: 0)",
         tuple(Series("Burago graph Laplacian (ε-net of S³)", np.asarray(cfg.s3_stretches, float),
                      np.array([spectra[a][1][1 + i] for a in cfg.s3_stretches]) - exact[i], marker="o",
                      panel=f"l = {degree_of[i]}: (l+1)² = {(degree_of[i] + 1) ** 2}") for i in range(k3 - 1)),
-        caption=f"The eigenvalues of the Burago graph Laplacian on ε-nets of {cfg.s3_points} points of S³ ⊂ R⁴ "
-                "stretched along one axis, minus l(l+2): each (l+1)²-fold cluster of the round S³ fans out into "
-                "levels as the stretch grows; a stretch that keeps the rotations of the first three axes allows "
-                "multiplicities 1, 3, ..., 2l+1, those of S².",
+        caption=f"The eigenvalues of the Burago graph Laplacian on ε-nets of {cfg.s3_points} points of S³ ⊂ "
+                "R⁴ stretched along one axis, minus l(l+2): each (l+1)²-fold cluster of the round S³ fans "
+                "out into levels as the stretch grows; a stretch that keeps the rotations of the first three "
+                "axes allows multiplicities 1, 3, ..., 2l+1, those of S².",
         tables=("s3", "s3_clusters")))
-    # the stereographic picture: spheres |y| = R of R³ are the images of the 2-spheres x₄ = (R² − 1)/(R² + 1) of S³
+    # the stereographic picture: spheres |y| = R of R³ are the images of the 2-spheres x₄ = (R² − 1)/(R² + 1)
+    # of S³
     a_max = max(cfg.s3_stretches)
     net, values, vectors = spectra[a_max]
     show = [i for i in (1, 2, 5, 6) if i < k3]
@@ -911,28 +962,31 @@ def _s3(st: _State, gen: np.random.Generator, tick: Callable[[str], None]) -> No
         cell_titles=tuple(tuple(mode_label(i, float(values[i]), digits=3) for i in show) for _ in radii),
         cell_size=(cfg.cell, cfg.cell), colorbar="columns",
         colorbar_label=tuple(f"φ{subscript(i)} / max|φ{subscript(i)}| on the net" for i in show),
-        caption="Stereographic projection from the pole (0, 0, 0, 1) carries S³ onto R³, and the 2-sphere x₄ = "
-                "(R² − 1)/(R² + 1) of S³ onto the sphere |y| = R (rows). Each column shows one eigenfunction of "
-                "the graph Laplacian of the S³ net on the three spheres (inverse-distance weights of its nearest "
-                "net points), on one colour scale per column: a singlet (a function of x₄) is constant on each "
-                "sphere and changes from row to row, a triplet member looks like one of S²'s l = 1 functions.",
+        caption="Stereographic projection from the pole (0, 0, 0, 1) carries S³ onto R³, and the 2-sphere x₄ "
+                "= (R² − 1)/(R² + 1) of S³ onto the sphere |y| = R (rows). Each column shows one "
+                "eigenfunction of the graph Laplacian of the S³ net on the three spheres (inverse-distance "
+                "weights of its nearest net points), on one colour scale per column: a singlet (a function "
+                "of x₄) is constant on each sphere and changes from row to row, a triplet member looks like "
+                "one of S²'s l = 1 functions.",
         tables=("s3",)))
-    claim = ("The graph discretization still approximates the spectrum in higher dimension: on S³ the eigenvalues "
-             "l(l+2) with their multiplicities (l+1)².")
-    test = (f"on the net of the round S³: the {L - 1} largest gaps of the first {k3 - 1} non-zero eigenvalues cut them "
-            f"into clusters of sizes {', '.join(str((l + 1) ** 2) for l in range(1, L + 1))}, and each cluster's mean "
-            "lies within 10 % of l(l+2)")
+    claim = ("The graph discretization still approximates the spectrum in higher dimension: on S³ the "
+             "eigenvalues l(l+2) with their multiplicities (l+1)².")
+    test = (f"on the net of the round S³: the {L - 1} largest gaps of the first {k3 - 1} non-zero "
+            "eigenvalues cut them into clusters of sizes "
+            f"{', '.join(str((l + 1) ** 2) for l in range(1, L + 1))}, and each cluster's mean lies within "
+            "10 % of l(l+2)")
     cases = {"multiplicities": sizes0 == [(l + 1) ** 2 for l in range(1, L + 1)]}
     cases |= {f"l = {l}": abs(means[l] / (l * (l + 2)) - 1) <= 0.10 for l in range(1, L + 1)}
-    st.claims.append(judge_all(SEED, "Sec. 2 (after Burago et al.): graphs where triangulations fail in higher "
+    st.claims.append(judge_all(SEED, "Sec. 2 (after Burago et al.): graphs where triangulations fail in "
+                                     "higher "
                                "dimensions", claim, test, cases,
                                measured=f"cluster sizes {sizes0}; means " + ", ".join(
                                    f"l = {l}: {means[l]:.3g} (exact {l * (l + 2)})" for l in range(1, L + 1))))
-    claim = ("The eigenvalues on S³ correspond to those on S² (the conjecture the paper's S³ question leads to): "
-             "tested as, under a deformation keeping the symmetry of S², each S³ cluster splits into S²'s "
-             "multiplicities 1, 3, ..., 2l+1.")
-    test = (f"at the largest stretch (a = {a_max:g}): cutting each cluster l at its l largest gaps gives levels of "
-            "sizes 1, 3, ..., 2l+1 (in some order)")
+    claim = ("The eigenvalues on S³ correspond to those on S² (the conjecture the paper's S³ question leads "
+             "to): tested as, under a deformation keeping the symmetry of S², each S³ cluster splits into "
+             "S²'s multiplicities 1, 3, ..., 2l+1.")
+    test = (f"at the largest stretch (a = {a_max:g}): cutting each cluster l at its l largest gaps gives "
+            "levels of sizes 1, 3, ..., 2l+1 (in some order)")
     if a_max == round_a:
         st.claims.append(not_testable(SEED, "Sec. 1, the conjecture on S³ and S²", claim, test,
                                       "the run has no stretched S³"))
@@ -943,11 +997,11 @@ def _s3(st: _State, gen: np.random.Generator, tick: Callable[[str], None]) -> No
             for l in range(1, L + 1)}, measured="; ".join(f"l = {l}: levels of {got[l]}" for l in range(1, L + 1))))
     st.sections += [
         "## The S³ question",
-        f"An ε-net of {cfg.s3_points} points of S³ ⊂ R⁴ (and of S³ stretched along x₄ by a), Burago's graph Laplacian "
-        f"with n = 3 at ρ = {cfg.s3_rho_factor:g}δ and the uniform measure. The round S³ has eigenvalues l(l+2) of "
-        "multiplicity (l+1)²; the degree-l harmonics of R⁴ restricted to the rotations of the first three axes "
-        "decompose into the degree-j harmonics of S², j = 0..l, so a stretch along x₄ can split the cluster into "
-        "levels of multiplicities 1, 3, ..., 2l+1 at most.",
+        f"An ε-net of {cfg.s3_points} points of S³ ⊂ R⁴ (and of S³ stretched along x₄ by a), Burago's graph "
+        f"Laplacian with n = 3 at ρ = {cfg.s3_rho_factor:g}δ and the uniform measure. The round S³ has "
+        "eigenvalues l(l+2) of multiplicity (l+1)²; the degree-l harmonics of R⁴ restricted to the rotations "
+        "of the first three axes decompose into the degree-j harmonics of S², j = 0..l, so a stretch along "
+        "x₄ can split the cluster into levels of multiplicities 1, 3, ..., 2l+1 at most.",
         markdown_table(clusters.header, clusters.rows()),
         "![](s3_splitting.png)", "![](s3_stereographic.png)",
     ]

@@ -128,11 +128,13 @@ class Table:
         object.__setattr__(self, "columns", MappingProxyType(cols))
 
     @classmethod
-    def from_rows(cls, name: str, header: Sequence[str], rows: Sequence[Sequence[object]], description: str = "") -> Table:
+    def from_rows(cls, name: str, header: Sequence[str], rows: Sequence[Sequence[object]],
+                  description: str = "") -> Table:
         """Build from row tuples in the order of ``header``."""
         bad = [i for i, r in enumerate(rows) if len(r) != len(header)]
         if bad:
-            raise ArrayShapeError(f"table {name!r}: row {bad[0]} has {len(rows[bad[0]])} values for {len(header)} columns")
+            raise ArrayShapeError(f"table {name!r}: row {bad[0]} has {len(rows[bad[0]])} values for "
+                                  f"{len(header)} columns")
         return cls(name, {h: [r[i] for r in rows] for i, h in enumerate(header)}, description)
 
     @property
@@ -183,9 +185,11 @@ class Series:
     def __post_init__(self) -> None:
         x, y = np.asarray(self.x, dtype=np.float64), np.asarray(self.y, dtype=np.float64)
         if x.shape != y.shape or x.ndim != 1:
-            raise ArrayShapeError(f"series {self.label!r}: x and y must be 1-D of one length; got {x.shape}, {y.shape}")
+            raise ArrayShapeError(f"series {self.label!r}: x and y must be 1-D of one length; got {x.shape}, "
+                                  f"{y.shape}")
         if self.point_labels and len(self.point_labels) != x.size:
-            raise ArrayShapeError(f"series {self.label!r}: {len(self.point_labels)} point labels for {x.size} points")
+            raise ArrayShapeError(f"series {self.label!r}: {len(self.point_labels)} point labels for "
+                                  f"{x.size} points")
         object.__setattr__(self, "x", x)
         object.__setattr__(self, "y", y)
         object.__setattr__(self, "point_labels", tuple(str(t) for t in self.point_labels))
@@ -257,9 +261,11 @@ class MeshFigure:
 
     def __post_init__(self) -> None:
         if len(self.meshes) not in (1, len(self.fields)):
-            raise ArrayShapeError(f"figure {self.name!r}: {len(self.fields)} rows but {len(self.meshes)} meshes")
+            raise ArrayShapeError(f"figure {self.name!r}: {len(self.fields)} rows but {len(self.meshes)} "
+                                  "meshes")
         if self.colorbar not in COLORBARS:
-            raise ArrayShapeError(f"figure {self.name!r}: colorbar must be one of {COLORBARS}; got {self.colorbar!r}")
+            raise ArrayShapeError(f"figure {self.name!r}: colorbar must be one of {COLORBARS}; got "
+                                  f"{self.colorbar!r}")
 
     @property
     def has_scalar_fields(self) -> bool:
@@ -407,7 +413,8 @@ def figure_problems(spec: FigureSpec) -> list[str]:
     if not str(spec.caption or "").strip():
         problems.append(f"{name}: no caption")
     elif len(spec.caption.strip()) < 40:
-        problems.append(f"{name}: the caption {spec.caption!r} is too short to say what is shown and how to read it")
+        problems.append(f"{name}: the caption {spec.caption!r} is too short to say what is shown and how to "
+                        "read it")
     if isinstance(spec, LineFigure):
         need(spec.xlabel, "x label")
         need(spec.ylabel, "y label")
@@ -431,12 +438,14 @@ def figure_problems(spec: FigureSpec) -> list[str]:
             problems.append(f"{name}: an unlabelled bar group")
     elif isinstance(spec, MeshFigure) and spec.has_scalar_fields:
         labels = spec.colorbar_label
-        count = {"shared": 1, "rows": len(spec.fields), "columns": max(len(r) for r in spec.fields)}.get(spec.colorbar)
+        count = {"shared": 1, "rows": len(spec.fields),
+                 "columns": max(len(r) for r in spec.fields)}.get(spec.colorbar)
         if count is None:
             problems.append(f"{name}: colour-mapped renders without a colour bar (colorbar='none')")
         elif spec.colorbar == "shared":
             if not isinstance(labels, str) or not labels.strip():
                 problems.append(f"{name}: the shared colour bar has no label (colorbar_label)")
         elif isinstance(labels, str) or len(labels) != count or not all(str(t).strip() for t in labels):
-            problems.append(f"{name}: one colour bar per {spec.colorbar[:-1]} needs {count} labels; got {labels!r}")
+            problems.append(f"{name}: one colour bar per {spec.colorbar[:-1]} needs {count} labels; got "
+                            f"{labels!r}")
     return problems

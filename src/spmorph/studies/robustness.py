@@ -79,7 +79,8 @@ __all__ = [
     "error_ridges",
 ]
 
-#: The named operators of Dyer et al. (plus mixed-cot): name -> (method, options) of :func:`spmorph.laplacian`.
+#: The named operators of Dyer et al. (plus mixed-cot): name -> (method, options) of
+#: :func:`spmorph.laplacian`.
 OPERATORS: Mapping[str, tuple[str, Mapping[str, object]]] = {
     "kirchhoff": ("kirchhoff", {}),
     "tutte": ("tutte", {}),
@@ -286,16 +287,18 @@ def _flips(name: str, mesh: TriMesh, cfg: RobustnessConfig, gen: np.random.Gener
     options = {"normal_threshold": cfg.normal_threshold, "min_angle": cfg.min_angle,
                "criterion": cfg.flip_criterion, "max_subtended_angle": cfg.max_subtended_angle}
     try:
-        meshes = random_edge_flips(mesh, counts[-1], rng=gen, snapshots=counts, **options)  # type: ignore[arg-type]
+        meshes = random_edge_flips(mesh, counts[-1], rng=gen, snapshots=counts,
+                                   **options)  # type: ignore[arg-type]
     except ConvergenceError as exc:
         possible = [c for c in counts if c <= exc.converged]
-        notes.append(f"{name}: only {exc.converged} edge flips satisfy the constraints; flip counts above that "
-                     f"({[c for c in counts if c > exc.converged]}) were skipped.")
+        notes.append(f"{name}: only {exc.converged} edge flips satisfy the constraints; flip counts above "
+                     f"that ({[c for c in counts if c > exc.converged]}) were skipped.")
         if not possible:
             return []
         counts = possible
         try:
-            meshes = random_edge_flips(mesh, counts[-1], rng=gen, snapshots=counts, **options)  # type: ignore[arg-type]
+            meshes = random_edge_flips(mesh, counts[-1], rng=gen, snapshots=counts,
+                                       **options)  # type: ignore[arg-type]
         except ConvergenceError:
             notes.append(f"{name}: a second sequence of {counts[-1]} flips failed too; no flip family.")
             return []
@@ -315,8 +318,8 @@ def _checked_items(meshes: Sequence[tuple[str, TriMesh]] | Mapping[str, TriMesh]
     for name, mesh in items:
         if mesh.n_components != 1:
             raise MeshError(f"mesh {name!r} has {mesh.n_components} connected components; the study compares "
-                            "non-zero eigenvalues of one connected surface (split it, or drop unused vertices "
-                            "with spmorph.geometry.clean)")
+                            "non-zero eigenvalues of one connected surface (split it, or drop unused "
+                            "vertices with spmorph.geometry.clean)")
         if mesh.n_vertices <= k + 2:
             raise OptionError(f"mesh {name!r} has {mesh.n_vertices} vertices; k = {k} needs more than {k + 2}")
     return items
@@ -583,7 +586,8 @@ class _Ellipsoids:
     text: str
 
 
-def _ellipsoids(cfg: RobustnessConfig, k: int, gen: np.random.Generator, tick: Callable[[str], None]) -> _Ellipsoids | None:
+def _ellipsoids(cfg: RobustnessConfig, k: int, gen: np.random.Generator,
+                tick: Callable[[str], None]) -> _Ellipsoids | None:
     if not cfg.ellipsoid_axes:
         return None
     axes = sorted(float(a) for a in cfg.ellipsoid_axes)
@@ -609,8 +613,8 @@ def _ellipsoids(cfg: RobustnessConfig, k: int, gen: np.random.Generator, tick: C
     figures: list[object] = [LineFigure(
         "ellipsoid_eigenvalues", f"Ellipsoid (a, 0.5, 0.7), {op_name}: normalized eigenvalues",
         "major semi-axis a (length)", "λ · area (dimensionless)", series,
-        caption=f"Eigenvalues {first_shown} to {min(ke, first_shown + 7)} of the ellipsoid family against its "
-                "major semi-axis (the other two fixed), each scaled by the area: curves that cross mark "
+        caption=f"Eigenvalues {first_shown} to {min(ke, first_shown + 7)} of the ellipsoid family against "
+                "its major semi-axis (the other two fixed), each scaled by the area: curves that cross mark "
                 "eigenfunctions that change order as the shape changes.",
         tables=("ellipsoid",))]
     if swaps:
@@ -624,10 +628,11 @@ def _ellipsoids(cfg: RobustnessConfig, k: int, gen: np.random.Generator, tick: C
                                   for s in (s0, s1)),
                 render_options={"colormap": "coolwarm"}, normalize=True,
                 colorbar_label="φ / max|φ| in each panel",
-                caption=f"Eigenfunctions {i} and {j} of the shortest (top) and the longest (bottom) ellipsoid of "
-                        "the family, on the same vertices: the pattern of the left column at the top is the "
-                        "pattern of the right column at the bottom, so the two changed order (each panel scaled "
-                        "to its own largest |φ|; the labels give the area-normalized eigenvalues).",
+                caption=f"Eigenfunctions {i} and {j} of the shortest (top) and the longest (bottom) "
+                        "ellipsoid of the family, on the same vertices: the pattern of the left column at "
+                        "the top is the pattern of the right column at the bottom, so the two changed order "
+                        "(each panel scaled to its own largest |φ|; the labels give the area-normalized "
+                        "eigenvalues).",
                 tables=("ellipsoid_matching",)))
         text = (f"Matching the first {ke} eigenfunctions of a = {axes[0]:g} to those of a = {axes[-1]:g} "
                 f"(same vertices, so no transfer) finds the order swaps {swaps}: eigenfunction {i} of "
@@ -663,7 +668,8 @@ def _timing_table(run: _Run) -> Table:
     for name in names:
         cols[f"{name} ({size[name]} vertices)"] = [
             next(r[8] for r in run.timing_rows if r[0] == name and r[1] == "input" and r[5] == op) for op in run.ops]
-    return Table("timing_table", cols, f"Seconds to assemble each operator and compute {run.k + 1} eigenpairs on "
+    return Table("timing_table", cols,
+                 f"Seconds to assemble each operator and compute {run.k + 1} eigenpairs on "
                                       "each reference mesh, laid out as the paper's figure 6.")
 
 
@@ -684,10 +690,13 @@ def _tables(run: _Run, ellipsoid: _Ellipsoids | None) -> list[Table]:
     tables = [
         Table.from_rows("eigenvalues", header_v + ("index", "eigenvalue", "reference", "relative_error",
                                                    "signed_error"), eig_rows,
-                        "One normalized eigenvalue (λ·1ᵀM1) of one mesh and operator, with the reference mesh's."),
-        Table.from_rows("errors", header_v + ("mean_error", "max_error", "mean_error_first10", "mean_error_last10",
-                                              "fraction_above"), error_rows,
-                        "Relative eigenvalue errors of one mesh and operator against its reference (indices 1..k)."),
+                        "One normalized eigenvalue (λ·1ᵀM1) of one mesh and operator, with the reference "
+                        "mesh's."),
+        Table.from_rows("errors",
+                        header_v + ("mean_error", "max_error", "mean_error_first10", "mean_error_last10",
+                                    "fraction_above"), error_rows,
+                        "Relative eigenvalue errors of one mesh and operator against its reference (indices "
+                        "1..k)."),
         Table.from_rows("timings", ("dataset", "family", "parameter", "n_vertices", "n_faces", "operator",
                                     "build_seconds", "eigs_seconds", "seconds", "min_angle", "max_angle",
                                     "mean_aspect_ratio", "max_aspect_ratio", "n_obtuse", "obtuse_fraction"),
@@ -696,10 +705,12 @@ def _tables(run: _Run, ellipsoid: _Ellipsoids | None) -> list[Table]:
         _timing_table(run),
         Table.from_rows("ridges", ("dataset", "family", "operator", "kind", "index", "mean_error",
                                    "beside_eigenspace_jump"), _ridge_rows(run),
-                        f"Indices whose error (mean over the family's meshes) stands {RIDGE_FACTOR:g}x above (ridge) or "
-                        "below (valley) both neighbours', and whether the reference spectrum jumps to a new "
-                        f"eigenspace beside it (a relative gap above {JUMP_FACTOR:g}x the median gap)."),
-        Table.from_rows("eigenvectors", header_v + tuple(run.vector_rows[0].keys())[5:] if run.vector_rows else header_v,
+                        f"Indices whose error (mean over the family's meshes) stands {RIDGE_FACTOR:g}x above "
+                        "(ridge) or below (valley) both neighbours', and whether the reference spectrum "
+                        f"jumps to a new eigenspace beside it (a relative gap above {JUMP_FACTOR:g}x the "
+                        "median gap)."),
+        Table.from_rows("eigenvectors",
+                        header_v + tuple(run.vector_rows[0].keys())[5:] if run.vector_rows else header_v,
                         [tuple(r.values()) for r in run.vector_rows],
                         "Eigenfunction robustness of one mesh and operator against its reference."),
     ]
@@ -707,7 +718,8 @@ def _tables(run: _Run, ellipsoid: _Ellipsoids | None) -> list[Table]:
         tables.append(Table.from_rows("ellipsoid", ("a", "operator", "index", "eigenvalue"), ellipsoid.rows,
                                       "Normalized eigenvalues of the ellipsoid (a, 0.5, 0.7)."))
         tables.append(Table.from_rows("ellipsoid_matching", ("index", "matched_index", "overlap", "swapped", "sign"),
-                                      ellipsoid.match_rows, "Eigenfunction i of the first ellipsoid matched in the last."))
+                                      ellipsoid.match_rows,
+                                      "Eigenfunction i of the first ellipsoid matched in the last."))
     return tables
 
 
@@ -744,10 +756,11 @@ def _staircases(run: _Run) -> list[object]:
         figures.append(LineFigure(
             f"staircase_{_slug(d, f)}", f"{_title(d, f)}: eigenvalue staircases",
             "eigenvalue index", "normalized eigenvalue λ · 1ᵀM1 (dimensionless)", tuple(series),
-            caption=f"The first {run.k} non-zero eigenvalues of each operator (one panel each) on {ref_words} and "
-                    f"the meshes of the {_family_words(d, f)}, scaled by each mesh's total mass and drawn as "
-                    "staircases, one per mesh (the paper's figure 2, left): a robust operator's staircases lie on "
-                    "top of each other; where a coarser mesh's leave the reference's, its spectrum changed.",
+            caption=f"The first {run.k} non-zero eigenvalues of each operator (one panel each) on "
+                    f"{ref_words} and the meshes of the {_family_words(d, f)}, scaled by each mesh's total "
+                    "mass and drawn as staircases, one per mesh (the paper's figure 2, left): a robust "
+                    "operator's staircases lie on top of each other; where a coarser mesh's leave the "
+                    "reference's, its spectrum changed.",
             tables=("eigenvalues",)))
     return figures
 
@@ -769,14 +782,16 @@ def _contours(run: _Run) -> list[object]:
                 figures.append(ContourFigure(
                     f"contour_{_slug(d, f, op)}", f"{_title(d, f)}: {op} relative eigenvalue error",
                     np.arange(1, run.k + 1, dtype=float), ys, Z, levels=contour_levels(),
-                    xlabel="eigenvalue index", ylabel="number of edge flips" if flips else "vertices of the mesh",
+                    xlabel="eigenvalue index",
+                                             ylabel="number of edge flips" if flips else "vertices of the "
+                                             "mesh",
                     colorbar_label="relative error |λ/λ_reference − 1| (dimensionless)", yscale="linear",
                     scale="linear",
                     caption=f"Relative error of each normalized eigenvalue of {op} on the meshes of the "
                             f"{_family_words(d, f)} against {reference}, over eigenvalue index (x) and "
-                            f"{'the number of flips' if flips else 'the vertex count'} (y), in the paper's format "
-                            f"(figures 2, 3 and 5: levels 0 to 0.1 every 0.01, contour lines at each): dark is close "
-                            "to the reference; errors above 0.1 take the top colour.",
+                            f"{'the number of flips' if flips else 'the vertex count'} (y), in the paper's "
+                            "format (figures 2, 3 and 5: levels 0 to 0.1 every 0.01, contour lines at "
+                            "each): dark is close to the reference; errors above 0.1 take the top colour.",
                     tables=("eigenvalues",)))
     return figures
 
@@ -795,20 +810,22 @@ def _averages(run: _Run, cfg: RobustnessConfig) -> list[object]:
             curves = [run.errors[(d, f, p, op)] for d, f in groups for p in run.levels(d, f)]
             by_index.append(Series(op, np.arange(1, run.k + 1), np.mean(curves, axis=0), marker=""))
         figures.append(LineFigure(
-            f"average_errors_{fam}", f"{fam} decimation: mean relative error, averaged over {len(groups)} meshes",
+            f"average_errors_{fam}",
+                                  f"{fam} decimation: mean relative error, averaged over {len(groups)} meshes",
             "fraction of vertices kept (dimensionless)", "mean relative eigenvalue error, indices 1..k",
             tuple(series), logy=True,
-            caption=f"Each operator's relative eigenvalue error against the input mesh, averaged over the first "
-                    f"{run.k} eigenvalues and over the meshes, against how many vertices the {fam} decimation kept "
-                    "(the paper's figure 4): lower curves are more robust.",
+            caption="Each operator's relative eigenvalue error against the input mesh, averaged over the "
+                    f"first {run.k} eigenvalues and over the meshes, against how many vertices the {fam} "
+                    "decimation kept (the paper's figure 4): lower curves are more robust.",
             tables=("errors",)))
         figures.append(LineFigure(
             f"average_errors_by_index_{fam}", f"{fam} decimation: relative error by index, mean over meshes "
-            "and resolutions", "eigenvalue index", "relative eigenvalue error (dimensionless)", tuple(by_index),
+            "and resolutions", "eigenvalue index", "relative eigenvalue error (dimensionless)",
+                                  tuple(by_index),
             logy=True,
-            caption=f"Each operator's relative eigenvalue error after {fam} decimation, averaged over meshes and "
-                    "decimation levels, by eigenvalue index: the paper notes Kirchhoff's errors are often largest "
-                    "at the lowest indices.",
+            caption=f"Each operator's relative eigenvalue error after {fam} decimation, averaged over meshes "
+                    "and decimation levels, by eigenvalue index: the paper notes Kirchhoff's errors are "
+                    "often largest at the lowest indices.",
             tables=("eigenvalues",)))
     flip_groups = run.groups(flips=True)
     if flip_groups:
@@ -823,9 +840,9 @@ def _averages(run: _Run, cfg: RobustnessConfig) -> list[object]:
         figures.append(LineFigure(
             "flip_errors", "Edge flips: mean relative eigenvalue error", "edges flipped (% of all edges)",
             "mean relative eigenvalue error, indices 1..k", tuple(series), logy=True,
-            caption=f"Each operator's relative eigenvalue error (first {run.k}, averaged over the meshes) after "
-                    "flipping a share of the edges at random on the same vertices: an operator that depends only "
-                    "on the geometry, not on the connectivity, stays low.",
+            caption=f"Each operator's relative eigenvalue error (first {run.k}, averaged over the meshes) "
+                    "after flipping a share of the edges at random on the same vertices: an operator that "
+                    "depends only on the geometry, not on the connectivity, stays low.",
             tables=("errors",)))
         compare = [op for op in ("bary-cot", "kirchhoff") if op in run.ops]
         by_index = []
@@ -839,9 +856,10 @@ def _averages(run: _Run, cfg: RobustnessConfig) -> list[object]:
             figures.append(LineFigure(
                 "flip_errors_by_index", "Edge flips: bary-cot vs Kirchhoff by index", "eigenvalue index",
                 "relative eigenvalue error (dimensionless)", tuple(by_index), logy=True,
-                caption="Relative error of each eigenvalue after the most edge flips, for the geometric bary-cot "
-                        "operator (solid) and the combinatorial Kirchhoff graph Laplacian (dashed), one panel per "
-                        "mesh: the paper reports an order of magnitude between them (its figure 5).",
+                caption="Relative error of each eigenvalue after the most edge flips, for the geometric "
+                        "bary-cot operator (solid) and the combinatorial Kirchhoff graph Laplacian (dashed), "
+                        "one panel per mesh: the paper reports an order of magnitude between them (its "
+                        "figure 5).",
                 tables=("eigenvalues",)))
     return figures
 
@@ -864,10 +882,11 @@ def _ridge_figure(run: _Run) -> list[object]:
     return [LineFigure(
         "kirchhoff_ridges", "Kirchhoff's error ridges against the reference spectrum's eigenspace jumps",
         "eigenvalue index", "relative error, mean over the family (dimensionless)", tuple(series), logy=True,
-        caption=f"Kirchhoff's relative error by index, averaged over each family's meshes (one panel per mesh and "
-                f"family). Triangles mark ridges (an error {RIDGE_FACTOR:g}x above both neighbours'); circles mark "
-                "indices beside a jump of the reference spectrum to a new eigenspace (a relative gap above "
-                f"{JUMP_FACTOR:g}x the median). The paper saw the sphere's ridges line up with such jumps.",
+        caption="Kirchhoff's relative error by index, averaged over each family's meshes (one panel per "
+                f"mesh and family). Triangles mark ridges (an error {RIDGE_FACTOR:g}x above both "
+                "neighbours'); circles mark indices beside a jump of the reference spectrum to a new "
+                f"eigenspace (a relative gap above {JUMP_FACTOR:g}x the median). The paper saw the sphere's "
+                "ridges line up with such jumps.",
         tables=("ridges",))]
 
 
@@ -879,8 +898,9 @@ def _figures(run: _Run, cfg: RobustnessConfig, ellipsoid: _Ellipsoids | None) ->
         "timings", f"Seconds for {run.k + 1} eigenpairs on the reference meshes", tuple(run.ops),
         {name: [next(r[8] for r in refs if r[0] == name and r[5] == op) for op in run.ops] for name in names},
         ylabel="seconds (assembly + eigensolver)", xlabel="operator", logy=True,
-        caption=f"Wall-clock seconds to assemble each operator and compute {run.k + 1} eigenpairs on each reference "
-                "mesh (one colour per mesh; the paper's figure 6 as bars), on the machine that ran the study.",
+        caption=f"Wall-clock seconds to assemble each operator and compute {run.k + 1} eigenpairs on each "
+                "reference mesh (one colour per mesh; the paper's figure 6 as bars), on the machine that ran "
+                "the study.",
         tables=("timing_table", "timings")))
     def label(row: Mapping[str, object]) -> str:
         return f"{row['family']}-spheres" if row["dataset"] == SPHERE_DATASET else str(row["family"])
@@ -888,13 +908,15 @@ def _figures(run: _Run, cfg: RobustnessConfig, ellipsoid: _Ellipsoids | None) ->
     for fam in dict.fromkeys(label(r) for r in run.vector_rows):
         rows = [r for r in run.vector_rows if label(r) == fam]
         for metric, what in (("median_space_max_angle_deg", "median over eigenspaces of the largest angle (°)"),
-                             ("energy_error", "relative error of the coordinates' eigenspace energies (dimensionless)")):
+                             ("energy_error",
+                              "relative error of the coordinates' eigenspace energies (dimensionless)")):
             series = []
             for op in run.ops:
                 acc: dict[float, list[float]] = {}
                 for r in rows:
                     if r["operator"] == op:
-                        acc.setdefault(float(r["parameter"]), []).append(float(r[metric]))  # type: ignore[arg-type]
+                        acc.setdefault(float(r["parameter"]),
+                                       []).append(float(r[metric]))  # type: ignore[arg-type]
                 xs = sorted(acc)
                 if xs:
                     series.append(Series(op, np.array(xs), np.array([np.mean(acc[x]) for x in xs])))
@@ -904,10 +926,11 @@ def _figures(run: _Run, cfg: RobustnessConfig, ellipsoid: _Ellipsoids | None) ->
                     fam, "vertices of the sphere" if spheres else "fraction of vertices kept (dimensionless)")
                 words = f"independent {fam[:-8]} spheres" if spheres else _family_words("", fam)
                 figures.append(LineFigure(
-                    f"eigenvectors_{metric.split('_')[0]}_{fam}", f"{words}: {what}", xlabel, what, tuple(series),
+                    f"eigenvectors_{metric.split('_')[0]}_{fam}", f"{words}: {what}", xlabel, what,
+                                          tuple(series),
                     logy=metric == "energy_error", logx=spheres,
-                    caption=f"Eigenfunction robustness in the family of {words}: the {what}, averaged over the "
-                            "meshes, against the reference mesh's eigenfunctions; lower is more robust.",
+                    caption=f"Eigenfunction robustness in the family of {words}: the {what}, averaged over "
+                            "the meshes, against the reference mesh's eigenfunctions; lower is more robust.",
                     tables=("eigenvectors",)))
     if ellipsoid is not None:
         figures += ellipsoid.figures
@@ -932,8 +955,9 @@ def _missing(where: str, claim: str, test: str, ops: Sequence[str], run: _Run) -
     return None
 
 
-def _judge_levels(run: _Run, where: str, claim: str, test: str, ops: Sequence[str], groups: list[tuple[str, str]],
-                  ok: Callable[[str, str, float], bool], *, share: float | None = None) -> Claim:
+def _judge_levels(run: _Run, where: str, claim: str, test: str, ops: Sequence[str],
+                  groups: list[tuple[str, str]], ok: Callable[[str, str, float], bool], *,
+                  share: float | None = None) -> Claim:
     """A claim judged on every level (resolution or flip count) of each family, then combined over the families.
 
     ``share`` None: it must hold at every level of a family (``judge_all``);
@@ -970,11 +994,13 @@ def _density_claims(run: _Run) -> list[Claim]:
 
     each_level("Sec. 5.1, first paragraph",
                "Under decimation the Tutte operator's eigenvalue errors can barely be told from Kirchhoff's.",
-               f"per mesh and method: at every resolution the two mean errors lie within {LITTLE_IMPACT:.0%} of "
-               "each other", ("tutte", "kirchhoff"), groups,
+               f"per mesh and method: at every resolution the two mean errors lie within {LITTLE_IMPACT:.0%} "
+               "of each other", ("tutte", "kirchhoff"), groups,
                lambda d, f, p: within_relative(mean(d, f, p, "tutte"), mean(d, f, p, "kirchhoff")))
-    for op, where in (("fem", "Sec. 5.1, Fig. 2 text (bottom row)"), ("bary-cot", "Sec. 5.1, Fig. 2 text (third row)")):
-        claim = (f"On the sphere, {op}'s error grows as the mesh gets coarser and as the eigenvalue index grows "
+    for op, where in (("fem", "Sec. 5.1, Fig. 2 text (bottom row)"),
+                      ("bary-cot", "Sec. 5.1, Fig. 2 text (third row)")):
+        claim = (f"On the sphere, {op}'s error grows as the mesh gets coarser and as the eigenvalue index "
+                 "grows "
                  + ("(the cleanest error plot)." if op == "fem" else "(the same trend may be claimed)."))
         test = ("per sphere family: the mean error rises at every step to a coarser mesh, and the rank "
                 "correlation of error with index is at least 0.5 on every mesh")
@@ -1051,32 +1077,37 @@ def _density_claims(run: _Run) -> list[Claim]:
 
     each_level("Sec. 5.1, the paragraph before Fig. 4",
                "sym-cot and fem generally perform worse than bary-cot.",
-               f"per mesh and method: bary-cot's mean error is below both sym-cot's and fem's at ≥ {GENERALLY:.0%} "
-               "of the resolutions", ("bary-cot", "sym-cot", "fem"), groups,
-               lambda d, f, p: mean(d, f, p, "bary-cot") < min(mean(d, f, p, "sym-cot"), mean(d, f, p, "fem")),
+               "per mesh and method: bary-cot's mean error is below both sym-cot's and fem's at ≥ "
+               f"{GENERALLY:.0%} of the resolutions", ("bary-cot", "sym-cot", "fem"), groups,
+               lambda d, f, p: mean(d, f, p, "bary-cot") < min(mean(d, f, p, "sym-cot"),
+                                                               mean(d, f, p, "fem")),
                share=GENERALLY)
     each_level("Sec. 5.1, Fig. 4 text",
                "bary-cot clearly performs better than Kirchhoff under decimation.",
-               f"per mesh and method: bary-cot's mean error is below Kirchhoff's at ≥ {CONSISTENTLY:.0%} of the resolutions",
+               f"per mesh and method: bary-cot's mean error is below Kirchhoff's at ≥ {CONSISTENTLY:.0%} of "
+               "the resolutions",
                ("bary-cot", "kirchhoff"), groups,
                lambda d, f, p: mean(d, f, p, "bary-cot") < mean(d, f, p, "kirchhoff"), share=CONSISTENTLY)
     each_level("Sec. 6, first paragraph",
-               "The geometric operators generally outperform the topological ones under changes of sampling density.",
-               f"per mesh and method: bary-cot's and fem's mean errors are both below Kirchhoff's and Tutte's at "
-               f"≥ {GENERALLY:.0%} of the resolutions", ("bary-cot", "fem", "kirchhoff", "tutte"), groups,
-               lambda d, f, p: max(mean(d, f, p, "bary-cot"), mean(d, f, p, "fem")) <
+               "The geometric operators generally outperform the topological ones under changes of sampling "
+               "density.",
+               "per mesh and method: bary-cot's and fem's mean errors are both below Kirchhoff's and "
+               f"Tutte's at ≥ {GENERALLY:.0%} of the resolutions", ("bary-cot", "fem", "kirchhoff", "tutte"),
+               groups, lambda d, f, p: max(mean(d, f, p, "bary-cot"), mean(d, f, p, "fem")) <
                min(mean(d, f, p, "kirchhoff"), mean(d, f, p, "tutte")), share=GENERALLY)
 
     low = min(LOW_INDICES, run.k // 2)
     for op, where, claim in (
-            ("kirchhoff", "Sec. 5.1, after Fig. 4", "Kirchhoff's errors are often largest at the low indices."),
+            ("kirchhoff", "Sec. 5.1, after Fig. 4",
+             "Kirchhoff's errors are often largest at the low indices."),
             ("bary-cot", "Sec. 5.1, after Fig. 4",
              "Largest errors at the low indices are much less prevalent for bary-cot than for Kirchhoff.")):
-        test = (f"per mesh and method: Kirchhoff's mean error at indices 1–{low} exceeds its mean at the others on "
-                "more than half of the resolutions" if op == "kirchhoff" else
-                f"per mesh and method: bary-cot has fewer resolutions than Kirchhoff where indices 1–{low} have the "
-                "larger mean error")
-        miss = _missing(where, claim, test, ("kirchhoff", "bary-cot") if op == "bary-cot" else ("kirchhoff",), run)
+        test = (f"per mesh and method: Kirchhoff's mean error at indices 1–{low} exceeds its mean at the "
+                "others on more than half of the resolutions" if op == "kirchhoff" else
+                f"per mesh and method: bary-cot has fewer resolutions than Kirchhoff where indices 1–{low} "
+                "have the larger mean error")
+        miss = _missing(where, claim, test, ("kirchhoff", "bary-cot") if op == "bary-cot" else ("kirchhoff",),
+                        run)
         if miss is not None:
             out.append(miss)
             continue
@@ -1087,7 +1118,8 @@ def _density_claims(run: _Run) -> list[Claim]:
         if op == "kirchhoff":
             cases = {_name(d, f): low_share(d, f, "kirchhoff") > 0.5 for d, f in groups}
         else:
-            cases = {_name(d, f): low_share(d, f, "bary-cot") < low_share(d, f, "kirchhoff") for d, f in groups}
+            cases = {_name(d, f): low_share(d, f, "bary-cot") < low_share(d, f, "kirchhoff") for d,
+                     f in groups}
         text = "; ".join(f"{_name(d, f)}: Kirchhoff {low_share(d, f, 'kirchhoff'):.0%}"
                          + (f", bary-cot {low_share(d, f, 'bary-cot'):.0%}" if "bary-cot" in run.ops else "")
                          for d, f in groups)
@@ -1101,8 +1133,8 @@ def _ridge_claims(run: _Run, spheres: list[tuple[str, str]], general: list[tuple
     where = "Sec. 5.1, the paragraph on ridges and valleys"
     claim = "On the sphere, the ridges of Kirchhoff's error line up with the jumps between successive eigenspaces."
     test = (f"per sphere family: ≥ {CONSISTENTLY:.0%} of the ridges of Kirchhoff's mean error (an index "
-            f"{RIDGE_FACTOR:g}x above both neighbours) sit beside a jump of the reference spectrum (a relative gap "
-            f"above {JUMP_FACTOR:g}x the median gap)")
+            f"{RIDGE_FACTOR:g}x above both neighbours) sit beside a jump of the reference spectrum (a "
+            f"relative gap above {JUMP_FACTOR:g}x the median gap)")
     miss = _missing(where, claim, test, ("kirchhoff",), run)
 
     def aligned(d: str, f: str) -> tuple[dict[str, bool], float]:
@@ -1122,8 +1154,8 @@ def _ridge_claims(run: _Run, spheres: list[tuple[str, str]], general: list[tuple
                          f"{chance:.0%})" if cases else f"{_name(d, f)}: no ridge")
         out.append(_per_group(where, claim, test, per, "; ".join(texts)))
     claim = "The alignment of ridges with eigenspace jumps is not a general trend on other meshes."
-    test = (f"per non-sphere mesh and method: fewer than {CONSISTENTLY:.0%} of Kirchhoff's ridges sit beside a "
-            "jump of the reference spectrum")
+    test = (f"per non-sphere mesh and method: fewer than {CONSISTENTLY:.0%} of Kirchhoff's ridges sit beside "
+            "a jump of the reference spectrum")
     if miss is not None or not general:
         out.append(miss or not_testable(SEED, where, claim, test, "the run has no mesh besides spheres"))
     else:
@@ -1136,8 +1168,8 @@ def _ridge_claims(run: _Run, spheres: list[tuple[str, str]], general: list[tuple
                          f"{_name(d, f)}: no ridge")
         out.append(judge_all(SEED, where, claim, test, cases, measured="; ".join(texts)))
     where = "Sec. 5.1 (ridges and valleys) and Sec. 6"
-    claim = ("Some eigenvalues are much more (or much less) stable than their neighbours, so ridges and valleys "
-             "appear in the error plots of both Kirchhoff and bary-cot, with both decimation methods.")
+    claim = ("Some eigenvalues are much more (or much less) stable than their neighbours, so ridges and "
+             "valleys appear in the error plots of both Kirchhoff and bary-cot, with both decimation methods.")
     test = f"per mesh and method: each operator's mean error by index has at least one valley ({RIDGE_FACTOR:g}x below both neighbours)"
     miss = _missing(where, claim, test, ("kirchhoff", "bary-cot"), run)
     if miss is not None:
@@ -1161,34 +1193,43 @@ def _flip_claims(run: _Run) -> list[Claim]:
     def ratio(d: str, p: float, a: str, b: str) -> float:
         return run.mean_error(d, "flips", p, a) / max(run.mean_error(d, "flips", p, b), 1e-300)
 
-    def per_mesh(where: str, claim: str, test: str, ops: Sequence[str], ok: Callable[[str, float], bool]) -> None:
+    def per_mesh(where: str, claim: str, test: str, ops: Sequence[str],
+                 ok: Callable[[str, float], bool]) -> None:
         out.append(_judge_levels(run, where, claim, test, ops, groups, lambda d, f, p: ok(d, p), share=CONSISTENTLY))
 
-    per_mesh("Sec. 5.2, first paragraph", "Under edge flips bary-cot consistently and significantly outperforms Kirchhoff.",
-             f"per mesh: Kirchhoff's mean error is at least {SIMILAR_FACTOR:g}x bary-cot's at ≥ {CONSISTENTLY:.0%} of the flip counts",
-             ("kirchhoff", "bary-cot"), lambda d, p: ratio(d, p, "kirchhoff", "bary-cot") >= SIMILAR_FACTOR)
+    per_mesh("Sec. 5.2, first paragraph",
+             "Under edge flips bary-cot consistently and significantly outperforms Kirchhoff.",
+             f"per mesh: Kirchhoff's mean error is at least {SIMILAR_FACTOR:g}x bary-cot's at ≥ "
+             f"{CONSISTENTLY:.0%} of the flip counts", ("kirchhoff", "bary-cot"), lambda d, p: ratio(d, p, "kirchhoff", "bary-cot") >= SIMILAR_FACTOR)
     where, claim = "Sec. 5.2 and Fig. 5 caption", "Under edge flips Kirchhoff's errors are an order of magnitude larger than bary-cot's."
     test = f"per mesh: the median over flip counts of Kirchhoff's / bary-cot's mean error is ≥ {ORDER_OF_MAGNITUDE:g}"
     miss = _missing(where, claim, test, ("kirchhoff", "bary-cot"), run)
     if miss is not None or not groups:
         out.append(miss or not_testable(SEED, where, claim, test, "the run has no edge-flip family"))
     else:
-        med = {d: float(np.median([ratio(d, p, "kirchhoff", "bary-cot") for p in run.levels(d, f)])) for d, f in groups}
+        med = {d: float(np.median([ratio(d, p, "kirchhoff", "bary-cot") for p in run.levels(d, f)])) for d,
+               f in groups}
         rng = {d: [ratio(d, p, "kirchhoff", "bary-cot") for p in run.levels(d, f)] for d, f in groups}
         out.append(judge_all(SEED, where, claim, test, {d: m >= ORDER_OF_MAGNITUDE for d, m in med.items()},
-                             measured="; ".join(f"{d}: median {m:.1f} (range {min(rng[d]):.1f}–{max(rng[d]):.1f})"
+                             measured="; ".join(f"{d}: median {m:.1f} (range "
+                                                f"{min(rng[d]):.1f}–{max(rng[d]):.1f})"
                                                 for d, m in med.items())))
-    per_mesh("Sec. 5.2, first paragraph", "fem and sym-cot do well under edge flips, but bary-cot consistently outperforms them.",
-             f"per mesh: bary-cot's mean error is below fem's and sym-cot's at ≥ {CONSISTENTLY:.0%} of the flip counts",
-             ("bary-cot", "fem", "sym-cot"),
-             lambda d, p: run.mean_error(d, "flips", p, "bary-cot") < min(run.mean_error(d, "flips", p, "fem"),
-                                                                           run.mean_error(d, "flips", p, "sym-cot")))
+    per_mesh("Sec. 5.2, first paragraph",
+             "fem and sym-cot do well under edge flips, but bary-cot consistently outperforms them.",
+             f"per mesh: bary-cot's mean error is below fem's and sym-cot's at ≥ {CONSISTENTLY:.0%} of the "
+             "flip counts", ("bary-cot", "fem", "sym-cot"),
+             lambda d, p: run.mean_error(d, "flips", p,
+                                         "bary-cot") < min(run.mean_error(d, "flips", p, "fem"),
+                                                            run.mean_error(d, "flips", p, "sym-cot")))
     geometric = [o for o in ("sym-cot", "bary-cot", "fem") if o in run.ops]
     topological = [o for o in TOPOLOGICAL if o in run.ops]
-    per_mesh("Sec. 6, first paragraph", "The topological operators are much more sensitive to connectivity changes than the geometric ones.",
-             f"per mesh: every topological operator's mean error is at least {SIMILAR_FACTOR:g}x every geometric one's "
-             f"(sym-cot, bary-cot, fem) at ≥ {CONSISTENTLY:.0%} of the flip counts", ("kirchhoff", "tutte", "bary-cot"),
-             lambda d, p: min(run.mean_error(d, "flips", p, o) for o in topological) >=
+    per_mesh("Sec. 6, first paragraph",
+             "The topological operators are much more sensitive to connectivity changes than the geometric "
+             "ones.",
+             f"per mesh: every topological operator's mean error is at least {SIMILAR_FACTOR:g}x every "
+             f"geometric one's (sym-cot, bary-cot, fem) at ≥ {CONSISTENTLY:.0%} of the flip counts",
+             ("kirchhoff", "tutte", "bary-cot"), lambda d,
+             p: min(run.mean_error(d, "flips", p, o) for o in topological) >=
              SIMILAR_FACTOR * max(run.mean_error(d, "flips", p, o) for o in geometric))
     return out
 
@@ -1216,8 +1257,10 @@ def _general_claims(run: _Run, ellipsoid: _Ellipsoids | None) -> list[Claim]:
     else:
         def avg(d: str, f: str, o: str) -> float:
             return float(np.mean([run.mean_error(d, f, p, o) for p in run.levels(d, f)]))
-        cases = {_name(d, f): avg(d, f, "bary-cot") < min(avg(d, f, "sym-cot"), avg(d, f, "fem")) for d, f in groups}
-        best = {_name(d, f): min(("sym-cot", "bary-cot", "fem"), key=lambda o: avg(d, f, o)) for d, f in groups}
+        cases = {_name(d, f): avg(d, f, "bary-cot") < min(avg(d, f, "sym-cot"), avg(d, f, "fem")) for d,
+                 f in groups}
+        best = {_name(d, f): min(("sym-cot", "bary-cot", "fem"), key=lambda o: avg(d, f, o)) for d,
+                f in groups}
         out.append(judge_all(SEED, where, claim, test, cases,
                              measured="lowest: " + ", ".join(f"{g} {o}" for g, o in best.items())))
     where = "Sec. 3.2, Fig. 1 caption"
@@ -1229,7 +1272,8 @@ def _general_claims(run: _Run, ellipsoid: _Ellipsoids | None) -> list[Claim]:
     else:
         hit = [s for s in ellipsoid.swaps if 3 <= min(s) and max(s) <= 5]
         out.append(judge_all(SEED, where, claim, test, {"a = 1.59 vs 1.65": bool(hit)},
-                             measured=f"swaps found: {ellipsoid.swaps or 'none'} ({ellipsoid.axes[0]:g} vs {ellipsoid.axes[-1]:g})"))
+                             measured=f"swaps found: {ellipsoid.swaps or 'none'} ({ellipsoid.axes[0]:g} vs "
+                                      f"{ellipsoid.axes[-1]:g})"))
     out += _timing_claims(run)
     return out
 
@@ -1256,8 +1300,8 @@ def _timing_claims(run: _Run) -> list[Claim]:
         out.append(judge_all(SEED, where, claim, test, cases, measured=text))
     where = "Sec. 5.3, second paragraph"
     claim = "For the topological operators the mesh size is the main factor in the solve time."
-    test = ("per topological operator: the rank correlation of the eigensolver's seconds with the vertex count over "
-            "every mesh solved is ≥ 0.9")
+    test = ("per topological operator: the rank correlation of the eigensolver's seconds with the vertex "
+            "count over every mesh solved is ≥ 0.9")
     ops = [o for o in TOPOLOGICAL if o in run.ops]
     if not ops:
         out.append(not_testable(SEED, where, claim, test, "the run has no topological operator"))
@@ -1267,11 +1311,13 @@ def _timing_claims(run: _Run) -> list[Claim]:
         out.append(judge_all(SEED, where, claim, test, {o: c >= 0.9 for o, c in corr.items()},
                              measured=", ".join(f"{o}: {c:.2f}" for o, c in corr.items())))
     claim = "For the cotangent operators the shape of the triangles matters much more than for the topological ones."
-    test = ("per cotangent operator: the rank correlation of the eigensolver's seconds per vertex with the largest "
-            "triangle aspect ratio over every mesh solved is ≥ 0.5 and above every topological operator's")
+    test = ("per cotangent operator: the rank correlation of the eigensolver's seconds per vertex with the "
+            "largest triangle aspect ratio over every mesh solved is ≥ 0.5 and above every topological "
+            "operator's")
     cot = [o for o in ("sym-cot", "bary-cot", "fem") if o in run.ops]
     if not cot or not ops:
-        out.append(not_testable(SEED, where, claim, test, "the run lacks a cotangent or a topological operator"))
+        out.append(not_testable(SEED, where, claim, test, "the run lacks a cotangent or a topological "
+                                                          "operator"))
     else:
         def shape(o: str) -> float:
             rows = [r for r in run.timing_rows if r[5] == o]
@@ -1293,25 +1339,31 @@ def _report(run: _Run, cfg: RobustnessConfig, figures: Sequence[object], notes: 
             ellipsoid: _Ellipsoids | None) -> str:
     names = [f.name for f in figures]  # type: ignore[attr-defined]
     flip_test = (f"the new edge subtends at most {cfg.max_subtended_angle:g}° at either end of the old one "
-                 "(the paper's test)" if cfg.flip_criterion == "subtended" else f"new angles ≥ {cfg.min_angle:g}°")
+                 "(the paper's test)" if cfg.flip_criterion == "subtended" else "new angles ≥ "
+                 f"{cfg.min_angle:g}°")
     lines = ["# Spectral robustness of mesh Laplacians", "",
-             "A rerun of R. Dyer, H. Zhang and T. Möller, *An investigation of the spectral robustness of mesh "
-             "Laplacians* (Computers & Graphics 2007), and more: eigenfunctions, eigenspaces and coefficients.", "",
-             "Meshes: " + ", ".join(f"{n} ({m.n_vertices} vertices, {m.n_faces} faces)" for n, m in run.inputs.items())
+             "A rerun of R. Dyer, H. Zhang and T. Möller, *An investigation of the spectral robustness of "
+             "mesh Laplacians* (Computers & Graphics 2007), and more: eigenfunctions, eigenspaces and "
+             "coefficients.", "",
+             "Meshes: " + ", ".join(f"{n} ({m.n_vertices} vertices, {m.n_faces} faces)" for n,
+                                    m in run.inputs.items())
              + ".",
              f"Operators: {', '.join(run.ops)}. Families: {', '.join(cfg.families)}"
-             + (f"; a sphere family of {len(cfg.spheres)} independent spheres against a {cfg.sphere_reference[0]} of "
-                f"{run.inputs[SPHERE_DATASET].n_vertices} vertices" if SPHERE_DATASET in run.inputs else "")
-             + f". First k = {run.k} non-zero eigenvalues, normalized by 1ᵀM1 (area; vertex count for kirchhoff and "
-               "sym-cot; degree sum for tutte), relative error against the reference mesh. Edge flips: normal dot "
-               f"product > {cfg.normal_threshold}, {flip_test}, each vertex pair flipped or created once.", ""]
+             + (f"; a sphere family of {len(cfg.spheres)} independent spheres against a "
+                f"{cfg.sphere_reference[0]} of {run.inputs[SPHERE_DATASET].n_vertices} vertices" if SPHERE_DATASET in run.inputs else "")
+             + f". First k = {run.k} non-zero eigenvalues, normalized by 1ᵀM1 (area; vertex count for "
+               "kirchhoff and sym-cot; degree sum for tutte), relative error against the reference mesh. "
+               f"Edge flips: normal dot product > {cfg.normal_threshold}, {flip_test}, each vertex pair "
+               "flipped or created once.", ""]
     lines += ["## Eigenvalues", ""]
     lines += [f"![{n}]({n}.png)" for n in names if n.startswith(("staircase_", "contour_", "average_errors"))]
-    lines += ["", "Contour levels are 0 … 0.1 every 0.01 on a linear colour scale (the paper's); errors above "
+    lines += ["",
+              "Contour levels are 0 … 0.1 every 0.01 on a linear colour scale (the paper's); errors above "
               "0.1 take the colour above the last level.", ""]
     summary: dict[tuple[str, str], list[float]] = {}
     for (d, f, p, op) in run.errors:
-        summary.setdefault((f if d != SPHERE_DATASET else f"{f} spheres", op), []).append(run.mean_error(d, f, p, op))
+        summary.setdefault((f if d != SPHERE_DATASET else f"{f} spheres", op),
+                           []).append(run.mean_error(d, f, p, op))
     lines += [markdown_table(("family", "operator", "mean relative error (all meshes, levels)"),
                              [(f, o, float(np.mean(v))) for (f, o), v in sorted(summary.items())]), ""]
     if "kirchhoff_ridges" in names:
@@ -1323,39 +1375,45 @@ def _report(run: _Run, cfg: RobustnessConfig, figures: Sequence[object], notes: 
     table = _timing_table(run)
     lines += ["## Timings and triangle quality", "",
               f"Seconds to assemble each operator and compute {run.k + 1} eigenpairs with `spmorph.eigs` "
-              "(shift-invert Lanczos on a sparse Cholesky factorization), in the layout of the paper's figure 6. "
-              "The paper reports 19 s to 11 hours for 50 eigenvalues on 6,000-20,000 vertices with ARPACK++ on a "
-              "2.8 GHz Xeon (hand 6,191: Kirchhoff 27.6 s, bary-cot 65.9 s, fem 101.5 s; sphere 20,000: 237.6, "
-              "404.0 and 1,590 s; fish 6,000: 24.0, 20,675 and 39,634 s).", "",
+              "(shift-invert Lanczos on a sparse Cholesky factorization), in the layout of the paper's "
+              "figure 6. The paper reports 19 s to 11 hours for 50 eigenvalues on 6,000-20,000 vertices with "
+              "ARPACK++ on a 2.8 GHz Xeon (hand 6,191: Kirchhoff 27.6 s, bary-cot 65.9 s, fem 101.5 s; "
+              "sphere 20,000: 237.6, 404.0 and 1,590 s; fish 6,000: 24.0, 20,675 and 39,634 s).", "",
               markdown_table(table.header, table.rows(), floats=".3g"), "", "![timings](timings.png)", ""]
     rows = [(r[0], r[1], f"{r[2]:g}" if r[1] != "flips" else f"{int(r[2])} flips", r[3], r[5], r[8], r[9], r[12])
             for r in run.timing_rows]
     slow = sorted(rows, key=lambda r: -r[5])[:8]
     lines += ["Slowest solves:", "", markdown_table(("dataset", "family", "parameter", "vertices", "operator",
-                                                      "seconds", "min angle (°)", "max aspect ratio"), slow), ""]
+                                                      "seconds", "min angle (°)", "max aspect ratio"), slow),
+              ""]
     lines += ["## Eigenfunctions (beyond the paper)", "",
               "Reference eigenfunctions are carried to each mesh (identity after flips; closest point on the "
-              "reference surface with barycentric interpolation otherwise) and compared with that mesh's own: "
-              "principal angles between eigenspaces (groups of eigenvalues within 1 %), a Hungarian matching "
-              "that counts order swaps (a match outside the eigenspace) and sign flips, and the relative error "
-              "of the coordinates' spectral coefficients (eigenspace energies ‖X̂_g‖, basis-free).", ""]
+              "reference surface with barycentric interpolation otherwise) and compared with that mesh's "
+              "own: principal angles between eigenspaces (groups of eigenvalues within 1 %), a Hungarian "
+              "matching that counts order swaps (a match outside the eigenspace) and sign flips, and the "
+              "relative error of the coordinates' spectral coefficients (eigenspace energies ‖X̂_g‖, "
+              "basis-free).", ""]
     lines += [f"![{n}]({n}.png)" for n in names if n.startswith("eigenvectors_")]
     vsum: dict[tuple[str, str], list[dict]] = {}
     for r in run.vector_rows:
         vsum.setdefault((str(r["family"]), str(r["operator"])), []).append(r)
-    lines += ["", markdown_table(("family", "operator", "median largest angle (°)", "swaps per mesh", "energy error"),
-                                 [(f, o, float(np.mean([x["median_space_max_angle_deg"] for x in v])),
-                                   float(np.mean([x["n_swaps"] for x in v])),
-                                   float(np.mean([x["energy_error"] for x in v]))) for (f, o), v in sorted(vsum.items())]),
+    lines += ["",
+              markdown_table(("family", "operator", "median largest angle (°)", "swaps per mesh", "energy "
+                              "error"),
+                             [(f, o, float(np.mean([x["median_space_max_angle_deg"] for x in v])),
+                               float(np.mean([x["n_swaps"] for x in v])),
+                               float(np.mean([x["energy_error"] for x in v]))) for (f, o),
+                              v in sorted(vsum.items())]),
               ""]
     if ellipsoid is not None:
-        lines += ["## Ellipsoids: an order swap", "", ellipsoid.text, "", "![ellipsoid_eigenvalues](ellipsoid_eigenvalues.png)"]
+        lines += ["## Ellipsoids: an order swap", "", ellipsoid.text, "",
+                  "![ellipsoid_eigenvalues](ellipsoid_eigenvalues.png)"]
         if "ellipsoid_swap" in names:
             lines.append("![ellipsoid_swap](ellipsoid_swap.png)")
         lines.append("")
     if notes:
         lines += ["## Notes", ""] + [f"- {n}" for n in notes] + [""]
-    lines += ["Tables: `claims.csv`, `eigenvalues.csv`, `errors.csv`, `timings.csv`, `timing_table.csv`, `ridges.csv`, "
-              "`eigenvectors.csv`" + (", `ellipsoid.csv`, `ellipsoid_matching.csv`" if ellipsoid is not None else "")
+    lines += ["Tables: `claims.csv`, `eigenvalues.csv`, `errors.csv`, `timings.csv`, `timing_table.csv`, "
+              "`ridges.csv`, `eigenvectors.csv`" + (", `ellipsoid.csv`, `ellipsoid_matching.csv`" if ellipsoid is not None else "")
               + "."]
     return "\n".join(lines)

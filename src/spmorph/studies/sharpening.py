@@ -71,7 +71,8 @@ PAPER_TABLE_1: dict[str, tuple[int, ...]] = {
     "desbrun2": (171, 4056, 47, 3963, 4851)}
 #: A change in one colour channel smaller than one 8-bit level does not count as a change.
 _LEVEL = 1.0 / 255.0
-#: "restores part of the detail": the RMSE to the texture falls by at least this share (the paper shows a visible
+#: "restores part of the detail": the RMSE to the texture falls by at least this share (the paper shows a
+#: visible
 #: recovery; a smaller change cannot be seen in a render).
 RESTORED = 0.01
 
@@ -170,7 +171,8 @@ class SharpeningConfig:
     def quick_config(cls, seed: int = 0) -> SharpeningConfig:
         """A small cube, five strengths, one subdivision of Spot, a 96-pixel image: seconds."""
         return cls(strengths=(0.01, 0.05, 0.2, 1.0, 4.0), max_extensions=3, cube_n=12, timing_repeats=1,
-                   texture_models=(("spot", 1),), texture_samples=20_000, image_size=96, seed=seed, quick=True)
+                   texture_models=(("spot", 1),), texture_samples=20_000, image_size=96, seed=seed,
+                   quick=True)
 
 
 # -- strength sweeps ---------------------------------------------------------------------------------
@@ -320,7 +322,8 @@ def _textured_levels(model: str, levels: int, samples: int, gen: np.random.Gener
     path = datasets.path(model)
     obj = parse_obj(path, path.read_bytes())
     if not (obj.corner_uv >= 0).all():
-        raise MeshError(f"{path.name}: some face corners have no texture coordinate; the study needs all of them")
+        raise MeshError(f"{path.name}: some face corners have no texture coordinate; the study needs all of "
+                        "them")
     image = load_texture(path.parent / info.texture)[:, :, :3]
     V, F, UV = obj.vertices, obj.faces, obj.uv_table[obj.corner_uv]
     out = []
@@ -431,7 +434,8 @@ def _closeup(mesh: TriMesh, colours: FloatArray, zoom: float = 0.45) -> dict[str
     if abs(float(normal @ up)) > 0.95:
         up = np.array([0.0, 0.0, -1.0])
     point = V[focus]
-    return {"position": tuple(point + zoom * diagonal * normal), "focal_point": tuple(point), "view_up": tuple(up)}
+    return {"position": tuple(point + zoom * diagonal * normal), "focal_point": tuple(point),
+            "view_up": tuple(up)}
 
 
 def _cube_camera() -> dict[str, tuple[float, float, float]]:
@@ -483,7 +487,8 @@ class _State:
     image_rows: list[tuple] = field(default_factory=list)
     timing_rows: list[tuple] = field(default_factory=list)
     geometry_kept: dict[str, bool] = field(default_factory=dict)
-    voronoi: dict[str, tuple[bool, float, float]] = field(default_factory=dict)  # mesh -> (built, obtuse, max rel diff)
+    # mesh -> (built, obtuse, max rel diff)
+    voronoi: dict[str, tuple[bool, float, float]] = field(default_factory=dict)
     figures: list[object] = field(default_factory=list)
     best_strength: dict[tuple[str, str], float] = field(default_factory=dict)
     image_name: str = ""
@@ -577,7 +582,8 @@ def sharpening_study(
     _image_experiment(st)
     tick("image")
     names = {n for n, _ in [*synthetic, *real]}  # a textured model is timed unless its baked twin is there
-    all_meshes = [*synthetic, *real, *((lv[0].model, lv[0].mesh) for lv in textured if lv[0].model not in names)]
+    all_meshes = [*synthetic, *real,
+                  *((lv[0].model, lv[0].mesh) for lv in textured if lv[0].model not in names)]
     for label, method, options in VARIANTS:
         for mesh_name, mesh in all_meshes:
             try:
@@ -664,21 +670,26 @@ def _blurred_experiment(st: _State, mesh_name: str, mesh: TriMesh, tick: Callabl
                             linestyle="--"))
     st.figures.append(LineFigure(
         f"rmse_{_slug(mesh_name)}", f"Blurred {mesh_name} sharpened back: RMSE to the original",
-        "strength s (dimensionless, c ← c − s κ Δc, κ = n / trace(−Δ))", f"colour RMSE ({cfg.space} values in [0, 1])",
+        "strength s (dimensionless, c ← c − s κ Δc, κ = n / trace(−Δ))",
+                                 f"colour RMSE ({cfg.space} values in [0, 1])",
         tuple(curves), logx=True,
-        caption=f"The {mesh_name} ({mesh.n_vertices} vertices) blurred by neighbour averaging, then sharpened "
-                "back by each method over a sweep of strengths (extended past its ends while the best sat there): "
-                "the RMS colour difference to the sharp original (lower is better). The flat dashed line is the "
-                "blurred colours; a curve below it undid part of the blur, and its minimum is the best strength.",
+        caption=f"The {mesh_name} ({mesh.n_vertices} vertices) blurred by neighbour averaging, then "
+                "sharpened back by each method over a sweep of strengths (extended past its ends while the "
+                "best sat there): the RMS colour difference to the sharp original (lower is better). The "
+                "flat dashed line is the blurred colours; a curve below it undid part of the blur, and its "
+                "minimum is the best strength.",
         tables=("sweep", "best")))
     camera = _cube_camera() if mesh_name == "checkered cube" else _closeup(mesh, original)
     cells, labels = _panels(list(fields.values()), list(fields), 4)
     st.figures.append(MeshFigure(
-        f"renders_{_slug(mesh_name)}", f"{mesh_name} (close-up): original, blurred, each method at its best strength",
+        f"renders_{_slug(mesh_name)}",
+                                 f"{mesh_name} (close-up): original, blurred, each method at its best "
+                                 "strength",
         (mesh,), cells, cell_titles=labels, cell_size=cfg.cell_size, render_options={"camera": camera},
-        caption=f"A close-up of the {mesh_name}'s own vertex colours where they change most: the sharp original, "
-                "the blurred input and each method's result at the strength that best undid the blur (lowest "
-                "RMSE). Crisper borders between the colour patches, without halos, mean a better method.",
+        caption=f"A close-up of the {mesh_name}'s own vertex colours where they change most: the sharp "
+                "original, the blurred input and each method's result at the strength that best undid the "
+                "blur (lowest RMSE). Crisper borders between the colour patches, without halos, mean a "
+                "better method.",
         tables=("best",)))
 
 
@@ -714,27 +725,33 @@ def _texture_experiment(st: _State, levels: list[_Textured], tick: Callable[[str
             titles.append(f"{method}, s = {sweep.best_strength:.3g}")
             tick(f"{model} ({lv.mesh.n_vertices} vertices): {method}")
         span = np.array([min(c.x.min() for c in curves[first:]), max(c.x.max() for c in curves[first:])])
-        curves.insert(first, Series("baked (no sharpening)", span, np.full(2, rmse0), marker="", linestyle="--",
-                                    panel=panel))
+        curves.insert(first,
+                      Series("baked (no sharpening)", span, np.full(2, rmse0), marker="", linestyle="--",
+                             panel=panel))
         rows_fields.append(tuple(row))
         row_titles.append(f"{lv.mesh.n_vertices} vertices")
         cell_titles.append(tuple(titles))
     st.figures.append(LineFigure(
-        f"texture_rmse_{model}", f"{model}: vertex colours baked from the texture, sharpened, against the texture",
-        "strength s (dimensionless, c ← c − s κ Δc)", "RMSE to the texture over the surface (values in [0, 1])",
+        f"texture_rmse_{model}",
+                                 f"{model}: vertex colours baked from the texture, sharpened, against the "
+                                 "texture",
+        "strength s (dimensionless, c ← c − s κ Δc)",
+                                 "RMSE to the texture over the surface (values in [0, 1])",
         tuple(curves), logx=True,
-        caption=f"The {model}'s texture baked into vertex colours on the mesh and its midpoint subdivisions (one "
-                f"panel per resolution), compared with the texture itself at {cfg.texture_samples} random points "
-                "of the surface (the colours interpolated linearly over each triangle), before (dashed) and after "
-                "sharpening by each method: a curve below the dashed line restored some of the texture's detail.",
+        caption=f"The {model}'s texture baked into vertex colours on the mesh and its midpoint subdivisions "
+                f"(one panel per resolution), compared with the texture itself at {cfg.texture_samples} "
+                "random points of the surface (the colours interpolated linearly over each triangle), before "
+                "(dashed) and after sharpening by each method: a curve below the dashed line restored some "
+                "of the texture's detail.",
         tables=("texture",)))
     st.figures.append(MeshFigure(
         f"texture_renders_{model}", f"{model} (close-up): baked vertex colours at each resolution, sharpened",
         tuple(lv.mesh for lv in levels), tuple(rows_fields), row_titles=tuple(row_titles),
         cell_titles=tuple(cell_titles), cell_size=st.cfg.cell_size, render_options={"camera": camera},
-        caption=f"A close-up of the {model} where its texture has the most detail: the colours baked into the "
-                "vertices (left) at each resolution (rows), and each method's result at the strength closest to "
-                "the texture. Coarser meshes lose detail between the vertices; sharpening restores contrast.",
+        caption=f"A close-up of the {model} where its texture has the most detail: the colours baked into "
+                "the vertices (left) at each resolution (rows), and each method's result at the strength "
+                "closest to the texture. Coarser meshes lose detail between the vertices; sharpening "
+                "restores contrast.",
         tables=("texture",)))
 
 
@@ -744,14 +761,16 @@ def _real_renders(st: _State, mesh_name: str, mesh: TriMesh, ref: str) -> None:
     colours = np.asarray(mesh.colors)[:, :3]
     row = [colours] + [np.asarray(sharpen(mesh, m, strength=strength[m], space=cfg.space).colors)[:, :3]
                        for m in SHARPENING_METHODS]
-    cells, labels = _panels(row, ("original", *(f"{m}, s = {strength[m]:.3g}" for m in SHARPENING_METHODS)), 3)
+    cells, labels = _panels(row, ("original", *(f"{m}, s = {strength[m]:.3g}" for m in SHARPENING_METHODS)),
+                            3)
     st.figures.append(MeshFigure(
-        f"renders_{_slug(mesh_name)}", f"{mesh_name} (close-up) before and after sharpening (strength per method: "
+        f"renders_{_slug(mesh_name)}",
+                                 f"{mesh_name} (close-up) before and after sharpening (strength per method: "
         f"best on {ref})", (mesh,), cells, cell_titles=labels, cell_size=cfg.cell_size,
         render_options={"camera": _closeup(mesh, colours)},
-        caption=f"A close-up of the {mesh_name}'s vertex colours ({mesh.n_vertices} vertices) where they change "
-                f"most, as read, then sharpened by each method at the strength that best undid a blur on {ref} (no "
-                "ground truth exists here): look for crisper detail and for halos or speckle.",
+        caption=f"A close-up of the {mesh_name}'s vertex colours ({mesh.n_vertices} vertices) where they "
+                "change most, as read, then sharpened by each method at the strength that best undid a blur "
+                f"on {ref} (no ground truth exists here): look for crisper detail and for halos or speckle.",
         tables=("best",)))
 
 
@@ -762,7 +781,8 @@ def _image_experiment(st: _State) -> None:
     s = cfg.image_strength
     unsharp = _unsharp_mask(image, cfg.unsharp_radius, s)
     paper = np.clip(_image_laplacian_sharpening(image), 0.0, 1.0)
-    # the premise: on the grid, Pinkall's update with c = −1 (no normalization) is Eq. 3 with the Fig. 1(a) mask
+    # the premise: on the grid, Pinkall's update with c = −1 (no normalization) is Eq. 3 with the Fig. 1(a)
+    # mask
     literal = sharpen_image(image, "pinkall", strength=1.0, normalize=False, clamp=False)
     exact = _image_laplacian_sharpening(image)
     st.image_exact = float(np.abs(literal[1:-1, 1:-1] - exact[1:-1, 1:-1]).max())
@@ -786,15 +806,16 @@ def _image_experiment(st: _State) -> None:
     flat = [np.asarray(p)[::-1].reshape(mesh.n_vertices, 3) for p in panels]
     cells, labels = _panels(flat, titles, 4)
     h = cfg.image_size - 1
-    camera = {"position": (h / 2, h / 2, 1.9 * h), "focal_point": (h / 2, h / 2, 0.0), "view_up": (0.0, 1.0, 0.0)}
+    camera = {"position": (h / 2, h / 2, 1.9 * h), "focal_point": (h / 2, h / 2, 0.0),
+              "view_up": (0.0, 1.0, 0.0)}
     st.figures.append(MeshFigure(
         "image_sharpening", f"The {name} as a grid mesh: the five operators beside an unsharp mask",
         (mesh,), cells, cell_titles=labels, cell_size=cfg.cell_size, render_options={"camera": camera},
-        caption=f"The {name} ({cfg.image_size} x {cfg.image_size} pixels) seen as a mesh with one vertex per pixel "
-                f"(the paper's figures 1-2): the original, Pillow's standard unsharp mask (radius "
-                f"{cfg.unsharp_radius:g} pixel), the paper's image Laplacian sharpening g = f − ∇²f, and each mesh "
-                f"operator at strength {s:g}. On this grid the cotangent forms reduce to the four-neighbour image "
-                "Laplacian; Mayer's weights also reach the diagonal neighbours.",
+        caption=f"The {name} ({cfg.image_size} x {cfg.image_size} pixels) seen as a mesh with one vertex per "
+                f"pixel (the paper's figures 1-2): the original, Pillow's standard unsharp mask (radius "
+                f"{cfg.unsharp_radius:g} pixel), the paper's image Laplacian sharpening g = f − ∇²f, and "
+                f"each mesh operator at strength {s:g}. On this grid the cotangent forms reduce to the "
+                "four-neighbour image Laplacian; Mayer's weights also reach the diagonal neighbours.",
         tables=("image",)))
 
 
@@ -804,13 +825,16 @@ def _image_experiment(st: _State) -> None:
 def _tables(st: _State, synthetic: Sequence[tuple[str, TriMesh]]) -> list[Table]:
     sweep = Table.from_rows("sweep", ("mesh", "method", "strength", "rmse", "psnr_db", "border_contrast",
                                       "border_contrast_ratio"), st.sweep_rows,
-                            "one row per synthetic mesh, method and strength: the blurred colours sharpened back, "
-                            "compared with the sharp original")
-    best = Table.from_rows("best", ("mesh", "method", "best_strength", "rmse_before", "rmse_after", "psnr_before_db",
-                                    "psnr_after_db", "contrast_ratio_before", "contrast_ratio_after", "improved",
-                                    "best_at_sweep_end"),
-                           st.best_rows, "per synthetic mesh and method: the strength with the lowest RMSE, and the "
-                           "measures before (blurred) and after sharpening; contrast ratio 1 is the original's")
+                            "one row per synthetic mesh, method and strength: the blurred colours sharpened "
+                            "back, compared with the sharp original")
+    best = Table.from_rows("best",
+                           ("mesh", "method", "best_strength", "rmse_before", "rmse_after", "psnr_before_db",
+                            "psnr_after_db", "contrast_ratio_before", "contrast_ratio_after", "improved",
+                            "best_at_sweep_end"),
+                           st.best_rows,
+                           "per synthetic mesh and method: the strength with the lowest RMSE, and the "
+                           "measures before (blurred) and after sharpening; contrast ratio 1 is the "
+                           "original's")
     winners_rows = []
     for mesh_name, _ in synthetic:
         rows = [r for r in st.best_rows if r[0] == mesh_name and r[1] in SHARPENING_METHODS]
@@ -819,20 +843,22 @@ def _tables(st: _State, synthetic: Sequence[tuple[str, TriMesh]]) -> list[Table]
         winners_rows.append((mesh_name, by_rmse[1], by_rmse[4], by_rmse[6], by_contrast[1], by_contrast[8]))
     winners = Table.from_rows("winners", ("mesh", "best_by_rmse", "rmse", "psnr_db", "best_by_contrast",
                                           "contrast_ratio"), winners_rows,
-                              "per synthetic mesh: the method with the lowest RMSE at its best strength, and the one "
-                              "whose border contrast there comes closest to the original's")
+                              "per synthetic mesh: the method with the lowest RMSE at its best strength, and "
+                              "the one whose border contrast there comes closest to the original's")
     texture = Table.from_rows("texture", ("model", "subdivisions", "n_vertices", "method", "best_strength",
-                                          "rmse_baked", "rmse_sharpened", "contrast_baked", "contrast_sharpened",
-                                          "improved", "best_at_sweep_end"), st.texture_rows,
-                              "per textured model, resolution and method: RMS difference to the texture at random "
-                              "surface points of the baked vertex colours and of the best sharpened ones, and the "
-                              "colours' spread relative to the texture's (1 = all of its variation)")
+                                          "rmse_baked", "rmse_sharpened", "contrast_baked",
+                                          "contrast_sharpened", "improved", "best_at_sweep_end"),
+                              st.texture_rows,
+                              "per textured model, resolution and method: RMS difference to the texture at "
+                              "random surface points of the baked vertex colours and of the best sharpened "
+                              "ones, and the colours' spread relative to the texture's (1 = all of its "
+                              "variation)")
     image = Table.from_rows("image", ("image", "method", "strength", "sharpness_ratio", "sign_agreement",
                                       "change_correlation", "pixels_compared"), st.image_rows,
-                            "per operator on the image seen as a grid mesh: mean gradient magnitude relative to the "
-                            "original's, the share of pixel channels whose change has the sign of Pillow's unsharp "
-                            "mask's (where both change by more than one 8-bit level), and the correlation of the "
-                            "two changes")
+                            "per operator on the image seen as a grid mesh: mean gradient magnitude relative "
+                            "to the original's, the share of pixel channels whose change has the sign of "
+                            "Pillow's unsharp mask's (where both change by more than one 8-bit level), and "
+                            "the correlation of the two changes")
     timing = Table.from_rows("timing", ("method", "mesh", "n_vertices", "milliseconds"), st.timing_rows,
                              "median wall time of spmorph.sharpen on a fresh TriMesh (operator assembly from "
                              "positions and three channels, one iteration)")
@@ -844,7 +870,8 @@ def _best(st: _State, mesh: str) -> dict[str, tuple[float, float]]:
     return {r[1]: (r[3], r[4]) for r in st.best_rows if r[0] == mesh}
 
 
-def _claims(st: _State, synthetic: Sequence[tuple[str, TriMesh]], textured: list[list[_Textured]]) -> list[Claim]:
+def _claims(st: _State, synthetic: Sequence[tuple[str, TriMesh]],
+            textured: list[list[_Textured]]) -> list[Claim]:
     out: list[Claim] = []
     five = SHARPENING_METHODS
     cube = "checkered cube" if any(n == "checkered cube" for n, _ in synthetic) else None
@@ -856,7 +883,8 @@ def _claims(st: _State, synthetic: Sequence[tuple[str, TriMesh]], textured: list
     else:
         rows = {r[1]: r for r in st.best_rows if r[0] == cube and r[1] in five}
         out.append(judge_all(SEED, where, claim, test, {m: r[4] < r[3] and r[8] > r[7] for m, r in rows.items()},
-                             measured="RMSE " + ", ".join(f"{m} {r[3]:.3g} → {r[4]:.3g}" for m, r in rows.items())))
+                             measured="RMSE " + ", ".join(f"{m} {r[3]:.3g} → {r[4]:.3g}" for m,
+                                                          r in rows.items())))
         b = _best(st, cube)
         claim = "Meyer and Desbrun-2 sharpen the cube better than Pinkall, Mayer and Desbrun-1."
         test = "each of meyer and desbrun2 reaches a lower best RMSE than each of pinkall, mayer and desbrun1"
@@ -897,15 +925,16 @@ def _texture_claims(st: _State, textured: list[list[_Textured]]) -> list[Claim]:
         return [seen[k] for k in sorted(seen)]
 
     claim = "Converting a texture to vertex colours distorts the colours: detail is lost, the more so on coarser meshes."
-    test = ("per model: the baked colours differ from the texture (RMSE > 0, less spread than the texture) and the "
-            "RMSE falls at every step to a finer mesh")
+    test = ("per model: the baked colours differ from the texture (RMSE > 0, less spread than the texture) "
+            "and the RMSE falls at every step to a finer mesh")
     one(claim, test, lambda m: judge_all(SEED, where, claim, test, {
         **{f"{r[2]} vertices lose detail": r[5] > 0 and r[7] < 1 for r in levels(m)},
-        **{f"{a[2]} → {b[2]} vertices": b[5] < a[5] for a, b in zip(levels(m)[:-1], levels(m)[1:], strict=True)}},
+        **{f"{a[2]} → {b[2]} vertices": b[5] < a[5] for a,
+           b in zip(levels(m)[:-1], levels(m)[1:], strict=True)}},
         measured=", ".join(f"{r[2]} vertices RMSE {r[5]:.4g}, spread {r[7]:.2f}" for r in levels(m))))
     claim = "Sharpening the converted colours restores part of the texture's detail, with every method."
-    test = (f"per model: at every resolution each method's best strength brings the colours closer to the texture, "
-            f"the RMSE falling by at least {RESTORED:.0%}")
+    test = ("per model: at every resolution each method's best strength brings the colours closer to the "
+            f"texture, the RMSE falling by at least {RESTORED:.0%}")
     one(claim, test, lambda m: judge_all(SEED, where, claim, test, {
         f"{r[2]} vertices, {r[3]}": r[6] <= (1 - RESTORED) * r[5] for r in rows if r[0] == m},
         measured=", ".join(f"{r[2]} v {r[3]} {r[5]:.4g} → {r[6]:.4g} (spread {r[7]:.3f} → {r[8]:.3f})"
@@ -914,7 +943,8 @@ def _texture_claims(st: _State, textured: list[list[_Textured]]) -> list[Claim]:
     def gains(m: str, n: int) -> dict[str, float]:
         return {r[3]: r[5] - r[6] for r in rows if r[0] == m and r[2] == n}
 
-    def per_resolution(claim: str, test: str, ok: Callable[[dict[str, float], dict[str, float]], bool]) -> None:
+    def per_resolution(claim: str, test: str,
+                       ok: Callable[[dict[str, float], dict[str, float]], bool]) -> None:
         def build(m: str) -> Claim:
             cases = {}
             for r in levels(m):
@@ -925,7 +955,8 @@ def _texture_claims(st: _State, textured: list[list[_Textured]]) -> list[Claim]:
         one(claim, test, build)
 
     per_resolution("Pinkall, Meyer, Mayer and Desbrun-1 perform similarly on the converted colours.",
-                   f"per model and resolution: the four methods' RMSE reductions lie within the factor {SIMILAR_FACTOR:g}",
+                   "per model and resolution: the four methods' RMSE reductions lie within the factor "
+                   f"{SIMILAR_FACTOR:g}",
                    lambda g, a: min(g[m] for m in ("pinkall", "meyer", "mayer", "desbrun1")) > 0 and
                    max(g[m] for m in ("pinkall", "meyer", "mayer", "desbrun1")) <=
                    SIMILAR_FACTOR * min(g[m] for m in ("pinkall", "meyer", "mayer", "desbrun1")))
@@ -935,20 +966,22 @@ def _texture_claims(st: _State, textured: list[list[_Textured]]) -> list[Claim]:
     per_resolution("Desbrun-2 recovers the texture best of the five.",
                    "per model and resolution: desbrun2's best RMSE is the lowest of the five",
                    lambda g, a: a["desbrun2"] <= min(a.values()))
-    out.append(not_testable(SEED, where, "The Desbrun-2 result looks even better than the original textured model.",
+    out.append(not_testable(SEED, where, "The Desbrun-2 result looks even better than the original textured "
+                                         "model.",
                             "a visual judgement: no measure of 'better than the original' exists",
-                            "a visual judgement; the texture is the ground truth here, and no result can be closer "
-                            "to it than the texture itself"))
+                            "a visual judgement; the texture is the ground truth here, and no result can be "
+                            "closer to it than the texture itself"))
     return out
 
 
-def _general_claims(st: _State, synthetic: Sequence[tuple[str, TriMesh]], textured: list[list[_Textured]]) -> list[Claim]:
+def _general_claims(st: _State, synthetic: Sequence[tuple[str, TriMesh]],
+                    textured: list[list[_Textured]]) -> list[Claim]:
     out: list[Claim] = []
     five = SHARPENING_METHODS
     where = "Sec. 5, last paragraph; Sec. 6"
     claim = "Desbrun-2 does well on every model."
-    test = (f"per model with a ground truth (blurred meshes, textured models at each resolution): desbrun2's RMSE "
-            f"reduction is at least 1/{SIMILAR_FACTOR:g} of the best method's")
+    test = ("per model with a ground truth (blurred meshes, textured models at each resolution): desbrun2's "
+            f"RMSE reduction is at least 1/{SIMILAR_FACTOR:g} of the best method's")
     cases, texts = {}, []
     for mesh_name, _ in synthetic:
         b = _best(st, mesh_name)
@@ -971,7 +1004,8 @@ def _general_claims(st: _State, synthetic: Sequence[tuple[str, TriMesh]], textur
     claim = "Pinkall is the fastest of the five and Meyer the slowest (every model of Table 1 but the 24-vertex butterfly)."
     test = "per mesh: pinkall has the smallest median time and meyer the largest"
     out.append(judge_all(SEED, where, claim, test, {
-        m: min(ms(m), key=ms(m).get) == "pinkall" and max(ms(m), key=ms(m).get) == "meyer" for m in meshes},  # type: ignore[arg-type]
+        m: min(ms(m), key=ms(m).get) == "pinkall" and max(ms(m),
+                                                          key=ms(m).get) == "meyer" for m in meshes},  # type: ignore[arg-type]
         measured="; ".join(f"{m}: fastest {min(ms(m), key=ms(m).get)}, slowest {max(ms(m), key=ms(m).get)}"  # type: ignore[arg-type]
                            for m in meshes)))
     claim = "The five methods take times within a factor 2 of each other (Table 1: 1.4-1.8 between fastest and slowest)."
@@ -984,22 +1018,25 @@ def _general_claims(st: _State, synthetic: Sequence[tuple[str, TriMesh]], textur
     out.append(judge_all(SEED, where, claim, test, st.geometry_kept))
     where = "Sec. 3.2, after Eq. 10"
     claim = "The pure Voronoi area of Eq. 9 does not hold where triangles are obtuse."
-    test = ("per mesh: where it has obtuse triangles the Eq. 9 area either leaves a vertex without positive area "
-            "or differs from the mixed area by more than 1 %; without obtuse triangles the two agree")
+    test = ("per mesh: where it has obtuse triangles the Eq. 9 area either leaves a vertex without positive "
+            "area or differs from the mixed area by more than 1 %; without obtuse triangles the two agree")
     cases = {m: ((not built or diff > 0.01) if obtuse > 0 else (built and diff < 1e-9))
              for m, (built, obtuse, diff) in st.voronoi.items()}
     out.append(judge_all(SEED, where, claim, test, cases, measured="; ".join(
-        f"{m}: {obtuse:.0%} obtuse, " + ("no positive area somewhere" if not built else f"largest difference {diff:.1%}")
+        f"{m}: {obtuse:.0%} obtuse, " + ("no positive area somewhere" if not built else "largest difference "
+                                         f"{diff:.1%}")
         for m, (built, obtuse, diff) in st.voronoi.items())))
     out += _image_claims(st)
     for where, claim, reason in (
-            ("Sec. 5, Fig. 9 text", "Desbrun-1 gives the most vivid butterfly cube (veins on the leaf, crisp wings).",
+            ("Sec. 5, Fig. 9 text",
+             "Desbrun-1 gives the most vivid butterfly cube (veins on the leaf, crisp wings).",
              "the butterfly cube model is not available, and the judgement is visual"),
-            ("Sec. 5, Fig. 9 text", "Meyer removes the red and black contamination of the doll almost perfectly; "
+            ("Sec. 5, Fig. 9 text",
+             "Meyer removes the red and black contamination of the doll almost perfectly; "
              "Pinkall leaves a little.", "the scanned doll is not available, and the judgement is visual"),
             ("Sec. 5, Fig. 9 text", "Every method makes the dark, fuzzy reindeer scan visibly sharper.",
-             "the reindeer scan is not available; the ogre and Bob renders show the same kind of result without "
-             "a ground truth")):
+             "the reindeer scan is not available; the ogre and Bob renders show the same kind of result "
+             "without a ground truth")):
         out.append(not_testable(SEED, where, claim, "a visual judgement on a model of the paper", reason))
     return out
 
@@ -1014,15 +1051,15 @@ def _image_claims(st: _State) -> list[Claim]:
                          measured=f"mean gradient magnitude {g0:.4g} → {g1:.4g}"))
     where = "Sec. 1 (last paragraphs) and Secs. 2-3"
     claim = "Laplace–Beltrami colour sharpening extends the image Laplacian sharpening of Eq. 2-3 to meshes."
-    test = ("on the image seen as a grid mesh, Pinkall's update with c = −1 equals Eq. 3 with the Fig. 1(a) mask at "
-            "every interior pixel, to 1e-12")
+    test = ("on the image seen as a grid mesh, Pinkall's update with c = −1 equals Eq. 3 with the Fig. 1(a) "
+            "mask at every interior pixel, to 1e-12")
     out.append(judge_all(SEED, where, claim, test, {st.image_name: st.image_exact <= 1e-12},
                          measured=f"largest difference at interior pixels {st.image_exact:.2g}"))
     where = "Sec. 1, the paragraph on image sharpening"
-    claim = ("A sharpening filter darkens the dark side of an edge and brightens the bright side, as a standard "
-             "unsharp mask does.")
-    test = ("per mesh operator on the image: the change has the sign of Pillow's unsharp mask's at ≥ 90 % of the "
-            "pixel channels where both change by more than one 8-bit level")
+    claim = ("A sharpening filter darkens the dark side of an edge and brightens the bright side, as a "
+             "standard unsharp mask does.")
+    test = ("per mesh operator on the image: the change has the sign of Pillow's unsharp mask's at ≥ 90 % of "
+            "the pixel channels where both change by more than one 8-bit level")
     rows = [r for r in st.image_rows if r[1] in SHARPENING_METHODS]
     out.append(judge_all(SEED, where, claim, test, {r[1]: r[4] >= 0.9 for r in rows},
                          measured="; ".join(f"{r[1]}: {r[4]:.1%} of {r[6]} (correlation {r[5]:.2f})" for r in rows)))
@@ -1036,22 +1073,24 @@ def _report(st: _State, synthetic, real, textured, tables: list[Table], ref: str
     lines = [
         "# Mesh colour sharpening: five Laplace–Beltrami discretizations",
         "",
-        "Reproduces Afrose & Shen, \"Mesh color sharpening\" (Advances in Engineering Software 91, 2016) with "
-        "spmorph: each colour channel c is updated as c ← c − s·κ·Δc (Δ in the analytic sign, negative at a "
-        "maximum; κ = n / trace(−Δ), one over the operator's mean eigenvalue, so that one unit of s is the same "
-        "amount of change with every method, and plain unsharp masking with desbrun1, whose κ is 1). The "
-        "paper's g = f + c∇²f (its Eq. 3) is the same update with c = +s·κ for its Eq. 6 (Pinkall, Meyer: "
-        "differences f_i − f_j) and c = −s·κ for its Eqs. 13–15 (Mayer, Desbrun-1, Desbrun-2: f_j − f_i). "
-        "meyer-voronoi is Meyer with the pure Voronoi area the paper prints (its Eq. 9); desbrun2-absolute is "
-        "Desbrun-2 with the |f_j − f_i| the paper prints (its Eq. 15).",
+        "Reproduces Afrose & Shen, \"Mesh color sharpening\" (Advances in Engineering Software 91, 2016) "
+        "with spmorph: each colour channel c is updated as c ← c − s·κ·Δc (Δ in the analytic sign, negative "
+        "at a maximum; κ = n / trace(−Δ), one over the operator's mean eigenvalue, so that one unit of s is "
+        "the same amount of change with every method, and plain unsharp masking with desbrun1, whose κ is "
+        "1). The paper's g = f + c∇²f (its Eq. 3) is the same update with c = +s·κ for its Eq. 6 (Pinkall, "
+        "Meyer: differences f_i − f_j) and c = −s·κ for its Eqs. 13–15 (Mayer, Desbrun-1, Desbrun-2: f_j − "
+        "f_i). meyer-voronoi is Meyer with the pure Voronoi area the paper prints (its Eq. 9); "
+        "desbrun2-absolute is Desbrun-2 with the |f_j − f_i| the paper prints (its Eq. 15).",
         "",
         "## Synthetic meshes: blurred, then sharpened back (the paper's figure 8)",
         "",
-        f"The sharp colours are blurred by {cfg.blur_iterations} pass(es) of neighbour averaging (each vertex "
-        "takes the mean of itself and its 1-ring). Border edges are those whose endpoint colours differ by more than "
-        f"{cfg.border_threshold} (RGB distance) in the original; the contrast ratio is their mean colour jump "
-        "relative to the original's (1 = as sharp as the original). Initial strengths: "
-        + ", ".join(f"{s:.3g}" for s in cfg.strengths) + f" (extended past an end while the best sat there, at most "
+        f"The sharp colours are blurred by {cfg.blur_iterations} pass(es) of neighbour averaging (each "
+        "vertex takes the mean of itself and its 1-ring). Border edges are those whose endpoint colours "
+        f"differ by more than {cfg.border_threshold} (RGB distance) in the original; the contrast ratio is "
+        "their mean colour jump relative to the original's (1 = as sharp as the original). Initial "
+        "strengths: "
+        + ", ".join(f"{s:.3g}" for s in cfg.strengths) + " (extended past an end while the best sat there, "
+                                                         "at most "
         f"{cfg.max_extensions} steps); colour space: {cfg.space}.",
         "",
         markdown_table(by["best"].header, by["best"].rows(), **fmt),
@@ -1069,9 +1108,9 @@ def _report(st: _State, synthetic, real, textured, tables: list[Table], ref: str
         lines += [
             "Each model's texture is baked into vertex colours (the mean of bilinear texture samples at each "
             "vertex's corner UVs) on the mesh and its midpoint subdivisions, and the colours, interpolated "
-            f"linearly over each triangle, are compared with the texture at {cfg.texture_samples} random points "
-            "of the surface (uniform in area). 'spread' is the colours' standard deviation over the surface "
-            "relative to the texture's.",
+            f"linearly over each triangle, are compared with the texture at {cfg.texture_samples} random "
+            "points of the surface (uniform in area). 'spread' is the colours' standard deviation over the "
+            "surface relative to the texture's.",
             "",
             markdown_table(by["texture"].header, by["texture"].rows(), **fmt),
             "",
@@ -1085,12 +1124,13 @@ def _report(st: _State, synthetic, real, textured, tables: list[Table], ref: str
     lines += [
         "## An image seen as a grid mesh (the paper's figures 1-2)",
         "",
-        f"The {st.image_name} ({cfg.image_size} x {cfg.image_size} pixels) as a mesh with one vertex per pixel "
-        f"(`spmorph.applications.sharpening.sharpen_image`), each operator at strength {cfg.image_strength:g}, beside Pillow's "
-        f"`ImageFilter.UnsharpMask` (radius {cfg.unsharp_radius:g}, percent {round(100 * cfg.image_strength)}, "
-        "threshold 0) and the paper's Eq. 3 with the mask of its figure 1(a). On the grid the cotangent weight "
-        "of a diagonal edge is zero and that of a row or column edge one, so Pinkall with c = −1 is that mask "
-        f"exactly (largest difference at interior pixels: {st.image_exact:.2g}).",
+        f"The {st.image_name} ({cfg.image_size} x {cfg.image_size} pixels) as a mesh with one vertex per "
+        "pixel (`spmorph.applications.sharpening.sharpen_image`), each operator at strength "
+        f"{cfg.image_strength:g}, beside Pillow's `ImageFilter.UnsharpMask` (radius {cfg.unsharp_radius:g}, "
+        f"percent {round(100 * cfg.image_strength)}, threshold 0) and the paper's Eq. 3 with the mask of its "
+        "figure 1(a). On the grid the cotangent weight of a diagonal edge is zero and that of a row or "
+        "column edge one, so Pinkall with c = −1 is that mask exactly (largest difference at interior "
+        f"pixels: {st.image_exact:.2g}).",
         "",
         markdown_table(by["image"].header, by["image"].rows(), **fmt),
         "",
@@ -1100,8 +1140,8 @@ def _report(st: _State, synthetic, real, textured, tables: list[Table], ref: str
         "",
     ]
     if real:
-        lines += [f"No ground truth: close-ups before and after each method (the paper's figure 9 layout), each "
-                  f"method at the strength that best undid the blur on {ref}.", "",
+        lines += ["No ground truth: close-ups before and after each method (the paper's figure 9 layout), "
+                  f"each method at the strength that best undid the blur on {ref}.", "",
                   *(f"![{name} before and after](renders_{_slug(name)}.png)" for name, _ in real), ""]
     else:
         lines += ["None (the sample data folder is absent).", ""]
