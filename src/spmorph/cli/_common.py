@@ -593,8 +593,9 @@ def add_deprecated_alias(p: argparse.ArgumentParser, old: str, new: str) -> None
     """
     action = next(a for a in p._actions if new in a.option_strings)
     # the alias is left out of --help; metavar carries the new spelling to the warning
-    p.add_argument(old, dest=action.dest, choices=action.choices, type=action.type, default=argparse.SUPPRESS,
-                   action=_DeprecatedAlias, metavar=new, help=argparse.SUPPRESS)
+    # argparse's default type (None) keeps the text, as str does
+    p.add_argument(old, dest=action.dest, choices=action.choices, type=action.type or str,
+                   default=argparse.SUPPRESS, action=_DeprecatedAlias, metavar=new, help=argparse.SUPPRESS)
 
 
 def check_pairs(k: int, pairs: int, op, source: object, *, given: str | None = None,  # noqa: ANN001

@@ -14,6 +14,7 @@ from ..geometry import TriMesh
 from ..operators import laplacian
 from ..operators.base import LaplaceOperator
 from ..spectral import Spectrum, eigs
+from ..spectral.spectrum import Normalization
 
 __all__ = [
     "compute_shape_dna",
@@ -33,7 +34,9 @@ SHAPE_DNA_MASS = "fem"
 log = logging.getLogger(__name__)
 
 
-def shape_dna(spectrum: Spectrum, k: int | None = None, *, normalization: str = "area") -> FloatArray:
+def shape_dna(
+    spectrum: Spectrum, k: int | None = None, *, normalization: Normalization = "area"
+) -> FloatArray:
     """The Shape-DNA: the first ``k`` non-zero eigenvalues, normalized.
 
     Zero eigenvalues (one per connected component, within ``1e-8 · λ_max``)
@@ -73,7 +76,7 @@ def compute_shape_dna(
     k: int = 50,
     *,
     operator: str = "cotan",
-    normalization: str = "area",
+    normalization: Normalization = "area",
     eigs_options: Mapping[str, object] | None = None,
     **operator_options: object,
 ) -> FloatArray:

@@ -122,17 +122,15 @@ class DemoRun:
     summary : mapping of str to object
         Each surface's :func:`spmorph.geometry.summarize` as a dictionary, and the sphere
         spectrum's operator, parameters and largest relative error.
+    max_relative_error : float
+        The largest relative error of the sphere's eigenvalues 1..k−1 against ``l(l+1)``.
     """
 
     result: StudyResult
     spectrum: Spectrum
     surfaces: Mapping[str, TriMesh]
     summary: Mapping[str, object]
-
-    @property
-    def max_relative_error(self) -> float:
-        """The largest relative error of the sphere's eigenvalues 1..k−1 against ``l(l+1)``."""
-        return float(max(self.result.table("sphere_spectrum").columns["relative_error"][1:]))
+    max_relative_error: float
 
 
 def demo_study(config: DemoConfig | None = None, *, progress: ProgressCallback | None = None) -> DemoRun:
@@ -209,7 +207,7 @@ def demo_study(config: DemoConfig | None = None, *, progress: ProgressCallback |
                   "levels": levels, "torus_size": dict(cfg.torus_size), "quick": cfg.quick,
                   "pictures": cfg.pictures}
     result = StudyResult("demo", (refinement, spectrum), figures, report, parameters)
-    return DemoRun(result, spec, surfaces, summary)
+    return DemoRun(result, spec, surfaces, summary, float(rel[1:].max()))
 
 
 def demo_figures(sphere: TriMesh, spec: Spectrum, exact: FloatArray, torus: TriMesh, torus_spec: Spectrum,

@@ -106,7 +106,8 @@ def _one_or_many(name: str, i: int, n: int) -> str:
     return f"{name}[{i}]" if n > 1 else name
 
 
-def _eigenvalue_series(name: str, spectra: object, normalization: str) -> list[tuple[FloatArray, str]]:
+def _eigenvalue_series(name: str, spectra: object,
+                       normalization: Normalization) -> list[tuple[FloatArray, str]]:
     """(eigenvalues, default label) for each spectrum, normalized as asked."""
     check_choice("normalization", normalization, NORMALIZATIONS)
     items = _items(name, spectra)
