@@ -24,7 +24,15 @@ validate = pytest.importorskip(
 #: phase 2: modules not yet brought to this check (they were being rewritten when it came in); each
 #: leaves this list once it passes.
 PHASE_2 = (
-    "spmorph.studies",
+    "spmorph.studies.accuracy_claims",
+    "spmorph.studies.claims",
+    "spmorph.studies.eigen_convergence",
+    "spmorph.studies.eigenspaces",
+    "spmorph.studies.results",
+    "spmorph.studies.robustness",
+    "spmorph.studies.sharpening",
+    "spmorph.studies.symmetry",
+    "spmorph.studies.symmetry_claims",
     "spmorph.spectral",
     "spmorph.applications",
     "spmorph.operators.pointcloud",

@@ -50,8 +50,7 @@ def configure(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace, progress) -> StudyResult:  # noqa: ANN001
     cfg = AccuracyConfig.quick_config(args.seed) if args.quick else AccuracyConfig(seed=args.seed)
-    changes = {k: v for k,
-               v in (("n_points", args.points), ("sizes", args.sizes), ("h_factors", args.h_factors))
+    changes = {k: v for k, v in (("n_points", args.points), ("sizes", args.sizes), ("h_factors", args.h_factors))
                if v is not None}
     geodesic = available("potpourri3d")
     if not geodesic:

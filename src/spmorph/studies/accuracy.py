@@ -54,6 +54,7 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
@@ -61,7 +62,7 @@ from .._typing import FloatArray, ProgressCallback
 from ..errors import OptionError
 from ..geometry import TriMesh, curvatures, mixed_areas, shapes
 from ..geometry.edits import random_edge_flips
-from ..operators import laplacian
+from ..operators import LaplaceOperator, laplacian
 from ..operators.cotan import mass_matrix_from_lengths
 from ..operators.heat import (
     DEFAULT_CUTOFF,
@@ -157,7 +158,18 @@ class AccuracyConfig:
 
     @classmethod
     def quick_config(cls, seed: int = 0) -> AccuracyConfig:
-        """Small meshes (a few hundred points) and few ``h``: seconds, for trying it out and for tests."""
+        """Small meshes (a few hundred points) and few ``h``: seconds, for trying it out and for tests.
+
+        Parameters
+        ----------
+        seed : int, optional
+            Seed of the random sphere and of the edge flips.
+
+        Returns
+        -------
+        AccuracyConfig
+            The quick configuration (``quick=True``).
+        """
         return cls(n_points=600, sizes=(300, 600), h_factors=(0.5, 1.0, 2.0, 4.0, 8.0), eig_points=162,
                    geodesic_points=162, curvature_level=3, seed=seed, quick=True, map_cell=160,
                    valence_points=252, valence_flips=(0.0, 0.1, 0.2), cost_points=2000,
@@ -172,6 +184,25 @@ def sphere_discretization(kind: str, n: int, *, seed: int = 0) -> TriMesh:
     grid; ``icosphere``: the geodesic sphere of frequency
     ``ν = round(√((n − 2)/10))``; ``fibonacci`` and ``random`` (seeded):
     exactly ``n`` points.
+
+    Parameters
+    ----------
+    kind : str
+        One of :data:`DISCRETIZATIONS`.
+    n : int
+        The vertex count aimed at.
+    seed : int, optional
+        Seed of the ``random`` sphere.
+
+    Returns
+    -------
+    TriMesh
+        The sphere.
+
+    Raises
+    ------
+    OptionError
+        An unknown ``kind``.
 
     Examples
     --------
@@ -193,6 +224,18 @@ def sphere_discretization(kind: str, n: int, *, seed: int = 0) -> TriMesh:
 
 def relative_error(approx: FloatArray, exact: FloatArray, weights: FloatArray | None = None) -> float:
     """``‖approx − exact‖ / ‖exact‖`` in the vertex-sum norm, or weighted by ``weights`` (areas).
+
+    Parameters
+    ----------
+    approx, exact : (n,) ndarray
+        Computed and exact values at the vertices.
+    weights : (n,) ndarray, optional
+        Weights of the squared errors (vertex areas); default one per vertex.
+
+    Returns
+    -------
+    float
+        The relative L2 error.
 
     Examples
     --------
@@ -273,7 +316,8 @@ def _mesh_errors(name: str, mesh: TriMesh, h_factors: Sequence[float], cutoff: f
     h_rule = default_h(mesh)
     nf = F.shape[1]
     cot = laplacian(mesh, "cotan", mass="mixed").apply(F).reshape(-1, nf)
-    cotan = np.array([[relative_error(cot[:, k], exact[:, k], w) for w in (None, weights)] for k in range(nf)])
+    cotan = np.array([[relative_error(cot[:, k], exact[:, k], w) for w in (None, weights)]
+                      for k in range(nf)])
     out = heat_apply(mesh, F, np.append(hs, h_rule), areas=_vertex_areas(mesh), cutoff=cutoff)
     err = np.array([[[[relative_error(out[i, a, :, k], exact[:, k], w) for w in (None, weights)]
                       for k in range(nf)] for i in range(out.shape[0])] for a in range(2)])
@@ -283,14 +327,32 @@ def _mesh_errors(name: str, mesh: TriMesh, h_factors: Sequence[float], cutoff: f
 
 
 def pole_equator_ratio(mesh: TriMesh, error: FloatArray) -> float:
-    """RMS of ``error`` over the vertices with ``|z| > 0.95`` (poles) over its RMS where ``|z| < 0.2`` (equator).
+    """RMS of ``error`` where ``|z| > 0.95`` (the poles) over its RMS where ``|z| < 0.2`` (the equator).
+
+    Parameters
+    ----------
+    mesh : TriMesh
+        A unit sphere with its poles on the z axis.
+    error : (n,) ndarray
+        An error at each vertex.
+
+    Returns
+    -------
+    float
+        The ratio (1: the same error at the poles as at the equator).
+
+    Raises
+    ------
+    OptionError
+        A mesh with no vertex near a pole or none near the equator.
 
     Examples
     --------
     >>> m = shapes.latlon_sphere(20, 40)
     >>> pole_equator_ratio(m, np.ones(m.n_vertices))  # an error that is the same everywhere
     1.0
-    >>> bool(pole_equator_ratio(m, m.vertices[:, 2] ** 2) > 0.95**2 / 0.2**2)  # z² ≥ 0.95² at the poles, < 0.2² here
+    >>> # z² ≥ 0.95² at the poles, < 0.2² at the equator
+    >>> bool(pole_equator_ratio(m, m.vertices[:, 2] ** 2) > 0.95**2 / 0.2**2)
     True
     """
     z = np.abs(np.asarray(mesh.vertices)[:, 2])
@@ -311,7 +373,7 @@ def _edge_ratio_per_vertex(mesh: TriMesh) -> FloatArray:
 
 
 def _aspect_quartile_ratio(mesh: TriMesh, error: FloatArray) -> tuple[float, float, float]:
-    """RMS error in the top quarter of worst edge ratio, over the bottom quarter; and the two ratio quartiles."""
+    """RMS error in the top quarter of worst edge ratio over the bottom quarter, and the two quartiles."""
     r = _edge_ratio_per_vertex(mesh)
     lo, hi = np.quantile(r, [0.25, 0.75])
     e = np.asarray(error)
@@ -320,7 +382,7 @@ def _aspect_quartile_ratio(mesh: TriMesh, error: FloatArray) -> tuple[float, flo
 
 
 def _pattern_correlation(a: TriMesh, ea: FloatArray, b: TriMesh, eb: FloatArray) -> float:
-    """Pearson correlation of ``|ea|`` with ``|eb|`` sampled at the nearest vertex of ``b`` to each vertex of ``a``."""
+    """Pearson correlation of ``|ea|`` with ``|eb|`` at the vertex of ``b`` nearest each vertex of ``a``."""
     from scipy.spatial import cKDTree
 
     _, idx = cKDTree(np.asarray(b.vertices)).query(np.asarray(a.vertices))
@@ -352,10 +414,11 @@ class _ValenceRun:
 
 
 def _valence_runs(cfg: AccuracyConfig) -> list[_ValenceRun]:
-    """The same points (a geodesic sphere) with more and more edges flipped: a controlled spread of valences."""
+    """One geodesic sphere with more and more edges flipped: a controlled spread of valences."""
     base = sphere_discretization("icosphere", cfg.valence_points)
     counts = [int(round(f * base.n_edges)) for f in cfg.valence_flips]
-    meshes = random_edge_flips(base, max(counts), rng=cfg.seed, snapshots=counts) if max(counts) else (base,)
+    meshes = (cast(tuple[TriMesh, ...], random_edge_flips(base, max(counts), rng=cfg.seed, snapshots=counts))
+              if max(counts) else (base,))
     runs = []
     for f, count, mesh in zip(cfg.valence_flips, counts, meshes, strict=True):
         valence = np.bincount(np.asarray(mesh.edges).ravel(), minlength=mesh.n_vertices)
@@ -375,16 +438,20 @@ def _cost_rows(mesh: TriMesh, factors: Sequence[float], cutoff: float) -> list[t
     for f in factors:
         h = f * ebar * ebar
         t0 = time.perf_counter()
-        op = laplacian(mesh, "heat", h=h, cutoff=cutoff)
+        op = cast(LaplaceOperator, laplacian(mesh, "heat", h=h, cutoff=cutoff))
         seconds = time.perf_counter() - t0
         S = op.stiffness
         nbytes = int(S.data.nbytes + S.indices.nbytes + S.indptr.nbytes)
-        rows.append(("fibonacci", mesh.n_vertices, float(f), h, int(S.nnz), S.nnz / mesh.n_vertices, nbytes, seconds))
+        rows.append(("fibonacci", mesh.n_vertices, float(f), h, int(S.nnz), S.nnz / mesh.n_vertices, nbytes,
+                     seconds))
     return rows
 
 
 def _optimum(hs: FloatArray, errors: FloatArray) -> tuple[float, float]:
-    """The minimizing ``h`` and error, refined by a parabola through the three grid points around the minimum (log–log)."""
+    """The minimizing ``h`` and error, refined by a parabola through the minimum's three grid points.
+
+    The parabola is fitted in log–log coordinates.
+    """
     k = int(np.argmin(errors))
     if 0 < k < len(hs) - 1:
         x, y = np.log(hs[k - 1:k + 2]), np.log(errors[k - 1:k + 2])
@@ -396,7 +463,7 @@ def _optimum(hs: FloatArray, errors: FloatArray) -> tuple[float, float]:
 
 
 def continuous_heat_eigenvalue(l: int, h: float, distance: str = "euclidean") -> float:
-    """Eigenvalue of ``−L_h`` on the degree-``l`` harmonics of the unit sphere, for the continuous heat operator.
+    """Eigenvalue of the continuous heat operator ``−L_h`` on the unit sphere's degree-``l`` harmonics.
 
     By the Funk–Hecke theorem ``L_h Y_l = μ_l Y_l`` with
     ``μ_l = (2π / 4πh²) ∫_{−1}^{1} exp(−d(t)²/4h) (P_l(t) − 1) dt``, ``d² = 2 − 2t``
@@ -404,6 +471,20 @@ def continuous_heat_eigenvalue(l: int, h: float, distance: str = "euclidean") ->
     value returned is ``−μ_l``, to compare with ``l(l+1)``: the bias of the
     kernel itself, with no mesh involved.  For chords and small ``h`` the
     relative bias is ``−(l−1)(l+2)h/2`` (Taylor expansion of ``P_l`` at 1).
+
+    Parameters
+    ----------
+    l : int
+        The degree of the harmonics, >= 0.
+    h : float
+        The heat kernel's time parameter.
+    distance : {"euclidean", "great-circle"}, optional
+        The distance in the kernel: chords or arcs.
+
+    Returns
+    -------
+    float
+        ``−μ_l``.
 
     Examples
     --------
@@ -464,11 +545,12 @@ def _eigen_rows(kind: str, mesh: TriMesh, cutoff: float) -> list[tuple[object, .
     l = np.floor(np.sqrt(np.arange(25))).astype(int)
     rows: list[tuple[object, ...]] = []
     for op_name in OPERATORS:
-        op = (laplacian(mesh, "cotan", mass="mixed") if op_name == "cotan"
-              else laplacian(mesh, op_name, cutoff=cutoff))
+        op = cast(LaplaceOperator, laplacian(mesh, "cotan", mass="mixed") if op_name == "cotan"
+                  else laplacian(mesh, op_name, cutoff=cutoff))
         h = float(op.parameters.get("h", float("nan")))  # type: ignore[arg-type]
         ev = eigs(op, 25).eigenvalues
-        limit = {d: (continuous_heat_eigenvalue(d, h) if op_name != "cotan" else float("nan")) for d in range(1, 5)}
+        limit = {d: (continuous_heat_eigenvalue(d, h) if op_name != "cotan" else float("nan"))
+                 for d in range(1, 5)}
         for i in range(1, 25):
             rows.append((kind, mesh.n_vertices, op_name, h, i, int(l[i]), float(exact[i]), float(ev[i]),
                          float((ev[i] - exact[i]) / exact[i]),
@@ -553,9 +635,9 @@ def accuracy_study(config: AccuracyConfig | None = None, *,
 
     Examples
     --------
-    >>> cfg = AccuracyConfig(n_points=200, sizes=(200,), h_factors=(1.0, 4.0), eig_points=0, geodesic_points=0,
-    ...                      curvature_level=1, density_kinds=("fibonacci",), fem_max_dofs=0, valence_points=0,
-    ...                      cost_points=0)
+    >>> cfg = AccuracyConfig(n_points=200, sizes=(200,), h_factors=(1.0, 4.0), eig_points=0,
+    ...                      geodesic_points=0, curvature_level=1, density_kinds=("fibonacci",),
+    ...                      fem_max_dofs=0, valence_points=0, cost_points=0)
     >>> result = accuracy_study(cfg)
     >>> sorted(set(result.table("errors").columns["operator"]))
     ['cotan', 'heat', 'heat-voronoi']
@@ -567,14 +649,15 @@ def accuracy_study(config: AccuracyConfig | None = None, *,
                               f"{', '.join(map(repr, DISCRETIZATIONS))}")
     if not cfg.h_factors or min(cfg.h_factors) <= 0:
         raise OptionError(f"h_factors must be positive numbers; got {cfg.h_factors}")
-    if cfg.valence_points and (not cfg.valence_flips or cfg.valence_flips[0] != 0.0
-                               or list(cfg.valence_flips) != sorted(cfg.valence_flips) or max(cfg.valence_flips) >= 1):
+    flips = list(cfg.valence_flips)
+    if cfg.valence_points and (not flips or flips[0] != 0.0 or flips != sorted(flips) or max(flips) >= 1):
         raise OptionError(f"valence_flips must rise from 0 and stay below 1; got {cfg.valence_flips}")
     sizes = tuple(sorted(set(int(s) for s in cfg.sizes)))
     eig_kinds = DISCRETIZATIONS if cfg.eig_points > 0 else ()
     geo_kinds = ("icosphere", "latlon") if cfg.geodesic_points > 0 else ()
     total = (len(DISCRETIZATIONS) + len(cfg.density_kinds) * len(sizes) + len(eig_kinds) + len(geo_kinds) + 3
-             + (1 if cfg.valence_points else 0) + (1 if cfg.cost_points else 0) + (6 if cfg.fem_max_dofs > 0 else 0))
+             + (1 if cfg.valence_points else 0) + (1 if cfg.cost_points else 0)
+             + (6 if cfg.fem_max_dofs > 0 else 0))
     step = StepReporter(total, progress)
 
     # 1. the main discretizations
@@ -717,7 +800,8 @@ def _optimum_tables(sweep: dict[tuple[str, int], _MeshErrors], sizes: Sequence[i
             opts_mass = [_optimum(r.h_values, r.heat[a, :, 0, 1]) for r in runs]
             inside = [bool(r.h_values[0] < h < r.h_values[-1]) for r, (h, _) in zip(runs, opts, strict=True)]
             for r, (h, e), ok in zip(runs, opts, inside, strict=True):
-                opt_rows.append((kind, r.mesh.n_vertices, r.mean_edge, op, "x^2", h, h / r.mean_edge**2, e, ok))
+                opt_rows.append((kind, r.mesh.n_vertices, r.mean_edge, op, "x^2", h, h / r.mean_edge**2, e,
+                                 ok))
             use = [i for i, ok in enumerate(inside) if ok]
             if len(use) >= 2:
                 p, logc = np.polyfit(np.log([ebars[i] for i in use]), np.log([opts[i][0] for i in use]), 1)
@@ -725,7 +809,8 @@ def _optimum_tables(sweep: dict[tuple[str, int], _MeshErrors], sizes: Sequence[i
             if len(runs) >= 2:
                 conv_rows.append((kind, op + " (optimal h)", "x^2", _slope(ebars, [e for _, e in opts]),
                                   _slope(ebars, [e for _, e in opts_mass])))
-                conv_rows.append((kind, op + " (default rule)", "x^2", _slope(ebars, [r.heat_rule[a, 0, 0] for r in runs]),
+                conv_rows.append((kind, op + " (default rule)", "x^2",
+                                  _slope(ebars, [r.heat_rule[a, 0, 0] for r in runs]),
                                   _slope(ebars, [r.heat_rule[a, 0, 1] for r in runs])))
         if len(runs) >= 2:
             conv_rows.append((kind, "cotan", "x^2", _slope(ebars, [r.cotan[0, 0] for r in runs]),
@@ -747,7 +832,7 @@ def _optimum_tables(sweep: dict[tuple[str, int], _MeshErrors], sizes: Sequence[i
 def _claims(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErrors], sizes: Sequence[int],
             cfg: AccuracyConfig, valence_runs: list[_ValenceRun], cost: Table,
             geodesic: Table) -> tuple[Claim, ...]:
-    """The ledger: the numbers of this run handed to the claim tests of :mod:`spmorph.studies.accuracy_claims`."""
+    """The ledger: this run's numbers handed to the claim tests of :mod:`spmorph.studies.accuracy_claims`."""
     claims: list[Claim] = []
     report = [k for k in REPORT_SPHERES if k in main]
     grid = main.get("latlon-grid")
@@ -757,15 +842,22 @@ def _claims(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
          for k in report}, _X2_RANGE[1] - _X2_RANGE[0]))
     claims.append(ac.cotan_more_accurate({k: main[k].best_error("cotan") for k in report},
                                          {k: main[k].best_error("heat") for k in report}))
-    claims.append(ac.cotan_more_consistent({op: {k: main[k].best_error(op) for k in NEAR_UNIFORM} for op in OPERATORS}))
+    claims.append(ac.cotan_more_consistent({op: {k: main[k].best_error(op) for k in NEAR_UNIFORM}
+                                            for op in OPERATORS}))
     a, b = (main[k] for k in NEAR_UNIFORM)
-    claims.append(ac.heat_patterns_differ({op: _pattern_correlation(a.mesh, a.error_field(op), b.mesh, b.error_field(op))
-                                           for op in OPERATORS}))
+    claims.append(ac.heat_patterns_differ({
+        op: _pattern_correlation(a.mesh, a.error_field(op), b.mesh, b.error_field(op)) for op in OPERATORS}))
     ll = main["latlon"]
-    grid_note = (lambda op: f"latlon-grid: {pole_equator_ratio(grid.mesh, grid.error_field(op)):.3g}") if grid else (
-        lambda op: "")
-    claims.append(ac.cotan_pole_errors(pole_equator_ratio(ll.mesh, ll.error_field("cotan")), grid_note("cotan")))
-    claims.append(ac.heat_no_pole_errors(pole_equator_ratio(ll.mesh, ll.error_field("heat")), grid_note("heat")))
+
+    def grid_note(op: str) -> str:
+        if grid is None:
+            return ""
+        return f"latlon-grid: {pole_equator_ratio(grid.mesh, grid.error_field(op)):.3g}"
+
+    claims.append(ac.cotan_pole_errors(pole_equator_ratio(ll.mesh, ll.error_field("cotan")),
+                                       grid_note("cotan")))
+    claims.append(ac.heat_no_pole_errors(pole_equator_ratio(ll.mesh, ll.error_field("heat")),
+                                         grid_note("heat")))
     # quantitative comparisons: uneven triangulations, aspect ratios, valence
     ratio = {k: main[k].best_error("cotan") / main[k].best_error("heat") for k in (*UNEVEN, *NEAR_UNIFORM)}
     claims.append(ac.cotan_hurt_by_uneven_triangulations(ratio, UNEVEN, NEAR_UNIFORM))
@@ -785,16 +877,19 @@ def _claims(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
         claims.append(ac.optimum_depends_on_density({d: r.optimal_h("heat") for d, r in runs.items()}))
         cases = {f"{uniform} {d}": r for d, r in runs.items()}
         cases.update({f"{k} n={main[k].mesh.n_vertices}": main[k] for k in NEAR_UNIFORM if k != uniform})
-        claims.append(ac.cotan_always_best(*({c: r.best_error(op) for c, r in cases.items()} for op in OPERATORS)))
+        claims.append(ac.cotan_always_best(*({c: r.best_error(op) for c, r in cases.items()}
+                                             for op in OPERATORS)))
         claims.append(ac.voronoi_lowers_error_and_h(
             *({d: r.best_error(op) for d, r in runs.items()} for op in _HEAT),
             *({d: r.optimal_h(op) for d, r in runs.items()} for op in _HEAT)))
-        claims.append(ac.density_improves_all({op: {d: r.best_error(op) for d, r in runs.items()} for op in OPERATORS}))
+        claims.append(ac.density_improves_all({op: {d: r.best_error(op) for d, r in runs.items()}
+                                               for op in OPERATORS}))
         claims.append(ac.heat_converges_pointwise({d: float(r.heat_rule_max[0]) for d, r in runs.items()}))
     # Fig. 7: lat-long and random sweeps
     if "latlon" in cfg.density_kinds:
         runs = {f"n={n}": sweep[("latlon", n)] for n in sizes}
-        other = ({f"n={n}": sweep[("latlon-grid", n)] for n in sizes} if "latlon-grid" in cfg.density_kinds else {})
+        other = ({f"n={n}": sweep[("latlon-grid", n)] for n in sizes}
+                 if "latlon-grid" in cfg.density_kinds else {})
         note_sim = ("latlon-grid: " + ", ".join(f"{d} ×{r.best_error('cotan') / r.best_error('heat'):.3g}"
                                                for d, r in other.items())) if other else ""
         note_best = ("latlon-grid, heat-voronoi lowest at "
@@ -804,28 +899,32 @@ def _claims(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
         claims.append(ac.latlon_cotan_similar_to_heat({d: r.best_error("cotan") for d, r in runs.items()},
                                                       {d: r.best_error("heat") for d, r in runs.items()},
                                                       note_sim))
-        claims.append(ac.latlon_voronoi_best(*({d: r.best_error(op) for d, r in runs.items()} for op in OPERATORS),
-                                             note_best))
+        cotan, heat, voronoi = ({d: r.best_error(op) for d, r in runs.items()} for op in OPERATORS)
+        claims.append(ac.latlon_voronoi_best(cotan, heat, voronoi, note_best))
     if "random" in cfg.density_kinds:
         runs = {f"n={n}": sweep[("random", n)] for n in sizes}
-        claims.append(ac.random_cotan_worse(*({d: r.best_error(op) for d, r in runs.items()} for op in OPERATORS)))
+        claims.append(ac.random_cotan_worse(*({d: r.best_error(op) for d, r in runs.items()}
+                                              for op in OPERATORS)))
         if uniform is not None:
             claims.append(ac.random_needs_larger_neighbourhood(
                 {op: {d: r.optimal_h(op) for d, r in runs.items()} for op in _HEAT},
                 {op: {f"n={n}": sweep[(uniform, n)].optimal_h(op) for n in sizes} for op in _HEAT}))
-        claims.append(ac.random_voronoi_little_impact(*({d: r.best_error(op) for d, r in runs.items()} for op in _HEAT)))
+        claims.append(ac.random_voronoi_little_impact(*({d: r.best_error(op) for d, r in runs.items()}
+                                                        for op in _HEAT)))
     everything = {f"{k} n={r.mesh.n_vertices}": r for (k, _), r in sweep.items()}
     everything.update({f"{k} n={r.mesh.n_vertices}": r for k, r in main.items()})
-    claims.append(ac.voronoi_helps_somewhere({c: (r.best_error("heat"), r.best_error("heat-voronoi"), r.optimal_h("heat"),
-                                                  r.optimal_h("heat-voronoi")) for c,
-                                              r in everything.items()}))
+    claims.append(ac.voronoi_helps_somewhere({
+        c: (r.best_error("heat"), r.best_error("heat-voronoi"), r.optimal_h("heat"),
+            r.optimal_h("heat-voronoi"))
+        for c, r in everything.items()}))
     # neighbourhoods
     claims.append(ac.heat_needs_large_neighbourhoods(
-        {k: (_neighbours_within(r.mesh, r.optimal_h("heat")), _mean_valence(r.mesh)) for k,
-         r in main.items()}))
+        {k: (_neighbours_within(r.mesh, r.optimal_h("heat")), _mean_valence(r.mesh))
+         for k, r in main.items()}))
     if cost.n_rows >= 2:
-        claims.append(ac.large_neighbourhoods_cost(cost.column("h").astype(float), cost.column("nonzeros_per_row"),
-                                                   cost.column("bytes"), cost.column("build_seconds")))
+        claims.append(ac.large_neighbourhoods_cost(cost.column("h").astype(float),
+                                                   cost.column("nonzeros_per_row"), cost.column("bytes"),
+                                                   cost.column("build_seconds")))
     # geodesic distances
     if geodesic.n_rows:
         chord, arc, chord_small, arc_small = {}, {}, {}, {}
@@ -835,9 +934,9 @@ def _claims(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
                 e = t.where(distance="euclidean")
                 g = t.where(distance="great-circle")
                 # the optimal h of this mesh's own grid (chords)
-                h_values, errs = e.column("h").astype(float), e.column("error_vertex").astype(float)
-                h_star = _optimum(h_values, errs)[0]
-                for h, f, ee, eg in zip(h_values, e.column("h_over_e2"), errs,
+                h_values, h_errors = e.column("h").astype(float), e.column("error_vertex").astype(float)
+                h_star = _optimum(h_values, h_errors)[0]
+                for h, f, ee, eg in zip(h_values, e.column("h_over_e2"), h_errors,
                                         g.column("error_vertex").astype(float), strict=True):
                     case = f"{kind} {op} h={float(f):g}ē²"
                     chord[case], arc[case] = float(ee), float(eg)
@@ -922,7 +1021,8 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
             series.append(Series(f"{op} (area-weighted)", r.h_values, r.heat[a, :, 0, 1], linestyle="--"))
         flat = np.array([r.h_values[0], r.h_values[-1]])
         series.append(Series("cotan (vertex sum)", flat, np.full(2, r.cotan[0, 0]), marker="", linestyle="-"))
-        series.append(Series("cotan (area-weighted)", flat, np.full(2, r.cotan[0, 1]), marker="", linestyle="--"))
+        series.append(Series("cotan (area-weighted)", flat, np.full(2, r.cotan[0, 1]), marker="",
+                             linestyle="--"))
         figs.append(LineFigure(
             f"error_vs_h_{kind}",
                                f"Relative L2 error of Δx² against h, {kind} sphere ({r.mesh.n_vertices} "
@@ -975,7 +1075,8 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
     for op in _HEAT:
         for kind in cfg.density_kinds:
             t = optimal.where(kind=kind, operator=op)
-            series.append(Series(kind, t.column("mean_edge").astype(float), t.column("h_opt").astype(float), panel=op))
+            series.append(Series(kind, t.column("mean_edge").astype(float), t.column("h_opt").astype(float),
+                                 panel=op))
     if series and len(sizes) >= 2:
         e = np.array(sorted({float(v) for s in series for v in s.x}))
         for op in _HEAT:
@@ -1037,8 +1138,8 @@ def _latlon_choice(main: dict[str, _MeshErrors]) -> list[str]:
     if not {"latlon", "latlon-grid"} <= set(main):
         return []
     hull, grid = main["latlon"], main["latlon-grid"]
-    Lh = laplacian(hull.mesh, "cotan", mass="mixed")
-    Lg = laplacian(grid.mesh, "cotan", mass="mixed")
+    Lh = cast(LaplaceOperator, laplacian(hull.mesh, "cotan", mass="mixed"))
+    Lg = cast(LaplaceOperator, laplacian(grid.mesh, "cotan", mass="mixed"))
     stiff = float(abs(Lh.stiffness - Lg.stiffness).max())
     z = np.abs(np.asarray(hull.mesh.vertices)[:, 2])
     mh, mg = Lh.mass.diagonal(), Lg.mass.diagonal()
@@ -1083,7 +1184,7 @@ def _report(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
         "numbers.", ""]
     if cfg.quick:
         lines += ["*Quick configuration: small meshes; the numbers and verdicts are indicative only.*", ""]
-    rows = []
+    rows: list[tuple[object, ...]] = []
     for kind, r in main.items():
         degree = np.bincount(np.asarray(r.mesh.edges).ravel(), minlength=r.mesh.n_vertices)
         L = np.asarray(r.mesh.edge_lengths)
@@ -1098,8 +1199,9 @@ def _report(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
     for kind, r in main.items():
         best = [r.best(a) for a in range(2)]
         bestm = [r.best(a, 0, 1) for a in range(2)]
-        rows.append((kind, r.mesh.n_vertices, r.cotan[0, 0], best[0][1], r.h_values[best[0][0]] / r.mean_edge**2,
-                     best[1][1], r.h_values[best[1][0]] / r.mean_edge**2, r.heat_rule[0, 0, 0], r.heat_rule[1, 0, 0],
+        e2 = r.mean_edge**2
+        rows.append((kind, r.mesh.n_vertices, r.cotan[0, 0], best[0][1], r.h_values[best[0][0]] / e2,
+                     best[1][1], r.h_values[best[1][0]] / e2, r.heat_rule[0, 0, 0], r.heat_rule[1, 0, 0],
                      r.cotan[0, 1], bestm[0][1], bestm[1][1]))
     lines += ["## Errors on the main spheres (f = x²; the report's Fig. 3 and 4)", "",
               markdown_table(("sphere", "n", "cotan", "heat best", "at h/ē²", "heat-voronoi best", "at h/ē²",
@@ -1141,7 +1243,8 @@ def _report(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
                       f"![convergence {kind}](convergence_{kind}.png)"]
         lines += ["![optimal h](optimal_h.png)", ""]
         rows = [(r[0], r[1], r[3], r[5], r[6], r[7], r[8]) for r in optimal.rows()]
-        lines += [markdown_table(("kind", "n", "operator", "h*", "h*/ē²", "error at h*", "inside h range"), rows), ""]
+        lines += [markdown_table(("kind", "n", "operator", "h*", "h*/ē²", "error at h*", "inside h range"),
+                                 rows), ""]
     if cost.n_rows:
         lines += ["## Cost of large neighbourhoods", "",
                   markdown_table(cost.header, cost.rows()), "", "![cost](cost.png)", ""]
@@ -1156,7 +1259,8 @@ def _report(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
                     continue
                 l = t.column("l").astype(int)
                 rel = t.column("relative_error").astype(float)
-                rows.append((kind, int(t.column("n")[0]), op, *[float(np.mean(rel[l == d])) for d in range(1, 5)]))
+                rows.append((kind, int(t.column("n")[0]), op,
+                             *[float(np.mean(rel[l == d])) for d in range(1, 5)]))
                 if op != "cotan":
                     lim = t.column("continuous_limit_error").astype(float)
                     rows.append((kind, "", f"{op}: continuous limit at h = {float(t.column('h')[0]):.3g}",
@@ -1176,10 +1280,12 @@ def _report(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErro
                 t = geodesic.where(discretization=kind, operator=op)
                 for f in dict.fromkeys(t.column("h_over_e2").tolist()):
                     u = t.where(h_over_e2=f)
-                    by = dict(zip(u.column("distance").tolist(), u.column("error_vertex").astype(float), strict=True))
-                    rows.append((kind, op, f, by.get("euclidean"), by.get("geodesic"), by.get("great-circle")))
-        lines += [markdown_table(("sphere", "operator", "h/ē²", "euclidean", "heat-method geodesic", "great-circle"),
-                                 rows), ""]
+                    by = dict(zip(u.column("distance").tolist(), u.column("error_vertex").astype(float),
+                                  strict=True))
+                    rows.append((kind, op, f, by.get("euclidean"), by.get("geodesic"),
+                                 by.get("great-circle")))
+        lines += [markdown_table(("sphere", "operator", "h/ē²", "euclidean", "heat-method geodesic",
+                                  "great-circle"), rows), ""]
         hs = sorted(set(geodesic.column("h").astype(float).tolist()))
         bias = [(f"{h:.3g}", continuous_heat_eigenvalue(2, h) / 6 - 1,
                  continuous_heat_eigenvalue(2, h, "great-circle") / 6 - 1) for h in hs]

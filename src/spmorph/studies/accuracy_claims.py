@@ -21,6 +21,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
+from .._typing import FloatArray
 from .claims import (
     LITTLE_IMPACT,
     SIMILAR_FACTOR,
@@ -65,6 +66,9 @@ __all__ = [
     "heat_converges_pointwise",
     "noise_not_testable",
 ]
+
+#: A run's numbers, as a list or an array.
+_Numbers = Sequence[float] | FloatArray
 
 SEED = "SP-MORPH report"
 #: "Looks very similar" to the eye: an error below this fraction of the colour range is not visible
@@ -246,20 +250,19 @@ def voronoi_attenuates_valence(errors: Mapping[str, Mapping[str, float]],
                      "at every flipped level", cases, measured="relative changes " + measured)
 
 
-def _valley(h: Sequence[float], e: Sequence[float]) -> bool:
-    e = np.asarray(e, dtype=float)
+def _valley(h: _Numbers, errors: _Numbers) -> bool:
+    e = np.asarray(errors, dtype=float)
     k = int(np.argmin(e))
     return 0 < k < e.size - 1 and bool(np.all(np.diff(e[:k + 1]) < 0) and np.all(np.diff(e[k:]) > 0))
 
 
-def valley_in_h(curves: Mapping[str, tuple[Sequence[float], Sequence[float]]]) -> Claim:
+def valley_in_h(curves: Mapping[str, tuple[_Numbers, _Numbers]]) -> Claim:
     """Fig. 5, second bullet: heat's error against h is valley-shaped.
 
     ``curves[density] = (h values, errors)`` of the heat operator.
     """
     cases = {d: _valley(h, e) for d, (h, e) in curves.items()}
-    measured = "; ".join(f"{d}: minimum at h/ē² index {int(np.argmin(e)) + 1} of {len(e)}" for d,
-                         (h, e) in curves.items())
+    measured = "; ".join(f"{d}: minimum at h/ē² index {int(np.argmin(e)) + 1} of {len(e)}" for d, (h, e) in curves.items())
     return judge_all(SEED, "Fig. 5 text, second bullet",
                      "The heat-diffusion operator's error depends strongly on the neighbourhood size h, with "
                      "a valley: one best h, worse on either side.",
@@ -429,8 +432,8 @@ def heat_needs_large_neighbourhoods(neighbours: Mapping[str, tuple[float, float]
                      measured="vertices within 2√h*: " + measured)
 
 
-def large_neighbourhoods_cost(h: Sequence[float], nonzeros: Sequence[float], nbytes: Sequence[float],
-                              seconds: Sequence[float]) -> Claim:
+def large_neighbourhoods_cost(h: _Numbers, nonzeros: _Numbers, nbytes: _Numbers,
+                              seconds: _Numbers) -> Claim:
     """Quantitative section, second paragraph: larger neighbourhoods take longer and need more memory."""
     nz, mem, t = (np.asarray(v, dtype=float) for v in (nonzeros, nbytes, seconds))
     cases = {"non-zeros rise at every step of h": bool(np.all(np.diff(nz) > 0)),

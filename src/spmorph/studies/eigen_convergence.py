@@ -257,8 +257,7 @@ def _report(tables: tuple[Table, ...], figures: Sequence[LineFigure], k: int) ->
         p2 = t.where(variant=VARIANTS[3][0])
         if p1.n_rows and p2.n_rows:
             target = float(p1.column("max_rel_error")[-1])
-            ok = [(int(n), float(e)) for n,
-                  e in zip(p2.column("dofs"), p2.column("max_rel_error"), strict=True)
+            ok = [(int(n), float(e)) for n, e in zip(p2.column("dofs"), p2.column("max_rel_error"), strict=True)
                   if float(e) <= target]
             if ok:
                 best[surf] = (int(p1.column("dofs")[-1]), target, ok[0][0], ok[0][1])

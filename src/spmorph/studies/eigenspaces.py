@@ -486,8 +486,7 @@ def _pipeline(st: _State, gen: np.random.Generator, tick: Callable[[str], None])
                               float(zscore[j])) for j, (l, m) in enumerate(terms)]
             uni_bars = BarFigure(
                 "sampling_uniformity", f"Area-uniform sampling of the deformed surface (ε = {eps_max:g})",
-                tuple(f"Y{_harmonic_label(l, m)}" for l, m in terms), {k: [float(v) for v in vals] for k,
-                                                                       vals in means.items()},
+                tuple(f"Y{_harmonic_label(l, m)}" for l, m in terms), {k: [float(v) for v in vals] for k, vals in means.items()},
                 ylabel="mean of Y_lm(x/|x|) over the samples (dimensionless)",
                 xlabel="the deformation's own harmonics",
                 caption="The mean of each harmonic of the deformation over the samples of the most deformed "
@@ -657,8 +656,7 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
     label = f"max over l ≤ {cfg.lmax} of |λ / l(l+1) − 1| (dimensionless)"
     st.figures += [
         LineFigure("convergence_n", f"Round sphere: worst relative eigenvalue error for l ≤ {cfg.lmax}",
-                   "net points N", label, tuple(Series(n, np.asarray(cfg.sizes, float), np.asarray(v)) for n,
-                                                v in worst.items()),
+                   "net points N", label, tuple(Series(n, np.asarray(cfg.sizes, float), np.asarray(v)) for n, v in worst.items()),
                    logx=True, logy=True,
                    caption="The largest relative error of the first clusters' eigenvalues against l(l+1) on "
                            "ε-nets of the round unit sphere, against the net's size: Burago's weighted "
@@ -728,8 +726,7 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
         markdown_table(("operator", "ρ/δ", "mean degree", "worst"),
                        [(r[1], r[2], r[4], r[5]) for r in rho_rows]),
         "![](convergence_rho.png)",
-        "Fujiwara's bound (unweighted edges, ρ = 5δ): " + ", ".join(f"C = {c:.3f} at {N} points" for N,
-                                                                    c in C.items()) + ".",
+        "Fujiwara's bound (unweighted edges, ρ = 5δ): " + ", ".join(f"C = {c:.3f} at {N} points" for N, c in C.items()) + ".",
         "![](fujiwara.png)",
     ]
 

@@ -1118,8 +1118,7 @@ def _density_claims(run: _Run) -> list[Claim]:
         if op == "kirchhoff":
             cases = {_name(d, f): low_share(d, f, "kirchhoff") > 0.5 for d, f in groups}
         else:
-            cases = {_name(d, f): low_share(d, f, "bary-cot") < low_share(d, f, "kirchhoff") for d,
-                     f in groups}
+            cases = {_name(d, f): low_share(d, f, "bary-cot") < low_share(d, f, "kirchhoff") for d, f in groups}
         text = "; ".join(f"{_name(d, f)}: Kirchhoff {low_share(d, f, 'kirchhoff'):.0%}"
                          + (f", bary-cot {low_share(d, f, 'bary-cot'):.0%}" if "bary-cot" in run.ops else "")
                          for d, f in groups)
@@ -1207,8 +1206,7 @@ def _flip_claims(run: _Run) -> list[Claim]:
     if miss is not None or not groups:
         out.append(miss or not_testable(SEED, where, claim, test, "the run has no edge-flip family"))
     else:
-        med = {d: float(np.median([ratio(d, p, "kirchhoff", "bary-cot") for p in run.levels(d, f)])) for d,
-               f in groups}
+        med = {d: float(np.median([ratio(d, p, "kirchhoff", "bary-cot") for p in run.levels(d, f)])) for d, f in groups}
         rng = {d: [ratio(d, p, "kirchhoff", "bary-cot") for p in run.levels(d, f)] for d, f in groups}
         out.append(judge_all(SEED, where, claim, test, {d: m >= ORDER_OF_MAGNITUDE for d, m in med.items()},
                              measured="; ".join(f"{d}: median {m:.1f} (range "
@@ -1257,10 +1255,8 @@ def _general_claims(run: _Run, ellipsoid: _Ellipsoids | None) -> list[Claim]:
     else:
         def avg(d: str, f: str, o: str) -> float:
             return float(np.mean([run.mean_error(d, f, p, o) for p in run.levels(d, f)]))
-        cases = {_name(d, f): avg(d, f, "bary-cot") < min(avg(d, f, "sym-cot"), avg(d, f, "fem")) for d,
-                 f in groups}
-        best = {_name(d, f): min(("sym-cot", "bary-cot", "fem"), key=lambda o: avg(d, f, o)) for d,
-                f in groups}
+        cases = {_name(d, f): avg(d, f, "bary-cot") < min(avg(d, f, "sym-cot"), avg(d, f, "fem")) for d, f in groups}
+        best = {_name(d, f): min(("sym-cot", "bary-cot", "fem"), key=lambda o: avg(d, f, o)) for d, f in groups}
         out.append(judge_all(SEED, where, claim, test, cases,
                              measured="lowest: " + ", ".join(f"{g} {o}" for g, o in best.items())))
     where = "Sec. 3.2, Fig. 1 caption"
@@ -1345,8 +1341,7 @@ def _report(run: _Run, cfg: RobustnessConfig, figures: Sequence[object], notes: 
              "A rerun of R. Dyer, H. Zhang and T. Möller, *An investigation of the spectral robustness of "
              "mesh Laplacians* (Computers & Graphics 2007), and more: eigenfunctions, eigenspaces and "
              "coefficients.", "",
-             "Meshes: " + ", ".join(f"{n} ({m.n_vertices} vertices, {m.n_faces} faces)" for n,
-                                    m in run.inputs.items())
+             "Meshes: " + ", ".join(f"{n} ({m.n_vertices} vertices, {m.n_faces} faces)" for n, m in run.inputs.items())
              + ".",
              f"Operators: {', '.join(run.ops)}. Families: {', '.join(cfg.families)}"
              + (f"; a sphere family of {len(cfg.spheres)} independent spheres against a "

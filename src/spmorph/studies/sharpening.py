@@ -883,8 +883,7 @@ def _claims(st: _State, synthetic: Sequence[tuple[str, TriMesh]],
     else:
         rows = {r[1]: r for r in st.best_rows if r[0] == cube and r[1] in five}
         out.append(judge_all(SEED, where, claim, test, {m: r[4] < r[3] and r[8] > r[7] for m, r in rows.items()},
-                             measured="RMSE " + ", ".join(f"{m} {r[3]:.3g} → {r[4]:.3g}" for m,
-                                                          r in rows.items())))
+                             measured="RMSE " + ", ".join(f"{m} {r[3]:.3g} → {r[4]:.3g}" for m, r in rows.items())))
         b = _best(st, cube)
         claim = "Meyer and Desbrun-2 sharpen the cube better than Pinkall, Mayer and Desbrun-1."
         test = "each of meyer and desbrun2 reaches a lower best RMSE than each of pinkall, mayer and desbrun1"
@@ -929,8 +928,7 @@ def _texture_claims(st: _State, textured: list[list[_Textured]]) -> list[Claim]:
             "and the RMSE falls at every step to a finer mesh")
     one(claim, test, lambda m: judge_all(SEED, where, claim, test, {
         **{f"{r[2]} vertices lose detail": r[5] > 0 and r[7] < 1 for r in levels(m)},
-        **{f"{a[2]} → {b[2]} vertices": b[5] < a[5] for a,
-           b in zip(levels(m)[:-1], levels(m)[1:], strict=True)}},
+        **{f"{a[2]} → {b[2]} vertices": b[5] < a[5] for a, b in zip(levels(m)[:-1], levels(m)[1:], strict=True)}},
         measured=", ".join(f"{r[2]} vertices RMSE {r[5]:.4g}, spread {r[7]:.2f}" for r in levels(m))))
     claim = "Sharpening the converted colours restores part of the texture's detail, with every method."
     test = ("per model: at every resolution each method's best strength brings the colours closer to the "
