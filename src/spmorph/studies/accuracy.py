@@ -1025,8 +1025,7 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
                              linestyle="--"))
         figs.append(LineFigure(
             f"error_vs_h_{kind}",
-                               f"Relative L2 error of Δx² against h, {kind} sphere ({r.mesh.n_vertices} "
-                               "vertices)",
+            f"Relative L2 error of Δx² against h, {kind} sphere ({r.mesh.n_vertices} vertices)",
             _H_LABEL, _ERROR_LABEL, tuple(series), logx=True, logy=True,
             caption="Error of the heat operators (markers) against their time parameter h, in the vertex-sum "
                     "norm (solid) and the area-weighted norm (dashed); the cotan Laplacian has no h and is "
@@ -1063,7 +1062,7 @@ def _figures(main: dict[str, _MeshErrors], sweep: dict[tuple[str, int], _MeshErr
                                                                     for r in runs]), linestyle="--"))
         figs.append(LineFigure(
             f"convergence_{kind}", f"Error of Δx² under refinement, {kind} spheres",
-                               "mean edge length ē (unit sphere)",
+            "mean edge length ē (unit sphere)",
             _ERROR_LABEL + ", vertex sum", tuple(series), logx=True, logy=True, reference_slopes=(1.0, 2.0),
             reference_labels=("O(ē)", "O(ē²)"),
             caption="Error against the mean edge length ē (finer meshes to the left) for cotan and for the "
