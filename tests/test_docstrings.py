@@ -27,7 +27,6 @@ PHASE_2 = (
     "spmorph.studies.accuracy_claims",
     "spmorph.studies.claims",
     "spmorph.studies.eigen_convergence",
-    "spmorph.studies.eigenspaces",
     "spmorph.studies.results",
     "spmorph.studies.robustness",
     "spmorph.studies.sharpening",

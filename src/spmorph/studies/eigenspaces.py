@@ -42,6 +42,8 @@ import math
 import time
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from numbers import Real
+from typing import cast
 
 import numpy as np
 
@@ -55,6 +57,7 @@ from ..spectral import eigs, principal_angles
 from .claims import SIMILAR_FACTOR, Claim, judge_all, not_testable
 from .results import (
     BarFigure,
+    FigureSpec,
     LineFigure,
     MeshFigure,
     Series,
@@ -95,7 +98,7 @@ class EigenspacesConfig:
     rho_factor: float = 4.0
     """``ρ = rho_factor · δ`` for Burago's weighted graph (δ the net's measured spacing)."""
     fujiwara_factor: float = 5.0
-    """``ρ = fujiwara_factor · δ`` with unweighted edges: the configuration of Fujiwara's theorem the paper cites."""
+    """``ρ = fujiwara_factor · δ`` with unweighted edges: the setting of the Fujiwara theorem cited."""
     sizes: tuple[int, ...] = (1000, 2000, 5000, 10000)
     """Net sizes of the convergence sweep on the round sphere."""
     rho_factors: tuple[float, ...] = (2.0, 3.0, 4.0, 5.0, 6.0)
@@ -120,11 +123,24 @@ class EigenspacesConfig:
     @classmethod
     def quick_config(cls, coefficients: Mapping[tuple[int, int], float] | None = None,
                      seed: int = 0) -> EigenspacesConfig:
-        """Nets of 300 and 1,000 points, three ε, l ≤ 2, an S³ net of 1,000 points: seconds."""
+        """Nets of 300 and 1,000 points, three ε, l ≤ 2, an S³ net of 1,000 points: seconds.
+
+        Parameters
+        ----------
+        coefficients : mapping of (l, m) to float, optional
+            ``{(l, m): c_lm}`` of the deformation; default :data:`DEFAULT_COEFFICIENTS`.
+        seed : int, optional
+            Seed of the samples.
+
+        Returns
+        -------
+        EigenspacesConfig
+            The quick configuration (``quick=True``).
+        """
         return cls(coefficients=dict(coefficients if coefficients is not None else DEFAULT_COEFFICIENTS),
-                   points=(300, 1000), sizes=(300, 1000), rho_factors=(3.0, 4.0, 5.0), epsilons=(0.0, 0.5, 1.0),
-                   lmax=2, reference_level=4, s3_points=1000, s3_stretches=(1.0, 1.3), s3_lmax=2, seed=seed,
-                   cell=200, quick=True)
+                   points=(300, 1000), sizes=(300, 1000), rho_factors=(3.0, 4.0, 5.0),
+                   epsilons=(0.0, 0.5, 1.0), lmax=2, reference_level=4, s3_points=1000,
+                   s3_stretches=(1.0, 1.3), s3_lmax=2, seed=seed, cell=200, quick=True)
 
 
 # -- the pipeline ---------------------------------------------------------------------------------------
@@ -152,7 +168,7 @@ class SurfaceNet:
 
 def surface_net(sampler: Callable[[int, np.random.Generator], FloatArray], size: int, *,
                 pool_factor: int = 10, rng: np.random.Generator | int | None = None) -> SurfaceNet:
-    """The paper's pipeline up to the graph: ``pool_factor · size`` area-uniform samples, then an ε-net of ``size``.
+    """The paper's pipeline up to the graph: ``pool_factor · size`` area-uniform samples, then an ε-net.
 
     ``sampler(n, rng)`` draws ``n`` area-uniform points of the surface.  The
     net is the first ``size`` points of farthest-point sampling of the pool
@@ -162,6 +178,22 @@ def surface_net(sampler: Callable[[int, np.random.Generator], FloatArray], size:
     surface: within ``δ`` plus the pool's own spacing
     (``surface_covering <= delta + pool_covering``, by the triangle
     inequality).
+
+    Parameters
+    ----------
+    sampler : callable
+        ``sampler(n, rng) -> (n, d) ndarray`` of area-uniform points.
+    size : int
+        Points of the net.
+    pool_factor : int, optional
+        Samples drawn per net point.
+    rng : numpy.random.Generator, int or None, optional
+        The random generator or its seed.
+
+    Returns
+    -------
+    SurfaceNet
+        The net, its spacing, separation and coverings, and the seconds it took.
 
     Examples
     --------
@@ -190,13 +222,32 @@ def _deformed_sampler(surface: DeformedSphere) -> Callable[[int, np.random.Gener
 
 
 def stretched_s3_samples(n: int, a: float, rng: np.random.Generator | int | None = None) -> FloatArray:
-    """``n`` points uniform in volume on S³ stretched along x₄: ``{(x₁, x₂, x₃, a x₄) : |x| = 1}``, ``a >= 1``.
+    """``n`` points uniform in volume on S³ stretched along x₄, ``{(x₁, x₂, x₃, a x₄) : |x| = 1}``.
 
     Uniform points ``x`` of S³ carried by ``A = diag(1, 1, 1, a)`` have the
     density of the volume element ``|det A| |A⁻ᵀ x| = a √(1 − x₄² + x₄²/a²)``
     of the image with respect to that of S³; rejection with the acceptance
     ``√(1 − x₄² + x₄²/a²)`` (its maximum ``a`` at ``x₄ = 0``) makes them
     uniform on the image (Arvo's rejection, as for the deformed spheres).
+
+    Parameters
+    ----------
+    n : int
+        Number of points.
+    a : float
+        The semi-axis along x₄, ``>= 1``.
+    rng : numpy.random.Generator, int or None, optional
+        The random generator or its seed.
+
+    Returns
+    -------
+    (n, 4) ndarray
+        The points.
+
+    Raises
+    ------
+    OptionError
+        An ``a`` below 1 or not finite.
 
     Examples
     --------
@@ -220,7 +271,7 @@ def stretched_s3_samples(n: int, a: float, rng: np.random.Generator | int | None
 
 
 def _stretched_volume(a: float) -> float:
-    """The 3-volume of S³ stretched by ``a`` along x₄: ``2π² a E[√(1 − x₄² + x₄²/a²)]`` by Gauss–Legendre in x₄.
+    """The 3-volume of S³ stretched by ``a`` along x₄, ``2π² a E[√(1 − x₄² + x₄²/a²)]`` (Gauss–Legendre).
 
     The density of x₄ on S³ is ``(2/π) √(1 − t²)``.
     """
@@ -234,8 +285,17 @@ def _burago(points: FloatArray, rho: float, *, dimension: int = 2, measure: str 
     """The Burago operator on the points and the seconds its graph took (pairs, weights, assembly)."""
     start = time.perf_counter()
     cloud = PointCloud(points, dimension=points.shape[1])
-    op = laplacian(cloud, "burago", rho=rho, dimension=dimension, measure=measure, area=area)
+    op = cast(LaplaceOperator, laplacian(cloud, "burago", rho=rho, dimension=dimension, measure=measure,
+                                         area=area))
     return op, time.perf_counter() - start
+
+
+def _parameter(op: LaplaceOperator, name: str, default: float | None = None) -> float:
+    """The operator's numeric parameter ``name`` (``default`` where it has none)."""
+    value = op.parameters.get(name, default)
+    if isinstance(value, bool) or not isinstance(value, Real):
+        raise OptionError(f"the operator has no numeric parameter {name!r}; got {value!r}")
+    return float(value)
 
 
 def _spectrum(op: LaplaceOperator, k: int) -> tuple[FloatArray, FloatArray]:
@@ -261,6 +321,20 @@ def cluster_resemblance(vectors: FloatArray, harmonics: FloatArray, mass: object
     closest to its ``Y_lm``; a row sums to ``cos²`` of the angle between the
     eigenvector and the span.
 
+    Parameters
+    ----------
+    vectors : (n, k) ndarray
+        M-orthonormal eigenvectors (columns).
+    harmonics : (n, 2l + 1) ndarray
+        ``Y_l,−l .. Y_l,l`` at the same points.
+    mass : (n, n) sparse matrix or ndarray
+        The mass matrix M of the inner product.
+
+    Returns
+    -------
+    (k, 2l + 1) ndarray
+        ``shares[i, j] = |⟨φ_i, Q_j⟩_M|²``.
+
     Examples
     --------
     >>> import scipy.sparse as sp
@@ -283,6 +357,20 @@ def first_order_splitting(surface: DeformedSphere, l: int) -> tuple[FloatArray, 
     :meth:`~spmorph.geometry.DeformedSphere.perturbation_matrix` (the shares
     are the squared components in the basis ``Y_l,−l .. Y_l,l``).
 
+    Parameters
+    ----------
+    surface : DeformedSphere
+        The deformed sphere ``r = 1 + ε Σ c_lm Y_lm``.
+    l : int
+        The degree of the eigenspace that splits.
+
+    Returns
+    -------
+    values : (2l + 1,) ndarray
+        The first-order eigenvalues, ascending.
+    shares : (2l + 1, 2l + 1) ndarray
+        Row ``i``: the squared components of eigenvector ``i`` in ``Y_l,−l .. Y_l,l``.
+
     Examples
     --------
     >>> values, shares = first_order_splitting(DeformedSphere({(2, 0): 1.0}, epsilon=0.01), 1)
@@ -297,7 +385,7 @@ def first_order_splitting(surface: DeformedSphere, l: int) -> tuple[FloatArray, 
 
 
 def _interpolate(points: FloatArray, values: FloatArray, at: FloatArray) -> FloatArray:
-    """Inverse-distance interpolation from the ``_NEIGHBOURS`` nearest points (a picture of a field on the net)."""
+    """Inverse-distance interpolation from the ``_NEIGHBOURS`` nearest points (to draw a field on the net)."""
     from scipy.spatial import cKDTree
 
     d, idx = cKDTree(points).query(at, k=_NEIGHBOURS)
@@ -308,7 +396,7 @@ def _interpolate(points: FloatArray, values: FloatArray, at: FloatArray) -> Floa
 
 
 def _graph_segments(surface: DeformedSphere, points: FloatArray, op: LaplaceOperator) -> FloatArray:
-    """The proximity graph's edges as polylines on the surface: each chord cut in pieces, carried radially onto it.
+    """The proximity graph's edges as polylines on the surface: each chord cut up, carried radially onto it.
 
     A chord of length ρ dips ``ρ²/8`` below a unit sphere; it is cut into
     enough pieces that each dips less than 0.1 % of the radius, so the lines
@@ -317,7 +405,7 @@ def _graph_segments(surface: DeformedSphere, points: FloatArray, op: LaplaceOper
     L = op.stiffness.tocoo()
     upper = L.row < L.col
     i, j = L.row[upper], L.col[upper]
-    rho = float(op.parameters["rho"])
+    rho = _parameter(op, "rho")
     pieces = max(1, math.ceil(math.sqrt(rho * rho / 8.0 / 1e-3)))
     t = np.linspace(0.0, 1.0, pieces + 1)
     chords = (1 - t)[None, :, None] * points[i][:, None, :] + t[None, :, None] * points[j][:, None, :]
@@ -338,7 +426,8 @@ def _area_means(surface: DeformedSphere, terms: list[tuple[int, int]]) -> FloatA
     U = np.stack([np.outer(s, np.cos(phi)), np.outer(s, np.sin(phi)), np.repeat(z[:, None], phi.size, 1)], -1)
     U = U.reshape(-1, 3)
     w = np.repeat(wz, phi.size) * surface.area_element(U)
-    return np.array([float(np.sum(w * shapes.real_spherical_harmonic(l, m, U)) / np.sum(w)) for l, m in terms])
+    return np.array([float(np.sum(w * shapes.real_spherical_harmonic(l, m, U)) / np.sum(w))
+                     for l, m in terms])
 
 
 # -- the study -----------------------------------------------------------------------------------------------
@@ -351,7 +440,7 @@ class _State:
     exact: FloatArray
     degree_of: np.ndarray
     tables: list[Table] = field(default_factory=list)
-    figures: list[object] = field(default_factory=list)
+    figures: list[FigureSpec] = field(default_factory=list)
     claims: list[Claim] = field(default_factory=list)
     sections: list[str] = field(default_factory=list)
 
@@ -407,7 +496,8 @@ def eigenspaces_study(config: EigenspacesConfig | None = None, *,
     k = (cfg.lmax + 1) ** 2
     st = _State(cfg, k, shapes.sphere_spectrum(k)[1:],
                 np.repeat(np.arange(1, cfg.lmax + 1), [2 * l + 1 for l in range(1, cfg.lmax + 1)]))
-    total = 2 * len(cfg.points) + len(cfg.sizes) + len(cfg.rho_factors) + len(cfg.epsilons) + len(cfg.s3_stretches) + 1
+    total = (2 * len(cfg.points) + len(cfg.sizes) + len(cfg.rho_factors) + len(cfg.epsilons)
+             + len(cfg.s3_stretches) + 1)
     tick = StepReporter(total, progress)
 
     gen = np.random.default_rng(cfg.seed)
@@ -462,7 +552,7 @@ def _pipeline(st: _State, gen: np.random.Generator, tick: Callable[[str], None])
             degree = np.diff(op.stiffness.indptr) - 1
             net_rows.append((eps, N, net.delta, net.separation, net.surface_covering, net.pool_covering,
                              net.seconds))
-            graph_rows.append((eps, N, float(op.parameters["rho"]), float(degree.mean()), int(degree.min()),
+            graph_rows.append((eps, N, _parameter(op, "rho"), float(degree.mean()), int(degree.min()),
                                int(degree.max()), seconds))
             if N == max(cfg.points):
                 degrees_big = degree
@@ -482,11 +572,12 @@ def _pipeline(st: _State, gen: np.random.Generator, tick: Callable[[str], None])
                 Y = np.stack([shapes.real_spherical_harmonic(l, m, U) for l, m in terms], axis=1)
                 means[name] = Y.mean(axis=0)
                 zscore = (Y.mean(axis=0) - exact_means) / (Y.std(axis=0) / math.sqrt(X.shape[0]))
-                uni_rows += [(eps, name, X.shape[0], f"Y{l},{m}", float(Y[:, j].mean()), float(exact_means[j]),
-                              float(zscore[j])) for j, (l, m) in enumerate(terms)]
+                uni_rows += [(eps, name, X.shape[0], f"Y{l},{m}", float(Y[:, j].mean()),
+                              float(exact_means[j]), float(zscore[j])) for j, (l, m) in enumerate(terms)]
             uni_bars = BarFigure(
                 "sampling_uniformity", f"Area-uniform sampling of the deformed surface (ε = {eps_max:g})",
-                tuple(f"Y{_harmonic_label(l, m)}" for l, m in terms), {k: [float(v) for v in vals] for k, vals in means.items()},
+                tuple(f"Y{_harmonic_label(l, m)}" for l, m in terms),
+                {k: [float(v) for v in vals] for k, vals in means.items()},
                 ylabel="mean of Y_lm(x/|x|) over the samples (dimensionless)",
                 xlabel="the deformation's own harmonics",
                 caption="The mean of each harmonic of the deformation over the samples of the most deformed "
@@ -524,7 +615,7 @@ def _pipeline(st: _State, gen: np.random.Generator, tick: Callable[[str], None])
             "degree_histogram", f"Burago graph degrees ({max(cfg.points)} points, ε = {eps_max:g})",
             tuple(f"{int(a)}–{int(b) - 1}" for a, b in zip(bins[:-1], bins[1:], strict=True)),
             {"points": [float(c) for c in hist]}, ylabel="points",
-                                    xlabel=f"degree (neighbours within ρ = {cfg.rho_factor:g}δ)",
+            xlabel=f"degree (neighbours within ρ = {cfg.rho_factor:g}δ)",
             caption="How many net points have each number of neighbours within the graph radius, on the most "
                     "deformed surface: every point has far fewer than N − 1 neighbours (the graph is not "
                     "complete) and the degrees differ from point to point.",
@@ -553,14 +644,18 @@ def _pipeline(st: _State, gen: np.random.Generator, tick: Callable[[str], None])
     test = "per graph: the largest degree is below N − 1 and the degrees are not all equal"
     st.claims.append(judge_all(SEED, "Sec. 4, after Figs. 5 and 8", claim, test, {
         f"{r[1]} points, ε = {r[0]:g}": r[5] < r[1] - 1 and r[4] < r[5] for r in graph_rows},
-        measured="; ".join(f"{r[1]} points, ε = {r[0]:g}: degree {r[4]}–{r[5]} (mean {r[3]:.1f})" for r in graph_rows)))
-    claim = "Building the distance matrix, adjacency matrix and graph takes time exponential in the number of points."
-    test = "the graph's construction time grows more than a hundredfold from the smallest net to one ten times larger"
+        measured="; ".join(f"{r[1]} points, ε = {r[0]:g}: degree {r[4]}–{r[5]} (mean {r[3]:.1f})"
+                           for r in graph_rows)))
+    claim = ("Building the distance matrix, adjacency matrix and graph takes time exponential in the number "
+             "of points.")
+    test = ("the graph's construction time grows more than a hundredfold from the smallest net to one ten "
+            "times larger")
     sizes = sorted(graph_seconds)
     if len(sizes) >= 2 and sizes[-1] >= 10 * sizes[0]:
         a, b = sizes[0], sizes[-1]
         ratio = graph_seconds[b] / max(graph_seconds[a], 1e-9)
-        st.claims.append(judge_all(SEED, "Sec. 5, third paragraph", claim, test, {f"{a} → {b} points": ratio > 100},
+        st.claims.append(judge_all(SEED, "Sec. 5, third paragraph", claim, test,
+                                   {f"{a} → {b} points": ratio > 100},
                                    measured=f"{graph_seconds[a]:.3g} s → {graph_seconds[b]:.3g} s "
                                             f"({ratio:.1f}x for {b / a:g}x the points; KD-tree neighbour "
                                             "search, not a distance matrix)"))
@@ -577,7 +672,7 @@ def _pipeline(st: _State, gen: np.random.Generator, tick: Callable[[str], None])
         markdown_table(nets.header, nets.rows()), markdown_table(graphs.header, graphs.rows()),
         markdown_table(uniformity.header, uniformity.rows()),
         "![](graph.png)", "![](graph_deformed.png)", "![](sampling_uniformity.png)",
-                    "![](degree_histogram.png)"]
+        "![](degree_histogram.png)"]
     figures = []
     for eps, mesh, columns in drawings:
         plain = np.full((mesh.n_vertices, 3), 0.95)
@@ -603,7 +698,8 @@ def _worst(lam: FloatArray, exact: FloatArray) -> float:
 def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], None]) -> None:
     cfg, k, exact = st.cfg, st.k, st.exact
     sphere = DeformedSphere({}, epsilon=0.0)
-    rows, worst = [], {"burago": [], "unweighted": [], "cotan (hull)": []}
+    rows: list[tuple[object, ...]] = []
+    worst: dict[str, list[float]] = {"burago": [], "unweighted": [], "cotan (hull)": []}
     nets: dict[int, SurfaceNet] = {}
     for N in cfg.sizes:
         net = surface_net(_deformed_sampler(sphere), N, pool_factor=cfg.pool_factor, rng=gen)
@@ -611,13 +707,13 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
         ops = {"burago": _burago(net.points, cfg.rho_factor * net.delta)[0],
                "unweighted": _burago(net.points, cfg.fujiwara_factor * net.delta, measure="uniform",
                                      area=4 * np.pi)[0],
-               "cotan (hull)": laplacian(star_triangulation(net.points), "cotan")}
+               "cotan (hull)": cast(LaplaceOperator, laplacian(star_triangulation(net.points), "cotan"))}
         for name, op in ops.items():
             lam = _spectrum(op, k)[0][1:]
             worst[name].append(_worst(lam, exact))
             for l in range(1, cfg.lmax + 1):
                 e = lam[st.degree_of == l] / exact[st.degree_of == l] - 1.0
-                rows.append((N, name, net.delta, float(op.parameters.get("rho", float("nan"))), l,
+                rows.append((N, name, net.delta, _parameter(op, "rho", float("nan")), l,
                              float(lam[st.degree_of == l].mean()), float(l * (l + 1)), float(np.abs(e).max()),
                              float(e.mean())))
         tick(f"round sphere, net of {N} points")
@@ -633,7 +729,8 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
         for name, kwargs in (("burago", {}), ("unweighted", {"measure": "uniform", "area": 4 * np.pi})):
             op = _burago(big.points, f * big.delta, **kwargs)[0]  # type: ignore[arg-type]
             lam = _spectrum(op, k)[0][1:]
-            rho_rows.append((max(cfg.sizes), name, f, f * big.delta, int(op.parameters["pairs"]) * 2 / max(cfg.sizes),
+            pairs = int(_parameter(op, "pairs"))
+            rho_rows.append((max(cfg.sizes), name, f, f * big.delta, pairs * 2 / max(cfg.sizes),
                              _worst(lam, exact), float((lam / exact - 1).mean())))
         tick(f"round sphere, ρ = {f:g}δ")
     conv_rho = Table.from_rows("convergence_rho",
@@ -644,9 +741,11 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
     fuji_rows = []
     for N in cfg.points:
         net = nets.get(N) or surface_net(_deformed_sampler(sphere), N, pool_factor=cfg.pool_factor, rng=gen)
-        lam = _spectrum(_burago(net.points, cfg.fujiwara_factor * net.delta, measure="uniform", area=4 * np.pi)[0], k)[0][1:]
-        fuji_rows += [(N, i + 1, int(st.degree_of[i]), float(lam[i]), float(exact[i]), float(lam[i] / exact[i]))
-                      for i in range(k - 1)]
+        unweighted = _burago(net.points, cfg.fujiwara_factor * net.delta, measure="uniform",
+                             area=4 * np.pi)[0]
+        lam = _spectrum(unweighted, k)[0][1:]
+        fuji_rows += [(N, i + 1, int(st.degree_of[i]), float(lam[i]), float(exact[i]),
+                       float(lam[i] / exact[i])) for i in range(k - 1)]
     fujiwara = Table.from_rows("fujiwara", ("n_points", "index", "l", "eigenvalue", "exact", "ratio"),
                                fuji_rows,
                                f"the unweighted graph Laplacian of ε-nets at ρ = {cfg.fujiwara_factor:g}δ, "
@@ -656,7 +755,8 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
     label = f"max over l ≤ {cfg.lmax} of |λ / l(l+1) − 1| (dimensionless)"
     st.figures += [
         LineFigure("convergence_n", f"Round sphere: worst relative eigenvalue error for l ≤ {cfg.lmax}",
-                   "net points N", label, tuple(Series(n, np.asarray(cfg.sizes, float), np.asarray(v)) for n, v in worst.items()),
+                   "net points N", label,
+                   tuple(Series(n, np.asarray(cfg.sizes, float), np.asarray(v)) for n, v in worst.items()),
                    logx=True, logy=True,
                    caption="The largest relative error of the first clusters' eigenvalues against l(l+1) on "
                            "ε-nets of the round unit sphere, against the net's size: Burago's weighted "
@@ -667,7 +767,8 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
         LineFigure("convergence_rho", f"Round sphere, {max(cfg.sizes)} points: error against ρ/δ",
                    "ρ / δ (dimensionless)", label,
                    tuple(Series(name, np.array([r[2] for r in rho_rows if r[1] == name]),
-       np.array([r[5] for r in rho_rows if r[1] == name])) for name in ("burago", "unweighted")),
+                                np.array([r[5] for r in rho_rows if r[1] == name]))
+                         for name in ("burago", "unweighted")),
                    logy=True,
                    caption="The same worst error on one net as the graph radius ρ changes in multiples of "
                            "the net's spacing δ: too small a ρ leaves each point a few neighbours in a "
@@ -676,8 +777,8 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
                    tables=("convergence_rho",)),
         LineFigure("fujiwara", f"Unweighted ε-net graphs (ρ = {cfg.fujiwara_factor:g}δ): eigenvalue ratios",
                    "eigenvalue index", "λ_k(graph) / λ_k(sphere) (dimensionless)",
-                   tuple(Series(f"{N} points", np.arange(1, k), np.array([r[5] for r in fuji_rows if r[0] == N]))
-                         for N in cfg.points),
+                   tuple(Series(f"{N} points", np.arange(1, k, dtype=float),
+                                np.array([r[5] for r in fuji_rows if r[0] == N])) for N in cfg.points),
                    caption="Fujiwara's theorem, which the paper cites: on an ε-separated ε-net with ρ = 5ε "
                            "the normalized unweighted graph Laplacian's eigenvalues lie within a constant "
                            "factor C of the manifold's, C depending only on the dimension. One curve per net "
@@ -688,7 +789,8 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
     bur = {N: w for N, w in zip(cfg.sizes, worst["burago"], strict=True)}
     unw = {N: w for N, w in zip(cfg.sizes, worst["unweighted"], strict=True)}
     small, large = min(cfg.sizes), max(cfg.sizes)
-    claim = "The spectrum of the weighted graph Laplacian is a very good approximation of the Laplace-Beltrami spectrum."
+    claim = ("The spectrum of the weighted graph Laplacian is a very good approximation of the "
+             "Laplace-Beltrami spectrum.")
     test = (f"on the round sphere: every eigenvalue up to l = {cfg.lmax} within {VERY_GOOD:.0%} of l(l+1) at "
             f"{large} points, and the worst error smaller at {large} than at {small} points")
     st.claims.append(judge_all(SEED, "Sec. 3.3 (after Burago, Ivanov & Kurylev)", claim, test,
@@ -696,14 +798,16 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
                                 f"{small} → {large} points": bur[large] < bur[small]},
                                measured="worst error " + ", ".join(f"{N}: {w:.2%}" for N, w in bur.items())))
     claim = "The approximation needs the net much finer than the graph radius (ε ≪ ρ)."
-    test = f"at {large} points: the worst error at the smallest ρ/δ swept exceeds the smallest worst error of the sweep"
+    test = (f"at {large} points: the worst error at the smallest ρ/δ swept exceeds the smallest worst error "
+            "of the sweep")
     b = [r for r in rho_rows if r[1] == "burago"]
     lowest = min(b, key=lambda r: r[5])
     st.claims.append(judge_all(SEED, "Sec. 3.3, the motivation of the weights", claim, test,
                                {f"ρ = {b[0][2]:g}δ": b[0][5] > lowest[5]},
                                measured=", ".join(f"ρ = {r[2]:g}δ: {r[5]:.2%}" for r in b)))
     claim = ("On an ε-separated ε-net with ρ = 5ε, the normalized unweighted graph Laplacian's eigenvalues "
-             "lie within a constant factor C of the manifold's, C depending only on the dimension (Fujiwara).")
+             "lie within a constant factor C of the manifold's, C depending only on the dimension "
+             "(Fujiwara).")
     test = (f"the largest factor max(r, 1/r) of the ratios r = λ_k(graph)/l(l+1) at {max(cfg.points)} points "
             f"is within the factor {SIMILAR_FACTOR:g} of that at {min(cfg.points)} points (bounded as the "
             "net grows)")
@@ -711,8 +815,10 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
     st.claims.append(judge_all(SEED, "Sec. 3.3 (Fujiwara 1995) and Sec. 5", claim, test,
                                {"C bounded": C[max(cfg.points)] <= SIMILAR_FACTOR * C[min(cfg.points)]},
                                measured=", ".join(f"C = {c:.3f} at {N} points" for N, c in C.items())))
-    claim = "Choosing edge weights (and vertex measures) matters for the quality of the approximation (proposed as future work)."
-    test = f"at every net size of the sweep, Burago's weighted graph (ρ = {cfg.rho_factor:g}δ) has a smaller worst error than the unweighted one"
+    claim = ("Choosing edge weights (and vertex measures) matters for the quality of the approximation "
+             "(proposed as future work).")
+    test = (f"at every net size of the sweep, Burago's weighted graph (ρ = {cfg.rho_factor:g}δ) has a "
+            "smaller worst error than the unweighted one")
     st.claims.append(judge_all(SEED, "Sec. 5, first paragraph", claim, test,
                                {f"{N} points": bur[N] < unw[N] for N in cfg.sizes},
                                measured=", ".join(f"{N}: {bur[N]:.2%} vs {unw[N]:.2%}" for N in cfg.sizes)))
@@ -726,7 +832,8 @@ def _convergence(st: _State, gen: np.random.Generator, tick: Callable[[str], Non
         markdown_table(("operator", "ρ/δ", "mean degree", "worst"),
                        [(r[1], r[2], r[4], r[5]) for r in rho_rows]),
         "![](convergence_rho.png)",
-        "Fujiwara's bound (unweighted edges, ρ = 5δ): " + ", ".join(f"C = {c:.3f} at {N} points" for N, c in C.items()) + ".",
+        "Fujiwara's bound (unweighted edges, ρ = 5δ): " + ", ".join(f"C = {c:.3f} at {N} points"
+                                                                    for N, c in C.items()) + ".",
         "![](fujiwara.png)",
     ]
 
@@ -746,12 +853,14 @@ def _splitting(st: _State, gen: np.random.Generator, tick: Callable[[str], None]
         op = _burago(net.points, cfg.rho_factor * net.delta)[0]
         values, vectors = _spectrum(op, k)
         lam_b, Phi = values[1:], vectors[:, 1:]
-        lam_r = _spectrum(laplacian(surface.triangulate(cfg.reference_level), "cotan"), k)[0][1:]
+        reference = cast(LaplaceOperator, laplacian(surface.triangulate(cfg.reference_level), "cotan"))
+        lam_r = _spectrum(reference, k)[0][1:]
         U = net.points / np.linalg.norm(net.points, axis=1, keepdims=True)
         for idx in range(k - 1):
             l = int(st.degree_of[idx])
             split_rows.append((eps, "burago", l, idx + 1, float(lam_b[idx])))
-            split_rows.append((eps, f"cotan (icosphere {cfg.reference_level})", l, idx + 1, float(lam_r[idx])))
+            split_rows.append((eps, f"cotan (icosphere {cfg.reference_level})", l, idx + 1,
+                               float(lam_r[idx])))
         for l in range(1, cfg.lmax + 1):
             sel = np.flatnonzero(st.degree_of == l)
             pred, pred_share = first_order_splitting(surface, l)
@@ -770,7 +879,8 @@ def _splitting(st: _State, gen: np.random.Generator, tick: Callable[[str], None]
                                  float(share[j].sum()), " ".join(f"{s:.2f}" for s in share[j])))
             if eps == max(cfg.epsilons, key=abs) and eps != 0:
                 a, b = lam_b[sel] - l * (l + 1), pred - l * (l + 1)
-                correlations[l] = float(np.corrcoef(a, b)[0, 1]) if np.ptp(a) > 0 and np.ptp(b) > 0 else float("nan")
+                correlations[l] = (float(np.corrcoef(a, b)[0, 1]) if np.ptp(a) > 0 and np.ptp(b) > 0
+                                   else float("nan"))
         if eps in (min(cfg.epsilons), max(cfg.epsilons, key=abs)):
             mesh = surface.triangulate(5 if not cfg.quick else 4)
             fields = _interpolate(net.points, vectors[:, show], np.asarray(mesh.vertices))
@@ -807,8 +917,7 @@ def _splitting(st: _State, gen: np.random.Generator, tick: Callable[[str], None]
               for operator, label, marker in methods for idx in range(k - 1)]
     st.figures.append(LineFigure(
         "splitting",
-                                 "Eigenvalue clusters split as the deformation ε grows: λ − l(l+1), one "
-                                 "panel per cluster",
+        "Eigenvalue clusters split as the deformation ε grows: λ − l(l+1), one panel per cluster",
         "deformation amplitude ε (dimensionless)", "λ − l(l+1) (unit sphere: 0 at ε = 0)", tuple(series),
         caption="Each curve follows one eigenvalue of the cluster l(l+1) (2l + 1 of them per panel) as ε "
                 "grows, shifted by l(l+1) so that the splitting shows: the Burago graph Laplacian of an "
@@ -819,14 +928,15 @@ def _splitting(st: _State, gen: np.random.Generator, tick: Callable[[str], None]
     st.figures.append(LineFigure(
         "angles", "Largest principal angle between each cluster and span{Y_lm}",
         "deformation amplitude ε (dimensionless)", "largest principal angle (degrees)",
-        tuple(Series(f"l = {l}", eps_axis, angles.where(l=l).column("max_angle_deg")) for l in range(1, cfg.lmax + 1)),
+        tuple(Series(f"l = {l}", eps_axis, angles.where(l=l).column("max_angle_deg"))
+              for l in range(1, cfg.lmax + 1)),
         caption="How far the eigenvectors of each Burago cluster turn away from the span of the degree-l "
                 "spherical harmonics as ε grows (0° = inside the span; M inner product; a fresh net for "
                 "every ε).",
         tables=("angles",)))
     st.figures.append(MeshFigure(
         "eigenfunctions", "Burago eigenfunctions on the round and the most deformed surface",
-                                 tuple(eigen_meshes),
+        tuple(eigen_meshes),
         tuple(eigen_fields), row_titles=tuple(eigen_rows), cell_titles=tuple(eigen_titles),
         cell_size=(cfg.cell, cfg.cell), normalize=True, colorbar_label="φ / max|φ| in each panel",
         caption=f"Eigenfunctions of the Burago graph Laplacian of the {N}-point net, carried from the net's "
@@ -836,7 +946,8 @@ def _splitting(st: _State, gen: np.random.Generator, tick: Callable[[str], None]
                 "figure) rather than single panels.",
         tables=("resemblance",)))
     eps_max = max(cfg.epsilons, key=abs)
-    claim = "Small harmonic deformations of the sphere split the eigenspaces of its Laplacian (what the study sets out to analyze)."
+    claim = ("Small harmonic deformations of the sphere split the eigenspaces of its Laplacian (what the "
+             "study sets out to analyze).")
     test = ("per cluster l: on the Burago graph the cluster's spread at the largest ε is at least twice its "
             "spread on the round sphere (the sampling noise), and its shifts correlate with first-order "
             "theory's (r ≥ 0.9)")
@@ -845,7 +956,8 @@ def _splitting(st: _State, gen: np.random.Generator, tick: Callable[[str], None]
                                       "deformed pair"))
     else:
         st.claims.append(judge_all(SEED, "Sec. 1 and Sec. 3.2", claim, test, {
-            f"l = {l}": spreads[(eps_max, l)] >= 2 * spreads[(0.0, l)] and correlations.get(l, float("nan")) >= 0.9
+            f"l = {l}": (spreads[(eps_max, l)] >= 2 * spreads[(0.0, l)]
+                         and correlations.get(l, float("nan")) >= 0.9)
             for l in range(1, cfg.lmax + 1)},
             measured="; ".join(f"l = {l}: spread {spreads[(0.0, l)]:.3g} → {spreads[(eps_max, l)]:.3g}, r = "
                                f"{correlations.get(l, float('nan')):.2f}" for l in range(1, cfg.lmax + 1))))
@@ -891,8 +1003,11 @@ def _s3(st: _State, gen: np.random.Generator, tick: Callable[[str], None]) -> No
     rows, cluster_rows = [], []
     spectra: dict[float, tuple[SurfaceNet, FloatArray, FloatArray]] = {}
     for a in cfg.s3_stretches:
-        net = surface_net(lambda n, g, a=a: stretched_s3_samples(n, a, rng=g), cfg.s3_points,
-                          pool_factor=cfg.pool_factor, rng=gen)
+
+        def sampler(n: int, g: np.random.Generator, a: float = a) -> FloatArray:
+            return stretched_s3_samples(n, a, rng=g)
+
+        net = surface_net(sampler, cfg.s3_points, pool_factor=cfg.pool_factor, rng=gen)
         op = _burago(net.points, cfg.s3_rho_factor * net.delta, dimension=3, measure="uniform",
                      area=_stretched_volume(a))[0]
         values, vectors = _spectrum(op, k3)
@@ -914,8 +1029,8 @@ def _s3(st: _State, gen: np.random.Generator, tick: Callable[[str], None]) -> No
         for l in range(1, L + 1):
             sel = lam[degree_of == l]
             expected = str((l + 1) ** 2) if a == 1.0 else " ".join(str(2 * j + 1) for j in range(l + 1))
-            cluster_rows.append((a, l, (l + 1) ** 2, " ".join(str(s) for s in _cut_sizes(sel, l + 1)), expected,
-                                 float(sel.min()), float(sel.max())))
+            cluster_rows.append((a, l, (l + 1) ** 2, " ".join(str(s) for s in _cut_sizes(sel, l + 1)),
+                                 expected, float(sel.min()), float(sel.max())))
     clusters = Table.from_rows("s3_clusters",
                                ("stretch", "l", "multiplicity", "level_sizes", "expected_sizes",
                                 "lowest", "highest"), cluster_rows,
@@ -926,7 +1041,7 @@ def _s3(st: _State, gen: np.random.Generator, tick: Callable[[str], None]) -> No
     st.tables += [s3, clusters]
     st.figures.append(LineFigure(
         "s3_splitting", "S³ stretched along x₄: λ − l(l+2), one panel per cluster",
-                                 "stretch a (semi-axis along x₄)",
+        "stretch a (semi-axis along x₄)",
         "λ − l(l+2) (round S³: 0)",
         tuple(Series("Burago graph Laplacian (ε-net of S³)", np.asarray(cfg.s3_stretches, float),
                      np.array([spectra[a][1][1 + i] for a in cfg.s3_stretches]) - exact[i], marker="o",
@@ -975,10 +1090,10 @@ def _s3(st: _State, gen: np.random.Generator, tick: Callable[[str], None]) -> No
     cases = {"multiplicities": sizes0 == [(l + 1) ** 2 for l in range(1, L + 1)]}
     cases |= {f"l = {l}": abs(means[l] / (l * (l + 2)) - 1) <= 0.10 for l in range(1, L + 1)}
     st.claims.append(judge_all(SEED, "Sec. 2 (after Burago et al.): graphs where triangulations fail in "
-                                     "higher "
-                               "dimensions", claim, test, cases,
+                                     "higher dimensions", claim, test, cases,
                                measured=f"cluster sizes {sizes0}; means " + ", ".join(
-                                   f"l = {l}: {means[l]:.3g} (exact {l * (l + 2)})" for l in range(1, L + 1))))
+                                   f"l = {l}: {means[l]:.3g} (exact {l * (l + 2)})"
+                                   for l in range(1, L + 1))))
     claim = ("The eigenvalues on S³ correspond to those on S² (the conjecture the paper's S³ question leads "
              "to): tested as, under a deformation keeping the symmetry of S², each S³ cluster splits into "
              "S²'s multiplicities 1, 3, ..., 2l+1.")
@@ -991,7 +1106,8 @@ def _s3(st: _State, gen: np.random.Generator, tick: Callable[[str], None]) -> No
         got = {r[1]: r[3] for r in cluster_rows if r[0] == a_max}
         st.claims.append(judge_all(SEED, "Sec. 1, the conjecture on S³ and S²", claim, test, {
             f"l = {l}": sorted(int(s) for s in got[l].split()) == [2 * j + 1 for j in range(l + 1)]
-            for l in range(1, L + 1)}, measured="; ".join(f"l = {l}: levels of {got[l]}" for l in range(1, L + 1))))
+            for l in range(1, L + 1)}, measured="; ".join(f"l = {l}: levels of {got[l]}"
+                                                          for l in range(1, L + 1))))
     st.sections += [
         "## The S³ question",
         f"An ε-net of {cfg.s3_points} points of S³ ⊂ R⁴ (and of S³ stretched along x₄ by a), Burago's graph "
