@@ -29,6 +29,7 @@ import math
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass
+from typing import cast
 
 import numpy as np
 
@@ -36,7 +37,7 @@ from .._typing import FloatArray, ProgressCallback
 from ..errors import ConvergenceError, MeshError, OptionError, check_choice, check_integer, check_number
 from ..geometry import TriMesh, decimate, random_edge_flips, shapes
 from ..geometry.edits import FLIP_CRITERIA
-from ..operators import METHODS, laplacian
+from ..operators import METHODS, LaplaceOperator, laplacian
 from ..spectral import compare_eigenspaces, eigs, match_eigenvectors, transfer_matrix
 from .claims import (
     CONSISTENTLY,
@@ -54,6 +55,7 @@ from .claims import (
 from .results import (
     BarFigure,
     ContourFigure,
+    FigureSpec,
     LineFigure,
     MeshFigure,
     Series,
@@ -157,7 +159,18 @@ class RobustnessConfig:
 
     @classmethod
     def quick_config(cls, seed: int = 0) -> RobustnessConfig:
-        """Two decimation levels, two flip counts, k = 20, spheres of 162-1,000 vertices: seconds."""
+        """Two decimation levels, two flip counts, k = 20, spheres of 162-1,000 vertices: seconds.
+
+        Parameters
+        ----------
+        seed : int, optional
+            Seed of the flips and the random spheres.
+
+        Returns
+        -------
+        RobustnessConfig
+            The quick configuration (``quick=True``).
+        """
         return cls(fractions=(0.7, 0.4), flip_fractions=(0.02, 0.05), k=20,
                    spheres=(("icosphere", 162), ("icosphere", 642), ("fibonacci", 400), ("fibonacci", 1000),
                             ("random", 400), ("random", 1000)),
@@ -170,6 +183,23 @@ def operator_spec(name: str) -> tuple[str, dict[str, object]]:
 
     A registered method is used with its default options, so operators of
     other families (``spmorph operators``) enter the study by name.
+
+    Parameters
+    ----------
+    name : str
+        A name of :data:`OPERATORS` or a method of :func:`spmorph.laplacian`.
+
+    Returns
+    -------
+    method : str
+        The method to pass to :func:`spmorph.laplacian`.
+    options : dict
+        Its options.
+
+    Raises
+    ------
+    OptionError
+        An unknown name.
     """
     if name in OPERATORS:
         method, options = OPERATORS[name]
@@ -179,17 +209,42 @@ def operator_spec(name: str) -> tuple[str, dict[str, object]]:
 
 
 def contour_levels() -> tuple[float, ...]:
-    """The paper's error contour levels: 0 to 0.1 every 0.01, on a linear colour scale."""
+    """The paper's error contour levels: 0 to 0.1 every 0.01, on a linear colour scale.
+
+    Returns
+    -------
+    tuple of float
+        ``(0.0, 0.01, ..., 0.1)``.
+    """
     return tuple(round(0.01 * i, 2) for i in range(11))
 
 
 def sphere_mesh(kind: str, n: int, *, seed: int = 0) -> TriMesh:
-    """A unit sphere of about ``n`` vertices: ``"icosphere"`` (the level nearest ``n``), ``"fibonacci"``, ``"random"``.
+    """A unit sphere of about ``n`` vertices: an icosphere (the level nearest ``n``), Fibonacci or random.
 
     The Fibonacci and random spheres are the convex hulls of exactly ``n``
     points (a spiral; independent uniform points seeded by ``seed`` and
     ``n``); the icosphere is the subdivision level whose ``10·4^L + 2``
     vertices lie nearest ``n`` on a log scale.
+
+    Parameters
+    ----------
+    kind : {"icosphere", "fibonacci", "random"}
+        One of :data:`SPHERE_KINDS`.
+    n : int
+        The vertex count aimed at, >= 12.
+    seed : int, optional
+        Seed of the random sphere (with ``n``).
+
+    Returns
+    -------
+    TriMesh
+        The sphere.
+
+    Raises
+    ------
+    OptionError
+        An unknown ``kind`` or an ``n`` below 12.
 
     Examples
     --------
@@ -202,7 +257,8 @@ def sphere_mesh(kind: str, n: int, *, seed: int = 0) -> TriMesh:
         return shapes.icosphere(max(0, min(8, round(math.log(max(n - 2, 10) / 10) / math.log(4)))))
     if kind == "fibonacci":
         return shapes.fibonacci_sphere(int(n))
-    return shapes.random_sphere(int(n), rng=(int(seed), int(n)))
+    # one stream per (seed, size), so each sphere of the family is drawn independently
+    return shapes.random_sphere(int(n), rng=np.random.default_rng((int(seed), int(n))))
 
 
 def error_ridges(errors: FloatArray, factor: float = RIDGE_FACTOR) -> tuple[np.ndarray, np.ndarray]:
@@ -212,6 +268,18 @@ def error_ridges(errors: FloatArray, factor: float = RIDGE_FACTOR) -> tuple[np.n
     less or far more stable than their neighbours.  An interior index ``i``
     is a ridge when ``e_i >= factor · max(e_(i−1), e_(i+1))`` and a valley
     when ``factor · e_i <= min(e_(i−1), e_(i+1))``.
+
+    Parameters
+    ----------
+    errors : (k,) ndarray
+        The error of each eigenvalue, in index order.
+    factor : float, optional
+        How far a ridge (valley) stands above (below) both neighbours.
+
+    Returns
+    -------
+    ridges, valleys : (r,) ndarray of int64
+        Their indices, ascending.
 
     Examples
     --------
@@ -240,7 +308,7 @@ def _jumps(reference: FloatArray) -> np.ndarray:
     return beside
 
 
-def _rank_correlation(a: Sequence[float], b: Sequence[float]) -> float:
+def _rank_correlation(a: Sequence[float] | np.ndarray, b: Sequence[float] | np.ndarray) -> float:
     """Spearman's rank correlation (NaN when either side is constant)."""
     from scipy.stats import rankdata
 
@@ -268,7 +336,8 @@ def _decimations(name: str, mesh: TriMesh, family: str, cfg: RobustnessConfig, g
     for frac in sorted((float(f) for f in cfg.fractions), reverse=True):
         target = max(4, int(round(frac * mesh.n_vertices)))
         if target <= cfg.k + 2:
-            notes.append(f"{name}: {family} decimation to {target} vertices skipped (k = {cfg.k} needs more).")
+            notes.append(f"{name}: {family} decimation to {target} vertices skipped "
+                         f"(k = {cfg.k} needs more).")
             continue
         try:
             coarse = decimate(mesh, target, method=family, rng=gen)  # type: ignore[arg-type]
@@ -304,7 +373,8 @@ def _flips(name: str, mesh: TriMesh, cfg: RobustnessConfig, gen: np.random.Gener
             return []
     if not isinstance(meshes, tuple):  # snapshots= makes random_edge_flips return one mesh per count
         raise TypeError(f"random_edge_flips returned {type(meshes).__name__}, expected a tuple of snapshots")
-    return [_Variant(name, "flips", float(c), m, None) for c, m in zip(counts, meshes, strict=True)]
+    snapshots = cast(tuple[TriMesh, ...], meshes)
+    return [_Variant(name, "flips", float(c), m, None) for c, m in zip(counts, snapshots, strict=True)]
 
 
 def _checked_items(meshes: Sequence[tuple[str, TriMesh]] | Mapping[str, TriMesh], k: int,
@@ -321,7 +391,8 @@ def _checked_items(meshes: Sequence[tuple[str, TriMesh]] | Mapping[str, TriMesh]
                             "non-zero eigenvalues of one connected surface (split it, or drop unused "
                             "vertices with spmorph.geometry.clean)")
         if mesh.n_vertices <= k + 2:
-            raise OptionError(f"mesh {name!r} has {mesh.n_vertices} vertices; k = {k} needs more than {k + 2}")
+            raise OptionError(f"mesh {name!r} has {mesh.n_vertices} vertices; k = {k} needs more than "
+                              f"{k + 2}")
     return items
 
 
@@ -359,7 +430,7 @@ class _Solve:
 def _solve(mesh: TriMesh, name: str, k: int, rng: np.random.Generator) -> _Solve:
     method, options = operator_spec(name)
     start = time.perf_counter()
-    op = laplacian(mesh, method, **options)
+    op = cast(LaplaceOperator, laplacian(mesh, method, **options))  # the registry lists solvable ones
     built = time.perf_counter()
     spec = eigs(op, k + 1, rng=rng, blas_threads=_BLAS_THREADS)
     solved = time.perf_counter()
@@ -381,7 +452,8 @@ def _group_energies(coefficients: FloatArray, groups: list[np.ndarray]) -> Float
     return np.array([float(np.linalg.norm(coefficients[g])) for g in groups])
 
 
-def _eigenvector_row(var: _Variant, op: str, ref: _Solve, ref_mesh: TriMesh, sol: _Solve) -> dict[str, object]:
+def _eigenvector_row(var: _Variant, op: str, ref: _Solve, ref_mesh: TriMesh,
+                     sol: _Solve) -> dict[str, object]:
     """The input's eigenfunctions carried onto the variant, against the variant's own."""
     ref_vec = ref.vectors if var.transfer is None else var.transfer @ ref.vectors  # type: ignore[operator]
     cmp = compare_eigenspaces(ref_vec[:, 1:], sol.vectors[:, 1:], ref.values[1:], mass=sol.mass)
@@ -397,7 +469,8 @@ def _eigenvector_row(var: _Variant, op: str, ref: _Solve, ref_mesh: TriMesh, sol
     singles = [g for g in groups if g.size == 1]
     if singles:
         idx = np.concatenate(singles)
-        coef_err = float(np.linalg.norm(aligned[idx] - ref_coeffs[idx]) / max(np.linalg.norm(ref_coeffs[idx]), 1e-300))
+        coef_err = float(np.linalg.norm(aligned[idx] - ref_coeffs[idx])
+                         / max(float(np.linalg.norm(ref_coeffs[idx])), 1e-300))
     else:
         coef_err = float("nan")
     return {"dataset": var.dataset, "family": var.family, "parameter": var.parameter,
@@ -406,7 +479,7 @@ def _eigenvector_row(var: _Variant, op: str, ref: _Solve, ref_mesh: TriMesh, sol
             "max_angle_deg": float(maxima.max()), "median_space_max_angle_deg": float(np.median(maxima)),
             "n_swaps": match.n_swaps, "n_sign_flips": match.n_sign_flips,
             "mean_overlap": float(match.overlaps.mean()),
-            "energy_error": float(np.linalg.norm(e_var - e_ref) / max(np.linalg.norm(e_ref), 1e-300)),
+            "energy_error": float(np.linalg.norm(e_var - e_ref) / max(float(np.linalg.norm(e_ref)), 1e-300)),
             "coefficient_error": coef_err}
 
 
@@ -427,14 +500,15 @@ class _Run:
     vector_rows: list[dict[str, object]]
 
     def levels(self, dataset: str, family: str) -> list[float]:
-        """The parameters of a family, in the order of its meshes' vertex counts (coarse first) or flip counts."""
+        """A family's parameters in the order of its meshes' vertex counts (coarse first) or flip counts."""
         ps = {p for (d, f, p) in self.n_vertices if d == dataset and f == family}
         key = (lambda p: p) if family == "flips" else (lambda p: self.n_vertices[(dataset, family, p)])
         return sorted(ps, key=key)
 
     def groups(self, *, flips: bool) -> list[tuple[str, str]]:
         """(dataset, family) of the sampling-density families (``flips=False``) or of the flip families."""
-        seen = dict.fromkeys((d, f) for (d, f, _p) in self.n_vertices if (f == "flips") == flips and f != "input")
+        seen = dict.fromkeys((d, f)
+                             for (d, f, _p) in self.n_vertices if (f == "flips") == flips and f != "input")
         return list(seen)
 
     def mean_error(self, dataset: str, family: str, p: float, op: str) -> float:
@@ -450,8 +524,8 @@ def _solve_all(items: list[tuple[str, TriMesh]], variants: list[_Variant], ops: 
             sol = _solve(mesh, op, k, gen)
             run.references[(name, op)] = sol
             run.values[(name, "input", 1.0, op)] = sol.values[1:]
-            run.timing_rows.append((name, "input", 1.0, mesh.n_vertices, mesh.n_faces, op, sol.build, sol.eigs,
-                                    sol.build + sol.eigs, *_quality(mesh)))
+            run.timing_rows.append((name, "input", 1.0, mesh.n_vertices, mesh.n_faces, op, sol.build,
+                                    sol.eigs, sol.build + sol.eigs, *_quality(mesh)))
             tick(f"{name}: {op} on the reference mesh ({mesh.n_vertices} vertices)")
     for var in variants:
         run.n_vertices[(var.dataset, var.family, var.parameter)] = var.mesh.n_vertices
@@ -462,8 +536,9 @@ def _solve_all(items: list[tuple[str, TriMesh]], variants: list[_Variant], ops: 
             run.values[key] = sol.values[1:]
             run.signed[key] = sol.values[1:] / ref.values[1:] - 1.0
             run.errors[key] = np.abs(run.signed[key])
-            run.timing_rows.append((var.dataset, var.family, var.parameter, var.mesh.n_vertices, var.mesh.n_faces,
-                                    op, sol.build, sol.eigs, sol.build + sol.eigs, *_quality(var.mesh)))
+            run.timing_rows.append((var.dataset, var.family, var.parameter, var.mesh.n_vertices,
+                                    var.mesh.n_faces, op, sol.build, sol.eigs, sol.build + sol.eigs,
+                                    *_quality(var.mesh)))
             run.vector_rows.append(_eigenvector_row(var, op, ref, run.inputs[var.dataset], sol))
             tick(f"{var.dataset}: {op} on {var.family} {var.parameter:g} ({var.mesh.n_vertices} vertices)")
     return run
@@ -530,8 +605,8 @@ def robustness_study(
     Examples
     --------
     >>> from spmorph.geometry import shapes
-    >>> cfg = RobustnessConfig(operators=("kirchhoff", "bary-cot"), families=("flips",), flip_fractions=(0.05,),
-    ...                        k=8, spheres=(), ellipsoid_axes=())
+    >>> cfg = RobustnessConfig(operators=("kirchhoff", "bary-cot"), families=("flips",),
+    ...                        flip_fractions=(0.05,), k=8, spheres=(), ellipsoid_axes=())
     >>> result = robustness_study([("sphere", shapes.icosphere(2))], cfg)
     >>> sorted(set(result.table("errors").columns["operator"]))
     ['bary-cot', 'kirchhoff']
@@ -555,7 +630,8 @@ def robustness_study(
         items.append((SPHERE_DATASET, reference))
         for kind, n in sorted(cfg.spheres, key=lambda s: (SPHERE_KINDS.index(s[0]), s[1])):
             m = sphere_mesh(kind, int(n), seed=cfg.seed)
-            variants.append(_Variant(SPHERE_DATASET, kind, float(m.n_vertices), m, transfer_matrix(reference, m)))
+            variants.append(_Variant(SPHERE_DATASET, kind, float(m.n_vertices), m,
+                                     transfer_matrix(reference, m)))
 
     n_ellipsoids = len(cfg.ellipsoid_axes)
     total = len(items) * len(ops) + len(variants) * len(ops) + n_ellipsoids
@@ -582,7 +658,7 @@ class _Ellipsoids:
     rows: list[tuple]
     match_rows: list[tuple]
     swaps: list[tuple[int, int]]
-    figures: list[object]
+    figures: list[FigureSpec]
     text: str
 
 
@@ -608,9 +684,10 @@ def _ellipsoids(cfg: RobustnessConfig, k: int, gen: np.random.Generator,
                    float(match.signs[i])) for i in range(ke)]
     swaps = [(i + 1, j + 1) for i, j in match.swaps()]
     first_shown = max(1, min(ke - 7, swaps[0][0] - 3)) if swaps else 1
-    series = tuple(Series(f"λ{subscript(i)}", np.array(axes), np.array([spectra[a][1].values[i] for a in axes]))
+    series = tuple(Series(f"λ{subscript(i)}", np.array(axes),
+                          np.array([spectra[a][1].values[i] for a in axes]))
                    for i in range(first_shown, min(ke, first_shown + 7) + 1))
-    figures: list[object] = [LineFigure(
+    figures: list[FigureSpec] = [LineFigure(
         "ellipsoid_eigenvalues", f"Ellipsoid (a, 0.5, 0.7), {op_name}: normalized eigenvalues",
         "major semi-axis a (length)", "λ · area (dimensionless)", series,
         caption=f"Eigenvalues {first_shown} to {min(ke, first_shown + 7)} of the ellipsoid family against "
@@ -624,8 +701,8 @@ def _ellipsoids(cfg: RobustnessConfig, k: int, gen: np.random.Generator,
                 "ellipsoid_swap", f"Eigenfunctions {i} and {j} swap between a = {axes[0]:g} and {axes[-1]:g}",
                 (m0, m1), ((s0.vectors[:, i], s0.vectors[:, j]), (s1.vectors[:, i], s1.vectors[:, j])),
                 row_titles=(f"a = {axes[0]:g}", f"a = {axes[-1]:g}"),
-                cell_titles=tuple((mode_label(i, float(s.values[i]), digits=3), mode_label(j, float(s.values[j]), digits=3))
-                                  for s in (s0, s1)),
+                cell_titles=tuple((mode_label(i, float(s.values[i]), digits=3),
+                                   mode_label(j, float(s.values[j]), digits=3)) for s in (s0, s1)),
                 render_options={"colormap": "coolwarm"}, normalize=True,
                 colorbar_label="φ / max|φ| in each panel",
                 caption=f"Eigenfunctions {i} and {j} of the shortest (top) and the longest (bottom) "
@@ -667,7 +744,8 @@ def _timing_table(run: _Run) -> Table:
     cols: dict[str, list[object]] = {"operator": list(run.ops)}
     for name in names:
         cols[f"{name} ({size[name]} vertices)"] = [
-            next(r[8] for r in run.timing_rows if r[0] == name and r[1] == "input" and r[5] == op) for op in run.ops]
+            next(r[8] for r in run.timing_rows if r[0] == name and r[1] == "input" and r[5] == op)
+            for op in run.ops]
     return Table("timing_table", cols,
                  f"Seconds to assemble each operator and compute {run.k + 1} eigenpairs on "
                                       "each reference mesh, laid out as the paper's figure 6.")
@@ -717,7 +795,8 @@ def _tables(run: _Run, ellipsoid: _Ellipsoids | None) -> list[Table]:
     if ellipsoid is not None:
         tables.append(Table.from_rows("ellipsoid", ("a", "operator", "index", "eigenvalue"), ellipsoid.rows,
                                       "Normalized eigenvalues of the ellipsoid (a, 0.5, 0.7)."))
-        tables.append(Table.from_rows("ellipsoid_matching", ("index", "matched_index", "overlap", "swapped", "sign"),
+        tables.append(Table.from_rows("ellipsoid_matching",
+                                      ("index", "matched_index", "overlap", "swapped", "sign"),
                                       ellipsoid.match_rows,
                                       "Eigenfunction i of the first ellipsoid matched in the last."))
     return tables
@@ -742,16 +821,17 @@ def _title(dataset: str, family: str) -> str:
     return f"{dataset}, {_family_words(dataset, family)}"
 
 
-def _staircases(run: _Run) -> list[object]:
-    figures: list[object] = []
+def _staircases(run: _Run) -> list[FigureSpec]:
+    figures: list[FigureSpec] = []
     for d, f in run.groups(flips=False):
         series = []
         for op in run.ops:
             curves = [(run.n_vertices[(d, "input", 1.0)], run.values[(d, "input", 1.0, op)], "reference")] + \
                      [(run.n_vertices[(d, f, p)], run.values[(d, f, p, op)], "") for p in run.levels(d, f)]
             for nv, lam, tag in sorted(curves, key=lambda c: c[0]):
-                series.append(Series(f"{nv} vertices" + (f" ({tag})" if tag else ""), np.arange(1, run.k + 1), lam,
-                                     marker="", drawstyle="steps-mid", panel=op))
+                series.append(Series(f"{nv} vertices" + (f" ({tag})" if tag else ""),
+                                     np.arange(1, run.k + 1, dtype=float), lam, marker="",
+                                     drawstyle="steps-mid", panel=op))
         ref_words = "the reference sphere" if d == SPHERE_DATASET else "the input mesh"
         figures.append(LineFigure(
             f"staircase_{_slug(d, f)}", f"{_title(d, f)}: eigenvalue staircases",
@@ -765,8 +845,8 @@ def _staircases(run: _Run) -> list[object]:
     return figures
 
 
-def _contours(run: _Run) -> list[object]:
-    figures: list[object] = []
+def _contours(run: _Run) -> list[FigureSpec]:
+    figures: list[FigureSpec] = []
     for flips in (False, True):
         for d, f in run.groups(flips=flips):
             levels = run.levels(d, f)
@@ -777,14 +857,13 @@ def _contours(run: _Run) -> list[object]:
                 continue
             for op in run.ops:
                 Z = np.array([run.errors[(d, f, p, op)] for p in levels])
-                reference = "the reference sphere" if d == SPHERE_DATASET else ("the unflipped mesh" if flips else
-                                                                                  "the input mesh")
+                reference = ("the reference sphere" if d == SPHERE_DATASET
+                             else "the unflipped mesh" if flips else "the input mesh")
                 figures.append(ContourFigure(
                     f"contour_{_slug(d, f, op)}", f"{_title(d, f)}: {op} relative eigenvalue error",
                     np.arange(1, run.k + 1, dtype=float), ys, Z, levels=contour_levels(),
                     xlabel="eigenvalue index",
-                                             ylabel="number of edge flips" if flips else "vertices of the "
-                                             "mesh",
+                    ylabel="number of edge flips" if flips else "vertices of the mesh",
                     colorbar_label="relative error |λ/λ_reference − 1| (dimensionless)", yscale="linear",
                     scale="linear",
                     caption=f"Relative error of each normalized eigenvalue of {op} on the meshes of the "
@@ -796,8 +875,8 @@ def _contours(run: _Run) -> list[object]:
     return figures
 
 
-def _averages(run: _Run, cfg: RobustnessConfig) -> list[object]:
-    figures: list[object] = []
+def _averages(run: _Run, cfg: RobustnessConfig) -> list[FigureSpec]:
+    figures: list[FigureSpec] = []
     for fam in [f for f in cfg.families if f != "flips"]:
         groups = [(d, f) for d, f in run.groups(flips=False) if f == fam and d != SPHERE_DATASET]
         if not groups:
@@ -805,13 +884,15 @@ def _averages(run: _Run, cfg: RobustnessConfig) -> list[object]:
         fracs = sorted({p for d, f in groups for p in run.levels(d, f)})
         series, by_index = [], []
         for op in run.ops:
-            ys = [np.mean([run.mean_error(d, f, p, op) for d, f in groups if p in run.levels(d, f)]) for p in fracs]
+            ys = [np.mean([run.mean_error(d, f, p, op) for d, f in groups if p in run.levels(d, f)])
+                  for p in fracs]
             series.append(Series(op, np.array(fracs), np.array(ys)))
             curves = [run.errors[(d, f, p, op)] for d, f in groups for p in run.levels(d, f)]
-            by_index.append(Series(op, np.arange(1, run.k + 1), np.mean(curves, axis=0), marker=""))
+            by_index.append(Series(op, np.arange(1, run.k + 1, dtype=float), np.mean(curves, axis=0),
+                                   marker=""))
         figures.append(LineFigure(
             f"average_errors_{fam}",
-                                  f"{fam} decimation: mean relative error, averaged over {len(groups)} meshes",
+            f"{fam} decimation: mean relative error, averaged over {len(groups)} meshes",
             "fraction of vertices kept (dimensionless)", "mean relative eigenvalue error, indices 1..k",
             tuple(series), logy=True,
             caption="Each operator's relative eigenvalue error against the input mesh, averaged over the "
@@ -821,7 +902,7 @@ def _averages(run: _Run, cfg: RobustnessConfig) -> list[object]:
         figures.append(LineFigure(
             f"average_errors_by_index_{fam}", f"{fam} decimation: relative error by index, mean over meshes "
             "and resolutions", "eigenvalue index", "relative eigenvalue error (dimensionless)",
-                                  tuple(by_index),
+            tuple(by_index),
             logy=True,
             caption=f"Each operator's relative eigenvalue error after {fam} decimation, averaged over meshes "
                     "and decimation levels, by eigenvalue index: the paper notes Kirchhoff's errors are "
@@ -849,7 +930,7 @@ def _averages(run: _Run, cfg: RobustnessConfig) -> list[object]:
         for d, f in flip_groups:
             most = run.levels(d, f)[-1]
             for op in compare:
-                by_index.append(Series(f"{op} ({int(most)} flips)", np.arange(1, run.k + 1),
+                by_index.append(Series(f"{op} ({int(most)} flips)", np.arange(1, run.k + 1, dtype=float),
                                        run.errors[(d, f, most, op)], marker="", panel=d,
                                        linestyle="-" if op == "bary-cot" else "--"))
         if by_index:
@@ -864,7 +945,7 @@ def _averages(run: _Run, cfg: RobustnessConfig) -> list[object]:
     return figures
 
 
-def _ridge_figure(run: _Run) -> list[object]:
+def _ridge_figure(run: _Run) -> list[FigureSpec]:
     if "kirchhoff" not in run.ops:
         return []
     series = []
@@ -872,13 +953,14 @@ def _ridge_figure(run: _Run) -> list[object]:
         mean = np.mean([run.errors[(d, f, p, "kirchhoff")] for p in run.levels(d, f)], axis=0)
         beside = _jumps(run.references[(d, "kirchhoff")].values[1:])
         ridges, _ = error_ridges(mean)
-        idx = np.arange(1, run.k + 1)
+        idx = np.arange(1, run.k + 1, dtype=float)
         panel = _title(d, f)
         series.append(Series("Kirchhoff mean error", idx, mean, marker="", panel=panel))
         series.append(Series("next to a jump between eigenspaces", idx[beside], mean[beside], marker="o",
                              linestyle="none", panel=panel))
         if ridges.size:
-            series.append(Series("ridge", idx[ridges], mean[ridges], marker="^", linestyle="none", panel=panel))
+            series.append(Series("ridge", idx[ridges], mean[ridges], marker="^", linestyle="none",
+                                 panel=panel))
     return [LineFigure(
         "kirchhoff_ridges", "Kirchhoff's error ridges against the reference spectrum's eigenspace jumps",
         "eigenvalue index", "relative error, mean over the family (dimensionless)", tuple(series), logy=True,
@@ -890,7 +972,7 @@ def _ridge_figure(run: _Run) -> list[object]:
         tables=("ridges",))]
 
 
-def _figures(run: _Run, cfg: RobustnessConfig, ellipsoid: _Ellipsoids | None) -> list[object]:
+def _figures(run: _Run, cfg: RobustnessConfig, ellipsoid: _Ellipsoids | None) -> list[FigureSpec]:
     figures = _staircases(run) + _contours(run) + _averages(run, cfg) + _ridge_figure(run)
     refs = [r for r in run.timing_rows if r[1] == "input"]
     names = list(dict.fromkeys(r[0] for r in refs))
@@ -907,7 +989,8 @@ def _figures(run: _Run, cfg: RobustnessConfig, ellipsoid: _Ellipsoids | None) ->
 
     for fam in dict.fromkeys(label(r) for r in run.vector_rows):
         rows = [r for r in run.vector_rows if label(r) == fam]
-        for metric, what in (("median_space_max_angle_deg", "median over eigenspaces of the largest angle (°)"),
+        for metric, what in (("median_space_max_angle_deg",
+                              "median over eigenspaces of the largest angle (°)"),
                              ("energy_error",
                               "relative error of the coordinates' eigenspace energies (dimensionless)")):
             series = []
@@ -915,7 +998,7 @@ def _figures(run: _Run, cfg: RobustnessConfig, ellipsoid: _Ellipsoids | None) ->
                 acc: dict[float, list[float]] = {}
                 for r in rows:
                     if r["operator"] == op:
-                        acc.setdefault(float(r["parameter"]),
+                        acc.setdefault(cast(float, r["parameter"]),
                                        []).append(float(r[metric]))  # type: ignore[arg-type]
                 xs = sorted(acc)
                 if xs:
@@ -927,7 +1010,7 @@ def _figures(run: _Run, cfg: RobustnessConfig, ellipsoid: _Ellipsoids | None) ->
                 words = f"independent {fam[:-8]} spheres" if spheres else _family_words("", fam)
                 figures.append(LineFigure(
                     f"eigenvectors_{metric.split('_')[0]}_{fam}", f"{words}: {what}", xlabel, what,
-                                          tuple(series),
+                    tuple(series),
                     logy=metric == "energy_error", logx=spheres,
                     caption=f"Eigenfunction robustness in the family of {words}: the {what}, averaged over "
                             "the meshes, against the reference mesh's eigenfunctions; lower is more robust.",
@@ -958,7 +1041,7 @@ def _missing(where: str, claim: str, test: str, ops: Sequence[str], run: _Run) -
 def _judge_levels(run: _Run, where: str, claim: str, test: str, ops: Sequence[str],
                   groups: list[tuple[str, str]], ok: Callable[[str, str, float], bool], *,
                   share: float | None = None) -> Claim:
-    """A claim judged on every level (resolution or flip count) of each family, then combined over the families.
+    """A claim judged on every level (resolution or flip count) of each family, then over the families.
 
     ``share`` None: it must hold at every level of a family (``judge_all``);
     else at that share of them (``judge_fraction``).  Flip families are
@@ -1021,7 +1104,8 @@ def _density_claims(run: _Run) -> list[Claim]:
         out.append(_per_group(where, claim, test, per, "; ".join(texts)))
 
     where = "Sec. 5.1, Fig. 2 text (second row)"
-    claim = "sym-cot's error pattern resembles Kirchhoff's more than that of the other discrete differential operators."
+    claim = ("sym-cot's error pattern resembles Kirchhoff's more than that of the other discrete "
+             "differential operators.")
     test = ("per mesh and method: the correlation of sym-cot's log error matrix (resolution x index) with "
             "Kirchhoff's exceeds its correlation with bary-cot's and with fem's")
     miss = _missing(where, claim, test, ("sym-cot", "kirchhoff", "bary-cot", "fem"), run)
@@ -1046,13 +1130,16 @@ def _density_claims(run: _Run) -> list[Claim]:
                f"factor {SIMILAR_FACTOR:g}", ("fem", "bary-cot"), groups,
                lambda d, f, p: mean(d, f, p, "fem") * SIMILAR_FACTOR >= mean(d, f, p, "bary-cot"))
     where = "Sec. 5.1, Fig. 3 text"
-    claim = "On general meshes (not from an analytic surface) fem's error at coarse resolutions is much worse than bary-cot's."
-    test = f"per mesh and method: at the coarsest resolution fem's mean error is at least {SIMILAR_FACTOR:g}x bary-cot's"
+    claim = ("On general meshes (not from an analytic surface) fem's error at coarse resolutions is much "
+             "worse than bary-cot's.")
+    test = ("per mesh and method: at the coarsest resolution fem's mean error is at least "
+            f"{SIMILAR_FACTOR:g}x bary-cot's")
     miss = _missing(where, claim, test, ("fem", "bary-cot"), run)
     if miss is not None or not general:
         out.append(miss or not_testable(SEED, where, claim, test, "the run has no mesh besides spheres"))
     else:
-        cases = {_name(d, f): mean(d, f, run.levels(d, f)[0], "fem") >= SIMILAR_FACTOR * mean(d, f, run.levels(d, f)[0], "bary-cot")
+        cases = {_name(d, f): (mean(d, f, run.levels(d, f)[0], "fem")
+                               >= SIMILAR_FACTOR * mean(d, f, run.levels(d, f)[0], "bary-cot"))
                  for d, f in general}
         text = "; ".join(f"{_name(d, f)}: fem {mean(d, f, run.levels(d, f)[0], 'fem'):.3g} vs bary-cot "
                          f"{mean(d, f, run.levels(d, f)[0], 'bary-cot'):.3g}" for d, f in general)
@@ -1062,7 +1149,8 @@ def _density_claims(run: _Run) -> list[Claim]:
         where = "Sec. 5.1, the paragraph after Fig. 3"
         claim = (f"The eigenvalues of {op} on coarser meshes lie consistently {side} the finest mesh's"
                  + (" (as Rayleigh-Ritz theory predicts)." if op == "fem" else "."))
-        test = f"per mesh and method: λ_coarse − λ_fine has sign {'+' if sign > 0 else '−'} in ≥ {CONSISTENTLY:.0%} of (resolution, index)"
+        test = (f"per mesh and method: λ_coarse − λ_fine has sign {'+' if sign > 0 else '−'} in ≥ "
+                f"{CONSISTENTLY:.0%} of (resolution, index)")
         miss = _missing(where, claim, test, (op,), run)
         if miss is not None:
             out.append(miss)
@@ -1113,12 +1201,13 @@ def _density_claims(run: _Run) -> list[Claim]:
             continue
 
         def low_share(d: str, f: str, o: str) -> float:
-            return float(np.mean([run.errors[(d, f, p, o)][:low].mean() > run.errors[(d, f, p, o)][low:].mean()
-                                  for p in run.levels(d, f)]))
+            return float(np.mean([run.errors[(d, f, p, o)][:low].mean()
+                                  > run.errors[(d, f, p, o)][low:].mean() for p in run.levels(d, f)]))
         if op == "kirchhoff":
             cases = {_name(d, f): low_share(d, f, "kirchhoff") > 0.5 for d, f in groups}
         else:
-            cases = {_name(d, f): low_share(d, f, "bary-cot") < low_share(d, f, "kirchhoff") for d, f in groups}
+            cases = {_name(d, f): low_share(d, f, "bary-cot") < low_share(d, f, "kirchhoff")
+                     for d, f in groups}
         text = "; ".join(f"{_name(d, f)}: Kirchhoff {low_share(d, f, 'kirchhoff'):.0%}"
                          + (f", bary-cot {low_share(d, f, 'bary-cot'):.0%}" if "bary-cot" in run.ops else "")
                          for d, f in groups)
@@ -1130,7 +1219,8 @@ def _density_claims(run: _Run) -> list[Claim]:
 def _ridge_claims(run: _Run, spheres: list[tuple[str, str]], general: list[tuple[str, str]]) -> list[Claim]:
     out: list[Claim] = []
     where = "Sec. 5.1, the paragraph on ridges and valleys"
-    claim = "On the sphere, the ridges of Kirchhoff's error line up with the jumps between successive eigenspaces."
+    claim = ("On the sphere, the ridges of Kirchhoff's error line up with the jumps between successive "
+             "eigenspaces.")
     test = (f"per sphere family: ≥ {CONSISTENTLY:.0%} of the ridges of Kirchhoff's mean error (an index "
             f"{RIDGE_FACTOR:g}x above both neighbours) sit beside a jump of the reference spectrum (a "
             f"relative gap above {JUMP_FACTOR:g}x the median gap)")
@@ -1168,8 +1258,10 @@ def _ridge_claims(run: _Run, spheres: list[tuple[str, str]], general: list[tuple
         out.append(judge_all(SEED, where, claim, test, cases, measured="; ".join(texts)))
     where = "Sec. 5.1 (ridges and valleys) and Sec. 6"
     claim = ("Some eigenvalues are much more (or much less) stable than their neighbours, so ridges and "
-             "valleys appear in the error plots of both Kirchhoff and bary-cot, with both decimation methods.")
-    test = f"per mesh and method: each operator's mean error by index has at least one valley ({RIDGE_FACTOR:g}x below both neighbours)"
+             "valleys appear in the error plots of both Kirchhoff and bary-cot, with both decimation "
+             "methods.")
+    test = ("per mesh and method: each operator's mean error by index has at least one valley "
+            f"({RIDGE_FACTOR:g}x below both neighbours)")
     miss = _missing(where, claim, test, ("kirchhoff", "bary-cot"), run)
     if miss is not None:
         out.append(miss)
@@ -1194,19 +1286,24 @@ def _flip_claims(run: _Run) -> list[Claim]:
 
     def per_mesh(where: str, claim: str, test: str, ops: Sequence[str],
                  ok: Callable[[str, float], bool]) -> None:
-        out.append(_judge_levels(run, where, claim, test, ops, groups, lambda d, f, p: ok(d, p), share=CONSISTENTLY))
+        out.append(_judge_levels(run, where, claim, test, ops, groups, lambda d, f, p: ok(d, p),
+                                 share=CONSISTENTLY))
 
     per_mesh("Sec. 5.2, first paragraph",
              "Under edge flips bary-cot consistently and significantly outperforms Kirchhoff.",
              f"per mesh: Kirchhoff's mean error is at least {SIMILAR_FACTOR:g}x bary-cot's at ≥ "
-             f"{CONSISTENTLY:.0%} of the flip counts", ("kirchhoff", "bary-cot"), lambda d, p: ratio(d, p, "kirchhoff", "bary-cot") >= SIMILAR_FACTOR)
-    where, claim = "Sec. 5.2 and Fig. 5 caption", "Under edge flips Kirchhoff's errors are an order of magnitude larger than bary-cot's."
-    test = f"per mesh: the median over flip counts of Kirchhoff's / bary-cot's mean error is ≥ {ORDER_OF_MAGNITUDE:g}"
+             f"{CONSISTENTLY:.0%} of the flip counts", ("kirchhoff", "bary-cot"),
+             lambda d, p: ratio(d, p, "kirchhoff", "bary-cot") >= SIMILAR_FACTOR)
+    where = "Sec. 5.2 and Fig. 5 caption"
+    claim = "Under edge flips Kirchhoff's errors are an order of magnitude larger than bary-cot's."
+    test = ("per mesh: the median over flip counts of Kirchhoff's / bary-cot's mean error is ≥ "
+            f"{ORDER_OF_MAGNITUDE:g}")
     miss = _missing(where, claim, test, ("kirchhoff", "bary-cot"), run)
     if miss is not None or not groups:
         out.append(miss or not_testable(SEED, where, claim, test, "the run has no edge-flip family"))
     else:
-        med = {d: float(np.median([ratio(d, p, "kirchhoff", "bary-cot") for p in run.levels(d, f)])) for d, f in groups}
+        med = {d: float(np.median([ratio(d, p, "kirchhoff", "bary-cot") for p in run.levels(d, f)]))
+               for d, f in groups}
         rng = {d: [ratio(d, p, "kirchhoff", "bary-cot") for p in run.levels(d, f)] for d, f in groups}
         out.append(judge_all(SEED, where, claim, test, {d: m >= ORDER_OF_MAGNITUDE for d, m in med.items()},
                              measured="; ".join(f"{d}: median {m:.1f} (range "
@@ -1236,8 +1333,10 @@ def _general_claims(run: _Run, ellipsoid: _Ellipsoids | None) -> list[Claim]:
     out: list[Claim] = []
     groups = run.groups(flips=False) + run.groups(flips=True)
     where = "Sec. 3.1.1, the paragraph on Voronoi cells"
-    claim = "Voronoi cells in place of barycentre cells make no noticeable difference to the spectral robustness."
-    test = f"per mesh and family: mixed-cot's and bary-cot's mean errors within the factor {SIMILAR_FACTOR:g} at every resolution and flip count"
+    claim = ("Voronoi cells in place of barycentre cells make no noticeable difference to the spectral "
+             "robustness.")
+    test = ("per mesh and family: mixed-cot's and bary-cot's mean errors within the factor "
+            f"{SIMILAR_FACTOR:g} at every resolution and flip count")
     miss = _missing(where, claim, test, ("mixed-cot", "bary-cot"), run)
     if miss is not None:
         out.append(miss)
@@ -1247,16 +1346,20 @@ def _general_claims(run: _Run, ellipsoid: _Ellipsoids | None) -> list[Claim]:
             for p in run.levels(d, f)}) for d, f in groups}
         out.append(_per_group(where, claim, test, per))
     where = "Sec. 6, second paragraph"
-    claim = "Of the three geometric operators bary-cot is the least sensitive to sampling density and connectivity."
-    test = "per mesh and family: bary-cot's mean error over the family's meshes is the lowest of sym-cot, bary-cot and fem"
+    claim = ("Of the three geometric operators bary-cot is the least sensitive to sampling density and "
+             "connectivity.")
+    test = ("per mesh and family: bary-cot's mean error over the family's meshes is the lowest of sym-cot, "
+            "bary-cot and fem")
     miss = _missing(where, claim, test, ("sym-cot", "bary-cot", "fem"), run)
     if miss is not None:
         out.append(miss)
     else:
         def avg(d: str, f: str, o: str) -> float:
             return float(np.mean([run.mean_error(d, f, p, o) for p in run.levels(d, f)]))
-        cases = {_name(d, f): avg(d, f, "bary-cot") < min(avg(d, f, "sym-cot"), avg(d, f, "fem")) for d, f in groups}
-        best = {_name(d, f): min(("sym-cot", "bary-cot", "fem"), key=lambda o: avg(d, f, o)) for d, f in groups}
+        cases = {_name(d, f): avg(d, f, "bary-cot") < min(avg(d, f, "sym-cot"), avg(d, f, "fem"))
+                 for d, f in groups}
+        best = {_name(d, f): min(("sym-cot", "bary-cot", "fem"), key=lambda o: avg(d, f, o))
+                for d, f in groups}
         out.append(judge_all(SEED, where, claim, test, cases,
                              measured="lowest: " + ", ".join(f"{g} {o}" for g, o in best.items())))
     where = "Sec. 3.2, Fig. 1 caption"
@@ -1284,13 +1387,16 @@ def _timing_claims(run: _Run) -> list[Claim]:
         return float(next(r[8] for r in refs if r[0] == name and r[5] == op))
 
     where = "Sec. 5.3, Fig. 6 table"
-    claim = "fem takes the longest of the five operators and the topological ones the shortest, on every mesh."
-    test = "per reference mesh: fem's seconds are the largest of the paper's five and Kirchhoff's or Tutte's the smallest"
+    claim = ("fem takes the longest of the five operators and the topological ones the shortest, on every "
+             "mesh.")
+    test = ("per reference mesh: fem's seconds are the largest of the paper's five and Kirchhoff's or "
+            "Tutte's the smallest")
     miss = _missing(where, claim, test, PAPER_OPERATORS, run)
     if miss is not None:
         out.append(miss)
     else:
-        cases = {n: max(paper, key=lambda o: seconds(n, o)) == "fem" and min(paper, key=lambda o: seconds(n, o)) in TOPOLOGICAL
+        cases = {n: (max(paper, key=lambda o: seconds(n, o)) == "fem"
+                     and min(paper, key=lambda o: seconds(n, o)) in TOPOLOGICAL)
                  for n in names}
         text = "; ".join(f"{n}: " + ", ".join(f"{o} {seconds(n, o):.2f} s" for o in paper) for n in names)
         out.append(judge_all(SEED, where, claim, test, cases, measured=text))
@@ -1306,7 +1412,8 @@ def _timing_claims(run: _Run) -> list[Claim]:
                                      [r[7] for r in run.timing_rows if r[5] == o]) for o in ops}
         out.append(judge_all(SEED, where, claim, test, {o: c >= 0.9 for o, c in corr.items()},
                              measured=", ".join(f"{o}: {c:.2f}" for o, c in corr.items())))
-    claim = "For the cotangent operators the shape of the triangles matters much more than for the topological ones."
+    claim = ("For the cotangent operators the shape of the triangles matters much more than for the "
+             "topological ones.")
     test = ("per cotangent operator: the rank correlation of the eigensolver's seconds per vertex with the "
             "largest triangle aspect ratio over every mesh solved is ≥ 0.5 and above every topological "
             "operator's")
@@ -1341,11 +1448,13 @@ def _report(run: _Run, cfg: RobustnessConfig, figures: Sequence[object], notes: 
              "A rerun of R. Dyer, H. Zhang and T. Möller, *An investigation of the spectral robustness of "
              "mesh Laplacians* (Computers & Graphics 2007), and more: eigenfunctions, eigenspaces and "
              "coefficients.", "",
-             "Meshes: " + ", ".join(f"{n} ({m.n_vertices} vertices, {m.n_faces} faces)" for n, m in run.inputs.items())
+             "Meshes: " + ", ".join(f"{n} ({m.n_vertices} vertices, {m.n_faces} faces)"
+                                    for n, m in run.inputs.items())
              + ".",
              f"Operators: {', '.join(run.ops)}. Families: {', '.join(cfg.families)}"
              + (f"; a sphere family of {len(cfg.spheres)} independent spheres against a "
-                f"{cfg.sphere_reference[0]} of {run.inputs[SPHERE_DATASET].n_vertices} vertices" if SPHERE_DATASET in run.inputs else "")
+                f"{cfg.sphere_reference[0]} of {run.inputs[SPHERE_DATASET].n_vertices} vertices"
+                if SPHERE_DATASET in run.inputs else "")
              + f". First k = {run.k} non-zero eigenvalues, normalized by 1ᵀM1 (area; vertex count for "
                "kirchhoff and sym-cot; degree sum for tutte), relative error against the reference mesh. "
                f"Edge flips: normal dot product > {cfg.normal_threshold}, {flip_test}, each vertex pair "
@@ -1375,12 +1484,12 @@ def _report(run: _Run, cfg: RobustnessConfig, figures: Sequence[object], notes: 
               "ARPACK++ on a 2.8 GHz Xeon (hand 6,191: Kirchhoff 27.6 s, bary-cot 65.9 s, fem 101.5 s; "
               "sphere 20,000: 237.6, 404.0 and 1,590 s; fish 6,000: 24.0, 20,675 and 39,634 s).", "",
               markdown_table(table.header, table.rows(), floats=".3g"), "", "![timings](timings.png)", ""]
-    rows = [(r[0], r[1], f"{r[2]:g}" if r[1] != "flips" else f"{int(r[2])} flips", r[3], r[5], r[8], r[9], r[12])
-            for r in run.timing_rows]
+    rows = [(r[0], r[1], f"{r[2]:g}" if r[1] != "flips" else f"{int(r[2])} flips", r[3], r[5], r[8], r[9],
+             r[12]) for r in run.timing_rows]
     slow = sorted(rows, key=lambda r: -r[5])[:8]
-    lines += ["Slowest solves:", "", markdown_table(("dataset", "family", "parameter", "vertices", "operator",
-                                                      "seconds", "min angle (°)", "max aspect ratio"), slow),
-              ""]
+    lines += ["Slowest solves:", "",
+              markdown_table(("dataset", "family", "parameter", "vertices", "operator", "seconds",
+                              "min angle (°)", "max aspect ratio"), slow), ""]
     lines += ["## Eigenfunctions (beyond the paper)", "",
               "Reference eigenfunctions are carried to each mesh (identity after flips; closest point on the "
               "reference surface with barycentric interpolation otherwise) and compared with that mesh's "
@@ -1409,6 +1518,6 @@ def _report(run: _Run, cfg: RobustnessConfig, figures: Sequence[object], notes: 
     if notes:
         lines += ["## Notes", ""] + [f"- {n}" for n in notes] + [""]
     lines += ["Tables: `claims.csv`, `eigenvalues.csv`, `errors.csv`, `timings.csv`, `timing_table.csv`, "
-              "`ridges.csv`, `eigenvectors.csv`" + (", `ellipsoid.csv`, `ellipsoid_matching.csv`" if ellipsoid is not None else "")
-              + "."]
+              "`ridges.csv`, `eigenvectors.csv`"
+              + (", `ellipsoid.csv`, `ellipsoid_matching.csv`" if ellipsoid is not None else "") + "."]
     return "\n".join(lines)
