@@ -28,8 +28,6 @@ PHASE_2 = (
     "spmorph.studies.claims",
     "spmorph.studies.eigen_convergence",
     "spmorph.studies.results",
-    "spmorph.studies.robustness",
-    "spmorph.studies.sharpening",
     "spmorph.studies.symmetry",
     "spmorph.studies.symmetry_claims",
     "spmorph.spectral",

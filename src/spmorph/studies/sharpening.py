@@ -28,14 +28,16 @@ The paper's claims are restated in the claims ledger with literal tests.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from functools import partial
+from typing import Any, cast
 
 import numpy as np
 
 from .._typing import FloatArray, ProgressCallback
 from ..applications.sharpening import (
+    ColorSpace,
     blur_colors,
     border_edges,
     color_rmse,
@@ -48,10 +50,19 @@ from ..applications.sharpening import (
 from ..errors import DataNotFoundError, MeshError, OptionError
 from ..geometry import TriMesh, vertex_normals
 from ..geometry.sampling import sample_mesh
-from ..operators import laplacian
+from ..operators import DiscreteLaplacian, LaplaceOperator, laplacian
 from ..operators.sharpening import SHARPENING_METHODS
 from .claims import SIMILAR_FACTOR, Claim, judge_all, judge_groups, not_testable
-from .results import LineFigure, MeshFigure, Series, StepReporter, StudyResult, Table, markdown_table
+from .results import (
+    FigureSpec,
+    LineFigure,
+    MeshFigure,
+    Series,
+    StepReporter,
+    StudyResult,
+    Table,
+    markdown_table,
+)
 
 __all__ = ["checkered_cube", "SharpeningConfig", "sharpening_study", "VARIANTS", "strength_sweep",
            "StrengthSweep", "subdivide_textured"]
@@ -111,7 +122,8 @@ def checkered_cube(n: int = 24, squares: int = 4, colors: Sequence[Sequence[floa
     u, v = np.meshgrid(np.arange(n + 1), np.arange(n + 1), indexing="ij")
     quad = np.stack([u[:-1, :-1], v[:-1, :-1]], -1).reshape(-1, 2)
     corners = np.array([[0, 0], [1, 0], [1, 1], [0, 1]])
-    points, tris = [], []
+    points: list[np.ndarray] = []
+    tris: list[np.ndarray] = []
     for axis in range(3):
         for side in (0, n):
             # (b, c) with e_b × e_c pointing out of the cube
@@ -148,7 +160,7 @@ class SharpeningConfig:
     cube_squares: int = 4
     blur_iterations: int = 1
     border_threshold: float = 0.25
-    space: str = "srgb"
+    space: ColorSpace = "srgb"
     timing_repeats: int = 5
     cell_size: tuple[int, int] = (420, 420)
     """Pixel size of each before/after render (close-ups; at least 400 to judge detail)."""
@@ -169,7 +181,18 @@ class SharpeningConfig:
 
     @classmethod
     def quick_config(cls, seed: int = 0) -> SharpeningConfig:
-        """A small cube, five strengths, one subdivision of Spot, a 96-pixel image: seconds."""
+        """A small cube, five strengths, one subdivision of Spot, a 96-pixel image: seconds.
+
+        Parameters
+        ----------
+        seed : int, optional
+            Seed of the samples.
+
+        Returns
+        -------
+        SharpeningConfig
+            The quick configuration (``quick=True``).
+        """
         return cls(strengths=(0.01, 0.05, 0.2, 1.0, 4.0), max_extensions=3, cube_n=12, timing_repeats=1,
                    texture_models=(("spot", 1),), texture_samples=20_000, image_size=96, seed=seed,
                    quick=True)
@@ -191,25 +214,40 @@ class StrengthSweep:
 
     @property
     def best(self) -> int:
+        """The index of the smallest value."""
         return int(np.argmin(self.values))
 
     @property
     def best_strength(self) -> float:
+        """The strength of the smallest value."""
         return self.strengths[self.best]
 
     @property
     def best_value(self) -> float:
+        """The smallest value."""
         return self.values[self.best]
 
     def note(self, what: str) -> str:
-        """A sentence on the extension, or "" when the sweep was not extended."""
+        """A sentence on the extension, or "" when the sweep was not extended.
+
+        Parameters
+        ----------
+        what : str
+            What was swept, the sentence's subject (``"pinkall on the spot"``).
+
+        Returns
+        -------
+        str
+            The sentence, or "".
+        """
         if not (self.added_below or self.added_above):
             return ""
         parts = [f"{n} step{'s' * (n > 1)} {side}" for n, side in ((self.added_below, "below"),
                                                                    (self.added_above, "above")) if n]
         tail = (f"; the best strength ({self.best_strength:.3g}) is still at the end" if self.at_edge else
                 f"; the best strength is now inside it ({self.best_strength:.3g})")
-        return f"{what}: the sweep was extended by {' and '.join(parts)} to {self.strengths[0]:.3g}–{self.strengths[-1]:.3g}{tail}."
+        span = f"{self.strengths[0]:.3g}–{self.strengths[-1]:.3g}"
+        return f"{what}: the sweep was extended by {' and '.join(parts)} to {span}{tail}."
 
 
 def strength_sweep(evaluate: Callable[[float], float], strengths: Sequence[float], *,
@@ -220,6 +258,25 @@ def strength_sweep(evaluate: Callable[[float], float], strengths: Sequence[float
     a step of the sweep's own geometric ratio (its mean ratio), so a
     log-spaced sweep stays log-spaced; it stops when the minimum is inside,
     or after ``max_extensions`` steps (then ``at_edge`` is True).
+
+    Parameters
+    ----------
+    evaluate : callable
+        ``evaluate(strength) -> float``, the value to minimize (an error).
+    strengths : sequence of float
+        The strengths to start with, positive.
+    max_extensions : int, optional
+        Strengths that may be added past the ends.
+
+    Returns
+    -------
+    StrengthSweep
+        The strengths (ascending), their values and how the sweep was extended.
+
+    Raises
+    ------
+    OptionError
+        No strengths, or one that is not positive.
 
     Examples
     --------
@@ -261,6 +318,24 @@ def subdivide_textured(vertices: FloatArray, faces: np.ndarray, corner_uvs: Floa
     and each new corner's texture coordinate is the mean of the face's two
     corner coordinates it lies between (per face, so UV seams stay seams).
     The surface is the same (flat triangles split in their planes).
+
+    Parameters
+    ----------
+    vertices : (n, 3) ndarray
+        The vertex positions.
+    faces : (m, 3) ndarray of int
+        The triangles.
+    corner_uvs : (m, 3, 2) ndarray
+        The texture coordinates of each face's corners.
+
+    Returns
+    -------
+    vertices : (n + e, 3) ndarray
+        The old vertices, then one per edge (``e`` edges).
+    faces : (4m, 3) ndarray of int
+        Four triangles per old one.
+    corner_uvs : (4m, 3, 2) ndarray
+        Their corners' texture coordinates.
 
     Examples
     --------
@@ -332,7 +407,9 @@ def _textured_levels(model: str, levels: int, samples: int, gen: np.random.Gener
             V, F, UV = subdivide_textured(V, F, UV)
         colours = bake_texture_colors(image, F, UV, V.shape[0])
         mesh = TriMesh(V, F, colors=colours)
-        _, faces, weights = sample_mesh(mesh, samples, rng=gen, barycentric=True)
+        # barycentric=True adds the sample weights to the (points, faces) pair
+        _, faces, weights = cast(tuple[FloatArray, np.ndarray, FloatArray],
+                                 sample_mesh(mesh, samples, rng=gen, barycentric=True))
         uv = np.einsum("sc,scd->sd", weights, UV[faces])
         out.append(_Textured(model, level, mesh, faces, weights, sample_bilinear(image, uv)))
     return out
@@ -373,7 +450,7 @@ def _study_image(cfg: SharpeningConfig) -> tuple[str, FloatArray]:
 
 
 def _unsharp_mask(image: FloatArray, radius: float, strength: float) -> FloatArray:
-    """Pillow's ``ImageFilter.UnsharpMask`` (threshold 0, percent = 100 s) on the 8-bit image, back in [0, 1]."""
+    """Pillow's ``ImageFilter.UnsharpMask`` (threshold 0, percent = 100 s) on the 8-bit image, in [0, 1]."""
     from PIL import Image, ImageFilter
 
     im = Image.fromarray(np.rint(np.asarray(image) * 255).astype(np.uint8))
@@ -382,7 +459,7 @@ def _unsharp_mask(image: FloatArray, radius: float, strength: float) -> FloatArr
 
 
 def _image_laplacian_sharpening(image: FloatArray) -> FloatArray:
-    """The paper's Eq. 3 with the mask of its Fig. 1(a): ``g = f − ∇²f``, ``∇²f`` the four-neighbour Laplacian."""
+    """The paper's Eq. 3 with its Fig. 1(a) mask: ``g = f − ∇²f``, ``∇²f`` the four-neighbour Laplacian."""
     from scipy.ndimage import convolve
 
     mask = np.array([[0.0, 1.0, 0.0], [1.0, -4.0, 1.0], [0.0, 1.0, 0.0]])
@@ -424,7 +501,8 @@ def _closeup(mesh: TriMesh, colours: FloatArray, zoom: float = 0.45) -> dict[str
     E = np.asarray(mesh.edges)
     c = np.asarray(colours)[:, :3]
     jump = np.linalg.norm(c[E[:, 0]] - c[E[:, 1]], axis=1)
-    detail = np.bincount(E[:, 0], jump, mesh.n_vertices) + np.bincount(E[:, 1], jump, mesh.n_vertices)
+    detail: FloatArray = (np.bincount(E[:, 0], jump, mesh.n_vertices)
+                          + np.bincount(E[:, 1], jump, mesh.n_vertices)).astype(np.float64)
     detail = blur_colors(mesh, detail[:, None], iterations=2)[:, 0]
     focus = int(np.argmax(detail))
     V = np.asarray(mesh.vertices)
@@ -448,7 +526,8 @@ def _panels(fields: Sequence[FloatArray], titles: Sequence[str], per_row: int
     """Before/after renders in rows of ``per_row`` large panels, each with its label above it."""
     rows = [tuple(fields[i : i + per_row]) for i in range(0, len(fields), per_row)]
     names = [tuple(titles[i : i + per_row]) for i in range(0, len(titles), per_row)]
-    return tuple(r + (None,) * (per_row - len(r)) for r in rows), tuple(n + (None,) * (per_row - len(n)) for n in names)
+    return tuple(r + (None,) * (per_row - len(r)) for r in rows), tuple(n + (None,) * (per_row - len(n))
+                                                                        for n in names)
 
 
 def _load(name: str) -> TriMesh:
@@ -457,7 +536,7 @@ def _load(name: str) -> TriMesh:
     return datasets.load(name)
 
 
-def _sharpen_fresh(mesh: TriMesh, method: str, options: dict[str, str]) -> None:
+def _sharpen_fresh(mesh: TriMesh, method: str, options: Mapping[str, Any]) -> None:
     fresh = TriMesh(mesh.vertices, mesh.faces, colors=mesh.colors)  # nothing cached: assembly from scratch
     sharpen(fresh, method, strength=0.1, **options)
 
@@ -489,7 +568,7 @@ class _State:
     geometry_kept: dict[str, bool] = field(default_factory=dict)
     # mesh -> (built, obtuse, max rel diff)
     voronoi: dict[str, tuple[bool, float, float]] = field(default_factory=dict)
-    figures: list[object] = field(default_factory=list)
+    figures: list[FigureSpec] = field(default_factory=list)
     best_strength: dict[tuple[str, str], float] = field(default_factory=dict)
     image_name: str = ""
     image_exact: float = float("nan")
@@ -573,8 +652,8 @@ def sharpening_study(
 
     for mesh_name, mesh in synthetic:
         _blurred_experiment(st, mesh_name, mesh, tick)
-    for levels in textured:
-        _texture_experiment(st, levels, tick)
+    for textured_levels in textured:
+        _texture_experiment(st, textured_levels, tick)
     ref = "spot" if any(n == "spot" for n, _ in synthetic) else synthetic[0][0]
     for mesh_name, mesh in real:
         _real_renders(st, mesh_name, mesh, ref)
@@ -607,23 +686,28 @@ def sharpening_study(
 
 
 def _voronoi_check(st: _State, name: str, mesh: TriMesh) -> None:
-    """Whether the paper's pure Voronoi area builds on ``mesh``, its share of obtuse triangles, and how far it is
-    from the mixed area (largest relative difference per vertex)."""
+    """Whether the paper's pure Voronoi area builds on ``mesh``, and how it compares.
+
+    Records its share of obtuse triangles and how far the Voronoi area is from the mixed area (largest
+    relative difference per vertex).
+    """
     obtuse = mesh.quality.n_obtuse / max(mesh.n_faces, 1)
     try:
-        a = laplacian(mesh, "meyer", area="voronoi").mass.diagonal()
+        a = cast(LaplaceOperator, laplacian(mesh, "meyer", area="voronoi")).mass.diagonal()
     except MeshError:
         st.voronoi[name] = (False, obtuse, float("nan"))
         return
-    b = laplacian(mesh, "meyer").mass.diagonal()
+    b = cast(LaplaceOperator, laplacian(mesh, "meyer")).mass.diagonal()
     st.voronoi[name] = (True, obtuse, float(np.max(np.abs(a - b) / b)))
 
 
-def _variant_op(mesh: TriMesh, label: str, method: str, options: dict[str, str], st: _State) -> object | None:
+def _variant_op(mesh: TriMesh, label: str, method: str, options: dict[str, str],
+                st: _State) -> DiscreteLaplacian | None:
     try:
         return laplacian(mesh, method, **options)
     except MeshError as exc:
-        st.notes.append(f"{label} cannot be built on {mesh.n_vertices}-vertex mesh: {str(exc).split(';')[0]}.")
+        st.notes.append(f"{label} cannot be built on {mesh.n_vertices}-vertex mesh: "
+                        f"{str(exc).split(';')[0]}.")
         return None
 
 
@@ -643,18 +727,21 @@ def _blurred_experiment(st: _State, mesh_name: str, mesh: TriMesh, tick: Callabl
             tick(f"{mesh_name}: {label} (not built)")
             continue
 
-        def result(s: float, op: object = op, method: str = method) -> FloatArray:
+        def result(s: float, op: DiscreteLaplacian = op, method: str = method) -> FloatArray:
             return sharpen_colors(blurred_mesh, blurred, method, strength=s, operator=op, space=cfg.space)
 
-        sweep = strength_sweep(lambda s, result=result: color_rmse(result(s), original), cfg.strengths,
-                               max_extensions=cfg.max_extensions)
+        def rmse(s: float, result: Callable[[float], FloatArray] = result) -> float:
+            return color_rmse(result(s), original)
+
+        sweep = strength_sweep(rmse, cfg.strengths, max_extensions=cfg.max_extensions)
         note = sweep.note(f"{label} on the {mesh_name}")
         if note:
             st.notes.append(note)
         for s in sweep.strengths:
             out = result(s)
             k = edge_contrast(mesh, out, borders)
-            st.sweep_rows.append((mesh_name, label, s, color_rmse(out, original), psnr(out, original), k, k / c0))
+            st.sweep_rows.append((mesh_name, label, s, color_rmse(out, original), psnr(out, original), k,
+                                  k / c0))
         out = result(sweep.best_strength)
         st.best_strength[(mesh_name, label)] = sweep.best_strength
         after = (sweep.best_value, psnr(out, original), edge_contrast(mesh, out, borders))
@@ -671,7 +758,7 @@ def _blurred_experiment(st: _State, mesh_name: str, mesh: TriMesh, tick: Callabl
     st.figures.append(LineFigure(
         f"rmse_{_slug(mesh_name)}", f"Blurred {mesh_name} sharpened back: RMSE to the original",
         "strength s (dimensionless, c ← c − s κ Δc, κ = n / trace(−Δ))",
-                                 f"colour RMSE ({cfg.space} values in [0, 1])",
+        f"colour RMSE ({cfg.space} values in [0, 1])",
         tuple(curves), logx=True,
         caption=f"The {mesh_name} ({mesh.n_vertices} vertices) blurred by neighbour averaging, then "
                 "sharpened back by each method over a sweep of strengths (extended past its ends while the "
@@ -683,8 +770,7 @@ def _blurred_experiment(st: _State, mesh_name: str, mesh: TriMesh, tick: Callabl
     cells, labels = _panels(list(fields.values()), list(fields), 4)
     st.figures.append(MeshFigure(
         f"renders_{_slug(mesh_name)}",
-                                 f"{mesh_name} (close-up): original, blurred, each method at its best "
-                                 "strength",
+        f"{mesh_name} (close-up): original, blurred, each method at its best strength",
         (mesh,), cells, cell_titles=labels, cell_size=cfg.cell_size, render_options={"camera": camera},
         caption=f"A close-up of the {mesh_name}'s own vertex colours where they change most: the sharp "
                 "original, the blurred input and each method's result at the strength that best undid the "
@@ -696,7 +782,10 @@ def _blurred_experiment(st: _State, mesh_name: str, mesh: TriMesh, tick: Callabl
 def _texture_experiment(st: _State, levels: list[_Textured], tick: Callable[[str], None]) -> None:
     cfg = st.cfg
     model = levels[0].model
-    curves, rows_fields, row_titles, cell_titles = [], [], [], []
+    curves: list[Series] = []
+    rows_fields: list[tuple[FloatArray, ...]] = []
+    row_titles: list[str] = []
+    cell_titles: list[tuple[str, ...]] = []
     camera = _closeup(levels[-1].mesh, np.asarray(levels[-1].mesh.colors))
     for lv in levels:
         baked = np.asarray(lv.mesh.colors)[:, :3]
@@ -707,12 +796,14 @@ def _texture_experiment(st: _State, levels: list[_Textured], tick: Callable[[str
         for method in SHARPENING_METHODS:
             op = laplacian(lv.mesh, method)
 
-            def result(s: float, op: object = op, method: str = method, lv: _Textured = lv,
+            def result(s: float, op: DiscreteLaplacian = op, method: str = method, lv: _Textured = lv,
                        baked: FloatArray = baked) -> FloatArray:
                 return sharpen_colors(lv.mesh, baked, method, strength=s, operator=op, space=cfg.space)
 
-            sweep = strength_sweep(lambda s, result=result, lv=lv: lv.rmse(result(s)), cfg.strengths,
-                                   max_extensions=cfg.max_extensions)
+            def rmse(s: float, result: Callable[[float], FloatArray] = result, lv: _Textured = lv) -> float:
+                return lv.rmse(result(s))
+
+            sweep = strength_sweep(rmse, cfg.strengths, max_extensions=cfg.max_extensions)
             note = sweep.note(f"{method} on {model} at {lv.mesh.n_vertices} vertices")
             if note:
                 st.notes.append(note)
@@ -733,10 +824,9 @@ def _texture_experiment(st: _State, levels: list[_Textured], tick: Callable[[str
         cell_titles.append(tuple(titles))
     st.figures.append(LineFigure(
         f"texture_rmse_{model}",
-                                 f"{model}: vertex colours baked from the texture, sharpened, against the "
-                                 "texture",
+        f"{model}: vertex colours baked from the texture, sharpened, against the texture",
         "strength s (dimensionless, c ← c − s κ Δc)",
-                                 "RMSE to the texture over the surface (values in [0, 1])",
+        "RMSE to the texture over the surface (values in [0, 1])",
         tuple(curves), logx=True,
         caption=f"The {model}'s texture baked into vertex colours on the mesh and its midpoint subdivisions "
                 f"(one panel per resolution), compared with the texture itself at {cfg.texture_samples} "
@@ -765,7 +855,7 @@ def _real_renders(st: _State, mesh_name: str, mesh: TriMesh, ref: str) -> None:
                             3)
     st.figures.append(MeshFigure(
         f"renders_{_slug(mesh_name)}",
-                                 f"{mesh_name} (close-up) before and after sharpening (strength per method: "
+        f"{mesh_name} (close-up) before and after sharpening (strength per method: "
         f"best on {ref})", (mesh,), cells, cell_titles=labels, cell_size=cfg.cell_size,
         render_options={"camera": _closeup(mesh, colours)},
         caption=f"A close-up of the {mesh_name}'s vertex colours ({mesh.n_vertices} vertices) where they "
@@ -797,8 +887,8 @@ def _image_experiment(st: _State) -> None:
         panels.append(out)
         titles.append(f"{method}, s = {s:g}")
     share, corr, count = _agreement(paper - image, unsharp - image)
-    st.image_rows.append((name, "Eq. 3, Fig. 1(a) mask", float("nan"), _gradient_energy(paper) / g0, share, corr,
-                          count))
+    st.image_rows.append((name, "Eq. 3, Fig. 1(a) mask", float("nan"), _gradient_energy(paper) / g0, share,
+                          corr, count))
     st.image_rows.append((name, "Pillow unsharp mask", s, _gradient_energy(unsharp) / g0, 1.0, 1.0, count))
     from ..applications.sharpening import image_mesh
 
@@ -866,7 +956,7 @@ def _tables(st: _State, synthetic: Sequence[tuple[str, TriMesh]]) -> list[Table]
 
 
 def _best(st: _State, mesh: str) -> dict[str, tuple[float, float]]:
-    """method -> (RMSE before, RMSE after at the best strength) on a blurred synthetic mesh."""
+    """Method -> (RMSE before, RMSE after at the best strength) on a blurred synthetic mesh."""
     return {r[1]: (r[3], r[4]) for r in st.best_rows if r[0] == mesh}
 
 
@@ -877,22 +967,27 @@ def _claims(st: _State, synthetic: Sequence[tuple[str, TriMesh]],
     cube = "checkered cube" if any(n == "checkered cube" for n, _ in synthetic) else None
     where = "Sec. 5, Fig. 8 text"
     claim = "All five discretizations sharpen the blurred checkered cube."
-    test = "per method: at its best strength the RMSE to the sharp cube falls and the contrast across the squares' borders rises"
+    test = ("per method: at its best strength the RMSE to the sharp cube falls and the contrast across the "
+            "squares' borders rises")
     if cube is None:
         out += [not_testable(SEED, where, claim, test, "the run has no checkered cube")]
     else:
         rows = {r[1]: r for r in st.best_rows if r[0] == cube and r[1] in five}
-        out.append(judge_all(SEED, where, claim, test, {m: r[4] < r[3] and r[8] > r[7] for m, r in rows.items()},
-                             measured="RMSE " + ", ".join(f"{m} {r[3]:.3g} → {r[4]:.3g}" for m, r in rows.items())))
+        out.append(judge_all(SEED, where, claim, test,
+                             {m: r[4] < r[3] and r[8] > r[7] for m, r in rows.items()},
+                             measured="RMSE " + ", ".join(f"{m} {r[3]:.3g} → {r[4]:.3g}"
+                                                          for m, r in rows.items())))
         b = _best(st, cube)
         claim = "Meyer and Desbrun-2 sharpen the cube better than Pinkall, Mayer and Desbrun-1."
         test = "each of meyer and desbrun2 reaches a lower best RMSE than each of pinkall, mayer and desbrun1"
-        cases = {f"{a} < {o}": b[a][1] < b[o][1] for a in ("meyer", "desbrun2") for o in ("pinkall", "mayer", "desbrun1")}
+        cases = {f"{a} < {o}": b[a][1] < b[o][1] for a in ("meyer", "desbrun2")
+                 for o in ("pinkall", "mayer", "desbrun1")}
         out.append(judge_all(SEED, where, claim, test, cases,
                              measured="best RMSE: " + ", ".join(f"{m} {b[m][1]:.4g}" for m in five)))
         where = "Sec. 3.4, Eq. 15"
         claim = "Desbrun-2 as printed (absolute differences |f_j − f_i|) sharpens."
-        test = "on the blurred cube the printed form's best RMSE is below the blurred colours' by at least 1 %"
+        test = ("on the blurred cube the printed form's best RMSE is below the blurred colours' by at least "
+                "1 %")
         if "desbrun2-absolute" in b:
             before, after = b["desbrun2-absolute"]
             out.append(judge_all(SEED, where, claim, test, {"cube": after < 0.99 * before},
@@ -917,18 +1012,20 @@ def _texture_claims(st: _State, textured: list[list[_Textured]]) -> list[Claim]:
             out.append(judge_groups(SEED, where, claim, test, {m: build(m) for m in models}))
 
     def levels(m: str) -> list[tuple]:
-        seen = {}
+        seen: dict[int, tuple] = {}  # by level
         for r in rows:
             if r[0] == m:
                 seen.setdefault(r[2], r)
         return [seen[k] for k in sorted(seen)]
 
-    claim = "Converting a texture to vertex colours distorts the colours: detail is lost, the more so on coarser meshes."
+    claim = ("Converting a texture to vertex colours distorts the colours: detail is lost, the more so on "
+             "coarser meshes.")
     test = ("per model: the baked colours differ from the texture (RMSE > 0, less spread than the texture) "
             "and the RMSE falls at every step to a finer mesh")
     one(claim, test, lambda m: judge_all(SEED, where, claim, test, {
         **{f"{r[2]} vertices lose detail": r[5] > 0 and r[7] < 1 for r in levels(m)},
-        **{f"{a[2]} → {b[2]} vertices": b[5] < a[5] for a, b in zip(levels(m)[:-1], levels(m)[1:], strict=True)}},
+        **{f"{a[2]} → {b[2]} vertices": b[5] < a[5]
+           for a, b in zip(levels(m)[:-1], levels(m)[1:], strict=True)}},
         measured=", ".join(f"{r[2]} vertices RMSE {r[5]:.4g}, spread {r[7]:.2f}" for r in levels(m))))
     claim = "Sharpening the converted colours restores part of the texture's detail, with every method."
     test = ("per model: at every resolution each method's best strength brings the colours closer to the "
@@ -999,17 +1096,24 @@ def _general_claims(st: _State, synthetic: Sequence[tuple[str, TriMesh]],
     def ms(mesh: str) -> dict[str, float]:
         return {r[0]: r[3] for r in st.timing_rows if r[1] == mesh and r[0] in five}
 
-    claim = "Pinkall is the fastest of the five and Meyer the slowest (every model of Table 1 but the 24-vertex butterfly)."
+    claim = ("Pinkall is the fastest of the five and Meyer the slowest (every model of Table 1 but the "
+             "24-vertex butterfly).")
     test = "per mesh: pinkall has the smallest median time and meyer the largest"
-    out.append(judge_all(SEED, where, claim, test, {
-        m: min(ms(m), key=ms(m).get) == "pinkall" and max(ms(m),
-                                                          key=ms(m).get) == "meyer" for m in meshes},  # type: ignore[arg-type]
-        measured="; ".join(f"{m}: fastest {min(ms(m), key=ms(m).get)}, slowest {max(ms(m), key=ms(m).get)}"  # type: ignore[arg-type]
-                           for m in meshes)))
-    claim = "The five methods take times within a factor 2 of each other (Table 1: 1.4-1.8 between fastest and slowest)."
+    def extremes(mesh: str) -> tuple[str, str]:
+        times = ms(mesh)
+        return min(times, key=lambda o: times[o]), max(times, key=lambda o: times[o])
+
+    out.append(judge_all(SEED, where, claim, test,
+                         {m: extremes(m) == ("pinkall", "meyer") for m in meshes},
+                         measured="; ".join(f"{m}: fastest {extremes(m)[0]}, slowest {extremes(m)[1]}"
+                                            for m in meshes)))
+    claim = ("The five methods take times within a factor 2 of each other (Table 1: 1.4-1.8 between fastest "
+             "and slowest).")
     test = "per mesh: the slowest method's median time is at most twice the fastest's"
-    out.append(judge_all(SEED, where, claim, test, {m: max(ms(m).values()) <= 2 * min(ms(m).values()) for m in meshes},
-                         measured="; ".join(f"{m}: {max(ms(m).values()) / min(ms(m).values()):.2f}x" for m in meshes)))
+    out.append(judge_all(SEED, where, claim, test,
+                         {m: max(ms(m).values()) <= 2 * min(ms(m).values()) for m in meshes},
+                         measured="; ".join(f"{m}: {max(ms(m).values()) / min(ms(m).values()):.2f}x"
+                                            for m in meshes)))
     where = "Abstract; Sec. 6, last sentence"
     claim = "Colour sharpening changes only the vertex colours, never the geometry."
     test = "per mesh: after sharpening, the vertex positions and faces are bit-identical to the input's"
@@ -1060,7 +1164,8 @@ def _image_claims(st: _State) -> list[Claim]:
             "the pixel channels where both change by more than one 8-bit level")
     rows = [r for r in st.image_rows if r[1] in SHARPENING_METHODS]
     out.append(judge_all(SEED, where, claim, test, {r[1]: r[4] >= 0.9 for r in rows},
-                         measured="; ".join(f"{r[1]}: {r[4]:.1%} of {r[6]} (correlation {r[5]:.2f})" for r in rows)))
+                         measured="; ".join(f"{r[1]}: {r[4]:.1%} of {r[6]} (correlation {r[5]:.2f})"
+                                            for r in rows)))
     return out
 
 
