@@ -121,6 +121,19 @@ def judge_all(seed: str, location: str, claim: str, test: str, cases: Mapping[st
     ``reproduced`` when every case holds, ``not reproduced`` when none does,
     ``partly reproduced`` otherwise (naming the failing cases); ``not
     testable`` when there are no cases.
+
+    Parameters
+    ----------
+    seed, location, claim, test : str
+        As the fields of :class:`Claim`.
+    cases : mapping of str to bool
+        Whether the claim holds, per case.
+    measured : str, optional
+        The run's numbers; the count of cases that hold is added.
+
+    Returns
+    -------
+    Claim
     """
     if not cases:
         return not_testable(seed, location, claim, test, "no case of this run tests it")
@@ -140,6 +153,26 @@ def judge_fraction(seed: str, location: str, claim: str, test: str, cases: Mappi
 
     ``reproduced`` at or above ``threshold``, ``not reproduced`` when the
     claim holds in at most half of the cases, ``partly reproduced`` between.
+
+    Parameters
+    ----------
+    seed, location, claim, test : str
+        As the fields of :class:`Claim`.
+    cases : mapping of str to bool
+        Whether the claim holds, per case.
+    threshold : float, optional
+        The share of cases that reproduces the claim, in (0.5, 1].
+    measured : str, optional
+        The run's numbers; the share of cases that hold is added.
+
+    Returns
+    -------
+    Claim
+
+    Raises
+    ------
+    OptionError
+        A threshold outside (0.5, 1].
     """
     if not 0.5 < threshold <= 1.0:
         raise OptionError(f"threshold must be in (0.5, 1]; got {threshold}")
@@ -164,6 +197,19 @@ def judge_groups(seed: str, location: str, claim: str, test: str, groups: Mappin
     ``reproduced`` when every group reproduces it, ``not reproduced`` when
     none does (fully or partly), ``partly reproduced`` otherwise; the
     counterexamples are the groups that did not reproduce it, with theirs.
+
+    Parameters
+    ----------
+    seed, location, claim, test : str
+        As the fields of :class:`Claim`.
+    groups : mapping of str to Claim
+        The claim judged in each group (groups that cannot test it are left out).
+    measured : str, optional
+        The run's numbers; each group's verdict is added.
+
+    Returns
+    -------
+    Claim
     """
     judged = {g: c for g, c in groups.items() if c.verdict != "not testable"}
     if not judged:
@@ -175,20 +221,48 @@ def judge_groups(seed: str, location: str, claim: str, test: str, groups: Mappin
         verdict = "not reproduced"
     else:
         verdict = "partly reproduced"
-    details = "; ".join(f"{g}: {c.verdict}" + (f" ({_name_cases(c.counterexamples)})" if c.counterexamples else "")
+    details = "; ".join(f"{g}: {c.verdict}"
+                        + (f" ({_name_cases(c.counterexamples)})" if c.counterexamples else "")
                         for g, c in judged.items())
     text = f"{measured}; {details}" if measured else details
     return Claim(seed, location, claim, test, text, verdict, failing)
 
 
 def not_testable(seed: str, location: str, claim: str, test: str, reason: str) -> Claim:
-    """A claim this study cannot test, with the reason (missing data, a figure with no numbers)."""
+    """A claim this study cannot test, with the reason (missing data, a figure with no numbers).
+
+    Parameters
+    ----------
+    seed, location, claim, test : str
+        As the fields of :class:`Claim`.
+    reason : str
+        Why it cannot be tested (the ``measured`` text).
+
+    Returns
+    -------
+    Claim
+        With the verdict ``not testable``.
+    """
     return Claim(seed, location, claim, test, reason, "not testable")
 
 
 def within_factor(a: float, b: float, factor: float = SIMILAR_FACTOR) -> bool:
     """``max(a, b) <= factor · min(a, b)`` for positive ``a`` and ``b`` ("similar").
 
+    Parameters
+    ----------
+    a, b : float
+        The two numbers.
+    factor : float, optional
+        The largest ratio that counts as similar.
+
+    Returns
+    -------
+    bool
+        False for a number that is not positive and finite.
+
+    Examples
+    --------
     >>> within_factor(0.028, 0.0136), within_factor(1.0, 1.4)
     (False, True)
     """
@@ -200,6 +274,20 @@ def within_factor(a: float, b: float, factor: float = SIMILAR_FACTOR) -> bool:
 def within_relative(a: float, b: float, rel: float = LITTLE_IMPACT) -> bool:
     """``|a − b| <= rel · max(|a|, |b|)`` ("little impact": within 10 %).
 
+    Parameters
+    ----------
+    a, b : float
+        The two numbers.
+    rel : float, optional
+        The largest relative difference that counts as little.
+
+    Returns
+    -------
+    bool
+        False for a number that is not finite.
+
+    Examples
+    --------
     >>> within_relative(0.0303, 0.0280), within_relative(1.0, 1.5)
     (True, False)
     """
@@ -213,7 +301,18 @@ def _ordered(claims: Sequence[Claim]) -> list[Claim]:
 
 
 def claims_table(claims: Sequence[Claim]) -> Table:
-    """The ledger as the ``claims`` table (``claims.csv``), failures first."""
+    """The ledger as the ``claims`` table (``claims.csv``), failures first.
+
+    Parameters
+    ----------
+    claims : sequence of Claim
+        The study's claims.
+
+    Returns
+    -------
+    Table
+        One claim per row.
+    """
     header = ("seed", "location", "claim", "test", "measured", "verdict")
     rows = [(c.seed, c.location, c.claim, c.test, c.measured, c.verdict) for c in _ordered(claims)]
     return Table.from_rows("claims", header, rows,
@@ -222,7 +321,18 @@ def claims_table(claims: Sequence[Claim]) -> Table:
 
 
 def claims_markdown(claims: Sequence[Claim]) -> str:
-    """The ledger as the Markdown section that opens a study's report."""
+    """The ledger as the Markdown section that opens a study's report.
+
+    Parameters
+    ----------
+    claims : sequence of Claim
+        The study's claims.
+
+    Returns
+    -------
+    str
+        The section (a count of verdicts and a table, failures first); "" without claims.
+    """
     if not claims:
         return ""
     counts = {v: sum(c.verdict == v for c in claims) for v in VERDICTS}
