@@ -26,7 +26,6 @@ validate = pytest.importorskip(
 PHASE_2 = (
     "spmorph.studies.accuracy_claims",
     "spmorph.studies.eigen_convergence",
-    "spmorph.studies.results",
     "spmorph.studies.symmetry",
     "spmorph.studies.symmetry_claims",
     "spmorph.spectral",

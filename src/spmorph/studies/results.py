@@ -50,12 +50,36 @@ COLORBARS: tuple[str, ...] = ("shared", "rows", "columns", "none")
 
 
 def subscript(value: object) -> str:
-    """``subscript(12)`` is ``"₁₂"``: indices of labels such as ``φ₁₂``."""
+    """``subscript(12)`` is ``"₁₂"``: indices of labels such as ``φ₁₂``.
+
+    Parameters
+    ----------
+    value : object
+        Digits and the signs ``- + = ( )``; other characters stay as they are.
+
+    Returns
+    -------
+    str
+        ``str(value)`` in subscript characters.
+    """
     return str(value).translate(_SUBSCRIPTS)
 
 
 def mode_label(index: int, eigenvalue: float | None = None, *, digits: int = 4) -> str:
     """The panel label of eigenfunction ``index``: ``"φ₇, λ₇ = 12.01"`` (or ``"φ₇"`` without an eigenvalue).
+
+    Parameters
+    ----------
+    index : int
+        The eigenfunction's index.
+    eigenvalue : float, optional
+        Its eigenvalue.
+    digits : int, optional
+        Significant digits of the eigenvalue.
+
+    Returns
+    -------
+    str
 
     Examples
     --------
@@ -130,7 +154,28 @@ class Table:
     @classmethod
     def from_rows(cls, name: str, header: Sequence[str], rows: Sequence[Sequence[object]],
                   description: str = "") -> Table:
-        """Build from row tuples in the order of ``header``."""
+        """Build from row tuples in the order of ``header``.
+
+        Parameters
+        ----------
+        name : str
+            The table's file stem.
+        header : sequence of str
+            The column names.
+        rows : sequence of sequences
+            One tuple per row, in the order of ``header``.
+        description : str, optional
+            One sentence on what a row is.
+
+        Returns
+        -------
+        Table
+
+        Raises
+        ------
+        ArrayShapeError
+            A row of the wrong length.
+        """
         bad = [i for i, r in enumerate(rows) if len(r) != len(header)]
         if bad:
             raise ArrayShapeError(f"table {name!r}: row {bad[0]} has {len(rows[bad[0]])} values for "
@@ -139,20 +184,50 @@ class Table:
 
     @property
     def header(self) -> tuple[str, ...]:
+        """The column names, in order."""
         return tuple(self.columns)
 
     @property
     def n_rows(self) -> int:
+        """The number of rows."""
         return len(next(iter(self.columns.values()), []))
 
     def rows(self) -> list[tuple[object, ...]]:
+        """The rows as tuples in the order of :attr:`header`.
+
+        Returns
+        -------
+        list of tuple
+        """
         return list(zip(*self.columns.values(), strict=True))
 
     def column(self, name: str) -> np.ndarray:
+        """One column as an array.
+
+        Parameters
+        ----------
+        name : str
+            The column's name.
+
+        Returns
+        -------
+        ndarray
+        """
         return np.asarray(self.columns[name])
 
     def where(self, **equal: object) -> Table:
-        """The rows whose columns equal the given values."""
+        """The rows whose columns equal the given values.
+
+        Parameters
+        ----------
+        **equal : object
+            ``column=value`` pairs that a row must match.
+
+        Returns
+        -------
+        Table
+            The matching rows, under the same name and description.
+        """
         keep = [i for i in range(self.n_rows) if all(self.columns[k][i] == v for k, v in equal.items())]
         return Table(self.name, {k: [v[i] for i in keep] for k, v in self.columns.items()}, self.description)
 
@@ -342,13 +417,24 @@ class StudyResult:
     claims: tuple[Claim, ...] = ()
 
     def output_tables(self) -> tuple[Table, ...]:
-        """The tables to write: the claims ledger first (when there is one), then the study's own."""
+        """The tables to write: the claims ledger first (when there is one), then the study's own.
+
+        Returns
+        -------
+        tuple of Table
+        """
         from .claims import claims_table
 
         return ((claims_table(self.claims),) if self.claims else ()) + self.tables
 
     def full_report(self) -> str:
-        """The Markdown report with the claims ledger after its title line (failures first)."""
+        """The Markdown report with the claims ledger after its title line (failures first).
+
+        Returns
+        -------
+        str
+            :attr:`report` with the ledger inserted (or as it is without claims).
+        """
         from .claims import claims_markdown
 
         ledger = claims_markdown(self.claims)
@@ -360,6 +446,22 @@ class StudyResult:
         return f"{ledger}\n{self.report}"
 
     def table(self, name: str) -> Table:
+        """The study's table called ``name``.
+
+        Parameters
+        ----------
+        name : str
+            The table's name.
+
+        Returns
+        -------
+        Table
+
+        Raises
+        ------
+        KeyError
+            Naming the tables there are.
+        """
         for t in self.tables:
             if t.name == name:
                 return t
@@ -367,7 +469,22 @@ class StudyResult:
 
 
 def markdown_table(header: Sequence[str], rows: Sequence[Sequence[object]], *, floats: str = ".3g") -> str:
-    """A GitHub-flavoured Markdown table (floats formatted with ``floats``)."""
+    """A GitHub-flavoured Markdown table (floats formatted with ``floats``).
+
+    Parameters
+    ----------
+    header : sequence of str
+        The column names.
+    rows : sequence of sequences
+        The cells, row by row.
+    floats : str, optional
+        The format specification of floating-point cells.
+
+    Returns
+    -------
+    str
+        The table, one line per row.
+    """
 
     def cell(v: object) -> str:
         return format(v, floats) if isinstance(v, float | np.floating) else str(v)
@@ -378,7 +495,18 @@ def markdown_table(header: Sequence[str], rows: Sequence[Sequence[object]], *, f
 
 
 def line_panels(spec: LineFigure) -> list[tuple[str, list[Series]]]:
-    """The axes of a line figure: ``(panel name, its series)`` in the order the panels first appear."""
+    """The axes of a line figure: ``(panel name, its series)`` in the order the panels first appear.
+
+    Parameters
+    ----------
+    spec : LineFigure
+        The figure.
+
+    Returns
+    -------
+    list of (str, list of Series)
+        One entry per axes.
+    """
     panels: dict[str, list[Series]] = {}
     for s in spec.series:
         panels.setdefault(s.panel, []).append(s)
@@ -396,6 +524,17 @@ def figure_problems(spec: FigureSpec) -> list[str]:
     read it, labelled axes (or a labelled colour bar for every colour-mapped
     render), and at most :data:`MAX_SERIES_PER_AXES` distinguishable series
     per axes, each labelled when there are several.
+
+    Parameters
+    ----------
+    spec : figure specification
+        A :class:`LineFigure`, :class:`MeshFigure`, :class:`ContourFigure`, :class:`BarFigure` or
+        :class:`ViewerSpec`.
+
+    Returns
+    -------
+    list of str
+        One sentence per problem, naming the figure.
 
     Examples
     --------
@@ -437,15 +576,16 @@ def figure_problems(spec: FigureSpec) -> list[str]:
         if len(spec.groups) > 1 and any(not str(k).strip() for k in spec.groups):
             problems.append(f"{name}: an unlabelled bar group")
     elif isinstance(spec, MeshFigure) and spec.has_scalar_fields:
-        labels = spec.colorbar_label
+        bar_labels = spec.colorbar_label
         count = {"shared": 1, "rows": len(spec.fields),
                  "columns": max(len(r) for r in spec.fields)}.get(spec.colorbar)
         if count is None:
             problems.append(f"{name}: colour-mapped renders without a colour bar (colorbar='none')")
         elif spec.colorbar == "shared":
-            if not isinstance(labels, str) or not labels.strip():
+            if not isinstance(bar_labels, str) or not bar_labels.strip():
                 problems.append(f"{name}: the shared colour bar has no label (colorbar_label)")
-        elif isinstance(labels, str) or len(labels) != count or not all(str(t).strip() for t in labels):
+        elif (isinstance(bar_labels, str) or len(bar_labels) != count
+              or not all(str(t).strip() for t in bar_labels)):
             problems.append(f"{name}: one colour bar per {spec.colorbar[:-1]} needs {count} labels; got "
-                            f"{labels!r}")
+                            f"{bar_labels!r}")
     return problems
