@@ -25,7 +25,6 @@ validate = pytest.importorskip(
 #: leaves this list once it passes.
 PHASE_2 = (
     "spmorph.studies.accuracy_claims",
-    "spmorph.studies.eigen_convergence",
     "spmorph.studies.symmetry",
     "spmorph.studies.symmetry_claims",
     "spmorph.spectral",

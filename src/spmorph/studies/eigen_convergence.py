@@ -33,13 +33,14 @@ import math
 import time
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
+from typing import cast
 
 import numpy as np
 
 from .._typing import FloatArray
 from ..errors import DegenerateFaceError
 from ..geometry import TriMesh, shapes
-from ..operators import laplacian
+from ..operators import LaplaceOperator, laplacian
 from ..spectral import eigs
 from .results import LineFigure, Series, Table, markdown_table
 
@@ -57,12 +58,15 @@ class ConvergenceConfig:
     refinements: int = 7
     """Meshes per surface (fewer when ``max_dofs`` stops a series earlier)."""
     coarser_reference: int = 0
-    """Refinements below each surface's :attr:`Surface.reference_refinement` for the reference solves (quick runs)."""
+    """Refinements below each surface's :attr:`Surface.reference_refinement` for the reference solves.
+
+    Quick runs use a coarser reference.
+    """
 
 
 @dataclass(frozen=True)
 class Surface:
-    """A closed surface with its meshes under refinement, its projection and (for the sphere) exact eigenvalues."""
+    """A closed surface: its meshes under refinement, its projection and (the sphere's) exact eigenvalues."""
 
     name: str
     description: str
@@ -96,7 +100,10 @@ SURFACES: tuple[Surface, ...] = (
             _ellipsoid, shapes.ellipsoid_projection(*_AXES), reference_refinement=5),
 )
 
-VARIANTS: tuple[tuple[str, int, str, bool, str, object, str], ...] = (
+#: A matplotlib line style: a name or ``(offset, (on, off, ...))``.
+_LineStyle = str | tuple[float, tuple[float, ...]]
+
+VARIANTS: tuple[tuple[str, int, str, bool, str, _LineStyle, str], ...] = (
     # solid: P1; dotted: flat; dash-dot: curved on the exact surface; dashed: curved on the PN estimate
     ("P1 (cotan, FEM mass)", 1, "flat", False, "C0", "-", "o"),
     ("P2 flat", 2, "flat", False, "C1", (0, (1, 1.5)), "s"),
@@ -110,7 +117,17 @@ VARIANTS: tuple[tuple[str, int, str, bool, str, object, str], ...] = (
 
 
 def surface(name: str) -> Surface:
-    """One of :data:`SURFACES` by name."""
+    """One of :data:`SURFACES` by name.
+
+    Parameters
+    ----------
+    name : str
+        ``"sphere"``, ``"torus"`` or ``"ellipsoid"``.
+
+    Returns
+    -------
+    Surface
+    """
     return next(s for s in SURFACES if s.name == name)
 
 
@@ -119,7 +136,7 @@ def _dofs(mesh: TriMesh, order: int) -> int:
 
 
 def _spectrum(mesh: TriMesh, order: int, geometry: str, project: object, k: int) -> FloatArray:
-    op = laplacian(mesh, "fem", order=order, geometry=geometry, project=project)
+    op = cast(LaplaceOperator, laplacian(mesh, "fem", order=order, geometry=geometry, project=project))
     return eigs(op, k + 1).eigenvalues[1:]
 
 
@@ -127,9 +144,19 @@ def _slope(x: Sequence[float], y: Sequence[float]) -> float:
     return float(np.polyfit(np.log(np.asarray(x)), np.log(np.asarray(y)), 1)[0])
 
 
-def eigen_convergence(config: ConvergenceConfig | None = None, *, step: Callable[[str], None] | None = None,
-                      surfaces: Sequence[Surface] = SURFACES) -> tuple[tuple[Table, ...], tuple[LineFigure, ...], str]:
+def eigen_convergence(config: ConvergenceConfig | None = None, *,
+                      step: Callable[[str], None] | None = None, surfaces: Sequence[Surface] = SURFACES
+                      ) -> tuple[tuple[Table, ...], tuple[LineFigure, ...], str]:
     """The tables, figures (one per surface) and the report section of the convergence study.
+
+    Parameters
+    ----------
+    config : ConvergenceConfig, optional
+        The eigenvalues, the largest problem and the reference; default :class:`ConvergenceConfig`.
+    step : callable, optional
+        ``step(message)`` after each reference solve and each surface.
+    surfaces : sequence of Surface, optional
+        The surfaces; default :data:`SURFACES`.
 
     Returns
     -------
@@ -188,7 +215,8 @@ def eigen_convergence(config: ConvergenceConfig | None = None, *, step: Callable
                     continue
                 rel = np.abs(lam - reference) / reference
                 h = float(np.mean(mesh.unique_edge_lengths))
-                nodes = "exact" if projected else "PN estimate" if geometry == "curved" and order > 1 else "flat"
+                nodes = ("exact" if projected else "PN estimate" if geometry == "curved" and order > 1
+                         else "flat")
                 rows.append((surf.name, label, order, geometry, nodes, j,
                              mesh.n_vertices, n, h, float(rel.max()), float(rel.mean()),
                              time.perf_counter() - t0))
@@ -204,8 +232,8 @@ def eigen_convergence(config: ConvergenceConfig | None = None, *, step: Callable
             else:
                 name = label
             if errs:
-                series.append(Series(name, np.array(dofs, float), np.array(errs), marker=marker, linestyle=style,
-                                     color=colour))
+                series.append(Series(name, np.array(dofs, float), np.array(errs), marker=marker,
+                                     linestyle=style, color=colour))
         if step is not None:
             step(f"{surf.name}: eigenvalue convergence of {len(VARIANTS)} element variants")
         figures.append(LineFigure(
@@ -257,7 +285,8 @@ def _report(tables: tuple[Table, ...], figures: Sequence[LineFigure], k: int) ->
         p2 = t.where(variant=VARIANTS[3][0])
         if p1.n_rows and p2.n_rows:
             target = float(p1.column("max_rel_error")[-1])
-            ok = [(int(n), float(e)) for n, e in zip(p2.column("dofs"), p2.column("max_rel_error"), strict=True)
+            ok = [(int(n), float(e))
+                  for n, e in zip(p2.column("dofs"), p2.column("max_rel_error"), strict=True)
                   if float(e) <= target]
             if ok:
                 best[surf] = (int(p1.column("dofs")[-1]), target, ok[0][0], ok[0][1])
