@@ -24,7 +24,6 @@ validate = pytest.importorskip(
 #: phase 2: modules not yet brought to this check (they were being rewritten when it came in); each
 #: leaves this list once it passes.
 PHASE_2 = (
-    "spmorph.studies.accuracy_claims",
     "spmorph.studies.symmetry",
     "spmorph.studies.symmetry_claims",
     "spmorph.spectral",

@@ -96,6 +96,18 @@ def visual_similarity(p99: Mapping[str, Mapping[str, float]], colour_range: floa
     ``p99[sphere][operator]`` is the 99th percentile of ``|Δ_h x² − Δx²|``
     over the vertices, ``colour_range`` the range of the exact field (6 for
     ``2 − 6x²``).
+
+    Parameters
+    ----------
+    p99 : mapping of str to mapping of str to float
+        The 99th percentile of ``|Δ_h x² − Δx²|`` per sphere and operator.
+    colour_range : float
+        The range of the exact field.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
     """
     limit = VISIBLE_FRACTION * colour_range
     cases = {f"{s}: {op}": v <= limit for s, ops in p99.items() for op, v in ops.items()}
@@ -111,7 +123,18 @@ def visual_similarity(p99: Mapping[str, Mapping[str, float]], colour_range: floa
 
 
 def cotan_more_accurate(cotan: Mapping[str, float], heat: Mapping[str, float]) -> Claim:
-    """Fig. 4 text: cotan's error is below heat's on each of the report's three spheres."""
+    """Fig. 4 text: cotan's error is below heat's on each of the report's three spheres.
+
+    Parameters
+    ----------
+    cotan, heat : mapping of str to float
+        Each operator's error per sphere (heat at its best h).
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
+    """
     cases = {s: cotan[s] < heat[s] for s in cotan}
     measured = "; ".join(f"{s}: cotan {_g(cotan[s])}, heat {_g(heat[s])}" for s in cotan)
     return judge_all(SEED, "Fig. 4 text (main conclusion)",
@@ -127,6 +150,16 @@ def cotan_more_consistent(errors: Mapping[str, Mapping[str, float]]) -> Claim:
 
     ``errors[operator][sphere]``; consistency is the spread
     ``max / min`` of an operator's error over the near-uniform spheres.
+
+    Parameters
+    ----------
+    errors : mapping of str to mapping of str to float
+        The error per operator and near-uniform sphere.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
     """
     spread = {op: max(e.values()) / min(e.values()) for op, e in errors.items()}
     cases = {"cotan spread < heat spread": spread["cotan"] < spread["heat"]}
@@ -140,11 +173,21 @@ def cotan_more_consistent(errors: Mapping[str, Mapping[str, float]]) -> Claim:
 
 
 def heat_patterns_differ(correlation: Mapping[str, float]) -> Claim:
-    """Fig. 4 text: heat's error patterns on the two near-uniform spheres are quite different (cotan's are not).
+    """Fig. 4 text: heat's error patterns on the two near-uniform spheres are quite different, cotan's not.
 
     ``correlation[operator]``: Pearson correlation of the operator's
     pointwise ``|error|`` on one near-uniform sphere with its error on the
     other, sampled at the nearest vertex.
+
+    Parameters
+    ----------
+    correlation : mapping of str to float
+        The correlation of the two spheres' error maps, per operator.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
     """
     cases = {f"heat correlation < {DIFFERENT_PATTERN:g}": correlation["heat"] < DIFFERENT_PATTERN,
              "heat correlation < cotan correlation": correlation["heat"] < correlation["cotan"]}
@@ -157,7 +200,20 @@ def heat_patterns_differ(correlation: Mapping[str, float]) -> Claim:
 
 
 def cotan_pole_errors(ratio: float, context: str = "") -> Claim:
-    """Fig. 4 text: on the latitude-longitude sphere cotan's errors are bigger at the poles."""
+    """Fig. 4 text: on the latitude-longitude sphere cotan's errors are bigger at the poles.
+
+    Parameters
+    ----------
+    ratio : float
+        Cotan's pole/equator RMS error ratio on the lat-long sphere.
+    context : str, optional
+        A note for the measured text (the other triangulation's ratio).
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
+    """
     return judge_all(SEED, "Fig. 4 text",
                      "On the latitude-longitude sphere the cotangent operator's errors are larger at the "
                      "poles, where the points crowd and the triangles get long and thin.",
@@ -167,7 +223,20 @@ def cotan_pole_errors(ratio: float, context: str = "") -> Claim:
 
 
 def heat_no_pole_errors(ratio: float, context: str = "") -> Claim:
-    """Fig. 4 text: on the latitude-longitude sphere heat has no trouble at the poles."""
+    """Fig. 4 text: on the latitude-longitude sphere heat has no trouble at the poles.
+
+    Parameters
+    ----------
+    ratio : float
+        Heat's pole/equator RMS error ratio on the lat-long sphere.
+    context : str, optional
+        A note for the measured text (the other triangulation's ratio).
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
+    """
     return judge_all(SEED, "Fig. 4 text",
                      "On the latitude-longitude sphere the heat-diffusion operator has no problem at the "
                      "poles: the denser points there help its integral.",
@@ -182,6 +251,18 @@ def cotan_hurt_by_uneven_triangulations(ratio: Mapping[str, float], uneven: Sequ
 
     ``ratio[sphere]`` = cotan error / heat error (best h): each uneven
     sphere's ratio must exceed each near-uniform sphere's.
+
+    Parameters
+    ----------
+    ratio : mapping of str to float
+        Cotan error / heat error per sphere.
+    uneven, uniform : sequence of str
+        The spheres of each kind.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
     """
     cases = {f"{u} vs {v}": ratio[u] > ratio[v] for u in uneven for v in uniform}
     return judge_all(SEED, "Quantitative comparisons, first paragraph",
@@ -198,6 +279,16 @@ def cotan_hurt_by_aspect_ratio(quartile_ratio: Mapping[str, float]) -> Claim:
     ``quartile_ratio[sphere]``: RMS cotan error at the vertices whose worst
     incident triangle is in the top quarter of edge-length ratios, over the
     RMS error at those in the bottom quarter.
+
+    Parameters
+    ----------
+    quartile_ratio : mapping of str to float
+        The top-quarter / bottom-quarter RMS error ratio per sphere.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
     """
     cases = {s: r >= SIMILAR_FACTOR for s, r in quartile_ratio.items()}
     return judge_all(SEED, "Quantitative comparisons, second paragraph",
@@ -222,6 +313,18 @@ def heat_sensitive_to_valence(errors: Mapping[str, Mapping[str, float]],
     ``errors[level][operator]`` are best-h errors on one point set with a
     growing spread of valences (the first level unflipped), ``spread[level]``
     the standard deviation of the valence.
+
+    Parameters
+    ----------
+    errors : mapping of str to mapping of str to float
+        The best-h error per flip level and operator.
+    spread : mapping of str to float
+        The valence's standard deviation per flip level.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
     """
     change = _changes(errors, "heat")
     cases = {f"valence std {_g(spread[lab])}": c > LITTLE_IMPACT for lab, c in change.items()}
@@ -238,7 +341,20 @@ def heat_sensitive_to_valence(errors: Mapping[str, Mapping[str, float]],
 
 def voronoi_attenuates_valence(errors: Mapping[str, Mapping[str, float]],
                                spread: Mapping[str, float]) -> Claim:
-    """Quantitative section, third paragraph: the Voronoi areas remove or attenuate heat's valence dependence."""
+    """Quantitative section, third paragraph: the Voronoi areas remove or attenuate heat's valence dependence.
+
+    Parameters
+    ----------
+    errors : mapping of str to mapping of str to float
+        The best-h error per flip level and operator (the first level unflipped).
+    spread : mapping of str to float
+        The valence's standard deviation per flip level.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
+    """
     heat, voro = _changes(errors, "heat"), _changes(errors, "heat-voronoi")
     cases = {f"valence std {_g(spread[lab])}": voro[lab] < heat[lab] for lab in heat}
     measured = "; ".join(f"valence std {_g(spread[lab])}: heat {100 * heat[lab]:.0f} %, heat-voronoi "
@@ -260,9 +376,20 @@ def valley_in_h(curves: Mapping[str, tuple[_Numbers, _Numbers]]) -> Claim:
     """Fig. 5, second bullet: heat's error against h is valley-shaped.
 
     ``curves[density] = (h values, errors)`` of the heat operator.
+
+    Parameters
+    ----------
+    curves : mapping of str to (h values, errors)
+        The heat operator's error against h per density.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
     """
     cases = {d: _valley(h, e) for d, (h, e) in curves.items()}
-    measured = "; ".join(f"{d}: minimum at h/ē² index {int(np.argmin(e)) + 1} of {len(e)}" for d, (h, e) in curves.items())
+    measured = "; ".join(f"{d}: minimum at h/ē² index {int(np.argmin(e)) + 1} of {len(e)}"
+                         for d, (h, e) in curves.items())
     return judge_all(SEED, "Fig. 5 text, second bullet",
                      "The heat-diffusion operator's error depends strongly on the neighbourhood size h, with "
                      "a valley: one best h, worse on either side.",
@@ -272,7 +399,18 @@ def valley_in_h(curves: Mapping[str, tuple[_Numbers, _Numbers]]) -> Claim:
 
 
 def optimum_depends_on_density(h_opt: Mapping[str, float]) -> Claim:
-    """Fig. 5, second bullet: the optimal h depends on the sampling density (smaller for denser meshes)."""
+    """Fig. 5, second bullet: the optimal h depends on the sampling density (smaller for denser meshes).
+
+    Parameters
+    ----------
+    h_opt : mapping of str to float
+        Heat's optimal h per density, in increasing density.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
+    """
     keys = list(h_opt)
     cases = {f"{a} → {b}": h_opt[b] < h_opt[a] for a, b in zip(keys, keys[1:], strict=False)}
     return judge_all(SEED, "Fig. 5 text, second bullet",
@@ -283,12 +421,24 @@ def optimum_depends_on_density(h_opt: Mapping[str, float]) -> Claim:
 
 def cotan_always_best(cotan: Mapping[str, float], heat: Mapping[str, float],
                       voronoi: Mapping[str, float]) -> Claim:
-    """Fig. 5, first bullet: cotan is always more accurate than both heat operators on near-uniform spheres."""
+    """Fig. 5, first bullet: cotan is always more accurate than both heat operators on near-uniform spheres.
+
+    Parameters
+    ----------
+    cotan, heat, voronoi : mapping of str to float
+        Each operator's best-h error per case.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
+    """
     cases: dict[str, bool] = {}
     for c in cotan:
         cases[f"{c} vs heat"] = cotan[c] < heat[c]
         cases[f"{c} vs heat-voronoi"] = cotan[c] < voronoi[c]
-    measured = "; ".join(f"{c}: cotan {_g(cotan[c])}, heat {_g(heat[c])}, heat-voronoi {_g(voronoi[c])}" for c in cotan)
+    measured = "; ".join(f"{c}: cotan {_g(cotan[c])}, heat {_g(heat[c])}, heat-voronoi {_g(voronoi[c])}"
+                         for c in cotan)
     return judge_all(SEED, "Fig. 5 text, first bullet",
                      "On near-uniform spheres the cotangent operator is always more accurate than both other "
                      "methods (heat diffusion, and heat diffusion with Voronoi areas).",
@@ -298,7 +448,20 @@ def cotan_always_best(cotan: Mapping[str, float], heat: Mapping[str, float],
 
 def voronoi_lowers_error_and_h(heat: Mapping[str, float], voronoi: Mapping[str, float],
                                heat_h: Mapping[str, float], voronoi_h: Mapping[str, float]) -> Claim:
-    """Fig. 5, third bullet: Voronoi areas lower both heat's best error and the h where it is reached."""
+    """Fig. 5, third bullet: Voronoi areas lower both heat's best error and the h where it is reached.
+
+    Parameters
+    ----------
+    heat, voronoi : mapping of str to float
+        The two heat operators' best-h error per density.
+    heat_h, voronoi_h : mapping of str to float
+        Their optimal h per density.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
+    """
     cases: dict[str, bool] = {}
     for d in heat:
         cases[f"{d}: error"] = voronoi[d] < heat[d]
@@ -317,6 +480,16 @@ def density_improves_all(errors: Mapping[str, Mapping[str, float]]) -> Claim:
     """Fig. 5, fourth bullet: denser sampling lowers the error of every method.
 
     ``errors[operator][density]`` in increasing density.
+
+    Parameters
+    ----------
+    errors : mapping of str to mapping of str to float
+        The error per operator and density.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
     """
     cases: dict[str, bool] = {}
     for op, e in errors.items():
@@ -332,9 +505,23 @@ def density_improves_all(errors: Mapping[str, Mapping[str, float]]) -> Claim:
 
 def latlon_cotan_similar_to_heat(cotan: Mapping[str, float], heat: Mapping[str, float],
                                  context: str = "") -> Claim:
-    """Fig. 7 (left) text: on lat-long spheres cotan's error becomes similar to heat's."""
+    """Fig. 7 (left) text: on lat-long spheres cotan's error becomes similar to heat's.
+
+    Parameters
+    ----------
+    cotan, heat : mapping of str to float
+        The error per density of lat-long spheres.
+    context : str, optional
+        A note for the measured text (the other triangulation's ratios).
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
+    """
     cases = {d: within_factor(cotan[d], heat[d]) for d in cotan}
-    measured = "; ".join(f"{d}: cotan {_g(cotan[d])}, heat {_g(heat[d])} (×{_g(cotan[d] / heat[d])})" for d in cotan)
+    measured = "; ".join(f"{d}: cotan {_g(cotan[d])}, heat {_g(heat[d])} (×{_g(cotan[d] / heat[d])})"
+                         for d in cotan)
     return judge_all(SEED, "Fig. 7 (left) text",
                      "With latitude-longitude sampling the cotangent operator's error is similar to the "
                      "diffusion operator's.",
@@ -345,9 +532,23 @@ def latlon_cotan_similar_to_heat(cotan: Mapping[str, float], heat: Mapping[str, 
 
 def latlon_voronoi_best(cotan: Mapping[str, float], heat: Mapping[str, float], voronoi: Mapping[str, float],
                         context: str = "") -> Claim:
-    """Fig. 7 (left) text: on lat-long spheres heat-voronoi is best in all cases."""
+    """Fig. 7 (left) text: on lat-long spheres heat-voronoi is best in all cases.
+
+    Parameters
+    ----------
+    cotan, heat, voronoi : mapping of str to float
+        Each operator's best-h error per density of lat-long spheres.
+    context : str, optional
+        A note for the measured text (the other triangulation).
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
+    """
     cases = {d: voronoi[d] < min(cotan[d], heat[d]) for d in cotan}
-    measured = "; ".join(f"{d}: cotan {_g(cotan[d])}, heat {_g(heat[d])}, heat-voronoi {_g(voronoi[d])}" for d in cotan)
+    measured = "; ".join(f"{d}: cotan {_g(cotan[d])}, heat {_g(heat[d])}, heat-voronoi {_g(voronoi[d])}"
+                         for d in cotan)
     return judge_all(SEED, "Fig. 7 (left) text",
                      "With latitude-longitude sampling the heat operator with Voronoi areas gives the best "
                      "results in all cases.",
@@ -358,12 +559,24 @@ def latlon_voronoi_best(cotan: Mapping[str, float], heat: Mapping[str, float], v
 
 def random_cotan_worse(cotan: Mapping[str, float], heat: Mapping[str, float],
                        voronoi: Mapping[str, float]) -> Claim:
-    """Fig. 7 (right) text: on random points cotan is worse than the diffusion-based operators."""
+    """Fig. 7 (right) text: on random points cotan is worse than the diffusion-based operators.
+
+    Parameters
+    ----------
+    cotan, heat, voronoi : mapping of str to float
+        Each operator's best-h error per density of random spheres.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
+    """
     cases: dict[str, bool] = {}
     for d in cotan:
         cases[f"{d} vs heat"] = cotan[d] > heat[d]
         cases[f"{d} vs heat-voronoi"] = cotan[d] > voronoi[d]
-    measured = "; ".join(f"{d}: cotan {_g(cotan[d])}, heat {_g(heat[d])}, heat-voronoi {_g(voronoi[d])}" for d in cotan)
+    measured = "; ".join(f"{d}: cotan {_g(cotan[d])}, heat {_g(heat[d])}, heat-voronoi {_g(voronoi[d])}"
+                         for d in cotan)
     return judge_all(SEED, "Fig. 7 (right) text",
                      "With random points the cotangent operator is worse than the diffusion-based ones.",
                      "cotan error > best-h error of heat and of heat-voronoi at every density of the random "
@@ -377,6 +590,16 @@ def random_needs_larger_neighbourhood(random_h: Mapping[str, Mapping[str, float]
 
     ``random_h[operator][density]`` and ``uniform_h[operator][density]``:
     optimal h (length² on the unit sphere) at equal point counts.
+
+    Parameters
+    ----------
+    random_h, uniform_h : mapping of str to mapping of str to float
+        The optimal h per operator and density, on random and on near-uniform spheres.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
     """
     cases = {f"{op} {d}": random_h[op][d] > uniform_h[op][d] for op in random_h for d in random_h[op]}
     measured = "; ".join(f"{op} {d}: {_g(uniform_h[op][d])} → {_g(random_h[op][d])}"
@@ -390,7 +613,18 @@ def random_needs_larger_neighbourhood(random_h: Mapping[str, Mapping[str, float]
 
 
 def random_voronoi_little_impact(heat: Mapping[str, float], voronoi: Mapping[str, float]) -> Claim:
-    """Fig. 7 (right) text: on random points Voronoi areas change little."""
+    """Fig. 7 (right) text: on random points Voronoi areas change little.
+
+    Parameters
+    ----------
+    heat, voronoi : mapping of str to float
+        The two heat operators' best-h error per density of random spheres.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
+    """
     cases = {d: within_relative(heat[d], voronoi[d]) for d in heat}
     measured = "; ".join(f"{d}: heat {_g(heat[d])}, heat-voronoi {_g(voronoi[d])}" for d in heat)
     return judge_all(SEED, "Fig. 7 (right) text",
@@ -404,6 +638,16 @@ def voronoi_helps_somewhere(cases: Mapping[str, tuple[float, float, float, float
     """The summary after Fig. 7: Voronoi areas bring an advantage in some cases, in accuracy and in h.
 
     ``cases[name] = (heat error, heat-voronoi error, heat h*, heat-voronoi h*)``.
+
+    Parameters
+    ----------
+    cases : mapping of str to (float, float, float, float)
+        Per sphere: the two heat operators' errors and optimal h.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
     """
     both = [c for c, (e, ev, h, hv) in cases.items() if ev < e and hv < h]
     shown = ", ".join(both[:6]) + (f" and {len(both) - 6} more" if len(both) > 6 else "")
@@ -421,6 +665,16 @@ def heat_needs_large_neighbourhoods(neighbours: Mapping[str, tuple[float, float]
 
     ``neighbours[sphere] = (mean vertices within 2√h* of a vertex, mean
     1-ring size)`` (``2√h`` is where the kernel ``exp(−d²/4h)`` falls to 1/e).
+
+    Parameters
+    ----------
+    neighbours : mapping of str to (float, float)
+        Per sphere: the mean vertices within 2√h* and the mean 1-ring size.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
     """
     cases = {s: n >= NEIGHBOURHOOD_FACTOR * ring for s, (n, ring) in neighbours.items()}
     measured = "; ".join(f"{s}: {n:.1f} vs 1-ring {ring:.1f}" for s, (n, ring) in neighbours.items())
@@ -434,11 +688,25 @@ def heat_needs_large_neighbourhoods(neighbours: Mapping[str, tuple[float, float]
 
 def large_neighbourhoods_cost(h: _Numbers, nonzeros: _Numbers, nbytes: _Numbers,
                               seconds: _Numbers) -> Claim:
-    """Quantitative section, second paragraph: larger neighbourhoods take longer and need more memory."""
+    """Quantitative section, second paragraph: larger neighbourhoods take longer and need more memory.
+
+    Parameters
+    ----------
+    h : sequence of float or ndarray
+        The heat operator's h, one per assembly.
+    nonzeros, nbytes, seconds : sequence of float or ndarray
+        Its non-zeros per row, bytes and build time at each h.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
+    """
     nz, mem, t = (np.asarray(v, dtype=float) for v in (nonzeros, nbytes, seconds))
     cases = {"non-zeros rise at every step of h": bool(np.all(np.diff(nz) > 0)),
              "memory rises at every step of h": bool(np.all(np.diff(mem) > 0)),
-             f"build time at the largest h ≥ {SIMILAR_FACTOR:g} × at the smallest": bool(t[-1] >= SIMILAR_FACTOR * t[0])}
+             f"build time at the largest h ≥ {SIMILAR_FACTOR:g} × at the smallest":
+                 bool(t[-1] >= SIMILAR_FACTOR * t[0])}
     measured = (f"h {_g(h[0])} → {_g(h[-1])}: non-zeros per row {_g(nz[0])} → {_g(nz[-1])}, memory "
                 f"{mem[0] / 2**20:.3g} → {mem[-1] / 2**20:.3g} MiB, build {t[0]:.3g} → {t[-1]:.3g} s")
     return judge_all(SEED, "Quantitative comparisons, second paragraph",
@@ -449,10 +717,20 @@ def large_neighbourhoods_cost(h: _Numbers, nonzeros: _Numbers, nbytes: _Numbers,
 
 
 def geodesic_distances_better(chord: Mapping[str, float], arc: Mapping[str, float]) -> Claim:
-    """Heat-kernel section, point 1: the kernel's distances should really be geodesic (chords approximate them).
+    """Heat-kernel section, point 1: the kernel's distances should be geodesic (chords approximate them).
 
     ``chord[case]`` and ``arc[case]``: errors with Euclidean and with exact
     great-circle distances in the kernel.
+
+    Parameters
+    ----------
+    chord, arc : mapping of str to float
+        The error per case with chords and with great-circle distances.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
     """
     cases = {c: arc[c] <= chord[c] for c in chord}
     return judge_all(SEED, "Discrete operators using the heat kernel, point 1",
@@ -467,6 +745,16 @@ def chords_fine_for_small_h(chord: Mapping[str, float], arc: Mapping[str, float]
     """Heat-kernel section, point 1: chords are a fair approximation for small neighbourhoods.
 
     The cases are those with h at or below the operator's optimal h.
+
+    Parameters
+    ----------
+    chord, arc : mapping of str to float
+        The error per case (h at most the optimal h) with chords and with arcs.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
     """
     if not chord:
         return not_testable(SEED, "Discrete operators using the heat kernel, point 1",
@@ -484,7 +772,18 @@ def chords_fine_for_small_h(chord: Mapping[str, float], arc: Mapping[str, float]
 
 
 def heat_converges_pointwise(max_error: Mapping[str, float]) -> Claim:
-    """Heat-kernel section: Belkin et al.'s operator converges pointwise under refinement."""
+    """Heat-kernel section: Belkin et al.'s operator converges pointwise under refinement.
+
+    Parameters
+    ----------
+    max_error : mapping of str to float
+        The largest pointwise error at the default h per density.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
+    """
     keys = list(max_error)
     cases = {f"{a} → {b}": max_error[b] < max_error[a] for a, b in zip(keys, keys[1:], strict=False)}
     return judge_all(SEED, "Discrete operators using the heat kernel",
@@ -496,7 +795,13 @@ def heat_converges_pointwise(max_error: Mapping[str, float]) -> Claim:
 
 
 def noise_not_testable() -> Claim:
-    """Quantitative section, first paragraph: cotan may be more affected by noise."""
+    """Quantitative section, first paragraph: cotan may be more affected by noise.
+
+    Returns
+    -------
+    Claim
+        With the verdict computed from the cases.
+    """
     return not_testable(SEED, "Quantitative comparisons, first paragraph",
                         "The cotangent operator could be more affected by noise than the heat operator.",
                         "error of both operators against the exact Δx² under point noise",
