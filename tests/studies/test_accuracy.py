@@ -1,4 +1,4 @@
-"""The accuracy study: its numbers are the operators' own, and `spmorph study accuracy --quick` runs end to end."""
+"""The accuracy study: its numbers come from the operators, and `spmorph study accuracy --quick` runs."""
 
 from __future__ import annotations
 
@@ -74,7 +74,7 @@ def test_relative_error_norms():
 
 
 def test_continuous_heat_eigenvalue_closed_form():
-    """Degree 1 with chords has the closed form 2(1 − e^{−1/h}(1 + 1/h)) (Funk–Hecke integral done by hand)."""
+    """Degree 1 with chords has the closed form 2(1 − e^{−1/h}(1 + 1/h)) (the Funk–Hecke integral by hand)."""
     for h in (0.01, 0.3, 1.0):
         assert continuous_heat_eigenvalue(1, h) == pytest.approx(2 * (1 - math.exp(-1 / h) * (1 + 1 / h)),
                                                                  rel=1e-9)
@@ -83,7 +83,8 @@ def test_continuous_heat_eigenvalue_closed_form():
     for deg in (2, 3, 4):
         bias = continuous_heat_eigenvalue(deg, 1e-3) / (deg * (deg + 1)) - 1
         assert bias == pytest.approx(-(deg - 1) * (deg + 2) * 1e-3 / 2, rel=0.02)
-    ratio = (continuous_heat_eigenvalue(2, 1e-3, "great-circle") / 6 - 1) / (continuous_heat_eigenvalue(2, 1e-3) / 6 - 1)
+    arc_bias = continuous_heat_eigenvalue(2, 1e-3, "great-circle") / 6 - 1
+    ratio = arc_bias / (continuous_heat_eigenvalue(2, 1e-3) / 6 - 1)
     assert 1.8 < ratio < 2.2  # great-circle distances: about twice the chord bias at l = 2 (expansion above)
 
 
@@ -219,7 +220,8 @@ def test_valence_claims():
 def test_visual_similarity_threshold():
     ok = ac.visual_similarity({"latlon": {"cotan": 0.28, "heat": 0.05}}, 6.0)  # below 5 % of the range 6
     bad = ac.visual_similarity({"latlon": {"cotan": 0.31, "heat": 0.05}}, 6.0)
-    assert ok.verdict == "reproduced" and bad.verdict == "partly reproduced" and bad.counterexamples == ("latlon: cotan",)
+    assert ok.verdict == "reproduced" and bad.verdict == "partly reproduced"
+    assert bad.counterexamples == ("latlon: cotan",)
 
 
 def test_existential_and_cost_claims():

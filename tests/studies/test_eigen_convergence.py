@@ -32,7 +32,8 @@ def test_rows_are_the_operators_own_errors(small):
     assert set(data.column("surface")) == {"sphere", "torus"}
     # the torus's reference is a P3 solve, stated as such, with an estimate of its own error
     ref = tables[2].where(surface="torus")
-    assert ref.n_rows == 8 and "P3 curved" in ref.column("source")[0] and "estimated" in ref.column("source")[0]
+    source = ref.column("source")[0]
+    assert ref.n_rows == 8 and "P3 curved" in source and "estimated" in source
     assert tables[2].where(surface="sphere").column("source")[0] == "exact l(l+1)"
 
 
@@ -54,7 +55,8 @@ def test_figures_have_titles_captions_axes_and_distinct_series(small, tmp_path):
     _, figures, report = small
     assert [f.name for f in figures] == ["eigen_convergence_sphere", "eigen_convergence_torus"]
     for fig in figures:
-        assert fig.title and fig.caption and fig.xlabel == "degrees of freedom" and "relative error" in fig.ylabel
+        assert fig.title and fig.caption and fig.xlabel == "degrees of freedom"
+        assert "relative error" in fig.ylabel
         assert fig.logx and fig.logy
         assert len({s.color for s in fig.series}) == len(fig.series)
         assert len({str(s.linestyle) for s in fig.series}) == len(fig.series)

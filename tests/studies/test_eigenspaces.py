@@ -117,7 +117,8 @@ def test_study_tables_are_consistent(quick_result):
     assert ang.column("max_angle_deg").max() < 15
     # shares are squared projections: in [0, 1], and their sum (cos² to the span) at most 1
     res = result.table("resemblance")
-    assert (res.column("best_share") <= res.column("in_span") + 1e-12).all() and res.column("in_span").max() <= 1 + 1e-9
+    assert (res.column("best_share") <= res.column("in_span") + 1e-12).all()
+    assert res.column("in_span").max() <= 1 + 1e-9
     # the nets the study reports are δ-separated, and a fresh sample lies within δ plus the pool's own spacing
     nets = result.table("nets")
     assert (nets.column("separation") >= nets.column("delta")).all()
@@ -129,9 +130,12 @@ def test_study_tables_are_consistent(quick_result):
 
 
 def test_the_epsilon_net_is_separated_and_covers_the_surface_at_the_reported_epsilon():
-    """surface_net: every two net points at least δ apart; every sample of its pool within δ of the net; and a
+    """surface_net: its points δ-separated, its pool and a fresh sample covered.
+
+    Every two net points are at least δ apart; every sample of its pool lies within δ of the net; and a
     fresh area-uniform sample of the surface (drawn here, independently) within δ + its distance to the
-    pool."""
+    pool.
+    """
     from scipy.spatial import cKDTree
 
     from spmorph.geometry import sample_surface
@@ -150,9 +154,11 @@ def test_the_epsilon_net_is_separated_and_covers_the_surface_at_the_reported_eps
 
 
 def test_stretched_s3_samples_are_uniform_in_volume():
-    """On S³ stretched along x₄ by a, uniform points have x₄/a distributed with density ∝ √(1 − t²) ·
-    √(1 − t² + t²/a²) (the S³ density of x₄ times the volume element): compare the mean of (x₄/a)² with its
-    quadrature value."""
+    """On S³ stretched along x₄ by a, the mean of (x₄/a)² of uniform points matches its quadrature value.
+
+    Uniform points have x₄/a distributed with density ∝ √(1 − t²) · √(1 − t² + t²/a²) (the S³ density of
+    x₄ times the volume element).
+    """
     a = 1.3
     X = stretched_s3_samples(200_000, a, rng=0)
     t, w = np.polynomial.legendre.leggauss(200)
@@ -166,13 +172,16 @@ def test_stretched_s3_samples_are_uniform_in_volume():
 
 @pytest.mark.slow
 def test_s3_clusters_and_their_splitting(quick_result):
-    """The round S³ has l(l+2) with multiplicity (l+1)²; stretched along x₄ (keeping the rotations of the first
-    three axes) a cluster can split only into the S² multiplicities 1, 3, ..., 2l+1 (representation
-    theory)."""
+    """The round S³ has l(l+2) with multiplicity (l+1)²; stretched, its clusters split as S²'s do.
+
+    Stretched along x₄ (keeping the rotations of the first three axes) a cluster can split only into the
+    S² multiplicities 1, 3, ..., 2l+1 (representation theory).
+    """
     clusters = quick_result.table("s3_clusters")
     for row in clusters.where(stretch=1.0).rows():
         assert row[2] == (row[1] + 1) ** 2
     claim = next(c for c in quick_result.claims if "conjecture" in c.location)
     stretched = clusters.where(stretch=1.3)
-    ok = all(sorted(int(x) for x in r[3].split()) == [2 * j + 1 for j in range(r[1] + 1)] for r in stretched.rows())
+    ok = all(sorted(int(x) for x in r[3].split()) == [2 * j + 1 for j in range(r[1] + 1)]
+             for r in stretched.rows())
     assert claim.verdict == ("reproduced" if ok else claim.verdict) and claim.verdict != "not testable"

@@ -59,8 +59,8 @@ def test_write_study_draws_every_kind_of_figure(tmp_path):
     result = StudyResult("toy", (Table("t", {"a": [1, 2]}),), figures, "# Toy\n", {"k": 3})
     written = write_study(result, tmp_path)
     names = sorted(p.name for p in written)
-    assert names == sorted(["t.csv", "lines.png", "linear.png", "bars.png", "contour.png", "maps.png", "viewer.html",
-                            "parameters.json", "report.md", "report.html"])
+    assert names == sorted(["t.csv", "lines.png", "linear.png", "bars.png", "contour.png", "maps.png",
+                            "viewer.html", "parameters.json", "report.md", "report.html"])
     for p in written:
         assert p.stat().st_size > 0
     assert (tmp_path / "t.csv").read_text() == "a\n1\n2\n"

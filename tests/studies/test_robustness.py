@@ -1,4 +1,4 @@
-"""The robustness study (Dyer, Zhang & Möller 2007): measurements, per-mesh verdicts, and the CLI end to end."""
+"""The robustness study (Dyer, Zhang & Möller 2007): measurements, verdicts per mesh, the CLI."""
 
 from __future__ import annotations
 
@@ -136,8 +136,11 @@ def test_study_tables_and_figures(small_study):
 
 @pytest.mark.slow
 def test_the_ledger_judges_fem_above_and_bary_cot_below_per_group(small_study):
-    """fem eigenvalues of coarser meshes lie above the fine ones (a Rayleigh-Ritz bound, and the paper's finding);
-    the verdict is computed from the signed errors of the eigenvalues table, group by group."""
+    """The fem eigenvalues of coarser meshes lie above the fine ones.
+
+    A Rayleigh-Ritz bound, and the paper's finding; the verdict is computed from the signed errors of the
+    eigenvalues table, group by group.
+    """
     claim = next(c for c in small_study.claims if c.claim.startswith("The eigenvalues of fem"))
     signed = small_study.table("eigenvalues")
     groups = {}

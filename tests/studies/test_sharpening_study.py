@@ -148,7 +148,8 @@ def test_sharpen_command_ply_and_textured_obj(tmp_path, capsys, shared_data):
     want = spmorph.sharpen(baked, "meyer", strength=0.5).colors
     np.testing.assert_array_equal(got.colors, np.rint(want * 255) / 255)
     out2 = tmp_path / "bob.ply"
-    assert main(["sharpen", str(shared_data / "bob_vertex_colors.ply"), "-o", str(out2), "--method", "mayer"]) == 0
+    assert main(["sharpen", str(shared_data / "bob_vertex_colors.ply"), "-o", str(out2),
+                 "--method", "mayer"]) == 0
 
 
 def test_sharpen_command_errors(tmp_path, capsys):
@@ -159,7 +160,8 @@ def test_sharpen_command_errors(tmp_path, capsys):
     coloured = tmp_path / "c.ply"
     spmorph.write(coloured, checkered_cube(4, 2))
     assert main(["sharpen", str(coloured), "-o", str(coloured)]) == 1  # never over the input
-    assert main(["sharpen", str(coloured), "-o", str(tmp_path / "x.ply"), "--method", "meyer", "--absolute"]) == 1
+    assert main(["sharpen", str(coloured), "-o", str(tmp_path / "x.ply"), "--method", "meyer",
+                 "--absolute"]) == 1
     assert main(["sharpen", str(coloured), "-o", str(tmp_path / "y.ply"), "--strength", "0.3",
                  "--iterations", "2", "--space", "linear"]) == 0
     with pytest.raises(SystemExit) as exc:

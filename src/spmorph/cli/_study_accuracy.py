@@ -1,4 +1,4 @@
-"""Accuracy of cotan and heat-kernel Laplacians on the sphere: the SP-MORPH report's comparisons, claim by claim.
+"""Accuracy of cotan and heat-kernel Laplacians on the sphere: the SP-MORPH report's claims, one by one.
 
 Applies cotan (mixed mass), heat and heat-voronoi (Belkin, Sun & Wang 2008)
 to f = x² (exact Δf = 2 − 6x²) and to the harmonic Y_3^1 on spheres of
@@ -50,7 +50,8 @@ def configure(p: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace, progress) -> StudyResult:  # noqa: ANN001
     cfg = AccuracyConfig.quick_config(args.seed) if args.quick else AccuracyConfig(seed=args.seed)
-    changes = {k: v for k, v in (("n_points", args.points), ("sizes", args.sizes), ("h_factors", args.h_factors))
+    changes = {k: v
+               for k, v in (("n_points", args.points), ("sizes", args.sizes), ("h_factors", args.h_factors))
                if v is not None}
     geodesic = available("potpourri3d")
     if not geodesic:

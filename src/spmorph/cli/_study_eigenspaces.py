@@ -1,4 +1,4 @@
-"""Eigenspaces of deformed spheres on the EAFIT study's pipeline: area-uniform samples, epsilon-nets, Burago graphs.
+"""Eigenspaces of deformed spheres on the EAFIT pipeline: area-uniform samples, epsilon-nets, Burago graphs.
 
 Deforms the unit sphere to r = 1 + ε Σ c_lm Y_lm, samples it uniformly with
 respect to area, chooses an epsilon-net of 1,000 and of 10,000 points from the
@@ -18,7 +18,9 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import replace
+from typing import Any
 
+from .._typing import ProgressCallback
 from ..geometry.sampling import parse_coefficients
 from ..studies import StudyResult
 from ..studies.eigenspaces import EigenspacesConfig, eigenspaces_study
@@ -54,12 +56,14 @@ def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--seed", type=int, default=0, help="seed of the random samples (default 0)")
 
 
-def run(args: argparse.Namespace, progress) -> StudyResult:  # noqa: ANN001
+def run(args: argparse.Namespace, progress: ProgressCallback) -> StudyResult:
+    """Run the eigenspaces study with the parsed ``args``; return its result."""
     cfg = EigenspacesConfig.quick_config(seed=args.seed) if args.quick else EigenspacesConfig(seed=args.seed)
-    changes = {k: (tuple(v) if isinstance(v, list) else v) for k, v in (
-        ("coefficients", args.coeffs), ("points", args.points), ("sizes", args.sizes), ("rho_factor", args.rho_factor),
-        ("rho_factors", args.rho_factors), ("epsilons", args.epsilons), ("lmax", args.lmax),
-        ("s3_points", args.s3_points)) if v is not None}
+    # the options the command line sets, as the config's types (tuples for lists)
+    changes: dict[str, Any] = {k: (tuple(v) if isinstance(v, list) else v) for k, v in (
+        ("coefficients", args.coeffs), ("points", args.points), ("sizes", args.sizes),
+        ("rho_factor", args.rho_factor), ("rho_factors", args.rho_factors), ("epsilons", args.epsilons),
+        ("lmax", args.lmax), ("s3_points", args.s3_points)) if v is not None}
     if changes:
         cfg = replace(cfg, **changes)
     return eigenspaces_study(cfg, progress=progress)

@@ -1,4 +1,4 @@
-"""Dyer, Zhang & Möller (2007): eigenvalues and eigenfunctions of mesh Laplacians under decimation and edge flips.
+"""Dyer, Zhang & Möller (2007): eigenvalues and eigenfunctions of mesh Laplacians under decimation and flips.
 
 MESH arguments are mesh files or sample dataset names (spmorph.io.datasets);
 without any, the study uses the sample meshes spot and bob (skipped, with a
@@ -59,7 +59,8 @@ def configure(p: argparse.ArgumentParser) -> None:
                    help="edge-flip snapshots as fractions of the edge count (default 0.01,0.03,0.1,0.2)")
     p.add_argument("-k", type=positive_int, default=None, help="non-zero eigenvalues compared (default 50)")
     p.add_argument("--normal-threshold", type=float, default=0.95,
-                   help="flip an edge only if its faces' normals have a dot product above this (default 0.95)")
+                   help="flip an edge only if its faces' normals have a dot product above this "
+                        "(default 0.95)")
     p.add_argument("--flip-criterion", choices=FLIP_CRITERIA, default="subtended",
                    help="the angle test of a flip: subtended (the paper's: the new edge subtends at most "
                         "--max-subtended-angle) or min-angle (every new angle at least --min-angle); default "

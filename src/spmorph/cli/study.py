@@ -41,8 +41,10 @@ STUDIES: tuple[ModuleType, ...] = (_study_accuracy, _study_robustness, _study_sh
 
 
 def register(sub) -> None:  # noqa: ANN001
+    """Add the ``spmorph study`` parser and one sub-parser per study to the subparsers ``sub``."""
     p = sub.add_parser("study", help=HELP, description=HELP + ".", formatter_class=help_formatter,
-                       epilog="\n".join(["examples:"] + [f"  spmorph study {m.NAME} --out {m.NAME}-study" for m in STUDIES]))
+                       epilog="\n".join(["examples:"] + [f"  spmorph study {m.NAME} --out {m.NAME}-study"
+                                                         for m in STUDIES]))
     studies = p.add_subparsers(dest="study", metavar="STUDY", required=True)
     for module in STUDIES:
         q = studies.add_parser(module.NAME, help=module.HELP, description=module.__doc__,
