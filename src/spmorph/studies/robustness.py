@@ -430,7 +430,7 @@ class _Solve:
 def _solve(mesh: TriMesh, name: str, k: int, rng: np.random.Generator) -> _Solve:
     method, options = operator_spec(name)
     start = time.perf_counter()
-    op = cast(LaplaceOperator, laplacian(mesh, method, **options))  # the registry lists solvable ones
+    op = cast(LaplaceOperator, laplacian(mesh, method, **options))  # eigs refuses an apply-only one
     built = time.perf_counter()
     spec = eigs(op, k + 1, rng=rng, blas_threads=_BLAS_THREADS)
     solved = time.perf_counter()
