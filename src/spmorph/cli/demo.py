@@ -19,7 +19,7 @@ Without the pictures extra (``pip install "spmorph[viz]"``: PyVista and
 matplotlib) the demo says so at once and writes everything but the pictures
 and ``report.html``.  ``provenance.json`` records the version and the settings,
 ``parameters.json`` the demo's configuration.  The computation is
-:func:`spmorph.studies.demo.demo_study`; this command writes what it returns.
+``spmorph.studies.demo.demo_study()``; this command writes what it returns.
 """
 
 from __future__ import annotations
