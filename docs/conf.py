@@ -7,7 +7,6 @@ as errors).
 from __future__ import annotations
 
 import importlib.metadata
-import logging
 
 project = "spmorph"
 author = "The spmorph developers"
@@ -66,22 +65,3 @@ def _write_toplevel_names() -> None:
 
 _write_toplevel_names()
 
-
-# phase 2: files whose docstrings are not yet brought to the site's reST (a table cell wider than its
-# column, |...| read as a substitution; they were being rewritten when the site came in); each leaves
-# this list once it builds clean, and then the filter goes.  Everything else builds with warnings as errors.
-_PHASE_2 = (
-    "spmorph/studies/",
-)
-
-
-class _Phase2Filter(logging.Filter):
-    def filter(self, record: logging.LogRecord) -> bool:
-        where = f"{getattr(record, 'location', '')} {record.getMessage()[:300]}"
-        return record.levelno < logging.WARNING or not any(p in where for p in _PHASE_2)
-
-
-def setup(app: object) -> None:
-    """Put the phase-2 filter ahead of the warnings-as-errors filter of every Sphinx handler."""
-    for handler in logging.getLogger("sphinx").handlers:
-        handler.filters.insert(0, _Phase2Filter())

@@ -21,26 +21,10 @@ validate = pytest.importorskip(
     "numpydoc.validate", reason="numpydoc is not installed (pip install -e '.[test]')"
 )
 
-#: phase 2: modules not yet brought to this check (they were being rewritten when it came in); each
-#: leaves this list once it passes.
-PHASE_2 = (
-    "spmorph.studies.accuracy",
-    "spmorph.studies.accuracy_claims",
-    "spmorph.studies.claims",
-    "spmorph.studies.eigen_convergence",
-    "spmorph.studies.eigenspaces",
-    "spmorph.studies.results",
-    "spmorph.studies.robustness",
-    "spmorph.studies.sharpening",
-)
-
-
 def _modules() -> list[str]:
     names = []
     for info in pkgutil.walk_packages(spmorph.__path__, prefix="spmorph."):
         if any(part.startswith("_") for part in info.name.split(".")):
-            continue
-        if any(info.name == p or info.name.startswith(p + ".") for p in PHASE_2):
             continue
         names.append(info.name)
     return names

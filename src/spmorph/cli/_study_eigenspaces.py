@@ -1,4 +1,4 @@
-"""Eigenspaces of deformed spheres on the EAFIT study's pipeline: area-uniform samples, epsilon-nets, Burago graphs.
+"""Eigenspaces of deformed spheres on the EAFIT pipeline: area-uniform samples, epsilon-nets, Burago graphs.
 
 Deforms the unit sphere to r = 1 + ε Σ c_lm Y_lm, samples it uniformly with
 respect to area, chooses an epsilon-net of 1,000 and of 10,000 points from the
@@ -18,7 +18,9 @@ from __future__ import annotations
 
 import argparse
 from dataclasses import replace
+from typing import Any
 
+from .._typing import ProgressCallback
 from ..geometry.sampling import parse_coefficients
 from ..studies import StudyResult
 from ..studies.eigenspaces import EigenspacesConfig, eigenspaces_study
@@ -35,9 +37,11 @@ EXAMPLE = """examples:
 def configure(p: argparse.ArgumentParser) -> None:
     p.add_argument("--coeffs", type=parse_coefficients, default=None, metavar='"l,m:c;..."',
                    help='coefficients c_lm of r = 1 + ε Σ c_lm Y_lm (default "2,1:0.1;3,-2:0.05")')
-    p.add_argument("--points", type=comma_list(positive_int, what="point counts"), default=None, metavar="N,N,...",
+    p.add_argument("--points", type=comma_list(positive_int, what="point counts"), default=None,
+                   metavar="N,N,...",
                    help="sizes of the epsilon-nets; the largest runs the splitting (default 1000,10000)")
-    p.add_argument("--sizes", type=comma_list(positive_int, what="point counts"), default=None, metavar="N,N,...",
+    p.add_argument("--sizes", type=comma_list(positive_int, what="point counts"), default=None,
+                   metavar="N,N,...",
                    help="net sizes of the round-sphere convergence sweep (default 1000,2000,5000,10000)")
     p.add_argument("--rho-factor", type=float, default=None,
                    help="ρ of Burago's weighted graph in multiples of the net's spacing δ (default 4)")
@@ -45,17 +49,21 @@ def configure(p: argparse.ArgumentParser) -> None:
                    help="ρ/δ of the radius sweep (default 2,3,4,5,6)")
     p.add_argument("--epsilons", type=comma_list(float, what="numbers"), default=None, metavar="E,E,...",
                    help="deformation amplitudes ε (default 0,0.25,0.5,0.75,1)")
-    p.add_argument("--lmax", type=positive_int, default=None, help="follow the clusters l = 1..lmax (default 3)")
-    p.add_argument("--s3-points", type=positive_int, default=None, help="points of the epsilon-net of S³ (default 5000)")
+    p.add_argument("--lmax", type=positive_int, default=None,
+                   help="follow the clusters l = 1..lmax (default 3)")
+    p.add_argument("--s3-points", type=positive_int, default=None,
+                   help="points of the epsilon-net of S³ (default 5000)")
     p.add_argument("--seed", type=int, default=0, help="seed of the random samples (default 0)")
 
 
-def run(args: argparse.Namespace, progress) -> StudyResult:  # noqa: ANN001
+def run(args: argparse.Namespace, progress: ProgressCallback) -> StudyResult:
+    """Run the eigenspaces study with the parsed ``args``; return its result."""
     cfg = EigenspacesConfig.quick_config(seed=args.seed) if args.quick else EigenspacesConfig(seed=args.seed)
-    changes = {k: (tuple(v) if isinstance(v, list) else v) for k, v in (
-        ("coefficients", args.coeffs), ("points", args.points), ("sizes", args.sizes), ("rho_factor", args.rho_factor),
-        ("rho_factors", args.rho_factors), ("epsilons", args.epsilons), ("lmax", args.lmax),
-        ("s3_points", args.s3_points)) if v is not None}
+    # the options the command line sets, as the config's types (tuples for lists)
+    changes: dict[str, Any] = {k: (tuple(v) if isinstance(v, list) else v) for k, v in (
+        ("coefficients", args.coeffs), ("points", args.points), ("sizes", args.sizes),
+        ("rho_factor", args.rho_factor), ("rho_factors", args.rho_factors), ("epsilons", args.epsilons),
+        ("lmax", args.lmax), ("s3_points", args.s3_points)) if v is not None}
     if changes:
         cfg = replace(cfg, **changes)
     return eigenspaces_study(cfg, progress=progress)

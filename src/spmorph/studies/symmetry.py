@@ -6,7 +6,7 @@ images (the report averaged 100 scans), enlarge the left side by scaling its
 distances to the mid-sagittal plane by ``p`` % (the report's Fig. 8;
 :func:`spmorph.geometry.controlled_asymmetry`), and follow the first
 non-zero eigenfunctions of the Laplace–Beltrami operator: the grid of the
-report's Fig. 9 (|u|^(1/4) with the nodal lines), on the template and on the
+report's Fig. 9 (``|u|^(1/4)`` with the nodal lines), on the template and on the
 deformed faces, the eigenvalue shifts, the symmetry score of each
 eigenfunction, the order swaps between near-degenerate eigenvalues, the
 spectral asymmetry index and the classical per-vertex asymmetry beside it.
