@@ -1,13 +1,19 @@
-"""Sphinx configuration: the docs/*.md pages (MyST) and an API reference from the numpy-style docstrings.
+"""Sphinx configuration: the docs/*.md pages (MyST), an API reference from the numpy-style docstrings
+and the example gallery of ``examples/`` (sphinx-gallery).
 
-Build with ``python -m sphinx -W -b html docs docs/_build/html`` (tests/test_tooling.py does, warnings
-as errors).
+Build with ``python -m sphinx -W -b html docs docs/_build/html`` (warnings as errors); this runs every
+example script.  ``-D plot_gallery=0`` builds the gallery pages without running them, as
+tests/test_tooling.py does (tests/test_examples.py runs the scripts themselves).
 """
 
 from __future__ import annotations
 
 import importlib.metadata
 import logging
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).parent))  # _gallery.py, the gallery's image scraper
 
 project = "spmorph"
 author = "The spmorph developers"
@@ -20,11 +26,13 @@ extensions = [
     "sphinx.ext.mathjax",
     "numpydoc",
     "myst_parser",
+    "sphinx_gallery.gen_gallery",
 ]
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 root_doc = "index"
-exclude_patterns = ["_build", "Thumbs.db", ".DS_Store"]
+exclude_patterns = ["_build", "Thumbs.db", ".DS_Store", "auto_examples/*.ipynb", "auto_examples/*.py",
+                    "auto_examples/*.zip", "auto_examples/*.json"]
 
 # MyST: the pages link to each other's sections by GitHub-style anchors (fem.md#measured-convergence).
 myst_heading_anchors = 4
@@ -39,6 +47,22 @@ autodoc_preserve_defaults = True
 numpydoc_show_class_members = False
 numpydoc_class_members_toctree = False
 numpydoc_xref_param_type = False
+
+# The gallery: every examples/plot_*.py is run in examples/ and its page written to docs/auto_examples/
+# (generated, ignored by git).  The scripts save their figures as PNG files, which _gallery.png_files
+# collects, so no figure is taken from matplotlib's global state.
+sphinx_gallery_conf = {
+    "examples_dirs": "../examples",
+    "gallery_dirs": "auto_examples",
+    "filename_pattern": r"/plot_",
+    "image_scrapers": ("_gallery.png_files",),
+    "reset_modules": (),
+    "download_all_examples": False,
+    "backreferences_dir": None,
+    "remove_config_comments": True,
+    "min_reported_time": 1,
+    "write_computation_times": False,
+}
 
 html_theme = "alabaster"
 html_title = f"spmorph {release}"
