@@ -60,6 +60,7 @@ def test_index_increases_strictly_with_p_on_a_generated_surface(face):
 
 
 @pytest.mark.parametrize("name", ["ict_face", "mediapipe_face"])
+@pytest.mark.slow  # real face scans
 def test_index_increases_strictly_with_p_on_the_sample_faces(shared_data, name):
     mesh = datasets.load(name)
     plane = midsagittal_plane(mesh)
@@ -113,6 +114,7 @@ def test_matching_recovers_a_known_swap_and_sign_flip(face):
     assert t.order[1].tolist() == [0, 1, 2, 4, 3, 5, 6, 7] and t.order[2].tolist() == list(range(8))
 
 
+@pytest.mark.slow  # real face scans
 def test_tracking_across_a_real_eigenvalue_crossing():
     # on the synthetic face without holes at resolution 40, φ6 and φ7 (one even, one odd) change
     # places between 12 % and 20 %; the parity of the scores confirms the swap independently

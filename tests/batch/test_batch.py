@@ -97,6 +97,7 @@ def test_symmetry_descriptor(tmp_path, client):
         assert 0.0 <= row["symmetry_index"] < 1e-8 and row["asymmetry_baseline_rms"] < 1e-6
 
 
+@pytest.mark.slow  # the module's Dask cluster: a scheduler and two worker processes
 def test_results_equal_the_spectrum_command(tmp_path, client, capsys):
     (path,) = _cohort(tmp_path / "scans", 1)
     run_batch([path], tmp_path / "out", BatchConfig(k=12, descriptors=()), client=client)
@@ -209,6 +210,7 @@ def test_a_mesh_that_kills_its_worker_becomes_a_failure_row(tmp_path, capsys):
     assert not [p for p in out.rglob("*") if p.name.endswith((".tmp", ".old"))]
 
 
+@pytest.mark.slow  # the module's Dask cluster: a scheduler and two worker processes
 def test_a_second_run_on_the_same_folder_is_refused(tmp_path, client):
     from spmorph.batch import batch_lock
     from spmorph.errors import OutputExistsError
@@ -228,6 +230,7 @@ def _tamper(path: Path, **changes: object) -> None:
     path.write_text(json.dumps(record))
 
 
+@pytest.mark.slow  # the module's Dask cluster: a scheduler and two worker processes
 def test_stored_results_are_checked_before_they_are_reused(tmp_path, client):
     paths = _cohort(tmp_path / "scans", 2)
     out = tmp_path / "out"
@@ -270,6 +273,7 @@ def _bad_mass_index(path: Path) -> None:
     done.write_text(json.dumps(record))
 
 
+@pytest.mark.slow  # the module's Dask cluster: a scheduler and two worker processes
 def test_runs_with_other_parameters_never_leave_a_mixed_folder(tmp_path, client):
     """Every result folder is one run's: its result.json describes exactly the arrays beside it."""
     paths = _cohort(tmp_path / "scans", 2)
@@ -307,6 +311,7 @@ def test_batch_passes_with_port_8787_taken(tmp_path):
         listener.close()
 
 
+@pytest.mark.slow  # the module's Dask cluster: a scheduler and two worker processes
 def test_point_clouds_in_a_batch(tmp_path, client):
     folder = tmp_path / "clouds"
     folder.mkdir()

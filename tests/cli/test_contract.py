@@ -111,17 +111,20 @@ _CLUSTER: dict[str, str] = {}
 WRITERS = tuple(c for c in COMMANDS if c.target != "stdout")
 
 
-def _slow_studies(cases: Sequence[object]) -> list[object]:
-    """``cases`` (commands, or tuples starting with one) with the study's and the demo's marked slow.
+def _slow_cases(
+    cases: Sequence[object], commands: Sequence[str] = ("study", "demo", "batch")
+) -> list[object]:
+    """``cases`` (commands, or tuples starting with one) with those of ``commands`` marked slow.
 
-    A quick study (the demo runs one) takes seconds where every other command takes a fraction of one;
-    the fast lane (``pytest -m "not slow"``) keeps the other commands' cases and the full suite runs all.
+    A quick study (the demo runs one) takes seconds where every other command takes a fraction of one, and a
+    batch case needs the module's Dask cluster (a scheduler and a worker process, seconds to start); the
+    fast lane (``pytest -m "not slow"``) keeps the other commands' cases and the full suite runs all.
     """
     marked: list[object] = []
     for case in cases:
         values = case if isinstance(case, tuple) else (case,)
-        study = isinstance(values[0], Command) and values[0].name in ("study", "demo")
-        marked.append(pytest.param(*values, marks=pytest.mark.slow) if study else case)
+        slow = isinstance(values[0], Command) and values[0].name in commands
+        marked.append(pytest.param(*values, marks=pytest.mark.slow) if slow else case)
     return marked
 
 
@@ -219,7 +222,7 @@ def _make_earlier(command: Command, target: Path) -> None:
 
 
 # --------------------------------------------------------------------------- missing parent, existing target
-@pytest.mark.parametrize("command", _slow_studies(WRITERS), ids=repr)
+@pytest.mark.parametrize("command", _slow_cases(WRITERS), ids=repr)
 def test_missing_parent_folders_are_created(request: pytest.FixtureRequest, command: Command, inputs: Path,
                                             tmp_path: Path) -> None:
     _skip_missing(command, request)
@@ -233,7 +236,7 @@ def test_missing_parent_folders_are_created(request: pytest.FixtureRequest, comm
     assert not _leftovers(tmp_path) and _snapshot(inputs) == before
 
 
-@pytest.mark.parametrize("command", WRITERS, ids=repr)
+@pytest.mark.parametrize("command", _slow_cases(WRITERS, ("batch",)), ids=repr)
 def test_an_existing_target_is_refused_without_force(
     request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path
 ) -> None:
@@ -300,7 +303,7 @@ def _fill(where: Path) -> None:
 
 
 @pytest.mark.parametrize("existing", [False, True], ids=["new", "existing+force"])
-@pytest.mark.parametrize("command", WRITERS, ids=repr)
+@pytest.mark.parametrize("command", _slow_cases(WRITERS, ("batch",)), ids=repr)
 def test_a_read_only_target_is_one_line(
     request: pytest.FixtureRequest, command: Command, existing: bool, inputs: Path, tmp_path: Path
 ) -> None:
@@ -320,7 +323,7 @@ def test_a_read_only_target_is_one_line(
         assert _snapshot(mnt) == before and _snapshot(inputs) == inputs_before
 
 
-@pytest.mark.parametrize("command", _slow_studies(COMMANDS), ids=repr)
+@pytest.mark.parametrize("command", _slow_cases(COMMANDS), ids=repr)
 def test_a_full_disk_is_one_line_and_leaves_nothing(
     request: pytest.FixtureRequest, command: Command, inputs: Path, tmp_path: Path
 ) -> None:
@@ -382,7 +385,7 @@ SIGNAL_CASES = [(c, signal.SIGTERM) for c in WRITERS] + [(c, signal.SIGHUP) for 
                                                          if c.name in ("spectrum", "convert")]
 
 
-@pytest.mark.parametrize(("command", "signum"), _slow_studies(SIGNAL_CASES),
+@pytest.mark.parametrize(("command", "signum"), _slow_cases(SIGNAL_CASES),
                          ids=[f"{c.name}-{signal.Signals(s).name}" for c, s in SIGNAL_CASES])
 def test_a_signal_mid_write_removes_the_temporary_files(
     request: pytest.FixtureRequest, command: Command, signum: int, inputs: Path, tmp_path: Path
@@ -467,6 +470,7 @@ def test_a_closed_pipe_is_quiet(
         assert not _leftovers(tmp_path)
 
 
+@pytest.mark.slow  # a subprocess: a fresh interpreter importing spmorph
 def test_a_real_closed_pipe_is_quiet(tmp_path: Path) -> None:
     proc = _spmorph("operators")
     proc.stdout.close()  # like `spmorph operators | head -0`
@@ -476,6 +480,7 @@ def test_a_real_closed_pipe_is_quiet(tmp_path: Path) -> None:
 
 # --------------------------------------------------------------------------- the batch folder's own rules
 @pytest.mark.skipif(not HAS_DASK, reason="the batch extra (dask.distributed, pyarrow) is not installed")
+@pytest.mark.slow  # the module's Dask cluster (a scheduler and a worker process)
 def test_a_batch_reruns_in_its_own_folder_and_force_starts_afresh(
     inputs: Path, tmp_path: Path, cluster
 ) -> None:

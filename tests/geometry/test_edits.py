@@ -164,6 +164,7 @@ def test_decimation_hits_the_vertex_count_and_stays_manifold(method, fraction):
     assert np.all(np.einsum("ij,ij->i", coarse.face_normals, coarse.vertices[coarse.faces].mean(axis=1)) > 0)
 
 
+@pytest.mark.slow  # a real mesh
 def test_decimation_of_a_real_mesh(shared_data):
     from spmorph.io import datasets
 

@@ -73,6 +73,7 @@ def test_ict_rig_face_region_matches_the_face_ply() -> None:
 @pytest.mark.parametrize(
     ("obj", "ply"), [("spot", "spot_colors"), ("bob", "bob_colors"), ("ogre", "ogre_colors")]
 )
+@pytest.mark.slow  # real meshes and their texture images
 def test_texture_baking_reproduces_the_shipped_colours(obj: str, ply: str) -> None:
     sample(obj), sample(ply)
     baked = datasets.load(obj, texture_colors=True)
@@ -84,6 +85,7 @@ def test_texture_baking_reproduces_the_shipped_colours(obj: str, ply: str) -> No
     np.testing.assert_array_equal(np.rint(baked.colors * 255), np.rint(shipped.colors * 255))
 
 
+@pytest.mark.slow  # real meshes and their texture images
 def test_bob_texture_comes_from_its_mtl() -> None:
     path = sample("bob")
     a = spmorph.io.read(path, texture_colors=True)  # bob_tri.mtl: map_Kd bob_diffuse.png

@@ -52,6 +52,7 @@ def _torus_grid_spectrum(m: int, k: int) -> np.ndarray:
 # --------------------------------------------------------------------------- PARDISO beside CHOLMOD
 @pardiso
 @pytest.mark.parametrize("method", ["burago", "belkin-niyogi"])
+@pytest.mark.slow  # dense ε-graphs of 3,000 points
 def test_pardiso_agrees_with_cholmod_on_point_clouds(method):
     # the point-cloud operators' dense ε-graphs are what PARDISO's supernodal factorization is for
     op = spmorph.laplacian(PointCloud(spmorph.geometry.sphere_points(3000, rng=1)), method)
@@ -117,7 +118,7 @@ def small_bands(monkeypatch):
     monkeypatch.setattr(solvers, "BAND", 20)
 
 
-@pytest.mark.parametrize("k", [40, 100, 250])
+@pytest.mark.parametrize("k", [40, 100, pytest.param(250, marks=pytest.mark.slow)])  # 250: slow, 250 pairs
 def test_bands_find_every_copy_on_an_icosphere(small_bands, k):
     op = spmorph.laplacian(shapes.icosphere(3), mass="barycentric")
     dense = spmorph.eigs(op, k=k, solver="dense")
@@ -140,6 +141,7 @@ def test_bands_recover_clusters_larger_than_the_block(small_bands, factorization
     np.testing.assert_allclose(spec.eigenvectors.T @ spec.eigenvectors, np.eye(120), atol=1e-8)
 
 
+@pytest.mark.slow  # eight icospheres: 5,136 vertices, 120 pairs
 def test_bands_on_a_mesh_with_eight_components(small_bands):
     # eight unit icospheres: every eigenvalue of one sphere eight times (each component solved band by band,
     # 113 pairs of each 642-vertex component, across bands of 20); nothing missed, nothing twice
@@ -178,6 +180,7 @@ def test_bands_agree_with_the_single_shift_path_on_a_mesh(small_bands):
 
 
 @pytest.mark.parametrize("method", ["burago", "belkin-niyogi"])
+@pytest.mark.slow  # dense ε-graphs of 1,500 points, 100 pairs twice
 def test_bands_agree_with_the_single_shift_path_on_a_point_cloud(small_bands, method):
     op = spmorph.laplacian(PointCloud(spmorph.geometry.sphere_points(1500, rng=4)), method)
     bands, _ = _bands_beside_block(op, 100)
@@ -197,6 +200,7 @@ def test_bands_keep_icosphere_multiplicities_across_band_boundaries(small_bands)
     assert spec.solver.bands >= 5
 
 
+@pytest.mark.slow  # a 1,600-point ε-graph, 80 pairs twice
 def test_bands_on_a_disconnected_point_cloud(small_bands):
     # two separate clouds, solved one component at a time, each band by band: two zero eigenvalues, no pair twice
     X = spmorph.geometry.sphere_points(800, rng=5)
@@ -229,6 +233,7 @@ def test_auto_falls_back_to_cholmod_without_pypardiso(monkeypatch):
 
 
 @pardiso
+@pytest.mark.slow  # a subprocess: a fresh interpreter loading MKL
 def test_pardiso_runs_on_the_blas_threads_asked_for():
     # threadpoolctl limits only libraries already loaded: eigs must load MKL before it sets blas_threads,
     # or PARDISO would run on every core beside the other processes (checked in a fresh interpreter)
