@@ -31,8 +31,7 @@ extensions = [
 
 source_suffix = {".rst": "restructuredtext", ".md": "markdown"}
 root_doc = "index"
-exclude_patterns = ["_build", "Thumbs.db", ".DS_Store", "auto_examples/*.ipynb", "auto_examples/*.py",
-                    "auto_examples/*.zip", "auto_examples/*.json"]
+exclude_patterns = ["_build", "Thumbs.db", ".DS_Store"]
 
 # MyST: the pages link to each other's sections by GitHub-style anchors (fem.md#measured-convergence).
 myst_heading_anchors = 4
@@ -56,7 +55,7 @@ sphinx_gallery_conf = {
     "gallery_dirs": "auto_examples",
     "filename_pattern": r"/plot_",
     "image_scrapers": ("_gallery.png_files",),
-    "reset_modules": (),
+    "capture_repr": (),  # a page shows what a script prints, not the value of its last expression
     "download_all_examples": False,
     "backreferences_dir": None,
     "remove_config_comments": True,

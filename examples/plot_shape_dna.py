@@ -5,8 +5,8 @@ Comparing shapes by their Shape-DNA
 The Shape-DNA of Reuter, Wolter & Peinecke ("Laplace–Beltrami spectra as
 'Shape-DNA' of surfaces and solids", Computer-Aided Design 2006) is the
 sequence of the first non-zero Laplace–Beltrami eigenvalues, multiplied by
-the surface area so that it does not depend on scale.  It is an isometry
-invariant: two triangulations of the same surface, or the same surface at
+the surface area so that it does not depend on scale.  Isometric surfaces
+share it, so two triangulations of one surface, or the same surface at
 another size, get nearly the same sequence, while different shapes do not.
 """
 
