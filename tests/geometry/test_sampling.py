@@ -162,6 +162,88 @@ def test_local_voronoi_is_exact_in_the_plane():
     assert checked > 600
 
 
+def _lattice(kind: str, size: int = 20) -> tuple[np.ndarray, np.ndarray, float]:
+    """A square or triangular lattice, which points lie 3+ rows from its edge, and its Voronoi cell area."""
+    i, j = (g.ravel() for g in np.meshgrid(np.arange(float(size)), np.arange(float(size))))
+    inner = (np.minimum(i, j) >= 3) & (np.maximum(i, j) <= size - 4)
+    if kind == "square":
+        return np.c_[i, j], inner, 1.0
+    spacing = 0.3  # triangular lattice: each cell a regular hexagon of area (√3/2) a²
+    return spacing * np.c_[i + 0.5 * j, j * np.sqrt(3) / 2], inner, np.sqrt(3) / 2 * spacing**2
+
+
+@pytest.mark.parametrize("kind", ["square", "triangular"])
+@pytest.mark.parametrize("ambient", [2, 3, 5])
+def test_local_voronoi_of_a_lattice_is_its_cell(kind, ambient):
+    # a plane lattice, rotated into R^d and shifted: the tangent plane is the lattice's plane and every
+    # interior cell the lattice's Voronoi cell (a unit square; a regular hexagon), to round-off
+    P, inner, cell = _lattice(kind)
+    rotation = np.linalg.qr(np.random.default_rng(ambient).normal(size=(ambient, ambient)))[0]
+    X = np.c_[P, np.zeros((len(P), ambient - 2))] @ rotation + 0.5
+    mu = local_voronoi_areas(X)
+    assert np.abs(mu[inner] / cell - 1).max() < 1e-12
+
+
+def test_local_voronoi_of_a_duplicated_point_ignores_the_copy():
+    # two coincident points have no bisector, so a copy cuts nothing from the other's cell: on a unit grid
+    # each copy keeps the unit square
+    P, inner, _ = _lattice("square")
+    middle = int(np.flatnonzero(inner)[len(np.flatnonzero(inner)) // 2])
+    mu = local_voronoi_areas(np.r_[P, P[[middle]]])
+    assert mu[middle] == pytest.approx(1.0, rel=1e-12) and mu[-1] == pytest.approx(1.0, rel=1e-12)
+
+
+def test_local_voronoi_sum_converges_to_the_sphere_area():
+    # projecting cells of diameter ~h onto tangent planes loses O(h²) of the area, h² ∝ 1/n: at 20,000
+    # uniform points the sum is within 1e-3 of 4π, and 4x the points cut the deficit by about 4x
+    deficits = [1 - local_voronoi_areas(sphere_points(n, rng=11)).sum() / (4 * np.pi) for n in (5000, 20000)]
+    assert 0 < deficits[1] < 1e-3
+    assert 2.5 < deficits[0] / deficits[1] < 6.5
+
+
+def test_local_voronoi_matches_a_per_point_halfspace_construction():
+    # independently, point by point: the 16 nearest neighbours (brute force), their principal plane (SVD),
+    # the cell as scipy's intersection of the bisector half-planes p·q <= |q|²/2, its area by Qhull;
+    # compared where the cell's farthest vertex is within half the farthest neighbour's distance
+    # (where a point beyond the 16 cannot cut the cell)
+    from scipy.spatial import ConvexHull, HalfspaceIntersection
+
+    X = sample_surface(SURFACE, 600, rng=8)
+    mu = local_voronoi_areas(X)
+    checked = 0
+    for i in range(len(X)):
+        near = np.argsort(np.linalg.norm(X - X[i], axis=1))[1:17]
+        offsets = X[near] - X[i]
+        plane = np.linalg.svd(offsets, full_matrices=False)[2][:2]
+        q = offsets @ plane.T
+        cell = HalfspaceIntersection(np.c_[q, -0.5 * (q * q).sum(axis=1)], np.zeros(2)).intersections
+        if np.linalg.norm(cell, axis=1).max() > 0.5 * np.linalg.norm(q, axis=1).max():
+            continue
+        assert mu[i] == pytest.approx(ConvexHull(cell).volume, rel=1e-9)
+        checked += 1
+    assert checked > 300
+
+
+def test_polar_hull_finds_the_convex_hull():
+    # the vectorized Graham scan against Qhull, on random sets of 3 to 40 points around the origin
+    from scipy.spatial import ConvexHull
+
+    from spmorph.geometry.sampling import _polar_hull
+
+    rng = np.random.default_rng(3)
+    for k in (3, 5, 16, 40):
+        a = rng.normal(size=(200, k, 2)) * rng.uniform(0.2, 2.0, size=(200, k, 1))
+        a = np.take_along_axis(a, np.argsort(np.arctan2(a[..., 1], a[..., 0]), axis=1)[..., None], axis=1)
+        alive, nxt = _polar_hull(a)
+        following = np.roll(a, -1, axis=1)
+        around = ((a[..., 0] * following[..., 1] - a[..., 1] * following[..., 0]) > 0).all(axis=1)
+        assert around.sum() >= 40  # the origin strictly inside: every angular gap below π
+        for r in np.flatnonzero(around):
+            hull = ConvexHull(a[r]).vertices  # counter-clockwise
+            assert set(np.flatnonzero(alive[r])) == set(hull)
+            assert all(nxt[r, hull[m]] == hull[(m + 1) % hull.size] for m in range(hull.size))
+
+
 def test_point_cloud_in_any_dimension():
     X = sphere_points(100, 4, rng=0)
     cloud = PointCloud(X, dimension=4)

@@ -72,6 +72,8 @@ MEASURES: tuple[str, ...] = ("uniform", "local", "spherical-voronoi", "hull", "t
 
 #: Step of the central differences for the tangential gradient of r (error ~ h² ≈ 1e-10).
 _DIFF_STEP = 1e-5
+#: Rows × neighbours of :func:`_voronoi_cells` computed at once (about 50 MB of temporaries in R³).
+_CELL_BLOCK = 1 << 19
 #: Directions on which the radius is checked when Unsöld's bound does not settle star-shapedness.
 _CHECK_LEVEL = 6
 
@@ -895,7 +897,10 @@ def local_voronoi_areas(points: object, *, neighbors: int = 16) -> FloatArray:
     ``{p : p·q_j <= |q_j|²/2 for all j}`` — the Voronoi cell of ``x_i`` in
     the plane.  The cell is the polar polygon of the convex hull of the points
     ``a_j = 2 q_j / |q_j|²``: its vertices are the intersections of the
-    bisectors of consecutive hull points, computed for all points at once.
+    bisectors of consecutive hull points.  The hulls come from Graham's scan
+    about the point itself, run for a block of points at once (array
+    operations over the block, one step per neighbour).  A neighbour that
+    coincides with the point has no bisector and cuts nothing.
 
     Parameters
     ----------
@@ -927,6 +932,9 @@ def local_voronoi_areas(points: object, *, neighbors: int = 16) -> FloatArray:
     ----------
     .. [1] F. Aurenhammer, "Voronoi diagrams — a survey of a fundamental
        geometric data structure", ACM Computing Surveys 23 (1991) 345–405.
+    .. [2] R. L. Graham, "An efficient algorithm for determining the convex
+       hull of a finite planar set", Information Processing Letters 1 (1972)
+       132–133.
 
     Examples
     --------
@@ -970,54 +978,101 @@ def local_voronoi_areas(points: object, *, neighbors: int = 16) -> FloatArray:
 
 def _voronoi_cells(X: FloatArray, tree: object, which: IntArray, k: int) -> tuple[FloatArray, np.ndarray]:
     """Tangent-plane Voronoi areas of the points ``which`` among ``k`` neighbours, and which are certified."""
+    areas, certified = np.empty(which.size), np.empty(which.size, dtype=bool)
+    rows = max(_CELL_BLOCK // k, 1)
+    for block in range(0, which.size, rows):  # rows are independent: bound the (rows, k, d) temporaries
+        part = slice(block, block + rows)
+        areas[part], certified[part] = _voronoi_block(X, tree, which[part], k)
+    return areas, certified
+
+
+def _voronoi_block(X: FloatArray, tree: object, which: IntArray, k: int) -> tuple[FloatArray, np.ndarray]:
+    """:func:`_voronoi_cells` for one block of rows."""
     n = which.size
-    d = X.shape[1]
     _, nb = tree.query(X[which], k=k + 1)  # type: ignore[attr-defined]
-    nb = nb[:, 1:]
-    Q = X[nb] - X[which][:, None, :]  # (n, k, d)
-    if d == 2:
+    Q = X[nb[:, 1:]] - X[which][:, None, :]  # (n, k, d)
+    if X.shape[1] == 2:
         q = Q
-    else:
-        C = np.einsum("nki,nkj->nij", Q, Q)
-        _, vecs = np.linalg.eigh(C)
-        q = np.einsum("nkd,nde->nke", Q, vecs[:, :, [-1, -2]])
+    else:  # the two leading principal directions of the offsets span the tangent plane
+        _, vecs = np.linalg.eigh(np.matmul(Q.transpose(0, 2, 1), Q))
+        q = np.matmul(Q, vecs[:, :, [-1, -2]])
     r2 = (q * q).sum(axis=2)
     a = 2.0 * q / np.maximum(r2, np.finfo(float).tiny)[:, :, None]
-    order = np.argsort(np.arctan2(a[:, :, 1], a[:, :, 0]), axis=1)
-    a = np.take_along_axis(a, order[:, :, None], axis=1)
     ang = np.arctan2(a[:, :, 1], a[:, :, 0])
+    order = np.argsort(ang, axis=1)
+    a = np.take_along_axis(a, order[:, :, None], axis=1)
+    ang = np.take_along_axis(ang, order, axis=1)
     rows = np.arange(n)[:, None]
-    alive = np.ones((n, k), dtype=bool)
-    slots = np.arange(2 * k)
-
-    def links(alive: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        both = np.concatenate([alive, alive], axis=1)
-        before = np.maximum.accumulate(np.where(both, slots, -1), axis=1)
-        after = np.minimum.accumulate(np.where(both, slots, 4 * k)[:, ::-1], axis=1)[:, ::-1]
-        return before[:, k - 1: 2 * k - 1] % k, after[:, 1: k + 1] % k  # previous / next alive slot
-
-    def cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
-        return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
-
-    for _ in range(k):  # peel reflex points until the a_j left are the convex hull, in angular order
-        prev, nxt = links(alive)
-        reflex = alive & (cross(a - a[rows, prev], a[rows, nxt] - a) <= 0.0)
-        remove = reflex & ~reflex[rows, prev]
-        if not remove.any():
-            break
-        alive &= ~remove
-    prev, nxt = links(alive)
+    alive, nxt = _polar_hull(a)
     gap = np.where(alive, (ang[rows, nxt] - ang) % (2 * np.pi), 0.0)
     ok = (alive.sum(axis=1) >= 3) & (gap.max(axis=1) < np.pi)
     # the cell vertex between slot j and its next alive slot: p·a_j = 1 = p·a_next
     aj, an = a, a[rows, nxt]
-    det = cross(aj, an)
+    det = _cross(aj, an)
     safe = np.where(np.abs(det) > 0, det, 1.0)
     v = np.stack([(an[..., 1] - aj[..., 1]) / safe, (aj[..., 0] - an[..., 0]) / safe], axis=-1)
-    area = 0.5 * np.where(alive, cross(v, v[rows, nxt]), 0.0).sum(axis=1)
+    area = 0.5 * np.where(alive, _cross(v, v[rows, nxt]), 0.0).sum(axis=1)
     # certified: every cell vertex v within half the distance R to the farthest neighbour, so that no
     # point beyond the neighbours (|y| >= R) can lie closer to v than the point itself
     # (|y − v| >= R − |v| >= |v|)
     reach = np.sqrt(np.where(alive, (v * v).sum(axis=2), 0.0).max(axis=1))
     ok &= np.isfinite(area) & (area > 0) & (reach <= 0.5 * np.sqrt(r2.max(axis=1)))
     return area, ok
+
+
+def _cross(u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    return u[..., 0] * v[..., 1] - u[..., 1] * v[..., 0]
+
+
+def _polar_hull(a: FloatArray) -> tuple[np.ndarray, IntArray]:
+    """The convex hull of each row's points ``a`` (``(n, k, 2)``, in ascending angle about the origin).
+
+    Graham's scan about an interior point, for all rows at once: each row
+    starts from its point farthest from the origin (a hull vertex) and keeps a
+    stack of the points that turn strictly left.  Returns ``alive`` ``(n, k)``
+    (the hull's vertices) and ``nxt`` ``(n, k)``, the slot of the next hull
+    vertex counter-clockwise (a slot's own index where it is not a vertex).
+    Where the origin is not inside the hull (an unbounded cell) the result is
+    a star-shaped polygon, which the caller refuses by its angular gap.
+
+    References
+    ----------
+    R. L. Graham, "An efficient algorithm for determining the convex hull of
+    a finite planar set", Information Processing Letters 1 (1972) 132–133.
+    """
+    n, k = a.shape[:2]
+    rows = np.arange(n)
+    start = np.argmax((a * a).sum(axis=2), axis=1)
+    slot = (start[:, None] + np.arange(k)) % k  # the row's points from its start, in angular order
+    b = np.take_along_axis(a, slot[:, :, None], axis=1)
+    bx, by = b[:, :, 0].ravel(), b[:, :, 1].ravel()  # flat: row r's point i at r k + i
+    base = rows * k
+    stack = np.zeros(n * k, dtype=np.int64)  # row r's stack at r k, r k + 1, ...: points of b
+    stack[base + 1] = 1
+    top = np.ones(n, dtype=np.int64)
+    for j in range(2, k + 1):  # j = k closes the polygon at the start
+        jj = j % k
+        live = rows
+        while live.size:  # pop the stack's top while it does not turn strictly left towards point j
+            live = live[top[live] >= 1]
+            at = base[live] + top[live]
+            cur, prev, new = base[live] + stack[at], base[live] + stack[at - 1], base[live] + jj
+            cx, cy = bx[cur], by[cur]
+            turn = (cx - bx[prev]) * (by[new] - cy) - (cy - by[prev]) * (bx[new] - cx)
+            live = live[turn <= 0.0]
+            top[live] -= 1
+        if jj:
+            top += 1
+            stack[base + top] = jj
+    stack = stack.reshape(n, k)
+    size = top + 1
+    position = np.arange(k)
+    on_hull = position[None, :] < size[:, None]
+    hull = np.take_along_axis(slot, stack, axis=1)  # the hull's vertices as sorted slots, in order
+    following = np.take_along_axis(hull, np.where(position + 1 < size[:, None], position + 1, 0), axis=1)
+    alive = np.zeros((n, k), dtype=bool)
+    nxt = np.broadcast_to(np.arange(k), (n, k)).copy()
+    r, c = np.nonzero(on_hull)
+    alive[r, hull[r, c]] = True
+    nxt[r, hull[r, c]] = following[r, c]
+    return alive, nxt
