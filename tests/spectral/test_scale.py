@@ -110,6 +110,40 @@ def test_inertia_refuses_cholesky_only_backends():
         inertia(sp.csr_array(L - M), "cholespy")
 
 
+def _sparse_cases():
+    """Random sparse CSR matrices: symmetric; with an empty row and column; positive, unsorted, with duplicates."""
+    rng = np.random.default_rng(4)
+    A = sp.random_array((60, 60), density=0.1, rng=rng, format="csr")
+    yield sp.csr_array(A + A.T - 2.0 * sp.eye_array(60))
+    B = sp.lil_array(A.copy())
+    B[7, :] = 0.0
+    B[:, 7] = 0.0
+    yield sp.csr_array(B)
+    rows, cols, values = rng.integers(0, 40, 300), rng.integers(0, 40, 300), rng.uniform(0.5, 1.5, 300)
+    by_row = np.argsort(rows, kind="stable")  # rows grouped, columns unsorted and repeated within each
+    indptr = np.r_[0, np.cumsum(np.bincount(rows, minlength=40))]
+    D = sp.csr_array((values[by_row], cols[by_row], indptr), shape=(40, 40))
+    assert not D.has_canonical_format
+    yield D
+
+
+def test_upper_triangle_is_the_dense_triu():
+    from spmorph.spectral.factorizations import _upper_triangle
+
+    for A in _sparse_cases():
+        np.testing.assert_array_equal(_upper_triangle(A).toarray(), np.triu(A.toarray()))
+
+
+def test_norm1_is_the_largest_absolute_column_sum():
+    from spmorph.spectral.solvers import _norm1
+
+    for A in _sparse_cases():
+        dense = np.abs(A.toarray()).sum(axis=0).max()
+        assert _norm1(A) == pytest.approx(dense, rel=1e-14)
+        assert _norm1(sp.csc_array(A)) == pytest.approx(dense, rel=1e-14)
+    assert _norm1(sp.csr_array((5, 5))) == 0.0
+
+
 # --------------------------------------------------------------------------- the band-by-band solver
 @pytest.fixture
 def small_bands(monkeypatch):

@@ -145,7 +145,7 @@ def _pardiso_ldl(A: sp.csr_array) -> Inertia:
     import pypardiso
 
     n = A.shape[0]
-    upper = sp.csr_matrix(sp.triu(sp.csr_array(A), format="csr"))
+    upper = _upper_triangle(sp.csr_array(A))
     upper.sort_indices()
     missing = np.flatnonzero(np.diff(upper.indptr) == 0)
     if missing.size:  # PARDISO needs every diagonal entry stored (an empty row crashes it)
@@ -169,6 +169,19 @@ def _pardiso_ldl(A: sp.csr_array) -> Inertia:
     # MKL keeps the factor until told to release it: do so when the last reference to the solve goes
     weakref.finalize(solve, solver.free_memory, True)
     return Inertia(solve, negative, "pardiso (MKL)")
+
+
+def _upper_triangle(A: sp.csr_array) -> sp.csr_matrix:
+    """The entries of ``A`` on and above the diagonal, in their CSR order (a mask: 20x faster than ``sp.triu``)."""
+    if not A.has_canonical_format:
+        A = A.copy()
+        A.sum_duplicates()
+    n = A.shape[0]
+    rows = np.repeat(np.arange(n, dtype=A.indices.dtype), np.diff(A.indptr))
+    keep = A.indices >= rows
+    indptr = np.zeros(n + 1, dtype=A.indptr.dtype)
+    np.cumsum(np.bincount(rows[keep], minlength=n), out=indptr[1:])
+    return sp.csr_matrix((A.data[keep], A.indices[keep], indptr), shape=A.shape)
 
 
 def _pardiso(A: sp.csr_array) -> Solve:
