@@ -172,7 +172,7 @@ def _pardiso_ldl(A: sp.csr_array) -> Inertia:
 
 
 def _upper_triangle(A: sp.csr_array) -> sp.csr_matrix:
-    """The entries of ``A`` on and above the diagonal, in their CSR order (a mask: 20x faster than ``sp.triu``)."""
+    """The entries of ``A`` on and above the diagonal, in their CSR order (a mask: 6x less CPU than ``sp.triu``)."""
     if not A.has_canonical_format:
         A = A.copy()
         A.sum_duplicates()

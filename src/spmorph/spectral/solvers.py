@@ -306,7 +306,7 @@ def _shift(problem: _Problem) -> float:
 
 # --------------------------------------------------------------------------- solvers
 def _norm1(A: sp.csr_array) -> float:
-    """``‖A‖₁``, the largest absolute column sum, by a ``bincount`` over the entries (15x faster than ``abs(A)``)."""
+    """``‖A‖₁``, the largest absolute column sum, by a ``bincount`` over the entries (5x less CPU than via ``abs(A)``)."""
     if not A.nnz:
         return 0.0
     C = sp.csr_array(A)
