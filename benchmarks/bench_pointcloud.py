@@ -19,6 +19,9 @@ first when pypardiso is installed.  One BLAS (and MKL) thread.
 
 from __future__ import annotations
 
+import os
+import time
+
 import numpy as np
 from _harness import main
 
@@ -29,6 +32,17 @@ def _points(size: str):
     from spmorph.geometry import sphere_points
 
     return sphere_points(int(size), rng=0)
+
+
+def _timed(work):  # noqa: ANN001, ANN202
+    """``work`` with the process's CPU seconds and the load average appended to its note (the machine is shared)."""
+
+    def run() -> str:
+        cpu = time.process_time()
+        note = work()
+        return f"{note}; cpu {time.process_time() - cpu:.1f} s; load {os.getloadavg()[0]:.1f}"
+
+    return run
 
 
 def _note(spec, extra: str = "") -> str:
@@ -50,7 +64,7 @@ def _burago(size: str, factorization: str = "auto", **options):
         spec = spmorph.eigs(op, K, factorization=factorization, blas_threads=1)
         return _note(spec, f"rho {op.parameters['rho']:.3f}, mean degree {2 * op.parameters['pairs'] / len(X):.0f}, ")
 
-    return run
+    return _timed(run)
 
 
 def burago_default(size: str):
@@ -71,7 +85,7 @@ def icosphere_reference(size: str):  # noqa: ARG001 - the same mesh at every siz
         spec = spmorph.eigs(op, K, blas_threads=1)
         return f"163,842 vertices, cotan + barycentric assembly included, {spec.solver.solver}, {spec.solver.factorization}"
 
-    return run
+    return _timed(run)
 
 
 def burago_rho_003(size: str):
@@ -87,7 +101,7 @@ def burago_graph_only(size: str):
         op = spmorph.laplacian(spmorph.PointCloud(X), "burago")
         return f"operator only (KD-tree + local Voronoi measure), rho {op.parameters['rho']:.3f}"
 
-    return run
+    return _timed(run)
 
 
 def robust_laplacian_eigs(size: str):

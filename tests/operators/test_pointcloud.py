@@ -152,3 +152,19 @@ def test_bad_options():
         spmorph.laplacian(cloud, "burago", measure="mesh")
     with pytest.raises(errors.OptionError):
         spmorph.laplacian(cloud, "burago", distance="manhattan")
+
+
+def test_pair_laplacian_is_the_dense_graph_laplacian():
+    # L = D − W with W symmetric from the pairs (a repeated pair adds its weights), canonical CSR
+    from spmorph.operators.pointcloud import pair_laplacian
+
+    rng = np.random.default_rng(5)
+    i, j = rng.integers(0, 30, 200), rng.integers(0, 30, 200)
+    keep = i != j
+    i, j, w = i[keep], j[keep], rng.uniform(0.1, 1.0, keep.sum())
+    W = np.zeros((30, 30))
+    np.add.at(W, (i, j), w)
+    np.add.at(W, (j, i), w)
+    L = pair_laplacian(i, j, w, 30)
+    assert L.has_canonical_format
+    np.testing.assert_allclose(L.toarray(), np.diag(W.sum(axis=1)) - W, rtol=1e-14, atol=1e-14)
