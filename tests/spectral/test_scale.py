@@ -90,8 +90,13 @@ def test_pardiso_on_a_disconnected_point_cloud():
 @pardiso
 def test_pardiso_refuses_an_indefinite_matrix_for_cholesky():
     L, M = spmorph.laplacian(shapes.icosphere(2))
-    with pytest.raises(NotPositiveDefiniteError, match="negative pivots"):
-        solvers.factorize(sp.csr_array(L - 3.0 * M), "pardiso")
+    for shift in (3.0, 0.0):  # indefinite, and singular (L's constants)
+        with pytest.raises(NotPositiveDefiniteError, match="not positive definite"):
+            solvers.factorize(sp.csr_array(L - shift * M), "pardiso")
+    solve, label = solvers.factorize(sp.csr_array(L + 1e-3 * M), "pardiso")
+    assert label == "pardiso (MKL)"
+    b = np.random.default_rng(0).normal(size=(L.shape[0], 3))
+    np.testing.assert_allclose((L + 1e-3 * M) @ solve(b), b, atol=1e-9)
 
 
 @pytest.mark.parametrize("method", ["superlu", pytest.param("pardiso", marks=pardiso)])

@@ -3,9 +3,8 @@
 :data:`FACTORIZATION_BACKENDS` holds one entry per backend (the module it
 needs, how to build it, how its time grows, what to try next);
 :func:`factorize` builds one.  Every backend certifies definiteness: CHOLMOD
-fails on a matrix that is not positive definite, and PARDISO's symmetric
-indefinite ``LDLᵀ`` and SuperLU (which need no definiteness) have their
-inertia checked.  :func:`inertia` counts the negative eigenvalues of a
+and PARDISO's Cholesky fail on a matrix that is not positive definite, and
+SuperLU (which needs no definiteness) has its inertia checked.  :func:`inertia` counts the negative eigenvalues of a
 symmetric matrix from such an ``LDLᵀ`` (Sylvester's law of inertia), which
 is how the band-by-band eigensolver proves that no eigenvalue was missed.  :func:`estimate_seconds` times a
 backend on a small patch of a large matrix, for time limits: CHOLMOD holds
@@ -43,6 +42,8 @@ class NotPositiveDefiniteError(SpmorphError, ValueError):
 
 
 def _importable(module: str) -> bool:
+    if module == "pypardiso":
+        _name_mkl_runtime()
     try:
         importlib.import_module(module)
     except ImportError:
@@ -109,8 +110,34 @@ def _superlu(A: sp.csr_array) -> Solve:
     return factored.solve
 
 
-def _pardiso_solver(pypardiso):  # noqa: ANN001, ANN202
-    """A new real symmetric indefinite PARDISO handle.
+def _name_mkl_runtime() -> None:
+    """Name MKL's runtime library in ``PYPARDISO_MKL_RT`` from the mkl wheel's file list, before pypardiso's import.
+
+    Its import makes a handle, which otherwise globs the environment's folders
+    for the library (0.35 s of the 0.62 s import, measured); left to that
+    search where the wheel lists no loadable library.
+    """
+    if "PYPARDISO_MKL_RT" in os.environ:
+        return
+    import ctypes
+    from importlib.metadata import PackageNotFoundError, distribution
+
+    try:
+        files = distribution("mkl").files or []
+    except PackageNotFoundError:
+        return
+    for file in sorted((f for f in files if f.name.startswith(("libmkl_rt.", "mkl_rt."))), key=lambda f: len(f.name)):
+        path = os.path.realpath(str(file.locate()))
+        try:
+            ctypes.CDLL(path)
+        except OSError:
+            continue
+        os.environ["PYPARDISO_MKL_RT"] = path
+        return
+
+
+def _pardiso_solver(pypardiso, mtype: int = -2):  # noqa: ANN001, ANN202
+    """A new PARDISO handle of matrix type ``mtype`` (-2 real symmetric indefinite, 2 positive definite).
 
     pypardiso searches the environment's folders for MKL's library at every
     handle it makes (0.6 s each, measured; its import makes one) unless
@@ -122,7 +149,7 @@ def _pardiso_solver(pypardiso):  # noqa: ANN001, ANN202
         path = getattr(getattr(imported, "libmkl", None), "_name", None)
         if path:
             os.environ["PYPARDISO_MKL_RT"] = path
-    return pypardiso.PyPardisoSolver(mtype=-2)
+    return pypardiso.PyPardisoSolver(mtype=mtype)
 
 
 def _pardiso_ldl(A: sp.csr_array) -> Inertia:
@@ -142,6 +169,16 @@ def _pardiso_ldl(A: sp.csr_array) -> Inertia:
     calculating inertia and solving symmetric linear systems", Mathematics of
     Computation 31(137), 163–179, 1977.
     """
+    solve, solver = _pardiso_factor(A, -2, ((1, 1), (2, 2), (8, 0), (10, 8), (21, 1)))  # user values, METIS,
+    perturbed, negative = int(solver.get_iparm(14)), int(solver.get_iparm(23))  # no refinement, 1e-8 perturbation,
+    if perturbed:                                                                # Bunch-Kaufman
+        raise NotPositiveDefiniteError(f"PARDISO perturbed {perturbed} pivots (a numerically singular matrix), "
+                                       "so the inertia is not certified")
+    return Inertia(solve, negative, "pardiso (MKL)")
+
+
+def _pardiso_factor(A: sp.csr_array, mtype: int, iparm: tuple[tuple[int, int], ...]) -> tuple[Solve, object]:
+    """PARDISO's factorization of ``A`` as matrix type ``mtype`` with the ``iparm`` settings: the solve, the handle."""
     import pypardiso
 
     n = A.shape[0]
@@ -151,24 +188,23 @@ def _pardiso_ldl(A: sp.csr_array) -> Inertia:
     if missing.size:  # PARDISO needs every diagonal entry stored (an empty row crashes it)
         upper = sp.csr_matrix(upper + sp.diags_array(np.zeros(n)).tocsr())
         upper.sort_indices()
-    solver = _pardiso_solver(pypardiso)
-    for parameter, value in ((1, 1), (2, 2), (8, 0), (10, 8), (21, 1)):  # user values, METIS, no refinement,
-        solver.set_iparm(parameter, value)                               # 1e-8 perturbation, Bunch-Kaufman
+    solver = _pardiso_solver(pypardiso, mtype)
+    for parameter, value in iparm:
+        solver.set_iparm(parameter, value)
     try:
         solver.factorize(upper)
     except pypardiso.pardiso_wrapper.PyPardisoError as exc:
+        if mtype == 2 and getattr(exc, "value", None) == -4:  # a pivot that is not positive
+            raise NotPositiveDefiniteError("PARDISO's Cholesky factorization met a pivot that is not positive: "
+                                           "the matrix is not positive definite") from None
         raise NotPositiveDefiniteError(f"PARDISO failed: {exc}") from None
-    perturbed, negative = int(solver.get_iparm(14)), int(solver.get_iparm(23))
-    if perturbed:
-        raise NotPositiveDefiniteError(f"PARDISO perturbed {perturbed} pivots (a numerically singular matrix), "
-                                       "so the inertia is not certified")
 
     def solve(b: np.ndarray) -> np.ndarray:
         return solver.solve(upper, np.asarray(b, dtype=np.float64))
 
     # MKL keeps the factor until told to release it: do so when the last reference to the solve goes
     weakref.finalize(solve, solver.free_memory, True)
-    return Inertia(solve, negative, "pardiso (MKL)")
+    return solve, solver
 
 
 def _upper_triangle(A: sp.csr_array) -> sp.csr_matrix:
@@ -185,10 +221,15 @@ def _upper_triangle(A: sp.csr_array) -> sp.csr_matrix:
 
 
 def _pardiso(A: sp.csr_array) -> Solve:
-    factored = _pardiso_ldl(A)
-    if factored.negative:
-        raise NotPositiveDefiniteError(f"PARDISO's LDLᵀ has {factored.negative} negative pivots")
-    return factored.solve
+    """PARDISO's supernodal Cholesky factorization (matrix type 2, METIS ordering, no iterative refinement).
+
+    For the positive definite ``L − σM`` of shift-invert: 15 % faster to
+    factorize and solve with than the ``LDLᵀ`` of :func:`_pardiso_ldl`
+    (100,000-point Burago operator, one thread, measured), and it fails on a
+    pivot that is not positive, which certifies definiteness.
+    """
+    solve, _ = _pardiso_factor(A, 2, ((1, 1), (2, 2), (8, 0)))  # user values, METIS, no refinement
+    return solve
 
 
 @dataclass(frozen=True)
@@ -324,9 +365,9 @@ def chain(method: str, fallback: bool) -> tuple[FactorizationBackend, ...]:
 def factorize(A: sp.csr_array, method: Factorization = "auto") -> tuple[Solve, str]:
     """A solver ``b -> A⁻¹ b`` for a sparse symmetric positive definite ``A``, and its name.
 
-    ``"pardiso"`` is Intel MKL PARDISO's supernodal symmetric ``LDLᵀ``
-    (through pypardiso: ``pip install "spmorph[pardiso]"``), positive
-    definiteness certified by its inertia; ``"cholespy"`` and ``"scikit-sparse"`` are CHOLMOD (with its own
+    ``"pardiso"`` is Intel MKL PARDISO's supernodal Cholesky factorization
+    (through pypardiso: ``pip install "spmorph[pardiso]"``), which fails on a
+    matrix that is not positive definite; ``"cholespy"`` and ``"scikit-sparse"`` are CHOLMOD (with its own
     fill-reducing ordering) through either package; ``"cholmod"`` takes the
     first of them that is installed; ``"superlu"`` is SciPy's SuperLU with
     COLAMD ordering; ``"auto"`` is the first installed of PARDISO, CHOLMOD
