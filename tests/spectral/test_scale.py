@@ -62,6 +62,12 @@ def test_pardiso_agrees_with_cholmod_on_point_clouds(method):
     assert abs(new.eigenvalues[0]) < 1e-10
     assert _eigenspace_angles(new, ref) < 1e-6
     assert backward_errors(*op, new.eigenvalues, new.eigenvectors).max() < 1e-12
+    # the block solver's own backward errors (L φ from its Rayleigh–Ritz step, no second product with L)
+    # were trusted and agree with the direct ones in size
+    for spec in (ref, new):
+        direct = backward_errors(*op, spec.eigenvalues, spec.eigenvectors).max()
+        assert spec.solver.solver == "block" and spec.solver.max_backward_error < 1e-13
+        assert 0.1 < spec.solver.max_backward_error / direct < 10
 
 
 @pardiso

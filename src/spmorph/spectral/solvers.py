@@ -222,6 +222,7 @@ class _Pairs:
     eigenvalues: np.ndarray
     eigenvectors: np.ndarray
     details: dict[str, int] = field(default_factory=dict)
+    stiffness_times: np.ndarray | None = None  # L @ eigenvectors where the solver has it (spares a product)
 
 
 class _Factors:
@@ -323,11 +324,18 @@ def backward_errors(L: sp.csr_array, M: sp.csr_array, lam: np.ndarray, phi: np.n
     gives ``(‖L‖₁, ‖M‖₁)`` of the whole problem when ``L, M`` are a block of it
     (a connected component, whose eigenvectors are zero elsewhere).
     """
+    return _backward_errors(L, M, lam, phi, norms, None)
+
+
+def _backward_errors(L: sp.csr_array, M: sp.csr_array, lam: np.ndarray, phi: np.ndarray,
+                     norms: tuple[float, float] | None, stiffness_times: np.ndarray | None) -> np.ndarray:
+    """:func:`backward_errors`, with ``L φ`` taken from ``stiffness_times`` where given."""
     lam = np.asarray(lam, dtype=np.float64)
     residual, size = np.empty(lam.shape), np.empty(lam.shape)
     for cols in column_chunks(lam.size):
         x = phi[:, cols]
-        residual[cols] = np.abs(L @ x - (M @ x) * lam[cols]).sum(axis=0)
+        Lx = L @ x if stiffness_times is None else stiffness_times[:, cols]
+        residual[cols] = np.abs(Lx - (M @ x) * lam[cols]).sum(axis=0)
         size[cols] = np.abs(x).sum(axis=0)
     normL, normM = (_norm1(L), _norm1(M)) if norms is None else norms
     return _relative(residual, normL, normM, lam, size)
@@ -431,13 +439,17 @@ def _run_block(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
                                     maxiter=p.iterations, rng=p.rng)
     # a final Rayleigh-Ritz step on L itself: Ritz values θ carry an absolute error of ε·θ_max = ε/|σ|,
     # which is a large relative error in λ = σ + 1/θ for the larger λ; Rayleigh quotients do not
-    lam, Y = np.linalg.eigh(_symmetric(X @ (p.L @ X.T)))
+    LX = p.L @ X.T
+    lam, Y = np.linalg.eigh(_symmetric(X @ LX))
     phi = np.ascontiguousarray(X.T @ Y)
+    Lphi: np.ndarray | None = LX @ Y  # for the backward errors: a product with L costs seconds on an ε-graph
+    del LX
     rounds = 0
     scale = max(float(abs(lam).max()), 1.0)
     if max(len(g) for g in group_eigenvalues(np.sort(lam), rtol=1e-9, atol=1e-9 * scale)) >= b:
         lam, phi, rounds = _recover_missed(p, shifted, lam, phi)
-    return _Pairs(lam, phi, {"deflation_rounds": rounds, "block": b, **stats})
+        Lphi = None
+    return _Pairs(lam, phi, {"deflation_rounds": rounds, "block": b, **stats}, Lphi)
 
 
 def _bands_fits(n: int, k: int) -> str | None:
@@ -852,7 +864,8 @@ def _solve_connected(p: _Problem, solver: str) -> _Solved:
             failures.append(exc)
             name = nxt
             continue
-        worst = float(np.max(backward_errors(p.L, p.M, pairs.eigenvalues, pairs.eigenvectors), initial=0.0))
+        worst = float(np.max(_backward_errors(p.L, p.M, pairs.eigenvalues, pairs.eigenvectors, None,
+                                              pairs.stiffness_times), initial=0.0))
         trusted = max(backend.max_backward_error, TRUST_FACTOR * p.tol)
         if not worst <= trusted:  # NaN too
             attempts.append(f"{name}{where}: a backward error of {worst:.1e}, above {trusted:.0e}: not trusted")
