@@ -19,7 +19,7 @@ from spmorph.geometry import (
     sample_surface,
     sphere_points,
 )
-from spmorph.geometry.sampling import parse_coefficients, sphere_volume
+from spmorph.geometry.spheres import parse_coefficients, sphere_volume
 
 #: Significance of the goodness-of-fit tests (fixed seeds, so a pass or fail is deterministic).
 ALPHA = 1e-3
@@ -228,7 +228,7 @@ def test_polar_hull_finds_the_convex_hull():
     # the vectorized Graham scan against Qhull, on random sets of 3 to 40 points around the origin
     from scipy.spatial import ConvexHull
 
-    from spmorph.geometry.sampling import _polar_hull
+    from spmorph.geometry.point_measures import _polar_hull
 
     rng = np.random.default_rng(3)
     for k in (3, 5, 16, 40):

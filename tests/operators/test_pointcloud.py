@@ -10,7 +10,7 @@ import pytest
 import spmorph
 from spmorph import errors, shapes
 from spmorph.geometry import PointCloud, epsilon_net, point_measure, sphere_points
-from spmorph.geometry.sampling import sphere_volume, unit_ball_volume
+from spmorph.geometry.spheres import sphere_volume, unit_ball_volume
 
 
 def _brute_force(X, mu, radius, weight):

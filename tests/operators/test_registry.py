@@ -30,7 +30,7 @@ from extras import missing_extra_skips
 from laplace_contract import assert_laplace_pair, assert_operator
 from spmorph import errors, shapes
 from spmorph.geometry import PointCloud, TriMesh
-from spmorph.geometry.sampling import sphere_points
+from spmorph.geometry.spheres import sphere_points
 from spmorph.operators import (
     METHODS,
     SOLVABLE_METHODS,

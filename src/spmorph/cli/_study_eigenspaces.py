@@ -19,7 +19,7 @@ from __future__ import annotations
 import argparse
 from dataclasses import replace
 
-from ..geometry.sampling import parse_coefficients
+from ..geometry.spheres import parse_coefficients
 from ..studies import StudyResult
 from ..studies.eigenspaces import EigenspacesConfig, eigenspaces_study
 from ._common import comma_list, positive_int

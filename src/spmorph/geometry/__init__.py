@@ -12,17 +12,10 @@ from .curvature import (
 )
 from .edits import decimate, random_edge_flips
 from .mesh import MeshQuality, PointCloud, TriMesh
+from .point_measures import local_voronoi_areas, point_measure
 from .report import MeshSummary, summarize
-from .sampling import (
-    DeformedSphere,
-    EpsilonNet,
-    epsilon_net,
-    local_voronoi_areas,
-    point_measure,
-    sample_mesh,
-    sample_surface,
-    sphere_points,
-)
+from .sampling import EpsilonNet, epsilon_net, sample_mesh, sample_surface
+from .spheres import DeformedSphere, sphere_points
 from .symmetry import (
     MirrorMap,
     Parameterization,

@@ -27,7 +27,7 @@ from .._typing import FloatArray
 from ..errors import ArrayShapeError, MeshError, OptionError, SpmorphError, check_choice
 from ..geometry import PointCloud, TriMesh, mixed_areas
 from ..geometry.neighbors import radius_pairs
-from ..geometry.sampling import MEASURES, point_measure
+from ..geometry.point_measures import MEASURES, point_measure
 from ._registry import Option, register_operator
 from .base import LaplaceOperator
 
@@ -80,7 +80,7 @@ def default_radius(points: FloatArray, dimension: int = 2, *, area: float | None
 
     Examples
     --------
-    >>> from spmorph.geometry.sampling import sphere_points
+    >>> from spmorph.geometry.spheres import sphere_points
     >>> round(default_radius(sphere_points(20000, rng=0), area=4 * np.pi), 3)
     0.1
     """
@@ -181,7 +181,7 @@ def _log_unit_ball_volume(n: int) -> float:
 
 
 def _point_measure(X: FloatArray, measure: str, area: float | None) -> FloatArray:
-    """:func:`~spmorph.geometry.sampling.point_measure`, with the libraries' own errors (Qhull, robust-laplacian)
+    """:func:`~spmorph.geometry.point_measures.point_measure`, with the libraries' own errors (Qhull, robust-laplacian)
     on too few or degenerate points as one-line :class:`~spmorph.errors.MeshError`."""
     try:
         return point_measure(X, measure, area=area)  # type: ignore[arg-type]

@@ -48,8 +48,9 @@ import numpy as np
 from .._typing import FloatArray, ProgressCallback
 from ..errors import OptionError
 from ..geometry import DeformedSphere, PointCloud, TriMesh, sample_surface, shapes, sphere_points
-from ..geometry.sampling import epsilon_net_of_size, sphere_volume
+from ..geometry.sampling import epsilon_net_of_size
 from ..geometry.shapes import star_triangulation
+from ..geometry.spheres import sphere_volume
 from ..operators import LaplaceOperator, laplacian
 from ..spectral import eigs, principal_angles
 from .claims import SIMILAR_FACTOR, Claim, judge_all, not_testable
