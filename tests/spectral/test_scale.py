@@ -66,6 +66,12 @@ def test_pardiso_agrees_with_cholmod_on_point_clouds(method):
     assert abs(new.eigenvalues[0]) < 1e-10
     assert _eigenspace_angles(new, ref) < 1e-6
     assert backward_errors(*op, new.eigenvalues, new.eigenvectors).max() < 1e-12
+    # the block solver's own backward errors (L φ from its Rayleigh–Ritz step, no second product with L)
+    # were trusted and agree with the direct ones in size
+    for spec in (ref, new):
+        direct = backward_errors(*op, spec.eigenvalues, spec.eigenvectors).max()
+        assert spec.solver.solver == "block" and spec.solver.max_backward_error < 1e-13
+        assert 0.1 < spec.solver.max_backward_error / direct < 10
 
 
 @pardiso
@@ -95,8 +101,13 @@ def test_pardiso_on_a_disconnected_point_cloud():
 @pardiso
 def test_pardiso_refuses_an_indefinite_matrix_for_cholesky():
     L, M = spmorph.laplacian(shapes.icosphere(2))
-    with pytest.raises(NotPositiveDefiniteError, match="negative pivots"):
-        solvers.factorize(sp.csr_array(L - 3.0 * M), "pardiso")
+    for shift in (3.0, 0.0):  # indefinite, and singular (L's constants)
+        with pytest.raises(NotPositiveDefiniteError, match="not positive definite"):
+            solvers.factorize(sp.csr_array(L - shift * M), "pardiso")
+    solve, label = solvers.factorize(sp.csr_array(L + 1e-3 * M), "pardiso")
+    assert label == "pardiso (MKL)"
+    b = np.random.default_rng(0).normal(size=(L.shape[0], 3))
+    np.testing.assert_allclose((L + 1e-3 * M) @ solve(b), b, atol=1e-9)
 
 
 @pytest.mark.parametrize("method", ["superlu", pytest.param("pardiso", marks=pardiso)])
@@ -113,6 +124,40 @@ def test_inertia_refuses_cholesky_only_backends():
     L, M = spmorph.laplacian(shapes.icosphere(1))
     with pytest.raises(OptionError, match="no symmetric indefinite mode"):
         inertia(sp.csr_array(L - M), "cholespy")
+
+
+def _sparse_cases():
+    """Random sparse CSR matrices: symmetric; with an empty row and column; unsorted, with duplicates."""
+    rng = np.random.default_rng(4)
+    A = sp.random_array((60, 60), density=0.1, rng=rng, format="csr")
+    yield sp.csr_array(A + A.T - 2.0 * sp.eye_array(60))
+    B = sp.lil_array(A.copy())
+    B[7, :] = 0.0
+    B[:, 7] = 0.0
+    yield sp.csr_array(B)
+    rows, cols, values = rng.integers(0, 40, 300), rng.integers(0, 40, 300), rng.uniform(0.5, 1.5, 300)
+    by_row = np.argsort(rows, kind="stable")  # rows grouped, columns unsorted and repeated within each
+    indptr = np.r_[0, np.cumsum(np.bincount(rows, minlength=40))]
+    D = sp.csr_array((values[by_row], cols[by_row], indptr), shape=(40, 40))
+    assert not D.has_canonical_format
+    yield D
+
+
+def test_upper_triangle_is_the_dense_triu():
+    from spmorph.spectral.factorizations import _upper_triangle
+
+    for A in _sparse_cases():
+        np.testing.assert_array_equal(_upper_triangle(A).toarray(), np.triu(A.toarray()))
+
+
+def test_norm1_is_the_largest_absolute_column_sum():
+    from spmorph.spectral.solvers import _norm1
+
+    for A in _sparse_cases():
+        dense = np.abs(A.toarray()).sum(axis=0).max()
+        assert _norm1(A) == pytest.approx(dense, rel=1e-14)
+        assert _norm1(sp.csc_array(A)) == pytest.approx(dense, rel=1e-14)
+    assert _norm1(sp.csr_array((5, 5))) == 0.0
 
 
 # --------------------------------------------------------------------------- the band-by-band solver

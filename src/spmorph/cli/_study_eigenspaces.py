@@ -21,7 +21,7 @@ from dataclasses import replace
 from typing import Any
 
 from .._typing import ProgressCallback
-from ..geometry.sampling import parse_coefficients
+from ..geometry.spheres import parse_coefficients
 from ..studies import StudyResult
 from ..studies.eigenspaces import EigenspacesConfig, eigenspaces_study
 from ._common import comma_list, positive_int
