@@ -308,7 +308,7 @@ def _shift(problem: _Problem) -> float:
 
 # --------------------------------------------------------------------------- solvers
 def _norm1(A: sp.csr_array) -> float:
-    """``‖A‖₁``, the largest absolute column sum, by a ``bincount`` of the entries (5x faster than ``abs``)."""
+    """``‖A‖₁``, the largest absolute column sum, by a ``bincount`` of the entries (5x faster than abs)."""
     if not A.nnz:
         return 0.0
     C = sp.csr_array(A)
