@@ -15,10 +15,16 @@ at least 3x faster than the CHOLMOD (cholespy) path; ``eigs`` takes PARDISO
 first when pypardiso is installed.  One BLAS (and MKL) thread.
 
     python benchmarks/bench_pointcloud.py [--size 20000 --size 100000]
+
+A million points (85 neighbours a point; about 12 GiB, 10 minutes)::
+
+    SPMORPH_MAX_BYTES=16000000000 python benchmarks/bench_pointcloud.py --size 1000000 \
+        --only "spmorph burago (85 neighbours) + 50 eigs" --repeat 1
 """
 
 from __future__ import annotations
 
+import math
 import os
 import time
 
@@ -97,6 +103,15 @@ def burago_rho_003(size: str):
     return _burago(size, rho=0.03)
 
 
+def burago_85_neighbours(size: str):
+    """ρ for 85 neighbours a point at any size (N ρ² / 4 on the unit sphere): the default's degree at 100,000.
+
+    At 1,000,000 points the default ρ gives about 180 neighbours, whose factor does not fit in 24 GB;
+    this case does, with ``SPMORPH_MAX_BYTES`` raised above the 4 GiB default for the neighbour pairs.
+    """
+    return _burago(size, rho=2.0 * math.sqrt(85.0 / int(size)))
+
+
 def burago_graph_only(size: str):
     import spmorph
 
@@ -130,6 +145,7 @@ if __name__ == "__main__":
           "spmorph burago (default rho) + 50 eigs, cholespy": burago_default_cholespy,
           "icosphere(7) cotan + 50 eigs": icosphere_reference,
           "spmorph burago (rho 0.03) + 50 eigs": burago_rho_003,
+          "spmorph burago (85 neighbours) + 50 eigs": burago_85_neighbours,
           "spmorph burago operator only": burago_graph_only,
           "robust-laplacian + spmorph eigs": robust_laplacian_eigs},
          ["20000", "100000"],
