@@ -10,6 +10,7 @@ import spmorph
 from spmorph import errors, shapes
 from spmorph.geometry import TriMesh
 from spmorph.spectral import Spectrum, group_eigenvalues
+from torus_grid import torus_grid, torus_grid_spectrum
 
 
 @pytest.fixture(scope="module")
@@ -123,29 +124,13 @@ def test_missed_degenerate_copies_are_recovered(solver):
     np.testing.assert_allclose(lam, dense, rtol=1e-9, atol=1e-10)
 
 
-def _torus_grid(m: int) -> spmorph.LaplaceOperator:
-    """The graph Laplacian of the m × m periodic grid (a connected Kronecker sum of two cycles), M = I."""
-    cycle = sp.lil_array(sp.diags_array([2.0 * np.ones(m), -np.ones(m - 1), -np.ones(m - 1)],
-                                        offsets=[0, 1, -1]))
-    cycle[0, m - 1] = cycle[m - 1, 0] = -1.0
-    eye = sp.eye_array(m)
-    return spmorph.LaplaceOperator(sp.kron(cycle, eye) + sp.kron(eye, cycle), sp.eye_array(m * m),
-                                   "torus grid")
-
-
-def _torus_grid_spectrum(m: int, k: int) -> np.ndarray:
-    # the cycle's eigenvalues are 2 − 2 cos(2π a / m); the grid's are their pairwise sums
-    mu = 2 - 2 * np.cos(2 * np.pi * np.arange(m) / m)
-    return np.sort((mu[:, None] + mu[None, :]).ravel())[:k]
-
-
 @SPARSE_SOLVERS
 def test_clusters_larger_than_the_block_are_recovered(solver):
     # the periodic grid's eigenvalue μ_1 + μ_2 has 8 exact copies ((±1, ±2) and (±2, ±1)), more than the
     # block of 6 can hold: the deflated check must find the others (exact values: sums of cycle eigenvalues)
-    op = _torus_grid(30)
+    op = torus_grid(30)
     spec = spmorph.eigs(op, k=21, solver=solver)
-    np.testing.assert_allclose(spec.eigenvalues, _torus_grid_spectrum(30, 21), atol=1e-12)
+    np.testing.assert_allclose(spec.eigenvalues, torus_grid_spectrum(30, 21), atol=1e-12)
     assert spec.solver.deflation_rounds >= 1
     np.testing.assert_allclose(spec.eigenvectors.T @ spec.eigenvectors, np.eye(21), atol=1e-9)
 

@@ -21,6 +21,7 @@ from spmorph.geometry import PointCloud, TriMesh
 from spmorph.spectral import principal_angles
 from spmorph.spectral.factorizations import NotPositiveDefiniteError, inertia
 from spmorph.spectral.solvers import backward_errors
+from torus_grid import torus_grid, torus_grid_spectrum
 
 pardiso = pytest.mark.skipif(not solvers.FACTORIZATION_BACKENDS["pardiso"].available,
                              reason='pypardiso is not installed (pip install "spmorph[pardiso]")')
@@ -36,20 +37,6 @@ def _eigenspace_angles(a: spmorph.Spectrum, b: spmorph.Spectrum, rtol: float = 1
         angles = principal_angles(a.eigenvectors[:, idx], b.eigenvectors[:, idx], mass=a.mass)
         worst = max(worst, float(angles.max()))
     return worst
-
-
-def _torus_grid(m: int) -> spmorph.LaplaceOperator:
-    cycle = sp.lil_array(sp.diags_array([2.0 * np.ones(m), -np.ones(m - 1), -np.ones(m - 1)],
-                                        offsets=[0, 1, -1]))
-    cycle[0, m - 1] = cycle[m - 1, 0] = -1.0
-    eye = sp.eye_array(m)
-    return spmorph.LaplaceOperator(sp.kron(cycle, eye) + sp.kron(eye, cycle), sp.eye_array(m * m),
-                                   "torus grid")
-
-
-def _torus_grid_spectrum(m: int, k: int) -> np.ndarray:
-    mu = 2 - 2 * np.cos(2 * np.pi * np.arange(m) / m)
-    return np.sort((mu[:, None] + mu[None, :]).ravel())[:k]
 
 
 # --------------------------------------------------------------------------- PARDISO beside CHOLMOD
@@ -185,8 +172,8 @@ def test_bands_find_every_copy_on_an_icosphere(small_bands, k):
 def test_bands_recover_clusters_larger_than_the_block(small_bands, factorization):
     # the periodic grid has eigenvalues of 8 exact copies, more than a block of 6 finds: the inertia count
     # at a band's shift reveals the missed ones and the complement search finds them (exact values)
-    spec = spmorph.eigs(_torus_grid(30), k=120, solver="bands", factorization=factorization)
-    np.testing.assert_allclose(spec.eigenvalues, _torus_grid_spectrum(30, 120), atol=1e-12)
+    spec = spmorph.eigs(torus_grid(30), k=120, solver="bands", factorization=factorization)
+    np.testing.assert_allclose(spec.eigenvalues, torus_grid_spectrum(30, 120), atol=1e-12)
     np.testing.assert_allclose(spec.eigenvectors.T @ spec.eigenvectors, np.eye(120), atol=1e-8)
 
 

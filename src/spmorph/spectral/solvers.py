@@ -449,9 +449,16 @@ def _block_fits(n: int, k: int) -> str | None:
     return None if m + 2 * BLOCK < n else f"needs n > {m + 2 * BLOCK} for k = {k} (its basis); n = {n}"
 
 
+def _factored(shifted: _ShiftInvert | None) -> _ShiftInvert:
+    """The factorization a shift-invert solver runs with (the table walk passes one to every such solver)."""
+    if shifted is None:
+        raise MissingDependencyError("a shift-invert solver needs a factorization of L − σM; none was built")
+    return shifted
+
+
 def _run_block(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
     """Block Lanczos, then the deflated check only if some eigenvalue came with ``b`` or more exact copies."""
-    assert shifted is not None
+    shifted = _factored(shifted)
     b, m = BLOCK, basis_size(p.k, BLOCK)
     check_allocation(f"the block Lanczos basis ({m + b} vectors of {p.n:,} unknowns)", 8.0 * (m + b) * p.n,
                      hint="ask for fewer pairs")
@@ -496,13 +503,15 @@ def _indefinite_backend(p: _Problem) -> FactorizationBackend:
 
 def _inertia_in_time(p: _Problem, backend: FactorizationBackend, sigma: float) -> Inertia:
     """``backend``'s ``LDLᵀ`` of ``L − σM`` with its inertia, started only when it fits in the time left."""
-    assert backend.indefinite is not None
+    indefinite = backend.indefinite
+    if indefinite is None:  # _indefinite_backend picks only backends that have the mode
+        raise MissingDependencyError(f"{backend.label} has no symmetric indefinite (LDLᵀ) mode")
     A = sp.csr_array(p.L - sigma * p.M)
     p.clock.check("before factorizing L − σM")
     if p.clock.limited:
-        seconds, how = _estimate(A, backend.indefinite, backend.growth)
+        seconds, how = _estimate(A, indefinite, backend.growth)
         p.clock.afford(seconds, f"the {backend.label} LDLᵀ factorization of L − σM (n = {p.n:,})", how)
-    return backend.indefinite(A)
+    return indefinite(A)
 
 
 def _band(p: _Problem, solve: Solve, sigma: float, kb: int,
@@ -623,7 +632,7 @@ def _run_bands(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
     B. N. Parlett, "The Symmetric Eigenvalue Problem", SIAM, 1998, §3.3
     (counting eigenvalues by the inertia of ``L − σM``).
     """
-    assert shifted is not None
+    shifted = _factored(shifted)
     k, scale = p.k, p.scale
     backend = _indefinite_backend(p)
     kept_lam: list[np.ndarray] = []
@@ -700,7 +709,7 @@ def _arpack_fits(n: int, k: int) -> str | None:
 
 
 def _run_arpack(p: _Problem, shifted: _ShiftInvert | None) -> _Pairs:
-    assert shifted is not None
+    shifted = _factored(shifted)
     ncv = min(p.n, max(2 * p.k + 1, 20))  # eigsh's default
     check_allocation(f"ARPACK's Lanczos basis ({ncv} vectors of {p.n:,} unknowns)", 8.0 * ncv * p.n,
                      hint="ask for fewer pairs")

@@ -284,6 +284,13 @@ def _scale(shown: FloatArray, colormap: str | None, clim: tuple[float, float] | 
     return _canvas.Scale(colormap or ("RdBu_r" if signed else "viridis"), low, high)
 
 
+def _required_scale(scale: _canvas.Scale | None) -> _canvas.Scale:
+    """The colour scale a scalar field is drawn against (every caller computes one for a field)."""
+    if scale is None:
+        raise OptionError("a scalar field is drawn against a colour scale, and none was given")
+    return scale
+
+
 def _default_label(display: str) -> str:
     return "|value|^(1/4)" if display == "quarter-root" else "value"
 
@@ -383,7 +390,7 @@ class _Views:
                 vtk_to_numpy(array)[...] = new.reshape(vtk_to_numpy(array).shape)
                 array.Modified()
             if kind == "scalar":
-                assert scale is not None
+                scale = _required_scale(scale)
                 self._actor.mapper.scalar_range = (scale.low, scale.high)
         else:
             plotter.clear_actors()
@@ -396,7 +403,7 @@ class _Views:
                 poly.point_data["rgb"] = np.clip(np.round(values * 255), 0, 255).astype(np.uint8)
                 surface = plotter.add_mesh(poly, scalars="rgb", rgb=True, **options)
             else:
-                assert scale is not None
+                scale = _required_scale(scale)
                 poly.point_data["field"] = display_transform(values, display)
                 surface = plotter.add_mesh(poly, scalars="field", cmap=scale.colormap,
                                            clim=(scale.low, scale.high), show_scalar_bar=False, **options)
